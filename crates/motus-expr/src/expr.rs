@@ -1,0 +1,737 @@
+//! The expression tree. `Expr` is a cheap handle (`Arc`) on an immutable, hash-consed node:
+//! structurally equal expressions built on one thread share one node, so a derivation that
+//! repeats a subexpression stores it once and compares it in O(1).
+//!
+//! Constructors apply only *light* canonicalisation, the kind every reader expects and that
+//! is always sound: nested sums and products are flattened, numeric constants are folded
+//! exactly, `0` and `1` identities are dropped, and the operands of `+` and `*` are sorted in
+//! a fixed order. Everything else (expansion, collection, identities) is the job of
+//! [`crate::normal`] and of the simplifier.
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{One, Signed, ToPrimitive, Zero};
+use std::cell::RefCell;
+use std::cmp::Ordering;
+use std::collections::HashMap;
+use std::fmt;
+use std::hash::{BuildHasher, Hash, Hasher};
+use std::sync::{Arc, Weak};
+
+use crate::Symbol;
+
+/// A named function of the expression language.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Func {
+    Sin,
+    Cos,
+    Tan,
+    Asin,
+    Acos,
+    Atan,
+    Atan2,
+    Sinh,
+    Cosh,
+    Tanh,
+    Exp,
+    Log,
+    Abs,
+    Sign,
+    /// Vector functions: parsed here, given meaning by the mechanics layer.
+    Dot,
+    Cross,
+    Norm,
+    Unit,
+}
+
+impl Func {
+    /// Every function, in a fixed order.
+    pub const ALL: [Func; 18] = [
+        Func::Sin,
+        Func::Cos,
+        Func::Tan,
+        Func::Asin,
+        Func::Acos,
+        Func::Atan,
+        Func::Atan2,
+        Func::Sinh,
+        Func::Cosh,
+        Func::Tanh,
+        Func::Exp,
+        Func::Log,
+        Func::Abs,
+        Func::Sign,
+        Func::Dot,
+        Func::Cross,
+        Func::Norm,
+        Func::Unit,
+    ];
+
+    /// The name in the text syntax.
+    pub fn name(self) -> &'static str {
+        match self {
+            Func::Sin => "sin",
+            Func::Cos => "cos",
+            Func::Tan => "tan",
+            Func::Asin => "asin",
+            Func::Acos => "acos",
+            Func::Atan => "atan",
+            Func::Atan2 => "atan2",
+            Func::Sinh => "sinh",
+            Func::Cosh => "cosh",
+            Func::Tanh => "tanh",
+            Func::Exp => "exp",
+            Func::Log => "log",
+            Func::Abs => "abs",
+            Func::Sign => "sign",
+            Func::Dot => "dot",
+            Func::Cross => "cross",
+            Func::Norm => "norm",
+            Func::Unit => "unit",
+        }
+    }
+
+    /// Look a function up by its name in the text syntax.
+    pub fn from_name(name: &str) -> Option<Func> {
+        Func::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// Number of arguments.
+    pub fn arity(self) -> usize {
+        match self {
+            Func::Atan2 | Func::Dot | Func::Cross => 2,
+            _ => 1,
+        }
+    }
+
+    /// Whether the function takes or yields vectors (no numeric meaning in this crate).
+    pub fn is_vector(self) -> bool {
+        matches!(self, Func::Dot | Func::Cross | Func::Norm | Func::Unit)
+    }
+}
+
+impl fmt::Display for Func {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The shape of an expression node.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Kind {
+    /// An exact rational constant.
+    Num(BigRational),
+    /// The constant π.
+    Pi,
+    /// A symbol: parameter, coordinate, coordinate rate, `t`, or a vector name.
+    Sym(Symbol),
+    /// A sum of two or more terms, sorted.
+    Add(Box<[Expr]>),
+    /// A product of two or more factors, sorted; a quotient is a product with a negative power.
+    Mul(Box<[Expr]>),
+    /// `base ^ exponent`.
+    Pow(Expr, Expr),
+    /// A function applied to its arguments.
+    Call(Func, Box<[Expr]>),
+}
+
+struct Node {
+    kind: Kind,
+    hash: u64,
+}
+
+/// An expression: an immutable shared node. Cloning is a reference-count increment.
+#[derive(Clone)]
+pub struct Expr(Arc<Node>);
+
+fn hash_kind(kind: &Kind) -> u64 {
+    // A fixed hasher, so that hashes (and anything that might iterate by them) are the same in
+    // every run.
+    let mut h = std::hash::BuildHasherDefault::<std::collections::hash_map::DefaultHasher>::default()
+        .build_hasher();
+    kind.hash(&mut h);
+    h.finish()
+}
+
+thread_local! {
+    static CONSES: RefCell<ConsTable> = RefCell::new(ConsTable::default());
+}
+
+#[derive(Default)]
+struct ConsTable {
+    map: HashMap<u64, Vec<Weak<Node>>>,
+    entries: usize,
+    sweep_at: usize,
+}
+
+impl ConsTable {
+    fn intern(&mut self, kind: Kind, hash: u64) -> Expr {
+        let bucket = self.map.entry(hash).or_default();
+        for weak in bucket.iter() {
+            if let Some(node) = weak.upgrade()
+                && node.kind == kind
+            {
+                return Expr(node);
+            }
+        }
+        let node = Arc::new(Node { kind, hash });
+        bucket.push(Arc::downgrade(&node));
+        self.entries += 1;
+        if self.entries > self.sweep_at.max(4096) {
+            self.sweep();
+        }
+        Expr(node)
+    }
+
+    /// Drop entries whose expressions are gone; amortised over the growth of the table.
+    fn sweep(&mut self) {
+        self.map.retain(|_, bucket| {
+            bucket.retain(|w| w.strong_count() > 0);
+            !bucket.is_empty()
+        });
+        self.entries = self.map.values().map(Vec::len).sum();
+        self.sweep_at = self.entries * 2;
+    }
+}
+
+impl Expr {
+    fn make(kind: Kind) -> Expr {
+        let hash = hash_kind(&kind);
+        CONSES.with(|t| t.borrow_mut().intern(kind, hash))
+    }
+
+    /// The node's shape.
+    pub fn kind(&self) -> &Kind {
+        &self.0.kind
+    }
+
+    /// Whether two handles point at the same node (a fast, sufficient test of equality).
+    pub fn ptr_eq(&self, other: &Expr) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+
+    // ----- atoms -------------------------------------------------------------------------
+
+    /// An exact rational constant.
+    pub fn num(value: BigRational) -> Expr {
+        Expr::make(Kind::Num(value))
+    }
+
+    /// An integer constant.
+    pub fn int(value: i64) -> Expr {
+        Expr::num(BigRational::from_integer(BigInt::from(value)))
+    }
+
+    /// The rational `n/d`. Panics if `d == 0` (a programming error, not input).
+    pub fn rational(n: i64, d: i64) -> Expr {
+        assert!(d != 0, "rational with zero denominator");
+        Expr::num(BigRational::new(BigInt::from(n), BigInt::from(d)))
+    }
+
+    pub fn zero() -> Expr {
+        Expr::int(0)
+    }
+
+    pub fn one() -> Expr {
+        Expr::int(1)
+    }
+
+    pub fn pi() -> Expr {
+        Expr::make(Kind::Pi)
+    }
+
+    /// A symbol.
+    pub fn sym(s: Symbol) -> Expr {
+        Expr::make(Kind::Sym(s))
+    }
+
+    /// The symbol named `name` (shorthand for `Expr::sym(Symbol::new(name))`).
+    pub fn var(name: &str) -> Expr {
+        Expr::sym(Symbol::new(name))
+    }
+
+    // ----- queries -----------------------------------------------------------------------
+
+    /// The constant, if this is one.
+    pub fn as_num(&self) -> Option<&BigRational> {
+        match self.kind() {
+            Kind::Num(n) => Some(n),
+            _ => None,
+        }
+    }
+
+    /// The symbol, if this is one.
+    pub fn as_sym(&self) -> Option<Symbol> {
+        match self.kind() {
+            Kind::Sym(s) => Some(*s),
+            _ => None,
+        }
+    }
+
+    pub fn is_zero(&self) -> bool {
+        self.as_num().is_some_and(Zero::is_zero)
+    }
+
+    pub fn is_one(&self) -> bool {
+        self.as_num().is_some_and(One::is_one)
+    }
+
+    /// The operands of a sum, product or call; empty for atoms; `[base, exponent]` for powers.
+    pub fn args(&self) -> Vec<Expr> {
+        match self.kind() {
+            Kind::Num(_) | Kind::Pi | Kind::Sym(_) => Vec::new(),
+            Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.to_vec(),
+            Kind::Pow(b, e) => vec![b.clone(), e.clone()],
+        }
+    }
+
+    /// Split a term into its numeric coefficient and the rest: `3*x*y -> (3, x*y)`.
+    pub fn split_coefficient(&self) -> (BigRational, Expr) {
+        match self.kind() {
+            Kind::Num(n) => (n.clone(), Expr::one()),
+            Kind::Mul(fs) => match fs[0].as_num() {
+                Some(c) => (c.clone(), Expr::mul_sorted(fs[1..].to_vec())),
+                None => (BigRational::one(), self.clone()),
+            },
+            _ => (BigRational::one(), self.clone()),
+        }
+    }
+
+    /// Every symbol in the expression, sorted and deduplicated.
+    pub fn symbols(&self) -> Vec<Symbol> {
+        let mut out = Vec::new();
+        self.visit(&mut |e| {
+            if let Kind::Sym(s) = e.kind() {
+                out.push(*s);
+            }
+        });
+        out.sort();
+        out.dedup();
+        out
+    }
+
+    /// Whether `s` occurs in the expression.
+    pub fn contains(&self, s: Symbol) -> bool {
+        match self.kind() {
+            Kind::Sym(x) => *x == s,
+            Kind::Num(_) | Kind::Pi => false,
+            Kind::Pow(b, e) => b.contains(s) || e.contains(s),
+            Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().any(|x| x.contains(s)),
+        }
+    }
+
+    /// Pre-order visit of every node (shared nodes are visited once per occurrence).
+    pub fn visit(&self, f: &mut dyn FnMut(&Expr)) {
+        f(self);
+        match self.kind() {
+            Kind::Num(_) | Kind::Pi | Kind::Sym(_) => {}
+            Kind::Pow(b, e) => {
+                b.visit(f);
+                e.visit(f);
+            }
+            Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().for_each(|x| x.visit(f)),
+        }
+    }
+
+    /// Number of nodes of the tree (each occurrence counted).
+    pub fn size(&self) -> usize {
+        let mut n = 0;
+        self.visit(&mut |_| n += 1);
+        n
+    }
+
+    /// Rebuild the expression with `f` applied bottom-up to every node (through the light
+    /// canonicalising constructors).
+    pub fn map_bottom_up(&self, f: &mut dyn FnMut(Expr) -> Expr) -> Expr {
+        let rebuilt = match self.kind() {
+            Kind::Num(_) | Kind::Pi | Kind::Sym(_) => self.clone(),
+            Kind::Add(a) => Expr::add(a.iter().map(|x| x.map_bottom_up(f)).collect()),
+            Kind::Mul(a) => Expr::mul(a.iter().map(|x| x.map_bottom_up(f)).collect()),
+            Kind::Pow(b, e) => Expr::pow(b.map_bottom_up(f), e.map_bottom_up(f)),
+            Kind::Call(func, a) => Expr::call(*func, a.iter().map(|x| x.map_bottom_up(f)).collect()),
+        };
+        f(rebuilt)
+    }
+
+    /// Replace every occurrence of the symbol `s` by `by`.
+    pub fn subs(&self, s: Symbol, by: &Expr) -> Expr {
+        if !self.contains(s) {
+            return self.clone();
+        }
+        self.map_bottom_up(&mut |e| if e.as_sym() == Some(s) { by.clone() } else { e })
+    }
+
+    // ----- constructors ------------------------------------------------------------------
+
+    /// A sum: flattened, constants folded, zero dropped, terms sorted.
+    pub fn add(terms: Vec<Expr>) -> Expr {
+        let mut flat = Vec::with_capacity(terms.len());
+        let mut constant = BigRational::zero();
+        for t in terms {
+            match t.kind() {
+                Kind::Num(n) => constant += n,
+                Kind::Add(inner) => {
+                    for u in inner.iter() {
+                        match u.as_num() {
+                            Some(n) => constant += n,
+                            None => flat.push(u.clone()),
+                        }
+                    }
+                }
+                _ => flat.push(t),
+            }
+        }
+        if !constant.is_zero() {
+            flat.push(Expr::num(constant));
+        }
+        match flat.len() {
+            0 => Expr::zero(),
+            1 => flat.pop().expect("one term"),
+            _ => {
+                flat.sort_by(term_order);
+                Expr::make(Kind::Add(flat.into_boxed_slice()))
+            }
+        }
+    }
+
+    /// A product: flattened, constants folded, one dropped, zero absorbs, factors sorted.
+    pub fn mul(factors: Vec<Expr>) -> Expr {
+        let mut flat = Vec::with_capacity(factors.len());
+        let mut constant = BigRational::one();
+        for f in factors {
+            match f.kind() {
+                Kind::Num(n) => constant *= n,
+                Kind::Mul(inner) => {
+                    for u in inner.iter() {
+                        match u.as_num() {
+                            Some(n) => constant *= n,
+                            None => flat.push(u.clone()),
+                        }
+                    }
+                }
+                _ => flat.push(f),
+            }
+        }
+        if constant.is_zero() {
+            return Expr::zero();
+        }
+        Expr::mul_with_coefficient(constant, flat)
+    }
+
+    fn mul_with_coefficient(constant: BigRational, mut flat: Vec<Expr>) -> Expr {
+        if !constant.is_one() {
+            flat.push(Expr::num(constant));
+        }
+        match flat.len() {
+            0 => Expr::one(),
+            1 => flat.pop().expect("one factor"),
+            _ => {
+                flat.sort_by(factor_order);
+                Expr::make(Kind::Mul(flat.into_boxed_slice()))
+            }
+        }
+    }
+
+    /// A product of factors already free of constants and nested products.
+    fn mul_sorted(factors: Vec<Expr>) -> Expr {
+        Expr::mul_with_coefficient(BigRational::one(), factors)
+    }
+
+    /// `base ^ exponent`, with `x^1 = x`, `x^0 = 1`, `1^y = 1` and exact folding of a rational
+    /// raised to an integer (or to a rational, when the root is exact).
+    pub fn pow(base: Expr, exponent: Expr) -> Expr {
+        if exponent.is_one() {
+            return base;
+        }
+        if exponent.is_zero() || base.is_one() {
+            return Expr::one();
+        }
+        if let (Some(b), Some(e)) = (base.as_num(), exponent.as_num())
+            && let Some(v) = fold_rational_power(b, e)
+        {
+            return Expr::num(v);
+        }
+        // An integer power distributes over a product and multiplies a numeric exponent:
+        // `(2*x)^-1 = x^-1/2`, `(x^2)^-1 = x^-2`. Both are identities wherever the left side is
+        // defined, and they make `1/(2*x)` read back as the product it was printed from.
+        if let Some(n) = exponent.as_num().filter(|n| n.is_integer()) {
+            match base.kind() {
+                Kind::Mul(fs) => {
+                    return Expr::mul(fs.iter().map(|f| Expr::pow(f.clone(), exponent.clone())).collect());
+                }
+                Kind::Pow(b, a) if a.as_num().is_some() => {
+                    let a = a.as_num().expect("numeric exponent");
+                    return Expr::pow(b.clone(), Expr::num(a * n));
+                }
+                _ => {}
+            }
+        }
+        Expr::make(Kind::Pow(base, exponent))
+    }
+
+    /// `base ^ n` for an integer `n`.
+    pub fn powi(base: Expr, n: i64) -> Expr {
+        Expr::pow(base, Expr::int(n))
+    }
+
+    /// `sqrt(x)`, represented as `x^(1/2)`.
+    pub fn sqrt(x: Expr) -> Expr {
+        Expr::pow(x, Expr::rational(1, 2))
+    }
+
+    /// `-x`.
+    pub fn neg(x: Expr) -> Expr {
+        Expr::mul(vec![Expr::int(-1), x])
+    }
+
+    /// `a - b`.
+    pub fn sub(a: Expr, b: Expr) -> Expr {
+        Expr::add(vec![a, Expr::neg(b)])
+    }
+
+    /// `a / b`, as `a * b^-1`.
+    pub fn div(a: Expr, b: Expr) -> Expr {
+        Expr::mul(vec![a, Expr::powi(b, -1)])
+    }
+
+    /// A function call, with exact values at the few points where they are rational
+    /// (`sin(0) = 0`, `cos(0) = 1`, `exp(0) = 1`, `log(1) = 0`, `abs` and `sign` of a constant).
+    /// Panics on a wrong number of arguments: the parser reports that to users.
+    pub fn call(func: Func, args: Vec<Expr>) -> Expr {
+        assert_eq!(args.len(), func.arity(), "{func} takes {} argument(s)", func.arity());
+        if let Some(v) = fold_call(func, &args) {
+            return v;
+        }
+        Expr::make(Kind::Call(func, args.into_boxed_slice()))
+    }
+
+    /// A call of a one-argument function.
+    pub fn call1(func: Func, arg: Expr) -> Expr {
+        Expr::call(func, vec![arg])
+    }
+
+    pub fn sin(x: Expr) -> Expr {
+        Expr::call1(Func::Sin, x)
+    }
+    pub fn cos(x: Expr) -> Expr {
+        Expr::call1(Func::Cos, x)
+    }
+}
+
+fn fold_call(func: Func, args: &[Expr]) -> Option<Expr> {
+    let n = args[0].as_num()?;
+    let zero = n.is_zero();
+    Some(match func {
+        Func::Sin | Func::Tan | Func::Asin | Func::Atan | Func::Sinh | Func::Tanh if zero => {
+            Expr::zero()
+        }
+        Func::Cos | Func::Cosh | Func::Exp if zero => Expr::one(),
+        Func::Log if n.is_one() => Expr::zero(),
+        Func::Abs => Expr::num(n.abs()),
+        Func::Sign => Expr::int(if zero { 0 } else if n.is_positive() { 1 } else { -1 }),
+        _ => return None,
+    })
+}
+
+/// `b^e` for rationals, when the result is rational: integer exponents always (except `0^-n`),
+/// rational exponents when numerator and denominator are perfect powers and `b >= 0`.
+pub(crate) fn fold_rational_power(b: &BigRational, e: &BigRational) -> Option<BigRational> {
+    if b.is_zero() {
+        return if e.is_positive() { Some(BigRational::zero()) } else { None };
+    }
+    let p = e.numer().to_i32()?;
+    let q = e.denom().to_u32()?;
+    let base = if q == 1 {
+        b.clone()
+    } else {
+        if b.is_negative() {
+            return None;
+        }
+        let n = exact_root(b.numer(), q)?;
+        let d = exact_root(b.denom(), q)?;
+        BigRational::new(n, d)
+    };
+    if p.unsigned_abs() > 4096 {
+        return None; // keep constants small; the expression stays symbolic
+    }
+    let v = num_traits::pow::Pow::pow(&base, p);
+    Some(v)
+}
+
+fn exact_root(n: &BigInt, q: u32) -> Option<BigInt> {
+    let r = n.nth_root(q);
+    if num_traits::pow::Pow::pow(&r, q) == *n { Some(r) } else { None }
+}
+
+/// Rank of a node's shape in the total order.
+fn rank(e: &Expr) -> u8 {
+    match e.kind() {
+        Kind::Num(_) => 0,
+        Kind::Pi => 1,
+        Kind::Sym(_) => 2,
+        Kind::Pow(..) => 3,
+        Kind::Mul(_) => 4,
+        Kind::Add(_) => 5,
+        Kind::Call(..) => 6,
+    }
+}
+
+fn cmp_slices(a: &[Expr], b: &[Expr]) -> Ordering {
+    for (x, y) in a.iter().zip(b) {
+        match x.cmp(y) {
+            Ordering::Equal => {}
+            o => return o,
+        }
+    }
+    a.len().cmp(&b.len())
+}
+
+/// The structural total order: deterministic, independent of creation order.
+impl Ord for Expr {
+    fn cmp(&self, other: &Expr) -> Ordering {
+        if self.ptr_eq(other) {
+            return Ordering::Equal;
+        }
+        match rank(self).cmp(&rank(other)) {
+            Ordering::Equal => {}
+            o => return o,
+        }
+        match (self.kind(), other.kind()) {
+            (Kind::Num(a), Kind::Num(b)) => a.cmp(b),
+            (Kind::Pi, Kind::Pi) => Ordering::Equal,
+            (Kind::Sym(a), Kind::Sym(b)) => a.cmp(b),
+            (Kind::Pow(b1, e1), Kind::Pow(b2, e2)) => b1.cmp(b2).then_with(|| e1.cmp(e2)),
+            (Kind::Add(a), Kind::Add(b)) | (Kind::Mul(a), Kind::Mul(b)) => cmp_slices(a, b),
+            (Kind::Call(f, a), Kind::Call(g, b)) => f.cmp(g).then_with(|| cmp_slices(a, b)),
+            _ => unreachable!("equal ranks have equal shapes"),
+        }
+    }
+}
+
+impl PartialOrd for Expr {
+    fn partial_cmp(&self, other: &Expr) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl PartialEq for Expr {
+    fn eq(&self, other: &Expr) -> bool {
+        self.ptr_eq(other) || (self.0.hash == other.0.hash && self.0.kind == other.0.kind)
+    }
+}
+impl Eq for Expr {}
+
+impl Hash for Expr {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        state.write_u64(self.0.hash);
+    }
+}
+
+/// Base and exponent of a factor, for ordering `x` next to `x^2`.
+fn base_exp(e: &Expr) -> (&Expr, Option<&Expr>) {
+    match e.kind() {
+        Kind::Pow(b, x) => (b, Some(x)),
+        _ => (e, None),
+    }
+}
+
+/// Order of factors in a product: the constant first, then by base, so `2*g*l^-1*m`.
+fn factor_order(a: &Expr, b: &Expr) -> Ordering {
+    match (a.as_num().is_some(), b.as_num().is_some()) {
+        (true, false) => return Ordering::Less,
+        (false, true) => return Ordering::Greater,
+        _ => {}
+    }
+    let (ba, ea) = base_exp(a);
+    let (bb, eb) = base_exp(b);
+    ba.cmp(bb).then_with(|| ea.cmp(&eb))
+}
+
+/// Order of terms in a sum: by the term without its coefficient, constants last, so
+/// `x - 2*y + 3`.
+fn term_order(a: &Expr, b: &Expr) -> Ordering {
+    match (a.as_num().is_some(), b.as_num().is_some()) {
+        (true, false) => return Ordering::Greater,
+        (false, true) => return Ordering::Less,
+        _ => {}
+    }
+    let (ca, ra) = a.split_coefficient();
+    let (cb, rb) = b.split_coefficient();
+    ra.cmp(&rb).then_with(|| ca.cmp(&cb))
+}
+
+impl fmt::Debug for Expr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Display::fmt(self, f)
+    }
+}
+
+impl From<Symbol> for Expr {
+    fn from(s: Symbol) -> Expr {
+        Expr::sym(s)
+    }
+}
+
+impl From<i64> for Expr {
+    fn from(n: i64) -> Expr {
+        Expr::int(n)
+    }
+}
+
+macro_rules! binop {
+    ($tr:ident, $method:ident, $build:expr) => {
+        impl std::ops::$tr for Expr {
+            type Output = Expr;
+            fn $method(self, rhs: Expr) -> Expr {
+                $build(self, rhs)
+            }
+        }
+        impl std::ops::$tr<&Expr> for &Expr {
+            type Output = Expr;
+            fn $method(self, rhs: &Expr) -> Expr {
+                $build(self.clone(), rhs.clone())
+            }
+        }
+    };
+}
+binop!(Add, add, |a, b| Expr::add(vec![a, b]));
+binop!(Sub, sub, Expr::sub);
+binop!(Mul, mul, |a, b| Expr::mul(vec![a, b]));
+binop!(Div, div, Expr::div);
+
+impl std::ops::Neg for Expr {
+    type Output = Expr;
+    fn neg(self) -> Expr {
+        Expr::neg(self)
+    }
+}
+impl std::ops::Neg for &Expr {
+    type Output = Expr;
+    fn neg(self) -> Expr {
+        Expr::neg(self.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hash_consing_shares_nodes() {
+        let a = Expr::var("x") + Expr::var("y");
+        let b = Expr::var("y") + Expr::var("x");
+        assert!(a.ptr_eq(&b));
+    }
+
+    #[test]
+    fn light_canonicalisation() {
+        let x = Expr::var("x");
+        assert_eq!(&x * &Expr::one(), x);
+        assert_eq!(&x + &Expr::zero(), x);
+        assert!((&x * &Expr::zero()).is_zero());
+        assert_eq!(Expr::pow(Expr::int(4), Expr::rational(1, 2)), Expr::int(2));
+        assert_eq!(Expr::pow(Expr::int(2), Expr::int(-2)), Expr::rational(1, 4));
+        assert_eq!(Expr::pow(Expr::int(0), Expr::int(-1)).as_num(), None);
+        assert_eq!(Expr::pow(Expr::int(-8), Expr::rational(1, 3)).as_num(), None);
+    }
+}

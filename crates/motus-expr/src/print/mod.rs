@@ -1,0 +1,3 @@
+//! Printers, one per target, outside the expression type.
+
+pub mod text;
