@@ -692,6 +692,18 @@ macro_rules! binop {
                 $build(self.clone(), rhs.clone())
             }
         }
+        impl std::ops::$tr<&Expr> for Expr {
+            type Output = Expr;
+            fn $method(self, rhs: &Expr) -> Expr {
+                $build(self, rhs.clone())
+            }
+        }
+        impl std::ops::$tr<Expr> for &Expr {
+            type Output = Expr;
+            fn $method(self, rhs: Expr) -> Expr {
+                $build(self.clone(), rhs)
+            }
+        }
     };
 }
 binop!(Add, add, |a, b| Expr::add(vec![a, b]));

@@ -1,0 +1,186 @@
+//! Evaluation at a point, in f64 and in complex arithmetic.
+
+use num_complex::Complex64;
+use num_traits::ToPrimitive;
+
+use crate::{Expr, Func, Kind, Symbol};
+
+/// Why an expression has no value at a point.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum EvalError {
+    #[error("no value for symbol `{0}`")]
+    Unbound(Symbol),
+    #[error("`{0}` is a vector function and has no scalar value")]
+    VectorFunction(Func),
+    #[error("the expression is undefined at this point")]
+    Undefined,
+}
+
+impl Expr {
+    /// The value in f64 with symbols given by `env`. Errors when a symbol is unbound or the
+    /// value is not a finite real (division by zero, `sqrt` of a negative, `log(0)`, …).
+    pub fn eval(&self, env: &dyn Fn(Symbol) -> Option<f64>) -> Result<f64, EvalError> {
+        let v = self.eval_raw(env)?;
+        if v.is_finite() { Ok(v) } else { Err(EvalError::Undefined) }
+    }
+
+    fn eval_raw(&self, env: &dyn Fn(Symbol) -> Option<f64>) -> Result<f64, EvalError> {
+        Ok(match self.kind() {
+            Kind::Num(n) => n.to_f64().ok_or(EvalError::Undefined)?,
+            Kind::Pi => std::f64::consts::PI,
+            Kind::Sym(s) => env(*s).ok_or(EvalError::Unbound(*s))?,
+            Kind::Add(ts) => {
+                let mut acc = 0.0;
+                for t in ts.iter() {
+                    acc += t.eval_raw(env)?;
+                }
+                acc
+            }
+            Kind::Mul(fs) => {
+                let mut acc = 1.0;
+                for f in fs.iter() {
+                    acc *= f.eval_raw(env)?;
+                }
+                acc
+            }
+            Kind::Pow(b, x) => {
+                let base = b.eval_raw(env)?;
+                match x.as_num() {
+                    Some(n) if n.is_integer() => match n.to_i32() {
+                        Some(k) => base.powi(k),
+                        None => base.powf(n.to_f64().ok_or(EvalError::Undefined)?),
+                    },
+                    Some(n) if *n == crate::print::text::half() => base.sqrt(),
+                    Some(n) if n.denom() % 2u32 == 1u32.into() && base < 0.0 => {
+                        // an odd root of a negative number is real: (-8)^(1/3) = -2
+                        let p = n.to_f64().ok_or(EvalError::Undefined)?;
+                        let odd_numer = n.numer() % 2u32 != 0u32.into();
+                        let m = (-base).powf(p);
+                        if odd_numer { -m } else { m }
+                    }
+                    _ => base.powf(x.eval_raw(env)?),
+                }
+            }
+            Kind::Call(func, args) => {
+                if func.is_vector() {
+                    return Err(EvalError::VectorFunction(*func));
+                }
+                let a = args[0].eval_raw(env)?;
+                match func {
+                    Func::Sin => a.sin(),
+                    Func::Cos => a.cos(),
+                    Func::Tan => a.tan(),
+                    Func::Asin => a.asin(),
+                    Func::Acos => a.acos(),
+                    Func::Atan => a.atan(),
+                    Func::Atan2 => a.atan2(args[1].eval_raw(env)?),
+                    Func::Sinh => a.sinh(),
+                    Func::Cosh => a.cosh(),
+                    Func::Tanh => a.tanh(),
+                    Func::Exp => a.exp(),
+                    Func::Log => {
+                        if a <= 0.0 {
+                            return Err(EvalError::Undefined);
+                        }
+                        a.ln()
+                    }
+                    Func::Abs => a.abs(),
+                    Func::Sign => {
+                        if a > 0.0 {
+                            1.0
+                        } else if a < 0.0 {
+                            -1.0
+                        } else {
+                            0.0
+                        }
+                    }
+                    Func::Dot | Func::Cross | Func::Norm | Func::Unit => unreachable!(),
+                }
+            }
+        })
+    }
+
+    /// The value in complex arithmetic (principal branches), symbols given by `env`.
+    /// `abs` and `sign` take the modulus and `z/|z|`; `atan2` needs real arguments.
+    pub fn eval_complex(&self, env: &dyn Fn(Symbol) -> Option<Complex64>) -> Result<Complex64, EvalError> {
+        let v = match self.kind() {
+            Kind::Num(n) => Complex64::new(n.to_f64().ok_or(EvalError::Undefined)?, 0.0),
+            Kind::Pi => Complex64::new(std::f64::consts::PI, 0.0),
+            Kind::Sym(s) => env(*s).ok_or(EvalError::Unbound(*s))?,
+            Kind::Add(ts) => {
+                let mut acc = Complex64::new(0.0, 0.0);
+                for t in ts.iter() {
+                    acc += t.eval_complex(env)?;
+                }
+                acc
+            }
+            Kind::Mul(fs) => {
+                let mut acc = Complex64::new(1.0, 0.0);
+                for f in fs.iter() {
+                    acc *= f.eval_complex(env)?;
+                }
+                acc
+            }
+            Kind::Pow(b, x) => {
+                let base = b.eval_complex(env)?;
+                match x.as_num().and_then(|n| if n.is_integer() { n.to_i32() } else { None }) {
+                    Some(k) => base.powi(k),
+                    None => base.powc(x.eval_complex(env)?),
+                }
+            }
+            Kind::Call(func, args) => {
+                if func.is_vector() {
+                    return Err(EvalError::VectorFunction(*func));
+                }
+                let a = args[0].eval_complex(env)?;
+                match func {
+                    Func::Sin => a.sin(),
+                    Func::Cos => a.cos(),
+                    Func::Tan => a.tan(),
+                    Func::Asin => a.asin(),
+                    Func::Acos => a.acos(),
+                    Func::Atan => a.atan(),
+                    Func::Atan2 => {
+                        let x = args[1].eval_complex(env)?;
+                        if a.im != 0.0 || x.im != 0.0 {
+                            return Err(EvalError::Undefined);
+                        }
+                        Complex64::new(a.re.atan2(x.re), 0.0)
+                    }
+                    Func::Sinh => a.sinh(),
+                    Func::Cosh => a.cosh(),
+                    Func::Tanh => a.tanh(),
+                    Func::Exp => a.exp(),
+                    Func::Log => a.ln(),
+                    Func::Abs => Complex64::new(a.norm(), 0.0),
+                    Func::Sign => {
+                        if a.norm() == 0.0 {
+                            Complex64::new(0.0, 0.0)
+                        } else {
+                            a / a.norm()
+                        }
+                    }
+                    Func::Dot | Func::Cross | Func::Norm | Func::Unit => unreachable!(),
+                }
+            }
+        };
+        if v.re.is_finite() && v.im.is_finite() { Ok(v) } else { Err(EvalError::Undefined) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn evaluates_at_a_point() {
+        let x = Symbol::new("x");
+        let env = |s: Symbol| (s == x).then_some(2.0);
+        let e = Expr::sin(Expr::sym(x)) * Expr::sym(x) + Expr::sqrt(Expr::sym(x));
+        assert!((e.eval(&env).unwrap() - (2.0f64.sin() * 2.0 + 2.0f64.sqrt())).abs() < 1e-15);
+        let cube_root = Expr::pow(Expr::int(-8) * Expr::sym(x), Expr::rational(1, 3));
+        assert!((cube_root.eval(&env).unwrap() + 16.0f64.cbrt()).abs() < 1e-12);
+        assert_eq!(Expr::div(Expr::one(), Expr::sym(x) - Expr::int(2)).eval(&env), Err(EvalError::Undefined));
+        assert_eq!(Expr::var("y").eval(&env), Err(EvalError::Unbound(Symbol::new("y"))));
+    }
+}
