@@ -48,7 +48,7 @@ impl Expr {
     /// Derivative given the derivative of each symbol; `depends` says which symbols vary (to
     /// skip constant subtrees).
     fn derive(&self, d_sym: &dyn Fn(Symbol) -> Expr, depends: &dyn Fn(Symbol) -> bool) -> Result<Expr, DiffError> {
-        if !self.symbols().into_iter().any(depends) {
+        if !self.any_symbol(depends) {
             return Ok(Expr::zero());
         }
         let d = |e: &Expr| e.derive(d_sym, depends);
@@ -73,7 +73,7 @@ impl Expr {
             }
             Kind::Pow(b, x) => {
                 let db = d(b)?;
-                if x.symbols().into_iter().any(depends) {
+                if x.any_symbol(depends) {
                     // d(b^x) = b^x * (x' * log(b) + x * b'/b)
                     let dx = d(x)?;
                     let log_b = Expr::call1(Func::Log, b.clone());

@@ -13,7 +13,6 @@ use num_rational::BigRational;
 use num_traits::{One, Signed, ToPrimitive, Zero};
 use std::cell::RefCell;
 use std::cmp::Ordering;
-use std::collections::HashMap;
 use std::fmt;
 use std::hash::{BuildHasher, Hash, Hasher};
 use std::sync::{Arc, Weak};
@@ -147,8 +146,7 @@ pub struct Expr(Arc<Node>);
 fn hash_kind(kind: &Kind) -> u64 {
     // A fixed hasher, so that hashes (and anything that might iterate by them) are the same in
     // every run.
-    let mut h = std::hash::BuildHasherDefault::<std::collections::hash_map::DefaultHasher>::default()
-        .build_hasher();
+    let mut h = crate::hash::FxBuild::default().build_hasher();
     kind.hash(&mut h);
     h.finish()
 }
@@ -159,7 +157,7 @@ thread_local! {
 
 #[derive(Default)]
 struct ConsTable {
-    map: HashMap<u64, Vec<Weak<Node>>>,
+    map: crate::hash::FxHashMap<u64, Vec<Weak<Node>>>,
     entries: usize,
     sweep_at: usize,
 }
@@ -308,6 +306,16 @@ impl Expr {
         out.sort();
         out.dedup();
         out
+    }
+
+    /// Whether some symbol of the expression satisfies `pred`.
+    pub fn any_symbol(&self, pred: &dyn Fn(Symbol) -> bool) -> bool {
+        match self.kind() {
+            Kind::Sym(x) => pred(*x),
+            Kind::Num(_) | Kind::Pi => false,
+            Kind::Pow(b, e) => b.any_symbol(pred) || e.any_symbol(pred),
+            Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().any(|x| x.any_symbol(pred)),
+        }
     }
 
     /// Whether `s` occurs in the expression.
@@ -635,29 +643,59 @@ fn base_exp(e: &Expr) -> (&Expr, Option<&Expr>) {
     }
 }
 
-/// Order of factors in a product: the constant first, then by base, so `2*g*l^-1*m`.
-fn factor_order(a: &Expr, b: &Expr) -> Ordering {
-    match (a.as_num().is_some(), b.as_num().is_some()) {
-        (true, false) => return Ordering::Less,
-        (false, true) => return Ordering::Greater,
-        _ => {}
+/// Class of a factor in a product, so that products read as engineers write them:
+/// the constant, then parameters and coordinates, then rates, then everything else
+/// (`2*r*phi'*theta'*cos(theta)`).
+fn factor_class(base: &Expr) -> u8 {
+    match base.kind() {
+        Kind::Num(_) => 0,
+        Kind::Pi => 1,
+        Kind::Sym(s) if s.order() == 0 => 1,
+        Kind::Sym(_) => 2,
+        _ => 3,
     }
+}
+
+/// Order of factors in a product: by class, then by base, then by exponent.
+fn factor_order(a: &Expr, b: &Expr) -> Ordering {
     let (ba, ea) = base_exp(a);
     let (bb, eb) = base_exp(b);
-    ba.cmp(bb).then_with(|| ea.cmp(&eb))
+    factor_class(ba).cmp(&factor_class(bb)).then_with(|| ba.cmp(bb)).then_with(|| ea.cmp(&eb))
+}
+
+/// A term without its numeric coefficient, as a slice of factors.
+fn term_factors(e: &Expr) -> (&[Expr], Option<&BigRational>) {
+    match e.kind() {
+        Kind::Mul(fs) => match fs[0].as_num() {
+            Some(c) => (&fs[1..], Some(c)),
+            None => (fs, None),
+        },
+        _ => (std::slice::from_ref(e), None),
+    }
 }
 
 /// Order of terms in a sum: by the term without its coefficient, constants last, so
-/// `x - 2*y + 3`.
+/// `x - 2*y + 3`. Compares without building the coefficient-free terms.
 fn term_order(a: &Expr, b: &Expr) -> Ordering {
     match (a.as_num().is_some(), b.as_num().is_some()) {
         (true, false) => return Ordering::Greater,
         (false, true) => return Ordering::Less,
+        (true, true) => return a.cmp(b),
         _ => {}
     }
-    let (ca, ra) = a.split_coefficient();
-    let (cb, rb) = b.split_coefficient();
-    ra.cmp(&rb).then_with(|| ca.cmp(&cb))
+    let (fa, ca) = term_factors(a);
+    let (fb, cb) = term_factors(b);
+    let rest = if fa.len() == 1 && fb.len() == 1 {
+        fa[0].cmp(&fb[0])
+    } else if fa.len() == 1 {
+        // a single factor against a product: compare as the product it would be
+        rank(&fa[0]).cmp(&4).then_with(|| cmp_slices(fa, fb))
+    } else if fb.len() == 1 {
+        4.cmp(&rank(&fb[0])).then_with(|| cmp_slices(fa, fb))
+    } else {
+        cmp_slices(fa, fb)
+    };
+    rest.then_with(|| ca.cmp(&cb))
 }
 
 impl fmt::Debug for Expr {

@@ -31,8 +31,11 @@ use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Signed, ToPrimitive, Zero};
 use std::cmp::Ordering;
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 
+use crate::hash::FxHashMap as HashMap;
+
+use crate::coeff::Q;
 use crate::{Assumptions, Expr, Func, Kind};
 
 /// A monomial: kernels with nonzero exponents, sorted by kernel.
@@ -41,7 +44,7 @@ type Mono = Vec<(Expr, i32)>;
 /// A (Laurent) polynomial in kernels with exact rational coefficients.
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
 pub struct Poly {
-    terms: BTreeMap<Mono, BigRational>,
+    terms: BTreeMap<Mono, Q>,
 }
 
 /// An expression in normal form: `num/den`, `den` with leading coefficient one and no
@@ -135,6 +138,10 @@ impl Poly {
     }
 
     pub fn constant(c: BigRational) -> Poly {
+        Poly::constant_q(Q::from_big(c))
+    }
+
+    fn constant_q(c: Q) -> Poly {
         let mut p = Poly::zero();
         if !c.is_zero() {
             p.terms.insert(Vec::new(), c);
@@ -143,10 +150,10 @@ impl Poly {
     }
 
     pub fn one() -> Poly {
-        Poly::constant(BigRational::one())
+        Poly::constant_q(Q::one())
     }
 
-    fn monomial(m: Mono, c: BigRational) -> Poly {
+    fn monomial(m: Mono, c: Q) -> Poly {
         let mut p = Poly::zero();
         if !c.is_zero() {
             p.terms.insert(m, c);
@@ -155,7 +162,7 @@ impl Poly {
     }
 
     fn kernel(k: Expr) -> Poly {
-        Poly::monomial(vec![(k, 1)], BigRational::one())
+        Poly::monomial(vec![(k, 1)], Q::one())
     }
 
     pub fn is_zero(&self) -> bool {
@@ -172,14 +179,22 @@ impl Poly {
 
     /// The constant, if the polynomial is one.
     pub fn as_constant(&self) -> Option<BigRational> {
+        self.as_constant_q().map(|c| c.to_big())
+    }
+
+    fn as_constant_q(&self) -> Option<Q> {
         match self.terms.len() {
-            0 => Some(BigRational::zero()),
+            0 => Some(Q::zero()),
             1 => self.terms.get(&Vec::new()).cloned(),
             _ => None,
         }
     }
 
-    fn add_term(&mut self, m: Mono, c: BigRational) {
+    fn is_one(&self) -> bool {
+        self.terms.len() == 1 && self.terms.get(&Vec::new()).is_some_and(Q::is_one)
+    }
+
+    fn add_term(&mut self, m: Mono, c: Q) {
         if c.is_zero() {
             return;
         }
@@ -188,7 +203,8 @@ impl Poly {
                 v.insert(c);
             }
             std::collections::btree_map::Entry::Occupied(mut o) => {
-                *o.get_mut() += c;
+                let sum = o.get().add(&c);
+                *o.get_mut() = sum;
                 if o.get().is_zero() {
                     o.remove();
                 }
@@ -197,24 +213,29 @@ impl Poly {
     }
 
     fn add(&self, other: &Poly) -> Poly {
-        let mut out = self.clone();
-        for (m, c) in &other.terms {
-            out.add_term(m.clone(), c.clone());
-        }
+        let (mut out, other) =
+            if self.len() >= other.len() { (self.clone(), other) } else { (other.clone(), self) };
+        out.add_assign(other);
         out
     }
 
-    fn scale(&self, c: &BigRational) -> Poly {
+    fn add_assign(&mut self, other: &Poly) {
+        for (m, c) in &other.terms {
+            self.add_term(m.clone(), c.clone());
+        }
+    }
+
+    fn scale(&self, c: &Q) -> Poly {
         if c.is_zero() {
             return Poly::zero();
         }
-        Poly { terms: self.terms.iter().map(|(m, d)| (m.clone(), d * c)).collect() }
+        Poly { terms: self.terms.iter().map(|(m, d)| (m.clone(), d.mul(c))).collect() }
     }
 
-    fn mul_mono(&self, m: &Mono, c: &BigRational) -> Poly {
+    fn mul_mono(&self, m: &Mono, c: &Q) -> Poly {
         let mut out = Poly::zero();
         for (n, d) in &self.terms {
-            out.add_term(mono_mul(n, m), d * c);
+            out.add_term(mono_mul(n, m), d.mul(c));
         }
         out
     }
@@ -224,14 +245,14 @@ impl Poly {
         let mut out = Poly::zero();
         for (m, c) in &self.terms {
             for (n, d) in &other.terms {
-                out.add_term(mono_mul(m, n), c * d);
+                out.add_term(mono_mul(m, n), c.mul(d));
             }
         }
         out
     }
 
     /// The leading term under [`grlex`].
-    fn leading(&self) -> Option<(&Mono, &BigRational)> {
+    fn leading(&self) -> Option<(&Mono, &Q)> {
         self.terms.iter().max_by(|a, b| grlex(a.0, b.0))
     }
 
@@ -261,6 +282,7 @@ impl Poly {
         let mut num = BigInt::zero();
         let mut den = BigInt::one();
         for c in self.terms.values() {
+            let c = c.to_big();
             num = num_integer::Integer::gcd(&num, c.numer());
             den = num_integer::Integer::lcm(&den, c.denom());
         }
@@ -280,8 +302,8 @@ impl Poly {
                 return None;
             }
             let tm = mono_mul(rm, &mono_inv(&dm));
-            let tc = rc / &dc;
-            r = r.add(&d.mul_mono(&tm, &(-&tc)));
+            let tc = rc.div(&dc);
+            r = r.add(&d.mul_mono(&tm, &tc.neg()));
             q.add_term(tm, tc);
         }
         Some(q)
@@ -294,7 +316,7 @@ impl Poly {
                 .iter()
                 .map(|(m, c)| {
                     let mut factors = Vec::with_capacity(m.len() + 1);
-                    factors.push(Expr::num(c.clone()));
+                    factors.push(Expr::num(c.to_big()));
                     for (k, e) in m {
                         factors.push(Expr::powi(k.clone(), i64::from(*e)));
                     }
@@ -320,7 +342,11 @@ fn is_unit_fraction(n: &BigRational) -> bool {
 
 impl NormalForm {
     pub fn constant(c: BigRational) -> NormalForm {
-        NormalForm { num: Poly::constant(c), den: Poly::one() }
+        NormalForm::q(Q::from_big(c))
+    }
+
+    fn q(c: Q) -> NormalForm {
+        NormalForm { num: Poly::constant_q(c), den: Poly::one() }
     }
 
     fn from_poly(p: Poly) -> NormalForm {
@@ -333,7 +359,7 @@ impl NormalForm {
 
     /// The constant, if the normal form is one.
     pub fn as_constant(&self) -> Option<BigRational> {
-        if self.den.as_constant().is_some_and(|c| c.is_one()) { self.num.as_constant() } else { None }
+        if self.den.is_one() { self.num.as_constant() } else { None }
     }
 
     pub fn numerator(&self) -> &Poly {
@@ -347,7 +373,7 @@ impl NormalForm {
     /// The expression `num/den`.
     pub fn to_expr(&self) -> Expr {
         let num = self.num.to_expr();
-        if self.den.as_constant().is_some_and(|c| c.is_one()) {
+        if self.den.is_one() {
             num
         } else {
             Expr::div(num, self.den.to_expr())
@@ -364,7 +390,7 @@ pub struct Normalizer<'a> {
 
 impl<'a> Normalizer<'a> {
     pub fn new(assumptions: &'a Assumptions) -> Normalizer<'a> {
-        Normalizer { assumptions, memo: HashMap::new(), relations: HashMap::new() }
+        Normalizer { assumptions, memo: HashMap::default(), relations: HashMap::default() }
     }
 
     /// The normal form of `e`.
@@ -394,18 +420,31 @@ impl<'a> Normalizer<'a> {
 
     fn compute(&mut self, e: &Expr) -> NormalForm {
         match e.kind() {
-            Kind::Num(n) => NormalForm::constant(n.clone()),
+            Kind::Num(n) => NormalForm::q(Q::from(n)),
             Kind::Pi | Kind::Sym(_) => NormalForm::from_poly(Poly::kernel(e.clone())),
             Kind::Add(ts) => {
-                let mut acc = NormalForm::constant(BigRational::zero());
+                // polynomial terms are summed in place; quotients pairwise
+                let mut poly = Poly::zero();
+                let mut quotient: Option<NormalForm> = None;
                 for t in ts.iter() {
                     let nt = self.normalize(t);
-                    acc = self.add(&acc, &nt);
+                    if nt.den.is_one() {
+                        poly.add_assign(&nt.num);
+                    } else {
+                        quotient = Some(match quotient {
+                            None => nt,
+                            Some(q) => self.add(&q, &nt),
+                        });
+                    }
                 }
-                acc
+                let poly = NormalForm::from_poly(poly);
+                match quotient {
+                    None => poly,
+                    Some(q) => self.add(&q, &poly),
+                }
             }
             Kind::Mul(fs) => {
-                let mut acc = NormalForm::constant(BigRational::one());
+                let mut acc = NormalForm::q(Q::one());
                 for f in fs.iter() {
                     let nf = self.normalize(f);
                     acc = self.mul(&acc, &nf);
@@ -436,6 +475,10 @@ impl<'a> Normalizer<'a> {
     // ----- arithmetic ------------------------------------------------------------------
 
     pub fn add(&mut self, a: &NormalForm, b: &NormalForm) -> NormalForm {
+        if a.den.is_one() && b.den.is_one() {
+            // sums of reduced polynomials are reduced
+            return NormalForm::from_poly(a.num.add(&b.num));
+        }
         if a.den == b.den {
             return self.canonical(a.num.add(&b.num), a.den.clone());
         }
@@ -445,7 +488,7 @@ impl<'a> Normalizer<'a> {
     }
 
     pub fn neg(&mut self, a: &NormalForm) -> NormalForm {
-        NormalForm { num: a.num.scale(&-BigRational::one()), den: a.den.clone() }
+        NormalForm { num: a.num.scale(&Q::int(-1)), den: a.den.clone() }
     }
 
     pub fn sub(&mut self, a: &NormalForm, b: &NormalForm) -> NormalForm {
@@ -477,7 +520,7 @@ impl<'a> Normalizer<'a> {
                 None => self.opaque_pow(a, &Expr::int(i64::from(k))),
             };
         }
-        let mut result = NormalForm::constant(BigRational::one());
+        let mut result = NormalForm::q(Q::one());
         let mut base = a.clone();
         let mut k = k as u32;
         while k > 0 {
@@ -501,22 +544,22 @@ impl<'a> Normalizer<'a> {
         let mut num = self.reduce(num);
         let mut den = self.reduce(den);
         if num.is_zero() {
-            return NormalForm::constant(BigRational::zero());
+            return NormalForm::q(Q::zero());
         }
         if den.is_zero() {
             // cannot happen for a nonzero denominator built from nonzero parts; stay sound
             return NormalForm::from_poly(Poly::kernel(Expr::div(num.to_expr(), den.to_expr())));
         }
-        if let Some(c) = den.as_constant() {
+        if let Some(c) = den.as_constant_q() {
             return NormalForm::from_poly(num.scale(&c.recip()));
         }
         let content = den.free_content();
         if !content.is_empty() {
             let inv = mono_inv(&content);
-            den = den.mul_mono(&inv, &BigRational::one());
-            num = num.mul_mono(&inv, &BigRational::one());
+            den = den.mul_mono(&inv, &Q::one());
+            num = num.mul_mono(&inv, &Q::one());
         }
-        if let Some(c) = den.as_constant() {
+        if let Some(c) = den.as_constant_q() {
             return NormalForm::from_poly(num.scale(&c.recip()));
         }
         let lead = den.leading().map(|(_, c)| c.clone()).expect("nonzero denominator");
@@ -527,9 +570,9 @@ impl<'a> Normalizer<'a> {
         }
         // exact division, with the numerator shifted to nonnegative exponents
         let shift: Mono = num.free_content().into_iter().filter(|(_, e)| *e < 0).collect();
-        let shifted = num.mul_mono(&mono_inv(&shift), &BigRational::one());
+        let shifted = num.mul_mono(&mono_inv(&shift), &Q::one());
         if let Some(q) = shifted.exact_div(&den) {
-            let q = q.mul_mono(&shift, &BigRational::one());
+            let q = q.mul_mono(&shift, &Q::one());
             return NormalForm::from_poly(self.reduce(q));
         }
         NormalForm { num, den }
@@ -541,7 +584,7 @@ impl<'a> Normalizer<'a> {
             return p;
         }
         let mut out = Poly::zero();
-        let mut work: Vec<(Mono, BigRational)> = p.terms.into_iter().collect();
+        let mut work: Vec<(Mono, Q)> = p.terms.into_iter().collect();
         let mut steps = 0usize;
         while let Some((m, c)) = work.pop() {
             steps += 1;
@@ -562,7 +605,7 @@ impl<'a> Normalizer<'a> {
                     }
                     let replacement = self.relation(&k).as_ref().expect("relation").1.clone();
                     for (n, d) in &replacement.terms {
-                        work.push((mono_mul(&rest, n), &c * d));
+                        work.push((mono_mul(&rest, n), c.mul(d)));
                     }
                 }
                 _ => out.add_term(m, c),
@@ -579,13 +622,13 @@ impl<'a> Normalizer<'a> {
                     // cos(u)^2 = 1 - sin(u)^2
                     let s = Expr::sin(a[0].clone());
                     let mut p = Poly::one();
-                    p.add_term(vec![(s, 2)], -BigRational::one());
+                    p.add_term(vec![(s, 2)], Q::int(-1));
                     Some((2, p))
                 }
                 Kind::Call(Func::Cosh, a) => {
                     let s = Expr::call1(Func::Sinh, a[0].clone());
                     let mut p = Poly::one();
-                    p.add_term(vec![(s, 2)], BigRational::one());
+                    p.add_term(vec![(s, 2)], Q::one());
                     Some((2, p))
                 }
                 Kind::Call(Func::Abs, a) => {
@@ -632,7 +675,7 @@ impl<'a> Normalizer<'a> {
             return self.opaque_pow(base, x);
         };
         if base.is_zero() {
-            return if p > 0 { NormalForm::constant(BigRational::zero()) } else { self.opaque_pow(base, x) };
+            return if p > 0 { NormalForm::q(Q::zero()) } else { self.opaque_pow(base, x) };
         }
         if base.den.as_constant().is_none() {
             // a quotient under a root: split it only when the denominator is known positive
@@ -654,7 +697,7 @@ impl<'a> Normalizer<'a> {
             c = -c; // odd roots of negatives are real: (-a)^(1/3) = -(a^(1/3))
         }
         let content = poly.free_content();
-        let mut rest = poly.scale(&c.recip()).mul_mono(&mono_inv(&content), &BigRational::one());
+        let mut rest = poly.scale(&Q::from_big(c.recip())).mul_mono(&mono_inv(&content), &Q::one());
         let mut result = self.constant_root(&c, p, q);
         let mut kept: Mono = Vec::new();
         for (k, e) in content {
@@ -688,7 +731,7 @@ impl<'a> Normalizer<'a> {
             }
         }
         if !kept.is_empty() {
-            rest = rest.mul_mono(&kept, &BigRational::one());
+            rest = rest.mul_mono(&kept, &Q::one());
         }
         if rest.as_constant().is_some_and(|r| r.is_one()) {
             return result;
@@ -711,7 +754,7 @@ impl<'a> Normalizer<'a> {
     /// `c^(p/q)` for a rational `c`, with perfect powers taken out of the root.
     fn constant_root(&mut self, c: &BigRational, p: i32, q: u32) -> NormalForm {
         if c.is_one() {
-            return NormalForm::constant(BigRational::one());
+            return NormalForm::q(Q::one());
         }
         let negative = c.is_negative();
         if negative && q % 2 == 0 {
@@ -728,7 +771,7 @@ impl<'a> Normalizer<'a> {
         }
         let outer = NormalForm::constant(value);
         let root = if inside.is_one() {
-            NormalForm::constant(BigRational::one())
+            NormalForm::q(Q::one())
         } else {
             let k = Expr::pow(Expr::num(BigRational::from_integer(inside)), Expr::rational(1, i64::from(q)));
             NormalForm::from_poly(Poly::kernel(k))
@@ -804,10 +847,10 @@ impl<'a> Normalizer<'a> {
         }
         // sin(a + b) = sin a cos b + cos a sin b, cos(a + b) = cos a cos b - sin a sin b
         // (sinh, cosh: the same with + in the cosine)
-        let mut sin_acc = NormalForm::constant(BigRational::zero());
-        let mut cos_acc = NormalForm::constant(BigRational::one());
+        let mut sin_acc = NormalForm::q(Q::zero());
+        let mut cos_acc = NormalForm::q(Q::one());
         for (m, c) in &u.num.terms {
-            let (s, co) = self.trig_term(m, c, hyper);
+            let (s, co) = self.trig_term(m, &c.to_big(), hyper);
             let s_new_a = self.mul(&sin_acc, &co);
             let s_new_b = self.mul(&cos_acc, &s);
             let c_new_a = self.mul(&cos_acc, &co);
@@ -820,15 +863,15 @@ impl<'a> Normalizer<'a> {
 
     /// `(sin(c*m), cos(c*m))` (or hyperbolic) of one term.
     fn trig_term(&mut self, m: &Mono, c: &BigRational, hyper: bool) -> (NormalForm, NormalForm) {
-        let zero = NormalForm::constant(BigRational::zero());
-        let one = NormalForm::constant(BigRational::one());
+        let zero = NormalForm::q(Q::zero());
+        let one = NormalForm::q(Q::one());
         // multiples of pi/2 are exact
         if !hyper && m.len() == 1 && m[0].1 == 1 && matches!(m[0].0.kind(), Kind::Pi) {
             let twice = c * BigRational::from_integer(2.into());
             if twice.is_integer() {
                 let k = (twice.numer() % 4u32 + 4u32) % 4u32;
                 let k = k.to_u32().unwrap_or(0);
-                let neg_one = NormalForm::constant(-BigRational::one());
+                let neg_one = NormalForm::q(Q::int(-1));
                 return match k {
                     0 => (zero, one),
                     1 => (one, zero),
@@ -844,7 +887,7 @@ impl<'a> Normalizer<'a> {
         } else {
             (1, a)
         };
-        let arg = NormalForm::from_poly(Poly::monomial(m.clone(), unit));
+        let arg = NormalForm::from_poly(Poly::monomial(m.clone(), Q::from_big(unit)));
         let (sf, cf) = if hyper { (Func::Sinh, Func::Cosh) } else { (Func::Sin, Func::Cos) };
         let s1 = self.kernel_call(sf, std::slice::from_ref(&arg));
         let c1 = self.kernel_call(cf, std::slice::from_ref(&arg));
@@ -868,8 +911,9 @@ impl<'a> Normalizer<'a> {
         if u.den.as_constant().is_none() {
             return self.kernel_call(Func::Exp, std::slice::from_ref(u));
         }
-        let mut acc = NormalForm::constant(BigRational::one());
+        let mut acc = NormalForm::q(Q::one());
         for (m, c) in &u.num.terms {
+            let c = &c.to_big();
             // exp(c*log(x)) = x^c
             if m.len() == 1
                 && m[0].1 == 1
@@ -881,11 +925,11 @@ impl<'a> Normalizer<'a> {
                 continue;
             }
             let part = if c.is_integer() && c.numer().to_i32().is_some_and(|n| n.unsigned_abs() <= MAX_EXPAND_POWER) {
-                let arg = NormalForm::from_poly(Poly::monomial(m.clone(), BigRational::one()));
+                let arg = NormalForm::from_poly(Poly::monomial(m.clone(), Q::one()));
                 let k = self.kernel_call(Func::Exp, &[arg]);
                 self.powi(&k, c.numer().to_i32().unwrap_or(1))
             } else {
-                let arg = NormalForm::from_poly(Poly::monomial(m.clone(), c.abs()));
+                let arg = NormalForm::from_poly(Poly::monomial(m.clone(), Q::from_big(c.abs())));
                 let k = self.kernel_call(Func::Exp, &[arg]);
                 if c.is_negative() { self.powi(&k, -1) } else { k }
             };
@@ -906,13 +950,13 @@ impl<'a> Normalizer<'a> {
         }
         if u.den.as_constant().is_some() && u.num.len() == 1 {
             let (m, c) = u.num.terms.iter().next().expect("one term");
-            let all_positive = c.is_positive() && m.iter().all(|(k, _)| self.assumptions.proves_positive(k));
+            let all_positive = !c.is_negative() && !c.is_zero() && m.iter().all(|(k, _)| self.assumptions.proves_positive(k));
             if all_positive && !m.is_empty() {
                 // log of a product of positive factors is the sum of the logs
                 let mut acc = if c.is_one() {
-                    NormalForm::constant(BigRational::zero())
+                    NormalForm::q(Q::zero())
                 } else {
-                    self.kernel_call(Func::Log, &[NormalForm::constant(c.clone())])
+                    self.kernel_call(Func::Log, &[NormalForm::q(c.clone())])
                 };
                 for (k, e) in m {
                     let kn = NormalForm::from_poly(Poly::kernel(k.clone()));
@@ -946,7 +990,7 @@ impl<'a> Normalizer<'a> {
         if u.den.as_constant().is_some() && u.num.len() == 1 {
             // abs is multiplicative: |c * k1^e1 * …| = |c| * |k1|^e1 * …
             let (m, c) = u.num.terms.iter().next().expect("one term");
-            let mut acc = NormalForm::constant(c.abs());
+            let mut acc = NormalForm::q(c.abs());
             for (k, ex) in m {
                 let kn = NormalForm::from_poly(Poly::kernel(k.clone()));
                 let part = if ex % 2 == 0 || self.assumptions.proves_positive(k) {
@@ -966,10 +1010,10 @@ impl<'a> Normalizer<'a> {
     fn sign(&mut self, u: &NormalForm) -> NormalForm {
         let e = u.to_expr();
         if self.assumptions.proves_positive(&e) {
-            return NormalForm::constant(BigRational::one());
+            return NormalForm::q(Q::one());
         }
         if self.assumptions.proves_negative(&e) {
-            return NormalForm::constant(-BigRational::one());
+            return NormalForm::q(Q::int(-1));
         }
         if leading_negative(u) {
             let n = self.neg(u);
