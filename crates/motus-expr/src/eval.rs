@@ -25,6 +25,12 @@ impl Expr {
     }
 
     fn eval_raw(&self, env: &dyn Fn(Symbol) -> Option<f64>) -> Result<f64, EvalError> {
+        let v = self.eval_node(env)?;
+        // an infinity on the way (`tanh(x/0)`) is no value, even if the end result is finite
+        if v.is_finite() { Ok(v) } else { Err(EvalError::Undefined) }
+    }
+
+    fn eval_node(&self, env: &dyn Fn(Symbol) -> Option<f64>) -> Result<f64, EvalError> {
         Ok(match self.kind() {
             Kind::Num(n) => n.to_f64().ok_or(EvalError::Undefined)?,
             Kind::Pi => std::f64::consts::PI,
@@ -98,6 +104,79 @@ impl Expr {
                 }
             }
         })
+    }
+
+    /// The value together with a bound on its rounding error (a running error analysis:
+    /// each operation adds its own rounding and propagates its operands' errors to first
+    /// order). Errors when the value is undefined, or when a divisor, a logarithm's argument
+    /// or a root's base is not distinguishable from zero (its error bound exceeds it).
+    pub fn eval_with_error(&self, env: &dyn Fn(Symbol) -> Option<f64>) -> Result<(f64, f64), EvalError> {
+        const EPS: f64 = f64::EPSILON;
+        let checked = |v: f64, e: f64| if v.is_finite() && e.is_finite() { Ok((v, e)) } else { Err(EvalError::Undefined) };
+        match self.kind() {
+            Kind::Num(_) | Kind::Pi => {
+                let v = self.eval(env)?;
+                checked(v, EPS * v.abs())
+            }
+            Kind::Sym(s) => checked(env(*s).ok_or(EvalError::Unbound(*s))?, 0.0),
+            Kind::Add(ts) => {
+                let (mut v, mut e, mut mag) = (0.0f64, 0.0f64, 0.0f64);
+                for t in ts.iter() {
+                    let (tv, te) = t.eval_with_error(env)?;
+                    v += tv;
+                    e += te;
+                    mag += tv.abs();
+                }
+                checked(v, e + EPS * mag)
+            }
+            Kind::Mul(fs) => {
+                let (mut v, mut e) = (1.0f64, 0.0f64);
+                for f in fs.iter() {
+                    let (fv, fe) = f.eval_with_error(env)?;
+                    e = e * fv.abs() + fe * v.abs() + e * fe;
+                    v *= fv;
+                }
+                checked(v, e + EPS * v.abs())
+            }
+            Kind::Pow(b, x) => {
+                let (bv, be) = b.eval_with_error(env)?;
+                let (xv, xe) = x.eval_with_error(env)?;
+                let v = self.eval(env)?;
+                let integer = x.as_num().is_some_and(|n| n.is_integer());
+                if (xv < 0.0 || !integer) && be >= bv.abs() {
+                    return Err(EvalError::Undefined); // 1/0 or a root at its branch point
+                }
+                // d(b^x) = x*b^(x-1) db + b^x*log|b| dx
+                let db = if bv == 0.0 { 0.0 } else { (xv * v / bv).abs() * be };
+                let dx = if xe == 0.0 || bv == 0.0 { 0.0 } else { (v * bv.abs().ln()).abs() * xe };
+                checked(v, db + dx + 4.0 * EPS * v.abs())
+            }
+            Kind::Call(func, args) => {
+                let v = self.eval(env)?;
+                let mut e = 4.0 * EPS * v.abs();
+                for (i, a) in args.iter().enumerate() {
+                    let (av, ae) = a.eval_with_error(env)?;
+                    if ae == 0.0 {
+                        continue;
+                    }
+                    if matches!(func, Func::Log) && ae >= av.abs() {
+                        return Err(EvalError::Undefined);
+                    }
+                    // the function's change over the argument's error interval
+                    let at = |x: f64| {
+                        let mut vals: Vec<Expr> = args.to_vec();
+                        vals[i] = Expr::num(num_rational::BigRational::from_float(x).ok_or(EvalError::Undefined)?);
+                        Expr::call(*func, vals).eval(env)
+                    };
+                    let (lo, hi) = (at(av - ae), at(av + ae));
+                    match (lo, hi) {
+                        (Ok(lo), Ok(hi)) => e += (hi - v).abs().max((lo - v).abs()),
+                        _ => return Err(EvalError::Undefined),
+                    }
+                }
+                checked(v, e)
+            }
+        }
     }
 
     /// The value in complex arithmetic (principal branches), symbols given by `env`.

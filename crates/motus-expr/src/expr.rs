@@ -559,8 +559,12 @@ pub(crate) fn fold_rational_power(b: &BigRational, e: &BigRational) -> Option<Bi
         let d = exact_root(b.denom(), q)?;
         BigRational::new(n, d)
     };
-    if p.unsigned_abs() > 4096 {
-        return None; // keep constants small; the expression stays symbolic
+    // Keep constants small; the expression stays symbolic. Both the exponent and the size of
+    // the result are bounded: `((2^4096)^4096)^4096` must not try to allocate gigabytes.
+    let base_bits = base.numer().bits() + base.denom().bits();
+    let result_bits = base_bits.saturating_mul(u64::from(p.unsigned_abs()));
+    if p.unsigned_abs() > 4096 || result_bits > 1 << 16 {
+        return None;
     }
     let v = num_traits::pow::Pow::pow(&base, p);
     Some(v)

@@ -6,11 +6,35 @@
 //! - Text printer (`Display`), which the parser reads back to the same expression.
 
 mod expr;
-mod print;
+pub mod print;
 mod symbol;
 
 pub use expr::{Expr, Func, Kind};
+pub use print::code::{CodegenError, default_name, to_c, to_rust};
+pub use print::latex::to_latex;
 pub use symbol::Symbol;
 
 pub use num_bigint::BigInt;
 pub use num_rational::BigRational;
+
+mod assume;
+mod coeff;
+mod hash;
+mod eval;
+
+pub use assume::Assumptions;
+pub use eval::EvalError;
+
+pub mod normal;
+pub use normal::{NormalForm, Normalizer, Poly};
+
+mod diff;
+pub use diff::{DiffError, TimeDerivative};
+
+pub mod parse;
+pub use parse::{
+    Ast, AstKind, BinOp, Callee, NumberProblem, ParseError, ParseErrorKind, Span, parse, parse_ast,
+};
+
+#[cfg(any(test, feature = "proptest"))]
+pub mod strategy;

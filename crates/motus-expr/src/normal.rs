@@ -336,6 +336,14 @@ fn has_relation(k: &Expr) -> bool {
     }
 }
 
+/// `q` when the kernel is a root `b^(1/q)`.
+fn root_index(k: &Expr) -> Option<i32> {
+    match k.kind() {
+        Kind::Pow(_, x) => x.as_num().filter(|n| is_unit_fraction(n)).and_then(|n| n.denom().to_i32()),
+        _ => None,
+    }
+}
+
 fn is_unit_fraction(n: &BigRational) -> bool {
     n.numer().is_one() && !n.denom().is_one()
 }
@@ -561,6 +569,23 @@ impl<'a> Normalizer<'a> {
         }
         if let Some(c) = den.as_constant_q() {
             return NormalForm::from_poly(num.scale(&c.recip()));
+        }
+        // a monomial denominator with roots is made rational: 1/sqrt(b) = sqrt(b)/b
+        if den.len() == 1 {
+            let (m, _) = den.terms.iter().next().expect("one term");
+            let conjugate: Mono = m
+                .iter()
+                .filter_map(|(k, e)| {
+                    let q = root_index(k)?;
+                    let missing = (q - e % q) % q;
+                    (missing != 0).then(|| (k.clone(), missing))
+                })
+                .collect();
+            if !conjugate.is_empty() {
+                let num = num.mul_mono(&conjugate, &Q::one());
+                let den = den.mul_mono(&conjugate, &Q::one());
+                return self.canonical(num, den);
+            }
         }
         let lead = den.leading().map(|(_, c)| c.clone()).expect("nonzero denominator");
         if !lead.is_one() {

@@ -1,1 +1,116 @@
+//! motus-simplify: from an expression to the most readable equivalent one.
+//!
+//! Two stages, each doing what it is good at:
+//!
+//! 1. the **normal form** of `motus-expr` does the algebra: expansion, collection over exact
+//!    rationals, common denominators, trigonometric and root reduction. It is exact, canonical
+//!    for polynomial and trigonometric-polynomial expressions, and fast;
+//! 2. the **e-graph** ([`egraph`]) chooses the presentation: factoring and grouping
+//!    (`a*(b + c)`), identities that shorten (`sin(2*x)`, `tan(x)`), bounded by iteration and
+//!    node limits only.
+//!
+//! The result is the cheapest by [`cost`] of the input, its normal form and the e-graph's
+//! choice from the normal form (ties going to the later stage, then to the shorter text, so
+//! the choice is deterministic): simplification never makes an expression longer.
+//!
+//! A choice to know: `(1/r)*d/dt(r^2*theta')` is presented expanded, `r*theta'' + 2*r'*theta'`
+//! — the normal form cancels the `1/r`, and the expanded sum is both shorter and the form the
+//! equations of motion are read in (one term per acceleration contribution).
 
+pub mod egraph;
+
+pub use egraph::{EgraphConfig, EgraphOutcome, StopReason, cost, egraph_simplify};
+
+use motus_expr::{Assumptions, Expr, Normalizer};
+
+/// Options of a simplification.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Config {
+    /// What is known about the symbols (real by default; physical parameters positive when
+    /// the caller says so).
+    pub assumptions: Assumptions,
+    /// E-graph rounds at most.
+    pub iter_limit: usize,
+    /// E-graph nodes at most.
+    pub node_limit: usize,
+}
+
+impl Default for Config {
+    fn default() -> Config {
+        let e = EgraphConfig::default();
+        Config { assumptions: Assumptions::real(), iter_limit: e.iter_limit, node_limit: e.node_limit }
+    }
+}
+
+impl Config {
+    /// The default limits with the given assumptions.
+    pub fn with_assumptions(assumptions: Assumptions) -> Config {
+        Config { assumptions, ..Config::default() }
+    }
+
+    fn egraph(&self) -> EgraphConfig {
+        EgraphConfig {
+            iter_limit: self.iter_limit,
+            node_limit: self.node_limit,
+            assumptions: self.assumptions.clone(),
+        }
+    }
+}
+
+/// Which stage produced the result.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Chosen {
+    Input,
+    NormalForm,
+    Egraph,
+}
+
+/// A simplification with its stages, for `--trace` and for tests.
+#[derive(Clone, Debug)]
+pub struct Simplification {
+    /// The result.
+    pub expr: Expr,
+    /// The canonical normal form.
+    pub normal: Expr,
+    /// The e-graph run on the normal form.
+    pub egraph: EgraphOutcome,
+    /// Where the result came from.
+    pub chosen: Chosen,
+}
+
+/// Simplify `e` (see the crate documentation).
+pub fn simplify(e: &Expr, cfg: &Config) -> Expr {
+    simplify_traced(e, cfg).expr
+}
+
+/// Simplify `e`, keeping the intermediate stages.
+pub fn simplify_traced(e: &Expr, cfg: &Config) -> Simplification {
+    let normal = Normalizer::new(&cfg.assumptions).normal_expr(e);
+    simplify_from_normal(e, normal, cfg)
+}
+
+/// Simplify several expressions with one normalizer, sharing the work on common parts.
+pub fn simplify_all(exprs: &[Expr], cfg: &Config) -> Vec<Expr> {
+    let mut normalizer = Normalizer::new(&cfg.assumptions);
+    exprs
+        .iter()
+        .map(|e| {
+            let normal = normalizer.normal_expr(e);
+            simplify_from_normal(e, normal, cfg).expr
+        })
+        .collect()
+}
+
+fn simplify_from_normal(e: &Expr, normal: Expr, cfg: &Config) -> Simplification {
+    let egraph = egraph_simplify(&normal, &cfg.egraph());
+    // ties go to the later stage (`x^2` over `x*x`), then to the shorter text
+    let key = |x: &Expr, stage: u8| (cost(x), stage, x.to_string());
+    let mut best = (Chosen::Input, e.clone(), key(e, 2));
+    for (chosen, candidate, stage) in [(Chosen::NormalForm, &normal, 1), (Chosen::Egraph, &egraph.expr, 0)] {
+        let k = key(candidate, stage);
+        if k < best.2 {
+            best = (chosen, candidate.clone(), k);
+        }
+    }
+    Simplification { expr: best.1, normal, egraph, chosen: best.0 }
+}

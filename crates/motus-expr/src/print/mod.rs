@@ -1,3 +1,5 @@
 //! Printers, one per target, outside the expression type.
 
+pub mod code;
+pub mod latex;
 pub mod text;

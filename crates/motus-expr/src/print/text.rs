@@ -1,4 +1,4 @@
-//! The text printer: motus's own syntax, which [`crate::parse`] reads back to the same
+//! The text printer: motus's own syntax, which [`crate::parse()`] reads back to the same
 //! expression (the round trip is property-tested).
 //!
 //! Quotients are shown as quotients (`m*g/l`, not `m*g*l^-1`), `x^(1/2)` as `sqrt(x)`, and a
@@ -50,7 +50,9 @@ pub(crate) fn quotient(e: &Expr) -> Quotient {
                 q.numer_coeff = n.numer().abs();
                 q.denom_coeff = n.denom().clone();
             }
-            Kind::Pow(b, x) if x.as_num().is_some_and(Signed::is_negative) => {
+            // `0^-n` stays a power: its "denominator" `0^n` is the number 0, which would fold
+            // into the denominator's coefficient (`x/(2*0)` reads back as `x/0`).
+            Kind::Pow(b, x) if x.as_num().is_some_and(Signed::is_negative) && !b.is_zero() => {
                 let flipped = x.as_num().map(|n| -n).expect("numeric exponent");
                 q.denom.push(Expr::pow(b.clone(), Expr::num(flipped)));
             }
@@ -81,11 +83,53 @@ pub(crate) fn precedence(e: &Expr) -> Prec {
                 Prec::Product
             }
         }
-        Kind::Pow(_, x) => match x.as_num() {
-            Some(n) if n.is_negative() => Prec::Product,
+        Kind::Pow(b, x) => match x.as_num() {
+            Some(n) if n.is_negative() && !b.is_zero() => Prec::Product,
             Some(n) if *n == half() => Prec::Atom,
             _ => Prec::Power,
         },
+    }
+}
+
+/// The order in which the terms of a sum are shown (the stored order is canonical, not
+/// necessarily readable; the parser re-sorts, so any display order reads back the same):
+/// highest time derivative first, then highest degree, as the chapter writes `r'' - r*phi'^2`
+/// and `x^2 + 2*x + 1`; and a positive term leads when there is one, `1 - zeta^2` rather
+/// than `-zeta^2 + 1`.
+pub(crate) fn display_order(terms: &[Expr]) -> Vec<Expr> {
+    let mut shown: Vec<Expr> = terms.to_vec();
+    shown.sort_by_key(|t| (std::cmp::Reverse(derivative_order(t)), std::cmp::Reverse(degree(t))));
+    let negative = |t: &Expr| t.split_coefficient().0.is_negative();
+    if shown.first().is_some_and(negative)
+        && let Some(i) = shown.iter().position(|t| !negative(t))
+    {
+        let t = shown.remove(i);
+        shown.insert(0, t);
+    }
+    shown
+}
+
+/// The highest time-derivative order of a symbol in `e`.
+fn derivative_order(e: &Expr) -> u8 {
+    let mut order = 0;
+    e.visit(&mut |x| {
+        if let Kind::Sym(s) = x.kind() {
+            order = order.max(s.order());
+        }
+    });
+    order
+}
+
+/// The total degree of a term in its symbols (integer exponents only; other factors count 0).
+fn degree(e: &Expr) -> i64 {
+    use num_traits::ToPrimitive;
+    match e.kind() {
+        Kind::Sym(_) => 1,
+        Kind::Pow(b, x) if matches!(b.kind(), Kind::Sym(_)) => {
+            x.as_num().filter(|n| n.is_integer()).and_then(|n| n.to_i64()).unwrap_or(0)
+        }
+        Kind::Mul(fs) => fs.iter().map(degree).sum(),
+        _ => 0,
     }
 }
 
@@ -142,7 +186,7 @@ fn write_expr(out: &mut dyn Write, e: &Expr) -> fmt::Result {
         Kind::Pi => out.write_str("pi"),
         Kind::Sym(s) => write!(out, "{s}"),
         Kind::Add(terms) => {
-            for (i, t) in terms.iter().enumerate() {
+            for (i, t) in display_order(terms).iter().enumerate() {
                 let (c, _) = t.split_coefficient();
                 if c.is_negative() {
                     out.write_str(if i == 0 { "-" } else { " - " })?;

@@ -1,0 +1,620 @@
+//! The expression parser: text in motus's expression language to [`Expr`], with diagnostics
+//! that point at the offending bytes.
+//!
+//! # Language
+//!
+//! ```text
+//! 9.81   1e-3   2.5E4      numbers, read as exact rationals (`0.1` is exactly 1/10)
+//! x  e_r  phi''            names; each `'` is one time derivative (`phi''` is phi's second)
+//! pi                       the constant π
+//! sin(x)  atan2(y, x)      calls of sin cos tan asin acos atan atan2 sinh cosh tanh exp log
+//!                          sqrt abs sign dot cross norm unit
+//! a + b  a - b  a*b  a/b   arithmetic; `+ -` bind weakest, then `* /`
+//! -a  +a                   signs bind tighter than `* /`, looser than `^`: `-x^2` is -(x^2)
+//! a^b                      powers, right-associative (`a^b^c` is a^(b^c)); an exponent may
+//!                          carry a sign: `2^-1`, `x^-y`
+//! ( … )                    grouping
+//! ```
+//!
+//! Vector names (`i`, `e_r`, `pos`, `vel`) are ordinary symbols here; the mechanics layer
+//! gives them meaning.
+//!
+//! # API
+//!
+//! - [`parse`] reads an [`Expr`], built with the light-canonicalising constructors (so
+//!   `a - b` is `a + (-1)*b` and `a/b` is `a*b^-1`). The text printer (`Display for Expr`)
+//!   writes what [`parse`] reads back to the same expression.
+//! - [`parse_ast`] reads an [`Ast`], which keeps the source shape and the byte [`Span`] of
+//!   every node, for later layers that report errors about parts of an expression ("unknown
+//!   symbol `q`" at the bytes of `q`): see [`Ast::symbols_with_spans`] and [`Ast::to_expr`].
+//! - Errors come back as a list of [`ParseError`]s (every independent mistake, up to a
+//!   limit), each with a [`ParseErrorKind`], a [`Span`], a [`message`](ParseError::message),
+//!   an optional [`hint`](ParseError::hint) and a rendered [`report`](ParseError::report)
+//!   that underlines the span.
+//!
+//! No input makes the parser panic, recurse without bound or allocate without bound:
+//! nesting is limited to 256 levels ([`ParseErrorKind::TooDeep`]), numbers to 100000 digits and
+//! decimal exponents to ±100000 ([`ParseErrorKind::InvalidNumber`]).
+
+mod lexer;
+mod parser;
+#[cfg(test)]
+mod tests;
+
+use num_rational::BigRational;
+use std::fmt;
+use std::ops::Range;
+
+use crate::{Expr, Func, Symbol};
+
+pub use parser::MAX_DEPTH;
+
+/// A range of bytes of the source: `start..end`, `end` exclusive.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
+pub struct Span {
+    pub start: usize,
+    pub end: usize,
+}
+
+impl Span {
+    pub fn new(start: usize, end: usize) -> Span {
+        Span { start, end }
+    }
+
+    /// Number of bytes covered.
+    pub fn len(self) -> usize {
+        self.end.saturating_sub(self.start)
+    }
+
+    pub fn is_empty(self) -> bool {
+        self.len() == 0
+    }
+
+    /// The span moved `by` bytes to the right: for an expression that sits at byte `by` of a
+    /// larger file.
+    pub fn shifted(self, by: usize) -> Span {
+        Span::new(self.start + by, self.end + by)
+    }
+
+    /// The source text covered (empty if the span does not fit `src`).
+    pub fn text(self, src: &str) -> &str {
+        src.get(self.start..self.end).unwrap_or("")
+    }
+}
+
+impl From<Span> for Range<usize> {
+    fn from(s: Span) -> Range<usize> {
+        s.start..s.end
+    }
+}
+
+impl From<Range<usize>> for Span {
+    fn from(r: Range<usize>) -> Span {
+        Span::new(r.start, r.end)
+    }
+}
+
+impl fmt::Display for Span {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}..{}", self.start, self.end)
+    }
+}
+
+// ----- syntax tree -----------------------------------------------------------------------
+
+/// A binary operator as written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Pow,
+}
+
+impl BinOp {
+    /// The operator's symbol in the text syntax.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            BinOp::Add => "+",
+            BinOp::Sub => "-",
+            BinOp::Mul => "*",
+            BinOp::Div => "/",
+            BinOp::Pow => "^",
+        }
+    }
+}
+
+/// What a call calls: a [`Func`], or `sqrt` (which has no `Func`: it is the power `x^(1/2)`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Callee {
+    Func(Func),
+    Sqrt,
+}
+
+impl Callee {
+    /// The name in the text syntax.
+    pub fn name(self) -> &'static str {
+        match self {
+            Callee::Func(f) => f.name(),
+            Callee::Sqrt => "sqrt",
+        }
+    }
+
+    /// Number of arguments.
+    pub fn arity(self) -> usize {
+        match self {
+            Callee::Func(f) => f.arity(),
+            Callee::Sqrt => 1,
+        }
+    }
+}
+
+/// A parsed expression in the shape it was written, every node with its [`Span`].
+///
+/// A node's span covers the node itself: a name's span is the name (with its primes), an
+/// operation's span runs from its first operand to its last, including parentheses *inside*
+/// it but not those around it (`(a + b)` gives the sum the span of `a + b`), a call's span
+/// runs from the name to the closing parenthesis, a negation's from the `-`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ast {
+    pub kind: AstKind,
+    pub span: Span,
+}
+
+/// The shape of an [`Ast`] node.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AstKind {
+    /// A number, exact.
+    Num(BigRational),
+    /// `pi`.
+    Pi,
+    /// A name, with its derivative order.
+    Sym(Symbol),
+    /// `-operand`.
+    Neg(Box<Ast>),
+    /// `lhs op rhs`.
+    Binary(BinOp, Box<Ast>, Box<Ast>),
+    /// `func(args…)`; the parser checks the number of arguments.
+    Call { func: Callee, args: Vec<Ast> },
+}
+
+impl Ast {
+    /// The expression, built with the light-canonicalising constructors of [`Expr`]: `-a` is
+    /// [`Expr::neg`], `a - b` is [`Expr::sub`], `a / b` is [`Expr::div`], `sqrt(x)` is
+    /// [`Expr::sqrt`]. (A chain `a - b + c` is built as one sum, which is what the nested
+    /// constructors give, without their quadratic cost on long chains.)
+    ///
+    /// Panics if a call has the wrong number of arguments, which only a hand-built `Ast` can.
+    pub fn to_expr(&self) -> Expr {
+        match &self.kind {
+            AstKind::Num(n) => Expr::num(n.clone()),
+            AstKind::Pi => Expr::pi(),
+            AstKind::Sym(s) => Expr::sym(*s),
+            AstKind::Neg(a) => Expr::neg(a.to_expr()),
+            AstKind::Binary(BinOp::Add | BinOp::Sub, ..) => {
+                // Walk down the left spine of the chain without recursion.
+                let mut terms = Vec::new();
+                let mut node = self;
+                while let AstKind::Binary(op @ (BinOp::Add | BinOp::Sub), l, r) = &node.kind {
+                    let t = r.to_expr();
+                    terms.push(if *op == BinOp::Sub { Expr::neg(t) } else { t });
+                    node = l;
+                }
+                terms.push(node.to_expr());
+                terms.reverse();
+                Expr::add(terms)
+            }
+            AstKind::Binary(BinOp::Mul | BinOp::Div, ..) => {
+                let mut factors = Vec::new();
+                let mut node = self;
+                while let AstKind::Binary(op @ (BinOp::Mul | BinOp::Div), l, r) = &node.kind {
+                    let f = r.to_expr();
+                    factors.push(if *op == BinOp::Div { Expr::powi(f, -1) } else { f });
+                    node = l;
+                }
+                factors.push(node.to_expr());
+                factors.reverse();
+                Expr::mul(factors)
+            }
+            AstKind::Binary(BinOp::Pow, b, e) => Expr::pow(b.to_expr(), e.to_expr()),
+            AstKind::Call { func: Callee::Sqrt, args } => {
+                assert_eq!(args.len(), 1, "sqrt takes 1 argument");
+                Expr::sqrt(args[0].to_expr())
+            }
+            AstKind::Call { func: Callee::Func(f), args } => {
+                Expr::call(*f, args.iter().map(Ast::to_expr).collect())
+            }
+        }
+    }
+
+    /// Every occurrence of a symbol, in source order, with the span of its name (primes
+    /// included). `pi` is a constant, not a symbol.
+    pub fn symbols_with_spans(&self) -> Vec<(Symbol, Span)> {
+        let mut out = Vec::new();
+        let mut stack = vec![self];
+        while let Some(node) = stack.pop() {
+            match &node.kind {
+                AstKind::Sym(s) => out.push((*s, node.span)),
+                AstKind::Num(_) | AstKind::Pi => {}
+                AstKind::Neg(a) => stack.push(a),
+                AstKind::Binary(_, l, r) => {
+                    stack.push(r);
+                    stack.push(l);
+                }
+                AstKind::Call { args, .. } => stack.extend(args.iter().rev()),
+            }
+        }
+        out
+    }
+}
+
+impl Drop for Ast {
+    /// Dismantle the tree with an explicit stack: a long chain `x + x + … + x` is as deep as
+    /// it is long, and the default recursive drop would overflow the stack on it.
+    fn drop(&mut self) {
+        fn take_children(kind: &mut AstKind, out: &mut Vec<Ast>) {
+            if matches!(kind, AstKind::Num(_) | AstKind::Pi | AstKind::Sym(_)) {
+                return;
+            }
+            match std::mem::replace(kind, AstKind::Pi) {
+                AstKind::Neg(a) => out.push(*a),
+                AstKind::Binary(_, l, r) => {
+                    out.push(*l);
+                    out.push(*r);
+                }
+                AstKind::Call { args, .. } => out.extend(args),
+                AstKind::Num(_) | AstKind::Pi | AstKind::Sym(_) => {}
+            }
+        }
+        let mut stack = Vec::new();
+        take_children(&mut self.kind, &mut stack);
+        while let Some(mut node) = stack.pop() {
+            take_children(&mut node.kind, &mut stack);
+        }
+    }
+}
+
+// ----- errors ----------------------------------------------------------------------------
+
+/// What is wrong with a number.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum NumberProblem {
+    /// Not of the form `9.81`, `1e-3`, `2.5E4` (for example `3..4`).
+    Malformed,
+    /// A number glued to a name, as in `2x`: the first `number_len` bytes are the number.
+    MissingOperator { number_len: usize },
+    /// More than 100000 digits.
+    TooManyDigits,
+    /// A decimal exponent beyond ±100000.
+    ExponentTooLarge,
+}
+
+/// The kinds of parse error. Each is its own variant, so callers and tests can tell them
+/// apart without reading messages.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum ParseErrorKind {
+    /// A call of a name that is no function: `sinn(x)`. The span is the name.
+    UnknownFunction { name: String },
+    /// A call with the wrong number of arguments: `atan2(x)`. The span is the whole call.
+    WrongArity { func: String, expected: usize, found: usize },
+    /// A `(` without its `)`. The span is the `(`.
+    UnclosedParen,
+    /// A `)` without a `(`. The span is the `)`.
+    UnmatchedCloseParen,
+    /// More input after a complete expression: the `y` of `x y`. The span runs from the first
+    /// extra token to the end of the input; `found` describes the first extra token.
+    TrailingInput { found: String },
+    /// Nothing but whitespace. The span is the whole input.
+    Empty,
+    /// A token where another was expected: ``expected an expression, found end of input``.
+    /// The span is the token found (empty, at the end, for the end of input).
+    UnexpectedToken { expected: String, found: String },
+    /// A malformed or out-of-range number. The span is the number.
+    InvalidNumber { text: String, problem: NumberProblem },
+    /// A character that is not part of the language: the `$` of `x $ y`.
+    UnexpectedChar { ch: char },
+    /// Nesting deeper than `limit` levels (parentheses, signs, powers, calls).
+    TooDeep { limit: usize },
+    /// More primes on a name than a derivative order can hold (255).
+    TooManyPrimes { count: usize },
+}
+
+/// A parse error: what is wrong, and where (byte offsets into the parsed text).
+#[derive(Clone, Debug, PartialEq, Eq, Hash, thiserror::Error)]
+#[error("{}", self.message())]
+pub struct ParseError {
+    pub kind: ParseErrorKind,
+    pub span: Span,
+}
+
+/// Names that can be called, for "did you mean" hints.
+fn callable_names() -> impl Iterator<Item = &'static str> {
+    Func::ALL.into_iter().map(Func::name).chain(["sqrt"])
+}
+
+/// Optimal-string-alignment distance: edits are insertions, deletions, substitutions and
+/// swaps of neighbours (`atna` is one edit from `atan`).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    // d[i][j]: distance between a[..i] and b[..j]
+    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut best = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                best = best.min(d[i - 2][j - 2] + 1);
+            }
+            d[i][j] = best;
+        }
+    }
+    d[a.len()][b.len()]
+}
+
+/// The known function closest to `name`: a common other spelling, or one within a third of
+/// its length in edits.
+fn nearest_function(name: &str) -> Option<&'static str> {
+    let alias = match name {
+        "ln" => Some("log"),
+        "arcsin" => Some("asin"),
+        "arccos" => Some("acos"),
+        "arctan" => Some("atan"),
+        "arctan2" => Some("atan2"),
+        "sgn" | "signum" => Some("sign"),
+        "mag" | "length" => Some("norm"),
+        _ => None,
+    };
+    if alias.is_some() {
+        return alias;
+    }
+    // Long names are not worth measuring (and are cut to a few dozen characters anyway).
+    if name.len() > 64 {
+        return None;
+    }
+    let allowed = (name.chars().count() / 3).max(1);
+    callable_names()
+        .map(|known| (edit_distance(name, known), known))
+        .min_by_key(|(d, _)| *d)
+        .filter(|(d, _)| *d <= allowed)
+        .map(|(_, known)| known)
+}
+
+/// How a function is called, for arity hints.
+fn usage(func: &str) -> String {
+    match func {
+        "atan2" => "atan2(y, x)".to_owned(),
+        "dot" | "cross" => format!("{func}(a, b)"),
+        _ => format!("{func}(x)"),
+    }
+}
+
+fn plural(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
+impl ParseError {
+    /// One line saying what is wrong (no trailing period).
+    pub fn message(&self) -> String {
+        match &self.kind {
+            ParseErrorKind::UnknownFunction { name } => format!("unknown function `{name}`"),
+            ParseErrorKind::WrongArity { func, expected, found } => format!(
+                "`{func}` takes {} but {} given",
+                plural(*expected, "argument", "arguments"),
+                plural(*found, "was", "were"),
+            ),
+            ParseErrorKind::UnclosedParen => "unclosed parenthesis".to_owned(),
+            ParseErrorKind::UnmatchedCloseParen => "unmatched closing parenthesis".to_owned(),
+            ParseErrorKind::TrailingInput { found } => {
+                format!("unexpected {found} after a complete expression")
+            }
+            ParseErrorKind::Empty => "empty expression".to_owned(),
+            ParseErrorKind::UnexpectedToken { expected, found } => {
+                format!("expected {expected}, found {found}")
+            }
+            ParseErrorKind::InvalidNumber { text, problem } => match problem {
+                NumberProblem::Malformed | NumberProblem::MissingOperator { .. } => {
+                    format!("invalid number `{text}`")
+                }
+                NumberProblem::TooManyDigits => format!("number `{text}` has too many digits"),
+                NumberProblem::ExponentTooLarge => {
+                    format!("the exponent of number `{text}` is too large")
+                }
+            },
+            ParseErrorKind::UnexpectedChar { ch } => {
+                format!("unexpected character `{}`", ch.escape_debug())
+            }
+            ParseErrorKind::TooDeep { limit } => {
+                format!("expression nested more than {limit} levels deep")
+            }
+            ParseErrorKind::TooManyPrimes { count } => {
+                format!("{count} primes on a name; at most 255 are allowed")
+            }
+        }
+    }
+
+    /// A suggestion of what to write instead, where there is one.
+    pub fn hint(&self) -> Option<String> {
+        Some(match &self.kind {
+            ParseErrorKind::UnknownFunction { name } => {
+                if name == "pow" {
+                    return Some("write powers with `^`, as in `x^y`".to_owned());
+                }
+                match nearest_function(name) {
+                    Some(known) => format!("did you mean `{known}`?"),
+                    None => {
+                        let all: Vec<&str> = callable_names().collect();
+                        format!("the functions are {}; to multiply, write `{name}*(…)`", all.join(", "))
+                    }
+                }
+            }
+            ParseErrorKind::WrongArity { func, .. } => format!("write `{}`", usage(func)),
+            ParseErrorKind::UnclosedParen => "add the missing `)`".to_owned(),
+            ParseErrorKind::UnmatchedCloseParen => {
+                "remove it, or add the `(` it was meant to close".to_owned()
+            }
+            ParseErrorKind::TrailingInput { .. } => {
+                "put an operator between the parts, such as `*` for a product".to_owned()
+            }
+            ParseErrorKind::Empty => "write an expression, such as `-k*x`".to_owned(),
+            ParseErrorKind::UnexpectedToken { expected, found } => {
+                if found == "`**`" {
+                    "powers are written with `^`, as in `x^2`".to_owned()
+                } else if let Some(name) = expected.strip_prefix("`(` after the function name ") {
+                    let bare = name.trim_matches('`');
+                    format!("{name} is a function: call it as `{bare}(…)`")
+                } else if found == "end of input" {
+                    "the expression ends too early".to_owned()
+                } else {
+                    return None;
+                }
+            }
+            ParseErrorKind::InvalidNumber { text, problem } => match problem {
+                NumberProblem::Malformed => "numbers are written like `9.81`, `1e-3` or `2.5E4`".to_owned(),
+                NumberProblem::MissingOperator { number_len } => {
+                    match (text.get(..*number_len), text.get(*number_len..)) {
+                        (Some(n), Some(rest)) if !rest.ends_with('…') => {
+                            format!("to multiply, write `{n}*{rest}`")
+                        }
+                        _ => "to multiply, put `*` between the number and the name".to_owned(),
+                    }
+                }
+                NumberProblem::TooManyDigits => {
+                    format!("numbers have at most {} digits", lexer::MAX_DIGITS)
+                }
+                NumberProblem::ExponentTooLarge => {
+                    format!("decimal exponents lie between -{0} and {0}", lexer::MAX_EXPONENT)
+                }
+            },
+            ParseErrorKind::UnexpectedChar { ch } => return char_hint(*ch),
+            ParseErrorKind::TooDeep { limit } => {
+                format!("at most {limit} levels of parentheses, signs, powers and calls")
+            }
+            ParseErrorKind::TooManyPrimes { .. } => return None,
+        })
+    }
+
+    /// The short note under the underlined span.
+    fn label(&self) -> String {
+        match &self.kind {
+            ParseErrorKind::UnknownFunction { .. } => "not a known function".to_owned(),
+            ParseErrorKind::WrongArity { expected, .. } => {
+                format!("expects {}", plural(*expected, "argument", "arguments"))
+            }
+            ParseErrorKind::UnclosedParen => "this `(` is never closed".to_owned(),
+            ParseErrorKind::UnmatchedCloseParen => "this `)` closes nothing".to_owned(),
+            ParseErrorKind::TrailingInput { .. } => "the expression is complete before this".to_owned(),
+            ParseErrorKind::Empty => "no expression here".to_owned(),
+            ParseErrorKind::UnexpectedToken { expected, .. } => format!("expected {expected}"),
+            ParseErrorKind::InvalidNumber { problem, .. } => match problem {
+                NumberProblem::Malformed | NumberProblem::MissingOperator { .. } => "not a number".to_owned(),
+                NumberProblem::TooManyDigits | NumberProblem::ExponentTooLarge => "out of range".to_owned(),
+            },
+            ParseErrorKind::UnexpectedChar { .. } => "not part of an expression".to_owned(),
+            ParseErrorKind::TooDeep { .. } => "too deep here".to_owned(),
+            ParseErrorKind::TooManyPrimes { .. } => "too many primes".to_owned(),
+        }
+    }
+
+    /// The error rendered as a diagnostic: the message, the file name, the source line with
+    /// the span underlined, and the hint. Plain text (no colour), stable across runs.
+    pub fn report(&self, file_name: &str, source: &str) -> String {
+        use ariadne::{Config, IndexType, Label, Report, ReportKind, Source};
+        let span = clamp(self.span, source);
+        let config = Config::default().with_color(false).with_index_type(IndexType::Byte);
+        let mut report = Report::build(ReportKind::Error, (file_name, span.clone()))
+            .with_config(config)
+            .with_message(self.message())
+            .with_label(Label::new((file_name, span)).with_message(self.label()));
+        if let Some(hint) = self.hint() {
+            report = report.with_help(hint);
+        }
+        let mut out = Vec::new();
+        match report.finish().write((file_name, Source::from(source)), &mut out) {
+            Ok(()) => String::from_utf8_lossy(&out).into_owned(),
+            // Writing to memory does not fail; should it, say the essentials.
+            Err(_) => format!("error: {} at {file_name}:{}\n", self.message(), self.span),
+        }
+    }
+
+    /// [`report`](ParseError::report) of each error, one after the other.
+    pub fn report_all(errors: &[ParseError], file_name: &str, source: &str) -> String {
+        errors.iter().map(|e| e.report(file_name, source)).collect()
+    }
+
+    /// The error with its span moved `by` bytes right: for an expression embedded at byte
+    /// `by` of a larger file, to report against that file.
+    pub fn shifted(mut self, by: usize) -> ParseError {
+        self.span = self.span.shifted(by);
+        self
+    }
+}
+
+/// `span` made to fit `source` and to start and end on character boundaries.
+fn clamp(span: Span, source: &str) -> Range<usize> {
+    let mut end = span.end.min(source.len());
+    while !source.is_char_boundary(end) {
+        end += 1;
+    }
+    let mut start = span.start.min(end);
+    while !source.is_char_boundary(start) {
+        start -= 1;
+    }
+    start..end
+}
+
+fn char_hint(ch: char) -> Option<String> {
+    let hint = match ch {
+        '×' | '·' | '⋅' | '∗' => "write products with `*`",
+        '÷' => "write quotients with `/`",
+        '−' | '–' | '—' => "write minus as `-`",
+        '[' | ']' | '{' | '}' => "group with parentheses `(` and `)`",
+        '=' | '<' | '>' | '!' => "this is an expression: it cannot contain `=` or comparisons",
+        '\'' => "a prime (a time derivative) follows a name, as in `x'`",
+        '.' => "a decimal point needs digits after it, as in `0.5`",
+        '²' | '³' => "write powers with `^`, as in `x^2`",
+        'π' => "write `pi`",
+        '√' => "write `sqrt(x)`",
+        c if c.is_alphabetic() => {
+            "names are made of ASCII letters, digits and `_`; write Greek letters by name, as in `phi`"
+        }
+        _ => return None,
+    };
+    Some(hint.to_owned())
+}
+
+// ----- entry points ----------------------------------------------------------------------
+
+/// Parse `src` into an [`Ast`] with spans, or every error found (at least one; at most a
+/// handful, since later ones are mostly consequences of the first).
+pub fn parse_ast(src: &str) -> Result<Ast, Vec<ParseError>> {
+    let mut errors = Vec::new();
+    let toks = lexer::lex(src, &mut errors);
+    if errors.is_empty() && toks.len() == 1 {
+        return Err(vec![ParseError { kind: ParseErrorKind::Empty, span: Span::new(0, src.len()) }]);
+    }
+    let mut parser = parser::Parser::new(src, toks, errors);
+    let ast = parser.parse_all();
+    let mut errors = std::mem::take(&mut parser.errors);
+    // Lexical errors were found first; report everything in source order.
+    errors.sort_by_key(|e| e.span.start);
+    if errors.is_empty() {
+        Ok(ast)
+    } else {
+        errors.truncate(parser::MAX_ERRORS);
+        Err(errors)
+    }
+}
+
+/// Parse `src` into an [`Expr`], or every error found. See the [module docs](self) for the
+/// language.
+pub fn parse(src: &str) -> Result<Expr, Vec<ParseError>> {
+    parse_ast(src).map(|ast| ast.to_expr())
+}

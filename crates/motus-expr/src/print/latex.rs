@@ -1,0 +1,389 @@
+//! The LaTeX printer, for reports and `motus derive --format latex`.
+//!
+//! Output is math-mode LaTeX (no surrounding `$`), needing `amsmath` only for `\dddot`.
+//!
+//! Conventions, chosen to read like a mechanics textbook:
+//!
+//! - Symbols: time derivatives as dots (`x'` is `\dot{x}`, `phi''` is `\ddot{\phi}`, order 3
+//!   `\dddot{x}`, order 4 and up `x^{(4)}`); Greek names as letters (`phi` is `\phi`,
+//!   `Omega` is `\Omega`, also `varphi`, `vartheta`, `varepsilon`, …; `omicron` is `o`, as
+//!   LaTeX has no `\omicron`); the part after the first underscore, or trailing digits, as a
+//!   subscript (`e_phi` is `e_{\phi}`, `m0` is `m_{0}`), with the dots over the main letter
+//!   (`e_r'` is `\dot{e}_{r}`); other names of more than one letter as `\mathrm{name}`.
+//! - Products by juxtaposition: factors separated by one space (`g m`, `2 x`), except that a
+//!   factor starting with a digit follows a `\cdot` (`2 \cdot 3^{x}`), and an operator-style
+//!   function (`\sin`, `\ln`, `\arctan`, …) is attached with no space (`r\cos\theta`).
+//!   Operator-style functions are moved to the end of their product, where nothing follows
+//!   them that could be read as part of their argument: `x e^{y}\sin\phi`, never
+//!   `\sin\phi x`.
+//! - Quotients as `\frac{numer}{denom}`; when the numerator has both operator-style functions
+//!   and other factors, the functions stand after the fraction: `-g*sin(phi)/l` is
+//!   `-\frac{g}{l}\sin\phi`, while `sin(phi)/l` is `\frac{\sin\phi}{l}`.
+//! - Powers `x^{2}`; `x^(1/2)` as `\sqrt{x}`, `x^(1/q)` as `\sqrt[q]{x}`; other rational
+//!   exponents written inline with a slash, `x^{3/2}` (a `\frac` in a superscript is too small
+//!   to read); a compound base in `\left(…\right)`; a positive integer power of a trigonometric,
+//!   hyperbolic or logarithm function on the function name, `\sin^{2}x`.
+//! - Functions: `\sin\phi` when the argument is a single symbol (or `pi`, or a natural number:
+//!   `\ln 2`), `\sin\left(2 x\right)` otherwise; `exp(x)` as `e^{x}`, `log` as `\ln`, `asin` as `\arcsin`,
+//!   `atan2(y, x)` as `\operatorname{atan2}\left(y, x\right)`, `abs(x)` as `\left|x\right|`,
+//!   `sign` as `\operatorname{sign}`; `dot(a, b)` as `a \cdot b`, `cross(a, b)` as
+//!   `a \times b` (parenthesised as a factor of a larger product), `norm(a)` as
+//!   `\lVert a \rVert`, `unit(a)` as `\hat{a}` (`\widehat{…}` for a compound argument).
+//! - `pi` is `\pi`; a term with a negative coefficient is a subtraction; parentheses are
+//!   `\left( \right)`.
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{One, Signed};
+
+use crate::Symbol;
+use crate::expr::{Expr, Func, Kind};
+use crate::print::text::{Prec, half, precedence, quotient};
+
+/// The expression as LaTeX math (see the module documentation for the conventions).
+pub fn to_latex(e: &Expr) -> String {
+    let mut out = String::new();
+    write_expr(&mut out, e);
+    out
+}
+
+/// The LaTeX of a symbol: `phi''` is `\ddot{\phi}`, `e_r` is `e_{r}`, `m0'` is `\dot{m}_{0}`.
+pub fn symbol_latex(s: Symbol) -> String {
+    let (head, sub) = split_name(s.name());
+    let mut out = match s.order() {
+        0 => head,
+        1 => format!("\\dot{{{head}}}"),
+        2 => format!("\\ddot{{{head}}}"),
+        3 => format!("\\dddot{{{head}}}"),
+        _ => head,
+    };
+    if let Some(sub) = sub {
+        out.push_str("_{");
+        out.push_str(&sub);
+        out.push('}');
+    }
+    if s.order() >= 4 {
+        out.push_str(&format!("^{{({})}}", s.order()));
+    }
+    out
+}
+
+/// A name as (main letter, subscript), both already LaTeX.
+fn split_name(name: &str) -> (String, Option<String>) {
+    if let Some(i) = name.find('_')
+        && i > 0
+        && i + 1 < name.len()
+    {
+        let (head, rest) = (&name[..i], &name[i + 1..]);
+        let (sub_head, sub_sub) = split_name(rest);
+        let sub = match sub_sub {
+            Some(s) => format!("{sub_head}_{{{s}}}"),
+            None => sub_head,
+        };
+        return (name_latex(head), Some(sub));
+    }
+    let digits = name.len() - name.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+    if digits > 0 && digits < name.len() {
+        let (head, sub) = name.split_at(name.len() - digits);
+        return (name_latex(head), Some(sub.to_owned()));
+    }
+    (name_latex(name), None)
+}
+
+/// Names of Greek letters that LaTeX writes as `\name`.
+const GREEK: &str = "alpha beta gamma delta epsilon zeta eta theta iota kappa lambda mu nu xi pi rho \
+    sigma tau upsilon phi chi psi omega varepsilon vartheta varpi varrho varsigma varphi \
+    Gamma Delta Theta Lambda Xi Pi Sigma Upsilon Phi Psi Omega";
+
+/// A name without subscript: a Greek letter, a single character, digits, or `\mathrm{name}`.
+fn name_latex(name: &str) -> String {
+    if GREEK.split_whitespace().any(|g| g == name) {
+        return format!("\\{name}");
+    }
+    if name == "omicron" {
+        return "o".to_owned();
+    }
+    if name.chars().count() == 1 || name.chars().all(|c| c.is_ascii_digit()) {
+        return name.to_owned();
+    }
+    format!("\\mathrm{{{}}}", name.replace('_', "\\_"))
+}
+
+/// Functions written like `\sin x`: their argument follows without brackets when it is a
+/// symbol, so nothing may follow them in a product.
+fn operator(func: Func) -> Option<&'static str> {
+    Some(match func {
+        Func::Sin => "\\sin",
+        Func::Cos => "\\cos",
+        Func::Tan => "\\tan",
+        Func::Sinh => "\\sinh",
+        Func::Cosh => "\\cosh",
+        Func::Tanh => "\\tanh",
+        Func::Log => "\\ln",
+        Func::Asin => "\\arcsin",
+        Func::Acos => "\\arccos",
+        Func::Atan => "\\arctan",
+        Func::Sign => "\\operatorname{sign}",
+        _ => return None,
+    })
+}
+
+/// Operators whose integer powers are written on the name: `\sin^{2}x`.
+fn power_on_name(func: Func) -> bool {
+    matches!(func, Func::Sin | Func::Cos | Func::Tan | Func::Sinh | Func::Cosh | Func::Tanh | Func::Log)
+}
+
+fn positive_integer(e: &Expr) -> Option<&BigRational> {
+    e.as_num().filter(|n| n.is_integer() && n.is_positive())
+}
+
+/// Whether a factor is printed as an operator-style function (possibly with a power on it).
+fn is_operator_factor(e: &Expr) -> bool {
+    match e.kind() {
+        Kind::Call(f, _) => operator(*f).is_some(),
+        Kind::Pow(b, x) => match b.kind() {
+            Kind::Call(f, _) => power_on_name(*f) && positive_integer(x).is_some(),
+            _ => false,
+        },
+        _ => false,
+    }
+}
+
+fn is_vector_product(e: &Expr) -> bool {
+    matches!(e.kind(), Kind::Call(Func::Dot | Func::Cross, _))
+}
+
+fn parenthesised(out: &mut String, e: &Expr) {
+    out.push_str("\\left(");
+    write_expr(out, e);
+    out.push_str("\\right)");
+}
+
+fn write_number(out: &mut String, n: &BigRational) {
+    if n.is_negative() {
+        out.push('-');
+    }
+    if n.is_integer() {
+        out.push_str(&n.numer().abs().to_string());
+    } else {
+        out.push_str(&format!("\\frac{{{}}}{{{}}}", n.numer().abs(), n.denom()));
+    }
+}
+
+fn write_expr(out: &mut String, e: &Expr) {
+    match e.kind() {
+        Kind::Num(n) => write_number(out, n),
+        Kind::Pi => out.push_str("\\pi"),
+        Kind::Sym(s) => out.push_str(&symbol_latex(*s)),
+        Kind::Add(terms) => {
+            for (i, t) in terms.iter().enumerate() {
+                let (c, _) = t.split_coefficient();
+                if c.is_negative() {
+                    out.push_str(if i == 0 { "-" } else { " - " });
+                    // `-(a + b)` is a term whose negation is a sum
+                    let negated = Expr::neg(t.clone());
+                    if precedence(&negated) == Prec::Sum {
+                        parenthesised(out, &negated);
+                    } else {
+                        write_expr(out, &negated);
+                    }
+                } else {
+                    if i > 0 {
+                        out.push_str(" + ");
+                    }
+                    write_expr(out, t);
+                }
+            }
+        }
+        Kind::Mul(_) => write_quotient(out, e),
+        // a negative power is a quotient, except `0^-n`, which [`quotient`] keeps as it is
+        Kind::Pow(b, x) if x.as_num().is_some_and(Signed::is_negative) && !b.is_zero() => {
+            write_quotient(out, e)
+        }
+        Kind::Pow(b, x) => write_power(out, b, x),
+        Kind::Call(func, args) => write_call(out, *func, args, None),
+    }
+}
+
+/// A product, possibly with a denominator, through [`quotient`].
+fn write_quotient(out: &mut String, e: &Expr) {
+    let q = quotient(e);
+    if q.negative {
+        out.push('-');
+    }
+    let (ops, plain): (Vec<Expr>, Vec<Expr>) = q.numer.iter().cloned().partition(is_operator_factor);
+    let has_denom = !q.denom.is_empty() || !q.denom_coeff.is_one();
+    if !has_denom {
+        let factors: Vec<Expr> = plain.into_iter().chain(ops).collect();
+        write_product(out, &q.numer_coeff, &factors, false);
+        return;
+    }
+    let split = !ops.is_empty() && (!plain.is_empty() || !q.numer_coeff.is_one());
+    out.push_str("\\frac{");
+    if split {
+        write_product(out, &q.numer_coeff, &plain, true);
+    } else {
+        let factors: Vec<Expr> = plain.into_iter().chain(ops.iter().cloned()).collect();
+        write_product(out, &q.numer_coeff, &factors, true);
+    }
+    out.push_str("}{");
+    write_product(out, &q.denom_coeff, &q.denom, true);
+    out.push('}');
+    if split {
+        for f in &ops {
+            write_expr(out, f);
+        }
+    }
+}
+
+/// Coefficient (when not 1, or when there are no factors) and factors, juxtaposed. A lone sum
+/// is bracketed only outside a fraction (`-\left(a + b\right)`, but `\frac{a + b}{c}`).
+fn write_product(out: &mut String, coeff: &BigInt, factors: &[Expr], in_fraction: bool) {
+    let mut first = true;
+    if !coeff.is_one() || factors.is_empty() {
+        out.push_str(&coeff.to_string());
+        first = false;
+    }
+    let several = factors.len() + usize::from(!first) > 1;
+    for f in factors {
+        let mut piece = String::new();
+        let sum = precedence(f) == Prec::Sum && (several || !in_fraction);
+        if sum || (several && is_vector_product(f)) {
+            parenthesised(&mut piece, f);
+        } else {
+            write_expr(&mut piece, f);
+        }
+        if !first {
+            if is_operator_factor(f) {
+                // attached: `r\cos\theta`
+            } else if piece.starts_with(|c: char| c.is_ascii_digit()) {
+                out.push_str(" \\cdot ");
+            } else {
+                out.push(' ');
+            }
+        }
+        first = false;
+        out.push_str(&piece);
+    }
+}
+
+fn write_power(out: &mut String, b: &Expr, x: &Expr) {
+    if let Some(n) = x.as_num() {
+        if *n == half() {
+            out.push_str("\\sqrt{");
+            write_expr(out, b);
+            out.push('}');
+            return;
+        }
+        if n.numer().is_one() && n.denom() > &BigInt::from(2) {
+            out.push_str(&format!("\\sqrt[{}]{{", n.denom()));
+            write_expr(out, b);
+            out.push('}');
+            return;
+        }
+    }
+    if let Kind::Call(f, args) = b.kind()
+        && power_on_name(*f)
+        && positive_integer(x).is_some()
+    {
+        write_call(out, *f, args, Some(x));
+        return;
+    }
+    let bare_base = match b.kind() {
+        Kind::Sym(s) => s.order() < 4,
+        Kind::Pi => true,
+        Kind::Num(n) => n.is_integer() && !n.is_negative(),
+        Kind::Call(f, _) => matches!(f, Func::Abs | Func::Norm | Func::Atan2),
+        _ => false,
+    };
+    if bare_base {
+        write_expr(out, b);
+    } else {
+        parenthesised(out, b);
+    }
+    out.push_str("^{");
+    match x.as_num() {
+        Some(n) if !n.is_integer() => {
+            out.push_str(&format!("{}/{}", n.numer(), n.denom()));
+        }
+        _ => write_expr(out, x),
+    }
+    out.push('}');
+}
+
+/// A call; `power` is a positive integer power written on an operator's name.
+fn write_call(out: &mut String, func: Func, args: &[Expr], power: Option<&Expr>) {
+    if let Some(name) = operator(func) {
+        out.push_str(name);
+        if let Some(p) = power {
+            out.push_str("^{");
+            write_expr(out, p);
+            out.push('}');
+        }
+        let arg = &args[0];
+        let bare = match arg.kind() {
+            Kind::Sym(s) => Some(symbol_latex(*s)),
+            Kind::Pi => Some("\\pi".to_owned()),
+            Kind::Num(n) if n.is_integer() && !n.is_negative() => Some(n.to_string()),
+            _ => None,
+        };
+        match bare {
+            Some(a) => {
+                if power.is_none() && !a.starts_with('\\') {
+                    out.push(' ');
+                }
+                out.push_str(&a);
+            }
+            None => parenthesised(out, arg),
+        }
+        return;
+    }
+    match func {
+        Func::Exp => {
+            out.push_str("e^{");
+            write_expr(out, &args[0]);
+            out.push('}');
+        }
+        Func::Atan2 => {
+            out.push_str("\\operatorname{atan2}\\left(");
+            write_expr(out, &args[0]);
+            out.push_str(", ");
+            write_expr(out, &args[1]);
+            out.push_str("\\right)");
+        }
+        Func::Abs => {
+            out.push_str("\\left|");
+            write_expr(out, &args[0]);
+            out.push_str("\\right|");
+        }
+        Func::Norm => {
+            out.push_str("\\lVert ");
+            write_expr(out, &args[0]);
+            out.push_str(" \\rVert");
+        }
+        Func::Unit => {
+            if let Kind::Sym(s) = args[0].kind() {
+                out.push_str(&format!("\\hat{{{}}}", symbol_latex(*s)));
+            } else {
+                out.push_str("\\widehat{");
+                write_expr(out, &args[0]);
+                out.push('}');
+            }
+        }
+        Func::Dot | Func::Cross => {
+            let op = if func == Func::Dot { " \\cdot " } else { " \\times " };
+            for (i, a) in args.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(op);
+                }
+                let negative = i > 0 && precedence(a) == Prec::Unary;
+                if precedence(a) == Prec::Sum || is_vector_product(a) || negative {
+                    parenthesised(out, a);
+                } else {
+                    write_expr(out, a);
+                }
+            }
+        }
+        _ => unreachable!("operator-style functions are handled above"),
+    }
+}

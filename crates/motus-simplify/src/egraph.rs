@@ -1,0 +1,130 @@
+//! The e-graph simplifier: among the forms of an expression that a table of sound identities
+//! reaches, pick the most readable one — `a*(b + c)` rather than `a*b + a*c`, `sin(2*x)`
+//! rather than `2*sin(x)*cos(x)`, `p*sqrt(1 - zeta^2)` rather than `sqrt(p^2 - p^2*zeta^2)`.
+//!
+//! - `language`: the e-graph nodes and the conversions from and to [`Expr`].
+//! - `analysis`: per-class facts (exact constant, sign, defined everywhere) for the guards.
+//! - `rules`: the rewrite table.
+//! - `cost`: the readability measure, [`cost`] on motus expressions.
+//!
+//! The run is bounded by an iteration limit and a node limit only, never by wall-clock time,
+//! so the result is the same on every machine. (egg's default 5 s time limit is replaced by
+//! one hour, which no bounded run reaches.) egg checks the node limit after each rule's
+//! matches are applied, so the final graph can exceed the limit by what one rule adds.
+
+mod analysis;
+mod cost;
+mod language;
+mod rules;
+
+use std::sync::OnceLock;
+use std::time::Duration;
+
+use egg::{BackoffScheduler, CostFunction, Extractor, Rewrite, Runner};
+use motus_expr::{Assumptions, Expr};
+
+use analysis::Facts;
+use language::Math;
+
+/// Limits and assumptions of one run.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct EgraphConfig {
+    /// Rule-application rounds at most.
+    pub iter_limit: usize,
+    /// E-nodes at most (checked after each rule's matches are applied).
+    pub node_limit: usize,
+    /// What is known about the symbols; it licenses `sqrt(l^2) = l`, `l/l = 1`, …
+    pub assumptions: Assumptions,
+}
+
+impl Default for EgraphConfig {
+    fn default() -> EgraphConfig {
+        EgraphConfig { iter_limit: 12, node_limit: 20_000, assumptions: Assumptions::real() }
+    }
+}
+
+/// Why the run stopped. Every reason is a normal outcome: the result is the best form found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StopReason {
+    /// No rule had anything new to add: every reachable form was considered.
+    Saturated,
+    /// `iter_limit` rounds were run.
+    IterationLimit,
+    /// The graph reached `node_limit` nodes.
+    NodeLimit,
+    /// Anything else egg reports (a time limit of an hour, which a bounded run never meets).
+    Other,
+}
+
+/// The result of [`egraph_simplify`], with the statistics of the run.
+#[derive(Clone, Debug)]
+pub struct EgraphOutcome {
+    /// The cheapest form found; the input itself when nothing cheaper was.
+    pub expr: Expr,
+    pub stop: StopReason,
+    /// Rounds of rule application.
+    pub iterations: usize,
+    /// E-nodes in the final graph (the graph only grows, so this is the peak).
+    pub nodes: usize,
+    /// [`cost`] of the input.
+    pub cost_before: usize,
+    /// [`cost`] of `expr`; never more than `cost_before`.
+    pub cost_after: usize,
+}
+
+/// The readability cost of an expression: roughly the count of symbols, numbers, operators
+/// and functions of its printed text, a subtraction or a division counting as one operator
+/// and a leading minus sign as one more. For callers choosing between equivalent forms.
+pub fn cost(e: &Expr) -> usize {
+    cost::Readable { with_text: false }.cost_rec(&language::to_rec(e)).total
+}
+
+fn rule_table() -> &'static [Rewrite<Math, Facts>] {
+    static RULES: OnceLock<Vec<Rewrite<Math, Facts>>> = OnceLock::new();
+    RULES.get_or_init(rules::rules)
+}
+
+/// Number of rewrite rules in the table.
+pub fn rule_count() -> usize {
+    rule_table().len()
+}
+
+/// Simplify `e` to the most readable equivalent form the rules reach within the limits.
+///
+/// Deterministic: the same input, configuration and rules give the same output in every
+/// process and on every machine.
+pub fn egraph_simplify(e: &Expr, cfg: &EgraphConfig) -> EgraphOutcome {
+    let cost_before = cost(e);
+    let runner = Runner::<Math, Facts>::new(Facts::new(cfg.assumptions.clone()))
+        .with_iter_limit(cfg.iter_limit)
+        .with_node_limit(cfg.node_limit)
+        .with_time_limit(Duration::from_secs(3600))
+        .with_scheduler(BackoffScheduler::default())
+        .with_expr(&language::to_rec(e))
+        .run(rule_table());
+    if std::env::var_os("EGG_DEBUG").is_some() {
+        for (i, it) in runner.iterations.iter().enumerate() {
+            eprintln!("iter {i}: nodes {} classes {} applied {:?}", it.egraph_nodes, it.egraph_classes, it.applied);
+        }
+    }
+    let stop = match runner.stop_reason {
+        Some(egg::StopReason::Saturated) => StopReason::Saturated,
+        Some(egg::StopReason::IterationLimit(_)) => StopReason::IterationLimit,
+        Some(egg::StopReason::NodeLimit(_)) => StopReason::NodeLimit,
+        _ => StopReason::Other,
+    };
+    let extractor = Extractor::new(&runner.egraph, cost::Readable { with_text: true });
+    let (_, best) = extractor.find_best(runner.roots[0]);
+    let candidate = language::from_rec(&best);
+    let candidate_cost = cost(&candidate);
+    let (expr, cost_after) =
+        if candidate_cost < cost_before { (candidate, candidate_cost) } else { (e.clone(), cost_before) };
+    EgraphOutcome {
+        expr,
+        stop,
+        iterations: runner.iterations.len(),
+        nodes: runner.egraph.total_size(),
+        cost_before,
+        cost_after,
+    }
+}

@@ -1,0 +1,113 @@
+//! `motus simplify "EXPR"… [--file FILE] [--latex] [--assume-positive a,b,…]`
+
+use anyhow::Context;
+use clap::Args;
+use motus_expr::{Assumptions, Expr, ParseError, Span, Symbol};
+use motus_simplify::{Config, simplify};
+use std::io::Write;
+use std::path::PathBuf;
+
+#[derive(Debug, Args)]
+pub struct SimplifyArgs {
+    /// Expressions to simplify, each printed simplified on one line.
+    #[arg(value_name = "EXPR")]
+    exprs: Vec<String>,
+    /// Read expressions from a file, one a line (`#` starts a comment).
+    #[arg(long, value_name = "FILE")]
+    file: Option<PathBuf>,
+    /// Print LaTeX instead of the text syntax.
+    #[arg(long)]
+    latex: bool,
+    /// Symbols known to be positive (physical parameters), comma separated.
+    #[arg(long, value_name = "a,b,…", value_delimiter = ',')]
+    assume_positive: Vec<String>,
+    /// With --file, echo each input before its result (`input  =>  result`).
+    #[arg(long)]
+    echo: bool,
+}
+
+/// One expression to simplify and where it came from, for diagnostics.
+struct Input<'a> {
+    origin: &'a str,
+    source: &'a str,
+    offset: usize,
+    text: &'a str,
+}
+
+pub fn run(args: &SimplifyArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<u8> {
+    let mut assumptions = Assumptions::real();
+    for name in &args.assume_positive {
+        let name = name.trim();
+        if name.is_empty() {
+            continue;
+        }
+        if !is_identifier(name) {
+            writeln!(err, "error: `{name}` in --assume-positive is not a symbol name")?;
+            writeln!(err, "  = hint: give names such as `m,g,l`")?;
+            return Ok(1);
+        }
+        assumptions.assume_positive(Symbol::new(name));
+    }
+    let config = Config { assumptions, ..Config::default() };
+
+    let file_text = match &args.file {
+        Some(path) => Some(std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?),
+        None => None,
+    };
+    let file_name = args.file.as_ref().map(|p| p.display().to_string()).unwrap_or_default();
+    let mut inputs = Vec::new();
+    for e in &args.exprs {
+        inputs.push(Input { origin: "<argument>", source: e, offset: 0, text: e });
+    }
+    if let Some(text) = &file_text {
+        let mut offset = 0;
+        for line in text.split_inclusive('\n') {
+            let content = line.split('#').next().unwrap_or("");
+            if !content.trim().is_empty() {
+                inputs.push(Input { origin: &file_name, source: text, offset, text: content });
+            }
+            offset += line.len();
+        }
+    }
+    if inputs.is_empty() {
+        writeln!(err, "error: nothing to simplify")?;
+        writeln!(err, "  = hint: give an expression, e.g. motus simplify \"sin(x)^2 + cos(x)^2\"")?;
+        return Ok(2);
+    }
+
+    let mut failed = false;
+    for input in &inputs {
+        match motus_expr::parse(input.text) {
+            Ok(expr) => {
+                let simplified = simplify(&expr, &config);
+                let shown = render(&simplified, args.latex);
+                if args.echo {
+                    writeln!(out, "{}  =>  {shown}", input.text.trim())?;
+                } else {
+                    writeln!(out, "{shown}")?;
+                }
+            }
+            Err(errors) => {
+                failed = true;
+                for e in errors {
+                    let shifted = ParseError {
+                        span: Span { start: e.span.start + input.offset, end: e.span.end + input.offset },
+                        ..e
+                    };
+                    write!(err, "{}", shifted.report(input.origin, input.source))?;
+                }
+            }
+        }
+    }
+    Ok(u8::from(failed))
+}
+
+fn render(e: &Expr, latex: bool) -> String {
+    if latex { motus_expr::to_latex(e) } else { e.to_string() }
+}
+
+fn is_identifier(s: &str) -> bool {
+    let mut chars = s.chars();
+    chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
