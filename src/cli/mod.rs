@@ -21,9 +21,23 @@ enum Command {
     Simplify(simplify::SimplifyArgs),
 }
 
+/// motus has no short flags but `-h` and `-V`, so an argument such as `-g*sin(phi)/l` is an
+/// expression, not a flag: it gets a leading space (which the expression reader removes), so
+/// that clap takes it as a value.
+fn protect_negative_expressions(args: Vec<OsString>) -> Vec<OsString> {
+    args.into_iter()
+        .map(|a| match a.to_str() {
+            Some(s) if s.starts_with('-') && !s.starts_with("--") && s != "-h" && s != "-V" && s.len() > 1 => {
+                OsString::from(format!(" {s}"))
+            }
+            _ => a,
+        })
+        .collect()
+}
+
 /// Run the command line; returns the process exit code (0 success, 1 bad input, 2 usage).
 pub fn run(args: Vec<OsString>, out: &mut dyn Write, err: &mut dyn Write) -> u8 {
-    let cli = match Cli::try_parse_from(args) {
+    let cli = match Cli::try_parse_from(protect_negative_expressions(args)) {
         Ok(cli) => cli,
         Err(e) => {
             let code = if e.use_stderr() { 2 } else { 0 };

@@ -57,6 +57,8 @@ pub fn run(args: &SimplifyArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
     let file_name = args.file.as_ref().map(|p| p.display().to_string()).unwrap_or_default();
     let mut inputs = Vec::new();
     for e in &args.exprs {
+        // `run` protects expressions such as `-x` from being read as flags with a space
+        let e = e.strip_prefix(' ').unwrap_or(e);
         inputs.push(Input { origin: "<argument>", source: e, offset: 0, text: e });
     }
     if let Some(text) = &file_text {

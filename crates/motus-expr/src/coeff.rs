@@ -83,13 +83,6 @@ impl Q {
         }
     }
 
-    pub fn is_integer(&self) -> bool {
-        match self {
-            Q::Small(_, d) => *d == 1,
-            Q::Big(b) => b.is_integer(),
-        }
-    }
-
     pub fn abs(&self) -> Q {
         if self.is_negative() { self.neg() } else { self.clone() }
     }

@@ -146,9 +146,7 @@ pub struct Expr(Arc<Node>);
 fn hash_kind(kind: &Kind) -> u64 {
     // A fixed hasher, so that hashes (and anything that might iterate by them) are the same in
     // every run.
-    let mut h = crate::hash::FxBuild::default().build_hasher();
-    kind.hash(&mut h);
-    h.finish()
+    crate::hash::FxBuild::default().hash_one(kind)
 }
 
 thread_local! {
@@ -488,16 +486,19 @@ impl Expr {
     }
 
     /// `-x`.
+    #[allow(clippy::should_implement_trait)] // the operators are implemented too, below
     pub fn neg(x: Expr) -> Expr {
         Expr::mul(vec![Expr::int(-1), x])
     }
 
     /// `a - b`.
+    #[allow(clippy::should_implement_trait)] // the operators are implemented too, below
     pub fn sub(a: Expr, b: Expr) -> Expr {
         Expr::add(vec![a, Expr::neg(b)])
     }
 
     /// `a / b`, as `a * b^-1`.
+    #[allow(clippy::should_implement_trait)] // the operators are implemented too, below
     pub fn div(a: Expr, b: Expr) -> Expr {
         Expr::mul(vec![a, Expr::powi(b, -1)])
     }

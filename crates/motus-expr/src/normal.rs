@@ -782,7 +782,7 @@ impl<'a> Normalizer<'a> {
             return NormalForm::q(Q::one());
         }
         let negative = c.is_negative();
-        if negative && q % 2 == 0 {
+        if negative && q.is_multiple_of(2) {
             let k = Expr::pow(Expr::num(c.clone()), Expr::num(BigRational::new(p.into(), q.into())));
             return NormalForm::from_poly(Poly::kernel(k));
         }

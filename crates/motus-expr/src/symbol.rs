@@ -135,7 +135,7 @@ mod tests {
 
     #[test]
     fn order_is_by_name_then_derivative() {
-        let mut v = vec![Symbol::new("z"), Symbol::with_order("a", 2), Symbol::new("a")];
+        let mut v = [Symbol::new("z"), Symbol::with_order("a", 2), Symbol::new("a")];
         v.sort();
         let names: Vec<String> = v.iter().map(|s| s.to_string()).collect();
         assert_eq!(names, ["a", "a''", "z"]);

@@ -95,7 +95,8 @@ fn decides_identities() {
     }
     // and it does not assert falsehoods
     assert!(!Expr::sqrt(sq(x.clone())).equivalent(&x, &real));
-    assert!(!(&x / &x).normal(&real).is_one() || true);
+    // a removable singularity is removed: x/x is 1 wherever it is defined
+    assert!((&x / &x).normal(&real).is_one());
     let l = Symbol::new("l");
     assert!(Expr::sqrt(sq(Expr::sym(l))).equivalent(&Expr::sym(l), &Assumptions::positive([l])));
     assert!(!Expr::sin(x.clone()).equivalent(&Expr::cos(x.clone()), &real));
