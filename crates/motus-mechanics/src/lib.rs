@@ -2,11 +2,17 @@
 //!
 //! - [`system`]: the four coordinate systems of (6.2)–(6.5) and their bases.
 //! - [`kinematics`]: velocity and acceleration with fixed coordinates and moving frames.
+//! - [`forces`]: force expressions evaluated to vectors.
+//! - [`dynamics`]: Newton–Euler components and the exact solve.
 
+pub mod dynamics;
+pub mod forces;
 pub mod kinematics;
 pub mod system;
 mod vector;
 
+pub use dynamics::{Component, DeriveError, Equation, EquationsOfMotion, Force, Particle, Problem, Reaction, derive};
+pub use forces::{ForceError, ForceErrorKind};
 pub use kinematics::{Coordinate, Fictitious, Frame, Kinematics, Placement, kinematics};
 pub use system::SystemKind;
 pub use vector::Vector;

@@ -1,0 +1,318 @@
+//! Dynamics: the Newton–Euler components `m a_i = F_i` (or `d(m v)/dt · e_i = F_i` when the
+//! mass varies, (6.10)), solved exactly for the second derivatives of the free coordinates and
+//! the unknown reaction magnitudes.
+//!
+//! The output contract: for the free coordinates `q` and reactions `R`,
+//! `A(q, q', t) [q''; R] = b(q, q', t)` is solved, and each `q''` and `R` is given as an
+//! expression of `q`, `q'`, `t` and the parameters.
+
+use motus_expr::{Assumptions, Ast, Expr, NormalForm, Normalizer, Symbol, TimeDerivative};
+use motus_simplify::{Config, simplify};
+
+use crate::forces::{ALL_BASIS_NAMES, Context, ForceError, force_vector};
+use crate::kinematics::{Frame, Kinematics, Placement, kinematics};
+use crate::{MechanicsError, Vector};
+
+/// A named force on a particle.
+#[derive(Clone, Debug)]
+pub struct Force {
+    pub name: String,
+    pub expr: Ast,
+}
+
+/// A particle: where it is, its mass, the forces on it.
+#[derive(Clone, Debug)]
+pub struct Particle {
+    pub name: String,
+    pub placement: Placement,
+    pub mass: Expr,
+    pub forces: Vec<Force>,
+}
+
+/// Everything a derivation needs.
+#[derive(Clone, Debug)]
+pub struct Problem {
+    pub particles: Vec<Particle>,
+    pub frame: Frame,
+    /// Reaction magnitudes to solve for.
+    pub unknowns: Vec<Symbol>,
+    pub time: Symbol,
+    /// What is known of the parameters (positive physical parameters).
+    pub assumptions: Assumptions,
+}
+
+/// `coordinate'' = rhs`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Equation {
+    pub coordinate: Symbol,
+    pub rhs: Expr,
+}
+
+/// A reaction magnitude along the motion.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Reaction {
+    pub name: Symbol,
+    pub expr: Expr,
+}
+
+/// One scalar component `lhs = rhs` of a particle's Newton–Euler law, for the trace.
+#[derive(Clone, Debug)]
+pub struct Component {
+    pub particle: String,
+    /// The basis vector's name (`e_r`, `k`, …).
+    pub basis: &'static str,
+    /// `m a_i`, or `d(m v)/dt · e_i`.
+    pub lhs: Expr,
+    /// `F_i`.
+    pub rhs: Expr,
+    /// Force components by name, on this basis vector.
+    pub forces: Vec<(String, Expr)>,
+    /// The acceleration component `a_i` (including kept fictitious terms).
+    pub acceleration: Expr,
+}
+
+/// The result of a derivation.
+#[derive(Clone, Debug)]
+pub struct EquationsOfMotion {
+    pub free_coordinates: Vec<Symbol>,
+    pub equations: Vec<Equation>,
+    pub reactions: Vec<Reaction>,
+    /// The scalar equations before the solve, in particle and basis order.
+    pub components: Vec<Component>,
+}
+
+/// Why a derivation failed.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum DeriveError {
+    #[error(transparent)]
+    Mechanics(#[from] MechanicsError),
+    #[error("in force `{force}` of particle `{particle}`: {error}")]
+    Force { particle: String, force: String, error: ForceError },
+    #[error("the equations are not linear in `{unknown}` (the {component}: {equation})")]
+    NotLinear { unknown: Symbol, component: String, equation: String },
+    #[error("the {component} reads `0 = {residual}`: nothing balances it")]
+    Inconsistent { component: String, residual: String },
+    #[error("`{unknown}` is not determined by the equations")]
+    Underdetermined { unknown: Symbol },
+}
+
+impl DeriveError {
+    /// A hint for the user.
+    pub fn hint(&self) -> Option<String> {
+        match self {
+            DeriveError::Inconsistent { .. } => Some(
+                "free a coordinate along this direction, or add an unknown reaction that acts along it".into(),
+            ),
+            DeriveError::Underdetermined { .. } => {
+                Some("an unknown reaction must act along a direction whose coordinate is fixed".into())
+            }
+            DeriveError::NotLinear { .. } => {
+                Some("reactions and accelerations must enter linearly; products of unknowns cannot be solved for".into())
+            }
+            DeriveError::Force { error, .. } => error.hint(),
+            DeriveError::Mechanics(_) => None,
+        }
+    }
+}
+
+/// The vectors a force may name for one particle: the basis vectors, `pos`, `vel`, and the
+/// positions of every particle as `pos_<name>`.
+fn context_vectors(k: &Kinematics, all: &[(String, Kinematics)]) -> Vec<(Symbol, Vector)> {
+    let mut v = Vec::new();
+    let names = k.system.basis_names();
+    match &k.basis {
+        Some(basis) => {
+            for (n, axis) in ["i", "j", "k"].iter().zip(0..) {
+                v.push((Symbol::new(n), Vector::unit(axis)));
+            }
+            for (n, b) in names.iter().zip(basis) {
+                if !["i", "j", "k"].contains(n) {
+                    v.push((Symbol::new(n), b.clone()));
+                }
+            }
+        }
+        None => {
+            for (n, axis) in names.iter().zip(0..) {
+                v.push((Symbol::new(n), Vector::unit(axis)));
+            }
+        }
+    }
+    match (&k.position, &k.velocity) {
+        (Some(p), Some(vel)) => {
+            v.push((Symbol::new("pos"), p.clone()));
+            v.push((Symbol::new("vel"), vel.clone()));
+        }
+        _ => v.push((Symbol::new("vel"), Vector(k.velocity_components.clone()))),
+    }
+    for (name, other) in all {
+        if let Some(p) = &other.position {
+            v.push((Symbol::new(&format!("pos_{name}")), p.clone()));
+        }
+        if let Some(vel) = &other.velocity {
+            v.push((Symbol::new(&format!("vel_{name}")), vel.clone()));
+        }
+    }
+    v
+}
+
+/// Derive the equations of motion of `problem`.
+pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
+    let mut normalizer = Normalizer::new(&problem.assumptions);
+    let mut all = Vec::with_capacity(problem.particles.len());
+    for p in &problem.particles {
+        let k = kinematics(&p.placement, &problem.frame, problem.time, &mut normalizer)?;
+        all.push((p.name.clone(), k));
+    }
+    let free: Vec<Symbol> = all.iter().flat_map(|(_, k)| k.free.iter().copied()).collect();
+    let td = TimeDerivative { time: problem.time, coordinates: &free };
+
+    let mut components = Vec::new();
+    for (p, (_, k)) in problem.particles.iter().zip(&all) {
+        let vectors = context_vectors(k, &all);
+        let foreign: Vec<Symbol> = ALL_BASIS_NAMES
+            .iter()
+            .map(|n| Symbol::new(n))
+            .filter(|s| !vectors.iter().any(|(v, _)| v == s))
+            .collect();
+        let speed = match &k.velocity {
+            Some(v) => v.norm(),
+            None => Expr::sqrt(Expr::add(k.velocity_components.iter().map(|c| Expr::powi(c.clone(), 2)).collect())),
+        };
+        let scalars = [(Symbol::new("speed"), speed)];
+        let cx = Context { system: k.system.name(), vectors: &vectors, foreign_vectors: &foreign, scalars: &scalars };
+        // each force on the system's basis
+        let mut forces_on_basis: Vec<(String, [Expr; 3])> = Vec::new();
+        for f in &p.forces {
+            let v = force_vector(&f.expr, &cx).map_err(|error| DeriveError::Force {
+                particle: p.name.clone(),
+                force: f.name.clone(),
+                error,
+            })?;
+            let on_basis = match &k.basis {
+                Some(b) => [v.dot(&b[0]), v.dot(&b[1]), v.dot(&b[2])],
+                None => v.0.clone(),
+            };
+            forces_on_basis.push((f.name.clone(), on_basis.map(|e| normalizer.normal_expr(&e))));
+        }
+        // the left-hand side: m a_i, or d(m v)/dt . e_i when the mass varies (6.10)
+        let varies = p.mass.any_symbol(&|s| s == problem.time || s.order() > 0 || free.contains(&s.base()));
+        let lhs: [Expr; 3] = if varies {
+            let dm = p.mass.time_derivative(&td).map_err(|e| MechanicsError::Differentiation(e.to_string()))?;
+            // d(m v)/dt = m' v + m a: on the basis, m' v_i + m a_i (a_i already includes the
+            // rotation of the basis and the kept fictitious terms)
+            std::array::from_fn(|i| &dm * &k.velocity_components[i] + &p.mass * &k.acceleration[i])
+        } else {
+            std::array::from_fn(|i| &p.mass * &k.acceleration[i])
+        };
+        for (i, basis) in k.system.basis_names().into_iter().enumerate() {
+            let forces: Vec<(String, Expr)> =
+                forces_on_basis.iter().map(|(n, f)| (n.clone(), f[i].clone())).collect();
+            let rhs = Expr::add(forces.iter().map(|(_, f)| f.clone()).collect());
+            components.push(Component {
+                particle: p.name.clone(),
+                basis,
+                lhs: normalizer.normal_expr(&lhs[i]),
+                rhs: normalizer.normal_expr(&rhs),
+                forces,
+                acceleration: k.acceleration[i].clone(),
+            });
+        }
+    }
+
+    let accelerations: Vec<Symbol> = free.iter().map(|q| q.derivative().derivative()).collect();
+    let unknowns: Vec<Symbol> = accelerations.iter().copied().chain(problem.unknowns.iter().copied()).collect();
+    let solution = solve_linear(&components, &unknowns, &mut normalizer)?;
+    let cfg = Config::with_assumptions(problem.assumptions.clone());
+    let value = |u: Symbol| simplify(&solution.iter().find(|(s, _)| *s == u).expect("solved").1, &cfg);
+    Ok(EquationsOfMotion {
+        equations: free.iter().zip(&accelerations).map(|(q, a)| Equation { coordinate: *q, rhs: value(*a) }).collect(),
+        reactions: problem.unknowns.iter().map(|r| Reaction { name: *r, expr: value(*r) }).collect(),
+        free_coordinates: free,
+        components,
+    })
+}
+
+/// Solve `lhs_i - rhs_i = 0` for `unknowns` by exact Gaussian elimination over normal forms.
+fn solve_linear(
+    components: &[Component],
+    unknowns: &[Symbol],
+    nz: &mut Normalizer<'_>,
+) -> Result<Vec<(Symbol, Expr)>, DeriveError> {
+    let name = |c: &Component| format!("`{}` component of particle `{}`", c.basis, c.particle);
+    // rows: coefficients of the unknowns, and the right side b in A u = b
+    let mut rows: Vec<(Vec<NormalForm>, NormalForm, usize)> = Vec::new();
+    for (ci, c) in components.iter().enumerate() {
+        let e = &c.lhs - &c.rhs;
+        let mut coeffs = Vec::with_capacity(unknowns.len());
+        for u in unknowns {
+            let d = e.diff(*u).map_err(|err| MechanicsError::Differentiation(err.to_string()))?;
+            for v in unknowns {
+                let dd = d.diff(*v).map_err(|err| MechanicsError::Differentiation(err.to_string()))?;
+                if !nz.normalize(&dd).is_zero() {
+                    return Err(DeriveError::NotLinear {
+                        unknown: *v,
+                        component: name(c),
+                        equation: format!("{} = {}", c.lhs, c.rhs),
+                    });
+                }
+            }
+            coeffs.push(nz.normalize(&d));
+        }
+        let mut rest = e.clone();
+        for u in unknowns {
+            rest = rest.subs(*u, &Expr::zero());
+        }
+        let b = nz.normalize(&-rest);
+        rows.push((coeffs, b, ci));
+    }
+    // forward elimination with the first nonzero pivot (deterministic)
+    let n = unknowns.len();
+    let mut pivots: Vec<(usize, usize)> = Vec::new(); // (row, column)
+    let mut r = 0;
+    for col in 0..n {
+        let Some(p) = (r..rows.len()).find(|&i| !rows[i].0[col].is_zero()) else { continue };
+        rows.swap(r, p);
+        let inv = nz.inv(&rows[r].0[col]).expect("nonzero pivot");
+        let (pc, pb, pi) = rows[r].clone();
+        let pc: Vec<NormalForm> = pc.iter().map(|x| nz.mul(x, &inv)).collect();
+        let pb = nz.mul(&pb, &inv);
+        rows[r] = (pc.clone(), pb.clone(), pi);
+        for i in 0..rows.len() {
+            if i == r || rows[i].0[col].is_zero() {
+                continue;
+            }
+            let f = rows[i].0[col].clone();
+            for j in 0..n {
+                let t = nz.mul(&f, &pc[j]);
+                rows[i].0[j] = nz.sub(&rows[i].0[j], &t);
+            }
+            let t = nz.mul(&f, &pb);
+            rows[i].1 = nz.sub(&rows[i].1, &t);
+        }
+        pivots.push((r, col));
+        r += 1;
+    }
+    // rows without a pivot must read 0 = 0
+    for (coeffs, b, ci) in &rows[r..] {
+        debug_assert!(coeffs.iter().all(NormalForm::is_zero));
+        if !b.is_zero() {
+            let c = &components[*ci];
+            return Err(DeriveError::Inconsistent { component: name(c), residual: b.to_expr().to_string() });
+        }
+    }
+    let mut out = Vec::with_capacity(n);
+    for (col, u) in unknowns.iter().enumerate() {
+        match pivots.iter().find(|(_, c)| *c == col) {
+            Some((row, _)) => {
+                let (coeffs, b, _) = &rows[*row];
+                // a pivot row may still involve a free (undetermined) unknown
+                if let Some(j) = (0..n).find(|&j| j != col && !coeffs[j].is_zero()) {
+                    return Err(DeriveError::Underdetermined { unknown: unknowns[j] });
+                }
+                out.push((*u, b.to_expr()));
+            }
+            None => return Err(DeriveError::Underdetermined { unknown: *u }),
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,109 @@
+//! Newton–Euler derivations against the chapter.
+
+use motus_expr::{Assumptions, Expr, Symbol, parse, parse_ast};
+use motus_mechanics::{DeriveError, Force, Frame, Particle, Placement, Problem, SystemKind, derive};
+
+fn p(s: &str) -> Expr {
+    parse(s).unwrap()
+}
+
+fn force(name: &str, expr: &str) -> Force {
+    Force { name: name.into(), expr: parse_ast(expr).unwrap() }
+}
+
+fn problem(placement: Placement, mass: &str, forces: &[(&str, &str)], unknowns: &[&str], positive: &[&str]) -> Problem {
+    Problem {
+        particles: vec![Particle {
+            name: "P".into(),
+            placement,
+            mass: p(mass),
+            forces: forces.iter().map(|(n, e)| force(n, e)).collect(),
+        }],
+        frame: Frame::default(),
+        unknowns: unknowns.iter().map(|u| Symbol::new(u)).collect(),
+        time: Symbol::new("t"),
+        assumptions: Assumptions::positive(positive.iter().map(|s| Symbol::new(s))),
+    }
+}
+
+fn assert_equiv(got: &Expr, want: &str, a: &Assumptions) {
+    assert!(got.equivalent(&p(want), a), "got {got}, want {want}");
+}
+
+/// (6.67b) and the tension, by cylindrical coordinates with r = l fixed.
+#[test]
+fn simple_pendulum_6_67b_cylindrical() {
+    let placement = Placement::free(SystemKind::Cylindrical).fix("r", p("l")).fix("z", Expr::zero());
+    let pr = problem(placement, "m", &[("weight", "m*g*i"), ("tension", "-T*e_r")], &["T"], &["m", "g", "l"]);
+    let eom = derive(&pr).unwrap();
+    assert_eq!(eom.free_coordinates, vec![Symbol::new("phi")]);
+    assert_equiv(&eom.equations[0].rhs, "-g*sin(phi)/l", &pr.assumptions);
+    assert_eq!(eom.equations[0].rhs.to_string(), "-g*sin(phi)/l");
+    assert_equiv(&eom.reactions[0].expr, "m*g*cos(phi) + m*l*phi'^2", &pr.assumptions);
+}
+
+/// (6.67b) by intrinsic coordinates with kappa = 1/l: s = l*phi, so s'' = -g sin(s/l).
+#[test]
+fn simple_pendulum_intrinsic_curvature() {
+    let mut placement = Placement::free(SystemKind::Intrinsic);
+    placement.curvature = Some(p("1/l"));
+    // the weight on the intrinsic basis, phi = s/l measured from the downward vertical
+    let pr = problem(
+        placement,
+        "m",
+        &[("weight", "m*g*(-sin(s/l)*e_t + cos(s/l)*e_n)"), ("tension", "-T*e_n")],
+        &["T"],
+        &["m", "g", "l"],
+    );
+    let eom = derive(&pr).unwrap();
+    assert_equiv(&eom.equations[0].rhs, "-g*sin(s/l)", &pr.assumptions);
+    assert_equiv(&eom.reactions[0].expr, "m*g*cos(s/l) - m*s'^2/l", &pr.assumptions);
+}
+
+/// The Earth-frame equations (6.109)–(6.111) keep Coriolis only.
+#[test]
+fn motion_relative_to_the_earth_6_109() {
+    let mut pr = problem(
+        Placement::free(SystemKind::Cartesian),
+        "m",
+        &[("other", "Q*i + R*j + S*k"), ("weight", "-m*g*k")],
+        &[],
+        &["m", "g", "Omega"],
+    );
+    pr.frame.angular_velocity = motus_mechanics::Vector::new(p("-Omega*cos(lambda)"), Expr::zero(), p("Omega*sin(lambda)"));
+    pr.frame.keep = motus_mechanics::Fictitious { coriolis: true, centripetal: false, euler: false, translation: false };
+    let eom = derive(&pr).unwrap();
+    let a = &pr.assumptions;
+    assert_equiv(&eom.equations[0].rhs, "Q/m + 2*Omega*y'*sin(lambda)", a);
+    assert_equiv(&eom.equations[1].rhs, "R/m - 2*Omega*(x'*sin(lambda) + z'*cos(lambda))", a);
+    assert_equiv(&eom.equations[2].rhs, "S/m - g + 2*Omega*y'*cos(lambda)", a);
+}
+
+/// A particle held on z = 0 with only its weight: `0 = -m*g` along k.
+#[test]
+fn inconsistent_without_a_normal_reaction() {
+    let placement = Placement::free(SystemKind::Cartesian).fix("z", Expr::zero());
+    let pr = problem(placement, "m", &[("weight", "-m*g*k")], &[], &["m", "g"]);
+    let err = derive(&pr).unwrap_err();
+    assert!(matches!(&err, DeriveError::Inconsistent { component, .. } if component.starts_with("`k`")), "{err}");
+    assert_eq!(err.to_string(), "the `k` component of particle `P` reads `0 = -g*m`: nothing balances it");
+}
+
+/// An unknown acting along a free direction cannot be determined.
+#[test]
+fn underdetermined_reaction() {
+    let pr = problem(Placement::free(SystemKind::Cartesian), "m", &[("push", "N*i")], &["N"], &["m"]);
+    let err = derive(&pr).unwrap_err();
+    assert!(matches!(err, DeriveError::Underdetermined { .. }), "{err}");
+}
+
+/// `j` has no meaning for intrinsic coordinates without a path.
+#[test]
+fn basis_vector_not_in_system() {
+    let mut placement = Placement::free(SystemKind::Intrinsic);
+    placement.curvature = Some(p("kappa"));
+    let pr = problem(placement, "m", &[("weight", "-m*g*j")], &[], &["m"]);
+    let err = derive(&pr).unwrap_err();
+    let DeriveError::Force { error, .. } = &err else { panic!("{err}") };
+    assert_eq!((error.span.start, error.span.end), (5, 6), "span of `j` in `-m*g*j`");
+}
