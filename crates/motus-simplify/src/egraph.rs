@@ -57,14 +57,16 @@ pub enum StopReason {
 }
 
 /// The result of [`egraph_simplify`], with the statistics of the run.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct EgraphOutcome {
-    /// The cheapest form found; the input itself when nothing cheaper was.
+    /// The cheapest form found; the input itself unless a strictly cheaper form was found
+    /// (an input that is already readable keeps its shape).
     pub expr: Expr,
     pub stop: StopReason,
     /// Rounds of rule application.
     pub iterations: usize,
-    /// E-nodes in the final graph (the graph only grows, so this is the peak).
+    /// E-nodes when the run stopped, as egg's node limit counts them (its table of nodes,
+    /// which only grows: this is the peak).
     pub nodes: usize,
     /// [`cost`] of the input.
     pub cost_before: usize,
@@ -72,9 +74,11 @@ pub struct EgraphOutcome {
     pub cost_after: usize,
 }
 
-/// The readability cost of an expression: roughly the count of symbols, numbers, operators
-/// and functions of its printed text, a subtraction or a division counting as one operator
-/// and a leading minus sign as one more. For callers choosing between equivalent forms.
+/// The readability cost of an expression, the measure the e-graph minimises; for callers
+/// choosing between equivalent forms. Roughly the count of numbers, operators, functions and
+/// grouping parentheses of its printed text, each symbol counting twice: a subtraction or a
+/// division counts as one operator, a leading minus sign as one more; `x^2` costs less than
+/// `x*x`, `a*(b + c)` less than `a*b + a*c`, `-sin(x)` less than `sin(-x)`.
 pub fn cost(e: &Expr) -> usize {
     cost::Readable { with_text: false }.cost_rec(&language::to_rec(e)).total
 }
@@ -102,11 +106,6 @@ pub fn egraph_simplify(e: &Expr, cfg: &EgraphConfig) -> EgraphOutcome {
         .with_scheduler(BackoffScheduler::default())
         .with_expr(&language::to_rec(e))
         .run(rule_table());
-    if std::env::var_os("EGG_DEBUG").is_some() {
-        for (i, it) in runner.iterations.iter().enumerate() {
-            eprintln!("iter {i}: nodes {} classes {} applied {:?}", it.egraph_nodes, it.egraph_classes, it.applied);
-        }
-    }
     let stop = match runner.stop_reason {
         Some(egg::StopReason::Saturated) => StopReason::Saturated,
         Some(egg::StopReason::IterationLimit(_)) => StopReason::IterationLimit,
@@ -115,10 +114,15 @@ pub fn egraph_simplify(e: &Expr, cfg: &EgraphConfig) -> EgraphOutcome {
     };
     let extractor = Extractor::new(&runner.egraph, cost::Readable { with_text: true });
     let (_, best) = extractor.find_best(runner.roots[0]);
-    let candidate = language::from_rec(&best);
-    let candidate_cost = cost(&candidate);
-    let (expr, cost_after) =
-        if candidate_cost < cost_before { (candidate, candidate_cost) } else { (e.clone(), cost_before) };
+    // `None`: the best term has no motus form with its domain (`0/y`, see `from_rec`); the
+    // input stands
+    let (expr, cost_after) = match language::from_rec(&best) {
+        Some(candidate) if cost(&candidate) < cost_before => {
+            let c = cost(&candidate);
+            (candidate, c)
+        }
+        _ => (e.clone(), cost_before),
+    };
     EgraphOutcome {
         expr,
         stop,

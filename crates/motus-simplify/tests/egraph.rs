@@ -59,7 +59,7 @@ impl Rng {
 /// points are not all outside their domain.
 #[track_caller]
 fn assert_same_function(a: &Expr, b: &Expr, assumptions: &Assumptions) {
-    let agreed = compare_at_random_points(a, b, assumptions, 1e-9);
+    let agreed = compare_at_random_points(a, b, assumptions, 1e-9, false);
     let vector = |e: &Expr| {
         let mut any = false;
         e.visit(&mut |n| any |= matches!(n.kind(), motus_expr::Kind::Call(f, _) if f.is_vector()));
@@ -68,10 +68,36 @@ fn assert_same_function(a: &Expr, b: &Expr, assumptions: &Assumptions) {
     assert!(agreed > 0 || vector(a), "{a} is defined at none of the points");
 }
 
+/// Whether a sum inside `e` lands on an integer up to rounding (`u - u`, or
+/// `sin(u)^2 + cos(u)^2`): where it matters (`(u - u)/(u - u)` is 1 in floating point,
+/// `sqrt(log(sin(u)^2 + cos(u)^2))` undefined) the point proves nothing either way. At a
+/// random point a sum that is not an identity lands that close to an integer with
+/// probability about 1e-12.
+fn cancels(e: &Expr, env: &dyn Fn(Symbol) -> Option<f64>) -> bool {
+    let mut found = false;
+    e.visit(&mut |n| {
+        if let motus_expr::Kind::Add(terms) = n.kind() {
+            let values: Vec<f64> = terms.iter().filter_map(|t| t.eval(env).ok()).collect();
+            let largest = values.iter().fold(1f64, |m, v| m.max(v.abs()));
+            let sum: f64 = values.iter().sum();
+            let integral = values.iter().all(|v| v.fract() == 0.0);
+            found |= values.len() == terms.len() && !integral && (sum - sum.round()).abs() <= 1e-12 * largest;
+        }
+    });
+    found
+}
+
 /// Panics unless `a` and `b` are defined at the same random points and agree there to
-/// `tolerance` relative; returns at how many points both were defined.
+/// `tolerance` relative; returns at how many points both were defined. With `random_input`,
+/// points where a sum lands on an integer are skipped (see [`cancels`]).
 #[track_caller]
-fn compare_at_random_points(a: &Expr, b: &Expr, assumptions: &Assumptions, tolerance: f64) -> usize {
+fn compare_at_random_points(
+    a: &Expr,
+    b: &Expr,
+    assumptions: &Assumptions,
+    tolerance: f64,
+    random_input: bool,
+) -> usize {
     let mut symbols = a.symbols();
     symbols.extend(b.symbols());
     symbols.sort();
@@ -99,7 +125,8 @@ fn compare_at_random_points(a: &Expr, b: &Expr, assumptions: &Assumptions, toler
             (Err(_), Err(_)) => false,
         };
         let huge = |v: &Result<f64, _>| v.as_ref().is_ok_and(|v| v.abs() > 1e9);
-        if ill_conditioned || huge(&ea) || huge(&eb) {
+        let rounding_decides = random_input && (cancels(a, &at(1.0)) || cancels(b, &at(1.0)));
+        if ill_conditioned || huge(&ea) || huge(&eb) || rounding_decides {
             continue;
         }
         match (ea, eb) {
@@ -164,6 +191,26 @@ fn double_angle_cosine() {
 }
 
 #[test]
+fn angle_sum_sine() {
+    check("sin(a)*cos(b) + cos(a)*sin(b)", "sin(a + b)");
+}
+
+#[test]
+fn angle_sum_cosine() {
+    check("cos(a)*cos(b) - sin(a)*sin(b)", "cos(a + b)");
+}
+
+#[test]
+fn angle_difference_sine() {
+    check("sin(a)*cos(b) - cos(a)*sin(b)", "sin(a - b)");
+}
+
+#[test]
+fn triple_angle_sine() {
+    check("3*sin(x) - 4*sin(x)^3", "sin(3*x)");
+}
+
+#[test]
 fn tangent() {
     check("sin(x)/cos(x)", "tan(x)");
 }
@@ -196,6 +243,16 @@ fn hyperbolic_tangent() {
 }
 
 #[test]
+fn hyperbolic_double_angle() {
+    check("cosh(u)^2 + sinh(u)^2", "cosh(2*u)");
+}
+
+#[test]
+fn hyperbolic_double_angle_from_the_normal_form() {
+    check("2*sinh(u)^2 + 1", "cosh(2*u)");
+}
+
+#[test]
 fn hyperbolic_cosine_squared() {
     check("1 + sinh(u)^2", "cosh(u)^2");
 }
@@ -219,12 +276,31 @@ fn factoring_two_ways() {
 
 #[test]
 fn factoring_a_power() {
-    check("x^3 + x^2*y", "x^2*(x + y)");
+    check("x^3*y + x^2*y^2 + x*y^3 + x*y", "x*y*(x^2 + x*y + y^2 + 1)");
 }
 
 #[test]
 fn factoring_the_pendulum_tension() {
     check("m*l*theta'^2 + m*g*cos(theta)", "m*(l*theta'^2 + g*cos(theta))");
+}
+
+#[test]
+fn a_square_of_a_sum_stays_expanded() {
+    // a^2 + b*(2*a + b) is shorter by two symbols but reads worse: grouping costs
+    check("a^2 + 2*a*b + b^2", "a^2 + 2*a*b + b^2");
+}
+
+#[test]
+fn one_term_per_acceleration_contribution() {
+    check(
+        "r*theta'' + 2*r'*theta' - r*phi'^2*sin(theta)*cos(theta)",
+        "r*theta'' + 2*r'*theta' - r*phi'^2*sin(theta)*cos(theta)",
+    );
+}
+
+#[test]
+fn a_common_denominator() {
+    check("F0*cos(w*t)/m - c*x'/m - k*x/m", "(F0*cos(w*t) - c*x' - k*x)/m");
 }
 
 #[test]
@@ -383,6 +459,11 @@ fn quotient_of_exponentials() {
 }
 
 #[test]
+fn power_of_an_exponential() {
+    check("exp(x)^2", "exp(2*x)");
+}
+
+#[test]
 fn decaying_exponential_stays() {
     check("A*exp(-nu*t)", "A*exp(-nu*t)");
 }
@@ -425,6 +506,8 @@ fn never_worse_than_the_input() {
         let e = read(src);
         let out = egraph_simplify(&e, &config(positive));
         assert!(out.cost_after <= out.cost_before, "{src}: {out:?}");
+        // egg checks the node limit between rules' applications: one rule may overshoot it
+        assert!(out.nodes <= 2 * EgraphConfig::default().node_limit, "{src}: {out:?}");
         assert_same_function(&e, &out.expr, &config(positive).assumptions);
     }
 }
@@ -455,7 +538,10 @@ fn small_inputs_saturate() {
 /// Inputs that grow the e-graph to its limits: (positive symbols, expression).
 fn hard_cases() -> Vec<(&'static [&'static str], &'static str)> {
     vec![
-        (&[], "m*r''*sin(a)^2 + m*r''*cos(a)^2 - m*r*phi'^2*sin(a)^2 - m*r*phi'^2*cos(a)^2 + k*r - k*l + c*r' - F"),
+        (
+            &[],
+            "m*r''*sin(a)^2 + m*r''*cos(a)^2 - m*r*phi'^2*sin(a)^2 - m*r*phi'^2*cos(a)^2 + k*r - k*l + c*r' - F",
+        ),
         (&[], "a1*x1 + a1*x2 + a1*x3 + a1*x4 + a2*x1 + a2*x2 + a2*x3 + a2*x4 + a3*x5 + a3*x6 + b"),
         (&["m", "r"], "(m*r^2*phi'' + 2*m*r*r'*phi')/(m*r^2)"),
         (&["r"], "r*phi''*sin(theta) + 2*r'*phi'*sin(theta) + 2*r*phi'*theta'*cos(theta)"),
@@ -464,7 +550,10 @@ fn hard_cases() -> Vec<(&'static [&'static str], &'static str)> {
 }
 
 fn summary(out: &EgraphOutcome) -> String {
-    format!("{} {:?} {} {} {} {}", out.expr, out.stop, out.iterations, out.nodes, out.cost_before, out.cost_after)
+    format!(
+        "{} {:?} {} {} {} {}",
+        out.expr, out.stop, out.iterations, out.nodes, out.cost_before, out.cost_after
+    )
 }
 
 #[test]
@@ -517,8 +606,18 @@ fn deterministic_across_processes() {
 // ----- soundness on random expressions ---------------------------------------------------------
 
 /// A random expression over the real `x`, `y` and the positive `l`, of about `depth` levels.
-fn random_expr(rng: &mut Rng, depth: u32) -> Expr {
+/// Subterms repeat often (`pool`), as the rules look for repeated subterms (`u/u`, `u - u`).
+fn random_expr(rng: &mut Rng, depth: u32, pool: &mut Vec<Expr>) -> Expr {
+    let e = fresh_expr(rng, depth, pool);
+    pool.push(e.clone());
+    e
+}
+
+fn fresh_expr(rng: &mut Rng, depth: u32, pool: &mut Vec<Expr>) -> Expr {
     let pick = |rng: &mut Rng, n: usize| ((rng.unit() * n as f64) as usize).min(n - 1);
+    if !pool.is_empty() && rng.unit() < 0.25 {
+        return pool[pick(rng, pool.len())].clone();
+    }
     if depth == 0 || rng.unit() < 0.2 {
         return match pick(rng, 6) {
             0 => Expr::var("x"),
@@ -529,19 +628,29 @@ fn random_expr(rng: &mut Rng, depth: u32) -> Expr {
             _ => Expr::var("x"),
         };
     }
-    let sub = |rng: &mut Rng| random_expr(rng, depth - 1);
+    let mut sub = |rng: &mut Rng| random_expr(rng, depth - 1, pool);
     match pick(rng, 14) {
         0 | 1 => Expr::add(vec![sub(rng), sub(rng)]),
         2 | 3 => Expr::mul(vec![sub(rng), sub(rng)]),
         4 => Expr::sub(sub(rng), sub(rng)),
         5 => Expr::div(sub(rng), sub(rng)),
         6 => {
-            let exps = [Expr::int(2), Expr::int(3), Expr::int(-1), Expr::int(-2), Expr::rational(1, 2)];
+            let exps = [
+                Expr::int(2),
+                Expr::int(3),
+                Expr::int(-1),
+                Expr::int(-2),
+                Expr::rational(1, 2),
+                Expr::rational(-1, 2),
+                Expr::rational(1, 3),
+                Expr::rational(1, 6),
+            ];
             Expr::pow(sub(rng), exps[pick(rng, exps.len())].clone())
         }
         7 => Expr::sin(sub(rng)),
         8 => Expr::cos(sub(rng)),
-        9 => Expr::call1(motus_expr::Func::Exp, sub(rng)),
+        // of a leaf only: exp(1/x^2) overflows near 0, which would read as undefined
+        9 => Expr::call1(motus_expr::Func::Exp, random_expr(rng, 0, &mut Vec::new())),
         10 => Expr::call1(motus_expr::Func::Log, sub(rng)),
         11 => Expr::call1(motus_expr::Func::Abs, sub(rng)),
         12 => Expr::powi(Expr::sin(sub(rng)), 2) + Expr::powi(Expr::cos(sub(rng)), 2),
@@ -549,18 +658,19 @@ fn random_expr(rng: &mut Rng, depth: u32) -> Expr {
     }
 }
 
+/// 300 random expressions by default; `MOTUS_EGG_FUZZ_CASES` and `MOTUS_EGG_FUZZ_SEED` run
+/// more, or others.
 #[test]
 fn random_expressions_keep_their_values_and_domains() {
+    let env =
+        |name: &str, default: u64| std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default);
     let cfg = EgraphConfig { iter_limit: 8, node_limit: 5_000, ..config(&["l"]) };
-    let mut rng = Rng(0x0123_4567_89AB_CDEF);
-    let n: usize = std::env::var("FUZZ_N").ok().and_then(|v| v.parse().ok()).unwrap_or(300);
-    let seed: u64 = std::env::var("FUZZ_SEED").ok().and_then(|v| v.parse().ok()).unwrap_or(0x0123_4567_89AB_CDEF);
-    rng = Rng(seed);
-    for _ in 0..n {
-        let e = random_expr(&mut rng, 4);
+    let mut rng = Rng(env("MOTUS_EGG_FUZZ_SEED", 0x0123_4567_89AB_CDEF));
+    for _ in 0..env("MOTUS_EGG_FUZZ_CASES", 300) {
+        let e = random_expr(&mut rng, 4, &mut Vec::new());
         let out = egraph_simplify(&e, &cfg);
         assert!(out.cost_after <= out.cost_before);
         // looser: random nestings such as cos(exp(exp(x))) are badly conditioned
-        compare_at_random_points(&e, &out.expr, &cfg.assumptions, 1e-6);
+        compare_at_random_points(&e, &out.expr, &cfg.assumptions, 1e-6, true);
     }
 }

@@ -184,9 +184,7 @@ fn pow_facts(base: &ClassFacts, exp: &ClassFacts) -> ClassFacts {
         nonnegative: base.nonnegative || !odd_root || even_numer,
         // `b^e` with `e < 0` is never zero
         nonzero: base.nonzero || e.is_negative(),
-        total: base.total
-            && (defined_at_zero || base.nonzero)
-            && (defined_below_zero || base.nonnegative),
+        total: base.total && (defined_at_zero || base.nonzero) && (defined_below_zero || base.nonnegative),
     }
 }
 
@@ -208,7 +206,9 @@ fn call_facts(func: motus_expr::Func, args: &[&ClassFacts]) -> ClassFacts {
     let total = a.total;
     match func {
         Func::Sin | Func::Cos => ClassFacts { total, ..ClassFacts::default() },
-        Func::Atan | Func::Sinh | Func::Tanh | Func::Sign => odd(ClassFacts { total, ..ClassFacts::default() }),
+        Func::Atan | Func::Sinh | Func::Tanh | Func::Sign => {
+            odd(ClassFacts { total, ..ClassFacts::default() })
+        }
         Func::Asin => odd(ClassFacts::default()),
         Func::Acos => ClassFacts { nonnegative: true, ..ClassFacts::default() },
         Func::Cosh | Func::Exp => ClassFacts { positive: true, total, ..ClassFacts::default() },
@@ -253,7 +253,8 @@ pub fn fold_power(b: &BigRational, e: &BigRational) -> Option<BigRational> {
         BigRational::new(root(b.numer())?, root(b.denom())?)
     };
     // keep constants readable: no huge numerators or denominators
-    if base.numer().bits() * u64::from(p.unsigned_abs()) > 256 || base.denom().bits() * u64::from(p.unsigned_abs()) > 256
+    if base.numer().bits() * u64::from(p.unsigned_abs()) > 256
+        || base.denom().bits() * u64::from(p.unsigned_abs()) > 256
     {
         return None;
     }
@@ -265,11 +266,13 @@ fn fold_call(func: motus_expr::Func, c: &BigRational) -> Option<BigRational> {
     use motus_expr::Func;
     let zero = c.is_zero();
     Some(match func {
-        Func::Sin | Func::Tan | Func::Asin | Func::Atan | Func::Sinh | Func::Tanh if zero => BigRational::zero(),
+        Func::Sin | Func::Tan | Func::Asin | Func::Atan | Func::Sinh | Func::Tanh if zero => {
+            BigRational::zero()
+        }
         Func::Cos | Func::Cosh | Func::Exp if zero => BigRational::one(),
         Func::Log if c.is_one() => BigRational::zero(),
         Func::Abs => c.abs(),
-        Func::Sign => BigRational::from_integer(BigInt::from(c.signum().to_integer())),
+        Func::Sign => c.signum(),
         _ => return None,
     })
 }

@@ -2,8 +2,14 @@
 //! text, plus twice the number of symbols: a form that names each variable fewer times reads
 //! better (`x^2` rather than `x*x`, `2*x` rather than `x + x`, `a*(b + c)` rather than
 //! `a*b + a*c`). A subtraction costs what an addition costs, `x/y` what `x*y` costs, `-x` one
-//! more than `x`, and `sqrt(x)` is one function. Parentheses are free. A minus sign inside a
-//! function's argument costs one more than outside (`-sin(x)` rather than `sin(-x)`).
+//! more than `x`, and `sqrt(x)` is one function. A minus sign inside a function's argument
+//! costs one more than outside (`-sin(x)` rather than `sin(-x)`), and so does a power of
+//! `exp` (`exp(2*x)` rather than `exp(x)^2`).
+//! Grouping parentheses count, two for a pair, and a parenthesised product inside a sum one
+//! more: factoring pays only when it saves more than the grouping it needs (`a*(b + c)` over
+//! `a*b + a*c`, but `a^2 + 2*a*b + b^2` over `a^2 + b*(2*a + b)`, and
+//! `r*theta'' + 2*r'*theta' - r*phi'^2*sin(theta)*cos(theta)` stays one term per
+//! contribution).
 //!
 //! The extractor compares costs by `(total, size, text)`: `size` (the node count) grows
 //! strictly from child to parent, which rules out cycles, and the term's text breaks the
@@ -22,7 +28,7 @@ use super::language::Math;
 /// (`(a*b)^2`, `sqrt(x)^2`, `0*x`, `x^0`, `1^x`): some of those rewrites are only
 /// identities where the term is defined, so such a term is never chosen while the class has
 /// any other.
-const AVOID: usize = 1 << 32;
+const AVOID: usize = 1 << 20;
 
 /// The cost of a term, with what a parent needs to know of how the term prints.
 #[derive(Clone, Debug)]
@@ -37,6 +43,17 @@ pub struct Cost {
     reciprocal: bool,
     /// Prints as a product.
     product: bool,
+    /// Prints as a sum: needs parentheses as a factor.
+    sum: bool,
+    /// A product with a sum among its factors (`a*(b + c)`).
+    grouped: bool,
+    /// Prints as a power `b^e`: needs no parentheses as a denominator.
+    power: bool,
+    /// Prints as an atom (symbol, natural number, call, `sqrt(...)`): needs no parentheses
+    /// as a base or exponent.
+    atomic: bool,
+    /// Is a call of `exp`.
+    exponential: bool,
     /// The value, when the term is a number.
     number: Option<Rc<BigRational>>,
     /// The numeric exponent, when the term is a power with one.
@@ -77,13 +94,11 @@ pub struct Readable {
 fn number_cost(c: &BigRational) -> Cost {
     Cost {
         total: if c.is_integer() { 1 } else { 3 } + usize::from(c.is_negative()),
-        size: 1,
         negative: c.is_negative(),
         reciprocal: !c.is_integer() && c.numer().abs().is_one(),
-        product: false,
+        atomic: c.is_integer() && !c.is_negative(),
         number: Some(Rc::new(c.clone())),
-        exponent: None,
-        text: Rc::from(""),
+        ..plain(0)
     }
 }
 
@@ -94,10 +109,24 @@ fn plain(total: usize) -> Cost {
         negative: false,
         reciprocal: false,
         product: false,
+        sum: false,
+        grouped: false,
+        power: false,
+        atomic: false,
+        exponential: false,
         number: None,
         exponent: None,
         text: Rc::from(""),
     }
+}
+
+fn atom(total: usize) -> Cost {
+    Cost { atomic: true, ..plain(total) }
+}
+
+/// Grouping parentheses around `c` where its context needs them.
+fn parens(needed: bool) -> usize {
+    if needed { 2 } else { 0 }
 }
 
 fn is_unit(c: &Cost) -> bool {
@@ -110,26 +139,25 @@ fn is_number(c: &Cost, pred: impl Fn(&BigRational) -> bool) -> bool {
 
 fn mul_cost(x: &Cost, y: &Cost) -> Cost {
     let negative = x.negative != y.negative;
-    let magnitude = if is_unit(x) {
-        y.magnitude()
-    } else if is_unit(y) {
-        x.magnitude()
-    } else if x.reciprocal || y.reciprocal {
-        // `a * 1/b` prints `a/b`: the `1` goes, the `/` takes the place of the `*`
-        x.magnitude() + y.magnitude() - 1
-    } else {
-        x.magnitude() + y.magnitude() + 1
-    };
+    let grouping = parens(x.sum) + parens(y.sum);
+    let magnitude = grouping
+        + if is_unit(x) {
+            y.magnitude()
+        } else if is_unit(y) {
+            x.magnitude()
+        } else if x.reciprocal || y.reciprocal {
+            // `a * 1/b` prints `a/b`: the `1` goes, the `/` takes the place of the `*`
+            x.magnitude() + y.magnitude() - 1
+        } else {
+            x.magnitude() + y.magnitude() + 1
+        };
     let zero = is_number(x, Zero::is_zero) || is_number(y, Zero::is_zero);
     Cost {
-        total: magnitude + usize::from(negative) + if zero { AVOID } else { 0 },
-        size: 0,
         negative,
         reciprocal: x.reciprocal && y.reciprocal,
         product: true,
-        number: None,
-        exponent: None,
-        text: Rc::from(""),
+        grouped: x.sum || y.sum || x.grouped || y.grouped,
+        ..plain(magnitude + usize::from(negative) + if zero { AVOID } else { 0 })
     }
 }
 
@@ -137,9 +165,15 @@ fn add_cost(x: &Cost, y: &Cost) -> Cost {
     // a negative term's minus sign takes the place of the `+`; only when every term is
     // negative does one minus sign stay in front
     let both = x.negative && y.negative;
+    // a grouped term nests a sum in a sum: one more, so that factoring out of only some of
+    // the terms has to save more than that
+    let nesting = usize::from(x.grouped) + usize::from(y.grouped);
     Cost {
-        total: x.total + y.total + 1 + usize::from(both) - usize::from(x.negative) - usize::from(y.negative),
+        total: x.total + y.total + 1 + usize::from(both) + nesting
+            - usize::from(x.negative)
+            - usize::from(y.negative),
         negative: both,
+        sum: true,
         ..plain(0)
     }
 }
@@ -147,19 +181,20 @@ fn add_cost(x: &Cost, y: &Cost) -> Cost {
 fn pow_cost(b: &Cost, e: &Cost) -> Cost {
     let half = || BigRational::new(1.into(), 2.into());
     let mut cost = match e.number.as_deref() {
-        Some(n) if *n == half() => plain(1 + b.total),
+        Some(n) if *n == half() => atom(1 + b.total),
         Some(n) if n.is_negative() => {
             let k = -n;
             let denominator = if k.is_one() {
-                b.total
+                b.total + parens(!b.atomic && !b.power)
             } else if k == half() {
                 1 + b.total
             } else {
-                1 + b.total + number_cost(&k).total
+                let k = number_cost(&k);
+                1 + b.total + parens(!b.atomic) + k.total + parens(!k.atomic)
             };
             Cost { reciprocal: true, ..plain(2 + denominator) }
         }
-        _ => plain(1 + b.total + e.total),
+        _ => Cost { power: true, ..plain(1 + b.total + parens(!b.atomic) + e.total + parens(!e.atomic)) },
     };
     if let Some(n) = e.number.as_deref()
         && n.is_integer()
@@ -173,6 +208,8 @@ fn pow_cost(b: &Cost, e: &Cost) -> Cost {
     if is_number(b, One::is_one) {
         cost.total += AVOID;
     }
+    // a power of an exponential reads better as one exponential: `exp(2*x)`, not `exp(x)^2`
+    cost.total += usize::from(b.exponential);
     cost.exponent = e.number.clone();
     cost
 }
@@ -186,15 +223,18 @@ impl CostFunction<Math> for Readable {
     {
         let mut cost = match enode {
             Math::Num(c) => number_cost(&c.0),
-            Math::Pi | Math::Sym(_) => plain(2),
+            Math::Pi | Math::Sym(_) => atom(2),
             Math::Add([a, b]) => add_cost(&costs(*a), &costs(*b)),
             Math::Mul([a, b]) => mul_cost(&costs(*a), &costs(*b)),
             Math::Pow([a, b]) => pow_cost(&costs(*a), &costs(*b)),
             // a minus sign reads better outside a function: `-sin(x)`, not `sin(-x)`
-            _ => plain(enode.fold(1, |sum, id| {
-                let c = costs(id);
-                sum + c.total + usize::from(c.negative)
-            })),
+            _ => Cost {
+                exponential: matches!(enode, Math::Exp(_)),
+                ..atom(enode.fold(1, |sum, id| {
+                    let c = costs(id);
+                    sum + c.total + usize::from(c.negative)
+                }))
+            },
         };
         // Never cheaper than a child: extraction relies on costs growing towards the root.
         let (max_total, size) = enode.fold((0, 1), |(t, s), id| {

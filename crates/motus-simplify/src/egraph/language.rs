@@ -13,7 +13,7 @@ use std::str::FromStr;
 
 use egg::{Id, RecExpr, define_language};
 use motus_expr::{BigInt, BigRational, Expr, Func, Kind, Symbol};
-use num_traits::Zero;
+use num_traits::{Signed, Zero};
 
 /// An exact rational constant, written `3`, `-1` or `3/2` in patterns.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -216,8 +216,15 @@ fn fold_binary(
     rest.iter().rev().fold(*last, |acc, &id| rec.add(op([id, acc])))
 }
 
-/// The motus expression of an e-graph term, rebuilt through the canonicalising constructors.
-pub fn from_rec(rec: &RecExpr<Math>) -> Expr {
+/// The motus expression of an e-graph term, rebuilt through the canonicalising constructors;
+/// `None` when a constructor would change the term's domain of definition.
+///
+/// The constructors fold `0*x` to `0`, `x^0` and `1^x` to `1`, and `(x^a)^n` to `x^(a*n)`,
+/// which are identities only where the left side is defined: `0/y` is undefined at `y = 0`,
+/// `(y^-1)^-1` too, `sqrt(x)^2` for `x < 0`. The e-graph keeps such terms when it cannot
+/// prove them defined (and extraction avoids them), so when one is all a class has, the
+/// term cannot be written as a motus expression with its domain.
+pub fn from_rec(rec: &RecExpr<Math>) -> Option<Expr> {
     let mut built: Vec<Expr> = Vec::with_capacity(rec.len());
     for node in rec.iter() {
         let arg = |id: &Id| built[usize::from(*id)].clone();
@@ -226,8 +233,24 @@ pub fn from_rec(rec: &RecExpr<Math>) -> Expr {
             Math::Pi => Expr::pi(),
             Math::Sym(s) => Expr::sym(s.0),
             Math::Add([a, b]) => Expr::add(vec![arg(a), arg(b)]),
-            Math::Mul([a, b]) => Expr::mul(vec![arg(a), arg(b)]),
-            Math::Pow([a, b]) => Expr::pow(arg(a), arg(b)),
+            Math::Mul([a, b]) => {
+                let (a, b) = (arg(a), arg(b));
+                let absorbs = |z: &Expr, x: &Expr| z.is_zero() && x.as_num().is_none();
+                if absorbs(&a, &b) || absorbs(&b, &a) {
+                    return None;
+                }
+                Expr::mul(vec![a, b])
+            }
+            Math::Pow([a, b]) => {
+                let (a, b) = (arg(a), arg(b));
+                let folds_to_one =
+                    (b.is_zero() && a.as_num().is_none()) || (a.is_one() && b.as_num().is_none());
+                let widens = b.as_num().is_some_and(|n| n.is_integer() && power_fold_widens(&a, n));
+                if folds_to_one || widens {
+                    return None;
+                }
+                Expr::pow(a, b)
+            }
             _ => {
                 let (func, ids) = node.as_call().expect("every other node is a call");
                 Expr::call(func, ids.iter().map(arg).collect())
@@ -235,5 +258,19 @@ pub fn from_rec(rec: &RecExpr<Math>) -> Expr {
         };
         built.push(e);
     }
-    built.pop().expect("a term has a root")
+    built.pop()
+}
+
+/// Whether `Expr::pow(base, n)` for an integer `n` is defined somewhere `base^n` is not: it
+/// distributes over products and turns `(x^a)^n` into `x^(a*n)`, which is defined at `x = 0`
+/// when `a, n < 0`, and below zero when `a` has an even denominator but `a*n` has not.
+fn power_fold_widens(base: &Expr, n: &BigRational) -> bool {
+    let odd_denominator = |q: &BigRational| !(q.denom() % 2u32).is_zero();
+    match base.kind() {
+        Kind::Mul(factors) => factors.iter().any(|f| power_fold_widens(f, n)),
+        Kind::Pow(_, a) => a.as_num().is_some_and(|a| {
+            (a.is_negative() && n.is_negative()) || (!odd_denominator(a) && odd_denominator(&(a * n)))
+        }),
+        _ => false,
+    }
 }

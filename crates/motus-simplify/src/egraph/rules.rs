@@ -9,7 +9,7 @@ use egg::{Id, Rewrite, Subst, Var, rewrite};
 use motus_expr::BigRational;
 use num_traits::{One, Signed, Zero};
 
-use super::analysis::{ClassFacts, Facts, MathGraph, is_even};
+use super::analysis::{ClassFacts, Facts, MathGraph, is_even, odd_denominator};
 use super::language::Math;
 
 /// The rule table.
@@ -73,6 +73,15 @@ pub fn rules() -> Vec<Rewrite<Math, Facts>> {
         rewrite!("cos-double";   "(+ (pow (cos ?x) 2) (* -1 (pow (sin ?x) 2)))" => "(cos (* 2 ?x))"),
         rewrite!("cos-double-cos"; "(+ (* 2 (pow (cos ?x) 2)) -1)" => "(cos (* 2 ?x))"),
         rewrite!("cos-double-sin"; "(+ 1 (* -2 (pow (sin ?x) 2)))" => "(cos (* 2 ?x))"),
+        rewrite!("sin-triple";   "(+ (* 3 (sin ?x)) (* -4 (pow (sin ?x) 3)))" => "(sin (* 3 ?x))"),
+        rewrite!("sin-sum";      "(+ (* (sin ?a) (cos ?b)) (* (cos ?a) (sin ?b)))" => "(sin (+ ?a ?b))"),
+        // for `b` other than `a`: `cos(u - u)` is a poor way to write `1`
+        rewrite!("sin-diff";     "(+ (* (sin ?a) (cos ?b)) (* -1 (* (cos ?a) (sin ?b))))"
+                 => "(sin (+ ?a (* -1 ?b)))" if distinct("?a", "?b")),
+        rewrite!("cos-sum";      "(+ (* (cos ?a) (cos ?b)) (* -1 (* (sin ?a) (sin ?b))))"
+                 => "(cos (+ ?a ?b))"),
+        rewrite!("cos-diff";     "(+ (* (cos ?a) (cos ?b)) (* (sin ?a) (sin ?b)))" => "(cos (+ ?a (* -1 ?b)))"
+                 if distinct("?a", "?b")),
         rewrite!("tan-quotient"; "(* (sin ?x) (pow (cos ?x) -1))" => "(tan ?x)"),
         rewrite!("sin-odd";      "(sin (* -1 ?x))" => "(* -1 (sin ?x))"),
         rewrite!("cos-even";     "(cos (* -1 ?x))" => "(cos ?x)"),
@@ -83,6 +92,9 @@ pub fn rules() -> Vec<Rewrite<Math, Facts>> {
         rewrite!("cosh-squared"; "(+ 1 (pow (sinh ?u) 2))"        => "(pow (cosh ?u) 2)"),
         rewrite!("sinh-squared"; "(+ (pow (cosh ?u) 2) -1)"       => "(pow (sinh ?u) 2)"),
         rewrite!("sinh-double";  "(* 2 (* (sinh ?u) (cosh ?u)))"  => "(sinh (* 2 ?u))"),
+        rewrite!("cosh-double";  "(+ (pow (cosh ?u) 2) (pow (sinh ?u) 2))" => "(cosh (* 2 ?u))"),
+        rewrite!("cosh-double-sinh"; "(+ 1 (* 2 (pow (sinh ?u) 2)))" => "(cosh (* 2 ?u))"),
+        rewrite!("cosh-double-cosh"; "(+ (* 2 (pow (cosh ?u) 2)) -1)" => "(cosh (* 2 ?u))"),
         rewrite!("tanh-quotient"; "(* (sinh ?u) (pow (cosh ?u) -1))" => "(tanh ?u)"),
         rewrite!("sinh-odd";     "(sinh (* -1 ?u))" => "(* -1 (sinh ?u))"),
         rewrite!("cosh-even";    "(cosh (* -1 ?u))" => "(cosh ?u)"),
@@ -92,8 +104,8 @@ pub fn rules() -> Vec<Rewrite<Math, Facts>> {
         rewrite!("exp-log";      "(exp (log ?x))"          => "?x" if positive("?x")),
         rewrite!("log-exp";      "(log (exp ?x))"          => "?x"),
         rewrite!("exp-add";      "(* (exp ?a) (exp ?b))"   => "(exp (+ ?a ?b))"),
-        // not `1/exp(a) => exp(-a)`: `m*exp(-a)` would then print as `m/exp(a)`
-        rewrite!("exp-sub";      "(* (exp ?a) (pow (exp ?b) -1))" => "(exp (+ ?a (* -1 ?b)))"),
+        // with `exp-add`, `exp(a)/exp(b) => exp(a - b)`
+        rewrite!("exp-pow";      "(pow (exp ?a) ?n)"       => "(exp (* ?n ?a))"),
         rewrite!("log-add";      "(+ (log ?a) (log ?b))"   => "(log (* ?a ?b))"
                  if positive("?a") if positive("?b")),
         rewrite!("log-pow";      "(log (pow ?a ?n))"       => "(* ?n (log ?a))" if positive("?a")),
@@ -132,6 +144,12 @@ fn nonnegative(name: &str) -> impl Fn(&mut MathGraph, Id, &Subst) -> bool {
     on(name, |f| f.nonnegative)
 }
 
+/// The two matched classes are not known to be equal.
+fn distinct(a: &str, b: &str) -> impl Fn(&mut MathGraph, Id, &Subst) -> bool {
+    let (a, b) = (var(a), var(b));
+    move |egraph, _, subst| egraph.find(subst[a]) != egraph.find(subst[b])
+}
+
 fn even_integer(name: &str) -> impl Fn(&mut MathGraph, Id, &Subst) -> bool {
     on(name, |f| f.constant.as_ref().is_some_and(|n| n.is_integer() && is_even(n.numer())))
 }
@@ -143,7 +161,11 @@ fn negative_non_unit(name: &str) -> impl Fn(&mut MathGraph, Id, &Subst) -> bool 
 /// An integer from 2 to 12: powers worth splitting off one factor of.
 fn small_power(name: &str) -> impl Fn(&mut MathGraph, Id, &Subst) -> bool {
     on(name, |f| {
-        f.constant.as_ref().is_some_and(|n| n.is_integer() && *n >= BigRational::from_integer(2.into()) && *n <= BigRational::from_integer(12.into()))
+        f.constant.as_ref().is_some_and(|n| {
+            n.is_integer()
+                && *n >= BigRational::from_integer(2.into())
+                && *n <= BigRational::from_integer(12.into())
+        })
     })
 }
 
@@ -154,37 +176,52 @@ fn not_integer(name: &str) -> impl Fn(&mut MathGraph, Id, &Subst) -> bool {
 /// `a^m * a^n = a^(m+n)` with the same domain on both sides.
 fn exponents_add(a: &str, m: &str, n: &str) -> impl Fn(&mut MathGraph, Id, &Subst) -> bool {
     let (a, m, n) = (var(a), var(m), var(n));
-    move |egraph, _, subst| powers_merge(&egraph[subst[a]].data, &egraph[subst[m]].data, &egraph[subst[n]].data)
+    move |egraph, _, subst| {
+        powers_merge(&egraph[subst[a]].data, &egraph[subst[m]].data, &egraph[subst[n]].data)
+    }
 }
 
 /// `a * a^n = a^(n+1)` with the same domain on both sides.
 fn exponent_adds_one(a: &str, n: &str) -> impl Fn(&mut MathGraph, Id, &Subst) -> bool {
     let (a, n) = (var(a), var(n));
     move |egraph, _, subst| {
-        let one = ClassFacts { constant: Some(num_traits::One::one()), positive: true, nonnegative: true, nonzero: true, total: true, negative: false };
+        let one = ClassFacts {
+            constant: Some(num_traits::One::one()),
+            positive: true,
+            nonnegative: true,
+            nonzero: true,
+            total: true,
+            negative: false,
+        };
         powers_merge(&egraph[subst[a]].data, &one, &egraph[subst[n]].data)
     }
 }
 
 /// Whether `a^m * a^n` and `a^(m+n)` are defined at the same points (and then equal).
 ///
-/// `a^m` with a rational `m` is defined where `a` is, except at `a = 0` when `m < 0` and for
-/// `a < 0` when `m` is not an integer. `m + n = 0` gives `a^0`, which the constructors turn
-/// into `1`, so then `a^m` must be defined everywhere.
+/// `a^m` with a rational `m` is defined where `a` is, except at `a = 0` when `m < 0`, and for
+/// `a < 0` when `m` has an even denominator; for an odd denominator other than 1 it depends
+/// on the evaluator (`Expr::eval` takes the real odd root, the principal branch is complex),
+/// so the domains must agree under either reading. `m + n = 0` gives `a^0`, which the
+/// constructors turn into `1`, so then `a^m` must be defined everywhere.
 pub(crate) fn powers_merge(a: &ClassFacts, m: &ClassFacts, n: &ClassFacts) -> bool {
     let (Some(m), Some(n)) = (&m.constant, &n.constant) else {
         // symbolic exponents: only for a positive base, defined everywhere
         return a.positive && a.total && m.total && n.total;
     };
     let s = m + n;
-    let below_zero_ok = |e: &BigRational| e.is_integer();
     if s.is_zero() {
-        return a.total && a.nonzero && (a.nonnegative || below_zero_ok(m));
+        return a.total && a.nonzero && (a.nonnegative || m.is_integer());
     }
     // at a = 0: both sides defined (all exponents positive) or both undefined (s < 0)
     let at_zero = a.nonzero || (m.is_positive() && n.is_positive()) || s.is_negative();
-    // for a < 0: both defined (integer exponents) or both undefined (s not an integer)
-    let below_zero = a.nonnegative || (below_zero_ok(m) && below_zero_ok(n)) || !below_zero_ok(&s);
+    // for a < 0: both sides defined (integer exponents), or both undefined (an even
+    // denominator on each side), or real odd roots on both sides and no integer power
+    let even = |e: &BigRational| !odd_denominator(e);
+    let below_zero = a.nonnegative
+        || (m.is_integer() && n.is_integer())
+        || ((even(m) || even(n)) && even(&s))
+        || (!even(m) && !even(n) && !s.is_integer());
     at_zero && below_zero
 }
 
@@ -198,6 +235,9 @@ fn powers_compose(a: &str, b: &str, c: &str) -> impl Fn(&mut MathGraph, Id, &Sub
             return true;
         }
         let (Some(b), Some(c)) = (&fb.constant, &fc.constant) else { return false };
+        if b.is_zero() || c.is_zero() {
+            return false;
+        }
         // at 0: `(0^b)^c` needs b > 0 and c > 0; `0^(bc)` needs bc > 0
         let at_zero = fa.nonzero || !(b.is_negative() && c.is_negative());
         // below 0: `(a^b)^c` and `a^(bc)` both need integer exponents
@@ -213,7 +253,8 @@ fn even_powers_compose(b: &str, c: &str) -> impl Fn(&mut MathGraph, Id, &Subst) 
         let (Some(b), Some(c)) = (&egraph[subst[b]].data.constant, &egraph[subst[c]].data.constant) else {
             return false;
         };
-        b.is_integer() && is_even(b.numer()) && !(b.is_negative() && c.is_negative())
+        // at 0: `(0^b)^c` needs b, c > 0 and `|0|^(bc)` needs bc > 0; below 0 both are defined
+        b.is_integer() && is_even(b.numer()) && !c.is_zero() && !(b.is_negative() && c.is_negative())
     }
 }
 
@@ -251,7 +292,13 @@ mod tests {
     #[test]
     fn exponent_merging_keeps_the_domain() {
         let real = ClassFacts { total: true, ..ClassFacts::default() };
-        let positive = ClassFacts { total: true, positive: true, nonnegative: true, nonzero: true, ..ClassFacts::default() };
+        let positive = ClassFacts {
+            total: true,
+            positive: true,
+            nonnegative: true,
+            nonzero: true,
+            ..ClassFacts::default()
+        };
         // x^2 * x^3 = x^5 everywhere
         assert!(powers_merge(&real, &constant(2, 1), &constant(3, 1)));
         // x * x^-1 is undefined at 0, 1 is not
@@ -265,6 +312,12 @@ mod tests {
         assert!(!powers_merge(&real, &constant(1, 2), &constant(1, 2)));
         // sqrt(x) * x = x^(3/2): both undefined below 0
         assert!(powers_merge(&real, &constant(1, 2), &constant(1, 1)));
+        // x^(1/6) * x^(1/6) is undefined below 0, the real cube root x^(1/3) is not
+        assert!(!powers_merge(&real, &constant(1, 6), &constant(1, 6)));
+        // cube roots: x^(1/3) * x^(1/3) = x^(2/3) in either reading of odd roots
+        assert!(powers_merge(&real, &constant(1, 3), &constant(1, 3)));
+        // but x^(1/3) * x^(2/3) = x only with real odd roots
+        assert!(!powers_merge(&real, &constant(1, 3), &constant(2, 3)));
     }
 
     #[test]
