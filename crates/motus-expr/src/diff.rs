@@ -8,8 +8,6 @@ use crate::{Expr, Func, Kind, Symbol};
 pub enum DiffError {
     #[error("`{0}` has no derivative here: vector functions are differentiated by the mechanics layer")]
     VectorFunction(Func),
-    #[error("`sign` has no derivative at zero; differentiate where the sign is known")]
-    Sign,
 }
 
 /// What the total time derivative needs to know: which symbols are coordinates (functions of
@@ -109,7 +107,8 @@ impl Expr {
                     Func::Exp => self.clone(),
                     Func::Log => Expr::powi(u.clone(), -1),
                     Func::Abs => Expr::call1(Func::Sign, u.clone()),
-                    Func::Sign => return Err(DiffError::Sign),
+                    // zero wherever sign is differentiable (everywhere but at u = 0)
+                    Func::Sign => Expr::zero(),
                     Func::Dot | Func::Cross | Func::Norm | Func::Unit => {
                         return Err(DiffError::VectorFunction(*func));
                     }

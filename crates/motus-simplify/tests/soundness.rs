@@ -92,3 +92,17 @@ fn most_points_are_compared() {
     assert!(compared * 10 >= total * 6, "only {compared} of {total} points compared");
     eprintln!("{compared} of {total} points compared");
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 3_000, ..ProptestConfig::default() })]
+
+    /// Robustness: any string the parser accepts simplifies (and prints) without a panic.
+    #[test]
+    fn parsed_strings_simplify_without_panic(src in "[-+*/^() xyz0-9.',]{0,30}|(sin|cos|sqrt|exp|log|abs|atan2|tanh)\\(([xy+*/^0-9 -]|pi){0,16}\\)") {
+        if let Ok(e) = motus_expr::parse(&src) {
+            let s = simplify(&e, &Config::default());
+            let _ = s.to_string();
+            let _ = motus_expr::to_latex(&s);
+        }
+    }
+}
