@@ -95,8 +95,10 @@ pub fn rule_count() -> usize {
 
 /// Simplify `e` to the most readable equivalent form the rules reach within the limits.
 ///
-/// Deterministic: the same input, configuration and rules give the same output in every
-/// process and on every machine.
+/// Deterministic: the same input, configuration and rules give the same output (and the same
+/// statistics) in every process and on every machine. egg is built with its `deterministic`
+/// feature, so its tables iterate in insertion order whatever the hash values; the run has
+/// no time limit in effect; extraction breaks ties by the term's text.
 pub fn egraph_simplify(e: &Expr, cfg: &EgraphConfig) -> EgraphOutcome {
     let cost_before = cost(e);
     let runner = Runner::<Math, Facts>::new(Facts::new(cfg.assumptions.clone()))

@@ -52,8 +52,7 @@ impl fmt::Display for Constant {
 /// A motus symbol as an e-graph leaf, written `phi''`.
 ///
 /// Hashed by name and derivative order rather than by the process-local id of the symbol, so
-/// that the e-graph's hash tables (and everything egg derives from their order) are the same
-/// in every process, whatever order the symbols were created in.
+/// that hashing is the same in every process, whatever order the symbols were created in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub struct Sym(pub Symbol);
 
