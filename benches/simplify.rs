@@ -37,7 +37,11 @@ fn projections(system: &str) -> Vec<Expr> {
             (
                 vec![Symbol::new("r"), Symbol::new("theta"), Symbol::new("phi")],
                 [&r * &st * &c, &r * &st * &s, &r * &ct],
-                vec![[&st * &c, &st * &s, ct.clone()], [&ct * &c, &ct * &s, -st.clone()], [-s.clone(), c.clone(), Expr::zero()]],
+                vec![
+                    [&st * &c, &st * &s, ct.clone()],
+                    [&ct * &c, &ct * &s, -st.clone()],
+                    [-s.clone(), c.clone(), Expr::zero()],
+                ],
             )
         }
     };

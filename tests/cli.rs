@@ -23,17 +23,17 @@ fn simplify_chapter_identities() {
     let (code, out, err) = motus(&["simplify", "--assume-positive", "p", "--file", &file]);
     assert_eq!((code, err.as_str()), (0, ""));
     let chapter = [
-        "r'' - r*phi'^2",                                              // (6.4) e_r
-        "r*phi'' + 2*r'*phi'",                                         // (6.4) e_phi
-        "r'' - r*theta'^2 - r*phi'^2*sin(theta)^2",                    // (6.5) e_r
-        "r*theta'' + 2*r'*theta' - r*phi'^2*sin(theta)*cos(theta)",    // (6.5) e_theta
+        "r'' - r*phi'^2",                                                         // (6.4) e_r
+        "r*phi'' + 2*r'*phi'",                                                    // (6.4) e_phi
+        "r'' - r*theta'^2 - r*phi'^2*sin(theta)^2",                               // (6.5) e_r
+        "r*theta'' + 2*r'*theta' - r*phi'^2*sin(theta)*cos(theta)",               // (6.5) e_theta
         "r*phi''*sin(theta) + 2*r'*phi'*sin(theta) + 2*r*phi'*theta'*cos(theta)", // (6.5) e_phi
-        "r*phi'' + 2*r'*phi'",                                         // (6.4) as printed
+        "r*phi'' + 2*r'*phi'",                                                    // (6.4) as printed
         "1",
         "1",
         "sin(2*x)",
-        "p*sqrt(1 - zeta^2)",                                          // (6.86e)
-        "-g*sin(phi)/l",                                               // (6.67b)
+        "p*sqrt(1 - zeta^2)", // (6.86e)
+        "-g*sin(phi)/l",      // (6.67b)
         "r'^2 + r^2*phi'^2",
     ];
     let lines: Vec<&str> = out.lines().collect();

@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 use std::ffi::OsString;
 use std::io::Write;
 
+mod derive;
 mod simplify;
 
 /// motus: equations of motion of a particle, derived, simplified, compiled and solved.
@@ -17,6 +18,8 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Derive the equations of motion and reactions of model files.
+    Derive(derive::DeriveArgs),
     /// Simplify expressions: the simplifier as a calculator.
     Simplify(simplify::SimplifyArgs),
 }
@@ -27,7 +30,9 @@ enum Command {
 fn protect_negative_expressions(args: Vec<OsString>) -> Vec<OsString> {
     args.into_iter()
         .map(|a| match a.to_str() {
-            Some(s) if s.starts_with('-') && !s.starts_with("--") && s != "-h" && s != "-V" && s.len() > 1 => {
+            Some(s)
+                if s.starts_with('-') && !s.starts_with("--") && s != "-h" && s != "-V" && s.len() > 1 =>
+            {
                 OsString::from(format!(" {s}"))
             }
             _ => a,
@@ -47,6 +52,7 @@ pub fn run(args: Vec<OsString>, out: &mut dyn Write, err: &mut dyn Write) -> u8 
         }
     };
     let result = match cli.command {
+        Command::Derive(args) => derive::run(&args, out, err),
         Command::Simplify(args) => simplify::run(&args, out, err),
     };
     match result {

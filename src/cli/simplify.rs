@@ -51,7 +51,9 @@ pub fn run(args: &SimplifyArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
     let config = Config { assumptions, ..Config::default() };
 
     let file_text = match &args.file {
-        Some(path) => Some(std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?),
+        Some(path) => {
+            Some(std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?)
+        }
         None => None,
     };
     let file_name = args.file.as_ref().map(|p| p.display().to_string()).unwrap_or_default();

@@ -8,7 +8,8 @@ fn main() {
     let (r, phi, z) = (Expr::var("r"), Expr::var("phi"), Expr::var("z"));
     let td = TimeDerivative { time: t, coordinates: &cyl };
     let acc = |p: Expr, td: &TimeDerivative| p.time_derivative(td).unwrap().time_derivative(td).unwrap();
-    let a = [acc(&r * Expr::cos(phi.clone()), &td), acc(&r * Expr::sin(phi.clone()), &td), acc(z.clone(), &td)];
+    let a =
+        [acc(&r * Expr::cos(phi.clone()), &td), acc(&r * Expr::sin(phi.clone()), &td), acc(z.clone(), &td)];
     let dot = |a: &[Expr; 3], b: [Expr; 3]| Expr::add(a.iter().zip(b).map(|(x, y)| x * y).collect());
     let (c, s) = (Expr::cos(phi.clone()), Expr::sin(phi.clone()));
     println!("{}", dot(&a, [c.clone(), s.clone(), Expr::zero()]));

@@ -45,7 +45,11 @@ impl Expr {
 
     /// Derivative given the derivative of each symbol; `depends` says which symbols vary (to
     /// skip constant subtrees).
-    fn derive(&self, d_sym: &dyn Fn(Symbol) -> Expr, depends: &dyn Fn(Symbol) -> bool) -> Result<Expr, DiffError> {
+    fn derive(
+        &self,
+        d_sym: &dyn Fn(Symbol) -> Expr,
+        depends: &dyn Fn(Symbol) -> bool,
+    ) -> Result<Expr, DiffError> {
         if !self.any_symbol(depends) {
             return Ok(Expr::zero());
         }
@@ -85,7 +89,7 @@ impl Expr {
             Kind::Call(func, args) => {
                 let u = &args[0];
                 let du = d(u)?;
-                
+
                 let one = Expr::one;
                 let outer = match func {
                     Func::Sin => Expr::cos(u.clone()),

@@ -112,7 +112,9 @@ impl Expr {
     /// or a root's base is not distinguishable from zero (its error bound exceeds it).
     pub fn eval_with_error(&self, env: &dyn Fn(Symbol) -> Option<f64>) -> Result<(f64, f64), EvalError> {
         const EPS: f64 = f64::EPSILON;
-        let checked = |v: f64, e: f64| if v.is_finite() && e.is_finite() { Ok((v, e)) } else { Err(EvalError::Undefined) };
+        let checked = |v: f64, e: f64| {
+            if v.is_finite() && e.is_finite() { Ok((v, e)) } else { Err(EvalError::Undefined) }
+        };
         match self.kind() {
             Kind::Num(_) | Kind::Pi => {
                 let v = self.eval(env)?;
@@ -165,7 +167,8 @@ impl Expr {
                     // the function's change over the argument's error interval
                     let at = |x: f64| {
                         let mut vals: Vec<Expr> = args.to_vec();
-                        vals[i] = Expr::num(num_rational::BigRational::from_float(x).ok_or(EvalError::Undefined)?);
+                        vals[i] =
+                            Expr::num(num_rational::BigRational::from_float(x).ok_or(EvalError::Undefined)?);
                         Expr::call(*func, vals).eval(env)
                     };
                     let (lo, hi) = (at(av - ae), at(av + ae));

@@ -531,13 +531,17 @@ fn fold_call(func: Func, args: &[Expr]) -> Option<Expr> {
     let n = args[0].as_num()?;
     let zero = n.is_zero();
     Some(match func {
-        Func::Sin | Func::Tan | Func::Asin | Func::Atan | Func::Sinh | Func::Tanh if zero => {
-            Expr::zero()
-        }
+        Func::Sin | Func::Tan | Func::Asin | Func::Atan | Func::Sinh | Func::Tanh if zero => Expr::zero(),
         Func::Cos | Func::Cosh | Func::Exp if zero => Expr::one(),
         Func::Log if n.is_one() => Expr::zero(),
         Func::Abs => Expr::num(n.abs()),
-        Func::Sign => Expr::int(if zero { 0 } else if n.is_positive() { 1 } else { -1 }),
+        Func::Sign => Expr::int(if zero {
+            0
+        } else if n.is_positive() {
+            1
+        } else {
+            -1
+        }),
         _ => return None,
     })
 }

@@ -19,8 +19,8 @@ pub use num_rational::BigRational;
 
 mod assume;
 mod coeff;
-mod hash;
 mod eval;
+mod hash;
 
 pub use assume::Assumptions;
 pub use eval::EvalError;

@@ -270,7 +270,8 @@ impl Poly {
         let count = self.terms.len();
         low.into_iter()
             .filter_map(|(k, l)| {
-                let everywhere = self.terms.keys().filter(|m| m.iter().any(|(km, _)| km == k)).count() == count;
+                let everywhere =
+                    self.terms.keys().filter(|m| m.iter().any(|(km, _)| km == k)).count() == count;
                 let l = if everywhere { l } else { l.min(0) };
                 (l != 0).then(|| (k.clone(), l))
             })
@@ -381,11 +382,7 @@ impl NormalForm {
     /// The expression `num/den`.
     pub fn to_expr(&self) -> Expr {
         let num = self.num.to_expr();
-        if self.den.is_one() {
-            num
-        } else {
-            Expr::div(num, self.den.to_expr())
-        }
+        if self.den.is_one() { num } else { Expr::div(num, self.den.to_expr()) }
     }
 }
 
@@ -949,7 +946,9 @@ impl<'a> Normalizer<'a> {
                 acc = self.mul(&acc, &part);
                 continue;
             }
-            let part = if c.is_integer() && c.numer().to_i32().is_some_and(|n| n.unsigned_abs() <= MAX_EXPAND_POWER) {
+            let part = if c.is_integer()
+                && c.numer().to_i32().is_some_and(|n| n.unsigned_abs() <= MAX_EXPAND_POWER)
+            {
                 let arg = NormalForm::from_poly(Poly::monomial(m.clone(), Q::one()));
                 let k = self.kernel_call(Func::Exp, &[arg]);
                 self.powi(&k, c.numer().to_i32().unwrap_or(1))
@@ -975,7 +974,9 @@ impl<'a> Normalizer<'a> {
         }
         if u.den.as_constant().is_some() && u.num.len() == 1 {
             let (m, c) = u.num.terms.iter().next().expect("one term");
-            let all_positive = !c.is_negative() && !c.is_zero() && m.iter().all(|(k, _)| self.assumptions.proves_positive(k));
+            let all_positive = !c.is_negative()
+                && !c.is_zero()
+                && m.iter().all(|(k, _)| self.assumptions.proves_positive(k));
             if all_positive && !m.is_empty() {
                 // log of a product of positive factors is the sum of the logs
                 let mut acc = if c.is_one() {

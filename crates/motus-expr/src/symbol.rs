@@ -60,11 +60,7 @@ impl Symbol {
 
     /// The undifferentiated symbol: `base(x'') = x`.
     pub fn base(self) -> Symbol {
-        if self.0.order == 0 {
-            self
-        } else {
-            Symbol::with_order(self.0.name, 0)
-        }
+        if self.0.order == 0 { self } else { Symbol::with_order(self.0.name, 0) }
     }
 
     /// The time derivative of this symbol taken as a coordinate: `x' -> x''`.

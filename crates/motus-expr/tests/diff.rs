@@ -86,7 +86,10 @@ fn time_derivative_chain_rule() {
         let d = parse(e).unwrap().time_derivative(&td).unwrap();
         assert!(d.equivalent(&parse(want).unwrap(), &real), "d/dt {e} = {d}, want {want}");
     }
-    assert!(parse("dot(a, b)").unwrap().diff(Symbol::new("a")).is_err(), "vector functions are the mechanics layer's");
+    assert!(
+        parse("dot(a, b)").unwrap().diff(Symbol::new("a")).is_err(),
+        "vector functions are the mechanics layer's"
+    );
 }
 
 #[test]

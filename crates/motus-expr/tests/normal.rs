@@ -48,7 +48,8 @@ fn cylindrical_acceleration_is_6_4() {
 fn spherical_acceleration_is_6_5() {
     let (r, th, ph) = (s("r"), s("theta"), s("phi"));
     let coords = [Symbol::new("r"), Symbol::new("theta"), Symbol::new("phi")];
-    let (st, ct, sp, cp) = (Expr::sin(th.clone()), Expr::cos(th.clone()), Expr::sin(ph.clone()), Expr::cos(ph.clone()));
+    let (st, ct, sp, cp) =
+        (Expr::sin(th.clone()), Expr::cos(th.clone()), Expr::sin(ph.clone()), Expr::cos(ph.clone()));
     let pos = [&r * &(&st * &cp), &r * &(&st * &sp), &r * &ct];
     let a = accel(pos, &coords);
     let e_r = [&st * &cp, &st * &sp, ct.clone()];
@@ -76,19 +77,35 @@ fn decides_identities() {
     let cases: Vec<(Expr, Expr)> = vec![
         (sq(Expr::sin(x.clone())) + sq(Expr::cos(x.clone())), one.clone()),
         (Expr::sin(Expr::int(2) * x.clone()), Expr::int(2) * Expr::sin(x.clone()) * Expr::cos(x.clone())),
-        (Expr::cos(&x + &y), Expr::cos(x.clone()) * Expr::cos(y.clone()) - Expr::sin(x.clone()) * Expr::sin(y.clone())),
-        (sq(Expr::call1(motus_expr::Func::Cosh, x.clone())) - sq(Expr::call1(motus_expr::Func::Sinh, x.clone())), one.clone()),
+        (
+            Expr::cos(&x + &y),
+            Expr::cos(x.clone()) * Expr::cos(y.clone()) - Expr::sin(x.clone()) * Expr::sin(y.clone()),
+        ),
+        (
+            sq(Expr::call1(motus_expr::Func::Cosh, x.clone()))
+                - sq(Expr::call1(motus_expr::Func::Sinh, x.clone())),
+            one.clone(),
+        ),
         (Expr::sin(&x + &Expr::pi()), -Expr::sin(x.clone())),
         (Expr::cos(Expr::pi() / Expr::int(2) - x.clone()), Expr::sin(x.clone())),
         (sq(&x + &y), sq(x.clone()) + Expr::int(2) * &x * &y + sq(y.clone())),
         ((sq(x.clone()) - one.clone()) / (&x - &one), &x + &one),
         (Expr::sqrt(Expr::int(8)), Expr::int(2) * Expr::sqrt(Expr::int(2))),
         (sq(Expr::sqrt(&x + &y)), &x + &y),
-        (Expr::pow(sq(x.clone()) + sq(y.clone()), Expr::rational(3, 2)), (sq(x.clone()) + sq(y.clone())) * Expr::sqrt(sq(x.clone()) + sq(y.clone()))),
+        (
+            Expr::pow(sq(x.clone()) + sq(y.clone()), Expr::rational(3, 2)),
+            (sq(x.clone()) + sq(y.clone())) * Expr::sqrt(sq(x.clone()) + sq(y.clone())),
+        ),
         (Expr::sqrt(sq(x.clone())), Expr::call1(motus_expr::Func::Abs, x.clone())),
-        (Expr::call1(motus_expr::Func::Exp, &x + &y), Expr::call1(motus_expr::Func::Exp, x.clone()) * Expr::call1(motus_expr::Func::Exp, y.clone())),
+        (
+            Expr::call1(motus_expr::Func::Exp, &x + &y),
+            Expr::call1(motus_expr::Func::Exp, x.clone()) * Expr::call1(motus_expr::Func::Exp, y.clone()),
+        ),
         (Expr::call1(motus_expr::Func::Tan, x.clone()) * Expr::cos(x.clone()), Expr::sin(x.clone())),
-        (one.clone() / Expr::cos(x.clone()) - Expr::cos(x.clone()), sq(Expr::sin(x.clone())) / Expr::cos(x.clone())),
+        (
+            one.clone() / Expr::cos(x.clone()) - Expr::cos(x.clone()),
+            sq(Expr::sin(x.clone())) / Expr::cos(x.clone()),
+        ),
     ];
     for (a, b) in cases {
         assert!(a.equivalent(&b, &real), "{a} = {b}: {} vs {}", a.normal(&real), b.normal(&real));

@@ -101,14 +101,16 @@ impl DeriveError {
     pub fn hint(&self) -> Option<String> {
         match self {
             DeriveError::Inconsistent { .. } => Some(
-                "free a coordinate along this direction, or add an unknown reaction that acts along it".into(),
+                "free a coordinate along this direction, or add an unknown reaction that acts along it"
+                    .into(),
             ),
             DeriveError::Underdetermined { .. } => {
                 Some("an unknown reaction must act along a direction whose coordinate is fixed".into())
             }
-            DeriveError::NotLinear { .. } => {
-                Some("reactions and accelerations must enter linearly; products of unknowns cannot be solved for".into())
-            }
+            DeriveError::NotLinear { .. } => Some(
+                "reactions and accelerations must enter linearly; products of unknowns cannot be solved for"
+                    .into(),
+            ),
             DeriveError::Force { error, .. } => error.hint(),
             DeriveError::Mechanics(_) => None,
         }
@@ -176,10 +178,17 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
             .collect();
         let speed = match &k.velocity {
             Some(v) => v.norm(),
-            None => Expr::sqrt(Expr::add(k.velocity_components.iter().map(|c| Expr::powi(c.clone(), 2)).collect())),
+            None => Expr::sqrt(Expr::add(
+                k.velocity_components.iter().map(|c| Expr::powi(c.clone(), 2)).collect(),
+            )),
         };
         let scalars = [(Symbol::new("speed"), speed)];
-        let cx = Context { system: k.system.name(), vectors: &vectors, foreign_vectors: &foreign, scalars: &scalars };
+        let cx = Context {
+            system: k.system.name(),
+            vectors: &vectors,
+            foreign_vectors: &foreign,
+            scalars: &scalars,
+        };
         // each force on the system's basis
         let mut forces_on_basis: Vec<(String, [Expr; 3])> = Vec::new();
         for f in &p.forces {
@@ -197,7 +206,8 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
         // the left-hand side: m a_i, or d(m v)/dt . e_i when the mass varies (6.10)
         let varies = p.mass.any_symbol(&|s| s == problem.time || s.order() > 0 || free.contains(&s.base()));
         let lhs: [Expr; 3] = if varies {
-            let dm = p.mass.time_derivative(&td).map_err(|e| MechanicsError::Differentiation(e.to_string()))?;
+            let dm =
+                p.mass.time_derivative(&td).map_err(|e| MechanicsError::Differentiation(e.to_string()))?;
             // d(m v)/dt = m' v + m a: on the basis, m' v_i + m a_i (a_i already includes the
             // rotation of the basis and the kept fictitious terms)
             std::array::from_fn(|i| &dm * &k.velocity_components[i] + &p.mass * &k.acceleration[i])
@@ -220,12 +230,17 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     }
 
     let accelerations: Vec<Symbol> = free.iter().map(|q| q.derivative().derivative()).collect();
-    let unknowns: Vec<Symbol> = accelerations.iter().copied().chain(problem.unknowns.iter().copied()).collect();
+    let unknowns: Vec<Symbol> =
+        accelerations.iter().copied().chain(problem.unknowns.iter().copied()).collect();
     let solution = solve_linear(&components, &unknowns, &mut normalizer)?;
     let cfg = Config::with_assumptions(problem.assumptions.clone());
     let value = |u: Symbol| simplify(&solution.iter().find(|(s, _)| *s == u).expect("solved").1, &cfg);
     Ok(EquationsOfMotion {
-        equations: free.iter().zip(&accelerations).map(|(q, a)| Equation { coordinate: *q, rhs: value(*a) }).collect(),
+        equations: free
+            .iter()
+            .zip(&accelerations)
+            .map(|(q, a)| Equation { coordinate: *q, rhs: value(*a) })
+            .collect(),
         reactions: problem.unknowns.iter().map(|r| Reaction { name: *r, expr: value(*r) }).collect(),
         free_coordinates: free,
         components,
@@ -277,17 +292,17 @@ fn solve_linear(
         let pc: Vec<NormalForm> = pc.iter().map(|x| nz.mul(x, &inv)).collect();
         let pb = nz.mul(&pb, &inv);
         rows[r] = (pc.clone(), pb.clone(), pi);
-        for i in 0..rows.len() {
-            if i == r || rows[i].0[col].is_zero() {
+        for (i, row) in rows.iter_mut().enumerate() {
+            if i == r || row.0[col].is_zero() {
                 continue;
             }
-            let f = rows[i].0[col].clone();
-            for j in 0..n {
-                let t = nz.mul(&f, &pc[j]);
-                rows[i].0[j] = nz.sub(&rows[i].0[j], &t);
+            let f = row.0[col].clone();
+            for (x, p) in row.0.iter_mut().zip(&pc) {
+                let t = nz.mul(&f, p);
+                *x = nz.sub(x, &t);
             }
             let t = nz.mul(&f, &pb);
-            rows[i].1 = nz.sub(&rows[i].1, &t);
+            row.1 = nz.sub(&row.1, &t);
         }
         pivots.push((r, col));
         r += 1;

@@ -38,7 +38,9 @@ impl ForceError {
                 Some("write the force on the system's basis, or on i, j, k when the system has them".into())
             }
             ForceErrorKind::NotAVector => Some("multiply by a direction, e.g. `-m*g*k`".into()),
-            ForceErrorKind::Mismatch { .. } => Some("vectors add to vectors; scale a vector by a scalar".into()),
+            ForceErrorKind::Mismatch { .. } => {
+                Some("vectors add to vectors; scale a vector by a scalar".into())
+            }
             _ => None,
         }
     }
@@ -75,7 +77,8 @@ pub struct Context<'a> {
 }
 
 /// Every basis-vector name of every system (for "not a basis vector of this system").
-pub const ALL_BASIS_NAMES: [&str; 10] = ["i", "j", "k", "e_r", "e_phi", "e_z", "e_theta", "e_t", "e_n", "e_b"];
+pub const ALL_BASIS_NAMES: [&str; 10] =
+    ["i", "j", "k", "e_r", "e_phi", "e_z", "e_theta", "e_t", "e_n", "e_b"];
 
 /// Evaluate a force expression to a vector.
 pub fn force_vector(ast: &Ast, cx: &Context<'_>) -> Result<Vector, ForceError> {
@@ -96,7 +99,10 @@ pub fn eval(ast: &Ast, cx: &Context<'_>) -> Result<Value, ForceError> {
             } else if let Some((_, e)) = cx.scalars.iter().find(|(n, _)| n == s) {
                 Value::Scalar(e.clone())
             } else if cx.foreign_vectors.contains(s) {
-                return err(ForceErrorKind::BasisNotInSystem { name: s.to_string(), system: cx.system }, ast.span);
+                return err(
+                    ForceErrorKind::BasisNotInSystem { name: s.to_string(), system: cx.system },
+                    ast.span,
+                );
             } else {
                 Value::Scalar(Expr::sym(*s))
             }
@@ -108,7 +114,10 @@ pub fn eval(ast: &Ast, cx: &Context<'_>) -> Result<Value, ForceError> {
         AstKind::Binary(op, a, b) => {
             let (va, vb) = (eval(a, cx)?, eval(b, cx)?);
             let mismatch = |expected| {
-                err(ForceErrorKind::Mismatch { op: op.symbol().into(), expected, found: found(&va, &vb) }, ast.span)
+                err(
+                    ForceErrorKind::Mismatch { op: op.symbol().into(), expected, found: found(&va, &vb) },
+                    ast.span,
+                )
             };
             match (op, va.clone(), vb.clone()) {
                 (BinOp::Add, Value::Scalar(x), Value::Scalar(y)) => Value::Scalar(x + y),
@@ -117,14 +126,15 @@ pub fn eval(ast: &Ast, cx: &Context<'_>) -> Result<Value, ForceError> {
                 (BinOp::Sub, Value::Vector(x), Value::Vector(y)) => Value::Vector(x.sub(&y)),
                 (BinOp::Add | BinOp::Sub, _, _) => return mismatch("two scalars or two vectors"),
                 (BinOp::Mul, Value::Scalar(x), Value::Scalar(y)) => Value::Scalar(x * y),
-                (BinOp::Mul, Value::Scalar(x), Value::Vector(v)) | (BinOp::Mul, Value::Vector(v), Value::Scalar(x)) => {
-                    Value::Vector(v.scale(&x))
-                }
+                (BinOp::Mul, Value::Scalar(x), Value::Vector(v))
+                | (BinOp::Mul, Value::Vector(v), Value::Scalar(x)) => Value::Vector(v.scale(&x)),
                 (BinOp::Mul, Value::Vector(_), Value::Vector(_)) => {
                     return mismatch("a scalar on one side (use `dot` or `cross` for two vectors)");
                 }
                 (BinOp::Div, Value::Scalar(x), Value::Scalar(y)) => Value::Scalar(x / y),
-                (BinOp::Div, Value::Vector(v), Value::Scalar(y)) => Value::Vector(v.scale(&Expr::powi(y, -1))),
+                (BinOp::Div, Value::Vector(v), Value::Scalar(y)) => {
+                    Value::Vector(v.scale(&Expr::powi(y, -1)))
+                }
                 (BinOp::Div, _, Value::Vector(_)) => return mismatch("a scalar divisor"),
                 (BinOp::Pow, Value::Scalar(x), Value::Scalar(y)) => Value::Scalar(Expr::pow(x, y)),
                 (BinOp::Pow, _, _) => {
@@ -136,13 +146,16 @@ pub fn eval(ast: &Ast, cx: &Context<'_>) -> Result<Value, ForceError> {
             let vals: Vec<Value> = args.iter().map(|a| eval(a, cx)).collect::<Result<_, _>>()?;
             let vector_arg = |i: usize, name: &'static str| match &vals[i] {
                 Value::Vector(v) => Ok(v.clone()),
-                Value::Scalar(_) => {
-                    Err(ForceError { kind: ForceErrorKind::WrongArgument { func: name, expected: "vectors" }, span: args[i].span })
-                }
+                Value::Scalar(_) => Err(ForceError {
+                    kind: ForceErrorKind::WrongArgument { func: name, expected: "vectors" },
+                    span: args[i].span,
+                }),
             };
             match func {
                 Callee::Func(Func::Dot) => Value::Scalar(vector_arg(0, "dot")?.dot(&vector_arg(1, "dot")?)),
-                Callee::Func(Func::Cross) => Value::Vector(vector_arg(0, "cross")?.cross(&vector_arg(1, "cross")?)),
+                Callee::Func(Func::Cross) => {
+                    Value::Vector(vector_arg(0, "cross")?.cross(&vector_arg(1, "cross")?))
+                }
                 Callee::Func(Func::Norm) => Value::Scalar(vector_arg(0, "norm")?.norm()),
                 Callee::Func(Func::Unit) => {
                     let v = vector_arg(0, "unit")?;
@@ -154,7 +167,10 @@ pub fn eval(ast: &Ast, cx: &Context<'_>) -> Result<Value, ForceError> {
                         match v {
                             Value::Scalar(e) => scalars.push(e),
                             Value::Vector(_) => {
-                                return err(ForceErrorKind::VectorInScalarPosition(func.name().into()), a.span);
+                                return err(
+                                    ForceErrorKind::VectorInScalarPosition(func.name().into()),
+                                    a.span,
+                                );
                             }
                         }
                     }

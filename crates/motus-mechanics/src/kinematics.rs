@@ -40,7 +40,11 @@ impl Placement {
     pub fn free(system: SystemKind) -> Placement {
         Placement {
             system,
-            coordinates: system.coordinate_names().iter().map(|n| (Symbol::new(n), Coordinate::Free)).collect(),
+            coordinates: system
+                .coordinate_names()
+                .iter()
+                .map(|n| (Symbol::new(n), Coordinate::Free))
+                .collect(),
             path: None,
             curvature: None,
         }
@@ -87,7 +91,8 @@ pub struct Fictitious {
 }
 
 impl Fictitious {
-    pub const ALL: Fictitious = Fictitious { coriolis: true, centripetal: true, euler: true, translation: true };
+    pub const ALL: Fictitious =
+        Fictitious { coriolis: true, centripetal: true, euler: true, translation: true };
 }
 
 impl Default for Fictitious {

@@ -11,7 +11,9 @@ pub mod kinematics;
 pub mod system;
 mod vector;
 
-pub use dynamics::{Component, DeriveError, Equation, EquationsOfMotion, Force, Particle, Problem, Reaction, derive};
+pub use dynamics::{
+    Component, DeriveError, Equation, EquationsOfMotion, Force, Particle, Problem, Reaction, derive,
+};
 pub use forces::{ForceError, ForceErrorKind};
 pub use kinematics::{Coordinate, Fictitious, Frame, Kinematics, Placement, kinematics};
 pub use system::SystemKind;
@@ -20,7 +22,9 @@ pub use vector::Vector;
 /// What can go wrong in a derivation.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum MechanicsError {
-    #[error("a moving frame needs the relation to i, j, k: give the intrinsic path r(s), or use another system")]
+    #[error(
+        "a moving frame needs the relation to i, j, k: give the intrinsic path r(s), or use another system"
+    )]
     FrameNeedsCartesian,
     #[error("cannot differentiate: {0}")]
     Differentiation(String),

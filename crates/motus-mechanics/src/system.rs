@@ -66,7 +66,13 @@ pub enum Geometry {
 /// coordinate, in the order of [`SystemKind::coordinate_names`]). For intrinsic coordinates,
 /// `path` is the position `r(s)` on `i, j, k` with `s` the arc length, or else `kappa` the
 /// curvature.
-pub fn geometry(kind: SystemKind, q: &[Expr], path: Option<&Vector>, kappa: Option<&Expr>, s: Symbol) -> Geometry {
+pub fn geometry(
+    kind: SystemKind,
+    q: &[Expr],
+    path: Option<&Vector>,
+    kappa: Option<&Expr>,
+    s: Symbol,
+) -> Geometry {
     let c = Expr::cos;
     let sn = Expr::sin;
     match kind {

@@ -11,7 +11,13 @@ fn force(name: &str, expr: &str) -> Force {
     Force { name: name.into(), expr: parse_ast(expr).unwrap() }
 }
 
-fn problem(placement: Placement, mass: &str, forces: &[(&str, &str)], unknowns: &[&str], positive: &[&str]) -> Problem {
+fn problem(
+    placement: Placement,
+    mass: &str,
+    forces: &[(&str, &str)],
+    unknowns: &[&str],
+    positive: &[&str],
+) -> Problem {
     Problem {
         particles: vec![Particle {
             name: "P".into(),
@@ -47,17 +53,20 @@ fn simple_pendulum_6_67b_cylindrical() {
 fn simple_pendulum_intrinsic_curvature() {
     let mut placement = Placement::free(SystemKind::Intrinsic);
     placement.curvature = Some(p("1/l"));
-    // the weight on the intrinsic basis, phi = s/l measured from the downward vertical
+    // the weight on the intrinsic basis, phi = s/l measured from the downward vertical; e_n
+    // points to the centre of curvature, the pivot, so the tension is +T e_n and the weight's
+    // normal component is -m g cos(phi)
     let pr = problem(
         placement,
         "m",
-        &[("weight", "m*g*(-sin(s/l)*e_t + cos(s/l)*e_n)"), ("tension", "-T*e_n")],
+        &[("weight", "-m*g*(sin(s/l)*e_t + cos(s/l)*e_n)"), ("tension", "T*e_n")],
         &["T"],
         &["m", "g", "l"],
     );
     let eom = derive(&pr).unwrap();
     assert_equiv(&eom.equations[0].rhs, "-g*sin(s/l)", &pr.assumptions);
-    assert_equiv(&eom.reactions[0].expr, "m*g*cos(s/l) - m*s'^2/l", &pr.assumptions);
+    // (6.67a): T = m g cos(phi) + m l phi'^2, with s' = l phi'
+    assert_equiv(&eom.reactions[0].expr, "m*g*cos(s/l) + m*s'^2/l", &pr.assumptions);
 }
 
 /// The Earth-frame equations (6.109)–(6.111) keep Coriolis only.
@@ -70,8 +79,10 @@ fn motion_relative_to_the_earth_6_109() {
         &[],
         &["m", "g", "Omega"],
     );
-    pr.frame.angular_velocity = motus_mechanics::Vector::new(p("-Omega*cos(lambda)"), Expr::zero(), p("Omega*sin(lambda)"));
-    pr.frame.keep = motus_mechanics::Fictitious { coriolis: true, centripetal: false, euler: false, translation: false };
+    pr.frame.angular_velocity =
+        motus_mechanics::Vector::new(p("-Omega*cos(lambda)"), Expr::zero(), p("Omega*sin(lambda)"));
+    pr.frame.keep =
+        motus_mechanics::Fictitious { coriolis: true, centripetal: false, euler: false, translation: false };
     let eom = derive(&pr).unwrap();
     let a = &pr.assumptions;
     assert_equiv(&eom.equations[0].rhs, "Q/m + 2*Omega*y'*sin(lambda)", a);
@@ -85,7 +96,10 @@ fn inconsistent_without_a_normal_reaction() {
     let placement = Placement::free(SystemKind::Cartesian).fix("z", Expr::zero());
     let pr = problem(placement, "m", &[("weight", "-m*g*k")], &[], &["m", "g"]);
     let err = derive(&pr).unwrap_err();
-    assert!(matches!(&err, DeriveError::Inconsistent { component, .. } if component.starts_with("`k`")), "{err}");
+    assert!(
+        matches!(&err, DeriveError::Inconsistent { component, .. } if component.starts_with("`k`")),
+        "{err}"
+    );
     assert_eq!(err.to_string(), "the `k` component of particle `P` reads `0 = -g*m`: nothing balances it");
 }
 

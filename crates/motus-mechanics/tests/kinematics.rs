@@ -100,7 +100,8 @@ fn earth_frame_keeps_coriolis_6_108() {
 #[test]
 fn rotating_frame_keeps_every_term_by_default() {
     // a slider in a tube turning at omega(t) about k: a_x = x'' - omega^2 x - 2 omega y' - omega' y
-    let frame = Frame { angular_velocity: Vector::new(Expr::zero(), Expr::zero(), p("w")), ..Frame::default() };
+    let frame =
+        Frame { angular_velocity: Vector::new(Expr::zero(), Expr::zero(), p("w")), ..Frame::default() };
     let a = accel(&Placement::free(SystemKind::Cartesian), &frame);
     check(&a, ["x'' - w^2*x - 2*w*y'", "y'' - w^2*y + 2*w*x'", "z''"]);
 }

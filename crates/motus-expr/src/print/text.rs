@@ -77,11 +77,7 @@ pub(crate) fn precedence(e: &Expr) -> Prec {
         Kind::Add(_) => Prec::Sum,
         Kind::Mul(_) => {
             let q = quotient(e);
-            if q.negative {
-                Prec::Unary
-            } else {
-                Prec::Product
-            }
+            if q.negative { Prec::Unary } else { Prec::Product }
         }
         Kind::Pow(b, x) => match x.as_num() {
             Some(n) if n.is_negative() && !b.is_zero() => Prec::Product,
@@ -262,13 +258,8 @@ mod tests {
 
     #[test]
     fn quotients_and_signs() {
-        let (x, y, m, g, l) = (
-            Expr::var("x"),
-            Expr::var("y"),
-            Expr::var("m"),
-            Expr::var("g"),
-            Expr::var("l"),
-        );
+        let (x, y, m, g, l) =
+            (Expr::var("x"), Expr::var("y"), Expr::var("m"), Expr::var("g"), Expr::var("l"));
         assert_eq!((&m * &g / l.clone()).to_string(), "g*m/l");
         assert_eq!((&x - &y).to_string(), "x - y");
         assert_eq!((-&x).to_string(), "-x");

@@ -1,0 +1,189 @@
+//! motus-model: model files (TOML) read into a [`motus_mechanics::Problem`], with
+//! diagnostics that name the file, line and column and underline the offending part.
+//!
+//! The format is documented key by key in `docs/model-format.md`. In short:
+//!
+//! ```toml
+//! name = "simple pendulum"
+//! source = "(6.67b)"
+//! [parameters]
+//! m = 1.0
+//! g = 9.81
+//! l = 2.0
+//! [coordinates]
+//! system = "cylindrical"
+//! fixed = { r = "l", z = "0" }
+//! [unknowns]
+//! T = "rod tension"
+//! [forces]
+//! weight = "m*g*i"
+//! tension = "-T*e_r"
+//! ```
+//!
+//! - [`parse_model`] reads a model from text, [`load`] from a file (the only IO here).
+//! - [`derive_model`] derives its equations of motion, with the derivation's failures
+//!   (inconsistent, underdetermined, not linear, a basis vector the system lacks) located in
+//!   the file.
+//! - Every failure is a [`ModelError`]; [`ModelError::report`] renders it.
+//!
+//! Expressions in the file keep their place: the spans of every [`motus_expr::Ast`] of the
+//! model (in [`Force::expr`](motus_mechanics::Force)) are byte offsets into the model file.
+
+mod error;
+mod read;
+mod suggest;
+
+pub use error::{ModelError, SourceFile};
+pub use motus_mechanics;
+
+use motus_expr::{Span, Symbol};
+use motus_mechanics::{DeriveError, EquationsOfMotion, MechanicsError, Problem, SystemKind, derive};
+
+/// A parameter as declared: its default value and what the file says of it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParameterInfo {
+    pub symbol: Symbol,
+    pub value: f64,
+    /// The unit, as written (not checked yet).
+    pub unit: Option<String>,
+    pub about: Option<String>,
+    /// Declared positive in the problem's assumptions (the default; `positive = false` for a
+    /// parameter that may be negative or zero, such as a force component or a latitude).
+    pub positive: bool,
+}
+
+/// Where the parts of a model are in its file, to locate the derivation's failures.
+#[derive(Clone, Debug, Default)]
+struct ModelSpans {
+    parameters: Option<Span>,
+    /// Each unknown's key.
+    unknown_entries: Vec<(Symbol, Span)>,
+    coordinates: Span,
+    /// Each fixed coordinate's key.
+    fixed: Vec<(Symbol, Span)>,
+    frame: Option<Span>,
+    /// The `[forces]` table (its header), or the file's start when there is none.
+    forces: Span,
+    /// Each force's symbols as written, in the order of the forces.
+    force_symbols: Vec<Vec<(Symbol, Span)>>,
+    /// The symbols of `mass` as written, when it is given.
+    mass_symbols: Vec<(Symbol, Span)>,
+}
+
+/// A model read from a file.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// `name`, or the file name.
+    pub name: String,
+    /// `source`: where the model comes from (the chapter's equation), or empty.
+    pub source: String,
+    pub system: SystemKind,
+    /// What [`motus_mechanics::derive`] needs: one particle named `P`.
+    pub problem: Problem,
+    /// Each parameter and its default value, in the order of the file.
+    pub parameters: Vec<(Symbol, f64)>,
+    /// Each parameter's unit, description and sign, in the same order.
+    pub parameter_info: Vec<ParameterInfo>,
+    /// Each unknown reaction and its description.
+    pub unknowns: Vec<(Symbol, String)>,
+    /// `[initial]`: values of free coordinates (`phi`) and rates (`phi'`), for simulation.
+    pub initial: Vec<(Symbol, f64)>,
+    /// `[simulate]`, kept as written for the simulator.
+    pub simulate: toml::Table,
+    /// The file the model was read from.
+    pub file: SourceFile,
+    spans: ModelSpans,
+}
+
+/// Read the model in `src`, the text of a file named `file_name` (the name is used in
+/// diagnostics only).
+pub fn parse_model(file_name: &str, src: &str) -> Result<Model, ModelError> {
+    read::read(file_name, src)
+}
+
+/// Read the model file at `path`.
+pub fn load(path: impl AsRef<std::path::Path>) -> Result<Model, ModelError> {
+    let path = path.as_ref();
+    let src = std::fs::read_to_string(path)
+        .map_err(|e| ModelError::Io { path: path.display().to_string(), reason: e.to_string() })?;
+    parse_model(&path.display().to_string(), &src)
+}
+
+/// Derive the equations of motion of `model`; a failure is located in the model's file.
+pub fn derive_model(model: &Model) -> Result<EquationsOfMotion, ModelError> {
+    derive(&model.problem).map_err(|e| model.locate(e))
+}
+
+impl Model {
+    /// The first place a force (or else the mass) names `s`, or the `[forces]` header.
+    fn where_used(&self, s: Symbol) -> Span {
+        let uses = |symbols: &[(Symbol, Span)]| symbols.iter().find(|(t, _)| *t == s).map(|(_, at)| *at);
+        self.spans
+            .force_symbols
+            .iter()
+            .find_map(|symbols| uses(symbols))
+            .or_else(|| uses(&self.spans.mass_symbols))
+            .unwrap_or(self.spans.forces)
+    }
+
+    /// A derivation failure as an error located in the file.
+    fn locate(&self, e: DeriveError) -> ModelError {
+        let file = self.file.clone();
+        let hint = e.hint();
+        // a model has one particle: "the `k` component", not "… of particle `P`"
+        let particle = format!(" of particle `{}`", read::PARTICLE);
+        let short = |component: String| component.replace(&particle, "");
+        match e {
+            DeriveError::Force { force, error, .. } => ModelError::Force { file, force, error },
+            DeriveError::NotLinear { unknown, component, equation } => ModelError::NotLinear {
+                file,
+                unknown,
+                component: short(component),
+                equation,
+                span: self.where_used(unknown),
+                hint,
+            },
+            DeriveError::Inconsistent { component, residual } => {
+                // the basis vector is the first `…` of "`k` component of particle `P`"
+                let basis = component.split('`').nth(1).unwrap_or("").to_owned();
+                let index = self.system.basis_names().iter().position(|b| *b == basis);
+                let coordinate =
+                    index.and_then(|i| self.system.coordinate_names().get(i)).map(|c| Symbol::new(c));
+                let fixed = coordinate
+                    .and_then(|c| self.spans.fixed.iter().find(|(s, _)| *s == c))
+                    .map(|(s, at)| (*s, *at));
+                ModelError::Inconsistent {
+                    file,
+                    component: short(component),
+                    residual,
+                    span: self.spans.forces,
+                    fixed,
+                    hint,
+                }
+            }
+            DeriveError::Underdetermined { unknown } => {
+                let span = self
+                    .spans
+                    .unknown_entries
+                    .iter()
+                    .find(|(s, _)| *s == unknown)
+                    .map(|(_, at)| *at)
+                    .unwrap_or(self.spans.coordinates);
+                ModelError::Underdetermined { file, unknown, span, hint }
+            }
+            DeriveError::Mechanics(m) => {
+                let (span, hint) = match &m {
+                    MechanicsError::FrameNeedsCartesian => (
+                        self.spans.frame.unwrap_or(self.spans.coordinates),
+                        Some(
+                            "remove the [frame], or give the intrinsic `path` instead of the curvature"
+                                .to_owned(),
+                        ),
+                    ),
+                    MechanicsError::Differentiation(_) => (self.spans.coordinates, None),
+                };
+                ModelError::Mechanics { file, message: m.to_string(), span, hint }
+            }
+        }
+    }
+}

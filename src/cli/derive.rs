@@ -1,0 +1,224 @@
+//! `motus derive MODEL… [--format text|json|latex] [--trace]`
+
+use clap::{Args, ValueEnum};
+use motus_expr::{Expr, Symbol, to_latex};
+use motus_model::motus_mechanics::{Coordinate, EquationsOfMotion};
+use motus_model::{Model, derive_model};
+use motus_simplify::{Config, simplify};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::io::Write;
+use std::path::PathBuf;
+
+#[derive(Debug, Args)]
+pub struct DeriveArgs {
+    /// Model files (TOML, see docs/model-format.md).
+    #[arg(value_name = "MODEL", required = true)]
+    models: Vec<PathBuf>,
+    /// Output format: text to read and diff, json for programs, latex for documents.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
+    /// With text output, show each step: the forces on the basis, the acceleration
+    /// components and the component equations before the solve.
+    #[arg(long)]
+    trace: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Format {
+    Text,
+    Json,
+    Latex,
+}
+
+/// One model's result for `--format json`; field order is key order.
+#[derive(Serialize)]
+struct JsonModel {
+    model: String,
+    source: String,
+    system: &'static str,
+    free_coordinates: Vec<String>,
+    equations: Vec<JsonEquation>,
+    reactions: Vec<JsonReaction>,
+    parameters: BTreeMap<String, f64>,
+}
+
+#[derive(Serialize)]
+struct JsonEquation {
+    coordinate: String,
+    lhs: String,
+    rhs: String,
+}
+
+#[derive(Serialize)]
+struct JsonReaction {
+    name: String,
+    expr: String,
+}
+
+pub fn run(args: &DeriveArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<u8> {
+    let mut failed = false;
+    let mut done: Vec<(Model, EquationsOfMotion)> = Vec::new();
+    for path in &args.models {
+        match motus_model::load(path).and_then(|m| derive_model(&m).map(|eom| (m, eom))) {
+            Ok(pair) => done.push(pair),
+            Err(e) => {
+                failed = true;
+                write!(err, "{}", e.report())?;
+            }
+        }
+    }
+    match args.format {
+        Format::Text => {
+            let blocks: Vec<String> = done.iter().map(|(m, eom)| text(m, eom, args.trace)).collect();
+            write!(out, "{}", blocks.join("\n"))?;
+        }
+        Format::Latex => {
+            let blocks: Vec<String> = done.iter().map(|(m, eom)| latex(m, eom)).collect();
+            write!(out, "{}", blocks.join("\n"))?;
+        }
+        Format::Json => {
+            let models: Vec<JsonModel> = done.iter().map(|(m, eom)| json(m, eom)).collect();
+            let text = if args.models.len() == 1 {
+                match models.first() {
+                    Some(one) => serde_json::to_string_pretty(one)?,
+                    None => String::new(),
+                }
+            } else {
+                serde_json::to_string_pretty(&models)?
+            };
+            if !text.is_empty() {
+                writeln!(out, "{text}")?;
+            }
+        }
+    }
+    Ok(u8::from(failed))
+}
+
+fn title(m: &Model) -> String {
+    if m.source.is_empty() { m.name.clone() } else { format!("{} {}", m.name, m.source) }
+}
+
+fn names(symbols: &[Symbol]) -> String {
+    symbols.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", ")
+}
+
+/// The text form: the model, its coordinates, (the trace,) the equations and the reactions.
+fn text(m: &Model, eom: &EquationsOfMotion, trace: bool) -> String {
+    let mut s = String::new();
+    let particle = &m.problem.particles[0];
+    let _ = writeln!(s, "model: {}", m.name);
+    if !m.source.is_empty() {
+        let _ = writeln!(s, "source: {}", m.source);
+    }
+    let fixed: Vec<String> = particle
+        .placement
+        .coordinates
+        .iter()
+        .filter_map(|(c, v)| match v {
+            Coordinate::Fixed(e) => Some(format!("{c} = {e}")),
+            Coordinate::Free => None,
+        })
+        .collect();
+    let _ = write!(s, "coordinates: {}", m.system.name());
+    if !fixed.is_empty() {
+        let _ = write!(s, "; fixed {}", fixed.join(", "));
+    }
+    let _ = writeln!(s);
+    let free = if eom.free_coordinates.is_empty() { "none".to_owned() } else { names(&eom.free_coordinates) };
+    let _ = writeln!(s, "free coordinates: {free}");
+    if trace {
+        s.push_str(&trace_text(m, eom));
+    }
+    if eom.equations.is_empty() {
+        let _ = writeln!(s, "equations of motion: none (every coordinate is fixed)");
+    } else {
+        let _ = writeln!(s, "equations of motion:");
+    }
+    for e in &eom.equations {
+        let _ = writeln!(s, "  {} = {}", e.coordinate.derivative().derivative(), e.rhs);
+    }
+    if !eom.reactions.is_empty() {
+        let _ = writeln!(s, "reactions:");
+        for r in &eom.reactions {
+            let _ = writeln!(s, "  {} = {}", r.name, r.expr);
+        }
+    }
+    s
+}
+
+/// The steps before the solve, simplified for reading.
+fn trace_text(m: &Model, eom: &EquationsOfMotion) -> String {
+    let config = Config::with_assumptions(m.problem.assumptions.clone());
+    let show = |e: &Expr| simplify(e, &config).to_string();
+    let mut s = String::new();
+    let basis: Vec<&str> = eom.components.iter().map(|c| c.basis).collect();
+    let _ = writeln!(s, "forces on {}:", basis.join(", "));
+    let force_names: Vec<&String> =
+        eom.components.first().map(|c| c.forces.iter().map(|(n, _)| n).collect()).unwrap_or_default();
+    if force_names.is_empty() {
+        let _ = writeln!(s, "  (no forces)");
+    }
+    for (i, name) in force_names.iter().enumerate() {
+        let parts: Vec<String> = eom.components.iter().map(|c| show(&c.forces[i].1)).collect();
+        let _ = writeln!(s, "  {name} = ({})", parts.join(", "));
+    }
+    let acc: Vec<String> = eom.components.iter().map(|c| show(&c.acceleration)).collect();
+    let _ = writeln!(s, "acceleration on {}:", basis.join(", "));
+    let _ = writeln!(s, "  a = ({})", acc.join(", "));
+    let p = &m.problem.particles[0];
+    let t = m.problem.time;
+    let varies = p.mass.any_symbol(&|s| s == t || s.order() > 0 || eom.free_coordinates.contains(&s.base()));
+    let law = if varies { "d(m*v)/dt . e_i = F_i" } else { "m*a_i = F_i" };
+    let _ = writeln!(s, "component equations ({law}):");
+    let width = basis.iter().map(|b| b.len()).max().unwrap_or(0);
+    for c in &eom.components {
+        let _ = writeln!(
+            s,
+            "  {:<width$}  {} = {}",
+            format!("{}:", c.basis),
+            show(&c.lhs),
+            show(&c.rhs),
+            width = width + 1
+        );
+    }
+    s
+}
+
+fn latex(m: &Model, eom: &EquationsOfMotion) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "% {}", title(m));
+    for e in &eom.equations {
+        let lhs = to_latex(&Expr::sym(e.coordinate.derivative().derivative()));
+        let _ = writeln!(s, "{lhs} = {}", to_latex(&e.rhs));
+    }
+    for r in &eom.reactions {
+        let _ = writeln!(s, "{} = {}", to_latex(&Expr::sym(r.name)), to_latex(&r.expr));
+    }
+    s
+}
+
+fn json(m: &Model, eom: &EquationsOfMotion) -> JsonModel {
+    JsonModel {
+        model: m.name.clone(),
+        source: m.source.clone(),
+        system: m.system.name(),
+        free_coordinates: eom.free_coordinates.iter().map(|s| s.to_string()).collect(),
+        equations: eom
+            .equations
+            .iter()
+            .map(|e| JsonEquation {
+                coordinate: e.coordinate.to_string(),
+                lhs: e.coordinate.derivative().derivative().to_string(),
+                rhs: e.rhs.to_string(),
+            })
+            .collect(),
+        reactions: eom
+            .reactions
+            .iter()
+            .map(|r| JsonReaction { name: r.name.to_string(), expr: r.expr.to_string() })
+            .collect(),
+        parameters: m.parameters.iter().map(|(s, v)| (s.to_string(), *v)).collect(),
+    }
+}

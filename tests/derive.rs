@@ -1,0 +1,740 @@
+//! `motus derive` on the bundled models, against the chapter's printed equations, and the
+//! diagnostics of bad model files (one test per kind of `ModelError`).
+
+use motus::expr::{Assumptions, Expr, Symbol, parse};
+use motus_model::{ModelError, derive_model, parse_model};
+
+/// Run the command line; returns (exit code, stdout, stderr).
+fn motus(args: &[&str]) -> (u8, String, String) {
+    let mut argv: Vec<std::ffi::OsString> = vec!["motus".into()];
+    argv.extend(args.iter().map(Into::into));
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    let code = motus::cli::run(argv, &mut out, &mut err);
+    (code, String::from_utf8(out).expect("utf-8"), String::from_utf8(err).expect("utf-8"))
+}
+
+/// An example's path relative to the package root (the tests' working directory), so that
+/// outputs do not depend on where the repository is.
+fn example(name: &str) -> String {
+    format!("examples/{name}")
+}
+
+fn p(s: &str) -> Expr {
+    parse(s).unwrap_or_else(|e| panic!("{s}: {e:?}"))
+}
+
+/// A chapter equation written in the chapter's symbols, then `subs` applied (`theta` → `phi`,
+/// `p` → `sqrt(g/l)`, …).
+fn chapter(s: &str, subs: &[(&str, &str)]) -> Expr {
+    let mut e = p(s);
+    for (name, by) in subs {
+        let sym = parse(name).ok().and_then(|x| x.symbols().first().copied()).expect("a symbol");
+        e = e.subs(sym, &p(by));
+    }
+    e
+}
+
+/// The derivation of one example, from the JSON output: parameters, equations by coordinate,
+/// reactions by name.
+struct Derived {
+    positive: Assumptions,
+    equations: Vec<(String, Expr)>,
+    reactions: Vec<(String, Expr)>,
+}
+
+impl Derived {
+    fn eq(&self, coordinate: &str) -> &Expr {
+        &self.equations.iter().find(|(c, _)| c == coordinate).unwrap_or_else(|| panic!("no {coordinate}''")).1
+    }
+
+    fn reaction(&self, name: &str) -> &Expr {
+        &self.reactions.iter().find(|(c, _)| c == name).unwrap_or_else(|| panic!("no reaction {name}")).1
+    }
+
+    fn assert_equiv(&self, got: &Expr, want: &Expr, what: &str) {
+        assert!(got.equivalent(want, &self.positive), "{what}: got {got}, want {want}");
+    }
+}
+
+/// Derive an example through the command line (JSON) and read the result back. The
+/// parameters are positive, as the model declares them, except those declared otherwise.
+fn derive(name: &str, positive: &[&str]) -> Derived {
+    let (code, out, err) = motus(&["derive", &example(name), "--format", "json"]);
+    assert_eq!((code, err.as_str()), (0, ""), "{name}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    let list = |key: &str, a: &str, b: &str| -> Vec<(String, Expr)> {
+        v[key]
+            .as_array()
+            .expect("array")
+            .iter()
+            .map(|e| (e[a].as_str().unwrap().to_owned(), p(e[b].as_str().unwrap())))
+            .collect()
+    };
+    Derived {
+        positive: Assumptions::positive(positive.iter().map(|s| Symbol::new(s))),
+        equations: list("equations", "coordinate", "rhs"),
+        reactions: list("reactions", "name", "expr"),
+    }
+}
+
+/// The text output of an example, which must succeed.
+fn text(name: &str, extra: &[&str]) -> String {
+    let path = example(name);
+    let mut args = vec!["derive", path.as_str()];
+    args.extend(extra);
+    let (code, out, err) = motus(&args);
+    assert_eq!((code, err.as_str()), (0, ""), "{name}");
+    out
+}
+
+// ----- the chapter's equations -----------------------------------------------------------
+
+/// (6.67b) by cylindrical coordinates: phi is the chapter's theta, p^2 = g/l (6.67c).
+#[test]
+fn pendulum_cylindrical_6_67b() {
+    let d = derive("pendulum-cylindrical.toml", &["m", "g", "l"]);
+    let subs = [("theta", "phi"), ("theta'", "phi'"), ("p", "sqrt(g/l)")];
+    d.assert_equiv(d.eq("phi"), &chapter("-p^2*sin(theta)", &subs), "theta'' + p^2 sin(theta) = 0");
+    d.assert_equiv(d.reaction("T"), &chapter("m*l*(theta'^2 + p^2*cos(theta))", &subs), "T");
+    insta::assert_snapshot!(text("pendulum-cylindrical.toml", &[]));
+}
+
+/// (6.67a), (6.67b) by intrinsic coordinates with kappa = 1/l: theta = s/l.
+#[test]
+fn pendulum_intrinsic_6_67b() {
+    let d = derive("pendulum-intrinsic.toml", &["m", "g", "l"]);
+    let subs = [("theta''", "s''/l"), ("theta'", "s'/l"), ("theta", "s/l"), ("p", "sqrt(g/l)")];
+    // s'' = l*theta''
+    let theta_ddot = d.eq("s") / &p("l");
+    d.assert_equiv(&theta_ddot, &chapter("-p^2*sin(theta)", &subs), "theta'' + p^2 sin(theta) = 0");
+    d.assert_equiv(d.reaction("T"), &chapter("m*l*(theta'^2 + p^2*cos(theta))", &subs), "T");
+    insta::assert_snapshot!(text("pendulum-intrinsic.toml", &[]));
+}
+
+/// (6.109)–(6.111): the Earth frame turning with (6.107), Coriolis kept only.
+#[test]
+fn earth_relative_6_109_to_6_111() {
+    let d = derive("earth-relative.toml", &["m", "g", "Omega"]);
+    d.assert_equiv(d.eq("x"), &p("(Q + 2*m*Omega*y'*sin(lambda))/m"), "(6.109)");
+    d.assert_equiv(d.eq("y"), &p("(R - 2*m*Omega*(x'*sin(lambda) + z'*cos(lambda)))/m"), "(6.110)");
+    d.assert_equiv(d.eq("z"), &p("(S - m*g + 2*m*Omega*y'*cos(lambda))/m"), "(6.111)");
+    assert!(d.reactions.is_empty());
+    insta::assert_snapshot!(text("earth-relative.toml", &[]));
+}
+
+/// (6.82) with the driving force F0 cos(w t); the chapter's spring constant k is `k_s`. The
+/// weight is balanced by the normal reaction, N = W = m g.
+#[test]
+fn damped_oscillator_6_82() {
+    let d = derive("damped-oscillator.toml", &["m", "k_s", "c", "F0", "w", "g"]);
+    let subs = [("k", "k_s"), ("F", "F0*cos(w*t)")];
+    // m x'' + c x' + k x = F*(t)
+    d.assert_equiv(d.eq("x"), &chapter("(F - c*x' - k*x)/m", &subs), "(6.82)");
+    d.assert_equiv(d.reaction("N"), &p("m*g"), "N = W");
+    insta::assert_snapshot!(text("damped-oscillator.toml", &[]));
+}
+
+/// (6.35) with quadratic resistance R(v) = c v^2, v = sqrt(x'^2 + y'^2).
+#[test]
+fn projectile_quadratic_drag_6_35() {
+    let d = derive("projectile-drag.toml", &["m", "g", "c"]);
+    let subs = [("R", "c*v^2"), ("v", "sqrt(x'^2 + y'^2)")];
+    d.assert_equiv(d.eq("x"), &chapter("-R/(m*v)*x'", &subs), "(6.35) x");
+    d.assert_equiv(d.eq("y"), &chapter("-g - R/(m*v)*y'", &subs), "(6.35) y");
+    insta::assert_snapshot!(text("projectile-drag.toml", &[]));
+}
+
+/// (6.75a) component by component (c = q/m, B = -B k, E = E k, g = -g k), and (6.75f): with
+/// the first integral (6.75b), (6.75c) for x0 = R i, v0 = v j, namely x' = -omega*y and
+/// y' = omega*x + v - omega*R (omega = c B), the equations become (6.75f).
+#[test]
+fn charged_particle_6_75a_and_6_75f() {
+    let d = derive("charged-particle.toml", &["q", "m", "E", "B", "g", "R", "v"]);
+    let c = [("c", "q/m")];
+    d.assert_equiv(d.eq("x"), &chapter("-c*B*y'", &c), "(6.75a) i");
+    d.assert_equiv(d.eq("y"), &chapter("c*B*x'", &c), "(6.75a) j");
+    d.assert_equiv(d.eq("z"), &chapter("c*E - g", &c), "(6.75a) k, and (6.75f) z'' = 2A");
+    let omega = [("omega", "q*B/m")];
+    let first_integral = |e: &Expr| {
+        e.subs(Symbol::with_order("x", 1), &chapter("-omega*y", &omega))
+            .subs(Symbol::with_order("y", 1), &chapter("omega*x + v - omega*R", &omega))
+    };
+    d.assert_equiv(
+        &first_integral(d.eq("x")),
+        &chapter("omega^2*(R - v/omega) - omega^2*x", &omega),
+        "(6.75f) x",
+    );
+    d.assert_equiv(&first_integral(d.eq("y")), &chapter("-omega^2*y", &omega), "(6.75f) y");
+    insta::assert_snapshot!(text("charged-particle.toml", &[]));
+}
+
+/// (6.76c): the slider in the table frame turning with omega k, at x i + a j.
+#[test]
+fn slider_in_rotating_slot_6_76c() {
+    let d = derive("slider-rotating.toml", &["m", "W", "omega", "a"]);
+    d.assert_equiv(d.eq("x"), &p("omega^2*x"), "x'' - omega^2 x = 0");
+    d.assert_equiv(d.reaction("N"), &p("m*(a*omega^2 - 2*omega*x')"), "N");
+    d.assert_equiv(d.reaction("R"), &p("W"), "R = W");
+    insta::assert_snapshot!(text("slider-rotating.toml", &[]));
+}
+
+/// `--trace` shows the forces on the basis, the acceleration and the component equations.
+#[test]
+fn trace_of_the_pendulum() {
+    let out = text("pendulum-cylindrical.toml", &["--trace"]);
+    assert!(out.contains("forces on e_r, e_phi, e_z:"), "{out}");
+    assert!(out.contains("  tension = (-T, 0, 0)"), "{out}");
+    assert!(out.contains("component equations (m*a_i = F_i):"), "{out}");
+    insta::assert_snapshot!(out);
+}
+
+/// A fixed coordinate named in a force is its fixed value (`r` is `l`, `r'` is 0), and a
+/// mass that depends on the speed is differentiated: (6.11) for a relativistic particle in a
+/// smooth tube of curvature kappa, pushed along it by F.
+#[test]
+fn fixed_coordinates_in_forces_and_a_variable_mass_6_11() {
+    let src = r#"
+name = "relativistic particle in a tube"
+source = "(6.11)"
+mass = "m0/sqrt(1 - speed^2/c^2)"
+[parameters]
+m0 = 1.0
+c = 3.0e8
+kappa = 0.5
+F = 1.0
+[coordinates]
+system = "intrinsic"
+curvature = "kappa"
+[unknowns]
+N = "normal reaction of the tube"
+[forces]
+push = "F*e_t"
+tube = "N*e_n"
+"#;
+    let model = parse_model("tube.toml", src).unwrap();
+    let eom = derive_model(&model).unwrap();
+    let a = &model.problem.assumptions;
+    // F = m (s''/(1 - beta^2) t + kappa s'^2 n), m = m0/sqrt(1 - beta^2), beta = s'/c
+    let subs = [("m", "m0/sqrt(1 - beta^2)"), ("beta", "s'/c")];
+    let want = chapter("F*(1 - beta^2)/m", &subs);
+    assert!(eom.equations[0].rhs.equivalent(&want, a), "s'' = {}", eom.equations[0].rhs);
+    let want = chapter("m*kappa*s'^2", &subs);
+    assert!(eom.reactions[0].expr.equivalent(&want, a), "N = {}", eom.reactions[0].expr);
+
+    let src = r#"
+[parameters]
+m = 1.0
+c = 0.1
+l = 2.0
+[coordinates]
+system = "cylindrical"
+fixed = { r = "l", z = "0" }
+[unknowns]
+N = "push of the rod"
+[forces]
+drag = "-c*r*phi'*e_phi - c*r'*e_r"
+rod = "N*e_r"
+"#;
+    let model = parse_model("bead.toml", src).unwrap();
+    let eom = derive_model(&model).unwrap();
+    let (rhs, a) = (&eom.equations[0].rhs, &model.problem.assumptions);
+    assert!(rhs.equivalent(&p("-c*phi'/m"), a), "phi'' = {rhs}");
+    assert!(eom.reactions[0].expr.equivalent(&p("-m*l*phi'^2"), a), "N = {}", eom.reactions[0].expr);
+}
+
+// ----- output formats --------------------------------------------------------------------
+
+const EXAMPLES: [&str; 7] = [
+    "pendulum-cylindrical.toml",
+    "pendulum-intrinsic.toml",
+    "earth-relative.toml",
+    "damped-oscillator.toml",
+    "projectile-drag.toml",
+    "charged-particle.toml",
+    "slider-rotating.toml",
+];
+
+/// Several models give a JSON array of objects with the documented keys, in order; every
+/// expression re-parses.
+#[test]
+fn json_schema_and_expressions_reparse() {
+    let paths: Vec<String> = EXAMPLES.iter().map(|e| example(e)).collect();
+    let mut args = vec!["derive", "--format", "json"];
+    args.extend(paths.iter().map(String::as_str));
+    let (code, out, err) = motus(&args);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    let models = v.as_array().expect("an array for several models");
+    assert_eq!(models.len(), EXAMPLES.len());
+    for m in models {
+        let keys: Vec<&str> = m.as_object().unwrap().keys().map(String::as_str).collect();
+        let mut sorted =
+            vec!["model", "source", "system", "free_coordinates", "equations", "reactions", "parameters"];
+        sorted.sort_unstable();
+        assert_eq!(keys, sorted, "keys (serde_json orders them)");
+        // the text itself keeps the declared order
+        assert!(m["model"].is_string() && m["source"].is_string() && m["system"].is_string());
+        let free: Vec<&str> =
+            m["free_coordinates"].as_array().unwrap().iter().map(|c| c.as_str().unwrap()).collect();
+        let equations = m["equations"].as_array().unwrap();
+        assert_eq!(equations.len(), free.len());
+        for (e, c) in equations.iter().zip(&free) {
+            assert_eq!(e["coordinate"].as_str().unwrap(), *c);
+            assert_eq!(e["lhs"].as_str().unwrap(), format!("{c}''"));
+            parse(e["rhs"].as_str().unwrap()).expect("rhs re-parses");
+            parse(e["lhs"].as_str().unwrap()).expect("lhs re-parses");
+        }
+        for r in m["reactions"].as_array().unwrap() {
+            parse(r["name"].as_str().unwrap()).expect("name is a symbol");
+            parse(r["expr"].as_str().unwrap()).expect("reaction re-parses");
+        }
+        for (name, value) in m["parameters"].as_object().unwrap() {
+            parse(name).expect("parameter is a symbol");
+            assert!(value.is_f64(), "{name}");
+        }
+    }
+    // key order in the text is the struct's order
+    let first = out.find("\"model\"").unwrap();
+    let order: Vec<usize> = [
+        "\"model\"",
+        "\"source\"",
+        "\"system\"",
+        "\"free_coordinates\"",
+        "\"equations\"",
+        "\"reactions\"",
+        "\"parameters\"",
+    ]
+    .iter()
+    .map(|k| out[first..].find(k).unwrap())
+    .collect();
+    assert!(order.windows(2).all(|w| w[0] < w[1]), "{order:?}");
+    // one model: one object, deterministic bytes
+    let (_, one, _) = motus(&["derive", &example("pendulum-cylindrical.toml"), "--format", "json"]);
+    let (_, again, _) = motus(&["derive", &example("pendulum-cylindrical.toml"), "--format", "json"]);
+    assert_eq!(one, again);
+    let v: serde_json::Value = serde_json::from_str(&one).unwrap();
+    assert_eq!(v["model"], "simple pendulum (cylindrical coordinates)");
+    assert_eq!(v["source"], "(6.67b)");
+    assert_eq!(v["system"], "cylindrical");
+    assert_eq!(v["free_coordinates"], serde_json::json!(["phi"]));
+    assert_eq!(v["equations"][0]["rhs"], "-g*sin(phi)/l");
+    assert_eq!(v["parameters"]["g"], 9.81);
+}
+
+#[test]
+fn latex_output() {
+    let out = text("pendulum-cylindrical.toml", &["--format", "latex"]);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "% simple pendulum (cylindrical coordinates) (6.67b)");
+    assert_eq!(lines[1], r"\ddot{\phi} = -\frac{g}{l}\sin\phi");
+    assert!(lines[2].starts_with("T = "), "{out}");
+}
+
+/// Several models: one block each; a bad one among them is reported and makes the exit code
+/// 1, the good ones are still derived.
+#[test]
+fn several_models_and_a_bad_one() {
+    let dir = std::env::temp_dir().join(format!("motus-derive-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "[parameters]\nm = 1\n[coordinates]\nsystem = \"cartesian\"\n[forces]\nw = \"-m*gg*k\"\n",
+    )
+    .unwrap();
+    let good = example("slider-rotating.toml");
+    let (code, out, err) = motus(&["derive", &good, bad.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(out.starts_with("model: slider block in a rotating slot\n"), "{out}");
+    assert!(err.contains("unknown symbol `gg` in force `w`"), "{err}");
+    assert!(err.contains("bad.toml:6:9"), "{err}");
+    let (code, out, err) = motus(&["derive", dir.join("missing.toml").to_str().unwrap()]);
+    assert_eq!((code, out.as_str()), (1, ""));
+    assert!(err.contains("cannot read") && err.contains("missing.toml"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+// ----- diagnostics: one test per kind of error -------------------------------------------
+
+const HEAD: &str = "[parameters]\nm = 1.0\ng = 9.81\n";
+
+/// Read `src` as `bad.toml` and derive it; the error.
+fn error(src: &str) -> ModelError {
+    match parse_model("bad.toml", src) {
+        Err(e) => e,
+        Ok(model) => derive_model(&model).expect_err("a bad model"),
+    }
+}
+
+/// The error's line and column, checked against the report's `bad.toml:L:C`.
+fn at(e: &ModelError) -> (usize, usize) {
+    let (line, col) = e.line_column().expect("a location");
+    let report = e.report();
+    assert!(report.contains(&format!("bad.toml:{line}:{col}")), "{report}");
+    assert!(!e.to_string().ends_with('.'), "messages have no trailing period: {e}");
+    (line, col)
+}
+
+#[test]
+fn error_toml_syntax() {
+    let e = error("name = \"x\"\n[forces\n");
+    assert!(matches!(e, ModelError::Toml { .. }), "{e:?}");
+    assert_eq!(at(&e), (2, 8));
+    insta::assert_snapshot!(e.report());
+}
+
+#[test]
+fn error_unknown_section_key_and_fictitious_term() {
+    let e = error("name = \"x\"\n[forse]\nw = \"1\"\n");
+    assert!(matches!(&e, ModelError::UnknownKey { what: "section", .. }), "{e:?}");
+    assert_eq!(at(&e), (2, 2));
+    assert_eq!(e.hint().as_deref(), Some("did you mean `forces`?"));
+    insta::assert_snapshot!(e.report());
+
+    let e = error(&format!("{HEAD}[coordinates]\nsystem = \"cartesian\"\nfix = {{ z = \"0\" }}\n"));
+    assert!(matches!(&e, ModelError::UnknownKey { what: "key", .. }), "{e:?}");
+    assert_eq!(at(&e), (6, 1));
+    assert_eq!(e.hint().as_deref(), Some("did you mean `fixed`?"));
+
+    let e = error(&format!(
+        "{HEAD}[coordinates]\nsystem = \"cartesian\"\n[frame]\nangular_velocity = \"k\"\nfictitious = [\"coriolis\", \"centrifugal\"]\n"
+    ));
+    assert!(matches!(&e, ModelError::UnknownKey { what: "fictitious term", .. }), "{e:?}");
+    assert_eq!(at(&e), (8, 27));
+}
+
+#[test]
+fn error_wrong_type() {
+    let e = error("[parameters]\nm = \"heavy\"\n[coordinates]\nsystem = \"cartesian\"\n");
+    assert!(matches!(&e, ModelError::WrongType { key, .. } if key == "m"), "{e:?}");
+    assert_eq!(at(&e), (2, 5));
+    assert_eq!(e.to_string(), "`m` must be a finite number, but it is a string");
+}
+
+#[test]
+fn error_missing_key() {
+    let e = error(&format!("{HEAD}[coordinates]\nfixed = {{ z = \"0\" }}\n"));
+    assert!(matches!(&e, ModelError::MissingKey { key: "system", .. }), "{e:?}");
+    assert_eq!(at(&e), (4, 1));
+    let e = error(HEAD);
+    assert!(matches!(&e, ModelError::MissingKey { key: "coordinates", .. }), "{e:?}");
+    assert_eq!(at(&e), (1, 1));
+    let e = error(&format!("{HEAD}[coordinates]\nsystem = \"intrinsic\"\n"));
+    assert!(matches!(&e, ModelError::MissingKey { key: "curvature", .. }), "{e:?}");
+    assert_eq!(at(&e), (5, 10));
+}
+
+#[test]
+fn error_conflict() {
+    let e = error(&format!(
+        "{HEAD}[coordinates]\nsystem = \"intrinsic\"\ncurvature = \"1\"\npath = [\"s\", \"0\", \"0\"]\n"
+    ));
+    assert!(matches!(&e, ModelError::Conflict { .. }), "{e:?}");
+    assert_eq!(at(&e), (7, 1));
+}
+
+#[test]
+fn error_unknown_system() {
+    let e = error(&format!("{HEAD}[coordinates]\nsystem = \"cylindircal\"\n"));
+    assert!(matches!(&e, ModelError::UnknownSystem { name, .. } if name == "cylindircal"), "{e:?}");
+    assert_eq!(at(&e), (5, 10));
+    assert_eq!(e.hint().as_deref(), Some("did you mean `cylindrical`?"));
+    insta::assert_snapshot!(e.report());
+}
+
+#[test]
+fn error_no_such_coordinate() {
+    let e = error(&format!(
+        "{HEAD}[coordinates]\nsystem = \"cylindrical\"\nfixed = {{ r = \"1\", theta = \"0\" }}\n"
+    ));
+    assert!(matches!(&e, ModelError::NoSuchCoordinate { name, .. } if name == "theta"), "{e:?}");
+    assert_eq!(at(&e), (6, 20));
+}
+
+#[test]
+fn error_not_for_system() {
+    let e = error(&format!("{HEAD}[coordinates]\nsystem = \"cartesian\"\ncurvature = \"1\"\n"));
+    assert!(matches!(&e, ModelError::NotForSystem { key: "curvature", .. }), "{e:?}");
+    assert_eq!(at(&e), (6, 1));
+}
+
+#[test]
+fn error_escape_in_expression() {
+    let e = error(&format!("{HEAD}[coordinates]\nsystem = \"cartesian\"\n[forces]\nw = \"-m*g*\\u006b\"\n"));
+    assert!(matches!(&e, ModelError::Escape { key, .. } if key == "w"), "{e:?}");
+    assert_eq!(at(&e), (7, 5));
+    // a literal string or a multi-line string has its text where the expression reads it
+    let model = parse_model(
+        "ok.toml",
+        &format!(
+            "{HEAD}[coordinates]\nsystem = \"cartesian\"\n[forces]\nw = '-m*g*k'\nv = \"\"\"\n-m*g*k\"\"\"\n"
+        ),
+    );
+    assert!(model.is_ok(), "{:?}", model.err());
+}
+
+#[test]
+fn error_expression_syntax() {
+    let e = error(&format!("{HEAD}[coordinates]\nsystem = \"cartesian\"\n[forces]\nweight = \"-m*g*k +\"\n"));
+    assert!(matches!(&e, ModelError::Parse { key, .. } if key == "weight"), "{e:?}");
+    assert_eq!(at(&e), (7, 19));
+    let e = error(&format!("{HEAD}[coordinates]\nsystem = \"cartesian\"\nfixed = {{ z = \"sinn(t)\" }}\n"));
+    assert_eq!(at(&e), (6, 16));
+    assert_eq!(e.hint().as_deref(), Some("did you mean `sin`?"));
+}
+
+#[test]
+fn error_invalid_name() {
+    let e = error("[parameters]\nm = 1\n\"2x\" = 1.0\n[coordinates]\nsystem = \"cartesian\"\n");
+    assert!(matches!(&e, ModelError::InvalidName { name, .. } if name == "2x"), "{e:?}");
+    assert_eq!(at(&e), (3, 1));
+}
+
+#[test]
+fn error_unknown_symbol() {
+    let e = error(&format!("{HEAD}[coordinates]\nsystem = \"cartesian\"\n[forces]\nweight = \"-m*gg*k\"\n"));
+    assert!(matches!(&e, ModelError::UnknownSymbol { name, .. } if name == "gg"), "{e:?}");
+    assert_eq!(at(&e), (7, 14));
+    assert_eq!(e.hint().as_deref(), Some("did you mean `g`?"));
+    insta::assert_snapshot!(e.report());
+    // a parameter has no rate
+    let e = error(&format!("{HEAD}[coordinates]\nsystem = \"cartesian\"\n[forces]\nw = \"-m*g'*k\"\n"));
+    assert!(matches!(&e, ModelError::UnknownSymbol { name, .. } if name == "g'"), "{e:?}");
+    assert_eq!(at(&e), (7, 9));
+    // a fixed coordinate depends on t, parameters and free coordinates only
+    let e = error(&format!("{HEAD}[coordinates]\nsystem = \"cartesian\"\nfixed = {{ z = \"h\" }}\n"));
+    assert!(
+        matches!(&e, ModelError::UnknownSymbol { place, .. } if place == "[coordinates] fixed `z`"),
+        "{e:?}"
+    );
+    assert_eq!(at(&e), (6, 16));
+    // a frame is written on i, j, k
+    let e = error(&format!(
+        "{HEAD}[coordinates]\nsystem = \"cylindrical\"\n[frame]\nangular_velocity = \"g*e_z\"\n"
+    ));
+    assert!(matches!(&e, ModelError::UnknownSymbol { name, .. } if name == "e_z"), "{e:?}");
+    assert_eq!(at(&e), (7, 23));
+}
+
+#[test]
+fn error_name_used_twice() {
+    let e = error("[parameters]\nm = 1.0\nk = 2.0\n[coordinates]\nsystem = \"cartesian\"\n");
+    assert!(matches!(&e, ModelError::DuplicateName { name, first_span: None, .. } if name == "k"), "{e:?}");
+    assert_eq!(at(&e), (3, 1));
+    assert_eq!(e.to_string(), "`k` is both a basis vector and a parameter");
+    insta::assert_snapshot!(e.report());
+    let e = error(
+        "[parameters]\nm = 1.0\nT = 2.0\n[coordinates]\nsystem = \"cartesian\"\n[unknowns]\nT = \"tension\"\n",
+    );
+    assert!(matches!(&e, ModelError::DuplicateName { first_span: Some(_), .. }), "{e:?}");
+    assert_eq!(at(&e), (7, 1));
+    assert!(e.report().contains("declared as a parameter here"), "{}", e.report());
+    // a coordinate of the system is taken too
+    let e = error("[parameters]\nm = 1.0\nphi = 2.0\n[coordinates]\nsystem = \"cylindrical\"\n");
+    assert_eq!(e.to_string(), "`phi` is both a cylindrical coordinate and a parameter");
+}
+
+#[test]
+fn error_no_mass() {
+    let e = error("[parameters]\nM = 1.0\n[coordinates]\nsystem = \"cartesian\"\n");
+    assert!(matches!(&e, ModelError::NoMass { .. }), "{e:?}");
+    assert_eq!(at(&e), (1, 1));
+}
+
+#[test]
+fn error_bad_initial() {
+    let e = error(&format!(
+        "{HEAD}[coordinates]\nsystem = \"cartesian\"\nfixed = {{ z = \"0\" }}\n[initial]\nz = 1.0\n"
+    ));
+    assert!(matches!(&e, ModelError::BadInitial { name, .. } if name == "z"), "{e:?}");
+    assert_eq!(at(&e), (8, 1));
+    let e = error(&format!("{HEAD}[coordinates]\nsystem = \"cartesian\"\n[initial]\n\"x''\" = 1.0\n"));
+    assert!(matches!(&e, ModelError::BadInitial { .. }), "{e:?}");
+    assert_eq!(at(&e), (7, 1));
+}
+
+/// `j` in intrinsic coordinates without a path: the derivation's span, moved into the file.
+#[test]
+fn error_basis_vector_not_in_system() {
+    let e = error(&format!(
+        "{HEAD}[coordinates]\nsystem = \"intrinsic\"\ncurvature = \"0\"\n[forces]\nweight = \"-m*g*j\"\n"
+    ));
+    assert!(matches!(&e, ModelError::Force { force, .. } if force == "weight"), "{e:?}");
+    assert_eq!(at(&e), (8, 16));
+    insta::assert_snapshot!(e.report());
+    // a scalar force
+    let e = error(&format!("{HEAD}[coordinates]\nsystem = \"cartesian\"\n[forces]\nweight = \"-m*g\"\n"));
+    assert!(matches!(&e, ModelError::Force { .. }), "{e:?}");
+    assert_eq!(at(&e), (7, 11));
+}
+
+#[test]
+fn error_frame_vector() {
+    let e =
+        error(&format!("{HEAD}[coordinates]\nsystem = \"cartesian\"\n[frame]\nangular_velocity = \"g\"\n"));
+    assert!(matches!(&e, ModelError::Frame { key, .. } if key == "angular_velocity"), "{e:?}");
+    assert_eq!(at(&e), (7, 21));
+}
+
+#[test]
+fn error_inconsistent() {
+    let e = error(&format!(
+        "{HEAD}[coordinates]\nsystem = \"cartesian\"\nfixed = {{ z = \"0\" }}\n[forces]\nweight = \"-m*g*k\"\n"
+    ));
+    assert!(matches!(&e, ModelError::Inconsistent { fixed: Some(_), .. }), "{e:?}");
+    assert_eq!(at(&e), (7, 1));
+    assert_eq!(e.to_string(), "the `k` component reads `0 = -g*m`: nothing balances it");
+    assert!(e.hint().unwrap().contains("add an unknown reaction"));
+    insta::assert_snapshot!(e.report());
+}
+
+#[test]
+fn error_underdetermined() {
+    let e = error(&format!(
+        "{HEAD}[coordinates]\nsystem = \"cartesian\"\n[unknowns]\nN = \"push\"\n[forces]\npush = \"N*i\"\n"
+    ));
+    assert!(matches!(&e, ModelError::Underdetermined { unknown, .. } if unknown.name() == "N"), "{e:?}");
+    assert_eq!(at(&e), (7, 1));
+}
+
+#[test]
+fn error_not_linear() {
+    let e = error(&format!(
+        "{HEAD}[coordinates]\nsystem = \"cartesian\"\nfixed = {{ z = \"0\" }}\n[unknowns]\nN = \"normal\"\n[forces]\npush = \"N^2*k - m*g*k\"\n"
+    ));
+    assert!(matches!(&e, ModelError::NotLinear { unknown, .. } if unknown.name() == "N"), "{e:?}");
+    assert_eq!(at(&e), (10, 9));
+}
+
+#[test]
+fn error_moving_frame_without_a_path() {
+    let e = error(&format!(
+        "{HEAD}[coordinates]\nsystem = \"intrinsic\"\ncurvature = \"1\"\n[frame]\nangular_velocity = \"g*k\"\n"
+    ));
+    assert!(matches!(&e, ModelError::Mechanics { .. }), "{e:?}");
+    assert_eq!(at(&e), (7, 1));
+}
+
+#[test]
+fn error_unreadable_file() {
+    let e = motus_model::load("no/such/model.toml").unwrap_err();
+    assert!(matches!(&e, ModelError::Io { .. }), "{e:?}");
+    assert!(e.line_column().is_none());
+    assert!(e.report().contains("cannot read `no/such/model.toml`"), "{}", e.report());
+}
+
+/// Prescribed motion (every coordinate fixed, Example 6.1's kind): only reactions are solved
+/// for. And a translating frame with only the translation term kept.
+#[test]
+fn prescribed_motion_and_a_translating_frame() {
+    let src = r#"
+[parameters]
+m = 1.0
+w = 2.0
+l = 1.0
+[coordinates]
+system = "cylindrical"
+fixed = { r = "l", phi = "w*t", z = "0" }
+[unknowns]
+Fr = "radial push"
+Fp = "tangential push"
+[forces]
+push = "Fr*e_r + Fp*e_phi"
+"#;
+    let model = parse_model("circle.toml", src).unwrap();
+    let eom = derive_model(&model).unwrap();
+    let a = &model.problem.assumptions;
+    assert!(eom.free_coordinates.is_empty() && eom.equations.is_empty());
+    assert!(eom.reactions[0].expr.equivalent(&p("-m*l*w^2"), a), "Fr = {}", eom.reactions[0].expr);
+    assert!(eom.reactions[1].expr.is_zero(), "Fp = {}", eom.reactions[1].expr);
+
+    let src = r#"
+[parameters]
+m = 1.0
+a0 = 2.0
+[coordinates]
+system = "cartesian"
+fixed = { y = "0", z = "0" }
+[frame]
+origin_acceleration = "a0*i"
+angular_velocity = "0"
+fictitious = ["translation"]
+"#;
+    let model = parse_model("lift.toml", src).unwrap();
+    let eom = derive_model(&model).unwrap();
+    assert!(
+        eom.equations[0].rhs.equivalent(&p("-a0"), &model.problem.assumptions),
+        "{}",
+        eom.equations[0].rhs
+    );
+    assert_eq!(model.name, "lift.toml", "the name defaults to the file's");
+}
+
+/// What the model keeps for later: parameters with their units, unknowns, initial values,
+/// the raw `[simulate]` table.
+#[test]
+fn model_keeps_parameters_initial_values_and_simulation_settings() {
+    let model = motus_model::load(example("projectile-drag.toml")).unwrap();
+    let names: Vec<String> = model.parameters.iter().map(|(s, v)| format!("{s}={v}")).collect();
+    assert_eq!(names, ["m=1", "g=9.81", "c=0.01"]);
+    assert_eq!(model.parameter_info[1].unit.as_deref(), Some("m/s^2"));
+    assert!(model.problem.assumptions.is_positive(Symbol::new("c")));
+    let initial: Vec<String> = model.initial.iter().map(|(s, v)| format!("{s}={v}")).collect();
+    assert_eq!(initial, ["x=0", "y=0", "x'=30", "y'=30"]);
+    assert_eq!(model.simulate.get("stop_when").and_then(|v| v.as_str()), Some("y < 0"));
+    assert_eq!(model.simulate.get("t_end").and_then(|v| v.as_float()), Some(10.0));
+    let earth = motus_model::load(example("earth-relative.toml")).unwrap();
+    assert!(!earth.problem.assumptions.is_positive(Symbol::new("lambda")), "positive = false");
+    assert!(earth.problem.assumptions.is_positive(Symbol::new("Omega")));
+}
+
+/// (6.67b) again, intrinsic coordinates given by the path r(s) on i, j, k instead of the
+/// curvature (so the weight is written on j); and friction of magnitude nu*N with the unknown
+/// normal reaction N (the kind of Example 6.3), for a block sliding on a table.
+#[test]
+fn pendulum_on_a_path_and_friction_of_an_unknown_reaction() {
+    let src = r#"
+[parameters]
+m = 1.0
+g = 9.81
+l = 2.0
+[coordinates]
+system = "intrinsic"
+path = ["l*sin(s/l)", "-l*cos(s/l)", "0"]
+[unknowns]
+T = "rod tension"
+[forces]
+weight = "-m*g*j"
+tension = "T*e_n"
+"#;
+    let model = parse_model("path.toml", src).unwrap();
+    let eom = derive_model(&model).unwrap();
+    let a = &model.problem.assumptions;
+    let subs = [("theta''", "s''/l"), ("theta'", "s'/l"), ("theta", "s/l"), ("p", "sqrt(g/l)")];
+    let theta_ddot = &eom.equations[0].rhs / &p("l");
+    assert!(theta_ddot.equivalent(&chapter("-p^2*sin(theta)", &subs), a), "s'' = {}", eom.equations[0].rhs);
+    let tension = chapter("m*l*(theta'^2 + p^2*cos(theta))", &subs);
+    assert!(eom.reactions[0].expr.equivalent(&tension, a), "T = {}", eom.reactions[0].expr);
+
+    let src = r#"
+[parameters]
+m = 1.0
+g = 9.81
+nu = 0.3
+[coordinates]
+system = "cartesian"
+fixed = { z = 0 }
+[unknowns]
+N = "normal reaction of the table"
+[forces]
+weight = "-m*g*k"
+normal = "N*k"
+friction = "-nu*N*unit(vel)"
+"#;
+    let model = parse_model("block.toml", src).unwrap();
+    let eom = derive_model(&model).unwrap();
+    let a = &model.problem.assumptions;
+    assert!(eom.equations[0].rhs.equivalent(&p("-nu*g*x'/sqrt(x'^2 + y'^2)"), a), "{}", eom.equations[0].rhs);
+    assert!(eom.equations[1].rhs.equivalent(&p("-nu*g*y'/sqrt(x'^2 + y'^2)"), a), "{}", eom.equations[1].rhs);
+    assert!(eom.reactions[0].expr.equivalent(&p("m*g"), a), "N = {}", eom.reactions[0].expr);
+}
