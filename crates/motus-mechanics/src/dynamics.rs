@@ -10,7 +10,7 @@ use motus_expr::{Assumptions, Ast, Expr, NormalForm, Normalizer, Symbol, TimeDer
 use motus_simplify::{Config, simplify};
 
 use crate::forces::{ALL_BASIS_NAMES, Context, ForceError, force_vector};
-use crate::kinematics::{Frame, Kinematics, Placement, kinematics};
+use crate::kinematics::{Coordinate, Frame, Kinematics, Placement, kinematics};
 use crate::{MechanicsError, Vector};
 
 /// A named force on a particle.
@@ -170,6 +170,9 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
 
     let mut components = Vec::new();
     for (p, (_, k)) in problem.particles.iter().zip(&all) {
+        // a force or the mass may name a fixed coordinate or its rates: they are its value
+        let fixed = fixed_values(&p.placement, &td)?;
+        let at_fixed = |e: &Expr| fixed.iter().fold(e.clone(), |acc, (s, v)| acc.subs(*s, v));
         let vectors = context_vectors(k, &all);
         let foreign: Vec<Symbol> = ALL_BASIS_NAMES
             .iter()
@@ -182,7 +185,9 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
                 k.velocity_components.iter().map(|c| Expr::powi(c.clone(), 2)).collect(),
             )),
         };
-        let scalars = [(Symbol::new("speed"), speed)];
+        let scalars = [(Symbol::new("speed"), speed.clone())];
+        // the mass may depend on the speed (6.9) and on fixed coordinates
+        let mass = at_fixed(&p.mass.subs(Symbol::new("speed"), &speed));
         let cx = Context {
             system: k.system.name(),
             vectors: &vectors,
@@ -200,19 +205,19 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
             let on_basis = match &k.basis {
                 Some(b) => [v.dot(&b[0]), v.dot(&b[1]), v.dot(&b[2])],
                 None => v.0.clone(),
-            };
+            }
+            .map(|e| at_fixed(&e));
             forces_on_basis.push((f.name.clone(), on_basis.map(|e| normalizer.normal_expr(&e))));
         }
         // the left-hand side: m a_i, or d(m v)/dt . e_i when the mass varies (6.10)
-        let varies = p.mass.any_symbol(&|s| s == problem.time || s.order() > 0 || free.contains(&s.base()));
+        let varies = mass.any_symbol(&|s| s == problem.time || s.order() > 0 || free.contains(&s.base()));
         let lhs: [Expr; 3] = if varies {
-            let dm =
-                p.mass.time_derivative(&td).map_err(|e| MechanicsError::Differentiation(e.to_string()))?;
+            let dm = mass.time_derivative(&td).map_err(|e| MechanicsError::Differentiation(e.to_string()))?;
             // d(m v)/dt = m' v + m a: on the basis, m' v_i + m a_i (a_i already includes the
             // rotation of the basis and the kept fictitious terms)
-            std::array::from_fn(|i| &dm * &k.velocity_components[i] + &p.mass * &k.acceleration[i])
+            std::array::from_fn(|i| &dm * &k.velocity_components[i] + &mass * &k.acceleration[i])
         } else {
-            std::array::from_fn(|i| &p.mass * &k.acceleration[i])
+            std::array::from_fn(|i| &mass * &k.acceleration[i])
         };
         for (i, basis) in k.system.basis_names().into_iter().enumerate() {
             let forces: Vec<(String, Expr)> =
@@ -245,6 +250,24 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
         free_coordinates: free,
         components,
     })
+}
+
+/// Each fixed coordinate `q = v` with its rates: `q -> v`, `q' -> v'`, `q'' -> v''`.
+fn fixed_values(placement: &Placement, td: &TimeDerivative<'_>) -> Result<Vec<(Symbol, Expr)>, DeriveError> {
+    let mut out = Vec::new();
+    for (q, c) in &placement.coordinates {
+        if let Coordinate::Fixed(v) = c {
+            let mut value = v.clone();
+            let mut symbol = *q;
+            for _ in 0..3 {
+                out.push((symbol, value.clone()));
+                value =
+                    value.time_derivative(td).map_err(|e| MechanicsError::Differentiation(e.to_string()))?;
+                symbol = symbol.derivative();
+            }
+        }
+    }
+    Ok(out)
 }
 
 /// Solve `lhs_i - rhs_i = 0` for `unknowns` by exact Gaussian elimination over normal forms.

@@ -121,3 +121,20 @@ fn basis_vector_not_in_system() {
     let DeriveError::Force { error, .. } = &err else { panic!("{err}") };
     assert_eq!((error.span.start, error.span.end), (5, 6), "span of `j` in `-m*g*j`");
 }
+
+/// (6.11): a mass that depends on the speed uses F = dp/dt.
+#[test]
+fn relativistic_mass_uses_momentum_6_11() {
+    let mut placement = Placement::free(SystemKind::Intrinsic);
+    placement.curvature = Some(p("kappa"));
+    let pr = problem(
+        placement,
+        "m0/sqrt(1 - speed^2/c^2)",
+        &[("push", "F*e_t"), ("tube", "N*e_n")],
+        &["N"],
+        &["m0", "c", "kappa"],
+    );
+    let eom = derive(&pr).unwrap();
+    assert_equiv(&eom.equations[0].rhs, "F*(1 - s'^2/c^2)^(3/2)/m0", &pr.assumptions);
+    assert_equiv(&eom.reactions[0].expr, "m0*kappa*s'^2/sqrt(1 - s'^2/c^2)", &pr.assumptions);
+}

@@ -5,10 +5,10 @@
 //! plus its opening quote), so that later errors about a part of an expression — those of
 //! [`motus_mechanics::derive`] included — point into the file directly.
 
-use motus_expr::{Assumptions, Ast, AstKind, Expr, Normalizer, Span, Symbol, TimeDerivative, parse_ast};
+use motus_expr::{Assumptions, Ast, AstKind, Expr, Span, Symbol, parse_ast};
 use motus_mechanics::forces::{ALL_BASIS_NAMES, Context, ForceErrorKind, Value, eval};
 use motus_mechanics::{
-    Fictitious, Force, ForceError, Frame, Particle, Placement, Problem, SystemKind, Vector, kinematics,
+    Fictitious, Force, ForceError, Frame, Particle, Placement, Problem, SystemKind, Vector,
 };
 use toml::Spanned;
 use toml::de::{DeString, DeTable, DeValue};
@@ -122,33 +122,6 @@ fn walk_mut(ast: &mut Ast, f: &mut dyn FnMut(&mut Ast)) {
         AstKind::Call { args, .. } => {
             for a in args {
                 walk_mut(a, f);
-            }
-        }
-    }
-}
-
-/// Replace each occurrence of a symbol in `subs` by its expression, whose nodes all get the
-/// span of the replaced symbol (so a mistake inside points at the name that brought it).
-fn substitute(ast: &mut Ast, subs: &[(Symbol, Ast)]) {
-    if let AstKind::Sym(s) = &ast.kind
-        && let Some((_, by)) = subs.iter().find(|(n, _)| n == s)
-    {
-        let at = ast.span;
-        let mut by = by.clone();
-        walk_mut(&mut by, &mut |n| n.span = at);
-        *ast = by;
-        return;
-    }
-    match &mut ast.kind {
-        AstKind::Num(_) | AstKind::Pi | AstKind::Sym(_) => {}
-        AstKind::Neg(a) => substitute(a, subs),
-        AstKind::Binary(_, l, r) => {
-            substitute(l, subs);
-            substitute(r, subs);
-        }
-        AstKind::Call { args, .. } => {
-            for a in args {
-                substitute(a, subs);
             }
         }
     }
@@ -672,34 +645,6 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         }
     }
 
-    // fixed coordinates and their rates, to substitute where forces and the mass name them
-    let time = Symbol::new("t");
-    let td = TimeDerivative { time, coordinates: &r.free };
-    let mut fixed_subs: Vec<(Symbol, Ast, Expr)> = Vec::new();
-    for (c, ast) in &fixed {
-        let mut e = ast.to_expr();
-        for order in 0..=2u8 {
-            let by = if order == 0 {
-                ast.clone()
-            } else {
-                e = e.time_derivative(&td).map_err(|err| ModelError::Mechanics {
-                    file: file.clone(),
-                    message: format!("cannot differentiate the fixed `{c}`: {err}"),
-                    span: ast.span,
-                    hint: None,
-                })?;
-                parse_ast(&e.to_string()).map_err(|_| ModelError::Mechanics {
-                    file: file.clone(),
-                    message: format!("cannot substitute the rate of the fixed `{c}`"),
-                    span: ast.span,
-                    hint: None,
-                })?
-            };
-            fixed_subs.push((Symbol::with_order(c.name(), order), by, e.clone()));
-        }
-    }
-    let ast_subs: Vec<(Symbol, Ast)> = fixed_subs.iter().map(|(s, a, _)| (*s, a.clone())).collect();
-
     // forces
     let mut forces = Vec::new();
     spans.forces = start;
@@ -707,10 +652,9 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         spans.forces = span(item);
         for (k, v) in entries(r.table("forces", item)?) {
             let name = k.get_ref().to_string();
-            let mut ast = r.expr(&name, v)?;
+            let ast = r.expr(&name, v)?;
             r.check_symbols(&ast, Scope::Force, &format!("force `{name}`"))?;
             spans.force_symbols.push(ast.symbols_with_spans());
-            substitute(&mut ast, &ast_subs);
             forces.push(Force { name, expr: ast });
         }
     }
@@ -731,20 +675,9 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
             Ast { kind: AstKind::Sym(m), span: start }
         }
     };
-    let mut mass = mass_ast.to_expr();
-    for (s, _, e) in fixed_subs.iter().rev() {
-        mass = mass.subs(*s, e);
-    }
+    // fixed coordinates and `speed` in the mass are resolved by the derivation
+    let mass = mass_ast.to_expr();
     let assumptions = Assumptions::positive(positive);
-    let speed = Symbol::new("speed");
-    if mass.any_symbol(&|s| s == speed) {
-        // the speed relative to the frame, as `speed` means in forces
-        let mut normalizer = Normalizer::new(&assumptions);
-        if let Ok(k) = kinematics(&placement, &frame, time, &mut normalizer) {
-            let squares = k.velocity_components.iter().map(|c| Expr::powi(c.clone(), 2)).collect();
-            mass = mass.subs(speed, &Expr::sqrt(Expr::add(squares)));
-        }
-    }
 
     // initial values
     let mut initial = Vec::new();
@@ -785,7 +718,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         particles: vec![Particle { name: PARTICLE.into(), placement, mass, forces }],
         frame,
         unknowns: unknowns.iter().map(|(s, _)| *s).collect(),
-        time,
+        time: Symbol::new("t"),
         assumptions,
     };
     Ok(Model {
