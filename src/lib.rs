@@ -5,6 +5,8 @@
 //! See `docs/ARCHITECTURE.md` for the map.
 
 pub use motus_expr as expr;
+pub use motus_mechanics as mechanics;
+pub use motus_model as model;
 pub use motus_simplify as simplify;
 
 pub mod cli;
