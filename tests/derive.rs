@@ -738,3 +738,101 @@ friction = "-nu*N*unit(vel)"
     assert!(eom.equations[1].rhs.equivalent(&p("-nu*g*y'/sqrt(x'^2 + y'^2)"), a), "{}", eom.equations[1].rhs);
     assert!(eom.reactions[0].expr.equivalent(&p("m*g"), a), "N = {}", eom.reactions[0].expr);
 }
+
+// ----- more of the chapter's cases -------------------------------------------------------
+
+/// The spherical pendulum, from (6.5) with r = l: k points down and theta is measured from
+/// it, so the weight is +m*g*k and the rod pulls with -T*e_r. With
+/// a_theta = l*(theta'' - sin(theta)*cos(theta)*phi'^2),
+/// a_phi = l*(sin(theta)*phi'' + 2*cos(theta)*theta'*phi') and
+/// a_r = -l*(theta'^2 + sin(theta)^2*phi'^2), the components m*a = F read
+/// theta'' = phi'^2*sin(theta)*cos(theta) - (g/l)*sin(theta),
+/// d/dt(sin(theta)^2*phi') = 0, i.e. phi'' = -2*theta'*phi'*cos(theta)/sin(theta), and
+/// T = m*(l*theta'^2 + l*sin(theta)^2*phi'^2 + g*cos(theta)).
+#[test]
+fn spherical_pendulum() {
+    let d = derive("spherical-pendulum.toml", &["m", "g", "l"]);
+    d.assert_equiv(d.eq("theta"), &p("phi'^2*sin(theta)*cos(theta) - g/l*sin(theta)"), "theta''");
+    d.assert_equiv(d.eq("phi"), &p("-2*theta'*phi'*cos(theta)/sin(theta)"), "phi''");
+    // the first integral: d/dt(sin(theta)^2*phi') = sin(theta)*(2*cos(theta)*theta'*phi' + sin(theta)*phi'')
+    let conserved = p("2*sin(theta)*cos(theta)*theta'*phi'") + p("sin(theta)^2") * d.eq("phi").clone();
+    d.assert_equiv(&conserved, &p("0"), "d/dt(sin(theta)^2*phi') = 0");
+    d.assert_equiv(
+        d.reaction("T"),
+        &p("m*(l*theta'^2 + l*sin(theta)^2*phi'^2 + g*cos(theta))"),
+        "T",
+    );
+    insta::assert_snapshot!(text("spherical-pendulum.toml", &[]));
+}
+
+/// (6.113a)–(6.113c), Foucault's pendulum: the model is in spherical coordinates about the
+/// suspension point (0, 0, l), r = l, so the chapter's x = l*sin(theta)*cos(phi),
+/// y = l*sin(theta)*sin(phi), z = l + l*cos(theta). Their second derivatives, with the derived
+/// theta'' and phi'' and the derived tension T, must satisfy the chapter's three equations.
+#[test]
+fn foucault_pendulum_6_113a_to_6_113c() {
+    let d = derive("foucault.toml", &["m", "g", "l", "Omega"]);
+    let coordinates = [Symbol::new("theta"), Symbol::new("phi")];
+    let td = motus::expr::TimeDerivative { time: Symbol::new("t"), coordinates: &coordinates };
+    let dt = |e: &Expr| e.time_derivative(&td).expect("differentiable");
+    let (theta2, phi2) = (Symbol::with_order("theta", 2), Symbol::with_order("phi", 2));
+    let accel = |e: &Expr| dt(&dt(e)).subs(theta2, d.eq("theta")).subs(phi2, d.eq("phi"));
+    let (x, y, z) = (p("l*sin(theta)*cos(phi)"), p("l*sin(theta)*sin(phi)"), p("l + l*cos(theta)"));
+    let (x1, y1, z1) = (dt(&x), dt(&y), dt(&z));
+    let t = d.reaction("T");
+    let m = p("m");
+    let (lhs, rhs) = (
+        &m * &accel(&x),
+        -(t * &x) / p("l") + p("2*m*Omega*sin(lambda)") * &y1,
+    );
+    d.assert_equiv(&lhs, &rhs, "(6.113a)");
+    let (lhs, rhs) = (
+        &m * &accel(&y),
+        -(t * &y) / p("l") - p("2*m*Omega") * (&x1 * p("sin(lambda)") + &z1 * p("cos(lambda)")),
+    );
+    d.assert_equiv(&lhs, &rhs, "(6.113b)");
+    let (lhs, rhs) = (
+        &m * &accel(&z),
+        t * &(p("l") - &z) / p("l") - p("m*g") + p("2*m*Omega*cos(lambda)") * &y1,
+    );
+    d.assert_equiv(&lhs, &rhs, "(6.113c)");
+    // with Omega = 0 at the lowest point the tension is the apparent weight, cf. (6.113d)
+    let at_rest = t
+        .subs(Symbol::new("Omega"), &p("0"))
+        .subs(Symbol::with_order("theta", 1), &p("0"))
+        .subs(Symbol::with_order("phi", 1), &p("0"))
+        .subs(Symbol::new("theta"), &p("pi"));
+    d.assert_equiv(&at_rest, &p("m*g"), "T = m*g at rest");
+    insta::assert_snapshot!(text("foucault.toml", &[]));
+}
+
+/// (6.19b), Example 6.6: the rider at rest on the wall of the room turning at omega, r = R;
+/// m*a = -m*R*omega^2*e_r against (6.19a) gives N = m*r*omega^2, W = f_z, f_phi = 0.
+#[test]
+fn amusement_ride_6_19b() {
+    let d = derive("amusement-ride.toml", &["m", "W", "R", "omega"]);
+    assert!(d.equations.is_empty(), "prescribed motion");
+    let subs = [("r", "R")];
+    d.assert_equiv(d.reaction("N"), &chapter("m*r*omega^2", &subs), "N = m r omega^2");
+    d.assert_equiv(d.reaction("f_z"), &p("W"), "W = f_z");
+    d.assert_equiv(d.reaction("f_phi"), &p("0"), "f_phi = 0");
+    insta::assert_snapshot!(text("amusement-ride.toml", &[]));
+}
+
+/// A bead on the parabolic wire z = c*r^2/2 turning at omega about k (cylindrical (6.4),
+/// phi = omega*t). With s = sqrt(1 + c^2*r^2), the unit normal (-c*r*e_r + e_z)/s and
+/// z'' = c*(r*r'' + r'^2), the components are
+///   e_r:   m*(r'' - r*omega^2)  = -N*c*r/s
+///   e_phi: 2*m*omega*r'         = B
+///   e_z:   m*c*(r*r'' + r'^2)   = N/s - m*g.
+/// Eliminating N/s = -m*(r'' - r*omega^2)/(c*r) from the third:
+///   r''*(1 + c^2*r^2) = r*(omega^2 - g*c - c^2*r'^2),
+/// and back in the third, N = m*(g + c*r'^2 + c*omega^2*r^2)/s.
+#[test]
+fn bead_on_a_rotating_parabolic_wire() {
+    let d = derive("bead-on-wire.toml", &["m", "g", "c", "omega"]);
+    d.assert_equiv(d.eq("r"), &p("r*(omega^2 - g*c - c^2*r'^2)/(1 + c^2*r^2)"), "r''");
+    d.assert_equiv(d.reaction("N"), &p("m*(g + c*r'^2 + c*omega^2*r^2)/sqrt(1 + c^2*r^2)"), "N");
+    d.assert_equiv(d.reaction("B"), &p("2*m*omega*r'"), "B");
+    insta::assert_snapshot!(text("bead-on-wire.toml", &[]));
+}
