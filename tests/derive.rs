@@ -757,11 +757,7 @@ fn spherical_pendulum() {
     // the first integral: d/dt(sin(theta)^2*phi') = sin(theta)*(2*cos(theta)*theta'*phi' + sin(theta)*phi'')
     let conserved = p("2*sin(theta)*cos(theta)*theta'*phi'") + p("sin(theta)^2") * d.eq("phi").clone();
     d.assert_equiv(&conserved, &p("0"), "d/dt(sin(theta)^2*phi') = 0");
-    d.assert_equiv(
-        d.reaction("T"),
-        &p("m*(l*theta'^2 + l*sin(theta)^2*phi'^2 + g*cos(theta))"),
-        "T",
-    );
+    d.assert_equiv(d.reaction("T"), &p("m*(l*theta'^2 + l*sin(theta)^2*phi'^2 + g*cos(theta))"), "T");
     insta::assert_snapshot!(text("spherical-pendulum.toml", &[]));
 }
 
@@ -781,20 +777,15 @@ fn foucault_pendulum_6_113a_to_6_113c() {
     let (x1, y1, z1) = (dt(&x), dt(&y), dt(&z));
     let t = d.reaction("T");
     let m = p("m");
-    let (lhs, rhs) = (
-        &m * &accel(&x),
-        -(t * &x) / p("l") + p("2*m*Omega*sin(lambda)") * &y1,
-    );
+    let (lhs, rhs) = (&m * &accel(&x), -(t * &x) / p("l") + p("2*m*Omega*sin(lambda)") * &y1);
     d.assert_equiv(&lhs, &rhs, "(6.113a)");
     let (lhs, rhs) = (
         &m * &accel(&y),
         -(t * &y) / p("l") - p("2*m*Omega") * (&x1 * p("sin(lambda)") + &z1 * p("cos(lambda)")),
     );
     d.assert_equiv(&lhs, &rhs, "(6.113b)");
-    let (lhs, rhs) = (
-        &m * &accel(&z),
-        t * &(p("l") - &z) / p("l") - p("m*g") + p("2*m*Omega*cos(lambda)") * &y1,
-    );
+    let (lhs, rhs) =
+        (&m * &accel(&z), t * &(p("l") - &z) / p("l") - p("m*g") + p("2*m*Omega*cos(lambda)") * &y1);
     d.assert_equiv(&lhs, &rhs, "(6.113c)");
     // with Omega = 0 at the lowest point the tension is the apparent weight, cf. (6.113d)
     let at_rest = t

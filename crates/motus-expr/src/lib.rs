@@ -38,3 +38,5 @@ pub use parse::{
 
 #[cfg(any(test, feature = "proptest"))]
 pub mod strategy;
+
+pub mod suggest;

@@ -333,32 +333,6 @@ fn callable_names() -> impl Iterator<Item = &'static str> {
     Func::ALL.into_iter().map(Func::name).chain(["sqrt"])
 }
 
-/// Optimal-string-alignment distance: edits are insertions, deletions, substitutions and
-/// swaps of neighbours (`atna` is one edit from `atan`).
-fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.chars().collect();
-    let b: Vec<char> = b.chars().collect();
-    // d[i][j]: distance between a[..i] and b[..j]
-    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
-    for (i, row) in d.iter_mut().enumerate() {
-        row[0] = i;
-    }
-    for (j, cell) in d[0].iter_mut().enumerate() {
-        *cell = j;
-    }
-    for i in 1..=a.len() {
-        for j in 1..=b.len() {
-            let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut best = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + cost);
-            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                best = best.min(d[i - 2][j - 2] + 1);
-            }
-            d[i][j] = best;
-        }
-    }
-    d[a.len()][b.len()]
-}
-
 /// The known function closest to `name`: a common other spelling, or one within a third of
 /// its length in edits.
 fn nearest_function(name: &str) -> Option<&'static str> {
@@ -381,7 +355,7 @@ fn nearest_function(name: &str) -> Option<&'static str> {
     }
     let allowed = (name.chars().count() / 3).max(1);
     callable_names()
-        .map(|known| (edit_distance(name, known), known))
+        .map(|known| (crate::suggest::distance(name, known), known))
         .min_by_key(|(d, _)| *d)
         .filter(|(d, _)| *d <= allowed)
         .map(|(_, known)| known)

@@ -247,7 +247,7 @@ impl ModelError {
             Io { .. } => return None,
             Toml { file, span, .. } => parts(file, *span, "here", Some("see the TOML syntax in docs/model-format.md".into())),
             UnknownKey { file, what, name, span, known, .. } => {
-                let hint = match crate::suggest::nearest_key(name, known.iter().copied()) {
+                let hint = match motus_expr::suggest::nearest_key(name, known.iter().copied()) {
                     Some(near) => format!("did you mean `{near}`?"),
                     None => format!("expected {}", one_of(known)),
                 };
@@ -266,7 +266,7 @@ impl ModelError {
             },
             UnknownSystem { file, name, span } => {
                 let names = ["cartesian", "cylindrical", "spherical", "intrinsic"];
-                let hint = match crate::suggest::nearest_key(name, names) {
+                let hint = match motus_expr::suggest::nearest_key(name, names) {
                     Some(near) => format!("did you mean `{near}`?"),
                     None => format!("the systems are {}", one_of(&names)),
                 };

@@ -31,7 +31,6 @@
 
 mod error;
 mod read;
-mod suggest;
 
 pub use error::{ModelError, SourceFile};
 pub use motus_mechanics;

@@ -311,7 +311,7 @@ impl<'s> Reader<'s> {
                 format!("`{base}` is a constant here: only coordinates have time derivatives")
             } else if s.order() > 0 && self.coordinate_names().contains(&base) {
                 format!("`{s}` is a higher derivative than {place} may use")
-            } else if let Some(near) = crate::suggest::nearest(&s.to_string(), self.candidates(scope)) {
+            } else if let Some(near) = motus_expr::suggest::nearest(&s.to_string(), self.candidates(scope)) {
                 format!("did you mean `{near}`?")
             } else {
                 match scope {

@@ -14,10 +14,15 @@ fn examples() -> Vec<(String, String)> {
     files.into_iter().map(|p| (p.display().to_string(), std::fs::read_to_string(&p).expect("read"))).collect()
 }
 
-fn check(name: &str, src: &str) {
+/// Read `src`; derive it when it reads and its problem is one not derived before (most
+/// damaged bytes fall in comments or names and leave the problem as it was, and deriving the
+/// larger models hundreds of times would only repeat the same work).
+fn check(name: &str, src: &str, derived: &mut std::collections::HashSet<String>) {
     match parse_model(name, src) {
         Ok(model) => {
-            if let Err(e) = derive_model(&model) {
+            if derived.insert(format!("{:?}", model.problem))
+                && let Err(e) = derive_model(&model)
+            {
                 assert!(!e.report().is_empty());
             }
         }
@@ -30,17 +35,19 @@ fn check(name: &str, src: &str) {
 
 #[test]
 fn every_prefix_reads_or_fails_with_a_report() {
+    let mut derived = std::collections::HashSet::new();
     for (name, src) in examples() {
         // a prefix every seventh byte (every byte takes longer and found nothing more)
         let cuts: Vec<usize> = (0..=src.len()).filter(|&i| src.is_char_boundary(i)).step_by(7).collect();
         for cut in cuts {
-            check(&name, &src[..cut]);
+            check(&name, &src[..cut], &mut derived);
         }
     }
 }
 
 #[test]
 fn damaged_bytes_read_or_fail_with_a_report() {
+    let mut derived = std::collections::HashSet::new();
     for (name, src) in examples() {
         let bytes = src.as_bytes();
         for (i, with) in
@@ -49,7 +56,7 @@ fn damaged_bytes_read_or_fail_with_a_report() {
             let mut damaged = bytes.to_vec();
             damaged[i] = *with;
             if let Ok(text) = String::from_utf8(damaged) {
-                check(&name, &text);
+                check(&name, &text, &mut derived);
             }
         }
     }

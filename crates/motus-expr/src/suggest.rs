@@ -1,8 +1,9 @@
-//! "Did you mean" suggestions: the known name nearest to a misspelt one.
+//! "Did you mean" suggestions: the known name nearest to a misspelt one (used by the
+//! parser for function names and by the model reader for keys and symbols).
 
 /// Optimal-string-alignment distance: insertions, deletions, substitutions and swaps of
 /// neighbours each cost one.
-pub(crate) fn distance(a: &str, b: &str) -> usize {
+pub fn distance(a: &str, b: &str) -> usize {
     let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
     let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
@@ -27,7 +28,7 @@ pub(crate) fn distance(a: &str, b: &str) -> usize {
 
 /// The candidate nearest to `name`, if it is within a third of the name's length in edits
 /// (at least one); the first of equally near ones.
-pub(crate) fn nearest<I, S>(name: &str, candidates: I) -> Option<S>
+pub fn nearest<I, S>(name: &str, candidates: I) -> Option<S>
 where
     I: IntoIterator<Item = S>,
     S: AsRef<str>,
@@ -37,7 +38,7 @@ where
 
 /// The candidate nearest to `name` among a few known keys: within half the name's length
 /// (at least two edits), as a key is a longer word from a short list.
-pub(crate) fn nearest_key<I, S>(name: &str, candidates: I) -> Option<S>
+pub fn nearest_key<I, S>(name: &str, candidates: I) -> Option<S>
 where
     I: IntoIterator<Item = S>,
     S: AsRef<str>,
