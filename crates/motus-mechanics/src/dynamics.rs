@@ -170,45 +170,18 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
 
     let mut components = Vec::new();
     for (p, (_, k)) in problem.particles.iter().zip(&all) {
-        // a force or the mass may name a fixed coordinate or its rates: they are its value
-        let fixed = fixed_values(&p.placement, &td)?;
-        let at_fixed = |e: &Expr| fixed.iter().fold(e.clone(), |acc, (s, v)| acc.subs(*s, v));
-        let vectors = context_vectors(k, &all);
-        let foreign: Vec<Symbol> = ALL_BASIS_NAMES
-            .iter()
-            .map(|n| Symbol::new(n))
-            .filter(|s| !vectors.iter().any(|(v, _)| v == s))
-            .collect();
-        let speed = match &k.velocity {
-            Some(v) => v.norm(),
-            None => Expr::sqrt(Expr::add(
-                k.velocity_components.iter().map(|c| Expr::powi(c.clone(), 2)).collect(),
-            )),
-        };
-        let scalars = [(Symbol::new("speed"), speed.clone())];
-        // the mass may depend on the speed (6.9) and on fixed coordinates
-        let mass = at_fixed(&p.mass.subs(Symbol::new("speed"), &speed));
-        let cx = Context {
-            system: k.system.name(),
-            vectors: &vectors,
-            foreign_vectors: &foreign,
-            scalars: &scalars,
-        };
+        let (mass, loads) = particle_loads(p, k, &all, &td)?;
         // each force on the system's basis
-        let mut forces_on_basis: Vec<(String, [Expr; 3])> = Vec::new();
-        for f in &p.forces {
-            let v = force_vector(&f.expr, &cx).map_err(|error| DeriveError::Force {
-                particle: p.name.clone(),
-                force: f.name.clone(),
-                error,
-            })?;
-            let on_basis = match &k.basis {
-                Some(b) => [v.dot(&b[0]), v.dot(&b[1]), v.dot(&b[2])],
-                None => v.0.clone(),
-            }
-            .map(|e| at_fixed(&e));
-            forces_on_basis.push((f.name.clone(), on_basis.map(|e| normalizer.normal_expr(&e))));
-        }
+        let forces_on_basis: Vec<(String, [Expr; 3])> = loads
+            .iter()
+            .map(|(name, v)| {
+                let on_basis = match &k.basis {
+                    Some(b) => [v.dot(&b[0]), v.dot(&b[1]), v.dot(&b[2])],
+                    None => v.0.clone(),
+                };
+                (name.clone(), on_basis.map(|e| normalizer.normal_expr(&e)))
+            })
+            .collect();
         // the left-hand side: m a_i, or d(m v)/dt . e_i when the mass varies (6.10)
         let varies = mass.any_symbol(&|s| s == problem.time || s.order() > 0 || free.contains(&s.base()));
         let lhs: [Expr; 3] = if varies {
@@ -250,6 +223,92 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
         free_coordinates: free,
         components,
     })
+}
+
+/// A particle's mass and its forces as vectors on the working basis (`i, j, k`, or the
+/// system's own basis for intrinsic coordinates without a path), with fixed coordinates and
+/// their rates replaced by their values and `speed` in the mass by the speed.
+fn particle_loads(
+    p: &Particle,
+    k: &Kinematics,
+    all: &[(String, Kinematics)],
+    td: &TimeDerivative<'_>,
+) -> Result<(Expr, Vec<(String, Vector)>), DeriveError> {
+    let fixed = fixed_values(&p.placement, td)?;
+    let at_fixed = |e: &Expr| fixed.iter().fold(e.clone(), |acc, (s, v)| acc.subs(*s, v));
+    let vectors = context_vectors(k, all);
+    let foreign: Vec<Symbol> = ALL_BASIS_NAMES
+        .iter()
+        .map(|n| Symbol::new(n))
+        .filter(|s| !vectors.iter().any(|(v, _)| v == s))
+        .collect();
+    let speed = match &k.velocity {
+        Some(v) => v.norm(),
+        None => {
+            Expr::sqrt(Expr::add(k.velocity_components.iter().map(|c| Expr::powi(c.clone(), 2)).collect()))
+        }
+    };
+    let scalars = [(Symbol::new("speed"), speed.clone())];
+    // the mass may depend on the speed (6.9) and on fixed coordinates
+    let mass = at_fixed(&p.mass.subs(Symbol::new("speed"), &speed));
+    let cx =
+        Context { system: k.system.name(), vectors: &vectors, foreign_vectors: &foreign, scalars: &scalars };
+    let mut loads = Vec::with_capacity(p.forces.len());
+    for f in &p.forces {
+        let v = force_vector(&f.expr, &cx).map_err(|error| DeriveError::Force {
+            particle: p.name.clone(),
+            force: f.name.clone(),
+            error,
+        })?;
+        loads.push((f.name.clone(), v.map(at_fixed)));
+    }
+    Ok((mass, loads))
+}
+
+/// The moment-of-momentum route (6.79): `d/dt (x × m v) = x × F` about the frame's origin, a
+/// fixed point, for one particle in an inertial frame, solved for the free coordinates'
+/// second derivatives. Reactions whose line passes through the origin (a pendulum's rod)
+/// drop out; any other unknown makes the equations underdetermined.
+pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveError> {
+    let [p] = problem.particles.as_slice() else {
+        return Err(MechanicsError::MomentOfMomentum("one particle").into());
+    };
+    if !problem.frame.is_inertial() {
+        return Err(MechanicsError::MomentOfMomentum("an inertial frame").into());
+    }
+    let mut normalizer = Normalizer::new(&problem.assumptions);
+    let k = kinematics(&p.placement, &problem.frame, problem.time, &mut normalizer)?;
+    let (Some(x), Some(v)) = (k.position.clone(), k.velocity.clone()) else {
+        return Err(MechanicsError::MomentOfMomentum("the relation to i, j, k").into());
+    };
+    let all = [(p.name.clone(), k.clone())];
+    let td = TimeDerivative { time: problem.time, coordinates: &k.free };
+    let (mass, loads) = particle_loads(p, &k, &all, &td)?;
+    let h = x.cross(&v.scale(&mass));
+    let h_dot =
+        h.try_map(|e| e.time_derivative(&td)).map_err(|e| MechanicsError::Differentiation(e.to_string()))?;
+    let force = loads.iter().fold(Vector::zero(), |acc, (_, f)| acc.add(f));
+    let moment = x.cross(&force);
+    let components: Vec<Component> = ["i", "j", "k"]
+        .into_iter()
+        .enumerate()
+        .map(|(i, basis)| Component {
+            particle: p.name.clone(),
+            basis,
+            lhs: normalizer.normal_expr(&h_dot.0[i]),
+            rhs: normalizer.normal_expr(&moment.0[i]),
+            forces: Vec::new(),
+            acceleration: Expr::zero(),
+        })
+        .collect();
+    let accelerations: Vec<Symbol> = k.free.iter().map(|q| q.derivative().derivative()).collect();
+    let solution = solve_linear(&components, &accelerations, &mut normalizer)?;
+    let cfg = Config::with_assumptions(problem.assumptions.clone());
+    Ok(k.free
+        .iter()
+        .zip(solution)
+        .map(|(q, (_, rhs))| Equation { coordinate: *q, rhs: simplify(&rhs, &cfg) })
+        .collect())
 }
 
 /// Each fixed coordinate `q = v` with its rates: `q -> v`, `q' -> v'`, `q'' -> v''`.

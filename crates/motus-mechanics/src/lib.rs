@@ -13,6 +13,7 @@ mod vector;
 
 pub use dynamics::{
     Component, DeriveError, Equation, EquationsOfMotion, Force, Particle, Problem, Reaction, derive,
+    moment_of_momentum,
 };
 pub use forces::{ForceError, ForceErrorKind};
 pub use kinematics::{Coordinate, Fictitious, Frame, Kinematics, Placement, kinematics};
@@ -26,6 +27,8 @@ pub enum MechanicsError {
         "a moving frame needs the relation to i, j, k: give the intrinsic path r(s), or use another system"
     )]
     FrameNeedsCartesian,
+    #[error("the moment-of-momentum route needs {0}")]
+    MomentOfMomentum(&'static str),
     #[error("cannot differentiate: {0}")]
     Differentiation(String),
 }

@@ -138,3 +138,26 @@ fn relativistic_mass_uses_momentum_6_11() {
     assert_equiv(&eom.equations[0].rhs, "F*(1 - s'^2/c^2)^(3/2)/m0", &pr.assumptions);
     assert_equiv(&eom.reactions[0].expr, "m0*kappa*s'^2/sqrt(1 - s'^2/c^2)", &pr.assumptions);
 }
+
+/// (6.79) for the simple pendulum (§6.10.1): d/dt(x × m v) = x × F about the pivot gives
+/// m l^2 phi'' = -m g l sin(phi), the tension passing through the pivot; the same as the
+/// Newton–Euler derivation.
+#[test]
+fn pendulum_by_moment_of_momentum_equals_newton_euler() {
+    let placement = Placement::free(SystemKind::Cylindrical).fix("r", p("l")).fix("z", Expr::zero());
+    let pr = problem(placement, "m", &[("weight", "m*g*i"), ("tension", "-T*e_r")], &["T"], &["m", "g", "l"]);
+    let by_moment = motus_mechanics::moment_of_momentum(&pr).unwrap();
+    let by_newton = derive(&pr).unwrap();
+    assert_eq!(by_moment.len(), 1);
+    assert_equiv(&by_moment[0].rhs, "-g*sin(phi)/l", &pr.assumptions);
+    assert!(by_moment[0].rhs.equivalent(&by_newton.equations[0].rhs, &pr.assumptions));
+    // a spherical pendulum too: two equations, both equal to Newton–Euler's
+    let placement = Placement::free(SystemKind::Spherical).fix("r", p("l"));
+    let pr = problem(placement, "m", &[("weight", "m*g*k"), ("tension", "-T*e_r")], &["T"], &["m", "g", "l"]);
+    let by_moment = motus_mechanics::moment_of_momentum(&pr).unwrap();
+    let by_newton = derive(&pr).unwrap();
+    for (a, b) in by_moment.iter().zip(&by_newton.equations) {
+        assert_eq!(a.coordinate, b.coordinate);
+        assert!(a.rhs.equivalent(&b.rhs, &pr.assumptions), "{} vs {}", a.rhs, b.rhs);
+    }
+}
