@@ -179,7 +179,9 @@ impl Model {
                                 .to_owned(),
                         ),
                     ),
-                    MechanicsError::Differentiation(_) => (self.spans.coordinates, None),
+                    MechanicsError::Differentiation(_) | MechanicsError::MomentOfMomentum(_) => {
+                        (self.spans.coordinates, None)
+                    }
                 };
                 ModelError::Mechanics { file, message: m.to_string(), span, hint }
             }
