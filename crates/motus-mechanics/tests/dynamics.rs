@@ -161,3 +161,77 @@ fn pendulum_by_moment_of_momentum_equals_newton_euler() {
         assert!(a.rhs.equivalent(&b.rhs, &pr.assumptions), "{} vs {}", a.rhs, b.rhs);
     }
 }
+
+/// The same pendulum in three coordinate systems gives equivalent motion: cylindrical
+/// (r = l fixed), intrinsic (kappa = 1/l, s = l*phi) and Cartesian with the constraint
+/// x^2 + y^2 = l^2 written as the fixed y = sqrt(l^2 - x^2) (y downward, the bob below the
+/// pivot). Compared at random points through x = l*sin(phi), x' = l*cos(phi)*phi'.
+#[test]
+fn pendulum_in_three_systems_agrees() {
+    let cyl = Placement::free(SystemKind::Cylindrical).fix("r", p("l")).fix("z", Expr::zero());
+    let cyl =
+        derive(&problem(cyl, "m", &[("weight", "m*g*i"), ("tension", "-T*e_r")], &["T"], &["m", "g", "l"]))
+            .unwrap();
+    let mut intr = Placement::free(SystemKind::Intrinsic);
+    intr.curvature = Some(p("1/l"));
+    let intr = derive(&problem(
+        intr,
+        "m",
+        &[("weight", "-m*g*(sin(s/l)*e_t + cos(s/l)*e_n)"), ("tension", "T*e_n")],
+        &["T"],
+        &["m", "g", "l"],
+    ))
+    .unwrap();
+    let cart = Placement::free(SystemKind::Cartesian).fix("y", p("sqrt(l^2 - x^2)")).fix("z", Expr::zero());
+    let cart = derive(&problem(
+        cart,
+        "m",
+        &[("weight", "m*g*j"), ("tension", "-T*pos/l")],
+        &["T"],
+        &["m", "g", "l"],
+    ))
+    .unwrap();
+    let (phi, phi1, s, s1, x, x1) = (
+        Symbol::new("phi"),
+        Symbol::with_order("phi", 1),
+        Symbol::new("s"),
+        Symbol::with_order("s", 1),
+        Symbol::new("x"),
+        Symbol::with_order("x", 1),
+    );
+    let (m, g, l) = (0.7, 9.81, 1.3);
+    for i in 0..20 {
+        let ph = -1.2 + 0.12 * f64::from(i);
+        let w = 0.8 - 0.07 * f64::from(i);
+        let env = |sym: Symbol| match sym.to_string().as_str() {
+            "m" => Some(m),
+            "g" => Some(g),
+            "l" => Some(l),
+            _ if sym == phi => Some(ph),
+            _ if sym == phi1 => Some(w),
+            _ if sym == s => Some(l * ph),
+            _ if sym == s1 => Some(l * w),
+            _ if sym == x => Some(l * ph.sin()),
+            _ if sym == x1 => Some(l * ph.cos() * w),
+            _ => None,
+        };
+        let phi2 = cyl.equations[0].rhs.eval(&env).unwrap();
+        // intrinsic: s'' = l*phi''
+        assert!((intr.equations[0].rhs.eval(&env).unwrap() - l * phi2).abs() < 1e-9);
+        // Cartesian: x'' = l*(cos(phi)*phi'' - sin(phi)*phi'^2)
+        let want = l * (ph.cos() * phi2 - ph.sin() * w * w);
+        // the Cartesian result is correct but long (no polynomial gcd yet cancels the powers
+        // of l^2 - x^2), so it is compared within its own rounding-error bound
+        let (got, err) = cart.equations[0].rhs.eval_with_error(&env).unwrap();
+        assert!(err < 1e-3 * want.abs().max(1.0), "the bound is no test: {err}");
+        assert!(
+            (got - want).abs() <= 16.0 * err + 1e-9 * want.abs().max(1.0),
+            "x'' = {got} ± {err}, want {want}"
+        );
+        // the tension is the same in all three
+        let t = cyl.reactions[0].expr.eval(&env).unwrap();
+        assert!((intr.reactions[0].expr.eval(&env).unwrap() - t).abs() < 1e-9 * t.abs());
+        let (tc, err) = cart.reactions[0].expr.eval_with_error(&env).unwrap();
+        assert!((tc - t).abs() <= 16.0 * err + 1e-9 * t.abs(), "T = {tc} ± {err}, want {t}");
+    }
+}
