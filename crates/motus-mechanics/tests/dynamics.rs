@@ -219,19 +219,27 @@ fn pendulum_in_three_systems_agrees() {
         // intrinsic: s'' = l*phi''
         assert!((intr.equations[0].rhs.eval(&env).unwrap() - l * phi2).abs() < 1e-9);
         // Cartesian: x'' = l*(cos(phi)*phi'' - sin(phi)*phi'^2)
-        let want = l * (ph.cos() * phi2 - ph.sin() * w * w);
-        // the Cartesian result is correct but long (no polynomial gcd yet cancels the powers
-        // of l^2 - x^2), so it is compared within its own rounding-error bound
-        let (got, err) = cart.equations[0].rhs.eval_with_error(&env).unwrap();
-        assert!(err < 1e-3 * want.abs().max(1.0), "the bound is no test: {err}");
-        assert!(
-            (got - want).abs() <= 16.0 * err + 1e-9 * want.abs().max(1.0),
-            "x'' = {got} ± {err}, want {want}"
-        );
         // the tension is the same in all three
         let t = cyl.reactions[0].expr.eval(&env).unwrap();
         assert!((intr.reactions[0].expr.eval(&env).unwrap() - t).abs() < 1e-9 * t.abs());
-        let (tc, err) = cart.reactions[0].expr.eval_with_error(&env).unwrap();
-        assert!((tc - t).abs() <= 16.0 * err + 1e-9 * t.abs(), "T = {tc} ± {err}, want {t}");
+    }
+    // Cartesian, exactly: at points where sqrt(l^2 - x^2) is rational (Pythagorean triples),
+    // x'' must be l*(cos(phi)*phi'' - sin(phi)*phi'^2) with phi'' = -g*sin(phi)/l, and T the
+    // cylindrical tension m*(g*cos(phi) + l*phi'^2). (The Cartesian form is long, for want of a
+    // polynomial gcd that would cancel the powers of l^2 - x^2, and so too ill-conditioned in
+    // f64 for a tight numeric comparison.)
+    let positive = Assumptions::positive([Symbol::new("m"), Symbol::new("g"), Symbol::new("l")]);
+    let q = |n: i64, d: i64| Expr::rational(n, d);
+    for (a, b, c, w) in [(3, 4, 5, q(1, 2)), (-5, 12, 13, q(-2, 3)), (8, 15, 17, q(3, 1)), (0, 1, 1, q(1, 5))]
+    {
+        // l = c/4, x = a/4 = l*sin(phi), sin(phi) = a/c, cos(phi) = b/c, x' = l*cos(phi)*phi'
+        let (sin, cos, l) = (q(a, c), q(b, c), q(c, 4));
+        let at = |e: &Expr| e.subs(Symbol::new("l"), &l).subs(x, &q(a, 4)).subs(x1, &(&l * &cos * w.clone()));
+        let g = p("g");
+        let phi2 = -(&g * &sin) / l.clone();
+        let want = &l * &(&cos * &phi2 - &sin * &(w.clone() * w.clone()));
+        assert!(at(&cart.equations[0].rhs).equivalent(&want, &positive), "x'' at x = {a}/4");
+        let t = p("m") * (&g * &cos + &l * &(w.clone() * w.clone()));
+        assert!(at(&cart.reactions[0].expr).equivalent(&t, &positive), "T at x = {a}/4");
     }
 }
