@@ -542,50 +542,16 @@ fn random_expr(rng: &mut Rng, depth: u32) -> Expr {
     }
 }
 
-/// The value of an expression at x = 0.7, y = 1.3, x' = -0.4, straight from the tree.
+/// The value of an expression at x = 0.7, y = 1.3, x' = -0.4, by the library's evaluator
+/// (NaN where it is undefined).
 fn evaluate(e: &Expr) -> f64 {
-    use motus_expr::Kind;
-    use num_traits::ToPrimitive;
-    let args: Vec<f64> = e.args().iter().map(evaluate).collect();
-    match e.kind() {
-        Kind::Num(r) => r.to_f64().expect("finite"),
-        Kind::Pi => std::f64::consts::PI,
-        Kind::Sym(s) => match (s.name(), s.order()) {
-            ("x", 0) => 0.7,
-            ("y", 0) => 1.3,
-            ("x", 1) => -0.4,
-            _ => unreachable!("only x, y, x'"),
-        },
-        Kind::Add(_) => args.iter().sum(),
-        Kind::Mul(_) => args.iter().product(),
-        Kind::Pow(..) => args[0].powf(args[1]),
-        Kind::Call(func, _) => {
-            let a = args[0];
-            match func {
-                Func::Sin => a.sin(),
-                Func::Cos => a.cos(),
-                Func::Tan => a.tan(),
-                Func::Atan => a.atan(),
-                Func::Asin => a.asin(),
-                Func::Sinh => a.sinh(),
-                Func::Tanh => a.tanh(),
-                Func::Exp => a.exp(),
-                Func::Log => a.ln(),
-                Func::Abs => a.abs(),
-                Func::Sign => {
-                    if a > 0.0 {
-                        1.0
-                    } else if a < 0.0 {
-                        -1.0
-                    } else {
-                        0.0
-                    }
-                }
-                Func::Atan2 => a.atan2(args[1]),
-                _ => unreachable!("scalar functions only"),
-            }
-        }
-    }
+    e.eval(&|s| match (s.name(), s.order()) {
+        ("x", 0) => Some(0.7),
+        ("y", 0) => Some(1.3),
+        ("x", 1) => Some(-0.4),
+        _ => None,
+    })
+    .unwrap_or(f64::NAN)
 }
 
 /// Random expressions whose value is a moderate finite number (no domain errors, no overflow).
