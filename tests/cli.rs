@@ -2,18 +2,8 @@
 
 use motus::expr::{Assumptions, Symbol, parse};
 
-/// Run the command line; returns (exit code, stdout, stderr).
-fn motus(args: &[&str]) -> (u8, String, String) {
-    let mut argv: Vec<std::ffi::OsString> = vec!["motus".into()];
-    argv.extend(args.iter().map(Into::into));
-    let (mut out, mut err) = (Vec::new(), Vec::new());
-    let code = motus::cli::run(argv, &mut out, &mut err);
-    (code, String::from_utf8(out).expect("utf-8"), String::from_utf8(err).expect("utf-8"))
-}
-
-fn example(name: &str) -> String {
-    format!("{}/examples/{name}", env!("CARGO_MANIFEST_DIR"))
-}
+mod common;
+use common::{example, motus};
 
 /// The chapter's identities: each result equals the chapter's form exactly (normal forms), and
 /// the whole output is snapshotted for review.

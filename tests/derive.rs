@@ -4,20 +4,8 @@
 use motus::expr::{Assumptions, Expr, Symbol, parse};
 use motus_model::{ModelError, derive_model, parse_model};
 
-/// Run the command line; returns (exit code, stdout, stderr).
-fn motus(args: &[&str]) -> (u8, String, String) {
-    let mut argv: Vec<std::ffi::OsString> = vec!["motus".into()];
-    argv.extend(args.iter().map(Into::into));
-    let (mut out, mut err) = (Vec::new(), Vec::new());
-    let code = motus::cli::run(argv, &mut out, &mut err);
-    (code, String::from_utf8(out).expect("utf-8"), String::from_utf8(err).expect("utf-8"))
-}
-
-/// An example's path relative to the package root (the tests' working directory), so that
-/// outputs do not depend on where the repository is.
-fn example(name: &str) -> String {
-    format!("examples/{name}")
-}
+mod common;
+use common::{example, motus};
 
 fn p(s: &str) -> Expr {
     parse(s).unwrap_or_else(|e| panic!("{s}: {e:?}"))
