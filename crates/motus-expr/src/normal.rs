@@ -59,6 +59,8 @@ pub struct NormalForm {
 /// subexpression stays an opaque kernel (still sound, just less reduced).
 const MAX_EXPAND_POWER: u32 = 64;
 const MAX_TERMS: usize = 20_000;
+const MAX_PRODUCTS: usize = 250_000;
+const MAX_ROOT_TERMS: usize = 500;
 const MAX_MULTIPLE_ANGLE: u32 = 24;
 
 fn mono_mul(a: &Mono, b: &Mono) -> Mono {
@@ -487,6 +489,9 @@ impl<'a> Normalizer<'a> {
         if a.den == b.den {
             return self.canonical(a.num.add(&b.num), a.den.clone());
         }
+        if too_big(&[(&a.num, &b.den), (&b.num, &a.den), (&a.den, &b.den)]) {
+            return opaque(Expr::add(vec![a.to_expr(), b.to_expr()]));
+        }
         let num = a.num.mul_raw(&b.den).add(&b.num.mul_raw(&a.den));
         let den = a.den.mul_raw(&b.den);
         self.canonical(num, den)
@@ -502,6 +507,9 @@ impl<'a> Normalizer<'a> {
     }
 
     pub fn mul(&mut self, a: &NormalForm, b: &NormalForm) -> NormalForm {
+        if too_big(&[(&a.num, &b.num), (&a.den, &b.den)]) {
+            return opaque(Expr::mul(vec![a.to_expr(), b.to_expr()]));
+        }
         let num = a.num.mul_raw(&b.num);
         if a.den.as_constant().is_some() && b.den.as_constant().is_some() {
             let num = self.reduce(num);
@@ -696,6 +704,9 @@ impl<'a> Normalizer<'a> {
         let (Some(p), Some(q)) = (p, q) else {
             return self.opaque_pow(base, x);
         };
+        if base.num.len() > MAX_ROOT_TERMS || base.den.len() > MAX_ROOT_TERMS {
+            return self.opaque_pow(base, x); // a root of a huge polynomial stays whole
+        }
         if base.is_zero() {
             return if p > 0 { NormalForm::q(Q::zero()) } else { self.opaque_pow(base, x) };
         }
@@ -1047,6 +1058,21 @@ impl<'a> Normalizer<'a> {
             return self.neg(&k);
         }
         self.kernel_call(Func::Sign, std::slice::from_ref(u))
+    }
+}
+
+/// Whether multiplying out any of the pairs would make more than [`MAX_PRODUCTS`] term
+/// products: beyond that the result stays an opaque kernel (sound, only less reduced), so that
+/// adversarial input such as `((1 + x + y + z)^4)^4 * …` cannot take minutes.
+fn too_big(pairs: &[(&Poly, &Poly)]) -> bool {
+    pairs.iter().any(|(a, b)| a.len().saturating_mul(b.len()) > MAX_PRODUCTS)
+}
+
+/// An expression kept whole as a kernel of the normal form.
+fn opaque(e: Expr) -> NormalForm {
+    match e.kind() {
+        Kind::Num(n) => NormalForm::q(Q::from(n)),
+        _ => NormalForm::from_poly(Poly::kernel(e)),
     }
 }
 

@@ -101,8 +101,25 @@ pub fn simplify_all(exprs: &[Expr], cfg: &Config) -> Vec<Expr> {
         .collect()
 }
 
+/// Above this cost the e-graph is not run: one round of rules on a large sum can add far more
+/// than the node limit before egg checks it (egg checks between rounds), and a large normal
+/// form is read for its terms, not its factoring.
+pub const EGRAPH_MAX_INPUT_COST: usize = 400;
+
 fn simplify_from_normal(e: &Expr, normal: Expr, cfg: &Config) -> Simplification {
-    let egraph = egraph_simplify(&normal, &cfg.egraph());
+    let egraph = if cost(&normal) <= EGRAPH_MAX_INPUT_COST {
+        egraph_simplify(&normal, &cfg.egraph())
+    } else {
+        let c = cost(&normal);
+        EgraphOutcome {
+            expr: normal.clone(),
+            stop: StopReason::Other,
+            iterations: 0,
+            nodes: 0,
+            cost_before: c,
+            cost_after: c,
+        }
+    };
     // ties go to the later stage (`x^2` over `x*x`), then to the shorter text
     let key = |x: &Expr, stage: u8| (cost(x), stage, x.to_string());
     let mut best = (Chosen::Input, e.clone(), key(e, 2));
