@@ -34,7 +34,7 @@ pub struct ClassFacts {
 }
 
 impl ClassFacts {
-    fn of_constant(c: BigRational) -> ClassFacts {
+    pub(crate) fn of_constant(c: BigRational) -> ClassFacts {
         ClassFacts {
             positive: c.is_positive(),
             negative: c.is_negative(),

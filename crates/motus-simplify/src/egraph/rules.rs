@@ -278,15 +278,7 @@ mod tests {
     use super::*;
 
     fn constant(n: i64, d: i64) -> ClassFacts {
-        let c = BigRational::new(n.into(), d.into());
-        ClassFacts {
-            positive: c.is_positive(),
-            negative: c.is_negative(),
-            nonnegative: !c.is_negative(),
-            nonzero: !c.is_zero(),
-            total: true,
-            constant: Some(c),
-        }
+        ClassFacts::of_constant(BigRational::new(n.into(), d.into()))
     }
 
     #[test]
