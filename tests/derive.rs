@@ -1,79 +1,11 @@
 //! `motus derive` on the bundled models, against the chapter's printed equations, and the
 //! diagnostics of bad model files (one test per kind of `ModelError`).
 
-use motus::expr::{Assumptions, Expr, Symbol, parse};
+use motus::expr::{Expr, Symbol, parse};
 use motus_model::{ModelError, derive_model, parse_model};
 
 mod common;
-use common::{example, motus};
-
-fn p(s: &str) -> Expr {
-    parse(s).unwrap_or_else(|e| panic!("{s}: {e:?}"))
-}
-
-/// A chapter equation written in the chapter's symbols, then `subs` applied (`theta` → `phi`,
-/// `p` → `sqrt(g/l)`, …).
-fn chapter(s: &str, subs: &[(&str, &str)]) -> Expr {
-    let mut e = p(s);
-    for (name, by) in subs {
-        let sym = parse(name).ok().and_then(|x| x.symbols().first().copied()).expect("a symbol");
-        e = e.subs(sym, &p(by));
-    }
-    e
-}
-
-/// The derivation of one example, from the JSON output: parameters, equations by coordinate,
-/// reactions by name.
-struct Derived {
-    positive: Assumptions,
-    equations: Vec<(String, Expr)>,
-    reactions: Vec<(String, Expr)>,
-}
-
-impl Derived {
-    fn eq(&self, coordinate: &str) -> &Expr {
-        &self.equations.iter().find(|(c, _)| c == coordinate).unwrap_or_else(|| panic!("no {coordinate}''")).1
-    }
-
-    fn reaction(&self, name: &str) -> &Expr {
-        &self.reactions.iter().find(|(c, _)| c == name).unwrap_or_else(|| panic!("no reaction {name}")).1
-    }
-
-    fn assert_equiv(&self, got: &Expr, want: &Expr, what: &str) {
-        assert!(got.equivalent(want, &self.positive), "{what}: got {got}, want {want}");
-    }
-}
-
-/// Derive an example through the command line (JSON) and read the result back. The
-/// parameters are positive, as the model declares them, except those declared otherwise.
-fn derive(name: &str, positive: &[&str]) -> Derived {
-    let (code, out, err) = motus(&["derive", &example(name), "--format", "json"]);
-    assert_eq!((code, err.as_str()), (0, ""), "{name}");
-    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
-    let list = |key: &str, a: &str, b: &str| -> Vec<(String, Expr)> {
-        v[key]
-            .as_array()
-            .expect("array")
-            .iter()
-            .map(|e| (e[a].as_str().unwrap().to_owned(), p(e[b].as_str().unwrap())))
-            .collect()
-    };
-    Derived {
-        positive: Assumptions::positive(positive.iter().map(|s| Symbol::new(s))),
-        equations: list("equations", "coordinate", "rhs"),
-        reactions: list("reactions", "name", "expr"),
-    }
-}
-
-/// The text output of an example, which must succeed.
-fn text(name: &str, extra: &[&str]) -> String {
-    let path = example(name);
-    let mut args = vec!["derive", path.as_str()];
-    args.extend(extra);
-    let (code, out, err) = motus(&args);
-    assert_eq!((code, err.as_str()), (0, ""), "{name}");
-    out
-}
+use common::{chapter, derive, example, motus, p, text};
 
 // ----- the chapter's equations -----------------------------------------------------------
 
@@ -814,4 +746,53 @@ fn bead_on_a_rotating_parabolic_wire() {
     d.assert_equiv(d.reaction("N"), &p("m*(g + c*r'^2 + c*omega^2*r^2)/sqrt(1 + c^2*r^2)"), "N");
     d.assert_equiv(d.reaction("B"), &p("2*m*omega*r'"), "B");
     insta::assert_snapshot!(text("bead-on-wire.toml", &[]));
+}
+
+/// Several particles: `[particles.NAME]` with its own mass, coordinates (default names
+/// `x_A`, …, or `names`) and forces; a force may name another particle's position and
+/// coordinates; mistakes are located in the particle's tables.
+#[test]
+fn several_particles_and_their_mistakes() {
+    const TWO: &str = r#"
+[parameters]
+m = 1.0
+k_s = 2.0
+L = 1.0
+[particles.A]
+coordinates = { system = "cartesian", fixed = { y_A = "0", z_A = "0" } }
+forces = { spring = "k_s*(x_B - x_A - L)*i" }
+[particles.B]
+mass = "2*m"
+coordinates = { system = "cartesian", names = ["xb", "yb", "zb"], fixed = { yb = "0", zb = "0" } }
+forces = { spring = "-k_s*(norm(pos_B - pos_A) - L)*unit(pos_B - pos_A)" }
+"#;
+    // B's coordinate is `xb`: A's force names `x_B`, which does not exist
+    let e = error(TWO);
+    assert!(matches!(&e, ModelError::UnknownSymbol { name, .. } if name == "x_B"), "{e:?}");
+    assert_eq!(e.hint().as_deref(), Some("did you mean `x_A`?"));
+    let src = TWO.replace("x_B - x_A", "xb - x_A");
+    let model = parse_model("two.toml", &src).unwrap();
+    assert!(model.has_named_particles());
+    let eom = derive_model(&model).unwrap();
+    let names: Vec<String> = eom.free_coordinates.iter().map(|s| s.to_string()).collect();
+    assert_eq!(names, ["x_A", "xb"]);
+    let a = &model.problem.assumptions;
+    assert!(eom.equations[0].rhs.equivalent(&p("k_s*(xb - x_A - L)/m"), a), "{}", eom.equations[0].rhs);
+    // B's spring, written with norm and unit, is the same spring for xb > x_A
+    let b = eom.equations[1].rhs.subs(Symbol::new("xb"), &p("x_A + 3/2"));
+    assert!(b.equivalent(&p("-k_s*(3/2 - L)/(2*m)"), a), "{b}");
+
+    let e = error(&format!("coordinates = 1\n{TWO}"));
+    assert!(matches!(&e, ModelError::Conflict { first: "particles", second: "coordinates", .. }), "{e:?}");
+    let e = error(&TWO.replace("mass = \"2*m\"", "masss = \"2*m\""));
+    assert!(matches!(&e, ModelError::UnknownKey { name, .. } if name == "masss"), "{e:?}");
+    assert_eq!(e.hint().as_deref(), Some("did you mean `mass`?"));
+    let e = error(&TWO.replace("[\"xb\", \"yb\", \"zb\"]", "[\"x_A\", \"yb\", \"zb\"]"));
+    assert!(matches!(&e, ModelError::DuplicateName { name, .. } if name == "x_A"), "{e:?}");
+    let e = error(&TWO.replace("fixed = { yb", "fixed = { y_A = \"1\", yb"));
+    assert!(matches!(&e, ModelError::NoSuchCoordinate { name, .. } if name == "y_A"), "{e:?}");
+    assert_eq!(e.hint().as_deref(), Some("the cartesian coordinates are `xb`, `yb` or `zb`"));
+    // names are for several particles only
+    let e = error(&format!("{HEAD}[coordinates]\nsystem = \"cartesian\"\nnames = [\"a\", \"b\", \"c\"]\n"));
+    assert!(matches!(&e, ModelError::UnknownKey { name, .. } if name == "names"), "{e:?}");
 }

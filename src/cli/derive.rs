@@ -4,7 +4,7 @@ use clap::{Args, ValueEnum};
 use motus_expr::{Expr, Symbol, to_latex};
 use motus_model::motus_mechanics::{Coordinate, EquationsOfMotion};
 use motus_model::{Model, derive_model};
-use motus_simplify::{Config, simplify};
+use motus_simplify::{Config, cost, simplify};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -37,7 +37,7 @@ enum Format {
 struct JsonModel {
     model: String,
     source: String,
-    system: &'static str,
+    system: String,
     free_coordinates: Vec<String>,
     equations: Vec<JsonEquation>,
     reactions: Vec<JsonReaction>,
@@ -107,25 +107,39 @@ fn names(symbols: &[Symbol]) -> String {
 /// The text form: the model, its coordinates, (the trace,) the equations and the reactions.
 fn text(m: &Model, eom: &EquationsOfMotion, trace: bool) -> String {
     let mut s = String::new();
-    let particle = &m.problem.particles[0];
     let _ = writeln!(s, "model: {}", m.name);
     if !m.source.is_empty() {
         let _ = writeln!(s, "source: {}", m.source);
     }
-    let fixed: Vec<String> = particle
-        .placement
-        .coordinates
-        .iter()
-        .filter_map(|(c, v)| match v {
-            Coordinate::Fixed(e) => Some(format!("{c} = {e}")),
-            Coordinate::Free => None,
-        })
-        .collect();
-    let _ = write!(s, "coordinates: {}", m.system.name());
-    if !fixed.is_empty() {
-        let _ = write!(s, "; fixed {}", fixed.join(", "));
+    let named = m.has_named_particles();
+    for particle in &m.problem.particles {
+        let fixed: Vec<String> = particle
+            .placement
+            .coordinates
+            .iter()
+            .filter_map(|(c, v)| match v {
+                Coordinate::Fixed(e) => Some(format!("{c} = {e}")),
+                Coordinate::Free => None,
+            })
+            .collect();
+        if named {
+            let names: Vec<Symbol> = particle.placement.coordinates.iter().map(|(c, _)| *c).collect();
+            let _ = write!(
+                s,
+                "particle {}: mass {}; {} ({})",
+                particle.name,
+                particle.mass,
+                particle.placement.system.name(),
+                self::names(&names)
+            );
+        } else {
+            let _ = write!(s, "coordinates: {}", particle.placement.system.name());
+        }
+        if !fixed.is_empty() {
+            let _ = write!(s, "; fixed {}", fixed.join(", "));
+        }
+        let _ = writeln!(s);
     }
-    let _ = writeln!(s);
     let free = if eom.free_coordinates.is_empty() { "none".to_owned() } else { names(&eom.free_coordinates) };
     let _ = writeln!(s, "free coordinates: {free}");
     if trace {
@@ -148,40 +162,53 @@ fn text(m: &Model, eom: &EquationsOfMotion, trace: bool) -> String {
     s
 }
 
-/// The steps before the solve, simplified for reading.
+/// The steps before the solve, simplified for reading: particle by particle, the forces on
+/// the basis, the acceleration and the component equations.
 fn trace_text(m: &Model, eom: &EquationsOfMotion) -> String {
     let config = Config::with_assumptions(m.problem.assumptions.clone());
     let show = |e: &Expr| simplify(e, &config).to_string();
+    // the shorter of a simplified normal form and the same expression as written
+    let shorter = |normal: &Expr, written: &Expr| {
+        let (normal, written) = (simplify(normal, &config), simplify(written, &config));
+        if cost(&written) < cost(&normal) { written } else { normal }.to_string()
+    };
     let mut s = String::new();
-    let basis: Vec<&str> = eom.components.iter().map(|c| c.basis).collect();
-    let _ = writeln!(s, "forces on {}:", basis.join(", "));
-    let force_names: Vec<&String> =
-        eom.components.first().map(|c| c.forces.iter().map(|(n, _)| n).collect()).unwrap_or_default();
-    if force_names.is_empty() {
-        let _ = writeln!(s, "  (no forces)");
-    }
-    for (i, name) in force_names.iter().enumerate() {
-        let parts: Vec<String> = eom.components.iter().map(|c| show(&c.forces[i].1)).collect();
-        let _ = writeln!(s, "  {name} = ({})", parts.join(", "));
-    }
-    let acc: Vec<String> = eom.components.iter().map(|c| show(&c.acceleration)).collect();
-    let _ = writeln!(s, "acceleration on {}:", basis.join(", "));
-    let _ = writeln!(s, "  a = ({})", acc.join(", "));
-    let p = &m.problem.particles[0];
-    let t = m.problem.time;
-    let varies = p.mass.any_symbol(&|s| s == t || s.order() > 0 || eom.free_coordinates.contains(&s.base()));
-    let law = if varies { "d(m*v)/dt . e_i = F_i" } else { "m*a_i = F_i" };
-    let _ = writeln!(s, "component equations ({law}):");
-    let width = basis.iter().map(|b| b.len()).max().unwrap_or(0);
-    for c in &eom.components {
-        let _ = writeln!(
-            s,
-            "  {:<width$}  {} = {}",
-            format!("{}:", c.basis),
-            show(&c.lhs),
-            show(&c.rhs),
-            width = width + 1
-        );
+    let named = m.has_named_particles();
+    for p in &m.problem.particles {
+        let components: Vec<_> = eom.components.iter().filter(|c| c.particle == p.name).collect();
+        let of = if named { format!(" of {}", p.name) } else { String::new() };
+        let basis: Vec<&str> = components.iter().map(|c| c.basis).collect();
+        let _ = writeln!(s, "forces{of} on {}:", basis.join(", "));
+        let force_names: Vec<&String> =
+            components.first().map(|c| c.forces.iter().map(|(n, _)| n).collect()).unwrap_or_default();
+        if force_names.is_empty() {
+            let _ = writeln!(s, "  (no forces)");
+        }
+        for (i, name) in force_names.iter().enumerate() {
+            // the shorter of the simplified normal form and the force as written
+            let parts: Vec<String> =
+                components.iter().map(|c| shorter(&c.forces[i].1, &c.forces_as_written[i].1)).collect();
+            let _ = writeln!(s, "  {name} = ({})", parts.join(", "));
+        }
+        let acc: Vec<String> = components.iter().map(|c| show(&c.acceleration)).collect();
+        let _ = writeln!(s, "acceleration{of} on {}:", basis.join(", "));
+        let _ = writeln!(s, "  a = ({})", acc.join(", "));
+        let t = m.problem.time;
+        let varies =
+            p.mass.any_symbol(&|s| s == t || s.order() > 0 || eom.free_coordinates.contains(&s.base()));
+        let law = if varies { "d(m*v)/dt . e_i = F_i" } else { "m*a_i = F_i" };
+        let _ = writeln!(s, "component equations{of} ({law}):");
+        let width = basis.iter().map(|b| b.len()).max().unwrap_or(0);
+        for c in &components {
+            let _ = writeln!(
+                s,
+                "  {:<width$}  {} = {}",
+                format!("{}:", c.basis),
+                show(&c.lhs),
+                shorter(&c.rhs, &c.rhs_as_written),
+                width = width + 1
+            );
+        }
     }
     s
 }
@@ -203,7 +230,15 @@ fn json(m: &Model, eom: &EquationsOfMotion) -> JsonModel {
     JsonModel {
         model: m.name.clone(),
         source: m.source.clone(),
-        system: m.system.name(),
+        system: {
+            let mut systems: Vec<&str> = Vec::new();
+            for p in &m.problem.particles {
+                if !systems.contains(&p.placement.system.name()) {
+                    systems.push(p.placement.system.name());
+                }
+            }
+            systems.join(", ")
+        },
         free_coordinates: eom.free_coordinates.iter().map(|s| s.to_string()).collect(),
         equations: eom
             .equations

@@ -7,7 +7,7 @@
 //! expression of `q`, `q'`, `t` and the parameters.
 
 use motus_expr::{Assumptions, Ast, Expr, NormalForm, Normalizer, Symbol, TimeDerivative};
-use motus_simplify::{Config, simplify};
+use motus_simplify::{Config, cost, simplify};
 
 use crate::forces::{ALL_BASIS_NAMES, Context, ForceError, force_vector};
 use crate::kinematics::{Coordinate, Frame, Kinematics, Placement, kinematics};
@@ -69,6 +69,11 @@ pub struct Component {
     pub forces: Vec<(String, Expr)>,
     /// The acceleration component `a_i` (including kept fictitious terms).
     pub acceleration: Expr,
+    /// `F_i` as the forces are written (fixed coordinates substituted, not expanded): the
+    /// source of a readable solution when this component alone determines an unknown.
+    pub rhs_as_written: Expr,
+    /// Each force component as written (for reading; `forces` holds their normal forms).
+    pub forces_as_written: Vec<(String, Expr)>,
 }
 
 /// The result of a derivation.
@@ -172,15 +177,19 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     for (p, (_, k)) in problem.particles.iter().zip(&all) {
         let (mass, loads) = particle_loads(p, k, &all, &td)?;
         // each force on the system's basis
-        let forces_on_basis: Vec<(String, [Expr; 3])> = loads
+        let raw_on_basis: Vec<(String, [Expr; 3])> = loads
             .iter()
             .map(|(name, v)| {
                 let on_basis = match &k.basis {
                     Some(b) => [v.dot(&b[0]), v.dot(&b[1]), v.dot(&b[2])],
                     None => v.0.clone(),
                 };
-                (name.clone(), on_basis.map(|e| normalizer.normal_expr(&e)))
+                (name.clone(), on_basis)
             })
+            .collect();
+        let forces_on_basis: Vec<(String, [Expr; 3])> = raw_on_basis
+            .iter()
+            .map(|(name, f)| (name.clone(), f.clone().map(|e| normalizer.normal_expr(&e))))
             .collect();
         // the left-hand side: m a_i, or d(m v)/dt . e_i when the mass varies (6.10)
         let varies = mass.any_symbol(&|s| s == problem.time || s.order() > 0 || free.contains(&s.base()));
@@ -196,6 +205,10 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
             let forces: Vec<(String, Expr)> =
                 forces_on_basis.iter().map(|(n, f)| (n.clone(), f[i].clone())).collect();
             let rhs = Expr::add(forces.iter().map(|(_, f)| f.clone()).collect());
+            let rhs_as_written =
+                equal_factors_as_powers(&Expr::add(raw_on_basis.iter().map(|(_, f)| f[i].clone()).collect()));
+            let forces_as_written =
+                raw_on_basis.iter().map(|(n, f)| (n.clone(), equal_factors_as_powers(&f[i]))).collect();
             components.push(Component {
                 particle: p.name.clone(),
                 basis,
@@ -203,6 +216,8 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
                 rhs: normalizer.normal_expr(&rhs),
                 forces,
                 acceleration: k.acceleration[i].clone(),
+                rhs_as_written,
+                forces_as_written,
             });
         }
     }
@@ -212,7 +227,16 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
         accelerations.iter().copied().chain(problem.unknowns.iter().copied()).collect();
     let solution = solve_linear(&components, &unknowns, &mut normalizer)?;
     let cfg = Config::with_assumptions(problem.assumptions.clone());
-    let value = |u: Symbol| simplify(&solution.iter().find(|(s, _)| *s == u).expect("solved").1, &cfg);
+    let value = |u: Symbol| {
+        let solved = simplify(&solution.iter().find(|(s, _)| *s == u).expect("solved").1, &cfg);
+        match as_written(&components, u, &unknowns, &mut Normalizer::new(&problem.assumptions)) {
+            Some(candidate) => {
+                let candidate = simplify(&candidate, &cfg);
+                if cost(&candidate) < cost(&solved) { candidate } else { solved }
+            }
+            None => solved,
+        }
+    };
     Ok(EquationsOfMotion {
         equations: free
             .iter()
@@ -222,6 +246,67 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
         reactions: problem.unknowns.iter().map(|r| Reaction { name: *r, expr: value(*r) }).collect(),
         free_coordinates: free,
         components,
+    })
+}
+
+/// The solution for `u` from the forces as written, when one component equation involves
+/// `u` and no other unknown: `u = -rest/coefficient` of `lhs - F_i` (as written) `=
+/// coefficient*u + rest`. The expanded normal form of a force like Coulomb's
+/// `q1*q2*unit(x)/norm(x)^2` is much longer than its written form; the caller keeps the
+/// shorter of the two (they are equal: the row determines `u` alone).
+fn as_written(
+    components: &[Component],
+    u: Symbol,
+    unknowns: &[Symbol],
+    nz: &mut Normalizer<'_>,
+) -> Option<Expr> {
+    for c in components {
+        let e = &c.lhs - &c.rhs;
+        let coefficient = nz.normalize(&e.diff(u).ok()?);
+        if coefficient.is_zero() {
+            continue;
+        }
+        let others_absent = unknowns.iter().filter(|v| **v != u).all(|v| match e.diff(*v) {
+            Ok(d) => nz.normalize(&d).is_zero(),
+            Err(_) => false,
+        });
+        // the coefficient must not involve u (the row is linear in it)
+        if !others_absent || coefficient.to_expr().contains(u) {
+            continue;
+        }
+        let written = &c.lhs - &c.rhs_as_written;
+        let rest = unknowns.iter().fold(written, |acc, v| acc.subs(*v, &Expr::zero()));
+        return Some(equal_factors_as_powers(&(-rest / coefficient.to_expr())));
+    }
+    None
+}
+
+/// `x*x` as `x^2`, `x^2*x^-3` as `x^-1`: equal factors of a product (up to integer powers)
+/// merged. The written form of `dot(v, v)` is a product of equal sums.
+fn equal_factors_as_powers(e: &Expr) -> Expr {
+    use motus_expr::Kind;
+    e.map_bottom_up(&mut |e| {
+        let Kind::Mul(factors) = e.kind() else { return e };
+        let mut merged: Vec<(Expr, i64)> = Vec::with_capacity(factors.len());
+        for f in factors.iter() {
+            let (base, n) = match f.kind() {
+                Kind::Pow(b, x) => {
+                    match x.as_num().filter(|n| n.is_integer()).and_then(|n| n.to_integer().try_into().ok()) {
+                        Some(n) => (b.clone(), n),
+                        None => (f.clone(), 1),
+                    }
+                }
+                _ => (f.clone(), 1),
+            };
+            match merged.iter_mut().find(|(b, _)| *b == base) {
+                Some((_, m)) => *m += n,
+                None => merged.push((base, n)),
+            }
+        }
+        if merged.len() == factors.len() {
+            return e;
+        }
+        Expr::mul(merged.into_iter().map(|(b, n)| Expr::powi(b, n)).collect())
     })
 }
 
@@ -269,12 +354,20 @@ fn particle_loads(
 /// fixed point, for one particle in an inertial frame, solved for the free coordinates'
 /// second derivatives. Reactions whose line passes through the origin (a pendulum's rod)
 /// drop out; any other unknown makes the equations underdetermined.
+///
+/// In a frame whose origin `O` moves without turning (`origin_acceleration = a_O`), the
+/// moment centre is the moving point `O` and the principle is (6.80),
+/// `M_O = dh_O/dt + v_O × p` with `h_O = x × p`, `p = m (v_O + v_rel)`. Expanding both
+/// sides, the terms in `v_O` cancel (`v_rel × m v_O + v_O × m v_rel = 0`), which leaves the
+/// form used here, free of `v_O` (which the model does not give, only its rate):
+/// `d/dt (x × m v_rel) + x × m a_O = x × F` (the mass constant).
 pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveError> {
     let [p] = problem.particles.as_slice() else {
         return Err(MechanicsError::MomentOfMomentum("one particle").into());
     };
-    if !problem.frame.is_inertial() {
-        return Err(MechanicsError::MomentOfMomentum("an inertial frame").into());
+    let frame = &problem.frame;
+    if !frame.angular_velocity.is_zero() {
+        return Err(MechanicsError::MomentOfMomentum("a frame that does not turn").into());
     }
     let mut normalizer = Normalizer::new(&problem.assumptions);
     let k = kinematics(&p.placement, &problem.frame, problem.time, &mut normalizer)?;
@@ -285,8 +378,17 @@ pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveErro
     let td = TimeDerivative { time: problem.time, coordinates: &k.free };
     let (mass, loads) = particle_loads(p, &k, &all, &td)?;
     let h = x.cross(&v.scale(&mass));
-    let h_dot =
+    let mut h_dot =
         h.try_map(|e| e.time_derivative(&td)).map_err(|e| MechanicsError::Differentiation(e.to_string()))?;
+    let a_o = &frame.origin_acceleration;
+    if frame.keep.translation && !a_o.is_zero() {
+        // (6.80) about the moving origin, in its v_O-free form
+        let t = problem.time;
+        if mass.any_symbol(&|s| s == t || s.order() > 0 || k.free.contains(&s.base())) {
+            return Err(MechanicsError::MomentOfMomentum("a constant mass about a moving point").into());
+        }
+        h_dot = h_dot.add(&x.cross(&a_o.scale(&mass)));
+    }
     let force = loads.iter().fold(Vector::zero(), |acc, (_, f)| acc.add(f));
     let moment = x.cross(&force);
     let components: Vec<Component> = ["i", "j", "k"]
@@ -299,6 +401,8 @@ pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveErro
             rhs: normalizer.normal_expr(&moment.0[i]),
             forces: Vec::new(),
             acceleration: Expr::zero(),
+            rhs_as_written: normalizer.normal_expr(&moment.0[i]),
+            forces_as_written: Vec::new(),
         })
         .collect();
     let accelerations: Vec<Symbol> = k.free.iter().map(|q| q.derivative().derivative()).collect();

@@ -79,7 +79,7 @@ pub enum ModelError {
     UnknownSystem { file: SourceFile, name: String, span: Span },
 
     #[error("{system} coordinates have no coordinate `{name}`")]
-    NoSuchCoordinate { file: SourceFile, name: String, system: &'static str, span: Span },
+    NoSuchCoordinate { file: SourceFile, name: String, system: &'static str, known: Vec<String>, span: Span },
 
     #[error("`{key}` is only for intrinsic coordinates, not {system} ones")]
     NotForSystem { file: SourceFile, key: &'static str, system: &'static str, span: Span },
@@ -272,10 +272,8 @@ impl ModelError {
                 };
                 parts(file, *span, "not a coordinate system", Some(hint))
             }
-            NoSuchCoordinate { file, system, span, .. } => {
-                let names = motus_mechanics::SystemKind::from_name(system)
-                    .map(|k| k.coordinate_names().to_vec())
-                    .unwrap_or_default();
+            NoSuchCoordinate { file, system, known, span, .. } => {
+                let names: Vec<&str> = known.iter().map(String::as_str).collect();
                 parts(
                     file,
                     *span,

@@ -57,11 +57,19 @@ struct ModelSpans {
     parameters: Option<Span>,
     /// Each unknown's key.
     unknown_entries: Vec<(Symbol, Span)>,
+    frame: Option<Span>,
+    /// Each particle's parts, in the order of the particles.
+    particles: Vec<ParticleSpans>,
+}
+
+/// Where the parts of one particle are.
+#[derive(Clone, Debug, Default)]
+struct ParticleSpans {
     coordinates: Span,
     /// Each fixed coordinate's key.
     fixed: Vec<(Symbol, Span)>,
-    frame: Option<Span>,
-    /// The `[forces]` table (its header), or the file's start when there is none.
+    /// The `[forces]` table (its header), or the particle's declaration (the file's start for
+    /// a one-particle model) when there is none.
     forces: Span,
     /// Each force's symbols as written, in the order of the forces.
     force_symbols: Vec<Vec<(Symbol, Span)>>,
@@ -76,8 +84,10 @@ pub struct Model {
     pub name: String,
     /// `source`: where the model comes from (the chapter's equation), or empty.
     pub source: String,
+    /// The coordinate system (of the first particle, when there are several).
     pub system: SystemKind,
-    /// What [`motus_mechanics::derive`] needs: one particle named `P`.
+    /// What [`motus_mechanics::derive`] needs: the one particle `P` of a model with top-level
+    /// `[coordinates]` and `[forces]`, or the particles of `[particles.NAME]`, in order.
     pub problem: Problem,
     /// Each parameter and its default value, in the order of the file.
     pub parameters: Vec<(Symbol, f64)>,
@@ -114,24 +124,39 @@ pub fn derive_model(model: &Model) -> Result<EquationsOfMotion, ModelError> {
 }
 
 impl Model {
-    /// The first place a force (or else the mass) names `s`, or the `[forces]` header.
+    /// Whether the model declares its particles in `[particles.NAME]` (rather than being the
+    /// one particle `P` of top-level `[coordinates]` and `[forces]`).
+    pub fn has_named_particles(&self) -> bool {
+        !(self.problem.particles.len() == 1 && self.problem.particles[0].name == read::PARTICLE)
+    }
+
+    /// The first place a force (or else a mass) names `s`, or the first `[forces]` header.
     fn where_used(&self, s: Symbol) -> Span {
         let uses = |symbols: &[(Symbol, Span)]| symbols.iter().find(|(t, _)| *t == s).map(|(_, at)| *at);
-        self.spans
-            .force_symbols
+        let particles = &self.spans.particles;
+        particles
             .iter()
+            .flat_map(|p| p.force_symbols.iter())
             .find_map(|symbols| uses(symbols))
-            .or_else(|| uses(&self.spans.mass_symbols))
-            .unwrap_or(self.spans.forces)
+            .or_else(|| particles.iter().find_map(|p| uses(&p.mass_symbols)))
+            .unwrap_or_else(|| particles.first().map(|p| p.forces).unwrap_or_default())
+    }
+
+    /// The index of the particle a component (`` `k` component of particle `A` ``) is about.
+    fn particle_of(&self, component: &str) -> usize {
+        let name = component.split('`').nth(3).unwrap_or("");
+        self.problem.particles.iter().position(|p| p.name == name).unwrap_or(0)
     }
 
     /// A derivation failure as an error located in the file.
     fn locate(&self, e: DeriveError) -> ModelError {
         let file = self.file.clone();
         let hint = e.hint();
-        // a model has one particle: "the `k` component", not "… of particle `P`"
+        // a one-particle model: "the `k` component", not "… of particle `P`"
         let particle = format!(" of particle `{}`", read::PARTICLE);
-        let short = |component: String| component.replace(&particle, "");
+        let named = self.has_named_particles();
+        let short = |component: String| if named { component } else { component.replace(&particle, "") };
+        let first = self.spans.particles.first().cloned().unwrap_or_default();
         match e {
             DeriveError::Force { force, error, .. } => ModelError::Force { file, force, error },
             DeriveError::NotLinear { unknown, component, equation } => ModelError::NotLinear {
@@ -143,19 +168,21 @@ impl Model {
                 hint,
             },
             DeriveError::Inconsistent { component, residual } => {
+                let index = self.particle_of(&component);
+                let spans = self.spans.particles.get(index).cloned().unwrap_or_default();
+                let placement = &self.problem.particles[index].placement;
                 // the basis vector is the first `…` of "`k` component of particle `P`"
                 let basis = component.split('`').nth(1).unwrap_or("").to_owned();
-                let index = self.system.basis_names().iter().position(|b| *b == basis);
-                let coordinate =
-                    index.and_then(|i| self.system.coordinate_names().get(i)).map(|c| Symbol::new(c));
+                let at = placement.system.basis_names().iter().position(|b| *b == basis);
+                let coordinate = at.and_then(|i| placement.coordinates.get(i)).map(|(c, _)| *c);
                 let fixed = coordinate
-                    .and_then(|c| self.spans.fixed.iter().find(|(s, _)| *s == c))
+                    .and_then(|c| spans.fixed.iter().find(|(s, _)| *s == c))
                     .map(|(s, at)| (*s, *at));
                 ModelError::Inconsistent {
                     file,
                     component: short(component),
                     residual,
-                    span: self.spans.forces,
+                    span: spans.forces,
                     fixed,
                     hint,
                 }
@@ -167,20 +194,20 @@ impl Model {
                     .iter()
                     .find(|(s, _)| *s == unknown)
                     .map(|(_, at)| *at)
-                    .unwrap_or(self.spans.coordinates);
+                    .unwrap_or(first.coordinates);
                 ModelError::Underdetermined { file, unknown, span, hint }
             }
             DeriveError::Mechanics(m) => {
                 let (span, hint) = match &m {
                     MechanicsError::FrameNeedsCartesian => (
-                        self.spans.frame.unwrap_or(self.spans.coordinates),
+                        self.spans.frame.unwrap_or(first.coordinates),
                         Some(
                             "remove the [frame], or give the intrinsic `path` instead of the curvature"
                                 .to_owned(),
                         ),
                     ),
                     MechanicsError::Differentiation(_) | MechanicsError::MomentOfMomentum(_) => {
-                        (self.spans.coordinates, None)
+                        (first.coordinates, None)
                     }
                 };
                 ModelError::Mechanics { file, message: m.to_string(), span, hint }

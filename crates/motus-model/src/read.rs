@@ -14,13 +14,13 @@ use toml::Spanned;
 use toml::de::{DeString, DeTable, DeValue};
 
 use crate::error::{ModelError, SourceFile};
-use crate::{Model, ModelSpans, ParameterInfo};
+use crate::{Model, ModelSpans, ParameterInfo, ParticleSpans};
 
-/// The particle's name (models have one particle): `pos_P` and `vel_P` name its position and
-/// velocity.
+/// The name of the particle of a one-particle model: `pos_P` and `vel_P` name its position
+/// and velocity.
 pub(crate) const PARTICLE: &str = "P";
 
-const TOP_KEYS: [&str; 10] = [
+const TOP_KEYS: [&str; 11] = [
     "name",
     "source",
     "mass",
@@ -31,8 +31,11 @@ const TOP_KEYS: [&str; 10] = [
     "frame",
     "initial",
     "simulate",
+    "particles",
 ];
-const COORDINATE_KEYS: [&str; 4] = ["system", "fixed", "curvature", "path"];
+/// The keys of a particle's coordinates; `names` only for a particle of several.
+const COORDINATE_KEYS: [&str; 5] = ["system", "fixed", "curvature", "path", "names"];
+const PARTICLE_KEYS: [&str; 3] = ["mass", "coordinates", "forces"];
 const FRAME_KEYS: [&str; 3] = ["angular_velocity", "origin_acceleration", "fictitious"];
 const PARAMETER_KEYS: [&str; 4] = ["value", "unit", "about", "positive"];
 const FICTITIOUS: [&str; 4] = ["coriolis", "centripetal", "euler", "translation"];
@@ -81,13 +84,23 @@ struct Declared {
     span: Option<Span>,
 }
 
+/// What the reader knows of a particle: its coordinates' names (in the system's order) and
+/// which of them are free.
+struct ParticleScope {
+    name: String,
+    system: SystemKind,
+    coordinates: Vec<Symbol>,
+    free: Vec<Symbol>,
+}
+
 struct Reader<'s> {
     file: SourceFile,
     src: &'s str,
-    system: SystemKind,
+    particles: Vec<ParticleScope>,
+    /// The particle whose parts are being read.
+    current: usize,
     parameters: Vec<Symbol>,
     unknowns: Vec<Symbol>,
-    free: Vec<Symbol>,
     declared: Vec<Declared>,
 }
 
@@ -243,8 +256,18 @@ impl<'s> Reader<'s> {
         Ok(ast)
     }
 
-    fn coordinate_names(&self) -> Vec<Symbol> {
-        self.system.coordinate_names().iter().map(|n| Symbol::new(n)).collect()
+    fn particle(&self) -> &ParticleScope {
+        &self.particles[self.current]
+    }
+
+    /// The coordinates of every particle.
+    fn all_coordinates(&self) -> impl Iterator<Item = Symbol> + '_ {
+        self.particles.iter().flat_map(|p| p.coordinates.iter().copied())
+    }
+
+    /// Every free coordinate, particle by particle.
+    fn all_free(&self) -> Vec<Symbol> {
+        self.particles.iter().flat_map(|p| p.free.iter().copied()).collect()
     }
 
     /// Whether `s` may be written in an expression of `scope`.
@@ -254,45 +277,55 @@ impl<'s> Reader<'s> {
         let plain = order == 0;
         let param = plain && self.parameters.contains(&s);
         let time = s == Symbol::new("t");
-        let coordinate = |max: u8| order <= max && self.coordinate_names().contains(&base);
+        let own = &self.particle().coordinates;
+        let arc_length = plain && own.first() == Some(&s);
         let basis = plain && ALL_BASIS_NAMES.contains(&s.name());
         match scope {
             Scope::Force => {
                 param
                     || time
                     || (plain && self.unknowns.contains(&s))
-                    || coordinate(2)
+                    || (order <= 2 && self.all_coordinates().any(|c| c == base))
                     || basis
                     || (plain && self.particle_names().contains(&s.name().to_owned()))
             }
-            Scope::Fixed => param || time || (plain && self.free.contains(&s)),
-            Scope::Curvature => param || time || (plain && s == Symbol::new("s")),
-            Scope::Path => param || (plain && s == Symbol::new("s")),
+            Scope::Fixed => param || time || (plain && self.particle().free.contains(&s)),
+            Scope::Curvature => param || time || arc_length,
+            Scope::Path => param || arc_length,
             Scope::Frame => param || time || (plain && ["i", "j", "k"].contains(&s.name())),
-            Scope::Mass => param || time || coordinate(1) || (plain && s == Symbol::new("speed")),
+            Scope::Mass => {
+                param || time || (order <= 1 && own.contains(&base)) || (plain && s == Symbol::new("speed"))
+            }
         }
     }
 
+    /// `pos`, `vel`, `speed` (of the particle itself) and `pos_X`, `vel_X` of every particle.
     fn particle_names(&self) -> Vec<String> {
-        vec!["pos".into(), "vel".into(), "speed".into(), format!("pos_{PARTICLE}"), format!("vel_{PARTICLE}")]
+        let mut names: Vec<String> = vec!["pos".into(), "vel".into(), "speed".into()];
+        for p in &self.particles {
+            names.push(format!("pos_{}", p.name));
+            names.push(format!("vel_{}", p.name));
+        }
+        names
     }
 
     /// The names `scope` allows, for "did you mean".
     fn candidates(&self, scope: Scope) -> Vec<String> {
         let mut names: Vec<String> = self.parameters.iter().map(|s| s.name().to_owned()).collect();
         names.push("t".into());
+        let own: Vec<String> = self.particle().coordinates.iter().map(|s| s.name().to_owned()).collect();
         match scope {
             Scope::Force => {
                 names.extend(self.unknowns.iter().map(|s| s.name().to_owned()));
-                names.extend(self.system.coordinate_names().iter().map(|s| (*s).to_owned()));
+                names.extend(self.all_coordinates().map(|s| s.name().to_owned()));
                 names.extend(ALL_BASIS_NAMES.iter().map(|s| (*s).to_owned()));
                 names.extend(self.particle_names());
             }
-            Scope::Fixed => names.extend(self.free.iter().map(|s| s.name().to_owned())),
-            Scope::Curvature | Scope::Path => names.push("s".into()),
+            Scope::Fixed => names.extend(self.particle().free.iter().map(|s| s.name().to_owned())),
+            Scope::Curvature | Scope::Path => names.extend(own.into_iter().take(1)),
             Scope::Frame => names.extend(["i", "j", "k"].map(String::from)),
             Scope::Mass => {
-                names.extend(self.system.coordinate_names().iter().map(|s| (*s).to_owned()));
+                names.extend(own);
                 names.push("speed".into());
             }
         }
@@ -309,7 +342,7 @@ impl<'s> Reader<'s> {
             let hint = if s.order() > 0 && (self.parameters.contains(&base) || self.unknowns.contains(&base))
             {
                 format!("`{base}` is a constant here: only coordinates have time derivatives")
-            } else if s.order() > 0 && self.coordinate_names().contains(&base) {
+            } else if s.order() > 0 && self.all_coordinates().any(|c| c == base) {
                 format!("`{s}` is a higher derivative than {place} may use")
             } else if let Some(near) = motus_expr::suggest::nearest(&s.to_string(), self.candidates(scope)) {
                 format!("did you mean `{near}`?")
@@ -335,6 +368,166 @@ impl<'s> Reader<'s> {
     }
 }
 
+/// The parts of one particle as written: its name, and its `coordinates`, `forces` and `mass`
+/// entries (at the top level for a one-particle model, in `[particles.NAME]` otherwise).
+struct RawParticle<'t, 'i> {
+    name: String,
+    /// Where the particle is declared (its `[particles.NAME]` key), for messages.
+    at: Span,
+    /// The place its keys are in, for messages (`in [particles.A]`).
+    place: String,
+    coordinates: Option<&'t Item<'i>>,
+    forces: Option<&'t Item<'i>>,
+    mass: Option<&'t Item<'i>>,
+}
+
+/// The particles of a model: `[particles.NAME]` tables, or the top-level `coordinates`,
+/// `forces` and `mass` of the one particle `P`.
+fn raw_particles<'t, 'i>(
+    r: &Reader<'_>,
+    top: &[(&str, &'t Key<'i>, &'t Item<'i>)],
+) -> Result<Vec<RawParticle<'t, 'i>>, ModelError> {
+    let get = |name: &str| top.iter().find(|(n, _, _)| *n == name).map(|(_, k, v)| (*k, *v));
+    let Some((pk, particles)) = get("particles") else {
+        return Ok(vec![RawParticle {
+            name: PARTICLE.into(),
+            at: Span::new(0, 0),
+            place: "in the model".into(),
+            coordinates: get("coordinates").map(|(_, v)| v),
+            forces: get("forces").map(|(_, v)| v),
+            mass: get("mass").map(|(_, v)| v),
+        }]);
+    };
+    for single in ["coordinates", "forces", "mass"] {
+        if let Some((k, _)) = get(single) {
+            return Err(ModelError::Conflict {
+                file: r.file.clone(),
+                first: "particles",
+                second: single,
+                first_span: span(pk),
+                span: span(k),
+            });
+        }
+    }
+    let table = r.table("particles", particles)?;
+    let mut out = Vec::new();
+    for (k, v) in entries(table) {
+        let name = k.get_ref().to_string();
+        if symbol_name(&name, 0).is_none() {
+            return Err(ModelError::InvalidName { file: r.file.clone(), name, span: span(k) });
+        }
+        let place = format!("in [particles.{name}]");
+        let mut raw = RawParticle { name, at: span(k), place, coordinates: None, forces: None, mass: None };
+        for (pk, pv) in entries(r.table(&format!("particles.{}", raw.name), v)?) {
+            match pk.get_ref().as_ref() {
+                "coordinates" => raw.coordinates = Some(pv),
+                "forces" => raw.forces = Some(pv),
+                "mass" => raw.mass = Some(pv),
+                _ => return Err(r.unknown_key("key", pk, &raw.place, &PARTICLE_KEYS)),
+            }
+        }
+        out.push(raw);
+    }
+    if out.is_empty() {
+        return Err(ModelError::MissingKey {
+            file: r.file.clone(),
+            key: "particles",
+            place: "in [particles]".into(),
+            span: span(particles),
+            hint: "declare each particle as a table: `[particles.A]` with its `mass`, `coordinates` and `forces`"
+                .into(),
+        });
+    }
+    Ok(out)
+}
+
+/// A particle's coordinate system and the names of its coordinates: the system's own names
+/// for a one-particle model, `x_A, y_A, z_A` for particle `A` of several, or `names`.
+fn coordinate_system(
+    r: &Reader<'_>,
+    raw: &RawParticle<'_, '_>,
+    several: bool,
+) -> Result<(SystemKind, Vec<Symbol>), ModelError> {
+    let file = r.file.clone();
+    let Some(coords_item) = raw.coordinates else {
+        let section =
+            if several { format!("[particles.{}.coordinates]", raw.name) } else { "[coordinates]".into() };
+        return Err(ModelError::MissingKey {
+            file,
+            key: "coordinates",
+            place: raw.place.clone(),
+            span: raw.at,
+            hint: format!(
+                "add a section `{section}` with `system = \"cartesian\"` (or cylindrical, spherical, intrinsic)"
+            ),
+        });
+    };
+    let coords = r.table("coordinates", coords_item)?;
+    let coords_entries = entries(coords);
+    let place =
+        if several { format!("in [particles.{}.coordinates]", raw.name) } else { "in [coordinates]".into() };
+    for (k, _) in &coords_entries {
+        let key = k.get_ref().as_ref();
+        if !COORDINATE_KEYS.contains(&key) || (key == "names" && !several) {
+            let known: &[&'static str] = if several { &COORDINATE_KEYS } else { &COORDINATE_KEYS[..4] };
+            return Err(r.unknown_key("key", k, &place, known));
+        }
+    }
+    let coord = |name: &str| coords_entries.iter().find(|(k, _)| k.get_ref() == name).map(|(_, v)| *v);
+    let Some(system_item) = coord("system") else {
+        return Err(ModelError::MissingKey {
+            file,
+            key: "system",
+            place,
+            span: span(coords_item),
+            hint: "say which coordinates: `system = \"cartesian\"`, `\"cylindrical\"`, `\"spherical\"` or `\"intrinsic\"`"
+                .into(),
+        });
+    };
+    let system_name = r.string("system", system_item)?;
+    let system = SystemKind::from_name(system_name).ok_or_else(|| ModelError::UnknownSystem {
+        file: file.clone(),
+        name: system_name.to_owned(),
+        span: span(system_item),
+    })?;
+    let defaults = system.coordinate_names();
+    let names = match coord("names") {
+        None if several => defaults.iter().map(|c| Symbol::new(&format!("{c}_{}", raw.name))).collect(),
+        None => defaults.iter().map(|c| Symbol::new(c)).collect(),
+        Some(item) => {
+            let expected = match defaults.len() {
+                1 => "an array of one name",
+                _ => "an array of three names",
+            };
+            let list = match item.get_ref() {
+                DeValue::Array(a) if a.len() == defaults.len() => a,
+                _ => return Err(r.wrong_type("names", expected, item)),
+            };
+            let mut names = Vec::with_capacity(list.len());
+            for n in list.iter() {
+                let text = r.string("names", n)?;
+                let symbol = symbol_name(text, 0).ok_or_else(|| ModelError::InvalidName {
+                    file: file.clone(),
+                    name: text.to_owned(),
+                    span: span(n),
+                })?;
+                names.push((symbol, span(n)));
+            }
+            return Ok((system, names.into_iter().map(|(s, _)| s).collect()));
+        }
+    };
+    Ok((system, names))
+}
+
+/// The spans of a `names` array's entries, to locate a clash with another name.
+fn name_spans(raw: &RawParticle<'_, '_>) -> Vec<Span> {
+    let Some(table) = raw.coordinates.and_then(|c| c.get_ref().as_table()) else { return Vec::new() };
+    match table.get("names").map(|v| v.get_ref()) {
+        Some(DeValue::Array(a)) => a.iter().map(span).collect(),
+        _ => Vec::new(),
+    }
+}
+
 /// Read the model in `src` (the text of file `file_name`).
 pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
     let file = SourceFile::new(file_name, src);
@@ -348,10 +541,10 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
     let mut r = Reader {
         file: file.clone(),
         src,
-        system: SystemKind::Cartesian,
+        particles: Vec::new(),
+        current: 0,
         parameters: Vec::new(),
         unknowns: Vec::new(),
-        free: Vec::new(),
         declared: Vec::new(),
     };
 
@@ -374,60 +567,47 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         None => String::new(),
     };
 
-    // the coordinate system first: its coordinates are names a parameter cannot take
-    let Some((_, coords_item)) = get("coordinates") else {
-        return Err(ModelError::MissingKey {
-            file,
-            key: "coordinates",
-            place: "in the model".into(),
-            span: start,
-            hint: "add a section `[coordinates]` with `system = \"cartesian\"` (or cylindrical, spherical, intrinsic)".into(),
+    // the particles and their coordinate systems first: their names are names a parameter
+    // cannot take
+    let raw = raw_particles(&r, &top)?;
+    let several = get("particles").is_some();
+    for p in &raw {
+        let (system, coordinates) = coordinate_system(&r, p, several)?;
+        r.particles.push(ParticleScope {
+            name: p.name.clone(),
+            system,
+            free: coordinates.clone(),
+            coordinates,
         });
-    };
-    let coords = r.table("coordinates", coords_item)?;
-    let coords_entries = entries(coords);
-    for (k, _) in &coords_entries {
-        if !COORDINATE_KEYS.contains(&k.get_ref().as_ref()) {
-            return Err(r.unknown_key("key", k, "in [coordinates]", &COORDINATE_KEYS));
-        }
     }
-    let coord = |name: &str| coords_entries.iter().find(|(k, _)| k.get_ref() == name).map(|(k, v)| (*k, *v));
-    let Some((_, system_item)) = coord("system") else {
-        return Err(ModelError::MissingKey {
-            file,
-            key: "system",
-            place: "in [coordinates]".into(),
-            span: span(coords_item),
-            hint: "say which coordinates: `system = \"cartesian\"`, `\"cylindrical\"`, `\"spherical\"` or `\"intrinsic\"`"
-                .into(),
-        });
-    };
-    let system_name = r.string("system", system_item)?;
-    r.system = SystemKind::from_name(system_name).ok_or_else(|| ModelError::UnknownSystem {
-        file: file.clone(),
-        name: system_name.to_owned(),
-        span: span(system_item),
-    })?;
-    let system = r.system;
+    let system = r.particles[0].system;
 
     // built-in names
     r.declare(Symbol::new("t"), "the time", None)?;
     for (n, what) in [("pos", "the position vector"), ("vel", "the velocity"), ("speed", "the speed")] {
         r.declare(Symbol::new(n), what, None)?;
     }
-    r.declare(Symbol::new(&format!("pos_{PARTICLE}")), "the particle's position vector", None)?;
-    r.declare(Symbol::new(&format!("vel_{PARTICLE}")), "the particle's velocity", None)?;
+    for i in 0..r.particles.len() {
+        let pname = r.particles[i].name.clone();
+        r.declare(Symbol::new(&format!("pos_{pname}")), "a particle's position vector", None)?;
+        r.declare(Symbol::new(&format!("vel_{pname}")), "a particle's velocity", None)?;
+    }
     for b in ALL_BASIS_NAMES {
         r.declare(Symbol::new(b), "a basis vector", None)?;
     }
-    for c in system.coordinate_names() {
-        let what = match system {
-            SystemKind::Cartesian => "a cartesian coordinate",
-            SystemKind::Cylindrical => "a cylindrical coordinate",
-            SystemKind::Spherical => "a spherical coordinate",
-            SystemKind::Intrinsic => "an intrinsic coordinate",
-        };
-        r.declare(Symbol::new(c), what, None)?;
+    for (i, p) in raw.iter().enumerate() {
+        let spans = name_spans(p);
+        let (system, coordinates) = (r.particles[i].system, r.particles[i].coordinates.clone());
+        for (j, c) in coordinates.into_iter().enumerate() {
+            let what = match (several, system) {
+                (true, _) => "a coordinate",
+                (false, SystemKind::Cartesian) => "a cartesian coordinate",
+                (false, SystemKind::Cylindrical) => "a cylindrical coordinate",
+                (false, SystemKind::Spherical) => "a spherical coordinate",
+                (false, SystemKind::Intrinsic) => "an intrinsic coordinate",
+            };
+            r.declare(c, what, spans.get(j).copied())?;
+        }
     }
 
     // parameters
@@ -497,200 +677,76 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         }
     }
 
-    // coordinates: fixed ones, the path or curvature
-    spans.coordinates = span(coords_item);
-    let mut placement = Placement::free(system);
-    let mut fixed: Vec<(Symbol, Ast)> = Vec::new();
-    if let Some((_, item)) = coord("fixed") {
-        let table = r.table("fixed", item)?;
-        let names = system.coordinate_names();
-        for (k, _) in entries(table) {
-            if !names.contains(&k.get_ref().as_ref()) {
-                return Err(ModelError::NoSuchCoordinate {
-                    file,
-                    name: k.get_ref().to_string(),
-                    system: system.name(),
-                    span: span(k),
-                });
-            }
-        }
-        r.free = names
-            .iter()
-            .filter(|n| !table.iter().any(|(k, _)| k.get_ref() == **n))
-            .map(|n| Symbol::new(n))
-            .collect();
-        for (k, v) in entries(table) {
-            let key = format!("fixed.{}", k.get_ref());
-            let ast = r.expr(&key, v)?;
-            r.check_symbols(&ast, Scope::Fixed, &format!("[coordinates] fixed `{}`", k.get_ref()))?;
-            let symbol = Symbol::new(k.get_ref());
-            spans.fixed.push((symbol, span(k)));
-            placement = placement.fix(k.get_ref(), ast.to_expr());
-            fixed.push((symbol, ast));
-        }
-    } else {
-        r.free = r.coordinate_names();
-    }
-    let curvature = coord("curvature");
-    let path = coord("path");
-    if system != SystemKind::Intrinsic {
-        if let Some((k, _)) = curvature.or(path) {
-            let key = if curvature.is_some() { "curvature" } else { "path" };
-            return Err(ModelError::NotForSystem { file, key, system: system.name(), span: span(k) });
-        }
-    } else {
-        match (curvature, path) {
-            (Some((ck, _)), Some((pk, _))) => {
-                return Err(ModelError::Conflict {
-                    file,
-                    first: "curvature",
-                    second: "path",
-                    first_span: span(ck),
-                    span: span(pk),
-                });
-            }
-            (None, None) => {
-                return Err(ModelError::MissingKey {
-                    file,
-                    key: "curvature",
-                    place: "for intrinsic coordinates".into(),
-                    span: span(system_item),
-                    hint: "give the path's `curvature = \"1/l\"`, or the path itself: `path = [\"x(s)\", \"y(s)\", \"z(s)\"]` on i, j, k".into(),
-                });
-            }
-            (Some((_, v)), None) => {
-                let ast = r.expr("curvature", v)?;
-                r.check_symbols(&ast, Scope::Curvature, "[coordinates] curvature")?;
-                placement.curvature = Some(ast.to_expr());
-            }
-            (None, Some((_, v))) => {
-                let items = match v.get_ref() {
-                    DeValue::Array(a) if a.len() == 3 => a,
-                    _ => return Err(r.wrong_type("path", "an array of three expressions (on i, j, k)", v)),
-                };
-                let mut components = Vec::with_capacity(3);
-                for (i, item) in items.iter().enumerate() {
-                    let ast = r.expr(&format!("path[{i}]"), item)?;
-                    r.check_symbols(&ast, Scope::Path, "[coordinates] path")?;
-                    components.push(ast.to_expr());
-                }
-                let [x, y, z]: [Expr; 3] = components.try_into().expect("three components");
-                placement.path = Some(Vector::new(x, y, z));
-            }
-        }
+    // each particle's placement: which coordinates are fixed, the path or curvature; all
+    // before any force, which may name another particle's coordinates
+    let mut placements = Vec::with_capacity(raw.len());
+    for (i, p) in raw.iter().enumerate() {
+        r.current = i;
+        let (placement, particle_spans) = read_placement(&mut r, p, several)?;
+        placements.push(placement);
+        spans.particles.push(particle_spans);
     }
 
     // the frame
     let mut frame = Frame::default();
     if let Some((_, item)) = get("frame") {
         spans.frame = Some(span(item));
-        let ijk: Vec<(Symbol, Vector)> =
-            ["i", "j", "k"].iter().zip(0..).map(|(n, a)| (Symbol::new(n), Vector::unit(a))).collect();
-        let cx = Context { system: "cartesian", vectors: &ijk, foreign_vectors: &[], scalars: &[] };
-        for (k, v) in entries(r.table("frame", item)?) {
-            let key = k.get_ref().as_ref();
-            match key {
-                "angular_velocity" | "origin_acceleration" => {
-                    let ast = r.expr(key, v)?;
-                    r.check_symbols(&ast, Scope::Frame, &format!("[frame] {key}"))?;
-                    let frame_error =
-                        |error| ModelError::Frame { file: file.clone(), key: key.to_owned(), error };
-                    let vector = match eval(&ast, &cx).map_err(frame_error)? {
-                        Value::Vector(v) => v,
-                        Value::Scalar(e) if e.is_zero() => Vector::zero(),
-                        Value::Scalar(_) => {
-                            return Err(frame_error(ForceError {
-                                kind: ForceErrorKind::NotAVector,
-                                span: ast.span,
-                            }));
-                        }
-                    };
-                    if key == "angular_velocity" {
-                        frame.angular_velocity = vector;
-                    } else {
-                        frame.origin_acceleration = vector;
-                    }
-                }
-                "fictitious" => {
-                    let DeValue::Array(list) = v.get_ref() else {
-                        return Err(r.wrong_type("fictitious", "an array of names", v));
-                    };
-                    let mut keep =
-                        Fictitious { coriolis: false, centripetal: false, euler: false, translation: false };
-                    for name in list.iter() {
-                        let Some(n) = name.get_ref().as_str() else {
-                            return Err(r.wrong_type("fictitious", "an array of names (strings)", name));
-                        };
-                        match n {
-                            "coriolis" => keep.coriolis = true,
-                            "centripetal" => keep.centripetal = true,
-                            "euler" => keep.euler = true,
-                            "translation" => keep.translation = true,
-                            _ => {
-                                return Err(ModelError::UnknownKey {
-                                    file,
-                                    what: "fictitious term",
-                                    name: n.to_owned(),
-                                    place: "in [frame]".into(),
-                                    span: span(name),
-                                    known: FICTITIOUS.to_vec(),
-                                });
-                            }
-                        }
-                    }
-                    frame.keep = keep;
-                }
-                _ => return Err(r.unknown_key("key", k, "in [frame]", &FRAME_KEYS)),
-            }
-        }
+        frame = read_frame(&r, item)?;
     }
 
-    // forces
-    let mut forces = Vec::new();
-    spans.forces = start;
-    if let Some((_, item)) = get("forces") {
-        spans.forces = span(item);
-        for (k, v) in entries(r.table("forces", item)?) {
-            let name = k.get_ref().to_string();
-            let ast = r.expr(&name, v)?;
-            r.check_symbols(&ast, Scope::Force, &format!("force `{name}`"))?;
-            spans.force_symbols.push(ast.symbols_with_spans());
-            forces.push(Force { name, expr: ast });
-        }
-    }
-
-    // the mass
-    let mass_ast = match get("mass") {
-        Some((_, v)) => {
-            let ast = r.expr("mass", v)?;
-            r.check_symbols(&ast, Scope::Mass, "the mass")?;
-            spans.mass_symbols = ast.symbols_with_spans();
-            ast
-        }
-        None => {
-            let m = Symbol::new("m");
-            if !r.parameters.contains(&m) {
-                return Err(ModelError::NoMass { file, span: spans.parameters.unwrap_or(start) });
+    // each particle's forces and mass
+    let mut particles = Vec::with_capacity(raw.len());
+    for (i, (p, placement)) in raw.iter().zip(placements).enumerate() {
+        r.current = i;
+        let ps = &mut spans.particles[i];
+        let mut forces = Vec::new();
+        ps.forces = p.at;
+        if let Some(item) = p.forces {
+            ps.forces = span(item);
+            for (k, v) in entries(r.table("forces", item)?) {
+                let name = k.get_ref().to_string();
+                let ast = r.expr(&name, v)?;
+                r.check_symbols(&ast, Scope::Force, &format!("force `{name}`"))?;
+                ps.force_symbols.push(ast.symbols_with_spans());
+                forces.push(Force { name, expr: ast });
             }
-            Ast { kind: AstKind::Sym(m), span: start }
         }
-    };
-    // fixed coordinates and `speed` in the mass are resolved by the derivation
-    let mass = mass_ast.to_expr();
+        let mass_ast = match p.mass {
+            Some(v) => {
+                let ast = r.expr("mass", v)?;
+                r.check_symbols(&ast, Scope::Mass, "the mass")?;
+                ps.mass_symbols = ast.symbols_with_spans();
+                ast
+            }
+            None => {
+                let m = Symbol::new("m");
+                if !r.parameters.contains(&m) {
+                    return Err(ModelError::NoMass {
+                        file,
+                        span: if several { p.at } else { spans.parameters.unwrap_or(start) },
+                    });
+                }
+                Ast { kind: AstKind::Sym(m), span: start }
+            }
+        };
+        // fixed coordinates and `speed` in the mass are resolved by the derivation
+        particles.push(Particle { name: p.name.clone(), placement, mass: mass_ast.to_expr(), forces });
+    }
     let assumptions = Assumptions::positive(positive);
 
     // initial values
     let mut initial = Vec::new();
+    let free = r.all_free();
     if let Some((_, item)) = get("initial") {
         for (k, v) in entries(r.table("initial", item)?) {
             let name = k.get_ref().as_ref();
-            let symbol = symbol_name(name, 1).filter(|s| r.free.contains(&s.base()));
+            let symbol = symbol_name(name, 1).filter(|s| free.contains(&s.base()));
             let Some(symbol) = symbol else {
                 return Err(ModelError::BadInitial {
                     file,
                     name: name.to_owned(),
                     span: span(k),
-                    free: r.free.iter().map(|s| s.name().to_owned()).collect(),
+                    free: free.iter().map(|s| s.name().to_owned()).collect(),
                 });
             };
             initial.push((symbol, r.number(name, v)?));
@@ -715,7 +771,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
     };
 
     let problem = Problem {
-        particles: vec![Particle { name: PARTICLE.into(), placement, mass, forces }],
+        particles,
         frame,
         unknowns: unknowns.iter().map(|(s, _)| *s).collect(),
         time: Symbol::new("t"),
@@ -734,6 +790,171 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         file,
         spans,
     })
+}
+
+/// A particle's placement: its fixed coordinates and, for intrinsic ones, the path or the
+/// curvature. Sets the particle's free coordinates in the reader.
+fn read_placement(
+    r: &mut Reader<'_>,
+    p: &RawParticle<'_, '_>,
+    several: bool,
+) -> Result<(Placement, ParticleSpans), ModelError> {
+    let file = r.file.clone();
+    let coords_item = p.coordinates.expect("checked by coordinate_system");
+    let coords = r.table("coordinates", coords_item)?;
+    let coords_entries = entries(coords);
+    let coord = |name: &str| coords_entries.iter().find(|(k, _)| k.get_ref() == name).map(|(k, v)| (*k, *v));
+    let section =
+        if several { format!("[particles.{}.coordinates]", p.name) } else { "[coordinates]".into() };
+    let (system, names) = (r.particle().system, r.particle().coordinates.clone());
+    let mut spans = ParticleSpans { coordinates: span(coords_item), ..ParticleSpans::default() };
+    let mut placement = Placement::free(system);
+    for ((s, _), name) in placement.coordinates.iter_mut().zip(&names) {
+        *s = *name;
+    }
+    if let Some((_, item)) = coord("fixed") {
+        let table = r.table("fixed", item)?;
+        for (k, _) in entries(table) {
+            if !names.iter().any(|n| n.name() == k.get_ref().as_ref() as &str) {
+                return Err(ModelError::NoSuchCoordinate {
+                    file,
+                    name: k.get_ref().to_string(),
+                    system: system.name(),
+                    known: names.iter().map(|n| n.name().to_owned()).collect(),
+                    span: span(k),
+                });
+            }
+        }
+        r.particles[r.current].free = names
+            .iter()
+            .filter(|n| !table.iter().any(|(k, _)| k.get_ref().as_ref() as &str == n.name()))
+            .copied()
+            .collect();
+        for (k, v) in entries(table) {
+            let key = format!("fixed.{}", k.get_ref());
+            let ast = r.expr(&key, v)?;
+            r.check_symbols(&ast, Scope::Fixed, &format!("{section} fixed `{}`", k.get_ref()))?;
+            let symbol = Symbol::new(k.get_ref());
+            spans.fixed.push((symbol, span(k)));
+            placement = placement.fix(k.get_ref(), ast.to_expr());
+        }
+    }
+    let curvature = coord("curvature");
+    let path = coord("path");
+    if system != SystemKind::Intrinsic {
+        if let Some((k, _)) = curvature.or(path) {
+            let key = if curvature.is_some() { "curvature" } else { "path" };
+            return Err(ModelError::NotForSystem { file, key, system: system.name(), span: span(k) });
+        }
+    } else {
+        let system_item = coord("system").map(|(_, v)| v).unwrap_or(coords_item);
+        match (curvature, path) {
+            (Some((ck, _)), Some((pk, _))) => {
+                return Err(ModelError::Conflict {
+                    file,
+                    first: "curvature",
+                    second: "path",
+                    first_span: span(ck),
+                    span: span(pk),
+                });
+            }
+            (None, None) => {
+                return Err(ModelError::MissingKey {
+                    file,
+                    key: "curvature",
+                    place: "for intrinsic coordinates".into(),
+                    span: span(system_item),
+                    hint: "give the path's `curvature = \"1/l\"`, or the path itself: `path = [\"x(s)\", \"y(s)\", \"z(s)\"]` on i, j, k".into(),
+                });
+            }
+            (Some((_, v)), None) => {
+                let ast = r.expr("curvature", v)?;
+                r.check_symbols(&ast, Scope::Curvature, &format!("{section} curvature"))?;
+                placement.curvature = Some(ast.to_expr());
+            }
+            (None, Some((_, v))) => {
+                let items = match v.get_ref() {
+                    DeValue::Array(a) if a.len() == 3 => a,
+                    _ => return Err(r.wrong_type("path", "an array of three expressions (on i, j, k)", v)),
+                };
+                let mut components = Vec::with_capacity(3);
+                for (i, item) in items.iter().enumerate() {
+                    let ast = r.expr(&format!("path[{i}]"), item)?;
+                    r.check_symbols(&ast, Scope::Path, &format!("{section} path"))?;
+                    components.push(ast.to_expr());
+                }
+                let [x, y, z]: [Expr; 3] = components.try_into().expect("three components");
+                placement.path = Some(Vector::new(x, y, z));
+            }
+        }
+    }
+    Ok((placement, spans))
+}
+
+/// The `[frame]` table.
+fn read_frame(r: &Reader<'_>, item: &Item<'_>) -> Result<Frame, ModelError> {
+    let file = r.file.clone();
+    let mut frame = Frame::default();
+    let ijk: Vec<(Symbol, Vector)> =
+        ["i", "j", "k"].iter().zip(0..).map(|(n, a)| (Symbol::new(n), Vector::unit(a))).collect();
+    let cx = Context { system: "cartesian", vectors: &ijk, foreign_vectors: &[], scalars: &[] };
+    for (k, v) in entries(r.table("frame", item)?) {
+        let key = k.get_ref().as_ref();
+        match key {
+            "angular_velocity" | "origin_acceleration" => {
+                let ast = r.expr(key, v)?;
+                r.check_symbols(&ast, Scope::Frame, &format!("[frame] {key}"))?;
+                let frame_error =
+                    |error| ModelError::Frame { file: file.clone(), key: key.to_owned(), error };
+                let vector = match eval(&ast, &cx).map_err(frame_error)? {
+                    Value::Vector(v) => v,
+                    Value::Scalar(e) if e.is_zero() => Vector::zero(),
+                    Value::Scalar(_) => {
+                        return Err(frame_error(ForceError {
+                            kind: ForceErrorKind::NotAVector,
+                            span: ast.span,
+                        }));
+                    }
+                };
+                if key == "angular_velocity" {
+                    frame.angular_velocity = vector;
+                } else {
+                    frame.origin_acceleration = vector;
+                }
+            }
+            "fictitious" => {
+                let DeValue::Array(list) = v.get_ref() else {
+                    return Err(r.wrong_type("fictitious", "an array of names", v));
+                };
+                let mut keep =
+                    Fictitious { coriolis: false, centripetal: false, euler: false, translation: false };
+                for name in list.iter() {
+                    let Some(n) = name.get_ref().as_str() else {
+                        return Err(r.wrong_type("fictitious", "an array of names (strings)", name));
+                    };
+                    match n {
+                        "coriolis" => keep.coriolis = true,
+                        "centripetal" => keep.centripetal = true,
+                        "euler" => keep.euler = true,
+                        "translation" => keep.translation = true,
+                        _ => {
+                            return Err(ModelError::UnknownKey {
+                                file,
+                                what: "fictitious term",
+                                name: n.to_owned(),
+                                place: "in [frame]".into(),
+                                span: span(name),
+                                known: FICTITIOUS.to_vec(),
+                            });
+                        }
+                    }
+                }
+                frame.keep = keep;
+            }
+            _ => return Err(r.unknown_key("key", k, "in [frame]", &FRAME_KEYS)),
+        }
+    }
+    Ok(frame)
 }
 
 #[cfg(test)]
