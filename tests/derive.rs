@@ -796,3 +796,52 @@ forces = { spring = "-k_s*(norm(pos_B - pos_A) - L)*unit(pos_B - pos_A)" }
     let e = error(&format!("{HEAD}[coordinates]\nsystem = \"cartesian\"\nnames = [\"a\", \"b\", \"c\"]\n"));
     assert!(matches!(&e, ModelError::UnknownKey { name, .. } if name == "names"), "{e:?}");
 }
+
+/// With units on the parameters, a force term of the wrong dimension is reported, naming the
+/// force and underlining the term; so are a wrong mass, fixed coordinate and frame vector, a
+/// sum of unlike terms, a dimensional argument of `sin`, and a unit that is not one.
+#[test]
+fn error_wrong_dimension() {
+    const SRC: &str = r#"[parameters]
+m = { value = 1.0, unit = "kg" }
+g = { value = 9.81, unit = "m/s^2" }
+c = { value = 0.1, unit = "kg/s", about = "Stokes drag: c*vel is a force" }
+l = { value = 2.0, unit = "m" }
+[coordinates]
+system = "cartesian"
+fixed = { z = "0" }
+[forces]
+weight = "-m*g*j"
+drag = "-c*vel"
+"#;
+    let model = parse_model("ok.toml", SRC).expect("consistent units");
+    assert_eq!(model.parameter_info[2].dimension.map(|d| d.to_string()).as_deref(), Some("kg/s"));
+    // quadratic drag with the Stokes coefficient's unit
+    let e = error(&SRC.replace("drag = \"-c*vel\"", "drag = \"-c*speed*vel\""));
+    let ModelError::Dimension { place, term, found, expected, .. } = &e else { panic!("{e:?}") };
+    assert_eq!(found, "kg*m^2/s^3");
+    assert_eq!((place.as_str(), term.as_str(), expected.as_str()), ("force `drag`", "-c*speed*vel", "kg*m/s^2"));
+    assert_eq!(at(&e), (11, 9));
+    insta::assert_snapshot!(e.report());
+    // one term of a sum
+    let e = error(&SRC.replace("weight = \"-m*g*j\"", "weight = \"-m*g*j + m*l*i\""));
+    assert!(matches!(&e, ModelError::Dimension { term, found, .. } if term == "m*l*i" && found == "kg*m"), "{e:?}");
+    let e = error(&SRC.replace("drag = \"-c*vel\"", "drag = \"-c*vel*sin(l)\""));
+    assert!(
+        matches!(&e, ModelError::Dimension { term, what: "a dimensionless argument", .. } if term == "l"),
+        "{e:?}"
+    );
+    let e = error(&SRC.replace("fixed = { z = \"0\" }", "fixed = { z = \"g\" }"));
+    assert!(matches!(&e, ModelError::Dimension { place, .. } if place == "fixed `z`"), "{e:?}");
+    let e = error(&format!("mass = \"m*l\"\n{SRC}"));
+    assert!(matches!(&e, ModelError::Dimension { place, .. } if place == "the mass"), "{e:?}");
+    let e = error(&format!("{SRC}[frame]\nangular_velocity = \"g*k\"\n"));
+    assert!(matches!(&e, ModelError::Dimension { place, .. } if place == "[frame] angular_velocity"), "{e:?}");
+    // a unit that is not one
+    let e = error(&SRC.replace("unit = \"kg/s\"", "unit = \"kg/sec\""));
+    assert!(matches!(&e, ModelError::BadUnit { parameter, .. } if parameter == "c"), "{e:?}");
+    assert_eq!(at(&e), (4, 31));
+    // without units nothing is checked
+    let bare = "[parameters]\nm = 1.0\nc = 0.1\n[coordinates]\nsystem = \"cartesian\"\n[forces]\ndrag = \"-c*speed*vel\"\n";
+    assert!(parse_model("bare.toml", bare).is_ok());
+}

@@ -150,6 +150,23 @@ pub enum ModelError {
     /// Another failure of the derivation (a moving frame for curvature-only coordinates, …).
     #[error("{message}")]
     Mechanics { file: SourceFile, message: String, span: Span, hint: Option<String> },
+
+    /// A parameter's `unit` that is not a unit.
+    #[error("the unit of parameter `{parameter}` is not a unit: {message}")]
+    BadUnit { file: SourceFile, parameter: String, message: String, span: Span },
+
+    /// An expression whose dimension is not what its place needs (with the parameters' units).
+    #[error("wrong dimension in {place}: `{term}` is {found}, but {what} is {expected}")]
+    Dimension {
+        file: SourceFile,
+        place: String,
+        term: String,
+        found: String,
+        expected: String,
+        what: &'static str,
+        span: Span,
+        hint: String,
+    },
 }
 
 /// The note under the part of a force (or frame vector) that has no vector meaning.
@@ -211,7 +228,9 @@ impl ModelError {
             | Inconsistent { file, .. }
             | Underdetermined { file, .. }
             | NotLinear { file, .. }
-            | Mechanics { file, .. } => Some(file),
+            | Mechanics { file, .. }
+            | BadUnit { file, .. }
+            | Dimension { file, .. } => Some(file),
         }
     }
 
@@ -350,6 +369,18 @@ impl ModelError {
                 parts(file, *span, &format!("`{unknown}` enters nonlinearly"), hint.clone())
             }
             Mechanics { file, span, hint, .. } => parts(file, *span, "here", hint.clone()),
+            BadUnit { file, span, .. } => parts(
+                file,
+                *span,
+                "not a unit",
+                Some(format!(
+                    "write a product of powers of known units, as in `m/s^2` or `N*m^2/C^2`; the units are {}",
+                    crate::units::KNOWN_UNITS
+                )),
+            ),
+            Dimension { file, span, found, hint, .. } => {
+                parts(file, *span, &format!("this is {found}"), Some(hint.clone()))
+            }
         })
     }
 

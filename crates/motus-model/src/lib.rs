@@ -31,6 +31,7 @@
 
 mod error;
 mod read;
+pub mod units;
 
 pub use error::{ModelError, SourceFile};
 pub use motus_mechanics;
@@ -43,8 +44,10 @@ use motus_mechanics::{DeriveError, EquationsOfMotion, MechanicsError, Problem, S
 pub struct ParameterInfo {
     pub symbol: Symbol,
     pub value: f64,
-    /// The unit, as written (not checked yet).
+    /// The unit, as written.
     pub unit: Option<String>,
+    /// The unit's dimension: expressions are checked against it.
+    pub dimension: Option<units::Dim>,
     pub about: Option<String>,
     /// Declared positive in the problem's assumptions (the default; `positive = false` for a
     /// parameter that may be negative or zero, such as a force component or a latitude).

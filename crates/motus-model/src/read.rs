@@ -14,6 +14,7 @@ use toml::Spanned;
 use toml::de::{DeString, DeTable, DeValue};
 
 use crate::error::{ModelError, SourceFile};
+use crate::units::{self, Dim};
 use crate::{Model, ModelSpans, ParameterInfo, ParticleSpans};
 
 /// The name of the particle of a one-particle model: `pos_P` and `vel_P` name its position
@@ -102,6 +103,9 @@ struct Reader<'s> {
     parameters: Vec<Symbol>,
     unknowns: Vec<Symbol>,
     declared: Vec<Declared>,
+    /// Expressions whose dimension must be checked once every unit is known: the
+    /// expression, the dimension its place needs, the place (`force `drag``) and what it is.
+    dim_checks: Vec<(Ast, Dim, String, &'static str)>,
 }
 
 /// The offset of a string value's text within its TOML literal `raw` (after the opening
@@ -332,6 +336,81 @@ impl<'s> Reader<'s> {
         names
     }
 
+    /// The dimension of a parameter's `unit` (the string `text` of value `item`).
+    fn unit(&self, parameter: &str, text: &str, item: &Item<'_>) -> Result<Dim, ModelError> {
+        units::parse_unit(text).map_err(|e| {
+            let at = span(item);
+            let start = text_offset(at.text(self.src), text).map(|o| at.start + o);
+            ModelError::BadUnit {
+                file: self.file.clone(),
+                parameter: parameter.to_owned(),
+                message: e.message,
+                span: start.map(|s| Span::new(s + e.at.0, s + e.at.1)).unwrap_or(at),
+            }
+        })
+    }
+
+    /// Check the dimension of every expression recorded in `dim_checks`.
+    fn check_dimensions(&self, parameters: &[ParameterInfo]) -> Result<(), ModelError> {
+        let velocity = Dim::LENGTH.div(Dim::TIME);
+        let coordinates: Vec<(Symbol, Dim)> = self
+            .particles
+            .iter()
+            .flat_map(|p| p.coordinates.iter().enumerate().map(|(i, c)| (*c, coordinate_dim(p.system, i))))
+            .collect();
+        let particle_vectors = self.particle_names();
+        let dim_of = |kind: &AstKind| -> Option<Dim> {
+            let AstKind::Sym(s) = kind else { return None };
+            let base = s.base();
+            if let Some((_, d)) = coordinates.iter().find(|(c, _)| *c == base) {
+                return (0..s.order()).try_fold(*d, |d, _| Some(d.div(Dim::TIME)));
+            }
+            if s.order() > 0 {
+                return None;
+            }
+            if let Some(p) = parameters.iter().find(|p| p.symbol == *s) {
+                return p.dimension;
+            }
+            let name = s.name();
+            if name == "t" {
+                Some(Dim::TIME)
+            } else if ALL_BASIS_NAMES.contains(&name) {
+                Some(Dim::NONE)
+            } else if name == "speed" || name == "vel" || name.starts_with("vel_") && particle_vectors.iter().any(|n| n == name) {
+                Some(velocity)
+            } else if name == "pos" || name.starts_with("pos_") && particle_vectors.iter().any(|n| n == name) {
+                Some(Dim::LENGTH)
+            } else {
+                None // an unknown reaction: any dimension
+            }
+        };
+        for (ast, expected, place, what) in &self.dim_checks {
+            // a plain `0` fits every place
+            if ast.to_expr().is_zero() {
+                continue;
+            }
+            if let Err(m) = units::check(ast, *expected, what, &dim_of) {
+                let term = m.span.text(self.src).to_owned();
+                let hint = if m.what == "terms of one dimension" {
+                    "every term of a sum must have the same dimension; check the units of the parameters in it".to_owned()
+                } else {
+                    format!("{what} is {}: check the units of the parameters in this term", m.expected)
+                };
+                return Err(ModelError::Dimension {
+                    file: self.file.clone(),
+                    place: place.clone(),
+                    term,
+                    found: m.found.to_string(),
+                    expected: m.expected.to_string(),
+                    what: m.what,
+                    span: m.span,
+                    hint,
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// Every symbol of `ast` must be allowed in `scope`.
     fn check_symbols(&self, ast: &Ast, scope: Scope, place: &str) -> Result<(), ModelError> {
         for (s, at) in ast.symbols_with_spans() {
@@ -519,6 +598,14 @@ fn coordinate_system(
     Ok((system, names))
 }
 
+/// The dimension of coordinate `index` of `system`: a length, or an angle (dimensionless).
+fn coordinate_dim(system: SystemKind, index: usize) -> Dim {
+    match (system, index) {
+        (SystemKind::Cylindrical, 1) | (SystemKind::Spherical, 1 | 2) => Dim::NONE,
+        _ => Dim::LENGTH,
+    }
+}
+
 /// The spans of a `names` array's entries, to locate a clash with another name.
 fn name_spans(raw: &RawParticle<'_, '_>) -> Vec<Span> {
     let Some(table) = raw.coordinates.and_then(|c| c.get_ref().as_table()) else { return Vec::new() };
@@ -546,6 +633,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         parameters: Vec::new(),
         unknowns: Vec::new(),
         declared: Vec::new(),
+        dim_checks: Vec::new(),
     };
 
     // top level
@@ -620,7 +708,8 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         for (k, v) in entries(r.table("parameters", item)?) {
             let symbol = r.name(k, "a parameter")?;
             let key = k.get_ref().to_string();
-            let mut info = ParameterInfo { symbol, value: 0.0, unit: None, about: None, positive: true };
+            let mut info =
+                ParameterInfo { symbol, value: 0.0, unit: None, dimension: None, about: None, positive: true };
             match v.get_ref() {
                 DeValue::Table(t) => {
                     let mut value = None;
@@ -628,7 +717,11 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
                         let field = format!("{key}.{}", pk.get_ref());
                         match pk.get_ref().as_ref() {
                             "value" => value = Some(r.number(&field, pv)?),
-                            "unit" => info.unit = Some(r.string(&field, pv)?.to_owned()),
+                            "unit" => {
+                                let text = r.string(&field, pv)?;
+                                info.dimension = Some(r.unit(&key, text, pv)?);
+                                info.unit = Some(text.to_owned());
+                            }
                             "about" => info.about = Some(r.string(&field, pv)?.to_owned()),
                             "positive" => {
                                 info.positive = pv
@@ -691,7 +784,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
     let mut frame = Frame::default();
     if let Some((_, item)) = get("frame") {
         spans.frame = Some(span(item));
-        frame = read_frame(&r, item)?;
+        frame = read_frame(&mut r, item)?;
     }
 
     // each particle's forces and mass
@@ -708,6 +801,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
                 let ast = r.expr(&name, v)?;
                 r.check_symbols(&ast, Scope::Force, &format!("force `{name}`"))?;
                 ps.force_symbols.push(ast.symbols_with_spans());
+                r.dim_checks.push((ast.clone(), Dim::force(), format!("force `{name}`"), "a force"));
                 forces.push(Force { name, expr: ast });
             }
         }
@@ -716,6 +810,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
                 let ast = r.expr("mass", v)?;
                 r.check_symbols(&ast, Scope::Mass, "the mass")?;
                 ps.mass_symbols = ast.symbols_with_spans();
+                r.dim_checks.push((ast.clone(), Dim::MASS, "the mass".into(), "a mass"));
                 ast
             }
             None => {
@@ -769,6 +864,11 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         }
         None => toml::Table::new(),
     };
+
+    // dimensions, where the parameters' units decide them
+    if parameter_info.iter().any(|p| p.dimension.is_some()) {
+        r.check_dimensions(&parameter_info)?;
+    }
 
     let problem = Problem {
         particles,
@@ -836,6 +936,9 @@ fn read_placement(
             r.check_symbols(&ast, Scope::Fixed, &format!("{section} fixed `{}`", k.get_ref()))?;
             let symbol = Symbol::new(k.get_ref());
             spans.fixed.push((symbol, span(k)));
+            let index = names.iter().position(|n| *n == symbol).unwrap_or(0);
+            let what = if coordinate_dim(system, index) == Dim::LENGTH { "a length" } else { "an angle" };
+            r.dim_checks.push((ast.clone(), coordinate_dim(system, index), format!("fixed `{symbol}`"), what));
             placement = placement.fix(k.get_ref(), ast.to_expr());
         }
     }
@@ -870,6 +973,8 @@ fn read_placement(
             (Some((_, v)), None) => {
                 let ast = r.expr("curvature", v)?;
                 r.check_symbols(&ast, Scope::Curvature, &format!("{section} curvature"))?;
+                let per_length = Dim::NONE.div(Dim::LENGTH);
+                r.dim_checks.push((ast.clone(), per_length, "the curvature".into(), "a curvature"));
                 placement.curvature = Some(ast.to_expr());
             }
             (None, Some((_, v))) => {
@@ -881,6 +986,7 @@ fn read_placement(
                 for (i, item) in items.iter().enumerate() {
                     let ast = r.expr(&format!("path[{i}]"), item)?;
                     r.check_symbols(&ast, Scope::Path, &format!("{section} path"))?;
+                    r.dim_checks.push((ast.clone(), Dim::LENGTH, "the path".into(), "a position"));
                     components.push(ast.to_expr());
                 }
                 let [x, y, z]: [Expr; 3] = components.try_into().expect("three components");
@@ -892,7 +998,7 @@ fn read_placement(
 }
 
 /// The `[frame]` table.
-fn read_frame(r: &Reader<'_>, item: &Item<'_>) -> Result<Frame, ModelError> {
+fn read_frame(r: &mut Reader<'_>, item: &Item<'_>) -> Result<Frame, ModelError> {
     let file = r.file.clone();
     let mut frame = Frame::default();
     let ijk: Vec<(Symbol, Vector)> =
@@ -904,6 +1010,12 @@ fn read_frame(r: &Reader<'_>, item: &Item<'_>) -> Result<Frame, ModelError> {
             "angular_velocity" | "origin_acceleration" => {
                 let ast = r.expr(key, v)?;
                 r.check_symbols(&ast, Scope::Frame, &format!("[frame] {key}"))?;
+                let (dim, what) = if key == "angular_velocity" {
+                    (Dim::NONE.div(Dim::TIME), "an angular velocity")
+                } else {
+                    (Dim::LENGTH.div(Dim::TIME).div(Dim::TIME), "an acceleration")
+                };
+                r.dim_checks.push((ast.clone(), dim, format!("[frame] {key}"), what));
                 let frame_error =
                     |error| ModelError::Frame { file: file.clone(), key: key.to_owned(), error };
                 let vector = match eval(&ast, &cx).map_err(frame_error)? {
