@@ -1,0 +1,524 @@
+//! `solve`: the step loop over a `differential-equations` method, with output, events and
+//! failure mapping done here.
+
+use differential_equations::{
+    error::Error,
+    interpolate::Interpolation,
+    methods::{
+        BackwardDifferentiationFormula, DormandPrince, ExplicitRungeKutta, ImplicitRungeKutta, Ordinary,
+    },
+    ode::OrdinaryNumericalMethod,
+    stats::Evals,
+    status::Status,
+};
+
+use crate::adapter::{Counted, DimGuard, NonFinite, Vector};
+use crate::event::{Sign, Watch, locate};
+use crate::options::Grid;
+use crate::repair::{StepEnds, bdf_initial_step, derivative_at, dop853_mirror_correction, dopri5_cont4};
+use crate::{Event, Method, OdeSystem, Options, Output, SolveError};
+
+/// A trajectory: rows `(t, y)` in increasing `t`, why it ended, and what it cost.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// Number of components of each state.
+    pub dim: usize,
+    /// Times of the rows: `t0` first, then per [`Output`]; the last is `t_end` or the stop time.
+    pub t: Vec<f64>,
+    /// States of the rows, row-major: row `i` is `y[i * dim..(i + 1) * dim]`.
+    pub y: Vec<f64>,
+    /// The event that ended the solve, or `None` if it reached `t_end`.
+    pub stop: Option<StopInfo>,
+    pub stats: Stats,
+}
+
+impl Solution {
+    /// Number of rows (at least 2: `t0` and the end).
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// Always false: a solution has at least its initial row.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// The state of row `i`.
+    pub fn row(&self, i: usize) -> &[f64] {
+        &self.y[i * self.dim..(i + 1) * self.dim]
+    }
+
+    /// The rows as `(t, y)`.
+    pub fn rows(&self) -> impl Iterator<Item = (f64, &[f64])> {
+        self.t.iter().copied().zip(self.y.chunks_exact(self.dim.max(1)))
+    }
+
+    /// The last row: the state at `t_end`, or at the stop time when an event fired.
+    pub fn last(&self) -> (f64, &[f64]) {
+        let i = self.len() - 1;
+        (self.t[i], self.row(i))
+    }
+}
+
+/// The event that stopped a solve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StopInfo {
+    /// The located time of the transition (the condition holds there).
+    pub t: f64,
+    /// Index of the event in the slice given to [`solve`].
+    pub event: usize,
+    /// Its [`Event::name`].
+    pub name: String,
+}
+
+/// What a solve cost, counted by motus-ode where the library's own counters fall short.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Stats {
+    /// Accepted steps.
+    pub accepted: usize,
+    /// Rejected step attempts; `None` for [`Method::Bdf`], whose library step retries rejected
+    /// attempts internally without reporting them.
+    pub rejected: Option<usize>,
+    /// Every evaluation of the right-hand side: initial step-size estimate, stages, dense output,
+    /// and finite-difference Jacobians.
+    pub rhs_evaluations: usize,
+    /// Finite-difference Jacobians formed (each costs `dim + 1` of the evaluations above).
+    pub jacobian_evaluations: usize,
+    /// LU decompositions of Newton iteration matrices (Radau5 counts its real and complex pair
+    /// as one); `Some(0)` for explicit methods, `None` for BDF, whose library does not count them.
+    pub lu_decompositions: Option<usize>,
+}
+
+impl Stats {
+    /// Step attempts, accepted and rejected (`None` when rejections are not reported).
+    pub fn steps(&self) -> Option<usize> {
+        self.rejected.map(|r| r + self.accepted)
+    }
+}
+
+/// Integrates `system` from `y0` over `[options.t0, options.t_end]`, stopping at the first
+/// transition of any of `events` (the earliest in time; the lowest index on a tie).
+///
+/// Errors are returned for invalid options or initial state, and for failures of the method:
+/// see [`SolveError`]. A non-finite derivative in a step attempt the method rejects anyway is
+/// not an error by itself (the method shrinks the step, as for a large error estimate); it is one
+/// if it reaches an accepted step or dense output, or if the method then fails to proceed.
+pub fn solve<S: OdeSystem + ?Sized>(
+    system: &S,
+    y0: &[f64],
+    options: &Options,
+    events: &[Event],
+) -> Result<Solution, SolveError> {
+    options.validate()?;
+    let dim = system.dim();
+    if dim == 0 {
+        return Err(SolveError::EmptySystem);
+    }
+    if y0.len() != dim {
+        return Err(SolveError::InitialStateLength { expected: dim, found: y0.len() });
+    }
+    if let Some((component, &value)) = y0.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(SolveError::NonFiniteInitialState { component, value });
+    }
+
+    // Methods must be built and run while the guard sizes `Vector::zeros()`.
+    let _guard = DimGuard::new(dim);
+    let o = options;
+    let interpolating = !events.is_empty() || matches!(o.output, Output::Grid(_));
+    let ode = match o.method {
+        // The dense-output repairs of the explicit methods need the evaluations of each step.
+        Method::Dop853 | Method::Dopri5 if interpolating => Counted::new(system).record(),
+        _ => Counted::new(system),
+    };
+    let driver = Driver { ode: &ode, y0, options: o, events };
+    match o.method {
+        Method::Dop853 => {
+            let mut m: ExplicitRungeKutta<Ordinary, DormandPrince, f64, Vector, 8, 12, 16> =
+                ExplicitRungeKutta::dop853().rtol(o.rtol).atol(o.atol).max_steps(usize::MAX);
+            if let Some(h0) = o.h0 {
+                m = m.h0(h0);
+            }
+            if let Some(h) = o.max_step {
+                m = m.h_max(h);
+            }
+            driver.run(m)
+        }
+        Method::Dopri5 => {
+            let mut m: ExplicitRungeKutta<Ordinary, DormandPrince, f64, Vector, 5, 7, 7> =
+                ExplicitRungeKutta::dopri5().rtol(o.rtol).atol(o.atol).max_steps(usize::MAX);
+            if let Some(h0) = o.h0 {
+                m = m.h0(h0);
+            }
+            if let Some(h) = o.max_step {
+                m = m.h_max(h);
+            }
+            driver.run(m)
+        }
+        Method::Radau5 => {
+            let mut m = ImplicitRungeKutta::<Ordinary, _, f64, Vector, 5, 3, 3>::radau5()
+                .rtol(o.rtol)
+                .atol(o.atol)
+                .max_steps(usize::MAX);
+            if let Some(h0) = o.h0 {
+                m = m.h0(h0);
+            }
+            if let Some(h) = o.max_step {
+                m = m.h_max(h);
+            }
+            driver.run(m)
+        }
+        Method::Bdf => {
+            let h0 = o
+                .h0
+                .unwrap_or_else(|| bdf_initial_step(&ode, (o.t0, o.t_end), y0, (o.rtol, o.atol), o.max_step));
+            let mut m = BackwardDifferentiationFormula::<Ordinary, f64, Vector>::adaptive()
+                .rtol(o.rtol)
+                .atol(o.atol)
+                .max_steps(usize::MAX)
+                .h0(h0);
+            if let Some(h) = o.max_step {
+                m = m.h_max(h);
+            }
+            driver.run(m)
+        }
+    }
+}
+
+/// Number of sub-intervals of a step on which event functions are sampled.
+const EVENT_SAMPLES: usize = 8;
+
+struct Driver<'a, S: ?Sized> {
+    ode: &'a Counted<'a, S>,
+    y0: &'a [f64],
+    options: &'a Options,
+    events: &'a [Event],
+}
+
+impl<S: OdeSystem + ?Sized> Driver<'_, S> {
+    fn run<M>(&self, mut m: M) -> Result<Solution, SolveError>
+    where
+        M: OrdinaryNumericalMethod<f64, Vector> + Interpolation<f64, Vector>,
+    {
+        let (ode, o) = (self.ode, self.options);
+        let method = o.method;
+        // Explicit methods and Radau5 evaluate the right-hand side after accepting a step (FSAL
+        // derivative, dense-output stages): a non-finite value there spoils the next step and the
+        // interpolant. BDF evaluates nothing after acceptance.
+        let evaluates_after_accepting = method != Method::Bdf;
+
+        let mut library = Evals::new();
+        let init = m.init(ode, o.t0, o.t_end, &Vector(self.y0.to_vec()));
+        let non_finite = ode.take_non_finite();
+        library += init.map_err(|e| library_error(method, e, non_finite))?;
+        // The start needs finite derivatives (at t0 and at the step-size probe).
+        if let Some(nf) = non_finite {
+            return Err(nf.into());
+        }
+        m.set_status(Status::Solving);
+        // Derivative at the start of the current step, for the dense-output repairs.
+        let mut f_prev = ode.recording().map(|_| derivative_at(ode, o.t0, self.y0));
+
+        let mut out = Recorder::new(self.y0.len(), o);
+        out.push(o.t0, self.y0);
+        let mut watches: Vec<Watch> =
+            self.events.iter().map(|e| Watch::new(e.value(o.t0, self.y0))).collect();
+
+        let (mut accepted, mut rejected, mut attempts) = (0, 0, 0);
+        // Non-finite derivative of the last rejected attempts, reported if the method then fails.
+        let mut rejected_non_finite = None;
+        // BDF: the step size to restore before the next step (see below).
+        let mut pending_h = None;
+        let mut stop = None;
+        loop {
+            let t = m.t();
+            let mut h = pending_h.take().unwrap_or_else(|| m.h());
+            // As in Hairer's codes, stretch a step by up to 1% rather than leave a sliver
+            // (but not beyond max_step).
+            let last = t + 1.01 * h >= o.t_end && o.t_end - t <= o.max_step.unwrap_or(f64::INFINITY);
+            if last {
+                h = step_to(t, o.t_end);
+            }
+            if h != m.h() {
+                m.set_h(h);
+            }
+            // Hairer's test: a step below 10 ulps of t no longer changes the stage times.
+            if h.is_nan() || h <= 10.0 * f64::EPSILON * t.abs() {
+                return Err(rejected_non_finite.map_or(SolveError::StepSizeUnderflow { t }, Into::into));
+            }
+            if attempts == o.max_steps {
+                return Err(SolveError::TooManySteps { t, max_steps: o.max_steps });
+            }
+            attempts += 1;
+
+            if let Some(recording) = ode.recording() {
+                recording.borrow_mut().clear();
+            }
+            let step = m.step(ode);
+            let non_finite = ode.take_non_finite();
+            library += step.map_err(|e| library_error(method, e, non_finite.or(rejected_non_finite)))?;
+            if matches!(m.status(), Status::RejectedStep) {
+                rejected += 1;
+                rejected_non_finite = non_finite.or(rejected_non_finite);
+                continue;
+            }
+            accepted += 1;
+            if evaluates_after_accepting && let Some(nf) = non_finite {
+                return Err(nf.into());
+            }
+
+            let (a, b) = (m.t_prev(), m.t());
+            if b <= a {
+                return Err(rejected_non_finite.map_or(SolveError::StepSizeUnderflow { t: a }, Into::into));
+            }
+            rejected_non_finite = None;
+            let yb = m.y().0.clone();
+            if let Some((component, &value)) = yb.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                return Err(SolveError::NonFiniteState { t: b, component, value });
+            }
+            let repair = match f_prev.take() {
+                Some(f0) => {
+                    let f1 = derivative_at(ode, b, &yb);
+                    if let Some(nf) = ode.take_non_finite() {
+                        return Err(nf.into());
+                    }
+                    f_prev = Some(f1.clone());
+                    let ends = StepEnds { a, b, y0: m.y_prev().0.clone(), y1: yb.clone(), f0, f1 };
+                    if method == Method::Dopri5 {
+                        let recording = ode.recording().expect("recording for dopri5").borrow();
+                        let cont4 = dopri5_cont4(&ends, h, recording.as_slice()).ok_or_else(|| {
+                            SolveError::Library {
+                                method,
+                                message: "unexpected sequence of evaluations in a step".to_string(),
+                            }
+                        })?;
+                        Repair::Dopri5(ends, cont4)
+                    } else {
+                        Repair::Dop853(ends)
+                    }
+                }
+                None => Repair::None,
+            };
+            // differential-equations 0.7's BDF rescales its difference table to the next step
+            // size right after accepting a step, but its interpolant still assumes the old one
+            // (errors ~1e-2 where the steps are accurate to 1e-8). Rescale the table back for the
+            // dense output of this step and restore the new size before the next.
+            if method == Method::Bdf {
+                let (next, used) = (m.h(), b - a);
+                if (next - used).abs() > 1e-12 * used {
+                    m.set_h(used);
+                    pending_h = Some(next);
+                }
+            }
+
+            let end = if last { o.t_end } else { b };
+            let mut state = |tc: f64| -> Result<Vec<f64>, SolveError> {
+                if tc >= b {
+                    return Ok(yb.clone());
+                }
+                let tc = tc.max(a);
+                let mut at =
+                    |t: f64| m.interpolate(t).map(|v| v.0).map_err(|e| library_error(method, e, None));
+                Ok(match &repair {
+                    Repair::None => at(tc)?,
+                    Repair::Dop853(ends) => {
+                        let mirrored = at((a + b - tc).clamp(a, b))?;
+                        let correction = dop853_mirror_correction(ends, ends.s(tc));
+                        mirrored.iter().zip(correction).map(|(p, c)| p + c).collect()
+                    }
+                    Repair::Dopri5(ends, cont4) => {
+                        let s = ends.s(tc);
+                        let w = (s * (1.0 - s)).powi(2);
+                        at(tc)?.iter().zip(cont4).map(|(p, c)| p + w * c).collect()
+                    }
+                })
+            };
+            if let Some((event, te, ye)) = detect(self.events, &mut watches, (a, b), &yb, &mut state)? {
+                out.record_until(te, &mut state)?;
+                out.push(te, &ye);
+                stop = Some(StopInfo { t: te, event, name: self.events[event].name.clone() });
+                break;
+            }
+            out.record_step(end, &yb, &mut state)?;
+            if last {
+                break;
+            }
+        }
+
+        let lu_decompositions = match method {
+            Method::Dop853 | Method::Dopri5 => Some(0),
+            Method::Radau5 => Some(library.decompositions),
+            Method::Bdf => None,
+        };
+        Ok(Solution {
+            dim: self.y0.len(),
+            t: out.t,
+            y: out.y,
+            stop,
+            stats: Stats {
+                accepted,
+                rejected: (method != Method::Bdf).then_some(rejected),
+                rhs_evaluations: ode.rhs_evaluations(),
+                jacobian_evaluations: ode.jacobian_evaluations(),
+                lu_decompositions,
+            },
+        })
+    }
+}
+
+/// How the dense output of the step just accepted is evaluated (see `repair.rs`).
+enum Repair {
+    /// The library's interpolant is right (Radau5, and BDF once rescaled).
+    None,
+    Dop853(StepEnds),
+    Dopri5(StepEnds, Vec<f64>),
+}
+
+/// The step from `t` that lands on `t_end` exactly: `t + h == t_end` in floating point.
+fn step_to(t: f64, t_end: f64) -> f64 {
+    let mut h = t_end - t;
+    for _ in 0..8 {
+        let reached = t + h;
+        if reached == t_end {
+            break;
+        }
+        h = if reached < t_end { h.next_up() } else { h.next_down() };
+    }
+    h
+}
+
+type StateAt<'s> = dyn FnMut(f64) -> Result<Vec<f64>, SolveError> + 's;
+
+/// The earliest transition of any event in the step `(a, b]`, located: `(event, t, y)`.
+/// Updates every watch that did not fire.
+fn detect(
+    events: &[Event],
+    watches: &mut [Watch],
+    (a, b): (f64, f64),
+    yb: &[f64],
+    state: &mut StateAt,
+) -> Result<Option<(usize, f64, Vec<f64>)>, SolveError> {
+    if events.is_empty() {
+        return Ok(None);
+    }
+    let mut samples = Vec::with_capacity(EVENT_SAMPLES);
+    for j in 1..EVENT_SAMPLES {
+        let tj = a + (b - a) * (j as f64 / EVENT_SAMPLES as f64);
+        samples.push((tj, state(tj)?));
+    }
+    samples.push((b, yb.to_vec()));
+
+    let mut first: Option<(usize, f64, Vec<f64>)> = None;
+    for (i, (event, watch)) in events.iter().zip(watches.iter_mut()).enumerate() {
+        let mut previous = a;
+        for (tj, yj) in &samples {
+            let g = event.value(*tj, yj);
+            if let Some(target) = watch.target(event.direction)
+                && Sign::of(g) == Some(target)
+            {
+                let (te, ye) = locate(event, target, (previous, watch.value()), (*tj, g), yj.clone(), state)?;
+                if first.as_ref().is_none_or(|(_, t_first, _)| te < *t_first) {
+                    first = Some((i, te, ye));
+                }
+                break;
+            }
+            watch.observe(g);
+            previous = *tj;
+        }
+    }
+    Ok(first)
+}
+
+/// The rows of the solution as they are produced.
+struct Recorder {
+    dim: usize,
+    t: Vec<f64>,
+    y: Vec<f64>,
+    grid: Option<Grid>,
+    /// Index of the next grid point to record.
+    next: u64,
+}
+
+impl Recorder {
+    fn new(dim: usize, o: &Options) -> Self {
+        let grid = match o.output {
+            Output::Steps => None,
+            Output::Grid(dt) => Some(Grid::new(o.t0, o.t_end, dt)),
+        };
+        Self { dim, t: Vec::new(), y: Vec::new(), grid, next: 1 }
+    }
+
+    fn push(&mut self, t: f64, y: &[f64]) {
+        debug_assert_eq!(y.len(), self.dim);
+        self.t.push(t);
+        self.y.extend_from_slice(y);
+    }
+
+    /// Records a step ending at `end` (`t_end` exactly for the last step) with state `y_end`.
+    fn record_step(&mut self, end: f64, y_end: &[f64], state: &mut StateAt) -> Result<(), SolveError> {
+        if self.grid.is_none() {
+            self.push(end, y_end);
+            return Ok(());
+        }
+        self.record_grid(|tk| tk <= end, end, y_end, state)
+    }
+
+    /// Records the grid points before a stop at `te` (the stop row itself is pushed by the caller).
+    fn record_until(&mut self, te: f64, state: &mut StateAt) -> Result<(), SolveError> {
+        if self.grid.is_none() {
+            return Ok(());
+        }
+        self.record_grid(|tk| tk < te, f64::NAN, &[], state)
+    }
+
+    /// Records the grid points accepted by `take`, the one at `end` with `y_end` and the others
+    /// from the dense output.
+    fn record_grid(
+        &mut self,
+        take: impl Fn(f64) -> bool,
+        end: f64,
+        y_end: &[f64],
+        state: &mut StateAt,
+    ) -> Result<(), SolveError> {
+        let Some(grid) = self.grid else { return Ok(()) };
+        let n = grid.intervals();
+        let t_end = grid.time(n);
+        while self.next <= n {
+            let tk = grid.time(self.next);
+            // An interior point that rounds onto t_end is not repeated.
+            if self.next < n && tk >= t_end {
+                self.next += 1;
+                continue;
+            }
+            if !take(tk) {
+                break;
+            }
+            if tk == end {
+                self.push(tk, y_end);
+            } else {
+                let yk = state(tk)?;
+                self.push(tk, &yk);
+            }
+            self.next += 1;
+        }
+        Ok(())
+    }
+}
+
+/// Maps a failure reported by the library; `non_finite` is the latest non-finite derivative
+/// seen since the last accepted step, the likely cause of a step-size or Newton failure.
+fn library_error(method: Method, error: Error<f64, Vector>, non_finite: Option<NonFinite>) -> SolveError {
+    match error {
+        Error::StepSize { t, .. } => non_finite.map_or(SolveError::StepSizeUnderflow { t }, Into::into),
+        Error::LinearAlgebra { t, .. } => {
+            non_finite.map_or(SolveError::SingularMatrix { method, t }, Into::into)
+        }
+        Error::Stiffness { t, .. } => SolveError::Stiff { method, t },
+        other => SolveError::Library { method, message: format!("{other:?}") },
+    }
+}
+
+impl From<NonFinite> for SolveError {
+    fn from(nf: NonFinite) -> Self {
+        SolveError::NonFiniteRhs { t: nf.t, component: nf.component, value: nf.value }
+    }
+}
