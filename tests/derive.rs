@@ -845,3 +845,38 @@ drag = "-c*vel"
     let bare = "[parameters]\nm = 1.0\nc = 0.1\n[coordinates]\nsystem = \"cartesian\"\n[forces]\ndrag = \"-c*speed*vel\"\n";
     assert!(parse_model("bare.toml", bare).is_ok());
 }
+
+/// `[simulate]` is checked when the model is read: its keys, their types, and each
+/// `stop_when` condition (one comparison, over `t`, the parameters, the free coordinates and
+/// their rates, and the reactions).
+#[test]
+fn error_simulate_settings_and_stop_conditions() {
+    let base = format!("{HEAD}[coordinates]\nsystem = \"cartesian\"\nfixed = {{ z = \"0\" }}\n[unknowns]\nN = \"table\"\n[forces]\nweight = \"-m*g*k\"\ntable = \"N*k\"\n[simulate]\n");
+    let model = parse_model("ok.toml", &format!("{base}stop_when = [\"y < 0\", \"N >= 2*m*g\", \"x' > 3\"]\n")).unwrap();
+    let conditions: Vec<(String, String, bool)> =
+        model.stop_when.iter().map(|c| (c.text.clone(), c.value.to_string(), c.below)).collect();
+    assert_eq!(
+        conditions,
+        [
+            ("y < 0".to_owned(), "y".to_owned(), true),
+            ("N >= 2*m*g".to_owned(), "N - 2*g*m".to_owned(), false),
+            ("x' > 3".to_owned(), "x' - 3".to_owned(), false)
+        ]
+    );
+    let e = error(&format!("{base}stop_when = \"y\"\n"));
+    assert!(matches!(&e, ModelError::BadCondition { .. }), "{e:?}");
+    assert_eq!(at(&e), (13, 14));
+    let e = error(&format!("{base}stop_when = \"0 < y < 1\"\n"));
+    assert!(matches!(&e, ModelError::BadCondition { message, .. } if message == "more than one comparison"), "{e:?}");
+    let e = error(&format!("{base}stop_when = \"yy < 0\"\n"));
+    assert!(matches!(&e, ModelError::UnknownSymbol { name, .. } if name == "yy"), "{e:?}");
+    assert_eq!(at(&e), (13, 14));
+    assert_eq!(e.hint().as_deref(), Some("did you mean `y`?"));
+    let e = error(&format!("{base}stop_when = \"z < 0\"\n"));
+    assert!(matches!(&e, ModelError::UnknownSymbol { name, .. } if name == "z"), "a fixed coordinate: {e:?}");
+    let e = error(&format!("{base}t_ned = 3.0\n"));
+    assert!(matches!(&e, ModelError::UnknownKey { name, .. } if name == "t_ned"), "{e:?}");
+    assert_eq!(e.hint().as_deref(), Some("did you mean `t_end`?"));
+    let e = error(&format!("{base}rtol = \"small\"\n"));
+    assert!(matches!(&e, ModelError::WrongType { .. }), "{e:?}");
+}

@@ -151,6 +151,10 @@ pub enum ModelError {
     #[error("{message}")]
     Mechanics { file: SourceFile, message: String, span: Span, hint: Option<String> },
 
+    /// A `stop_when` condition that is not one comparison.
+    #[error("the stop condition `{text}` is not a comparison: {message}")]
+    BadCondition { file: SourceFile, text: String, message: String, span: Span },
+
     /// A parameter's `unit` that is not a unit.
     #[error("the unit of parameter `{parameter}` is not a unit: {message}")]
     BadUnit { file: SourceFile, parameter: String, message: String, span: Span },
@@ -230,6 +234,7 @@ impl ModelError {
             | NotLinear { file, .. }
             | Mechanics { file, .. }
             | BadUnit { file, .. }
+            | BadCondition { file, .. }
             | Dimension { file, .. } => Some(file),
         }
     }
@@ -369,6 +374,12 @@ impl ModelError {
                 parts(file, *span, &format!("`{unknown}` enters nonlinearly"), hint.clone())
             }
             Mechanics { file, span, hint, .. } => parts(file, *span, "here", hint.clone()),
+            BadCondition { file, span, .. } => parts(
+                file,
+                *span,
+                "one comparison expected",
+                Some("write the condition as `lhs < rhs` or `lhs > rhs`, e.g. \"y < 0\" or \"N < 0\"".into()),
+            ),
             BadUnit { file, span, .. } => parts(
                 file,
                 *span,

@@ -80,6 +80,19 @@ struct ParticleSpans {
     mass_symbols: Vec<(Symbol, Span)>,
 }
 
+/// A stop condition of `[simulate] stop_when`, such as `y < 0` or `N < 0`: the simulation
+/// stops when it becomes true (a transition from false), located exactly.
+#[derive(Clone, Debug)]
+pub struct StopCondition {
+    /// As written.
+    pub text: String,
+    /// `lhs - rhs`: the condition is `value < 0` (`below`) or `value > 0`.
+    pub value: motus_expr::Expr,
+    pub below: bool,
+    /// Where the condition is in the file.
+    pub span: Span,
+}
+
 /// A model read from a file.
 #[derive(Clone, Debug)]
 pub struct Model {
@@ -100,8 +113,10 @@ pub struct Model {
     pub unknowns: Vec<(Symbol, String)>,
     /// `[initial]`: values of free coordinates (`phi`) and rates (`phi'`), for simulation.
     pub initial: Vec<(Symbol, f64)>,
-    /// `[simulate]`, kept as written for the simulator.
+    /// `[simulate]`, kept as written for the simulator (its keys and types are checked).
     pub simulate: toml::Table,
+    /// `[simulate] stop_when`: the conditions that end a simulation, in order.
+    pub stop_when: Vec<StopCondition>,
     /// The file the model was read from.
     pub file: SourceFile,
     spans: ModelSpans,

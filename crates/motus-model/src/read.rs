@@ -15,7 +15,7 @@ use toml::de::{DeString, DeTable, DeValue};
 
 use crate::error::{ModelError, SourceFile};
 use crate::units::{self, Dim};
-use crate::{Model, ModelSpans, ParameterInfo, ParticleSpans};
+use crate::{Model, ModelSpans, ParameterInfo, ParticleSpans, StopCondition};
 
 /// The name of the particle of a one-particle model: `pos_P` and `vel_P` name its position
 /// and velocity.
@@ -37,6 +37,7 @@ const TOP_KEYS: [&str; 11] = [
 /// The keys of a particle's coordinates; `names` only for a particle of several.
 const COORDINATE_KEYS: [&str; 5] = ["system", "fixed", "curvature", "path", "names"];
 const PARTICLE_KEYS: [&str; 3] = ["mass", "coordinates", "forces"];
+const SIMULATE_KEYS: [&str; 9] = ["t0", "t_end", "dt", "method", "rtol", "atol", "max_steps", "max_step", "stop_when"];
 const FRAME_KEYS: [&str; 3] = ["angular_velocity", "origin_acceleration", "fictitious"];
 const PARAMETER_KEYS: [&str; 4] = ["value", "unit", "about", "positive"];
 const FICTITIOUS: [&str; 4] = ["coriolis", "centripetal", "euler", "translation"];
@@ -409,6 +410,85 @@ impl<'s> Reader<'s> {
             }
         }
         Ok(())
+    }
+
+    /// A stop condition `lhs < rhs` (or `<=`, `>`, `>=`) in a string of [simulate] `stop_when`,
+    /// over `t`, the parameters, the free coordinates and their rates, and the reactions.
+    fn stop_condition(&self, item: &Item<'_>) -> Result<StopCondition, ModelError> {
+        let text = self.string("stop_when", item)?;
+        let at = span(item);
+        let offset = text_offset(at.text(self.src), text)
+            .ok_or_else(|| ModelError::Escape { file: self.file.clone(), key: "stop_when".into(), span: at })?;
+        let start = at.start + offset;
+        let whole = Span::new(start, start + text.len());
+        let found: Vec<(usize, &str)> = ["<=", ">=", "<", ">"]
+            .iter()
+            .flat_map(|op| text.match_indices(op).map(|(i, _)| (i, *op)).collect::<Vec<_>>())
+            .collect();
+        // one comparison: `<=` also matches `<` at the same place
+        let mut places: Vec<usize> = found.iter().map(|(i, _)| *i).collect();
+        places.sort_unstable();
+        places.dedup();
+        let bad = |message: &str| ModelError::BadCondition {
+            file: self.file.clone(),
+            text: text.to_owned(),
+            message: message.to_owned(),
+            span: whole,
+        };
+        let [place] = places.as_slice() else {
+            return Err(bad(if places.is_empty() {
+                "no comparison: write it as `lhs < rhs` or `lhs > rhs`"
+            } else {
+                "more than one comparison"
+            }));
+        };
+        let op = if text[*place..].starts_with("<=") || text[*place..].starts_with(">=") {
+            &text[*place..*place + 2]
+        } else {
+            &text[*place..*place + 1]
+        };
+        let part = |from: usize, to: usize| -> Result<Ast, ModelError> {
+            let piece = &text[from..to];
+            let mut ast = parse_ast(piece).map_err(|errors| ModelError::Parse {
+                file: self.file.clone(),
+                key: "stop_when".into(),
+                errors: errors.into_iter().map(|e| e.shifted(start + from)).collect(),
+            })?;
+            walk_mut(&mut ast, &mut |n| n.span = n.span.shifted(start + from));
+            for (s, span) in ast.symbols_with_spans() {
+                let plain = s.order() == 0;
+                let ok = (plain && (self.parameters.contains(&s) || self.unknowns.contains(&s) || s.name() == "t"))
+                    || (s.order() <= 1 && self.all_free().contains(&s.base()));
+                if !ok {
+                    let mut names: Vec<String> = self.parameters.iter().chain(&self.unknowns).map(|s| s.to_string()).collect();
+                    for q in self.all_free() {
+                        names.push(q.to_string());
+                        names.push(q.derivative().to_string());
+                    }
+                    names.push("t".into());
+                    let hint = match motus_expr::suggest::nearest(&s.to_string(), names) {
+                        Some(near) => format!("did you mean `{near}`?"),
+                        None => "a stop condition may use `t`, the parameters, the free coordinates and their rates (`y'`), and the unknown reactions".into(),
+                    };
+                    return Err(ModelError::UnknownSymbol {
+                        file: self.file.clone(),
+                        name: s.to_string(),
+                        place: "the stop condition".into(),
+                        span,
+                        hint,
+                    });
+                }
+            }
+            Ok(ast)
+        };
+        let lhs = part(0, *place)?;
+        let rhs = part(*place + op.len(), text.len())?;
+        Ok(StopCondition {
+            text: text.to_owned(),
+            value: lhs.to_expr() - rhs.to_expr(),
+            below: op.starts_with('<'),
+            span: whole,
+        })
     }
 
     /// Every symbol of `ast` must be allowed in `scope`.
@@ -848,10 +928,37 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         }
     }
 
-    // simulation settings, kept as written
+    // simulation settings: checked here (keys, types, stop conditions), kept as written
+    let mut stop_when = Vec::new();
     let simulate = match get("simulate") {
         Some((_, item)) => {
-            r.table("simulate", item)?;
+            for (k, v) in entries(r.table("simulate", item)?) {
+                let key = k.get_ref().as_ref();
+                match key {
+                    "t0" | "t_end" | "dt" | "rtol" | "atol" | "max_step" => {
+                        r.number(key, v)?;
+                    }
+                    "max_steps" => {
+                        if !matches!(v.get_ref(), DeValue::Integer(_)) {
+                            return Err(r.wrong_type(key, "an integer", v));
+                        }
+                    }
+                    "method" => {
+                        r.string(key, v)?;
+                    }
+                    "stop_when" => {
+                        let items: Vec<&Item<'_>> = match v.get_ref() {
+                            DeValue::String(_) => vec![v],
+                            DeValue::Array(a) => a.iter().collect(),
+                            _ => return Err(r.wrong_type(key, "a condition such as \"y < 0\", or an array of them", v)),
+                        };
+                        for c in items {
+                            stop_when.push(r.stop_condition(c)?);
+                        }
+                    }
+                    _ => return Err(r.unknown_key("key", k, "in [simulate]", &SIMULATE_KEYS)),
+                }
+            }
             let whole: toml::Table = src.parse().map_err(|e: toml::de::Error| ModelError::Toml {
                 file: file.clone(),
                 message: e.message().to_owned(),
@@ -887,6 +994,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         unknowns,
         initial,
         simulate,
+        stop_when,
         file,
         spans,
     })
