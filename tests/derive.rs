@@ -818,25 +818,31 @@ drag = "-c*vel"
     assert_eq!(model.parameter_info[2].dimension.map(|d| d.to_string()).as_deref(), Some("kg/s"));
     // quadratic drag with the Stokes coefficient's unit
     let e = error(&SRC.replace("drag = \"-c*vel\"", "drag = \"-c*speed*vel\""));
-    let ModelError::Dimension { place, term, found, expected, .. } = &e else { panic!("{e:?}") };
-    assert_eq!(found, "kg*m^2/s^3");
-    assert_eq!((place.as_str(), term.as_str(), expected.as_str()), ("force `drag`", "-c*speed*vel", "kg*m/s^2"));
+    let ModelError::Dimension { place, found, expected, span, .. } = &e else { panic!("{e:?}") };
+    let term = span.text(&SRC.replace("drag = \"-c*vel\"", "drag = \"-c*speed*vel\"")).to_owned();
+    assert_eq!(found.to_string(), "kg*m^2/s^3");
+    assert_eq!(
+        (place.as_str(), term.as_str(), expected.to_string().as_str()),
+        ("force `drag`", "-c*speed*vel", "kg*m/s^2")
+    );
     assert_eq!(at(&e), (11, 9));
     insta::assert_snapshot!(e.report());
     // one term of a sum
     let e = error(&SRC.replace("weight = \"-m*g*j\"", "weight = \"-m*g*j + m*l*i\""));
-    assert!(matches!(&e, ModelError::Dimension { term, found, .. } if term == "m*l*i" && found == "kg*m"), "{e:?}");
+    assert!(matches!(&e, ModelError::Dimension { found, .. } if found.to_string() == "kg*m"), "{e:?}");
+    assert!(e.to_string().contains("`m*l*i` is kg*m"), "{e}");
     let e = error(&SRC.replace("drag = \"-c*vel\"", "drag = \"-c*vel*sin(l)\""));
-    assert!(
-        matches!(&e, ModelError::Dimension { term, what: "a dimensionless argument", .. } if term == "l"),
-        "{e:?}"
-    );
+    assert!(matches!(&e, ModelError::Dimension { what: "a dimensionless argument", .. }), "{e:?}");
+    assert!(e.to_string().contains("`l` is m"), "{e}");
     let e = error(&SRC.replace("fixed = { z = \"0\" }", "fixed = { z = \"g\" }"));
     assert!(matches!(&e, ModelError::Dimension { place, .. } if place == "fixed `z`"), "{e:?}");
     let e = error(&format!("mass = \"m*l\"\n{SRC}"));
     assert!(matches!(&e, ModelError::Dimension { place, .. } if place == "the mass"), "{e:?}");
     let e = error(&format!("{SRC}[frame]\nangular_velocity = \"g*k\"\n"));
-    assert!(matches!(&e, ModelError::Dimension { place, .. } if place == "[frame] angular_velocity"), "{e:?}");
+    assert!(
+        matches!(&e, ModelError::Dimension { place, .. } if place == "[frame] angular_velocity"),
+        "{e:?}"
+    );
     // a unit that is not one
     let e = error(&SRC.replace("unit = \"kg/s\"", "unit = \"kg/sec\""));
     assert!(matches!(&e, ModelError::BadUnit { parameter, .. } if parameter == "c"), "{e:?}");
@@ -851,8 +857,12 @@ drag = "-c*vel"
 /// their rates, and the reactions).
 #[test]
 fn error_simulate_settings_and_stop_conditions() {
-    let base = format!("{HEAD}[coordinates]\nsystem = \"cartesian\"\nfixed = {{ z = \"0\" }}\n[unknowns]\nN = \"table\"\n[forces]\nweight = \"-m*g*k\"\ntable = \"N*k\"\n[simulate]\n");
-    let model = parse_model("ok.toml", &format!("{base}stop_when = [\"y < 0\", \"N >= 2*m*g\", \"x' > 3\"]\n")).unwrap();
+    let base = format!(
+        "{HEAD}[coordinates]\nsystem = \"cartesian\"\nfixed = {{ z = \"0\" }}\n[unknowns]\nN = \"table\"\n[forces]\nweight = \"-m*g*k\"\ntable = \"N*k\"\n[simulate]\n"
+    );
+    let model =
+        parse_model("ok.toml", &format!("{base}stop_when = [\"y < 0\", \"N >= 2*m*g\", \"x' > 3\"]\n"))
+            .unwrap();
     let conditions: Vec<(String, String, bool)> =
         model.stop_when.iter().map(|c| (c.text.clone(), c.value.to_string(), c.below)).collect();
     assert_eq!(
@@ -867,7 +877,10 @@ fn error_simulate_settings_and_stop_conditions() {
     assert!(matches!(&e, ModelError::BadCondition { .. }), "{e:?}");
     assert_eq!(at(&e), (13, 14));
     let e = error(&format!("{base}stop_when = \"0 < y < 1\"\n"));
-    assert!(matches!(&e, ModelError::BadCondition { message, .. } if message == "more than one comparison"), "{e:?}");
+    assert!(
+        matches!(&e, ModelError::BadCondition { message, .. } if message == "more than one comparison"),
+        "{e:?}"
+    );
     let e = error(&format!("{base}stop_when = \"yy < 0\"\n"));
     assert!(matches!(&e, ModelError::UnknownSymbol { name, .. } if name == "yy"), "{e:?}");
     assert_eq!(at(&e), (13, 14));

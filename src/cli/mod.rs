@@ -5,8 +5,10 @@ use clap::{Parser, Subcommand};
 use std::ffi::OsString;
 use std::io::Write;
 
+mod codegen;
 mod derive;
 mod simplify;
+pub mod simulate;
 
 /// motus: equations of motion of a particle, derived, simplified, compiled and solved.
 #[derive(Debug, Parser)]
@@ -22,6 +24,10 @@ enum Command {
     Derive(derive::DeriveArgs),
     /// Simplify expressions: the simplifier as a calculator.
     Simplify(simplify::SimplifyArgs),
+    /// Solve a model's equations of motion: trajectory, reactions, stop conditions.
+    Simulate(simulate::SimulateArgs),
+    /// Export a model's right-hand side (and reactions) as Rust or C source.
+    Codegen(codegen::CodegenArgs),
 }
 
 /// motus has no short flags but `-h` and `-V`, so an argument such as `-g*sin(phi)/l` is an
@@ -54,6 +60,8 @@ pub fn run(args: Vec<OsString>, out: &mut dyn Write, err: &mut dyn Write) -> u8 
     let result = match cli.command {
         Command::Derive(args) => derive::run(&args, out, err),
         Command::Simplify(args) => simplify::run(&args, out, err),
+        Command::Simulate(args) => simulate::run(&args, out, err),
+        Command::Codegen(args) => codegen::run(&args, out, err),
     };
     match result {
         Ok(code) => code,

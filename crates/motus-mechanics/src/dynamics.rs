@@ -229,12 +229,11 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     let cfg = Config::with_assumptions(problem.assumptions.clone());
     let value = |u: Symbol| {
         let solved = simplify(&solution.iter().find(|(s, _)| *s == u).expect("solved").1, &cfg);
+        // the written form has the same normal form as the solution, whose e-graph run is
+        // done: only its own cost is compared (so the e-graph runs once per unknown)
         match as_written(&components, u, &unknowns, &mut Normalizer::new(&problem.assumptions)) {
-            Some(candidate) => {
-                let candidate = simplify(&candidate, &cfg);
-                if cost(&candidate) < cost(&solved) { candidate } else { solved }
-            }
-            None => solved,
+            Some(candidate) if cost(&candidate) < cost(&solved) => candidate,
+            _ => solved,
         }
     };
     Ok(EquationsOfMotion {

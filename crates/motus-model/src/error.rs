@@ -160,16 +160,15 @@ pub enum ModelError {
     BadUnit { file: SourceFile, parameter: String, message: String, span: Span },
 
     /// An expression whose dimension is not what its place needs (with the parameters' units).
-    #[error("wrong dimension in {place}: `{term}` is {found}, but {what} is {expected}")]
+    #[error("wrong dimension in {place}: `{}` is {found}, but {what} is {expected}", span.text(file.text()))]
     Dimension {
         file: SourceFile,
+        /// Where (`force `drag``); the term is the text at `span`.
         place: String,
-        term: String,
-        found: String,
-        expected: String,
+        found: crate::units::Dim,
+        expected: crate::units::Dim,
         what: &'static str,
         span: Span,
-        hint: String,
     },
 }
 
@@ -389,8 +388,14 @@ impl ModelError {
                     crate::units::KNOWN_UNITS
                 )),
             ),
-            Dimension { file, span, found, hint, .. } => {
-                parts(file, *span, &format!("this is {found}"), Some(hint.clone()))
+            Dimension { file, span, found, expected, what, .. } => {
+                let hint = if *what == "terms of one dimension" {
+                    "every term of a sum must have the same dimension; check the units of the parameters in it"
+                        .to_owned()
+                } else {
+                    format!("{what} is {expected}: check the units of the parameters in this term")
+                };
+                parts(file, *span, &format!("this is {found}"), Some(hint))
             }
         })
     }

@@ -16,6 +16,7 @@ use toml::de::{DeString, DeTable, DeValue};
 use crate::error::{ModelError, SourceFile};
 use crate::units::{self, Dim};
 use crate::{Model, ModelSpans, ParameterInfo, ParticleSpans, StopCondition};
+use std::ops::Div;
 
 /// The name of the particle of a one-particle model: `pos_P` and `vel_P` name its position
 /// and velocity.
@@ -37,7 +38,8 @@ const TOP_KEYS: [&str; 11] = [
 /// The keys of a particle's coordinates; `names` only for a particle of several.
 const COORDINATE_KEYS: [&str; 5] = ["system", "fixed", "curvature", "path", "names"];
 const PARTICLE_KEYS: [&str; 3] = ["mass", "coordinates", "forces"];
-const SIMULATE_KEYS: [&str; 9] = ["t0", "t_end", "dt", "method", "rtol", "atol", "max_steps", "max_step", "stop_when"];
+const SIMULATE_KEYS: [&str; 9] =
+    ["t0", "t_end", "dt", "method", "rtol", "atol", "max_steps", "max_step", "stop_when"];
 const FRAME_KEYS: [&str; 3] = ["angular_velocity", "origin_acceleration", "fictitious"];
 const PARAMETER_KEYS: [&str; 4] = ["value", "unit", "about", "positive"];
 const FICTITIOUS: [&str; 4] = ["coriolis", "centripetal", "euler", "translation"];
@@ -377,9 +379,13 @@ impl<'s> Reader<'s> {
                 Some(Dim::TIME)
             } else if ALL_BASIS_NAMES.contains(&name) {
                 Some(Dim::NONE)
-            } else if name == "speed" || name == "vel" || name.starts_with("vel_") && particle_vectors.iter().any(|n| n == name) {
+            } else if name == "speed"
+                || name == "vel"
+                || name.starts_with("vel_") && particle_vectors.iter().any(|n| n == name)
+            {
                 Some(velocity)
-            } else if name == "pos" || name.starts_with("pos_") && particle_vectors.iter().any(|n| n == name) {
+            } else if name == "pos" || name.starts_with("pos_") && particle_vectors.iter().any(|n| n == name)
+            {
                 Some(Dim::LENGTH)
             } else {
                 None // an unknown reaction: any dimension
@@ -391,21 +397,13 @@ impl<'s> Reader<'s> {
                 continue;
             }
             if let Err(m) = units::check(ast, *expected, what, &dim_of) {
-                let term = m.span.text(self.src).to_owned();
-                let hint = if m.what == "terms of one dimension" {
-                    "every term of a sum must have the same dimension; check the units of the parameters in it".to_owned()
-                } else {
-                    format!("{what} is {}: check the units of the parameters in this term", m.expected)
-                };
                 return Err(ModelError::Dimension {
                     file: self.file.clone(),
                     place: place.clone(),
-                    term,
-                    found: m.found.to_string(),
-                    expected: m.expected.to_string(),
+                    found: m.found,
+                    expected: m.expected,
                     what: m.what,
                     span: m.span,
-                    hint,
                 });
             }
         }
@@ -417,8 +415,11 @@ impl<'s> Reader<'s> {
     fn stop_condition(&self, item: &Item<'_>) -> Result<StopCondition, ModelError> {
         let text = self.string("stop_when", item)?;
         let at = span(item);
-        let offset = text_offset(at.text(self.src), text)
-            .ok_or_else(|| ModelError::Escape { file: self.file.clone(), key: "stop_when".into(), span: at })?;
+        let offset = text_offset(at.text(self.src), text).ok_or_else(|| ModelError::Escape {
+            file: self.file.clone(),
+            key: "stop_when".into(),
+            span: at,
+        })?;
         let start = at.start + offset;
         let whole = Span::new(start, start + text.len());
         let found: Vec<(usize, &str)> = ["<=", ">=", "<", ">"]
@@ -457,10 +458,12 @@ impl<'s> Reader<'s> {
             walk_mut(&mut ast, &mut |n| n.span = n.span.shifted(start + from));
             for (s, span) in ast.symbols_with_spans() {
                 let plain = s.order() == 0;
-                let ok = (plain && (self.parameters.contains(&s) || self.unknowns.contains(&s) || s.name() == "t"))
+                let ok = (plain
+                    && (self.parameters.contains(&s) || self.unknowns.contains(&s) || s.name() == "t"))
                     || (s.order() <= 1 && self.all_free().contains(&s.base()));
                 if !ok {
-                    let mut names: Vec<String> = self.parameters.iter().chain(&self.unknowns).map(|s| s.to_string()).collect();
+                    let mut names: Vec<String> =
+                        self.parameters.iter().chain(&self.unknowns).map(|s| s.to_string()).collect();
                     for q in self.all_free() {
                         names.push(q.to_string());
                         names.push(q.derivative().to_string());
@@ -788,8 +791,14 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         for (k, v) in entries(r.table("parameters", item)?) {
             let symbol = r.name(k, "a parameter")?;
             let key = k.get_ref().to_string();
-            let mut info =
-                ParameterInfo { symbol, value: 0.0, unit: None, dimension: None, about: None, positive: true };
+            let mut info = ParameterInfo {
+                symbol,
+                value: 0.0,
+                unit: None,
+                dimension: None,
+                about: None,
+                positive: true,
+            };
             match v.get_ref() {
                 DeValue::Table(t) => {
                     let mut value = None;
@@ -950,7 +959,13 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
                         let items: Vec<&Item<'_>> = match v.get_ref() {
                             DeValue::String(_) => vec![v],
                             DeValue::Array(a) => a.iter().collect(),
-                            _ => return Err(r.wrong_type(key, "a condition such as \"y < 0\", or an array of them", v)),
+                            _ => {
+                                return Err(r.wrong_type(
+                                    key,
+                                    "a condition such as \"y < 0\", or an array of them",
+                                    v,
+                                ));
+                            }
                         };
                         for c in items {
                             stop_when.push(r.stop_condition(c)?);
@@ -1046,7 +1061,12 @@ fn read_placement(
             spans.fixed.push((symbol, span(k)));
             let index = names.iter().position(|n| *n == symbol).unwrap_or(0);
             let what = if coordinate_dim(system, index) == Dim::LENGTH { "a length" } else { "an angle" };
-            r.dim_checks.push((ast.clone(), coordinate_dim(system, index), format!("fixed `{symbol}`"), what));
+            r.dim_checks.push((
+                ast.clone(),
+                coordinate_dim(system, index),
+                format!("fixed `{symbol}`"),
+                what,
+            ));
             placement = placement.fix(k.get_ref(), ast.to_expr());
         }
     }

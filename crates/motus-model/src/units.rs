@@ -7,6 +7,8 @@
 //! anything, so a model that declares no units is never rejected; the check applies where the
 //! units make it decidable. Angles (`rad`, `deg`) are dimensionless.
 
+use std::ops::{Div, Mul};
+
 use motus_expr::{Ast, AstKind, BinOp, Callee, Func, Span};
 
 /// A dimension: exponents of mass, length, time and current, each doubled (so that a square
@@ -22,14 +24,6 @@ impl Dim {
     pub const LENGTH: Dim = Dim([0, 2, 0, 0]);
     pub const TIME: Dim = Dim([0, 0, 2, 0]);
     pub const CURRENT: Dim = Dim([0, 0, 0, 2]);
-
-    pub fn mul(self, o: Dim) -> Dim {
-        Dim(std::array::from_fn(|i| self.0[i] + o.0[i]))
-    }
-
-    pub fn div(self, o: Dim) -> Dim {
-        Dim(std::array::from_fn(|i| self.0[i] - o.0[i]))
-    }
 
     /// `self^(num/den)`, when the result is a dimension (half-integer exponents).
     pub fn pow(self, num: i64, den: i64) -> Option<Dim> {
@@ -54,6 +48,20 @@ impl Dim {
     }
 }
 
+impl Mul for Dim {
+    type Output = Dim;
+    fn mul(self, o: Dim) -> Dim {
+        Dim(std::array::from_fn(|i| self.0[i] + o.0[i]))
+    }
+}
+
+impl Div for Dim {
+    type Output = Dim;
+    fn div(self, o: Dim) -> Dim {
+        Dim(std::array::from_fn(|i| self.0[i] - o.0[i]))
+    }
+}
+
 impl std::fmt::Display for Dim {
     /// In SI base units: `kg*m/s^2`, `1/s`, `1` for a dimensionless quantity.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -66,7 +74,8 @@ impl std::fmt::Display for Dim {
             }
         };
         let up: Vec<String> = (0..4).filter(|&i| self.0[i] > 0).map(|i| power(NAMES[i], self.0[i])).collect();
-        let down: Vec<String> = (0..4).filter(|&i| self.0[i] < 0).map(|i| power(NAMES[i], self.0[i])).collect();
+        let down: Vec<String> =
+            (0..4).filter(|&i| self.0[i] < 0).map(|i| power(NAMES[i], self.0[i])).collect();
         let num = if up.is_empty() { "1".to_owned() } else { up.join("*") };
         match down.len() {
             0 => write!(f, "{num}"),
@@ -101,7 +110,8 @@ fn unit_dim(name: &str) -> Option<Dim> {
 }
 
 /// Units the reader knows, for messages.
-pub const KNOWN_UNITS: &str = "kg g slug m cm mm km ft in mi s ms min h N kN lb lbf J W Pa Hz rpm rad deg rev A C V T ohm";
+pub const KNOWN_UNITS: &str =
+    "kg g slug m cm mm km ft in mi s ms min h N kN lb lbf J W Pa Hz rpm rad deg rev A C V T ohm";
 
 /// Why a unit string is not one.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -182,7 +192,10 @@ impl UnitParser<'_> {
         };
         if paren {
             if self.peek() != Some(b')') {
-                return Err(UnitError { at: (start, self.at), message: "unclosed `(` in the exponent".into() });
+                return Err(UnitError {
+                    at: (start, self.at),
+                    message: "unclosed `(` in the exponent".into(),
+                });
             }
             self.at += 1;
         }
@@ -205,7 +218,10 @@ impl UnitParser<'_> {
             .ok()
             .and_then(|t| t.parse().ok())
             .filter(|n: &i64| n.abs() <= 64)
-            .ok_or(UnitError { at: (start, self.at.max(start + 1)), message: "expected an integer exponent".into() })
+            .ok_or(UnitError {
+                at: (start, self.at.max(start + 1)),
+                message: "expected an integer exponent".into(),
+            })
     }
 
     fn atom(&mut self) -> Result<Dim, UnitError> {
@@ -222,13 +238,19 @@ impl UnitParser<'_> {
                 Ok(d)
             }
             Some(c) if c.is_ascii_alphanumeric() => {
-                while self.at < self.s.len() && (self.s[self.at].is_ascii_alphanumeric() || self.s[self.at] == b'_') {
+                while self.at < self.s.len()
+                    && (self.s[self.at].is_ascii_alphanumeric() || self.s[self.at] == b'_')
+                {
                     self.at += 1;
                 }
                 let name = std::str::from_utf8(&self.s[start..self.at]).unwrap_or("");
-                unit_dim(name).ok_or(UnitError { at: (start, self.at), message: format!("unknown unit `{name}`") })
+                unit_dim(name)
+                    .ok_or(UnitError { at: (start, self.at), message: format!("unknown unit `{name}`") })
             }
-            _ => Err(UnitError { at: (start, (start + 1).min(self.s.len())), message: "expected a unit".into() }),
+            _ => Err(UnitError {
+                at: (start, (start + 1).min(self.s.len())),
+                message: "expected a unit".into(),
+            }),
         }
     }
 }
@@ -262,7 +284,12 @@ pub fn dimension(ast: &Ast, dim_of: &dyn Fn(&AstKind) -> Option<Dim>) -> Result<
                 match (da, db) {
                     (Some(x), Some(y)) if x != y => {
                         // the right operand is the term that differs from what came before
-                        return Err(Mismatch { span: b.span, found: y, expected: x, what: "terms of one dimension" });
+                        return Err(Mismatch {
+                            span: b.span,
+                            found: y,
+                            expected: x,
+                            what: "terms of one dimension",
+                        });
                     }
                     (Some(x), _) | (None, Some(x)) => Some(x),
                     (None, None) => None,
@@ -312,7 +339,8 @@ pub fn dimension(ast: &Ast, dim_of: &dyn Fn(&AstKind) -> Option<Dim>) -> Result<
                     dimension(&args[0], dim_of)?;
                     Some(Dim::NONE)
                 }
-                Func::Dot | Func::Cross => match (dimension(&args[0], dim_of)?, dimension(&args[1], dim_of)?) {
+                Func::Dot | Func::Cross => match (dimension(&args[0], dim_of)?, dimension(&args[1], dim_of)?)
+                {
                     (Some(x), Some(y)) => Some(x.mul(y)),
                     _ => None,
                 },
@@ -389,11 +417,7 @@ mod tests {
         let k = parse_unit("N*m^2/C^2").unwrap();
         assert_eq!(k.mul(parse_unit("C^2/m^2").unwrap()), Dim::force());
         assert_eq!(parse_unit("V/m").unwrap().mul(parse_unit("C").unwrap()), Dim::force(), "qE");
-        assert_eq!(
-            parse_unit("T").unwrap().mul(parse_unit("C*m/s").unwrap()),
-            Dim::force(),
-            "q v B"
-        );
+        assert_eq!(parse_unit("T").unwrap().mul(parse_unit("C*m/s").unwrap()), Dim::force(), "q v B");
         let e = parse_unit("kg/sec").unwrap_err();
         assert_eq!((e.at, e.message.as_str()), ((3, 6), "unknown unit `sec`"));
         assert!(parse_unit("m^x").is_err());

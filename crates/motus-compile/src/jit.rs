@@ -1,0 +1,428 @@
+//! Native code for a tape, by Cranelift (feature `jit`).
+//!
+//! The tape becomes three functions of the platform's C calling convention, in one module:
+//! - `full(t: f64, y: *const f64, p: *const f64, out: *mut f64)`, the whole tape, for
+//!   [`JitTape::eval`];
+//! - `prelude(p, cache: *mut f64)`, the values of the parameters only, into a cache, and
+//!   `body(t, y, p, cache: *const f64, out)`, the rest, for [`JitCompiled`], which runs the
+//!   prelude when its parameters are set.
+//!
+//! Each is one basic block that loads the inputs it uses, computes every instruction in SSA
+//! form (the slots' reuse is just renaming here) with constants as immediates, and stores
+//! its results. Arithmetic, `sqrt`,
+//! `abs`, negation and `sign` are instructions; every other function calls an `extern "C"`
+//! helper of this crate that applies [`Op::apply`], the interpreter's own definition, so
+//! native code and interpreter agree bit for bit (Cranelift never reassociates or contracts
+//! floating-point arithmetic). The slices' lengths are checked before every call.
+
+use std::collections::HashMap;
+use std::sync::Mutex;
+
+use cranelift_codegen::ir::condcodes::FloatCC;
+use cranelift_codegen::ir::{AbiParam, FuncRef, InstBuilder, MemFlagsData, Signature, UserFuncName, types};
+use cranelift_codegen::settings::{self, Configurable};
+use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
+use cranelift_jit::{JITBuilder, JITModule};
+use cranelift_module::{FuncId, Linkage, Module, default_libcall_names};
+
+use crate::CompileError;
+use crate::tape::{Op, Tape};
+
+type Entry = unsafe extern "C" fn(f64, *const f64, *const f64, *mut f64);
+type PreludeEntry = unsafe extern "C" fn(*const f64, *mut f64);
+type BodyEntry = unsafe extern "C" fn(f64, *const f64, *const f64, *const f64, *mut f64);
+
+/// A tape compiled to native code. The code lives as long as the value.
+pub struct JitTape {
+    full: Entry,
+    prelude: PreludeEntry,
+    body: BodyEntry,
+    /// Number of values the prelude computes (the cache's length).
+    n_prelude: usize,
+    n_states: usize,
+    n_params: usize,
+    n_outputs: usize,
+    /// Owns the code's memory, freed on drop; never used otherwise (the `Mutex` only makes the
+    /// `Send` module `Sync`, it is never locked).
+    module: Mutex<Option<JITModule>>,
+}
+
+impl std::fmt::Debug for JitTape {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("JitTape")
+            .field("n_states", &self.n_states)
+            .field("n_params", &self.n_params)
+            .field("n_outputs", &self.n_outputs)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Drop for JitTape {
+    fn drop(&mut self) {
+        let module = match self.module.get_mut() {
+            Ok(m) => m.take(),
+            Err(poisoned) => poisoned.into_inner().take(),
+        };
+        if let Some(module) = module {
+            // SAFETY: the only pointers into the module's memory are the entries, which die with
+            // `self`; no call can be running, as calls borrow `self`.
+            unsafe { module.free_memory() };
+        }
+    }
+}
+
+fn jit_error(stage: &'static str) -> impl Fn(String) -> CompileError {
+    move |message| CompileError::Jit { stage, message }
+}
+
+/// The helper function of an operation that has no instruction: its symbol and address.
+fn helper(op: Op) -> Option<(&'static str, *const u8)> {
+    macro_rules! unary {
+        ($name:literal, $op:expr) => {{
+            extern "C" fn f(x: f64) -> f64 {
+                $op.apply(x, 0.0)
+            }
+            Some(($name, f as *const u8))
+        }};
+    }
+    macro_rules! binary {
+        ($name:literal, $op:expr) => {{
+            extern "C" fn f(x: f64, y: f64) -> f64 {
+                $op.apply(x, y)
+            }
+            Some(($name, f as *const u8))
+        }};
+    }
+    match op {
+        Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Neg | Op::Sqrt | Op::Abs | Op::Sign => None,
+        Op::Powi(_) => {
+            extern "C" fn f(x: f64, n: i32) -> f64 {
+                Op::Powi(n).apply(x, 0.0)
+            }
+            Some(("motus_powi", f as *const u8))
+        }
+        Op::Powf => binary!("motus_powf", Op::Powf),
+        Op::Atan2 => binary!("motus_atan2", Op::Atan2),
+        Op::PowOdd => binary!("motus_pow_odd", Op::PowOdd),
+        Op::PowEven => binary!("motus_pow_even", Op::PowEven),
+        Op::Cbrt => unary!("motus_cbrt", Op::Cbrt),
+        Op::Sin => unary!("motus_sin", Op::Sin),
+        Op::Cos => unary!("motus_cos", Op::Cos),
+        Op::Tan => unary!("motus_tan", Op::Tan),
+        Op::Asin => unary!("motus_asin", Op::Asin),
+        Op::Acos => unary!("motus_acos", Op::Acos),
+        Op::Atan => unary!("motus_atan", Op::Atan),
+        Op::Sinh => unary!("motus_sinh", Op::Sinh),
+        Op::Cosh => unary!("motus_cosh", Op::Cosh),
+        Op::Tanh => unary!("motus_tanh", Op::Tanh),
+        Op::Exp => unary!("motus_exp", Op::Exp),
+        Op::Ln => unary!("motus_ln", Op::Ln),
+    }
+}
+
+/// Which function of a tape to define.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Part {
+    /// `(t, y, p, out)`: prelude and body.
+    Full,
+    /// `(p, cache)`: the prelude, its values stored in `cache`.
+    Prelude,
+    /// `(t, y, p, cache, out)`: the body, the prelude's values loaded from `cache`.
+    Body,
+}
+
+/// Define one function of `tape` in `module`.
+fn define(module: &mut JITModule, name: &str, tape: &Tape, part: Part) -> Result<FuncId, CompileError> {
+    let ptr = module.target_config().pointer_type();
+    let mut sig = module.make_signature();
+    let params: &[_] = match part {
+        Part::Full => &[types::F64, ptr, ptr, ptr],
+        Part::Prelude => &[ptr, ptr],
+        Part::Body => &[types::F64, ptr, ptr, ptr, ptr],
+    };
+    sig.params.extend(params.iter().map(|t| AbiParam::new(*t)));
+    let id = module
+        .declare_function(name, Linkage::Export, &sig)
+        .map_err(|e| jit_error("declare")(e.to_string()))?;
+    let mut ctx = module.make_context();
+    ctx.func.signature = sig;
+    ctx.func.name = UserFuncName::user(0, id.as_u32());
+    let mut fctx = FunctionBuilderContext::new();
+    let mut bcx = FunctionBuilder::new(&mut ctx.func, &mut fctx);
+    let block = bcx.create_block();
+    bcx.append_block_params_for_function_params(block);
+    bcx.switch_to_block(block);
+    bcx.seal_block(block);
+    let args = bcx.block_params(block).to_vec();
+    let (t, y, p, cache, out) = match part {
+        Part::Full => (Some(args[0]), Some(args[1]), args[2], None, Some(args[3])),
+        Part::Prelude => (None, None, args[0], Some(args[1]), None),
+        Part::Body => (Some(args[0]), Some(args[1]), args[2], Some(args[3]), Some(args[4])),
+    };
+    let flags = MemFlagsData::trusted();
+    let mut values: Vec<Option<cranelift_codegen::ir::Value>> = vec![None; tape.slot_count()];
+    values[0] = t;
+    // in the body, the prelude's values come from the cache
+    let cached: HashMap<u32, usize> = match part {
+        Part::Body => tape.prelude.iter().enumerate().map(|(k, i)| (i.dst, k)).collect(),
+        _ => HashMap::new(),
+    };
+    let get = |bcx: &mut FunctionBuilder<'_>, values: &mut [Option<_>], slot: u32| {
+        let s = slot as usize;
+        if let Some(v) = values[s] {
+            return v;
+        }
+        if let Some(c) = tape.const_slot(slot) {
+            // constants are materialised where used (the mid-end shares them)
+            return bcx.ins().f64const(c);
+        }
+        let v = if let (Some(k), Some(cache)) = (cached.get(&slot), cache) {
+            bcx.ins().load(types::F64, flags, cache, offset(*k))
+        } else if let (true, Some(y)) = (s <= tape.n_states(), y) {
+            bcx.ins().load(types::F64, flags, y, offset(s - 1))
+        } else {
+            bcx.ins().load(types::F64, flags, p, offset(s - 1 - tape.n_states()))
+        };
+        values[s] = Some(v);
+        v
+    };
+    let instrs: Vec<_> = match part {
+        Part::Full => tape.all_instructions().copied().collect(),
+        Part::Prelude => tape.prelude.clone(),
+        Part::Body => tape.instrs.clone(),
+    };
+    let mut helpers: HashMap<&'static str, FuncRef> = HashMap::new();
+    for i in &instrs {
+        let a = get(&mut bcx, &mut values, i.a);
+        let b = if i.op.arity() == 2 { get(&mut bcx, &mut values, i.b) } else { a };
+        let v = match i.op {
+            Op::Add => bcx.ins().fadd(a, b),
+            Op::Sub => bcx.ins().fsub(a, b),
+            Op::Mul => bcx.ins().fmul(a, b),
+            Op::Div => bcx.ins().fdiv(a, b),
+            Op::Neg => bcx.ins().fneg(a),
+            Op::Sqrt => bcx.ins().sqrt(a),
+            Op::Abs => bcx.ins().fabs(a),
+            Op::Sign => {
+                let (one, minus, zero) =
+                    (bcx.ins().f64const(1.0), bcx.ins().f64const(-1.0), bcx.ins().f64const(0.0));
+                let gt = bcx.ins().fcmp(FloatCC::GreaterThan, a, zero);
+                let lt = bcx.ins().fcmp(FloatCC::LessThan, a, zero);
+                let r = bcx.ins().select(lt, minus, zero);
+                bcx.ins().select(gt, one, r)
+            }
+            op => {
+                let Some((name, _)) = helper(op) else {
+                    return Err(jit_error("lower")(format!("no helper for {}", op.name())));
+                };
+                let fref = match helpers.get(name) {
+                    Some(f) => *f,
+                    None => {
+                        let mut s = Signature::new(module.isa().default_call_conv());
+                        s.params.push(AbiParam::new(types::F64));
+                        match op {
+                            Op::Powi(_) => s.params.push(AbiParam::new(types::I32)),
+                            op if op.arity() == 2 => s.params.push(AbiParam::new(types::F64)),
+                            _ => {}
+                        }
+                        s.returns.push(AbiParam::new(types::F64));
+                        let fid = module
+                            .declare_function(name, Linkage::Import, &s)
+                            .map_err(|e| jit_error("declare")(e.to_string()))?;
+                        let f = module.declare_func_in_func(fid, bcx.func);
+                        helpers.insert(name, f);
+                        f
+                    }
+                };
+                let args = match op {
+                    Op::Powi(n) => vec![a, bcx.ins().iconst(types::I32, i64::from(n))],
+                    op if op.arity() == 2 => vec![a, b],
+                    _ => vec![a],
+                };
+                let call = bcx.ins().call(fref, &args);
+                bcx.inst_results(call)[0]
+            }
+        };
+        values[i.dst as usize] = Some(v);
+    }
+    match (part, out, cache) {
+        (Part::Prelude, _, Some(cache)) => {
+            for (k, i) in tape.prelude.iter().enumerate() {
+                let v = get(&mut bcx, &mut values, i.dst);
+                bcx.ins().store(flags, v, cache, offset(k));
+            }
+        }
+        (_, Some(out), _) => {
+            for (k, slot) in tape.outputs.iter().enumerate() {
+                let v = get(&mut bcx, &mut values, *slot);
+                bcx.ins().store(flags, v, out, offset(k));
+            }
+        }
+        _ => {}
+    }
+    bcx.ins().return_(&[]);
+    bcx.finalize(module.target_config());
+    module.define_function(id, &mut ctx).map_err(|e| jit_error("compile")(format!("{e:?}")))?;
+    module.clear_context(&mut ctx);
+    Ok(id)
+}
+
+impl JitTape {
+    /// Compile `tape` to native code for this machine: one function for the whole tape, and
+    /// its prelude and body apart for [`JitCompiled`].
+    pub fn compile(tape: &Tape) -> Result<JitTape, CompileError> {
+        let mut flags = settings::builder();
+        let set = |flags: &mut settings::Builder, k: &str, v: &str| {
+            flags.set(k, v).map_err(|e| CompileError::Jit { stage: "settings", message: e.to_string() })
+        };
+        set(&mut flags, "opt_level", "speed")?;
+        set(&mut flags, "is_pic", "false")?;
+        set(&mut flags, "use_colocated_libcalls", "false")?;
+        let isa = cranelift_native::builder()
+            .map_err(|e| jit_error("host")(e.to_string()))?
+            .finish(settings::Flags::new(flags))
+            .map_err(|e| jit_error("host")(e.to_string()))?;
+        let mut builder = JITBuilder::with_isa(isa, default_libcall_names());
+        for i in tape.all_instructions() {
+            if let Some((name, address)) = helper(i.op) {
+                builder.symbol(name, address);
+            }
+        }
+        let mut module = JITModule::new(builder);
+        let full = define(&mut module, "motus_full", tape, Part::Full)?;
+        let prelude = define(&mut module, "motus_prelude", tape, Part::Prelude)?;
+        let body = define(&mut module, "motus_body", tape, Part::Body)?;
+        module.finalize_definitions().map_err(|e| jit_error("link")(e.to_string()))?;
+        // SAFETY: each address is a function just defined with the matching signature in the
+        // platform's default (C) calling convention.
+        let (full, prelude, body) = unsafe {
+            (
+                std::mem::transmute::<*const u8, Entry>(module.get_finalized_function(full)),
+                std::mem::transmute::<*const u8, PreludeEntry>(module.get_finalized_function(prelude)),
+                std::mem::transmute::<*const u8, BodyEntry>(module.get_finalized_function(body)),
+            )
+        };
+        Ok(JitTape {
+            full,
+            prelude,
+            body,
+            n_prelude: tape.prelude.len(),
+            n_states: tape.n_states(),
+            n_params: tape.n_parameters(),
+            n_outputs: tape.n_outputs(),
+            module: Mutex::new(Some(module)),
+        })
+    }
+
+    /// Number of states, parameters and outputs.
+    pub fn shape(&self) -> (usize, usize, usize) {
+        (self.n_states, self.n_params, self.n_outputs)
+    }
+
+    /// Evaluate as [`Tape::eval`] does, in native code.
+    ///
+    /// # Panics
+    /// If `y`, `p` or `out` has not the tape's length ([`JitTape::try_eval`] returns an error
+    /// instead).
+    #[inline]
+    pub fn eval(&self, t: f64, y: &[f64], p: &[f64], out: &mut [f64]) {
+        if let Err(e) = self.try_eval(t, y, p, out) {
+            panic!("native tape called with the wrong shape: {e}");
+        }
+    }
+
+    /// [`JitTape::eval`], with an error instead of a panic on slices of the wrong length.
+    #[inline]
+    pub fn try_eval(&self, t: f64, y: &[f64], p: &[f64], out: &mut [f64]) -> Result<(), CompileError> {
+        let check = |what, expected, got| {
+            if expected == got { Ok(()) } else { Err(CompileError::Shape { what, expected, got }) }
+        };
+        check("states", self.n_states, y.len())?;
+        check("parameters", self.n_params, p.len())?;
+        check("outputs", self.n_outputs, out.len())?;
+        // SAFETY: the code reads `y[..n_states]` and `p[..n_params]` and writes
+        // `out[..n_outputs]`, whose lengths were just checked; it touches no other memory.
+        unsafe { (self.full)(t, y.as_ptr(), p.as_ptr(), out.as_mut_ptr()) };
+        Ok(())
+    }
+
+    /// The native code with the parameters `p` captured. An error if `p` has the wrong length.
+    pub fn bind(self, p: &[f64]) -> Result<JitCompiled, CompileError> {
+        if p.len() != self.n_params {
+            return Err(CompileError::Shape { what: "parameters", expected: self.n_params, got: p.len() });
+        }
+        let mut cache = vec![0.0; self.n_prelude];
+        // SAFETY: the prelude reads `p[..n_params]` and writes `cache[..n_prelude]`.
+        unsafe { (self.prelude)(p.as_ptr(), cache.as_mut_ptr()) };
+        Ok(JitCompiled { jit: self, params: p.to_vec(), cache })
+    }
+}
+
+fn offset(index: usize) -> i32 {
+    // slot counts are u32 and tapes are far smaller than 2^28 inputs
+    i32::try_from(index * 8).unwrap_or(i32::MAX)
+}
+
+/// Native code with its parameters and the prelude's values for them: `Send + Sync`, no
+/// scratch at all.
+#[derive(Debug)]
+pub struct JitCompiled {
+    jit: JitTape,
+    params: Vec<f64>,
+    cache: Vec<f64>,
+}
+
+impl JitCompiled {
+    /// `out = outputs(t, y)` with the bound parameters.
+    ///
+    /// # Panics
+    /// If `y` or `out` has not the tape's length.
+    #[inline]
+    pub fn call(&self, t: f64, y: &[f64], out: &mut [f64]) {
+        let j = &self.jit;
+        if y.len() != j.n_states || out.len() != j.n_outputs {
+            panic!(
+                "native tape called with the wrong shape: expected {} states and {} outputs, got {} and {}",
+                j.n_states,
+                j.n_outputs,
+                y.len(),
+                out.len()
+            );
+        }
+        // SAFETY: the body reads `y[..n_states]`, `params[..n_params]`, `cache[..n_prelude]`
+        // and writes `out[..n_outputs]`; the lengths are checked above and at `bind`.
+        unsafe { (j.body)(t, y.as_ptr(), self.params.as_ptr(), self.cache.as_ptr(), out.as_mut_ptr()) };
+    }
+
+    /// The bound parameter values.
+    pub fn parameters(&self) -> &[f64] {
+        &self.params
+    }
+
+    /// Change the bound parameter values. An error if the length is wrong.
+    pub fn set_parameters(&mut self, p: &[f64]) -> Result<(), CompileError> {
+        if p.len() != self.params.len() {
+            return Err(CompileError::Shape {
+                what: "parameters",
+                expected: self.params.len(),
+                got: p.len(),
+            });
+        }
+        self.params.copy_from_slice(p);
+        // SAFETY: as in `JitTape::bind`.
+        unsafe { (self.jit.prelude)(self.params.as_ptr(), self.cache.as_mut_ptr()) };
+        Ok(())
+    }
+
+    /// As a closure of the shape the ODE layer takes.
+    pub fn into_fn(self) -> impl Fn(f64, &[f64], &mut [f64]) + Send + Sync {
+        move |t, y, out| self.call(t, y, out)
+    }
+}
+
+impl Tape {
+    /// This tape as native code ([`JitTape::compile`]).
+    pub fn jit(&self) -> Result<JitTape, CompileError> {
+        JitTape::compile(self)
+    }
+}

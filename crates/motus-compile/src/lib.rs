@@ -1,0 +1,71 @@
+//! motus-compile: right-hand sides as fast code. Expressions over a time, a state vector and
+//! parameters become a flat instruction [`Tape`], which runs in an interpreter, as native code
+//! (feature `jit`, by Cranelift), or as exported Rust or C source.
+//!
+//! ```text
+//! Expr… ─TapeBuilder─▶ value graph ─tape(outputs)─▶ Tape ─eval──────▶ f64s   (interpreter)
+//!        (CSE, folding)             (DCE, slots)        ├─JitTape───▶ native fn (feature jit)
+//!                                                       └─to_rust/to_c▶ source
+//! ```
+//!
+//! # Design
+//!
+//! - **Value graph.** [`TapeBuilder`] lowers expressions by value numbering: each `Expr` node
+//!   is lowered once (memo on the hash-consed node), and every operation is hash-consed on
+//!   `(op, operands)` (commutative operands ordered), so `sin(x)^2 + sin(x)` has one `sin`.
+//!   Exact constants and `pi` become `f64` constants; an operation on constants is folded on
+//!   the spot with the same `f64` function that runs later ([`Op::apply`]), so folding never
+//!   changes a result. Only exact identities are applied (`x*1`, `x*(-1) = -x`,
+//!   `a + (-b) = a - b`, `-(-x)`): the tape computes what the expression says, in its order.
+//! - **Lowering.** Sums fold left in the expression's order, subtracting negative terms;
+//!   products are quotients (one division instead of a reciprocal and a product). Factors and
+//!   terms that depend on parameters only are grouped and computed apart (`g*sin(x)/l` is
+//!   `sin(x) * (g/l)`); that reassociation moves results by an ulp or so, within the error
+//!   bound of the expression's own evaluation, which the property tests check. Integer powers up to 64 are square-and-multiply chains (the scheme of
+//!   `f64::powi`), negative ones a reciprocal; `x^(p/2)` uses `sqrt`, `x^(1/3)` and `x^(2/3)`
+//!   `cbrt`, other odd roots are real for negative bases as `motus_expr`'s `eval` defines
+//!   them. Vector functions are an error, and so is a symbol that is no input, named with the
+//!   output it occurs in and the nearest input.
+//! - **Tapes.** [`TapeBuilder::tape`] cuts a tape for any list of outputs: dead code is
+//!   dropped; the instructions that depend on parameters only form a *prelude*, run when the
+//!   parameters change (`sin(lambda)`, `g/l`), the others the body, run on every call; slots
+//!   are `[t, y…, p…, constants…, prelude…, temporaries…]`, and a temporary's slot is reused
+//!   after its last use (a LIFO free list, so the scratch stays small and hot). Everything is
+//!   built in creation order: the same input gives the same tape.
+//! - **Interpreter.** [`Tape::eval`] is one loop over 16-byte instructions `{op, dst, a, b}`
+//!   with `u32` slots, both operands loaded before a `match` on `op`. The [`Scratch`] buffer
+//!   holds the constants and the prelude's values between calls (the prelude runs again when
+//!   `p` differs bit for bit from the last call's); [`Compiled`] (from [`Tape::bind`]) owns its
+//!   scratch in a `RefCell`, one flag check per call, so it is a `Fn(f64, &[f64], &mut [f64])`
+//!   with no allocation and no atomic; [`Tape::eval`] itself uses a thread-local scratch.
+//! - **Native code** (feature `jit`). `JitTape` compiles the tape with Cranelift to
+//!   `extern "C" fn(t, *const y, *const p, *mut out)` (and the prelude and body apart):
+//!   arithmetic, `sqrt`, `abs` and `sign` inline, the other functions as calls of helpers that
+//!   apply [`Op::apply`], so the JIT and the interpreter agree bit for bit. `JitCompiled`
+//!   (from `JitTape::bind`) runs the prelude once per parameter values into a cache it owns;
+//!   it is `Send + Sync` and needs no scratch.
+//! - **First-order systems.** [`FirstOrderSystem`] turns `EquationsOfMotion` into
+//!   `y = [q1, q1', q2, q2', …]`, `dy = [q1', q1'', …]`, with the reactions and extra scalar
+//!   outputs (stop conditions) compiled in the same graph, where `q''` and reaction names
+//!   stand for their computed values.
+//! - **Source export.** [`Tape::to_rust`], [`Tape::to_c`]: one `let` / `const double` per
+//!   instruction, the same operations in the same order.
+
+mod error;
+mod export;
+mod interp;
+mod lower;
+mod system;
+mod tape;
+
+#[cfg(feature = "jit")]
+mod jit;
+
+pub use error::CompileError;
+pub use interp::{Compiled, Scratch};
+pub use lower::{TapeBuilder, Value};
+pub use system::FirstOrderSystem;
+pub use tape::{Inputs, Instr, Op, Tape};
+
+#[cfg(feature = "jit")]
+pub use jit::{JitCompiled, JitTape};

@@ -1,0 +1,223 @@
+//! The first-order system of a derivation: `y = [q1, q1', q2, q2', …]`, `dy = [q1', q1'', …]`.
+
+use std::cell::RefCell;
+
+use motus_expr::{Expr, Symbol};
+use motus_mechanics::EquationsOfMotion;
+
+use crate::CompileError;
+use crate::interp::{Compiled, Scratch};
+use crate::lower::{TapeBuilder, Value};
+use crate::tape::{Inputs, Tape};
+
+/// The equations of motion as a first-order system over `(t, y, p)`, compiled.
+///
+/// The state is ordered per free coordinate, `[q1, q1', q2, q2', …]`; its derivative is
+/// `[q1', q1'', q2', q2'', …]`, with each `q''` the right-hand side of its equation. The
+/// reactions and any extra scalar outputs (stop conditions, energies) are compiled in the same
+/// graph: they may name `q''` (which stands for its equation's value) and reactions by name,
+/// and they share every common subexpression with the right-hand side.
+///
+/// There are four tapes, cut from that one graph: the right-hand side alone (the hot path of
+/// a solver), the reactions alone, the extras alone, and all of them at once
+/// ([`FirstOrderSystem::eval_all`], at output points). Each has its own scratch buffer, so the
+/// system is `Send` but not `Sync` (see [`Compiled`]).
+#[derive(Clone, Debug)]
+pub struct FirstOrderSystem {
+    coordinates: Vec<Symbol>,
+    parameters: Vec<Symbol>,
+    values: Vec<f64>,
+    reactions: Vec<Symbol>,
+    extras: Vec<String>,
+    rhs: Tape,
+    reaction_tape: Tape,
+    extra_tape: Tape,
+    all: Tape,
+    scratch: [RefCell<Scratch>; 4],
+}
+
+impl FirstOrderSystem {
+    /// The system of `eom` over `time` and `parameters` (symbols with their values, in the
+    /// order of `p`, as in `motus_model::Model::parameters`); reactions included.
+    pub fn from_equations(
+        eom: &EquationsOfMotion,
+        time: Symbol,
+        parameters: &[(Symbol, f64)],
+    ) -> Result<FirstOrderSystem, CompileError> {
+        FirstOrderSystem::from_equations_with(eom, time, parameters, &[])
+    }
+
+    /// [`FirstOrderSystem::from_equations`] with extra named scalar outputs over the same
+    /// inputs (`("stop", y)` for a stop condition `y < 0`, `("N", N)` for a reaction).
+    pub fn from_equations_with(
+        eom: &EquationsOfMotion,
+        time: Symbol,
+        parameters: &[(Symbol, f64)],
+        extras: &[(String, Expr)],
+    ) -> Result<FirstOrderSystem, CompileError> {
+        let coordinates = eom.free_coordinates.clone();
+        let states: Vec<Symbol> = coordinates.iter().flat_map(|q| [*q, q.derivative()]).collect();
+        let symbols: Vec<Symbol> = parameters.iter().map(|(s, _)| *s).collect();
+        let mut b = TapeBuilder::new(Inputs::new(time, states.clone(), symbols.clone()))?;
+        let mut dy = Vec::with_capacity(states.len());
+        for q in &coordinates {
+            let eq =
+                eom.equations.iter().find(|e| e.coordinate == *q).ok_or(CompileError::MissingEquation(*q))?;
+            let acceleration = q.derivative().derivative();
+            let v = b.expr(&eq.rhs, &format!("the equation of {acceleration}"))?;
+            let rate = b.symbol(q.derivative()).expect("a state");
+            dy.extend([rate, v]);
+            b.bind(acceleration, v)?;
+        }
+        let mut reactions = Vec::with_capacity(eom.reactions.len());
+        for r in &eom.reactions {
+            let v = b.expr(&r.expr, &format!("the reaction {}", r.name))?;
+            b.bind(r.name, v)?;
+            reactions.push(v);
+        }
+        let extra_values = extras
+            .iter()
+            .map(|(name, e)| b.expr(e, &format!("`{name}`")))
+            .collect::<Result<Vec<Value>, _>>()?;
+        let all: Vec<Value> = dy.iter().chain(&reactions).chain(&extra_values).copied().collect();
+        Ok(FirstOrderSystem {
+            coordinates,
+            parameters: symbols,
+            values: parameters.iter().map(|(_, v)| *v).collect(),
+            reactions: eom.reactions.iter().map(|r| r.name).collect(),
+            extras: extras.iter().map(|(n, _)| n.clone()).collect(),
+            rhs: b.tape(&dy)?,
+            reaction_tape: b.tape(&reactions)?,
+            extra_tape: b.tape(&extra_values)?,
+            all: b.tape(&all)?,
+            scratch: Default::default(),
+        })
+    }
+
+    /// The free coordinates, in order.
+    pub fn coordinates(&self) -> &[Symbol] {
+        &self.coordinates
+    }
+
+    /// The state's symbols: `[q1, q1', q2, q2', …]`.
+    pub fn states(&self) -> &[Symbol] {
+        &self.rhs.inputs.states
+    }
+
+    /// The state's names: `["theta", "theta'", …]`.
+    pub fn state_names(&self) -> Vec<String> {
+        self.states().iter().map(Symbol::to_string).collect()
+    }
+
+    /// Number of states (twice the number of free coordinates).
+    pub fn dimension(&self) -> usize {
+        self.states().len()
+    }
+
+    /// The reactions' symbols, in the order of [`FirstOrderSystem::reactions`]' output.
+    pub fn reaction_symbols(&self) -> &[Symbol] {
+        &self.reactions
+    }
+
+    /// The reactions' names.
+    pub fn reaction_names(&self) -> Vec<String> {
+        self.reactions.iter().map(Symbol::to_string).collect()
+    }
+
+    /// The extra outputs' names.
+    pub fn extra_names(&self) -> &[String] {
+        &self.extras
+    }
+
+    /// The parameters' symbols, in the order of `p`.
+    pub fn parameters(&self) -> &[Symbol] {
+        &self.parameters
+    }
+
+    /// The parameters' current values.
+    pub fn parameter_values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// Change one parameter's value; an error if `s` is not a parameter.
+    pub fn set_parameter(&mut self, s: Symbol, value: f64) -> Result<(), CompileError> {
+        let i = self.parameters.iter().position(|p| *p == s).ok_or(CompileError::NotAParameter(s))?;
+        self.values[i] = value;
+        Ok(())
+    }
+
+    /// The right-hand side's tape: outputs `dy`.
+    pub fn tape(&self) -> &Tape {
+        &self.rhs
+    }
+
+    /// The reactions' tape.
+    pub fn reaction_tape(&self) -> &Tape {
+        &self.reaction_tape
+    }
+
+    /// The extras' tape.
+    pub fn extra_tape(&self) -> &Tape {
+        &self.extra_tape
+    }
+
+    /// One tape of everything: `dy`, then the reactions, then the extras.
+    pub fn full_tape(&self) -> &Tape {
+        &self.all
+    }
+
+    /// `dy = f(t, y)`.
+    ///
+    /// # Panics
+    /// If `y` or `dy` has not [`FirstOrderSystem::dimension`] elements.
+    pub fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.run(0, &self.rhs, t, y, dy);
+    }
+
+    /// The reactions at `(t, y)`.
+    ///
+    /// # Panics
+    /// If `y` or `out` has the wrong length.
+    pub fn reactions(&self, t: f64, y: &[f64], out: &mut [f64]) {
+        self.run(1, &self.reaction_tape, t, y, out);
+    }
+
+    /// The extra outputs at `(t, y)`.
+    ///
+    /// # Panics
+    /// If `y` or `out` has the wrong length.
+    pub fn extras(&self, t: f64, y: &[f64], out: &mut [f64]) {
+        self.run(2, &self.extra_tape, t, y, out);
+    }
+
+    /// `dy`, the reactions and the extras in one pass.
+    ///
+    /// # Panics
+    /// If a slice has the wrong length.
+    pub fn eval_all(&self, t: f64, y: &[f64], dy: &mut [f64], reactions: &mut [f64], extras: &mut [f64]) {
+        let (n, r) = (dy.len(), reactions.len());
+        let mut out = vec![0.0; n + r + extras.len()];
+        self.run(3, &self.all, t, y, &mut out);
+        dy.copy_from_slice(&out[..n]);
+        reactions.copy_from_slice(&out[n..n + r]);
+        extras.copy_from_slice(&out[n + r..]);
+    }
+
+    fn run(&self, k: usize, tape: &Tape, t: f64, y: &[f64], out: &mut [f64]) {
+        match self.scratch[k].try_borrow_mut() {
+            Ok(mut s) => tape.eval_with(&mut s, t, y, &self.values, out),
+            Err(_) => tape.eval(t, y, &self.values, out),
+        }
+    }
+
+    /// The right-hand side as an interpreted closure with the current parameter values.
+    pub fn rhs_fn(&self) -> Compiled {
+        self.rhs.bind(&self.values).expect("the values match the parameters")
+    }
+
+    /// The right-hand side as native code with the current parameter values.
+    #[cfg(feature = "jit")]
+    pub fn jit_rhs(&self) -> Result<crate::JitCompiled, CompileError> {
+        crate::JitTape::compile(&self.rhs)?.bind(&self.values)
+    }
+}
