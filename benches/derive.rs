@@ -9,14 +9,30 @@ fn main() {
     divan::main();
 }
 
+/// Every bundled model (examples/*.toml).
 const EXAMPLES: &[&str] = &[
+    "amusement-ride",
+    "bead-on-wire",
+    "charged-particle",
+    "crate-no-slip",
+    "crate-sliding",
+    "damped-oscillator",
+    "earth-relative",
+    "falling-stokes",
+    "foucault",
     "pendulum-cylindrical",
     "pendulum-intrinsic",
-    "earth-relative",
-    "damped-oscillator",
+    "pendulum-moving-support",
     "projectile-drag",
-    "charged-particle",
+    "projectile-stokes",
+    "relativistic-constant-force",
+    "relativistic-tube",
+    "rocket-sled",
     "slider-rotating",
+    "slider-spring",
+    "spherical-pendulum",
+    "time-force",
+    "two-charges",
 ];
 
 fn source(name: &str) -> String {

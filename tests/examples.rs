@@ -252,3 +252,71 @@ fn two_charges_coulomb_6_13() {
     insta::assert_snapshot!(text(name, &[]));
     insta::assert_snapshot!("two_charges_trace", text(name, &["--trace"]));
 }
+
+/// The pendulum in three coordinate systems: cylindrical (phi), intrinsic (s = l*phi) and
+/// cartesian with the constraint x^2 + y^2 = l^2 as the fixed y = -sqrt(l^2 - x^2). At random
+/// states (phi, phi') the three derivations give the same motion and the same tension:
+/// x = l*sin(phi), x' = l*cos(phi)*phi', x'' = l*(cos(phi)*phi'' - sin(phi)*phi'^2).
+#[test]
+fn pendulum_in_three_coordinate_systems() {
+    let cyl = derive("pendulum-cylindrical.toml", &["m", "g", "l"]);
+    let int = derive("pendulum-intrinsic.toml", &["m", "g", "l"]);
+    let car = derive("pendulum-cartesian.toml", &["m", "g", "l"]);
+    let close =
+        |a: f64, b: f64, what: &str| assert!((a - b).abs() <= 1e-9 * a.abs().max(1.0), "{what}: {a} vs {b}");
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut uniform = |lo: f64, hi: f64| {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        lo + (hi - lo) * (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..50 {
+        let (phi, rate, g, l, m) = (
+            uniform(-1.5, 1.5),
+            uniform(-3.0, 3.0),
+            uniform(1.0, 20.0),
+            uniform(0.2, 5.0),
+            uniform(0.1, 10.0),
+        );
+        let params = [("g", g), ("l", l), ("m", m)];
+        fn at<'a>(params: &[(&'a str, f64)], extra: &[(&'a str, f64)]) -> Vec<(&'a str, f64)> {
+            params.iter().chain(extra).copied().collect()
+        }
+        let cyl_state = at(&params, &[("phi", phi), ("phi'", rate)]);
+        let phi2 = value("pendulum-cylindrical.toml", cyl.eq("phi"), &cyl_state);
+        let tension = value("pendulum-cylindrical.toml", cyl.reaction("T"), &cyl_state);
+        let int_state = at(&params, &[("s", l * phi), ("s'", l * rate)]);
+        close(value("pendulum-intrinsic.toml", int.eq("s"), &int_state), l * phi2, "s'' = l*phi''");
+        close(value("pendulum-intrinsic.toml", int.reaction("T"), &int_state), tension, "T (intrinsic)");
+        let car_state = at(&params, &[("x", l * phi.sin()), ("x'", l * phi.cos() * rate)]);
+        let x2 = l * (phi.cos() * phi2 - phi.sin() * rate * rate);
+        close(value("pendulum-cartesian.toml", car.eq("x"), &car_state), x2, "x''");
+        close(value("pendulum-cartesian.toml", car.reaction("T"), &car_state), tension, "T (cartesian)");
+    }
+    insta::assert_snapshot!(text("pendulum-cartesian.toml", &[]));
+}
+
+/// (6.113d)–(6.113e), Foucault's pendulum for small amplitudes: with p^2 = g/l and
+/// omega = Omega*sin(lambda) (6.113f), x'' - 2*omega*y' + p^2*x = 0,
+/// y'' + 2*omega*x' + p^2*y = 0 and T = m*(g - 2*Omega*y'*cos(lambda)).
+#[test]
+fn foucault_small_amplitude_6_113d_e() {
+    let name = "foucault-small.toml";
+    let d = derive(name, &["m", "g", "l", "Omega"]);
+    let subs = [("omega", "Omega*sin(lambda)"), ("p", "sqrt(g/l)")];
+    d.assert_equiv(d.eq("x"), &chapter("2*omega*y' - p^2*x", &subs), "(6.113e) x");
+    d.assert_equiv(d.eq("y"), &chapter("-2*omega*x' - p^2*y", &subs), "(6.113e) y");
+    d.assert_equiv(d.reaction("T"), &p("m*(g - 2*Omega*y'*cos(lambda))"), "(6.113d)");
+    insta::assert_snapshot!(text(name, &[]));
+}
+
+/// (6.88): the forced spring-mass system m*x'' + c*x' + k*x = F0*sin(Omega*t).
+#[test]
+fn forced_oscillator_6_88() {
+    let name = "forced-oscillator.toml";
+    let d = derive(name, &["m", "k_s", "F0", "Omega"]);
+    let subs = [("k", "k_s")];
+    d.assert_equiv(d.eq("x"), &chapter("(F0*sin(Omega*t) - c*x' - k*x)/m", &subs), "(6.88)");
+    insta::assert_snapshot!(text(name, &[]));
+}

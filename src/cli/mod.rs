@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 use std::ffi::OsString;
 use std::io::Write;
 
+mod analyze;
 mod codegen;
 mod derive;
 mod simplify;
@@ -28,6 +29,8 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Export a model's right-hand side (and reactions) as Rust or C source.
     Codegen(codegen::CodegenArgs),
+    /// Equilibria, stability, closed-form solutions and forced response of a model.
+    Analyze(analyze::AnalyzeArgs),
 }
 
 /// motus has no short flags but `-h` and `-V`, so an argument such as `-g*sin(phi)/l` is an
@@ -62,6 +65,7 @@ pub fn run(args: Vec<OsString>, out: &mut dyn Write, err: &mut dyn Write) -> u8 
         Command::Simplify(args) => simplify::run(&args, out, err),
         Command::Simulate(args) => simulate::run(&args, out, err),
         Command::Codegen(args) => codegen::run(&args, out, err),
+        Command::Analyze(args) => analyze::run(&args, out, err),
     };
     match result {
         Ok(code) => code,

@@ -261,16 +261,13 @@ fn as_written(
 ) -> Option<Expr> {
     for c in components {
         let e = &c.lhs - &c.rhs;
-        let coefficient = nz.normalize(&e.diff(u).ok()?);
-        if coefficient.is_zero() {
+        // the row (normal forms) must contain u and no other unknown: a syntactic test
+        if !e.contains(u) || unknowns.iter().any(|v| *v != u && e.contains(*v)) {
             continue;
         }
-        let others_absent = unknowns.iter().filter(|v| **v != u).all(|v| match e.diff(*v) {
-            Ok(d) => nz.normalize(&d).is_zero(),
-            Err(_) => false,
-        });
+        let coefficient = nz.normalize(&e.diff(u).ok()?);
         // the coefficient must not involve u (the row is linear in it)
-        if !others_absent || coefficient.to_expr().contains(u) {
+        if coefficient.is_zero() || coefficient.to_expr().contains(u) {
             continue;
         }
         let written = &c.lhs - &c.rhs_as_written;

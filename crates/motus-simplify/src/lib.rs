@@ -120,12 +120,18 @@ fn simplify_from_normal(e: &Expr, normal: Expr, cfg: &Config) -> Simplification 
             cost_after: c,
         }
     };
-    // ties go to the later stage (`x^2` over `x*x`), then to the shorter text
-    let key = |x: &Expr, stage: u8| (cost(x), stage, x.to_string());
+    // ties go to the later stage (`x^2` over `x*x`), then to the shorter text (printed only
+    // for such a tie: printing every candidate is a quarter of a large derivation)
+    let key = |x: &Expr, stage: u8| (cost(x), stage);
     let mut best = (Chosen::Input, e.clone(), key(e, 2));
     for (chosen, candidate, stage) in [(Chosen::NormalForm, &normal, 1), (Chosen::Egraph, &egraph.expr, 0)] {
         let k = key(candidate, stage);
-        if k < best.2 {
+        let better = match k.cmp(&best.2) {
+            std::cmp::Ordering::Less => true,
+            std::cmp::Ordering::Equal => candidate.to_string() < best.1.to_string(),
+            std::cmp::Ordering::Greater => false,
+        };
+        if better {
             best = (chosen, candidate.clone(), k);
         }
     }

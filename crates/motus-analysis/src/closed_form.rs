@@ -1,0 +1,916 @@
+//! Closed-form solutions of linear equations with constant coefficients,
+//! `q'' = P q' + K q + h(t)`, one coordinate or several coupled.
+//!
+//! The method is that of undetermined coefficients, done in coefficient space:
+//!
+//! 1. the characteristic roots of each coupled group, from `det(λ² I - λ P - K) = 0` by
+//!    formula (factors of `λ`, quadratic, biquadratic with denesting), grouped in *clusters*:
+//!    a real exponent `e^(a t)`, a complex pair `e^(a t) (cos(b t), sin(b t))` ((6.51), (6.86f)),
+//!    or a symmetric real pair `cosh(b t), sinh(b t)` ((6.59));
+//! 2. the forcing `h(t)` as a sum of `t^j e^(a t) cos/sin(b t)` (constant, polynomial,
+//!    exponential, sinusoidal), whose clusters are merged with the roots' — a forcing cluster on
+//!    a root raises its multiplicity, which brings the secular terms of resonance (§6.12.1.1);
+//! 3. each coordinate as unknown coefficients on the basis `t^j × cluster`, on which `d/dt` is
+//!    an exact matrix: the equations and the initial values are linear equations for the
+//!    coefficients, solved exactly over normal forms.
+//!
+//! Signs that choose a case (the discriminant of (6.86c), the `1 - η²` of (6.77b)) are decided
+//! as in [`crate::sign`]; a case decided at the parameter values is recorded in the result's
+//! condition. When the values sit exactly on a boundary (critical damping, `η = 1`,
+//! resonance) one parameter is eliminated by the boundary equation, so that the closed form is
+//! the boundary case's ((6.77k), (6.86n)), and the substitution is reported. Every result is
+//! checked by substitution into the equations and the initial values.
+
+use std::collections::BTreeMap;
+use std::fmt;
+
+use motus_expr::BigRational;
+use motus_expr::{Expr, Func, Kind, NormalForm, Symbol};
+use num_complex::Complex64;
+
+use crate::linalg::{add, determinant, mul, solve_unique, sub};
+use crate::linear::{Linear, components, linear_part};
+use crate::poly::coefficients;
+use crate::sign::{Condition, Constraint, Decided, Relation, Sign};
+use crate::system::{Ctx, System, has_root};
+
+/// A characteristic root `re + i im`; complex roots come in conjugate pairs, both listed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Root {
+    pub re: Expr,
+    pub im: Expr,
+    pub multiplicity: usize,
+}
+
+/// The solution of a linear system with constant coefficients and its initial values.
+#[derive(Clone, Debug)]
+pub struct ClosedForm {
+    /// Each coordinate as an expression of `t`.
+    pub solutions: Vec<(Symbol, Expr)>,
+    /// The characteristic roots of every coupled group, with multiplicities.
+    pub roots: Vec<Root>,
+    /// The case the solution is for, where it was decided at the parameter values.
+    pub condition: Option<Condition>,
+    /// Parameters eliminated to sit on a boundary case the values are on (`k_s = m*omega^2`
+    /// for `η = 1`).
+    pub substitutions: Vec<(Symbol, Expr)>,
+}
+
+/// Why no closed form is given.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Unavailable {
+    /// The equations are not linear with constant coefficients.
+    NotLinear,
+    /// The forcing of a coordinate is not a sum of `t^j e^(a t) cos/sin(b t)`.
+    Forcing { coordinate: Symbol, forcing: String },
+    /// The characteristic polynomial has no root formula here.
+    Roots { polynomial: String },
+    /// A sign that chooses the case is neither proved nor known at parameter values.
+    Undecided { quantity: String },
+    /// The solution failed its check (a limitation of the normal form).
+    Unverified,
+}
+
+impl fmt::Display for Unavailable {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Unavailable::NotLinear => f.write_str("the equations are not linear with constant coefficients"),
+            Unavailable::Forcing { coordinate, forcing } => {
+                write!(
+                    f,
+                    "the forcing `{forcing}` of `{coordinate}` is not a sum of t^j*exp(a*t)*cos/sin(b*t)"
+                )
+            }
+            Unavailable::Roots { polynomial } => {
+                write!(f, "no root formula for the characteristic polynomial `{polynomial}`")
+            }
+            Unavailable::Undecided { quantity } => {
+                write!(f, "the sign of `{quantity}` decides the case and is not known")
+            }
+            Unavailable::Unverified => f.write_str("the solution could not be verified"),
+        }
+    }
+}
+
+enum Failure {
+    Unavailable(Unavailable),
+    /// The values sit on a boundary where this quantity vanishes.
+    Degenerate(Expr),
+}
+
+impl From<Unavailable> for Failure {
+    fn from(u: Unavailable) -> Failure {
+        Failure::Unavailable(u)
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Shape {
+    /// `e^(a t)`.
+    Exp,
+    /// `e^(a t) cos(b t)`, `e^(a t) sin(b t)`.
+    Trig,
+    /// `cosh(b t)`, `sinh(b t)` (`a = 0`).
+    Hyper,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct Cluster {
+    pub a: Expr,
+    pub b: Expr,
+    pub shape: Shape,
+    pub mult: usize,
+}
+
+impl Cluster {
+    fn exp(a: Expr, mult: usize) -> Cluster {
+        Cluster { a, b: Expr::zero(), shape: Shape::Exp, mult }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Part {
+    Exp,
+    Cos,
+    Sin,
+    Cosh,
+    Sinh,
+}
+
+/// `t^j` times one part of a cluster.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct BasisFn {
+    cluster: usize,
+    j: usize,
+    part: Part,
+}
+
+fn parts(shape: Shape) -> &'static [Part] {
+    match shape {
+        Shape::Exp => &[Part::Exp],
+        Shape::Trig => &[Part::Cos, Part::Sin],
+        Shape::Hyper => &[Part::Cosh, Part::Sinh],
+    }
+}
+
+fn basis(clusters: &[Cluster]) -> Vec<BasisFn> {
+    let mut out = Vec::new();
+    for (c, cl) in clusters.iter().enumerate() {
+        for j in 0..cl.mult {
+            for part in parts(cl.shape) {
+                out.push(BasisFn { cluster: c, j, part: *part });
+            }
+        }
+    }
+    out
+}
+
+fn q_int(n: i64) -> NormalForm {
+    NormalForm::constant(BigRational::from_integer(n.into()))
+}
+
+/// `d/dt` on the span of the basis: column `b` holds the coefficients of `d φ_b / dt`.
+fn derivative_matrix(ctx: &mut Ctx<'_>, clusters: &[Cluster], basis: &[BasisFn]) -> Vec<Vec<NormalForm>> {
+    let n = basis.len();
+    let index =
+        |c: usize, j: usize, part: Part| basis.iter().position(|f| *f == BasisFn { cluster: c, j, part });
+    let mut d = vec![vec![q_int(0); n]; n];
+    for (col, f) in basis.iter().enumerate() {
+        let cl = &clusters[f.cluster];
+        let a = ctx.nf(&cl.a);
+        let b = ctx.nf(&cl.b);
+        if f.j > 0 {
+            let row = index(f.cluster, f.j - 1, f.part).expect("lower power in basis");
+            d[row][col] = q_int(f.j as i64);
+        }
+        let mut put = |ctx: &mut Ctx<'_>, part: Part, v: &NormalForm| {
+            let row = index(f.cluster, f.j, part).expect("same power in basis");
+            d[row][col] = add(&mut ctx.norm, &d[row][col], v);
+        };
+        match f.part {
+            Part::Exp => put(ctx, Part::Exp, &a),
+            Part::Cos => {
+                put(ctx, Part::Cos, &a);
+                let nb = ctx.norm.neg(&b);
+                put(ctx, Part::Sin, &nb);
+            }
+            Part::Sin => {
+                put(ctx, Part::Sin, &a);
+                put(ctx, Part::Cos, &b);
+            }
+            Part::Cosh => put(ctx, Part::Sinh, &b),
+            Part::Sinh => put(ctx, Part::Cosh, &b),
+        }
+    }
+    d
+}
+
+/// `φ_b(0)`.
+fn at_zero(f: &BasisFn) -> NormalForm {
+    q_int(i64::from(f.j == 0 && matches!(f.part, Part::Exp | Part::Cos | Part::Cosh)))
+}
+
+fn mat_mul(ctx: &mut Ctx<'_>, a: &[Vec<NormalForm>], b: &[Vec<NormalForm>]) -> Vec<Vec<NormalForm>> {
+    let n = b.first().map_or(0, Vec::len);
+    a.iter()
+        .map(|row| {
+            (0..n)
+                .map(|j| {
+                    let mut acc = q_int(0);
+                    for (k, x) in row.iter().enumerate() {
+                        if !x.is_zero() && !b[k][j].is_zero() {
+                            let p = mul(&mut ctx.norm, x, &b[k][j]);
+                            acc = add(&mut ctx.norm, &acc, &p);
+                        }
+                    }
+                    acc
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The expression of a basis function.
+fn basis_expr(cl: &Cluster, f: &BasisFn, t: &Expr) -> Expr {
+    let bt = Expr::mul(vec![cl.b.clone(), t.clone()]);
+    let part = match f.part {
+        Part::Exp => Expr::one(),
+        Part::Cos => Expr::cos(bt),
+        Part::Sin => Expr::sin(bt),
+        Part::Cosh => Expr::call1(Func::Cosh, bt),
+        Part::Sinh => Expr::call1(Func::Sinh, bt),
+    };
+    let exp = if cl.a.is_zero() {
+        Expr::one()
+    } else {
+        Expr::call1(Func::Exp, Expr::mul(vec![cl.a.clone(), t.clone()]))
+    };
+    Expr::mul(vec![Expr::powi(t.clone(), f.j as i64), exp, part])
+}
+
+// ----- characteristic roots ------------------------------------------------------------------
+
+/// The symbol of the characteristic polynomial (a name no model can have).
+fn lambda() -> Symbol {
+    Symbol::new("λ")
+}
+
+/// The coefficients in `λ` of `det(λ² I - λ P - K)` over the coordinates `comp`.
+pub(crate) fn characteristic(
+    ctx: &mut Ctx<'_>,
+    p: &[Vec<Expr>],
+    k: &[Vec<Expr>],
+    comp: &[usize],
+) -> Option<Vec<Expr>> {
+    let l = Expr::sym(lambda());
+    let m: Vec<Vec<NormalForm>> = comp
+        .iter()
+        .map(|&i| {
+            comp.iter()
+                .map(|&j| {
+                    let diag = if i == j { Expr::powi(l.clone(), 2) } else { Expr::zero() };
+                    let e = diag - &l * &p[i][j] - &k[i][j];
+                    ctx.nf(&e)
+                })
+                .collect()
+        })
+        .collect();
+    let det = determinant(&mut ctx.norm, &m).to_expr();
+    coefficients(ctx, &det, lambda(), 2 * comp.len())
+}
+
+/// `sqrt(A + s*sqrt(B))`, denested to `sqrt((A+C)/2) + s*sqrt((A-C)/2)` when `C = sqrt(A^2 - B)`
+/// has no root (the frequencies `ω* ± ω` of (6.113j) come out this way).
+fn denest(ctx: &mut Ctx<'_>, a: &Expr, s: i64, b: &Expr) -> Expr {
+    let plain = ctx.normal(&Expr::sqrt(a + Expr::int(s) * Expr::sqrt(b.clone())));
+    let c2 = ctx.normal(&(Expr::powi(a.clone(), 2) - b));
+    let c = ctx.normal(&Expr::sqrt(c2));
+    if has_root(&c) {
+        return plain;
+    }
+    let half = Expr::rational(1, 2);
+    let x = ctx.normal(&(&half * (a + &c)));
+    let y = ctx.normal(&(&half * (a - &c)));
+    let denested = ctx.normal(&(Expr::sqrt(x) + Expr::int(s) * Expr::sqrt(y)));
+    // the identity needs A >= C >= 0, which holds where the plain root is real; check at the values
+    match (ctx.value(&plain), ctx.value(&denested)) {
+        (Some(u), Some(v)) if (u - v).abs() > 1e-9 * (1.0 + u.abs()) => plain,
+        _ => denested,
+    }
+}
+
+/// Decide a sign that chooses a case: proved, at the values (recorded), or fail.
+fn case_sign(ctx: &mut Ctx<'_>, e: &Expr, cond: &mut Condition) -> Result<Sign, Failure> {
+    let d = ctx.decide(e);
+    match d {
+        Decided::Proved(s) => Ok(s),
+        Decided::ByValue(Sign::Zero) => Err(Failure::Degenerate(e.clone())),
+        Decided::ByValue(s) => {
+            ctx.record(cond, e, d);
+            Ok(s)
+        }
+        Decided::Unknown => Err(Unavailable::Undecided { quantity: ctx.simplify(e).to_string() }.into()),
+    }
+}
+
+/// Clusters of the roots of `sum c_k λ^k`.
+fn root_clusters(ctx: &mut Ctx<'_>, c: &[Expr], cond: &mut Condition) -> Result<Vec<Cluster>, Failure> {
+    let zeros = c.iter().take_while(|x| x.is_zero()).count();
+    let mut out = Vec::new();
+    if zeros > 0 {
+        out.push(Cluster::exp(Expr::zero(), zeros));
+    }
+    let r = &c[zeros..];
+    let norm = |ctx: &mut Ctx<'_>, e: Expr| ctx.normal(&e);
+    match r.len() {
+        0 | 1 => {}
+        2 => {
+            let a = norm(ctx, -(&r[0] / &r[1]));
+            out.push(Cluster::exp(a, 1));
+        }
+        3 => {
+            let m = norm(ctx, -(&r[1] / (Expr::int(2) * &r[2])));
+            let disc = norm(ctx, Expr::powi(m.clone(), 2) - &r[0] / &r[2]);
+            match case_sign(ctx, &disc, cond)? {
+                Sign::Zero => out.push(Cluster::exp(m, 2)),
+                Sign::Positive => {
+                    let d = norm(ctx, Expr::sqrt(disc));
+                    if m.is_zero() {
+                        out.push(Cluster { a: m, b: d, shape: Shape::Hyper, mult: 1 });
+                    } else {
+                        out.push(Cluster::exp(norm(ctx, &m + &d), 1));
+                        out.push(Cluster::exp(norm(ctx, &m - &d), 1));
+                    }
+                }
+                Sign::Negative => {
+                    let b = norm(ctx, Expr::sqrt(-disc));
+                    out.push(Cluster { a: m, b, shape: Shape::Trig, mult: 1 });
+                }
+            }
+        }
+        5 if r[1].is_zero() && r[3].is_zero() => {
+            // a quadratic in μ = λ²
+            let m = norm(ctx, -(&r[2] / (Expr::int(2) * &r[4])));
+            let e = norm(ctx, Expr::powi(m.clone(), 2) - &r[0] / &r[4]);
+            match case_sign(ctx, &e, cond)? {
+                Sign::Positive => {
+                    for s in [-1, 1] {
+                        let mu = norm(ctx, &m + Expr::int(s) * Expr::sqrt(e.clone()));
+                        match case_sign(ctx, &mu, cond)? {
+                            Sign::Zero => out.push(Cluster::exp(Expr::zero(), 2)),
+                            Sign::Positive => {
+                                let b = denest(ctx, &m, s, &e);
+                                out.push(Cluster { a: Expr::zero(), b, shape: Shape::Hyper, mult: 1 });
+                            }
+                            Sign::Negative => {
+                                let neg_m = norm(ctx, -&m);
+                                let b = denest(ctx, &neg_m, -s, &e);
+                                out.push(Cluster { a: Expr::zero(), b, shape: Shape::Trig, mult: 1 });
+                            }
+                        }
+                    }
+                }
+                Sign::Zero => match case_sign(ctx, &m, cond)? {
+                    Sign::Zero => out.push(Cluster::exp(Expr::zero(), 4)),
+                    Sign::Positive => {
+                        let b = norm(ctx, Expr::sqrt(m));
+                        out.push(Cluster { a: Expr::zero(), b, shape: Shape::Hyper, mult: 2 });
+                    }
+                    Sign::Negative => {
+                        let b = norm(ctx, Expr::sqrt(-m));
+                        out.push(Cluster { a: Expr::zero(), b, shape: Shape::Trig, mult: 2 });
+                    }
+                },
+                Sign::Negative => {
+                    // μ = m ± i sqrt(-e); λ = ±(x + i y), x^2 - y^2 = m, x^2 + y^2 = |μ|
+                    let modulus = norm(ctx, Expr::sqrt(&r[0] / &r[4]));
+                    let half = Expr::rational(1, 2);
+                    let x = norm(ctx, Expr::sqrt(&half * (&modulus + &m)));
+                    let y = norm(ctx, Expr::sqrt(&half * (&modulus - &m)));
+                    out.push(Cluster { a: x.clone(), b: y.clone(), shape: Shape::Trig, mult: 1 });
+                    out.push(Cluster { a: norm(ctx, -x), b: y, shape: Shape::Trig, mult: 1 });
+                }
+            }
+        }
+        _ => {
+            let poly = crate::poly::polynomial(c, &Expr::sym(lambda()));
+            return Err(Unavailable::Roots { polynomial: ctx.simplify(&poly).to_string() }.into());
+        }
+    }
+    Ok(out)
+}
+
+pub(crate) fn roots_of(clusters: &[Cluster]) -> Vec<Root> {
+    let mut out = Vec::new();
+    for c in clusters {
+        match c.shape {
+            Shape::Exp => out.push(Root { re: c.a.clone(), im: Expr::zero(), multiplicity: c.mult }),
+            Shape::Trig => {
+                out.push(Root { re: c.a.clone(), im: c.b.clone(), multiplicity: c.mult });
+                out.push(Root { re: c.a.clone(), im: -&c.b, multiplicity: c.mult });
+            }
+            Shape::Hyper => {
+                out.push(Root { re: c.b.clone(), im: Expr::zero(), multiplicity: c.mult });
+                out.push(Root { re: -&c.b, im: Expr::zero(), multiplicity: c.mult });
+            }
+        }
+    }
+    out
+}
+
+/// The characteristic-root clusters of a coupled group (also used for stability).
+pub(crate) fn group_clusters(
+    ctx: &mut Ctx<'_>,
+    p: &[Vec<Expr>],
+    k: &[Vec<Expr>],
+    comp: &[usize],
+    cond: &mut Condition,
+) -> Result<Vec<Cluster>, Option<Expr>> {
+    let Some(c) = characteristic(ctx, p, k, comp) else { return Err(None) };
+    match root_clusters(ctx, &c, cond) {
+        Ok(cl) => Ok(cl),
+        Err(Failure::Degenerate(e)) => Err(Some(e)),
+        Err(Failure::Unavailable(_)) => Err(None),
+    }
+}
+
+// ----- forcing -----------------------------------------------------------------------------
+
+/// The clusters a forcing term needs: `t^deg e^(a t)` times a power of `cos/sin(b t)`.
+pub(crate) fn forcing_clusters(ctx: &mut Ctx<'_>, h: &Expr, t: Symbol) -> Option<Vec<Cluster>> {
+    let h = ctx.normal(h);
+    if h.is_zero() {
+        return Some(Vec::new());
+    }
+    let terms = match h.kind() {
+        Kind::Add(ts) => ts.to_vec(),
+        _ => vec![h.clone()],
+    };
+    let mut out: Vec<Cluster> = Vec::new();
+    for term in terms {
+        let factors = match term.kind() {
+            Kind::Mul(fs) => fs.to_vec(),
+            _ => vec![term.clone()],
+        };
+        let mut a = Expr::zero();
+        let mut b: Option<Expr> = None;
+        let mut trig_power = 0i64;
+        let mut degree = 0usize;
+        for f in factors {
+            if !f.contains(t) {
+                continue;
+            }
+            let (base, power) = match f.kind() {
+                Kind::Pow(base, e) => {
+                    (base.clone(), e.as_num().filter(|n| n.is_integer())?.to_integer().try_into().ok()?)
+                }
+                _ => (f.clone(), 1i64),
+            };
+            match base.kind() {
+                Kind::Sym(s) if *s == t && power > 0 => degree += usize::try_from(power).ok()?,
+                Kind::Call(func @ (Func::Exp | Func::Sin | Func::Cos), args) => {
+                    let rate = ctx.normal(&args[0].diff(t).ok()?);
+                    if rate.contains(t) {
+                        return None;
+                    }
+                    if *func == Func::Exp {
+                        a = ctx.normal(&(&a + Expr::int(power) * rate));
+                    } else {
+                        if !(0..=4).contains(&power) {
+                            return None;
+                        }
+                        if let Some(w) = &b {
+                            let same =
+                                ctx.equivalent(&Expr::powi(w.clone(), 2), &Expr::powi(rate.clone(), 2));
+                            if !same {
+                                return None;
+                            }
+                        } else {
+                            b = Some(rate);
+                        }
+                        trig_power += power;
+                    }
+                }
+                _ => return None,
+            }
+        }
+        let mult = degree + 1;
+        let mut add = |c: Cluster, ctx: &mut Ctx<'_>| {
+            for o in out.iter_mut() {
+                if o.shape == c.shape
+                    && ctx.equivalent(&o.a, &c.a)
+                    && ctx.equivalent(&Expr::powi(o.b.clone(), 2), &Expr::powi(c.b.clone(), 2))
+                {
+                    o.mult = o.mult.max(c.mult);
+                    return;
+                }
+            }
+            out.push(c);
+        };
+        match b {
+            None => add(Cluster::exp(a, mult), ctx),
+            Some(w) => {
+                // a power of cos/sin(w t) holds the frequencies k w, k = p, p-2, …
+                let mut kk = trig_power;
+                while kk >= 0 {
+                    if kk == 0 {
+                        add(Cluster::exp(a.clone(), mult), ctx);
+                    } else {
+                        let freq = ctx.normal(&(Expr::int(kk) * &w));
+                        add(Cluster { a: a.clone(), b: freq, shape: Shape::Trig, mult }, ctx);
+                    }
+                    kk -= 2;
+                }
+            }
+        }
+    }
+    Some(out)
+}
+
+/// The coefficients of `h` on the basis of `clusters`, from the derivatives at `t = 0`
+/// (the basis is a fundamental system, so its Wronskian at 0 is invertible), checked.
+fn decompose(ctx: &mut Ctx<'_>, h: &Expr, clusters: &[Cluster], t: Symbol) -> Option<Vec<NormalForm>> {
+    let basis = basis(clusters);
+    let n = basis.len();
+    if n == 0 {
+        return if ctx.is_zero(h) { Some(Vec::new()) } else { None };
+    }
+    let d = derivative_matrix(ctx, clusters, &basis);
+    // rows: (D^k φ_b)(0) = e0^T D^k
+    let mut row: Vec<NormalForm> = basis.iter().map(at_zero).collect();
+    let mut w = Vec::new();
+    let mut rhs = Vec::new();
+    let mut hk = h.clone();
+    for _ in 0..n {
+        w.push(row.clone());
+        rhs.push(ctx.nf(&hk.subs(t, &Expr::zero())));
+        hk = hk.diff(t).ok()?;
+        // next row: row * D
+        row = (0..n)
+            .map(|col| {
+                let mut acc = q_int(0);
+                for (r, x) in row.iter().enumerate() {
+                    if !x.is_zero() && !d[r][col].is_zero() {
+                        let p = mul(&mut ctx.norm, x, &d[r][col]);
+                        acc = add(&mut ctx.norm, &acc, &p);
+                    }
+                }
+                acc
+            })
+            .collect();
+    }
+    let c = solve_unique(&mut ctx.norm, &ctx.sys.assumptions, w, rhs, n)?;
+    let te = Expr::sym(t);
+    let sum = Expr::add(
+        basis.iter().zip(&c).map(|(f, ci)| ci.to_expr() * basis_expr(&clusters[f.cluster], f, &te)).collect(),
+    );
+    if ctx.equivalent(&sum, h) { Some(c) } else { None }
+}
+
+/// Merge the forcing's clusters into the roots': a forcing cluster on a root adds its
+/// multiplicity (resonance); one on a root only at the values is a boundary case.
+fn merge(
+    ctx: &mut Ctx<'_>,
+    roots: &mut Vec<Cluster>,
+    forcing: &[Cluster],
+    cond: &mut Condition,
+) -> Result<(), Failure> {
+    'next: for f in forcing {
+        // a forcing e^(a t) on one side of a cosh/sinh pair splits the pair
+        if f.shape == Shape::Exp
+            && let Some(i) = roots.iter().position(|r| {
+                r.shape == Shape::Hyper
+                    && ctx.equivalent(&Expr::powi(r.b.clone(), 2), &Expr::powi(f.a.clone(), 2))
+            })
+        {
+            let r = roots.remove(i);
+            roots.push(Cluster::exp(r.b.clone(), r.mult));
+            roots.push(Cluster::exp(ctx.normal(&-&r.b), r.mult));
+        }
+        for r in roots.iter_mut() {
+            let comparable =
+                matches!((r.shape, f.shape), (Shape::Exp, Shape::Exp) | (Shape::Trig, Shape::Trig));
+            if !comparable {
+                continue;
+            }
+            let da = ctx.normal(&(&r.a - &f.a));
+            let db = ctx.normal(&(Expr::powi(r.b.clone(), 2) - Expr::powi(f.b.clone(), 2)));
+            match (ctx.decide(&da), ctx.decide(&db)) {
+                (Decided::Proved(Sign::Zero), Decided::Proved(Sign::Zero)) => {
+                    r.mult += f.mult;
+                    continue 'next;
+                }
+                (
+                    Decided::ByValue(Sign::Zero),
+                    Decided::Proved(Sign::Zero) | Decided::ByValue(Sign::Zero),
+                ) => {
+                    return Err(Failure::Degenerate(da));
+                }
+                (Decided::Proved(Sign::Zero), Decided::ByValue(Sign::Zero)) => {
+                    return Err(Failure::Degenerate(db));
+                }
+                (Decided::Proved(Sign::Zero), d)
+                    if r.shape == Shape::Trig && !matches!(d, Decided::Proved(_)) =>
+                {
+                    // (6.92b): the forced frequency is not a natural one
+                    let c = Constraint { expr: ctx.simplify(&db), relation: Relation::NotEqual };
+                    cond.push(c);
+                }
+                (d, _) if r.shape == Shape::Exp && !matches!(d, Decided::Proved(_)) => {
+                    let c = Constraint { expr: ctx.simplify(&da), relation: Relation::NotEqual };
+                    cond.push(c);
+                }
+                _ => {}
+            }
+        }
+        roots.push(f.clone());
+    }
+    Ok(())
+}
+
+// ----- the solve ---------------------------------------------------------------------------
+
+struct Group {
+    coords: Vec<usize>,
+    clusters: Vec<Cluster>,
+    coefficients: Vec<Vec<NormalForm>>,
+}
+
+fn solve_group(
+    ctx: &mut Ctx<'_>,
+    lin: &Linear,
+    comp: &[usize],
+    cond: &mut Condition,
+) -> Result<Group, Failure> {
+    let sys = ctx.sys;
+    let t = sys.time;
+    let Some(c) = characteristic(ctx, &lin.p, &lin.k, comp) else {
+        return Err(Unavailable::NotLinear.into());
+    };
+    let mut clusters = root_clusters(ctx, &c, cond)?;
+    for &i in comp {
+        let fc = forcing_clusters(ctx, &lin.h[i], t).ok_or_else(|| Unavailable::Forcing {
+            coordinate: sys.coordinates[i],
+            forcing: lin.h[i].to_string(),
+        })?;
+        merge(ctx, &mut clusters, &fc, cond)?;
+    }
+    let basis = basis(&clusters);
+    let nb = basis.len();
+    let d = derivative_matrix(ctx, &clusters, &basis);
+    let d2 = mat_mul(ctx, &d, &d);
+    // forcing coefficients on the full basis
+    let mut hc = Vec::new();
+    for &i in comp {
+        let c = decompose(ctx, &lin.h[i], &clusters, t).ok_or_else(|| Unavailable::Forcing {
+            coordinate: sys.coordinates[i],
+            forcing: lin.h[i].to_string(),
+        })?;
+        hc.push(c);
+    }
+    let n = comp.len();
+    let unknowns = n * nb;
+    let mut rows = Vec::new();
+    let mut rhs = Vec::new();
+    let nf_p: Vec<Vec<NormalForm>> =
+        comp.iter().map(|&i| comp.iter().map(|&j| ctx.nf(&lin.p[i][j])).collect()).collect();
+    let nf_k: Vec<Vec<NormalForm>> =
+        comp.iter().map(|&i| comp.iter().map(|&j| ctx.nf(&lin.k[i][j])).collect()).collect();
+    for (ii, hci) in hc.iter().enumerate() {
+        for b in 0..nb {
+            let mut row = vec![q_int(0); unknowns];
+            for jj in 0..n {
+                for b2 in 0..nb {
+                    let mut v = q_int(0);
+                    if ii == jj {
+                        v = d2[b][b2].clone();
+                    }
+                    if !nf_p[ii][jj].is_zero() && !d[b][b2].is_zero() {
+                        let t1 = mul(&mut ctx.norm, &nf_p[ii][jj], &d[b][b2]);
+                        v = sub(&mut ctx.norm, &v, &t1);
+                    }
+                    if b == b2 && !nf_k[ii][jj].is_zero() {
+                        v = sub(&mut ctx.norm, &v, &nf_k[ii][jj]);
+                    }
+                    row[jj * nb + b2] = v;
+                }
+            }
+            rows.push(row);
+            rhs.push(hci[b].clone());
+        }
+    }
+    // initial values
+    let e0: Vec<NormalForm> = basis.iter().map(at_zero).collect();
+    let d0: Vec<NormalForm> = (0..nb)
+        .map(|col| {
+            let mut acc = q_int(0);
+            for (r, x) in e0.iter().enumerate() {
+                if !x.is_zero() && !d[r][col].is_zero() {
+                    acc = add(&mut ctx.norm, &acc, &d[r][col]);
+                }
+            }
+            acc
+        })
+        .collect();
+    for (ii, &i) in comp.iter().enumerate() {
+        let q = sys.coordinates[i];
+        for (vec, s) in [(&e0, q), (&d0, q.derivative())] {
+            let mut row = vec![q_int(0); unknowns];
+            for b in 0..nb {
+                row[ii * nb + b] = vec[b].clone();
+            }
+            rows.push(row);
+            rhs.push(ctx.nf(&sys.initial_value(s)));
+        }
+    }
+    let sol = solve_unique(&mut ctx.norm, &ctx.sys.assumptions, rows, rhs, unknowns)
+        .ok_or(Unavailable::Unverified)?;
+    let coefficients = (0..n).map(|ii| sol[ii * nb..(ii + 1) * nb].to_vec()).collect();
+    Ok(Group { coords: comp.to_vec(), clusters, coefficients })
+}
+
+/// The readable solution of one coordinate: `sum over clusters e^(a t) (sum_j t^j (A cos + B sin))`.
+fn assemble(ctx: &mut Ctx<'_>, clusters: &[Cluster], coeffs: &[NormalForm]) -> Expr {
+    let t = Expr::sym(ctx.sys.time);
+    let basis = basis(clusters);
+    let mut by_cluster: BTreeMap<usize, Vec<Expr>> = BTreeMap::new();
+    for (f, c) in basis.iter().zip(coeffs) {
+        if c.is_zero() {
+            continue;
+        }
+        let cl = &clusters[f.cluster];
+        let coefficient = ctx.simplify(&c.to_expr());
+        let mut plain = cl.clone();
+        plain.a = Expr::zero();
+        by_cluster.entry(f.cluster).or_default().push(coefficient * basis_expr(&plain, f, &t));
+    }
+    let mut terms = Vec::new();
+    for (c, inner) in by_cluster {
+        let cl = &clusters[c];
+        let sum = Expr::add(inner);
+        if cl.a.is_zero() {
+            terms.push(sum);
+        } else {
+            let a = ctx.simplify(&cl.a);
+            terms.push(Expr::call1(Func::Exp, Expr::mul(vec![a, t.clone()])) * sum);
+        }
+    }
+    Expr::add(terms)
+}
+
+/// Bindings for a numeric check: the parameter values, and a fixed spread of values for the
+/// symbols that have none (symbolic initial values, parameters of hand-built equations).
+fn check_env(ctx: &Ctx<'_>, symbols: &[Symbol]) -> BTreeMap<Symbol, Complex64> {
+    let mut env = BTreeMap::new();
+    for (i, s) in symbols.iter().enumerate() {
+        let v = ctx.values.get(s).copied().unwrap_or(0.37 + 0.29 * i as f64);
+        env.insert(*s, Complex64::new(v, 0.0));
+    }
+    env
+}
+
+/// Whether `e` vanishes identically: by the normal form, or else numerically at several times
+/// (complex arithmetic, so that a case condition the check values violate does not matter).
+fn vanishes(ctx: &mut Ctx<'_>, e: &Expr, scale: &Expr) -> bool {
+    if ctx.is_zero(e) {
+        return true;
+    }
+    let t = ctx.sys.time;
+    let symbols: Vec<Symbol> = e.symbols().into_iter().filter(|s| *s != t).collect();
+    let mut env = check_env(ctx, &symbols);
+    for tv in [0.0, 0.3, 0.71, 1.3] {
+        env.insert(t, Complex64::new(tv, 0.0));
+        let look = |s: Symbol| env.get(&s).copied();
+        let (Ok(v), Ok(sc)) = (e.eval_complex(&look), scale.eval_complex(&look)) else { return false };
+        if !v.is_finite() || v.norm() > 1e-7 * (1.0 + sc.norm()) {
+            return false;
+        }
+    }
+    true
+}
+
+fn solve_once(sys: &System) -> Result<ClosedForm, Failure> {
+    let mut ctx = Ctx::new(sys);
+    if sys.rhs.is_empty() {
+        return Err(Unavailable::NotLinear.into());
+    }
+    let lin = linear_part(&mut ctx, &sys.rhs, &sys.coordinates)
+        .map_err(|_| Unavailable::NotLinear)?
+        .ok_or(Unavailable::NotLinear)?;
+    let mut cond = Condition::default();
+    let mut solutions: Vec<Option<Expr>> = vec![None; sys.coordinates.len()];
+    let mut roots = Vec::new();
+    for comp in components(&lin.p, &lin.k) {
+        let group = solve_group(&mut ctx, &lin, &comp, &mut cond)?;
+        let mut char_clusters = group.clusters.clone();
+        // report the characteristic roots only (not the forcing's exponents)
+        let c = characteristic(&mut ctx, &lin.p, &lin.k, &comp).ok_or(Unavailable::NotLinear)?;
+        let mut scratch = Condition::default();
+        if let Ok(cl) = root_clusters(&mut ctx, &c, &mut scratch) {
+            char_clusters = cl;
+        }
+        for r in roots_of(&char_clusters) {
+            match roots
+                .iter_mut()
+                .find(|x: &&mut Root| ctx.equivalent(&x.re, &r.re) && ctx.equivalent(&x.im, &r.im))
+            {
+                Some(x) => x.multiplicity += r.multiplicity,
+                None => roots.push(r),
+            }
+        }
+        for (ii, &i) in group.coords.iter().enumerate() {
+            solutions[i] = Some(assemble(&mut ctx, &group.clusters, &group.coefficients[ii]));
+        }
+    }
+    let solutions: Vec<(Symbol, Expr)> =
+        sys.coordinates.iter().zip(solutions).map(|(q, s)| (*q, s.unwrap_or_else(Expr::zero))).collect();
+    // check: the equations and the initial values
+    let t = sys.time;
+    let rates: Vec<Expr> =
+        solutions.iter().map(|(_, x)| x.diff(t).unwrap_or_else(|_| Expr::zero())).collect();
+    for (i, (q, x)) in solutions.iter().enumerate() {
+        let acc = rates[i].diff(t).map_err(|_| Unavailable::Unverified)?;
+        let mut f = Vec::new();
+        for (j, (_, y)) in solutions.iter().enumerate() {
+            f.push(&lin.k[i][j] * y);
+            f.push(&lin.p[i][j] * &rates[j]);
+        }
+        f.push(lin.h[i].clone());
+        let f = Expr::add(f);
+        if !vanishes(&mut ctx, &(&acc - &f), &(Expr::powi(acc.clone(), 2) + Expr::powi(f.clone(), 2))) {
+            return Err(Unavailable::Unverified.into());
+        }
+        let x0 = x.subs(t, &Expr::zero());
+        let v0 = rates[i].subs(t, &Expr::zero());
+        for (val, s) in [(x0, *q), (v0, q.derivative())] {
+            let init = sys.initial_value(s);
+            if !vanishes(&mut ctx, &(&val - &init), &(Expr::powi(init.clone(), 2) + Expr::one())) {
+                return Err(Unavailable::Unverified.into());
+            }
+        }
+    }
+    Ok(ClosedForm { solutions, roots, condition: cond.into_option(), substitutions: Vec::new() })
+}
+
+/// Solve `eq = 0` for one parameter, to sit exactly on a boundary case the values are on:
+/// a parameter in which the equation is linear, or quadratic without linear term for a
+/// positive one; later parameters first. The solution must reproduce the parameter's value.
+pub(crate) fn eliminate(ctx: &mut Ctx<'_>, eq: &Expr) -> Option<(Symbol, Expr)> {
+    let nf = ctx.nf(eq);
+    let num = nf.numerator().to_expr();
+    let params: Vec<Symbol> =
+        ctx.sys.parameters.iter().rev().map(|(s, _)| *s).filter(|s| num.contains(*s)).collect();
+    for s in params {
+        let Some(c) = coefficients(ctx, &num, s, 2) else { continue };
+        if c.iter().any(|x| x.contains(s)) {
+            continue;
+        }
+        let value = match c.len() {
+            2 => ctx.normal(&-(&c[0] / &c[1])),
+            3 if c[1].is_zero() && ctx.sys.assumptions.is_positive(s) => {
+                ctx.normal(&Expr::sqrt(-(&c[0] / &c[2])))
+            }
+            _ => continue,
+        };
+        let (Some(v), Some(&want)) = (ctx.value(&value), ctx.values.get(&s)) else { continue };
+        if (v - want).abs() <= 1e-6 * (1.0 + want.abs()) {
+            return Some((s, value));
+        }
+    }
+    None
+}
+
+/// The closed-form solution of `system` with its initial values, when its equations are linear
+/// with constant coefficients (see the module documentation).
+pub fn closed_form(system: &System) -> Result<ClosedForm, Unavailable> {
+    let mut substitutions: Vec<(Symbol, Expr)> = Vec::new();
+    let mut boundary = Condition::default();
+    let mut sys = system.clone();
+    for _ in 0..4 {
+        match solve_once(&sys) {
+            Ok(mut cf) => {
+                let mut cond = boundary.clone();
+                if let Some(c) = &cf.condition {
+                    cond.extend(c);
+                }
+                cf.condition = cond.into_option();
+                cf.substitutions = substitutions;
+                return Ok(cf);
+            }
+            Err(Failure::Unavailable(u)) => return Err(u),
+            Err(Failure::Degenerate(eq)) => {
+                let mut ctx = Ctx::new(&sys);
+                let Some((s, value)) = eliminate(&mut ctx, &eq) else {
+                    return Err(Unavailable::Undecided { quantity: ctx.simplify(&eq).to_string() });
+                };
+                let c = Constraint { expr: ctx.simplify(&eq), relation: Relation::Equal };
+                boundary.push(c);
+                let value = ctx.simplify(&value);
+                substitutions.push((s, value.clone()));
+                sys.rhs = sys.rhs.iter().map(|e| e.subs(s, &value)).collect();
+                sys.initial = sys.initial.iter().map(|(q, e)| (*q, e.subs(s, &value))).collect();
+            }
+        }
+    }
+    Err(Unavailable::Unverified)
+}

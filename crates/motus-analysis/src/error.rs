@@ -1,0 +1,22 @@
+//! The one error enum of the crate.
+
+use motus_expr::Symbol;
+
+/// Why an analysis could not be made. Things the analysis cannot *decide* (a sign without
+/// parameter values, a polynomial without symbolic roots) are not errors: they are reported as
+/// notes, with numbers where numbers can be had.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum AnalysisError {
+    #[error("the equations of motion have no equation for the free coordinate `{0}`")]
+    MissingEquation(Symbol),
+    #[error("the range of `{coordinate}` is empty or not finite ({low} to {high})")]
+    BadRange { coordinate: Symbol, low: String, high: String },
+    #[error("`{0}` in a range is not a free coordinate")]
+    RangeNotCoordinate(Symbol),
+    #[error("the initial value of `{0}` is not a free coordinate or its rate")]
+    InitialNotCoordinate(Symbol),
+    #[error("`{0}` cannot be set: it is a coordinate, a rate or the time")]
+    SetNotParameter(Symbol),
+    #[error("cannot differentiate the equations: {0}")]
+    Differentiation(String),
+}

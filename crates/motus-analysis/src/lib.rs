@@ -1,0 +1,221 @@
+//! motus-analysis: what the derived equations of motion mean (no IO).
+//!
+//! Given second-order equations `q_i'' = f_i(q, q', t)` (from [`motus_mechanics::derive`]),
+//! [`analyze`] reports
+//!
+//! 1. the **relative equilibria** `f(q_E, 0) = 0` (6.100) ([`equilibria`](crate::Equilibrium)):
+//!    exactly where a formula applies (at-rest equations linear in the coordinates; one
+//!    coordinate at a time polynomial up to a biquadratic, or a polynomial in `sin q`, `cos q`
+//!    giving families such as `q = n π` and `cos q = r` with its existence condition),
+//!    numerically at the parameter values otherwise (all roots in a range, deduplicated).
+//!    Equations that depend on `t` have none;
+//! 2. the **linearisation** about each: the Jacobian of the first-order system, the chapter's
+//!    `α = -∂f/∂q'`, `β = -∂f/∂q` of (6.102) for one coordinate, the eigenvalues, the class of
+//!    the table after (6.105) in the chapter's words ([`Class`]), and the small-oscillation
+//!    frequency;
+//! 3. the **closed-form solution** ([`closed_form()`]) of linear equations with constant
+//!    coefficients, one coordinate or several coupled, with the initial values;
+//! 4. the **forced response** ([`ForcedResponse`]) of one damped oscillator with a sinusoidal
+//!    forcing: `H`, `λ`, the magnification, `ξ*`, `α*`, `T_R` of §6.12.
+//!
+//! ## Symbolic first, numbers where a decision needs them
+//!
+//! Everything is computed with the exact normal form of motus-expr. A decision that depends on
+//! a sign — the class (signs of `α`, `β`), the case of a solution (the discriminant of (6.86c),
+//! `1 - η²` of (6.77b)), the existence of an equilibrium — is **proved** when the normal form
+//! and the assumptions (positive parameters) settle it, and otherwise **taken at the
+//! parameter values** and recorded as a [`Condition`] on the parameters: the slider of §6.9.2
+//! is `infinitesimally stable` under `k_s/m - omega^2 > 0`, which is "stable iff `ω < p`".
+//! When the values sit on a boundary (critical damping, `η = 1`, resonance `Ω = p`), the closed
+//! form is that of the boundary case, with one parameter eliminated and the substitution
+//! reported. Roots with no formula (a cubic, an equilibrium equation in `q` and `sin q`) are
+//! found numerically at the values. Every closed form is checked by substitution into the
+//! equations and the initial values before it is reported.
+//!
+//! Output ([`Analysis::to_text`], and JSON through `serde`) is deterministic: expressions in
+//! motus's text syntax, numbers with 10 significant digits.
+
+mod closed_form;
+mod equilibria;
+mod error;
+mod linalg;
+mod linear;
+mod poly;
+mod report;
+mod response;
+mod sign;
+mod stability;
+mod system;
+
+use std::collections::BTreeMap;
+
+pub use closed_form::{ClosedForm, Root, Unavailable, closed_form};
+pub use equilibria::{Value, format_number};
+pub use error::AnalysisError;
+pub use response::ForcedResponse;
+pub use sign::{Condition, Constraint, Relation, Sign};
+pub use stability::{Class, classify};
+pub use system::{System, number};
+
+use motus_expr::{Expr, Symbol};
+use motus_mechanics::EquationsOfMotion;
+use motus_model::Model;
+use num_complex::Complex64;
+
+use crate::equilibria::{Ranges, equilibria};
+use crate::system::Ctx;
+
+/// Options of an analysis.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Search ranges `(coordinate, low, high)` for equilibria found numerically. Without one,
+    /// an angle (a coordinate the equations hold only in `sin`, `cos`) is searched in
+    /// `[-π, π]`, any other coordinate in `[-R, R]`, `R` ten times the largest parameter or
+    /// initial value (at least 10).
+    pub ranges: Vec<(Symbol, f64, f64)>,
+    /// Parameters replaced by expressions before the analysis (`omega = sqrt(k_s/m)`).
+    pub set: Vec<(Symbol, Expr)>,
+    /// Grid points of the numeric root search in one coordinate.
+    pub samples: usize,
+}
+
+impl Default for Options {
+    fn default() -> Options {
+        Options { ranges: Vec::new(), set: Vec::new(), samples: 4000 }
+    }
+}
+
+/// A relative equilibrium and its infinitesimal stability.
+#[derive(Clone, Debug)]
+pub struct Equilibrium {
+    /// The value of each free coordinate.
+    pub values: Vec<(Symbol, Value)>,
+    /// When it exists (`1 - r^2 >= 0` for `cos q = r`, a nonzero denominator); `None`: always.
+    pub exists_if: Option<Condition>,
+    /// The class of (6.105), `None` when it cannot be decided (no parameter values, singular
+    /// coordinates).
+    pub class: Option<Class>,
+    /// The signs taken at the parameter values that the class rests on; `None`: proved.
+    pub condition: Option<Condition>,
+    /// `α`, `β` of (6.102), for one coordinate.
+    pub alpha: Option<Expr>,
+    pub beta: Option<Expr>,
+    /// `∂f_i/∂q_j` and `∂f_i/∂q_j'` there: the linearised equations `χ'' = D χ' + K χ`.
+    pub stiffness: Vec<Vec<Expr>>,
+    pub damping: Vec<Vec<Expr>>,
+    /// The eigenvalues of the first-order Jacobian at the parameter values.
+    pub eigenvalues: Vec<Complex64>,
+    /// The circular frequencies of small oscillations about it.
+    pub frequencies: Vec<Expr>,
+    pub notes: Vec<String>,
+}
+
+/// Everything [`analyze`] finds.
+#[derive(Clone, Debug)]
+pub struct Analysis {
+    pub coordinates: Vec<Symbol>,
+    pub equilibria: Vec<Equilibrium>,
+    pub closed_form: Option<ClosedForm>,
+    pub response: Option<ForcedResponse>,
+    /// What could not be done and why, what was done numerically.
+    pub notes: Vec<String>,
+}
+
+/// Analyse the equations `eom` derived from `model` (see the crate documentation).
+pub fn analyze(model: &Model, eom: &EquationsOfMotion, options: &Options) -> Result<Analysis, AnalysisError> {
+    analyze_system(&System::from_model(model, eom)?, options)
+}
+
+/// Analyse a system of equations (hand-built, or from [`System::from_model`]).
+pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, AnalysisError> {
+    let sys = system.with_substitutions(&options.set)?;
+    let mut ranges = BTreeMap::new();
+    for (q, lo, hi) in &options.ranges {
+        if !sys.coordinates.contains(q) {
+            return Err(AnalysisError::RangeNotCoordinate(*q));
+        }
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return Err(AnalysisError::BadRange {
+                coordinate: *q,
+                low: lo.to_string(),
+                high: hi.to_string(),
+            });
+        }
+        ranges.insert(*q, (*lo, *hi));
+    }
+    let ranges = Ranges { ranges, samples: options.samples };
+    let mut ctx = Ctx::new(&sys);
+    let mut notes = Vec::new();
+    let t = sys.time;
+    let time_dependent = sys.rhs.iter().any(|f| ctx.normal(f).contains(t));
+    let mut out = Vec::new();
+    if time_dependent {
+        notes.push(format!("the equations depend on `{t}`: there are no relative equilibria"));
+    } else {
+        for found in equilibria(&mut ctx, &ranges, &mut notes) {
+            let point: Vec<(Symbol, Expr)> =
+                found.values.iter().filter_map(|(q, v)| v.representative().map(|r| (*q, r))).collect();
+            let lin = stability::linearize(&mut ctx, &point)?;
+            out.push(Equilibrium {
+                values: found.values,
+                exists_if: found.exists_if.into_option(),
+                class: lin.class,
+                condition: lin.condition.into_option(),
+                alpha: lin.alpha,
+                beta: lin.beta,
+                stiffness: lin.stiffness,
+                damping: lin.damping,
+                eigenvalues: lin.eigenvalues,
+                frequencies: lin.frequencies,
+                notes: lin.notes,
+            });
+        }
+        if out.is_empty() {
+            notes.push("no relative equilibrium: f(q, 0) = 0 has no solution".to_owned());
+        }
+    }
+    let closed = match closed_form(&sys) {
+        Ok(cf) => Some(cf),
+        Err(u) => {
+            notes.push(format!("no closed form: {u}"));
+            None
+        }
+    };
+    let response = response::forced_response(&mut ctx);
+    Ok(Analysis {
+        coordinates: sys.coordinates.clone(),
+        equilibria: out,
+        closed_form: closed,
+        response,
+        notes,
+    })
+}
+
+/// The equations linearised about the rest point `point` (`q = point`, `q' = 0`), keeping the
+/// time dependence: `f(point, 0, t) + ∂f/∂q (q - point) + ∂f/∂q' q'`, the small-motion
+/// equations of Example 6.15 ((6.93a)). Coordinates not in `point` are expanded about zero.
+pub fn linearized(system: &System, point: &[(Symbol, Expr)]) -> Result<System, AnalysisError> {
+    let mut ctx = Ctx::new(system);
+    let coords = system.coordinates.clone();
+    let at = |e: &Expr| {
+        let mut out = e.clone();
+        for q in &coords {
+            out = out.subs(q.derivative(), &Expr::zero());
+            let v = point.iter().find(|(s, _)| s == q).map(|(_, v)| v.clone()).unwrap_or_else(Expr::zero);
+            out = out.subs(*q, &v);
+        }
+        out
+    };
+    let (k, p) = linear::jacobian(&mut ctx, &system.rhs, &coords)?;
+    let mut rhs = Vec::new();
+    for (i, f) in system.rhs.iter().enumerate() {
+        let mut terms = vec![at(f)];
+        for (j, q) in coords.iter().enumerate() {
+            let v = point.iter().find(|(s, _)| s == q).map(|(_, v)| v.clone()).unwrap_or_else(Expr::zero);
+            terms.push(at(&k[i][j]) * (Expr::sym(*q) - v));
+            terms.push(at(&p[i][j]) * Expr::sym(q.derivative()));
+        }
+        rhs.push(ctx.simplify(&Expr::add(terms)));
+    }
+    Ok(System { rhs, ..system.clone() })
+}

@@ -1,0 +1,259 @@
+//! The text and JSON forms of an [`Analysis`].
+//!
+//! JSON: `{"equilibria": [{"values": {"<coord>": "<expr or number>"}, "class": "<class>"|null,
+//! "condition": "<condition>"|null, "alpha": "<expr>"|null, "beta": "<expr>"|null,
+//! "eigenvalues": [[re, im], …], "frequency": "<expr>"|null}], "closed_form": {"<coord>":
+//! "<expr in t>"}|null, "response": {…}|null}`. An equilibrium's `condition` joins its
+//! existence condition and the signs its class rests on; `frequency` lists several
+//! frequencies separated by `, `.
+
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+use serde::ser::{Serialize, Serializer};
+
+use crate::equilibria::format_number;
+use crate::{Analysis, Condition, Equilibrium};
+
+#[derive(serde::Serialize)]
+struct JsonEquilibrium {
+    values: BTreeMap<String, String>,
+    class: Option<&'static str>,
+    condition: Option<String>,
+    alpha: Option<String>,
+    beta: Option<String>,
+    eigenvalues: Vec<[f64; 2]>,
+    frequency: Option<String>,
+}
+
+#[derive(serde::Serialize)]
+struct JsonResponse {
+    coordinate: String,
+    natural_frequency: String,
+    damping_ratio: String,
+    forcing_frequency: String,
+    force_amplitude: String,
+    static_deflection: String,
+    frequency_ratio: String,
+    amplitude: String,
+    phase: String,
+    magnification: String,
+    damped_resonance: Option<String>,
+    peak_magnification: Option<String>,
+    transmissibility: String,
+    steady_state: String,
+    class: Option<&'static str>,
+    condition: Option<String>,
+}
+
+#[derive(serde::Serialize)]
+struct JsonAnalysis {
+    equilibria: Vec<JsonEquilibrium>,
+    closed_form: Option<BTreeMap<String, String>>,
+    response: Option<JsonResponse>,
+}
+
+fn joined(e: &Equilibrium) -> Option<String> {
+    let mut c = Condition::default();
+    if let Some(x) = &e.exists_if {
+        c.extend(x);
+    }
+    if let Some(x) = &e.condition {
+        c.extend(x);
+    }
+    c.into_option().map(|c| c.to_string())
+}
+
+fn frequency(e: &Equilibrium) -> Option<String> {
+    if e.frequencies.is_empty() {
+        None
+    } else {
+        Some(e.frequencies.iter().map(ToString::to_string).collect::<Vec<_>>().join(", "))
+    }
+}
+
+impl Analysis {
+    fn json(&self) -> JsonAnalysis {
+        let equilibria = self
+            .equilibria
+            .iter()
+            .map(|e| JsonEquilibrium {
+                values: e.values.iter().map(|(q, v)| (q.to_string(), v.text())).collect(),
+                class: e.class.map(|c| c.as_str()),
+                condition: joined(e),
+                alpha: e.alpha.as_ref().map(ToString::to_string),
+                beta: e.beta.as_ref().map(ToString::to_string),
+                eigenvalues: e.eigenvalues.iter().map(|z| [z.re, z.im]).collect(),
+                frequency: frequency(e),
+            })
+            .collect();
+        let closed_form = self
+            .closed_form
+            .as_ref()
+            .map(|cf| cf.solutions.iter().map(|(q, x)| (q.to_string(), x.to_string())).collect());
+        let response = self.response.as_ref().map(|r| JsonResponse {
+            coordinate: r.coordinate.to_string(),
+            natural_frequency: r.natural_frequency.to_string(),
+            damping_ratio: r.damping_ratio.to_string(),
+            forcing_frequency: r.forcing_frequency.to_string(),
+            force_amplitude: r.force_amplitude.to_string(),
+            static_deflection: r.static_deflection.to_string(),
+            frequency_ratio: r.frequency_ratio.to_string(),
+            amplitude: r.amplitude.to_string(),
+            phase: r.phase.to_string(),
+            magnification: r.magnification.to_string(),
+            damped_resonance: r.damped_resonance.as_ref().map(ToString::to_string),
+            peak_magnification: r.peak_magnification.as_ref().map(ToString::to_string),
+            transmissibility: r.transmissibility.to_string(),
+            steady_state: r.steady_state.to_string(),
+            class: r.class.map(|c| c.as_str()),
+            condition: {
+                let mut c = Condition::default();
+                for x in [&r.resonance_condition, &r.class_condition].into_iter().flatten() {
+                    c.extend(x);
+                }
+                c.into_option().map(|c| c.to_string())
+            },
+        });
+        JsonAnalysis { equilibria, closed_form, response }
+    }
+
+    /// The analysis as text, for reading and diffing.
+    pub fn to_text(&self) -> String {
+        let mut s = String::new();
+        let _ = self.write_text(&mut s);
+        s
+    }
+
+    fn write_text(&self, s: &mut String) -> std::fmt::Result {
+        writeln!(s, "equilibria:")?;
+        if self.equilibria.is_empty() {
+            writeln!(s, "  none")?;
+        }
+        for e in &self.equilibria {
+            let values: Vec<String> = e.values.iter().map(|(q, v)| format!("{q} = {}", v.text())).collect();
+            writeln!(s, "  {}", values.join(", "))?;
+            if let Some(c) = &e.exists_if {
+                writeln!(s, "    exists if: {c}")?;
+            }
+            if let (Some(a), Some(b)) = (&e.alpha, &e.beta) {
+                writeln!(s, "    alpha = {a}, beta = {b}")?;
+            } else if !e.stiffness.is_empty() {
+                let rows = |m: &Vec<Vec<motus_expr::Expr>>| {
+                    m.iter()
+                        .map(|r| {
+                            format!("[{}]", r.iter().map(ToString::to_string).collect::<Vec<_>>().join(", "))
+                        })
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                };
+                writeln!(s, "    d(q'')/dq = [{}]", rows(&e.stiffness))?;
+                writeln!(s, "    d(q'')/dq' = [{}]", rows(&e.damping))?;
+            }
+            match e.class {
+                Some(c) => writeln!(s, "    class: {c}")?,
+                None => writeln!(s, "    class: not decided")?,
+            }
+            if let Some(c) = &e.condition {
+                writeln!(s, "    when: {c}")?;
+            }
+            if let Some(f) = frequency(e) {
+                writeln!(s, "    frequency: {f}")?;
+            }
+            if !e.eigenvalues.is_empty() {
+                let ev: Vec<String> = e.eigenvalues.iter().map(|z| complex(z.re, z.im)).collect();
+                writeln!(s, "    eigenvalues: {}", ev.join(", "))?;
+            }
+            for n in &e.notes {
+                writeln!(s, "    note: {n}")?;
+            }
+        }
+        match &self.closed_form {
+            None => writeln!(s, "closed form: none")?,
+            Some(cf) => {
+                writeln!(s, "closed form:")?;
+                for (q, x) in &cf.solutions {
+                    writeln!(s, "  {q}(t) = {x}")?;
+                }
+                let roots: Vec<String> = cf
+                    .roots
+                    .iter()
+                    .map(|r| {
+                        let z = if r.im.is_zero() {
+                            r.re.to_string()
+                        } else {
+                            format!("{} + ({})*i", r.re, r.im)
+                        };
+                        if r.multiplicity > 1 { format!("{z} (x{})", r.multiplicity) } else { z }
+                    })
+                    .collect();
+                writeln!(s, "  characteristic roots: {}", roots.join(", "))?;
+                if let Some(c) = &cf.condition {
+                    writeln!(s, "  when: {c}")?;
+                }
+                for (p, v) in &cf.substitutions {
+                    writeln!(s, "  with: {p} = {v}")?;
+                }
+            }
+        }
+        if let Some(r) = &self.response {
+            writeln!(s, "forced response of {}:", r.coordinate)?;
+            writeln!(s, "  natural frequency p = {}", r.natural_frequency)?;
+            writeln!(s, "  damping ratio zeta = {}", r.damping_ratio)?;
+            writeln!(
+                s,
+                "  forcing frequency Omega = {}, amplitude Q = {}",
+                r.forcing_frequency, r.force_amplitude
+            )?;
+            writeln!(
+                s,
+                "  static deflection X_s = {}, frequency ratio xi = {}",
+                r.static_deflection, r.frequency_ratio
+            )?;
+            writeln!(s, "  amplitude H = {}", r.amplitude)?;
+            writeln!(s, "  phase lag lambda = {}", r.phase)?;
+            writeln!(s, "  magnification = {}", r.magnification)?;
+            match (&r.damped_resonance, &r.peak_magnification) {
+                (Some(x), Some(a)) => {
+                    writeln!(s, "  damped resonance xi* = {x}")?;
+                    writeln!(s, "  peak magnification = {a}")?;
+                    if let Some(c) = &r.resonance_condition {
+                        writeln!(s, "  when: {c}")?;
+                    }
+                }
+                _ => writeln!(s, "  damped resonance: none")?,
+            }
+            writeln!(s, "  transmissibility T_R = {}", r.transmissibility)?;
+            writeln!(s, "  steady state: {}", r.steady_state)?;
+            if let Some(c) = r.class {
+                writeln!(s, "  free motion: {c}")?;
+            }
+            if let Some(c) = &r.class_condition {
+                writeln!(s, "  when: {c}")?;
+            }
+        }
+        if !self.notes.is_empty() {
+            writeln!(s, "notes:")?;
+            for n in &self.notes {
+                writeln!(s, "  {n}")?;
+            }
+        }
+        Ok(())
+    }
+}
+
+fn complex(re: f64, im: f64) -> String {
+    if im == 0.0 {
+        format_number(re)
+    } else if im > 0.0 {
+        format!("{} + {}*i", format_number(re), format_number(im))
+    } else {
+        format!("{} - {}*i", format_number(re), format_number(-im))
+    }
+}
+
+impl Serialize for Analysis {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        self.json().serialize(serializer)
+    }
+}

@@ -1,0 +1,321 @@
+//! Infinitesimal stability of a relative equilibrium (§6.14): the linearised equations
+//! `χ'' = P χ' + K χ` about it (the Jacobian of the first-order system), the chapter's
+//! `α = -∂f/∂q'`, `β = -∂f/∂q` of (6.102) for one coordinate and the classification (6.105);
+//! for several coordinates the characteristic roots (symbolic where the groups factor,
+//! numeric eigenvalues otherwise) classified by the same rule.
+
+use std::fmt;
+
+use motus_expr::{Expr, Symbol};
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+
+use crate::AnalysisError;
+use crate::closed_form::{Shape, group_clusters};
+use crate::linear::{components, jacobian};
+use crate::sign::{Condition, Decided, Sign};
+use crate::system::Ctx;
+
+/// The classes of (6.105), in the chapter's words.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Class {
+    InfinitesimallyStable,
+    AsymptoticallyStable,
+    NeutrallyStable,
+    Unstable,
+}
+
+impl Class {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Class::InfinitesimallyStable => "infinitesimally stable",
+            Class::AsymptoticallyStable => "asymptotically stable",
+            Class::NeutrallyStable => "neutrally stable",
+            Class::Unstable => "unstable",
+        }
+    }
+}
+
+impl fmt::Display for Class {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// The table after (6.105): (a) `α = 0, β > 0` infinitesimally stable, (b) `α > 0, β > 0`
+/// asymptotically stable, (c) `α > 0, β = 0` neutrally stable, (d) unstable otherwise.
+pub fn classify(alpha: Sign, beta: Sign) -> Class {
+    match (alpha, beta) {
+        (Sign::Zero, Sign::Positive) => Class::InfinitesimallyStable,
+        (Sign::Positive, Sign::Positive) => Class::AsymptoticallyStable,
+        (Sign::Positive, Sign::Zero) => Class::NeutrallyStable,
+        _ => Class::Unstable,
+    }
+}
+
+/// What the linearisation about one point tells.
+#[derive(Clone, Debug, Default)]
+pub struct Linearization {
+    /// `α` and `β` of (6.102), one coordinate.
+    pub alpha: Option<Expr>,
+    pub beta: Option<Expr>,
+    /// `∂f_i/∂q_j` and `∂f_i/∂q_j'` at the point.
+    pub stiffness: Vec<Vec<Expr>>,
+    pub damping: Vec<Vec<Expr>>,
+    pub class: Option<Class>,
+    /// The signs decided at the parameter values that the class rests on.
+    pub condition: Condition,
+    /// The eigenvalues of the first-order Jacobian at the parameter values.
+    pub eigenvalues: Vec<Complex64>,
+    /// Circular frequencies of small oscillations (the imaginary parts of the roots).
+    pub frequencies: Vec<Expr>,
+    pub notes: Vec<String>,
+}
+
+/// The signs' constraints that decide the class of the table, minimal for "unstable".
+fn table_condition(ctx: &mut Ctx<'_>, alpha: &Expr, da: Decided, beta: &Expr, db: Decided) -> Condition {
+    let mut cond = Condition::default();
+    let (Some(sa), Some(sb)) = (da.sign(), db.sign()) else { return cond };
+    if classify(sa, sb) == Class::Unstable {
+        // one negative coefficient decides alone
+        if sb == Sign::Negative {
+            ctx.record(&mut cond, beta, db);
+            return cond;
+        }
+        if sa == Sign::Negative {
+            ctx.record(&mut cond, alpha, da);
+            return cond;
+        }
+    }
+    ctx.record(&mut cond, alpha, da);
+    ctx.record(&mut cond, beta, db);
+    cond
+}
+
+fn rounded(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let digits = 10 - v.abs().log10().ceil() as i32;
+    let f = 10f64.powi(digits.clamp(-300, 300));
+    let r = (v * f).round() / f;
+    if r == 0.0 { 0.0 } else { r }
+}
+
+/// Eigenvalues rounded to 10 significant digits and sorted, for stable output.
+pub(crate) fn tidy(mut ev: Vec<Complex64>) -> Vec<Complex64> {
+    for z in ev.iter_mut() {
+        let scale = z.norm();
+        let small = |x: f64| if x.abs() <= 1e-12 * scale.max(1e-300) { 0.0 } else { x };
+        *z = Complex64::new(rounded(small(z.re)), rounded(small(z.im)));
+    }
+    ev.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
+    ev
+}
+
+/// The first-order Jacobian `[[0, I], [K, P]]` at the values.
+fn numeric_jacobian(ctx: &Ctx<'_>, k: &[Vec<Expr>], p: &[Vec<Expr>]) -> Option<DMatrix<f64>> {
+    let n = k.len();
+    let mut j = DMatrix::<f64>::zeros(2 * n, 2 * n);
+    for i in 0..n {
+        j[(i, n + i)] = 1.0;
+        for c in 0..n {
+            j[(n + i, c)] = ctx.value(&k[i][c])?;
+            j[(n + i, n + c)] = ctx.value(&p[i][c])?;
+        }
+    }
+    Some(j)
+}
+
+/// Whether an eigenvalue of multiplicity `m` has fewer than `m` eigenvectors.
+fn defective(j: &DMatrix<f64>, lambda: Complex64, m: usize) -> bool {
+    let n = j.nrows();
+    let a = DMatrix::<Complex64>::from_fn(n, n, |r, c| {
+        Complex64::new(j[(r, c)], 0.0) - if r == c { lambda } else { Complex64::new(0.0, 0.0) }
+    });
+    let sv = a.singular_values();
+    let scale = sv.iter().copied().fold(1.0f64, f64::max);
+    let nullity = sv.iter().filter(|s| **s <= 1e-7 * scale).count();
+    nullity < m
+}
+
+/// Class from eigenvalues: any with positive real part unstable; all negative asymptotically
+/// stable; on the imaginary axis, a defective one unstable, a zero one neutrally stable,
+/// otherwise infinitesimally stable (the table's cases generalised).
+fn classify_numeric(j: &DMatrix<f64>, ev: &[Complex64]) -> Class {
+    let scale = ev.iter().map(|z| z.norm()).fold(1.0f64, f64::max);
+    let tol = 1e-9 * scale;
+    if ev.iter().any(|z| z.re > tol) {
+        return Class::Unstable;
+    }
+    let axis: Vec<Complex64> = ev.iter().copied().filter(|z| z.re.abs() <= tol).collect();
+    if axis.is_empty() {
+        return Class::AsymptoticallyStable;
+    }
+    for z in &axis {
+        let m = axis.iter().filter(|w| (**w - *z).norm() <= 1e-6 * scale).count();
+        if m > 1 && defective(j, *z, m) {
+            return Class::Unstable;
+        }
+    }
+    if axis.iter().any(|z| z.im.abs() <= tol) { Class::NeutrallyStable } else { Class::InfinitesimallyStable }
+}
+
+/// Whether the expression holds `0^(-n)`, what substituting a point into `1/sin(theta)` leaves.
+fn divides_by_zero(e: &Expr) -> bool {
+    let mut found = false;
+    e.visit(&mut |x| {
+        if let motus_expr::Kind::Pow(b, p) = x.kind()
+            && b.is_zero()
+            && p.as_num().is_some_and(|n| n < &motus_expr::BigRational::from_integer(0.into()))
+        {
+            found = true;
+        }
+    });
+    found
+}
+
+/// Linearise the equations about the rest point `point` (coordinates not listed stay
+/// symbolic) and classify it.
+pub(crate) fn linearize(ctx: &mut Ctx<'_>, point: &[(Symbol, Expr)]) -> Result<Linearization, AnalysisError> {
+    let sys = ctx.sys;
+    let coords = sys.coordinates.clone();
+    let at = |e: &Expr| {
+        let mut out = e.clone();
+        for q in &coords {
+            out = out.subs(q.derivative(), &Expr::zero());
+        }
+        for (q, v) in point {
+            out = out.subs(*q, v);
+        }
+        out
+    };
+    let mut lin = Linearization::default();
+    // a division by zero there: the coordinates are singular at the point
+    for f in &sys.rhs {
+        let nf = ctx.nf(f);
+        let mut d = nf.denominator().to_expr();
+        let mut whole = f.clone();
+        for (q, v) in point {
+            d = d.subs(*q, v);
+            whole = whole.subs(*q, v);
+        }
+        let whole = ctx.normal(&whole);
+        if ctx.is_zero(&d) || divides_by_zero(&whole) {
+            lin.notes.push("the equations are singular here (a division by zero): not classified".to_owned());
+            return Ok(lin);
+        }
+    }
+    let (k, p) = jacobian(ctx, &sys.rhs, &coords)?;
+    let k: Vec<Vec<Expr>> = k.iter().map(|r| r.iter().map(|e| ctx.simplify(&at(e))).collect()).collect();
+    let p: Vec<Vec<Expr>> = p.iter().map(|r| r.iter().map(|e| ctx.simplify(&at(e))).collect()).collect();
+    if k.iter().chain(p.iter()).flatten().any(divides_by_zero) {
+        lin.notes.push("the equations are singular here (a division by zero): not classified".to_owned());
+        return Ok(lin);
+    }
+    let jac = numeric_jacobian(ctx, &k, &p);
+    if let Some(j) = &jac {
+        lin.eigenvalues = tidy(j.complex_eigenvalues().iter().copied().collect());
+    }
+    if coords.len() == 1 {
+        let alpha = ctx.simplify(&-&p[0][0]);
+        let beta = ctx.simplify(&-&k[0][0]);
+        let (da, db) = (ctx.decide(&alpha), ctx.decide(&beta));
+        if let (Some(sa), Some(sb)) = (da.sign(), db.sign()) {
+            lin.class = Some(classify(sa, sb));
+            lin.condition = table_condition(ctx, &alpha, da, &beta, db);
+        }
+        // small oscillations: β - α²/4 > 0, the damped frequency (6.86e), (6.104d)
+        let r2 = ctx.normal(&(&beta - Expr::rational(1, 4) * Expr::powi(alpha.clone(), 2)));
+        if ctx.decide(&r2).sign() == Some(Sign::Positive) {
+            let r = ctx.simplify(&Expr::sqrt(r2));
+            lin.frequencies.push(r);
+        }
+        lin.alpha = Some(alpha);
+        lin.beta = Some(beta);
+    } else {
+        classify_several(ctx, &k, &p, jac.as_ref(), &mut lin);
+    }
+    lin.stiffness = k;
+    lin.damping = p;
+    Ok(lin)
+}
+
+fn classify_several(
+    ctx: &mut Ctx<'_>,
+    k: &[Vec<Expr>],
+    p: &[Vec<Expr>],
+    jac: Option<&DMatrix<f64>>,
+    lin: &mut Linearization,
+) {
+    // symbolic roots, group by group
+    let mut cond = Condition::default();
+    let mut real_parts: Vec<(Expr, usize, bool)> = Vec::new(); // (re, multiplicity, on a real root)
+    let mut frequencies: Vec<Expr> = Vec::new();
+    let mut symbolic = true;
+    for comp in components(p, k) {
+        match group_clusters(ctx, p, k, &comp, &mut cond) {
+            Ok(clusters) => {
+                for c in clusters {
+                    match c.shape {
+                        Shape::Exp => real_parts.push((c.a, c.mult, true)),
+                        Shape::Trig => {
+                            real_parts.push((c.a.clone(), c.mult, false));
+                            if !frequencies.iter().any(|f| ctx.equivalent(f, &c.b)) {
+                                frequencies.push(ctx.simplify(&c.b));
+                            }
+                        }
+                        Shape::Hyper => {
+                            real_parts.push((c.b.clone(), c.mult, true));
+                            real_parts.push((ctx.normal(&-&c.b), c.mult, true));
+                        }
+                    }
+                }
+            }
+            Err(_) => symbolic = false,
+        }
+    }
+    if symbolic {
+        let mut signs = Vec::new();
+        for (re, m, real) in &real_parts {
+            let d = ctx.decide(re);
+            let Some(s) = d.sign() else {
+                symbolic = false;
+                break;
+            };
+            signs.push((s, d, re.clone(), *m, *real));
+        }
+        if symbolic {
+            let mut c2 = cond.clone();
+            let class = if let Some((_, d, re, _, _)) = signs.iter().find(|x| x.0 == Sign::Positive) {
+                ctx.record(&mut c2, re, *d);
+                Some(Class::Unstable)
+            } else {
+                for (_, d, re, _, _) in &signs {
+                    ctx.record(&mut c2, re, *d);
+                }
+                let axis: Vec<_> = signs.iter().filter(|x| x.0 == Sign::Zero).collect();
+                if axis.is_empty() {
+                    Some(Class::AsymptoticallyStable)
+                } else if axis.iter().any(|x| x.3 > 1) {
+                    // a repeated root on the axis: unstable unless it has all its eigenvectors
+                    jac.map(|j| classify_numeric(j, &lin.eigenvalues))
+                } else if axis.iter().any(|x| x.4) {
+                    Some(Class::NeutrallyStable)
+                } else {
+                    Some(Class::InfinitesimallyStable)
+                }
+            };
+            if class.is_some() {
+                lin.class = class;
+                lin.condition = c2;
+                lin.frequencies = frequencies;
+                return;
+            }
+        }
+    }
+    if let Some(j) = jac {
+        lin.class = Some(classify_numeric(j, &lin.eigenvalues));
+        lin.notes.push("classified by the eigenvalues at the parameter values".to_owned());
+    }
+}

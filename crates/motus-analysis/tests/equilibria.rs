@@ -1,0 +1,168 @@
+//! Equilibria beyond the chapter's examples: the existence condition of `cos q = r`, the
+//! numeric fallback, polynomial roots, bad options, the JSON shape and determinism.
+
+mod common;
+
+use common::{e, hand_built, same, sym, system};
+use motus_analysis::{AnalysisError, Class, Options, Relation, Value, analyze_system};
+use motus_expr::Expr;
+
+fn numbers(values: &[(motus_expr::Symbol, Value)]) -> f64 {
+    match &values[0].1 {
+        Value::Number(v) => *v,
+        other => panic!("expected a number, got {other:?}"),
+    }
+}
+
+/// A bead on a hoop of radius `a` turning at `Omega` about its vertical diameter:
+/// `θ'' = sin θ (Omega² cos θ - g/a)`. Families `2nπ`, `π + 2nπ` from the factor `sin θ`, and
+/// `±acos(g/(a Omega²)) + 2nπ` when `1 - (g/(a Omega²))² >= 0` — stable where they exist.
+#[test]
+fn cos_equal_to_a_ratio_with_its_existence_condition() {
+    let sys = hand_built(
+        &[("theta", "sin(theta)*(Omega^2*cos(theta) - g/a)")],
+        &[("Omega", 5.0), ("g", 9.81), ("a", 1.0)],
+        &["Omega", "g", "a"],
+        &[],
+    );
+    let an = analyze_system(&sys, &Options::default()).unwrap();
+    assert_eq!(an.equilibria.len(), 4, "{}", an.to_text());
+    let text = |i: usize| an.equilibria[i].values[0].1.text();
+    assert_eq!(text(0), "2*pi*n");
+    assert_eq!(an.equilibria[0].class, Some(Class::Unstable));
+    let c = &an.equilibria[0].condition.as_ref().unwrap().constraints[0];
+    same(&c.expr, &e("g/a - Omega^2"), &sys.assumptions, &[]); // β < 0
+    assert_eq!(c.relation, Relation::Less);
+    assert_eq!(an.equilibria[1].class, Some(Class::Unstable));
+    assert!(an.equilibria[1].condition.is_none(), "proved: β = -(Omega² + g/a)");
+    for eq in &an.equilibria[2..] {
+        let Value::Family { at, .. } = &eq.values[0].1 else { panic!() };
+        same(&Expr::cos(at.clone()), &e("g/(a*Omega^2)"), &sys.assumptions, &[]);
+        let exists = &eq.exists_if.as_ref().unwrap().constraints[0];
+        same(&exists.expr, &e("1 - g^2/(a^2*Omega^4)"), &sys.assumptions, &[]);
+        assert_eq!(eq.class, Some(Class::InfinitesimallyStable));
+    }
+    // slower than sqrt(g/a): only the poles remain
+    let slow = common::with_value(sys, "Omega", 2.0);
+    let an = analyze_system(&slow, &Options::default()).unwrap();
+    assert_eq!(an.equilibria.len(), 2);
+    assert_eq!(an.equilibria[0].class, Some(Class::InfinitesimallyStable));
+}
+
+/// `x'' = cos(x) - x` has no formula: its one root, found numerically in the default range.
+#[test]
+fn transcendental_equilibrium_numerically() {
+    let sys = hand_built(&[("x", "cos(x) - x")], &[], &[], &[]);
+    let an = analyze_system(&sys, &Options::default()).unwrap();
+    assert_eq!(an.equilibria.len(), 1);
+    assert!((numbers(&an.equilibria[0].values) - 0.739_085_133_215_160_6).abs() < 1e-12);
+    assert_eq!(an.equilibria[0].class, Some(Class::InfinitesimallyStable));
+    assert!(an.notes.iter().any(|n| n.contains("numerically")));
+}
+
+/// A cubic (no formula here): all three roots, numerically, in a given range.
+#[test]
+fn cubic_roots_numerically_in_a_range() {
+    let sys = hand_built(&[("x", "x^3 - 2*x - 1")], &[], &[], &[]);
+    let options = Options { ranges: vec![(sym("x"), -3.0, 3.0)], ..Options::default() };
+    let an = analyze_system(&sys, &options).unwrap();
+    let roots: Vec<f64> = an.equilibria.iter().map(|q| numbers(&q.values)).collect();
+    let want = [-1.0, (1.0 - 5f64.sqrt()) / 2.0, (1.0 + 5f64.sqrt()) / 2.0];
+    let mut want = want.to_vec();
+    want.sort_by(f64::total_cmp);
+    assert_eq!(roots.len(), 3);
+    for (r, w) in roots.iter().zip(&want) {
+        assert!((r - w).abs() < 1e-10, "{roots:?}");
+    }
+}
+
+/// A factor of the coordinate and a biquadratic rest: `x'' = -x (x² - a)`: `0`, `±sqrt(a)`.
+#[test]
+fn polynomial_roots_symbolically() {
+    let sys = hand_built(&[("x", "-x*(x^2 - a)")], &[("a", 2.0)], &["a"], &[]);
+    let an = analyze_system(&sys, &Options::default()).unwrap();
+    let values: Vec<Expr> = an
+        .equilibria
+        .iter()
+        .map(|q| match &q.values[0].1 {
+            Value::Exact(x) => x.clone(),
+            other => panic!("{other:?}"),
+        })
+        .collect();
+    assert_eq!(values.len(), 3);
+    assert!(values[0].is_zero());
+    assert_eq!(an.equilibria[0].class, Some(Class::Unstable)); // β = -a
+    for (v, want) in values[1..].iter().zip(["-sqrt(a)", "sqrt(a)"]) {
+        assert!(v.equivalent(&e(want), &sys.assumptions), "{v}");
+    }
+    assert_eq!(an.equilibria[1].class, Some(Class::InfinitesimallyStable)); // β = 2a
+}
+
+/// The spherical pendulum's poles are singular points of its coordinates: not classified.
+#[test]
+fn singular_coordinates_are_not_classified() {
+    let an = analyze_system(&system("spherical-pendulum"), &Options::default()).unwrap();
+    assert_eq!(an.equilibria.len(), 2);
+    for eq in &an.equilibria {
+        assert_eq!(eq.class, None);
+        assert!(eq.notes.iter().any(|n| n.contains("singular")));
+        assert!(matches!(eq.values[1].1, Value::Any));
+    }
+}
+
+#[test]
+fn bad_options_are_errors() {
+    let sys = system("slider-spring");
+    let range = |q: &str, lo: f64, hi: f64| Options { ranges: vec![(sym(q), lo, hi)], ..Options::default() };
+    assert!(matches!(
+        analyze_system(&sys, &range("omega", 0.0, 1.0)),
+        Err(AnalysisError::RangeNotCoordinate(_))
+    ));
+    assert!(matches!(analyze_system(&sys, &range("x", 1.0, 0.0)), Err(AnalysisError::BadRange { .. })));
+    assert!(matches!(analyze_system(&sys, &range("x", f64::NAN, 1.0)), Err(AnalysisError::BadRange { .. })));
+    let set = Options { set: vec![(sym("x"), Expr::zero())], ..Options::default() };
+    assert!(matches!(analyze_system(&sys, &set), Err(AnalysisError::SetNotParameter(_))));
+}
+
+/// Odd equations give answers or notes, never panics.
+#[test]
+fn odd_equations_do_not_panic() {
+    for f in [
+        "1/x",
+        "sqrt(x)",
+        "log(x) - x'",
+        "x*t",
+        "exp(x') - 1",
+        "atan2(x, 1)",
+        "abs(x) - 1",
+        "sign(x)",
+        "tan(x)",
+    ] {
+        let sys = hand_built(&[("x", f)], &[], &[], &[]);
+        let an = analyze_system(&sys, &Options::default()).unwrap();
+        let _ = an.to_text();
+        let _ = serde_json::to_string(&an).unwrap();
+    }
+}
+
+/// The JSON has the shape, and text and JSON are the same bytes on every run.
+#[test]
+fn json_shape_and_determinism() {
+    let sys = system("pendulum-cylindrical");
+    let a = analyze_system(&sys, &Options::default()).unwrap();
+    let json = serde_json::to_value(&a).unwrap();
+    let keys = |v: &serde_json::Value| v.as_object().unwrap().keys().cloned().collect::<Vec<_>>();
+    assert_eq!(keys(&json), ["closed_form", "equilibria", "response"]);
+    assert_eq!(
+        keys(&json["equilibria"][0]),
+        ["alpha", "beta", "class", "condition", "eigenvalues", "frequency", "values"]
+    );
+    assert!(json["closed_form"].is_null());
+    let again = analyze_system(&sys, &Options::default()).unwrap();
+    assert_eq!(a.to_text(), again.to_text());
+    assert_eq!(serde_json::to_string(&a).unwrap(), serde_json::to_string(&again).unwrap());
+    let driven = analyze_system(&system("damped-oscillator"), &Options::default()).unwrap();
+    let json = serde_json::to_value(&driven).unwrap();
+    assert!(json["closed_form"]["x"].is_string());
+    assert_eq!(json["response"]["class"], "asymptotically stable");
+}
