@@ -514,7 +514,9 @@ def motus_ops(text):
     text = re.sub(r"([A-Za-z_][A-Za-z0-9_]*)('+)", lambda m: m.group(1) + "_d" * len(m.group(2)), text)
     text = text.replace("^", "**")
     functions = {"sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "exp", "log", "sqrt", "abs", "sign"}
-    names = {n: sp.Symbol(n) for n in re.findall(r"[A-Za-z_][A-Za-z0-9_]*", text) if n not in functions}
+    # every name becomes `v_name` (`lambda` is a Python keyword; only the counts matter)
+    text = re.sub(r"[A-Za-z_][A-Za-z0-9_]*", lambda m: m.group(0) if m.group(0) in functions | {"pi"} else "v_" + m.group(0), text)
+    names = {n: sp.Symbol(n) for n in re.findall(r"v_[A-Za-z0-9_]*", text)}
     names.update({"abs": sp.Abs, "sign": sp.sign, "pi": sp.pi})
     return int(sp.count_ops(parse_expr(text, local_dict=names, evaluate=False)))
 

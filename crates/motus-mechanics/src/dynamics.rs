@@ -226,13 +226,28 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     let unknowns: Vec<Symbol> =
         accelerations.iter().copied().chain(problem.unknowns.iter().copied()).collect();
     let solution = solve_linear(&components, &unknowns, &mut normalizer)?;
-    let cfg = Config::with_assumptions(problem.assumptions.clone());
+    // Tighter e-graph limits than the simplifier's default (12 rounds, 20 000 nodes): on every
+    // bundled model they give the same results at 2.2x fewer instructions (callgrind); 6 rounds
+    // and 3000 nodes start to lose factorings (docs/performance.md).
+    let cfg =
+        Config { iter_limit: 8, node_limit: 5000, ..Config::with_assumptions(problem.assumptions.clone()) };
+    // the symbols of each component equation, once (a large system has many rows and unknowns)
+    let row_symbols: Vec<Vec<Symbol>> = components.iter().map(|c| (&c.lhs - &c.rhs).symbols()).collect();
     let value = |u: Symbol| {
-        let solved = simplify(&solution.iter().find(|(s, _)| *s == u).expect("solved").1, &cfg);
-        // the written form has the same normal form as the solution, whose e-graph run is
-        // done: only its own cost is compared (so the e-graph runs once per unknown)
-        match as_written(&components, u, &unknowns, &mut Normalizer::new(&problem.assumptions)) {
-            Some(candidate) if cost(&candidate) < cost(&solved) => candidate,
+        let normal = &solution.iter().find(|(s, _)| *s == u).expect("solved").1;
+        // the written form has the same normal form as the solution: when it is at most half
+        // as long, the e-graph (which rarely shortens a normal form by half, and is most of a
+        // derivation's time) is not run at all; otherwise the shorter of the two is kept
+        let candidate =
+            as_written(&components, &row_symbols, u, &unknowns, &mut Normalizer::new(&problem.assumptions));
+        if let Some(c) = &candidate
+            && 2 * cost(c) <= cost(normal)
+        {
+            return c.clone();
+        }
+        let solved = simplify(normal, &cfg);
+        match candidate {
+            Some(c) if cost(&c) < cost(&solved) => c,
             _ => solved,
         }
     };
@@ -255,16 +270,17 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
 /// shorter of the two (they are equal: the row determines `u` alone).
 fn as_written(
     components: &[Component],
+    row_symbols: &[Vec<Symbol>],
     u: Symbol,
     unknowns: &[Symbol],
     nz: &mut Normalizer<'_>,
 ) -> Option<Expr> {
-    for c in components {
-        let e = &c.lhs - &c.rhs;
+    for (c, symbols) in components.iter().zip(row_symbols) {
         // the row (normal forms) must contain u and no other unknown: a syntactic test
-        if !e.contains(u) || unknowns.iter().any(|v| *v != u && e.contains(*v)) {
+        if !symbols.contains(&u) || unknowns.iter().any(|v| *v != u && symbols.contains(v)) {
             continue;
         }
+        let e = &c.lhs - &c.rhs;
         let coefficient = nz.normalize(&e.diff(u).ok()?);
         // the coefficient must not involve u (the row is linear in it)
         if coefficient.is_zero() || coefficient.to_expr().contains(u) {
@@ -441,9 +457,17 @@ fn solve_linear(
     for (ci, c) in components.iter().enumerate() {
         let e = &c.lhs - &c.rhs;
         let mut coeffs = Vec::with_capacity(unknowns.len());
+        // the unknowns this row names (a row of a large system names few of them)
+        let symbols = e.symbols();
+        let present: Vec<Symbol> =
+            unknowns.iter().copied().filter(|u| symbols.binary_search(u).is_ok()).collect();
         for u in unknowns {
+            if !present.contains(u) {
+                coeffs.push(nz.normalize(&Expr::zero()));
+                continue;
+            }
             let d = e.diff(*u).map_err(|err| MechanicsError::Differentiation(err.to_string()))?;
-            for v in unknowns {
+            for v in &present {
                 let dd = d.diff(*v).map_err(|err| MechanicsError::Differentiation(err.to_string()))?;
                 if !nz.normalize(&dd).is_zero() {
                     return Err(DeriveError::NotLinear {
