@@ -237,8 +237,16 @@ pub fn simulate(model: &Model, settings: &Settings) -> anyhow::Result<Trajectory
     let n_react = system.reaction_names().len();
     let mut rows = Vec::with_capacity(solution.len());
     let mut reactions = vec![0.0; n_react];
+    let reaction_names = system.reaction_names();
     for (t, y) in solution.rows() {
         system.reactions(t, y, &mut reactions);
+        if let Some(i) = reactions.iter().position(|r| !r.is_finite()) {
+            bail!(
+                "{file}: the reaction `{}` is not finite at t = {t} ({}); check the parameters and initial values",
+                reaction_names[i],
+                reactions[i]
+            );
+        }
         let mut row = Vec::with_capacity(columns.len());
         row.push(t);
         row.extend_from_slice(y);

@@ -1,0 +1,97 @@
+//! `motus simulate` never panics on bad numbers: every bundled model, with each parameter in
+//! turn set to zero, a negative, a huge and a tiny value (and the stiff methods too), either
+//! solves or returns an error that names the file — a division by zero in the equations is a
+//! reported non-finite right-hand side, not a crash or a silent NaN trajectory.
+
+use motus::cli::simulate::{Settings, simulate};
+use motus::model::load;
+use motus_ode::Method;
+
+fn examples() -> Vec<std::path::PathBuf> {
+    let mut files: Vec<_> = std::fs::read_dir("examples")
+        .expect("examples/")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn bad_parameter_values_are_errors_not_panics() {
+    let mut solved = 0;
+    let mut failed = 0;
+    for path in examples() {
+        let model = load(&path).expect("a bundled model reads");
+        let n = model.parameters.len();
+        for (k, method) in [(0, Method::Dop853), (1, Method::Radau5), (2, Method::Bdf)] {
+            for i in 0..n {
+                for value in [0.0, -1.5, 1e300, 1e-300] {
+                    // a third of the combinations per method keeps the test short
+                    if (i + k) % 3 != 0 && method != Method::Dop853 {
+                        continue;
+                    }
+                    let mut m = model.clone();
+                    m.parameters[i].1 = value;
+                    let settings = Settings {
+                        t0: 0.0,
+                        t_end: 0.05,
+                        dt: Some(0.01),
+                        method,
+                        rtol: 1e-8,
+                        atol: 1e-10,
+                        max_steps: 2000,
+                        max_step: None,
+                    };
+                    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| simulate(&m, &settings))) {
+                        Ok(Ok(tr)) => {
+                            // a trajectory that is returned is finite
+                            for row in &tr.rows {
+                                assert!(
+                                    row.iter().all(|v| v.is_finite()),
+                                    "{}: {} = {value}: non-finite row {row:?}",
+                                    path.display(),
+                                    m.parameters[i].0
+                                );
+                            }
+                            solved += 1;
+                        }
+                        Ok(Err(e)) => {
+                            let text = format!("{e:#}");
+                            assert!(text.contains("examples/") || text.contains(".toml"), "{text}");
+                            failed += 1;
+                        }
+                        Err(_) => panic!(
+                            "{}: {} = {value} with {method:?} panicked",
+                            path.display(),
+                            m.parameters[i].0
+                        ),
+                    }
+                }
+            }
+        }
+    }
+    assert!(solved > 100 && failed > 10, "solved {solved}, failed {failed}");
+}
+
+/// A reaction that overflows along the trajectory is reported with its name and the time.
+#[test]
+fn a_non_finite_reaction_is_an_error() {
+    let mut m = load("examples/relativistic-tube.toml").unwrap();
+    m.parameters.iter_mut().find(|(p, _)| p.name() == "m0").unwrap().1 = 1e300;
+    let settings = Settings {
+        t0: 0.0,
+        t_end: 0.05,
+        dt: Some(0.01),
+        method: Method::Dop853,
+        rtol: 1e-8,
+        atol: 1e-10,
+        max_steps: 2000,
+        max_step: None,
+    };
+    let e = format!("{:#}", simulate(&m, &settings).unwrap_err());
+    assert!(
+        e.starts_with("examples/relativistic-tube.toml: the reaction `N` is not finite at t = 0 (inf)"),
+        "{e}"
+    );
+}
