@@ -7,6 +7,9 @@ use motus::cli::simulate::{Settings, simulate};
 use motus::model::load;
 use motus_ode::Method;
 
+mod common;
+use common::{example, motus};
+
 fn examples() -> Vec<std::path::PathBuf> {
     let mut files: Vec<_> = std::fs::read_dir("examples")
         .expect("examples/")
@@ -94,4 +97,14 @@ fn a_non_finite_reaction_is_an_error() {
         e.starts_with("examples/relativistic-tube.toml: the reaction `N` is not finite at t = 0 (inf)"),
         "{e}"
     );
+}
+
+/// Radau5's order-3 interpolant is not silently passed off as rtol-accurate.
+#[test]
+fn radau5_grid_output_carries_a_note() {
+    let (code, _, err) = motus(&["simulate", &example("projectile-stokes.toml"), "--method", "radau5"]);
+    assert_eq!(code, 0);
+    assert!(err.contains("note: radau5 interpolates between its steps with order 3"), "{err}");
+    let (code, _, err) = motus(&["simulate", &example("projectile-stokes.toml"), "--method", "bdf"]);
+    assert_eq!((code, err.as_str()), (0, ""));
 }

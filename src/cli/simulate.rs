@@ -403,6 +403,19 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
     if let Some(path) = &args.plot {
         plot(&model, &tr, path, args.phase)?;
     }
+    // Radau5's interpolant is of order 3: between its steps (grid rows, stop times) the values
+    // are far less accurate than a tight rtol promises (about 1e-6 at rtol = 1e-10 on the
+    // projectile), and saying nothing would be a silently inaccurate answer
+    if settings.method == Method::Radau5
+        && (settings.dt.is_some() || !model.stop_when.is_empty())
+        && settings.rtol < 1e-6
+    {
+        writeln!(
+            err,
+            "note: radau5 interpolates between its steps with order 3: grid rows and stop times are accurate to about 1e-6, not rtol = {:e}; use --dt 0 for the steps themselves, or bdf",
+            settings.rtol
+        )?;
+    }
     // a stop condition that never fires is reported, not an error
     if !model.stop_when.is_empty() && tr.stop.is_none() {
         let conditions: Vec<&str> = model.stop_when.iter().map(|c| c.text.as_str()).collect();
