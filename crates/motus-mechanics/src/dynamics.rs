@@ -227,10 +227,10 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
         accelerations.iter().copied().chain(problem.unknowns.iter().copied()).collect();
     let solution = solve_linear(&components, &unknowns, &mut normalizer)?;
     // Tighter e-graph limits than the simplifier's default (12 rounds, 20 000 nodes): on every
-    // bundled model they give the same results at 2.2x fewer instructions (callgrind); 6 rounds
-    // and 3000 nodes start to lose factorings (docs/performance.md).
+    // bundled model they give the same results at 2.9x fewer instructions (callgrind); 1500
+    // nodes, or 6 rounds, start to lose factorings (Foucault's, docs/performance.md).
     let cfg =
-        Config { iter_limit: 8, node_limit: 5000, ..Config::with_assumptions(problem.assumptions.clone()) };
+        Config { iter_limit: 8, node_limit: 2500, ..Config::with_assumptions(problem.assumptions.clone()) };
     // the symbols of each component equation, once (a large system has many rows and unknowns)
     let row_symbols: Vec<Vec<Symbol>> = components.iter().map(|c| (&c.lhs - &c.rhs).symbols()).collect();
     let value = |u: Symbol| {
