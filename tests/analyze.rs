@@ -51,3 +51,23 @@ fn bad_arguments_are_reported() {
         assert!(err.contains(message), "{argv:?}: {err}");
     }
 }
+
+/// Every bundled model is analysed without a panic: prescribed motion (no free coordinate),
+/// time-dependent, nonlinear and four-coordinate models included.
+#[test]
+fn every_model_is_analysed() {
+    let mut files: Vec<_> = std::fs::read_dir("examples")
+        .expect("examples/")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    for path in files {
+        let path = path.display().to_string();
+        let (code, out, err) = motus(&["analyze", &path]);
+        assert_eq!((code, err.as_str()), (0, ""), "{path}");
+        assert!(out.starts_with("equilibria:"), "{path}: {out}");
+    }
+    let (_, out, _) = motus(&["analyze", &example("rocket-sled.toml")]);
+    assert!(out.contains("no free coordinate: the motion is prescribed"), "{out}");
+}

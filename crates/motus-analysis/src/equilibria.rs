@@ -577,6 +577,9 @@ fn numeric_one(
     dedupe(roots, angle)
 }
 
+/// The most coordinates in which equilibria are searched for numerically (Newton from a grid).
+pub(crate) const MAX_NUMERIC_COORDINATES: usize = 3;
+
 /// Newton's method from a grid of starts, for at-rest equations in several coordinates.
 fn numeric_several(
     ctx: &mut Ctx<'_>,
@@ -588,6 +591,11 @@ fn numeric_several(
     cond: &Condition,
 ) {
     let m = open.len();
+    // a grid of Newton starts in more than three coordinates is too much work for too little
+    // (the caller notes that the search was not made)
+    if m > MAX_NUMERIC_COORDINATES {
+        return;
+    }
     let per = match m {
         0 | 1 => 41usize,
         2 => 15,

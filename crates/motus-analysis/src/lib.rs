@@ -144,6 +144,18 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
         ranges.insert(*q, (*lo, *hi));
     }
     let ranges = Ranges { ranges, samples: options.samples };
+    if sys.coordinates.is_empty() {
+        return Ok(Analysis {
+            coordinates: Vec::new(),
+            equilibria: Vec::new(),
+            closed_form: None,
+            response: None,
+            notes: vec![
+                "no free coordinate: the motion is prescribed (only the reactions are solved for), so there is nothing to analyse"
+                    .to_owned(),
+            ],
+        });
+    }
     let mut ctx = Ctx::new(&sys);
     let mut notes = Vec::new();
     let t = sys.time;
@@ -170,7 +182,12 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
                 notes: lin.notes,
             });
         }
-        if out.is_empty() {
+        if out.is_empty() && sys.coordinates.len() > equilibria::MAX_NUMERIC_COORDINATES {
+            notes.push(format!(
+                "no relative equilibrium found symbolically; a numeric search is made in at most {} coordinates",
+                equilibria::MAX_NUMERIC_COORDINATES
+            ));
+        } else if out.is_empty() {
             notes.push("no relative equilibrium: f(q, 0) = 0 has no solution".to_owned());
         }
     }
