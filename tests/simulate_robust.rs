@@ -108,3 +108,35 @@ fn radau5_grid_output_carries_a_note() {
     let (code, _, err) = motus(&["simulate", &example("projectile-stokes.toml"), "--method", "bdf"]);
     assert_eq!((code, err.as_str()), (0, ""));
 }
+
+/// A prescribed motion (every coordinate fixed) has nothing to integrate: the reactions are
+/// tabulated in `t`, and a stop condition on them is located by bisection.
+#[test]
+fn prescribed_motion_tabulates_the_reactions() {
+    let (code, out, err) = motus(&["simulate", &example("rocket-sled.toml"), "--t-end", "1", "--dt", "0.5"]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    assert_eq!(
+        out, "t,F_x,F_y,F_z\n0.0,11.0,7.0,0.0\n0.5,11.0,7.0,0.0\n1.0,11.0,7.0,0.0\n",
+        "(6.6c) at every t"
+    );
+    // x = A*sin(w*t) held by the force F*i: F = -m*A*w^2*sin(w*t) reaches -1 at sin(w*t) = 1/(m*A*w^2)
+    let src = "[parameters]\nm = 2.0\nA = 0.5\nw = 3.0\n[coordinates]\nsystem = \"cartesian\"\nfixed = { x = \"A*sin(w*t)\", y = \"0\", z = \"0\" }\n[unknowns]\nF = \"holding force\"\nFy = \"side\"\nFz = \"vertical\"\n[forces]\nhold = \"F*i + Fy*j + Fz*k\"\n[simulate]\nt_end = 2.0\ndt = 0.1\nstop_when = \"F < -1\"\n";
+    let model = motus::model::parse_model("held.toml", src).unwrap();
+    let settings = Settings {
+        t0: 0.0,
+        t_end: 2.0,
+        dt: Some(0.1),
+        method: Method::Dop853,
+        rtol: 1e-10,
+        atol: 1e-12,
+        max_steps: 1000,
+        max_step: None,
+    };
+    let tr = simulate(&model, &settings).unwrap();
+    let (t, condition) = tr.stop.clone().expect("the condition fires");
+    assert_eq!(condition, "F < -1");
+    let exact = (1.0f64 / (2.0 * 0.5 * 9.0)).asin() / 3.0;
+    assert!((t - exact).abs() <= 4.0 * f64::EPSILON * exact, "{t} vs {exact}");
+    let last = tr.rows.last().unwrap();
+    assert!(last[1] < -1.0 && last[1] > -1.0 - 1e-12, "the last row is at the event: {last:?}");
+}

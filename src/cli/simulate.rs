@@ -167,6 +167,9 @@ pub fn simulate(model: &Model, settings: &Settings) -> anyhow::Result<Trajectory
         model.stop_when.iter().map(|c| (c.text.clone(), c.value.clone())).collect();
     let system = FirstOrderSystem::from_equations_with(&eom, time, &model.parameters, &extras)
         .map_err(|e| anyhow::anyhow!("{file}: cannot compile the equations: {e}"))?;
+    if system.dimension() == 0 {
+        return prescribed(model, &system, settings);
+    }
     // the initial state, every value named
     let mut missing = Vec::new();
     let y0: Vec<f64> = system
@@ -254,6 +257,69 @@ pub fn simulate(model: &Model, settings: &Settings) -> anyhow::Result<Trajectory
         rows.push(row);
     }
     let stop = solution.stop.as_ref().map(|s| (s.t, s.name.clone()));
+    Ok(Trajectory { columns, rows, solution, settings: settings.clone(), stop })
+}
+
+/// A prescribed motion (every coordinate fixed: Examples 6.1, 6.6): nothing to integrate, the
+/// reactions are functions of `t` alone, tabulated on the grid; a stop condition becomes true
+/// at a time located by bisection to adjacent floats.
+fn prescribed(model: &Model, system: &FirstOrderSystem, settings: &Settings) -> anyhow::Result<Trajectory> {
+    let file = model.file.name();
+    let (t0, t_end) = (settings.t0, settings.t_end);
+    let dt = settings.dt.unwrap_or((t_end - t0) / 200.0);
+    let n = ((t_end - t0) / dt).floor() as usize;
+    if n > 10_000_000 {
+        bail!("{file}: the output interval dt = {dt} gives more than 10^7 rows");
+    }
+    let mut times: Vec<f64> = (0..=n).map(|k| t0 + k as f64 * dt).filter(|t| *t < t_end).collect();
+    times.push(t_end);
+    let extras = system.extra_names().len();
+    let mut out = vec![0.0; extras];
+    let mut condition = |t: f64| -> Vec<bool> {
+        system.extras(t, &[], &mut out);
+        model.stop_when.iter().zip(&out).map(|(c, v)| if c.below { *v < 0.0 } else { *v > 0.0 }).collect()
+    };
+    let mut stop = None;
+    let mut before = condition(t0);
+    for k in 1..times.len() {
+        let now = condition(times[k]);
+        if let Some(i) = (0..now.len()).find(|&i| now[i] && !before[i]) {
+            // bisect on the transition of condition i: false at lo, true at hi
+            let (mut lo, mut hi) = (times[k - 1], times[k]);
+            while hi - lo > f64::EPSILON * hi.abs().max(lo.abs()).max(f64::MIN_POSITIVE) {
+                let mid = 0.5 * (lo + hi);
+                if mid <= lo || mid >= hi {
+                    break;
+                }
+                if condition(mid)[i] { hi = mid } else { lo = mid }
+            }
+            times.truncate(k);
+            times.push(hi);
+            stop = Some((hi, model.stop_when[i].text.clone(), i));
+            break;
+        }
+        before = now;
+    }
+    let mut columns = vec!["t".to_owned()];
+    columns.extend(system.reaction_names());
+    let names = system.reaction_names();
+    let mut reactions = vec![0.0; names.len()];
+    let mut rows = Vec::with_capacity(times.len());
+    for &t in &times {
+        system.reactions(t, &[], &mut reactions);
+        if let Some(i) = reactions.iter().position(|r| !r.is_finite()) {
+            bail!("{file}: the reaction `{}` is not finite at t = {t} ({})", names[i], reactions[i]);
+        }
+        rows.push(std::iter::once(t).chain(reactions.iter().copied()).collect());
+    }
+    let solution = Solution {
+        dim: 0,
+        t: times,
+        y: Vec::new(),
+        stop: stop.as_ref().map(|(t, c, i)| motus_ode::StopInfo { t: *t, event: *i, name: c.clone() }),
+        stats: motus_ode::Stats::default(),
+    };
+    let stop = stop.map(|(t, c, _)| (t, c));
     Ok(Trajectory { columns, rows, solution, settings: settings.clone(), stop })
 }
 
