@@ -2,7 +2,7 @@
 //! chapter's §6.9.2, §6.11, §6.12, §6.14, §6.16, §6.17 results in detail).
 
 mod common;
-use common::{example, motus};
+use common::{bundled_models, example, motus};
 
 /// §6.14.1: the pendulum rests at phi = 2*n*pi (infinitesimally stable) and pi + 2*n*pi
 /// (unstable); the JSON has the keys.
@@ -56,13 +56,7 @@ fn bad_arguments_are_reported() {
 /// time-dependent, nonlinear and four-coordinate models included.
 #[test]
 fn every_model_is_analysed() {
-    let mut files: Vec<_> = std::fs::read_dir("examples")
-        .expect("examples/")
-        .map(|e| e.expect("entry").path())
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    files.sort();
-    for path in files {
+    for path in bundled_models() {
         let path = path.display().to_string();
         let (code, out, err) = motus(&["analyze", &path]);
         assert_eq!((code, err.as_str()), (0, ""), "{path}");

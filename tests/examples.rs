@@ -136,10 +136,14 @@ fn force_proportional_to_time_example_6_7() {
         let closed = p(&format!("k_t*t^3/(6*m)*{e} + v0_{q}*t + x0_{q}"));
         d.assert_equiv(&acceleration(&closed), d.eq(q), "the closed form (6.21)");
     }
-    // the cubic parabola: x = k t^3/(6 m), y = v0 t
-    let (x, y) = (p("k_t*t^3/(6*m)"), p("v0*t"));
-    let c = p("k_t/(6*m*v0^3)");
-    d.assert_equiv(&x, &(c * y.clone() * y.clone() * y), "x = c y^3");
+    // from the origin with v0 = v0 j and e = i, the derived equations move P on the cubic
+    // parabola x = c y^3, c = k/(6 m v0^3): along y = v0 t, x = c y^3 has the derived x'', and
+    // y'' and z'' vanish
+    let along_i = |q: &str| d.eq(q).subs(Symbol::new("e_1"), &p("1")).subs(Symbol::new("e_2"), &p("0"));
+    let x = p("k_t/(6*m*v0^3)*(v0*t)^3");
+    d.assert_equiv(&acceleration(&x), &along_i("x"), "x = c y^3 solves x''");
+    d.assert_equiv(&along_i("y"), &p("0"), "y = v0 t");
+    d.assert_equiv(&d.eq("z").subs(Symbol::new("e_3"), &p("0")), &p("0"), "z = 0");
     insta::assert_snapshot!(text(name, &[]));
 }
 

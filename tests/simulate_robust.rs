@@ -8,23 +8,27 @@ use motus::model::load;
 use motus_ode::Method;
 
 mod common;
-use common::{example, motus};
+use common::{bundled_models, example, motus};
 
-fn examples() -> Vec<std::path::PathBuf> {
-    let mut files: Vec<_> = std::fs::read_dir("examples")
-        .expect("examples/")
-        .map(|e| e.expect("entry").path())
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    files.sort();
-    files
+/// Short, bounded runs: 0.05 s on a grid of 0.01.
+fn short(method: Method) -> Settings {
+    Settings {
+        t0: 0.0,
+        t_end: 0.05,
+        dt: Some(0.01),
+        method,
+        rtol: 1e-8,
+        atol: 1e-10,
+        max_steps: 2000,
+        max_step: None,
+    }
 }
 
 #[test]
 fn bad_parameter_values_are_errors_not_panics() {
     let mut solved = 0;
     let mut failed = 0;
-    for path in examples() {
+    for path in bundled_models() {
         let model = load(&path).expect("a bundled model reads");
         let n = model.parameters.len();
         for (k, method) in [(0, Method::Dop853), (1, Method::Radau5), (2, Method::Bdf)] {
@@ -36,16 +40,7 @@ fn bad_parameter_values_are_errors_not_panics() {
                     }
                     let mut m = model.clone();
                     m.parameters[i].1 = value;
-                    let settings = Settings {
-                        t0: 0.0,
-                        t_end: 0.05,
-                        dt: Some(0.01),
-                        method,
-                        rtol: 1e-8,
-                        atol: 1e-10,
-                        max_steps: 2000,
-                        max_step: None,
-                    };
+                    let settings = short(method);
                     match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| simulate(&m, &settings))) {
                         Ok(Ok(tr)) => {
                             // a trajectory that is returned is finite
@@ -82,16 +77,7 @@ fn bad_parameter_values_are_errors_not_panics() {
 fn a_non_finite_reaction_is_an_error() {
     let mut m = load("examples/relativistic-tube.toml").unwrap();
     m.parameters.iter_mut().find(|(p, _)| p.name() == "m0").unwrap().1 = 1e300;
-    let settings = Settings {
-        t0: 0.0,
-        t_end: 0.05,
-        dt: Some(0.01),
-        method: Method::Dop853,
-        rtol: 1e-8,
-        atol: 1e-10,
-        max_steps: 2000,
-        max_step: None,
-    };
+    let settings = short(Method::Dop853);
     let e = format!("{:#}", simulate(&m, &settings).unwrap_err());
     assert!(
         e.starts_with("examples/relativistic-tube.toml: the reaction `N` is not finite at t = 0 (inf)"),
@@ -122,16 +108,7 @@ fn prescribed_motion_tabulates_the_reactions() {
     // x = A*sin(w*t) held by the force F*i: F = -m*A*w^2*sin(w*t) reaches -1 at sin(w*t) = 1/(m*A*w^2)
     let src = "[parameters]\nm = 2.0\nA = 0.5\nw = 3.0\n[coordinates]\nsystem = \"cartesian\"\nfixed = { x = \"A*sin(w*t)\", y = \"0\", z = \"0\" }\n[unknowns]\nF = \"holding force\"\nFy = \"side\"\nFz = \"vertical\"\n[forces]\nhold = \"F*i + Fy*j + Fz*k\"\n[simulate]\nt_end = 2.0\ndt = 0.1\nstop_when = \"F < -1\"\n";
     let model = motus::model::parse_model("held.toml", src).unwrap();
-    let settings = Settings {
-        t0: 0.0,
-        t_end: 2.0,
-        dt: Some(0.1),
-        method: Method::Dop853,
-        rtol: 1e-10,
-        atol: 1e-12,
-        max_steps: 1000,
-        max_step: None,
-    };
+    let settings = Settings { t_end: 2.0, dt: Some(0.1), rtol: 1e-10, atol: 1e-12, ..short(Method::Dop853) };
     let tr = simulate(&model, &settings).unwrap();
     let (t, condition) = tr.stop.clone().expect("the condition fires");
     assert_eq!(condition, "F < -1");

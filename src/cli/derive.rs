@@ -193,9 +193,7 @@ fn trace_text(m: &Model, eom: &EquationsOfMotion) -> String {
         let acc: Vec<String> = components.iter().map(|c| show(&c.acceleration)).collect();
         let _ = writeln!(s, "acceleration{of} on {}:", basis.join(", "));
         let _ = writeln!(s, "  a = ({})", acc.join(", "));
-        let t = m.problem.time;
-        let varies =
-            p.mass.any_symbol(&|s| s == t || s.order() > 0 || eom.free_coordinates.contains(&s.base()));
+        let varies = components.first().is_some_and(|c| c.varying_mass);
         let law = if varies { "d(m*v)/dt . e_i = F_i" } else { "m*a_i = F_i" };
         let _ = writeln!(s, "component equations{of} ({law}):");
         let width = basis.iter().map(|b| b.len()).max().unwrap_or(0);

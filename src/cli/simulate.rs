@@ -237,27 +237,33 @@ pub fn simulate(model: &Model, settings: &Settings) -> anyhow::Result<Trajectory
     let mut columns = vec!["t".to_owned()];
     columns.extend(system.state_names());
     columns.extend(system.reaction_names());
-    let n_react = system.reaction_names().len();
-    let mut rows = Vec::with_capacity(solution.len());
-    let mut reactions = vec![0.0; n_react];
-    let reaction_names = system.reaction_names();
-    for (t, y) in solution.rows() {
+    let rows = rows_with_reactions(&file, &system, solution.rows())?;
+    let stop = solution.stop.as_ref().map(|s| (s.t, s.name.clone()));
+    Ok(Trajectory { columns, rows, solution, settings: settings.clone(), stop })
+}
+
+/// The output rows `t, y…, reactions…` at the given times and states; a reaction that is not
+/// finite is an error naming it (a silent `inf` column would be a wrong answer).
+fn rows_with_reactions<'a>(
+    file: &str,
+    system: &FirstOrderSystem,
+    states: impl Iterator<Item = (f64, &'a [f64])>,
+) -> anyhow::Result<Vec<Vec<f64>>> {
+    let names = system.reaction_names();
+    let mut reactions = vec![0.0; names.len()];
+    let mut rows = Vec::new();
+    for (t, y) in states {
         system.reactions(t, y, &mut reactions);
         if let Some(i) = reactions.iter().position(|r| !r.is_finite()) {
             bail!(
                 "{file}: the reaction `{}` is not finite at t = {t} ({}); check the parameters and initial values",
-                reaction_names[i],
+                names[i],
                 reactions[i]
             );
         }
-        let mut row = Vec::with_capacity(columns.len());
-        row.push(t);
-        row.extend_from_slice(y);
-        row.extend_from_slice(&reactions);
-        rows.push(row);
+        rows.push(std::iter::once(t).chain(y.iter().copied()).chain(reactions.iter().copied()).collect());
     }
-    let stop = solution.stop.as_ref().map(|s| (s.t, s.name.clone()));
-    Ok(Trajectory { columns, rows, solution, settings: settings.clone(), stop })
+    Ok(rows)
 }
 
 /// A prescribed motion (every coordinate fixed: Examples 6.1, 6.6): nothing to integrate, the
@@ -302,16 +308,7 @@ fn prescribed(model: &Model, system: &FirstOrderSystem, settings: &Settings) -> 
     }
     let mut columns = vec!["t".to_owned()];
     columns.extend(system.reaction_names());
-    let names = system.reaction_names();
-    let mut reactions = vec![0.0; names.len()];
-    let mut rows = Vec::with_capacity(times.len());
-    for &t in &times {
-        system.reactions(t, &[], &mut reactions);
-        if let Some(i) = reactions.iter().position(|r| !r.is_finite()) {
-            bail!("{file}: the reaction `{}` is not finite at t = {t} ({})", names[i], reactions[i]);
-        }
-        rows.push(std::iter::once(t).chain(reactions.iter().copied()).collect());
-    }
+    let rows = rows_with_reactions(file, system, times.iter().map(|&t| (t, &[] as &[f64])))?;
     let solution = Solution {
         dim: 0,
         t: times,

@@ -14,6 +14,17 @@ pub fn motus(args: &[&str]) -> (u8, String, String) {
     (code, String::from_utf8(out).expect("utf-8"), String::from_utf8(err).expect("utf-8"))
 }
 
+/// Every bundled model file (`examples/*.toml`), sorted, relative to the package root.
+pub fn bundled_models() -> Vec<std::path::PathBuf> {
+    let mut files: Vec<_> = std::fs::read_dir("examples")
+        .expect("examples/")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
 /// An example's path relative to the package root (the tests' working directory), so that
 /// outputs do not depend on where the repository is.
 pub fn example(name: &str) -> String {

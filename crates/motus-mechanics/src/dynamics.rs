@@ -74,6 +74,8 @@ pub struct Component {
     pub rhs_as_written: Expr,
     /// Each force component as written (for reading; `forces` holds their normal forms).
     pub forces_as_written: Vec<(String, Expr)>,
+    /// Whether the law is `d(m v)/dt = F` (the mass varies, (6.10)) rather than `m a = F`.
+    pub varying_mass: bool,
 }
 
 /// The result of a derivation.
@@ -192,7 +194,7 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
             .map(|(name, f)| (name.clone(), f.clone().map(|e| normalizer.normal_expr(&e))))
             .collect();
         // the left-hand side: m a_i, or d(m v)/dt . e_i when the mass varies (6.10)
-        let varies = mass.any_symbol(&|s| s == problem.time || s.order() > 0 || free.contains(&s.base()));
+        let varies = mass_varies(&mass, problem.time, &free);
         let lhs: [Expr; 3] = if varies {
             let dm = mass.time_derivative(&td).map_err(|e| MechanicsError::Differentiation(e.to_string()))?;
             // d(m v)/dt = m' v + m a: on the basis, m' v_i + m a_i (a_i already includes the
@@ -218,6 +220,7 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
                 acceleration: k.acceleration[i].clone(),
                 rhs_as_written,
                 forces_as_written,
+                varying_mass: varies,
             });
         }
     }
@@ -261,6 +264,12 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
         free_coordinates: free,
         components,
     })
+}
+
+/// Whether a mass (fixed coordinates already substituted) changes along the motion: it names
+/// the time, a rate, or a free coordinate.
+fn mass_varies(mass: &Expr, time: Symbol, free: &[Symbol]) -> bool {
+    mass.any_symbol(&|s| s == time || s.order() > 0 || free.contains(&s.base()))
 }
 
 /// The solution for `u` from the forces as written, when one component equation involves
@@ -395,8 +404,7 @@ pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveErro
     let a_o = &frame.origin_acceleration;
     if frame.keep.translation && !a_o.is_zero() {
         // (6.80) about the moving origin, in its v_O-free form
-        let t = problem.time;
-        if mass.any_symbol(&|s| s == t || s.order() > 0 || k.free.contains(&s.base())) {
+        if mass_varies(&mass, problem.time, &k.free) {
             return Err(MechanicsError::MomentOfMomentum("a constant mass about a moving point").into());
         }
         h_dot = h_dot.add(&x.cross(&a_o.scale(&mass)));
@@ -415,6 +423,7 @@ pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveErro
             acceleration: Expr::zero(),
             rhs_as_written: normalizer.normal_expr(&moment.0[i]),
             forces_as_written: Vec::new(),
+            varying_mass: false,
         })
         .collect();
     let accelerations: Vec<Symbol> = k.free.iter().map(|q| q.derivative().derivative()).collect();
