@@ -903,7 +903,7 @@ pub fn closed_form(system: &System) -> Result<ClosedForm, Unavailable> {
                 let Some((s, value)) = eliminate(&mut ctx, &eq) else {
                     return Err(Unavailable::Undecided { quantity: ctx.simplify(&eq).to_string() });
                 };
-                let c = Constraint { expr: ctx.simplify(&eq), relation: Relation::Equal };
+                let c = ctx.constraint(&eq, crate::sign::Sign::Zero);
                 boundary.push(c);
                 let value = ctx.simplify(&value);
                 substitutions.push((s, value.clone()));

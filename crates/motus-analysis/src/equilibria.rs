@@ -233,7 +233,7 @@ fn search(
         match d.sign() {
             Some(Sign::Zero) => ctx.record(&mut cond, &g, d),
             Some(_) => return,
-            None => cond.push(Constraint { expr: ctx.simplify(&g), relation: Relation::Equal }),
+            None => cond.push(ctx.constraint(&g, Sign::Zero)),
         }
     }
     if rest.is_empty() {
@@ -308,11 +308,80 @@ fn solve_one(
         && let Some(found) = trig_roots(ctx, &num, q, periodic)
     {
         return found;
+    } else if let Some(found) = scaled_angle_roots(ctx, &num, q) {
+        return found;
     }
     numeric_one(ctx, &g, q, periodic, ranges, notes)
         .into_iter()
         .map(|v| (Value::Number(v), Condition::default()))
         .collect()
+}
+
+/// The one argument `u` through which `q` enters `e` as `sin(u)`, `cos(u)` when `u` is not `q`
+/// itself (the arc length `s` of a pendulum enters as `sin(s/l)`); `None` when `q` also enters
+/// otherwise or through several arguments.
+fn trig_argument(e: &Expr, q: Symbol, found: &mut Option<Expr>) -> bool {
+    if !e.contains(q) {
+        return true;
+    }
+    match e.kind() {
+        Kind::Call(Func::Sin | Func::Cos, args) if args[0].as_sym() != Some(q) => match found {
+            Some(u) => *u == args[0],
+            None => {
+                *found = Some(args[0].clone());
+                true
+            }
+        },
+        Kind::Pow(b, x) if x.as_num().is_some_and(|n| n.is_integer()) => trig_argument(b, q, found),
+        Kind::Add(a) | Kind::Mul(a) => a.iter().all(|x| trig_argument(x, q, found)),
+        _ => false,
+    }
+}
+
+/// Roots of an at-rest equation in which `q` enters only through `sin(u)`, `cos(u)` with
+/// `u = a*q + b` (`a`, `b` free of `q`): the roots in `u`, each family `u = u0 + n*P` mapped
+/// back to `q = (u0 - b)/a + n*P/a`. The split by parity uses whether every equation is
+/// periodic in `u` (enters `q` only through the same `sin(u)`, `cos(u)`).
+fn scaled_angle_roots(ctx: &mut Ctx<'_>, num: &Expr, q: Symbol) -> Option<Vec<(Value, Condition)>> {
+    let mut u = None;
+    if !trig_argument(num, q, &mut u) {
+        return None;
+    }
+
+    let u = u?;
+    let ab = coefficients(ctx, &u, q, 1)?;
+    let (b, a) = (ab.first().cloned().unwrap_or_else(Expr::zero), ab.get(1).cloned()?);
+    if a.is_zero() || ctx.depends_on_state(&a) {
+        return None;
+    }
+    let theta = Symbol::new("angle·");
+    let (sin_u, cos_u) = (Expr::sin(u.clone()), Expr::cos(u.clone()));
+    let (sin_t, cos_t) = (Expr::sin(Expr::sym(theta)), Expr::cos(Expr::sym(theta)));
+    let replace = |e: &Expr| {
+        e.map_bottom_up(&mut |x| {
+            if x == sin_u {
+                sin_t.clone()
+            } else if x == cos_u {
+                cos_t.clone()
+            } else {
+                x
+            }
+        })
+    };
+    let rhs = ctx.sys.rhs.clone();
+    let periodic = rhs.iter().all(|f| {
+        let mut v = None;
+        trig_argument(f, q, &mut v) && v.is_none_or(|v| v == u) && !replace(f).contains(q)
+    });
+    let found = trig_roots(ctx, &replace(num), theta, periodic)?;
+    let back = |ctx: &mut Ctx<'_>, v: Value| match v {
+        Value::Family { at, period } => {
+            Value::Family { at: ctx.simplify(&((at - &b) / &a)), period: ctx.simplify(&(period / &a)) }
+        }
+        Value::Exact(at) => Value::Exact(ctx.simplify(&((at - &b) / &a))),
+        other => other,
+    };
+    Some(found.into_iter().map(|(v, c)| (back(ctx, v), c)).collect())
 }
 
 /// `at + n*period`, split by parity into `at + 2 n period'` when the equations are

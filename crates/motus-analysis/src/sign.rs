@@ -4,8 +4,8 @@
 
 use std::fmt;
 
-use motus_expr::{Expr, Kind};
-use num_traits::Signed;
+use motus_expr::{BigInt, BigRational, Expr, Kind};
+use num_traits::{One, Signed, Zero};
 
 use crate::system::Ctx;
 
@@ -195,9 +195,84 @@ impl Ctx<'_> {
         Some(s)
     }
 
-    /// A constraint that says `e` has the sign `s`, simplified for reading.
+    /// A constraint that says `e` has the sign `s`, simplified for reading. An equality
+    /// `e = 0` is stated by the numerator of `e` when its denominator has a proved sign,
+    /// divided by the numerator's numeric content with the first term's sign (`-c/(2*m) = 0`
+    /// reads `c = 0`, `k_s/m - 4 = 0` reads `k_s - 4*m = 0`).
     pub fn constraint(&mut self, e: &Expr, s: Sign) -> Constraint {
-        Constraint { expr: self.simplify(e), relation: Relation::of_sign(s) }
+        let expr = match s {
+            Sign::Zero => self.zero_form(e),
+            _ => self.simplify(e),
+        };
+        Constraint { expr, relation: Relation::of_sign(s) }
+    }
+
+    fn zero_form(&mut self, e: &Expr) -> Expr {
+        let nf = self.nf(e);
+        let den = nf.denominator().to_expr();
+        let a = &self.sys.assumptions;
+        if !(a.proves_positive(&den) || a.proves_negative(&den)) {
+            return self.simplify(e);
+        }
+        let mut num = nf.numerator().to_expr();
+        // negative powers of positive symbols (the normal form keeps `c/m` as one monomial)
+        let mut inverse: Vec<(Expr, i64)> = Vec::new();
+        let terms = match num.kind() {
+            Kind::Add(ts) => ts.to_vec(),
+            _ => vec![num.clone()],
+        };
+        for t in &terms {
+            let factors = match t.kind() {
+                Kind::Mul(fs) => fs.to_vec(),
+                _ => vec![t.clone()],
+            };
+            for f in factors {
+                if let Kind::Pow(b, x) = f.kind()
+                    && b.as_sym().is_some()
+                    && a.proves_positive(b)
+                    && let Some(k) = x.as_num().filter(|k| k.is_integer() && k.is_negative())
+                {
+                    let k = -k.to_integer().to_string().parse::<i64>().unwrap_or(0);
+                    match inverse.iter_mut().find(|(s, _)| s == b) {
+                        Some(e) => e.1 = e.1.max(k),
+                        None => inverse.push((b.clone(), k)),
+                    }
+                }
+            }
+        }
+        if !inverse.is_empty() {
+            let mut scaled = num.clone();
+            for (b, k) in inverse {
+                scaled = scaled * Expr::powi(b, k);
+            }
+            num = self.normal(&scaled);
+        }
+        let terms = match num.kind() {
+            Kind::Add(ts) => ts.to_vec(),
+            _ => vec![num.clone()],
+        };
+        let coefficients: Vec<BigRational> = terms.iter().map(|t| t.split_coefficient().0).collect();
+        let gcd = |mut a: BigInt, mut b: BigInt| {
+            while !b.is_zero() {
+                let r = &a % &b;
+                a = b;
+                b = r;
+            }
+            a.abs()
+        };
+        let (mut n, mut d) = (BigInt::zero(), BigInt::one());
+        for c in &coefficients {
+            n = gcd(n, c.numer().clone());
+            d = &d / gcd(d.clone(), c.denom().clone()) * c.denom();
+        }
+        if n.is_zero() {
+            return self.simplify(e);
+        }
+        let mut content = BigRational::new(n, d);
+        if coefficients[0].is_negative() {
+            content = -content;
+        }
+        self.simplify(&(num / Expr::num(content)))
     }
 
     /// Record in `cond` what a decision at the values assumed.

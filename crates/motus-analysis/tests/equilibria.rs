@@ -166,3 +166,49 @@ fn json_shape_and_determinism() {
     assert!(json["closed_form"]["x"].is_string());
     assert_eq!(json["response"]["class"], "asymptotically stable");
 }
+
+/// §6.14.1 in intrinsic coordinates (6.67b): the arc length `s` enters only as `sin(s/l)`, so
+/// the families are those of `θ = s/l` scaled by `l`: `s = 2 n π l` infinitesimally stable
+/// (frequency `sqrt(g/l)`), `s = π l + 2 n π l` unstable — not a list of numeric roots.
+#[test]
+fn intrinsic_pendulum_families_in_the_arc_length() {
+    let sys = system("pendulum-intrinsic");
+    let an = analyze_system(&sys, &Options::default()).unwrap();
+    assert_eq!(an.equilibria.len(), 2, "{}", an.to_text());
+    let texts: Vec<String> = an.equilibria.iter().map(|q| q.values[0].1.text()).collect();
+    assert_eq!(texts, ["2*pi*l*n", "pi*l + 2*pi*l*n"]);
+    assert_eq!(an.equilibria[0].class, Some(Class::InfinitesimallyStable));
+    assert_eq!(an.equilibria[1].class, Some(Class::Unstable));
+    assert_eq!(an.equilibria[0].frequencies.len(), 1);
+    same(&an.equilibria[0].frequencies[0], &e("sqrt(g/l)"), &sys.assumptions, &[]);
+    assert!(an.notes.iter().all(|n| !n.contains("numerically")), "{:?}", an.notes);
+}
+
+/// A scaled angle the normal form rewrites: `x'' = -k*cos(2*x/a)` becomes
+/// `-k*(1 - 2*sin(x/a)^2)`, so `x` enters through `u = x/a` and the roots are `sin(u) = ±1/√2`:
+/// four families `x = a*u0 + 2 n π a`, each with `cos(2 x/a) = 0`; `β = -(2k/a) sin(2x/a)`
+/// decides the class. (A phase shift, `cos(2x/a + c)`, expands to a form in `sin(u)`,
+/// `cos(u)` with no formula here and is solved numerically.)
+#[test]
+fn scaled_angle_families() {
+    let vals = [("k", 1.0), ("a", 3.0)];
+    let sys = hand_built(&[("x", "-k*cos(2*x/a)")], &vals, &["k", "a"], &[]);
+    let an = analyze_system(&sys, &Options::default()).unwrap();
+    assert_eq!(an.equilibria.len(), 4, "{}", an.to_text());
+    let num = |x: &Expr| {
+        x.eval(&|s: motus_expr::Symbol| vals.iter().find(|(n, _)| sym(n) == s).map(|(_, v)| *v)).unwrap()
+    };
+    let mut us = Vec::new();
+    for eq in &an.equilibria {
+        let Value::Family { at, period } = &eq.values[0].1 else { panic!("{:?}", eq.values) };
+        let u = (2.0 * num(at) / 3.0).rem_euclid(2.0 * std::f64::consts::PI);
+        assert!(u.cos().abs() < 1e-12, "{at}: cos(2x/a) = {}", u.cos());
+        assert!((num(period) - 2.0 * std::f64::consts::PI * 3.0).abs() < 1e-12, "{period}");
+        let class = if u.sin() > 0.0 { Class::Unstable } else { Class::InfinitesimallyStable };
+        assert_eq!(eq.class, Some(class), "{at}");
+        us.push((num(at) / 3.0).rem_euclid(2.0 * std::f64::consts::PI));
+    }
+    us.sort_by(f64::total_cmp);
+    us.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    assert_eq!(us.len(), 4, "four different families: {us:?}");
+}
