@@ -229,11 +229,11 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     let unknowns: Vec<Symbol> =
         accelerations.iter().copied().chain(problem.unknowns.iter().copied()).collect();
     let solution = solve_linear(&components, &unknowns, &mut normalizer)?;
-    // Tighter e-graph limits than the simplifier's default (12 rounds, 20 000 nodes): on every
-    // bundled model they give the same results at 2.9x fewer instructions (callgrind); 1500
-    // nodes, or 6 rounds, start to lose factorings (Foucault's, docs/performance.md).
-    let cfg =
-        Config { iter_limit: 8, node_limit: 2500, ..Config::with_assumptions(problem.assumptions.clone()) };
+    // No e-graph: the presentation is the normal form with its common factors taken out
+    // (motus_simplify::factor). On every bundled model that is what the e-graph chose (53 of
+    // 57 results) or cheaper (3, e.g. Foucault's tension 80 against 89), at 20-100x less
+    // time; the e-graph was 95 % of a derivation (docs/performance.md).
+    let cfg = Config { iter_limit: 0, ..Config::with_assumptions(problem.assumptions.clone()) };
     // the symbols of each component equation, once (a large system has many rows and unknowns)
     let row_symbols: Vec<Vec<Symbol>> = components.iter().map(|c| (&c.lhs - &c.rhs).symbols()).collect();
     let value = |u: Symbol| {

@@ -83,6 +83,12 @@ pub fn cost(e: &Expr) -> usize {
     cost::Readable { with_text: false }.cost_rec(&language::to_rec(e)).total
 }
 
+/// The order in which the e-graph's extraction ranks equivalent terms: `(cost, nodes, text)`,
+/// so that other stages break ties the same way.
+pub(crate) fn extraction_key(e: &Expr) -> (usize, usize, String) {
+    cost::Readable { with_text: true }.cost_rec(&language::to_rec(e)).owned_key()
+}
+
 fn rule_table() -> &'static [Rewrite<Math, Facts>] {
     static RULES: OnceLock<Vec<Rewrite<Math, Facts>>> = OnceLock::new();
     RULES.get_or_init(rules::rules)

@@ -18,6 +18,7 @@
 //! equations of motion are read in (one term per acceleration contribution).
 
 pub mod egraph;
+pub mod factor;
 
 pub use egraph::{EgraphConfig, EgraphOutcome, StopReason, cost, egraph_simplify};
 
@@ -62,6 +63,8 @@ impl Config {
 pub enum Chosen {
     Input,
     NormalForm,
+    /// The normal form with common factors taken out ([`factor::factor`]).
+    Factored,
     Egraph,
 }
 
@@ -107,12 +110,16 @@ pub fn simplify_all(exprs: &[Expr], cfg: &Config) -> Vec<Expr> {
 pub const EGRAPH_MAX_INPUT_COST: usize = 400;
 
 fn simplify_from_normal(e: &Expr, normal: Expr, cfg: &Config) -> Simplification {
-    let egraph = if cost(&normal) <= EGRAPH_MAX_INPUT_COST {
-        egraph_simplify(&normal, &cfg.egraph())
+    // common factors first, directly (what the e-graph would spend most of its rounds on);
+    // the e-graph starts from the cheaper of the two
+    let factored = factor::factor(&normal);
+    let start = if cost(&factored) < cost(&normal) { &factored } else { &normal };
+    let egraph = if cost(start) <= EGRAPH_MAX_INPUT_COST && cfg.iter_limit > 0 {
+        egraph_simplify(start, &cfg.egraph())
     } else {
-        let c = cost(&normal);
+        let c = cost(start);
         EgraphOutcome {
-            expr: normal.clone(),
+            expr: start.clone(),
             stop: StopReason::Other,
             iterations: 0,
             nodes: 0,
@@ -123,8 +130,12 @@ fn simplify_from_normal(e: &Expr, normal: Expr, cfg: &Config) -> Simplification 
     // ties go to the later stage (`x^2` over `x*x`), then to the shorter text (printed only
     // for such a tie: printing every candidate is a quarter of a large derivation)
     let key = |x: &Expr, stage: u8| (cost(x), stage);
-    let mut best = (Chosen::Input, e.clone(), key(e, 2));
-    for (chosen, candidate, stage) in [(Chosen::NormalForm, &normal, 1), (Chosen::Egraph, &egraph.expr, 0)] {
+    let mut best = (Chosen::Input, e.clone(), key(e, 3));
+    for (chosen, candidate, stage) in [
+        (Chosen::NormalForm, &normal, 2),
+        (Chosen::Factored, &factored, 1),
+        (Chosen::Egraph, &egraph.expr, 0),
+    ] {
         let k = key(candidate, stage);
         let better = match k.cmp(&best.2) {
             std::cmp::Ordering::Less => true,

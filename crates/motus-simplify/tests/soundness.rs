@@ -5,6 +5,7 @@
 
 use motus_expr::strategy::{arb_expr, arb_expr_with, symbols};
 use motus_expr::{Assumptions, Expr, Symbol};
+use motus_simplify::factor::factor;
 use motus_simplify::{Config, simplify};
 use proptest::prelude::*;
 use proptest::test_runner::Config as ProptestConfig;
@@ -56,6 +57,19 @@ proptest! {
     fn simplify_is_sound(e in arb_expr_with(3, 16), pts in points()) {
         let s = simplify(&e, &Config::default());
         check(&e, &s, &pts)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 20_000, ..ProptestConfig::default() })]
+
+    /// Taking out common factors (the presentation of derived equations) is an identity, on
+    /// the normal form (its input in the pipeline) and on arbitrary expressions.
+    #[test]
+    fn factor_is_sound(e in arb_expr_with(3, 16), pts in points()) {
+        let n = e.normal(&Assumptions::real());
+        check(&e, &factor(&n), &pts)?;
+        check(&e, &factor(&e), &pts)?;
     }
 }
 

@@ -67,6 +67,11 @@ impl Cost {
         (self.total, self.size, &self.text)
     }
 
+    /// The extractor's ordering key, owned.
+    pub(crate) fn owned_key(&self) -> (usize, usize, String) {
+        (self.total, self.size, self.text.to_string())
+    }
+
     /// The cost without the leading minus sign.
     fn magnitude(&self) -> usize {
         self.total - usize::from(self.negative)

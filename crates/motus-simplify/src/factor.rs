@@ -1,0 +1,337 @@
+//! Common factors, greedily: the presentation the e-graph mostly chose for equations of
+//! motion (`m*(l*phi'^2 + g*cos(phi))`, `(F0*cos(t*w) - c*x' - k_s*x)/m`, nested groups such
+//! as `phi'*(phi' + 2*Omega*sin(lambda))*cos(theta)`), found directly on the normal form.
+//!
+//! A sum is a list of terms, each a rational coefficient times powers of bases with rational
+//! exponents. [`factor`] takes out the content common to every term (the gcd of the
+//! coefficients and every base whose exponents in all terms have one sign, at the exponent
+//! nearest zero), then tries each base shared by some of the remaining terms as the factor of
+//! a group, recursively, and keeps the cheapest form by [`cost`](crate::cost). A product
+//! merges the content of its factored sums with its other factors, so that
+//! `(A*sqrt(P) + B*sqrt(P))/P` becomes `(A + B)/sqrt(P)`.
+//!
+//! Every step is an identity with the same domain on both sides: a base is only taken out at
+//! exponents it has in every term of the group (so nothing that was undefined becomes
+//! defined), and exponents of one base are added only when the result keeps a negative
+//! exponent if either had one (`sqrt(P)/P = 1/sqrt(P)`, both defined only where `P > 0`).
+
+use motus_expr::{BigInt, BigRational, Expr, Kind};
+use num_traits::{One, Signed, Zero};
+
+use crate::egraph::{cost, extraction_key};
+
+/// Sums with more terms than this are grouped by the most frequent base only (the search over
+/// every base of every subgroup is exponential in the depth).
+const EXHAUSTIVE_TERMS: usize = 12;
+
+/// A term: `coeff * prod(base^exponent)`, bases sorted, exponents non-zero.
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct Term {
+    coeff: BigRational,
+    factors: Vec<(Expr, BigRational)>,
+}
+
+impl Term {
+    fn of(e: &Expr) -> Term {
+        let (coeff, rest) = e.split_coefficient();
+        let mut t = Term { coeff, factors: Vec::new() };
+        let parts = match rest.kind() {
+            Kind::Mul(fs) => fs.to_vec(),
+            _ if rest.is_one() => Vec::new(),
+            _ => vec![rest.clone()],
+        };
+        for f in parts {
+            let (b, x) = match f.kind() {
+                Kind::Pow(b, x) if x.as_num().is_some() => (b.clone(), x.as_num().expect("numeric").clone()),
+                _ => (f.clone(), BigRational::one()),
+            };
+            let y = t.exponent(&b);
+            if !y.is_zero() && !merges_in_domain(&x, &y) {
+                // `x*a/x`: not a normal form; kept whole rather than cancelled to `a`
+                return Term { coeff: t.coeff, factors: vec![(rest, BigRational::one())] };
+            }
+            t.times(&b, &x);
+        }
+        t
+    }
+
+    fn exponent(&self, base: &Expr) -> BigRational {
+        self.factors.iter().find(|(b, _)| b == base).map(|(_, x)| x.clone()).unwrap_or_else(BigRational::zero)
+    }
+
+    /// Multiply by `base^x`.
+    fn times(&mut self, base: &Expr, x: &BigRational) {
+        match self.factors.binary_search_by(|(b, _)| b.cmp(base)) {
+            Ok(i) => {
+                let sum = &self.factors[i].1 + x;
+                if sum.is_zero() {
+                    self.factors.remove(i);
+                } else {
+                    self.factors[i].1 = sum;
+                }
+            }
+            Err(i) => self.factors.insert(i, (base.clone(), x.clone())),
+        }
+    }
+
+    fn to_expr(&self) -> Expr {
+        let mut fs = Vec::with_capacity(self.factors.len() + 1);
+        fs.push(Expr::num(self.coeff.clone()));
+        for (b, x) in &self.factors {
+            fs.push(Expr::pow(b.clone(), Expr::num(x.clone())));
+        }
+        Expr::mul(fs)
+    }
+}
+
+fn gcd(mut a: BigInt, mut b: BigInt) -> BigInt {
+    while !b.is_zero() {
+        let r = &a % &b;
+        a = b;
+        b = r;
+    }
+    a.abs()
+}
+
+/// The content of a group of terms: the positive gcd of the coefficients (negative when every
+/// coefficient is), and each base with exponents of one sign in every term, at the exponent
+/// nearest zero.
+fn content(terms: &[Term]) -> Term {
+    let (mut n, mut d) = (BigInt::zero(), BigInt::one());
+    for t in terms {
+        n = gcd(n, t.coeff.numer().clone());
+        let g = gcd(d.clone(), t.coeff.denom().clone());
+        d = &d / g * t.coeff.denom();
+    }
+    let mut coeff = if n.is_zero() { BigRational::one() } else { BigRational::new(n, d) };
+    if terms.iter().all(|t| t.coeff.is_negative()) {
+        coeff = -coeff;
+    }
+    let mut factors = Vec::new();
+    for (base, x) in &terms[0].factors {
+        let mut common = x.clone();
+        let mut shared = true;
+        for t in &terms[1..] {
+            let y = t.exponent(base);
+            if y.is_zero() || y.is_positive() != x.is_positive() {
+                shared = false;
+                break;
+            }
+            if y.abs() < common.abs() {
+                common = y;
+            }
+        }
+        if shared {
+            factors.push((base.clone(), common));
+        }
+    }
+    Term { coeff, factors }
+}
+
+fn divide(t: &Term, by: &Term) -> Term {
+    let mut out = Term { coeff: &t.coeff / &by.coeff, factors: t.factors.clone() };
+    for (b, x) in &by.factors {
+        out.times(b, &-x);
+    }
+    out
+}
+
+/// The cheapest grouping of a sum of terms (by [`cost`]): `content * rest`, returned apart so
+/// that a product can merge the content with its other factors.
+fn factor_terms(terms: &[Term], depth: usize) -> (Term, Expr) {
+    let c = content(terms);
+    let rest: Vec<Term> = terms.iter().map(|t| divide(t, &c)).collect();
+    (c, group(&rest, depth))
+}
+
+/// A sum of terms without common content, its terms grouped by shared bases where cheaper.
+fn group(terms: &[Term], depth: usize) -> Expr {
+    let flat = Expr::add(terms.iter().map(Term::to_expr).collect());
+    if terms.len() < 3 || depth == 0 {
+        return flat;
+    }
+    // candidate bases: shared (with one sign) by at least two terms but not all
+    let mut candidates: Vec<(usize, Expr, bool)> = Vec::new();
+    for t in terms {
+        for (b, x) in &t.factors {
+            let positive = x.is_positive();
+            if candidates.iter().any(|(_, c, p)| c == b && *p == positive) {
+                continue;
+            }
+            let n = terms
+                .iter()
+                .filter(|u| {
+                    let y = u.exponent(b);
+                    !y.is_zero() && y.is_positive() == positive
+                })
+                .count();
+            if n >= 2 && n < terms.len() {
+                candidates.push((n, b.clone(), positive));
+            }
+        }
+    }
+    if terms.len() > EXHAUSTIVE_TERMS {
+        // the most frequent base only (the first of those, in term order)
+        let best = candidates.iter().map(|(n, _, _)| *n).max().unwrap_or(0);
+        candidates.retain(|(n, _, _)| *n == best);
+        candidates.truncate(1);
+    }
+    let mut best = (extraction_key(&flat), flat);
+    for (_, base, positive) in candidates {
+        let (inside, outside): (Vec<Term>, Vec<Term>) = terms.iter().cloned().partition(|u| {
+            let y = u.exponent(&base);
+            !y.is_zero() && y.is_positive() == positive
+        });
+        let (c, rest) = factor_terms(&inside, depth - 1);
+        let grouped = Expr::mul(vec![c.to_expr(), rest]);
+        let others = group(&outside, depth - 1);
+        let candidate = Expr::add(vec![grouped, others]);
+        let k = extraction_key(&candidate);
+        if k < best.0 {
+            best = (k, candidate);
+        }
+    }
+    best.1
+}
+
+/// Depth of nested groups tried.
+const DEPTH: usize = 4;
+
+/// `e` with common factors taken out where that is cheaper by [`cost`]; `e` itself otherwise.
+pub fn factor(e: &Expr) -> Expr {
+    let candidate = factor_rec(e);
+    if cost(&candidate) < cost(e) { candidate } else { e.clone() }
+}
+
+fn factor_rec(e: &Expr) -> Expr {
+    match e.kind() {
+        Kind::Add(ts) => {
+            let terms: Vec<Term> = ts.iter().map(|t| Term::of(&factor_inside(t))).collect();
+            let (c, rest) = factor_terms(&terms, DEPTH);
+            Expr::mul(vec![c.to_expr(), rest])
+        }
+        Kind::Mul(fs) => {
+            // factor the sums among the factors, then merge their content with the rest
+            let mut whole = Term { coeff: BigRational::one(), factors: Vec::new() };
+            let mut sums = Vec::new();
+            let mut apart = Vec::new();
+            for f in fs.iter() {
+                match f.kind() {
+                    Kind::Add(_) => {
+                        let ts: Vec<Term> = match f.kind() {
+                            Kind::Add(ts) => ts.iter().map(|t| Term::of(&factor_inside(t))).collect(),
+                            _ => unreachable!(),
+                        };
+                        let (c, rest) = factor_terms(&ts, DEPTH);
+                        whole = times_term(&whole, &c, &mut apart);
+                        sums.push(rest);
+                    }
+                    _ => {
+                        let t = Term::of(&factor_inside(f));
+                        whole = times_term(&whole, &t, &mut apart);
+                    }
+                }
+            }
+            let mut out = vec![whole.to_expr()];
+            out.extend(apart);
+            out.extend(sums);
+            Expr::mul(out)
+        }
+        _ => factor_inside(e),
+    }
+}
+
+/// Whether `b^x * b^y = b^(x + y)` keeps the domain: a negative exponent (the base must not
+/// vanish) may only grow into another negative one.
+fn merges_in_domain(x: &BigRational, y: &BigRational) -> bool {
+    x.is_negative() == y.is_negative() || (x + y).is_negative()
+}
+
+/// `a * b`, with the exponents of a base added only where that keeps the domain: a negative
+/// exponent (the base must not vanish) may only grow into another negative one
+/// (`sqrt(P)/P = P^(-1/2)`); otherwise the two powers stay apart in `apart`.
+fn times_term(a: &Term, b: &Term, apart: &mut Vec<Expr>) -> Term {
+    let mut out = Term { coeff: &a.coeff * &b.coeff, factors: a.factors.clone() };
+    for (base, x) in &b.factors {
+        let y = out.exponent(base);
+        if y.is_zero() || merges_in_domain(x, &y) {
+            out.times(base, x);
+        } else {
+            apart.push(Expr::pow(base.clone(), Expr::num(x.clone())));
+        }
+    }
+    out
+}
+
+/// Factor inside the arguments of a call and the base of a power (`sqrt(a*x + a*y)`).
+fn factor_inside(e: &Expr) -> Expr {
+    match e.kind() {
+        Kind::Pow(b, x) if matches!(b.kind(), Kind::Add(_)) => {
+            let fb = factor(b);
+            if fb == *b { e.clone() } else { Expr::pow(fb, x.clone()) }
+        }
+        Kind::Call(f, args) if args.iter().any(|a| matches!(a.kind(), Kind::Add(_) | Kind::Mul(_))) => {
+            Expr::call(*f, args.iter().map(factor).collect())
+        }
+        Kind::Mul(_) => factor_rec(e),
+        _ => e.clone(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use motus_expr::parse;
+
+    fn f(s: &str) -> String {
+        factor(&parse(s).unwrap()).to_string()
+    }
+
+    #[test]
+    fn content_of_every_term() {
+        assert_eq!(f("l*m*phi'^2 + g*m*cos(phi)"), "m*(l*phi'^2 + g*cos(phi))");
+        assert_eq!(f("F0*cos(t*w)/m - c*x'/m - k_s*x/m"), "(F0*cos(t*w) - c*x' - k_s*x)/m");
+        assert_eq!(f("a*m*omega^2 - 2*m*omega*x'"), "m*omega*(a*omega - 2*x')");
+    }
+
+    #[test]
+    fn groups_of_some_terms() {
+        assert_eq!(
+            f("R/m - 2*Omega*x'*sin(lambda) - 2*Omega*z'*cos(lambda)"),
+            "R/m - 2*Omega*(x'*sin(lambda) + z'*cos(lambda))"
+        );
+        assert_eq!(f("omega^2*x + a*k_s/m - k_s*x/m"), "omega^2*x + k_s*(a - x)/m");
+    }
+
+    #[test]
+    fn roots_merge_with_the_denominator() {
+        assert_eq!(
+            f(
+                "(c*m*r'^2*sqrt(c^2*r^2 + 1) + c*m*omega^2*r^2*sqrt(c^2*r^2 + 1) + g*m*sqrt(c^2*r^2 + 1))/(c^2*r^2 + 1)"
+            ),
+            "m*(c*(r'^2 + omega^2*r^2) + g)/sqrt(c^2*r^2 + 1)"
+        );
+    }
+
+    /// Ties in cost go the way the e-graph's extraction breaks them (nodes, then text).
+    #[test]
+    fn ties_as_the_egraph_breaks_them() {
+        assert_eq!(f("c*r'^2 + c*omega^2*r^2 + g + c*r*x"), "c*(r'^2 + omega^2*r^2 + r*x) + g");
+    }
+
+    /// Nothing undefined becomes defined: `x` is not cancelled from `x*a/x` (not a normal
+    /// form, but `factor` is public), and `x^2*(...)/x` keeps the `1/x`.
+    #[test]
+    fn the_domain_is_kept() {
+        let e = Expr::mul(vec![Expr::var("x"), Expr::var("a"), Expr::powi(Expr::var("x"), -1)]);
+        assert!(factor(&e).to_string().contains('x'), "{}", factor(&e));
+        let s = f("(a*x^2 + b*x^2)/(x*(y + 1))");
+        assert!(s.contains('x'), "{s}");
+    }
+
+    #[test]
+    fn nothing_to_take_out() {
+        assert_eq!(f("x + y"), "x + y");
+        assert_eq!(f("sin(x)"), "sin(x)");
+    }
+}
