@@ -211,34 +211,117 @@ fn factor_rec(e: &Expr) -> Expr {
             Expr::mul(vec![c.to_expr(), rest])
         }
         Kind::Mul(fs) => {
-            // factor the sums among the factors, then merge their content with the rest
-            let mut whole = Term { coeff: BigRational::one(), factors: Vec::new() };
-            let mut sums = Vec::new();
-            let mut apart = Vec::new();
-            for f in fs.iter() {
-                match f.kind() {
-                    Kind::Add(_) => {
-                        let ts: Vec<Term> = match f.kind() {
-                            Kind::Add(ts) => ts.iter().map(|t| Term::of(&factor_inside(t))).collect(),
-                            _ => unreachable!(),
-                        };
-                        let (c, rest) = factor_terms(&ts, DEPTH);
-                        whole = times_term(&whole, &c, &mut apart);
-                        sums.push(rest);
-                    }
-                    _ => {
-                        let t = Term::of(&factor_inside(f));
-                        whole = times_term(&whole, &t, &mut apart);
-                    }
-                }
+            let grouped = factor_product(fs);
+            match distribute_denominator(fs) {
+                Some(d) if extraction_key(&d) < extraction_key(&grouped) => d,
+                _ => grouped,
             }
-            let mut out = vec![whole.to_expr()];
-            out.extend(apart);
-            out.extend(sums);
-            Expr::mul(out)
         }
         _ => factor_inside(e),
     }
+}
+
+/// A product: its sums factored, their content merged with the other factors.
+fn factor_product(fs: &[Expr]) -> Expr {
+    let mut whole = Term { coeff: BigRational::one(), factors: Vec::new() };
+    let mut sums = Vec::new();
+    let mut apart = Vec::new();
+    for f in fs {
+        match f.kind() {
+            Kind::Add(ts) => {
+                let ts: Vec<Term> = ts.iter().map(|t| Term::of(&factor_inside(t))).collect();
+                let (c, rest) = factor_terms(&ts, DEPTH);
+                whole = times_term(&whole, &c, &mut apart);
+                sums.push(rest);
+            }
+            _ => {
+                let t = Term::of(&factor_inside(f));
+                whole = times_term(&whole, &t, &mut apart);
+            }
+        }
+    }
+    align_signs(&mut whole);
+    let mut out = vec![whole.to_expr()];
+    out.extend(apart);
+    out.extend(sums);
+    Expr::mul(out)
+}
+
+/// `-P` with every term of the sum `P` negated.
+fn negated_sum(e: &Expr) -> Option<Expr> {
+    match e.kind() {
+        Kind::Add(ts) => Some(Expr::add(ts.iter().map(|t| Expr::neg(t.clone())).collect())),
+        _ => None,
+    }
+}
+
+/// A sum raised to an integer power next to a root of its negation, `sqrt(P)/(-P)`, becomes
+/// `-sqrt(P)/P = -1/sqrt(P)`: `(-P)^k = (-1)^k P^k` for an integer `k`, and the exponents of
+/// `P` then merge (where the domain allows).
+fn align_signs(t: &mut Term) {
+    let mut i = 0;
+    while i < t.factors.len() {
+        let (base, k) = t.factors[i].clone();
+        if k.is_integer()
+            && let Some(neg) = negated_sum(&base)
+            && t.factors.iter().any(|(b, x)| *b == neg && !x.is_integer())
+        {
+            let x = t.exponent(&neg);
+            if merges_in_domain(&k, &x) {
+                t.factors.remove(i);
+                if k.to_integer().bit(0) {
+                    t.coeff = -t.coeff.clone();
+                }
+                t.times(&neg, &k);
+                continue;
+            }
+        }
+        i += 1;
+    }
+}
+
+/// `(a + b + ...)*d` with `d` a product of powers, some negative (a denominator), written as
+/// the sum `a*d + b*d + ...` with each term's powers merged — `(A*abs(v) - B*v)/abs(v)` as
+/// `A - B*v/abs(v)` — then factored again. A base of the denominator may cancel in a term only
+/// while another term keeps it in its denominator, so the domain stays.
+fn distribute_denominator(fs: &[Expr]) -> Option<Expr> {
+    let mut sums = fs.iter().filter(|f| matches!(f.kind(), Kind::Add(_)));
+    let sum = sums.next()?;
+    if sums.next().is_some() {
+        return None;
+    }
+    let mut rest = Term { coeff: BigRational::one(), factors: Vec::new() };
+    let mut apart = Vec::new();
+    for f in fs.iter().filter(|f| !matches!(f.kind(), Kind::Add(_))) {
+        rest = times_term(&rest, &Term::of(&factor_inside(f)), &mut apart);
+    }
+    align_signs(&mut rest);
+    if !apart.is_empty() || !rest.factors.iter().any(|(_, x)| x.is_negative()) {
+        return None;
+    }
+    let Kind::Add(ts) = sum.kind() else { return None };
+    let terms: Vec<Term> = ts
+        .iter()
+        .map(|t| {
+            let mut m = Term::of(&factor_inside(t));
+            m.coeff *= &rest.coeff;
+            for (b, x) in &rest.factors {
+                m.times(b, x);
+            }
+            m
+        })
+        .collect();
+    for (b, x) in &rest.factors {
+        if x.is_negative() && !terms.iter().any(|t| t.exponent(b).is_negative()) {
+            return None;
+        }
+        // a root may not be cancelled into a power of its base with another sign
+        if !x.is_integer() && terms.iter().any(|t| !t.exponent(b).is_zero() && t.exponent(b).is_integer()) {
+            return None;
+        }
+    }
+    let (c, grouped) = factor_terms(&terms, DEPTH);
+    Some(Expr::mul(vec![c.to_expr(), grouped]))
 }
 
 /// Whether `b^x * b^y = b^(x + y)` keeps the domain: a negative exponent (the base must not
@@ -327,6 +410,22 @@ mod tests {
         assert!(factor(&e).to_string().contains('x'), "{}", factor(&e));
         let s = f("(a*x^2 + b*x^2)/(x*(y + 1))");
         assert!(s.contains('x'), "{s}");
+    }
+
+    /// `sqrt(P)/(-P) = -1/sqrt(P)` (Example 6.4's normal reaction).
+    #[test]
+    fn a_root_over_the_negated_sum() {
+        assert_eq!(f("-c*kappa*m0*s'^2*sqrt(c^2 - s'^2)/(s'^2 - c^2)"), "c*kappa*m0*s'^2/sqrt(c^2 - s'^2)");
+    }
+
+    /// A monomial denominator distributed where that is cheaper (Example 6.3's friction).
+    #[test]
+    fn a_denominator_distributed() {
+        let s = f("(g*sin(theta)*abs(v) - g*nu*v*cos(theta) - a_T*abs(v))/abs(v)");
+        assert_eq!(s, "g*(sin(theta) - nu*v*cos(theta)/abs(v)) - a_T");
+        // not when it would cancel from every term: the domain v != 0 stays
+        let s = f("(a*abs(v) + b*abs(v)^2)/abs(v)");
+        assert!(s.contains("/abs(v)") || s.contains("abs(v)^-1"), "{s}");
     }
 
     #[test]
