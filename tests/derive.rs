@@ -893,3 +893,30 @@ fn error_simulate_settings_and_stop_conditions() {
     let e = error(&format!("{base}rtol = \"small\"\n"));
     assert!(matches!(&e, ModelError::WrongType { .. }), "{e:?}");
 }
+
+/// `--route moment` derives by the moment of momentum (6.79) about the fixed pin, and (6.80)
+/// about the oscillating support of Example 6.14: the same equations as Newton–Euler, without
+/// the rod's tension (its line passes through the origin). A reaction off the origin is an
+/// error located in the model; `--trace` (the Newton–Euler steps) is refused with it.
+#[test]
+fn moment_route_on_the_command_line() {
+    for model in ["pendulum-cylindrical.toml", "pendulum-moving-support.toml"] {
+        let path = example(model);
+        let (code, by_moment, err) = motus(&["derive", "--route", "moment", "--format", "json", &path]);
+        assert_eq!((code, err.as_str()), (0, ""), "{model}");
+        let (_, by_newton, _) = motus(&["derive", "--format", "json", &path]);
+        let (m, n): (serde_json::Value, serde_json::Value) =
+            (serde_json::from_str(&by_moment).unwrap(), serde_json::from_str(&by_newton).unwrap());
+        assert_eq!(m["equations"], n["equations"], "{model}");
+        assert_eq!(m["reactions"], serde_json::json!([]), "{model}");
+        let (_, text, _) = motus(&["derive", "--route", "moment", &path]);
+        assert!(text.contains("route: moment of momentum"), "{text}");
+    }
+    let (code, _, err) = motus(&["derive", "--route", "moment", &example("damped-oscillator.toml")]);
+    assert_eq!(code, 1);
+    assert!(err.contains("examples/damped-oscillator.toml") && err.contains("nothing balances it"), "{err}");
+    let (code, _, err) =
+        motus(&["derive", "--route", "moment", "--trace", &example("pendulum-cylindrical.toml")]);
+    assert_eq!(code, 1);
+    assert!(err.contains("not available with --route moment"), "{err}");
+}

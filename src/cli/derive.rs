@@ -1,9 +1,9 @@
-//! `motus derive MODEL… [--format text|json|latex] [--trace]`
+//! `motus derive MODEL… [--format text|json|latex] [--trace] [--route newton-euler|moment]`
 
 use clap::{Args, ValueEnum};
 use motus_expr::{Expr, Symbol, to_latex};
 use motus_model::motus_mechanics::{Coordinate, EquationsOfMotion};
-use motus_model::{Model, derive_model};
+use motus_model::{Model, derive_model, derive_model_by_moment};
 use motus_simplify::{Config, cost, simplify};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -23,6 +23,17 @@ pub struct DeriveArgs {
     /// components and the component equations before the solve.
     #[arg(long)]
     trace: bool,
+    /// How the equations are derived: Newton–Euler components with the reactions (the
+    /// default), or the moment of momentum about the frame's origin, (6.79) and (6.80), for
+    /// one particle whose unknown reactions pass through the origin (a pendulum's rod).
+    #[arg(long, value_enum, default_value_t = Route::NewtonEuler)]
+    route: Route,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Route {
+    NewtonEuler,
+    Moment,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -60,8 +71,15 @@ struct JsonReaction {
 pub fn run(args: &DeriveArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<u8> {
     let mut failed = false;
     let mut done: Vec<(Model, EquationsOfMotion)> = Vec::new();
+    if args.trace && args.route == Route::Moment {
+        anyhow::bail!("--trace shows the Newton–Euler steps; it is not available with --route moment");
+    }
+    let derive = |m: &Model| match args.route {
+        Route::NewtonEuler => derive_model(m),
+        Route::Moment => derive_model_by_moment(m),
+    };
     for path in &args.models {
-        match motus_model::load(path).and_then(|m| derive_model(&m).map(|eom| (m, eom))) {
+        match motus_model::load(path).and_then(|m| derive(&m).map(|eom| (m, eom))) {
             Ok(pair) => done.push(pair),
             Err(e) => {
                 failed = true;
@@ -71,7 +89,8 @@ pub fn run(args: &DeriveArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
     }
     match args.format {
         Format::Text => {
-            let blocks: Vec<String> = done.iter().map(|(m, eom)| text(m, eom, args.trace)).collect();
+            let blocks: Vec<String> =
+                done.iter().map(|(m, eom)| text(m, eom, args.trace, args.route)).collect();
             write!(out, "{}", blocks.join("\n"))?;
         }
         Format::Latex => {
@@ -105,7 +124,7 @@ fn names(symbols: &[Symbol]) -> String {
 }
 
 /// The text form: the model, its coordinates, (the trace,) the equations and the reactions.
-fn text(m: &Model, eom: &EquationsOfMotion, trace: bool) -> String {
+fn text(m: &Model, eom: &EquationsOfMotion, trace: bool, route: Route) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "model: {}", m.name);
     if !m.source.is_empty() {
@@ -142,6 +161,9 @@ fn text(m: &Model, eom: &EquationsOfMotion, trace: bool) -> String {
     }
     let free = if eom.free_coordinates.is_empty() { "none".to_owned() } else { names(&eom.free_coordinates) };
     let _ = writeln!(s, "free coordinates: {free}");
+    if route == Route::Moment {
+        let _ = writeln!(s, "route: moment of momentum about the frame's origin, (6.79) / (6.80)");
+    }
     if trace {
         s.push_str(&trace_text(m, eom));
     }

@@ -141,6 +141,20 @@ pub fn derive_model(model: &Model) -> Result<EquationsOfMotion, ModelError> {
     derive(&model.problem).map_err(|e| model.locate(e))
 }
 
+/// Derive the equations of motion of `model` by the moment of momentum about the frame's
+/// origin ((6.79); (6.80) about a moving origin), for one particle: the equations only, since
+/// the reactions whose line passes through the origin drop out and no other may be unknown.
+/// No component equations are kept (there is no Newton–Euler trace).
+pub fn derive_model_by_moment(model: &Model) -> Result<EquationsOfMotion, ModelError> {
+    let equations = motus_mechanics::moment_of_momentum(&model.problem).map_err(|e| model.locate(e))?;
+    Ok(EquationsOfMotion {
+        free_coordinates: equations.iter().map(|e| e.coordinate).collect(),
+        equations,
+        reactions: Vec::new(),
+        components: Vec::new(),
+    })
+}
+
 impl Model {
     /// Whether the model declares its particles in `[particles.NAME]` (rather than being the
     /// one particle `P` of top-level `[coordinates]` and `[forces]`).
