@@ -234,6 +234,28 @@ fn factor_product(fs: &[Expr]) -> Expr {
                 whole = times_term(&whole, &c, &mut apart);
                 sums.push(rest);
             }
+            // a sum to an integer power (a denominator): its content, to that power, joins
+            // the other factors (`(k_s/25 - m)^-1 = -25*(25*m - k_s)^-1`)
+            Kind::Pow(b, k)
+                if matches!(b.kind(), Kind::Add(_)) && k.as_num().is_some_and(|k| k.is_integer()) =>
+            {
+                let Kind::Add(ts) = b.kind() else { unreachable!() };
+                let k = k.as_num().expect("integer").clone();
+                let ts: Vec<Term> = ts.iter().map(|t| Term::of(&factor_inside(t))).collect();
+                let (c, rest) = factor_terms(&ts, DEPTH);
+                let power = Term {
+                    coeff: num_traits::pow::Pow::pow(&c.coeff, k.to_integer()),
+                    factors: c.factors.iter().map(|(b, x)| (b.clone(), x * &k)).collect(),
+                };
+                whole = times_term(&whole, &power, &mut apart);
+                if matches!(rest.kind(), Kind::Add(_)) {
+                    // a base of its own, so that it can meet a root of itself (`align_signs`)
+                    let t = Term { coeff: BigRational::one(), factors: vec![(rest, k)] };
+                    whole = times_term(&whole, &t, &mut apart);
+                } else {
+                    sums.push(Expr::pow(rest, Expr::num(k)));
+                }
+            }
             _ => {
                 let t = Term::of(&factor_inside(f));
                 whole = times_term(&whole, &t, &mut apart);

@@ -110,10 +110,11 @@ pub fn simplify_all(exprs: &[Expr], cfg: &Config) -> Vec<Expr> {
 pub const EGRAPH_MAX_INPUT_COST: usize = 400;
 
 fn simplify_from_normal(e: &Expr, normal: Expr, cfg: &Config) -> Simplification {
-    // common factors first, directly (what the e-graph would spend most of its rounds on);
-    // the e-graph starts from the cheaper of the two
+    // common factors taken out directly (what the e-graph spends most of its rounds on), a
+    // candidate of its own; the e-graph starts from the normal form (from the factored form
+    // it explores more: the spherical projections took 2-3x longer)
     let factored = factor::factor(&normal);
-    let start = if cost(&factored) < cost(&normal) { &factored } else { &normal };
+    let start = &normal;
     let egraph = if cost(start) <= EGRAPH_MAX_INPUT_COST && cfg.iter_limit > 0 {
         egraph_simplify(start, &cfg.egraph())
     } else {
