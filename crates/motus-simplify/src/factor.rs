@@ -15,7 +15,7 @@
 //! defined), and exponents of one base are added only when the result keeps a negative
 //! exponent if either had one (`sqrt(P)/P = 1/sqrt(P)`, both defined only where `P > 0`).
 
-use motus_expr::{BigInt, BigRational, Expr, Kind};
+use motus_expr::{Assumptions, BigInt, BigRational, Expr, Kind};
 use num_traits::{One, Signed, Zero};
 
 use crate::egraph::{cost, extraction_key};
@@ -32,7 +32,7 @@ struct Term {
 }
 
 impl Term {
-    fn of(e: &Expr) -> Term {
+    fn of(cx: &Cx, e: &Expr) -> Term {
         let (coeff, rest) = e.split_coefficient();
         let mut t = Term { coeff, factors: Vec::new() };
         let parts = match rest.kind() {
@@ -46,7 +46,7 @@ impl Term {
                 _ => (f.clone(), BigRational::one()),
             };
             let y = t.exponent(&b);
-            if !y.is_zero() && !merges_in_domain(&x, &y) {
+            if !y.is_zero() && !merges_in_domain(cx, &b, &x, &y) {
                 // `x*a/x`: not a normal form; kept whole rather than cancelled to `a`
                 return Term { coeff: t.coeff, factors: vec![(rest, BigRational::one())] };
             }
@@ -136,9 +136,27 @@ fn divide(t: &Term, by: &Term) -> Term {
     out
 }
 
+/// Like terms summed (a cancellation of powers can make two terms alike), zeros dropped.
+fn collect_like(terms: &[Term]) -> Vec<Term> {
+    let mut out: Vec<Term> = Vec::with_capacity(terms.len());
+    for t in terms {
+        match out.iter_mut().find(|u| u.factors == t.factors) {
+            Some(u) => u.coeff += &t.coeff,
+            None => out.push(t.clone()),
+        }
+    }
+    out.retain(|t| !t.coeff.is_zero());
+    out
+}
+
 /// The cheapest grouping of a sum of terms (by [`cost`]): `content * rest`, returned apart so
 /// that a product can merge the content with its other factors.
 fn factor_terms(terms: &[Term], depth: usize) -> (Term, Expr) {
+    let collected = collect_like(terms);
+    let terms = collected.as_slice();
+    if terms.is_empty() {
+        return (Term { coeff: BigRational::one(), factors: Vec::new() }, Expr::zero());
+    }
     let c = content(terms);
     let rest: Vec<Term> = terms.iter().map(|t| divide(t, &c)).collect();
     (c, group(&rest, depth))
@@ -199,39 +217,54 @@ const DEPTH: usize = 4;
 
 /// `e` with common factors taken out where that is cheaper by [`cost`]; `e` itself otherwise.
 pub fn factor(e: &Expr) -> Expr {
-    let candidate = factor_rec(e);
+    factor_assuming(e, &Assumptions::real())
+}
+
+/// [`factor`], with what is known of the symbols: a power of a base proved positive may cancel
+/// (`sqrt(l)/sqrt(l) = 1` for `l > 0`).
+pub fn factor_assuming(e: &Expr, assumptions: &Assumptions) -> Expr {
+    factor_with(&Cx { assumptions }, e)
+}
+
+/// What the factoring knows of the symbols.
+struct Cx<'a> {
+    assumptions: &'a Assumptions,
+}
+
+fn factor_with(cx: &Cx, e: &Expr) -> Expr {
+    let candidate = factor_rec(cx, e);
     if cost(&candidate) < cost(e) { candidate } else { e.clone() }
 }
 
-fn factor_rec(e: &Expr) -> Expr {
+fn factor_rec(cx: &Cx, e: &Expr) -> Expr {
     match e.kind() {
         Kind::Add(ts) => {
-            let terms: Vec<Term> = ts.iter().map(|t| Term::of(&factor_inside(t))).collect();
+            let terms: Vec<Term> = ts.iter().map(|t| Term::of(cx, &factor_inside(cx, t))).collect();
             let (c, rest) = factor_terms(&terms, DEPTH);
             Expr::mul(vec![c.to_expr(), rest])
         }
         Kind::Mul(fs) => {
-            let grouped = factor_product(fs);
-            match distribute_denominator(fs) {
+            let grouped = factor_product(cx, fs);
+            match distribute_denominator(cx, fs) {
                 Some(d) if extraction_key(&d) < extraction_key(&grouped) => d,
                 _ => grouped,
             }
         }
-        _ => factor_inside(e),
+        _ => factor_inside(cx, e),
     }
 }
 
 /// A product: its sums factored, their content merged with the other factors.
-fn factor_product(fs: &[Expr]) -> Expr {
+fn factor_product(cx: &Cx, fs: &[Expr]) -> Expr {
     let mut whole = Term { coeff: BigRational::one(), factors: Vec::new() };
     let mut sums = Vec::new();
     let mut apart = Vec::new();
     for f in fs {
         match f.kind() {
             Kind::Add(ts) => {
-                let ts: Vec<Term> = ts.iter().map(|t| Term::of(&factor_inside(t))).collect();
+                let ts: Vec<Term> = ts.iter().map(|t| Term::of(cx, &factor_inside(cx, t))).collect();
                 let (c, rest) = factor_terms(&ts, DEPTH);
-                whole = times_term(&whole, &c, &mut apart);
+                whole = times_term(cx, &whole, &c, &mut apart);
                 sums.push(rest);
             }
             // a sum to an integer power (a denominator): its content, to that power, joins
@@ -241,28 +274,28 @@ fn factor_product(fs: &[Expr]) -> Expr {
             {
                 let Kind::Add(ts) = b.kind() else { unreachable!() };
                 let k = k.as_num().expect("integer").clone();
-                let ts: Vec<Term> = ts.iter().map(|t| Term::of(&factor_inside(t))).collect();
+                let ts: Vec<Term> = ts.iter().map(|t| Term::of(cx, &factor_inside(cx, t))).collect();
                 let (c, rest) = factor_terms(&ts, DEPTH);
                 let power = Term {
                     coeff: num_traits::pow::Pow::pow(&c.coeff, k.to_integer()),
                     factors: c.factors.iter().map(|(b, x)| (b.clone(), x * &k)).collect(),
                 };
-                whole = times_term(&whole, &power, &mut apart);
+                whole = times_term(cx, &whole, &power, &mut apart);
                 if matches!(rest.kind(), Kind::Add(_)) {
                     // a base of its own, so that it can meet a root of itself (`align_signs`)
                     let t = Term { coeff: BigRational::one(), factors: vec![(rest, k)] };
-                    whole = times_term(&whole, &t, &mut apart);
+                    whole = times_term(cx, &whole, &t, &mut apart);
                 } else {
                     sums.push(Expr::pow(rest, Expr::num(k)));
                 }
             }
             _ => {
-                let t = Term::of(&factor_inside(f));
-                whole = times_term(&whole, &t, &mut apart);
+                let t = Term::of(cx, &factor_inside(cx, f));
+                whole = times_term(cx, &whole, &t, &mut apart);
             }
         }
     }
-    align_signs(&mut whole);
+    align_signs(cx, &mut whole);
     let mut out = vec![whole.to_expr()];
     out.extend(apart);
     out.extend(sums);
@@ -280,7 +313,7 @@ fn negated_sum(e: &Expr) -> Option<Expr> {
 /// A sum raised to an integer power next to a root of its negation, `sqrt(P)/(-P)`, becomes
 /// `-sqrt(P)/P = -1/sqrt(P)`: `(-P)^k = (-1)^k P^k` for an integer `k`, and the exponents of
 /// `P` then merge (where the domain allows).
-fn align_signs(t: &mut Term) {
+fn align_signs(cx: &Cx, t: &mut Term) {
     let mut i = 0;
     while i < t.factors.len() {
         let (base, k) = t.factors[i].clone();
@@ -289,7 +322,7 @@ fn align_signs(t: &mut Term) {
             && t.factors.iter().any(|(b, x)| *b == neg && !x.is_integer())
         {
             let x = t.exponent(&neg);
-            if merges_in_domain(&k, &x) {
+            if merges_in_domain(cx, &neg, &k, &x) {
                 t.factors.remove(i);
                 if k.to_integer().bit(0) {
                     t.coeff = -t.coeff.clone();
@@ -306,7 +339,7 @@ fn align_signs(t: &mut Term) {
 /// the sum `a*d + b*d + ...` with each term's powers merged — `(A*abs(v) - B*v)/abs(v)` as
 /// `A - B*v/abs(v)` — then factored again. A base of the denominator may cancel in a term only
 /// while another term keeps it in its denominator, so the domain stays.
-fn distribute_denominator(fs: &[Expr]) -> Option<Expr> {
+fn distribute_denominator(cx: &Cx, fs: &[Expr]) -> Option<Expr> {
     let mut sums = fs.iter().filter(|f| matches!(f.kind(), Kind::Add(_)));
     let sum = sums.next()?;
     if sums.next().is_some() {
@@ -315,9 +348,9 @@ fn distribute_denominator(fs: &[Expr]) -> Option<Expr> {
     let mut rest = Term { coeff: BigRational::one(), factors: Vec::new() };
     let mut apart = Vec::new();
     for f in fs.iter().filter(|f| !matches!(f.kind(), Kind::Add(_))) {
-        rest = times_term(&rest, &Term::of(&factor_inside(f)), &mut apart);
+        rest = times_term(cx, &rest, &Term::of(cx, &factor_inside(cx, f)), &mut apart);
     }
-    align_signs(&mut rest);
+    align_signs(cx, &mut rest);
     if !apart.is_empty() || !rest.factors.iter().any(|(_, x)| x.is_negative()) {
         return None;
     }
@@ -325,7 +358,7 @@ fn distribute_denominator(fs: &[Expr]) -> Option<Expr> {
     let terms: Vec<Term> = ts
         .iter()
         .map(|t| {
-            let mut m = Term::of(&factor_inside(t));
+            let mut m = Term::of(cx, &factor_inside(cx, t));
             m.coeff *= &rest.coeff;
             for (b, x) in &rest.factors {
                 m.times(b, x);
@@ -347,19 +380,19 @@ fn distribute_denominator(fs: &[Expr]) -> Option<Expr> {
 }
 
 /// Whether `b^x * b^y = b^(x + y)` keeps the domain: a negative exponent (the base must not
-/// vanish) may only grow into another negative one.
-fn merges_in_domain(x: &BigRational, y: &BigRational) -> bool {
-    x.is_negative() == y.is_negative() || (x + y).is_negative()
+/// vanish) may only grow into another negative one, unless the base is proved positive.
+fn merges_in_domain(cx: &Cx, base: &Expr, x: &BigRational, y: &BigRational) -> bool {
+    x.is_negative() == y.is_negative() || (x + y).is_negative() || cx.assumptions.proves_positive(base)
 }
 
 /// `a * b`, with the exponents of a base added only where that keeps the domain: a negative
 /// exponent (the base must not vanish) may only grow into another negative one
 /// (`sqrt(P)/P = P^(-1/2)`); otherwise the two powers stay apart in `apart`.
-fn times_term(a: &Term, b: &Term, apart: &mut Vec<Expr>) -> Term {
+fn times_term(cx: &Cx, a: &Term, b: &Term, apart: &mut Vec<Expr>) -> Term {
     let mut out = Term { coeff: &a.coeff * &b.coeff, factors: a.factors.clone() };
     for (base, x) in &b.factors {
         let y = out.exponent(base);
-        if y.is_zero() || merges_in_domain(x, &y) {
+        if y.is_zero() || merges_in_domain(cx, base, x, &y) {
             out.times(base, x);
         } else {
             apart.push(Expr::pow(base.clone(), Expr::num(x.clone())));
@@ -369,16 +402,16 @@ fn times_term(a: &Term, b: &Term, apart: &mut Vec<Expr>) -> Term {
 }
 
 /// Factor inside the arguments of a call and the base of a power (`sqrt(a*x + a*y)`).
-fn factor_inside(e: &Expr) -> Expr {
+fn factor_inside(cx: &Cx, e: &Expr) -> Expr {
     match e.kind() {
         Kind::Pow(b, x) if matches!(b.kind(), Kind::Add(_)) => {
-            let fb = factor(b);
+            let fb = factor_with(cx, b);
             if fb == *b { e.clone() } else { Expr::pow(fb, x.clone()) }
         }
         Kind::Call(f, args) if args.iter().any(|a| matches!(a.kind(), Kind::Add(_) | Kind::Mul(_))) => {
-            Expr::call(*f, args.iter().map(factor).collect())
+            Expr::call(*f, args.iter().map(|a| factor_with(cx, a)).collect())
         }
-        Kind::Mul(_) => factor_rec(e),
+        Kind::Mul(_) => factor_rec(cx, e),
         _ => e.clone(),
     }
 }
@@ -448,6 +481,30 @@ mod tests {
         // not when it would cancel from every term: the domain v != 0 stays
         let s = f("(a*abs(v) + b*abs(v)^2)/abs(v)");
         assert!(s.contains("/abs(v)") || s.contains("abs(v)^-1"), "{s}");
+    }
+
+    /// With `l` positive, `sqrt(l)/sqrt(l)` cancels inside a term, and the terms it makes
+    /// alike are collected (Foucault's closed form had `(5*g - 6*g)`).
+    #[test]
+    fn positive_bases_cancel_and_like_terms_collect() {
+        let l = Expr::var("l");
+        let (x, g) = (Expr::var("x"), Expr::var("g"));
+        let root = Expr::sqrt(l.clone());
+        let e = Expr::add(vec![
+            Expr::mul(vec![
+                Expr::int(5),
+                g.clone(),
+                x.clone(),
+                root.clone(),
+                Expr::pow(root.clone(), Expr::int(-1)),
+            ]),
+            Expr::mul(vec![Expr::int(-6), g.clone(), x.clone()]),
+            Expr::var("y"),
+        ]);
+        let positive = Assumptions::positive(vec![l.as_sym().unwrap()]);
+        assert_eq!(factor_assuming(&e, &positive).to_string(), "y - g*x");
+        // without the assumption the root stays (l = 0 is outside the input's domain)
+        assert!(factor(&e).to_string().contains("sqrt(l)"), "{}", factor(&e));
     }
 
     #[test]

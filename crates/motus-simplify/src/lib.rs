@@ -113,7 +113,7 @@ fn simplify_from_normal(e: &Expr, normal: Expr, cfg: &Config) -> Simplification 
     // common factors taken out directly (what the e-graph spends most of its rounds on), a
     // candidate of its own; the e-graph starts from the normal form (from the factored form
     // it explores more: the spherical projections took 2-3x longer)
-    let factored = factor::factor(&normal);
+    let factored = factor::factor_assuming(&normal, &cfg.assumptions);
     let start = &normal;
     let egraph = if cost(start) <= EGRAPH_MAX_INPUT_COST && cfg.iter_limit > 0 {
         egraph_simplify(start, &cfg.egraph())
