@@ -20,9 +20,11 @@ use num_traits::{One, Signed, Zero};
 
 use crate::egraph::{cost, extraction_key};
 
-/// Sums with more terms than this are grouped by the most frequent base only (the search over
-/// every base of every subgroup is exponential in the depth).
+/// Sums with more terms than this are grouped by the most frequent base only.
 const EXHAUSTIVE_TERMS: usize = 12;
+
+/// Bases tried as the factor of a group at each level of the search.
+const CANDIDATES: usize = 3;
 
 /// A term: `coeff * prod(base^exponent)`, bases sorted, exponents non-zero.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -188,12 +190,11 @@ fn group(terms: &[Term], depth: usize) -> Expr {
             }
         }
     }
-    if terms.len() > EXHAUSTIVE_TERMS {
-        // the most frequent base only (the first of those, in term order)
-        let best = candidates.iter().map(|(n, _, _)| *n).max().unwrap_or(0);
-        candidates.retain(|(n, _, _)| *n == best);
-        candidates.truncate(1);
-    }
+    // the most frequent bases first (ties in term order); a few of them only, since each
+    // is tried with two recursive searches: the work stays at most (2 * CANDIDATES)^DEPTH
+    // groupings whatever the number of distinct bases
+    candidates.sort_by(|a, b| b.0.cmp(&a.0));
+    candidates.truncate(if terms.len() > EXHAUSTIVE_TERMS { 1 } else { CANDIDATES });
     let mut best = (extraction_key(&flat), flat);
     for (_, base, positive) in candidates {
         let (inside, outside): (Vec<Term>, Vec<Term>) = terms.iter().cloned().partition(|u| {
