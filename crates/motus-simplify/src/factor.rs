@@ -193,7 +193,7 @@ fn group(terms: &[Term], depth: usize) -> Expr {
     // the most frequent bases first (ties in term order); a few of them only, since each
     // is tried with two recursive searches: the work stays at most (2 * CANDIDATES)^DEPTH
     // groupings whatever the number of distinct bases
-    candidates.sort_by(|a, b| b.0.cmp(&a.0));
+    candidates.sort_by_key(|c| std::cmp::Reverse(c.0));
     candidates.truncate(if terms.len() > EXHAUSTIVE_TERMS { 1 } else { CANDIDATES });
     let mut best = (extraction_key(&flat), flat);
     for (_, base, positive) in candidates {
