@@ -1,7 +1,7 @@
-//! The bridge to `differential-equations`: a state vector type it can size, and the system
-//! wrapper that counts evaluations, spots non-finite derivatives and forms Jacobians.
+//! The bridge to `differential-equations` (Radau5, BDF): a state vector type it can size, and
+//! the system wrapper that counts evaluations, spots non-finite derivatives and forms Jacobians.
 
-use std::cell::{Cell, RefCell};
+use std::cell::Cell;
 
 use differential_equations::{linalg::Matrix, ode::ODE, traits::State};
 
@@ -100,57 +100,18 @@ pub(crate) struct NonFinite {
     pub(crate) value: f64,
 }
 
-/// One recorded evaluation `f = f(t, y)`.
-#[derive(Debug, Clone, Default)]
-pub(crate) struct Evaluation {
-    pub(crate) t: f64,
-    pub(crate) y: Vec<f64>,
-    pub(crate) f: Vec<f64>,
-}
-
-/// The evaluations since the last `clear`, in order, in reused buffers.
-#[derive(Debug, Default)]
-pub(crate) struct Recording {
-    len: usize,
-    entries: Vec<Evaluation>,
-}
-
-impl Recording {
-    pub(crate) fn clear(&mut self) {
-        self.len = 0;
-    }
-
-    pub(crate) fn as_slice(&self) -> &[Evaluation] {
-        &self.entries[..self.len]
-    }
-
-    fn push(&mut self, t: f64, y: &[f64], f: &[f64]) {
-        if self.len == self.entries.len() {
-            self.entries.push(Evaluation::default());
-        }
-        let e = &mut self.entries[self.len];
-        e.t = t;
-        e.y.clear();
-        e.y.extend_from_slice(y);
-        e.f.clear();
-        e.f.extend_from_slice(f);
-        self.len += 1;
-    }
-}
-
 /// The user's system as an `ODE` of `differential-equations`.
 ///
 /// It counts every evaluation itself (the library's counters leave out the evaluations of its
 /// finite-difference Jacobians), fills `dy` with NaN before each call so that an unwritten
-/// component shows, remembers the first non-finite derivative since the last `take_non_finite`,
-/// and, when asked, records the evaluations of a step (the dense-output repairs need them).
+/// component shows, and remembers the first non-finite derivative since the last
+/// `take_non_finite`.
 pub(crate) struct Counted<'a, S: ?Sized> {
     system: &'a S,
     dim: usize,
     rhs_evaluations: Cell<usize>,
     jacobian_evaluations: Cell<usize>,
     non_finite: Cell<Option<NonFinite>>,
-    recording: Option<RefCell<Recording>>,
 }
 
 impl<'a, S: OdeSystem + ?Sized> Counted<'a, S> {
@@ -161,22 +122,10 @@ impl<'a, S: OdeSystem + ?Sized> Counted<'a, S> {
             rhs_evaluations: Cell::new(0),
             jacobian_evaluations: Cell::new(0),
             non_finite: Cell::new(None),
-            recording: None,
         }
     }
 
-    /// Records every evaluation from now on (see `recording`).
-    pub(crate) fn record(mut self) -> Self {
-        self.recording = Some(RefCell::new(Recording::default()));
-        self
-    }
-
-    /// The evaluations recorded since the last `Recording::clear`, if recording.
-    pub(crate) fn recording(&self) -> Option<&RefCell<Recording>> {
-        self.recording.as_ref()
-    }
-
-    /// `f(t, y)`, counted (and recorded).
+    /// `f(t, y)`, counted.
     pub(crate) fn eval(&self, t: f64, y: &[f64]) -> Vec<f64> {
         let mut f = Vector(vec![0.0; self.dim]);
         self.diff(t, &Vector(y.to_vec()), &mut f);
@@ -208,9 +157,6 @@ impl<S: OdeSystem + ?Sized> ODE<f64, Vector> for Counted<'_, S> {
             && let Some(component) = dydt.0.iter().position(|v| !v.is_finite())
         {
             self.non_finite.set(Some(NonFinite { t, component, value: dydt.0[component] }));
-        }
-        if let Some(recording) = &self.recording {
-            recording.borrow_mut().push(t, &y.0, &dydt.0);
         }
     }
 

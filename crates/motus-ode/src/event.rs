@@ -3,6 +3,7 @@
 use std::fmt;
 
 use crate::SolveError;
+use crate::output::StateAt;
 
 /// Which transition of `g` an [`Event`] stops on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -152,7 +153,7 @@ pub(crate) fn locate(
     (mut a, mut ga): (f64, f64),
     (mut b, mut gb): (f64, f64),
     mut yb: Vec<f64>,
-    state: &mut dyn FnMut(f64) -> Result<Vec<f64>, SolveError>,
+    state: &mut StateAt,
 ) -> Result<(f64, Vec<f64>), SolveError> {
     #[derive(PartialEq)]
     enum Moved {
@@ -163,6 +164,7 @@ pub(crate) fn locate(
     let mut moved = Moved::Start;
     let mut width_before = b - a;
     let mut stalled = 0;
+    let mut yc = vec![0.0; yb.len()];
     // Bisection alone needs at most ~1100 halvings to reach adjacent floats from any bracket;
     // Illinois steps with a forced bisection every third stalled step need far fewer.
     for _ in 0..2000 {
@@ -172,13 +174,14 @@ pub(crate) fn locate(
         }
         let secant = b - gb * (b - a) / (gb - ga);
         let c = if stalled < 2 && secant > a && secant < b { secant } else { mid };
-        let yc = state(c)?;
+        state(c, &mut yc)?;
         let gc = event.value(c, &yc);
         if Sign::of(gc) == Some(target) {
             if moved == Moved::B {
                 ga *= 0.5; // Illinois: the retained end's value is halved so it moves next time.
             }
-            (b, gb, yb) = (c, gc, yc);
+            (b, gb) = (c, gc);
+            std::mem::swap(&mut yb, &mut yc);
             moved = Moved::B;
         } else {
             if moved == Moved::A {

@@ -22,10 +22,17 @@
 //!
 //! # Design
 //!
-//! - **The integrators are `differential-equations`' own** (DOP853, DOPRI5, Radau5, BDF), driven
-//!   step by step through its `OrdinaryNumericalMethod` and `Interpolation` traits rather than
-//!   through its `solve_ode` loop, so that this crate decides where steps end (exactly on `t_end`),
-//!   what is recorded, how failures are reported, and how events are located.
+//! - **The explicit methods are our own** (`explicit.rs`, coefficients in `tableau.rs`):
+//!   Dormand & Prince's 8(5,3) pair with Hairer's order-7 dense output (DOP853) and their 5(4)
+//!   pair with Shampine's order-4 dense output (DOPRI5), with SciPy's `solve_ivp` step-size
+//!   controller and initial step (so that a solve costs no more evaluations than SciPy's at the
+//!   same tolerances), every buffer allocated once per solve, the derivative at a step's end
+//!   reused as the next step's first stage, and DOP853's 3 dense-output stages evaluated only
+//!   for a step whose interior a row or an event needs.
+//! - **The stiff methods are `differential-equations`' own** (Radau5, BDF), driven step by step
+//!   through its `OrdinaryNumericalMethod` and `Interpolation` traits rather than through its
+//!   `solve_ode` loop, so that this crate decides where steps end (exactly on `t_end`), what is
+//!   recorded, how failures are reported, and how events are located.
 //! - **Events are located here**, not by the library's `Event` solout: that one finds roots to a
 //!   relative 1e-12 only, takes a single event, looks at step ends only, and, composed with
 //!   uniform output, records grid points past the event before the event row. Here every event
@@ -40,21 +47,21 @@
 //!   evaluations each, counted in [`Stats`]).
 //! - **Steps end exactly on `t_end`**: the last step is stretched by up to 1% (as in Hairer's
 //!   codes) and chosen so that `t + h == t_end` in floating point.
+//! - **An explicit method gives up on a stiff problem** by Hairer's test: `h λ` estimated from
+//!   the last stage, every 100 accepted steps (and at every step while the estimate stays beyond
+//!   the stability boundary), 15 findings without 6 in a row below it ([`SolveError::Stiff`]).
 //! - **Repairs of differential-equations 0.7.0** (pinned exactly, since a fixed release would
-//!   be repaired twice), each tested against closed forms in `tests/accuracy.rs`:
-//!   - DOP853's dense output swaps `s` and `1 - s` in its high-order part (errors 4000 times the
-//!     step error between steps); `repair.rs` evaluates it at the mirrored time and adds the
-//!     closed-form difference of the Hermite parts.
-//!   - DOPRI5's dense output never fills its fifth coefficient (it reads the wrong row of its
-//!     weights), leaving the cubic Hermite interpolant; `repair.rs` computes the coefficient from
-//!     the step's stage derivatives, which the wrapper records.
+//!   be repaired twice), each tested against closed forms in `tests/accuracy.rs`. (Its DOP853 and
+//!   DOPRI5, used before this crate had its own, had wrong dense outputs: DOP853's swapped `s`
+//!   and `1 - s` in the high-order part, DOPRI5's never filled its fifth coefficient.)
 //!   - BDF's interpolant assumes the old step size after the difference table has been
 //!     rescaled to the next one (errors ~1e-2); the table is rescaled back for the step's dense
 //!     output. Its initial step estimate uses the wrong exponent (1e-17 on a stiff start, then
 //!     failure); `repair.rs` supplies SciPy's.
 //!   - `Y::zeros()` has no length: with `Vec<f64>` Radau5 and BDF panic. `adapter.rs` gives its
 //!     own state type a thread-local length for the duration of a solve.
-//! - **Non-finite derivatives** in an attempt the method rejects are stepped around; in an
+//! - **Non-finite derivatives** in an attempt the method rejects are stepped around (an explicit
+//!   attempt stops at the first and shrinks the step by SciPy's smallest factor, 0.2); in an
 //!   accepted step, in the dense output, or before a failure to proceed, they are the error,
 //!   with time and component. Radau5 accepts NaN stages (its Newton test compares with NaN), so
 //!   for it any NaN is fatal.
@@ -63,10 +70,13 @@
 mod adapter;
 mod error;
 mod event;
+mod explicit;
 mod options;
+mod output;
 mod repair;
 mod solve;
 mod system;
+mod tableau;
 
 pub use error::SolveError;
 pub use event::{Direction, Event};

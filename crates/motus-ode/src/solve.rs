@@ -1,22 +1,20 @@
-//! `solve`: the step loop over a `differential-equations` method, with output, events and
-//! failure mapping done here.
+//! `solve`: validation, then the explicit methods' own step loop (`explicit.rs`) or the step
+//! loop over a `differential-equations` method (Radau5, BDF), with output, events and failure
+//! mapping done here.
 
 use differential_equations::{
     error::Error,
     interpolate::Interpolation,
-    methods::{
-        BackwardDifferentiationFormula, DormandPrince, ExplicitRungeKutta, ImplicitRungeKutta, Ordinary,
-    },
+    methods::{BackwardDifferentiationFormula, ImplicitRungeKutta, Ordinary},
     ode::OrdinaryNumericalMethod,
     stats::Evals,
     status::Status,
 };
 
 use crate::adapter::{Counted, DimGuard, NonFinite, Vector};
-use crate::event::{Sign, Watch, locate};
-use crate::options::Grid;
-use crate::repair::{StepEnds, bdf_initial_step, derivative_at, dop853_mirror_correction, dopri5_cont4};
-use crate::{Event, Method, OdeSystem, Options, Output, SolveError};
+use crate::output::{Events, Recorder, step_to};
+use crate::repair::bdf_initial_step;
+use crate::{Event, Method, OdeSystem, Options, SolveError, explicit};
 
 /// A trajectory: rows `(t, y)` in increasing `t`, why it ended, and what it cost.
 #[derive(Debug, Clone, PartialEq)]
@@ -121,39 +119,16 @@ pub fn solve<S: OdeSystem + ?Sized>(
         return Err(SolveError::NonFiniteInitialState { component, value });
     }
 
+    if let Some(pair) = explicit::pair(options.method) {
+        return explicit::solve(system, pair, y0, options, events);
+    }
+
     // Methods must be built and run while the guard sizes `Vector::zeros()`.
     let _guard = DimGuard::new(dim);
     let o = options;
-    let interpolating = !events.is_empty() || matches!(o.output, Output::Grid(_));
-    let ode = match o.method {
-        // The dense-output repairs of the explicit methods need the evaluations of each step.
-        Method::Dop853 | Method::Dopri5 if interpolating => Counted::new(system).record(),
-        _ => Counted::new(system),
-    };
+    let ode = Counted::new(system);
     let driver = Driver { ode: &ode, y0, options: o, events };
     match o.method {
-        Method::Dop853 => {
-            let mut m: ExplicitRungeKutta<Ordinary, DormandPrince, f64, Vector, 8, 12, 16> =
-                ExplicitRungeKutta::dop853().rtol(o.rtol).atol(o.atol).max_steps(usize::MAX);
-            if let Some(h0) = o.h0 {
-                m = m.h0(h0);
-            }
-            if let Some(h) = o.max_step {
-                m = m.h_max(h);
-            }
-            driver.run(m)
-        }
-        Method::Dopri5 => {
-            let mut m: ExplicitRungeKutta<Ordinary, DormandPrince, f64, Vector, 5, 7, 7> =
-                ExplicitRungeKutta::dopri5().rtol(o.rtol).atol(o.atol).max_steps(usize::MAX);
-            if let Some(h0) = o.h0 {
-                m = m.h0(h0);
-            }
-            if let Some(h) = o.max_step {
-                m = m.h_max(h);
-            }
-            driver.run(m)
-        }
         Method::Radau5 => {
             let mut m = ImplicitRungeKutta::<Ordinary, _, f64, Vector, 5, 3, 3>::radau5()
                 .rtol(o.rtol)
@@ -181,11 +156,9 @@ pub fn solve<S: OdeSystem + ?Sized>(
             }
             driver.run(m)
         }
+        Method::Dop853 | Method::Dopri5 => unreachable!("explicit methods are solved by explicit.rs"),
     }
 }
-
-/// Number of sub-intervals of a step on which event functions are sampled.
-const EVENT_SAMPLES: usize = 8;
 
 struct Driver<'a, S: ?Sized> {
     ode: &'a Counted<'a, S>,
@@ -201,9 +174,9 @@ impl<S: OdeSystem + ?Sized> Driver<'_, S> {
     {
         let (ode, o) = (self.ode, self.options);
         let method = o.method;
-        // Explicit methods and Radau5 evaluate the right-hand side after accepting a step (FSAL
-        // derivative, dense-output stages): a non-finite value there spoils the next step and the
-        // interpolant. BDF evaluates nothing after acceptance.
+        // Radau5 evaluates the right-hand side after accepting a step (the derivative at the new
+        // point): a non-finite value there spoils the next step. BDF evaluates nothing after
+        // acceptance.
         let evaluates_after_accepting = method != Method::Bdf;
 
         let mut library = Evals::new();
@@ -215,13 +188,10 @@ impl<S: OdeSystem + ?Sized> Driver<'_, S> {
             return Err(nf.into());
         }
         m.set_status(Status::Solving);
-        // Derivative at the start of the current step, for the dense-output repairs.
-        let mut f_prev = ode.recording().map(|_| derivative_at(ode, o.t0, self.y0));
 
         let mut out = Recorder::new(self.y0.len(), o);
         out.push(o.t0, self.y0);
-        let mut watches: Vec<Watch> =
-            self.events.iter().map(|e| Watch::new(e.value(o.t0, self.y0))).collect();
+        let mut events = Events::new(self.events, o.t0, self.y0);
 
         let (mut accepted, mut rejected, mut attempts) = (0, 0, 0);
         // Non-finite derivative of the last rejected attempts, reported if the method then fails.
@@ -250,9 +220,6 @@ impl<S: OdeSystem + ?Sized> Driver<'_, S> {
             }
             attempts += 1;
 
-            if let Some(recording) = ode.recording() {
-                recording.borrow_mut().clear();
-            }
             let step = m.step(ode);
             let non_finite = ode.take_non_finite();
             library += step.map_err(|e| library_error(method, e, non_finite.or(rejected_non_finite)))?;
@@ -275,29 +242,6 @@ impl<S: OdeSystem + ?Sized> Driver<'_, S> {
             if let Some((component, &value)) = yb.iter().enumerate().find(|(_, v)| !v.is_finite()) {
                 return Err(SolveError::NonFiniteState { t: b, component, value });
             }
-            let repair = match f_prev.take() {
-                Some(f0) => {
-                    let f1 = derivative_at(ode, b, &yb);
-                    if let Some(nf) = ode.take_non_finite() {
-                        return Err(nf.into());
-                    }
-                    f_prev = Some(f1.clone());
-                    let ends = StepEnds { a, b, y0: m.y_prev().0.clone(), y1: yb.clone(), f0, f1 };
-                    if method == Method::Dopri5 {
-                        let recording = ode.recording().expect("recording for dopri5").borrow();
-                        let cont4 = dopri5_cont4(&ends, h, recording.as_slice()).ok_or_else(|| {
-                            SolveError::Library {
-                                method,
-                                message: "unexpected sequence of evaluations in a step".to_string(),
-                            }
-                        })?;
-                        Repair::Dopri5(ends, cont4)
-                    } else {
-                        Repair::Dop853(ends)
-                    }
-                }
-                None => Repair::None,
-            };
             // differential-equations 0.7's BDF rescales its difference table to the next step
             // size right after accepting a step, but its interpolant still assumes the old one
             // (errors ~1e-2 where the steps are accurate to 1e-8). Rescale the table back for the
@@ -311,31 +255,19 @@ impl<S: OdeSystem + ?Sized> Driver<'_, S> {
             }
 
             let end = if last { o.t_end } else { b };
-            let mut state = |tc: f64| -> Result<Vec<f64>, SolveError> {
+            let mut state = |tc: f64, out: &mut [f64]| -> Result<(), SolveError> {
                 if tc >= b {
-                    return Ok(yb.clone());
+                    out.copy_from_slice(&yb);
+                } else {
+                    let v = m.interpolate(tc.max(a)).map_err(|e| library_error(method, e, None))?;
+                    out.copy_from_slice(&v.0);
                 }
-                let tc = tc.max(a);
-                let mut at =
-                    |t: f64| m.interpolate(t).map(|v| v.0).map_err(|e| library_error(method, e, None));
-                Ok(match &repair {
-                    Repair::None => at(tc)?,
-                    Repair::Dop853(ends) => {
-                        let mirrored = at((a + b - tc).clamp(a, b))?;
-                        let correction = dop853_mirror_correction(ends, ends.s(tc));
-                        mirrored.iter().zip(correction).map(|(p, c)| p + c).collect()
-                    }
-                    Repair::Dopri5(ends, cont4) => {
-                        let s = ends.s(tc);
-                        let w = (s * (1.0 - s)).powi(2);
-                        at(tc)?.iter().zip(cont4).map(|(p, c)| p + w * c).collect()
-                    }
-                })
+                Ok(())
             };
-            if let Some((event, te, ye)) = detect(self.events, &mut watches, (a, b), &yb, &mut state)? {
+            if let Some((event, te, ye)) = events.detect((a, b), &yb, &mut state)? {
                 out.record_until(te, &mut state)?;
                 out.push(te, &ye);
-                stop = Some(StopInfo { t: te, event, name: self.events[event].name.clone() });
+                stop = Some(StopInfo { t: te, event, name: events.name(event).to_owned() });
                 break;
             }
             out.record_step(end, &yb, &mut state)?;
@@ -344,11 +276,7 @@ impl<S: OdeSystem + ?Sized> Driver<'_, S> {
             }
         }
 
-        let lu_decompositions = match method {
-            Method::Dop853 | Method::Dopri5 => Some(0),
-            Method::Radau5 => Some(library.decompositions),
-            Method::Bdf => None,
-        };
+        let lu_decompositions = (method == Method::Radau5).then_some(library.decompositions);
         Ok(Solution {
             dim: self.y0.len(),
             t: out.t,
@@ -362,145 +290,6 @@ impl<S: OdeSystem + ?Sized> Driver<'_, S> {
                 lu_decompositions,
             },
         })
-    }
-}
-
-/// How the dense output of the step just accepted is evaluated (see `repair.rs`).
-enum Repair {
-    /// The library's interpolant is right (Radau5, and BDF once rescaled).
-    None,
-    Dop853(StepEnds),
-    Dopri5(StepEnds, Vec<f64>),
-}
-
-/// The step from `t` that lands on `t_end` exactly: `t + h == t_end` in floating point.
-fn step_to(t: f64, t_end: f64) -> f64 {
-    let mut h = t_end - t;
-    for _ in 0..8 {
-        let reached = t + h;
-        if reached == t_end {
-            break;
-        }
-        h = if reached < t_end { h.next_up() } else { h.next_down() };
-    }
-    h
-}
-
-type StateAt<'s> = dyn FnMut(f64) -> Result<Vec<f64>, SolveError> + 's;
-
-/// The earliest transition of any event in the step `(a, b]`, located: `(event, t, y)`.
-/// Updates every watch that did not fire.
-fn detect(
-    events: &[Event],
-    watches: &mut [Watch],
-    (a, b): (f64, f64),
-    yb: &[f64],
-    state: &mut StateAt,
-) -> Result<Option<(usize, f64, Vec<f64>)>, SolveError> {
-    if events.is_empty() {
-        return Ok(None);
-    }
-    let mut samples = Vec::with_capacity(EVENT_SAMPLES);
-    for j in 1..EVENT_SAMPLES {
-        let tj = a + (b - a) * (j as f64 / EVENT_SAMPLES as f64);
-        samples.push((tj, state(tj)?));
-    }
-    samples.push((b, yb.to_vec()));
-
-    let mut first: Option<(usize, f64, Vec<f64>)> = None;
-    for (i, (event, watch)) in events.iter().zip(watches.iter_mut()).enumerate() {
-        let mut previous = a;
-        for (tj, yj) in &samples {
-            let g = event.value(*tj, yj);
-            if let Some(target) = watch.target(event.direction)
-                && Sign::of(g) == Some(target)
-            {
-                let (te, ye) = locate(event, target, (previous, watch.value()), (*tj, g), yj.clone(), state)?;
-                if first.as_ref().is_none_or(|(_, t_first, _)| te < *t_first) {
-                    first = Some((i, te, ye));
-                }
-                break;
-            }
-            watch.observe(g);
-            previous = *tj;
-        }
-    }
-    Ok(first)
-}
-
-/// The rows of the solution as they are produced.
-struct Recorder {
-    dim: usize,
-    t: Vec<f64>,
-    y: Vec<f64>,
-    grid: Option<Grid>,
-    /// Index of the next grid point to record.
-    next: u64,
-}
-
-impl Recorder {
-    fn new(dim: usize, o: &Options) -> Self {
-        let grid = match o.output {
-            Output::Steps => None,
-            Output::Grid(dt) => Some(Grid::new(o.t0, o.t_end, dt)),
-        };
-        Self { dim, t: Vec::new(), y: Vec::new(), grid, next: 1 }
-    }
-
-    fn push(&mut self, t: f64, y: &[f64]) {
-        debug_assert_eq!(y.len(), self.dim);
-        self.t.push(t);
-        self.y.extend_from_slice(y);
-    }
-
-    /// Records a step ending at `end` (`t_end` exactly for the last step) with state `y_end`.
-    fn record_step(&mut self, end: f64, y_end: &[f64], state: &mut StateAt) -> Result<(), SolveError> {
-        if self.grid.is_none() {
-            self.push(end, y_end);
-            return Ok(());
-        }
-        self.record_grid(|tk| tk <= end, end, y_end, state)
-    }
-
-    /// Records the grid points before a stop at `te` (the stop row itself is pushed by the caller).
-    fn record_until(&mut self, te: f64, state: &mut StateAt) -> Result<(), SolveError> {
-        if self.grid.is_none() {
-            return Ok(());
-        }
-        self.record_grid(|tk| tk < te, f64::NAN, &[], state)
-    }
-
-    /// Records the grid points accepted by `take`, the one at `end` with `y_end` and the others
-    /// from the dense output.
-    fn record_grid(
-        &mut self,
-        take: impl Fn(f64) -> bool,
-        end: f64,
-        y_end: &[f64],
-        state: &mut StateAt,
-    ) -> Result<(), SolveError> {
-        let Some(grid) = self.grid else { return Ok(()) };
-        let n = grid.intervals();
-        let t_end = grid.time(n);
-        while self.next <= n {
-            let tk = grid.time(self.next);
-            // An interior point that rounds onto t_end is not repeated.
-            if self.next < n && tk >= t_end {
-                self.next += 1;
-                continue;
-            }
-            if !take(tk) {
-                break;
-            }
-            if tk == end {
-                self.push(tk, y_end);
-            } else {
-                let yk = state(tk)?;
-                self.push(tk, &yk);
-            }
-            self.next += 1;
-        }
-        Ok(())
     }
 }
 

@@ -83,6 +83,19 @@ pub fn logistic() -> Model {
     }
 }
 
+/// `y' = y cos t`, `y(0) = 1`: `y = e^{sin t}` on `[0, 10]` (time-dependent, so that every
+/// stage's node `c_i` matters).
+pub fn exp_sin() -> Model {
+    Model {
+        name: "exp(sin t)",
+        system: Box::new(FnSystem::new(1, |t, y: &[f64], dy: &mut [f64]| dy[0] = y[0] * t.cos())),
+        y0: vec![1.0],
+        t_end: 10.0,
+        exact: Box::new(|t| vec![t.sin().exp()]),
+        scale: 1.0,
+    }
+}
+
 /// `y' = -λ (y - cos t)`, `y(0) = 0`, λ = 1000 (stiff):
 /// `y = (λ² cos t + λ sin t) / (λ² + 1) - λ²/(λ² + 1) e^{-λt}` on `[0, 10]`.
 pub fn stiff() -> Model {

@@ -1,0 +1,439 @@
+//! The explicit methods (DOP853, DOPRI5): our own Runge–Kutta stepper with SciPy's step-size
+//! controller, and its step loop with output and events.
+//!
+//! The controller is SciPy's `solve_ivp` one (`scipy/integrate/_ivp/rk.py`), so that a solve
+//! costs no more evaluations than SciPy's at the same tolerances: the error norm is the RMS norm
+//! of the error estimate scaled by `atol + rtol max(|y|, |y_new|)` (for DOP853 Hairer's
+//! combination of the order-5 and order-3 estimates), a step is accepted if the norm is below 1,
+//! and the next step is `h · min(10, 0.9 err^(-1/(q+1)))` after an accepted step (at most `h`
+//! right after a rejection) and `h · max(0.2, 0.9 err^(-1/(q+1)))` after a rejected one, with `q`
+//! the order of the error estimate (7 for DOP853, 4 for DOPRI5). The initial step is SciPy's
+//! `select_initial_step` (one evaluation besides `f(t0, y0)`).
+//!
+//! Differences from SciPy, none of which costs an evaluation: DOP853 evaluates `f(t + h, y_new)`
+//! (the first stage of the next step) only once a step is accepted, since its error estimate
+//! does not use it; the dense output's extra stages (3 for DOP853, none for DOPRI5) are
+//! evaluated only when a row or an event needs the state inside the step (SciPy evaluates them
+//! for every step with an output time in `(t, t + h]`); the last step is stretched by up to 1%
+//! to land on `t_end` rather than leave a sliver; an attempt stops at its first non-finite
+//! derivative and counts as rejected with the smallest factor.
+//!
+//! Every buffer is allocated once per solve: the stages (12 + 1 + 3 for DOP853), the states,
+//! and the dense-output coefficients.
+
+use crate::adapter::NonFinite;
+use crate::output::{Events, Recorder, step_to};
+use crate::solve::{Solution, Stats, StopInfo};
+use crate::tableau::{DOP853, DOPRI5, ErrorEstimate, Pair, Row};
+use crate::{Event, Method, OdeSystem, Options, SolveError};
+
+/// SciPy's factors (`rk.py`).
+const SAFETY: f64 = 0.9;
+const MIN_FACTOR: f64 = 0.2;
+const MAX_FACTOR: f64 = 10.0;
+
+/// Hairer's stiffness test: run every `STIFFNESS_PERIOD` accepted steps (and at every step
+/// while it keeps finding `h λ` beyond the stability boundary); `STIFF_COUNT` findings give up,
+/// `NON_STIFF_COUNT` in a row below the boundary reset the count.
+const STIFFNESS_PERIOD: usize = 100;
+const STIFF_COUNT: usize = 15;
+const NON_STIFF_COUNT: usize = 6;
+
+/// The tableau of an explicit method.
+pub(crate) fn pair(method: Method) -> Option<&'static Pair> {
+    match method {
+        Method::Dop853 => Some(&DOP853),
+        Method::Dopri5 => Some(&DOPRI5),
+        Method::Radau5 | Method::Bdf => None,
+    }
+}
+
+/// The right-hand side as the stepper calls it: counted, `dy` filled with NaN first (so that an
+/// unwritten component shows), the first non-finite component reported.
+struct Rhs<'a, S: ?Sized> {
+    system: &'a S,
+    evaluations: usize,
+}
+
+impl<S: OdeSystem + ?Sized> Rhs<'_, S> {
+    #[inline]
+    fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), NonFinite> {
+        dy.fill(f64::NAN);
+        self.system.rhs(t, y, dy);
+        self.evaluations += 1;
+        if dy.iter().all(|v| v.is_finite()) {
+            return Ok(());
+        }
+        let component = dy.iter().position(|v| !v.is_finite()).unwrap_or(0);
+        Err(NonFinite { t, component, value: dy[component] })
+    }
+}
+
+/// `out = y + h Σ_j a_j k_j` over the nonzero coefficients of `row`; stage `j` of `k` is
+/// `k[j * n..(j + 1) * n]`.
+#[inline]
+fn combine(y: &[f64], k: &[f64], h: f64, row: Row, out: &mut [f64]) {
+    let n = y.len();
+    for (m, (o, ym)) in out.iter_mut().zip(y).enumerate() {
+        let mut sum = 0.0;
+        for &(j, a) in row {
+            sum += a * k[j * n + m];
+        }
+        *o = ym + h * sum;
+    }
+}
+
+/// `Σ_j a_j k_j[m]` for component `m`.
+#[inline]
+fn dot(k: &[f64], n: usize, m: usize, row: Row) -> f64 {
+    row.iter().map(|&(j, a)| a * k[j * n + m]).sum()
+}
+
+/// The dense output's polynomial part at `s ∈ [0, 1]`:
+/// `s (F0 + (1-s) (F1 + s (F2 + (1-s) (F3 + …))))`, so that `y(t + s h) = y + horner(F, s)`.
+/// `F0 = y1 - y0`, `F1 = h f0 - F0`, `F2 = F0 - h f1 - F1` make the cubic Hermite interpolant;
+/// the rest are the method's (Hairer's `contd8` and `contd5`).
+#[inline]
+pub(crate) fn horner(f: &[f64], s: f64) -> f64 {
+    let s1 = 1.0 - s;
+    let last = f.len() - 1;
+    let mut acc = f[last];
+    for i in (0..last).rev() {
+        acc = f[i] + if i % 2 == 0 { s1 } else { s } * acc;
+    }
+    s * acc
+}
+
+/// The state and work buffers of an explicit solve.
+struct Stepper {
+    pair: &'static Pair,
+    /// The stages, `pair.all_stages()` of them, stage `j` at `k[j * n..(j + 1) * n]`.
+    k: Vec<f64>,
+    /// The state at the start of the step, and at its end once computed.
+    y: Vec<f64>,
+    y_new: Vec<f64>,
+    /// The state of the stage being evaluated.
+    stage: Vec<f64>,
+    /// The state of the last stage (at `t + h`), for the stiffness test.
+    last_stage: Vec<f64>,
+    /// Dense-output coefficients, component-major: `F` of component `m` at `m * nf..`.
+    dense: Vec<f64>,
+}
+
+impl Stepper {
+    fn new(pair: &'static Pair, y0: &[f64]) -> Self {
+        let n = y0.len();
+        Self {
+            pair,
+            k: vec![0.0; pair.all_stages() * n],
+            y: y0.to_vec(),
+            y_new: vec![0.0; n],
+            stage: vec![0.0; n],
+            last_stage: vec![0.0; n],
+            dense: vec![0.0; (3 + pair.dense.len()) * n],
+        }
+    }
+
+    fn n(&self) -> usize {
+        self.y.len()
+    }
+
+    fn stage_mut(&mut self, j: usize) -> &mut [f64] {
+        let n = self.n();
+        &mut self.k[j * n..(j + 1) * n]
+    }
+
+    fn stage(&self, j: usize) -> &[f64] {
+        let n = self.n();
+        &self.k[j * n..(j + 1) * n]
+    }
+
+    /// SciPy's `select_initial_step` (`common.py`), with `f(t0, y0)` in stage 0: one evaluation.
+    fn initial_step<S: OdeSystem + ?Sized>(
+        &mut self,
+        rhs: &mut Rhs<S>,
+        o: &Options,
+    ) -> Result<f64, NonFinite> {
+        let n = self.n();
+        let interval = o.t_end - o.t0;
+        let rms = |v: &mut dyn Iterator<Item = f64>| (v.map(|x| x * x).sum::<f64>() / n as f64).sqrt();
+        let scale = |y: f64| o.atol + y.abs() * o.rtol;
+        let (y0, f0) = (&self.y, &self.k[..n]);
+        let d0 = rms(&mut y0.iter().map(|y| y / scale(*y)));
+        let d1 = rms(&mut y0.iter().zip(f0).map(|(y, f)| f / scale(*y)));
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 }.min(interval);
+        for ((s, y), f) in self.stage.iter_mut().zip(y0).zip(f0) {
+            *s = y + h0 * f;
+        }
+        let (f0, f1) = self.k.split_at_mut(n);
+        rhs.eval(o.t0 + h0, &self.stage, &mut f1[..n])?;
+        let d2 =
+            rms(&mut self.y.iter().zip(f0.iter().zip(&f1[..n])).map(|(y, (a, b))| (b - a) / scale(*y))) / h0;
+        let h1 = if d1 <= 1e-15 && d2 <= 1e-15 {
+            (h0 * 1e-3).max(1e-6)
+        } else {
+            (0.01 / d1.max(d2)).powf(1.0 / (self.pair.error_order + 1) as f64)
+        };
+        Ok((100.0 * h0).min(h1).min(interval).min(o.max_step.unwrap_or(f64::INFINITY)))
+    }
+
+    /// One attempt of the step `h` from `(t, y)` (stage 0 holds `f(t, y)`): the stages and
+    /// `y_new`, and the error norm, or the first non-finite derivative.
+    fn attempt<S: OdeSystem + ?Sized>(
+        &mut self,
+        rhs: &mut Rhs<S>,
+        t: f64,
+        h: f64,
+        (rtol, atol): (f64, f64),
+    ) -> Result<f64, NonFinite> {
+        let p = self.pair;
+        let n = self.n();
+        for i in 1..p.stages {
+            let state = if i + 1 == p.stages { &mut self.last_stage } else { &mut self.stage };
+            combine(&self.y, &self.k, h, p.a[i], state);
+            rhs.eval(t + p.c[i] * h, state, &mut self.k[i * n..(i + 1) * n])?;
+        }
+        combine(&self.y, &self.k, h, p.b, &mut self.y_new);
+        let scale = |m: usize| atol + rtol * self.y[m].abs().max(self.y_new[m].abs());
+        Ok(match &p.error {
+            ErrorEstimate::Dop853 { e5, e3 } => {
+                let (mut err5, mut err3) = (0.0, 0.0);
+                for m in 0..n {
+                    let sk = scale(m);
+                    err5 += (dot(&self.k, n, m, e5) / sk).powi(2);
+                    err3 += (dot(&self.k, n, m, e3) / sk).powi(2);
+                }
+                if err5 == 0.0 && err3 == 0.0 {
+                    0.0
+                } else {
+                    h.abs() * err5 / ((err5 + 0.01 * err3) * n as f64).sqrt()
+                }
+            }
+            ErrorEstimate::Single { e } => {
+                // The estimate uses f(t + h, y_new), the first stage of the next step.
+                let s = p.stages;
+                rhs.eval(t + h, &self.y_new, &mut self.k[s * n..(s + 1) * n])?;
+                let err: f64 = (0..n).map(|m| (h * dot(&self.k, n, m, e) / scale(m)).powi(2)).sum();
+                (err / n as f64).sqrt()
+            }
+        })
+    }
+
+    /// Hairer's estimate of `|h λ|` along the step: the last stage and `f(t + h, y_new)`
+    /// difference quotient.
+    fn h_lambda(&self, h: f64) -> f64 {
+        let s = self.pair.stages;
+        let (last, next) = (self.stage(s - 1), self.stage(s));
+        let num: f64 = next.iter().zip(last).map(|(a, b)| (a - b).powi(2)).sum();
+        let den: f64 = self.y_new.iter().zip(&self.last_stage).map(|(a, b)| (a - b).powi(2)).sum();
+        if den > 0.0 { h.abs() * (num / den).sqrt() } else { 0.0 }
+    }
+}
+
+/// The dense output of the step `[t, t + h]` just accepted, its coefficients computed on the
+/// first request.
+struct Dense<'a> {
+    pair: &'static Pair,
+    t: f64,
+    h: f64,
+    y: &'a [f64],
+    y_new: &'a [f64],
+    k: &'a mut [f64],
+    stage: &'a mut [f64],
+    coefficients: &'a mut [f64],
+    ready: bool,
+}
+
+impl Dense<'_> {
+    /// The state at `tc` in `[t, t + h)`.
+    fn at<S: OdeSystem + ?Sized>(
+        &mut self,
+        rhs: &mut Rhs<S>,
+        tc: f64,
+        out: &mut [f64],
+    ) -> Result<(), SolveError> {
+        if !self.ready {
+            self.prepare(rhs)?;
+            self.ready = true;
+        }
+        let nf = 3 + self.pair.dense.len();
+        let s = ((tc - self.t) / self.h).clamp(0.0, 1.0);
+        for ((o, y), f) in out.iter_mut().zip(self.y).zip(self.coefficients.chunks_exact(nf)) {
+            *o = y + horner(f, s);
+        }
+        Ok(())
+    }
+
+    /// The extra stages and the coefficients `F` of every component.
+    fn prepare<S: OdeSystem + ?Sized>(&mut self, rhs: &mut Rhs<S>) -> Result<(), SolveError> {
+        let (p, n, h) = (self.pair, self.y.len(), self.h);
+        for (e, (c, row)) in p.extra_c.iter().zip(p.extra_a).enumerate() {
+            let i = p.stages + 1 + e;
+            combine(self.y, self.k, h, row, self.stage);
+            rhs.eval(self.t + c * h, self.stage, &mut self.k[i * n..(i + 1) * n])?;
+        }
+        let nf = 3 + p.dense.len();
+        for (m, f) in self.coefficients.chunks_exact_mut(nf).enumerate() {
+            let ydiff = self.y_new[m] - self.y[m];
+            let bspl = h * self.k[m] - ydiff;
+            f[0] = ydiff;
+            f[1] = bspl;
+            f[2] = ydiff - h * self.k[p.stages * n + m] - bspl;
+            for (fr, row) in f[3..].iter_mut().zip(p.dense) {
+                *fr = h * dot(self.k, n, m, row);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Hairer's stiffness test, as a count of findings.
+#[derive(Default)]
+struct Stiffness {
+    stiff: usize,
+    non_stiff: usize,
+}
+
+/// Solves with an explicit method (the options are valid, `y0` finite and of the system's size).
+pub(crate) fn solve<S: OdeSystem + ?Sized>(
+    system: &S,
+    pair: &'static Pair,
+    y0: &[f64],
+    o: &Options,
+    events: &[Event],
+) -> Result<Solution, SolveError> {
+    let method = o.method;
+    let n = y0.len();
+    let mut rhs = Rhs { system, evaluations: 0 };
+    let mut st = Stepper::new(pair, y0);
+    // The start needs finite derivatives (at t0 and at the step-size probe).
+    rhs.eval(o.t0, y0, st.stage_mut(0))?;
+    let mut h_abs = match o.h0 {
+        Some(h0) => h0,
+        None => st.initial_step(&mut rhs, o)?,
+    };
+    let max_step = o.max_step.unwrap_or(f64::INFINITY);
+    let exponent = -1.0 / (pair.error_order + 1) as f64;
+
+    let mut out = Recorder::new(n, o);
+    out.push(o.t0, y0);
+    let mut events = Events::new(events, o.t0, y0);
+
+    let (mut accepted, mut rejected, mut attempts) = (0, 0, 0);
+    // Non-finite derivative of the last rejected attempts, reported if the step size then
+    // underflows.
+    let mut rejected_non_finite: Option<NonFinite> = None;
+    // SciPy does not enlarge the step right after a rejection.
+    let mut after_rejection = false;
+    let mut stiffness = Stiffness::default();
+    let mut stop = None;
+    let mut t = o.t0;
+    loop {
+        let mut h = h_abs.min(max_step);
+        // As in Hairer's codes, stretch a step by up to 1% rather than leave a sliver (but not
+        // beyond max_step).
+        let last = t + 1.01 * h >= o.t_end && o.t_end - t <= max_step;
+        if last {
+            h = step_to(t, o.t_end);
+        }
+        // Hairer's test: a step below 10 ulps of t no longer changes the stage times.
+        if h.is_nan() || h <= 10.0 * f64::EPSILON * t.abs() {
+            return Err(rejected_non_finite.map_or(SolveError::StepSizeUnderflow { t }, Into::into));
+        }
+        if attempts == o.max_steps {
+            return Err(SolveError::TooManySteps { t, max_steps: o.max_steps });
+        }
+        attempts += 1;
+
+        let err = st.attempt(&mut rhs, t, h, (o.rtol, o.atol)).unwrap_or_else(|nf| {
+            rejected_non_finite = Some(nf);
+            f64::NAN
+        });
+        let accept = err < 1.0; // false for a NaN norm
+        if !accept {
+            rejected += 1;
+            // A NaN norm (non-finite stage) takes the smallest factor.
+            h_abs = h * (SAFETY * err.powf(exponent)).max(MIN_FACTOR);
+            after_rejection = true;
+            continue;
+        }
+        let mut factor = if err == 0.0 { MAX_FACTOR } else { (SAFETY * err.powf(exponent)).min(MAX_FACTOR) };
+        if after_rejection {
+            factor = factor.min(1.0);
+        }
+        after_rejection = false;
+        h_abs = h * factor;
+        accepted += 1;
+
+        let b = t + h;
+        if b <= t {
+            return Err(rejected_non_finite.map_or(SolveError::StepSizeUnderflow { t }, Into::into));
+        }
+        if let ErrorEstimate::Dop853 { .. } = pair.error {
+            // The first stage of the next step, which the error estimate did not need.
+            let s = pair.stages;
+            rhs.eval(b, &st.y_new, &mut st.k[s * n..(s + 1) * n])?;
+        }
+        rejected_non_finite = None;
+        if let Some((component, &value)) = st.y_new.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(SolveError::NonFiniteState { t: b, component, value });
+        }
+        if accepted % STIFFNESS_PERIOD == 0 || stiffness.stiff > 0 {
+            if st.h_lambda(h) > pair.stiffness_bound {
+                stiffness.non_stiff = 0;
+                stiffness.stiff += 1;
+                if stiffness.stiff == STIFF_COUNT {
+                    return Err(SolveError::Stiff { method, t });
+                }
+            } else {
+                stiffness.non_stiff += 1;
+                if stiffness.non_stiff == NON_STIFF_COUNT {
+                    stiffness.stiff = 0;
+                }
+            }
+        }
+
+        {
+            let Stepper { y, y_new, k, stage, dense, .. } = &mut st;
+            let mut dense = Dense { pair, t, h, y, y_new, k, stage, coefficients: dense, ready: false };
+            let mut state = |tc: f64, out: &mut [f64]| -> Result<(), SolveError> {
+                if tc >= b {
+                    out.copy_from_slice(dense.y_new);
+                    Ok(())
+                } else {
+                    dense.at(&mut rhs, tc, out)
+                }
+            };
+            let yb: &[f64] = y_new;
+            if let Some((event, te, ye)) = events.detect((t, b), yb, &mut state)? {
+                out.record_until(te, &mut state)?;
+                out.push(te, &ye);
+                stop = Some(StopInfo { t: te, event, name: events.name(event).to_owned() });
+                break;
+            }
+            out.record_step(b, yb, &mut state)?;
+        }
+        if last {
+            break;
+        }
+        // The step's end starts the next one, and its derivative is the next stage 0.
+        std::mem::swap(&mut st.y, &mut st.y_new);
+        let s = pair.stages;
+        st.k.copy_within(s * n..(s + 1) * n, 0);
+        t = b;
+    }
+
+    Ok(Solution {
+        dim: n,
+        t: out.t,
+        y: out.y,
+        stop,
+        stats: Stats {
+            accepted,
+            rejected: Some(rejected),
+            rhs_evaluations: rhs.evaluations,
+            jacobian_evaluations: 0,
+            lu_decompositions: Some(0),
+        },
+    })
+}

@@ -1,0 +1,176 @@
+//! What both step loops share: rows of the solution (at the steps or on the grid), event
+//! detection on the dense output of a step, and the step that lands on `t_end`.
+
+use crate::event::{Sign, Watch, locate};
+use crate::options::Grid;
+use crate::{Event, Options, Output, SolveError};
+
+/// The dense output of the step just accepted: writes the state at `t` (in the step) into the
+/// slice.
+pub(crate) type StateAt<'s> = dyn FnMut(f64, &mut [f64]) -> Result<(), SolveError> + 's;
+
+/// Number of sub-intervals of a step on which event functions are sampled.
+pub(crate) const EVENT_SAMPLES: usize = 8;
+
+/// The step from `t` that lands on `t_end` exactly: `t + h == t_end` in floating point.
+pub(crate) fn step_to(t: f64, t_end: f64) -> f64 {
+    let mut h = t_end - t;
+    for _ in 0..8 {
+        let reached = t + h;
+        if reached == t_end {
+            break;
+        }
+        h = if reached < t_end { h.next_up() } else { h.next_down() };
+    }
+    h
+}
+
+/// The watched events and the buffers their sampling reuses from step to step.
+pub(crate) struct Events<'e> {
+    events: &'e [Event],
+    watches: Vec<Watch>,
+    dim: usize,
+    /// The interior sample times of the current step, and the states there (row-major).
+    times: [f64; EVENT_SAMPLES - 1],
+    states: Vec<f64>,
+}
+
+impl<'e> Events<'e> {
+    /// The events as seen at the initial point `(t0, y0)`.
+    pub(crate) fn new(events: &'e [Event], t0: f64, y0: &[f64]) -> Self {
+        let dim = y0.len();
+        let watches = events.iter().map(|e| Watch::new(e.value(t0, y0))).collect();
+        let states = if events.is_empty() { Vec::new() } else { vec![0.0; (EVENT_SAMPLES - 1) * dim] };
+        Self { events, watches, dim, times: [0.0; EVENT_SAMPLES - 1], states }
+    }
+
+    /// The earliest transition of any event in the step `(a, b]` (state `yb` at `b`), located:
+    /// `(event, t, y)`. Updates every watch that did not fire.
+    pub(crate) fn detect(
+        &mut self,
+        (a, b): (f64, f64),
+        yb: &[f64],
+        state: &mut StateAt,
+    ) -> Result<Option<(usize, f64, Vec<f64>)>, SolveError> {
+        if self.events.is_empty() {
+            return Ok(None);
+        }
+        let dim = self.dim;
+        for (j, (tj, yj)) in self.times.iter_mut().zip(self.states.chunks_exact_mut(dim)).enumerate() {
+            *tj = a + (b - a) * ((j + 1) as f64 / EVENT_SAMPLES as f64);
+            state(*tj, yj)?;
+        }
+        let samples = self.times.iter().copied().zip(self.states.chunks_exact(dim)).chain([(b, yb)]);
+
+        let mut first: Option<(usize, f64, Vec<f64>)> = None;
+        for (i, (event, watch)) in self.events.iter().zip(self.watches.iter_mut()).enumerate() {
+            let mut previous = a;
+            for (tj, yj) in samples.clone() {
+                let g = event.value(tj, yj);
+                if let Some(target) = watch.target(event.direction)
+                    && Sign::of(g) == Some(target)
+                {
+                    let (te, ye) =
+                        locate(event, target, (previous, watch.value()), (tj, g), yj.to_vec(), state)?;
+                    if first.as_ref().is_none_or(|(_, t_first, _)| te < *t_first) {
+                        first = Some((i, te, ye));
+                    }
+                    break;
+                }
+                watch.observe(g);
+                previous = tj;
+            }
+        }
+        Ok(first)
+    }
+
+    /// The name of event `i`.
+    pub(crate) fn name(&self, i: usize) -> &str {
+        &self.events[i].name
+    }
+}
+
+/// The rows of the solution as they are produced.
+pub(crate) struct Recorder {
+    dim: usize,
+    pub(crate) t: Vec<f64>,
+    pub(crate) y: Vec<f64>,
+    grid: Option<Grid>,
+    /// Index of the next grid point to record.
+    next: u64,
+}
+
+impl Recorder {
+    pub(crate) fn new(dim: usize, o: &Options) -> Self {
+        let grid = match o.output {
+            Output::Steps => None,
+            Output::Grid(dt) => Some(Grid::new(o.t0, o.t_end, dt)),
+        };
+        // A grid's rows are known in advance (up to a stop); reserve them up to a bound.
+        let rows = grid.map_or(64, |g| g.intervals().saturating_add(1).min(1 << 16) as usize);
+        Self { dim, t: Vec::with_capacity(rows), y: Vec::with_capacity(rows * dim), grid, next: 1 }
+    }
+
+    pub(crate) fn push(&mut self, t: f64, y: &[f64]) {
+        debug_assert_eq!(y.len(), self.dim);
+        self.t.push(t);
+        self.y.extend_from_slice(y);
+    }
+
+    /// Records a step ending at `end` (`t_end` exactly for the last step) with state `y_end`.
+    pub(crate) fn record_step(
+        &mut self,
+        end: f64,
+        y_end: &[f64],
+        state: &mut StateAt,
+    ) -> Result<(), SolveError> {
+        if self.grid.is_none() {
+            self.push(end, y_end);
+            return Ok(());
+        }
+        self.record_grid(|tk| tk <= end, end, y_end, state)
+    }
+
+    /// Records the grid points before a stop at `te` (the stop row itself is pushed by the caller).
+    pub(crate) fn record_until(&mut self, te: f64, state: &mut StateAt) -> Result<(), SolveError> {
+        if self.grid.is_none() {
+            return Ok(());
+        }
+        self.record_grid(|tk| tk < te, f64::NAN, &[], state)
+    }
+
+    /// Records the grid points accepted by `take`, the one at `end` with `y_end` and the others
+    /// from the dense output.
+    fn record_grid(
+        &mut self,
+        take: impl Fn(f64) -> bool,
+        end: f64,
+        y_end: &[f64],
+        state: &mut StateAt,
+    ) -> Result<(), SolveError> {
+        let Some(grid) = self.grid else { return Ok(()) };
+        let n = grid.intervals();
+        let t_end = grid.time(n);
+        while self.next <= n {
+            let tk = grid.time(self.next);
+            // An interior point that rounds onto t_end is not repeated.
+            if self.next < n && tk >= t_end {
+                self.next += 1;
+                continue;
+            }
+            if !take(tk) {
+                break;
+            }
+            if tk == end {
+                self.push(tk, y_end);
+            } else {
+                let len = self.y.len();
+                self.y.resize(len + self.dim, 0.0);
+                state(tk, &mut self.y[len..])?;
+                self.t.push(tk);
+            }
+            self.next += 1;
+        }
+        Ok(())
+    }
+}
