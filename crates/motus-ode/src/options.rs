@@ -93,7 +93,8 @@ pub struct Options {
     /// Maximum number of step attempts (accepted and rejected).
     pub max_steps: usize,
     /// Initial step size; `None` lets the method choose: SciPy's `select_initial_step` for
-    /// DOP853, DOPRI5 and BDF (one evaluation besides `f(t0, y0)`), the library's for Radau5.
+    /// DOP853 and DOPRI5 (one evaluation besides `f(t0, y0)`) and for BDF, the library's
+    /// estimate for Radau5.
     pub h0: Option<f64>,
     /// Largest step size; `None` for no limit. Bounding it bounds how briefly an event condition
     /// may hold and still be seen (see [`Event`](crate::Event)).
