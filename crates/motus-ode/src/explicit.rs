@@ -69,43 +69,77 @@ impl<S: OdeSystem + ?Sized> Rhs<'_, S> {
     }
 }
 
-/// `out = y + h Σ_j a_j k_j` over the nonzero coefficients of `row`; stage `j` of `k` is
-/// `k[j * n..(j + 1) * n]`.
+/// `out = Σ_j a_j k_j` over the nonzero coefficients of `row`; stage `j` of `k` is
+/// `k[j * n..(j + 1) * n]`. Stage by stage, so that the components are independent sums (and
+/// the loops vectorise) rather than one chain of dependent additions per component.
 #[inline]
-fn combine(y: &[f64], k: &[f64], h: f64, row: Row, out: &mut [f64]) {
-    let n = y.len();
-    for (m, (o, ym)) in out.iter_mut().zip(y).enumerate() {
-        let mut sum = 0.0;
-        for &(j, a) in row {
-            sum += a * k[j * n + m];
+fn sum_into<const N: usize>(k: &[f64], row: Row, out: &mut [f64]) {
+    let n = dim::<N>(out.len());
+    let out = &mut out[..n];
+    let Some((&(j0, a0), rest)) = row.split_first() else {
+        out.fill(0.0);
+        return;
+    };
+    for (o, x) in out.iter_mut().zip(&k[j0 * n..j0 * n + n]) {
+        *o = a0 * x;
+    }
+    for &(j, a) in rest {
+        for (o, x) in out.iter_mut().zip(&k[j * n..j * n + n]) {
+            *o += a * x;
         }
-        *o = ym + h * sum;
     }
 }
 
-/// `Σ_j a_j k_j[m]` for component `m`.
+/// `out = y + h Σ_j a_j k_j` (see `sum_into`).
 #[inline]
-fn dot(k: &[f64], n: usize, m: usize, row: Row) -> f64 {
-    row.iter().map(|&(j, a)| a * k[j * n + m]).sum()
+fn combine<const N: usize>(y: &[f64], k: &[f64], h: f64, row: Row, out: &mut [f64]) {
+    let n = dim::<N>(out.len());
+    sum_into::<N>(k, row, out);
+    for (o, ym) in out[..n].iter_mut().zip(&y[..n]) {
+        *o = ym + h * *o;
+    }
 }
 
 /// The dense output's polynomial part at `s ∈ [0, 1]`:
 /// `s (F0 + (1-s) (F1 + s (F2 + (1-s) (F3 + …))))`, so that `y(t + s h) = y + horner(F, s)`.
 /// `F0 = y1 - y0`, `F1 = h f0 - F0`, `F2 = F0 - h f1 - F1` make the cubic Hermite interpolant;
-/// the rest are the method's (Hairer's `contd8` and `contd5`).
+/// the rest are the method's (Hairer's `contd8` and `contd5`). Evaluated regrouped by pairs,
+/// `s Σ_j p^j (F_2j + (1-s) F_2j+1)` with `p = s (1-s)`, a chain half as long.
 #[inline]
 pub(crate) fn horner(f: &[f64], s: f64) -> f64 {
     let s1 = 1.0 - s;
-    let last = f.len() - 1;
-    let mut acc = f[last];
-    for i in (0..last).rev() {
-        acc = f[i] + if i % 2 == 0 { s1 } else { s } * acc;
+    let p = s * s1;
+    let mut acc = 0.0;
+    for pair in f.chunks(2).rev() {
+        let a = match *pair {
+            [even, odd] => even + s1 * odd,
+            [even] => even,
+            _ => unreachable!("chunks of 2"),
+        };
+        acc = a + p * acc;
     }
     s * acc
 }
 
+/// `out = y + horner(F, s)` for every component, `F` of component `m` at `f[m * NF..]`.
+#[inline]
+fn interpolate<const N: usize, const NF: usize>(f: &[f64], y: &[f64], s: f64, out: &mut [f64]) {
+    let n = dim::<N>(y.len());
+    for ((o, y), f) in out[..n].iter_mut().zip(&y[..n]).zip(f[..n * NF].chunks_exact(NF)) {
+        let f: &[f64; NF] = f.try_into().expect("chunks of NF");
+        *o = y + horner(f, s);
+    }
+}
+
+/// The dimension of a solve specialised to `N` components, or of any size for `N = 0`: with
+/// `N` known, the loops over components unroll (most systems of motus have 2 to 8 states).
+#[inline(always)]
+fn dim<const N: usize>(len: usize) -> usize {
+    if N == 0 { len } else { N }
+}
+
 /// The state and work buffers of an explicit solve.
-struct Stepper {
+struct Stepper<const N: usize> {
     pair: &'static Pair,
     /// The stages, `pair.all_stages()` of them, stage `j` at `k[j * n..(j + 1) * n]`.
     k: Vec<f64>,
@@ -116,11 +150,13 @@ struct Stepper {
     stage: Vec<f64>,
     /// The state of the last stage (at `t + h`), for the stiffness test.
     last_stage: Vec<f64>,
+    /// The error estimates of an attempt (DOP853: order 5 and order 3).
+    error: [Vec<f64>; 2],
     /// Dense-output coefficients, component-major: `F` of component `m` at `m * nf..`.
     dense: Vec<f64>,
 }
 
-impl Stepper {
+impl<const N: usize> Stepper<N> {
     fn new(pair: &'static Pair, y0: &[f64]) -> Self {
         let n = y0.len();
         Self {
@@ -130,12 +166,14 @@ impl Stepper {
             y_new: vec![0.0; n],
             stage: vec![0.0; n],
             last_stage: vec![0.0; n],
+            error: [vec![0.0; n], vec![0.0; n]],
             dense: vec![0.0; (3 + pair.dense.len()) * n],
         }
     }
 
+    #[inline(always)]
     fn n(&self) -> usize {
-        self.y.len()
+        dim::<N>(self.y.len())
     }
 
     fn stage_mut(&mut self, j: usize) -> &mut [f64] {
@@ -190,18 +228,22 @@ impl Stepper {
         let n = self.n();
         for i in 1..p.stages {
             let state = if i + 1 == p.stages { &mut self.last_stage } else { &mut self.stage };
-            combine(&self.y, &self.k, h, p.a[i], state);
-            rhs.eval(t + p.c[i] * h, state, &mut self.k[i * n..(i + 1) * n])?;
+            combine::<N>(&self.y, &self.k, h, p.a[i], state);
+            rhs.eval(t + p.c[i] * h, &state[..n], &mut self.k[i * n..i * n + n])?;
         }
-        combine(&self.y, &self.k, h, p.b, &mut self.y_new);
-        let scale = |m: usize| atol + rtol * self.y[m].abs().max(self.y_new[m].abs());
+        combine::<N>(&self.y, &self.k, h, p.b, &mut self.y_new);
+        let (y, y_new) = (&self.y[..n], &self.y_new[..n]);
+        let scale = |m: usize| atol + rtol * y[m].abs().max(y_new[m].abs());
+        let [ea, eb] = &mut self.error;
         Ok(match &p.error {
             ErrorEstimate::Dop853 { e5, e3 } => {
+                sum_into::<N>(&self.k, e5, ea);
+                sum_into::<N>(&self.k, e3, eb);
                 let (mut err5, mut err3) = (0.0, 0.0);
-                for m in 0..n {
+                for (m, (e5, e3)) in ea[..n].iter().zip(&eb[..n]).enumerate() {
                     let sk = scale(m);
-                    err5 += (dot(&self.k, n, m, e5) / sk).powi(2);
-                    err3 += (dot(&self.k, n, m, e3) / sk).powi(2);
+                    err5 += (e5 / sk).powi(2);
+                    err3 += (e3 / sk).powi(2);
                 }
                 if err5 == 0.0 && err3 == 0.0 {
                     0.0
@@ -212,8 +254,9 @@ impl Stepper {
             ErrorEstimate::Single { e } => {
                 // The estimate uses f(t + h, y_new), the first stage of the next step.
                 let s = p.stages;
-                rhs.eval(t + h, &self.y_new, &mut self.k[s * n..(s + 1) * n])?;
-                let err: f64 = (0..n).map(|m| (h * dot(&self.k, n, m, e) / scale(m)).powi(2)).sum();
+                rhs.eval(t + h, y_new, &mut self.k[s * n..s * n + n])?;
+                sum_into::<N>(&self.k, e, ea);
+                let err: f64 = ea[..n].iter().enumerate().map(|(m, e)| (h * e / scale(m)).powi(2)).sum();
                 (err / n as f64).sqrt()
             }
         })
@@ -232,7 +275,7 @@ impl Stepper {
 
 /// The dense output of the step `[t, t + h]` just accepted, its coefficients computed on the
 /// first request.
-struct Dense<'a> {
+struct Dense<'a, const N: usize> {
     pair: &'static Pair,
     t: f64,
     h: f64,
@@ -244,7 +287,7 @@ struct Dense<'a> {
     ready: bool,
 }
 
-impl Dense<'_> {
+impl<const N: usize> Dense<'_, N> {
     /// The state at `tc` in `[t, t + h)`.
     fn at<S: OdeSystem + ?Sized>(
         &mut self,
@@ -256,21 +299,22 @@ impl Dense<'_> {
             self.prepare(rhs)?;
             self.ready = true;
         }
-        let nf = 3 + self.pair.dense.len();
         let s = ((tc - self.t) / self.h).clamp(0.0, 1.0);
-        for ((o, y), f) in out.iter_mut().zip(self.y).zip(self.coefficients.chunks_exact(nf)) {
-            *o = y + horner(f, s);
+        match 3 + self.pair.dense.len() {
+            7 => interpolate::<N, 7>(self.coefficients, self.y, s, out),
+            4 => interpolate::<N, 4>(self.coefficients, self.y, s, out),
+            nf => unreachable!("no pair has {nf} dense-output coefficients"),
         }
         Ok(())
     }
 
     /// The extra stages and the coefficients `F` of every component.
     fn prepare<S: OdeSystem + ?Sized>(&mut self, rhs: &mut Rhs<S>) -> Result<(), SolveError> {
-        let (p, n, h) = (self.pair, self.y.len(), self.h);
+        let (p, n, h) = (self.pair, dim::<N>(self.y.len()), self.h);
         for (e, (c, row)) in p.extra_c.iter().zip(p.extra_a).enumerate() {
             let i = p.stages + 1 + e;
-            combine(self.y, self.k, h, row, self.stage);
-            rhs.eval(self.t + c * h, self.stage, &mut self.k[i * n..(i + 1) * n])?;
+            combine::<N>(self.y, self.k, h, row, self.stage);
+            rhs.eval(self.t + c * h, &self.stage[..n], &mut self.k[i * n..i * n + n])?;
         }
         let nf = 3 + p.dense.len();
         for (m, f) in self.coefficients.chunks_exact_mut(nf).enumerate() {
@@ -279,12 +323,22 @@ impl Dense<'_> {
             f[0] = ydiff;
             f[1] = bspl;
             f[2] = ydiff - h * self.k[p.stages * n + m] - bspl;
-            for (fr, row) in f[3..].iter_mut().zip(p.dense) {
-                *fr = h * dot(self.k, n, m, row);
+        }
+        for (r, row) in p.dense.iter().enumerate() {
+            sum_into::<N>(self.k, row, self.stage);
+            for (f, d) in self.coefficients.chunks_exact_mut(nf).zip(self.stage.iter()) {
+                f[3 + r] = h * d;
             }
         }
         Ok(())
     }
+}
+
+/// `err^(-1/q)`, the controller's factor before safety and bounds: three square roots for
+/// DOP853's `q = 8` (a third of the time of `powf`, which would dominate a small system's step).
+#[inline]
+fn inverse_root(err: f64, q: i32) -> f64 {
+    if q == 8 { 1.0 / err.sqrt().sqrt().sqrt() } else { err.powf(-1.0 / q as f64) }
 }
 
 /// Hairer's stiffness test, as a count of findings.
@@ -302,10 +356,30 @@ pub(crate) fn solve<S: OdeSystem + ?Sized>(
     o: &Options,
     events: &[Event],
 ) -> Result<Solution, SolveError> {
+    match y0.len() {
+        1 => solve_n::<S, 1>(system, pair, y0, o, events),
+        2 => solve_n::<S, 2>(system, pair, y0, o, events),
+        3 => solve_n::<S, 3>(system, pair, y0, o, events),
+        4 => solve_n::<S, 4>(system, pair, y0, o, events),
+        6 => solve_n::<S, 6>(system, pair, y0, o, events),
+        8 => solve_n::<S, 8>(system, pair, y0, o, events),
+        _ => solve_n::<S, 0>(system, pair, y0, o, events),
+    }
+}
+
+/// `solve` for `N` components (`N = 0`: any number).
+fn solve_n<S: OdeSystem + ?Sized, const N: usize>(
+    system: &S,
+    pair: &'static Pair,
+    y0: &[f64],
+    o: &Options,
+    events: &[Event],
+) -> Result<Solution, SolveError> {
     let method = o.method;
-    let n = y0.len();
+    debug_assert!(N == 0 || N == y0.len());
+    let n = dim::<N>(y0.len());
     let mut rhs = Rhs { system, evaluations: 0 };
-    let mut st = Stepper::new(pair, y0);
+    let mut st = Stepper::<N>::new(pair, y0);
     // The start needs finite derivatives (at t0 and at the step-size probe).
     rhs.eval(o.t0, y0, st.stage_mut(0))?;
     let mut h_abs = match o.h0 {
@@ -313,7 +387,6 @@ pub(crate) fn solve<S: OdeSystem + ?Sized>(
         None => st.initial_step(&mut rhs, o)?,
     };
     let max_step = o.max_step.unwrap_or(f64::INFINITY);
-    let exponent = -1.0 / (pair.error_order + 1) as f64;
 
     let mut out = Recorder::new(n, o);
     out.push(o.t0, y0);
@@ -353,11 +426,15 @@ pub(crate) fn solve<S: OdeSystem + ?Sized>(
         if !accept {
             rejected += 1;
             // A NaN norm (non-finite stage) takes the smallest factor.
-            h_abs = h * (SAFETY * err.powf(exponent)).max(MIN_FACTOR);
+            h_abs = h * (SAFETY * inverse_root(err, pair.error_order + 1)).max(MIN_FACTOR);
             after_rejection = true;
             continue;
         }
-        let mut factor = if err == 0.0 { MAX_FACTOR } else { (SAFETY * err.powf(exponent)).min(MAX_FACTOR) };
+        let mut factor = if err == 0.0 {
+            MAX_FACTOR
+        } else {
+            (SAFETY * inverse_root(err, pair.error_order + 1)).min(MAX_FACTOR)
+        };
         if after_rejection {
             factor = factor.min(1.0);
         }
@@ -395,7 +472,7 @@ pub(crate) fn solve<S: OdeSystem + ?Sized>(
 
         {
             let Stepper { y, y_new, k, stage, dense, .. } = &mut st;
-            let mut dense = Dense { pair, t, h, y, y_new, k, stage, coefficients: dense, ready: false };
+            let mut dense = Dense::<N> { pair, t, h, y, y_new, k, stage, coefficients: dense, ready: false };
             let mut state = |tc: f64, out: &mut [f64]| -> Result<(), SolveError> {
                 if tc >= b {
                     out.copy_from_slice(dense.y_new);
