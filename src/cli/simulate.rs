@@ -214,9 +214,17 @@ pub fn simulate(model: &Model, settings: &Settings) -> anyhow::Result<Trajectory
         .enumerate()
         .map(|(i, c)| {
             let (tape, p) = (extra_tape.clone(), params.clone());
+            // Evaluated at 8 points of every step and in the root search: no allocation for
+            // the usual handful of conditions.
             let g = move |t: f64, y: &[f64]| {
-                let mut out = vec![0.0; n_extra];
-                tape.eval(t, y, &p, &mut out);
+                let (mut small, mut large) = ([0.0; 8], Vec::new());
+                let out = if n_extra <= small.len() {
+                    &mut small[..n_extra]
+                } else {
+                    large.resize(n_extra, 0.0);
+                    &mut large[..]
+                };
+                tape.eval(t, y, &p, out);
                 out[i]
             };
             let direction = if c.below { Direction::Falling } else { Direction::Rising };
