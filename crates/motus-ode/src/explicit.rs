@@ -10,13 +10,17 @@
 //! the order of the error estimate (7 for DOP853, 4 for DOPRI5). The initial step is SciPy's
 //! `select_initial_step` (one evaluation besides `f(t0, y0)`).
 //!
-//! Differences from SciPy, none of which costs an evaluation: DOP853 evaluates `f(t + h, y_new)`
-//! (the first stage of the next step) only once a step is accepted, since its error estimate
-//! does not use it; the dense output's extra stages (3 for DOP853, none for DOPRI5) are
-//! evaluated only when a row or an event needs the state inside the step (SciPy evaluates them
-//! for every step with an output time in `(t, t + h]`); the last step is stretched by up to 1%
-//! to land on `t_end` rather than leave a sliver; an attempt stops at its first non-finite
-//! derivative and counts as rejected with the smallest factor.
+//! Differences from SciPy, each saving evaluations: DOP853 evaluates `f(t + h, y_new)` (the
+//! first stage of the next step) only once a step is accepted, since its error estimate does not
+//! use it (11 evaluations per rejected attempt instead of 12); the dense output's extra stages
+//! (3 for DOP853, none for DOPRI5) are evaluated only when a row or an event needs the state
+//! strictly inside the step (SciPy evaluates them for every step with an output time in
+//! `(t, t + h]`, the step's end included); the last step is stretched by up to 1% to land on
+//! `t_end` rather than leave a sliver (as Hairer's codes do; SciPy clips the step instead); an
+//! attempt stops at its first non-finite derivative and counts as rejected with the smallest
+//! factor. The step sizes otherwise follow SciPy's formulas, but not its rounding (NumPy sums the
+//! stages in another order), which matters where the error estimate is rounding noise: after a
+//! tiny initial step, a solve may take a step more or less than SciPy's.
 //!
 //! Every buffer is allocated once per solve: the stages (12 + 1 + 3 for DOP853), the states,
 //! and the dense-output coefficients.
