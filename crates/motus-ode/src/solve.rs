@@ -21,7 +21,7 @@ use crate::{Event, Method, OdeSystem, Options, SolveError, explicit};
 pub struct Solution {
     /// Number of components of each state.
     pub dim: usize,
-    /// Times of the rows: `t0` first, then per [`Output`]; the last is `t_end` or the stop time.
+    /// Times of the rows: `t0` first, then per [`Output`](crate::Output); the last is `t_end` or the stop time.
     pub t: Vec<f64>,
     /// States of the rows, row-major: row `i` is `y[i * dim..(i + 1) * dim]`.
     pub y: Vec<f64>,
