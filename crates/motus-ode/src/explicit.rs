@@ -104,35 +104,47 @@ fn combine<const N: usize>(y: &[f64], k: &[f64], h: f64, row: Row, out: &mut [f6
     }
 }
 
-/// The dense output's polynomial part at `s ∈ [0, 1]`:
-/// `s (F0 + (1-s) (F1 + s (F2 + (1-s) (F3 + …))))`, so that `y(t + s h) = y + horner(F, s)`.
-/// `F0 = y1 - y0`, `F1 = h f0 - F0`, `F2 = F0 - h f1 - F1` make the cubic Hermite interpolant;
-/// the rest are the method's (Hairer's `contd8` and `contd5`). Evaluated regrouped by pairs,
-/// `s Σ_j p^j (F_2j + (1-s) F_2j+1)` with `p = s (1-s)`, a chain half as long.
-#[inline]
-pub(crate) fn horner(f: &[f64], s: f64) -> f64 {
-    let s1 = 1.0 - s;
-    let p = s * s1;
-    let mut acc = 0.0;
-    for pair in f.chunks(2).rev() {
-        let a = match *pair {
-            [even, odd] => even + s1 * odd,
-            [even] => even,
-            _ => unreachable!("chunks of 2"),
-        };
-        acc = a + p * acc;
-    }
-    s * acc
-}
-
-/// `out = y + horner(F, s)` for every component, `F` of component `m` at `f[m * NF..]`.
+/// The dense output at `s ∈ [0, 1]`: `y(t + s h) = y + s (F0 + (1-s) (F1 + s (F2 + (1-s) (F3 + …))))`
+/// for every component, `F_i` of component `m` at `f[i * n + m]` (coefficient-major, so that the
+/// components are evaluated side by side). `F0 = y1 - y0`, `F1 = h f0 - F0`, `F2 = F0 - h f1 - F1`
+/// make the cubic Hermite interpolant; the rest are the method's (Hairer's `contd8` and
+/// `contd5`). Evaluated regrouped by pairs, `s Σ_j p^j (F_2j + (1-s) F_2j+1)` with `p = s (1-s)`,
+/// a chain half as long.
 #[inline]
 fn interpolate<const N: usize, const NF: usize>(f: &[f64], y: &[f64], s: f64, out: &mut [f64]) {
     let n = dim::<N>(y.len());
-    for ((o, y), f) in out[..n].iter_mut().zip(&y[..n]).zip(f[..n * NF].chunks_exact(NF)) {
-        let f: &[f64; NF] = f.try_into().expect("chunks of NF");
-        *o = y + horner(f, s);
+    let (s1, p) = (1.0 - s, s * (1.0 - s));
+    let (f, y, out) = (&f[..NF * n], &y[..n], &mut out[..n]);
+    out.fill(0.0);
+    for j in (0..NF.div_ceil(2)).rev() {
+        let even = &f[2 * j * n..2 * j * n + n];
+        if 2 * j + 1 < NF {
+            let odd = &f[(2 * j + 1) * n..(2 * j + 1) * n + n];
+            for ((o, e), d) in out.iter_mut().zip(even).zip(odd) {
+                *o = e + s1 * d + p * *o;
+            }
+        } else {
+            for (o, e) in out.iter_mut().zip(even) {
+                *o = e + p * *o;
+            }
+        }
     }
+    for (o, y) in out.iter_mut().zip(y) {
+        *o = y + s * *o;
+    }
+}
+
+/// The polynomial part of the dense output of one component with coefficients `f` (as the
+/// stepper evaluates it), for the tests of the tableaus.
+#[cfg(test)]
+pub(crate) fn dense_increment(f: &[f64], s: f64) -> f64 {
+    let mut out = [0.0];
+    match f.len() {
+        7 => interpolate::<1, 7>(f, &[0.0], s, &mut out),
+        4 => interpolate::<1, 4>(f, &[0.0], s, &mut out),
+        nf => unreachable!("no pair has {nf} dense-output coefficients"),
+    }
+    out[0]
 }
 
 /// The dimension of a solve specialised to `N` components, or of any size for `N = 0`: with
@@ -156,7 +168,7 @@ struct Stepper<const N: usize> {
     last_stage: Vec<f64>,
     /// The error estimates of an attempt (DOP853: order 5 and order 3).
     error: [Vec<f64>; 2],
-    /// Dense-output coefficients, component-major: `F` of component `m` at `m * nf..`.
+    /// Dense-output coefficients, coefficient-major: `F_i` of component `m` at `i * n + m`.
     dense: Vec<f64>,
 }
 
@@ -288,6 +300,8 @@ struct Dense<'a, const N: usize> {
     k: &'a mut [f64],
     stage: &'a mut [f64],
     coefficients: &'a mut [f64],
+    /// `1 / h`: a multiplication per output point instead of a division.
+    inv_h: f64,
     ready: bool,
 }
 
@@ -303,7 +317,7 @@ impl<const N: usize> Dense<'_, N> {
             self.prepare(rhs)?;
             self.ready = true;
         }
-        let s = ((tc - self.t) / self.h).clamp(0.0, 1.0);
+        let s = ((tc - self.t) * self.inv_h).clamp(0.0, 1.0);
         match 3 + self.pair.dense.len() {
             7 => interpolate::<N, 7>(self.coefficients, self.y, s, out),
             4 => interpolate::<N, 4>(self.coefficients, self.y, s, out),
@@ -320,18 +334,20 @@ impl<const N: usize> Dense<'_, N> {
             combine::<N>(self.y, self.k, h, row, self.stage);
             rhs.eval(self.t + c * h, &self.stage[..n], &mut self.k[i * n..i * n + n])?;
         }
-        let nf = 3 + p.dense.len();
-        for (m, f) in self.coefficients.chunks_exact_mut(nf).enumerate() {
-            let ydiff = self.y_new[m] - self.y[m];
-            let bspl = h * self.k[m] - ydiff;
-            f[0] = ydiff;
-            f[1] = bspl;
-            f[2] = ydiff - h * self.k[p.stages * n + m] - bspl;
+        let (f, y, y_new, k) = (&mut *self.coefficients, &self.y[..n], &self.y_new[..n], &*self.k);
+        let (f0, k1) = (&k[..n], &k[p.stages * n..p.stages * n + n]);
+        for m in 0..n {
+            let ydiff = y_new[m] - y[m];
+            let bspl = h * f0[m] - ydiff;
+            f[m] = ydiff;
+            f[n + m] = bspl;
+            f[2 * n + m] = ydiff - h * k1[m] - bspl;
         }
         for (r, row) in p.dense.iter().enumerate() {
-            sum_into::<N>(self.k, row, self.stage);
-            for (f, d) in self.coefficients.chunks_exact_mut(nf).zip(self.stage.iter()) {
-                f[3 + r] = h * d;
+            let fr = &mut f[(3 + r) * n..(4 + r) * n];
+            sum_into::<N>(k, row, fr);
+            for x in fr.iter_mut() {
+                *x *= h;
             }
         }
         Ok(())
@@ -476,7 +492,18 @@ fn solve_n<S: OdeSystem + ?Sized, const N: usize>(
 
         {
             let Stepper { y, y_new, k, stage, dense, .. } = &mut st;
-            let mut dense = Dense::<N> { pair, t, h, y, y_new, k, stage, coefficients: dense, ready: false };
+            let mut dense = Dense::<N> {
+                pair,
+                t,
+                h,
+                y,
+                y_new,
+                k,
+                stage,
+                coefficients: dense,
+                inv_h: 1.0 / h,
+                ready: false,
+            };
             let mut state = |tc: f64, out: &mut [f64]| -> Result<(), SolveError> {
                 if tc >= b {
                     out.copy_from_slice(dense.y_new);

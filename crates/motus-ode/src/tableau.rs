@@ -398,7 +398,7 @@ mod tests {
 
     /// The dense output `y0 + h Σ b_i(s) k_i` has weights `b_i(s)` that must satisfy the
     /// quadrature conditions `Σ b_i(s) c_i^(k-1) = s^k / k` up to its order, for every `s`.
-    /// (Evaluated through the same Horner form as the stepper, on the stages as unit vectors.)
+    /// (Evaluated as the stepper evaluates it, on the stages as unit vectors.)
     #[test]
     fn dense_outputs_satisfy_their_order_conditions() {
         for (p, order) in [(&DOP853, 7), (&DOPRI5, 4)] {
@@ -415,7 +415,7 @@ mod tests {
                     let mut f = vec![ydiff, f0 - ydiff];
                     f.push(ydiff - f1 - f[1]);
                     f.extend(p.dense.iter().map(|r| dense_row(r, n)[i]));
-                    *w = crate::explicit::horner(&f, s);
+                    *w = crate::explicit::dense_increment(&f, s);
                 }
                 for k in 1..=order {
                     let sum: f64 = weights.iter().zip(&c).map(|(w, ci)| w * ci.powi(k - 1)).sum();
