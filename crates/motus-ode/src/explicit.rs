@@ -1,0 +1,547 @@
+//! The explicit methods (DOP853, DOPRI5): our own Runge–Kutta stepper with SciPy's step-size
+//! controller, and its step loop with output and events.
+//!
+//! The controller is SciPy's `solve_ivp` one (`scipy/integrate/_ivp/rk.py`), so that a solve
+//! costs no more evaluations than SciPy's at the same tolerances: the error norm is the RMS norm
+//! of the error estimate scaled by `atol + rtol max(|y|, |y_new|)` (for DOP853 Hairer's
+//! combination of the order-5 and order-3 estimates), a step is accepted if the norm is below 1,
+//! and the next step is `h · min(10, 0.9 err^(-1/(q+1)))` after an accepted step (at most `h`
+//! right after a rejection) and `h · max(0.2, 0.9 err^(-1/(q+1)))` after a rejected one, with `q`
+//! the order of the error estimate (7 for DOP853, 4 for DOPRI5). The initial step is SciPy's
+//! `select_initial_step` (one evaluation besides `f(t0, y0)`).
+//!
+//! Differences from SciPy, each saving evaluations: DOP853 evaluates `f(t + h, y_new)` (the
+//! first stage of the next step) only once a step is accepted, since its error estimate does not
+//! use it (11 evaluations per rejected attempt instead of 12); the dense output's extra stages
+//! (3 for DOP853, none for DOPRI5) are evaluated only when a row or an event needs the state
+//! strictly inside the step (SciPy evaluates them for every step with an output time in
+//! `(t, t + h]`, the step's end included); the last step is stretched by up to 1% to land on
+//! `t_end` rather than leave a sliver (as Hairer's codes do; SciPy clips the step instead); an
+//! attempt stops at its first non-finite derivative and counts as rejected with the smallest
+//! factor. The step sizes otherwise follow SciPy's formulas, but not its rounding (NumPy sums the
+//! stages in another order), which matters where the error estimate is rounding noise: after a
+//! tiny initial step, a solve may take a step more or less than SciPy's.
+//!
+//! Every buffer is allocated once per solve: the stages (12 + 1 + 3 for DOP853), the states,
+//! and the dense-output coefficients.
+
+use crate::adapter::NonFinite;
+use crate::output::{Events, Recorder, step_to};
+use crate::solve::{Solution, Stats, StopInfo};
+use crate::tableau::{DOP853, DOPRI5, ErrorEstimate, Pair, Row};
+use crate::{Event, Method, OdeSystem, Options, SolveError};
+
+/// SciPy's factors (`rk.py`).
+const SAFETY: f64 = 0.9;
+const MIN_FACTOR: f64 = 0.2;
+const MAX_FACTOR: f64 = 10.0;
+
+/// Hairer's stiffness test: run every `STIFFNESS_PERIOD` accepted steps (and at every step
+/// while it keeps finding `h λ` beyond the stability boundary); `STIFF_COUNT` findings give up,
+/// `NON_STIFF_COUNT` in a row below the boundary reset the count.
+const STIFFNESS_PERIOD: usize = 100;
+const STIFF_COUNT: usize = 15;
+const NON_STIFF_COUNT: usize = 6;
+
+/// The tableau of an explicit method.
+pub(crate) fn pair(method: Method) -> Option<&'static Pair> {
+    match method {
+        Method::Dop853 => Some(&DOP853),
+        Method::Dopri5 => Some(&DOPRI5),
+        Method::Radau5 | Method::Bdf => None,
+    }
+}
+
+/// The right-hand side as the stepper calls it: counted, `dy` filled with NaN first (so that an
+/// unwritten component shows), the first non-finite component reported.
+struct Rhs<'a, S: ?Sized> {
+    system: &'a S,
+    evaluations: usize,
+}
+
+impl<S: OdeSystem + ?Sized> Rhs<'_, S> {
+    #[inline]
+    fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), NonFinite> {
+        dy.fill(f64::NAN);
+        self.system.rhs(t, y, dy);
+        self.evaluations += 1;
+        if dy.iter().all(|v| v.is_finite()) {
+            return Ok(());
+        }
+        let component = dy.iter().position(|v| !v.is_finite()).unwrap_or(0);
+        Err(NonFinite { t, component, value: dy[component] })
+    }
+}
+
+/// `out = Σ_j a_j k_j` over the nonzero coefficients of `row`; stage `j` of `k` is
+/// `k[j * n..(j + 1) * n]`. Stage by stage, so that the components are independent sums (and
+/// the loops vectorise) rather than one chain of dependent additions per component.
+#[inline]
+fn sum_into<const N: usize>(k: &[f64], row: Row, out: &mut [f64]) {
+    let n = dim::<N>(out.len());
+    let out = &mut out[..n];
+    let Some((&(j0, a0), rest)) = row.split_first() else {
+        out.fill(0.0);
+        return;
+    };
+    for (o, x) in out.iter_mut().zip(&k[j0 * n..j0 * n + n]) {
+        *o = a0 * x;
+    }
+    for &(j, a) in rest {
+        for (o, x) in out.iter_mut().zip(&k[j * n..j * n + n]) {
+            *o += a * x;
+        }
+    }
+}
+
+/// `out = y + h Σ_j a_j k_j` (see `sum_into`).
+#[inline]
+fn combine<const N: usize>(y: &[f64], k: &[f64], h: f64, row: Row, out: &mut [f64]) {
+    let n = dim::<N>(out.len());
+    sum_into::<N>(k, row, out);
+    for (o, ym) in out[..n].iter_mut().zip(&y[..n]) {
+        *o = ym + h * *o;
+    }
+}
+
+/// The dense output at `s ∈ [0, 1]`: `y(t + s h) = y + s (F0 + (1-s) (F1 + s (F2 + (1-s) (F3 + …))))`
+/// for every component, `F_i` of component `m` at `f[i * n + m]` (coefficient-major, so that the
+/// components are evaluated side by side). `F0 = y1 - y0`, `F1 = h f0 - F0`, `F2 = F0 - h f1 - F1`
+/// make the cubic Hermite interpolant; the rest are the method's (Hairer's `contd8` and
+/// `contd5`). Evaluated regrouped by pairs, `s Σ_j p^j (F_2j + (1-s) F_2j+1)` with `p = s (1-s)`,
+/// a chain half as long.
+#[inline]
+fn interpolate<const N: usize, const NF: usize>(f: &[f64], y: &[f64], s: f64, out: &mut [f64]) {
+    let n = dim::<N>(y.len());
+    let (s1, p) = (1.0 - s, s * (1.0 - s));
+    let (f, y, out) = (&f[..NF * n], &y[..n], &mut out[..n]);
+    out.fill(0.0);
+    for j in (0..NF.div_ceil(2)).rev() {
+        let even = &f[2 * j * n..2 * j * n + n];
+        if 2 * j + 1 < NF {
+            let odd = &f[(2 * j + 1) * n..(2 * j + 1) * n + n];
+            for ((o, e), d) in out.iter_mut().zip(even).zip(odd) {
+                *o = e + s1 * d + p * *o;
+            }
+        } else {
+            for (o, e) in out.iter_mut().zip(even) {
+                *o = e + p * *o;
+            }
+        }
+    }
+    for (o, y) in out.iter_mut().zip(y) {
+        *o = y + s * *o;
+    }
+}
+
+/// The polynomial part of the dense output of one component with coefficients `f` (as the
+/// stepper evaluates it), for the tests of the tableaus.
+#[cfg(test)]
+pub(crate) fn dense_increment(f: &[f64], s: f64) -> f64 {
+    let mut out = [0.0];
+    match f.len() {
+        7 => interpolate::<1, 7>(f, &[0.0], s, &mut out),
+        4 => interpolate::<1, 4>(f, &[0.0], s, &mut out),
+        nf => unreachable!("no pair has {nf} dense-output coefficients"),
+    }
+    out[0]
+}
+
+/// The dimension of a solve specialised to `N` components, or of any size for `N = 0`: with
+/// `N` known, the loops over components unroll (most systems of motus have 2 to 8 states).
+#[inline(always)]
+fn dim<const N: usize>(len: usize) -> usize {
+    if N == 0 { len } else { N }
+}
+
+/// The state and work buffers of an explicit solve.
+struct Stepper<const N: usize> {
+    pair: &'static Pair,
+    /// The stages, `pair.all_stages()` of them, stage `j` at `k[j * n..(j + 1) * n]`.
+    k: Vec<f64>,
+    /// The state at the start of the step, and at its end once computed.
+    y: Vec<f64>,
+    y_new: Vec<f64>,
+    /// The state of the stage being evaluated.
+    stage: Vec<f64>,
+    /// The state of the last stage (at `t + h`), for the stiffness test.
+    last_stage: Vec<f64>,
+    /// The error estimates of an attempt (DOP853: order 5 and order 3).
+    error: [Vec<f64>; 2],
+    /// Dense-output coefficients, coefficient-major: `F_i` of component `m` at `i * n + m`.
+    dense: Vec<f64>,
+}
+
+impl<const N: usize> Stepper<N> {
+    fn new(pair: &'static Pair, y0: &[f64]) -> Self {
+        let n = y0.len();
+        Self {
+            pair,
+            k: vec![0.0; pair.all_stages() * n],
+            y: y0.to_vec(),
+            y_new: vec![0.0; n],
+            stage: vec![0.0; n],
+            last_stage: vec![0.0; n],
+            error: [vec![0.0; n], vec![0.0; n]],
+            dense: vec![0.0; (3 + pair.dense.len()) * n],
+        }
+    }
+
+    #[inline(always)]
+    fn n(&self) -> usize {
+        dim::<N>(self.y.len())
+    }
+
+    fn stage_mut(&mut self, j: usize) -> &mut [f64] {
+        let n = self.n();
+        &mut self.k[j * n..(j + 1) * n]
+    }
+
+    fn stage(&self, j: usize) -> &[f64] {
+        let n = self.n();
+        &self.k[j * n..(j + 1) * n]
+    }
+
+    /// SciPy's `select_initial_step` (`common.py`), with `f(t0, y0)` in stage 0: one evaluation.
+    fn initial_step<S: OdeSystem + ?Sized>(
+        &mut self,
+        rhs: &mut Rhs<S>,
+        o: &Options,
+    ) -> Result<f64, NonFinite> {
+        let n = self.n();
+        let interval = o.t_end - o.t0;
+        let rms = |v: &mut dyn Iterator<Item = f64>| (v.map(|x| x * x).sum::<f64>() / n as f64).sqrt();
+        let scale = |y: f64| o.atol + y.abs() * o.rtol;
+        let (y0, f0) = (&self.y, &self.k[..n]);
+        let d0 = rms(&mut y0.iter().map(|y| y / scale(*y)));
+        let d1 = rms(&mut y0.iter().zip(f0).map(|(y, f)| f / scale(*y)));
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 }.min(interval);
+        for ((s, y), f) in self.stage.iter_mut().zip(y0).zip(f0) {
+            *s = y + h0 * f;
+        }
+        let (f0, f1) = self.k.split_at_mut(n);
+        rhs.eval(o.t0 + h0, &self.stage, &mut f1[..n])?;
+        let d2 =
+            rms(&mut self.y.iter().zip(f0.iter().zip(&f1[..n])).map(|(y, (a, b))| (b - a) / scale(*y))) / h0;
+        let h1 = if d1 <= 1e-15 && d2 <= 1e-15 {
+            (h0 * 1e-3).max(1e-6)
+        } else {
+            (0.01 / d1.max(d2)).powf(1.0 / (self.pair.error_order + 1) as f64)
+        };
+        Ok((100.0 * h0).min(h1).min(interval).min(o.max_step.unwrap_or(f64::INFINITY)))
+    }
+
+    /// One attempt of the step `h` from `(t, y)` (stage 0 holds `f(t, y)`): the stages and
+    /// `y_new`, and the error norm, or the first non-finite derivative.
+    fn attempt<S: OdeSystem + ?Sized>(
+        &mut self,
+        rhs: &mut Rhs<S>,
+        t: f64,
+        h: f64,
+        (rtol, atol): (f64, f64),
+    ) -> Result<f64, NonFinite> {
+        let p = self.pair;
+        let n = self.n();
+        for i in 1..p.stages {
+            let state = if i + 1 == p.stages { &mut self.last_stage } else { &mut self.stage };
+            combine::<N>(&self.y, &self.k, h, p.a[i], state);
+            rhs.eval(t + p.c[i] * h, &state[..n], &mut self.k[i * n..i * n + n])?;
+        }
+        combine::<N>(&self.y, &self.k, h, p.b, &mut self.y_new);
+        let (y, y_new) = (&self.y[..n], &self.y_new[..n]);
+        let scale = |m: usize| atol + rtol * y[m].abs().max(y_new[m].abs());
+        let [ea, eb] = &mut self.error;
+        Ok(match &p.error {
+            ErrorEstimate::Dop853 { e5, e3 } => {
+                sum_into::<N>(&self.k, e5, ea);
+                sum_into::<N>(&self.k, e3, eb);
+                let (mut err5, mut err3) = (0.0, 0.0);
+                for (m, (e5, e3)) in ea[..n].iter().zip(&eb[..n]).enumerate() {
+                    let sk = scale(m);
+                    err5 += (e5 / sk).powi(2);
+                    err3 += (e3 / sk).powi(2);
+                }
+                if err5 == 0.0 && err3 == 0.0 {
+                    0.0
+                } else {
+                    h.abs() * err5 / ((err5 + 0.01 * err3) * n as f64).sqrt()
+                }
+            }
+            ErrorEstimate::Single { e } => {
+                // The estimate uses f(t + h, y_new), the first stage of the next step.
+                let s = p.stages;
+                rhs.eval(t + h, y_new, &mut self.k[s * n..s * n + n])?;
+                sum_into::<N>(&self.k, e, ea);
+                let err: f64 = ea[..n].iter().enumerate().map(|(m, e)| (h * e / scale(m)).powi(2)).sum();
+                (err / n as f64).sqrt()
+            }
+        })
+    }
+
+    /// Hairer's estimate of `|h λ|` along the step: the last stage and `f(t + h, y_new)`
+    /// difference quotient.
+    fn h_lambda(&self, h: f64) -> f64 {
+        let s = self.pair.stages;
+        let (last, next) = (self.stage(s - 1), self.stage(s));
+        let num: f64 = next.iter().zip(last).map(|(a, b)| (a - b).powi(2)).sum();
+        let den: f64 = self.y_new.iter().zip(&self.last_stage).map(|(a, b)| (a - b).powi(2)).sum();
+        if den > 0.0 { h.abs() * (num / den).sqrt() } else { 0.0 }
+    }
+}
+
+/// The dense output of the step `[t, t + h]` just accepted, its coefficients computed on the
+/// first request.
+struct Dense<'a, const N: usize> {
+    pair: &'static Pair,
+    t: f64,
+    h: f64,
+    y: &'a [f64],
+    y_new: &'a [f64],
+    k: &'a mut [f64],
+    stage: &'a mut [f64],
+    coefficients: &'a mut [f64],
+    /// `1 / h`: a multiplication per output point instead of a division.
+    inv_h: f64,
+    ready: bool,
+}
+
+impl<const N: usize> Dense<'_, N> {
+    /// The state at `tc` in `[t, t + h)`.
+    fn at<S: OdeSystem + ?Sized>(
+        &mut self,
+        rhs: &mut Rhs<S>,
+        tc: f64,
+        out: &mut [f64],
+    ) -> Result<(), SolveError> {
+        if !self.ready {
+            self.prepare(rhs)?;
+            self.ready = true;
+        }
+        let s = ((tc - self.t) * self.inv_h).clamp(0.0, 1.0);
+        match 3 + self.pair.dense.len() {
+            7 => interpolate::<N, 7>(self.coefficients, self.y, s, out),
+            4 => interpolate::<N, 4>(self.coefficients, self.y, s, out),
+            nf => unreachable!("no pair has {nf} dense-output coefficients"),
+        }
+        Ok(())
+    }
+
+    /// The extra stages and the coefficients `F` of every component.
+    fn prepare<S: OdeSystem + ?Sized>(&mut self, rhs: &mut Rhs<S>) -> Result<(), SolveError> {
+        let (p, n, h) = (self.pair, dim::<N>(self.y.len()), self.h);
+        for (e, (c, row)) in p.extra_c.iter().zip(p.extra_a).enumerate() {
+            let i = p.stages + 1 + e;
+            combine::<N>(self.y, self.k, h, row, self.stage);
+            rhs.eval(self.t + c * h, &self.stage[..n], &mut self.k[i * n..i * n + n])?;
+        }
+        let (f, y, y_new, k) = (&mut *self.coefficients, &self.y[..n], &self.y_new[..n], &*self.k);
+        let (f0, k1) = (&k[..n], &k[p.stages * n..p.stages * n + n]);
+        for m in 0..n {
+            let ydiff = y_new[m] - y[m];
+            let bspl = h * f0[m] - ydiff;
+            f[m] = ydiff;
+            f[n + m] = bspl;
+            f[2 * n + m] = ydiff - h * k1[m] - bspl;
+        }
+        for (r, row) in p.dense.iter().enumerate() {
+            let fr = &mut f[(3 + r) * n..(4 + r) * n];
+            sum_into::<N>(k, row, fr);
+            for x in fr.iter_mut() {
+                *x *= h;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// `err^(-1/q)`, the controller's factor before safety and bounds: three square roots for
+/// DOP853's `q = 8` (a third of the time of `powf`, which would dominate a small system's step).
+#[inline]
+fn inverse_root(err: f64, q: i32) -> f64 {
+    if q == 8 { 1.0 / err.sqrt().sqrt().sqrt() } else { err.powf(-1.0 / q as f64) }
+}
+
+/// Hairer's stiffness test, as a count of findings.
+#[derive(Default)]
+struct Stiffness {
+    stiff: usize,
+    non_stiff: usize,
+}
+
+/// Solves with an explicit method (the options are valid, `y0` finite and of the system's size).
+pub(crate) fn solve<S: OdeSystem + ?Sized>(
+    system: &S,
+    pair: &'static Pair,
+    y0: &[f64],
+    o: &Options,
+    events: &[Event],
+) -> Result<Solution, SolveError> {
+    match y0.len() {
+        1 => solve_n::<S, 1>(system, pair, y0, o, events),
+        2 => solve_n::<S, 2>(system, pair, y0, o, events),
+        3 => solve_n::<S, 3>(system, pair, y0, o, events),
+        4 => solve_n::<S, 4>(system, pair, y0, o, events),
+        6 => solve_n::<S, 6>(system, pair, y0, o, events),
+        8 => solve_n::<S, 8>(system, pair, y0, o, events),
+        _ => solve_n::<S, 0>(system, pair, y0, o, events),
+    }
+}
+
+/// `solve` for `N` components (`N = 0`: any number).
+fn solve_n<S: OdeSystem + ?Sized, const N: usize>(
+    system: &S,
+    pair: &'static Pair,
+    y0: &[f64],
+    o: &Options,
+    events: &[Event],
+) -> Result<Solution, SolveError> {
+    let method = o.method;
+    debug_assert!(N == 0 || N == y0.len());
+    let n = dim::<N>(y0.len());
+    let mut rhs = Rhs { system, evaluations: 0 };
+    let mut st = Stepper::<N>::new(pair, y0);
+    // The start needs finite derivatives (at t0 and at the step-size probe).
+    rhs.eval(o.t0, y0, st.stage_mut(0))?;
+    let mut h_abs = match o.h0 {
+        Some(h0) => h0,
+        None => st.initial_step(&mut rhs, o)?,
+    };
+    let max_step = o.max_step.unwrap_or(f64::INFINITY);
+
+    let mut out = Recorder::new(n, o);
+    out.push(o.t0, y0);
+    let mut events = Events::new(events, o.t0, y0);
+
+    let (mut accepted, mut rejected, mut attempts) = (0, 0, 0);
+    // Non-finite derivative of the last rejected attempts, reported if the step size then
+    // underflows.
+    let mut rejected_non_finite: Option<NonFinite> = None;
+    // SciPy does not enlarge the step right after a rejection.
+    let mut after_rejection = false;
+    let mut stiffness = Stiffness::default();
+    let mut stop = None;
+    let mut t = o.t0;
+    loop {
+        let mut h = h_abs.min(max_step);
+        // As in Hairer's codes, stretch a step by up to 1% rather than leave a sliver (but not
+        // beyond max_step).
+        let last = t + 1.01 * h >= o.t_end && o.t_end - t <= max_step;
+        if last {
+            h = step_to(t, o.t_end);
+        }
+        // Hairer's test: a step below 10 ulps of t no longer changes the stage times.
+        if h.is_nan() || h <= 10.0 * f64::EPSILON * t.abs() {
+            return Err(rejected_non_finite.map_or(SolveError::StepSizeUnderflow { t }, Into::into));
+        }
+        if attempts == o.max_steps {
+            return Err(SolveError::TooManySteps { t, max_steps: o.max_steps });
+        }
+        attempts += 1;
+
+        let err = st.attempt(&mut rhs, t, h, (o.rtol, o.atol)).unwrap_or_else(|nf| {
+            rejected_non_finite = Some(nf);
+            f64::NAN
+        });
+        let accept = err < 1.0; // false for a NaN norm
+        if !accept {
+            rejected += 1;
+            // A NaN norm (non-finite stage) takes the smallest factor.
+            h_abs = h * (SAFETY * inverse_root(err, pair.error_order + 1)).max(MIN_FACTOR);
+            after_rejection = true;
+            continue;
+        }
+        let mut factor = if err == 0.0 {
+            MAX_FACTOR
+        } else {
+            (SAFETY * inverse_root(err, pair.error_order + 1)).min(MAX_FACTOR)
+        };
+        if after_rejection {
+            factor = factor.min(1.0);
+        }
+        after_rejection = false;
+        h_abs = h * factor;
+        accepted += 1;
+
+        let b = t + h;
+        if b <= t {
+            return Err(rejected_non_finite.map_or(SolveError::StepSizeUnderflow { t }, Into::into));
+        }
+        if let ErrorEstimate::Dop853 { .. } = pair.error {
+            // The first stage of the next step, which the error estimate did not need.
+            let s = pair.stages;
+            rhs.eval(b, &st.y_new, &mut st.k[s * n..(s + 1) * n])?;
+        }
+        rejected_non_finite = None;
+        if let Some((component, &value)) = st.y_new.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(SolveError::NonFiniteState { t: b, component, value });
+        }
+        if accepted % STIFFNESS_PERIOD == 0 || stiffness.stiff > 0 {
+            if st.h_lambda(h) > pair.stiffness_bound {
+                stiffness.non_stiff = 0;
+                stiffness.stiff += 1;
+                if stiffness.stiff == STIFF_COUNT {
+                    return Err(SolveError::Stiff { method, t });
+                }
+            } else {
+                stiffness.non_stiff += 1;
+                if stiffness.non_stiff == NON_STIFF_COUNT {
+                    stiffness.stiff = 0;
+                }
+            }
+        }
+
+        {
+            let Stepper { y, y_new, k, stage, dense, .. } = &mut st;
+            let mut dense = Dense::<N> {
+                pair,
+                t,
+                h,
+                y,
+                y_new,
+                k,
+                stage,
+                coefficients: dense,
+                inv_h: 1.0 / h,
+                ready: false,
+            };
+            let mut state = |tc: f64, out: &mut [f64]| -> Result<(), SolveError> {
+                if tc >= b {
+                    out.copy_from_slice(dense.y_new);
+                    Ok(())
+                } else {
+                    dense.at(&mut rhs, tc, out)
+                }
+            };
+            let yb: &[f64] = y_new;
+            if let Some((event, te, ye)) = events.detect((t, b), yb, &mut state)? {
+                out.record_until(te, &mut state)?;
+                out.push(te, &ye);
+                stop = Some(StopInfo { t: te, event, name: events.name(event).to_owned() });
+                break;
+            }
+            out.record_step(b, yb, &mut state)?;
+        }
+        if last {
+            break;
+        }
+        // The step's end starts the next one, and its derivative is the next stage 0.
+        std::mem::swap(&mut st.y, &mut st.y_new);
+        let s = pair.stages;
+        st.k.copy_within(s * n..(s + 1) * n, 0);
+        t = b;
+    }
+
+    Ok(Solution {
+        dim: n,
+        t: out.t,
+        y: out.y,
+        stop,
+        stats: Stats {
+            accepted,
+            rejected: Some(rejected),
+            rhs_evaluations: rhs.evaluations,
+            jacobian_evaluations: 0,
+            lu_decompositions: Some(0),
+        },
+    })
+}
