@@ -137,6 +137,26 @@ pub enum Kind {
 struct Node {
     kind: Kind,
     hash: u64,
+    /// A superset of the symbols of the expression: bit `id % 128` of each symbol (see
+    /// [`symbol_bit`]). A clear bit proves a symbol absent, so [`Expr::contains`] and
+    /// [`Expr::subs`] skip whole subtrees without walking them.
+    symbols: u128,
+}
+
+/// The bit of a symbol in a node's symbol mask. Symbol ids are consecutive, so the symbols of
+/// a model with fewer than 128 of them have distinct bits.
+fn symbol_bit(s: Symbol) -> u128 {
+    1u128 << (s.id() % 128)
+}
+
+/// The symbol mask of a node from its shape (the union of its operands' masks).
+fn symbol_mask(kind: &Kind) -> u128 {
+    match kind {
+        Kind::Num(_) | Kind::Pi => 0,
+        Kind::Sym(s) => symbol_bit(*s),
+        Kind::Pow(b, e) => b.0.symbols | e.0.symbols,
+        Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().fold(0, |m, x| m | x.0.symbols),
+    }
 }
 
 /// An expression: an immutable shared node. Cloning is a reference-count increment.
@@ -170,7 +190,8 @@ impl ConsTable {
                 return Expr(node);
             }
         }
-        let node = Arc::new(Node { kind, hash });
+        let symbols = symbol_mask(&kind);
+        let node = Arc::new(Node { kind, hash, symbols });
         bucket.push(Arc::downgrade(&node));
         self.entries += 1;
         if self.entries > self.sweep_at.max(4096) {
@@ -295,12 +316,21 @@ impl Expr {
 
     /// Every symbol in the expression, sorted and deduplicated.
     pub fn symbols(&self) -> Vec<Symbol> {
-        let mut out = Vec::new();
-        self.visit(&mut |e| {
-            if let Kind::Sym(s) = e.kind() {
-                out.push(*s);
+        // shared subtrees are walked once (a normal form repeats its kernels in many terms)
+        fn walk(e: &Expr, out: &mut Vec<Symbol>, seen: &mut crate::hash::FxHashSet<*const Node>) {
+            match e.kind() {
+                Kind::Sym(s) => out.push(*s),
+                Kind::Num(_) | Kind::Pi => {}
+                _ if e.0.symbols == 0 || !seen.insert(Arc::as_ptr(&e.0)) => {}
+                Kind::Pow(b, x) => {
+                    walk(b, out, seen);
+                    walk(x, out, seen);
+                }
+                Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().for_each(|x| walk(x, out, seen)),
             }
-        });
+        }
+        let mut out = Vec::new();
+        walk(self, &mut out, &mut Default::default());
         out.sort();
         out.dedup();
         out
@@ -318,11 +348,24 @@ impl Expr {
 
     /// Whether `s` occurs in the expression.
     pub fn contains(&self, s: Symbol) -> bool {
+        self.contains_bit(s, symbol_bit(s))
+    }
+
+    /// Whether `s` may occur in the expression: `false` proves it absent (an O(1) test on a
+    /// superset of the symbols kept in every node).
+    pub fn may_contain(&self, s: Symbol) -> bool {
+        self.0.symbols & symbol_bit(s) != 0
+    }
+
+    fn contains_bit(&self, s: Symbol, bit: u128) -> bool {
+        if self.0.symbols & bit == 0 {
+            return false;
+        }
         match self.kind() {
             Kind::Sym(x) => *x == s,
             Kind::Num(_) | Kind::Pi => false,
-            Kind::Pow(b, e) => b.contains(s) || e.contains(s),
-            Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().any(|x| x.contains(s)),
+            Kind::Pow(b, e) => b.contains_bit(s, bit) || e.contains_bit(s, bit),
+            Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().any(|x| x.contains_bit(s, bit)),
         }
     }
 
@@ -360,11 +403,30 @@ impl Expr {
     }
 
     /// Replace every occurrence of the symbol `s` by `by`.
+    ///
+    /// The expression is rebuilt bottom-up through the constructors, and a rebuilt node that
+    /// is `s` is replaced too (as [`Expr::map_bottom_up`] would). Subtrees without `s` are
+    /// kept as they are: rebuilding a node from its own operands gives the node back (the
+    /// constructors' light canonicalisation is idempotent), so skipping them changes nothing.
     pub fn subs(&self, s: Symbol, by: &Expr) -> Expr {
         if !self.contains(s) {
             return self.clone();
         }
-        self.map_bottom_up(&mut |e| if e.as_sym() == Some(s) { by.clone() } else { e })
+        self.subs_rec(s, symbol_bit(s), by)
+    }
+
+    fn subs_rec(&self, s: Symbol, bit: u128, by: &Expr) -> Expr {
+        if self.0.symbols & bit == 0 {
+            return self.clone();
+        }
+        let rebuilt = match self.kind() {
+            Kind::Num(_) | Kind::Pi | Kind::Sym(_) => self.clone(),
+            Kind::Add(a) => Expr::add(a.iter().map(|x| x.subs_rec(s, bit, by)).collect()),
+            Kind::Mul(a) => Expr::mul(a.iter().map(|x| x.subs_rec(s, bit, by)).collect()),
+            Kind::Pow(b, e) => Expr::pow(b.subs_rec(s, bit, by), e.subs_rec(s, bit, by)),
+            Kind::Call(func, a) => Expr::call(*func, a.iter().map(|x| x.subs_rec(s, bit, by)).collect()),
+        };
+        if rebuilt.as_sym() == Some(s) { by.clone() } else { rebuilt }
     }
 
     // ----- constructors ------------------------------------------------------------------
@@ -372,14 +434,14 @@ impl Expr {
     /// A sum: flattened, constants folded, zero dropped, terms sorted.
     pub fn add(terms: Vec<Expr>) -> Expr {
         let mut flat = Vec::with_capacity(terms.len());
-        let mut constant = BigRational::zero();
+        let mut constant = Constant::default();
         for t in terms {
             match t.kind() {
-                Kind::Num(n) => constant += n,
+                Kind::Num(_) => constant.fold(&t, |a, b| a + b),
                 Kind::Add(inner) => {
                     for u in inner.iter() {
                         match u.as_num() {
-                            Some(n) => constant += n,
+                            Some(_) => constant.fold(u, |a, b| a + b),
                             None => flat.push(u.clone()),
                         }
                     }
@@ -387,8 +449,10 @@ impl Expr {
                 _ => flat.push(t),
             }
         }
-        if !constant.is_zero() {
-            flat.push(Expr::num(constant));
+        if let Some(c) = constant.into_expr()
+            && !c.is_zero()
+        {
+            flat.push(c);
         }
         match flat.len() {
             0 => Expr::zero(),
@@ -403,14 +467,14 @@ impl Expr {
     /// A product: flattened, constants folded, one dropped, zero absorbs, factors sorted.
     pub fn mul(factors: Vec<Expr>) -> Expr {
         let mut flat = Vec::with_capacity(factors.len());
-        let mut constant = BigRational::one();
+        let mut constant = Constant::default();
         for f in factors {
             match f.kind() {
-                Kind::Num(n) => constant *= n,
+                Kind::Num(_) => constant.fold(&f, |a, b| a * b),
                 Kind::Mul(inner) => {
                     for u in inner.iter() {
                         match u.as_num() {
-                            Some(n) => constant *= n,
+                            Some(_) => constant.fold(u, |a, b| a * b),
                             None => flat.push(u.clone()),
                         }
                     }
@@ -418,16 +482,25 @@ impl Expr {
                 _ => flat.push(f),
             }
         }
-        if constant.is_zero() {
-            return Expr::zero();
+        match constant.into_expr() {
+            Some(c) if c.is_zero() => Expr::zero(),
+            Some(c) if !c.is_one() => {
+                flat.push(c);
+                Expr::sorted_product(flat)
+            }
+            _ => Expr::sorted_product(flat),
         }
-        Expr::mul_with_coefficient(constant, flat)
     }
 
     fn mul_with_coefficient(constant: BigRational, mut flat: Vec<Expr>) -> Expr {
         if !constant.is_one() {
             flat.push(Expr::num(constant));
         }
+        Expr::sorted_product(flat)
+    }
+
+    /// The product of `flat`: factors free of nested products, at most one constant.
+    fn sorted_product(mut flat: Vec<Expr>) -> Expr {
         match flat.len() {
             0 => Expr::one(),
             1 => flat.pop().expect("one factor"),
@@ -578,6 +651,36 @@ pub(crate) fn fold_rational_power(b: &BigRational, e: &BigRational) -> Option<Bi
 fn exact_root(n: &BigInt, q: u32) -> Option<BigInt> {
     let r = n.nth_root(q);
     if num_traits::pow::Pow::pow(&r, q) == *n { Some(r) } else { None }
+}
+
+/// The constants of a sum or product folded: the first one kept as it is (its node reused),
+/// later ones combined with `op`.
+#[derive(Default)]
+enum Constant {
+    #[default]
+    None,
+    One(Expr),
+    Folded(BigRational),
+}
+
+impl Constant {
+    fn fold(&mut self, e: &Expr, op: fn(&BigRational, &BigRational) -> BigRational) {
+        let n = e.as_num().expect("a constant");
+        *self = match std::mem::take(self) {
+            Constant::None => Constant::One(e.clone()),
+            Constant::One(a) => Constant::Folded(op(a.as_num().expect("a constant"), n)),
+            Constant::Folded(a) => Constant::Folded(op(&a, n)),
+        };
+    }
+
+    /// The folded constant, `None` when there was none.
+    fn into_expr(self) -> Option<Expr> {
+        match self {
+            Constant::None => None,
+            Constant::One(e) => Some(e),
+            Constant::Folded(n) => Some(Expr::num(n)),
+        }
+    }
 }
 
 /// Rank of a node's shape in the total order.

@@ -240,22 +240,46 @@ impl Poly {
     }
 
     fn mul_mono(&self, m: &Mono, c: &Q) -> Poly {
-        let mut out = Poly::zero();
-        for (n, d) in &self.terms {
-            out.add_term(mono_mul(n, m), d.mul(c));
+        if c.is_zero() {
+            return Poly::zero();
         }
-        out
+        // a (Laurent) monomial is a unit: distinct terms stay distinct, none cancels
+        Poly {
+            terms: self
+                .terms
+                .iter()
+                .map(|(n, d)| (mono_mul(n, m), if c.is_one() { d.clone() } else { d.mul(c) }))
+                .collect(),
+        }
     }
 
     /// Product without reduction by the relations.
     fn mul_raw(&self, other: &Poly) -> Poly {
-        let mut out = Poly::zero();
+        if self.len() <= 1 || other.len() <= 1 {
+            let (single, many) = if self.len() <= 1 { (self, other) } else { (other, self) };
+            return match single.terms.iter().next() {
+                Some((m, c)) => many.mul_mono(m, c),
+                None => Poly::zero(),
+            };
+        }
+        // like terms collected by hash (the kernels' hashes are stored), sorted once at the end
+        let mut sums: HashMap<Mono, Q> = HashMap::default();
+        sums.reserve(self.len().max(other.len()));
         for (m, c) in &self.terms {
             for (n, d) in &other.terms {
-                out.add_term(mono_mul(m, n), c.mul(d));
+                let p = c.mul(d);
+                match sums.entry(mono_mul(m, n)) {
+                    std::collections::hash_map::Entry::Vacant(v) => {
+                        v.insert(p);
+                    }
+                    std::collections::hash_map::Entry::Occupied(mut o) => {
+                        let sum = o.get().add(&p);
+                        *o.get_mut() = sum;
+                    }
+                }
             }
         }
-        out
+        Poly { terms: sums.into_iter().filter(|(_, c)| !c.is_zero()).collect() }
     }
 
     /// The leading term under [`grlex`].
@@ -266,23 +290,26 @@ impl Poly {
     /// The monomial of the smallest exponent of each free kernel over all terms (zero where a
     /// term lacks the kernel): the factor that can move between numerator and denominator.
     fn free_content(&self) -> Mono {
-        let mut low: BTreeMap<&Expr, i32> = BTreeMap::new();
+        // per free kernel: the smallest exponent and the number of terms that have it (a
+        // monomial names each kernel once)
+        let mut low: HashMap<&Expr, (i32, usize)> = HashMap::default();
         for m in self.terms.keys() {
             for (k, e) in m {
                 if !has_relation(k) {
-                    low.entry(k).and_modify(|l| *l = (*l).min(*e)).or_insert(*e);
+                    low.entry(k).and_modify(|(l, n)| (*l, *n) = ((*l).min(*e), *n + 1)).or_insert((*e, 1));
                 }
             }
         }
         let count = self.terms.len();
-        low.into_iter()
-            .filter_map(|(k, l)| {
-                let everywhere =
-                    self.terms.keys().filter(|m| m.iter().any(|(km, _)| km == k)).count() == count;
-                let l = if everywhere { l } else { l.min(0) };
+        let mut out: Mono = low
+            .into_iter()
+            .filter_map(|(k, (l, n))| {
+                let l = if n == count { l } else { l.min(0) };
                 (l != 0).then(|| (k.clone(), l))
             })
-            .collect()
+            .collect();
+        out.sort_by(|a, b| a.0.cmp(&b.0));
+        out
     }
 
     /// The positive rational content (gcd of numerators over lcm of denominators).
@@ -323,10 +350,14 @@ impl Poly {
             self.terms
                 .iter()
                 .map(|(m, c)| {
+                    // (a coefficient one and exponents one are what `Expr::mul` and
+                    // `Expr::pow` would drop anyway)
                     let mut factors = Vec::with_capacity(m.len() + 1);
-                    factors.push(Expr::num(c.to_big()));
+                    if !c.is_one() {
+                        factors.push(Expr::num(c.to_big()));
+                    }
                     for (k, e) in m {
-                        factors.push(Expr::powi(k.clone(), i64::from(*e)));
+                        factors.push(if *e == 1 { k.clone() } else { Expr::powi(k.clone(), i64::from(*e)) });
                     }
                     Expr::mul(factors)
                 })
@@ -416,8 +447,15 @@ impl<'a> Normalizer<'a> {
     }
 
     /// The canonical expression of `e`.
+    ///
+    /// The result is remembered as its own normal form (the normal form is a fixed point:
+    /// the normal form of `n.to_expr()` is `n`), so that normalising it again, or an
+    /// expression built from it, does not redo the work.
     pub fn normal_expr(&mut self, e: &Expr) -> Expr {
-        self.normalize(e).to_expr()
+        let n = self.normalize(e);
+        let x = n.to_expr();
+        self.memo.entry(x.clone()).or_insert(n);
+        x
     }
 
     /// Whether `a - b` normalises to zero: a proof that `a = b` wherever both are defined.

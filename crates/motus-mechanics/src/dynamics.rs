@@ -236,13 +236,15 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
         Config { iter_limit: 8, node_limit: 2500, ..Config::with_assumptions(problem.assumptions.clone()) };
     // the symbols of each component equation, once (a large system has many rows and unknowns)
     let row_symbols: Vec<Vec<Symbol>> = components.iter().map(|c| (&c.lhs - &c.rhs).symbols()).collect();
-    let value = |u: Symbol| {
+    // one normaliser for the written forms (its memo is only a cache: the same results)
+    let mut written_nz = Normalizer::new(&problem.assumptions);
+    let mut value = |u: Symbol| {
         let normal = &solution.iter().find(|(s, _)| *s == u).expect("solved").1;
         // the written form has the same normal form as the solution: when it is at most half
         // as long, the e-graph (which rarely shortens a normal form by half, and is most of a
         // derivation's time) is not run at all; otherwise the shorter of the two is kept
         let candidate =
-            as_written(&components, &row_symbols, u, &unknowns, &mut Normalizer::new(&problem.assumptions));
+            as_written(&components, &row_symbols, u, &unknowns, &mut written_nz);
         if let Some(c) = &candidate
             && 2 * cost(c) <= cost(normal)
         {
@@ -488,8 +490,9 @@ fn solve_linear(
             }
             coeffs.push(nz.normalize(&d));
         }
+        // (substituting an unknown the row does not name changes nothing)
         let mut rest = e.clone();
-        for u in unknowns {
+        for u in &present {
             rest = rest.subs(*u, &Expr::zero());
         }
         let b = nz.normalize(&-rest);
