@@ -54,6 +54,14 @@ impl Q {
         }
     }
 
+    /// An integer (what [`Q::from_i128`] gives for `n/1`, without the gcd).
+    fn from_integer(n: i128) -> Q {
+        match i64::try_from(n) {
+            Ok(n) => Q::Small(n, 1),
+            Err(_) => Q::Big(BigRational::from_integer(BigInt::from(n))),
+        }
+    }
+
     pub fn from_big(b: BigRational) -> Q {
         match (b.numer().to_i64(), b.denom().to_i64()) {
             (Some(n), Some(d)) => Q::Small(n, d),
@@ -104,6 +112,7 @@ impl Q {
 
     pub fn add(&self, o: &Q) -> Q {
         match (self, o) {
+            (Q::Small(a, 1), Q::Small(c, 1)) => Q::from_integer(i128::from(*a) + i128::from(*c)),
             (Q::Small(a, b), Q::Small(c, d)) => {
                 let (a, b, c, d) = (i128::from(*a), i128::from(*b), i128::from(*c), i128::from(*d));
                 if b == d { Q::from_i128(a + c, b) } else { Q::from_i128(a * d + c * b, b * d) }
@@ -114,6 +123,7 @@ impl Q {
 
     pub fn mul(&self, o: &Q) -> Q {
         match (self, o) {
+            (Q::Small(a, 1), Q::Small(c, 1)) => Q::from_integer(i128::from(*a) * i128::from(*c)),
             (Q::Small(a, b), Q::Small(c, d)) => {
                 Q::from_i128(i128::from(*a) * i128::from(*c), i128::from(*b) * i128::from(*d))
             }

@@ -141,12 +141,24 @@ struct Node {
     /// [`symbol_bit`]). A clear bit proves a symbol absent, so [`Expr::contains`] and
     /// [`Expr::subs`] skip whole subtrees without walking them.
     symbols: u128,
+    /// Occurrences of symbols and `pi` in the tree (each occurrence counted, saturating).
+    atoms: u32,
 }
 
 /// The bit of a symbol in a node's symbol mask. Symbol ids are consecutive, so the symbols of
 /// a model with fewer than 128 of them have distinct bits.
 fn symbol_bit(s: Symbol) -> u128 {
     1u128 << (s.id() % 128)
+}
+
+/// The occurrences of symbols and `pi` of a node from its shape.
+fn atom_count(kind: &Kind) -> u32 {
+    match kind {
+        Kind::Num(_) => 0,
+        Kind::Pi | Kind::Sym(_) => 1,
+        Kind::Pow(b, e) => b.0.atoms.saturating_add(e.0.atoms),
+        Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().fold(0, |n, x| n.saturating_add(x.0.atoms)),
+    }
 }
 
 /// The symbol mask of a node from its shape (the union of its operands' masks).
@@ -191,7 +203,8 @@ impl ConsTable {
             }
         }
         let symbols = symbol_mask(&kind);
-        let node = Arc::new(Node { kind, hash, symbols });
+        let atoms = atom_count(&kind);
+        let node = Arc::new(Node { kind, hash, symbols, atoms });
         bucket.push(Arc::downgrade(&node));
         self.entries += 1;
         if self.entries > self.sweep_at.max(4096) {
@@ -380,6 +393,12 @@ impl Expr {
             }
             Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().for_each(|x| x.visit(f)),
         }
+    }
+
+    /// How many times symbols and `pi` occur in the tree (each occurrence counted, as in the
+    /// printed text; saturating at `u32::MAX`). O(1): kept in every node.
+    pub fn atom_occurrences(&self) -> usize {
+        self.0.atoms as usize
     }
 
     /// Number of nodes of the tree (each occurrence counted).

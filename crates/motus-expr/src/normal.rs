@@ -417,6 +417,17 @@ impl NormalForm {
         &self.den
     }
 
+    /// `self.to_expr().atom_occurrences()`, without building the expression: the kernels'
+    /// occurrences over the terms of the numerator and (unless it is one) the denominator.
+    /// (An integer power of a kernel, a product and a sum in `to_expr` only fold constants,
+    /// so they keep every occurrence of a symbol.)
+    pub fn atom_occurrences(&self) -> usize {
+        let poly = |p: &Poly| -> usize {
+            p.terms.keys().map(|m| m.iter().map(|(k, _)| k.atom_occurrences()).sum::<usize>()).sum()
+        };
+        if self.den.is_one() { poly(&self.num) } else { poly(&self.num) + poly(&self.den) }
+    }
+
     /// The expression `num/den`.
     pub fn to_expr(&self) -> Expr {
         let num = self.num.to_expr();

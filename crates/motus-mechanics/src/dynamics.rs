@@ -243,14 +243,22 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
         // the written form has the same normal form as the solution: when it is at most half
         // as long, the e-graph (which rarely shortens a normal form by half, and is most of a
         // derivation's time) is not run at all; otherwise the shorter of the two is kept
-        let candidate =
-            as_written(&components, &row_symbols, u, &unknowns, &mut written_nz);
-        if let Some(c) = &candidate
-            && 2 * cost(c) <= cost(normal)
-        {
-            return c.clone();
+        let candidate = as_written(&components, &row_symbols, u, &unknowns, &mut written_nz);
+        let mut built = None;
+        if let Some(c) = &candidate {
+            // a lower bound of the normal form's cost decides without building it when it is
+            // large (a chain's normal forms have hundreds of terms)
+            let twice = 2 * cost(c);
+            if twice <= cost_lower_bound(normal) {
+                return c.clone();
+            }
+            let e = normal.to_expr();
+            if twice <= cost(&e) {
+                return c.clone();
+            }
+            built = Some(e);
         }
-        let solved = simplify(normal, &cfg);
+        let solved = simplify(&built.unwrap_or_else(|| normal.to_expr()), &cfg);
         match candidate {
             Some(c) if cost(&c) < cost(&solved) => c,
             _ => solved,
@@ -266,6 +274,15 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
         free_coordinates: free,
         components,
     })
+}
+
+/// A lower bound of `cost(n.to_expr())` from the normal form alone: every occurrence of a
+/// symbol (or `pi`) costs 2, and no operator of the cost ([`motus_simplify::cost`]) costs
+/// less than its operands' magnitudes (the `1` that a reciprocal drops in a product is paid
+/// for by the `1/`): so the cost of an expression is at least twice its symbol occurrences.
+/// The test `cost_is_at_least_twice_the_symbol_occurrences` checks this on random expressions.
+pub fn cost_lower_bound(n: &NormalForm) -> usize {
+    2 * n.atom_occurrences()
 }
 
 /// Whether a mass (fixed coordinates already substituted) changes along the motion: it names
@@ -434,7 +451,7 @@ pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveErro
     Ok(k.free
         .iter()
         .zip(solution)
-        .map(|(q, (_, rhs))| Equation { coordinate: *q, rhs: simplify(&rhs, &cfg) })
+        .map(|(q, (_, rhs))| Equation { coordinate: *q, rhs: simplify(&rhs.to_expr(), &cfg) })
         .collect())
 }
 
@@ -461,7 +478,7 @@ fn solve_linear(
     components: &[Component],
     unknowns: &[Symbol],
     nz: &mut Normalizer<'_>,
-) -> Result<Vec<(Symbol, Expr)>, DeriveError> {
+) -> Result<Vec<(Symbol, NormalForm)>, DeriveError> {
     let name = |c: &Component| format!("`{}` component of particle `{}`", c.basis, c.particle);
     // rows: coefficients of the unknowns, and the right side b in A u = b
     let mut rows: Vec<(Vec<NormalForm>, NormalForm, usize)> = Vec::new();
@@ -542,7 +559,7 @@ fn solve_linear(
                 if let Some(j) = (0..n).find(|&j| j != col && !coeffs[j].is_zero()) {
                     return Err(DeriveError::Underdetermined { unknown: unknowns[j] });
                 }
-                out.push((*u, b.to_expr()));
+                out.push((*u, b.clone()));
             }
             None => return Err(DeriveError::Underdetermined { unknown: *u }),
         }
