@@ -22,7 +22,8 @@ pub struct TimeDerivative<'a> {
 impl Expr {
     /// `∂self/∂s`, treating every other symbol as independent of `s`.
     pub fn diff(&self, s: Symbol) -> Result<Expr, DiffError> {
-        self.derive(&|x| if x == s { Expr::one() } else { Expr::zero() }, &|x| x == s)
+        // (`contains` skips the subtrees whose symbol mask rules `s` out)
+        self.derive(&|x| if x == s { Expr::one() } else { Expr::zero() }, &|e| e.contains(s))
     }
 
     /// `d self/dt` with the chain rule: `d/dt x^(k) = x^(k+1)` for coordinates (and for every
@@ -39,21 +40,21 @@ impl Expr {
                     Expr::zero()
                 }
             },
-            &|x| x == td.time || is_coordinate(x),
+            &|e| e.any_symbol(&|x| x == td.time || is_coordinate(x)),
         )
     }
 
-    /// Derivative given the derivative of each symbol; `depends` says which symbols vary (to
-    /// skip constant subtrees).
+    /// Derivative given the derivative of each symbol; `varies` says whether an expression
+    /// has a symbol that varies (to skip constant subtrees).
     fn derive(
         &self,
         d_sym: &dyn Fn(Symbol) -> Expr,
-        depends: &dyn Fn(Symbol) -> bool,
+        varies: &dyn Fn(&Expr) -> bool,
     ) -> Result<Expr, DiffError> {
-        if !self.any_symbol(depends) {
+        if !varies(self) {
             return Ok(Expr::zero());
         }
-        let d = |e: &Expr| e.derive(d_sym, depends);
+        let d = |e: &Expr| e.derive(d_sym, varies);
         Ok(match self.kind() {
             Kind::Num(_) | Kind::Pi => Expr::zero(),
             Kind::Sym(s) => d_sym(*s),
@@ -75,7 +76,7 @@ impl Expr {
             }
             Kind::Pow(b, x) => {
                 let db = d(b)?;
-                if x.any_symbol(depends) {
+                if varies(x) {
                     // d(b^x) = b^x * (x' * log(b) + x * b'/b)
                     let dx = d(x)?;
                     let log_b = Expr::call1(Func::Log, b.clone());

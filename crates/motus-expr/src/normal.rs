@@ -197,7 +197,7 @@ impl Poly {
         }
     }
 
-    fn is_one(&self) -> bool {
+    pub fn is_one(&self) -> bool {
         self.terms.len() == 1 && self.terms.get(&Vec::new()).is_some_and(Q::is_one)
     }
 
@@ -438,7 +438,8 @@ impl NormalForm {
 /// Brings expressions to normal form, remembering what it has seen (expressions are DAGs).
 pub struct Normalizer<'a> {
     assumptions: &'a Assumptions,
-    memo: HashMap<Expr, NormalForm>,
+    /// Shared, so that a hit costs no copy of a large normal form.
+    memo: HashMap<Expr, std::rc::Rc<NormalForm>>,
     relations: HashMap<Expr, Option<(i32, Poly)>>,
 }
 
@@ -449,10 +450,15 @@ impl<'a> Normalizer<'a> {
 
     /// The normal form of `e`.
     pub fn normalize(&mut self, e: &Expr) -> NormalForm {
+        NormalForm::clone(&self.normalize_shared(e))
+    }
+
+    /// [`Self::normalize`], shared with the memo.
+    fn normalize_shared(&mut self, e: &Expr) -> std::rc::Rc<NormalForm> {
         if let Some(n) = self.memo.get(e) {
             return n.clone();
         }
-        let n = self.compute(e);
+        let n = std::rc::Rc::new(self.compute(e));
         self.memo.insert(e.clone(), n.clone());
         n
     }
@@ -463,7 +469,7 @@ impl<'a> Normalizer<'a> {
     /// the normal form of `n.to_expr()` is `n`), so that normalising it again, or an
     /// expression built from it, does not redo the work.
     pub fn normal_expr(&mut self, e: &Expr) -> Expr {
-        let n = self.normalize(e);
+        let n = self.normalize_shared(e);
         let x = n.to_expr();
         self.memo.entry(x.clone()).or_insert(n);
         x
@@ -488,12 +494,12 @@ impl<'a> Normalizer<'a> {
                 let mut poly = Poly::zero();
                 let mut quotient: Option<NormalForm> = None;
                 for t in ts.iter() {
-                    let nt = self.normalize(t);
+                    let nt = self.normalize_shared(t);
                     if nt.den.is_one() {
                         poly.add_assign(&nt.num);
                     } else {
                         quotient = Some(match quotient {
-                            None => nt,
+                            None => NormalForm::clone(&nt),
                             Some(q) => self.add(&q, &nt),
                         });
                     }
@@ -507,7 +513,7 @@ impl<'a> Normalizer<'a> {
             Kind::Mul(fs) => {
                 let mut acc = NormalForm::q(Q::one());
                 for f in fs.iter() {
-                    let nf = self.normalize(f);
+                    let nf = self.normalize_shared(f);
                     acc = self.mul(&acc, &nf);
                 }
                 acc

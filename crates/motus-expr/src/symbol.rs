@@ -10,6 +10,16 @@ struct SymbolData {
     name: &'static str,
     order: u8,
     id: u32,
+    /// The first eight bytes of the name, big-endian, zero-padded: comparing these orders
+    /// most pairs of names as comparing the names does, without reading the strings.
+    prefix: u64,
+}
+
+fn name_prefix(name: &str) -> u64 {
+    let mut bytes = [0u8; 8];
+    let n = name.len().min(8);
+    bytes[..n].copy_from_slice(&name.as_bytes()[..n]);
+    u64::from_be_bytes(bytes)
 }
 
 /// An interned symbol: `Copy`, compared by identity, ordered by `(name, order)` so that every
@@ -43,7 +53,8 @@ impl Symbol {
             None => Box::leak(name.to_owned().into_boxed_str()),
         };
         let id = u32::try_from(table.len()).expect("fewer than 2^32 symbols");
-        let data: &'static SymbolData = Box::leak(Box::new(SymbolData { name, order, id }));
+        let prefix = name_prefix(name);
+        let data: &'static SymbolData = Box::leak(Box::new(SymbolData { name, order, id, prefix }));
         table.insert((name, order), data);
         Symbol(data)
     }
@@ -92,7 +103,15 @@ impl Ord for Symbol {
         if self == other {
             return std::cmp::Ordering::Equal;
         }
-        (self.0.name, self.0.order).cmp(&(other.0.name, other.0.order))
+        // different prefixes order the names as the bytes do (a shorter name's zero padding
+        // is below any byte but zero, and a zero byte pads equal); equal names share their str
+        match self.0.prefix.cmp(&other.0.prefix) {
+            std::cmp::Ordering::Equal if std::ptr::eq(self.0.name, other.0.name) => {
+                self.0.order.cmp(&other.0.order)
+            }
+            std::cmp::Ordering::Equal => (self.0.name, self.0.order).cmp(&(other.0.name, other.0.order)),
+            o => o,
+        }
     }
 }
 impl PartialOrd for Symbol {
@@ -135,5 +154,18 @@ mod tests {
         v.sort();
         let names: Vec<String> = v.iter().map(|s| s.to_string()).collect();
         assert_eq!(names, ["a", "a''", "z"]);
+    }
+
+    #[test]
+    fn order_is_the_order_of_the_names() {
+        let names = ["", "a", "a\0", "a\0b", "ab", "abcdefgh", "abcdefghi", "abcdefgi", "b", "x1", "x10", "x2", "é"];
+        for a in names {
+            for b in names {
+                for (oa, ob) in [(0, 0), (0, 1), (2, 1)] {
+                    let (sa, sb) = (Symbol::with_order(a, oa), Symbol::with_order(b, ob));
+                    assert_eq!(sa.cmp(&sb), (a, oa).cmp(&(b, ob)), "{a:?}/{oa} against {b:?}/{ob}");
+                }
+            }
+        }
     }
 }

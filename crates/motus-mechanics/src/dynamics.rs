@@ -228,14 +228,14 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     let accelerations: Vec<Symbol> = free.iter().map(|q| q.derivative().derivative()).collect();
     let unknowns: Vec<Symbol> =
         accelerations.iter().copied().chain(problem.unknowns.iter().copied()).collect();
-    let solution = solve_linear(&components, &unknowns, &mut normalizer)?;
+    // the symbols of each component equation, once (a large system has many rows and unknowns)
+    let row_symbols: Vec<Vec<Symbol>> = components.iter().map(|c| (&c.lhs - &c.rhs).symbols()).collect();
+    let solution = solve_linear(&components, &row_symbols, &unknowns, &mut normalizer)?;
     // Tighter e-graph limits than the simplifier's default (12 rounds, 20 000 nodes): on every
     // bundled model they give the same results at 2.9x fewer instructions (callgrind); 1500
     // nodes, or 6 rounds, start to lose factorings (Foucault's, docs/performance.md).
     let cfg =
         Config { iter_limit: 8, node_limit: 2500, ..Config::with_assumptions(problem.assumptions.clone()) };
-    // the symbols of each component equation, once (a large system has many rows and unknowns)
-    let row_symbols: Vec<Vec<Symbol>> = components.iter().map(|c| (&c.lhs - &c.rhs).symbols()).collect();
     // one normaliser for the written forms (its memo is only a cache: the same results)
     let mut written_nz = Normalizer::new(&problem.assumptions);
     let mut value = |u: Symbol| {
@@ -446,7 +446,8 @@ pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveErro
         })
         .collect();
     let accelerations: Vec<Symbol> = k.free.iter().map(|q| q.derivative().derivative()).collect();
-    let solution = solve_linear(&components, &accelerations, &mut normalizer)?;
+    let row_symbols: Vec<Vec<Symbol>> = components.iter().map(|c| (&c.lhs - &c.rhs).symbols()).collect();
+    let solution = solve_linear(&components, &row_symbols, &accelerations, &mut normalizer)?;
     let cfg = Config::with_assumptions(problem.assumptions.clone());
     Ok(k.free
         .iter()
@@ -474,24 +475,26 @@ fn fixed_values(placement: &Placement, td: &TimeDerivative<'_>) -> Result<Vec<(S
 }
 
 /// Solve `lhs_i - rhs_i = 0` for `unknowns` by exact Gaussian elimination over normal forms.
+/// `row_symbols` are the symbols of each `lhs_i - rhs_i`.
 fn solve_linear(
     components: &[Component],
+    row_symbols: &[Vec<Symbol>],
     unknowns: &[Symbol],
     nz: &mut Normalizer<'_>,
 ) -> Result<Vec<(Symbol, NormalForm)>, DeriveError> {
     let name = |c: &Component| format!("`{}` component of particle `{}`", c.basis, c.particle);
+    let zero = nz.normalize(&Expr::zero());
     // rows: coefficients of the unknowns, and the right side b in A u = b
     let mut rows: Vec<(Vec<NormalForm>, NormalForm, usize)> = Vec::new();
-    for (ci, c) in components.iter().enumerate() {
+    for (ci, (c, symbols)) in components.iter().zip(row_symbols).enumerate() {
         let e = &c.lhs - &c.rhs;
         let mut coeffs = Vec::with_capacity(unknowns.len());
         // the unknowns this row names (a row of a large system names few of them)
-        let symbols = e.symbols();
         let present: Vec<Symbol> =
             unknowns.iter().copied().filter(|u| symbols.binary_search(u).is_ok()).collect();
         for u in unknowns {
             if !present.contains(u) {
-                coeffs.push(nz.normalize(&Expr::zero()));
+                coeffs.push(zero.clone());
                 continue;
             }
             let d = e.diff(*u).map_err(|err| MechanicsError::Differentiation(err.to_string()))?;
@@ -515,7 +518,9 @@ fn solve_linear(
         let b = nz.normalize(&-rest);
         rows.push((coeffs, b, ci));
     }
-    // forward elimination with the first nonzero pivot (deterministic)
+    // forward elimination with the first nonzero pivot (deterministic); zero entries are
+    // skipped where the arithmetic would give them back unchanged (0*x = 0, and x - 0 = x for
+    // a polynomial x), so a sparse system costs what its nonzero entries cost
     let n = unknowns.len();
     let mut pivots: Vec<(usize, usize)> = Vec::new(); // (row, column)
     let mut r = 0;
@@ -523,20 +528,27 @@ fn solve_linear(
         let Some(p) = (r..rows.len()).find(|&i| !rows[i].0[col].is_zero()) else { continue };
         rows.swap(r, p);
         let inv = nz.inv(&rows[r].0[col]).expect("nonzero pivot");
-        let (pc, pb, pi) = rows[r].clone();
-        let pc: Vec<NormalForm> = pc.iter().map(|x| nz.mul(x, &inv)).collect();
-        let pb = nz.mul(&pb, &inv);
-        rows[r] = (pc.clone(), pb.clone(), pi);
-        for (i, row) in rows.iter_mut().enumerate() {
-            if i == r || row.0[col].is_zero() {
+        let pivot = &mut rows[r];
+        for x in pivot.0.iter_mut().filter(|x| !x.is_zero()) {
+            *x = nz.mul(x, &inv);
+        }
+        pivot.1 = nz.mul(&pivot.1, &inv);
+        let (before, rest) = rows.split_at_mut(r);
+        let (pivot, after) = rest.split_first_mut().expect("the pivot row");
+        let (pc, pb) = (&pivot.0, &pivot.1);
+        for row in before.iter_mut().chain(after.iter_mut()) {
+            if row.0[col].is_zero() {
                 continue;
             }
             let f = row.0[col].clone();
-            for (x, p) in row.0.iter_mut().zip(&pc) {
+            for (x, p) in row.0.iter_mut().zip(pc) {
+                if p.is_zero() && (x.is_zero() || x.denominator().is_one()) {
+                    continue;
+                }
                 let t = nz.mul(&f, p);
                 *x = nz.sub(x, &t);
             }
-            let t = nz.mul(&f, &pb);
+            let t = nz.mul(&f, pb);
             row.1 = nz.sub(&row.1, &t);
         }
         pivots.push((r, col));
