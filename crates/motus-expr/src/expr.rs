@@ -183,7 +183,12 @@ fn hash_kind(kind: &Kind) -> u64 {
 
 thread_local! {
     static CONSES: RefCell<ConsTable> = RefCell::new(ConsTable::default());
+    /// `Expr::int(n)` for `|n| <= SMALL_INTS`.
+    static SMALL: Vec<Expr> =
+        (-SMALL_INTS..=SMALL_INTS).map(|n| Expr::num(BigRational::from_integer(BigInt::from(n)))).collect();
 }
+
+const SMALL_INTS: i64 = 16;
 
 #[derive(Default)]
 struct ConsTable {
@@ -249,6 +254,10 @@ impl Expr {
 
     /// An integer constant.
     pub fn int(value: i64) -> Expr {
+        // the small integers are made once per thread (the same interned nodes)
+        if (-SMALL_INTS..=SMALL_INTS).contains(&value) {
+            return SMALL.with(|small| small[(value + SMALL_INTS) as usize].clone());
+        }
         Expr::num(BigRational::from_integer(BigInt::from(value)))
     }
 

@@ -227,9 +227,32 @@ impl Poly {
     }
 
     fn add_assign(&mut self, other: &Poly) {
-        for (m, c) in &other.terms {
-            self.add_term(m.clone(), c.clone());
+        if other.len() < self.len() / 4 {
+            for (m, c) in &other.terms {
+                self.add_term(m.clone(), c.clone());
+            }
+            return;
         }
+        // of comparable sizes: one merge of the two sorted term lists
+        let mine = std::mem::take(&mut self.terms);
+        let mut merged: Vec<(Mono, Q)> = Vec::with_capacity(mine.len() + other.len());
+        let mut theirs = other.terms.iter().peekable();
+        for (m, c) in mine {
+            while let Some((n, d)) = theirs.next_if(|(n, _)| **n < m) {
+                merged.push((n.clone(), d.clone()));
+            }
+            match theirs.next_if(|(n, _)| **n == m) {
+                Some((_, d)) => {
+                    let sum = c.add(d);
+                    if !sum.is_zero() {
+                        merged.push((m, sum));
+                    }
+                }
+                None => merged.push((m, c)),
+            }
+        }
+        merged.extend(theirs.map(|(n, d)| (n.clone(), d.clone())));
+        self.terms = merged.into_iter().collect();
     }
 
     fn scale(&self, c: &Q) -> Poly {
@@ -327,6 +350,12 @@ impl Poly {
     /// Exact quotient in the free polynomial ring, if `d` divides `self`.
     fn exact_div(&self, d: &Poly) -> Option<Poly> {
         let (dm, dc) = d.leading()?;
+        // the first step, before copying `self` (most divisions fail there)
+        match self.leading() {
+            None => return Some(Poly::zero()),
+            Some((rm, _)) if !mono_divides(dm, rm) => return None,
+            Some(_) => {}
+        }
         let (dm, dc) = (dm.clone(), dc.clone());
         let mut r = self.clone();
         let mut q = Poly::zero();
@@ -338,7 +367,7 @@ impl Poly {
             }
             let tm = mono_mul(rm, &mono_inv(&dm));
             let tc = rc.div(&dc);
-            r = r.add(&d.mul_mono(&tm, &tc.neg()));
+            r.add_assign(&d.mul_mono(&tm, &tc.neg()));
             q.add_term(tm, tc);
         }
         Some(q)
@@ -353,8 +382,10 @@ impl Poly {
                     // (a coefficient one and exponents one are what `Expr::mul` and
                     // `Expr::pow` would drop anyway)
                     let mut factors = Vec::with_capacity(m.len() + 1);
-                    if !c.is_one() {
-                        factors.push(Expr::num(c.to_big()));
+                    match c {
+                        Q::Small(1, 1) => {}
+                        Q::Small(n, 1) => factors.push(Expr::int(*n)),
+                        _ => factors.push(Expr::num(c.to_big())),
                     }
                     for (k, e) in m {
                         factors.push(if *e == 1 { k.clone() } else { Expr::powi(k.clone(), i64::from(*e)) });
@@ -665,20 +696,26 @@ impl<'a> Normalizer<'a> {
             num = num.scale(&r);
         }
         // exact division, with the numerator shifted to nonnegative exponents
+        // (multiplying by the empty monomial changes nothing: no copy then)
         let shift: Mono = num.free_content().into_iter().filter(|(_, e)| *e < 0).collect();
-        let shifted = num.mul_mono(&mono_inv(&shift), &Q::one());
+        let unshift = |p: Poly| if shift.is_empty() { p } else { p.mul_mono(&shift, &Q::one()) };
+        let shifted_owned;
+        let shifted = if shift.is_empty() {
+            &num
+        } else {
+            shifted_owned = num.mul_mono(&mono_inv(&shift), &Q::one());
+            &shifted_owned
+        };
         if let Some(q) = shifted.exact_div(&den) {
-            let q = q.mul_mono(&shift, &Q::one());
-            return NormalForm::from_poly(self.reduce(q));
+            return NormalForm::from_poly(self.reduce(unshift(q)));
         }
         // a common factor that is not the whole denominator; the cofactors are reduced (their
         // degree in a kernel with a relation is at most that of `num` or `den`), and the
         // round repeats until no factor is found, so that the result is a fixed point
         if depth < MAX_CANCEL_DEPTH
-            && let Some((a, b)) = cancel_common_factor(&shifted, &den)
+            && let Some((a, b)) = cancel_common_factor(shifted, &den)
         {
-            let a = a.mul_mono(&shift, &Q::one());
-            return self.canonical_at(a, b, depth + 1);
+            return self.canonical_at(unshift(a), b, depth + 1);
         }
         NormalForm { num, den }
     }
