@@ -203,7 +203,7 @@ fn trace_text(m: &Model, eom: &EquationsOfMotion) -> String {
                 "  {:<width$}  {} = {}",
                 format!("{}:", c.basis),
                 show(&c.lhs),
-                shorter(&c.rhs, &c.rhs_as_written),
+                shorter(c.rhs(), &c.rhs_as_written),
                 width = width + 1
             );
         }

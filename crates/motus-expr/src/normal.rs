@@ -41,7 +41,7 @@ use std::collections::BTreeMap;
 use crate::hash::FxHashMap as HashMap;
 
 use crate::coeff::Q;
-use crate::{Assumptions, Expr, Func, Kind};
+use crate::{Assumptions, Expr, Func, Kind, Symbol};
 
 /// A monomial: kernels with nonzero exponents, sorted by kernel.
 type Mono = Vec<(Expr, i32)>;
@@ -459,6 +459,22 @@ impl NormalForm {
         if self.den.is_one() { poly(&self.num) } else { poly(&self.num) + poly(&self.den) }
     }
 
+    /// `self.to_expr().symbols()` (sorted, deduplicated), from the kernels alone.
+    pub fn symbols(&self) -> Vec<Symbol> {
+        let mut kernels: Vec<&Expr> = Vec::new();
+        for p in [&self.num, &self.den] {
+            for (k, _) in p.terms.keys().flatten() {
+                if !kernels.iter().any(|x| x.ptr_eq(k)) {
+                    kernels.push(k);
+                }
+            }
+        }
+        let mut out: Vec<Symbol> = kernels.iter().flat_map(|k| k.symbols()).collect();
+        out.sort();
+        out.dedup();
+        out
+    }
+
     /// The expression `num/den`.
     pub fn to_expr(&self) -> Expr {
         let num = self.num.to_expr();
@@ -504,6 +520,13 @@ impl<'a> Normalizer<'a> {
         let x = n.to_expr();
         self.memo.entry(x.clone()).or_insert(n);
         x
+    }
+
+    /// Record `n`, a normal form this normaliser made, as the normal form of its expression
+    /// `e = n.to_expr()` (what [`Self::normal_expr`] does for the normal forms it makes).
+    pub fn adopt(&mut self, e: &Expr, n: &NormalForm) {
+        debug_assert!(*e == n.to_expr(), "the expression of the normal form");
+        self.memo.entry(e.clone()).or_insert_with(|| std::rc::Rc::new(n.clone()));
     }
 
     /// Whether `a - b` normalises to zero: a proof that `a = b` wherever both are defined.

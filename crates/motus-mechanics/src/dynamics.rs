@@ -7,6 +7,7 @@
 //! expression of `q`, `q'`, `t` and the parameters.
 
 use motus_expr::{Assumptions, Ast, Expr, NormalForm, Normalizer, Symbol, TimeDerivative};
+use std::sync::OnceLock;
 use motus_simplify::{Config, cost, simplify};
 
 use crate::forces::{ALL_BASIS_NAMES, Context, ForceError, force_vector};
@@ -63,8 +64,10 @@ pub struct Component {
     pub basis: &'static str,
     /// `m a_i`, or `d(m v)/dt · e_i`.
     pub lhs: Expr,
-    /// `F_i`.
-    pub rhs: Expr,
+    /// `F_i`, in normal form; [`Component::rhs`] is its expression (built when first asked
+    /// for: the solve rarely needs it, and a large system's are long).
+    pub rhs_normal: NormalForm,
+    rhs: OnceLock<Expr>,
     /// Force components by name, on this basis vector.
     pub forces: Vec<(String, Expr)>,
     /// The acceleration component `a_i` (including kept fictitious terms).
@@ -76,6 +79,40 @@ pub struct Component {
     pub forces_as_written: Vec<(String, Expr)>,
     /// Whether the law is `d(m v)/dt = F` (the mass varies, (6.10)) rather than `m a = F`.
     pub varying_mass: bool,
+}
+
+impl Component {
+    /// `F_i`: the expression of [`Component::rhs_normal`].
+    pub fn rhs(&self) -> &Expr {
+        self.rhs.get_or_init(|| self.rhs_normal.to_expr())
+    }
+
+    /// [`Component::rhs`], remembered by `nz` as the expression of its normal form (as if
+    /// `nz.normal_expr` had made it).
+    fn rhs_in(&self, nz: &mut Normalizer<'_>) -> &Expr {
+        let e = self.rhs();
+        nz.adopt(e, &self.rhs_normal);
+        e
+    }
+}
+
+/// The symbols of a component equation `lhs - rhs` and of its right side.
+struct RowSymbols {
+    all: Vec<Symbol>,
+    of_rhs: Vec<Symbol>,
+}
+
+impl RowSymbols {
+    fn new(c: &Component) -> RowSymbols {
+        // (the symbols of `lhs - rhs` are those of `lhs` and of `rhs`: the constructors of a
+        // sum and a negation drop no symbol)
+        let of_rhs = c.rhs_normal.symbols();
+        let mut all = c.lhs.symbols();
+        all.extend(of_rhs.iter().copied());
+        all.sort();
+        all.dedup();
+        RowSymbols { all, of_rhs }
+    }
 }
 
 /// The result of a derivation.
@@ -215,7 +252,8 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
                 particle: p.name.clone(),
                 basis,
                 lhs: normalizer.normal_expr(&lhs[i]),
-                rhs: normalizer.normal_expr(&rhs),
+                rhs_normal: normalizer.normalize(&rhs),
+                rhs: OnceLock::new(),
                 forces,
                 acceleration: k.acceleration[i].clone(),
                 rhs_as_written,
@@ -229,7 +267,7 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     let unknowns: Vec<Symbol> =
         accelerations.iter().copied().chain(problem.unknowns.iter().copied()).collect();
     // the symbols of each component equation, once (a large system has many rows and unknowns)
-    let row_symbols: Vec<Vec<Symbol>> = components.iter().map(|c| (&c.lhs - &c.rhs).symbols()).collect();
+    let row_symbols: Vec<RowSymbols> = components.iter().map(RowSymbols::new).collect();
     let solution = solve_linear(&components, &row_symbols, &unknowns, &mut normalizer)?;
     // Tighter e-graph limits than the simplifier's default (12 rounds, 20 000 nodes): on every
     // bundled model they give the same results at 2.9x fewer instructions (callgrind); 1500
@@ -298,18 +336,25 @@ fn mass_varies(mass: &Expr, time: Symbol, free: &[Symbol]) -> bool {
 /// shorter of the two (they are equal: the row determines `u` alone).
 fn as_written(
     components: &[Component],
-    row_symbols: &[Vec<Symbol>],
+    row_symbols: &[RowSymbols],
     u: Symbol,
     unknowns: &[Symbol],
     nz: &mut Normalizer<'_>,
 ) -> Option<Expr> {
     for (c, symbols) in components.iter().zip(row_symbols) {
         // the row (normal forms) must contain u and no other unknown: a syntactic test
-        if !symbols.contains(&u) || unknowns.iter().any(|v| *v != u && symbols.contains(v)) {
+        let symbols_all = &symbols.all;
+        if !symbols_all.contains(&u) || unknowns.iter().any(|v| *v != u && symbols_all.contains(v)) {
             continue;
         }
-        let e = &c.lhs - &c.rhs;
-        let coefficient = nz.normalize(&e.diff(u).ok()?);
+        let d = if symbols.of_rhs.binary_search(&u).is_ok() {
+            (&c.lhs - c.rhs_in(nz)).diff(u)
+        } else {
+            // the derivative of `lhs - rhs` by a symbol `rhs` lacks is that of `lhs` (the same
+            // expression: a sum's derivative drops the zero terms)
+            c.lhs.diff(u)
+        };
+        let coefficient = nz.normalize(&d.ok()?);
         // the coefficient must not involve u (the row is linear in it)
         if coefficient.is_zero() || coefficient.to_expr().contains(u) {
             continue;
@@ -437,7 +482,8 @@ pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveErro
             particle: p.name.clone(),
             basis,
             lhs: normalizer.normal_expr(&h_dot.0[i]),
-            rhs: normalizer.normal_expr(&moment.0[i]),
+            rhs_normal: normalizer.normalize(&moment.0[i]),
+            rhs: OnceLock::new(),
             forces: Vec::new(),
             acceleration: Expr::zero(),
             rhs_as_written: normalizer.normal_expr(&moment.0[i]),
@@ -446,7 +492,7 @@ pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveErro
         })
         .collect();
     let accelerations: Vec<Symbol> = k.free.iter().map(|q| q.derivative().derivative()).collect();
-    let row_symbols: Vec<Vec<Symbol>> = components.iter().map(|c| (&c.lhs - &c.rhs).symbols()).collect();
+    let row_symbols: Vec<RowSymbols> = components.iter().map(RowSymbols::new).collect();
     let solution = solve_linear(&components, &row_symbols, &accelerations, &mut normalizer)?;
     let cfg = Config::with_assumptions(problem.assumptions.clone());
     Ok(k.free
@@ -478,7 +524,7 @@ fn fixed_values(placement: &Placement, td: &TimeDerivative<'_>) -> Result<Vec<(S
 /// `row_symbols` are the symbols of each `lhs_i - rhs_i`.
 fn solve_linear(
     components: &[Component],
-    row_symbols: &[Vec<Symbol>],
+    row_symbols: &[RowSymbols],
     unknowns: &[Symbol],
     nz: &mut Normalizer<'_>,
 ) -> Result<Vec<(Symbol, NormalForm)>, DeriveError> {
@@ -487,11 +533,17 @@ fn solve_linear(
     // rows: coefficients of the unknowns, and the right side b in A u = b
     let mut rows: Vec<(Vec<NormalForm>, NormalForm, usize)> = Vec::new();
     for (ci, (c, symbols)) in components.iter().zip(row_symbols).enumerate() {
-        let e = &c.lhs - &c.rhs;
-        let mut coeffs = Vec::with_capacity(unknowns.len());
         // the unknowns this row names (a row of a large system names few of them)
         let present: Vec<Symbol> =
-            unknowns.iter().copied().filter(|u| symbols.binary_search(u).is_ok()).collect();
+            unknowns.iter().copied().filter(|u| symbols.all.binary_search(u).is_ok()).collect();
+        // When `rhs` names no unknown (no reaction acts along the component), the row is read
+        // off `lhs` without building `rhs`: the derivatives of `e = lhs - rhs` by the unknowns
+        // are those of `lhs` (the same expressions), and `e` with the unknowns set to zero is
+        // `lhs0 - rhs` (the constructors flatten `e` and `lhs0 - rhs` alike), so `b = rhs`
+        // when `lhs0 = 0` (`-(-rhs)` is `rhs` again).
+        let rhs_free = !present.iter().any(|u| symbols.of_rhs.binary_search(u).is_ok());
+        let e = if rhs_free { c.lhs.clone() } else { &c.lhs - c.rhs_in(nz) };
+        let mut coeffs = Vec::with_capacity(unknowns.len());
         for u in unknowns {
             if !present.contains(u) {
                 coeffs.push(zero.clone());
@@ -504,18 +556,25 @@ fn solve_linear(
                     return Err(DeriveError::NotLinear {
                         unknown: *v,
                         component: name(c),
-                        equation: format!("{} = {}", c.lhs, c.rhs),
+                        equation: format!("{} = {}", c.lhs, c.rhs()),
                     });
                 }
             }
             coeffs.push(nz.normalize(&d));
         }
         // (substituting an unknown the row does not name changes nothing)
-        let mut rest = e.clone();
+        let mut rest = e;
         for u in &present {
             rest = rest.subs(*u, &Expr::zero());
         }
-        let b = nz.normalize(&-rest);
+        let b = match rhs_free {
+            true if rest.is_zero() => c.rhs_normal.clone(),
+            true => {
+                let e = -(rest - c.rhs_in(nz));
+                nz.normalize(&e)
+            }
+            false => nz.normalize(&-rest),
+        };
         rows.push((coeffs, b, ci));
     }
     // forward elimination with the first nonzero pivot (deterministic); zero entries are
