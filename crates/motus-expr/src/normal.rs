@@ -54,11 +54,23 @@ pub struct Poly {
 
 /// An expression in normal form: `num/den`, `den` with leading coefficient one and no
 /// monomial factor in free kernels.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug)]
 pub struct NormalForm {
     num: Poly,
     den: Poly,
+    /// Made by the last round of `canonical` within its round limit, so that `canonical` of
+    /// `num, den` gives it back unchanged (the same tests fail the same way): arithmetic
+    /// that would only repeat those tests (adding zero, multiplying by a monomial of free
+    /// kernels that leaves the shifted numerator as it is) returns the result directly.
+    settled: bool,
 }
+
+impl PartialEq for NormalForm {
+    fn eq(&self, other: &NormalForm) -> bool {
+        self.num == other.num && self.den == other.den
+    }
+}
+impl Eq for NormalForm {}
 
 /// Bounds that keep the normal form from exploding on adversarial input; beyond them a
 /// subexpression stays an opaque kernel (still sound, just less reduced).
@@ -424,11 +436,11 @@ impl NormalForm {
     }
 
     fn q(c: Q) -> NormalForm {
-        NormalForm { num: Poly::constant_q(c), den: Poly::one() }
+        NormalForm { num: Poly::constant_q(c), den: Poly::one(), settled: false }
     }
 
     fn from_poly(p: Poly) -> NormalForm {
-        NormalForm { num: p, den: Poly::one() }
+        NormalForm { num: p, den: Poly::one(), settled: false }
     }
 
     pub fn is_zero(&self) -> bool {
@@ -606,13 +618,20 @@ impl<'a> Normalizer<'a> {
         if too_big(&[(&a.num, &b.den), (&b.num, &a.den), (&a.den, &b.den)]) {
             return opaque(Expr::add(vec![a.to_expr(), b.to_expr()]));
         }
+        // `canonical` of a settled quotient plus zero is the quotient
+        if b.is_zero() && a.settled {
+            return a.clone();
+        }
+        if a.is_zero() && b.settled {
+            return b.clone();
+        }
         let num = a.num.mul_raw(&b.den).add(&b.num.mul_raw(&a.den));
         let den = a.den.mul_raw(&b.den);
         self.canonical(num, den)
     }
 
     pub fn neg(&mut self, a: &NormalForm) -> NormalForm {
-        NormalForm { num: a.num.scale(&Q::int(-1)), den: a.den.clone() }
+        NormalForm { num: a.num.scale(&Q::int(-1)), den: a.den.clone(), settled: false }
     }
 
     pub fn sub(&mut self, a: &NormalForm, b: &NormalForm) -> NormalForm {
@@ -623,6 +642,11 @@ impl<'a> Normalizer<'a> {
     pub fn mul(&mut self, a: &NormalForm, b: &NormalForm) -> NormalForm {
         if too_big(&[(&a.num, &b.num), (&a.den, &b.den)]) {
             return opaque(Expr::mul(vec![a.to_expr(), b.to_expr()]));
+        }
+        for (q, m) in [(a, b), (b, a)] {
+            if let Some(settled) = times_unit_monomial(q, m) {
+                return settled;
+            }
         }
         let num = a.num.mul_raw(&b.num);
         if a.den.as_constant().is_some() && b.den.as_constant().is_some() {
@@ -740,7 +764,7 @@ impl<'a> Normalizer<'a> {
         {
             return self.canonical_at(unshift(a), b, depth + 1);
         }
-        NormalForm { num, den }
+        NormalForm { num, den, settled: depth < MAX_CANCEL_DEPTH }
     }
 
     /// Apply the relations until no monomial is reducible.
@@ -1194,6 +1218,38 @@ impl<'a> Normalizer<'a> {
         }
         self.kernel_call(Func::Sign, std::slice::from_ref(u))
     }
+}
+
+/// `q * m` when `q` is settled and `m` a monomial of free kernels with coefficient one that
+/// leaves the numerator `canonical` divides by (shifted to nonnegative exponents) unchanged:
+/// then `canonical(q.num * m, q.den)` repeats the tests of `q`'s last round on the same
+/// polynomials and returns `q.num * m` over `q.den`. `None` when that does not hold.
+///
+/// The shift is the negative part of the free content (the smallest exponent of each free
+/// kernel over the terms, zero where a term lacks it), which `m` moves by its exponents: the
+/// shifted numerator is unchanged when, for each kernel `k^e` of `m` with content `c`,
+/// `max(c + e, 0) = max(c, 0)`.
+fn times_unit_monomial(q: &NormalForm, m: &NormalForm) -> Option<NormalForm> {
+    if !q.settled || !m.den.is_one() || m.num.len() != 1 {
+        return None;
+    }
+    let (mono, c) = m.num.terms.iter().next()?;
+    if !c.is_one() || mono.is_empty() || mono.iter().any(|(k, _)| has_relation(k)) {
+        return None;
+    }
+    for (k, e) in mono {
+        let low = q
+            .num
+            .terms
+            .keys()
+            .map(|t| t.iter().find(|(kt, _)| kt == k).map_or(0, |(_, x)| *x))
+            .min()
+            .unwrap_or(0);
+        if (low + e).max(0) != low.max(0) {
+            return None;
+        }
+    }
+    Some(NormalForm { num: q.num.mul_mono(mono, c), den: q.den.clone(), settled: true })
 }
 
 /// Whether multiplying out any of the pairs would make more than [`MAX_PRODUCTS`] term
