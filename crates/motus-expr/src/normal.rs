@@ -297,24 +297,86 @@ impl Poly {
                 None => Poly::zero(),
             };
         }
-        // like terms collected by hash (the kernels' hashes are stored), sorted once at the end
-        let mut sums: HashMap<Mono, Q> = HashMap::default();
-        sums.reserve(self.len().max(other.len()));
-        for (m, c) in &self.terms {
-            for (n, d) in &other.terms {
-                let p = c.mul(d);
-                match sums.entry(mono_mul(m, n)) {
-                    std::collections::hash_map::Entry::Vacant(v) => {
-                        v.insert(p);
-                    }
-                    std::collections::hash_map::Entry::Occupied(mut o) => {
-                        let sum = o.get().add(&p);
-                        *o.get_mut() = sum;
+        // The kernels numbered in their order, each monomial a run of (number, exponent) in
+        // one buffer: a product is a merge of two runs of integers, like terms are adjacent
+        // once the runs are sorted (in the order of the monomials: the numbers are in the
+        // kernels' order), and a monomial is built once per term of the result.
+        let mut number: HashMap<&Expr, u32> = HashMap::default();
+        for (k, _) in self.terms.keys().chain(other.terms.keys()).flatten() {
+            number.entry(k).or_insert(0);
+        }
+        let mut kernels: Vec<&Expr> = number.keys().copied().collect();
+        kernels.sort();
+        for (i, k) in kernels.iter().enumerate() {
+            number.insert(k, i as u32);
+        }
+        let runs = |p: &Poly| -> (Vec<(u32, i32)>, Vec<usize>) {
+            let mut buf = Vec::new();
+            let mut ends = Vec::with_capacity(p.len());
+            for m in p.terms.keys() {
+                buf.extend(m.iter().map(|(k, e)| (number[k], *e)));
+                ends.push(buf.len());
+            }
+            (buf, ends)
+        };
+        let (abuf, aends) = runs(self);
+        let (bbuf, bends) = runs(other);
+        let run = |ends: &[usize], t: usize| {
+            let start = if t == 0 { 0 } else { ends[t - 1] };
+            (start, ends[t])
+        };
+        let mut buf: Vec<(u32, i32)> = Vec::new();
+        let mut products: Vec<(usize, usize, Q)> = Vec::with_capacity(self.len() * other.len());
+        for (ta, (_, c)) in self.terms.iter().enumerate() {
+            let (sa, ea) = run(&aends, ta);
+            let ma = &abuf[sa..ea];
+            for (tb, (_, d)) in other.terms.iter().enumerate() {
+                let (sb, eb) = run(&bends, tb);
+                let mb = &bbuf[sb..eb];
+                let start = buf.len();
+                let (mut i, mut j) = (0, 0);
+                while i < ma.len() && j < mb.len() {
+                    match ma[i].0.cmp(&mb[j].0) {
+                        Ordering::Less => {
+                            buf.push(ma[i]);
+                            i += 1;
+                        }
+                        Ordering::Greater => {
+                            buf.push(mb[j]);
+                            j += 1;
+                        }
+                        Ordering::Equal => {
+                            let e = ma[i].1 + mb[j].1;
+                            if e != 0 {
+                                buf.push((ma[i].0, e));
+                            }
+                            i += 1;
+                            j += 1;
+                        }
                     }
                 }
+                buf.extend_from_slice(&ma[i..]);
+                buf.extend_from_slice(&mb[j..]);
+                products.push((start, buf.len(), c.mul(d)));
             }
         }
-        Poly { terms: sums.into_iter().filter(|(_, c)| !c.is_zero()).collect() }
+        products.sort_by(|x, y| buf[x.0..x.1].cmp(&buf[y.0..y.1]));
+        let mut terms: Vec<(Mono, Q)> = Vec::new();
+        let mut i = 0;
+        while i < products.len() {
+            let key = &buf[products[i].0..products[i].1];
+            let mut sum = products[i].2.clone();
+            let mut j = i + 1;
+            while j < products.len() && buf[products[j].0..products[j].1] == *key {
+                sum = sum.add(&products[j].2);
+                j += 1;
+            }
+            if !sum.is_zero() {
+                terms.push((key.iter().map(|(k, e)| (kernels[*k as usize].clone(), *e)).collect(), sum));
+            }
+            i = j;
+        }
+        Poly { terms: terms.into_iter().collect() }
     }
 
     /// The leading term under [`grlex`].
