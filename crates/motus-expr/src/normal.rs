@@ -574,6 +574,15 @@ impl<'a> Normalizer<'a> {
         NormalForm::clone(&self.normalize_shared(e))
     }
 
+    /// [`Self::normalize`] of an expression that will not be normalised again (a sum built
+    /// for the occasion): its operands are remembered, the result itself is not (no copy).
+    pub fn normalize_once(&mut self, e: &Expr) -> NormalForm {
+        match self.memo.get(e) {
+            Some(n) => NormalForm::clone(n),
+            None => self.compute(e),
+        }
+    }
+
     /// [`Self::normalize`], shared with the memo.
     fn normalize_shared(&mut self, e: &Expr) -> std::rc::Rc<NormalForm> {
         if let Some(n) = self.memo.get(e) {
@@ -687,7 +696,8 @@ impl<'a> Normalizer<'a> {
         if a.is_zero() && b.settled {
             return b.clone();
         }
-        let num = a.num.mul_raw(&b.den).add(&b.num.mul_raw(&a.den));
+        let mut num = a.num.mul_raw(&b.den);
+        num.add_assign(&b.num.mul_raw(&a.den));
         let den = a.den.mul_raw(&b.den);
         self.canonical(num, den)
     }

@@ -7,6 +7,7 @@
 //! expression of `q`, `q'`, `t` and the parameters.
 
 use motus_expr::{Assumptions, Ast, Expr, NormalForm, Normalizer, Symbol, TimeDerivative};
+use std::borrow::Cow;
 use std::sync::OnceLock;
 use motus_simplify::{Config, cost, simplify};
 
@@ -252,7 +253,7 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
                 particle: p.name.clone(),
                 basis,
                 lhs: normalizer.normal_expr(&lhs[i]),
-                rhs_normal: normalizer.normalize(&rhs),
+                rhs_normal: normalizer.normalize_once(&rhs),
                 rhs: OnceLock::new(),
                 forces,
                 acceleration: k.acceleration[i].clone(),
@@ -520,6 +521,14 @@ fn fixed_values(placement: &Placement, td: &TimeDerivative<'_>) -> Result<Vec<(S
     Ok(out)
 }
 
+/// A row of the linear system: the coefficients of the unknowns (`None` for zero), the right
+/// side, and the component it comes from.
+struct Row<'a> {
+    coeffs: Vec<Option<NormalForm>>,
+    b: Cow<'a, NormalForm>,
+    component: usize,
+}
+
 /// Solve `lhs_i - rhs_i = 0` for `unknowns` by exact Gaussian elimination over normal forms.
 /// `row_symbols` are the symbols of each `lhs_i - rhs_i`.
 fn solve_linear(
@@ -530,8 +539,9 @@ fn solve_linear(
 ) -> Result<Vec<(Symbol, NormalForm)>, DeriveError> {
     let name = |c: &Component| format!("`{}` component of particle `{}`", c.basis, c.particle);
     let zero = nz.normalize(&Expr::zero());
-    // rows: coefficients of the unknowns, and the right side b in A u = b
-    let mut rows: Vec<(Vec<NormalForm>, NormalForm, usize)> = Vec::new();
+    // rows: coefficients of the unknowns (`None`: zero, which most are in a large system), and
+    // the right side b in A u = b (a row's right side is often a component's, unchanged)
+    let mut rows: Vec<Row<'_>> = Vec::new();
     for (ci, (c, symbols)) in components.iter().zip(row_symbols).enumerate() {
         // the unknowns this row names (a row of a large system names few of them)
         let present: Vec<Symbol> =
@@ -546,7 +556,7 @@ fn solve_linear(
         let mut coeffs = Vec::with_capacity(unknowns.len());
         for u in unknowns {
             if !present.contains(u) {
-                coeffs.push(zero.clone());
+                coeffs.push(None);
                 continue;
             }
             let d = e.diff(*u).map_err(|err| MechanicsError::Differentiation(err.to_string()))?;
@@ -560,7 +570,7 @@ fn solve_linear(
                     });
                 }
             }
-            coeffs.push(nz.normalize(&d));
+            coeffs.push(Some(nz.normalize(&d)));
         }
         // (substituting an unknown the row does not name changes nothing)
         let mut rest = e;
@@ -568,69 +578,72 @@ fn solve_linear(
             rest = rest.subs(*u, &Expr::zero());
         }
         let b = match rhs_free {
-            true if rest.is_zero() => c.rhs_normal.clone(),
+            true if rest.is_zero() => Cow::Borrowed(&c.rhs_normal),
             true => {
                 let e = -(rest - c.rhs_in(nz));
-                nz.normalize(&e)
+                Cow::Owned(nz.normalize(&e))
             }
-            false => nz.normalize(&-rest),
+            false => Cow::Owned(nz.normalize(&-rest)),
         };
-        rows.push((coeffs, b, ci));
+        rows.push(Row { coeffs, b, component: ci });
     }
     // forward elimination with the first nonzero pivot (deterministic); zero entries are
     // skipped where the arithmetic would give them back unchanged (0*x = 0, and x - 0 = x for
     // a polynomial x), so a sparse system costs what its nonzero entries cost
+    let nonzero = |x: &Option<NormalForm>| x.as_ref().is_some_and(|x| !x.is_zero());
     let n = unknowns.len();
     let mut pivots: Vec<(usize, usize)> = Vec::new(); // (row, column)
     let mut r = 0;
     for col in 0..n {
-        let Some(p) = (r..rows.len()).find(|&i| !rows[i].0[col].is_zero()) else { continue };
+        let Some(p) = (r..rows.len()).find(|&i| nonzero(&rows[i].coeffs[col])) else { continue };
         rows.swap(r, p);
-        let inv = nz.inv(&rows[r].0[col]).expect("nonzero pivot");
+        let inv = nz.inv(rows[r].coeffs[col].as_ref().expect("the pivot")).expect("nonzero pivot");
         let pivot = &mut rows[r];
-        for x in pivot.0.iter_mut().filter(|x| !x.is_zero()) {
+        for x in pivot.coeffs.iter_mut().flatten().filter(|x| !x.is_zero()) {
             *x = nz.mul(x, &inv);
         }
-        pivot.1 = nz.mul(&pivot.1, &inv);
+        pivot.b = Cow::Owned(nz.mul(&pivot.b, &inv));
         let (before, rest) = rows.split_at_mut(r);
         let (pivot, after) = rest.split_first_mut().expect("the pivot row");
-        let (pc, pb) = (&pivot.0, &pivot.1);
         for row in before.iter_mut().chain(after.iter_mut()) {
-            if row.0[col].is_zero() {
-                continue;
-            }
-            let f = row.0[col].clone();
-            for (x, p) in row.0.iter_mut().zip(pc) {
-                if p.is_zero() && (x.is_zero() || x.denominator().is_one()) {
+            let Some(f) = row.coeffs[col].clone().filter(|f| !f.is_zero()) else { continue };
+            for (x, p) in row.coeffs.iter_mut().zip(&pivot.coeffs) {
+                let p_zero = !nonzero(p);
+                if p_zero && x.as_ref().is_none_or(|x| x.is_zero() || x.denominator().is_one()) {
                     continue;
                 }
-                let t = nz.mul(&f, p);
-                *x = nz.sub(x, &t);
+                let t = nz.mul(&f, p.as_ref().unwrap_or(&zero));
+                *x = Some(nz.sub(x.as_ref().unwrap_or(&zero), &t));
             }
-            let t = nz.mul(&f, pb);
-            row.1 = nz.sub(&row.1, &t);
+            let t = nz.mul(&f, &pivot.b);
+            row.b = Cow::Owned(nz.sub(&row.b, &t));
         }
         pivots.push((r, col));
         r += 1;
     }
     // rows without a pivot must read 0 = 0
-    for (coeffs, b, ci) in &rows[r..] {
-        debug_assert!(coeffs.iter().all(NormalForm::is_zero));
-        if !b.is_zero() {
-            let c = &components[*ci];
-            return Err(DeriveError::Inconsistent { component: name(c), residual: b.to_expr().to_string() });
+    for row in &rows[r..] {
+        debug_assert!(row.coeffs.iter().all(|x| !nonzero(x)));
+        if !row.b.is_zero() {
+            let c = &components[row.component];
+            return Err(DeriveError::Inconsistent { component: name(c), residual: row.b.to_expr().to_string() });
         }
     }
+    let mut pivot_of: Vec<Option<usize>> = vec![None; n];
+    for &(row, col) in &pivots {
+        pivot_of[col] = Some(row);
+    }
+    let mut rows: Vec<Option<Row<'_>>> = rows.into_iter().map(Some).collect();
     let mut out = Vec::with_capacity(n);
     for (col, u) in unknowns.iter().enumerate() {
-        match pivots.iter().find(|(_, c)| *c == col) {
-            Some((row, _)) => {
-                let (coeffs, b, _) = &rows[*row];
+        match pivot_of[col] {
+            Some(row) => {
+                let pivot = rows[row].take().expect("one pivot per row");
                 // a pivot row may still involve a free (undetermined) unknown
-                if let Some(j) = (0..n).find(|&j| j != col && !coeffs[j].is_zero()) {
+                if let Some(j) = (0..n).find(|&j| j != col && nonzero(&pivot.coeffs[j])) {
                     return Err(DeriveError::Underdetermined { unknown: unknowns[j] });
                 }
-                out.push((*u, b.clone()));
+                out.push((*u, pivot.b.into_owned()));
             }
             None => return Err(DeriveError::Underdetermined { unknown: *u }),
         }
