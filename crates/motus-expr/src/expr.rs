@@ -430,6 +430,26 @@ impl Expr {
         f(rebuilt)
     }
 
+    /// [`Expr::map_bottom_up`] for a pure `f`, remembering the result of each node in
+    /// `cache` (shared subtrees, within and across calls with the same `f`, are mapped once).
+    pub fn map_bottom_up_cached(&self, f: &mut dyn FnMut(Expr) -> Expr, cache: &mut MapCache) -> Expr {
+        if let Some(done) = cache.0.get(self) {
+            return done.clone();
+        }
+        let rebuilt = match self.kind() {
+            Kind::Num(_) | Kind::Pi | Kind::Sym(_) => self.clone(),
+            Kind::Add(a) => Expr::add(a.iter().map(|x| x.map_bottom_up_cached(f, cache)).collect()),
+            Kind::Mul(a) => Expr::mul(a.iter().map(|x| x.map_bottom_up_cached(f, cache)).collect()),
+            Kind::Pow(b, e) => Expr::pow(b.map_bottom_up_cached(f, cache), e.map_bottom_up_cached(f, cache)),
+            Kind::Call(func, a) => {
+                Expr::call(*func, a.iter().map(|x| x.map_bottom_up_cached(f, cache)).collect())
+            }
+        };
+        let done = f(rebuilt);
+        cache.0.insert(self.clone(), done.clone());
+        done
+    }
+
     /// Replace every occurrence of the symbol `s` by `by`.
     ///
     /// The expression is rebuilt bottom-up through the constructors, and a rebuilt node that
@@ -680,6 +700,10 @@ fn exact_root(n: &BigInt, q: u32) -> Option<BigInt> {
     let r = n.nth_root(q);
     if num_traits::pow::Pow::pow(&r, q) == *n { Some(r) } else { None }
 }
+
+/// The results of [`Expr::map_bottom_up_cached`] for one mapping.
+#[derive(Default)]
+pub struct MapCache(crate::hash::FxHashMap<Expr, Expr>);
 
 /// The constants of a sum or product folded: the first one kept as it is (its node reused),
 /// later ones combined with `op`.

@@ -9,7 +9,7 @@ mod expr;
 pub mod print;
 mod symbol;
 
-pub use expr::{Expr, Func, Kind};
+pub use expr::{Expr, Func, Kind, MapCache};
 pub use print::code::{CodegenError, default_name, to_c, to_rust};
 pub use print::latex::to_latex;
 pub use symbol::Symbol;

@@ -278,6 +278,9 @@ impl Poly {
         if c.is_zero() {
             return Poly::zero();
         }
+        if m.is_empty() && c.is_one() {
+            return self.clone();
+        }
         // a (Laurent) monomial is a unit: distinct terms stay distinct, none cancels
         Poly {
             terms: self
@@ -360,7 +363,32 @@ impl Poly {
                 products.push((start, buf.len(), c.mul(d)));
             }
         }
-        products.sort_by(|x, y| buf[x.0..x.1].cmp(&buf[y.0..y.1]));
+        // short monomials sort by a key of their (number, exponent) pairs as bytes, padded
+        // with zeros below any pair: the order of the pairs as a list
+        let key = |m: &[(u32, i32)]| -> Option<u128> {
+            if m.len() > 8 {
+                return None;
+            }
+            let mut k = 0u128;
+            for (i, (n, e)) in m.iter().enumerate() {
+                let n = u8::try_from(*n).ok().filter(|n| *n < u8::MAX)?;
+                let e = i8::try_from(*e).ok().filter(|e| *e > i8::MIN)?;
+                let pair = (u128::from(n + 1) << 8) | u128::from((i16::from(e) + 128) as u8);
+                k |= pair << (16 * (7 - i));
+            }
+            Some(k)
+        };
+        let keys: Option<Vec<u128>> = products.iter().map(|p| key(&buf[p.0..p.1])).collect();
+        match keys {
+            Some(keys) => {
+                let mut order: Vec<usize> = (0..products.len()).collect();
+                order.sort_unstable_by_key(|&i| keys[i]);
+                let mut sorted = Vec::with_capacity(products.len());
+                sorted.extend(order.iter().map(|&i| products[i].clone()));
+                products = sorted;
+            }
+            None => products.sort_by(|x, y| buf[x.0..x.1].cmp(&buf[y.0..y.1])),
+        }
         let mut terms: Vec<(Mono, Q)> = Vec::new();
         let mut i = 0;
         while i < products.len() {

@@ -6,7 +6,7 @@
 //! `A(q, q', t) [q''; R] = b(q, q', t)` is solved, and each `q''` and `R` is given as an
 //! expression of `q`, `q'`, `t` and the parameters.
 
-use motus_expr::{Assumptions, Ast, Expr, NormalForm, Normalizer, Symbol, TimeDerivative};
+use motus_expr::{Assumptions, Ast, Expr, MapCache, NormalForm, Normalizer, Symbol, TimeDerivative};
 use std::borrow::Cow;
 use std::sync::OnceLock;
 use motus_simplify::{Config, cost, simplify};
@@ -214,6 +214,7 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     let td = TimeDerivative { time: problem.time, coordinates: &free };
 
     let mut components = Vec::new();
+    let mut merged = MapCache::default();
     for (p, (_, k)) in problem.particles.iter().zip(&all) {
         let (mass, loads) = particle_loads(p, k, &all, &td)?;
         // each force on the system's basis
@@ -246,9 +247,9 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
                 forces_on_basis.iter().map(|(n, f)| (n.clone(), f[i].clone())).collect();
             let rhs = Expr::add(forces.iter().map(|(_, f)| f.clone()).collect());
             let rhs_as_written =
-                equal_factors_as_powers(&Expr::add(raw_on_basis.iter().map(|(_, f)| f[i].clone()).collect()));
+                equal_factors_as_powers(&Expr::add(raw_on_basis.iter().map(|(_, f)| f[i].clone()).collect()), &mut merged);
             let forces_as_written =
-                raw_on_basis.iter().map(|(n, f)| (n.clone(), equal_factors_as_powers(&f[i]))).collect();
+                raw_on_basis.iter().map(|(n, f)| (n.clone(), equal_factors_as_powers(&f[i], &mut merged))).collect();
             components.push(Component {
                 particle: p.name.clone(),
                 basis,
@@ -362,38 +363,42 @@ fn as_written(
         }
         let written = &c.lhs - &c.rhs_as_written;
         let rest = unknowns.iter().fold(written, |acc, v| acc.subs(*v, &Expr::zero()));
-        return Some(equal_factors_as_powers(&(-rest / coefficient.to_expr())));
+        return Some(equal_factors_as_powers(&(-rest / coefficient.to_expr()), &mut MapCache::default()));
     }
     None
 }
 
 /// `x*x` as `x^2`, `x^2*x^-3` as `x^-1`: equal factors of a product (up to integer powers)
-/// merged. The written form of `dot(v, v)` is a product of equal sums.
-fn equal_factors_as_powers(e: &Expr) -> Expr {
+/// merged. The written form of `dot(v, v)` is a product of equal sums. `cache` remembers the
+/// subexpressions already merged (the forces as written share many).
+fn equal_factors_as_powers(e: &Expr, cache: &mut MapCache) -> Expr {
     use motus_expr::Kind;
-    e.map_bottom_up(&mut |e| {
-        let Kind::Mul(factors) = e.kind() else { return e };
-        let mut merged: Vec<(Expr, i64)> = Vec::with_capacity(factors.len());
-        for f in factors.iter() {
-            let (base, n) = match f.kind() {
-                Kind::Pow(b, x) => {
-                    match x.as_num().filter(|n| n.is_integer()).and_then(|n| n.to_integer().try_into().ok()) {
-                        Some(n) => (b.clone(), n),
-                        None => (f.clone(), 1),
+    e.map_bottom_up_cached(
+        &mut |e| {
+            let Kind::Mul(factors) = e.kind() else { return e };
+            let mut merged: Vec<(Expr, i64)> = Vec::with_capacity(factors.len());
+            for f in factors.iter() {
+                let (base, n) = match f.kind() {
+                    Kind::Pow(b, x) => {
+                        match x.as_num().filter(|n| n.is_integer()).and_then(|n| n.to_integer().try_into().ok()) {
+                            Some(n) => (b.clone(), n),
+                            None => (f.clone(), 1),
+                        }
                     }
+                    _ => (f.clone(), 1),
+                };
+                match merged.iter_mut().find(|(b, _)| *b == base) {
+                    Some((_, m)) => *m += n,
+                    None => merged.push((base, n)),
                 }
-                _ => (f.clone(), 1),
-            };
-            match merged.iter_mut().find(|(b, _)| *b == base) {
-                Some((_, m)) => *m += n,
-                None => merged.push((base, n)),
             }
-        }
-        if merged.len() == factors.len() {
-            return e;
-        }
-        Expr::mul(merged.into_iter().map(|(b, n)| Expr::powi(b, n)).collect())
-    })
+            if merged.len() == factors.len() {
+                return e;
+            }
+            Expr::mul(merged.into_iter().map(|(b, n)| Expr::powi(b, n)).collect())
+        },
+        cache,
+    )
 }
 
 /// A particle's mass and its forces as vectors on the working basis (`i, j, k`, or the
