@@ -760,23 +760,27 @@ fn cmp_slices(a: &[Expr], b: &[Expr]) -> Ordering {
 
 /// The structural total order: deterministic, independent of creation order.
 impl Ord for Expr {
+    #[inline]
     fn cmp(&self, other: &Expr) -> Ordering {
-        if self.ptr_eq(other) {
-            return Ordering::Equal;
-        }
-        match rank(self).cmp(&rank(other)) {
-            Ordering::Equal => {}
-            o => return o,
-        }
-        match (self.kind(), other.kind()) {
-            (Kind::Num(a), Kind::Num(b)) => a.cmp(b),
-            (Kind::Pi, Kind::Pi) => Ordering::Equal,
-            (Kind::Sym(a), Kind::Sym(b)) => a.cmp(b),
-            (Kind::Pow(b1, e1), Kind::Pow(b2, e2)) => b1.cmp(b2).then_with(|| e1.cmp(e2)),
-            (Kind::Add(a), Kind::Add(b)) | (Kind::Mul(a), Kind::Mul(b)) => cmp_slices(a, b),
-            (Kind::Call(f, a), Kind::Call(g, b)) => f.cmp(g).then_with(|| cmp_slices(a, b)),
-            _ => unreachable!("equal ranks have equal shapes"),
-        }
+        // the same node (most comparisons of monomials meet the same kernels): inlined
+        if self.ptr_eq(other) { Ordering::Equal } else { structural_cmp(self, other) }
+    }
+}
+
+/// [`Expr::cmp`] of two different nodes.
+fn structural_cmp(a: &Expr, b: &Expr) -> Ordering {
+    match rank(a).cmp(&rank(b)) {
+        Ordering::Equal => {}
+        o => return o,
+    }
+    match (a.kind(), b.kind()) {
+        (Kind::Num(a), Kind::Num(b)) => a.cmp(b),
+        (Kind::Pi, Kind::Pi) => Ordering::Equal,
+        (Kind::Sym(a), Kind::Sym(b)) => a.cmp(b),
+        (Kind::Pow(b1, e1), Kind::Pow(b2, e2)) => b1.cmp(b2).then_with(|| e1.cmp(e2)),
+        (Kind::Add(a), Kind::Add(b)) | (Kind::Mul(a), Kind::Mul(b)) => cmp_slices(a, b),
+        (Kind::Call(f, a), Kind::Call(g, b)) => f.cmp(g).then_with(|| cmp_slices(a, b)),
+        _ => unreachable!("equal ranks have equal shapes"),
     }
 }
 

@@ -75,9 +75,10 @@ pub(crate) fn precedence(e: &Expr) -> Prec {
         }
         Kind::Pi | Kind::Sym(_) | Kind::Call(..) => Prec::Atom,
         Kind::Add(_) => Prec::Sum,
-        Kind::Mul(_) => {
-            let q = quotient(e);
-            if q.negative { Prec::Unary } else { Prec::Product }
+        Kind::Mul(fs) => {
+            // the sign of the quotient's coefficient (`quotient` keeps the last constant's)
+            let negative = fs.iter().rev().find_map(Expr::as_num).is_some_and(Signed::is_negative);
+            if negative { Prec::Unary } else { Prec::Product }
         }
         Kind::Pow(b, x) => match x.as_num() {
             Some(n) if n.is_negative() && !b.is_zero() => Prec::Product,
@@ -94,7 +95,8 @@ pub(crate) fn precedence(e: &Expr) -> Prec {
 /// than `-zeta^2 + 1`.
 pub(crate) fn display_order(terms: &[Expr]) -> Vec<Expr> {
     let mut shown: Vec<Expr> = terms.to_vec();
-    shown.sort_by_key(|t| (std::cmp::Reverse(derivative_order(t)), std::cmp::Reverse(degree(t))));
+    // (stable, as `sort_by_key`; each key computed once)
+    shown.sort_by_cached_key(|t| (std::cmp::Reverse(derivative_order(t)), std::cmp::Reverse(degree(t))));
     let negative = |t: &Expr| t.split_coefficient().0.is_negative();
     if shown.first().is_some_and(negative)
         && let Some(i) = shown.iter().position(|t| !negative(t))
