@@ -49,7 +49,91 @@ type Mono = Vec<(Expr, i32)>;
 /// A (Laurent) polynomial in kernels with exact rational coefficients.
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
 pub struct Poly {
-    terms: BTreeMap<Mono, Q>,
+    terms: Terms,
+}
+
+/// The terms of a polynomial: `(monomial, coefficient)` sorted by monomial, each monomial
+/// once, no zero coefficient. What a `BTreeMap<Mono, Q>` would hold, in one vector: most
+/// polynomials are built whole (products, sums by merging, sorted runs) and then only read.
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+struct Terms(Vec<(Mono, Q)>);
+
+impl Terms {
+    /// From terms already sorted by monomial, each once, none zero.
+    fn from_sorted(v: Vec<(Mono, Q)>) -> Terms {
+        debug_assert!(v.windows(2).all(|w| w[0].0 < w[1].0), "sorted, distinct monomials");
+        debug_assert!(v.iter().all(|(_, c)| !c.is_zero()), "no zero coefficient");
+        Terms(v)
+    }
+
+    /// The sum of terms in any order (like terms added, zeros dropped).
+    fn from_sum(mut v: Vec<(Mono, Q)>) -> Terms {
+        if !v.windows(2).all(|w| w[0].0 < w[1].0) {
+            v.sort_by(|a, b| a.0.cmp(&b.0));
+            let mut out: Vec<(Mono, Q)> = Vec::with_capacity(v.len());
+            for (m, c) in v {
+                match out.last_mut() {
+                    Some((last, sum)) if *last == m => *sum = sum.add(&c),
+                    _ => out.push((m, c)),
+                }
+            }
+            v = out;
+        }
+        v.retain(|(_, c)| !c.is_zero());
+        Terms(v)
+    }
+
+    fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    fn iter(&self) -> std::slice::Iter<'_, (Mono, Q)> {
+        self.0.iter()
+    }
+
+    fn keys(&self) -> impl Iterator<Item = &Mono> {
+        self.0.iter().map(|(m, _)| m)
+    }
+
+    fn values(&self) -> impl Iterator<Item = &Q> {
+        self.0.iter().map(|(_, c)| c)
+    }
+
+    fn get(&self, m: &Mono) -> Option<&Q> {
+        self.0.binary_search_by(|(k, _)| k.cmp(m)).ok().map(|i| &self.0[i].1)
+    }
+}
+
+impl<'a> IntoIterator for &'a Terms {
+    type Item = &'a (Mono, Q);
+    type IntoIter = std::slice::Iter<'a, (Mono, Q)>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.0.iter()
+    }
+}
+
+impl IntoIterator for Terms {
+    type Item = (Mono, Q);
+    type IntoIter = std::vec::IntoIter<(Mono, Q)>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.0.into_iter()
+    }
+}
+
+impl FromIterator<(Mono, Q)> for Terms {
+    /// Distinct monomials (as collecting into a map whose keys do not repeat), any order.
+    fn from_iter<I: IntoIterator<Item = (Mono, Q)>>(iter: I) -> Terms {
+        let mut v: Vec<(Mono, Q)> = iter.into_iter().collect();
+        if !v.windows(2).all(|w| w[0].0 < w[1].0) {
+            v.sort_by(|a, b| a.0.cmp(&b.0));
+            debug_assert!(v.windows(2).all(|w| w[0].0 < w[1].0), "distinct monomials");
+        }
+        Terms(v)
+    }
 }
 
 /// An expression in normal form: `num/den`, `den` with leading coefficient one and no
@@ -163,7 +247,7 @@ impl Poly {
     fn constant_q(c: Q) -> Poly {
         let mut p = Poly::zero();
         if !c.is_zero() {
-            p.terms.insert(Vec::new(), c);
+            p.terms.0.push((Vec::new(), c));
         }
         p
     }
@@ -175,7 +259,7 @@ impl Poly {
     fn monomial(m: Mono, c: Q) -> Poly {
         let mut p = Poly::zero();
         if !c.is_zero() {
-            p.terms.insert(m, c);
+            p.terms.0.push((m, c));
         }
         p
     }
@@ -217,15 +301,15 @@ impl Poly {
         if c.is_zero() {
             return;
         }
-        match self.terms.entry(m) {
-            std::collections::btree_map::Entry::Vacant(v) => {
-                v.insert(c);
-            }
-            std::collections::btree_map::Entry::Occupied(mut o) => {
-                let sum = o.get().add(&c);
-                *o.get_mut() = sum;
-                if o.get().is_zero() {
-                    o.remove();
+        let terms = &mut self.terms.0;
+        match terms.binary_search_by(|(k, _)| k.cmp(&m)) {
+            Err(i) => terms.insert(i, (m, c)),
+            Ok(i) => {
+                let sum = terms[i].1.add(&c);
+                if sum.is_zero() {
+                    terms.remove(i);
+                } else {
+                    terms[i].1 = sum;
                 }
             }
         }
@@ -239,21 +323,21 @@ impl Poly {
     }
 
     fn add_assign(&mut self, other: &Poly) {
-        if other.len() < self.len() / 4 {
+        if other.len() <= 4 {
             for (m, c) in &other.terms {
                 self.add_term(m.clone(), c.clone());
             }
             return;
         }
-        // of comparable sizes: one merge of the two sorted term lists
+        // one merge of the two sorted term lists
         let mine = std::mem::take(&mut self.terms);
         let mut merged: Vec<(Mono, Q)> = Vec::with_capacity(mine.len() + other.len());
         let mut theirs = other.terms.iter().peekable();
         for (m, c) in mine {
-            while let Some((n, d)) = theirs.next_if(|(n, _)| **n < m) {
+            while let Some((n, d)) = theirs.next_if(|(n, _)| *n < m) {
                 merged.push((n.clone(), d.clone()));
             }
-            match theirs.next_if(|(n, _)| **n == m) {
+            match theirs.next_if(|(n, _)| *n == m) {
                 Some((_, d)) => {
                     let sum = c.add(d);
                     if !sum.is_zero() {
@@ -264,14 +348,14 @@ impl Poly {
             }
         }
         merged.extend(theirs.map(|(n, d)| (n.clone(), d.clone())));
-        self.terms = merged.into_iter().collect();
+        self.terms = Terms::from_sorted(merged);
     }
 
     fn scale(&self, c: &Q) -> Poly {
         if c.is_zero() {
             return Poly::zero();
         }
-        Poly { terms: self.terms.iter().map(|(m, d)| (m.clone(), d.mul(c))).collect() }
+        Poly { terms: Terms::from_sorted(self.terms.iter().map(|(m, d)| (m.clone(), d.mul(c))).collect()) }
     }
 
     fn mul_mono(&self, m: &Mono, c: &Q) -> Poly {
@@ -404,12 +488,12 @@ impl Poly {
             }
             i = j;
         }
-        Poly { terms: terms.into_iter().collect() }
+        Poly { terms: Terms::from_sorted(terms) }
     }
 
     /// The leading term under [`grlex`].
     fn leading(&self) -> Option<(&Mono, &Q)> {
-        self.terms.iter().max_by(|a, b| grlex(a.0, b.0))
+        self.terms.iter().max_by(|a, b| grlex(&a.0, &b.0)).map(|(m, c)| (m, c))
     }
 
     /// The monomial of the smallest exponent of each free kernel over all terms (zero where a
@@ -872,7 +956,7 @@ impl<'a> Normalizer<'a> {
         if !p.terms.keys().any(|m| m.iter().any(|(k, e)| *e >= 2 && has_relation(k))) {
             return p;
         }
-        let mut out = Poly::zero();
+        let mut out: Vec<(Mono, Q)> = Vec::new();
         let mut work: Vec<(Mono, Q)> = p.terms.into_iter().collect();
         let mut steps = 0usize;
         while let Some((m, c)) = work.pop() {
@@ -897,10 +981,10 @@ impl<'a> Normalizer<'a> {
                         work.push((mono_mul(&rest, n), c.mul(d)));
                     }
                 }
-                _ => out.add_term(m, c),
+                _ => out.push((m, c)),
             }
         }
-        out
+        Poly { terms: Terms::from_sum(out) }
     }
 
     /// The relation `k^power = replacement` of a kernel, if it has one.
@@ -1652,7 +1736,7 @@ fn images_fit(a: &Rows, b: &Rows, shared: &[usize]) -> bool {
 
 /// `c * x^m * z` as a polynomial in the kernels `vars`.
 fn from_zpoly(c: &BigRational, m: &[u32], z: &ZPoly, vars: &[&Expr]) -> Poly {
-    let mut p = Poly::zero();
+    let mut terms = Vec::with_capacity(z.len());
     for (e, v) in z {
         let mono: Mono = vars
             .iter()
@@ -1662,9 +1746,9 @@ fn from_zpoly(c: &BigRational, m: &[u32], z: &ZPoly, vars: &[&Expr]) -> Poly {
                 (x != 0).then(|| ((*k).clone(), i32::try_from(x).unwrap_or(i32::MAX)))
             })
             .collect();
-        p.add_term(mono, Q::from_big(c * BigRational::from_integer(v.clone())));
+        terms.push((mono, Q::from_big(c * BigRational::from_integer(v.clone()))));
     }
-    p
+    Poly { terms: Terms::from_sum(terms) }
 }
 
 fn zdegree(z: &ZPoly, i: usize) -> u32 {
