@@ -647,13 +647,9 @@ impl NormalForm {
 
     /// `self.to_expr().symbols()` (sorted, deduplicated), from the kernels alone.
     pub fn symbols(&self) -> Vec<Symbol> {
-        let mut kernels: Vec<&Expr> = Vec::new();
+        let mut kernels: crate::hash::FxHashSet<&Expr> = Default::default();
         for p in [&self.num, &self.den] {
-            for (k, _) in p.terms.keys().flatten() {
-                if !kernels.iter().any(|x| x.ptr_eq(k)) {
-                    kernels.push(k);
-                }
-            }
+            kernels.extend(p.terms.keys().flatten().map(|(k, _)| k));
         }
         let mut out: Vec<Symbol> = kernels.iter().flat_map(|k| k.symbols()).collect();
         out.sort();
@@ -749,14 +745,14 @@ impl<'a> Normalizer<'a> {
                     } else {
                         quotient = Some(match quotient {
                             None => NormalForm::clone(&nt),
-                            Some(q) => self.add(&q, &nt),
+                            Some(q) => self.add_owned(q, &nt),
                         });
                     }
                 }
                 let poly = NormalForm::from_poly(poly);
                 match quotient {
                     None => poly,
-                    Some(q) => self.add(&q, &poly),
+                    Some(q) => self.add_owned(q, &poly),
                 }
             }
             Kind::Mul(fs) => {
@@ -812,6 +808,28 @@ impl<'a> Normalizer<'a> {
         num.add_assign(&b.num.mul_raw(&a.den));
         let den = a.den.mul_raw(&b.den);
         self.canonical(num, den)
+    }
+
+    /// [`Self::add`] of an owned `a`: its polynomials are moved where `add` would copy them.
+    fn add_owned(&mut self, a: NormalForm, b: &NormalForm) -> NormalForm {
+        if !b.den.is_one() {
+            return self.add(&a, b);
+        }
+        if a.den.is_one() {
+            let mut num = a.num;
+            num.add_assign(&b.num);
+            return NormalForm::from_poly(num);
+        }
+        if too_big(&[(&a.num, &b.den), (&b.num, &a.den), (&a.den, &b.den)]) {
+            return opaque(Expr::add(vec![a.to_expr(), b.to_expr()]));
+        }
+        if b.is_zero() && a.settled {
+            return a;
+        }
+        // (`a` is not zero: its denominator is not one)
+        let mut num = a.num;
+        num.add_assign(&b.num.mul_raw(&a.den));
+        self.canonical(num, a.den)
     }
 
     pub fn neg(&mut self, a: &NormalForm) -> NormalForm {
@@ -1943,9 +1961,10 @@ fn cancel_common_factor(a: &Poly, b: &Poly) -> Option<(Poly, Poly)> {
         }
     }
     // the kernels, sorted (few distinct ones: equality is cheap, comparison less so)
+    let mut seen: crate::hash::FxHashSet<&Expr> = Default::default();
     let mut vars: Vec<&Expr> = Vec::new();
     for (k, _) in a.terms.keys().chain(b.terms.keys()).flatten() {
-        if !vars.contains(&k) {
+        if seen.insert(k) {
             vars.push(k);
         }
     }
