@@ -609,7 +609,34 @@ impl Expr {
     /// `-x`.
     #[allow(clippy::should_implement_trait)] // the operators are implemented too, below
     pub fn neg(x: Expr) -> Expr {
-        Expr::mul(vec![Expr::int(-1), x])
+        // `Expr::mul(vec![Expr::int(-1), x])`, built directly: the constant leads a product,
+        // and the other factors of a product stay in their order
+        match x.kind() {
+            Kind::Num(n) => Expr::num(-n),
+            Kind::Mul(fs) => match fs[0].as_num() {
+                Some(c) => {
+                    let c = -c;
+                    if c.is_one() {
+                        match fs.len() {
+                            2 => fs[1].clone(),
+                            _ => Expr::make(Kind::Mul(fs[1..].into())),
+                        }
+                    } else {
+                        let mut factors = Vec::with_capacity(fs.len());
+                        factors.push(Expr::num(c));
+                        factors.extend(fs[1..].iter().cloned());
+                        Expr::make(Kind::Mul(factors.into_boxed_slice()))
+                    }
+                }
+                None => {
+                    let mut factors = Vec::with_capacity(fs.len() + 1);
+                    factors.push(Expr::int(-1));
+                    factors.extend(fs.iter().cloned());
+                    Expr::make(Kind::Mul(factors.into_boxed_slice()))
+                }
+            },
+            _ => Expr::make(Kind::Mul(vec![Expr::int(-1), x].into_boxed_slice())),
+        }
     }
 
     /// `a - b`.

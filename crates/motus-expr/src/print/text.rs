@@ -82,7 +82,7 @@ pub(crate) fn precedence(e: &Expr) -> Prec {
         }
         Kind::Pow(b, x) => match x.as_num() {
             Some(n) if n.is_negative() && !b.is_zero() => Prec::Product,
-            Some(n) if *n == half() => Prec::Atom,
+            Some(n) if is_half(n) => Prec::Atom,
             _ => Prec::Power,
         },
     }
@@ -97,7 +97,7 @@ pub(crate) fn display_order(terms: &[Expr]) -> Vec<Expr> {
     let mut shown: Vec<Expr> = terms.to_vec();
     // (stable, as `sort_by_key`; each key computed once)
     shown.sort_by_cached_key(|t| (std::cmp::Reverse(derivative_order(t)), std::cmp::Reverse(degree(t))));
-    let negative = |t: &Expr| t.split_coefficient().0.is_negative();
+    let negative = |t: &Expr| negative_coefficient(t);
     if shown.first().is_some_and(negative)
         && let Some(i) = shown.iter().position(|t| !negative(t))
     {
@@ -133,6 +133,22 @@ fn degree(e: &Expr) -> i64 {
 
 pub(crate) fn half() -> BigRational {
     BigRational::new(1.into(), 2.into())
+}
+
+/// `n == 1/2`, without building `1/2`.
+pub(crate) fn is_half(n: &BigRational) -> bool {
+    use num_traits::ToPrimitive;
+    n.numer().is_one() && n.denom().to_u8() == Some(2)
+}
+
+/// Whether a term's coefficient (as [`Expr::split_coefficient`] splits it) is negative,
+/// without building the rest of the term.
+pub(crate) fn negative_coefficient(t: &Expr) -> bool {
+    match t.kind() {
+        Kind::Num(n) => n.is_negative(),
+        Kind::Mul(fs) => fs[0].as_num().is_some_and(Signed::is_negative),
+        _ => false,
+    }
 }
 
 struct Text<'a>(&'a Expr);
@@ -185,8 +201,7 @@ fn write_expr(out: &mut dyn Write, e: &Expr) -> fmt::Result {
         Kind::Sym(s) => write!(out, "{s}"),
         Kind::Add(terms) => {
             for (i, t) in display_order(terms).iter().enumerate() {
-                let (c, _) = t.split_coefficient();
-                if c.is_negative() {
+                if negative_coefficient(t) {
                     out.write_str(if i == 0 { "-" } else { " - " })?;
                     write_at(out, &Expr::neg(t.clone()), Prec::Product)?;
                 } else {
@@ -226,7 +241,7 @@ fn write_expr(out: &mut dyn Write, e: &Expr) -> fmt::Result {
         }
         Kind::Mul(_) => unreachable!("a product binds no tighter than a product"),
         Kind::Pow(b, x) => {
-            if x.as_num().is_some_and(|n| *n == half()) {
+            if x.as_num().is_some_and(is_half) {
                 out.write_str("sqrt(")?;
                 write_expr(out, b)?;
                 return out.write_char(')');
