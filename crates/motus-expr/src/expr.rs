@@ -609,12 +609,14 @@ impl Expr {
     /// `-x`.
     #[allow(clippy::should_implement_trait)] // the operators are implemented too, below
     pub fn neg(x: Expr) -> Expr {
-        // `Expr::mul(vec![Expr::int(-1), x])`, built directly: the constant leads a product,
-        // and the other factors of a product stay in their order
+        // `Expr::mul(vec![Expr::int(-1), x])`, built directly where the order is plain: the
+        // constant leads a product unless a power of a constant (also ordered among the
+        // constants) is there; then through `Expr::mul`
+        let constant_like = |f: &Expr| factor_class(base_exp(f).0) == 0;
         match x.kind() {
             Kind::Num(n) => Expr::num(-n),
             Kind::Mul(fs) => match fs[0].as_num() {
-                Some(c) => {
+                Some(c) if !fs[1..].iter().any(constant_like) => {
                     let c = -c;
                     if c.is_one() {
                         match fs.len() {
@@ -628,14 +630,16 @@ impl Expr {
                         Expr::make(Kind::Mul(factors.into_boxed_slice()))
                     }
                 }
-                None => {
+                None if !fs.iter().any(constant_like) => {
                     let mut factors = Vec::with_capacity(fs.len() + 1);
                     factors.push(Expr::int(-1));
                     factors.extend(fs.iter().cloned());
                     Expr::make(Kind::Mul(factors.into_boxed_slice()))
                 }
+                _ => Expr::mul(vec![Expr::int(-1), x]),
             },
-            _ => Expr::make(Kind::Mul(vec![Expr::int(-1), x].into_boxed_slice())),
+            _ if !constant_like(&x) => Expr::make(Kind::Mul(vec![Expr::int(-1), x].into_boxed_slice())),
+            _ => Expr::mul(vec![Expr::int(-1), x]),
         }
     }
 

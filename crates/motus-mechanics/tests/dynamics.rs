@@ -243,3 +243,28 @@ fn pendulum_in_three_systems_agrees() {
         assert!(at(&cart.reactions[0].expr).equivalent(&t, &positive), "T at x = {a}/4");
     }
 }
+
+/// `cost_lower_bound`, which lets the derivation keep a written form without building a long
+/// normal form, is a lower bound of the cost: every expression costs at least twice its
+/// symbol occurrences.
+mod cost_bound {
+    use motus_expr::strategy::arb_expr;
+    use motus_expr::{Assumptions, Normalizer};
+    use motus_mechanics::dynamics::cost_lower_bound;
+    use motus_simplify::cost;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(400))]
+
+        #[test]
+        fn cost_is_at_least_twice_the_symbol_occurrences(e in arb_expr()) {
+            prop_assert!(cost(&e) >= 2 * e.atom_occurrences(), "{e}");
+            let real = Assumptions::real();
+            let n = Normalizer::new(&real).normalize(&e);
+            let x = n.to_expr();
+            prop_assert!(cost(&x) >= cost_lower_bound(&n), "{x}");
+            prop_assert!(cost(&(-x.clone())) >= 2 * x.atom_occurrences(), "-({x})");
+        }
+    }
+}
