@@ -670,11 +670,18 @@ pub struct Normalizer<'a> {
     /// Shared, so that a hit costs no copy of a large normal form.
     memo: HashMap<Expr, std::rc::Rc<NormalForm>>,
     relations: HashMap<Expr, Option<(i32, Poly)>>,
+    /// Kernels whose own normal form is the kernel (see [`Self::is_fixed_point`]).
+    stable: HashMap<Expr, bool>,
 }
 
 impl<'a> Normalizer<'a> {
     pub fn new(assumptions: &'a Assumptions) -> Normalizer<'a> {
-        Normalizer { assumptions, memo: HashMap::default(), relations: HashMap::default() }
+        Normalizer {
+            assumptions,
+            memo: HashMap::default(),
+            relations: HashMap::default(),
+            stable: HashMap::default(),
+        }
     }
 
     /// The normal form of `e`.
@@ -703,21 +710,98 @@ impl<'a> Normalizer<'a> {
 
     /// The canonical expression of `e`.
     ///
-    /// The result is remembered as its own normal form (the normal form is a fixed point:
-    /// the normal form of `n.to_expr()` is `n`), so that normalising it again, or an
-    /// expression built from it, does not redo the work.
+    /// When the normal form is settled (below), the result is remembered as its own normal
+    /// form, so that normalising it again, or an expression built from it, does not redo the
+    /// work.
     pub fn normal_expr(&mut self, e: &Expr) -> Expr {
         let n = self.normalize_shared(e);
         let x = n.to_expr();
-        self.memo.entry(x.clone()).or_insert(n);
+        if self.is_fixed_point(&n) {
+            self.memo.entry(x.clone()).or_insert(n);
+        }
         x
+    }
+
+    /// Whether the normal form of `n.to_expr()` is known to be `n`, without computing it.
+    /// Normal forms are meant to be fixed points, but a few are not (kernels kept whole beyond
+    /// the size limits, roots of constants and nested roots, powers that `to_expr` merges,
+    /// quotients that a second `canonical` cancels further: `sqrt(-z/3)` normalises again to
+    /// `sqrt(3)*sqrt(-z)/3`). Known here: a polynomial, or a quotient settled by `canonical`
+    /// with a numerator of several terms, whose every kernel is a
+    /// symbol, `pi`, a call of a polynomial, or a root `b^(1/q)` of a polynomial without
+    /// roots, each its own normal form (checked once per kernel), and a root, a cosine or an
+    /// absolute value only to the power one.
+    pub fn is_fixed_point(&mut self, n: &NormalForm) -> bool {
+        // a quotient `num/den` is rebuilt as `num * den^-1`, whose normal form is `canonical`
+        // of the same two polynomials: `n` itself when its last round of `canonical` settled
+        // it (a monomial numerator is multiplied in factor by factor: not known)
+        if !n.den.is_one() && !(n.settled && n.num.len() >= 2) {
+            return false;
+        }
+        let kernels: Vec<(Expr, i32, i32)> = {
+            // each kernel that is not a symbol, with its lowest and highest exponent
+            let mut range: HashMap<&Expr, (i32, i32)> = HashMap::default();
+            for p in [&n.num, &n.den] {
+                for (k, e) in p.terms.keys().flatten() {
+                    if !matches!(k.kind(), Kind::Sym(_) | Kind::Pi) {
+                        let r = range.entry(k).or_insert((*e, *e));
+                        *r = (r.0.min(*e), r.1.max(*e));
+                    }
+                }
+            }
+            range.into_iter().map(|(k, (lo, hi))| (k.clone(), lo, hi)).collect()
+        };
+        kernels.iter().all(|(k, lo, hi)| {
+            // (a root to another power is rebuilt as a power `b^(e/q)`, which may normalise to
+            // another root: `((x + y)^(1/4))^2` to `sqrt(x + y)`)
+            let exponents = if has_relation(k) { *lo == 1 && *hi == 1 } else { true };
+            exponents && self.kernel_is_stable(k)
+        })
+    }
+
+    fn kernel_is_stable(&mut self, k: &Expr) -> bool {
+        if let Some(&known) = self.stable.get(k) {
+            return known;
+        }
+        let stable = match k.kind() {
+            Kind::Sym(_) | Kind::Pi => true,
+            // a root `b^(1/q)` of a polynomial `b` in kernels that are not roots
+            Kind::Pow(b, _) if root_index(k).is_some() && b.as_num().is_none() => {
+                let nb = self.normalize(b);
+                let plain = nb.den.is_one()
+                    && nb.num.terms.keys().flatten().all(|(kb, _)| root_index(kb).is_none());
+                plain && nb.to_expr() == *b && self.is_fixed_point(&nb) && self.is_own_kernel(k)
+            }
+            // a function of polynomials
+            Kind::Call(_, args) => {
+                args.iter().all(|a| {
+                    let na = self.normalize(a);
+                    na.den.is_one() && na.to_expr() == *a && self.is_fixed_point(&na)
+                }) && self.is_own_kernel(k)
+            }
+            // other powers (of constants, symbolic), and sums, products or numbers kept whole
+            _ => false,
+        };
+        self.stable.insert(k.clone(), stable);
+        stable
+    }
+
+    /// Whether the normal form of the kernel `k` is `k` itself.
+    fn is_own_kernel(&mut self, k: &Expr) -> bool {
+        let n = self.normalize(k);
+        n.den.is_one()
+            && n.num.len() == 1
+            && n.num.terms.iter().next().is_some_and(|(m, c)| c.is_one() && m.len() == 1 && m[0] == (k.clone(), 1))
     }
 
     /// Record `n`, a normal form this normaliser made, as the normal form of its expression
     /// `e = n.to_expr()` (what [`Self::normal_expr`] does for the normal forms it makes).
+    /// Nothing is recorded unless `n` is settled ([`Self::is_fixed_point`]).
     pub fn adopt(&mut self, e: &Expr, n: &NormalForm) {
         debug_assert!(*e == n.to_expr(), "the expression of the normal form");
-        self.memo.entry(e.clone()).or_insert_with(|| std::rc::Rc::new(n.clone()));
+        if self.is_fixed_point(n) {
+            self.memo.entry(e.clone()).or_insert_with(|| std::rc::Rc::new(n.clone()));
+        }
     }
 
     /// Whether `a - b` normalises to zero: a proof that `a = b` wherever both are defined.

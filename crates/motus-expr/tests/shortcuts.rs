@@ -2,8 +2,8 @@
 //! expressions (`strategy::arb_expr`): substitution that skips subtrees by the symbol mask
 //! against the full bottom-up rebuild, the direct negation against `Expr::mul`, the counts and
 //! symbol sets read off a normal form against those of its expression, the cached bottom-up
-//! map against the plain one, and the normal form as its own fixed point (which
-//! `Normalizer::normal_expr` relies on when it remembers its result).
+//! map against the plain one, and the normal forms `Normalizer::is_fixed_point` claims to be
+//! fixed points (which `Normalizer::normal_expr` relies on when it remembers its result).
 
 use motus_expr::strategy::{arb_expr, symbols};
 use motus_expr::{Assumptions, Expr, Kind, MapCache, Normalizer, Symbol};
@@ -101,14 +101,18 @@ proptest! {
     }
 
     #[test]
-    fn normal_form_is_its_own_normal_form(e in arb_expr()) {
-        let real = Assumptions::real();
-        let mut nz = Normalizer::new(&real);
-        let x = nz.normal_expr(&e);
-        let again = Normalizer::new(&real).normalize(&x);
-        prop_assert_eq!(again.to_expr(), x.clone());
-        // what `normal_expr` remembers is what a fresh normaliser finds
-        prop_assert_eq!(nz.normalize(&x), again);
+    fn claimed_fixed_points_are_fixed_points(e in arb_expr()) {
+        let positive = Assumptions::positive([Symbol::new("x"), Symbol::new("a")]);
+        for a in [&Assumptions::real(), &positive] {
+            let mut nz = Normalizer::new(a);
+            let n = nz.normalize(&e);
+            if nz.is_fixed_point(&n) {
+                prop_assert_eq!(Normalizer::new(a).normalize(&n.to_expr()), n.clone(), "{}", n.to_expr());
+            }
+            // what `normal_expr` remembers never changes a later normal form
+            let x = nz.normal_expr(&e);
+            prop_assert_eq!(nz.normalize(&x), Normalizer::new(a).normalize(&x), "{}", x);
+        }
     }
 
     #[test]

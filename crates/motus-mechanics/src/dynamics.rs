@@ -554,8 +554,8 @@ fn solve_linear(
         // When `rhs` names no unknown (no reaction acts along the component), the row is read
         // off `lhs` without building `rhs`: the derivatives of `e = lhs - rhs` by the unknowns
         // are those of `lhs` (the same expressions), and `e` with the unknowns set to zero is
-        // `lhs0 - rhs` (the constructors flatten `e` and `lhs0 - rhs` alike), so `b = rhs`
-        // when `lhs0 = 0` (`-(-rhs)` is `rhs` again).
+        // `lhs0 - rhs` (the constructors flatten `e` and `lhs0 - rhs` alike), so `b` is the
+        // normal form of `rhs` when `lhs0 = 0` (`-(-rhs)` is `rhs` again).
         let rhs_free = !present.iter().any(|u| symbols.of_rhs.binary_search(u).is_ok());
         let e = if rhs_free { c.lhs.clone() } else { &c.lhs - c.rhs_in(nz) };
         let mut coeffs = Vec::with_capacity(unknowns.len());
@@ -583,7 +583,9 @@ fn solve_linear(
             rest = rest.subs(*u, &Expr::zero());
         }
         let b = match rhs_free {
-            true if rest.is_zero() => Cow::Borrowed(&c.rhs_normal),
+            // (`rhs` normalised again is its normal form when that is a fixed point)
+            true if rest.is_zero() && nz.is_fixed_point(&c.rhs_normal) => Cow::Borrowed(&c.rhs_normal),
+            true if rest.is_zero() => Cow::Owned(nz.normalize(c.rhs())),
             true => {
                 let e = -(rest - c.rhs_in(nz));
                 Cow::Owned(nz.normalize(&e))
