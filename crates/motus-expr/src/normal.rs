@@ -727,7 +727,8 @@ impl<'a> Normalizer<'a> {
     /// the size limits, roots of constants and nested roots, powers that `to_expr` merges,
     /// quotients that a second `canonical` cancels further: `sqrt(-z/3)` normalises again to
     /// `sqrt(3)*sqrt(-z)/3`). Known here: a polynomial, or a quotient settled by `canonical`
-    /// with a numerator of several terms, whose every kernel is a
+    /// with a numerator of several terms, with exponents that normalising expands (at most
+    /// 64), whose every kernel is a
     /// symbol, `pi`, a call of a polynomial, or a root `b^(1/q)` of a polynomial without
     /// roots, each its own normal form (checked once per kernel), and a root, a cosine or an
     /// absolute value only to the power one.
@@ -739,10 +740,14 @@ impl<'a> Normalizer<'a> {
             return false;
         }
         let kernels: Vec<(Expr, i32, i32)> = {
-            // each kernel that is not a symbol, with its lowest and highest exponent
+            // each kernel that is not a symbol, with its lowest and highest exponent; powers
+            // beyond what normalising expands stay whole (`exp(1)^75` a kernel of its own)
             let mut range: HashMap<&Expr, (i32, i32)> = HashMap::default();
             for p in [&n.num, &n.den] {
                 for (k, e) in p.terms.keys().flatten() {
+                    if e.unsigned_abs() > MAX_EXPAND_POWER {
+                        return false;
+                    }
                     if !matches!(k.kind(), Kind::Sym(_) | Kind::Pi) {
                         let r = range.entry(k).or_insert((*e, *e));
                         *r = (r.0.min(*e), r.1.max(*e));
