@@ -137,6 +137,40 @@ pub enum Kind {
 struct Node {
     kind: Kind,
     hash: u64,
+    /// A superset of the symbols of the expression: bit `id % 128` of each symbol (see
+    /// [`symbol_bit`]). A clear bit proves a symbol absent, so [`Expr::contains`] and
+    /// [`Expr::subs`] skip whole subtrees without walking them.
+    symbols: u128,
+    /// Occurrences of symbols and `pi` in the tree (each occurrence counted, saturating).
+    atoms: u32,
+}
+
+/// The bit of a symbol in a node's symbol mask. Symbol ids are consecutive, so the symbols of
+/// a model with fewer than 128 of them have distinct bits.
+fn symbol_bit(s: Symbol) -> u128 {
+    1u128 << (s.id() % 128)
+}
+
+/// The occurrences of symbols and `pi` of a node from its shape.
+fn atom_count(kind: &Kind) -> u32 {
+    match kind {
+        Kind::Num(_) => 0,
+        Kind::Pi | Kind::Sym(_) => 1,
+        Kind::Pow(b, e) => b.0.atoms.saturating_add(e.0.atoms),
+        Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => {
+            a.iter().fold(0, |n, x| n.saturating_add(x.0.atoms))
+        }
+    }
+}
+
+/// The symbol mask of a node from its shape (the union of its operands' masks).
+fn symbol_mask(kind: &Kind) -> u128 {
+    match kind {
+        Kind::Num(_) | Kind::Pi => 0,
+        Kind::Sym(s) => symbol_bit(*s),
+        Kind::Pow(b, e) => b.0.symbols | e.0.symbols,
+        Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().fold(0, |m, x| m | x.0.symbols),
+    }
 }
 
 /// An expression: an immutable shared node. Cloning is a reference-count increment.
@@ -151,7 +185,12 @@ fn hash_kind(kind: &Kind) -> u64 {
 
 thread_local! {
     static CONSES: RefCell<ConsTable> = RefCell::new(ConsTable::default());
+    /// `Expr::int(n)` for `|n| <= SMALL_INTS`.
+    static SMALL: Vec<Expr> =
+        (-SMALL_INTS..=SMALL_INTS).map(|n| Expr::num(BigRational::from_integer(BigInt::from(n)))).collect();
 }
+
+const SMALL_INTS: i64 = 16;
 
 #[derive(Default)]
 struct ConsTable {
@@ -170,7 +209,9 @@ impl ConsTable {
                 return Expr(node);
             }
         }
-        let node = Arc::new(Node { kind, hash });
+        let symbols = symbol_mask(&kind);
+        let atoms = atom_count(&kind);
+        let node = Arc::new(Node { kind, hash, symbols, atoms });
         bucket.push(Arc::downgrade(&node));
         self.entries += 1;
         if self.entries > self.sweep_at.max(4096) {
@@ -215,6 +256,10 @@ impl Expr {
 
     /// An integer constant.
     pub fn int(value: i64) -> Expr {
+        // the small integers are made once per thread (the same interned nodes)
+        if (-SMALL_INTS..=SMALL_INTS).contains(&value) {
+            return SMALL.with(|small| small[(value + SMALL_INTS) as usize].clone());
+        }
         Expr::num(BigRational::from_integer(BigInt::from(value)))
     }
 
@@ -295,12 +340,21 @@ impl Expr {
 
     /// Every symbol in the expression, sorted and deduplicated.
     pub fn symbols(&self) -> Vec<Symbol> {
-        let mut out = Vec::new();
-        self.visit(&mut |e| {
-            if let Kind::Sym(s) = e.kind() {
-                out.push(*s);
+        // shared subtrees are walked once (a normal form repeats its kernels in many terms)
+        fn walk(e: &Expr, out: &mut Vec<Symbol>, seen: &mut crate::hash::FxHashSet<*const Node>) {
+            match e.kind() {
+                Kind::Sym(s) => out.push(*s),
+                Kind::Num(_) | Kind::Pi => {}
+                _ if e.0.symbols == 0 || !seen.insert(Arc::as_ptr(&e.0)) => {}
+                Kind::Pow(b, x) => {
+                    walk(b, out, seen);
+                    walk(x, out, seen);
+                }
+                Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().for_each(|x| walk(x, out, seen)),
             }
-        });
+        }
+        let mut out = Vec::new();
+        walk(self, &mut out, &mut Default::default());
         out.sort();
         out.dedup();
         out
@@ -318,11 +372,24 @@ impl Expr {
 
     /// Whether `s` occurs in the expression.
     pub fn contains(&self, s: Symbol) -> bool {
+        self.contains_bit(s, symbol_bit(s))
+    }
+
+    /// Whether `s` may occur in the expression: `false` proves it absent (an O(1) test on a
+    /// superset of the symbols kept in every node).
+    pub fn may_contain(&self, s: Symbol) -> bool {
+        self.0.symbols & symbol_bit(s) != 0
+    }
+
+    fn contains_bit(&self, s: Symbol, bit: u128) -> bool {
+        if self.0.symbols & bit == 0 {
+            return false;
+        }
         match self.kind() {
             Kind::Sym(x) => *x == s,
             Kind::Num(_) | Kind::Pi => false,
-            Kind::Pow(b, e) => b.contains(s) || e.contains(s),
-            Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().any(|x| x.contains(s)),
+            Kind::Pow(b, e) => b.contains_bit(s, bit) || e.contains_bit(s, bit),
+            Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().any(|x| x.contains_bit(s, bit)),
         }
     }
 
@@ -337,6 +404,12 @@ impl Expr {
             }
             Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().for_each(|x| x.visit(f)),
         }
+    }
+
+    /// How many times symbols and `pi` occur in the tree (each occurrence counted, as in the
+    /// printed text; saturating at `u32::MAX`). O(1): kept in every node.
+    pub fn atom_occurrences(&self) -> usize {
+        self.0.atoms as usize
     }
 
     /// Number of nodes of the tree (each occurrence counted).
@@ -359,12 +432,51 @@ impl Expr {
         f(rebuilt)
     }
 
+    /// [`Expr::map_bottom_up`] for a pure `f`, remembering the result of each node in
+    /// `cache` (shared subtrees, within and across calls with the same `f`, are mapped once).
+    pub fn map_bottom_up_cached(&self, f: &mut dyn FnMut(Expr) -> Expr, cache: &mut MapCache) -> Expr {
+        if let Some(done) = cache.0.get(self) {
+            return done.clone();
+        }
+        let rebuilt = match self.kind() {
+            Kind::Num(_) | Kind::Pi | Kind::Sym(_) => self.clone(),
+            Kind::Add(a) => Expr::add(a.iter().map(|x| x.map_bottom_up_cached(f, cache)).collect()),
+            Kind::Mul(a) => Expr::mul(a.iter().map(|x| x.map_bottom_up_cached(f, cache)).collect()),
+            Kind::Pow(b, e) => Expr::pow(b.map_bottom_up_cached(f, cache), e.map_bottom_up_cached(f, cache)),
+            Kind::Call(func, a) => {
+                Expr::call(*func, a.iter().map(|x| x.map_bottom_up_cached(f, cache)).collect())
+            }
+        };
+        let done = f(rebuilt);
+        cache.0.insert(self.clone(), done.clone());
+        done
+    }
+
     /// Replace every occurrence of the symbol `s` by `by`.
+    ///
+    /// The expression is rebuilt bottom-up through the constructors, and a rebuilt node that
+    /// is `s` is replaced too (as [`Expr::map_bottom_up`] would). Subtrees without `s` are
+    /// kept as they are: rebuilding a node from its own operands gives the node back (the
+    /// constructors' light canonicalisation is idempotent), so skipping them changes nothing.
     pub fn subs(&self, s: Symbol, by: &Expr) -> Expr {
         if !self.contains(s) {
             return self.clone();
         }
-        self.map_bottom_up(&mut |e| if e.as_sym() == Some(s) { by.clone() } else { e })
+        self.subs_rec(s, symbol_bit(s), by)
+    }
+
+    fn subs_rec(&self, s: Symbol, bit: u128, by: &Expr) -> Expr {
+        if self.0.symbols & bit == 0 {
+            return self.clone();
+        }
+        let rebuilt = match self.kind() {
+            Kind::Num(_) | Kind::Pi | Kind::Sym(_) => self.clone(),
+            Kind::Add(a) => Expr::add(a.iter().map(|x| x.subs_rec(s, bit, by)).collect()),
+            Kind::Mul(a) => Expr::mul(a.iter().map(|x| x.subs_rec(s, bit, by)).collect()),
+            Kind::Pow(b, e) => Expr::pow(b.subs_rec(s, bit, by), e.subs_rec(s, bit, by)),
+            Kind::Call(func, a) => Expr::call(*func, a.iter().map(|x| x.subs_rec(s, bit, by)).collect()),
+        };
+        if rebuilt.as_sym() == Some(s) { by.clone() } else { rebuilt }
     }
 
     // ----- constructors ------------------------------------------------------------------
@@ -372,14 +484,14 @@ impl Expr {
     /// A sum: flattened, constants folded, zero dropped, terms sorted.
     pub fn add(terms: Vec<Expr>) -> Expr {
         let mut flat = Vec::with_capacity(terms.len());
-        let mut constant = BigRational::zero();
+        let mut constant = Constant::default();
         for t in terms {
             match t.kind() {
-                Kind::Num(n) => constant += n,
+                Kind::Num(_) => constant.fold(&t, |a, b| a + b),
                 Kind::Add(inner) => {
                     for u in inner.iter() {
                         match u.as_num() {
-                            Some(n) => constant += n,
+                            Some(_) => constant.fold(u, |a, b| a + b),
                             None => flat.push(u.clone()),
                         }
                     }
@@ -387,8 +499,10 @@ impl Expr {
                 _ => flat.push(t),
             }
         }
-        if !constant.is_zero() {
-            flat.push(Expr::num(constant));
+        if let Some(c) = constant.into_expr()
+            && !c.is_zero()
+        {
+            flat.push(c);
         }
         match flat.len() {
             0 => Expr::zero(),
@@ -403,14 +517,14 @@ impl Expr {
     /// A product: flattened, constants folded, one dropped, zero absorbs, factors sorted.
     pub fn mul(factors: Vec<Expr>) -> Expr {
         let mut flat = Vec::with_capacity(factors.len());
-        let mut constant = BigRational::one();
+        let mut constant = Constant::default();
         for f in factors {
             match f.kind() {
-                Kind::Num(n) => constant *= n,
+                Kind::Num(_) => constant.fold(&f, |a, b| a * b),
                 Kind::Mul(inner) => {
                     for u in inner.iter() {
                         match u.as_num() {
-                            Some(n) => constant *= n,
+                            Some(_) => constant.fold(u, |a, b| a * b),
                             None => flat.push(u.clone()),
                         }
                     }
@@ -418,16 +532,25 @@ impl Expr {
                 _ => flat.push(f),
             }
         }
-        if constant.is_zero() {
-            return Expr::zero();
+        match constant.into_expr() {
+            Some(c) if c.is_zero() => Expr::zero(),
+            Some(c) if !c.is_one() => {
+                flat.push(c);
+                Expr::sorted_product(flat)
+            }
+            _ => Expr::sorted_product(flat),
         }
-        Expr::mul_with_coefficient(constant, flat)
     }
 
     fn mul_with_coefficient(constant: BigRational, mut flat: Vec<Expr>) -> Expr {
         if !constant.is_one() {
             flat.push(Expr::num(constant));
         }
+        Expr::sorted_product(flat)
+    }
+
+    /// The product of `flat`: factors free of nested products, at most one constant.
+    fn sorted_product(mut flat: Vec<Expr>) -> Expr {
         match flat.len() {
             0 => Expr::one(),
             1 => flat.pop().expect("one factor"),
@@ -465,7 +588,9 @@ impl Expr {
                 Kind::Mul(fs) => {
                     return Expr::mul(fs.iter().map(|f| Expr::pow(f.clone(), exponent.clone())).collect());
                 }
-                Kind::Pow(b, a) if a.as_num().is_some() => {
+                // `(0^-1)^-1` stays: `0^-1` is undefined, and an undefined value raised to a
+                // power is not `0` (exponents only multiply where the inner power is defined)
+                Kind::Pow(b, a) if a.as_num().is_some_and(|a| !(b.is_zero() && a.is_negative())) => {
                     let a = a.as_num().expect("numeric exponent");
                     return Expr::pow(b.clone(), Expr::num(a * n));
                 }
@@ -488,7 +613,38 @@ impl Expr {
     /// `-x`.
     #[allow(clippy::should_implement_trait)] // the operators are implemented too, below
     pub fn neg(x: Expr) -> Expr {
-        Expr::mul(vec![Expr::int(-1), x])
+        // `Expr::mul(vec![Expr::int(-1), x])`, built directly where the order is plain: the
+        // constant leads a product unless a power of a constant (also ordered among the
+        // constants) is there; then through `Expr::mul`
+        let constant_like = |f: &Expr| factor_class(base_exp(f).0) == 0;
+        match x.kind() {
+            Kind::Num(n) => Expr::num(-n),
+            Kind::Mul(fs) => match fs[0].as_num() {
+                Some(c) if !fs[1..].iter().any(constant_like) => {
+                    let c = -c;
+                    if c.is_one() {
+                        match fs.len() {
+                            2 => fs[1].clone(),
+                            _ => Expr::make(Kind::Mul(fs[1..].into())),
+                        }
+                    } else {
+                        let mut factors = Vec::with_capacity(fs.len());
+                        factors.push(Expr::num(c));
+                        factors.extend(fs[1..].iter().cloned());
+                        Expr::make(Kind::Mul(factors.into_boxed_slice()))
+                    }
+                }
+                None if !fs.iter().any(constant_like) => {
+                    let mut factors = Vec::with_capacity(fs.len() + 1);
+                    factors.push(Expr::int(-1));
+                    factors.extend(fs.iter().cloned());
+                    Expr::make(Kind::Mul(factors.into_boxed_slice()))
+                }
+                _ => Expr::mul(vec![Expr::int(-1), x]),
+            },
+            _ if !constant_like(&x) => Expr::make(Kind::Mul(vec![Expr::int(-1), x].into_boxed_slice())),
+            _ => Expr::mul(vec![Expr::int(-1), x]),
+        }
     }
 
     /// `a - b`.
@@ -580,6 +736,40 @@ fn exact_root(n: &BigInt, q: u32) -> Option<BigInt> {
     if num_traits::pow::Pow::pow(&r, q) == *n { Some(r) } else { None }
 }
 
+/// The results of [`Expr::map_bottom_up_cached`] for one mapping.
+#[derive(Default)]
+pub struct MapCache(crate::hash::FxHashMap<Expr, Expr>);
+
+/// The constants of a sum or product folded: the first one kept as it is (its node reused),
+/// later ones combined with `op`.
+#[derive(Default)]
+enum Constant {
+    #[default]
+    None,
+    One(Expr),
+    Folded(BigRational),
+}
+
+impl Constant {
+    fn fold(&mut self, e: &Expr, op: fn(&BigRational, &BigRational) -> BigRational) {
+        let n = e.as_num().expect("a constant");
+        *self = match std::mem::take(self) {
+            Constant::None => Constant::One(e.clone()),
+            Constant::One(a) => Constant::Folded(op(a.as_num().expect("a constant"), n)),
+            Constant::Folded(a) => Constant::Folded(op(&a, n)),
+        };
+    }
+
+    /// The folded constant, `None` when there was none.
+    fn into_expr(self) -> Option<Expr> {
+        match self {
+            Constant::None => None,
+            Constant::One(e) => Some(e),
+            Constant::Folded(n) => Some(Expr::num(n)),
+        }
+    }
+}
+
 /// Rank of a node's shape in the total order.
 fn rank(e: &Expr) -> u8 {
     match e.kind() {
@@ -605,23 +795,27 @@ fn cmp_slices(a: &[Expr], b: &[Expr]) -> Ordering {
 
 /// The structural total order: deterministic, independent of creation order.
 impl Ord for Expr {
+    #[inline]
     fn cmp(&self, other: &Expr) -> Ordering {
-        if self.ptr_eq(other) {
-            return Ordering::Equal;
-        }
-        match rank(self).cmp(&rank(other)) {
-            Ordering::Equal => {}
-            o => return o,
-        }
-        match (self.kind(), other.kind()) {
-            (Kind::Num(a), Kind::Num(b)) => a.cmp(b),
-            (Kind::Pi, Kind::Pi) => Ordering::Equal,
-            (Kind::Sym(a), Kind::Sym(b)) => a.cmp(b),
-            (Kind::Pow(b1, e1), Kind::Pow(b2, e2)) => b1.cmp(b2).then_with(|| e1.cmp(e2)),
-            (Kind::Add(a), Kind::Add(b)) | (Kind::Mul(a), Kind::Mul(b)) => cmp_slices(a, b),
-            (Kind::Call(f, a), Kind::Call(g, b)) => f.cmp(g).then_with(|| cmp_slices(a, b)),
-            _ => unreachable!("equal ranks have equal shapes"),
-        }
+        // the same node (most comparisons of monomials meet the same kernels): inlined
+        if self.ptr_eq(other) { Ordering::Equal } else { structural_cmp(self, other) }
+    }
+}
+
+/// [`Expr::cmp`] of two different nodes.
+fn structural_cmp(a: &Expr, b: &Expr) -> Ordering {
+    match rank(a).cmp(&rank(b)) {
+        Ordering::Equal => {}
+        o => return o,
+    }
+    match (a.kind(), b.kind()) {
+        (Kind::Num(a), Kind::Num(b)) => a.cmp(b),
+        (Kind::Pi, Kind::Pi) => Ordering::Equal,
+        (Kind::Sym(a), Kind::Sym(b)) => a.cmp(b),
+        (Kind::Pow(b1, e1), Kind::Pow(b2, e2)) => b1.cmp(b2).then_with(|| e1.cmp(e2)),
+        (Kind::Add(a), Kind::Add(b)) | (Kind::Mul(a), Kind::Mul(b)) => cmp_slices(a, b),
+        (Kind::Call(f, a), Kind::Call(g, b)) => f.cmp(g).then_with(|| cmp_slices(a, b)),
+        _ => unreachable!("equal ranks have equal shapes"),
     }
 }
 

@@ -41,7 +41,7 @@ use std::collections::BTreeMap;
 use crate::hash::FxHashMap as HashMap;
 
 use crate::coeff::Q;
-use crate::{Assumptions, Expr, Func, Kind};
+use crate::{Assumptions, Expr, Func, Kind, Symbol};
 
 /// A monomial: kernels with nonzero exponents, sorted by kernel.
 type Mono = Vec<(Expr, i32)>;
@@ -49,16 +49,112 @@ type Mono = Vec<(Expr, i32)>;
 /// A (Laurent) polynomial in kernels with exact rational coefficients.
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
 pub struct Poly {
-    terms: BTreeMap<Mono, Q>,
+    terms: Terms,
+}
+
+/// The terms of a polynomial: `(monomial, coefficient)` sorted by monomial, each monomial
+/// once, no zero coefficient. What a `BTreeMap<Mono, Q>` would hold, in one vector: most
+/// polynomials are built whole (products, sums by merging, sorted runs) and then only read.
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+struct Terms(Vec<(Mono, Q)>);
+
+impl Terms {
+    /// From terms already sorted by monomial, each once, none zero.
+    fn from_sorted(v: Vec<(Mono, Q)>) -> Terms {
+        debug_assert!(v.windows(2).all(|w| w[0].0 < w[1].0), "sorted, distinct monomials");
+        debug_assert!(v.iter().all(|(_, c)| !c.is_zero()), "no zero coefficient");
+        Terms(v)
+    }
+
+    /// The sum of terms in any order (like terms added, zeros dropped).
+    fn from_sum(mut v: Vec<(Mono, Q)>) -> Terms {
+        if !v.windows(2).all(|w| w[0].0 < w[1].0) {
+            v.sort_by(|a, b| a.0.cmp(&b.0));
+            let mut out: Vec<(Mono, Q)> = Vec::with_capacity(v.len());
+            for (m, c) in v {
+                match out.last_mut() {
+                    Some((last, sum)) if *last == m => *sum = sum.add(&c),
+                    _ => out.push((m, c)),
+                }
+            }
+            v = out;
+        }
+        v.retain(|(_, c)| !c.is_zero());
+        Terms(v)
+    }
+
+    fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    fn iter(&self) -> std::slice::Iter<'_, (Mono, Q)> {
+        self.0.iter()
+    }
+
+    fn keys(&self) -> impl Iterator<Item = &Mono> {
+        self.0.iter().map(|(m, _)| m)
+    }
+
+    fn values(&self) -> impl Iterator<Item = &Q> {
+        self.0.iter().map(|(_, c)| c)
+    }
+
+    fn get(&self, m: &Mono) -> Option<&Q> {
+        self.0.binary_search_by(|(k, _)| k.cmp(m)).ok().map(|i| &self.0[i].1)
+    }
+}
+
+impl<'a> IntoIterator for &'a Terms {
+    type Item = &'a (Mono, Q);
+    type IntoIter = std::slice::Iter<'a, (Mono, Q)>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.0.iter()
+    }
+}
+
+impl IntoIterator for Terms {
+    type Item = (Mono, Q);
+    type IntoIter = std::vec::IntoIter<(Mono, Q)>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.0.into_iter()
+    }
+}
+
+impl FromIterator<(Mono, Q)> for Terms {
+    /// Distinct monomials (as collecting into a map whose keys do not repeat), any order.
+    fn from_iter<I: IntoIterator<Item = (Mono, Q)>>(iter: I) -> Terms {
+        let mut v: Vec<(Mono, Q)> = iter.into_iter().collect();
+        if !v.windows(2).all(|w| w[0].0 < w[1].0) {
+            v.sort_by(|a, b| a.0.cmp(&b.0));
+            debug_assert!(v.windows(2).all(|w| w[0].0 < w[1].0), "distinct monomials");
+        }
+        Terms(v)
+    }
 }
 
 /// An expression in normal form: `num/den`, `den` with leading coefficient one and no
 /// monomial factor in free kernels.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug)]
 pub struct NormalForm {
     num: Poly,
     den: Poly,
+    /// Made by the last round of `canonical` within its round limit, so that `canonical` of
+    /// `num, den` gives it back unchanged (the same tests fail the same way): arithmetic
+    /// that would only repeat those tests (adding zero, multiplying by a monomial of free
+    /// kernels that leaves the shifted numerator as it is) returns the result directly.
+    settled: bool,
 }
+
+impl PartialEq for NormalForm {
+    fn eq(&self, other: &NormalForm) -> bool {
+        self.num == other.num && self.den == other.den
+    }
+}
+impl Eq for NormalForm {}
 
 /// Bounds that keep the normal form from exploding on adversarial input; beyond them a
 /// subexpression stays an opaque kernel (still sound, just less reduced).
@@ -151,7 +247,7 @@ impl Poly {
     fn constant_q(c: Q) -> Poly {
         let mut p = Poly::zero();
         if !c.is_zero() {
-            p.terms.insert(Vec::new(), c);
+            p.terms.0.push((Vec::new(), c));
         }
         p
     }
@@ -163,7 +259,7 @@ impl Poly {
     fn monomial(m: Mono, c: Q) -> Poly {
         let mut p = Poly::zero();
         if !c.is_zero() {
-            p.terms.insert(m, c);
+            p.terms.0.push((m, c));
         }
         p
     }
@@ -197,7 +293,7 @@ impl Poly {
         }
     }
 
-    fn is_one(&self) -> bool {
+    pub fn is_one(&self) -> bool {
         self.terms.len() == 1 && self.terms.get(&Vec::new()).is_some_and(Q::is_one)
     }
 
@@ -205,15 +301,15 @@ impl Poly {
         if c.is_zero() {
             return;
         }
-        match self.terms.entry(m) {
-            std::collections::btree_map::Entry::Vacant(v) => {
-                v.insert(c);
-            }
-            std::collections::btree_map::Entry::Occupied(mut o) => {
-                let sum = o.get().add(&c);
-                *o.get_mut() = sum;
-                if o.get().is_zero() {
-                    o.remove();
+        let terms = &mut self.terms.0;
+        match terms.binary_search_by(|(k, _)| k.cmp(&m)) {
+            Err(i) => terms.insert(i, (m, c)),
+            Ok(i) => {
+                let sum = terms[i].1.add(&c);
+                if sum.is_zero() {
+                    terms.remove(i);
+                } else {
+                    terms[i].1 = sum;
                 }
             }
         }
@@ -227,62 +323,202 @@ impl Poly {
     }
 
     fn add_assign(&mut self, other: &Poly) {
-        for (m, c) in &other.terms {
-            self.add_term(m.clone(), c.clone());
+        if other.len() <= 4 {
+            for (m, c) in &other.terms {
+                self.add_term(m.clone(), c.clone());
+            }
+            return;
         }
+        // one merge of the two sorted term lists
+        let mine = std::mem::take(&mut self.terms);
+        let mut merged: Vec<(Mono, Q)> = Vec::with_capacity(mine.len() + other.len());
+        let mut theirs = other.terms.iter().peekable();
+        for (m, c) in mine {
+            while let Some((n, d)) = theirs.next_if(|(n, _)| *n < m) {
+                merged.push((n.clone(), d.clone()));
+            }
+            match theirs.next_if(|(n, _)| *n == m) {
+                Some((_, d)) => {
+                    let sum = c.add(d);
+                    if !sum.is_zero() {
+                        merged.push((m, sum));
+                    }
+                }
+                None => merged.push((m, c)),
+            }
+        }
+        merged.extend(theirs.map(|(n, d)| (n.clone(), d.clone())));
+        self.terms = Terms::from_sorted(merged);
     }
 
     fn scale(&self, c: &Q) -> Poly {
         if c.is_zero() {
             return Poly::zero();
         }
-        Poly { terms: self.terms.iter().map(|(m, d)| (m.clone(), d.mul(c))).collect() }
+        Poly { terms: Terms::from_sorted(self.terms.iter().map(|(m, d)| (m.clone(), d.mul(c))).collect()) }
     }
 
     fn mul_mono(&self, m: &Mono, c: &Q) -> Poly {
-        let mut out = Poly::zero();
-        for (n, d) in &self.terms {
-            out.add_term(mono_mul(n, m), d.mul(c));
+        if c.is_zero() {
+            return Poly::zero();
         }
-        out
+        if m.is_empty() && c.is_one() {
+            return self.clone();
+        }
+        // a (Laurent) monomial is a unit: distinct terms stay distinct, none cancels
+        Poly {
+            terms: self
+                .terms
+                .iter()
+                .map(|(n, d)| (mono_mul(n, m), if c.is_one() { d.clone() } else { d.mul(c) }))
+                .collect(),
+        }
     }
 
     /// Product without reduction by the relations.
     fn mul_raw(&self, other: &Poly) -> Poly {
-        let mut out = Poly::zero();
-        for (m, c) in &self.terms {
-            for (n, d) in &other.terms {
-                out.add_term(mono_mul(m, n), c.mul(d));
+        if self.len() <= 1 || other.len() <= 1 {
+            let (single, many) = if self.len() <= 1 { (self, other) } else { (other, self) };
+            return match single.terms.iter().next() {
+                Some((m, c)) => many.mul_mono(m, c),
+                None => Poly::zero(),
+            };
+        }
+        // The kernels numbered in their order, each monomial a run of (number, exponent) in
+        // one buffer: a product is a merge of two runs of integers, like terms are adjacent
+        // once the runs are sorted (in the order of the monomials: the numbers are in the
+        // kernels' order), and a monomial is built once per term of the result.
+        let mut number: HashMap<&Expr, u32> = HashMap::default();
+        for (k, _) in self.terms.keys().chain(other.terms.keys()).flatten() {
+            number.entry(k).or_insert(0);
+        }
+        let mut kernels: Vec<&Expr> = number.keys().copied().collect();
+        kernels.sort();
+        for (i, k) in kernels.iter().enumerate() {
+            number.insert(k, i as u32);
+        }
+        let runs = |p: &Poly| -> (Vec<(u32, i32)>, Vec<usize>) {
+            let mut buf = Vec::new();
+            let mut ends = Vec::with_capacity(p.len());
+            for m in p.terms.keys() {
+                buf.extend(m.iter().map(|(k, e)| (number[k], *e)));
+                ends.push(buf.len());
+            }
+            (buf, ends)
+        };
+        let (abuf, aends) = runs(self);
+        let (bbuf, bends) = runs(other);
+        let run = |ends: &[usize], t: usize| {
+            let start = if t == 0 { 0 } else { ends[t - 1] };
+            (start, ends[t])
+        };
+        let mut buf: Vec<(u32, i32)> = Vec::new();
+        let mut products: Vec<(usize, usize, Q)> = Vec::with_capacity(self.len() * other.len());
+        for (ta, (_, c)) in self.terms.iter().enumerate() {
+            let (sa, ea) = run(&aends, ta);
+            let ma = &abuf[sa..ea];
+            for (tb, (_, d)) in other.terms.iter().enumerate() {
+                let (sb, eb) = run(&bends, tb);
+                let mb = &bbuf[sb..eb];
+                let start = buf.len();
+                let (mut i, mut j) = (0, 0);
+                while i < ma.len() && j < mb.len() {
+                    match ma[i].0.cmp(&mb[j].0) {
+                        Ordering::Less => {
+                            buf.push(ma[i]);
+                            i += 1;
+                        }
+                        Ordering::Greater => {
+                            buf.push(mb[j]);
+                            j += 1;
+                        }
+                        Ordering::Equal => {
+                            let e = ma[i].1 + mb[j].1;
+                            if e != 0 {
+                                buf.push((ma[i].0, e));
+                            }
+                            i += 1;
+                            j += 1;
+                        }
+                    }
+                }
+                buf.extend_from_slice(&ma[i..]);
+                buf.extend_from_slice(&mb[j..]);
+                products.push((start, buf.len(), c.mul(d)));
             }
         }
-        out
+        // short monomials sort by a key of their (number, exponent) pairs as bytes, padded
+        // with zeros below any pair: the order of the pairs as a list
+        let key = |m: &[(u32, i32)]| -> Option<u128> {
+            if m.len() > 8 {
+                return None;
+            }
+            let mut k = 0u128;
+            for (i, (n, e)) in m.iter().enumerate() {
+                let n = u8::try_from(*n).ok().filter(|n| *n < u8::MAX)?;
+                let e = i8::try_from(*e).ok().filter(|e| *e > i8::MIN)?;
+                let pair = (u128::from(n + 1) << 8) | u128::from((i16::from(e) + 128) as u8);
+                k |= pair << (16 * (7 - i));
+            }
+            Some(k)
+        };
+        let keys: Option<Vec<u128>> = products.iter().map(|p| key(&buf[p.0..p.1])).collect();
+        match keys {
+            Some(keys) => {
+                let mut order: Vec<usize> = (0..products.len()).collect();
+                order.sort_unstable_by_key(|&i| keys[i]);
+                let mut sorted = Vec::with_capacity(products.len());
+                sorted.extend(order.iter().map(|&i| products[i].clone()));
+                products = sorted;
+            }
+            None => products.sort_by(|x, y| buf[x.0..x.1].cmp(&buf[y.0..y.1])),
+        }
+        let mut terms: Vec<(Mono, Q)> = Vec::new();
+        let mut i = 0;
+        while i < products.len() {
+            let key = &buf[products[i].0..products[i].1];
+            let mut sum = products[i].2.clone();
+            let mut j = i + 1;
+            while j < products.len() && buf[products[j].0..products[j].1] == *key {
+                sum = sum.add(&products[j].2);
+                j += 1;
+            }
+            if !sum.is_zero() {
+                terms.push((key.iter().map(|(k, e)| (kernels[*k as usize].clone(), *e)).collect(), sum));
+            }
+            i = j;
+        }
+        Poly { terms: Terms::from_sorted(terms) }
     }
 
     /// The leading term under [`grlex`].
     fn leading(&self) -> Option<(&Mono, &Q)> {
-        self.terms.iter().max_by(|a, b| grlex(a.0, b.0))
+        self.terms.iter().max_by(|a, b| grlex(&a.0, &b.0)).map(|(m, c)| (m, c))
     }
 
     /// The monomial of the smallest exponent of each free kernel over all terms (zero where a
     /// term lacks the kernel): the factor that can move between numerator and denominator.
     fn free_content(&self) -> Mono {
-        let mut low: BTreeMap<&Expr, i32> = BTreeMap::new();
+        // per free kernel: the smallest exponent and the number of terms that have it (a
+        // monomial names each kernel once)
+        let mut low: HashMap<&Expr, (i32, usize)> = HashMap::default();
         for m in self.terms.keys() {
             for (k, e) in m {
                 if !has_relation(k) {
-                    low.entry(k).and_modify(|l| *l = (*l).min(*e)).or_insert(*e);
+                    low.entry(k).and_modify(|(l, n)| (*l, *n) = ((*l).min(*e), *n + 1)).or_insert((*e, 1));
                 }
             }
         }
         let count = self.terms.len();
-        low.into_iter()
-            .filter_map(|(k, l)| {
-                let everywhere =
-                    self.terms.keys().filter(|m| m.iter().any(|(km, _)| km == k)).count() == count;
-                let l = if everywhere { l } else { l.min(0) };
+        let mut out: Mono = low
+            .into_iter()
+            .filter_map(|(k, (l, n))| {
+                let l = if n == count { l } else { l.min(0) };
                 (l != 0).then(|| (k.clone(), l))
             })
-            .collect()
+            .collect();
+        out.sort_by(|a, b| a.0.cmp(&b.0));
+        out
     }
 
     /// The positive rational content (gcd of numerators over lcm of denominators).
@@ -300,6 +536,12 @@ impl Poly {
     /// Exact quotient in the free polynomial ring, if `d` divides `self`.
     fn exact_div(&self, d: &Poly) -> Option<Poly> {
         let (dm, dc) = d.leading()?;
+        // the first step, before copying `self` (most divisions fail there)
+        match self.leading() {
+            None => return Some(Poly::zero()),
+            Some((rm, _)) if !mono_divides(dm, rm) => return None,
+            Some(_) => {}
+        }
         let (dm, dc) = (dm.clone(), dc.clone());
         let mut r = self.clone();
         let mut q = Poly::zero();
@@ -311,7 +553,7 @@ impl Poly {
             }
             let tm = mono_mul(rm, &mono_inv(&dm));
             let tc = rc.div(&dc);
-            r = r.add(&d.mul_mono(&tm, &tc.neg()));
+            r.add_assign(&d.mul_mono(&tm, &tc.neg()));
             q.add_term(tm, tc);
         }
         Some(q)
@@ -323,10 +565,16 @@ impl Poly {
             self.terms
                 .iter()
                 .map(|(m, c)| {
+                    // (a coefficient one and exponents one are what `Expr::mul` and
+                    // `Expr::pow` would drop anyway)
                     let mut factors = Vec::with_capacity(m.len() + 1);
-                    factors.push(Expr::num(c.to_big()));
+                    match c {
+                        Q::Small(1, 1) => {}
+                        Q::Small(n, 1) => factors.push(Expr::int(*n)),
+                        _ => factors.push(Expr::num(c.to_big())),
+                    }
                     for (k, e) in m {
-                        factors.push(Expr::powi(k.clone(), i64::from(*e)));
+                        factors.push(if *e == 1 { k.clone() } else { Expr::powi(k.clone(), i64::from(*e)) });
                     }
                     Expr::mul(factors)
                 })
@@ -362,11 +610,11 @@ impl NormalForm {
     }
 
     fn q(c: Q) -> NormalForm {
-        NormalForm { num: Poly::constant_q(c), den: Poly::one() }
+        NormalForm { num: Poly::constant_q(c), den: Poly::one(), settled: false }
     }
 
     fn from_poly(p: Poly) -> NormalForm {
-        NormalForm { num: p, den: Poly::one() }
+        NormalForm { num: p, den: Poly::one(), settled: false }
     }
 
     pub fn is_zero(&self) -> bool {
@@ -386,6 +634,29 @@ impl NormalForm {
         &self.den
     }
 
+    /// `self.to_expr().atom_occurrences()`, without building the expression: the kernels'
+    /// occurrences over the terms of the numerator and (unless it is one) the denominator.
+    /// (An integer power of a kernel, a product and a sum in `to_expr` only fold constants,
+    /// so they keep every occurrence of a symbol.)
+    pub fn atom_occurrences(&self) -> usize {
+        let poly = |p: &Poly| -> usize {
+            p.terms.keys().map(|m| m.iter().map(|(k, _)| k.atom_occurrences()).sum::<usize>()).sum()
+        };
+        if self.den.is_one() { poly(&self.num) } else { poly(&self.num) + poly(&self.den) }
+    }
+
+    /// `self.to_expr().symbols()` (sorted, deduplicated), from the kernels alone.
+    pub fn symbols(&self) -> Vec<Symbol> {
+        let mut kernels: crate::hash::FxHashSet<&Expr> = Default::default();
+        for p in [&self.num, &self.den] {
+            kernels.extend(p.terms.keys().flatten().map(|(k, _)| k));
+        }
+        let mut out: Vec<Symbol> = kernels.iter().flat_map(|k| k.symbols()).collect();
+        out.sort();
+        out.dedup();
+        out
+    }
+
     /// The expression `num/den`.
     pub fn to_expr(&self) -> Expr {
         let num = self.num.to_expr();
@@ -396,28 +667,150 @@ impl NormalForm {
 /// Brings expressions to normal form, remembering what it has seen (expressions are DAGs).
 pub struct Normalizer<'a> {
     assumptions: &'a Assumptions,
-    memo: HashMap<Expr, NormalForm>,
+    /// Shared, so that a hit costs no copy of a large normal form.
+    memo: HashMap<Expr, std::rc::Rc<NormalForm>>,
     relations: HashMap<Expr, Option<(i32, Poly)>>,
+    /// Kernels whose own normal form is the kernel (see [`Self::is_fixed_point`]).
+    stable: HashMap<Expr, bool>,
 }
 
 impl<'a> Normalizer<'a> {
     pub fn new(assumptions: &'a Assumptions) -> Normalizer<'a> {
-        Normalizer { assumptions, memo: HashMap::default(), relations: HashMap::default() }
+        Normalizer {
+            assumptions,
+            memo: HashMap::default(),
+            relations: HashMap::default(),
+            stable: HashMap::default(),
+        }
     }
 
     /// The normal form of `e`.
     pub fn normalize(&mut self, e: &Expr) -> NormalForm {
+        NormalForm::clone(&self.normalize_shared(e))
+    }
+
+    /// [`Self::normalize`] of an expression that will not be normalised again (a sum built
+    /// for the occasion): its operands are remembered, the result itself is not (no copy).
+    pub fn normalize_once(&mut self, e: &Expr) -> NormalForm {
+        match self.memo.get(e) {
+            Some(n) => NormalForm::clone(n),
+            None => self.compute(e),
+        }
+    }
+
+    /// [`Self::normalize`], shared with the memo.
+    fn normalize_shared(&mut self, e: &Expr) -> std::rc::Rc<NormalForm> {
         if let Some(n) = self.memo.get(e) {
             return n.clone();
         }
-        let n = self.compute(e);
+        let n = std::rc::Rc::new(self.compute(e));
         self.memo.insert(e.clone(), n.clone());
         n
     }
 
     /// The canonical expression of `e`.
+    ///
+    /// When the normal form is settled (below), the result is remembered as its own normal
+    /// form, so that normalising it again, or an expression built from it, does not redo the
+    /// work.
     pub fn normal_expr(&mut self, e: &Expr) -> Expr {
-        self.normalize(e).to_expr()
+        let n = self.normalize_shared(e);
+        let x = n.to_expr();
+        if self.is_fixed_point(&n) {
+            self.memo.entry(x.clone()).or_insert(n);
+        }
+        x
+    }
+
+    /// Whether the normal form of `n.to_expr()` is known to be `n`, without computing it.
+    /// Normal forms are meant to be fixed points, but a few are not (kernels kept whole beyond
+    /// the size limits, roots of constants and nested roots, powers that `to_expr` merges,
+    /// quotients that a second `canonical` cancels further: `sqrt(-z/3)` normalises again to
+    /// `sqrt(3)*sqrt(-z)/3`). Known here: a polynomial, or a quotient settled by `canonical`
+    /// with a numerator of several terms, with exponents that normalising expands (at most
+    /// 64), whose every kernel is a
+    /// symbol, `pi`, a call of a polynomial, or a root `b^(1/q)` of a polynomial without
+    /// roots, each its own normal form (checked once per kernel), and a root, a cosine or an
+    /// absolute value only to the power one.
+    pub fn is_fixed_point(&mut self, n: &NormalForm) -> bool {
+        // a quotient `num/den` is rebuilt as `num * den^-1`, whose normal form is `canonical`
+        // of the same two polynomials: `n` itself when its last round of `canonical` settled
+        // it (a monomial numerator is multiplied in factor by factor: not known)
+        if !(n.den.is_one() || n.settled && n.num.len() >= 2) {
+            return false;
+        }
+        let kernels: Vec<(Expr, i32, i32)> = {
+            // each kernel that is not a symbol, with its lowest and highest exponent; powers
+            // beyond what normalising expands stay whole (`exp(1)^75` a kernel of its own)
+            let mut range: HashMap<&Expr, (i32, i32)> = HashMap::default();
+            for p in [&n.num, &n.den] {
+                for (k, e) in p.terms.keys().flatten() {
+                    if e.unsigned_abs() > MAX_EXPAND_POWER {
+                        return false;
+                    }
+                    if !matches!(k.kind(), Kind::Sym(_) | Kind::Pi) {
+                        let r = range.entry(k).or_insert((*e, *e));
+                        *r = (r.0.min(*e), r.1.max(*e));
+                    }
+                }
+            }
+            range.into_iter().map(|(k, (lo, hi))| (k.clone(), lo, hi)).collect()
+        };
+        kernels.iter().all(|(k, lo, hi)| {
+            // (a root to another power is rebuilt as a power `b^(e/q)`, which may normalise to
+            // another root: `((x + y)^(1/4))^2` to `sqrt(x + y)`)
+            let exponents = if has_relation(k) { *lo == 1 && *hi == 1 } else { true };
+            exponents && self.kernel_is_stable(k)
+        })
+    }
+
+    fn kernel_is_stable(&mut self, k: &Expr) -> bool {
+        if let Some(&known) = self.stable.get(k) {
+            return known;
+        }
+        let stable = match k.kind() {
+            Kind::Sym(_) | Kind::Pi => true,
+            // a root `b^(1/q)` of a polynomial `b` in kernels that are not roots
+            Kind::Pow(b, _) if root_index(k).is_some() && b.as_num().is_none() => {
+                let nb = self.normalize(b);
+                let plain =
+                    nb.den.is_one() && nb.num.terms.keys().flatten().all(|(kb, _)| root_index(kb).is_none());
+                plain && nb.to_expr() == *b && self.is_fixed_point(&nb) && self.is_own_kernel(k)
+            }
+            // a function of polynomials
+            Kind::Call(_, args) => {
+                args.iter().all(|a| {
+                    let na = self.normalize(a);
+                    na.den.is_one() && na.to_expr() == *a && self.is_fixed_point(&na)
+                }) && self.is_own_kernel(k)
+            }
+            // other powers (of constants, symbolic), and sums, products or numbers kept whole
+            _ => false,
+        };
+        self.stable.insert(k.clone(), stable);
+        stable
+    }
+
+    /// Whether the normal form of the kernel `k` is `k` itself.
+    fn is_own_kernel(&mut self, k: &Expr) -> bool {
+        let n = self.normalize(k);
+        n.den.is_one()
+            && n.num.len() == 1
+            && n.num
+                .terms
+                .iter()
+                .next()
+                .is_some_and(|(m, c)| c.is_one() && m.len() == 1 && m[0] == (k.clone(), 1))
+    }
+
+    /// Record `n`, a normal form this normaliser made, as the normal form of its expression
+    /// `e = n.to_expr()` (what [`Self::normal_expr`] does for the normal forms it makes).
+    /// Nothing is recorded unless `n` is settled ([`Self::is_fixed_point`]).
+    pub fn adopt(&mut self, e: &Expr, n: &NormalForm) {
+        debug_assert!(*e == n.to_expr(), "the expression of the normal form");
+        if self.is_fixed_point(n) {
+            self.memo.entry(e.clone()).or_insert_with(|| std::rc::Rc::new(n.clone()));
+        }
     }
 
     /// Whether `a - b` normalises to zero: a proof that `a = b` wherever both are defined.
@@ -439,26 +832,26 @@ impl<'a> Normalizer<'a> {
                 let mut poly = Poly::zero();
                 let mut quotient: Option<NormalForm> = None;
                 for t in ts.iter() {
-                    let nt = self.normalize(t);
+                    let nt = self.normalize_shared(t);
                     if nt.den.is_one() {
                         poly.add_assign(&nt.num);
                     } else {
                         quotient = Some(match quotient {
-                            None => nt,
-                            Some(q) => self.add(&q, &nt),
+                            None => NormalForm::clone(&nt),
+                            Some(q) => self.add_owned(q, &nt),
                         });
                     }
                 }
                 let poly = NormalForm::from_poly(poly);
                 match quotient {
                     None => poly,
-                    Some(q) => self.add(&q, &poly),
+                    Some(q) => self.add_owned(q, &poly),
                 }
             }
             Kind::Mul(fs) => {
                 let mut acc = NormalForm::q(Q::one());
                 for f in fs.iter() {
-                    let nf = self.normalize(f);
+                    let nf = self.normalize_shared(f);
                     acc = self.mul(&acc, &nf);
                 }
                 acc
@@ -497,13 +890,43 @@ impl<'a> Normalizer<'a> {
         if too_big(&[(&a.num, &b.den), (&b.num, &a.den), (&a.den, &b.den)]) {
             return opaque(Expr::add(vec![a.to_expr(), b.to_expr()]));
         }
-        let num = a.num.mul_raw(&b.den).add(&b.num.mul_raw(&a.den));
+        // `canonical` of a settled quotient plus zero is the quotient
+        if b.is_zero() && a.settled {
+            return a.clone();
+        }
+        if a.is_zero() && b.settled {
+            return b.clone();
+        }
+        let mut num = a.num.mul_raw(&b.den);
+        num.add_assign(&b.num.mul_raw(&a.den));
         let den = a.den.mul_raw(&b.den);
         self.canonical(num, den)
     }
 
+    /// [`Self::add`] of an owned `a`: its polynomials are moved where `add` would copy them.
+    fn add_owned(&mut self, a: NormalForm, b: &NormalForm) -> NormalForm {
+        if !b.den.is_one() {
+            return self.add(&a, b);
+        }
+        if a.den.is_one() {
+            let mut num = a.num;
+            num.add_assign(&b.num);
+            return NormalForm::from_poly(num);
+        }
+        if too_big(&[(&a.num, &b.den), (&b.num, &a.den), (&a.den, &b.den)]) {
+            return opaque(Expr::add(vec![a.to_expr(), b.to_expr()]));
+        }
+        if b.is_zero() && a.settled {
+            return a;
+        }
+        // (`a` is not zero: its denominator is not one)
+        let mut num = a.num;
+        num.add_assign(&b.num.mul_raw(&a.den));
+        self.canonical(num, a.den)
+    }
+
     pub fn neg(&mut self, a: &NormalForm) -> NormalForm {
-        NormalForm { num: a.num.scale(&Q::int(-1)), den: a.den.clone() }
+        NormalForm { num: a.num.scale(&Q::int(-1)), den: a.den.clone(), settled: false }
     }
 
     pub fn sub(&mut self, a: &NormalForm, b: &NormalForm) -> NormalForm {
@@ -514,6 +937,11 @@ impl<'a> Normalizer<'a> {
     pub fn mul(&mut self, a: &NormalForm, b: &NormalForm) -> NormalForm {
         if too_big(&[(&a.num, &b.num), (&a.den, &b.den)]) {
             return opaque(Expr::mul(vec![a.to_expr(), b.to_expr()]));
+        }
+        for (q, m) in [(a, b), (b, a)] {
+            if let Some(settled) = times_unit_monomial(q, m) {
+                return settled;
+            }
         }
         let num = a.num.mul_raw(&b.num);
         if a.den.as_constant().is_some() && b.den.as_constant().is_some() {
@@ -610,22 +1038,28 @@ impl<'a> Normalizer<'a> {
             num = num.scale(&r);
         }
         // exact division, with the numerator shifted to nonnegative exponents
+        // (multiplying by the empty monomial changes nothing: no copy then)
         let shift: Mono = num.free_content().into_iter().filter(|(_, e)| *e < 0).collect();
-        let shifted = num.mul_mono(&mono_inv(&shift), &Q::one());
+        let unshift = |p: Poly| if shift.is_empty() { p } else { p.mul_mono(&shift, &Q::one()) };
+        let shifted_owned;
+        let shifted = if shift.is_empty() {
+            &num
+        } else {
+            shifted_owned = num.mul_mono(&mono_inv(&shift), &Q::one());
+            &shifted_owned
+        };
         if let Some(q) = shifted.exact_div(&den) {
-            let q = q.mul_mono(&shift, &Q::one());
-            return NormalForm::from_poly(self.reduce(q));
+            return NormalForm::from_poly(self.reduce(unshift(q)));
         }
         // a common factor that is not the whole denominator; the cofactors are reduced (their
         // degree in a kernel with a relation is at most that of `num` or `den`), and the
         // round repeats until no factor is found, so that the result is a fixed point
         if depth < MAX_CANCEL_DEPTH
-            && let Some((a, b)) = cancel_common_factor(&shifted, &den)
+            && let Some((a, b)) = cancel_common_factor(shifted, &den)
         {
-            let a = a.mul_mono(&shift, &Q::one());
-            return self.canonical_at(a, b, depth + 1);
+            return self.canonical_at(unshift(a), b, depth + 1);
         }
-        NormalForm { num, den }
+        NormalForm { num, den, settled: depth < MAX_CANCEL_DEPTH }
     }
 
     /// Apply the relations until no monomial is reducible.
@@ -633,7 +1067,7 @@ impl<'a> Normalizer<'a> {
         if !p.terms.keys().any(|m| m.iter().any(|(k, e)| *e >= 2 && has_relation(k))) {
             return p;
         }
-        let mut out = Poly::zero();
+        let mut out: Vec<(Mono, Q)> = Vec::new();
         let mut work: Vec<(Mono, Q)> = p.terms.into_iter().collect();
         let mut steps = 0usize;
         while let Some((m, c)) = work.pop() {
@@ -658,10 +1092,10 @@ impl<'a> Normalizer<'a> {
                         work.push((mono_mul(&rest, n), c.mul(d)));
                     }
                 }
-                _ => out.add_term(m, c),
+                _ => out.push((m, c)),
             }
         }
-        out
+        Poly { terms: Terms::from_sum(out) }
     }
 
     /// The relation `k^power = replacement` of a kernel, if it has one.
@@ -1081,6 +1515,38 @@ impl<'a> Normalizer<'a> {
     }
 }
 
+/// `q * m` when `q` is settled and `m` a monomial of free kernels with coefficient one that
+/// leaves the numerator `canonical` divides by (shifted to nonnegative exponents) unchanged:
+/// then `canonical(q.num * m, q.den)` repeats the tests of `q`'s last round on the same
+/// polynomials and returns `q.num * m` over `q.den`. `None` when that does not hold.
+///
+/// The shift is the negative part of the free content (the smallest exponent of each free
+/// kernel over the terms, zero where a term lacks it), which `m` moves by its exponents: the
+/// shifted numerator is unchanged when, for each kernel `k^e` of `m` with content `c`,
+/// `max(c + e, 0) = max(c, 0)`.
+fn times_unit_monomial(q: &NormalForm, m: &NormalForm) -> Option<NormalForm> {
+    if !q.settled || !m.den.is_one() || m.num.len() != 1 {
+        return None;
+    }
+    let (mono, c) = m.num.terms.iter().next()?;
+    if !c.is_one() || mono.is_empty() || mono.iter().any(|(k, _)| has_relation(k)) {
+        return None;
+    }
+    for (k, e) in mono {
+        let low = q
+            .num
+            .terms
+            .keys()
+            .map(|t| t.iter().find(|(kt, _)| kt == k).map_or(0, |(_, x)| *x))
+            .min()
+            .unwrap_or(0);
+        if (low + e).max(0) != low.max(0) {
+            return None;
+        }
+    }
+    Some(NormalForm { num: q.num.mul_mono(mono, c), den: q.den.clone(), settled: true })
+}
+
 /// Whether multiplying out any of the pairs would make more than [`MAX_PRODUCTS`] term
 /// products: beyond that the result stays an opaque kernel (sound, only less reduced), so that
 /// adversarial input such as `((1 + x + y + z)^4)^4 * …` cannot take minutes.
@@ -1381,7 +1847,7 @@ fn images_fit(a: &Rows, b: &Rows, shared: &[usize]) -> bool {
 
 /// `c * x^m * z` as a polynomial in the kernels `vars`.
 fn from_zpoly(c: &BigRational, m: &[u32], z: &ZPoly, vars: &[&Expr]) -> Poly {
-    let mut p = Poly::zero();
+    let mut terms = Vec::with_capacity(z.len());
     for (e, v) in z {
         let mono: Mono = vars
             .iter()
@@ -1391,9 +1857,9 @@ fn from_zpoly(c: &BigRational, m: &[u32], z: &ZPoly, vars: &[&Expr]) -> Poly {
                 (x != 0).then(|| ((*k).clone(), i32::try_from(x).unwrap_or(i32::MAX)))
             })
             .collect();
-        p.add_term(mono, Q::from_big(c * BigRational::from_integer(v.clone())));
+        terms.push((mono, Q::from_big(c * BigRational::from_integer(v.clone()))));
     }
-    p
+    Poly { terms: Terms::from_sum(terms) }
 }
 
 fn zdegree(z: &ZPoly, i: usize) -> u32 {
@@ -1588,9 +2054,10 @@ fn cancel_common_factor(a: &Poly, b: &Poly) -> Option<(Poly, Poly)> {
         }
     }
     // the kernels, sorted (few distinct ones: equality is cheap, comparison less so)
+    let mut seen: crate::hash::FxHashSet<&Expr> = Default::default();
     let mut vars: Vec<&Expr> = Vec::new();
     for (k, _) in a.terms.keys().chain(b.terms.keys()).flatten() {
-        if !vars.contains(&k) {
+        if seen.insert(k) {
             vars.push(k);
         }
     }

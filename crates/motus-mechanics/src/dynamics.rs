@@ -6,8 +6,10 @@
 //! `A(q, q', t) [q''; R] = b(q, q', t)` is solved, and each `q''` and `R` is given as an
 //! expression of `q`, `q'`, `t` and the parameters.
 
-use motus_expr::{Assumptions, Ast, Expr, NormalForm, Normalizer, Symbol, TimeDerivative};
+use motus_expr::{Assumptions, Ast, Expr, MapCache, NormalForm, Normalizer, Symbol, TimeDerivative};
 use motus_simplify::{Config, cost, simplify};
+use std::borrow::Cow;
+use std::sync::OnceLock;
 
 use crate::forces::{ALL_BASIS_NAMES, Context, ForceError, force_vector};
 use crate::kinematics::{Coordinate, Frame, Kinematics, Placement, kinematics};
@@ -63,8 +65,10 @@ pub struct Component {
     pub basis: &'static str,
     /// `m a_i`, or `d(m v)/dt · e_i`.
     pub lhs: Expr,
-    /// `F_i`.
-    pub rhs: Expr,
+    /// `F_i`, in normal form; [`Component::rhs`] is its expression (built when first asked
+    /// for: the solve rarely needs it, and a large system's are long).
+    pub rhs_normal: NormalForm,
+    rhs: OnceLock<Expr>,
     /// Force components by name, on this basis vector.
     pub forces: Vec<(String, Expr)>,
     /// The acceleration component `a_i` (including kept fictitious terms).
@@ -76,6 +80,40 @@ pub struct Component {
     pub forces_as_written: Vec<(String, Expr)>,
     /// Whether the law is `d(m v)/dt = F` (the mass varies, (6.10)) rather than `m a = F`.
     pub varying_mass: bool,
+}
+
+impl Component {
+    /// `F_i`: the expression of [`Component::rhs_normal`].
+    pub fn rhs(&self) -> &Expr {
+        self.rhs.get_or_init(|| self.rhs_normal.to_expr())
+    }
+
+    /// [`Component::rhs`], remembered by `nz` as the expression of its normal form (as if
+    /// `nz.normal_expr` had made it).
+    fn rhs_in(&self, nz: &mut Normalizer<'_>) -> &Expr {
+        let e = self.rhs();
+        nz.adopt(e, &self.rhs_normal);
+        e
+    }
+}
+
+/// The symbols of a component equation `lhs - rhs` and of its right side.
+struct RowSymbols {
+    all: Vec<Symbol>,
+    of_rhs: Vec<Symbol>,
+}
+
+impl RowSymbols {
+    fn new(c: &Component) -> RowSymbols {
+        // (the symbols of `lhs - rhs` are those of `lhs` and of `rhs`: the constructors of a
+        // sum and a negation drop no symbol)
+        let of_rhs = c.rhs_normal.symbols();
+        let mut all = c.lhs.symbols();
+        all.extend(of_rhs.iter().copied());
+        all.sort();
+        all.dedup();
+        RowSymbols { all, of_rhs }
+    }
 }
 
 /// The result of a derivation.
@@ -176,6 +214,7 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     let td = TimeDerivative { time: problem.time, coordinates: &free };
 
     let mut components = Vec::new();
+    let mut merged = MapCache::default();
     for (p, (_, k)) in problem.particles.iter().zip(&all) {
         let (mass, loads) = particle_loads(p, k, &all, &td)?;
         // each force on the system's basis
@@ -207,15 +246,20 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
             let forces: Vec<(String, Expr)> =
                 forces_on_basis.iter().map(|(n, f)| (n.clone(), f[i].clone())).collect();
             let rhs = Expr::add(forces.iter().map(|(_, f)| f.clone()).collect());
-            let rhs_as_written =
-                equal_factors_as_powers(&Expr::add(raw_on_basis.iter().map(|(_, f)| f[i].clone()).collect()));
-            let forces_as_written =
-                raw_on_basis.iter().map(|(n, f)| (n.clone(), equal_factors_as_powers(&f[i]))).collect();
+            let rhs_as_written = equal_factors_as_powers(
+                &Expr::add(raw_on_basis.iter().map(|(_, f)| f[i].clone()).collect()),
+                &mut merged,
+            );
+            let forces_as_written = raw_on_basis
+                .iter()
+                .map(|(n, f)| (n.clone(), equal_factors_as_powers(&f[i], &mut merged)))
+                .collect();
             components.push(Component {
                 particle: p.name.clone(),
                 basis,
                 lhs: normalizer.normal_expr(&lhs[i]),
-                rhs: normalizer.normal_expr(&rhs),
+                rhs_normal: normalizer.normalize_once(&rhs),
+                rhs: OnceLock::new(),
                 forces,
                 acceleration: k.acceleration[i].clone(),
                 rhs_as_written,
@@ -228,27 +272,37 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     let accelerations: Vec<Symbol> = free.iter().map(|q| q.derivative().derivative()).collect();
     let unknowns: Vec<Symbol> =
         accelerations.iter().copied().chain(problem.unknowns.iter().copied()).collect();
-    let solution = solve_linear(&components, &unknowns, &mut normalizer)?;
+    // the symbols of each component equation, once (a large system has many rows and unknowns)
+    let row_symbols: Vec<RowSymbols> = components.iter().map(RowSymbols::new).collect();
+    let solution = solve_linear(&components, &row_symbols, &unknowns, &mut normalizer)?;
     // No e-graph: the presentation is the normal form with its common factors taken out
     // (motus_simplify::factor). On every bundled model that is what the e-graph chose (53 of
     // 57 results) or cheaper (3, e.g. Foucault's tension 80 against 89), at 20-100x less
     // time; the e-graph was 95 % of a derivation (docs/performance.md).
     let cfg = Config { iter_limit: 0, ..Config::with_assumptions(problem.assumptions.clone()) };
-    // the symbols of each component equation, once (a large system has many rows and unknowns)
-    let row_symbols: Vec<Vec<Symbol>> = components.iter().map(|c| (&c.lhs - &c.rhs).symbols()).collect();
-    let value = |u: Symbol| {
+    // one normaliser for the written forms (its memo is only a cache: the same results)
+    let mut written_nz = Normalizer::new(&problem.assumptions);
+    let mut value = |u: Symbol| {
         let normal = &solution.iter().find(|(s, _)| *s == u).expect("solved").1;
         // the written form has the same normal form as the solution: when it is at most half
         // as long, the e-graph (which rarely shortens a normal form by half, and is most of a
         // derivation's time) is not run at all; otherwise the shorter of the two is kept
-        let candidate =
-            as_written(&components, &row_symbols, u, &unknowns, &mut Normalizer::new(&problem.assumptions));
-        if let Some(c) = &candidate
-            && 2 * cost(c) <= cost(normal)
-        {
-            return c.clone();
+        let candidate = as_written(&components, &row_symbols, u, &unknowns, &mut written_nz);
+        let mut built = None;
+        if let Some(c) = &candidate {
+            // a lower bound of the normal form's cost decides without building it when it is
+            // large (a chain's normal forms have hundreds of terms)
+            let twice = 2 * cost(c);
+            if twice <= cost_lower_bound(normal) {
+                return c.clone();
+            }
+            let e = normal.to_expr();
+            if twice <= cost(&e) {
+                return c.clone();
+            }
+            built = Some(e);
         }
-        let solved = simplify(normal, &cfg);
+        let solved = simplify(&built.unwrap_or_else(|| normal.to_expr()), &cfg);
         match candidate {
             Some(c) if cost(&c) < cost(&solved) => c,
             _ => solved,
@@ -266,6 +320,15 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     })
 }
 
+/// A lower bound of `cost(n.to_expr())` from the normal form alone: every occurrence of a
+/// symbol (or `pi`) costs 2, and no operator of the cost ([`motus_simplify::cost`]) costs
+/// less than its operands' magnitudes (the `1` that a reciprocal drops in a product is paid
+/// for by the `1/`): so the cost of an expression is at least twice its symbol occurrences.
+/// The test `cost_is_at_least_twice_the_symbol_occurrences` checks this on random expressions.
+pub fn cost_lower_bound(n: &NormalForm) -> usize {
+    2 * n.atom_occurrences()
+}
+
 /// Whether a mass (fixed coordinates already substituted) changes along the motion: it names
 /// the time, a rate, or a free coordinate.
 fn mass_varies(mass: &Expr, time: Symbol, free: &[Symbol]) -> bool {
@@ -279,56 +342,71 @@ fn mass_varies(mass: &Expr, time: Symbol, free: &[Symbol]) -> bool {
 /// shorter of the two (they are equal: the row determines `u` alone).
 fn as_written(
     components: &[Component],
-    row_symbols: &[Vec<Symbol>],
+    row_symbols: &[RowSymbols],
     u: Symbol,
     unknowns: &[Symbol],
     nz: &mut Normalizer<'_>,
 ) -> Option<Expr> {
     for (c, symbols) in components.iter().zip(row_symbols) {
         // the row (normal forms) must contain u and no other unknown: a syntactic test
-        if !symbols.contains(&u) || unknowns.iter().any(|v| *v != u && symbols.contains(v)) {
+        let symbols_all = &symbols.all;
+        if !symbols_all.contains(&u) || unknowns.iter().any(|v| *v != u && symbols_all.contains(v)) {
             continue;
         }
-        let e = &c.lhs - &c.rhs;
-        let coefficient = nz.normalize(&e.diff(u).ok()?);
+        let d = if symbols.of_rhs.binary_search(&u).is_ok() {
+            (&c.lhs - c.rhs_in(nz)).diff(u)
+        } else {
+            // the derivative of `lhs - rhs` by a symbol `rhs` lacks is that of `lhs` (the same
+            // expression: a sum's derivative drops the zero terms)
+            c.lhs.diff(u)
+        };
+        let coefficient = nz.normalize(&d.ok()?);
         // the coefficient must not involve u (the row is linear in it)
         if coefficient.is_zero() || coefficient.to_expr().contains(u) {
             continue;
         }
         let written = &c.lhs - &c.rhs_as_written;
         let rest = unknowns.iter().fold(written, |acc, v| acc.subs(*v, &Expr::zero()));
-        return Some(equal_factors_as_powers(&(-rest / coefficient.to_expr())));
+        return Some(equal_factors_as_powers(&(-rest / coefficient.to_expr()), &mut MapCache::default()));
     }
     None
 }
 
 /// `x*x` as `x^2`, `x^2*x^-3` as `x^-1`: equal factors of a product (up to integer powers)
-/// merged. The written form of `dot(v, v)` is a product of equal sums.
-fn equal_factors_as_powers(e: &Expr) -> Expr {
+/// merged. The written form of `dot(v, v)` is a product of equal sums. `cache` remembers the
+/// subexpressions already merged (the forces as written share many).
+fn equal_factors_as_powers(e: &Expr, cache: &mut MapCache) -> Expr {
     use motus_expr::Kind;
-    e.map_bottom_up(&mut |e| {
-        let Kind::Mul(factors) = e.kind() else { return e };
-        let mut merged: Vec<(Expr, i64)> = Vec::with_capacity(factors.len());
-        for f in factors.iter() {
-            let (base, n) = match f.kind() {
-                Kind::Pow(b, x) => {
-                    match x.as_num().filter(|n| n.is_integer()).and_then(|n| n.to_integer().try_into().ok()) {
-                        Some(n) => (b.clone(), n),
-                        None => (f.clone(), 1),
+    e.map_bottom_up_cached(
+        &mut |e| {
+            let Kind::Mul(factors) = e.kind() else { return e };
+            let mut merged: Vec<(Expr, i64)> = Vec::with_capacity(factors.len());
+            for f in factors.iter() {
+                let (base, n) = match f.kind() {
+                    Kind::Pow(b, x) => {
+                        match x
+                            .as_num()
+                            .filter(|n| n.is_integer())
+                            .and_then(|n| n.to_integer().try_into().ok())
+                        {
+                            Some(n) => (b.clone(), n),
+                            None => (f.clone(), 1),
+                        }
                     }
+                    _ => (f.clone(), 1),
+                };
+                match merged.iter_mut().find(|(b, _)| *b == base) {
+                    Some((_, m)) => *m += n,
+                    None => merged.push((base, n)),
                 }
-                _ => (f.clone(), 1),
-            };
-            match merged.iter_mut().find(|(b, _)| *b == base) {
-                Some((_, m)) => *m += n,
-                None => merged.push((base, n)),
             }
-        }
-        if merged.len() == factors.len() {
-            return e;
-        }
-        Expr::mul(merged.into_iter().map(|(b, n)| Expr::powi(b, n)).collect())
-    })
+            if merged.len() == factors.len() {
+                return e;
+            }
+            Expr::mul(merged.into_iter().map(|(b, n)| Expr::powi(b, n)).collect())
+        },
+        cache,
+    )
 }
 
 /// A particle's mass and its forces as vectors on the working basis (`i, j, k`, or the
@@ -418,7 +496,8 @@ pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveErro
             particle: p.name.clone(),
             basis,
             lhs: normalizer.normal_expr(&h_dot.0[i]),
-            rhs: normalizer.normal_expr(&moment.0[i]),
+            rhs_normal: normalizer.normalize(&moment.0[i]),
+            rhs: OnceLock::new(),
             forces: Vec::new(),
             acceleration: Expr::zero(),
             rhs_as_written: normalizer.normal_expr(&moment.0[i]),
@@ -427,12 +506,13 @@ pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveErro
         })
         .collect();
     let accelerations: Vec<Symbol> = k.free.iter().map(|q| q.derivative().derivative()).collect();
-    let solution = solve_linear(&components, &accelerations, &mut normalizer)?;
+    let row_symbols: Vec<RowSymbols> = components.iter().map(RowSymbols::new).collect();
+    let solution = solve_linear(&components, &row_symbols, &accelerations, &mut normalizer)?;
     let cfg = Config::with_assumptions(problem.assumptions.clone());
     Ok(k.free
         .iter()
         .zip(solution)
-        .map(|(q, (_, rhs))| Equation { coordinate: *q, rhs: simplify(&rhs, &cfg) })
+        .map(|(q, (_, rhs))| Equation { coordinate: *q, rhs: simplify(&rhs.to_expr(), &cfg) })
         .collect())
 }
 
@@ -454,25 +534,42 @@ fn fixed_values(placement: &Placement, td: &TimeDerivative<'_>) -> Result<Vec<(S
     Ok(out)
 }
 
+/// A row of the linear system: the coefficients of the unknowns (`None` for zero), the right
+/// side, and the component it comes from.
+struct Row<'a> {
+    coeffs: Vec<Option<NormalForm>>,
+    b: Cow<'a, NormalForm>,
+    component: usize,
+}
+
 /// Solve `lhs_i - rhs_i = 0` for `unknowns` by exact Gaussian elimination over normal forms.
+/// `row_symbols` are the symbols of each `lhs_i - rhs_i`.
 fn solve_linear(
     components: &[Component],
+    row_symbols: &[RowSymbols],
     unknowns: &[Symbol],
     nz: &mut Normalizer<'_>,
-) -> Result<Vec<(Symbol, Expr)>, DeriveError> {
+) -> Result<Vec<(Symbol, NormalForm)>, DeriveError> {
     let name = |c: &Component| format!("`{}` component of particle `{}`", c.basis, c.particle);
-    // rows: coefficients of the unknowns, and the right side b in A u = b
-    let mut rows: Vec<(Vec<NormalForm>, NormalForm, usize)> = Vec::new();
-    for (ci, c) in components.iter().enumerate() {
-        let e = &c.lhs - &c.rhs;
-        let mut coeffs = Vec::with_capacity(unknowns.len());
+    let zero = nz.normalize(&Expr::zero());
+    // rows: coefficients of the unknowns (`None`: zero, which most are in a large system), and
+    // the right side b in A u = b (a row's right side is often a component's, unchanged)
+    let mut rows: Vec<Row<'_>> = Vec::new();
+    for (ci, (c, symbols)) in components.iter().zip(row_symbols).enumerate() {
         // the unknowns this row names (a row of a large system names few of them)
-        let symbols = e.symbols();
         let present: Vec<Symbol> =
-            unknowns.iter().copied().filter(|u| symbols.binary_search(u).is_ok()).collect();
+            unknowns.iter().copied().filter(|u| symbols.all.binary_search(u).is_ok()).collect();
+        // When `rhs` names no unknown (no reaction acts along the component), the row is read
+        // off `lhs` without building `rhs`: the derivatives of `e = lhs - rhs` by the unknowns
+        // are those of `lhs` (the same expressions), and `e` with the unknowns set to zero is
+        // `lhs0 - rhs` (the constructors flatten `e` and `lhs0 - rhs` alike), so `b` is the
+        // normal form of `rhs` when `lhs0 = 0` (`-(-rhs)` is `rhs` again).
+        let rhs_free = !present.iter().any(|u| symbols.of_rhs.binary_search(u).is_ok());
+        let e = if rhs_free { c.lhs.clone() } else { &c.lhs - c.rhs_in(nz) };
+        let mut coeffs = Vec::with_capacity(unknowns.len());
         for u in unknowns {
             if !present.contains(u) {
-                coeffs.push(nz.normalize(&Expr::zero()));
+                coeffs.push(None);
                 continue;
             }
             let d = e.diff(*u).map_err(|err| MechanicsError::Differentiation(err.to_string()))?;
@@ -482,64 +579,89 @@ fn solve_linear(
                     return Err(DeriveError::NotLinear {
                         unknown: *v,
                         component: name(c),
-                        equation: format!("{} = {}", c.lhs, c.rhs),
+                        equation: format!("{} = {}", c.lhs, c.rhs()),
                     });
                 }
             }
-            coeffs.push(nz.normalize(&d));
+            coeffs.push(Some(nz.normalize(&d)));
         }
-        let mut rest = e.clone();
-        for u in unknowns {
+        // (substituting an unknown the row does not name changes nothing)
+        let mut rest = e;
+        for u in &present {
             rest = rest.subs(*u, &Expr::zero());
         }
-        let b = nz.normalize(&-rest);
-        rows.push((coeffs, b, ci));
+        let b = match rhs_free {
+            // (`rhs` normalised again is its normal form when that is a fixed point)
+            true if rest.is_zero() && nz.is_fixed_point(&c.rhs_normal) => Cow::Borrowed(&c.rhs_normal),
+            true if rest.is_zero() => Cow::Owned(nz.normalize(c.rhs())),
+            true => {
+                let e = -(rest - c.rhs_in(nz));
+                Cow::Owned(nz.normalize(&e))
+            }
+            false => Cow::Owned(nz.normalize(&-rest)),
+        };
+        rows.push(Row { coeffs, b, component: ci });
     }
-    // forward elimination with the first nonzero pivot (deterministic)
+    // forward elimination with the first nonzero pivot (deterministic); zero entries are
+    // skipped where the arithmetic would give them back unchanged (0*x = 0, and x - 0 = x for
+    // a polynomial x), so a sparse system costs what its nonzero entries cost
+    let nonzero = |x: &Option<NormalForm>| x.as_ref().is_some_and(|x| !x.is_zero());
     let n = unknowns.len();
     let mut pivots: Vec<(usize, usize)> = Vec::new(); // (row, column)
     let mut r = 0;
     for col in 0..n {
-        let Some(p) = (r..rows.len()).find(|&i| !rows[i].0[col].is_zero()) else { continue };
+        let Some(p) = (r..rows.len()).find(|&i| nonzero(&rows[i].coeffs[col])) else { continue };
         rows.swap(r, p);
-        let inv = nz.inv(&rows[r].0[col]).expect("nonzero pivot");
-        let (pc, pb, pi) = rows[r].clone();
-        let pc: Vec<NormalForm> = pc.iter().map(|x| nz.mul(x, &inv)).collect();
-        let pb = nz.mul(&pb, &inv);
-        rows[r] = (pc.clone(), pb.clone(), pi);
-        for (i, row) in rows.iter_mut().enumerate() {
-            if i == r || row.0[col].is_zero() {
-                continue;
+        let inv = nz.inv(rows[r].coeffs[col].as_ref().expect("the pivot")).expect("nonzero pivot");
+        let pivot = &mut rows[r];
+        for x in pivot.coeffs.iter_mut().flatten().filter(|x| !x.is_zero()) {
+            *x = nz.mul(x, &inv);
+        }
+        pivot.b = Cow::Owned(nz.mul(&pivot.b, &inv));
+        let (before, rest) = rows.split_at_mut(r);
+        let (pivot, after) = rest.split_first_mut().expect("the pivot row");
+        for row in before.iter_mut().chain(after.iter_mut()) {
+            let Some(f) = row.coeffs[col].clone().filter(|f| !f.is_zero()) else { continue };
+            for (x, p) in row.coeffs.iter_mut().zip(&pivot.coeffs) {
+                let p_zero = !nonzero(p);
+                if p_zero && x.as_ref().is_none_or(|x| x.is_zero() || x.denominator().is_one()) {
+                    continue;
+                }
+                let t = nz.mul(&f, p.as_ref().unwrap_or(&zero));
+                *x = Some(nz.sub(x.as_ref().unwrap_or(&zero), &t));
             }
-            let f = row.0[col].clone();
-            for (x, p) in row.0.iter_mut().zip(&pc) {
-                let t = nz.mul(&f, p);
-                *x = nz.sub(x, &t);
-            }
-            let t = nz.mul(&f, &pb);
-            row.1 = nz.sub(&row.1, &t);
+            let t = nz.mul(&f, &pivot.b);
+            row.b = Cow::Owned(nz.sub(&row.b, &t));
         }
         pivots.push((r, col));
         r += 1;
     }
     // rows without a pivot must read 0 = 0
-    for (coeffs, b, ci) in &rows[r..] {
-        debug_assert!(coeffs.iter().all(NormalForm::is_zero));
-        if !b.is_zero() {
-            let c = &components[*ci];
-            return Err(DeriveError::Inconsistent { component: name(c), residual: b.to_expr().to_string() });
+    for row in &rows[r..] {
+        debug_assert!(row.coeffs.iter().all(|x| !nonzero(x)));
+        if !row.b.is_zero() {
+            let c = &components[row.component];
+            return Err(DeriveError::Inconsistent {
+                component: name(c),
+                residual: row.b.to_expr().to_string(),
+            });
         }
     }
+    let mut pivot_of: Vec<Option<usize>> = vec![None; n];
+    for &(row, col) in &pivots {
+        pivot_of[col] = Some(row);
+    }
+    let mut rows: Vec<Option<Row<'_>>> = rows.into_iter().map(Some).collect();
     let mut out = Vec::with_capacity(n);
     for (col, u) in unknowns.iter().enumerate() {
-        match pivots.iter().find(|(_, c)| *c == col) {
-            Some((row, _)) => {
-                let (coeffs, b, _) = &rows[*row];
+        match pivot_of[col] {
+            Some(row) => {
+                let pivot = rows[row].take().expect("one pivot per row");
                 // a pivot row may still involve a free (undetermined) unknown
-                if let Some(j) = (0..n).find(|&j| j != col && !coeffs[j].is_zero()) {
+                if let Some(j) = (0..n).find(|&j| j != col && nonzero(&pivot.coeffs[j])) {
                     return Err(DeriveError::Underdetermined { unknown: unknowns[j] });
                 }
-                out.push((*u, b.to_expr()));
+                out.push((*u, pivot.b.into_owned()));
             }
             None => return Err(DeriveError::Underdetermined { unknown: *u }),
         }
