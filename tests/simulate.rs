@@ -934,3 +934,31 @@ t_end = 2.0
     eprintln!("non-finite at t = {t:?}, y = 0 at t = {t_ground:?}");
     assert!((t - t_ground).abs() < 1e-9, "NaN reported at t = {t}, y = 0 at {t_ground}");
 }
+
+/// `stop_when = "x < 0"` where the force `-k_s*sqrt(x)` stops being defined: the run stops at
+/// the crossing (motus-ode locates it on the extrapolation over the failed steps at the edge)
+/// instead of failing with a NaN right-hand side. `x'' = -sqrt(x)` from rest at `x = 1` reaches
+/// `x = 0` at `(sqrt(3)/2)(2/3) B(2/3, 1/2)` with `x' = -sqrt(4/3)`.
+#[test]
+fn cli_stops_at_the_edge_of_the_equations_domain() {
+    let dir = TempDir::new("domain-edge");
+    let model = dir.write(
+        "root-force.toml",
+        "name = \"a force defined for x >= 0\"\n\n[parameters]\nm = { value = 1.0 }\n\
+         k_s = { value = 1.0 }\n\n[coordinates]\nsystem = \"cartesian\"\n\
+         fixed = { y = \"0\", z = \"0\" }\n\n[forces]\npush = \"-k_s*sqrt(x)*i\"\n\n\
+         [initial]\nx = 1.0\n\"x'\" = 0.0\n\n[simulate]\nt_end = 10.0\nstop_when = \"x < 0\"\n",
+    );
+    let (code, stdout, stderr) = motus(&["simulate", &model]);
+    assert_eq!((code, stderr.as_str()), (0, ""));
+    let last: Vec<f64> = stdout.lines().last().unwrap().split(',').map(|c| c.parse().unwrap()).collect();
+    assert!((last[0] - 1.493_668_400_444_373_2).abs() <= 1e-9, "stopped at {}", last[0]);
+    assert!(last[1] < 0.0 && last[1] > -1e-12, "x = {}", last[1]);
+    assert!((last[2] + (4.0f64 / 3.0).sqrt()).abs() <= 1e-8, "x' = {}", last[2]);
+    // beyond the edge the condition cannot become true: the NaN is reported, named
+    let beyond =
+        dir.write("beyond.toml", &std::fs::read_to_string(&model).unwrap().replace("x < 0", "x < -1"));
+    let (code, _, stderr) = motus(&["simulate", &beyond]);
+    assert_ne!(code, 0);
+    assert!(stderr.contains("not finite") && stderr.contains("x''"), "{stderr}");
+}

@@ -32,6 +32,11 @@ pub enum Direction {
 /// times (relative width below 1e-15). The reported time is the end of that final bracket on the
 /// side where the condition holds, so the condition is true in the last row of the solution.
 /// A NaN value of `g` counts as "condition false".
+///
+/// With the explicit methods (DOP853, Dopri5), a condition that becomes true where the
+/// right-hand side stops being finite (`x < 0` with a force `sqrt(x)`) is located on the
+/// first-order extrapolation over the last failed step once the steps underflow at the edge;
+/// Radau5 and BDF report the non-finite right-hand side there.
 pub struct Event {
     /// The name reported in [`StopInfo`](crate::StopInfo), e.g. the condition's source text.
     pub name: String,

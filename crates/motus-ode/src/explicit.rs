@@ -368,6 +368,43 @@ struct Stiffness {
     non_stiff: usize,
 }
 
+/// A stop condition that becomes true where the equations stop being defined (`stop_when =
+/// "x < 0"` with a force `sqrt(x)`): every attempt across the edge meets a non-finite
+/// derivative, the steps shrink towards it until they underflow, and no accepted step reaches
+/// the condition. Then the events are watched on the first-order extrapolation `y + (s - t) f(t,
+/// y)` over the last failed attempt `(t, t + h]` (a few ulps of `t`: its error, of order `h²`,
+/// is far below the tolerances) and the stop is located on it as on a step's dense output.
+/// `None` when no condition becomes true there (the solve then fails with the non-finite
+/// derivative).
+fn stop_at_domain_edge(
+    events: &mut Events<'_>,
+    out: &mut Recorder,
+    t: f64,
+    y: &[f64],
+    f: &[f64],
+    h: f64,
+) -> Result<Option<StopInfo>, SolveError> {
+    if h.is_nan() || h <= 0.0 {
+        return Ok(None);
+    }
+    let mut state = |s: f64, o: &mut [f64]| -> Result<(), SolveError> {
+        for ((o, y), f) in o.iter_mut().zip(y).zip(f) {
+            *o = y + (s - t) * f;
+        }
+        Ok(())
+    };
+    let b = t + h;
+    let mut yb = vec![0.0; y.len()];
+    state(b, &mut yb)?;
+    if yb.iter().any(|v| !v.is_finite()) {
+        return Ok(None);
+    }
+    let Some((event, te, ye)) = events.detect((t, b), &yb, &mut state)? else { return Ok(None) };
+    out.record_until(te, &mut state)?;
+    out.push(te, &ye);
+    Ok(Some(StopInfo { t: te, event, name: events.name(event).to_owned() }))
+}
+
 /// Solves with an explicit method (the options are valid, `y0` finite and of the system's size).
 pub(crate) fn solve<S: OdeSystem + ?Sized>(
     system: &S,
@@ -416,6 +453,8 @@ fn solve_n<S: OdeSystem + ?Sized, const N: usize>(
     // Non-finite derivative of the last rejected attempts, reported if the step size then
     // underflows.
     let mut rejected_non_finite: Option<NonFinite> = None;
+    // The size of the last attempt that met a non-finite derivative.
+    let mut failed_h = 0.0;
     // SciPy does not enlarge the step right after a rejection.
     let mut after_rejection = false;
     let mut stiffness = Stiffness::default();
@@ -431,6 +470,13 @@ fn solve_n<S: OdeSystem + ?Sized, const N: usize>(
         }
         // Hairer's test: a step below 10 ulps of t no longer changes the stage times.
         if h.is_nan() || h <= 10.0 * f64::EPSILON * t.abs() {
+            if rejected_non_finite.is_some()
+                && let Some(s) =
+                    stop_at_domain_edge(&mut events, &mut out, t, &st.y[..n], st.stage(0), failed_h)?
+            {
+                stop = Some(s);
+                break;
+            }
             return Err(rejected_non_finite.map_or(SolveError::StepSizeUnderflow { t }, Into::into));
         }
         if attempts == o.max_steps {
@@ -440,6 +486,7 @@ fn solve_n<S: OdeSystem + ?Sized, const N: usize>(
 
         let err = st.attempt(&mut rhs, t, h, (o.rtol, o.atol)).unwrap_or_else(|nf| {
             rejected_non_finite = Some(nf);
+            failed_h = h;
             f64::NAN
         });
         let accept = err < 1.0; // false for a NaN norm

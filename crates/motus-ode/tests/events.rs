@@ -157,3 +157,38 @@ fn a_brief_dip_inside_a_step_is_seen() {
     let solution = solve(&system, &[1.0, 0.0], &options, &dip).unwrap();
     check_stop(&solution, 0, PI - 0.9999f64.acos(), 1e-9);
 }
+
+/// `x'' = -sqrt(x)` from rest at `x = 1`, as `[x, x']`: the right-hand side is NaN for `x < 0`,
+/// so every step across `x = 0` fails. Energy: `x'²/2 + (2/3) x^(3/2) = 2/3`, and the time to
+/// reach `x = 0` is `(sqrt(3)/2) ∫₀¹ (1 - x^(3/2))^(-1/2) dx = (sqrt(3)/2)(2/3) B(2/3, 1/2)`.
+fn root_force(method: Method, event: Event) -> Result<Solution, motus_ode::SolveError> {
+    let system = FnSystem::new(2, |_t, y: &[f64], dy: &mut [f64]| {
+        dy[0] = y[1];
+        dy[1] = -y[0].sqrt();
+    });
+    let options = Options { method, ..Options::new(0.0, 10.0) };
+    solve(&system, &[1.0, 0.0], &options, &[event])
+}
+
+#[test]
+fn a_condition_at_the_edge_of_the_equations_domain_stops_there() {
+    // (sqrt(3)/2)(2/3) Γ(2/3) Γ(1/2) / Γ(7/6)
+    let te = 1.493_668_400_444_373_2;
+    for method in [Method::Dop853, Method::Dopri5] {
+        let solution = root_force(method, Event::falling("x < 0", |_t, y| y[0])).unwrap();
+        check_stop(&solution, 0, te, 1e-9);
+        let (_, y) = solution.last();
+        assert!(y[0] < 0.0 && y[0] > -1e-12, "{method}: x = {}", y[0]);
+        assert!((y[1] + (4.0f64 / 3.0).sqrt()).abs() <= 1e-8, "{method}: x' = {}", y[1]);
+    }
+    // A condition beyond the edge never becomes true on a defined state: the solve fails with
+    // the non-finite derivative near the edge, as without a condition.
+    for method in Method::ALL {
+        match root_force(method, Event::falling("x < -1", |_t, y| y[0] + 1.0)) {
+            Err(motus_ode::SolveError::NonFiniteRhs { t, component: 1, .. }) => {
+                assert!(t > te - 1e-6 && t < te + 0.5, "{method}: t = {t}")
+            }
+            other => panic!("{method}: {other:?}"),
+        }
+    }
+}
