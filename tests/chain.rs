@@ -9,34 +9,9 @@ use motus::expr::Symbol;
 use motus_compile::FirstOrderSystem;
 use motus_model::{derive_model, parse_model};
 
-/// The model file of `chain_model` in benches/simulate.rs: particles `P1..Pn`, cartesian
-/// `x_i, y_i, z_i`, a spring of stiffness `k_s` and natural length `L` from the origin to `P1`
-/// and between neighbours, gravity `-m*g*k`.
-fn chain_model(n: usize) -> String {
-    let mut s = format!(
-        "name = \"chain of {n} particles joined by springs\"\n\n[parameters]\n\
-         m = {{ value = 0.1, unit = \"kg\" }}\n\
-         k_s = {{ value = 50.0, unit = \"N/m\", about = \"stiffness of every spring\" }}\n\
-         L = {{ value = 0.1, unit = \"m\", about = \"natural length of every spring\" }}\n\
-         g = {{ value = 9.81, unit = \"m/s^2\" }}\n\n"
-    );
-    let spring = |d: &str| format!("-k_s*(norm({d}) - L)*unit({d})");
-    for i in 1..=n {
-        let mut forces = vec![("weight".to_owned(), "-m*g*k".to_owned())];
-        let left = if i == 1 { "pos_P1".to_owned() } else { format!("pos_P{i} - pos_P{}", i - 1) };
-        forces.push(("left".into(), spring(&left)));
-        if i < n {
-            forces.push(("right".into(), spring(&format!("pos_P{i} - pos_P{}", i + 1))));
-        }
-        let forces: Vec<String> = forces.iter().map(|(k, v)| format!("{k} = \"{v}\"")).collect();
-        s += &format!(
-            "[particles.P{i}]\ncoordinates = {{ system = \"cartesian\", names = [\"x{i}\", \"y{i}\", \"z{i}\"] }}\n\
-             forces = {{ {} }}\n\n",
-            forces.join(", ")
-        );
-    }
-    s
-}
+#[path = "common/chain.rs"]
+mod chain_file;
+use chain_file::chain_model;
 
 /// A small deterministic generator of numbers in [-1, 1).
 struct Random(u64);
