@@ -81,3 +81,16 @@ fn usage_errors_exit_2() {
     assert_eq!(code, 1);
     assert!(err.contains("not a symbol name"));
 }
+
+#[test]
+fn division_by_zero_is_refused_not_folded() {
+    // `0/0` is not 0, `1/(1/0)` is not 0: each is an error at the divisor
+    for (input, divisor_at) in [("0/0", "1:3"), ("x/(sin(x)^2 + cos(x)^2 - 1)", "1:4"), ("1/(1/0)", "1:6")] {
+        let (code, out, err) = motus(&["simplify", input]);
+        assert_eq!((code, out.as_str()), (1, ""), "{input}");
+        assert!(err.contains("division by zero"), "{input}: {err}");
+        assert!(err.contains(&format!("<argument>:{divisor_at}")), "{input}: {err}");
+    }
+    let (code, out, _) = motus(&["simplify", "1/x", "(x - x)^2", "0^2/x"]);
+    assert_eq!((code, out.as_str()), (0, "1/x\n0\n0\n"));
+}

@@ -920,3 +920,33 @@ fn moment_route_on_the_command_line() {
     assert_eq!(code, 1);
     assert!(err.contains("not available with --route moment"), "{err}");
 }
+
+/// A divisor that is identically zero is refused where it is written (`0/0` would otherwise
+/// fold to 0), and one that vanishes only once the fixed coordinates are in (the direction
+/// `unit(vel)` of a particle held still) where the force names it: never a silent 0.
+#[test]
+fn error_division_by_zero() {
+    let e = error(&format!(
+        "{HEAD}[coordinates]\nsystem = \"cartesian\"\nfixed = {{ y = \"0\", z = \"0\" }}\n\
+         [forces]\nweight = \"m*g/(x - x)*i\"\n"
+    ));
+    assert!(matches!(&e, ModelError::Parse { key, .. } if key == "weight"), "{e:?}");
+    assert!(e.to_string().contains("division by zero: `x - x` is identically 0"), "{e}");
+    assert_eq!(at(&e), (8, 16));
+    let e = error(&format!(
+        "{HEAD}c = 1.0\n[coordinates]\nsystem = \"cartesian\"\n\
+         fixed = {{ x = \"0\", y = \"0\", z = \"0\" }}\n\
+         [forces]\nweight = \"-m*g*k\"\nfriction = \"-c*unit(vel)\"\nsupport = \"N*k + F*i\"\n\
+         [unknowns]\nN = \"normal force\"\nF = \"side force\"\n"
+    ));
+    assert!(matches!(&e, ModelError::Force { force, .. } if force == "friction"), "{e:?}");
+    assert!(e.to_string().contains("`norm(vel)` is identically 0"), "{e}");
+    assert_eq!(at(&e), (10, 21));
+    assert!(e.report().contains("unit(v)"), "the hint: {}", e.report());
+    // a divisor that vanishes only somewhere is no error: `1/x`, `unit(vel)` of a moving particle
+    let ok = format!(
+        "{HEAD}c = 1.0\n[coordinates]\nsystem = \"cartesian\"\nfixed = {{ y = \"0\", z = \"0\" }}\n\
+         [forces]\npull = \"-m*g/x^2*i\"\nfriction = \"-c*unit(vel)\"\n"
+    );
+    derive_model(&parse_model("ok.toml", &ok).unwrap()).unwrap();
+}

@@ -81,7 +81,10 @@ pub fn run(args: &SimplifyArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
 
     let mut failed = false;
     for input in &inputs {
-        match motus_expr::parse(input.text) {
+        // a division by an identically zero expression is refused, not folded (`0/0` is not 0)
+        let parsed = motus_expr::parse_ast(input.text)
+            .and_then(|ast| motus_expr::check_divisors(&ast).map(|()| ast.to_expr()).map_err(|e| vec![e]));
+        match parsed {
             Ok(expr) => {
                 let simplified = simplify(&expr, &config);
                 let shown = render(&simplified, args.latex);

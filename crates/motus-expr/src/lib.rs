@@ -33,7 +33,8 @@ pub use diff::{DiffError, TimeDerivative};
 
 pub mod parse;
 pub use parse::{
-    Ast, AstKind, BinOp, Callee, NumberProblem, ParseError, ParseErrorKind, Span, parse, parse_ast,
+    Ast, AstKind, BinOp, Callee, NumberProblem, ParseError, ParseErrorKind, Span, check_divisors, parse,
+    parse_ast,
 };
 
 #[cfg(any(test, feature = "proptest"))]

@@ -318,6 +318,10 @@ pub enum ParseErrorKind {
     TooDeep { limit: usize },
     /// More primes on a name than a derivative order can hold (255).
     TooManyPrimes { count: usize },
+    /// A divisor, or the base of a negative power, that is identically zero: the `x - x` of
+    /// `1/(x - x)`. Not a syntax error: [`check_divisors`] finds it, not [`parse`]. The span is
+    /// the divisor.
+    DivisionByZero { divisor: String },
 }
 
 /// A parse error: what is wrong, and where (byte offsets into the parsed text).
@@ -411,6 +415,10 @@ impl ParseError {
             ParseErrorKind::TooManyPrimes { count } => {
                 format!("{count} primes on a name; at most 255 are allowed")
             }
+            ParseErrorKind::DivisionByZero { divisor } if divisor == "0" => "division by zero".to_owned(),
+            ParseErrorKind::DivisionByZero { divisor } => {
+                format!("division by zero: `{divisor}` is identically 0")
+            }
         }
     }
 
@@ -472,6 +480,9 @@ impl ParseError {
                 format!("at most {limit} levels of parentheses, signs, powers and calls")
             }
             ParseErrorKind::TooManyPrimes { .. } => return None,
+            ParseErrorKind::DivisionByZero { .. } => {
+                "the expression is undefined for every value of its symbols: check the divisor".to_owned()
+            }
         })
     }
 
@@ -494,6 +505,7 @@ impl ParseError {
             ParseErrorKind::UnexpectedChar { .. } => "not part of an expression".to_owned(),
             ParseErrorKind::TooDeep { .. } => "too deep here".to_owned(),
             ParseErrorKind::TooManyPrimes { .. } => "too many primes".to_owned(),
+            ParseErrorKind::DivisionByZero { .. } => "this is 0".to_owned(),
         }
     }
 
@@ -584,6 +596,39 @@ pub fn parse_ast(src: &str) -> Result<Ast, Vec<ParseError>> {
     } else {
         errors.truncate(parser::MAX_ERRORS);
         Err(errors)
+    }
+}
+
+/// The first division by an identically zero expression in `ast`, innermost first: a divisor
+/// `b` of `a/b`, or a base `b` of `b^e` with `e` a negative constant, whose normal form is 0
+/// (`1/0`, `x/(y - y)`, `1/(sin(x)^2 + cos(x)^2 - 1)`). Such an expression is undefined
+/// wherever its symbols are, and [`Expr`]'s constructors would fold `0/0` or `0*(1/0)` to
+/// `0`: callers that take expressions from users (the command line, model files) reject it
+/// with this error. [`parse`] itself does not check (a printed `0^(-1)` reads back as written).
+pub fn check_divisors(ast: &Ast) -> Result<(), ParseError> {
+    let zero = |b: &Ast| {
+        let e = b.to_expr();
+        e.is_zero() || crate::Normalizer::new(&crate::Assumptions::real()).normalize(&e).is_zero()
+    };
+    let error = |b: &Ast| ParseError {
+        kind: ParseErrorKind::DivisionByZero { divisor: b.to_expr().to_string() },
+        span: b.span,
+    };
+    match &ast.kind {
+        AstKind::Num(_) | AstKind::Pi | AstKind::Sym(_) => Ok(()),
+        AstKind::Neg(a) => check_divisors(a),
+        AstKind::Call { args, .. } => args.iter().try_for_each(check_divisors),
+        AstKind::Binary(op, a, b) => {
+            check_divisors(a)?;
+            check_divisors(b)?;
+            let negative_power = *op == BinOp::Pow
+                && b.to_expr().as_num().is_some_and(|n| n < &BigRational::from_integer(0.into()));
+            match op {
+                BinOp::Div if zero(b) => Err(error(b)),
+                BinOp::Pow if negative_power && zero(a) => Err(error(a)),
+                _ => Ok(()),
+            }
+        }
     }
 }
 

@@ -4,7 +4,7 @@
 
 use motus_expr::{
     AstKind, BigRational, BinOp, Callee, Expr, Func, NumberProblem, ParseError, ParseErrorKind, Span, Symbol,
-    parse, parse_ast,
+    check_divisors, parse, parse_ast,
 };
 
 /// `src` parses, and the result prints as `expected`.
@@ -362,4 +362,28 @@ fn huge_constants_stay_symbolic() {
         parse("2^64"),
         Ok(Expr::num(BigRational::from_integer(motus_expr::BigInt::from(1u128 << 64))))
     );
+}
+
+/// `check_divisors`: the innermost divisor (or base of a negative power) that is identically
+/// zero, with its span; divisors that vanish only somewhere pass.
+#[test]
+fn divisions_by_an_identically_zero_expression() {
+    for (src, divisor, span) in [
+        ("1/0", "0", (2, 3)),
+        ("0/0", "0", (2, 3)),
+        ("x/(y - y)", "y - y", (3, 8)),
+        ("1/(sin(x)^2 + cos(x)^2 - 1)", "sin(x)^2 + cos(x)^2 - 1", (3, 26)),
+        ("(x - x)^(-2) + 1", "x - x", (1, 6)),
+        ("sin(1/(1/0))", "0", (9, 10)),
+        ("2/(sqrt(x^2) - abs(x))", "sqrt(x^2) - abs(x)", (3, 21)),
+    ] {
+        let ast = parse_ast(src).unwrap();
+        let e = check_divisors(&ast).expect_err(src);
+        assert_eq!(e.kind, ParseErrorKind::DivisionByZero { divisor: divisor.to_owned() }, "{src}");
+        assert_eq!((e.span.start, e.span.end), span, "{src}");
+        assert!(e.report("f", src).contains("division by zero"), "{src}");
+    }
+    for src in ["1/x", "x^(-1)", "(x - 1)^(-1/2)", "(x - x)^2", "0^2", "1/(y - 1)", "1/sin(x)"] {
+        assert_eq!(check_divisors(&parse_ast(src).unwrap()), Ok(()), "{src}");
+    }
 }

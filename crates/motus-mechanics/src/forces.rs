@@ -3,7 +3,9 @@
 //! are vectors; `speed` and every other name are scalars; `dot`, `cross`, `norm`, `unit` have
 //! their vector meaning. Mistakes are reported with the span of the offending part.
 
-use motus_expr::{Ast, AstKind, BinOp, Callee, Expr, Func, Span, Symbol};
+use motus_expr::{
+    Assumptions, Ast, AstKind, BigRational, BinOp, Callee, Expr, Func, Normalizer, Span, Symbol,
+};
 
 use crate::Vector;
 
@@ -20,6 +22,11 @@ pub enum ForceErrorKind {
     WrongArgument { func: &'static str, expected: &'static str },
     #[error("a vector cannot be raised to a power or passed to `{0}`")]
     VectorInScalarPosition(String),
+    /// A divisor (or the vector of `unit`, or the base of a negative power) that is
+    /// identically zero once the model's fixed coordinates and frame are in: `unit(vel)` of a
+    /// particle whose every coordinate is fixed.
+    #[error("division by zero: `{what}` is identically 0 in this model")]
+    DivisionByZero { what: String },
 }
 
 /// A force-expression error with the span of the part it is about.
@@ -41,6 +48,9 @@ impl ForceError {
             ForceErrorKind::Mismatch { .. } => {
                 Some("vectors add to vectors; scale a vector by a scalar".into())
             }
+            ForceErrorKind::DivisionByZero { .. } => Some(
+                "with the fixed coordinates put in, this vanishes for every state, so the force is undefined (a direction `unit(v)` needs a nonzero `v`)".into(),
+            ),
             _ => None,
         }
     }
@@ -88,6 +98,29 @@ pub fn force_vector(ast: &Ast, cx: &Context<'_>) -> Result<Vector, ForceError> {
     }
 }
 
+/// Whether `e` is 0 for every value of its symbols (its normal form is 0). A value at one
+/// point that its rounding-error bound tells from zero settles "no" without the normal form
+/// (which for the norm of a long difference costs as much as the rest of the derivation).
+fn identically_zero(e: &Expr) -> bool {
+    if e.is_zero() {
+        return true;
+    }
+    // symbols at fixed values in [1, 2), by their name and order (deterministic)
+    let point = |s: Symbol| {
+        let h = s
+            .name()
+            .bytes()
+            .fold(u64::from(s.order()) + 0x9e37, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3));
+        Some(1.0 + (h % 1024) as f64 / 1024.0)
+    };
+    if let Ok((v, err)) = e.eval_with_error(&point)
+        && v.abs() > err
+    {
+        return false;
+    }
+    Normalizer::new(&Assumptions::real()).normalize(e).is_zero()
+}
+
 /// Evaluate an expression that may be scalar or vector.
 pub fn eval(ast: &Ast, cx: &Context<'_>) -> Result<Value, ForceError> {
     let err = |kind, span| Err(ForceError { kind, span });
@@ -131,11 +164,20 @@ pub fn eval(ast: &Ast, cx: &Context<'_>) -> Result<Value, ForceError> {
                 (BinOp::Mul, Value::Vector(_), Value::Vector(_)) => {
                     return mismatch("a scalar on one side (use `dot` or `cross` for two vectors)");
                 }
+                (BinOp::Div, _, Value::Scalar(y)) if identically_zero(&y) => {
+                    return err(ForceErrorKind::DivisionByZero { what: y.to_string() }, b.span);
+                }
                 (BinOp::Div, Value::Scalar(x), Value::Scalar(y)) => Value::Scalar(x / y),
                 (BinOp::Div, Value::Vector(v), Value::Scalar(y)) => {
                     Value::Vector(v.scale(&Expr::powi(y, -1)))
                 }
                 (BinOp::Div, _, Value::Vector(_)) => return mismatch("a scalar divisor"),
+                (BinOp::Pow, Value::Scalar(x), Value::Scalar(y))
+                    if y.as_num().is_some_and(|n| n < &BigRational::from_integer(0.into()))
+                        && identically_zero(&x) =>
+                {
+                    return err(ForceErrorKind::DivisionByZero { what: x.to_string() }, a.span);
+                }
                 (BinOp::Pow, Value::Scalar(x), Value::Scalar(y)) => Value::Scalar(Expr::pow(x, y)),
                 (BinOp::Pow, _, _) => {
                     return err(ForceErrorKind::VectorInScalarPosition("^".into()), ast.span);
@@ -159,7 +201,12 @@ pub fn eval(ast: &Ast, cx: &Context<'_>) -> Result<Value, ForceError> {
                 Callee::Func(Func::Norm) => Value::Scalar(vector_arg(0, "norm")?.norm()),
                 Callee::Func(Func::Unit) => {
                     let v = vector_arg(0, "unit")?;
-                    Value::Vector(v.scale(&Expr::powi(v.norm(), -1)))
+                    let norm = v.norm();
+                    if identically_zero(&norm) {
+                        let what = format!("norm({})", args[0].to_expr());
+                        return err(ForceErrorKind::DivisionByZero { what }, args[0].span);
+                    }
+                    Value::Vector(v.scale(&Expr::powi(norm, -1)))
                 }
                 _ => {
                     let mut scalars = Vec::with_capacity(vals.len());

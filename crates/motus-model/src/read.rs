@@ -5,7 +5,7 @@
 //! plus its opening quote), so that later errors about a part of an expression — those of
 //! [`motus_mechanics::derive`] included — point into the file directly.
 
-use motus_expr::{Assumptions, Ast, AstKind, Expr, Span, Symbol, parse_ast};
+use motus_expr::{Assumptions, Ast, AstKind, Expr, Span, Symbol, check_divisors, parse_ast};
 use motus_mechanics::forces::{ALL_BASIS_NAMES, Context, ForceErrorKind, Value, eval};
 use motus_mechanics::{
     Fictitious, Force, ForceError, Frame, Particle, Placement, Problem, SystemKind, Vector,
@@ -249,11 +249,13 @@ impl<'s> Reader<'s> {
             DeValue::Float(f) => (f.as_str(), at.start),
             _ => return Err(self.wrong_type(key, "an expression (a string)", item)),
         };
-        let mut ast = parse_ast(text).map_err(|errors| ModelError::Parse {
-            file: self.file.clone(),
-            key: key.to_owned(),
-            errors: errors.into_iter().map(|e| e.shifted(offset)).collect(),
-        })?;
+        let mut ast = parse_ast(text)
+            .and_then(|ast| check_divisors(&ast).map(|()| ast).map_err(|e| vec![e]))
+            .map_err(|errors| ModelError::Parse {
+                file: self.file.clone(),
+                key: key.to_owned(),
+                errors: errors.into_iter().map(|e| e.shifted(offset)).collect(),
+            })?;
         if matches!(item.get_ref(), DeValue::String(_)) {
             walk_mut(&mut ast, &mut |n| n.span = n.span.shifted(offset));
         } else {
@@ -450,11 +452,13 @@ impl<'s> Reader<'s> {
         };
         let part = |from: usize, to: usize| -> Result<Ast, ModelError> {
             let piece = &text[from..to];
-            let mut ast = parse_ast(piece).map_err(|errors| ModelError::Parse {
-                file: self.file.clone(),
-                key: "stop_when".into(),
-                errors: errors.into_iter().map(|e| e.shifted(start + from)).collect(),
-            })?;
+            let mut ast = parse_ast(piece)
+                .and_then(|ast| check_divisors(&ast).map(|()| ast).map_err(|e| vec![e]))
+                .map_err(|errors| ModelError::Parse {
+                    file: self.file.clone(),
+                    key: "stop_when".into(),
+                    errors: errors.into_iter().map(|e| e.shifted(start + from)).collect(),
+                })?;
             walk_mut(&mut ast, &mut |n| n.span = n.span.shifted(start + from));
             for (s, span) in ast.symbols_with_spans() {
                 let plain = s.order() == 0;
