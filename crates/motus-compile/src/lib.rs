@@ -32,12 +32,20 @@
 //!   are `[t, y…, p…, constants…, prelude…, temporaries…]`, and a temporary's slot is reused
 //!   after its last use (a LIFO free list, so the scratch stays small and hot). Everything is
 //!   built in creation order: the same input gives the same tape.
-//! - **Interpreter.** [`Tape::eval`] is one loop over 16-byte instructions `{op, dst, a, b}`
-//!   with `u32` slots, both operands loaded before a `match` on `op`. The [`Scratch`] buffer
-//!   holds the constants and the prelude's values between calls (the prelude runs again when
-//!   `p` differs bit for bit from the last call's); [`Compiled`] (from [`Tape::bind`]) owns its
-//!   scratch in a `RefCell`, one flag check per call, so it is a `Fn(f64, &[f64], &mut [f64])`
-//!   with no allocation and no atomic; [`Tape::eval`] itself uses a thread-local scratch.
+//! - **Interpreter.** A tape carries its code for the interpreter, built with it: one typed
+//!   instruction per tape instruction, whose operand is read from an *accumulator* (a register
+//!   of the loop) when it is the previous instruction's result, so that chains of operations
+//!   do not go through memory; a `sin` and a `cos` of one value computed together (one
+//!   `sincos` call, whose bits are those of `sin` and `cos`). [`Tape::eval`] runs it in one
+//!   loop, a `match` per instruction, over a slot buffer whose length is a power of two, so
+//!   that masked indices need no bounds check (all slots are checked once, when the code is
+//!   built). The [`Scratch`] buffer holds the constants and the prelude's values between calls
+//!   (the prelude runs again when `p` differs bit for bit from the last call's); [`Compiled`]
+//!   (from [`Tape::bind`]) and [`FirstOrderSystem`] own buffers with the prelude's values for
+//!   their parameters, computed when the parameters are set, so a call copies `t` and `y` in,
+//!   runs the body and copies the outputs out, with one flag check (a `RefCell`) and the
+//!   slices' lengths as the only checks: `Fn(f64, &[f64], &mut [f64])` with no allocation
+//!   and no atomic; [`Tape::eval`] itself uses a thread-local scratch.
 //! - **Native code** (feature `jit`). `JitTape` compiles the tape with Cranelift to
 //!   `extern "C" fn(t, *const y, *const p, *mut out)` (and the prelude and body apart):
 //!   arithmetic, `sqrt`, `abs` and `sign` inline, the other functions as calls of helpers that

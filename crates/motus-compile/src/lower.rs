@@ -12,6 +12,7 @@ use motus_expr::{BigRational, Expr, Func, Kind, Symbol};
 use num_traits::{Signed, ToPrimitive, Zero};
 
 use crate::CompileError;
+use crate::interp::Code;
 use crate::tape::{Inputs, Instr, Op, Tape, next_tape_id};
 
 /// Powers up to this integer exponent are repeated multiplications on the tape (at most
@@ -226,6 +227,7 @@ impl TapeBuilder {
             slot[i] = dst;
             instrs.push(ins);
         }
+        let code = Code::new(&prelude, &instrs, next);
         Ok(Tape {
             inputs: self.inputs.clone(),
             consts,
@@ -234,6 +236,7 @@ impl TapeBuilder {
             outputs: outputs.iter().map(|o| slot[o.0 as usize]).collect(),
             n_slots: slot_index(next)?,
             id: next_tape_id(),
+            code,
         })
     }
 

@@ -6,7 +6,7 @@ use motus_expr::{Expr, Symbol};
 use motus_mechanics::EquationsOfMotion;
 
 use crate::CompileError;
-use crate::interp::{Compiled, Scratch};
+use crate::interp::{Compiled, Frame};
 use crate::lower::{TapeBuilder, Value};
 use crate::tape::{Inputs, Tape};
 
@@ -20,8 +20,10 @@ use crate::tape::{Inputs, Tape};
 ///
 /// There are four tapes, cut from that one graph: the right-hand side alone (the hot path of
 /// a solver), the reactions alone, the extras alone, and all of them at once
-/// ([`FirstOrderSystem::eval_all`], at output points). Each has its own scratch buffer, so the
-/// system is `Send` but not `Sync` (see [`Compiled`]).
+/// ([`FirstOrderSystem::eval_all`], at output points). Each has its own slot buffer, with the
+/// prelude's values for the current parameter values (computed again by
+/// [`FirstOrderSystem::set_parameter`]), so the system is `Send` but not `Sync` (see
+/// [`Compiled`]).
 #[derive(Clone, Debug)]
 pub struct FirstOrderSystem {
     coordinates: Vec<Symbol>,
@@ -33,7 +35,7 @@ pub struct FirstOrderSystem {
     reaction_tape: Tape,
     extra_tape: Tape,
     all: Tape,
-    scratch: [RefCell<Scratch>; 4],
+    frames: [RefCell<Frame>; 4],
 }
 
 impl FirstOrderSystem {
@@ -80,17 +82,21 @@ impl FirstOrderSystem {
             .map(|(name, e)| b.expr(e, &format!("`{name}`")))
             .collect::<Result<Vec<Value>, _>>()?;
         let all: Vec<Value> = dy.iter().chain(&reactions).chain(&extra_values).copied().collect();
+        let values: Vec<f64> = parameters.iter().map(|(_, v)| *v).collect();
+        let (rhs, reaction_tape, extra_tape, all) =
+            (b.tape(&dy)?, b.tape(&reactions)?, b.tape(&extra_values)?, b.tape(&all)?);
+        let frames = [&rhs, &reaction_tape, &extra_tape, &all].map(|t| RefCell::new(Frame::new(t, &values)));
         Ok(FirstOrderSystem {
             coordinates,
             parameters: symbols,
-            values: parameters.iter().map(|(_, v)| *v).collect(),
+            values,
             reactions: eom.reactions.iter().map(|r| r.name).collect(),
             extras: extras.iter().map(|(n, _)| n.clone()).collect(),
-            rhs: b.tape(&dy)?,
-            reaction_tape: b.tape(&reactions)?,
-            extra_tape: b.tape(&extra_values)?,
-            all: b.tape(&all)?,
-            scratch: Default::default(),
+            rhs,
+            reaction_tape,
+            extra_tape,
+            all,
+            frames,
         })
     }
 
@@ -143,6 +149,10 @@ impl FirstOrderSystem {
     pub fn set_parameter(&mut self, s: Symbol, value: f64) -> Result<(), CompileError> {
         let i = self.parameters.iter().position(|p| *p == s).ok_or(CompileError::NotAParameter(s))?;
         self.values[i] = value;
+        let tapes = [&self.rhs, &self.reaction_tape, &self.extra_tape, &self.all];
+        for (f, t) in self.frames.iter_mut().zip(tapes) {
+            f.get_mut().set_parameters(t, &self.values);
+        }
         Ok(())
     }
 
@@ -204,8 +214,8 @@ impl FirstOrderSystem {
     }
 
     fn run(&self, k: usize, tape: &Tape, t: f64, y: &[f64], out: &mut [f64]) {
-        match self.scratch[k].try_borrow_mut() {
-            Ok(mut s) => tape.eval_with(&mut s, t, y, &self.values, out),
+        match self.frames[k].try_borrow_mut() {
+            Ok(mut f) => f.call(tape, t, y, out),
             Err(_) => tape.eval(t, y, &self.values, out),
         }
     }

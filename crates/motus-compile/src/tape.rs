@@ -226,6 +226,8 @@ pub struct Tape {
     /// Identifies the tape's constants for a reused [`Scratch`](crate::Scratch): equal ids,
     /// equal constants (clones share the id).
     pub(crate) id: u64,
+    /// The instructions as the interpreter runs them.
+    pub(crate) code: crate::interp::Code,
 }
 
 pub(crate) fn next_tape_id() -> u64 {
