@@ -8,6 +8,7 @@
 //! built. Tapes of more than 2^16 slots run a checked loop over a buffer of their exact size.
 
 use std::cell::RefCell;
+use std::sync::Arc;
 
 use crate::CompileError;
 use crate::tape::{Instr, Op, Tape};
@@ -467,8 +468,7 @@ impl Tape {
                 got: p.len(),
             });
         }
-        let frame = RefCell::new(Frame::new(self, p));
-        Ok(Compiled { tape: self.clone(), params: p.to_vec(), frame })
+        Ok(Compiled::from_parts(Arc::new(self.clone()), p.to_vec(), Frame::new(self, p)))
     }
 }
 
@@ -484,12 +484,17 @@ impl Tape {
 /// re-entrant call (which no solver makes) falls back to the thread's buffer.
 #[derive(Clone, Debug)]
 pub struct Compiled {
-    tape: Tape,
+    tape: Arc<Tape>,
     params: Vec<f64>,
     frame: RefCell<Frame>,
 }
 
 impl Compiled {
+    /// A tape, its parameters and a frame of them.
+    pub(crate) fn from_parts(tape: Arc<Tape>, params: Vec<f64>, frame: Frame) -> Compiled {
+        Compiled { tape, params, frame: RefCell::new(frame) }
+    }
+
     /// `out = outputs(t, y)` with the bound parameters.
     ///
     /// # Panics

@@ -1,6 +1,7 @@
 //! The first-order system of a derivation: `y = [q1, q1', q2, q2', …]`, `dy = [q1', q1'', …]`.
 
 use std::cell::RefCell;
+use std::sync::Arc;
 
 use motus_expr::{Expr, Symbol};
 use motus_mechanics::EquationsOfMotion;
@@ -31,7 +32,8 @@ pub struct FirstOrderSystem {
     values: Vec<f64>,
     reactions: Vec<Symbol>,
     extras: Vec<String>,
-    rhs: Tape,
+    /// Shared with the closures of [`FirstOrderSystem::rhs_fn`].
+    rhs: Arc<Tape>,
     reaction_tape: Tape,
     extra_tape: Tape,
     all: Tape,
@@ -84,7 +86,7 @@ impl FirstOrderSystem {
         let all: Vec<Value> = dy.iter().chain(&reactions).chain(&extra_values).copied().collect();
         let values: Vec<f64> = parameters.iter().map(|(_, v)| *v).collect();
         let (rhs, reaction_tape, extra_tape, all) =
-            (b.tape(&dy)?, b.tape(&reactions)?, b.tape(&extra_values)?, b.tape(&all)?);
+            (Arc::new(b.tape(&dy)?), b.tape(&reactions)?, b.tape(&extra_values)?, b.tape(&all)?);
         let frames = [&rhs, &reaction_tape, &extra_tape, &all].map(|t| RefCell::new(Frame::new(t, &values)));
         Ok(FirstOrderSystem {
             coordinates,
@@ -149,7 +151,7 @@ impl FirstOrderSystem {
     pub fn set_parameter(&mut self, s: Symbol, value: f64) -> Result<(), CompileError> {
         let i = self.parameters.iter().position(|p| *p == s).ok_or(CompileError::NotAParameter(s))?;
         self.values[i] = value;
-        let tapes = [&self.rhs, &self.reaction_tape, &self.extra_tape, &self.all];
+        let tapes = [&*self.rhs, &self.reaction_tape, &self.extra_tape, &self.all];
         for (f, t) in self.frames.iter_mut().zip(tapes) {
             f.get_mut().set_parameters(t, &self.values);
         }
@@ -181,7 +183,8 @@ impl FirstOrderSystem {
     /// # Panics
     /// If `y` or `dy` has not [`FirstOrderSystem::dimension`] elements.
     pub fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
-        self.run(0, &self.rhs, t, y, dy);
+        let rhs = &*self.rhs;
+        self.run(0, rhs, t, y, dy);
     }
 
     /// The reactions at `(t, y)`.
@@ -220,9 +223,15 @@ impl FirstOrderSystem {
         }
     }
 
-    /// The right-hand side as an interpreted closure with the current parameter values.
+    /// The right-hand side as an interpreted closure with the current parameter values: it
+    /// shares the system's tape and starts from a copy of its slot buffer (two allocations,
+    /// no prelude to run).
     pub fn rhs_fn(&self) -> Compiled {
-        self.rhs.bind(&self.values).expect("the values match the parameters")
+        let frame = match self.frames[0].try_borrow() {
+            Ok(f) => f.clone(),
+            Err(_) => Frame::new(&self.rhs, &self.values),
+        };
+        Compiled::from_parts(self.rhs.clone(), self.values.clone(), frame)
     }
 
     /// The right-hand side as native code with the current parameter values.
