@@ -1,11 +1,16 @@
-//! The interpreter: the tape translated once into [`Code`] (typed instructions, pairs fused),
-//! run by one `match` per instruction over a slot buffer.
+//! The interpreter: the tape translated once into [`Code`] (typed instructions, with an
+//! accumulator, pairs fused, `sin` and `cos` of one value together), run by one `match` per
+//! instruction over a slot buffer.
 //!
-//! The buffer's length is a power of two `N` (a *size class*, at least 64) and the loop is
-//! monomorphised on it: a slot index is masked by `N - 1`, which the compiler knows to be in
-//! bounds, so the loop has no bounds check and no `unsafe`. The mask changes nothing: every
+//! The buffer's length is a power of two `N` (a *size class*: 64, 512, 4096, …) and the loop
+//! is monomorphised on it: a slot index is masked by `N - 1`, which the compiler knows to be
+//! in bounds, so the loop has no bounds check and no `unsafe`. The mask changes nothing: every
 //! slot of the code is checked below the tape's slot count, hence below `N`, when the code is
-//! built. Tapes of more than 2^16 slots run a checked loop over a buffer of their exact size.
+//! built. Tapes of more than 2^18 slots run a checked loop over a buffer of their exact size.
+//!
+//! Every transformation keeps the tape's `f64` operations and their order, so the interpreter
+//! gives the bits of a plain run of the tape (`Op::apply` per instruction), hence of the JIT:
+//! the property test `code_agrees_with_the_plain_run` checks it on random tapes.
 
 use std::cell::RefCell;
 use std::sync::Arc;
@@ -30,87 +35,296 @@ struct Ins {
     k: K,
 }
 
-/// An instruction's operation and operands (`S`: a slot, `A`: the accumulator).
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(u8)]
-enum K {
-    Add {
-        a: u32,
-        b: u32,
-    },
-    AddAS {
-        b: u32,
-    },
-    AddSA {
-        a: u32,
-    },
-    AddAA,
-    Sub {
-        a: u32,
-        b: u32,
-    },
-    SubAS {
-        b: u32,
-    },
-    SubSA {
-        a: u32,
-    },
-    SubAA,
-    Mul {
-        a: u32,
-        b: u32,
-    },
-    MulAS {
-        b: u32,
-    },
-    MulSA {
-        a: u32,
-    },
-    MulAA,
-    Div {
-        a: u32,
-        b: u32,
-    },
-    DivAS {
-        b: u32,
-    },
-    DivSA {
-        a: u32,
-    },
-    DivAA,
-    Neg {
-        a: u32,
-    },
-    NegA,
-    Sqrt {
-        a: u32,
-    },
-    SqrtA,
-    Sin {
-        a: u32,
-    },
-    SinA,
-    Cos {
-        a: u32,
-    },
-    CosA,
-    /// `sin(s[a])` into `d` (and the accumulator), `cos(s[a])` into `c`: a `sin` and a `cos`
-    /// of the same value, the later one moved up to the earlier (see [`partner`]).
-    SinCos {
-        a: u32,
-        c: u32,
-    },
-    /// `cos(s[a])` into `d` (and the accumulator), `sin(s[a])` into `s`.
-    CosSin {
-        a: u32,
-        s: u32,
-    },
-    /// Every other operation, by [`Op::apply`], its operands from their slots.
-    Apply {
-        op: Op,
-        a: u32,
-        b: u32,
-    },
+/// The value of a binary operation `op` in a form: `SS` is `x op y`, `SA` is `x op acc`, `AS`
+/// is `acc op y`, `AA` is `acc op acc`.
+macro_rules! form {
+    (SS, $op:tt, $x:expr, $y:expr, $acc:expr) => {
+        $x $op $y
+    };
+    (SA, $op:tt, $x:expr, $y:expr, $acc:expr) => {
+        $x $op $acc
+    };
+    (AS, $op:tt, $x:expr, $y:expr, $acc:expr) => {
+        $acc $op $y
+    };
+    (AA, $op:tt, $x:expr, $y:expr, $acc:expr) => {
+        $acc $op $acc
+    };
+}
+
+/// The slot operand of a tail in a form (`SA`: `a`, `AS`: `b`; none for `AA`).
+macro_rules! tail_slot {
+    (SA, $a:expr, $b:expr) => {
+        $a
+    };
+    (AS, $a:expr, $b:expr) => {
+        $b
+    };
+    (AA, $a:expr, $b:expr) => {
+        0
+    };
+}
+
+/// The instruction kinds [`K`], and the loop [`exec`] over them, with the *pairs*: a binary
+/// operation (the head, in `SS`, `SA` or `AS` form) followed by a binary operation on its
+/// result (the tail, `SA`, `AS`, or `MulAA`, a square), fused into one instruction. A pair
+/// computes the head into the accumulator and its slot `h`, then the tail on it, with the
+/// same `f64` operations in the same order as the two apart: one dispatch instead of two.
+macro_rules! define_code {
+    (
+        singles { $($single:tt)* }
+        arms |$s:ident, $acc:ident| { $($arm:tt)* }
+        pairs { $($pair:ident = $head:ident $hop:tt $hform:ident, $tail:ident $top:tt $tform:ident;)* }
+    ) => {
+        /// An instruction's operation and operands (`S`: a slot, `A`: the accumulator).
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        #[repr(u8)]
+        enum K {
+            $($single)*
+            $(
+                $pair { a: u32, b: u32, h: u32, c: u32 },
+            )*
+        }
+
+        impl K {
+            /// This head and `tail` as one pair, `h` the head's slot.
+            fn fuse(self, h: u32, tail: K) -> Option<K> {
+                let (a, b) = self.operands();
+                let (ta, tb) = tail.operands();
+                match (self, tail) {
+                    $(
+                        (K::$head { .. }, K::$tail { .. }) => {
+                            let c = tail_slot!($tform, ta, tb);
+                            Some(K::$pair { a, b, h, c })
+                        }
+                    )*
+                    _ => None,
+                }
+            }
+        }
+
+        /// The loop over the slots `s`.
+        #[inline(always)]
+        fn exec<S: Slots + ?Sized>(code: &[Ins], $s: &mut S) {
+            let mut $acc = 0.0f64;
+            for i in code {
+                $acc = match i.k {
+                    $($arm)*
+                    $(
+                        // (a form reads only some of the operands)
+                        #[allow(unused_variables)]
+                        K::$pair { a, b, h, c } => {
+                            let v = form!($hform, $hop, $s.get(a), $s.get(b), $acc);
+                            $s.set(h, v);
+                            form!($tform, $top, $s.get(c), $s.get(c), v)
+                        }
+                    )*
+                };
+                $s.set(i.d, $acc);
+            }
+        }
+    };
+}
+
+define_code! {
+    singles {
+        Add { a: u32, b: u32 },
+        AddAS { b: u32 },
+        AddSA { a: u32 },
+        AddAA,
+        Sub { a: u32, b: u32 },
+        SubAS { b: u32 },
+        SubSA { a: u32 },
+        SubAA,
+        Mul { a: u32, b: u32 },
+        MulAS { b: u32 },
+        MulSA { a: u32 },
+        MulAA,
+        Div { a: u32, b: u32 },
+        DivAS { b: u32 },
+        DivSA { a: u32 },
+        DivAA,
+        Neg { a: u32 },
+        NegA,
+        Sqrt { a: u32 },
+        SqrtA,
+        Sin { a: u32 },
+        SinA,
+        Cos { a: u32 },
+        CosA,
+        /// `sin(s[a])` into `d` (and the accumulator), `cos(s[a])` into `o`: a `sin` and a
+        /// `cos` of the same value, the later one moved up to the earlier (see [`partner`]).
+        SinCos { a: u32, o: u32 },
+        /// `cos(s[a])` into `d` (and the accumulator), `sin(s[a])` into `o`.
+        CosSin { a: u32, o: u32 },
+        /// Every other operation, by [`Op::apply`], its operands from their slots.
+        Apply { op: Op, a: u32, b: u32 },
+    }
+    arms |s, acc| {
+        K::Add { a, b } => s.get(a) + s.get(b),
+        K::AddAS { b } => acc + s.get(b),
+        K::AddSA { a } => s.get(a) + acc,
+        K::AddAA => acc + acc,
+        K::Sub { a, b } => s.get(a) - s.get(b),
+        K::SubAS { b } => acc - s.get(b),
+        K::SubSA { a } => s.get(a) - acc,
+        // not 0 (nor 1) for infinities and NaN: the tape's own operation
+        #[allow(clippy::eq_op)]
+        K::SubAA => acc - acc,
+        K::Mul { a, b } => s.get(a) * s.get(b),
+        K::MulAS { b } => acc * s.get(b),
+        K::MulSA { a } => s.get(a) * acc,
+        K::MulAA => acc * acc,
+        K::Div { a, b } => s.get(a) / s.get(b),
+        K::DivAS { b } => acc / s.get(b),
+        K::DivSA { a } => s.get(a) / acc,
+        #[allow(clippy::eq_op)]
+        K::DivAA => acc / acc,
+        K::Neg { a } => -s.get(a),
+        K::NegA => -acc,
+        K::Sqrt { a } => s.get(a).sqrt(),
+        K::SqrtA => acc.sqrt(),
+        K::Sin { a } => s.get(a).sin(),
+        K::SinA => acc.sin(),
+        K::Cos { a } => s.get(a).cos(),
+        K::CosA => acc.cos(),
+        K::SinCos { a, o } => {
+            let x = s.get(a);
+            let (sin, cos) = (x.sin(), x.cos());
+            s.set(o, cos);
+            sin
+        }
+        K::CosSin { a, o } => {
+            let x = s.get(a);
+            let (sin, cos) = (x.sin(), x.cos());
+            s.set(o, sin);
+            cos
+        }
+        K::Apply { op, a, b } => op.apply(s.get(a), s.get(b)),
+    }
+    pairs {
+        AddSSAddSA = Add + SS, AddSA + SA;
+        AddSSAddAS = Add + SS, AddAS + AS;
+        AddSSSubSA = Add + SS, SubSA - SA;
+        AddSSSubAS = Add + SS, SubAS - AS;
+        AddSSMulSA = Add + SS, MulSA * SA;
+        AddSSMulAS = Add + SS, MulAS * AS;
+        AddSSDivSA = Add + SS, DivSA / SA;
+        AddSSDivAS = Add + SS, DivAS / AS;
+        AddSSMulAA = Add + SS, MulAA * AA;
+        AddSAAddSA = AddSA + SA, AddSA + SA;
+        AddSAAddAS = AddSA + SA, AddAS + AS;
+        AddSASubSA = AddSA + SA, SubSA - SA;
+        AddSASubAS = AddSA + SA, SubAS - AS;
+        AddSAMulSA = AddSA + SA, MulSA * SA;
+        AddSAMulAS = AddSA + SA, MulAS * AS;
+        AddSADivSA = AddSA + SA, DivSA / SA;
+        AddSADivAS = AddSA + SA, DivAS / AS;
+        AddSAMulAA = AddSA + SA, MulAA * AA;
+        AddASAddSA = AddAS + AS, AddSA + SA;
+        AddASAddAS = AddAS + AS, AddAS + AS;
+        AddASSubSA = AddAS + AS, SubSA - SA;
+        AddASSubAS = AddAS + AS, SubAS - AS;
+        AddASMulSA = AddAS + AS, MulSA * SA;
+        AddASMulAS = AddAS + AS, MulAS * AS;
+        AddASDivSA = AddAS + AS, DivSA / SA;
+        AddASDivAS = AddAS + AS, DivAS / AS;
+        AddASMulAA = AddAS + AS, MulAA * AA;
+        SubSSAddSA = Sub - SS, AddSA + SA;
+        SubSSAddAS = Sub - SS, AddAS + AS;
+        SubSSSubSA = Sub - SS, SubSA - SA;
+        SubSSSubAS = Sub - SS, SubAS - AS;
+        SubSSMulSA = Sub - SS, MulSA * SA;
+        SubSSMulAS = Sub - SS, MulAS * AS;
+        SubSSDivSA = Sub - SS, DivSA / SA;
+        SubSSDivAS = Sub - SS, DivAS / AS;
+        SubSSMulAA = Sub - SS, MulAA * AA;
+        SubSAAddSA = SubSA - SA, AddSA + SA;
+        SubSAAddAS = SubSA - SA, AddAS + AS;
+        SubSASubSA = SubSA - SA, SubSA - SA;
+        SubSASubAS = SubSA - SA, SubAS - AS;
+        SubSAMulSA = SubSA - SA, MulSA * SA;
+        SubSAMulAS = SubSA - SA, MulAS * AS;
+        SubSADivSA = SubSA - SA, DivSA / SA;
+        SubSADivAS = SubSA - SA, DivAS / AS;
+        SubSAMulAA = SubSA - SA, MulAA * AA;
+        SubASAddSA = SubAS - AS, AddSA + SA;
+        SubASAddAS = SubAS - AS, AddAS + AS;
+        SubASSubSA = SubAS - AS, SubSA - SA;
+        SubASSubAS = SubAS - AS, SubAS - AS;
+        SubASMulSA = SubAS - AS, MulSA * SA;
+        SubASMulAS = SubAS - AS, MulAS * AS;
+        SubASDivSA = SubAS - AS, DivSA / SA;
+        SubASDivAS = SubAS - AS, DivAS / AS;
+        SubASMulAA = SubAS - AS, MulAA * AA;
+        MulSSAddSA = Mul * SS, AddSA + SA;
+        MulSSAddAS = Mul * SS, AddAS + AS;
+        MulSSSubSA = Mul * SS, SubSA - SA;
+        MulSSSubAS = Mul * SS, SubAS - AS;
+        MulSSMulSA = Mul * SS, MulSA * SA;
+        MulSSMulAS = Mul * SS, MulAS * AS;
+        MulSSDivSA = Mul * SS, DivSA / SA;
+        MulSSDivAS = Mul * SS, DivAS / AS;
+        MulSSMulAA = Mul * SS, MulAA * AA;
+        MulSAAddSA = MulSA * SA, AddSA + SA;
+        MulSAAddAS = MulSA * SA, AddAS + AS;
+        MulSASubSA = MulSA * SA, SubSA - SA;
+        MulSASubAS = MulSA * SA, SubAS - AS;
+        MulSAMulSA = MulSA * SA, MulSA * SA;
+        MulSAMulAS = MulSA * SA, MulAS * AS;
+        MulSADivSA = MulSA * SA, DivSA / SA;
+        MulSADivAS = MulSA * SA, DivAS / AS;
+        MulSAMulAA = MulSA * SA, MulAA * AA;
+        MulASAddSA = MulAS * AS, AddSA + SA;
+        MulASAddAS = MulAS * AS, AddAS + AS;
+        MulASSubSA = MulAS * AS, SubSA - SA;
+        MulASSubAS = MulAS * AS, SubAS - AS;
+        MulASMulSA = MulAS * AS, MulSA * SA;
+        MulASMulAS = MulAS * AS, MulAS * AS;
+        MulASDivSA = MulAS * AS, DivSA / SA;
+        MulASDivAS = MulAS * AS, DivAS / AS;
+        MulASMulAA = MulAS * AS, MulAA * AA;
+        DivSSAddSA = Div / SS, AddSA + SA;
+        DivSSAddAS = Div / SS, AddAS + AS;
+        DivSSSubSA = Div / SS, SubSA - SA;
+        DivSSSubAS = Div / SS, SubAS - AS;
+        DivSSMulSA = Div / SS, MulSA * SA;
+        DivSSMulAS = Div / SS, MulAS * AS;
+        DivSSDivSA = Div / SS, DivSA / SA;
+        DivSSDivAS = Div / SS, DivAS / AS;
+        DivSSMulAA = Div / SS, MulAA * AA;
+        DivSAAddSA = DivSA / SA, AddSA + SA;
+        DivSAAddAS = DivSA / SA, AddAS + AS;
+        DivSASubSA = DivSA / SA, SubSA - SA;
+        DivSASubAS = DivSA / SA, SubAS - AS;
+        DivSAMulSA = DivSA / SA, MulSA * SA;
+        DivSAMulAS = DivSA / SA, MulAS * AS;
+        DivSADivSA = DivSA / SA, DivSA / SA;
+        DivSADivAS = DivSA / SA, DivAS / AS;
+        DivSAMulAA = DivSA / SA, MulAA * AA;
+        DivASAddSA = DivAS / AS, AddSA + SA;
+        DivASAddAS = DivAS / AS, AddAS + AS;
+        DivASSubSA = DivAS / AS, SubSA - SA;
+        DivASSubAS = DivAS / AS, SubAS - AS;
+        DivASMulSA = DivAS / AS, MulSA * SA;
+        DivASMulAS = DivAS / AS, MulAS * AS;
+        DivASDivSA = DivAS / AS, DivSA / SA;
+        DivASDivAS = DivAS / AS, DivAS / AS;
+        DivASMulAA = DivAS / AS, MulAA * AA;
+    }
+}
+
+impl K {
+    /// The slot operands `(a, b)` of a single operation, `0` where it has none (pairs are
+    /// never fused again).
+    fn operands(self) -> (u32, u32) {
+        match self {
+            K::Add { a, b } | K::Sub { a, b } | K::Mul { a, b } | K::Div { a, b } => (a, b),
+            K::AddAS { b } | K::SubAS { b } | K::MulAS { b } | K::DivAS { b } => (0, b),
+            K::AddSA { a } | K::SubSA { a } | K::MulSA { a } | K::DivSA { a } => (a, 0),
+            _ => (0, 0),
+        }
+    }
 }
 
 impl Ins {
@@ -172,7 +386,7 @@ impl Ins {
                 Some(j) => {
                     let (a, other) = (i.a, instrs[j].dst);
                     let k =
-                        if i.op == Op::Sin { K::SinCos { a, c: other } } else { K::CosSin { a, s: other } };
+                        if i.op == Op::Sin { K::SinCos { a, o: other } } else { K::CosSin { a, o: other } };
                     Ins { d: i.dst, k }
                 }
                 None => Ins::new(i, prev),
@@ -180,7 +394,23 @@ impl Ins {
             prev = Some(i.dst);
             code.push(ins);
         }
-        code
+        // pairs, left to right: a head and the instruction after it, which reads its result
+        // from the accumulator (its `A` form says so)
+        let mut fused = Vec::with_capacity(code.len());
+        let mut k = 0;
+        while k < code.len() {
+            match code.get(k + 1).and_then(|t| code[k].k.fuse(code[k].d, t.k).map(|p| (t.d, p))) {
+                Some((d, k2)) => {
+                    fused.push(Ins { d, k: k2 });
+                    k += 2;
+                }
+                None => {
+                    fused.push(code[k]);
+                    k += 1;
+                }
+            }
+        }
+        fused
     }
 }
 
@@ -270,65 +500,50 @@ fn run(code: &[Ins], s: &mut [f64]) {
 }
 
 /// The loop over `s`, with the slot `x` read as `s[at(x)]`.
-macro_rules! interpret {
-    ($code:expr, $s:ident, $at:expr) => {{
-        let at = $at;
-        let mut acc = 0.0f64;
-        for i in $code {
-            acc = match i.k {
-                K::Add { a, b } => $s[at(a)] + $s[at(b)],
-                K::AddAS { b } => acc + $s[at(b)],
-                K::AddSA { a } => $s[at(a)] + acc,
-                K::AddAA => acc + acc,
-                K::Sub { a, b } => $s[at(a)] - $s[at(b)],
-                K::SubAS { b } => acc - $s[at(b)],
-                K::SubSA { a } => $s[at(a)] - acc,
-                K::SubAA => acc - acc,
-                K::Mul { a, b } => $s[at(a)] * $s[at(b)],
-                K::MulAS { b } => acc * $s[at(b)],
-                K::MulSA { a } => $s[at(a)] * acc,
-                K::MulAA => acc * acc,
-                K::Div { a, b } => $s[at(a)] / $s[at(b)],
-                K::DivAS { b } => acc / $s[at(b)],
-                K::DivSA { a } => $s[at(a)] / acc,
-                K::DivAA => acc / acc,
-                K::Neg { a } => -$s[at(a)],
-                K::NegA => -acc,
-                K::Sqrt { a } => $s[at(a)].sqrt(),
-                K::SqrtA => acc.sqrt(),
-                K::Sin { a } => $s[at(a)].sin(),
-                K::SinA => acc.sin(),
-                K::Cos { a } => $s[at(a)].cos(),
-                K::CosA => acc.cos(),
-                K::SinCos { a, c } => {
-                    let x = $s[at(a)];
-                    let (sin, cos) = (x.sin(), x.cos());
-                    $s[at(c)] = cos;
-                    sin
-                }
-                K::CosSin { a, s } => {
-                    let x = $s[at(a)];
-                    let (sin, cos) = (x.sin(), x.cos());
-                    $s[at(s)] = sin;
-                    cos
-                }
-                K::Apply { op, a, b } => op.apply($s[at(a)], $s[at(b)]),
-            };
-            $s[at(i.d)] = acc;
-        }
-    }};
+/// Slots the loop reads and writes by index.
+trait Slots {
+    fn get(&self, i: u32) -> f64;
+    fn set(&mut self, i: u32, v: f64);
+}
+
+/// A buffer of a size class: indices masked by `N - 1` (a no-op for the code's slots, which
+/// are below `N`), so that the compiler needs no bounds check.
+impl<const N: usize> Slots for [f64; N] {
+    #[inline(always)]
+    fn get(&self, i: u32) -> f64 {
+        self[i as usize & (N - 1)]
+    }
+
+    #[inline(always)]
+    fn set(&mut self, i: u32, v: f64) {
+        self[i as usize & (N - 1)] = v;
+    }
+}
+
+/// A buffer of any length: indices checked.
+impl Slots for [f64] {
+    #[inline(always)]
+    fn get(&self, i: u32) -> f64 {
+        self[i as usize]
+    }
+
+    #[inline(always)]
+    fn set(&mut self, i: u32, v: f64) {
+        self[i as usize] = v;
+    }
 }
 
 /// The loop over a buffer of a size class: masked indices, no bounds checks.
 #[inline(never)]
 fn run_class<const N: usize>(code: &[Ins], s: &mut [f64; N]) {
-    interpret!(code, s, |x: u32| x as usize & (N - 1))
+    const { assert!(N.is_power_of_two()) };
+    exec(code, s)
 }
 
 /// The loop over a buffer of any length, indices checked.
 #[inline(never)]
 fn run_checked(code: &[Ins], s: &mut [f64]) {
-    interpret!(code, s, |x: u32| x as usize)
+    exec(code, s)
 }
 
 /// The slot buffer of one tape for fixed parameters: inputs, constants, and the prelude's
@@ -582,16 +797,19 @@ mod tests {
     }
 
     #[test]
-    fn chains_run_through_the_accumulator() {
+    fn chains_run_through_the_accumulator_and_pairs() {
         // x*y, then z*(x*y), its sine, its square, minus x/(x*y*z); x'*y - z, over x
         let t = tape(&["sin(x*y*z)^2 - x/(x*y*z)", "(x'*y - z)/x"]);
         let k = kinds(&t);
-        assert!(k.iter().any(|k| matches!(k, K::MulSA { .. })), "{k:?}\n{t}");
-        assert!(k.iter().any(|k| matches!(k, K::SubAS { .. })), "{k:?}\n{t}");
-        assert!(k.iter().any(|k| matches!(k, K::DivAS { .. })), "{k:?}\n{t}");
-        assert!(k.iter().any(|k| matches!(k, K::SubSA { .. })), "{k:?}\n{t}");
-        assert!(k.iter().any(|k| matches!(k, K::SinA)), "{k:?}\n{t}");
-        assert!(k.iter().any(|k| matches!(k, K::MulAA)), "{k:?}\n{t}");
+        let expected = [
+            K::MulSSMulSA { a: 1, b: 3, h: 6, c: 4 },
+            K::SinA,
+            K::MulAA,
+            K::DivSSSubSA { a: 1, b: 6, h: 6, c: 7 },
+            K::MulSSSubAS { a: 2, b: 3, h: 7, c: 4 },
+            K::DivAS { b: 1 },
+        ];
+        assert_eq!(k, expected, "{t}");
         let (y, p) = ([0.3, -1.2, 0.7, 2.5], [0.9]);
         let mut out = [0.0; 2];
         t.eval(0.5, &y, &p, &mut out);
@@ -633,7 +851,7 @@ mod tests {
         let paired =
             |x: u32| k.iter().any(|k| matches!(k, K::SinCos { a, .. } | K::CosSin { a, .. } if *a == x));
         assert!(!paired(6) && !paired(7), "{k:?}");
-        assert!(k.contains(&K::CosSin { a: 1, s: 0 }), "{k:?}");
+        assert!(k.contains(&K::CosSin { a: 1, o: 0 }), "{k:?}");
         let mut s = vec![0.0; code.len];
         let mut r = vec![0.0; 11];
         for (k, v) in [0.3, 0.4, -1.3, 2.2, 0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.7].iter().enumerate() {

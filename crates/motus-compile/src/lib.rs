@@ -35,8 +35,9 @@
 //! - **Interpreter.** A tape carries its code for the interpreter, built with it: one typed
 //!   instruction per tape instruction, whose operand is read from an *accumulator* (a register
 //!   of the loop) when it is the previous instruction's result, so that chains of operations
-//!   do not go through memory; a `sin` and a `cos` of one value computed together (one
-//!   `sincos` call, whose bits are those of `sin` and `cos`). [`Tape::eval`] runs it in one
+//!   do not go through memory; a binary operation and the next one on its result fused into
+//!   one instruction (one dispatch for two); a `sin` and a `cos` of one value computed
+//!   together (one `sincos` call, whose bits are those of `sin` and `cos`). [`Tape::eval`] runs it in one
 //!   loop, a `match` per instruction, over a slot buffer whose length is a power of two, so
 //!   that masked indices need no bounds check (all slots are checked once, when the code is
 //!   built). The [`Scratch`] buffer holds the constants and the prelude's values between calls
