@@ -36,7 +36,8 @@ struct Ins {
 }
 
 /// The value of a binary operation `op` in a form: `SS` is `x op y`, `SA` is `x op acc`, `AS`
-/// is `acc op y`, `AA` is `acc op acc`.
+/// is `acc op y`, `AA` is `acc op acc`; and of the unary `NEG` (`-acc`) and `SQRT`
+/// (`acc.sqrt()`), whose `op` is `_`.
 macro_rules! form {
     (SS, $op:tt, $x:expr, $y:expr, $acc:expr) => {
         $x $op $y
@@ -50,9 +51,15 @@ macro_rules! form {
     (AA, $op:tt, $x:expr, $y:expr, $acc:expr) => {
         $acc $op $acc
     };
+    (NEG, $op:tt, $x:expr, $y:expr, $acc:expr) => {
+        -$acc
+    };
+    (SQRT, $op:tt, $x:expr, $y:expr, $acc:expr) => {
+        $acc.sqrt()
+    };
 }
 
-/// The slot operand of a tail in a form (`SA`: `a`, `AS`: `b`; none for `AA`).
+/// The slot operand of a tail in a form (`SA`: `a`, `AS`: `b`; none for the others).
 macro_rules! tail_slot {
     (SA, $a:expr, $b:expr) => {
         $a
@@ -63,11 +70,18 @@ macro_rules! tail_slot {
     (AA, $a:expr, $b:expr) => {
         0
     };
+    (NEG, $a:expr, $b:expr) => {
+        0
+    };
+    (SQRT, $a:expr, $b:expr) => {
+        0
+    };
 }
 
 /// The instruction kinds [`K`], and the loop [`exec`] over them, with the *pairs*: a binary
-/// operation (the head, in `SS`, `SA` or `AS` form) followed by a binary operation on its
-/// result (the tail, `SA`, `AS`, or `MulAA`, a square), fused into one instruction. A pair
+/// operation (the head, in `SS`, `SA` or `AS` form) or a negation or square root of the
+/// accumulator, followed by an operation on its result (the tail: binary in `SA` or `AS`
+/// form, `MulAA`, a square, or `NegA`, `SqrtA`), fused into one instruction. A pair
 /// computes the head into the accumulator and its slot `h`, then the tail on it, with the
 /// same `f64` operations in the same order as the two apart: one dispatch instead of two.
 macro_rules! define_code {
@@ -212,6 +226,8 @@ define_code! {
         AddSSDivSA = Add + SS, DivSA / SA;
         AddSSDivAS = Add + SS, DivAS / AS;
         AddSSMulAA = Add + SS, MulAA * AA;
+        AddSSNeg = Add + SS, NegA _ NEG;
+        AddSSSqrt = Add + SS, SqrtA _ SQRT;
         AddSAAddSA = AddSA + SA, AddSA + SA;
         AddSAAddAS = AddSA + SA, AddAS + AS;
         AddSASubSA = AddSA + SA, SubSA - SA;
@@ -221,6 +237,8 @@ define_code! {
         AddSADivSA = AddSA + SA, DivSA / SA;
         AddSADivAS = AddSA + SA, DivAS / AS;
         AddSAMulAA = AddSA + SA, MulAA * AA;
+        AddSANeg = AddSA + SA, NegA _ NEG;
+        AddSASqrt = AddSA + SA, SqrtA _ SQRT;
         AddASAddSA = AddAS + AS, AddSA + SA;
         AddASAddAS = AddAS + AS, AddAS + AS;
         AddASSubSA = AddAS + AS, SubSA - SA;
@@ -230,6 +248,8 @@ define_code! {
         AddASDivSA = AddAS + AS, DivSA / SA;
         AddASDivAS = AddAS + AS, DivAS / AS;
         AddASMulAA = AddAS + AS, MulAA * AA;
+        AddASNeg = AddAS + AS, NegA _ NEG;
+        AddASSqrt = AddAS + AS, SqrtA _ SQRT;
         SubSSAddSA = Sub - SS, AddSA + SA;
         SubSSAddAS = Sub - SS, AddAS + AS;
         SubSSSubSA = Sub - SS, SubSA - SA;
@@ -239,6 +259,8 @@ define_code! {
         SubSSDivSA = Sub - SS, DivSA / SA;
         SubSSDivAS = Sub - SS, DivAS / AS;
         SubSSMulAA = Sub - SS, MulAA * AA;
+        SubSSNeg = Sub - SS, NegA _ NEG;
+        SubSSSqrt = Sub - SS, SqrtA _ SQRT;
         SubSAAddSA = SubSA - SA, AddSA + SA;
         SubSAAddAS = SubSA - SA, AddAS + AS;
         SubSASubSA = SubSA - SA, SubSA - SA;
@@ -248,6 +270,8 @@ define_code! {
         SubSADivSA = SubSA - SA, DivSA / SA;
         SubSADivAS = SubSA - SA, DivAS / AS;
         SubSAMulAA = SubSA - SA, MulAA * AA;
+        SubSANeg = SubSA - SA, NegA _ NEG;
+        SubSASqrt = SubSA - SA, SqrtA _ SQRT;
         SubASAddSA = SubAS - AS, AddSA + SA;
         SubASAddAS = SubAS - AS, AddAS + AS;
         SubASSubSA = SubAS - AS, SubSA - SA;
@@ -257,6 +281,8 @@ define_code! {
         SubASDivSA = SubAS - AS, DivSA / SA;
         SubASDivAS = SubAS - AS, DivAS / AS;
         SubASMulAA = SubAS - AS, MulAA * AA;
+        SubASNeg = SubAS - AS, NegA _ NEG;
+        SubASSqrt = SubAS - AS, SqrtA _ SQRT;
         MulSSAddSA = Mul * SS, AddSA + SA;
         MulSSAddAS = Mul * SS, AddAS + AS;
         MulSSSubSA = Mul * SS, SubSA - SA;
@@ -266,6 +292,8 @@ define_code! {
         MulSSDivSA = Mul * SS, DivSA / SA;
         MulSSDivAS = Mul * SS, DivAS / AS;
         MulSSMulAA = Mul * SS, MulAA * AA;
+        MulSSNeg = Mul * SS, NegA _ NEG;
+        MulSSSqrt = Mul * SS, SqrtA _ SQRT;
         MulSAAddSA = MulSA * SA, AddSA + SA;
         MulSAAddAS = MulSA * SA, AddAS + AS;
         MulSASubSA = MulSA * SA, SubSA - SA;
@@ -275,6 +303,8 @@ define_code! {
         MulSADivSA = MulSA * SA, DivSA / SA;
         MulSADivAS = MulSA * SA, DivAS / AS;
         MulSAMulAA = MulSA * SA, MulAA * AA;
+        MulSANeg = MulSA * SA, NegA _ NEG;
+        MulSASqrt = MulSA * SA, SqrtA _ SQRT;
         MulASAddSA = MulAS * AS, AddSA + SA;
         MulASAddAS = MulAS * AS, AddAS + AS;
         MulASSubSA = MulAS * AS, SubSA - SA;
@@ -284,6 +314,8 @@ define_code! {
         MulASDivSA = MulAS * AS, DivSA / SA;
         MulASDivAS = MulAS * AS, DivAS / AS;
         MulASMulAA = MulAS * AS, MulAA * AA;
+        MulASNeg = MulAS * AS, NegA _ NEG;
+        MulASSqrt = MulAS * AS, SqrtA _ SQRT;
         DivSSAddSA = Div / SS, AddSA + SA;
         DivSSAddAS = Div / SS, AddAS + AS;
         DivSSSubSA = Div / SS, SubSA - SA;
@@ -293,6 +325,8 @@ define_code! {
         DivSSDivSA = Div / SS, DivSA / SA;
         DivSSDivAS = Div / SS, DivAS / AS;
         DivSSMulAA = Div / SS, MulAA * AA;
+        DivSSNeg = Div / SS, NegA _ NEG;
+        DivSSSqrt = Div / SS, SqrtA _ SQRT;
         DivSAAddSA = DivSA / SA, AddSA + SA;
         DivSAAddAS = DivSA / SA, AddAS + AS;
         DivSASubSA = DivSA / SA, SubSA - SA;
@@ -302,6 +336,8 @@ define_code! {
         DivSADivSA = DivSA / SA, DivSA / SA;
         DivSADivAS = DivSA / SA, DivAS / AS;
         DivSAMulAA = DivSA / SA, MulAA * AA;
+        DivSANeg = DivSA / SA, NegA _ NEG;
+        DivSASqrt = DivSA / SA, SqrtA _ SQRT;
         DivASAddSA = DivAS / AS, AddSA + SA;
         DivASAddAS = DivAS / AS, AddAS + AS;
         DivASSubSA = DivAS / AS, SubSA - SA;
@@ -311,6 +347,26 @@ define_code! {
         DivASDivSA = DivAS / AS, DivSA / SA;
         DivASDivAS = DivAS / AS, DivAS / AS;
         DivASMulAA = DivAS / AS, MulAA * AA;
+        DivASNeg = DivAS / AS, NegA _ NEG;
+        DivASSqrt = DivAS / AS, SqrtA _ SQRT;
+        NegAddSA = NegA _ NEG, AddSA + SA;
+        NegAddAS = NegA _ NEG, AddAS + AS;
+        NegSubSA = NegA _ NEG, SubSA - SA;
+        NegSubAS = NegA _ NEG, SubAS - AS;
+        NegMulSA = NegA _ NEG, MulSA * SA;
+        NegMulAS = NegA _ NEG, MulAS * AS;
+        NegDivSA = NegA _ NEG, DivSA / SA;
+        NegDivAS = NegA _ NEG, DivAS / AS;
+        NegMulAA = NegA _ NEG, MulAA * AA;
+        SqrtAddSA = SqrtA _ SQRT, AddSA + SA;
+        SqrtAddAS = SqrtA _ SQRT, AddAS + AS;
+        SqrtSubSA = SqrtA _ SQRT, SubSA - SA;
+        SqrtSubAS = SqrtA _ SQRT, SubAS - AS;
+        SqrtMulSA = SqrtA _ SQRT, MulSA * SA;
+        SqrtMulAS = SqrtA _ SQRT, MulAS * AS;
+        SqrtDivSA = SqrtA _ SQRT, DivSA / SA;
+        SqrtDivAS = SqrtA _ SQRT, DivAS / AS;
+        SqrtMulAA = SqrtA _ SQRT, MulAA * AA;
     }
 }
 
@@ -811,6 +867,18 @@ mod tests {
         ];
         assert_eq!(k, expected, "{t}");
         let (y, p) = ([0.3, -1.2, 0.7, 2.5], [0.9]);
+        let mut out = [0.0; 2];
+        t.eval(0.5, &y, &p, &mut out);
+        assert!(same(&out, &reference(&t, 0.5, &y, &p)));
+    }
+
+    #[test]
+    fn unary_heads_and_tails_are_paired() {
+        let t = tape(&["sqrt(x - y)", "sqrt(x'*z + y)*x"]);
+        let k = kinds(&t);
+        assert!(k.contains(&K::SubSSSqrt { a: 1, b: 3, h: 6, c: 0 }), "{k:?}\n{t}");
+        assert!(k.iter().any(|k| matches!(k, K::SqrtMulSA { .. } | K::SqrtMulAS { .. })), "{k:?}\n{t}");
+        let (y, p) = ([2.3, -1.2, 0.7, 2.5], [0.9]);
         let mut out = [0.0; 2];
         t.eval(0.5, &y, &p, &mut out);
         assert!(same(&out, &reference(&t, 0.5, &y, &p)));
