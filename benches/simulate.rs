@@ -402,6 +402,7 @@ fn simulate_end_to_end(bencher: Bencher, model: &str) {
         atol: 1e-12,
         max_steps: 1_000_000,
         max_step: None,
+        jit: false,
     };
     let mut m = c.model.clone();
     // simulate requires every initial value

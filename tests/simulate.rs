@@ -82,6 +82,7 @@ fn settings(t_end: f64, dt: f64, atol: f64) -> Settings {
         atol,
         max_steps: 1_000_000,
         max_step: None,
+        jit: false,
     }
 }
 
@@ -961,4 +962,23 @@ fn cli_stops_at_the_edge_of_the_equations_domain() {
     let (code, _, stderr) = motus(&["simulate", &beyond]);
     assert_ne!(code, 0);
     assert!(stderr.contains("not finite") && stderr.contains("x''"), "{stderr}");
+}
+
+/// `--jit`: native code for the right-hand side gives the interpreter's bytes (the same
+/// operations in the same order), on every example with initial values; without the `jit`
+/// feature it is an error that says how to build it, never a silent fallback.
+#[test]
+fn cli_jit_gives_the_interpreters_output() {
+    for model in ["foucault.toml", "projectile-stokes.toml", "two-charges.toml", "damped-oscillator.toml"] {
+        let model = example(model);
+        let interpreted = motus(&["simulate", &model, "--t-end", "0.5"]);
+        assert_eq!(interpreted.0, 0, "{model}: {}", interpreted.2);
+        let native = motus(&["simulate", &model, "--t-end", "0.5", "--jit"]);
+        if cfg!(feature = "jit") {
+            assert_eq!(native, interpreted, "{model}");
+        } else {
+            assert_eq!(native.0, 1, "{model}");
+            assert!(native.2.contains("--features jit"), "{}", native.2);
+        }
+    }
 }

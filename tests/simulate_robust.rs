@@ -21,6 +21,7 @@ fn short(method: Method) -> Settings {
         atol: 1e-10,
         max_steps: 2000,
         max_step: None,
+        jit: false,
     }
 }
 

@@ -48,6 +48,10 @@ pub struct SimulateArgs {
     /// With --plot, draw the phase plane (q', q) of a one-coordinate model instead.
     #[arg(long)]
     phase: bool,
+    /// Compile the right-hand side to native code (Cranelift) instead of interpreting it: for
+    /// long solves (the results are the same bits). Needs a motus built with `--features jit`.
+    #[arg(long)]
+    jit: bool,
 }
 
 /// The settings of one run: `[simulate]`, then the command line.
@@ -62,6 +66,8 @@ pub struct Settings {
     pub atol: f64,
     pub max_steps: usize,
     pub max_step: Option<f64>,
+    /// The right-hand side as native code (the `jit` feature) rather than interpreted.
+    pub jit: bool,
 }
 
 /// A trajectory: the columns `t, q, q', …, reactions…` and one row per output time.
@@ -115,6 +121,7 @@ fn settings(model: &Model, args: &SimulateArgs) -> anyhow::Result<Settings> {
         atol: args.atol.or_else(|| number(table, "atol")).unwrap_or(1e-12),
         max_steps,
         max_step: number(table, "max_step"),
+        jit: args.jit,
     })
 }
 
@@ -231,7 +238,27 @@ pub fn simulate(model: &Model, settings: &Settings) -> anyhow::Result<Trajectory
             Event::new(c.text.clone(), direction, g)
         })
         .collect();
-    let rhs = |t: f64, y: &[f64], dy: &mut [f64]| system.rhs(t, y, dy);
+    // native code computes the interpreter's bits (motus-compile's tests): only the speed differs
+    #[cfg(feature = "jit")]
+    let native = match settings.jit {
+        true => Some(
+            system.jit_rhs().map_err(|e| anyhow::anyhow!("{file}: cannot compile to native code: {e}"))?,
+        ),
+        false => None,
+    };
+    #[cfg(not(feature = "jit"))]
+    if settings.jit {
+        bail!(
+            "--jit: this motus was built without native code; build it with `cargo build --release --features jit`"
+        );
+    }
+    let rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
+        #[cfg(feature = "jit")]
+        if let Some(native) = &native {
+            return native.call(t, y, dy);
+        }
+        system.rhs(t, y, dy)
+    };
     let ode = motus_ode::FnSystem::new(system.dimension(), rhs);
     let names: Vec<String> = system.states().iter().map(|s| s.derivative().to_string()).collect();
     let solution = solve(&ode, &y0, &options, &events).map_err(|e| match e {
