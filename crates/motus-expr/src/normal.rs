@@ -968,13 +968,15 @@ impl<'a> Normalizer<'a> {
         }
         let mut result = NormalForm::q(Q::one());
         let mut base = a.clone();
-        let mut k = k as u32;
-        while k > 0 {
-            if k & 1 == 1 {
+        // the bits of `k` still to multiply in; beyond the size limit the whole power `a^k`
+        // stays a kernel (not `a` to the remaining bits)
+        let mut bits = k as u32;
+        while bits > 0 {
+            if bits & 1 == 1 {
                 result = self.mul(&result, &base);
             }
-            k >>= 1;
-            if k > 0 {
+            bits >>= 1;
+            if bits > 0 {
                 base = self.mul(&base, &base);
             }
             if result.num.len() > MAX_TERMS || base.num.len() > MAX_TERMS {

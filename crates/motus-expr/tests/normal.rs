@@ -118,3 +118,18 @@ fn decides_identities() {
     assert!(Expr::sqrt(sq(Expr::sym(l))).equivalent(&Expr::sym(l), &Assumptions::positive([l])));
     assert!(!Expr::sin(x.clone()).equivalent(&Expr::cos(x.clone()), &real));
 }
+
+/// A power whose expansion passes the size limit stays the whole power: `(v0 + … + v199)^k`
+/// was kept as the base to the bits of `k` not yet multiplied in (`s^2` became `s`, `s^5`
+/// became `s^2`), false wherever `s` is not 0 or 1.
+#[test]
+fn powers_beyond_the_size_limit_keep_their_exponent() {
+    let real = Assumptions::real();
+    let s = Expr::add((0..200).map(|i| s(&format!("v{i}"))).collect());
+    let env = |x: Symbol| Some(if x == Symbol::new("v0") { 2.0 } else { 0.0 });
+    for k in [2i64, 3, 5, 6] {
+        let e = Expr::powi(s.clone(), k);
+        let n = e.normal(&real);
+        assert_eq!(n.eval(&env).unwrap(), 2f64.powi(k as i32), "({s})^{k} normalised to {n}");
+    }
+}
