@@ -27,11 +27,23 @@ proptest! {
         else {
             return Ok(());
         };
+        // the same difference with a step incommensurate with h
+        let g = h * 0.618_033_988_749_895;
+        let (Some((gp, _)), Some((gm, _)), Some((g2p, _)), Some((g2m, _))) =
+            (at(&e, &shifted(g)), at(&e, &shifted(-g)), at(&e, &shifted(2.0 * g)), at(&e, &shifted(-2.0 * g)))
+        else {
+            return Ok(());
+        };
         // fourth-order central difference; its truncation error is estimated by comparing
-        // with the second-order one, and rounding by the evaluation error bounds
+        // with the second-order one and with the one of the other step (a function that
+        // oscillates faster than h, `sin(1/x^3)` near 0, can alias to the same wrong slope at
+        // h and h/2 but not at an incommensurate step), and rounding by the evaluation error
+        // bounds
         let fd2 = (fp - fm) / (2.0 * h);
         let fd4 = (8.0 * (fp - fm) - (f2p - f2m)) / (12.0 * h);
-        let tolerance = 10.0 * (fd2 - fd4).abs() + 10.0 * (ep + em) / h + 10.0 * de + 1e-6 * d0.abs().max(1.0);
+        let fd4g = (8.0 * (gp - gm) - (g2p - g2m)) / (12.0 * g);
+        let tolerance = 10.0 * (fd2 - fd4).abs() + 10.0 * (fd4 - fd4g).abs() + 10.0 * (ep + em) / h
+            + 10.0 * de + 1e-6 * d0.abs().max(1.0);
         prop_assume!(tolerance < 1e-2 * d0.abs().max(1.0));
         prop_assert!((d0 - fd4).abs() <= tolerance, "d/dx {e} = {d} = {d0}, finite difference {fd4}");
     }
