@@ -1371,11 +1371,16 @@ impl<'a> Normalizer<'a> {
         }
         let negative = c.is_negative();
         let a = c.abs();
-        let (n, unit) = if a.is_integer() && a.numer().to_u32().is_some_and(|n| n <= MAX_MULTIPLE_ANGLE) {
-            (a.numer().to_u32().unwrap_or(1), BigRational::one())
-        } else {
-            (1, a)
-        };
+        // a constant angle is a kernel of its own (`sin(5)`): as the multiple 5 of the angle 1 it
+        // would be a polynomial of degree 5 in sin(1), cos(1), and a function of it (`tanh(sinh(pi
+        // - 5))`) multiplies that out, for seconds, to prove only identities between constants
+        let (n, unit) =
+            if !m.is_empty() && a.is_integer() && a.numer().to_u32().is_some_and(|n| n <= MAX_MULTIPLE_ANGLE)
+            {
+                (a.numer().to_u32().unwrap_or(1), BigRational::one())
+            } else {
+                (1, a)
+            };
         let arg = NormalForm::from_poly(Poly::monomial(m.clone(), Q::from_big(unit)));
         let (sf, cf) = if hyper { (Func::Sinh, Func::Cosh) } else { (Func::Sin, Func::Cos) };
         let s1 = self.kernel_call(sf, std::slice::from_ref(&arg));

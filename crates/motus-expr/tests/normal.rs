@@ -133,3 +133,31 @@ fn powers_beyond_the_size_limit_keep_their_exponent() {
         assert_eq!(n.eval(&env).unwrap(), 2f64.powi(k as i32), "({s})^{k} normalised to {n}");
     }
 }
+
+/// A constant angle is a kernel of its own: `sin(5)` is not expanded as the multiple 5 of the
+/// angle 1 (a polynomial of degree 5 in `sin(1)`, `cos(1)`), which a further function multiplied
+/// out for seconds (`tanh(sinh(pi - 5))` took 6.6 s). Shifts by `pi` and sums with symbols still
+/// expand, and the values are right.
+#[test]
+fn constant_angles_are_kernels() {
+    let real = Assumptions::real();
+    let p = |src: &str| motus_expr::parse(src).unwrap();
+    check_eq(&p("sin(pi - 5)"), &p("sin(5)"));
+    check_eq(&p("cos(-3)"), &p("cos(3)"));
+    check_eq(&p("sinh(-2)"), &p("-sinh(2)"));
+    check_eq(&p("sin(x + 2)"), &p("sin(x)*cos(2) + cos(x)*sin(2)"));
+    assert_eq!(p("sin(5)").normal(&real), p("sin(5)"));
+    let mut compared = 0;
+    for src in ["tanh(sinh(pi - 5))", "sin(sinh(5 - pi))", "tanh(sin(x - 3))", "cos(x - 3)^2 + sin(3 - x)^2"]
+    {
+        let n = p(src).normal(&real);
+        assert!(n.to_string().len() < 300, "{src} normalised to {n}");
+        // (the expanded `tanh(sinh(pi - 5))` overflows in f64: sinh(sinh(pi)*cosh(5)))
+        let env = |x: Symbol| Some(if x == Symbol::new("x") { 0.7 } else { 0.0 });
+        if let (Ok(got), Ok(want)) = (n.eval(&env), p(src).eval(&env)) {
+            assert!((got - want).abs() <= 1e-9 * want.abs().max(1.0), "{src}: {got} vs {want}");
+            compared += 1;
+        }
+    }
+    assert_eq!(compared, 3);
+}
