@@ -148,9 +148,16 @@ impl Expr {
                 if (xv < 0.0 || !integer) && be >= bv.abs() {
                     return Err(EvalError::Undefined); // 1/0 or a root at its branch point
                 }
-                // d(b^x) = x*b^(x-1) db + b^x*log|b| dx
-                let db = if bv == 0.0 { 0.0 } else { (xv * v / bv).abs() * be };
-                let dx = if xe == 0.0 || bv == 0.0 { 0.0 } else { (v * bv.abs().ln()).abs() * xe };
+                // d(b^x) = x*b^(x-1) db + b^x*log|b| dx: first order, which bounds nothing once
+                // the relative change is large (`x^atan2(tan(pi), a)`: the exponent's error
+                // spans the branch cut, -pi to pi, where the first order says ±0.2 of 0.03)
+                let (rel_b, rel_x) =
+                    if bv == 0.0 { (0.0, 0.0) } else { ((xv / bv).abs() * be, bv.abs().ln().abs() * xe) };
+                if rel_b > 0.25 || rel_x > 0.25 {
+                    return Err(EvalError::Undefined);
+                }
+                let db = v.abs() * rel_b;
+                let dx = if xe == 0.0 { 0.0 } else { v.abs() * rel_x };
                 checked(v, db + dx + 4.0 * EPS * v.abs())
             }
             Kind::Call(func, args) => {
@@ -264,5 +271,33 @@ mod tests {
         assert!((cube_root.eval(&env).unwrap() + 16.0f64.cbrt()).abs() < 1e-12);
         assert_eq!(Expr::div(Expr::one(), Expr::sym(x) - Expr::int(2)).eval(&env), Err(EvalError::Undefined));
         assert_eq!(Expr::var("y").eval(&env), Err(EvalError::Unbound(Symbol::new("y"))));
+    }
+
+    /// A power whose base or exponent is known only roughly has no first-order bound: the
+    /// soundness test compared `x^atan2(tan(pi), a)` (exponent -pi in f64, its error spanning
+    /// the branch cut up to pi) with the exact `x^atan2(0, a)` and saw 0.03 ± 0.2 against 31.
+    #[test]
+    fn rough_powers_have_no_error_bound() {
+        let (x, a) = (Symbol::new("x"), Symbol::new("a"));
+        let env = |s: Symbol| {
+            Some(if s == x {
+                2.985851693921415
+            } else if s == a {
+                -1.0660109733856706
+            } else {
+                0.0
+            })
+        };
+        let rough = Expr::pow(
+            Expr::sym(x),
+            Expr::call(Func::Atan2, vec![Expr::call1(Func::Tan, Expr::pi()), Expr::sym(a)]),
+        );
+        assert_eq!(rough.eval_with_error(&env), Err(EvalError::Undefined));
+        let exact = Expr::pow(Expr::sym(x), Expr::call(Func::Atan2, vec![Expr::zero(), Expr::sym(a)]));
+        let (v, e) = exact.eval_with_error(&env).unwrap();
+        assert!((v - 2.985851693921415f64.powf(std::f64::consts::PI)).abs() <= e && e < 1e-12);
+        // a precise base and exponent keep their bound
+        let (v, e) = Expr::pow(Expr::sym(x), Expr::rational(1, 3)).eval_with_error(&env).unwrap();
+        assert!((v - 2.985851693921415f64.cbrt()).abs() <= e && e < 1e-14);
     }
 }

@@ -113,7 +113,16 @@ fn simplify_from_normal(e: &Expr, normal: Expr, cfg: &Config) -> Simplification 
     // common factors taken out directly (what the e-graph spends most of its rounds on), a
     // candidate of its own; the e-graph starts from the normal form (from the factored form
     // it explores more: the spherical projections took 2-3x longer)
-    let factored = factor::factor_assuming(&normal, &cfg.assumptions);
+    // A normal form far longer than the input (a power of a sum with a root, expanded and
+    // rationalised: `1/(y + z + sqrt(pi))^(75/8)` has one of 3 MB) is not factored: no grouping
+    // of its terms makes it shorter than the input, and factoring its large coefficients took
+    // 20 s. (Derive passes the normal form itself as input: never skipped there.)
+    let (input_cost, normal_cost) = (cost(e), cost(&normal));
+    let factored = if normal_cost > EGRAPH_MAX_INPUT_COST && normal_cost > 8 * input_cost {
+        normal.clone()
+    } else {
+        factor::factor_assuming(&normal, &cfg.assumptions)
+    };
     let start = &normal;
     let egraph = if cost(start) <= EGRAPH_MAX_INPUT_COST && cfg.iter_limit > 0 {
         egraph_simplify(start, &cfg.egraph())
