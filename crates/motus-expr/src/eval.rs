@@ -136,7 +136,11 @@ impl Expr {
                 for f in fs.iter() {
                     let (fv, fe) = f.eval_with_error(env)?;
                     e = e * fv.abs() + fe * v.abs() + e * fe;
+                    let before = v;
                     v *= fv;
+                    if v == 0.0 && before != 0.0 && fv != 0.0 {
+                        return Err(EvalError::Undefined); // underflow: the value is lost
+                    }
                 }
                 checked(v, e + EPS * v.abs())
             }
@@ -144,6 +148,9 @@ impl Expr {
                 let (bv, be) = b.eval_with_error(env)?;
                 let (xv, xe) = x.eval_with_error(env)?;
                 let v = self.eval(env)?;
+                if v == 0.0 && bv != 0.0 {
+                    return Err(EvalError::Undefined); // underflow: the value is lost
+                }
                 let integer = x.as_num().is_some_and(|n| n.is_integer());
                 if (xv < 0.0 || !integer) && be >= bv.abs() {
                     return Err(EvalError::Undefined); // 1/0 or a root at its branch point
@@ -162,6 +169,10 @@ impl Expr {
             }
             Kind::Call(func, args) => {
                 let v = self.eval(env)?;
+                if v == 0.0 && matches!(func, Func::Exp | Func::Cosh) {
+                    // never 0: underflow, the value (and its sign) is lost (`sign(exp(-1517))`)
+                    return Err(EvalError::Undefined);
+                }
                 let mut e = 4.0 * EPS * v.abs();
                 for (i, a) in args.iter().enumerate() {
                     let (av, ae) = a.eval_with_error(env)?;
@@ -299,5 +310,29 @@ mod tests {
         // a precise base and exponent keep their bound
         let (v, e) = Expr::pow(Expr::sym(x), Expr::rational(1, 3)).eval_with_error(&env).unwrap();
         assert!((v - 2.985851693921415f64.cbrt()).abs() <= e && e < 1e-14);
+    }
+
+    /// An underflow loses the value: `sign(exp(1/z^3))` at z = -0.087 evaluates as `sign(0)`,
+    /// against the exact 1 (a report of the stress runs); no bound is given there.
+    #[test]
+    fn underflow_has_no_error_bound() {
+        let z = Symbol::new("z");
+        let env = |_: Symbol| Some(-0.087);
+        let e = Expr::call1(Func::Sign, Expr::call1(Func::Exp, Expr::powi(Expr::sym(z), -3)));
+        assert_eq!(e.eval_with_error(&env), Err(EvalError::Undefined));
+        assert_eq!(Expr::powi(Expr::sym(z), -400).eval_with_error(&|_| Some(1e3)), Err(EvalError::Undefined));
+        assert_eq!(
+            (Expr::var("a") * Expr::var("b")).eval_with_error(&|_| Some(1e-200)),
+            Err(EvalError::Undefined)
+        );
+        // an exact zero is no underflow
+        assert_eq!(
+            (Expr::var("a") * Expr::var("b")).eval_with_error(&|s| Some(if s.name() == "a" {
+                0.0
+            } else {
+                2.0
+            })),
+            Ok((0.0, 0.0))
+        );
     }
 }

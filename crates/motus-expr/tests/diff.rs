@@ -27,6 +27,10 @@ proptest! {
         else {
             return Ok(());
         };
+        // the step must resolve the function: by the derivative it changes over 2h by at most a
+        // tenth of its size (or of 1); `cos(1/(x^3*z^3))` with a slope of 6.5e8 does not, and its
+        // differences alias at any step of this size
+        prop_assume!(2.0 * h * d0.abs() <= 0.1 * (fp.abs() + fm.abs()).max(1.0));
         // the same difference with a step incommensurate with h
         let g = h * 0.618_033_988_749_895;
         let (Some((gp, _)), Some((gm, _)), Some((g2p, _)), Some((g2m, _))) =
