@@ -240,12 +240,11 @@ pub fn simulate(model: &Model, settings: &Settings) -> anyhow::Result<Trajectory
         .collect();
     // native code computes the interpreter's bits (motus-compile's tests): only the speed differs
     #[cfg(feature = "jit")]
-    let native = match settings.jit {
-        true => Some(
-            system.jit_rhs().map_err(|e| anyhow::anyhow!("{file}: cannot compile to native code: {e}"))?,
-        ),
-        false => None,
-    };
+    let native = settings
+        .jit
+        .then(|| system.jit_rhs())
+        .transpose()
+        .map_err(|e| anyhow::anyhow!("{file}: cannot compile to native code: {e}"))?;
     #[cfg(not(feature = "jit"))]
     if settings.jit {
         bail!(

@@ -2109,6 +2109,28 @@ impl Expr {
     pub fn equivalent(&self, other: &Expr, assumptions: &Assumptions) -> bool {
         Normalizer::new(assumptions).equivalent(self, other)
     }
+
+    /// Whether `self` is 0 for every real value of its symbols: its normal form is 0. A value
+    /// at one point that its rounding-error bound tells from zero settles "no" first (the
+    /// normal form of the norm of a long difference costs as much as a derivation).
+    pub fn is_identically_zero(&self) -> bool {
+        if self.is_zero() {
+            return true;
+        }
+        // symbols at fixed values in [1, 2), by their name and order (deterministic)
+        let point = |s: Symbol| {
+            let h = s.name().bytes().fold(u64::from(s.order()) + 0x9e37, |h, b| {
+                (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+            });
+            Some(1.0 + (h % 1024) as f64 / 1024.0)
+        };
+        if let Ok((v, err)) = self.eval_with_error(&point)
+            && v.abs() > err
+        {
+            return false;
+        }
+        Normalizer::new(&Assumptions::real()).normalize(self).is_zero()
+    }
 }
 
 #[cfg(test)]

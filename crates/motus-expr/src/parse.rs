@@ -606,13 +606,16 @@ pub fn parse_ast(src: &str) -> Result<Ast, Vec<ParseError>> {
 /// `0`: callers that take expressions from users (the command line, model files) reject it
 /// with this error. [`parse`] itself does not check (a printed `0^(-1)` reads back as written).
 pub fn check_divisors(ast: &Ast) -> Result<(), ParseError> {
-    let zero = |b: &Ast| {
+    // `Err` with the divisor `b` when its normal form is 0
+    let nonzero = |b: &Ast| {
         let e = b.to_expr();
-        e.is_zero() || crate::Normalizer::new(&crate::Assumptions::real()).normalize(&e).is_zero()
-    };
-    let error = |b: &Ast| ParseError {
-        kind: ParseErrorKind::DivisionByZero { divisor: b.to_expr().to_string() },
-        span: b.span,
+        if e.is_identically_zero() {
+            return Err(ParseError {
+                kind: ParseErrorKind::DivisionByZero { divisor: e.to_string() },
+                span: b.span,
+            });
+        }
+        Ok(())
     };
     match &ast.kind {
         AstKind::Num(_) | AstKind::Pi | AstKind::Sym(_) => Ok(()),
@@ -621,11 +624,13 @@ pub fn check_divisors(ast: &Ast) -> Result<(), ParseError> {
         AstKind::Binary(op, a, b) => {
             check_divisors(a)?;
             check_divisors(b)?;
-            let negative_power = *op == BinOp::Pow
-                && b.to_expr().as_num().is_some_and(|n| n < &BigRational::from_integer(0.into()));
             match op {
-                BinOp::Div if zero(b) => Err(error(b)),
-                BinOp::Pow if negative_power && zero(a) => Err(error(a)),
+                BinOp::Div => nonzero(b),
+                BinOp::Pow
+                    if b.to_expr().as_num().is_some_and(|n| n < &BigRational::from_integer(0.into())) =>
+                {
+                    nonzero(a)
+                }
                 _ => Ok(()),
             }
         }

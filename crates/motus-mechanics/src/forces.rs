@@ -3,9 +3,7 @@
 //! are vectors; `speed` and every other name are scalars; `dot`, `cross`, `norm`, `unit` have
 //! their vector meaning. Mistakes are reported with the span of the offending part.
 
-use motus_expr::{
-    Assumptions, Ast, AstKind, BigRational, BinOp, Callee, Expr, Func, Normalizer, Span, Symbol,
-};
+use motus_expr::{Ast, AstKind, BigRational, BinOp, Callee, Expr, Func, Span, Symbol};
 
 use crate::Vector;
 
@@ -98,29 +96,6 @@ pub fn force_vector(ast: &Ast, cx: &Context<'_>) -> Result<Vector, ForceError> {
     }
 }
 
-/// Whether `e` is 0 for every value of its symbols (its normal form is 0). A value at one
-/// point that its rounding-error bound tells from zero settles "no" without the normal form
-/// (which for the norm of a long difference costs as much as the rest of the derivation).
-fn identically_zero(e: &Expr) -> bool {
-    if e.is_zero() {
-        return true;
-    }
-    // symbols at fixed values in [1, 2), by their name and order (deterministic)
-    let point = |s: Symbol| {
-        let h = s
-            .name()
-            .bytes()
-            .fold(u64::from(s.order()) + 0x9e37, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3));
-        Some(1.0 + (h % 1024) as f64 / 1024.0)
-    };
-    if let Ok((v, err)) = e.eval_with_error(&point)
-        && v.abs() > err
-    {
-        return false;
-    }
-    Normalizer::new(&Assumptions::real()).normalize(e).is_zero()
-}
-
 /// Evaluate an expression that may be scalar or vector.
 pub fn eval(ast: &Ast, cx: &Context<'_>) -> Result<Value, ForceError> {
     let err = |kind, span| Err(ForceError { kind, span });
@@ -164,7 +139,7 @@ pub fn eval(ast: &Ast, cx: &Context<'_>) -> Result<Value, ForceError> {
                 (BinOp::Mul, Value::Vector(_), Value::Vector(_)) => {
                     return mismatch("a scalar on one side (use `dot` or `cross` for two vectors)");
                 }
-                (BinOp::Div, _, Value::Scalar(y)) if identically_zero(&y) => {
+                (BinOp::Div, _, Value::Scalar(y)) if y.is_identically_zero() => {
                     return err(ForceErrorKind::DivisionByZero { what: y.to_string() }, b.span);
                 }
                 (BinOp::Div, Value::Scalar(x), Value::Scalar(y)) => Value::Scalar(x / y),
@@ -174,7 +149,7 @@ pub fn eval(ast: &Ast, cx: &Context<'_>) -> Result<Value, ForceError> {
                 (BinOp::Div, _, Value::Vector(_)) => return mismatch("a scalar divisor"),
                 (BinOp::Pow, Value::Scalar(x), Value::Scalar(y))
                     if y.as_num().is_some_and(|n| n < &BigRational::from_integer(0.into()))
-                        && identically_zero(&x) =>
+                        && x.is_identically_zero() =>
                 {
                     return err(ForceErrorKind::DivisionByZero { what: x.to_string() }, a.span);
                 }
@@ -202,7 +177,7 @@ pub fn eval(ast: &Ast, cx: &Context<'_>) -> Result<Value, ForceError> {
                 Callee::Func(Func::Unit) => {
                     let v = vector_arg(0, "unit")?;
                     let norm = v.norm();
-                    if identically_zero(&norm) {
+                    if norm.is_identically_zero() {
                         let what = format!("norm({})", args[0].to_expr());
                         return err(ForceErrorKind::DivisionByZero { what }, args[0].span);
                     }

@@ -399,10 +399,7 @@ fn stop_at_domain_edge(
     if yb.iter().any(|v| !v.is_finite()) {
         return Ok(None);
     }
-    let Some((event, te, ye)) = events.detect((t, b), &yb, &mut state)? else { return Ok(None) };
-    out.record_until(te, &mut state)?;
-    out.push(te, &ye);
-    Ok(Some(StopInfo { t: te, event, name: events.name(event).to_owned() }))
+    events.stop((t, b), &yb, &mut state, out)
 }
 
 /// Solves with an explicit method (the options are valid, `y0` finite and of the system's size).
@@ -560,10 +557,8 @@ fn solve_n<S: OdeSystem + ?Sized, const N: usize>(
                 }
             };
             let yb: &[f64] = y_new;
-            if let Some((event, te, ye)) = events.detect((t, b), yb, &mut state)? {
-                out.record_until(te, &mut state)?;
-                out.push(te, &ye);
-                stop = Some(StopInfo { t: te, event, name: events.name(event).to_owned() });
+            if let Some(s) = events.stop((t, b), yb, &mut state, &mut out)? {
+                stop = Some(s);
                 break;
             }
             out.record_step(b, yb, &mut state)?;

@@ -3,7 +3,7 @@
 
 use crate::event::{Sign, Watch, locate};
 use crate::options::Grid;
-use crate::{Event, Options, Output, SolveError};
+use crate::{Event, Options, Output, SolveError, StopInfo};
 
 /// The dense output of the step just accepted: writes the state at `t` (in the step) into the
 /// slice.
@@ -87,6 +87,21 @@ impl<'e> Events<'e> {
     /// The name of event `i`.
     pub(crate) fn name(&self, i: usize) -> &str {
         &self.events[i].name
+    }
+
+    /// The stop in the step `(a, b]`, if an event fires there: the grid rows before it and the
+    /// row at the located time recorded in `out`.
+    pub(crate) fn stop(
+        &mut self,
+        span: (f64, f64),
+        yb: &[f64],
+        state: &mut StateAt,
+        out: &mut Recorder,
+    ) -> Result<Option<StopInfo>, SolveError> {
+        let Some((event, te, ye)) = self.detect(span, yb, state)? else { return Ok(None) };
+        out.record_until(te, state)?;
+        out.push(te, &ye);
+        Ok(Some(StopInfo { t: te, event, name: self.name(event).to_owned() }))
     }
 }
 

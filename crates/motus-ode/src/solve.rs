@@ -264,10 +264,8 @@ impl<S: OdeSystem + ?Sized> Driver<'_, S> {
                 }
                 Ok(())
             };
-            if let Some((event, te, ye)) = events.detect((a, b), &yb, &mut state)? {
-                out.record_until(te, &mut state)?;
-                out.push(te, &ye);
-                stop = Some(StopInfo { t: te, event, name: events.name(event).to_owned() });
+            if let Some(s) = events.stop((a, b), &yb, &mut state, &mut out)? {
+                stop = Some(s);
                 break;
             }
             out.record_step(end, &yb, &mut state)?;

@@ -110,24 +110,24 @@ pub fn simplify_all(exprs: &[Expr], cfg: &Config) -> Vec<Expr> {
 pub const EGRAPH_MAX_INPUT_COST: usize = 400;
 
 fn simplify_from_normal(e: &Expr, normal: Expr, cfg: &Config) -> Simplification {
-    // common factors taken out directly (what the e-graph spends most of its rounds on), a
-    // candidate of its own; the e-graph starts from the normal form (from the factored form
-    // it explores more: the spherical projections took 2-3x longer)
-    // A normal form far longer than the input (a power of a sum with a root, expanded and
-    // rationalised: `1/(y + z + sqrt(pi))^(75/8)` has one of 3 MB) is not factored: no grouping
-    // of its terms makes it shorter than the input, and factoring its large coefficients took
-    // 20 s. (Derive passes the normal form itself as input: never skipped there.)
     let (input_cost, normal_cost) = (cost(e), cost(&normal));
+    // common factors taken out directly (what the e-graph spends most of its rounds on), a
+    // candidate of its own. Not for a normal form far longer than the input (a power of a sum
+    // with a root, expanded and rationalised: `1/(y + z + sqrt(pi))^(75/8)` has one of 3 MB):
+    // no grouping of its terms makes it shorter than the input, and factoring its large
+    // coefficients took 20 s. (Derive passes the normal form itself as input: never skipped.)
     let factored = if normal_cost > EGRAPH_MAX_INPUT_COST && normal_cost > 8 * input_cost {
         normal.clone()
     } else {
         factor::factor_assuming(&normal, &cfg.assumptions)
     };
+    // the e-graph starts from the normal form (from the factored form it explores more: the
+    // spherical projections took 2-3x longer)
     let start = &normal;
-    let egraph = if cost(start) <= EGRAPH_MAX_INPUT_COST && cfg.iter_limit > 0 {
+    let egraph = if normal_cost <= EGRAPH_MAX_INPUT_COST && cfg.iter_limit > 0 {
         egraph_simplify(start, &cfg.egraph())
     } else {
-        let c = cost(start);
+        let c = normal_cost;
         EgraphOutcome {
             expr: start.clone(),
             stop: StopReason::Other,
@@ -139,14 +139,12 @@ fn simplify_from_normal(e: &Expr, normal: Expr, cfg: &Config) -> Simplification 
     };
     // ties go to the later stage (`x^2` over `x*x`), then to the shorter text (printed only
     // for such a tie: printing every candidate is a quarter of a large derivation)
-    let key = |x: &Expr, stage: u8| (cost(x), stage);
-    let mut best = (Chosen::Input, e.clone(), key(e, 3));
-    for (chosen, candidate, stage) in [
-        (Chosen::NormalForm, &normal, 2),
-        (Chosen::Factored, &factored, 1),
-        (Chosen::Egraph, &egraph.expr, 0),
+    let mut best = (Chosen::Input, e.clone(), (input_cost, 3u8));
+    for (chosen, candidate, k) in [
+        (Chosen::NormalForm, &normal, (normal_cost, 2)),
+        (Chosen::Factored, &factored, (cost(&factored), 1)),
+        (Chosen::Egraph, &egraph.expr, (cost(&egraph.expr), 0)),
     ] {
-        let k = key(candidate, stage);
         let better = match k.cmp(&best.2) {
             std::cmp::Ordering::Less => true,
             std::cmp::Ordering::Equal => candidate.to_string() < best.1.to_string(),
