@@ -1,6 +1,7 @@
 //! `motus derive MODEL… [--format text|json|latex] [--trace] [--route newton-euler|moment]`
 
 use clap::{Args, ValueEnum};
+use motus_expr::print::escape::{latex_text, visible};
 use motus_expr::{Expr, Symbol, to_latex};
 use motus_model::motus_mechanics::{Coordinate, EquationsOfMotion};
 use motus_model::{Model, derive_model, derive_model_by_moment};
@@ -126,9 +127,11 @@ fn names(symbols: &[Symbol]) -> String {
 /// The text form: the model, its coordinates, (the trace,) the equations and the reactions.
 fn text(m: &Model, eom: &EquationsOfMotion, trace: bool, route: Route) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "model: {}", m.name);
+    // model text (name, source, force names) is shown with its hidden characters escaped:
+    // one line each, nothing a terminal acts on
+    let _ = writeln!(s, "model: {}", visible(&m.name));
     if !m.source.is_empty() {
-        let _ = writeln!(s, "source: {}", m.source);
+        let _ = writeln!(s, "source: {}", visible(&m.source));
     }
     let named = m.has_named_particles();
     for particle in &m.problem.particles {
@@ -210,7 +213,7 @@ fn trace_text(m: &Model, eom: &EquationsOfMotion) -> String {
             // the shorter of the simplified normal form and the force as written
             let parts: Vec<String> =
                 components.iter().map(|c| shorter(&c.forces[i].1, &c.forces_as_written[i].1)).collect();
-            let _ = writeln!(s, "  {name} = ({})", parts.join(", "));
+            let _ = writeln!(s, "  {} = ({})", visible(name), parts.join(", "));
         }
         let acc: Vec<String> = components.iter().map(|c| show(&c.acceleration)).collect();
         let _ = writeln!(s, "acceleration{of} on {}:", basis.join(", "));
@@ -235,7 +238,8 @@ fn trace_text(m: &Model, eom: &EquationsOfMotion) -> String {
 
 fn latex(m: &Model, eom: &EquationsOfMotion) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "% {}", title(m));
+    // the title is model text: escaped, so that it cannot end the comment or be a command
+    let _ = writeln!(s, "% {}", latex_text(&title(m)));
     for e in &eom.equations {
         let lhs = to_latex(&Expr::sym(e.coordinate.derivative().derivative()));
         let _ = writeln!(s, "{lhs} = {}", to_latex(&e.rhs));

@@ -10,6 +10,7 @@ mod codegen;
 mod derive;
 mod simplify;
 pub mod simulate;
+mod terminal;
 
 /// motus: equations of motion of a particle, derived, simplified, compiled and solved.
 #[derive(Debug, Parser)]
@@ -50,7 +51,18 @@ fn protect_negative_expressions(args: Vec<OsString>) -> Vec<OsString> {
 }
 
 /// Run the command line; returns the process exit code (0 success, 1 bad input, 2 usage).
+/// Both streams go through [`terminal::TerminalSafe`]: no control character from a model
+/// (or anywhere) reaches them raw.
 pub fn run(args: Vec<OsString>, out: &mut dyn Write, err: &mut dyn Write) -> u8 {
+    let (mut out, mut err) = (terminal::TerminalSafe::new(out), terminal::TerminalSafe::new(err));
+    let code = run_unfiltered(args, &mut out, &mut err);
+    // a write error here is one on the stream itself, which has nowhere to be reported
+    let _ = out.finish();
+    let _ = err.finish();
+    code
+}
+
+fn run_unfiltered(args: Vec<OsString>, out: &mut dyn Write, err: &mut dyn Write) -> u8 {
     let cli = match Cli::try_parse_from(protect_negative_expressions(args)) {
         Ok(cli) => cli,
         Err(e) => {

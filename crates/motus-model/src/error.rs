@@ -408,29 +408,33 @@ impl ModelError {
         if let ModelError::Parse { file, errors, .. } = self {
             return ParseError::report_all(errors, file.name(), file.text());
         }
-        let Some(parts) = self.parts() else { return format!("Error: {self}\n") };
-        let (name, text) = (parts.file.name(), parts.file.text());
+        // the message, labels, hint and file name quote model text: hidden characters escaped
+        // (one line each); the source lines are shown as they are
+        use motus_expr::print::escape::visible;
+        let message = visible(&self.to_string()).into_owned();
+        let Some(parts) = self.parts() else { return format!("Error: {message}\n") };
+        let (name, text) = (&*visible(parts.file.name()), parts.file.text());
         let range = |s: Span| clamp(s, text);
         let config = Config::default().with_color(false).with_index_type(IndexType::Byte);
         let mut report = Report::build(ReportKind::Error, (name, range(parts.span)))
             .with_config(config)
-            .with_message(self.to_string());
+            .with_message(&message);
         // labels in the order of the file, so that ariadne shows them in one snippet
         let mut labels = vec![(parts.span, parts.label.clone())];
         labels.extend(parts.more.iter().cloned());
         labels.sort_by_key(|(s, _)| (s.start, s.end));
         for (span, label) in labels {
-            report = report.with_label(Label::new((name, range(span))).with_message(label));
+            report = report.with_label(Label::new((name, range(span))).with_message(visible(&label)));
         }
         if let Some(hint) = parts.hint {
-            report = report.with_help(hint);
+            report = report.with_help(visible(&hint));
         }
         let mut out = Vec::new();
         match report.finish().write((name, Source::from(text)), &mut out) {
             Ok(()) => String::from_utf8_lossy(&out).into_owned(),
             Err(_) => {
                 let (line, col) = parts.file.line_column(parts.span.start);
-                format!("Error: {self}\n  at {name}:{line}:{col}\n")
+                format!("Error: {message}\n  at {name}:{line}:{col}\n")
             }
         }
     }

@@ -1,5 +1,6 @@
 //! Printers, one per target, outside the expression type.
 
 pub mod code;
+pub mod escape;
 pub mod latex;
 pub mod text;
