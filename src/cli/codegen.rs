@@ -3,7 +3,7 @@
 
 use clap::{Args, ValueEnum};
 use motus_compile::FirstOrderSystem;
-use motus_expr::print::escape::code_comment;
+use motus_expr::print::escape::{code_comment, visible};
 use motus_model::derive_model;
 use std::io::Write;
 use std::path::PathBuf;
@@ -30,7 +30,7 @@ enum Lang {
 pub fn source(model: &motus_model::Model, c: bool) -> anyhow::Result<String> {
     let eom = derive_model(model).map_err(|e| anyhow::anyhow!("{}", e.report()))?;
     let system = FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameters)
-        .map_err(|e| anyhow::anyhow!("{}: cannot compile the equations: {e}", model.file.name()))?;
+        .map_err(|e| anyhow::anyhow!("{}: cannot compile the equations: {e}", visible(model.file.name())))?;
     let export = |tape: &motus_compile::Tape, name: &str| -> anyhow::Result<String> {
         Ok(if c { tape.to_c(name)? } else { tape.to_rust(name)? })
     };
