@@ -940,7 +940,7 @@ fn error_division_by_zero() {
          [unknowns]\nN = \"normal force\"\nF = \"side force\"\n"
     ));
     assert!(matches!(&e, ModelError::Force { force, .. } if force == "friction"), "{e:?}");
-    assert!(e.to_string().contains("`norm(vel)` is identically 0"), "{e}");
+    assert!(e.to_string().contains("undefined where vel = 0: `unit` of `vel`"), "{e}");
     assert_eq!(at(&e), (10, 21));
     assert!(e.report().contains("unit(v)"), "the hint: {}", e.report());
     // a divisor that vanishes only somewhere is no error: `1/x`, `unit(vel)` of a moving particle

@@ -2,7 +2,7 @@
 
 use anyhow::Context;
 use clap::Args;
-use motus_expr::{Assumptions, Expr, ParseError, Span, Symbol};
+use motus_expr::{Assumptions, Expr, ParseError, SourceLines, Span, Symbol};
 use motus_simplify::{Config, simplify};
 use std::io::Write;
 use std::path::PathBuf;
@@ -79,11 +79,14 @@ pub fn run(args: &SimplifyArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
         return Ok(2);
     }
 
+    // the file's lines indexed once: each diagnostic renders in the time of its own lines
+    let file_lines = file_text.as_deref().map(SourceLines::new);
     let mut failed = false;
     for input in &inputs {
         // a division by an identically zero expression is refused, not folded (`0/0` is not 0)
-        let parsed = motus_expr::parse_ast(input.text)
-            .and_then(|ast| motus_expr::check_divisors(&ast).map(|()| ast.to_expr()).map_err(|e| vec![e]));
+        let parsed = motus_expr::parse_ast(input.text).and_then(|ast| {
+            motus_expr::check_divisors(&ast, &config.assumptions).map(|()| ast.to_expr()).map_err(|e| vec![e])
+        });
         match parsed {
             Ok(expr) => {
                 let simplified = simplify(&expr, &config);
@@ -101,7 +104,13 @@ pub fn run(args: &SimplifyArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
                         span: Span { start: e.span.start + input.offset, end: e.span.end + input.offset },
                         ..e
                     };
-                    write!(err, "{}", shifted.report(input.origin, input.source))?;
+                    let report = match (&file_lines, &file_text) {
+                        (Some(lines), Some(text)) if std::ptr::eq(input.source, text.as_str()) => {
+                            shifted.report_in(input.origin, lines)
+                        }
+                        _ => shifted.report(input.origin, input.source),
+                    };
+                    write!(err, "{report}")?;
                 }
             }
         }

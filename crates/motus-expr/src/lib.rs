@@ -33,8 +33,9 @@ pub use diff::{DiffError, TimeDerivative};
 
 pub mod parse;
 pub use parse::{
-    Ast, AstKind, BinOp, Callee, NumberProblem, ParseError, ParseErrorKind, Span, check_divisors, parse,
-    parse_ast,
+    Ast, AstKind, BinOp, Callee, NumberProblem, Operand, ParseError, ParseErrorKind, SourceLines, Span,
+    Substitution, UndefinedPart, check_divisors, check_divisors_real, check_divisors_where, parse, parse_ast,
+    vanishes,
 };
 
 #[cfg(any(test, feature = "proptest"))]

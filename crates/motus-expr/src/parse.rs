@@ -36,6 +36,7 @@
 //! nesting is limited to 256 levels ([`ParseErrorKind::TooDeep`]), numbers to 100000 digits and
 //! decimal exponents to ±100000 ([`ParseErrorKind::InvalidNumber`]).
 
+mod check;
 mod lexer;
 mod parser;
 #[cfg(test)]
@@ -47,6 +48,7 @@ use std::ops::Range;
 
 use crate::{Expr, Func, Symbol};
 
+pub use check::{Substitution, check_divisors, check_divisors_real, check_divisors_where, vanishes};
 pub use parser::MAX_DEPTH;
 
 /// A range of bytes of the source: `start..end`, `end` exclusive.
@@ -156,10 +158,25 @@ impl Callee {
 /// operation's span runs from its first operand to its last, including parentheses *inside*
 /// it but not those around it (`(a + b)` gives the sum the span of `a + b`), a call's span
 /// runs from the name to the closing parenthesis, a negation's from the `-`.
+///
+/// A chain of `+ -` (or of `* /`) is one n-ary node, so the tree is only as deep as the
+/// nesting of parentheses, signs, powers and calls, which the parser bounds by [`MAX_DEPTH`]:
+/// walks over a parsed tree may recurse, whatever the length of the input.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Ast {
     pub kind: AstKind,
     pub span: Span,
+}
+
+/// An operand of a [`AstKind::Sum`] or [`AstKind::Product`] with the operator before it
+/// (`Add` or `Mul` for the first).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Operand {
+    pub op: BinOp,
+    pub ast: Ast,
+    /// From the chain's first operand to the end of this one, parentheses included: the
+    /// span of `a - b` in `a - b + c`, for messages about the chain so far.
+    pub upto: Span,
 }
 
 /// The shape of an [`Ast`] node.
@@ -173,8 +190,12 @@ pub enum AstKind {
     Sym(Symbol),
     /// `-operand`.
     Neg(Box<Ast>),
-    /// `lhs op rhs`.
-    Binary(BinOp, Box<Ast>, Box<Ast>),
+    /// `a + b - c …`: two or more operands, each with `Add` or `Sub`.
+    Sum(Vec<Operand>),
+    /// `a * b / c …`: two or more operands, each with `Mul` or `Div`.
+    Product(Vec<Operand>),
+    /// `base ^ exponent`.
+    Pow(Box<Ast>, Box<Ast>),
     /// `func(args…)`; the parser checks the number of arguments.
     Call { func: Callee, args: Vec<Ast> },
 }
@@ -192,32 +213,23 @@ impl Ast {
             AstKind::Pi => Expr::pi(),
             AstKind::Sym(s) => Expr::sym(*s),
             AstKind::Neg(a) => Expr::neg(a.to_expr()),
-            AstKind::Binary(BinOp::Add | BinOp::Sub, ..) => {
-                // Walk down the left spine of the chain without recursion.
-                let mut terms = Vec::new();
-                let mut node = self;
-                while let AstKind::Binary(op @ (BinOp::Add | BinOp::Sub), l, r) = &node.kind {
-                    let t = r.to_expr();
-                    terms.push(if *op == BinOp::Sub { Expr::neg(t) } else { t });
-                    node = l;
-                }
-                terms.push(node.to_expr());
-                terms.reverse();
-                Expr::add(terms)
+            AstKind::Sum(terms) => Expr::add(
+                terms
+                    .iter()
+                    .map(|t| if t.op == BinOp::Sub { Expr::neg(t.ast.to_expr()) } else { t.ast.to_expr() })
+                    .collect(),
+            ),
+            AstKind::Product(factors) => {
+                Expr::mul(
+                    factors
+                        .iter()
+                        .map(|f| {
+                            if f.op == BinOp::Div { Expr::powi(f.ast.to_expr(), -1) } else { f.ast.to_expr() }
+                        })
+                        .collect(),
+                )
             }
-            AstKind::Binary(BinOp::Mul | BinOp::Div, ..) => {
-                let mut factors = Vec::new();
-                let mut node = self;
-                while let AstKind::Binary(op @ (BinOp::Mul | BinOp::Div), l, r) = &node.kind {
-                    let f = r.to_expr();
-                    factors.push(if *op == BinOp::Div { Expr::powi(f, -1) } else { f });
-                    node = l;
-                }
-                factors.push(node.to_expr());
-                factors.reverse();
-                Expr::mul(factors)
-            }
-            AstKind::Binary(BinOp::Pow, b, e) => Expr::pow(b.to_expr(), e.to_expr()),
+            AstKind::Pow(b, e) => Expr::pow(b.to_expr(), e.to_expr()),
             AstKind::Call { func: Callee::Sqrt, args } => {
                 assert_eq!(args.len(), 1, "sqrt takes 1 argument");
                 Expr::sqrt(args[0].to_expr())
@@ -228,30 +240,80 @@ impl Ast {
         }
     }
 
+    /// The node's children, in source order.
+    pub fn children(&self) -> Children<'_> {
+        match &self.kind {
+            AstKind::Num(_) | AstKind::Pi | AstKind::Sym(_) => Children::Nodes([].iter()),
+            AstKind::Neg(a) => Children::Nodes(std::slice::from_ref(&**a).iter()),
+            AstKind::Sum(ops) | AstKind::Product(ops) => Children::Operands(ops.iter()),
+            AstKind::Pow(b, e) => Children::Pair([&**b, &**e].into_iter()),
+            AstKind::Call { args, .. } => Children::Nodes(args.iter()),
+        }
+    }
+
+    /// Every node of the tree (this one first, then each child's nodes in source order).
+    pub fn nodes(&self) -> impl Iterator<Item = &Ast> {
+        let mut stack = vec![self];
+        std::iter::from_fn(move || {
+            let node = stack.pop()?;
+            let start = stack.len();
+            stack.extend(node.children());
+            stack[start..].reverse();
+            Some(node)
+        })
+    }
+
+    /// Call `f` on every node of the tree (mutably, without recursion).
+    pub fn for_each_node_mut(&mut self, f: &mut dyn FnMut(&mut Ast)) {
+        let mut stack: Vec<&mut Ast> = vec![self];
+        while let Some(node) = stack.pop() {
+            f(node);
+            match &mut node.kind {
+                AstKind::Num(_) | AstKind::Pi | AstKind::Sym(_) => {}
+                AstKind::Neg(a) => stack.push(a),
+                AstKind::Sum(ops) | AstKind::Product(ops) => stack.extend(ops.iter_mut().map(|o| &mut o.ast)),
+                AstKind::Pow(b, e) => {
+                    stack.push(b);
+                    stack.push(e);
+                }
+                AstKind::Call { args, .. } => stack.extend(args.iter_mut()),
+            }
+        }
+    }
+
     /// Every occurrence of a symbol, in source order, with the span of its name (primes
     /// included). `pi` is a constant, not a symbol.
     pub fn symbols_with_spans(&self) -> Vec<(Symbol, Span)> {
-        let mut out = Vec::new();
-        let mut stack = vec![self];
-        while let Some(node) = stack.pop() {
-            match &node.kind {
-                AstKind::Sym(s) => out.push((*s, node.span)),
-                AstKind::Num(_) | AstKind::Pi => {}
-                AstKind::Neg(a) => stack.push(a),
-                AstKind::Binary(_, l, r) => {
-                    stack.push(r);
-                    stack.push(l);
-                }
-                AstKind::Call { args, .. } => stack.extend(args.iter().rev()),
-            }
+        self.nodes()
+            .filter_map(|n| match n.kind {
+                AstKind::Sym(s) => Some((s, n.span)),
+                _ => None,
+            })
+            .collect()
+    }
+}
+
+/// The children of an [`Ast`] node: see [`Ast::children`].
+pub enum Children<'a> {
+    Nodes(std::slice::Iter<'a, Ast>),
+    Operands(std::slice::Iter<'a, Operand>),
+    Pair(std::array::IntoIter<&'a Ast, 2>),
+}
+
+impl<'a> Iterator for Children<'a> {
+    type Item = &'a Ast;
+    fn next(&mut self) -> Option<&'a Ast> {
+        match self {
+            Children::Nodes(it) => it.next(),
+            Children::Operands(it) => it.next().map(|o| &o.ast),
+            Children::Pair(it) => it.next(),
         }
-        out
     }
 }
 
 impl Drop for Ast {
-    /// Dismantle the tree with an explicit stack: a long chain `x + x + … + x` is as deep as
-    /// it is long, and the default recursive drop would overflow the stack on it.
+    /// Dismantle the tree with an explicit stack: a hand-built tree may be deeper than a
+    /// parsed one, and the default recursive drop would overflow the stack on it.
     fn drop(&mut self) {
         fn take_children(kind: &mut AstKind, out: &mut Vec<Ast>) {
             if matches!(kind, AstKind::Num(_) | AstKind::Pi | AstKind::Sym(_)) {
@@ -259,7 +321,8 @@ impl Drop for Ast {
             }
             match std::mem::replace(kind, AstKind::Pi) {
                 AstKind::Neg(a) => out.push(*a),
-                AstKind::Binary(_, l, r) => {
+                AstKind::Sum(ops) | AstKind::Product(ops) => out.extend(ops.into_iter().map(|o| o.ast)),
+                AstKind::Pow(l, r) => {
                     out.push(*l);
                     out.push(*r);
                 }
@@ -322,6 +385,33 @@ pub enum ParseErrorKind {
     /// `1/(x - x)`. Not a syntax error: [`check_divisors`] finds it, not [`parse`]. The span is
     /// the divisor.
     DivisionByZero { divisor: String },
+    /// A part that is zero where it must not be (a divisor, the argument of `log` or
+    /// `unit`), once the caller's values are in (`at`: `r = l`, empty when there are none):
+    /// the `r - l` of `(r - l)/(r - l)` with `r` fixed to `l`. Found by [`check_divisors`]
+    /// and [`check_divisors_where`]. The span is the part.
+    Undefined { what: UndefinedPart, part: String, at: String },
+}
+
+/// What an undefined part of an expression is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum UndefinedPart {
+    /// A divisor, or the base of a negative power.
+    Divisor,
+    /// The argument of `log`.
+    LogArgument,
+    /// The argument of `unit`.
+    UnitArgument,
+}
+
+impl UndefinedPart {
+    /// `division by `x``, `` `log` of `x` ``: the part in its role.
+    pub fn describe(self, part: &str) -> String {
+        match self {
+            UndefinedPart::Divisor => format!("division by `{part}`"),
+            UndefinedPart::LogArgument => format!("`log` of `{part}`"),
+            UndefinedPart::UnitArgument => format!("`unit` of `{part}`"),
+        }
+    }
 }
 
 /// A parse error: what is wrong, and where (byte offsets into the parsed text).
@@ -419,6 +509,12 @@ impl ParseError {
             ParseErrorKind::DivisionByZero { divisor } => {
                 format!("division by zero: `{divisor}` is identically 0")
             }
+            ParseErrorKind::Undefined { what, part, at } if at.is_empty() => {
+                format!("undefined: {}, which is identically 0", what.describe(part))
+            }
+            ParseErrorKind::Undefined { what, part, at } => {
+                format!("undefined where {at}: {}, which is 0 there", what.describe(part))
+            }
         }
     }
 
@@ -483,6 +579,10 @@ impl ParseError {
             ParseErrorKind::DivisionByZero { .. } => {
                 "the expression is undefined for every value of its symbols: check the divisor".to_owned()
             }
+            ParseErrorKind::Undefined { at, .. } if at.is_empty() => {
+                "the expression is undefined for every value of its symbols: rewrite this part".to_owned()
+            }
+            ParseErrorKind::Undefined { .. } => "with these values put in, this part is 0 for every state, so the expression is undefined: rewrite it without this part, or free the coordinate".to_owned(),
         })
     }
 
@@ -506,14 +606,25 @@ impl ParseError {
             ParseErrorKind::TooDeep { .. } => "too deep here".to_owned(),
             ParseErrorKind::TooManyPrimes { .. } => "too many primes".to_owned(),
             ParseErrorKind::DivisionByZero { .. } => "this is 0".to_owned(),
+            ParseErrorKind::Undefined { at, .. } if at.is_empty() => "this is 0".to_owned(),
+            ParseErrorKind::Undefined { .. } => "this is 0 there".to_owned(),
         }
     }
 
     /// The error rendered as a diagnostic: the message, the file name, the source line with
     /// the span underlined, and the hint. Plain text (no colour), stable across runs.
+    ///
+    /// This indexes the lines of `source` first: to report many errors about one long
+    /// source, index it once and use [`report_in`](ParseError::report_in).
     pub fn report(&self, file_name: &str, source: &str) -> String {
-        use ariadne::{Config, IndexType, Label, Report, ReportKind, Source};
-        let span = clamp(self.span, source);
+        self.report_in(file_name, &SourceLines::new(source))
+    }
+
+    /// [`report`](ParseError::report) against a source whose lines are already indexed: in
+    /// time proportional to the lines shown, not to the source.
+    pub fn report_in(&self, file_name: &str, source: &SourceLines<'_>) -> String {
+        use ariadne::{Config, IndexType, Label, Report, ReportKind};
+        let span = clamp(self.span, source.text);
         let config = Config::default().with_color(false).with_index_type(IndexType::Byte);
         let mut report = Report::build(ReportKind::Error, (file_name, span.clone()))
             .with_config(config)
@@ -523,7 +634,7 @@ impl ParseError {
             report = report.with_help(hint);
         }
         let mut out = Vec::new();
-        match report.finish().write((file_name, Source::from(source)), &mut out) {
+        match report.finish().write((file_name, &source.lines), &mut out) {
             Ok(()) => String::from_utf8_lossy(&out).into_owned(),
             // Writing to memory does not fail; should it, say the essentials.
             Err(_) => format!("error: {} at {file_name}:{}\n", self.message(), self.span),
@@ -532,7 +643,8 @@ impl ParseError {
 
     /// [`report`](ParseError::report) of each error, one after the other.
     pub fn report_all(errors: &[ParseError], file_name: &str, source: &str) -> String {
-        errors.iter().map(|e| e.report(file_name, source)).collect()
+        let lines = SourceLines::new(source);
+        errors.iter().map(|e| e.report_in(file_name, &lines)).collect()
     }
 
     /// The error with its span moved `by` bytes right: for an expression embedded at byte
@@ -540,6 +652,19 @@ impl ParseError {
     pub fn shifted(mut self, by: usize) -> ParseError {
         self.span = self.span.shifted(by);
         self
+    }
+}
+
+/// A source text with its lines indexed once, for rendering many diagnostics about it
+/// (each renders in time proportional to its own lines).
+pub struct SourceLines<'s> {
+    text: &'s str,
+    lines: ariadne::Source<&'s str>,
+}
+
+impl<'s> SourceLines<'s> {
+    pub fn new(text: &'s str) -> SourceLines<'s> {
+        SourceLines { text, lines: ariadne::Source::from(text) }
     }
 }
 
@@ -596,44 +721,6 @@ pub fn parse_ast(src: &str) -> Result<Ast, Vec<ParseError>> {
     } else {
         errors.truncate(parser::MAX_ERRORS);
         Err(errors)
-    }
-}
-
-/// The first division by an identically zero expression in `ast`, innermost first: a divisor
-/// `b` of `a/b`, or a base `b` of `b^e` with `e` a negative constant, whose normal form is 0
-/// (`1/0`, `x/(y - y)`, `1/(sin(x)^2 + cos(x)^2 - 1)`). Such an expression is undefined
-/// wherever its symbols are, and [`Expr`]'s constructors would fold `0/0` or `0*(1/0)` to
-/// `0`: callers that take expressions from users (the command line, model files) reject it
-/// with this error. [`parse`] itself does not check (a printed `0^(-1)` reads back as written).
-pub fn check_divisors(ast: &Ast) -> Result<(), ParseError> {
-    // `Err` with the divisor `b` when its normal form is 0
-    let nonzero = |b: &Ast| {
-        let e = b.to_expr();
-        if e.is_identically_zero() {
-            return Err(ParseError {
-                kind: ParseErrorKind::DivisionByZero { divisor: e.to_string() },
-                span: b.span,
-            });
-        }
-        Ok(())
-    };
-    match &ast.kind {
-        AstKind::Num(_) | AstKind::Pi | AstKind::Sym(_) => Ok(()),
-        AstKind::Neg(a) => check_divisors(a),
-        AstKind::Call { args, .. } => args.iter().try_for_each(check_divisors),
-        AstKind::Binary(op, a, b) => {
-            check_divisors(a)?;
-            check_divisors(b)?;
-            match op {
-                BinOp::Div => nonzero(b),
-                BinOp::Pow
-                    if b.to_expr().as_num().is_some_and(|n| n < &BigRational::from_integer(0.into())) =>
-                {
-                    nonzero(a)
-                }
-                _ => Ok(()),
-            }
-        }
     }
 }
 

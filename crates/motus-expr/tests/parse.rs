@@ -4,7 +4,7 @@
 
 use motus_expr::{
     AstKind, BigRational, BinOp, Callee, Expr, Func, NumberProblem, ParseError, ParseErrorKind, Span, Symbol,
-    check_divisors, parse, parse_ast,
+    check_divisors_real, parse, parse_ast,
 };
 
 /// `src` parses, and the result prints as `expected`.
@@ -129,9 +129,16 @@ fn nodes_carry_their_spans() {
     let src = "(a + b)*sqrt(c) - -d";
     let ast = parse_ast(src).unwrap();
     assert_eq!(ast.span, Span::new(0, 20));
-    let AstKind::Binary(BinOp::Sub, product, negation) = &ast.kind else { panic!("{ast:?}") };
+    let AstKind::Sum(terms) = &ast.kind else { panic!("{ast:?}") };
+    let [(BinOp::Add, product), (BinOp::Sub, negation)] = [&terms[0], &terms[1]].map(|t| (t.op, &t.ast))
+    else {
+        panic!("{terms:?}")
+    };
+    assert_eq!(terms.len(), 2);
     assert_eq!(product.span, Span::new(0, 15), "includes the parentheses of its operand");
-    let AstKind::Binary(BinOp::Mul, sum, call) = &product.kind else { panic!("{product:?}") };
+    let AstKind::Product(factors) = &product.kind else { panic!("{product:?}") };
+    let [sum, call] = [&factors[0].ast, &factors[1].ast];
+    assert_eq!(factors[0].upto, Span::new(0, 7), "the chain up to it, with its parentheses");
     assert_eq!(sum.span, Span::new(1, 6), "the sum itself, inside its parentheses");
     assert!(matches!(&call.kind, AstKind::Call { func: Callee::Sqrt, args } if args.len() == 1));
     assert_eq!(call.span, Span::new(8, 15));
@@ -378,12 +385,12 @@ fn divisions_by_an_identically_zero_expression() {
         ("2/(sqrt(x^2) - abs(x))", "sqrt(x^2) - abs(x)", (3, 21)),
     ] {
         let ast = parse_ast(src).unwrap();
-        let e = check_divisors(&ast).expect_err(src);
+        let e = check_divisors_real(&ast).expect_err(src);
         assert_eq!(e.kind, ParseErrorKind::DivisionByZero { divisor: divisor.to_owned() }, "{src}");
         assert_eq!((e.span.start, e.span.end), span, "{src}");
         assert!(e.report("f", src).contains("division by zero"), "{src}");
     }
     for src in ["1/x", "x^(-1)", "(x - 1)^(-1/2)", "(x - x)^2", "0^2", "1/(y - 1)", "1/sin(x)"] {
-        assert_eq!(check_divisors(&parse_ast(src).unwrap()), Ok(()), "{src}");
+        assert_eq!(check_divisors_real(&parse_ast(src).unwrap()), Ok(()), "{src}");
     }
 }

@@ -6,7 +6,9 @@
 //! `A(q, q', t) [q''; R] = b(q, q', t)` is solved, and each `q''` and `R` is given as an
 //! expression of `q`, `q'`, `t` and the parameters.
 
-use motus_expr::{Assumptions, Ast, Expr, MapCache, NormalForm, Normalizer, Symbol, TimeDerivative};
+use motus_expr::{
+    Assumptions, Ast, Expr, MapCache, NormalForm, Normalizer, Substitution, Symbol, TimeDerivative,
+};
 use motus_simplify::{Config, cost, simplify};
 use std::borrow::Cow;
 use std::sync::OnceLock;
@@ -216,7 +218,7 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     let mut components = Vec::new();
     let mut merged = MapCache::default();
     for (p, (_, k)) in problem.particles.iter().zip(&all) {
-        let (mass, loads) = particle_loads(p, k, &all, &td)?;
+        let (mass, loads) = particle_loads(p, k, &all, &td, &problem.assumptions)?;
         // each force on the system's basis
         let raw_on_basis: Vec<(String, [Expr; 3])> = loads
             .iter()
@@ -417,9 +419,12 @@ fn particle_loads(
     k: &Kinematics,
     all: &[(String, Kinematics)],
     td: &TimeDerivative<'_>,
+    assumptions: &Assumptions,
 ) -> Result<(Expr, Vec<(String, Vector)>), DeriveError> {
     let fixed = fixed_values(&p.placement, td)?;
     let at_fixed = |e: &Expr| fixed.iter().fold(e.clone(), |acc, (s, v)| acc.subs(*s, v));
+    // put in where the forces name them, so that every divisor is tested with them in
+    let fixed_in_forces = Substitution::new(fixed.iter().cloned());
     let vectors = context_vectors(k, all);
     let foreign: Vec<Symbol> = ALL_BASIS_NAMES
         .iter()
@@ -435,8 +440,14 @@ fn particle_loads(
     let scalars = [(Symbol::new("speed"), speed.clone())];
     // the mass may depend on the speed (6.9) and on fixed coordinates
     let mass = at_fixed(&p.mass.subs(Symbol::new("speed"), &speed));
-    let cx =
-        Context { system: k.system.name(), vectors: &vectors, foreign_vectors: &foreign, scalars: &scalars };
+    let cx = Context {
+        system: k.system.name(),
+        vectors: &vectors,
+        foreign_vectors: &foreign,
+        scalars: &scalars,
+        fixed: &fixed_in_forces,
+        assumptions,
+    };
     let mut loads = Vec::with_capacity(p.forces.len());
     for f in &p.forces {
         let v = force_vector(&f.expr, &cx).map_err(|error| DeriveError::Force {
@@ -475,7 +486,7 @@ pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveErro
     };
     let all = [(p.name.clone(), k.clone())];
     let td = TimeDerivative { time: problem.time, coordinates: &k.free };
-    let (mass, loads) = particle_loads(p, &k, &all, &td)?;
+    let (mass, loads) = particle_loads(p, &k, &all, &td, &problem.assumptions)?;
     let h = x.cross(&v.scale(&mass));
     let mut h_dot =
         h.try_map(|e| e.time_derivative(&td)).map_err(|e| MechanicsError::Differentiation(e.to_string()))?;

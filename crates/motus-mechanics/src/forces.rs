@@ -3,7 +3,9 @@
 //! are vectors; `speed` and every other name are scalars; `dot`, `cross`, `norm`, `unit` have
 //! their vector meaning. Mistakes are reported with the span of the offending part.
 
-use motus_expr::{Ast, AstKind, BigRational, BinOp, Callee, Expr, Func, Span, Symbol};
+use motus_expr::{
+    Assumptions, Ast, AstKind, BigRational, BinOp, Callee, Expr, Func, Normalizer, Span, Substitution, Symbol,
+};
 
 use crate::Vector;
 
@@ -20,11 +22,21 @@ pub enum ForceErrorKind {
     WrongArgument { func: &'static str, expected: &'static str },
     #[error("a vector cannot be raised to a power or passed to `{0}`")]
     VectorInScalarPosition(String),
-    /// A divisor (or the vector of `unit`, or the base of a negative power) that is
-    /// identically zero once the model's fixed coordinates and frame are in: `unit(vel)` of a
-    /// particle whose every coordinate is fixed.
-    #[error("division by zero: `{what}` is identically 0 in this model")]
-    DivisionByZero { what: String },
+    /// A divisor (or the vector of `unit`, the base of a negative power, the argument of
+    /// `log`) that is identically zero once the model's fixed coordinates and frame are in:
+    /// `(r - l)/(r - l)` with `r` fixed to `l`, `unit(vel)` of a particle whose every
+    /// coordinate is fixed. `what` is the part in its role (``division by `r - l` ``), `at`
+    /// the values that make it 0 (`r = l`; empty when it is 0 whatever they are).
+    #[error("undefined {}: {what}, which is 0 {}", where_(at), there(at))]
+    Undefined { what: String, at: String },
+}
+
+fn where_(at: &str) -> String {
+    if at.is_empty() { "in this model".into() } else { format!("where {at}") }
+}
+
+fn there(at: &str) -> &'static str {
+    if at.is_empty() { "for every state" } else { "there" }
 }
 
 /// A force-expression error with the span of the part it is about.
@@ -46,8 +58,8 @@ impl ForceError {
             ForceErrorKind::Mismatch { .. } => {
                 Some("vectors add to vectors; scale a vector by a scalar".into())
             }
-            ForceErrorKind::DivisionByZero { .. } => Some(
-                "with the fixed coordinates put in, this vanishes for every state, so the force is undefined (a direction `unit(v)` needs a nonzero `v`)".into(),
+            ForceErrorKind::Undefined { .. } => Some(
+                "with the fixed coordinates put in, this vanishes for every state, so the force is undefined: write it without this part, or free the coordinate (a direction `unit(v)` needs a nonzero `v`)".into(),
             ),
             _ => None,
         }
@@ -82,6 +94,11 @@ pub struct Context<'a> {
     pub foreign_vectors: &'a [Symbol],
     /// Scalar names with a value (`speed`).
     pub scalars: &'a [(Symbol, Expr)],
+    /// The fixed coordinates and their rates, put in where they are named: every divisor is
+    /// tested with them in (`r - l` with `r = l` is 0).
+    pub fixed: &'a Substitution,
+    /// What is known of the parameters' signs, for the zero tests.
+    pub assumptions: &'a Assumptions,
 }
 
 /// Every basis-vector name of every system (for "not a basis vector of this system").
@@ -98,119 +115,261 @@ pub fn force_vector(ast: &Ast, cx: &Context<'_>) -> Result<Vector, ForceError> {
 
 /// Evaluate an expression that may be scalar or vector.
 pub fn eval(ast: &Ast, cx: &Context<'_>) -> Result<Value, ForceError> {
-    let err = |kind, span| Err(ForceError { kind, span });
-    Ok(match &ast.kind {
-        AstKind::Num(_) | AstKind::Pi => Value::Scalar(ast.to_expr()),
-        AstKind::Sym(s) => {
-            if let Some((_, v)) = cx.vectors.iter().find(|(n, _)| n == s) {
-                Value::Vector(v.clone())
-            } else if let Some((_, e)) = cx.scalars.iter().find(|(n, _)| n == s) {
-                Value::Scalar(e.clone())
-            } else if cx.foreign_vectors.contains(s) {
-                return err(
-                    ForceErrorKind::BasisNotInSystem { name: s.to_string(), system: cx.system },
-                    ast.span,
-                );
-            } else {
-                Value::Scalar(Expr::sym(*s))
+    let mut ev = Evaluator { cx, normalizer: None };
+    ev.eval(ast).map(|known| known.value)
+}
+
+/// A value with its norm when that is known exactly and cheaply: a basis vector's is 1, so is
+/// `unit(v)`'s, so `unit(unit(v))` is `unit(v)` without a norm of a quotient of norms (whose
+/// size grew eightfold per level of nesting).
+struct Known {
+    value: Value,
+    norm: Option<Expr>,
+}
+
+impl Known {
+    fn scalar(e: Expr) -> Known {
+        Known { value: Value::Scalar(e), norm: None }
+    }
+
+    fn vector(v: Vector) -> Known {
+        Known { value: Value::Vector(v), norm: None }
+    }
+}
+
+struct Evaluator<'c, 'a> {
+    cx: &'c Context<'a>,
+    /// For the zero tests under the assumptions, made when first needed.
+    normalizer: Option<Normalizer<'a>>,
+}
+
+impl<'a> Evaluator<'_, 'a> {
+    fn vanishes(&mut self, e: &Expr) -> bool {
+        motus_expr::vanishes(e, self.cx.assumptions, &mut self.normalizer)
+    }
+
+    /// The error for `part`, which is 0 where it must not be (`what`: ``division by `r - l` ``),
+    /// naming the fixed values it names and the vectors it names that are zero (`vel = 0`).
+    fn undefined(&mut self, part: &Ast, what: String) -> ForceError {
+        let mut at = self.cx.fixed.describe(part);
+        let mut named: Vec<Symbol> = Vec::new();
+        for (s, _) in part.symbols_with_spans() {
+            if named.contains(&s) {
+                continue;
+            }
+            named.push(s);
+            let Some((_, v)) = self.cx.vectors.iter().find(|(n, _)| *n == s) else { continue };
+            if v.0.iter().all(|c| self.vanishes(c)) {
+                let sep = if at.is_empty() { "" } else { ", " };
+                at = format!("{at}{sep}{s} = 0");
             }
         }
-        AstKind::Neg(a) => match eval(a, cx)? {
-            Value::Scalar(e) => Value::Scalar(-e),
-            Value::Vector(v) => Value::Vector(v.neg()),
-        },
-        AstKind::Binary(op, a, b) => {
-            let (va, vb) = (eval(a, cx)?, eval(b, cx)?);
-            let mismatch = |expected| {
-                err(
-                    ForceErrorKind::Mismatch { op: op.symbol().into(), expected, found: found(&va, &vb) },
-                    ast.span,
-                )
-            };
-            match (op, va.clone(), vb.clone()) {
-                (BinOp::Add, Value::Scalar(x), Value::Scalar(y)) => Value::Scalar(x + y),
-                (BinOp::Add, Value::Vector(x), Value::Vector(y)) => Value::Vector(x.add(&y)),
-                (BinOp::Sub, Value::Scalar(x), Value::Scalar(y)) => Value::Scalar(x - y),
-                (BinOp::Sub, Value::Vector(x), Value::Vector(y)) => Value::Vector(x.sub(&y)),
-                (BinOp::Add | BinOp::Sub, _, _) => return mismatch("two scalars or two vectors"),
-                (BinOp::Mul, Value::Scalar(x), Value::Scalar(y)) => Value::Scalar(x * y),
-                (BinOp::Mul, Value::Scalar(x), Value::Vector(v))
-                | (BinOp::Mul, Value::Vector(v), Value::Scalar(x)) => Value::Vector(v.scale(&x)),
-                (BinOp::Mul, Value::Vector(_), Value::Vector(_)) => {
-                    return mismatch("a scalar on one side (use `dot` or `cross` for two vectors)");
-                }
-                (BinOp::Div, _, Value::Scalar(y)) if y.is_identically_zero() => {
-                    return err(ForceErrorKind::DivisionByZero { what: y.to_string() }, b.span);
-                }
-                (BinOp::Div, Value::Scalar(x), Value::Scalar(y)) => Value::Scalar(x / y),
-                (BinOp::Div, Value::Vector(v), Value::Scalar(y)) => {
-                    Value::Vector(v.scale(&Expr::powi(y, -1)))
-                }
-                (BinOp::Div, _, Value::Vector(_)) => return mismatch("a scalar divisor"),
-                (BinOp::Pow, Value::Scalar(x), Value::Scalar(y))
-                    if y.as_num().is_some_and(|n| n < &BigRational::from_integer(0.into()))
-                        && x.is_identically_zero() =>
-                {
-                    return err(ForceErrorKind::DivisionByZero { what: x.to_string() }, a.span);
-                }
-                (BinOp::Pow, Value::Scalar(x), Value::Scalar(y)) => Value::Scalar(Expr::pow(x, y)),
-                (BinOp::Pow, _, _) => {
-                    return err(ForceErrorKind::VectorInScalarPosition("^".into()), ast.span);
+        ForceError { kind: ForceErrorKind::Undefined { what, at }, span: part.span }
+    }
+
+    fn eval(&mut self, ast: &Ast) -> Result<Known, ForceError> {
+        let cx = self.cx;
+        let err = |kind, span| Err(ForceError { kind, span });
+        Ok(match &ast.kind {
+            AstKind::Num(_) | AstKind::Pi => Known::scalar(ast.to_expr()),
+            AstKind::Sym(s) => {
+                if let Some((_, v)) = cx.vectors.iter().find(|(n, _)| n == s) {
+                    // the basis vectors are unit vectors
+                    let norm = ALL_BASIS_NAMES.contains(&s.name()).then(Expr::one);
+                    Known { value: Value::Vector(v.clone()), norm }
+                } else if let Some((_, e)) = cx.scalars.iter().find(|(n, _)| n == s) {
+                    Known::scalar(e.clone())
+                } else if let Some(e) = cx.fixed.get(*s) {
+                    Known::scalar(e.clone())
+                } else if cx.foreign_vectors.contains(s) {
+                    return err(
+                        ForceErrorKind::BasisNotInSystem { name: s.to_string(), system: cx.system },
+                        ast.span,
+                    );
+                } else {
+                    Known::scalar(Expr::sym(*s))
                 }
             }
-        }
-        AstKind::Call { func, args } => {
-            let vals: Vec<Value> = args.iter().map(|a| eval(a, cx)).collect::<Result<_, _>>()?;
-            let vector_arg = |i: usize, name: &'static str| match &vals[i] {
-                Value::Vector(v) => Ok(v.clone()),
-                Value::Scalar(_) => Err(ForceError {
-                    kind: ForceErrorKind::WrongArgument { func: name, expected: "vectors" },
-                    span: args[i].span,
-                }),
-            };
-            match func {
-                Callee::Func(Func::Dot) => Value::Scalar(vector_arg(0, "dot")?.dot(&vector_arg(1, "dot")?)),
-                Callee::Func(Func::Cross) => {
-                    Value::Vector(vector_arg(0, "cross")?.cross(&vector_arg(1, "cross")?))
-                }
-                Callee::Func(Func::Norm) => Value::Scalar(vector_arg(0, "norm")?.norm()),
-                Callee::Func(Func::Unit) => {
-                    let v = vector_arg(0, "unit")?;
-                    let norm = v.norm();
-                    if norm.is_identically_zero() {
-                        let what = format!("norm({})", args[0].to_expr());
-                        return err(ForceErrorKind::DivisionByZero { what }, args[0].span);
+            AstKind::Neg(a) => {
+                let known = self.eval(a)?;
+                let value = match known.value {
+                    Value::Scalar(e) => Value::Scalar(-e),
+                    Value::Vector(v) => Value::Vector(v.neg()),
+                };
+                Known { value, norm: known.norm }
+            }
+            AstKind::Sum(terms) => {
+                // every term's parts gathered, then one sum per component: adding the terms
+                // one by one would copy the sum so far at each (quadratic in the length)
+                let mut scalars: Vec<Expr> = Vec::new();
+                let mut vectors: [Vec<Expr>; 3] = Default::default();
+                let mut first: Option<&'static str> = None;
+                for t in terms {
+                    let v = self.eval(&t.ast)?.value;
+                    let kind = v.kind();
+                    if *first.get_or_insert(kind) != kind {
+                        let found = if kind == "a vector" {
+                            "a scalar and a vector"
+                        } else {
+                            "a vector and a scalar"
+                        };
+                        return err(
+                            ForceErrorKind::Mismatch {
+                                op: t.op.symbol().into(),
+                                expected: "two scalars or two vectors",
+                                found,
+                            },
+                            t.upto,
+                        );
                     }
-                    Value::Vector(v.scale(&Expr::powi(norm, -1)))
-                }
-                _ => {
-                    let mut scalars = Vec::with_capacity(vals.len());
-                    for (v, a) in vals.into_iter().zip(args) {
-                        match v {
-                            Value::Scalar(e) => scalars.push(e),
-                            Value::Vector(_) => {
-                                return err(
-                                    ForceErrorKind::VectorInScalarPosition(func.name().into()),
-                                    a.span,
-                                );
+                    let negate = t.op == BinOp::Sub;
+                    match v {
+                        Value::Scalar(e) => scalars.push(if negate { -e } else { e }),
+                        Value::Vector(v) => {
+                            let v = if negate { v.neg() } else { v };
+                            for (parts, c) in vectors.iter_mut().zip(v.0) {
+                                parts.push(c);
                             }
                         }
                     }
-                    Value::Scalar(match func {
-                        Callee::Sqrt => Expr::sqrt(scalars.pop().expect("one argument")),
-                        Callee::Func(f) => Expr::call(*f, scalars),
-                    })
+                }
+                if first == Some("a vector") {
+                    let [x, y, z] = vectors.map(Expr::add);
+                    Known::vector(Vector::new(x, y, z))
+                } else {
+                    Known::scalar(Expr::add(scalars))
                 }
             }
-        }
-    })
-}
-
-fn found(a: &Value, b: &Value) -> &'static str {
-    match (a, b) {
-        (Value::Scalar(_), Value::Vector(_)) => "a scalar and a vector",
-        (Value::Vector(_), Value::Scalar(_)) => "a vector and a scalar",
-        (Value::Vector(_), Value::Vector(_)) => "two vectors",
-        _ => a.kind(),
+            AstKind::Product(factors) => {
+                let mut scalars: Vec<Expr> = Vec::new();
+                let mut vector: Option<Known> = None;
+                for f in factors {
+                    let known = self.eval(&f.ast)?;
+                    match (f.op, known.value) {
+                        (BinOp::Div, Value::Scalar(y)) => {
+                            if self.vanishes(&y) {
+                                let what = format!("division by `{}`", f.ast.to_expr());
+                                return Err(self.undefined(&f.ast, what));
+                            }
+                            scalars.push(Expr::powi(y, -1));
+                        }
+                        (BinOp::Div, Value::Vector(_)) => {
+                            let found =
+                                if vector.is_some() { "two vectors" } else { "a scalar and a vector" };
+                            return err(
+                                ForceErrorKind::Mismatch {
+                                    op: "/".into(),
+                                    expected: "a scalar divisor",
+                                    found,
+                                },
+                                f.upto,
+                            );
+                        }
+                        (_, Value::Scalar(x)) => scalars.push(x),
+                        (_, Value::Vector(v)) => {
+                            if vector.is_some() {
+                                return err(
+                                    ForceErrorKind::Mismatch {
+                                        op: "*".into(),
+                                        expected: "a scalar on one side (use `dot` or `cross` for two vectors)",
+                                        found: "two vectors",
+                                    },
+                                    f.upto,
+                                );
+                            }
+                            vector = Some(Known { value: Value::Vector(v), norm: known.norm });
+                        }
+                    }
+                }
+                let scale = Expr::mul(scalars);
+                match vector {
+                    None => Known::scalar(scale),
+                    Some(Known { value: Value::Vector(v), norm }) => {
+                        let norm = norm.map(|n| Expr::call1(Func::Abs, scale.clone()) * n);
+                        Known { value: Value::Vector(v.scale(&scale)), norm }
+                    }
+                    Some(_) => unreachable!("a vector factor"),
+                }
+            }
+            AstKind::Pow(a, b) => {
+                let (x, y) = (self.eval(a)?.value, self.eval(b)?.value);
+                match (x, y) {
+                    (Value::Scalar(x), Value::Scalar(y)) => {
+                        if y.as_num().is_some_and(|n| n < &BigRational::from_integer(0.into()))
+                            && self.vanishes(&x)
+                        {
+                            let what = format!("division by `{}`", a.to_expr());
+                            return Err(self.undefined(a, what));
+                        }
+                        Known::scalar(Expr::pow(x, y))
+                    }
+                    _ => return err(ForceErrorKind::VectorInScalarPosition("^".into()), ast.span),
+                }
+            }
+            AstKind::Call { func, args } => {
+                let mut vals = Vec::with_capacity(args.len());
+                for a in args {
+                    vals.push(self.eval(a)?);
+                }
+                let vector_arg = |i: usize, name: &'static str| match &vals[i].value {
+                    Value::Vector(v) => Ok(v.clone()),
+                    Value::Scalar(_) => Err(ForceError {
+                        kind: ForceErrorKind::WrongArgument { func: name, expected: "vectors" },
+                        span: args[i].span,
+                    }),
+                };
+                match func {
+                    Callee::Func(Func::Dot) => {
+                        Known::scalar(vector_arg(0, "dot")?.dot(&vector_arg(1, "dot")?))
+                    }
+                    Callee::Func(Func::Cross) => {
+                        Known::vector(vector_arg(0, "cross")?.cross(&vector_arg(1, "cross")?))
+                    }
+                    Callee::Func(Func::Norm) => {
+                        let v = vector_arg(0, "norm")?;
+                        Known::scalar(vals[0].norm.clone().unwrap_or_else(|| v.norm()))
+                    }
+                    Callee::Func(Func::Unit) => {
+                        let v = vector_arg(0, "unit")?;
+                        let unit = match vals[0].norm.take() {
+                            // a unit vector is its own direction (and is nonzero)
+                            Some(n) if n.is_one() => v,
+                            known => {
+                                // the zero vector has no direction: each component 0
+                                if v.0.iter().all(|c| self.vanishes(c)) {
+                                    let what = format!("`unit` of `{}`", args[0].to_expr());
+                                    return Err(self.undefined(&args[0], what));
+                                }
+                                let norm = known.unwrap_or_else(|| v.norm());
+                                v.scale(&Expr::powi(norm, -1))
+                            }
+                        };
+                        Known { value: Value::Vector(unit), norm: Some(Expr::one()) }
+                    }
+                    _ => {
+                        let mut scalars = Vec::with_capacity(vals.len());
+                        for (v, a) in vals.into_iter().zip(args) {
+                            match v.value {
+                                Value::Scalar(e) => scalars.push(e),
+                                Value::Vector(_) => {
+                                    return err(
+                                        ForceErrorKind::VectorInScalarPosition(func.name().into()),
+                                        a.span,
+                                    );
+                                }
+                            }
+                        }
+                        if *func == Callee::Func(Func::Log) && self.vanishes(&scalars[0]) {
+                            let what = format!("`log` of `{}`", args[0].to_expr());
+                            return Err(self.undefined(&args[0], what));
+                        }
+                        Known::scalar(match func {
+                            Callee::Sqrt => Expr::sqrt(scalars.pop().expect("one argument")),
+                            Callee::Func(f) => Expr::call(*f, scalars),
+                        })
+                    }
+                }
+            }
+        })
     }
 }

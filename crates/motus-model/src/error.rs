@@ -178,7 +178,7 @@ fn force_label(error: &ForceError) -> &'static str {
         ForceErrorKind::BasisNotInSystem { .. } => "not a basis vector of this system",
         ForceErrorKind::NotAVector => "a scalar, not a vector",
         ForceErrorKind::VectorInScalarPosition(_) => "a vector where a scalar belongs",
-        ForceErrorKind::DivisionByZero { .. } => "this is 0 here",
+        ForceErrorKind::Undefined { .. } => "this is 0 here",
         _ => "here",
     }
 }

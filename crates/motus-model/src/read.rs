@@ -5,10 +5,13 @@
 //! plus its opening quote), so that later errors about a part of an expression — those of
 //! [`motus_mechanics::derive`] included — point into the file directly.
 
-use motus_expr::{Assumptions, Ast, AstKind, Expr, Span, Symbol, check_divisors, parse_ast};
+use motus_expr::{
+    Assumptions, Ast, AstKind, Expr, Span, Substitution, Symbol, TimeDerivative, check_divisors,
+    check_divisors_where, parse_ast,
+};
 use motus_mechanics::forces::{ALL_BASIS_NAMES, Context, ForceErrorKind, Value, eval};
 use motus_mechanics::{
-    Fictitious, Force, ForceError, Frame, Particle, Placement, Problem, SystemKind, Vector,
+    Coordinate, Fictitious, Force, ForceError, Frame, Particle, Placement, Problem, SystemKind, Vector,
 };
 use toml::Spanned;
 use toml::de::{DeString, DeTable, DeValue};
@@ -16,6 +19,7 @@ use toml::de::{DeString, DeTable, DeValue};
 use crate::error::{ModelError, SourceFile};
 use crate::units::{self, Dim};
 use crate::{Model, ModelSpans, ParameterInfo, ParticleSpans, StopCondition};
+use std::collections::{BTreeMap, BTreeSet};
 use std::ops::Div;
 
 /// The name of the particle of a one-particle model: `pos_P` and `vel_P` name its position
@@ -83,7 +87,6 @@ enum Scope {
 
 /// A name and what it names, for clashes.
 struct Declared {
-    symbol: Symbol,
     what: &'static str,
     span: Option<Span>,
 }
@@ -104,8 +107,13 @@ struct Reader<'s> {
     /// The particle whose parts are being read.
     current: usize,
     parameters: Vec<Symbol>,
+    /// The same, for lookups (a model may declare 10^5 parameters).
+    parameter_set: BTreeSet<Symbol>,
     unknowns: Vec<Symbol>,
-    declared: Vec<Declared>,
+    declared: BTreeMap<Symbol, Declared>,
+    /// What is known of the parameters' signs (once they are read), for the zero tests of
+    /// divisors.
+    assumptions: Assumptions,
     /// Expressions whose dimension must be checked once every unit is known: the
     /// expression, the dimension its place needs, the place (`force `drag``) and what it is.
     dim_checks: Vec<(Ast, Dim, String, &'static str)>,
@@ -129,26 +137,13 @@ fn text_offset(raw: &str, decoded: &str) -> Option<usize> {
     (body.starts_with(decoded) && body[decoded.len()..].starts_with(delim)).then_some(at)
 }
 
-/// Call `f` on every node of `ast`.
-fn walk_mut(ast: &mut Ast, f: &mut dyn FnMut(&mut Ast)) {
-    f(ast);
-    match &mut ast.kind {
-        AstKind::Num(_) | AstKind::Pi | AstKind::Sym(_) => {}
-        AstKind::Neg(a) => walk_mut(a, f),
-        AstKind::Binary(_, l, r) => {
-            walk_mut(l, f);
-            walk_mut(r, f);
-        }
-        AstKind::Call { args, .. } => {
-            for a in args {
-                walk_mut(a, f);
-            }
-        }
-    }
-}
-
-/// The symbol a name is, if it is one (`phi`, or with `primes` allowed `phi'`).
+/// The symbol a name is, if it is one (`phi`, or with `primes` allowed `phi'`). A declared
+/// name starts with a letter: `_` and `_x` lex as names but read as placeholders, and the
+/// exported Rust and C could not declare `_`.
 fn symbol_name(name: &str, max_order: u8) -> Option<Symbol> {
+    if !name.starts_with(|c: char| c.is_ascii_alphabetic()) {
+        return None;
+    }
     match parse_ast(name) {
         Ok(Ast { kind: AstKind::Sym(s), span })
             if span.start == 0 && span.end == name.len() && s.order() <= max_order =>
@@ -207,7 +202,7 @@ impl<'s> Reader<'s> {
     }
 
     fn declare(&mut self, symbol: Symbol, what: &'static str, at: Option<Span>) -> Result<(), ModelError> {
-        if let Some(first) = self.declared.iter().find(|d| d.symbol == symbol) {
+        if let Some(first) = self.declared.get(&symbol) {
             return Err(ModelError::DuplicateName {
                 file: self.file.clone(),
                 name: symbol.name().to_owned(),
@@ -217,7 +212,7 @@ impl<'s> Reader<'s> {
                 span: at.unwrap_or_default(),
             });
         }
-        self.declared.push(Declared { symbol, what, span: at });
+        self.declared.insert(symbol, Declared { what, span: at });
         Ok(())
     }
 
@@ -250,17 +245,17 @@ impl<'s> Reader<'s> {
             _ => return Err(self.wrong_type(key, "an expression (a string)", item)),
         };
         let mut ast = parse_ast(text)
-            .and_then(|ast| check_divisors(&ast).map(|()| ast).map_err(|e| vec![e]))
+            .and_then(|ast| check_divisors(&ast, &self.assumptions).map(|()| ast).map_err(|e| vec![e]))
             .map_err(|errors| ModelError::Parse {
                 file: self.file.clone(),
                 key: key.to_owned(),
                 errors: errors.into_iter().map(|e| e.shifted(offset)).collect(),
             })?;
         if matches!(item.get_ref(), DeValue::String(_)) {
-            walk_mut(&mut ast, &mut |n| n.span = n.span.shifted(offset));
+            ast.for_each_node_mut(&mut |n| n.span = n.span.shifted(offset));
         } else {
             // a number's text may differ from the file's (`1_000`): point at the whole number
-            walk_mut(&mut ast, &mut |n| n.span = at);
+            ast.for_each_node_mut(&mut |n| n.span = at);
         }
         Ok(ast)
     }
@@ -284,7 +279,7 @@ impl<'s> Reader<'s> {
         let base = s.base();
         let order = s.order();
         let plain = order == 0;
-        let param = plain && self.parameters.contains(&s);
+        let param = plain && self.parameter_set.contains(&s);
         let time = s == Symbol::new("t");
         let own = &self.particle().coordinates;
         let arc_length = plain && own.first() == Some(&s);
@@ -364,6 +359,8 @@ impl<'s> Reader<'s> {
             .flat_map(|p| p.coordinates.iter().enumerate().map(|(i, c)| (*c, coordinate_dim(p.system, i))))
             .collect();
         let particle_vectors = self.particle_names();
+        let parameter_dims: BTreeMap<Symbol, Option<Dim>> =
+            parameters.iter().map(|p| (p.symbol, p.dimension)).collect();
         let dim_of = |kind: &AstKind| -> Option<Dim> {
             let AstKind::Sym(s) = kind else { return None };
             let base = s.base();
@@ -373,8 +370,8 @@ impl<'s> Reader<'s> {
             if s.order() > 0 {
                 return None;
             }
-            if let Some(p) = parameters.iter().find(|p| p.symbol == *s) {
-                return p.dimension;
+            if let Some(d) = parameter_dims.get(s) {
+                return *d;
             }
             let name = s.name();
             if name == "t" {
@@ -453,17 +450,17 @@ impl<'s> Reader<'s> {
         let part = |from: usize, to: usize| -> Result<Ast, ModelError> {
             let piece = &text[from..to];
             let mut ast = parse_ast(piece)
-                .and_then(|ast| check_divisors(&ast).map(|()| ast).map_err(|e| vec![e]))
+                .and_then(|ast| check_divisors(&ast, &self.assumptions).map(|()| ast).map_err(|e| vec![e]))
                 .map_err(|errors| ModelError::Parse {
                     file: self.file.clone(),
                     key: "stop_when".into(),
                     errors: errors.into_iter().map(|e| e.shifted(start + from)).collect(),
                 })?;
-            walk_mut(&mut ast, &mut |n| n.span = n.span.shifted(start + from));
+            ast.for_each_node_mut(&mut |n| n.span = n.span.shifted(start + from));
             for (s, span) in ast.symbols_with_spans() {
                 let plain = s.order() == 0;
                 let ok = (plain
-                    && (self.parameters.contains(&s) || self.unknowns.contains(&s) || s.name() == "t"))
+                    && (self.parameter_set.contains(&s) || self.unknowns.contains(&s) || s.name() == "t"))
                     || (s.order() <= 1 && self.all_free().contains(&s.base()));
                 if !ok {
                     let mut names: Vec<String> =
@@ -505,7 +502,8 @@ impl<'s> Reader<'s> {
                 continue;
             }
             let base = s.base();
-            let hint = if s.order() > 0 && (self.parameters.contains(&base) || self.unknowns.contains(&base))
+            let hint = if s.order() > 0
+                && (self.parameter_set.contains(&base) || self.unknowns.contains(&base))
             {
                 format!("`{base}` is a constant here: only coordinates have time derivatives")
             } else if s.order() > 0 && self.all_coordinates().any(|c| c == base) {
@@ -718,8 +716,10 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         particles: Vec::new(),
         current: 0,
         parameters: Vec::new(),
+        parameter_set: BTreeSet::new(),
         unknowns: Vec::new(),
-        declared: Vec::new(),
+        declared: BTreeMap::new(),
+        assumptions: Assumptions::real(),
         dim_checks: Vec::new(),
     };
 
@@ -847,9 +847,12 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
             }
             parameters.push((symbol, info.value));
             r.parameters.push(symbol);
+            r.parameter_set.insert(symbol);
             parameter_info.push(info);
         }
     }
+
+    r.assumptions = Assumptions::positive(positive.iter().copied());
 
     // unknowns
     let mut unknowns = Vec::new();
@@ -902,13 +905,21 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
             Some(v) => {
                 let ast = r.expr("mass", v)?;
                 r.check_symbols(&ast, Scope::Mass, "the mass")?;
+                // each divisor tested with the fixed coordinates in: `(r - l)/(r - l)` with
+                // `r = l` is undefined, not the 1 that `to_expr` would cancel it to
+                let fixed = fixed_substitution(&placement, &r.all_free());
+                check_divisors_where(&ast, &r.assumptions, &fixed).map_err(|e| ModelError::Parse {
+                    file: file.clone(),
+                    key: "mass".into(),
+                    errors: vec![e],
+                })?;
                 ps.mass_symbols = ast.symbols_with_spans();
                 r.dim_checks.push((ast.clone(), Dim::MASS, "the mass".into(), "a mass"));
                 ast
             }
             None => {
                 let m = Symbol::new("m");
-                if !r.parameters.contains(&m) {
+                if !r.parameter_set.contains(&m) {
                     return Err(ModelError::NoMass {
                         file,
                         span: if several { p.at } else { spans.parameters.unwrap_or(start) },
@@ -1017,6 +1028,22 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         file,
         spans,
     })
+}
+
+/// Each fixed coordinate of `placement` and its rate, as values to put in: `r -> l`,
+/// `r' -> l'` (a rate that cannot be differentiated is left out).
+fn fixed_substitution(placement: &Placement, free: &[Symbol]) -> Substitution {
+    let td = TimeDerivative { time: Symbol::new("t"), coordinates: free };
+    let mut values = Vec::new();
+    for (q, c) in &placement.coordinates {
+        if let Coordinate::Fixed(v) = c {
+            values.push((*q, v.clone()));
+            if let Ok(rate) = v.time_derivative(&td) {
+                values.push((q.derivative(), rate));
+            }
+        }
+    }
+    Substitution::new(values)
 }
 
 /// A particle's placement: its fixed coordinates and, for intrinsic ones, the path or the
@@ -1135,7 +1162,15 @@ fn read_frame(r: &mut Reader<'_>, item: &Item<'_>) -> Result<Frame, ModelError> 
     let mut frame = Frame::default();
     let ijk: Vec<(Symbol, Vector)> =
         ["i", "j", "k"].iter().zip(0..).map(|(n, a)| (Symbol::new(n), Vector::unit(a))).collect();
-    let cx = Context { system: "cartesian", vectors: &ijk, foreign_vectors: &[], scalars: &[] };
+    let no_values = Substitution::default();
+    let cx = Context {
+        system: "cartesian",
+        vectors: &ijk,
+        foreign_vectors: &[],
+        scalars: &[],
+        fixed: &no_values,
+        assumptions: &r.assumptions,
+    };
     for (k, v) in entries(r.table("frame", item)?) {
         let key = k.get_ref().as_ref();
         match key {

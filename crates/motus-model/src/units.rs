@@ -275,62 +275,69 @@ pub fn dimension(ast: &Ast, dim_of: &dyn Fn(&AstKind) -> Option<Dim>) -> Result<
         }
     };
     Ok(match &ast.kind {
+        // 0 has every dimension (`z - 0`, `0*k`)
+        AstKind::Num(n) if n.numer().bits() == 0 => None,
         AstKind::Num(_) | AstKind::Pi => Some(Dim::NONE),
         AstKind::Sym(_) => dim_of(&ast.kind),
         AstKind::Neg(a) => dimension(a, dim_of)?,
-        AstKind::Binary(op, a, b) => match op {
-            BinOp::Add | BinOp::Sub => {
-                let (da, db) = (dimension(a, dim_of)?, dimension(b, dim_of)?);
-                match (da, db) {
+        AstKind::Sum(terms) => {
+            let mut so_far: Option<Dim> = None;
+            for t in terms {
+                match (so_far, dimension(&t.ast, dim_of)?) {
                     (Some(x), Some(y)) if x != y => {
-                        // the right operand is the term that differs from what came before
+                        // the term that differs from what came before
                         return Err(Mismatch {
-                            span: b.span,
+                            span: t.ast.span,
                             found: y,
                             expected: x,
                             what: "terms of one dimension",
                         });
                     }
-                    (Some(x), _) | (None, Some(x)) => Some(x),
-                    (None, None) => None,
+                    (None, d) => so_far = d,
+                    _ => {}
                 }
             }
-            BinOp::Mul => match (dimension(a, dim_of)?, dimension(b, dim_of)?) {
-                (Some(x), Some(y)) => Some(x.mul(y)),
-                _ => None,
-            },
-            BinOp::Div => match (dimension(a, dim_of)?, dimension(b, dim_of)?) {
-                (Some(x), Some(y)) => Some(x.div(y)),
-                _ => None,
-            },
-            BinOp::Pow => {
-                let base = dimension(a, dim_of)?;
-                match &b.kind {
-                    AstKind::Num(n) => {
-                        let (num, den) = (n.numer().try_into().ok(), n.denom().try_into().ok());
-                        match (base, num, den) {
-                            (Some(d), Some(num), Some(den)) => d.pow(num, den),
-                            _ => None,
-                        }
-                    }
-                    AstKind::Neg(inner) if matches!(inner.kind, AstKind::Num(_)) => {
-                        let AstKind::Num(n) = &inner.kind else { unreachable!() };
-                        let (num, den): (Option<i64>, Option<i64>) =
-                            (n.numer().try_into().ok(), n.denom().try_into().ok());
-                        match (base, num, den) {
-                            (Some(d), Some(num), Some(den)) => d.pow(-num, den),
-                            _ => None,
-                        }
-                    }
-                    _ => {
-                        // a symbolic exponent: both must be dimensionless
-                        dimensionless(b, "a dimensionless exponent")?;
-                        dimensionless(a, "a dimensionless base (the exponent is not a number)")?;
-                        Some(Dim::NONE)
+            so_far
+        }
+        AstKind::Product(factors) => {
+            let mut product = Some(Dim::NONE);
+            for f in factors {
+                let d = dimension(&f.ast, dim_of)?;
+                product = match (product, d) {
+                    (Some(x), Some(y)) if f.op == BinOp::Div => Some(x.div(y)),
+                    (Some(x), Some(y)) => Some(x.mul(y)),
+                    _ => None,
+                };
+            }
+            product
+        }
+        AstKind::Pow(a, b) => {
+            let base = dimension(a, dim_of)?;
+            match &b.kind {
+                AstKind::Num(n) => {
+                    let (num, den) = (n.numer().try_into().ok(), n.denom().try_into().ok());
+                    match (base, num, den) {
+                        (Some(d), Some(num), Some(den)) => d.pow(num, den),
+                        _ => None,
                     }
                 }
+                AstKind::Neg(inner) if matches!(inner.kind, AstKind::Num(_)) => {
+                    let AstKind::Num(n) = &inner.kind else { unreachable!() };
+                    let (num, den): (Option<i64>, Option<i64>) =
+                        (n.numer().try_into().ok(), n.denom().try_into().ok());
+                    match (base, num, den) {
+                        (Some(d), Some(num), Some(den)) => d.pow(-num, den),
+                        _ => None,
+                    }
+                }
+                _ => {
+                    // a symbolic exponent: both must be dimensionless
+                    dimensionless(b, "a dimensionless exponent")?;
+                    dimensionless(a, "a dimensionless base (the exponent is not a number)")?;
+                    Some(Dim::NONE)
+                }
             }
-        },
+        }
         AstKind::Call { func, args } => match func {
             Callee::Sqrt => dimension(&args[0], dim_of)?.and_then(|d| d.pow(1, 2)),
             Callee::Func(f) => match f {
@@ -387,14 +394,15 @@ pub fn check(
     Ok(())
 }
 
+/// The terms of a sum (through negations), without recursion.
 fn collect_terms<'a>(ast: &'a Ast, out: &mut Vec<&'a Ast>) {
-    match &ast.kind {
-        AstKind::Binary(BinOp::Add | BinOp::Sub, a, b) => {
-            collect_terms(a, out);
-            collect_terms(b, out);
+    let mut stack = vec![ast];
+    while let Some(node) = stack.pop() {
+        match &node.kind {
+            AstKind::Sum(terms) => stack.extend(terms.iter().rev().map(|t| &t.ast)),
+            AstKind::Neg(a) => stack.push(a),
+            _ => out.push(node),
         }
-        AstKind::Neg(a) => collect_terms(a, out),
-        _ => out.push(ast),
     }
 }
 

@@ -1,8 +1,8 @@
 //! Recursive descent over the tokens, one function per binding strength:
 //!
 //! ```text
-//! sum     = product (("+" | "-") product)*
-//! product = unary (("*" | "/") unary)*
+//! sum     = product (("+" | "-") product)*      -- one n-ary node per chain
+//! product = unary (("*" | "/") unary)*          -- one n-ary node per chain
 //! unary   = ("-" | "+") unary | power
 //! power   = atom ("^" unary)?          -- right-associative; the exponent may be negated
 //! atom    = number | name | "pi" | name "(" [sum ("," sum)*] ")" | "(" sum ")"
@@ -16,7 +16,7 @@ use num_rational::BigRational;
 use num_traits::Zero;
 
 use super::lexer::{Tok, Token, quote};
-use super::{Ast, AstKind, BinOp, Callee, ParseError, ParseErrorKind, Span};
+use super::{Ast, AstKind, BinOp, Callee, Operand, ParseError, ParseErrorKind, Span};
 use crate::{Func, Symbol};
 
 /// Deepest nesting of parentheses, signs, powers and calls.
@@ -139,15 +139,18 @@ impl<'s> Parser<'s> {
         self.binary(1)
     }
 
-    /// Left-associative operators of binding strength `min` or more (1: `+ -`, 2: `* /`).
+    /// Left-associative operators of binding strength `min` or more (1: `+ -`, 2: `* /`),
+    /// gathered into one n-ary node per chain: `a - b + c` is one [`AstKind::Sum`], so the
+    /// tree is only as deep as the nesting of parentheses, signs, powers and calls (which
+    /// [`MAX_DEPTH`] bounds), however long the chain.
     fn binary(&mut self, min: u8) -> Parsed {
-        let mut lhs = if min >= 3 { self.unary() } else { self.binary(min + 1) };
-        if min >= 3 {
-            return lhs;
-        }
+        let operand = |p: &mut Self| if min >= 2 { p.unary() } else { p.binary(min + 1) };
+        let first_op = if min == 1 { BinOp::Add } else { BinOp::Mul };
+        let first = operand(self);
+        let mut chain = vec![(first_op, first)];
         loop {
             if self.fatal {
-                return lhs;
+                break;
             }
             let t = self.peek().clone();
             let (op, prec) = match t.tok {
@@ -169,19 +172,28 @@ impl<'s> Parser<'s> {
                     }
                     (BinOp::Mul, 2)
                 }
-                _ => return lhs,
+                _ => break,
             };
             if prec != min {
-                return lhs;
+                break;
             }
             if t.tok != Tok::Bad {
                 self.bump();
             }
-            let rhs = self.binary(prec + 1);
-            let span = Span::new(lhs.outer.start, rhs.outer.end);
-            lhs =
-                Parsed::plain(Ast { kind: AstKind::Binary(op, Box::new(lhs.ast), Box::new(rhs.ast)), span });
+            let rhs = operand(self);
+            chain.push((op, rhs));
         }
+        if chain.len() == 1 {
+            return chain.pop().expect("one operand").1;
+        }
+        let start = chain[0].1.outer.start;
+        let end = chain[chain.len() - 1].1.outer.end;
+        let operands: Vec<Operand> = chain
+            .into_iter()
+            .map(|(op, p)| Operand { op, upto: Span::new(start, p.outer.end), ast: p.ast })
+            .collect();
+        let kind = if min == 1 { AstKind::Sum(operands) } else { AstKind::Product(operands) };
+        Parsed::plain(Ast { kind, span: Span::new(start, end) })
     }
 
     fn unary(&mut self) -> Parsed {
@@ -256,10 +268,7 @@ impl<'s> Parser<'s> {
         self.bump();
         let exponent = self.unary();
         let span = Span::new(base.outer.start, exponent.outer.end);
-        Parsed::plain(Ast {
-            kind: AstKind::Binary(BinOp::Pow, Box::new(base.ast), Box::new(exponent.ast)),
-            span,
-        })
+        Parsed::plain(Ast { kind: AstKind::Pow(Box::new(base.ast), Box::new(exponent.ast)), span })
     }
 
     fn atom(&mut self) -> Parsed {
