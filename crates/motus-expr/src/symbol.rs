@@ -1,7 +1,7 @@
 //! Interned symbols. A symbol is a name together with a time-derivative order, so that a
 //! coordinate `x` and its rates `x'`, `x''` are first-class atoms of an expression.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::fmt;
 use std::hash::{Hash, Hasher};
 use std::sync::{Mutex, OnceLock};
@@ -27,11 +27,17 @@ fn name_prefix(name: &str) -> u64 {
 #[derive(Clone, Copy)]
 pub struct Symbol(&'static SymbolData);
 
-type Table = HashMap<(&'static str, u8), &'static SymbolData>;
+/// The symbols, and their names (shared by a name's derivative orders; a set, so that
+/// making the n-th new symbol does not scan the n before it).
+#[derive(Default)]
+struct Table {
+    symbols: HashMap<(&'static str, u8), &'static SymbolData>,
+    names: HashSet<&'static str>,
+}
 
 fn table() -> &'static Mutex<Table> {
     static TABLE: OnceLock<Mutex<Table>> = OnceLock::new();
-    TABLE.get_or_init(|| Mutex::new(HashMap::new()))
+    TABLE.get_or_init(|| Mutex::new(Table::default()))
 }
 
 impl Symbol {
@@ -43,19 +49,23 @@ impl Symbol {
     /// The `order`-th time derivative of the symbol `name`: `with_order("x", 2)` is `x''`.
     pub fn with_order(name: &str, order: u8) -> Symbol {
         let mut table = table().lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(&data) = table.get(&(name, order)) {
+        if let Some(&data) = table.symbols.get(&(name, order)) {
             return Symbol(data);
         }
         // Symbols live for the whole process: a model has tens of them, and leaking keeps
         // `Symbol` a plain reference that needs no lock to read.
-        let name: &'static str = match table.keys().find(|(n, _)| *n == name) {
-            Some((n, _)) => n,
-            None => Box::leak(name.to_owned().into_boxed_str()),
+        let name: &'static str = match table.names.get(name) {
+            Some(n) => n,
+            None => {
+                let n: &'static str = Box::leak(name.to_owned().into_boxed_str());
+                table.names.insert(n);
+                n
+            }
         };
-        let id = u32::try_from(table.len()).expect("fewer than 2^32 symbols");
+        let id = u32::try_from(table.symbols.len()).expect("fewer than 2^32 symbols");
         let prefix = name_prefix(name);
         let data: &'static SymbolData = Box::leak(Box::new(SymbolData { name, order, id, prefix }));
-        table.insert((name, order), data);
+        table.symbols.insert((name, order), data);
         Symbol(data)
     }
 
