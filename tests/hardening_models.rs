@@ -255,3 +255,23 @@ fn many_parameters() {
     assert!(matches!(e, ModelError::DuplicateName { .. }), "{e:?}");
     assert_eq!(e.line_column(), Some((n + 4, 1)));
 }
+
+/// `motus simplify` of a 10^6-term sum on a 256 KiB stack (it overflowed at 65,546 terms in
+/// `check_divisors`): nothing recurses along the sum.
+#[test]
+fn simplify_a_million_terms_on_a_small_stack() {
+    let n = 1_000_000;
+    let (code, out, err) = std::thread::Builder::new()
+        .stack_size(256 * 1024)
+        .spawn(move || {
+            let path = std::env::temp_dir().join(format!("motus-hardening-{}-sum.txt", std::process::id()));
+            std::fs::write(&path, vec!["x"; n].join(" + ")).unwrap();
+            let result = motus(&["simplify", "--file", path.to_str().unwrap()]);
+            std::fs::remove_file(&path).unwrap();
+            result
+        })
+        .unwrap()
+        .join()
+        .expect("no stack overflow");
+    assert_eq!((code, out.as_str(), err.as_str()), (0, "1000000*x\n", ""));
+}
