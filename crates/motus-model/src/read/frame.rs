@@ -1,0 +1,93 @@
+//! The `[frame]` table: the frame's angular velocity, its origin's acceleration and the
+//! fictitious terms to keep.
+
+use std::ops::Div;
+
+use motus_expr::{Substitution, Symbol};
+use motus_mechanics::forces::{Context, ForceErrorKind, Value, eval};
+use motus_mechanics::{Fictitious, ForceError, Frame, Vector};
+use toml::de::DeValue;
+
+use super::{FICTITIOUS, FRAME_KEYS, Item, Reader, Scope, entries, span};
+use crate::error::ModelError;
+use crate::units::Dim;
+
+/// The `[frame]` table.
+pub(super) fn read_frame(r: &mut Reader<'_>, item: &Item<'_>) -> Result<Frame, ModelError> {
+    let file = r.file.clone();
+    let mut frame = Frame::default();
+    let ijk: Vec<(Symbol, Vector)> =
+        ["i", "j", "k"].iter().zip(0..).map(|(n, a)| (Symbol::new(n), Vector::unit(a))).collect();
+    let no_values = Substitution::default();
+    let cx = Context {
+        system: "cartesian",
+        vectors: &ijk,
+        foreign_vectors: &[],
+        scalars: &[],
+        fixed: &no_values,
+        assumptions: &r.assumptions,
+    };
+    for (k, v) in entries(r.table("frame", item)?) {
+        let key = k.get_ref().as_ref();
+        match key {
+            "angular_velocity" | "origin_acceleration" => {
+                let ast = r.expr(key, v)?;
+                r.check_symbols(&ast, Scope::Frame, &format!("[frame] {key}"))?;
+                let (dim, what) = if key == "angular_velocity" {
+                    (Dim::NONE.div(Dim::TIME), "an angular velocity")
+                } else {
+                    (Dim::LENGTH.div(Dim::TIME).div(Dim::TIME), "an acceleration")
+                };
+                r.dim_checks.push((ast.clone(), dim, format!("[frame] {key}"), what));
+                let frame_error =
+                    |error| ModelError::Frame { file: file.clone(), key: key.to_owned(), error };
+                let vector = match eval(&ast, &cx).map_err(frame_error)? {
+                    Value::Vector(v) => v,
+                    Value::Scalar(e) if e.is_zero() => Vector::zero(),
+                    Value::Scalar(_) => {
+                        return Err(frame_error(ForceError {
+                            kind: ForceErrorKind::NotAVector,
+                            span: ast.span,
+                        }));
+                    }
+                };
+                if key == "angular_velocity" {
+                    frame.angular_velocity = vector;
+                } else {
+                    frame.origin_acceleration = vector;
+                }
+            }
+            "fictitious" => {
+                let DeValue::Array(list) = v.get_ref() else {
+                    return Err(r.wrong_type("fictitious", "an array of names", v));
+                };
+                let mut keep =
+                    Fictitious { coriolis: false, centripetal: false, euler: false, translation: false };
+                for name in list.iter() {
+                    let Some(n) = name.get_ref().as_str() else {
+                        return Err(r.wrong_type("fictitious", "an array of names (strings)", name));
+                    };
+                    match n {
+                        "coriolis" => keep.coriolis = true,
+                        "centripetal" => keep.centripetal = true,
+                        "euler" => keep.euler = true,
+                        "translation" => keep.translation = true,
+                        _ => {
+                            return Err(ModelError::UnknownKey {
+                                file,
+                                what: "fictitious term",
+                                name: n.to_owned(),
+                                place: "in [frame]".into(),
+                                span: span(name),
+                                known: FICTITIOUS.to_vec(),
+                            });
+                        }
+                    }
+                }
+                frame.keep = keep;
+            }
+            _ => return Err(r.unknown_key("key", k, "in [frame]", &FRAME_KEYS)),
+        }
+    }
+    Ok(frame)
+}

@@ -1,0 +1,96 @@
+//! `[simulate]` stop conditions: `lhs < rhs` over the time, parameters, free coordinates and
+//! their rates, and the reactions.
+
+use motus_expr::{Ast, Span, check_divisors, parse_ast};
+
+use super::{Item, Reader, span, text_offset};
+use crate::StopCondition;
+use crate::error::ModelError;
+
+impl Reader<'_> {
+    /// A stop condition `lhs < rhs` (or `<=`, `>`, `>=`) in a string of [simulate] `stop_when`,
+    /// over `t`, the parameters, the free coordinates and their rates, and the reactions.
+    pub(super) fn stop_condition(&self, item: &Item<'_>) -> Result<StopCondition, ModelError> {
+        let text = self.string("stop_when", item)?;
+        let at = span(item);
+        let offset = text_offset(at.text(self.src), text).ok_or_else(|| ModelError::Escape {
+            file: self.file.clone(),
+            key: "stop_when".into(),
+            span: at,
+        })?;
+        let start = at.start + offset;
+        let whole = Span::new(start, start + text.len());
+        let found: Vec<(usize, &str)> = ["<=", ">=", "<", ">"]
+            .iter()
+            .flat_map(|op| text.match_indices(op).map(|(i, _)| (i, *op)).collect::<Vec<_>>())
+            .collect();
+        // one comparison: `<=` also matches `<` at the same place
+        let mut places: Vec<usize> = found.iter().map(|(i, _)| *i).collect();
+        places.sort_unstable();
+        places.dedup();
+        let bad = |message: &str| ModelError::BadCondition {
+            file: self.file.clone(),
+            text: text.to_owned(),
+            message: message.to_owned(),
+            span: whole,
+        };
+        let [place] = places.as_slice() else {
+            return Err(bad(if places.is_empty() {
+                "no comparison: write it as `lhs < rhs` or `lhs > rhs`"
+            } else {
+                "more than one comparison"
+            }));
+        };
+        let op = if text[*place..].starts_with("<=") || text[*place..].starts_with(">=") {
+            &text[*place..*place + 2]
+        } else {
+            &text[*place..*place + 1]
+        };
+        let part = |from: usize, to: usize| -> Result<Ast, ModelError> {
+            let piece = &text[from..to];
+            let mut ast = parse_ast(piece)
+                .and_then(|ast| check_divisors(&ast, &self.assumptions).map(|()| ast).map_err(|e| vec![e]))
+                .map_err(|errors| ModelError::Parse {
+                    file: self.file.clone(),
+                    key: "stop_when".into(),
+                    errors: errors.into_iter().map(|e| e.shifted(start + from)).collect(),
+                })?;
+            ast.for_each_node_mut(&mut |n| n.span = n.span.shifted(start + from));
+            for (s, span) in ast.symbols_with_spans() {
+                let plain = s.order() == 0;
+                let ok = (plain
+                    && (self.parameter_set.contains(&s) || self.unknowns.contains(&s) || s.name() == "t"))
+                    || (s.order() <= 1 && self.all_free().contains(&s.base()));
+                if !ok {
+                    let mut names: Vec<String> =
+                        self.parameters.iter().chain(&self.unknowns).map(|s| s.to_string()).collect();
+                    for q in self.all_free() {
+                        names.push(q.to_string());
+                        names.push(q.derivative().to_string());
+                    }
+                    names.push("t".into());
+                    let hint = match motus_expr::suggest::nearest(&s.to_string(), names) {
+                        Some(near) => format!("did you mean `{near}`?"),
+                        None => "a stop condition may use `t`, the parameters, the free coordinates and their rates (`y'`), and the unknown reactions".into(),
+                    };
+                    return Err(ModelError::UnknownSymbol {
+                        file: self.file.clone(),
+                        name: s.to_string(),
+                        place: "the stop condition".into(),
+                        span,
+                        hint,
+                    });
+                }
+            }
+            Ok(ast)
+        };
+        let lhs = part(0, *place)?;
+        let rhs = part(*place + op.len(), text.len())?;
+        Ok(StopCondition {
+            text: text.to_owned(),
+            value: lhs.to_expr() - rhs.to_expr(),
+            below: op.starts_with('<'),
+            span: whole,
+        })
+    }
+}
