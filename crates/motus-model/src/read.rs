@@ -5,18 +5,25 @@
 //! plus its opening quote), so that later errors about a part of an expression — those of
 //! [`motus_mechanics::derive`] included — point into the file directly.
 
-use motus_expr::{Assumptions, Ast, AstKind, Expr, Span, Symbol, check_divisors, parse_ast};
-use motus_mechanics::forces::{ALL_BASIS_NAMES, Context, ForceErrorKind, Value, eval};
-use motus_mechanics::{
-    Fictitious, Force, ForceError, Frame, Particle, Placement, Problem, SystemKind, Vector,
-};
+mod dimensions;
+mod frame;
+mod particles;
+mod simulate;
+
+use motus_expr::{Assumptions, Ast, AstKind, Span, Symbol, check_divisors, check_divisors_where, parse_ast};
+use motus_mechanics::forces::ALL_BASIS_NAMES;
+use motus_mechanics::{Force, Frame, Particle, Problem, SystemKind};
 use toml::Spanned;
 use toml::de::{DeString, DeTable, DeValue};
 
 use crate::error::{ModelError, SourceFile};
 use crate::units::{self, Dim};
-use crate::{Model, ModelSpans, ParameterInfo, ParticleSpans, StopCondition};
-use std::ops::Div;
+use crate::{Model, ModelSpans, ParameterInfo};
+use frame::read_frame;
+use particles::{
+    coordinate_dim, coordinate_system, fixed_substitution, name_spans, raw_particles, read_placement,
+};
+use std::collections::{BTreeMap, BTreeSet};
 
 /// The name of the particle of a one-particle model: `pos_P` and `vel_P` name its position
 /// and velocity.
@@ -83,7 +90,6 @@ enum Scope {
 
 /// A name and what it names, for clashes.
 struct Declared {
-    symbol: Symbol,
     what: &'static str,
     span: Option<Span>,
 }
@@ -104,8 +110,13 @@ struct Reader<'s> {
     /// The particle whose parts are being read.
     current: usize,
     parameters: Vec<Symbol>,
+    /// The same, for lookups (a model may declare 10^5 parameters).
+    parameter_set: BTreeSet<Symbol>,
     unknowns: Vec<Symbol>,
-    declared: Vec<Declared>,
+    declared: BTreeMap<Symbol, Declared>,
+    /// What is known of the parameters' signs (once they are read), for the zero tests of
+    /// divisors.
+    assumptions: Assumptions,
     /// Expressions whose dimension must be checked once every unit is known: the
     /// expression, the dimension its place needs, the place (`force `drag``) and what it is.
     dim_checks: Vec<(Ast, Dim, String, &'static str)>,
@@ -129,26 +140,13 @@ fn text_offset(raw: &str, decoded: &str) -> Option<usize> {
     (body.starts_with(decoded) && body[decoded.len()..].starts_with(delim)).then_some(at)
 }
 
-/// Call `f` on every node of `ast`.
-fn walk_mut(ast: &mut Ast, f: &mut dyn FnMut(&mut Ast)) {
-    f(ast);
-    match &mut ast.kind {
-        AstKind::Num(_) | AstKind::Pi | AstKind::Sym(_) => {}
-        AstKind::Neg(a) => walk_mut(a, f),
-        AstKind::Binary(_, l, r) => {
-            walk_mut(l, f);
-            walk_mut(r, f);
-        }
-        AstKind::Call { args, .. } => {
-            for a in args {
-                walk_mut(a, f);
-            }
-        }
-    }
-}
-
-/// The symbol a name is, if it is one (`phi`, or with `primes` allowed `phi'`).
+/// The symbol a name is, if it is one (`phi`, or with `primes` allowed `phi'`). A declared
+/// name starts with a letter: `_` and `_x` lex as names but read as placeholders, and the
+/// exported Rust and C could not declare `_`.
 fn symbol_name(name: &str, max_order: u8) -> Option<Symbol> {
+    if !name.starts_with(|c: char| c.is_ascii_alphabetic()) {
+        return None;
+    }
     match parse_ast(name) {
         Ok(Ast { kind: AstKind::Sym(s), span })
             if span.start == 0 && span.end == name.len() && s.order() <= max_order =>
@@ -207,7 +205,7 @@ impl<'s> Reader<'s> {
     }
 
     fn declare(&mut self, symbol: Symbol, what: &'static str, at: Option<Span>) -> Result<(), ModelError> {
-        if let Some(first) = self.declared.iter().find(|d| d.symbol == symbol) {
+        if let Some(first) = self.declared.get(&symbol) {
             return Err(ModelError::DuplicateName {
                 file: self.file.clone(),
                 name: symbol.name().to_owned(),
@@ -217,7 +215,7 @@ impl<'s> Reader<'s> {
                 span: at.unwrap_or_default(),
             });
         }
-        self.declared.push(Declared { symbol, what, span: at });
+        self.declared.insert(symbol, Declared { what, span: at });
         Ok(())
     }
 
@@ -250,17 +248,17 @@ impl<'s> Reader<'s> {
             _ => return Err(self.wrong_type(key, "an expression (a string)", item)),
         };
         let mut ast = parse_ast(text)
-            .and_then(|ast| check_divisors(&ast).map(|()| ast).map_err(|e| vec![e]))
+            .and_then(|ast| check_divisors(&ast, &self.assumptions).map(|()| ast).map_err(|e| vec![e]))
             .map_err(|errors| ModelError::Parse {
                 file: self.file.clone(),
                 key: key.to_owned(),
                 errors: errors.into_iter().map(|e| e.shifted(offset)).collect(),
             })?;
         if matches!(item.get_ref(), DeValue::String(_)) {
-            walk_mut(&mut ast, &mut |n| n.span = n.span.shifted(offset));
+            ast.for_each_node_mut(&mut |n| n.span = n.span.shifted(offset));
         } else {
             // a number's text may differ from the file's (`1_000`): point at the whole number
-            walk_mut(&mut ast, &mut |n| n.span = at);
+            ast.for_each_node_mut(&mut |n| n.span = at);
         }
         Ok(ast)
     }
@@ -284,7 +282,7 @@ impl<'s> Reader<'s> {
         let base = s.base();
         let order = s.order();
         let plain = order == 0;
-        let param = plain && self.parameters.contains(&s);
+        let param = plain && self.parameter_set.contains(&s);
         let time = s == Symbol::new("t");
         let own = &self.particle().coordinates;
         let arc_length = plain && own.first() == Some(&s);
@@ -355,149 +353,6 @@ impl<'s> Reader<'s> {
         })
     }
 
-    /// Check the dimension of every expression recorded in `dim_checks`.
-    fn check_dimensions(&self, parameters: &[ParameterInfo]) -> Result<(), ModelError> {
-        let velocity = Dim::LENGTH.div(Dim::TIME);
-        let coordinates: Vec<(Symbol, Dim)> = self
-            .particles
-            .iter()
-            .flat_map(|p| p.coordinates.iter().enumerate().map(|(i, c)| (*c, coordinate_dim(p.system, i))))
-            .collect();
-        let particle_vectors = self.particle_names();
-        let dim_of = |kind: &AstKind| -> Option<Dim> {
-            let AstKind::Sym(s) = kind else { return None };
-            let base = s.base();
-            if let Some((_, d)) = coordinates.iter().find(|(c, _)| *c == base) {
-                return (0..s.order()).try_fold(*d, |d, _| Some(d.div(Dim::TIME)));
-            }
-            if s.order() > 0 {
-                return None;
-            }
-            if let Some(p) = parameters.iter().find(|p| p.symbol == *s) {
-                return p.dimension;
-            }
-            let name = s.name();
-            if name == "t" {
-                Some(Dim::TIME)
-            } else if ALL_BASIS_NAMES.contains(&name) {
-                Some(Dim::NONE)
-            } else if name == "speed"
-                || name == "vel"
-                || name.starts_with("vel_") && particle_vectors.iter().any(|n| n == name)
-            {
-                Some(velocity)
-            } else if name == "pos" || name.starts_with("pos_") && particle_vectors.iter().any(|n| n == name)
-            {
-                Some(Dim::LENGTH)
-            } else {
-                None // an unknown reaction: any dimension
-            }
-        };
-        for (ast, expected, place, what) in &self.dim_checks {
-            // a plain `0` fits every place
-            if ast.to_expr().is_zero() {
-                continue;
-            }
-            if let Err(m) = units::check(ast, *expected, what, &dim_of) {
-                return Err(ModelError::Dimension {
-                    file: self.file.clone(),
-                    place: place.clone(),
-                    found: m.found,
-                    expected: m.expected,
-                    what: m.what,
-                    span: m.span,
-                });
-            }
-        }
-        Ok(())
-    }
-
-    /// A stop condition `lhs < rhs` (or `<=`, `>`, `>=`) in a string of [simulate] `stop_when`,
-    /// over `t`, the parameters, the free coordinates and their rates, and the reactions.
-    fn stop_condition(&self, item: &Item<'_>) -> Result<StopCondition, ModelError> {
-        let text = self.string("stop_when", item)?;
-        let at = span(item);
-        let offset = text_offset(at.text(self.src), text).ok_or_else(|| ModelError::Escape {
-            file: self.file.clone(),
-            key: "stop_when".into(),
-            span: at,
-        })?;
-        let start = at.start + offset;
-        let whole = Span::new(start, start + text.len());
-        let found: Vec<(usize, &str)> = ["<=", ">=", "<", ">"]
-            .iter()
-            .flat_map(|op| text.match_indices(op).map(|(i, _)| (i, *op)).collect::<Vec<_>>())
-            .collect();
-        // one comparison: `<=` also matches `<` at the same place
-        let mut places: Vec<usize> = found.iter().map(|(i, _)| *i).collect();
-        places.sort_unstable();
-        places.dedup();
-        let bad = |message: &str| ModelError::BadCondition {
-            file: self.file.clone(),
-            text: text.to_owned(),
-            message: message.to_owned(),
-            span: whole,
-        };
-        let [place] = places.as_slice() else {
-            return Err(bad(if places.is_empty() {
-                "no comparison: write it as `lhs < rhs` or `lhs > rhs`"
-            } else {
-                "more than one comparison"
-            }));
-        };
-        let op = if text[*place..].starts_with("<=") || text[*place..].starts_with(">=") {
-            &text[*place..*place + 2]
-        } else {
-            &text[*place..*place + 1]
-        };
-        let part = |from: usize, to: usize| -> Result<Ast, ModelError> {
-            let piece = &text[from..to];
-            let mut ast = parse_ast(piece)
-                .and_then(|ast| check_divisors(&ast).map(|()| ast).map_err(|e| vec![e]))
-                .map_err(|errors| ModelError::Parse {
-                    file: self.file.clone(),
-                    key: "stop_when".into(),
-                    errors: errors.into_iter().map(|e| e.shifted(start + from)).collect(),
-                })?;
-            walk_mut(&mut ast, &mut |n| n.span = n.span.shifted(start + from));
-            for (s, span) in ast.symbols_with_spans() {
-                let plain = s.order() == 0;
-                let ok = (plain
-                    && (self.parameters.contains(&s) || self.unknowns.contains(&s) || s.name() == "t"))
-                    || (s.order() <= 1 && self.all_free().contains(&s.base()));
-                if !ok {
-                    let mut names: Vec<String> =
-                        self.parameters.iter().chain(&self.unknowns).map(|s| s.to_string()).collect();
-                    for q in self.all_free() {
-                        names.push(q.to_string());
-                        names.push(q.derivative().to_string());
-                    }
-                    names.push("t".into());
-                    let hint = match motus_expr::suggest::nearest(&s.to_string(), names) {
-                        Some(near) => format!("did you mean `{near}`?"),
-                        None => "a stop condition may use `t`, the parameters, the free coordinates and their rates (`y'`), and the unknown reactions".into(),
-                    };
-                    return Err(ModelError::UnknownSymbol {
-                        file: self.file.clone(),
-                        name: s.to_string(),
-                        place: "the stop condition".into(),
-                        span,
-                        hint,
-                    });
-                }
-            }
-            Ok(ast)
-        };
-        let lhs = part(0, *place)?;
-        let rhs = part(*place + op.len(), text.len())?;
-        Ok(StopCondition {
-            text: text.to_owned(),
-            value: lhs.to_expr() - rhs.to_expr(),
-            below: op.starts_with('<'),
-            span: whole,
-        })
-    }
-
     /// Every symbol of `ast` must be allowed in `scope`.
     fn check_symbols(&self, ast: &Ast, scope: Scope, place: &str) -> Result<(), ModelError> {
         for (s, at) in ast.symbols_with_spans() {
@@ -505,7 +360,8 @@ impl<'s> Reader<'s> {
                 continue;
             }
             let base = s.base();
-            let hint = if s.order() > 0 && (self.parameters.contains(&base) || self.unknowns.contains(&base))
+            let hint = if s.order() > 0
+                && (self.parameter_set.contains(&base) || self.unknowns.contains(&base))
             {
                 format!("`{base}` is a constant here: only coordinates have time derivatives")
             } else if s.order() > 0 && self.all_coordinates().any(|c| c == base) {
@@ -534,174 +390,6 @@ impl<'s> Reader<'s> {
     }
 }
 
-/// The parts of one particle as written: its name, and its `coordinates`, `forces` and `mass`
-/// entries (at the top level for a one-particle model, in `[particles.NAME]` otherwise).
-struct RawParticle<'t, 'i> {
-    name: String,
-    /// Where the particle is declared (its `[particles.NAME]` key), for messages.
-    at: Span,
-    /// The place its keys are in, for messages (`in [particles.A]`).
-    place: String,
-    coordinates: Option<&'t Item<'i>>,
-    forces: Option<&'t Item<'i>>,
-    mass: Option<&'t Item<'i>>,
-}
-
-/// The particles of a model: `[particles.NAME]` tables, or the top-level `coordinates`,
-/// `forces` and `mass` of the one particle `P`.
-fn raw_particles<'t, 'i>(
-    r: &Reader<'_>,
-    top: &[(&str, &'t Key<'i>, &'t Item<'i>)],
-) -> Result<Vec<RawParticle<'t, 'i>>, ModelError> {
-    let get = |name: &str| top.iter().find(|(n, _, _)| *n == name).map(|(_, k, v)| (*k, *v));
-    let Some((pk, particles)) = get("particles") else {
-        return Ok(vec![RawParticle {
-            name: PARTICLE.into(),
-            at: Span::new(0, 0),
-            place: "in the model".into(),
-            coordinates: get("coordinates").map(|(_, v)| v),
-            forces: get("forces").map(|(_, v)| v),
-            mass: get("mass").map(|(_, v)| v),
-        }]);
-    };
-    for single in ["coordinates", "forces", "mass"] {
-        if let Some((k, _)) = get(single) {
-            return Err(ModelError::Conflict {
-                file: r.file.clone(),
-                first: "particles",
-                second: single,
-                first_span: span(pk),
-                span: span(k),
-            });
-        }
-    }
-    let table = r.table("particles", particles)?;
-    let mut out = Vec::new();
-    for (k, v) in entries(table) {
-        let name = k.get_ref().to_string();
-        if symbol_name(&name, 0).is_none() {
-            return Err(ModelError::InvalidName { file: r.file.clone(), name, span: span(k) });
-        }
-        let place = format!("in [particles.{name}]");
-        let mut raw = RawParticle { name, at: span(k), place, coordinates: None, forces: None, mass: None };
-        for (pk, pv) in entries(r.table(&format!("particles.{}", raw.name), v)?) {
-            match pk.get_ref().as_ref() {
-                "coordinates" => raw.coordinates = Some(pv),
-                "forces" => raw.forces = Some(pv),
-                "mass" => raw.mass = Some(pv),
-                _ => return Err(r.unknown_key("key", pk, &raw.place, &PARTICLE_KEYS)),
-            }
-        }
-        out.push(raw);
-    }
-    if out.is_empty() {
-        return Err(ModelError::MissingKey {
-            file: r.file.clone(),
-            key: "particles",
-            place: "in [particles]".into(),
-            span: span(particles),
-            hint: "declare each particle as a table: `[particles.A]` with its `mass`, `coordinates` and `forces`"
-                .into(),
-        });
-    }
-    Ok(out)
-}
-
-/// A particle's coordinate system and the names of its coordinates: the system's own names
-/// for a one-particle model, `x_A, y_A, z_A` for particle `A` of several, or `names`.
-fn coordinate_system(
-    r: &Reader<'_>,
-    raw: &RawParticle<'_, '_>,
-    several: bool,
-) -> Result<(SystemKind, Vec<Symbol>), ModelError> {
-    let file = r.file.clone();
-    let Some(coords_item) = raw.coordinates else {
-        let section =
-            if several { format!("[particles.{}.coordinates]", raw.name) } else { "[coordinates]".into() };
-        return Err(ModelError::MissingKey {
-            file,
-            key: "coordinates",
-            place: raw.place.clone(),
-            span: raw.at,
-            hint: format!(
-                "add a section `{section}` with `system = \"cartesian\"` (or cylindrical, spherical, intrinsic)"
-            ),
-        });
-    };
-    let coords = r.table("coordinates", coords_item)?;
-    let coords_entries = entries(coords);
-    let place =
-        if several { format!("in [particles.{}.coordinates]", raw.name) } else { "in [coordinates]".into() };
-    for (k, _) in &coords_entries {
-        let key = k.get_ref().as_ref();
-        if !COORDINATE_KEYS.contains(&key) || (key == "names" && !several) {
-            let known: &[&'static str] = if several { &COORDINATE_KEYS } else { &COORDINATE_KEYS[..4] };
-            return Err(r.unknown_key("key", k, &place, known));
-        }
-    }
-    let coord = |name: &str| coords_entries.iter().find(|(k, _)| k.get_ref() == name).map(|(_, v)| *v);
-    let Some(system_item) = coord("system") else {
-        return Err(ModelError::MissingKey {
-            file,
-            key: "system",
-            place,
-            span: span(coords_item),
-            hint: "say which coordinates: `system = \"cartesian\"`, `\"cylindrical\"`, `\"spherical\"` or `\"intrinsic\"`"
-                .into(),
-        });
-    };
-    let system_name = r.string("system", system_item)?;
-    let system = SystemKind::from_name(system_name).ok_or_else(|| ModelError::UnknownSystem {
-        file: file.clone(),
-        name: system_name.to_owned(),
-        span: span(system_item),
-    })?;
-    let defaults = system.coordinate_names();
-    let names = match coord("names") {
-        None if several => defaults.iter().map(|c| Symbol::new(&format!("{c}_{}", raw.name))).collect(),
-        None => defaults.iter().map(|c| Symbol::new(c)).collect(),
-        Some(item) => {
-            let expected = match defaults.len() {
-                1 => "an array of one name",
-                _ => "an array of three names",
-            };
-            let list = match item.get_ref() {
-                DeValue::Array(a) if a.len() == defaults.len() => a,
-                _ => return Err(r.wrong_type("names", expected, item)),
-            };
-            let mut names = Vec::with_capacity(list.len());
-            for n in list.iter() {
-                let text = r.string("names", n)?;
-                let symbol = symbol_name(text, 0).ok_or_else(|| ModelError::InvalidName {
-                    file: file.clone(),
-                    name: text.to_owned(),
-                    span: span(n),
-                })?;
-                names.push((symbol, span(n)));
-            }
-            return Ok((system, names.into_iter().map(|(s, _)| s).collect()));
-        }
-    };
-    Ok((system, names))
-}
-
-/// The dimension of coordinate `index` of `system`: a length, or an angle (dimensionless).
-fn coordinate_dim(system: SystemKind, index: usize) -> Dim {
-    match (system, index) {
-        (SystemKind::Cylindrical, 1) | (SystemKind::Spherical, 1 | 2) => Dim::NONE,
-        _ => Dim::LENGTH,
-    }
-}
-
-/// The spans of a `names` array's entries, to locate a clash with another name.
-fn name_spans(raw: &RawParticle<'_, '_>) -> Vec<Span> {
-    let Some(table) = raw.coordinates.and_then(|c| c.get_ref().as_table()) else { return Vec::new() };
-    match table.get("names").map(|v| v.get_ref()) {
-        Some(DeValue::Array(a)) => a.iter().map(span).collect(),
-        _ => Vec::new(),
-    }
-}
-
 /// Read the model in `src` (the text of file `file_name`).
 pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
     let file = SourceFile::new(file_name, src);
@@ -718,8 +406,10 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         particles: Vec::new(),
         current: 0,
         parameters: Vec::new(),
+        parameter_set: BTreeSet::new(),
         unknowns: Vec::new(),
-        declared: Vec::new(),
+        declared: BTreeMap::new(),
+        assumptions: Assumptions::real(),
         dim_checks: Vec::new(),
     };
 
@@ -847,9 +537,12 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
             }
             parameters.push((symbol, info.value));
             r.parameters.push(symbol);
+            r.parameter_set.insert(symbol);
             parameter_info.push(info);
         }
     }
+
+    r.assumptions = Assumptions::positive(positive.iter().copied());
 
     // unknowns
     let mut unknowns = Vec::new();
@@ -902,13 +595,21 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
             Some(v) => {
                 let ast = r.expr("mass", v)?;
                 r.check_symbols(&ast, Scope::Mass, "the mass")?;
+                // each divisor tested with the fixed coordinates in: `(r - l)/(r - l)` with
+                // `r = l` is undefined, not the 1 that `to_expr` would cancel it to
+                let fixed = fixed_substitution(&placement, &r.all_free());
+                check_divisors_where(&ast, &r.assumptions, &fixed).map_err(|e| ModelError::Parse {
+                    file: file.clone(),
+                    key: "mass".into(),
+                    errors: vec![e],
+                })?;
                 ps.mass_symbols = ast.symbols_with_spans();
                 r.dim_checks.push((ast.clone(), Dim::MASS, "the mass".into(), "a mass"));
                 ast
             }
             None => {
                 let m = Symbol::new("m");
-                if !r.parameters.contains(&m) {
+                if !r.parameter_set.contains(&m) {
                     return Err(ModelError::NoMass {
                         file,
                         span: if several { p.at } else { spans.parameters.unwrap_or(start) },
@@ -1017,188 +718,6 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         file,
         spans,
     })
-}
-
-/// A particle's placement: its fixed coordinates and, for intrinsic ones, the path or the
-/// curvature. Sets the particle's free coordinates in the reader.
-fn read_placement(
-    r: &mut Reader<'_>,
-    p: &RawParticle<'_, '_>,
-    several: bool,
-) -> Result<(Placement, ParticleSpans), ModelError> {
-    let file = r.file.clone();
-    let coords_item = p.coordinates.expect("checked by coordinate_system");
-    let coords = r.table("coordinates", coords_item)?;
-    let coords_entries = entries(coords);
-    let coord = |name: &str| coords_entries.iter().find(|(k, _)| k.get_ref() == name).map(|(k, v)| (*k, *v));
-    let section =
-        if several { format!("[particles.{}.coordinates]", p.name) } else { "[coordinates]".into() };
-    let (system, names) = (r.particle().system, r.particle().coordinates.clone());
-    let mut spans = ParticleSpans { coordinates: span(coords_item), ..ParticleSpans::default() };
-    let mut placement = Placement::free(system);
-    for ((s, _), name) in placement.coordinates.iter_mut().zip(&names) {
-        *s = *name;
-    }
-    if let Some((_, item)) = coord("fixed") {
-        let table = r.table("fixed", item)?;
-        for (k, _) in entries(table) {
-            if !names.iter().any(|n| n.name() == k.get_ref().as_ref() as &str) {
-                return Err(ModelError::NoSuchCoordinate {
-                    file,
-                    name: k.get_ref().to_string(),
-                    system: system.name(),
-                    known: names.iter().map(|n| n.name().to_owned()).collect(),
-                    span: span(k),
-                });
-            }
-        }
-        r.particles[r.current].free = names
-            .iter()
-            .filter(|n| !table.iter().any(|(k, _)| k.get_ref().as_ref() as &str == n.name()))
-            .copied()
-            .collect();
-        for (k, v) in entries(table) {
-            let key = format!("fixed.{}", k.get_ref());
-            let ast = r.expr(&key, v)?;
-            r.check_symbols(&ast, Scope::Fixed, &format!("{section} fixed `{}`", k.get_ref()))?;
-            let symbol = Symbol::new(k.get_ref());
-            spans.fixed.push((symbol, span(k)));
-            let index = names.iter().position(|n| *n == symbol).unwrap_or(0);
-            let what = if coordinate_dim(system, index) == Dim::LENGTH { "a length" } else { "an angle" };
-            r.dim_checks.push((
-                ast.clone(),
-                coordinate_dim(system, index),
-                format!("fixed `{symbol}`"),
-                what,
-            ));
-            placement = placement.fix(k.get_ref(), ast.to_expr());
-        }
-    }
-    let curvature = coord("curvature");
-    let path = coord("path");
-    if system != SystemKind::Intrinsic {
-        if let Some((k, _)) = curvature.or(path) {
-            let key = if curvature.is_some() { "curvature" } else { "path" };
-            return Err(ModelError::NotForSystem { file, key, system: system.name(), span: span(k) });
-        }
-    } else {
-        let system_item = coord("system").map(|(_, v)| v).unwrap_or(coords_item);
-        match (curvature, path) {
-            (Some((ck, _)), Some((pk, _))) => {
-                return Err(ModelError::Conflict {
-                    file,
-                    first: "curvature",
-                    second: "path",
-                    first_span: span(ck),
-                    span: span(pk),
-                });
-            }
-            (None, None) => {
-                return Err(ModelError::MissingKey {
-                    file,
-                    key: "curvature",
-                    place: "for intrinsic coordinates".into(),
-                    span: span(system_item),
-                    hint: "give the path's `curvature = \"1/l\"`, or the path itself: `path = [\"x(s)\", \"y(s)\", \"z(s)\"]` on i, j, k".into(),
-                });
-            }
-            (Some((_, v)), None) => {
-                let ast = r.expr("curvature", v)?;
-                r.check_symbols(&ast, Scope::Curvature, &format!("{section} curvature"))?;
-                let per_length = Dim::NONE.div(Dim::LENGTH);
-                r.dim_checks.push((ast.clone(), per_length, "the curvature".into(), "a curvature"));
-                placement.curvature = Some(ast.to_expr());
-            }
-            (None, Some((_, v))) => {
-                let items = match v.get_ref() {
-                    DeValue::Array(a) if a.len() == 3 => a,
-                    _ => return Err(r.wrong_type("path", "an array of three expressions (on i, j, k)", v)),
-                };
-                let mut components = Vec::with_capacity(3);
-                for (i, item) in items.iter().enumerate() {
-                    let ast = r.expr(&format!("path[{i}]"), item)?;
-                    r.check_symbols(&ast, Scope::Path, &format!("{section} path"))?;
-                    r.dim_checks.push((ast.clone(), Dim::LENGTH, "the path".into(), "a position"));
-                    components.push(ast.to_expr());
-                }
-                let [x, y, z]: [Expr; 3] = components.try_into().expect("three components");
-                placement.path = Some(Vector::new(x, y, z));
-            }
-        }
-    }
-    Ok((placement, spans))
-}
-
-/// The `[frame]` table.
-fn read_frame(r: &mut Reader<'_>, item: &Item<'_>) -> Result<Frame, ModelError> {
-    let file = r.file.clone();
-    let mut frame = Frame::default();
-    let ijk: Vec<(Symbol, Vector)> =
-        ["i", "j", "k"].iter().zip(0..).map(|(n, a)| (Symbol::new(n), Vector::unit(a))).collect();
-    let cx = Context { system: "cartesian", vectors: &ijk, foreign_vectors: &[], scalars: &[] };
-    for (k, v) in entries(r.table("frame", item)?) {
-        let key = k.get_ref().as_ref();
-        match key {
-            "angular_velocity" | "origin_acceleration" => {
-                let ast = r.expr(key, v)?;
-                r.check_symbols(&ast, Scope::Frame, &format!("[frame] {key}"))?;
-                let (dim, what) = if key == "angular_velocity" {
-                    (Dim::NONE.div(Dim::TIME), "an angular velocity")
-                } else {
-                    (Dim::LENGTH.div(Dim::TIME).div(Dim::TIME), "an acceleration")
-                };
-                r.dim_checks.push((ast.clone(), dim, format!("[frame] {key}"), what));
-                let frame_error =
-                    |error| ModelError::Frame { file: file.clone(), key: key.to_owned(), error };
-                let vector = match eval(&ast, &cx).map_err(frame_error)? {
-                    Value::Vector(v) => v,
-                    Value::Scalar(e) if e.is_zero() => Vector::zero(),
-                    Value::Scalar(_) => {
-                        return Err(frame_error(ForceError {
-                            kind: ForceErrorKind::NotAVector,
-                            span: ast.span,
-                        }));
-                    }
-                };
-                if key == "angular_velocity" {
-                    frame.angular_velocity = vector;
-                } else {
-                    frame.origin_acceleration = vector;
-                }
-            }
-            "fictitious" => {
-                let DeValue::Array(list) = v.get_ref() else {
-                    return Err(r.wrong_type("fictitious", "an array of names", v));
-                };
-                let mut keep =
-                    Fictitious { coriolis: false, centripetal: false, euler: false, translation: false };
-                for name in list.iter() {
-                    let Some(n) = name.get_ref().as_str() else {
-                        return Err(r.wrong_type("fictitious", "an array of names (strings)", name));
-                    };
-                    match n {
-                        "coriolis" => keep.coriolis = true,
-                        "centripetal" => keep.centripetal = true,
-                        "euler" => keep.euler = true,
-                        "translation" => keep.translation = true,
-                        _ => {
-                            return Err(ModelError::UnknownKey {
-                                file,
-                                what: "fictitious term",
-                                name: n.to_owned(),
-                                place: "in [frame]".into(),
-                                span: span(name),
-                                known: FICTITIOUS.to_vec(),
-                            });
-                        }
-                    }
-                }
-                frame.keep = keep;
-            }
-            _ => return Err(r.unknown_key("key", k, "in [frame]", &FRAME_KEYS)),
-        }
-    }
-    Ok(frame)
 }
 
 #[cfg(test)]
