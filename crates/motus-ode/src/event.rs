@@ -1,4 +1,5 @@
-//! `Event`: a stop condition `g(t, y) < 0` (or `> 0`), watched on every step and located exactly.
+//! `Event`: a stop condition `g(t, y) < 0` (or `> 0`, `<= 0`, `>= 0`), watched on every step and
+//! located exactly.
 
 use std::fmt;
 
@@ -13,6 +14,12 @@ pub enum Direction {
     Falling,
     /// The condition is `g > 0`: the event fires when `g` goes from `<= 0` to `> 0`.
     Rising,
+    /// The condition is `g <= 0`: the event fires when `g` goes from `> 0` to `<= 0` (reaching
+    /// zero counts). `y <= 0` is `g = y`. A condition that holds at `t0` (`g(t0) = 0`) fires
+    /// only after `g` has been positive.
+    FallingToZero,
+    /// The condition is `g >= 0`: the event fires when `g` goes from `< 0` to `>= 0`.
+    RisingToZero,
     /// The event fires when `g` takes the sign opposite to the last nonzero sign it had
     /// (zeros in between do not count; the first nonzero sign only arms the event).
     Either,
@@ -100,10 +107,36 @@ impl Sign {
         }
     }
 
-    fn opposite(self) -> Sign {
+    /// The condition "`g` has the opposite sign".
+    fn opposite(self) -> Target {
         match self {
-            Sign::Negative => Sign::Positive,
-            Sign::Positive => Sign::Negative,
+            Sign::Negative => Target::Above,
+            Sign::Positive => Target::Below,
+        }
+    }
+}
+
+/// The condition whose becoming true fires an event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Target {
+    /// `g < 0`.
+    Below,
+    /// `g > 0`.
+    Above,
+    /// `g <= 0`.
+    AtMost,
+    /// `g >= 0`.
+    AtLeast,
+}
+
+impl Target {
+    /// Whether the condition holds for the value `g` (never for NaN).
+    pub(crate) fn holds(self, g: f64) -> bool {
+        match self {
+            Target::Below => g < 0.0,
+            Target::Above => g > 0.0,
+            Target::AtMost => g <= 0.0,
+            Target::AtLeast => g >= 0.0,
         }
     }
 }
@@ -130,13 +163,15 @@ impl Watch {
         self.value
     }
 
-    /// The sign whose appearance fires the event, or `None` if it cannot fire yet.
+    /// The condition whose becoming true fires the event, or `None` if it cannot fire yet.
     /// At the last observed point the condition is false whenever this is `Some`.
-    pub(crate) fn target(&self, direction: Direction) -> Option<Sign> {
-        let current = Sign::of(self.value);
+    pub(crate) fn target(&self, direction: Direction) -> Option<Target> {
+        let armed = |target: Target| (!target.holds(self.value)).then_some(target);
         match direction {
-            Direction::Falling => (current != Some(Sign::Negative)).then_some(Sign::Negative),
-            Direction::Rising => (current != Some(Sign::Positive)).then_some(Sign::Positive),
+            Direction::Falling => armed(Target::Below),
+            Direction::Rising => armed(Target::Above),
+            Direction::FallingToZero => armed(Target::AtMost),
+            Direction::RisingToZero => armed(Target::AtLeast),
             Direction::Either => self.last_sign.map(Sign::opposite),
         }
     }
@@ -154,7 +189,7 @@ impl Watch {
 /// of adjacent (or nearly adjacent) floating-point numbers, and the state there.
 pub(crate) fn locate(
     event: &Event,
-    target: Sign,
+    target: Target,
     (mut a, mut ga): (f64, f64),
     (mut b, mut gb): (f64, f64),
     mut yb: Vec<f64>,
@@ -181,7 +216,7 @@ pub(crate) fn locate(
         let c = if stalled < 2 && secant > a && secant < b { secant } else { mid };
         state(c, &mut yc)?;
         let gc = event.value(c, &yc);
-        if Sign::of(gc) == Some(target) {
+        if target.holds(gc) {
             if moved == Moved::B {
                 ga *= 0.5; // Illinois: the retained end's value is halved so it moves next time.
             }

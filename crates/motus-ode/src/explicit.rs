@@ -26,8 +26,8 @@
 //! and the dense-output coefficients.
 
 use crate::adapter::NonFinite;
-use crate::output::{Events, Recorder, step_to};
-use crate::solve::{Solution, Stats, StopInfo};
+use crate::output::{Events, Recorder, Sink, step_to};
+use crate::solve::{Stats, StopInfo};
 use crate::tableau::{DOP853, DOPRI5, ErrorEstimate, Pair, Row};
 use crate::{Event, Method, OdeSystem, Options, SolveError};
 
@@ -402,51 +402,68 @@ fn stop_at_domain_edge(
     events.stop((t, b), &yb, &mut state, out)
 }
 
-/// Solves with an explicit method (the options are valid, `y0` finite and of the system's size).
+/// Solves with an explicit method (the options are valid, `y0` finite and of the system's size),
+/// the rows to `sink`; `stats` holds the counts whatever the outcome.
 pub(crate) fn solve<S: OdeSystem + ?Sized>(
     system: &S,
     pair: &'static Pair,
     y0: &[f64],
     o: &Options,
     events: &[Event],
-) -> Result<Solution, SolveError> {
-    match y0.len() {
-        1 => solve_n::<S, 1>(system, pair, y0, o, events),
-        2 => solve_n::<S, 2>(system, pair, y0, o, events),
-        3 => solve_n::<S, 3>(system, pair, y0, o, events),
-        4 => solve_n::<S, 4>(system, pair, y0, o, events),
-        6 => solve_n::<S, 6>(system, pair, y0, o, events),
-        8 => solve_n::<S, 8>(system, pair, y0, o, events),
-        _ => solve_n::<S, 0>(system, pair, y0, o, events),
-    }
+    sink: &mut dyn Sink,
+    stats: &mut Stats,
+) -> Result<Option<StopInfo>, SolveError> {
+    let mut rhs = Rhs { system, evaluations: 0 };
+    *stats = Stats { rejected: Some(0), lu_decompositions: Some(0), ..Stats::default() };
+    let args = (&mut rhs, pair, y0, o, events, sink, &mut *stats);
+    let result = match y0.len() {
+        1 => solve_n::<S, 1>(args),
+        2 => solve_n::<S, 2>(args),
+        3 => solve_n::<S, 3>(args),
+        4 => solve_n::<S, 4>(args),
+        6 => solve_n::<S, 6>(args),
+        8 => solve_n::<S, 8>(args),
+        _ => solve_n::<S, 0>(args),
+    };
+    stats.rhs_evaluations = rhs.evaluations;
+    result
 }
+
+/// What `solve_n` works on.
+type Args<'a, 'r, 'k, S> = (
+    &'r mut Rhs<'a, S>,
+    &'static Pair,
+    &'r [f64],
+    &'r Options,
+    &'r [Event],
+    &'r mut (dyn Sink + 'k),
+    &'r mut Stats,
+);
 
 /// `solve` for `N` components (`N = 0`: any number).
 fn solve_n<S: OdeSystem + ?Sized, const N: usize>(
-    system: &S,
-    pair: &'static Pair,
-    y0: &[f64],
-    o: &Options,
-    events: &[Event],
-) -> Result<Solution, SolveError> {
+    (rhs, pair, y0, o, events, sink, stats): Args<'_, '_, '_, S>,
+) -> Result<Option<StopInfo>, SolveError> {
     let method = o.method;
     debug_assert!(N == 0 || N == y0.len());
     let n = dim::<N>(y0.len());
-    let mut rhs = Rhs { system, evaluations: 0 };
     let mut st = Stepper::<N>::new(pair, y0);
     // The start needs finite derivatives (at t0 and at the step-size probe).
     rhs.eval(o.t0, y0, st.stage_mut(0))?;
     let mut h_abs = match o.h0 {
         Some(h0) => h0,
-        None => st.initial_step(&mut rhs, o)?,
+        None => st.initial_step(rhs, o)?,
     };
     let max_step = o.max_step.unwrap_or(f64::INFINITY);
 
-    let mut out = Recorder::new(n, o);
-    out.push(o.t0, y0);
+    let mut out = Recorder::new(n, o, sink);
+    out.push(o.t0, y0)?;
     let mut events = Events::new(events, o.t0, y0);
 
-    let (mut accepted, mut rejected, mut attempts) = (0, 0, 0);
+    let mut attempts = 0;
+    // The largest value met in an attempt whose derivatives were all finite but whose state or
+    // error norm was not (the numbers overflow): reported if the step size then underflows.
+    let mut overflow: Option<(f64, usize, f64)> = None;
     // Non-finite derivative of the last rejected attempts, reported if the step size then
     // underflows.
     let mut rejected_non_finite: Option<NonFinite> = None;
@@ -474,21 +491,31 @@ fn solve_n<S: OdeSystem + ?Sized, const N: usize>(
                 stop = Some(s);
                 break;
             }
-            return Err(rejected_non_finite.map_or(SolveError::StepSizeUnderflow { t }, Into::into));
+            if let Some(nf) = rejected_non_finite {
+                return Err(nf.into());
+            }
+            let overflow = overflow.or_else(|| overflowing(&st.y[..n], st.stage(0), (o.rtol, o.atol)));
+            return Err(match overflow {
+                Some((t_over, component, value)) => SolveError::Overflow { t: t_over, component, value },
+                None => SolveError::StepSizeUnderflow { t },
+            });
         }
         if attempts == o.max_steps {
             return Err(SolveError::TooManySteps { t, max_steps: o.max_steps });
         }
         attempts += 1;
 
-        let err = st.attempt(&mut rhs, t, h, (o.rtol, o.atol)).unwrap_or_else(|nf| {
+        let err = st.attempt(rhs, t, h, (o.rtol, o.atol)).unwrap_or_else(|nf| {
             rejected_non_finite = Some(nf);
             failed_h = h;
             f64::NAN
         });
+        if rejected_non_finite.is_none() && !err.is_finite() {
+            overflow = overflowing(&st.y_new[..n], st.stage(0), (o.rtol, o.atol)).map(|(_, c, v)| (t, c, v));
+        }
         let accept = err < 1.0; // false for a NaN norm
         if !accept {
-            rejected += 1;
+            stats.rejected = stats.rejected.map(|r| r + 1);
             // A NaN norm (non-finite stage) takes the smallest factor.
             h_abs = h * (SAFETY * inverse_root(err, pair.error_order + 1)).max(MIN_FACTOR);
             after_rejection = true;
@@ -504,7 +531,8 @@ fn solve_n<S: OdeSystem + ?Sized, const N: usize>(
         }
         after_rejection = false;
         h_abs = h * factor;
-        accepted += 1;
+        stats.accepted += 1;
+        overflow = None;
 
         let b = t + h;
         if b <= t {
@@ -519,7 +547,7 @@ fn solve_n<S: OdeSystem + ?Sized, const N: usize>(
         if let Some((component, &value)) = st.y_new.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             return Err(SolveError::NonFiniteState { t: b, component, value });
         }
-        if accepted % STIFFNESS_PERIOD == 0 || stiffness.stiff > 0 {
+        if stats.accepted % STIFFNESS_PERIOD == 0 || stiffness.stiff > 0 {
             if st.h_lambda(h) > pair.stiffness_bound {
                 stiffness.non_stiff = 0;
                 stiffness.stiff += 1;
@@ -553,7 +581,7 @@ fn solve_n<S: OdeSystem + ?Sized, const N: usize>(
                     out.copy_from_slice(dense.y_new);
                     Ok(())
                 } else {
-                    dense.at(&mut rhs, tc, out)
+                    dense.at(rhs, tc, out)
                 }
             };
             let yb: &[f64] = y_new;
@@ -573,17 +601,22 @@ fn solve_n<S: OdeSystem + ?Sized, const N: usize>(
         t = b;
     }
 
-    Ok(Solution {
-        dim: n,
-        t: out.t,
-        y: out.y,
-        stop,
-        stats: Stats {
-            accepted,
-            rejected: Some(rejected),
-            rhs_evaluations: rhs.evaluations,
-            jacobian_evaluations: 0,
-            lu_decompositions: Some(0),
-        },
-    })
+    Ok(stop)
+}
+
+/// The component of `y` or of its derivative `f` that overflows the error control, with its
+/// value (`t` is filled in by the caller): infinite, or so large against `atol + rtol |y|` that
+/// the square in the RMS norm is infinite. `None` when every component is in range.
+fn overflowing(y: &[f64], f: &[f64], (rtol, atol): (f64, f64)) -> Option<(f64, usize, f64)> {
+    let mut worst: Option<(usize, f64)> = None;
+    for (m, (&ym, &fm)) in y.iter().zip(f).enumerate() {
+        let scale = atol + rtol * ym.abs();
+        for v in [ym, fm] {
+            let out_of_range = !v.is_finite() || !(v / scale).powi(2).is_finite();
+            if out_of_range && worst.is_none_or(|(_, w)| v.abs() > w.abs()) {
+                worst = Some((m, v));
+            }
+        }
+    }
+    worst.map(|(m, v)| (f64::NAN, m, v))
 }

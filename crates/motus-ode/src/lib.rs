@@ -65,6 +65,10 @@
 //!   accepted step, in the dense output, or before a failure to proceed, they are the error,
 //!   with time and component. Radau5 accepts NaN stages (its Newton test compares with NaN), so
 //!   for it any NaN is fatal.
+//! - **Rows are streamed**: the step loops hand each row to a [`Sink`] as soon as it is computed
+//!   ([`solve_into`]; [`solve`] collects them), from one reused buffer, so memory does not grow
+//!   with the number of rows, and a failed solve ([`Failure`]) leaves the rows computed before
+//!   it (and its counts) with the caller.
 //! - **Deterministic**: no clocks, no randomness, no threads; the same input gives the same bits.
 
 mod adapter;
@@ -78,8 +82,9 @@ mod solve;
 mod system;
 mod tableau;
 
-pub use error::SolveError;
+pub use error::{Num, SolveError};
 pub use event::{Direction, Event};
 pub use options::{Method, Options, Output};
-pub use solve::{Solution, Stats, StopInfo, solve};
+pub use output::Sink;
+pub use solve::{Failure, Solution, Stats, StopInfo, Streamed, solve, solve_into};
 pub use system::{FnSystem, OdeSystem};

@@ -1,9 +1,49 @@
-//! What both step loops share: rows of the solution (at the steps or on the grid), event
-//! detection on the dense output of a step, and the step that lands on `t_end`.
+//! What both step loops share: rows of the solution (at the steps or on the grid) handed to a
+//! [`Sink`] as they are produced, event detection on the dense output of a step, and the step
+//! that lands on `t_end`.
 
-use crate::event::{Sign, Watch, locate};
+use std::ops::ControlFlow;
+
+use crate::event::{Watch, locate};
 use crate::options::Grid;
 use crate::{Event, Options, Output, SolveError, StopInfo};
+
+/// Where the rows of a solve go, one at a time, as the solver produces them (see
+/// [`solve_into`](crate::solve_into)): a file writer keeps memory bounded whatever the number of
+/// rows. [`solve`](crate::solve) collects them into a [`Solution`](crate::Solution).
+pub trait Sink {
+    /// The row `(t, y)`; rows come in increasing `t`, the first at `t0`. `y` is only borrowed
+    /// (the solver reuses the buffer). [`ControlFlow::Break`] ends the solve with
+    /// [`SolveError::Halted`] (say, after a write error the sink keeps for its caller).
+    fn row(&mut self, t: f64, y: &[f64]) -> ControlFlow<()>;
+}
+
+/// The rows kept in memory, as [`Solution`](crate::Solution) has them.
+pub(crate) struct Rows {
+    pub(crate) t: Vec<f64>,
+    pub(crate) y: Vec<f64>,
+}
+
+impl Rows {
+    /// Room for the rows of `o`'s grid (known in advance up to a stop), up to a bound.
+    pub(crate) fn for_options(dim: usize, o: &Options) -> Self {
+        let rows = match o.output {
+            Output::Steps => 64,
+            Output::Grid(dt) => {
+                Grid::new(o.t0, o.t_end, dt).intervals().saturating_add(1).min(1 << 16) as usize
+            }
+        };
+        Self { t: Vec::with_capacity(rows), y: Vec::with_capacity(rows * dim) }
+    }
+}
+
+impl Sink for Rows {
+    fn row(&mut self, t: f64, y: &[f64]) -> ControlFlow<()> {
+        self.t.push(t);
+        self.y.extend_from_slice(y);
+        ControlFlow::Continue(())
+    }
+}
 
 /// The dense output of the step just accepted: writes the state at `t` (in the step) into the
 /// slice.
@@ -68,7 +108,7 @@ impl<'e> Events<'e> {
             for (tj, yj) in samples.clone() {
                 let g = event.value(tj, yj);
                 if let Some(target) = watch.target(event.direction)
-                    && Sign::of(g) == Some(target)
+                    && target.holds(g)
                 {
                     let (te, ye) =
                         locate(event, target, (previous, watch.value()), (tj, g), yj.to_vec(), state)?;
@@ -100,36 +140,37 @@ impl<'e> Events<'e> {
     ) -> Result<Option<StopInfo>, SolveError> {
         let Some((event, te, ye)) = self.detect(span, yb, state)? else { return Ok(None) };
         out.record_until(te, state)?;
-        out.push(te, &ye);
+        out.push(te, &ye)?;
         Ok(Some(StopInfo { t: te, event, name: self.name(event).to_owned() }))
     }
 }
 
-/// The rows of the solution as they are produced.
-pub(crate) struct Recorder {
+/// The rows of the solution as they are produced, handed to the sink.
+pub(crate) struct Recorder<'s> {
     dim: usize,
-    pub(crate) t: Vec<f64>,
-    pub(crate) y: Vec<f64>,
+    sink: &'s mut dyn Sink,
+    /// The state of a grid row from the dense output (reused: no allocation per row).
+    row: Vec<f64>,
     grid: Option<Grid>,
     /// Index of the next grid point to record.
     next: u64,
 }
 
-impl Recorder {
-    pub(crate) fn new(dim: usize, o: &Options) -> Self {
+impl<'s> Recorder<'s> {
+    pub(crate) fn new(dim: usize, o: &Options, sink: &'s mut dyn Sink) -> Self {
         let grid = match o.output {
             Output::Steps => None,
             Output::Grid(dt) => Some(Grid::new(o.t0, o.t_end, dt)),
         };
-        // A grid's rows are known in advance (up to a stop); reserve them up to a bound.
-        let rows = grid.map_or(64, |g| g.intervals().saturating_add(1).min(1 << 16) as usize);
-        Self { dim, t: Vec::with_capacity(rows), y: Vec::with_capacity(rows * dim), grid, next: 1 }
+        Self { dim, sink, row: vec![0.0; dim], grid, next: 1 }
     }
 
-    pub(crate) fn push(&mut self, t: f64, y: &[f64]) {
+    pub(crate) fn push(&mut self, t: f64, y: &[f64]) -> Result<(), SolveError> {
         debug_assert_eq!(y.len(), self.dim);
-        self.t.push(t);
-        self.y.extend_from_slice(y);
+        match self.sink.row(t, y) {
+            ControlFlow::Continue(()) => Ok(()),
+            ControlFlow::Break(()) => Err(SolveError::Halted { t }),
+        }
     }
 
     /// Records a step ending at `end` (`t_end` exactly for the last step) with state `y_end`.
@@ -140,8 +181,7 @@ impl Recorder {
         state: &mut StateAt,
     ) -> Result<(), SolveError> {
         if self.grid.is_none() {
-            self.push(end, y_end);
-            return Ok(());
+            return self.push(end, y_end);
         }
         self.record_grid(|tk| tk <= end, end, y_end, state)
     }
@@ -177,12 +217,13 @@ impl Recorder {
                 break;
             }
             if tk == end {
-                self.push(tk, y_end);
+                self.push(tk, y_end)?;
             } else {
-                let len = self.y.len();
-                self.y.resize(len + self.dim, 0.0);
-                state(tk, &mut self.y[len..])?;
-                self.t.push(tk);
+                let mut row = std::mem::take(&mut self.row);
+                state(tk, &mut row)?;
+                let pushed = self.push(tk, &row);
+                self.row = row;
+                pushed?;
             }
             self.next += 1;
         }

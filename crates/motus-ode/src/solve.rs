@@ -12,7 +12,7 @@ use differential_equations::{
 };
 
 use crate::adapter::{Counted, DimGuard, NonFinite, Vector};
-use crate::output::{Events, Recorder, step_to};
+use crate::output::{Events, Recorder, Rows, Sink, step_to};
 use crate::repair::bdf_initial_step;
 use crate::{Event, Method, OdeSystem, Options, SolveError, explicit};
 
@@ -101,12 +101,63 @@ impl Stats {
 /// see [`SolveError`]. A non-finite derivative in a step attempt the method rejects anyway is
 /// not an error by itself (the method shrinks the step, as for a large error estimate); it is one
 /// if it reaches an accepted step or dense output, or if the method then fails to proceed.
+///
+/// The rows are kept in memory; [`solve_into`] hands them to a [`Sink`] instead (bounded
+/// memory, and the rows computed before a failure are not lost).
 pub fn solve<S: OdeSystem + ?Sized>(
     system: &S,
     y0: &[f64],
     options: &Options,
     events: &[Event],
 ) -> Result<Solution, SolveError> {
+    let mut rows = Rows::for_options(y0.len(), options);
+    let Streamed { stop, stats } = solve_into(system, y0, options, events, &mut rows).map_err(|f| f.error)?;
+    Ok(Solution { dim: y0.len(), t: rows.t, y: rows.y, stop, stats })
+}
+
+/// How a solve into a [`Sink`] ended: the event that stopped it (`None`: it reached `t_end`)
+/// and what it cost.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Streamed {
+    pub stop: Option<StopInfo>,
+    pub stats: Stats,
+}
+
+/// A failed solve into a [`Sink`]: why, and what it cost until then (the sink has every row
+/// computed before the failure).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    pub error: SolveError,
+    pub stats: Stats,
+}
+
+/// [`solve`], with every row handed to `sink` as soon as it is computed (in increasing `t`,
+/// the first at `t0`, the last at `t_end` or the stop) instead of collected: memory stays
+/// bounded whatever the number of rows, and on a failure the sink already holds the rows
+/// computed before it. The rows and counts are those of [`solve`], bit for bit.
+pub fn solve_into<S: OdeSystem + ?Sized>(
+    system: &S,
+    y0: &[f64],
+    options: &Options,
+    events: &[Event],
+    sink: &mut dyn Sink,
+) -> Result<Streamed, Failure> {
+    let mut stats = Stats::default();
+    match solve_counted(system, y0, options, events, sink, &mut stats) {
+        Ok(stop) => Ok(Streamed { stop, stats }),
+        Err(error) => Err(Failure { error, stats }),
+    }
+}
+
+/// [`solve_into`] with the counts kept in `stats` whatever the outcome.
+fn solve_counted<S: OdeSystem + ?Sized>(
+    system: &S,
+    y0: &[f64],
+    options: &Options,
+    events: &[Event],
+    sink: &mut dyn Sink,
+    stats: &mut Stats,
+) -> Result<Option<StopInfo>, SolveError> {
     options.validate()?;
     let dim = system.dim();
     if dim == 0 {
@@ -120,7 +171,7 @@ pub fn solve<S: OdeSystem + ?Sized>(
     }
 
     if let Some(pair) = explicit::pair(options.method) {
-        return explicit::solve(system, pair, y0, options, events);
+        return explicit::solve(system, pair, y0, options, events, sink, stats);
     }
 
     // Methods must be built and run while the guard sizes `Vector::zeros()`.
@@ -140,7 +191,7 @@ pub fn solve<S: OdeSystem + ?Sized>(
             if let Some(h) = o.max_step {
                 m = m.h_max(h);
             }
-            driver.run(m)
+            driver.run(m, sink, stats)
         }
         Method::Bdf => {
             let h0 = o
@@ -154,7 +205,7 @@ pub fn solve<S: OdeSystem + ?Sized>(
             if let Some(h) = o.max_step {
                 m = m.h_max(h);
             }
-            driver.run(m)
+            driver.run(m, sink, stats)
         }
         Method::Dop853 | Method::Dopri5 => unreachable!("explicit methods are solved by explicit.rs"),
     }
@@ -168,7 +219,34 @@ struct Driver<'a, S: ?Sized> {
 }
 
 impl<S: OdeSystem + ?Sized> Driver<'_, S> {
-    fn run<M>(&self, mut m: M) -> Result<Solution, SolveError>
+    /// The step loop; `stats` holds the counts whatever the outcome.
+    fn run<M>(&self, m: M, sink: &mut dyn Sink, stats: &mut Stats) -> Result<Option<StopInfo>, SolveError>
+    where
+        M: OrdinaryNumericalMethod<f64, Vector> + Interpolation<f64, Vector>,
+    {
+        let (mut accepted, mut rejected) = (0, 0);
+        let result = self.steps(m, sink, &mut accepted, &mut rejected);
+        let method = self.options.method;
+        *stats = Stats {
+            accepted,
+            rejected: (method != Method::Bdf).then_some(rejected),
+            rhs_evaluations: self.ode.rhs_evaluations(),
+            jacobian_evaluations: self.ode.jacobian_evaluations(),
+            // Radau5's count is the library's, known only when the solve succeeds.
+            lu_decompositions: result.as_ref().ok().and_then(|(_, lu)| *lu),
+        };
+        result.map(|(stop, _)| stop)
+    }
+
+    /// The steps: the stop, and Radau5's count of decompositions.
+    #[allow(clippy::type_complexity)]
+    fn steps<M>(
+        &self,
+        mut m: M,
+        sink: &mut dyn Sink,
+        accepted: &mut usize,
+        rejected: &mut usize,
+    ) -> Result<(Option<StopInfo>, Option<usize>), SolveError>
     where
         M: OrdinaryNumericalMethod<f64, Vector> + Interpolation<f64, Vector>,
     {
@@ -189,11 +267,11 @@ impl<S: OdeSystem + ?Sized> Driver<'_, S> {
         }
         m.set_status(Status::Solving);
 
-        let mut out = Recorder::new(self.y0.len(), o);
-        out.push(o.t0, self.y0);
+        let mut out = Recorder::new(self.y0.len(), o, sink);
+        out.push(o.t0, self.y0)?;
         let mut events = Events::new(self.events, o.t0, self.y0);
 
-        let (mut accepted, mut rejected, mut attempts) = (0, 0, 0);
+        let mut attempts = 0;
         // Non-finite derivative of the last rejected attempts, reported if the method then fails.
         let mut rejected_non_finite = None;
         // BDF: the step size to restore before the next step (see below).
@@ -224,11 +302,11 @@ impl<S: OdeSystem + ?Sized> Driver<'_, S> {
             let non_finite = ode.take_non_finite();
             library += step.map_err(|e| library_error(method, e, non_finite.or(rejected_non_finite)))?;
             if matches!(m.status(), Status::RejectedStep) {
-                rejected += 1;
+                *rejected += 1;
                 rejected_non_finite = non_finite.or(rejected_non_finite);
                 continue;
             }
-            accepted += 1;
+            *accepted += 1;
             if evaluates_after_accepting && let Some(nf) = non_finite {
                 return Err(nf.into());
             }
@@ -275,19 +353,7 @@ impl<S: OdeSystem + ?Sized> Driver<'_, S> {
         }
 
         let lu_decompositions = (method == Method::Radau5).then_some(library.decompositions);
-        Ok(Solution {
-            dim: self.y0.len(),
-            t: out.t,
-            y: out.y,
-            stop,
-            stats: Stats {
-                accepted,
-                rejected: (method != Method::Bdf).then_some(rejected),
-                rhs_evaluations: ode.rhs_evaluations(),
-                jacobian_evaluations: ode.jacobian_evaluations(),
-                lu_decompositions,
-            },
-        })
+        Ok((stop, lu_decompositions))
     }
 }
 
