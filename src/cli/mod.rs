@@ -6,6 +6,8 @@ use std::ffi::OsString;
 use std::io::Write;
 
 mod analyze;
+// Output files written whole or not at all (simulate; codegen and derive may use it too).
+pub(crate) mod atomic;
 mod codegen;
 mod derive;
 mod simplify;

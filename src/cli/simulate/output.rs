@@ -1,0 +1,213 @@
+//! The trajectory written as it is computed: CSV or JSON row by row into any writer (no
+//! allocation per row), a marker when the run failed, and the in-memory texts of a
+//! [`Trajectory`] (the same bytes).
+
+use super::Trajectory;
+use motus_model::Model;
+use motus_ode::Stats;
+use serde::Serialize;
+use std::io::{self, Write};
+
+/// Where the rows `t, y…, reactions…` of a run go, in increasing `t`.
+pub trait RowSink {
+    fn row(&mut self, row: &[f64]) -> anyhow::Result<()>;
+}
+
+/// Several sinks fed the same rows (the file and the plot).
+pub(crate) struct Tee<'a>(pub(crate) Vec<&'a mut dyn RowSink>);
+
+impl RowSink for Tee<'_> {
+    fn row(&mut self, row: &[f64]) -> anyhow::Result<()> {
+        self.0.iter_mut().try_for_each(|s| s.row(row))
+    }
+}
+
+/// How a run ended, for the trailer of its output.
+pub(crate) struct Ending<'a> {
+    pub(crate) stop: Option<(f64, &'a str)>,
+    pub(crate) stats: &'a Stats,
+    /// Why the run failed, when it did: the rows written are those computed before.
+    pub(crate) partial: Option<&'a str>,
+}
+
+/// The reason of a partial output on one line.
+fn one_line(reason: &str) -> String {
+    reason.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// The CSV format: a header, one line per row (`{:?}` of each number: the shortest text that
+/// reads back to the same f64), and for a failed run a last line `# partial: REASON`.
+pub(crate) struct CsvWriter<W> {
+    out: W,
+}
+
+impl<W: Write> CsvWriter<W> {
+    pub(crate) fn new(mut out: W, columns: &[String]) -> io::Result<Self> {
+        writeln!(out, "{}", columns.join(","))?;
+        Ok(Self { out })
+    }
+
+    pub(crate) fn finish(mut self, ending: &Ending) -> io::Result<W> {
+        if let Some(reason) = ending.partial {
+            writeln!(self.out, "# partial: {}", one_line(reason))?;
+        }
+        Ok(self.out)
+    }
+}
+
+impl<W: Write> RowSink for CsvWriter<W> {
+    fn row(&mut self, row: &[f64]) -> anyhow::Result<()> {
+        for (i, v) in row.iter().enumerate() {
+            if i > 0 {
+                self.out.write_all(b",")?;
+            }
+            write!(self.out, "{v:?}")?;
+        }
+        self.out.write_all(b"\n")?;
+        Ok(())
+    }
+}
+
+/// The JSON format, byte for byte `serde_json::to_string_pretty` of the trajectory (see
+/// [`json`]), written a row at a time; a failed run has two more fields at the end,
+/// `"partial": true` and `"reason"`.
+pub(crate) struct JsonWriter<W> {
+    out: W,
+    rows: usize,
+}
+
+impl<W: Write> JsonWriter<W> {
+    pub(crate) fn new(
+        mut out: W,
+        model: &str,
+        method: &str,
+        (rtol, atol): (f64, f64),
+        columns: &[String],
+    ) -> io::Result<Self> {
+        out.write_all(b"{\n  \"model\": ")?;
+        serde_json::to_writer(&mut out, model)?;
+        out.write_all(b",\n  \"method\": ")?;
+        serde_json::to_writer(&mut out, method)?;
+        out.write_all(b",\n  \"rtol\": ")?;
+        serde_json::to_writer(&mut out, &rtol)?;
+        out.write_all(b",\n  \"atol\": ")?;
+        serde_json::to_writer(&mut out, &atol)?;
+        out.write_all(b",\n  \"columns\": [")?;
+        for (i, c) in columns.iter().enumerate() {
+            out.write_all(if i == 0 { b"\n    " } else { b",\n    " })?;
+            serde_json::to_writer(&mut out, c)?;
+        }
+        out.write_all(if columns.is_empty() { b"]" } else { b"\n  ]" })?;
+        out.write_all(b",\n  \"rows\": [")?;
+        Ok(Self { out, rows: 0 })
+    }
+
+    pub(crate) fn finish(mut self, ending: &Ending) -> io::Result<W> {
+        let out = &mut self.out;
+        out.write_all(if self.rows == 0 { b"]" } else { b"\n  ]" })?;
+        out.write_all(b",\n  \"stop\": ")?;
+        match ending.stop {
+            None => out.write_all(b"null")?,
+            Some((t, condition)) => {
+                out.write_all(b"{\n    \"t\": ")?;
+                serde_json::to_writer(&mut *out, &t)?;
+                out.write_all(b",\n    \"condition\": ")?;
+                serde_json::to_writer(&mut *out, condition)?;
+                out.write_all(b"\n  }")?;
+            }
+        }
+        let st = ending.stats;
+        write!(out, ",\n  \"stats\": {{\n    \"steps\": {},\n    \"rejected\": ", st.accepted)?;
+        match st.rejected {
+            Some(r) => write!(out, "{r}")?,
+            None => out.write_all(b"null")?,
+        }
+        write!(
+            out,
+            ",\n    \"rhs_evaluations\": {},\n    \"jacobian_evaluations\": {}\n  }}",
+            st.rhs_evaluations, st.jacobian_evaluations
+        )?;
+        if let Some(reason) = ending.partial {
+            out.write_all(b",\n  \"partial\": true,\n  \"reason\": ")?;
+            serde_json::to_writer(&mut *out, &one_line(reason))?;
+        }
+        out.write_all(b"\n}\n")?;
+        Ok(self.out)
+    }
+}
+
+impl<W: Write> RowSink for JsonWriter<W> {
+    fn row(&mut self, row: &[f64]) -> anyhow::Result<()> {
+        let out = &mut self.out;
+        out.write_all(if self.rows == 0 { b"\n    [" } else { b",\n    [" })?;
+        for (i, v) in row.iter().enumerate() {
+            out.write_all(if i == 0 { b"\n      " } else { b",\n      " })?;
+            serde_json::to_writer(&mut *out, v)?;
+        }
+        out.write_all(if row.is_empty() { b"]" } else { b"\n    ]" })?;
+        self.rows += 1;
+        Ok(())
+    }
+}
+
+/// The CSV text of a trajectory (as `motus simulate` writes it).
+pub fn csv(tr: &Trajectory) -> String {
+    let mut out = Vec::new();
+    let written = (|| -> anyhow::Result<()> {
+        let mut w = CsvWriter::new(&mut out, &tr.columns)?;
+        for row in &tr.rows {
+            w.row(row)?;
+        }
+        Ok(())
+    })();
+    debug_assert!(written.is_ok(), "writing to memory");
+    String::from_utf8(out).unwrap_or_default()
+}
+
+#[derive(Serialize)]
+struct JsonTrajectory<'a> {
+    model: &'a str,
+    method: &'static str,
+    rtol: f64,
+    atol: f64,
+    columns: &'a [String],
+    rows: &'a [Vec<f64>],
+    stop: Option<JsonStop>,
+    stats: JsonStats,
+}
+
+#[derive(Serialize)]
+struct JsonStop {
+    t: f64,
+    condition: String,
+}
+
+#[derive(Serialize)]
+struct JsonStats {
+    steps: usize,
+    rejected: Option<usize>,
+    rhs_evaluations: usize,
+    jacobian_evaluations: usize,
+}
+
+/// The JSON text of a trajectory (as `motus simulate --out FILE.json` writes it), by serde: the
+/// streamed [`JsonWriter`] is tested against it.
+pub fn json(model: &Model, tr: &Trajectory) -> anyhow::Result<String> {
+    let st = &tr.solution.stats;
+    let j = JsonTrajectory {
+        model: &model.name,
+        method: tr.settings.method.name(),
+        rtol: tr.settings.rtol,
+        atol: tr.settings.atol,
+        columns: &tr.columns,
+        rows: &tr.rows,
+        stop: tr.stop.as_ref().map(|(t, c)| JsonStop { t: *t, condition: c.clone() }),
+        stats: JsonStats {
+            steps: st.accepted,
+            rejected: st.rejected,
+            rhs_evaluations: st.rhs_evaluations,
+            jacobian_evaluations: st.jacobian_evaluations,
+        },
+    };
+    Ok(serde_json::to_string_pretty(&j)? + "\n")
+}
