@@ -494,7 +494,9 @@ fn solve_n<S: OdeSystem + ?Sized, const N: usize>(
             if let Some(nf) = rejected_non_finite {
                 return Err(nf.into());
             }
-            let overflow = overflow.or_else(|| overflowing(&st.y[..n], st.stage(0), (o.rtol, o.atol)));
+            let overflow = overflow.or_else(|| {
+                overflowing(&st.y[..n], st.stage(0), (o.rtol, o.atol)).map(|(_, c, v)| (t, c, v))
+            });
             return Err(match overflow {
                 Some((t_over, component, value)) => SolveError::Overflow { t: t_over, component, value },
                 None => SolveError::StepSizeUnderflow { t },
