@@ -504,3 +504,38 @@ fn a_hostile_model_name_gives_a_well_formed_svg() {
     let v: serde_json::Value = serde_json::from_str(&read(&json)).unwrap();
     assert!(v["model"].as_str().unwrap().starts_with("evil\u{0}\u{1b}[31m <script>"));
 }
+
+/// The streamed JSON is byte for byte serde's pretty JSON of the trajectory in memory: with and
+/// without a stop, with rejected steps counted (DOP853) or not (BDF: `null`).
+#[test]
+fn streamed_json_is_serdes_json() {
+    use motus::cli::simulate::{Settings, json, simulate};
+    let dir = TempDir::new("json-bytes");
+    let mut compared = 0;
+    for (model, method) in [
+        (OSCILLATOR, motus_ode::Method::Dop853),
+        (OSCILLATOR, motus_ode::Method::Bdf),
+        ("examples/projectile-stokes.toml", motus_ode::Method::Dop853),
+    ] {
+        let path = dir.path("r.json");
+        let (code, _, err) = motus(&["simulate", model, "--method", method.name(), "--out", &path]);
+        assert_eq!((code, err.as_str()), (0, ""), "{model}");
+        let m = motus::model::load(model).unwrap();
+        // the command line's defaults: t_end 10, 200 intervals, rtol 1e-10, atol 1e-12
+        let settings = Settings {
+            t0: 0.0,
+            t_end: 10.0,
+            dt: Some(0.05),
+            method,
+            rtol: 1e-10,
+            atol: 1e-12,
+            max_steps: 1_000_000,
+            max_step: None,
+            jit: false,
+        };
+        let tr = simulate(&m, &settings).unwrap();
+        assert_eq!(read(&path), json(&m, &tr).unwrap(), "{model} {method}");
+        compared += 1;
+    }
+    assert_eq!(compared, 3);
+}
