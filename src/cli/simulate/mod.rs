@@ -23,7 +23,7 @@ use motus_compile::FirstOrderSystem;
 use motus_expr::Symbol;
 use motus_model::{Model, StopCondition, derive_model};
 use motus_ode::{Direction, Event, Method, Num, Options, Output, Solution, SolveError, Stats, solve_into};
-use output::{CsvWriter, Ending, JsonWriter, Tee};
+use output::{CsvWriter, Ending, JsonWriter, Target, Tee, Writer, out_format};
 use plot::PlotData;
 use std::io::{Read, Seek, Write};
 use std::ops::ControlFlow;
@@ -261,13 +261,11 @@ pub fn prepare(model: &Model, settings: &Settings) -> anyhow::Result<Prepared> {
             missing.join(", ")
         );
     }
-    #[cfg(not(feature = "jit"))]
-    if settings.jit && system.dimension() > 0 {
+    if settings.jit && !cfg!(feature = "jit") && system.dimension() > 0 {
         bail!(
             "--jit: this motus was built without native code; build it with `cargo build --release --features jit`"
         );
     }
-    let _ = settings;
     let mut columns = vec!["t".to_owned()];
     columns.extend(system.state_names());
     columns.extend(system.reaction_names());
@@ -551,70 +549,6 @@ fn prescribed(model: &Model, settings: &Settings, rows: &mut WithReactions) -> E
         Err((e, sink)) => (Some(e), sink),
     };
     Ended { stop: if failure.is_none() { stop } else { None }, stats: Stats::default(), failure, sink_failed }
-}
-
-/// Where `motus simulate` writes the trajectory.
-enum Target {
-    /// `--out FILE`: renamed into place when complete.
-    File(AtomicFile),
-    /// Standard output, spooled until the run succeeds.
-    Stdout(tempfile::SpooledTempFile),
-}
-
-impl Write for Target {
-    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        match self {
-            Target::File(f) => f.write(buf),
-            Target::Stdout(s) => s.write(buf),
-        }
-    }
-
-    fn write_all(&mut self, buf: &[u8]) -> std::io::Result<()> {
-        match self {
-            Target::File(f) => f.write_all(buf),
-            Target::Stdout(s) => s.write_all(buf),
-        }
-    }
-
-    fn flush(&mut self) -> std::io::Result<()> {
-        match self {
-            Target::File(f) => f.flush(),
-            Target::Stdout(s) => s.flush(),
-        }
-    }
-}
-
-/// The trajectory's format.
-enum Writer {
-    Csv(CsvWriter<Target>),
-    Json(JsonWriter<Target>),
-}
-
-impl RowSink for Writer {
-    fn row(&mut self, row: &[f64]) -> anyhow::Result<()> {
-        match self {
-            Writer::Csv(w) => w.row(row),
-            Writer::Json(w) => w.row(row),
-        }
-    }
-}
-
-impl Writer {
-    fn finish(self, ending: &Ending) -> std::io::Result<Target> {
-        match self {
-            Writer::Csv(w) => w.finish(ending),
-            Writer::Json(w) => w.finish(ending),
-        }
-    }
-}
-
-/// `--out`'s format from its extension, checked before anything runs.
-fn out_format(path: &Path) -> anyhow::Result<bool> {
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("json") => Ok(true),
-        Some("csv") => Ok(false),
-        _ => bail!("--out {}: the file must end in .csv or .json", path.display()),
-    }
 }
 
 pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<u8> {

@@ -3,10 +3,13 @@
 //! [`Trajectory`] (the same bytes).
 
 use super::Trajectory;
+use crate::cli::atomic::AtomicFile;
+use anyhow::bail;
 use motus_model::Model;
 use motus_ode::Stats;
 use serde::Serialize;
 use std::io::{self, Write};
+use std::path::Path;
 
 /// Where the rows `t, y…, reactions…` of a run go, in increasing `t`.
 pub trait RowSink {
@@ -147,6 +150,70 @@ impl<W: Write> RowSink for JsonWriter<W> {
         out.write_all(if row.is_empty() { b"]" } else { b"\n    ]" })?;
         self.rows += 1;
         Ok(())
+    }
+}
+
+/// Where `motus simulate` writes the trajectory.
+pub(crate) enum Target {
+    /// `--out FILE`: renamed into place when complete.
+    File(AtomicFile),
+    /// Standard output, spooled until the run succeeds.
+    Stdout(tempfile::SpooledTempFile),
+}
+
+impl Write for Target {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        match self {
+            Target::File(f) => f.write(buf),
+            Target::Stdout(s) => s.write(buf),
+        }
+    }
+
+    fn write_all(&mut self, buf: &[u8]) -> std::io::Result<()> {
+        match self {
+            Target::File(f) => f.write_all(buf),
+            Target::Stdout(s) => s.write_all(buf),
+        }
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        match self {
+            Target::File(f) => f.flush(),
+            Target::Stdout(s) => s.flush(),
+        }
+    }
+}
+
+/// The trajectory's format.
+pub(crate) enum Writer {
+    Csv(CsvWriter<Target>),
+    Json(JsonWriter<Target>),
+}
+
+impl RowSink for Writer {
+    fn row(&mut self, row: &[f64]) -> anyhow::Result<()> {
+        match self {
+            Writer::Csv(w) => w.row(row),
+            Writer::Json(w) => w.row(row),
+        }
+    }
+}
+
+impl Writer {
+    pub(crate) fn finish(self, ending: &Ending) -> std::io::Result<Target> {
+        match self {
+            Writer::Csv(w) => w.finish(ending),
+            Writer::Json(w) => w.finish(ending),
+        }
+    }
+}
+
+/// `--out`'s format from its extension, checked before anything runs.
+pub(crate) fn out_format(path: &Path) -> anyhow::Result<bool> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("json") => Ok(true),
+        Some("csv") => Ok(false),
+        _ => bail!("--out {}: the file must end in .csv or .json", path.display()),
     }
 }
 
