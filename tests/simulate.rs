@@ -27,7 +27,7 @@
 
 mod common;
 
-use common::{example, motus};
+use common::{example, motus, solver_counts};
 use motus::cli::simulate::{Settings, Trajectory, csv, json, simulate};
 use motus::model::{Model, load, parse_model};
 use motus_ode::Method;
@@ -681,6 +681,8 @@ fn relativistic_constant_force_6_25a_b() {
 
 /// The cost of each accuracy run: accepted steps, rejected attempts and right-hand side
 /// evaluations of DOP853 at rtol = 1e-10 (deterministic: no clocks, threads or randomness).
+/// The snapshot shows the figures; `dop853_count_invariants` (tests/common/solver_counts.rs)
+/// checks them against the evaluation-count formula and SciPy's counts.
 #[test]
 fn solver_statistics() {
     let cases: Vec<(&str, (Model, Settings))> = vec![
@@ -705,8 +707,10 @@ fn solver_statistics() {
         ("foucault-small Omega = 0.1", foucault_small(0.1, 200.0, 0.5)),
         ("relativistic (6.25)", relativistic()),
     ];
+    let scipy = solver_counts::scipy_counts(RTOL);
+    assert_eq!(scipy.len(), cases.len(), "{}: one record per case", solver_counts::SCIPY_COUNTS);
     let mut text = String::new();
-    for (label, case) in &cases {
+    for ((label, case), reference) in cases.iter().zip(&scipy) {
         let tr = run(case);
         let st = &tr.solution.stats;
         let rejected = st.rejected.map_or("-".to_owned(), |r| r.to_string());
@@ -717,6 +721,9 @@ fn solver_statistics() {
             rejected,
             st.rhs_evaluations
         );
+        assert_eq!(reference.label, *label, "the SciPy record's order is the cases' order");
+        let at_steps = run(&(case.0.clone(), Settings { dt: None, ..case.1.clone() }));
+        solver_counts::dop853_count_invariants(label, case, &tr, &at_steps, reference);
     }
     insta::assert_snapshot!(text);
 }

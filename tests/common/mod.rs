@@ -3,6 +3,8 @@
 // each test crate uses its own subset
 #![allow(dead_code)]
 
+pub mod solver_counts;
+
 use motus::expr::{Assumptions, Expr, Symbol, parse};
 
 /// Run the command line in-process; returns (exit code, stdout, stderr).
