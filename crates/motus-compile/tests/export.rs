@@ -58,8 +58,14 @@ fn scratch_dir(tag: &str) -> PathBuf {
     dir
 }
 
-fn tool_exists(tool: &str) -> bool {
-    Command::new(tool).arg("--version").output().is_ok()
+/// Fails the test when `tool` is not on PATH: a check that needs a compiler must not pass
+/// without one (.ci/run installs `cc`; `rustc` comes with the toolchain).
+fn require_tool(tool: &str) {
+    if let Err(e) = Command::new(tool).arg("--version").output() {
+        panic!(
+            "`{tool}` is needed by this test and could not be run ({e}): install it (e.g. `apt-get install gcc` for cc)"
+        );
+    }
 }
 
 fn run(command: &mut Command, stdin: &str) -> String {
@@ -111,10 +117,7 @@ fn stdin_of(points: &[Vec<f64>]) -> String {
 
 #[test]
 fn exported_rust_compiles_and_agrees() {
-    if !tool_exists("rustc") {
-        eprintln!("note: no `rustc` on PATH; skipping the compiled Rust check");
-        return;
-    }
+    require_tool("rustc");
     let tape = tape();
     let (ny, no) = (tape.n_states(), tape.n_outputs());
     let mut src = tape.to_rust("rhs").expect("exports");
@@ -147,10 +150,7 @@ fn main() {{
 
 #[test]
 fn exported_c_compiles_and_agrees() {
-    if !tool_exists("cc") {
-        eprintln!("note: no `cc` on PATH; skipping the compiled C check");
-        return;
-    }
+    require_tool("cc");
     let tape = tape();
     let (ny, np, no) = (tape.n_states(), tape.n_parameters(), tape.n_outputs());
     let mut src = tape.to_c("rhs").expect("exports");

@@ -4,7 +4,10 @@
 use motus_compile::{Inputs, Tape};
 use motus_expr::strategy::arb_expr;
 use motus_expr::{Expr, Symbol};
+use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+
 use proptest::prelude::*;
+use proptest::test_runner::TestRunner;
 
 /// The symbols of `arb_expr` (`x`, `y`, `z`, `a`, `x'`) as inputs: `x, x', y, z` states, `a`
 /// a parameter.
@@ -29,29 +32,44 @@ fn point() -> impl Strategy<Value = ([f64; 4], f64)> {
     (prop::array::uniform4(-3.0f64..3.0), -3.0f64..3.0)
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 768, ..ProptestConfig::default() })]
-
-    /// Where the tree evaluates, the tape gives the same value up to a few times the tree's
-    /// own rounding-error bound (the two evaluate in different but equally exact ways:
-    /// `a/b` against `a*b^-1`, `x*x*x` against `powi`).
-    #[test]
-    fn interpreter_agrees_with_eval(exprs in prop::collection::vec(arb_expr(), 1..6), points in prop::collection::vec(point(), 4)) {
+/// Where the tree evaluates, the tape gives the same value up to a few times the tree's own
+/// rounding-error bound (the two evaluate in different but equally exact ways: `a/b` against
+/// `a*b^-1`, `x*x*x` against `powi`). Run as `proptest!` would (seeds saved in
+/// random.proptest-regressions), counting the values compared and skipped: at least 60% must be
+/// compared.
+#[test]
+fn interpreter_agrees_with_eval() {
+    let (compared, skipped) = (AtomicUsize::new(0), AtomicUsize::new(0));
+    let config = ProptestConfig { cases: 768, source_file: Some(file!()), ..ProptestConfig::default() };
+    let strategy = (prop::collection::vec(arb_expr(), 1..6), prop::collection::vec(point(), 4));
+    let result = TestRunner::new(config).run(&strategy, |(exprs, points)| {
         let tape = Tape::compile(&exprs, &inputs()).expect("compiles");
         let mut out = vec![0.0; exprs.len()];
         for (y, a) in points {
             tape.eval(0.0, &y, &[a], &mut out);
             let env = env(y, a);
             for (e, got) in exprs.iter().zip(&out) {
-                let Ok((v, err)) = e.eval_with_error(&env) else { continue };
+                // the tree has no value (or no bound) here: nothing to compare the tape with
+                let Ok((v, err)) = e.eval_with_error(&env) else {
+                    skipped.fetch_add(1, Relaxed);
+                    continue;
+                };
                 let tolerance = 16.0 * err + 8.0 * f64::EPSILON * v.abs() + 1e-300;
                 prop_assert!(
                     (got - v).abs() <= tolerance,
                     "{e} at {y:?}, a = {a}: tape {got}, eval {v} ± {err}\n{tape}"
                 );
+                compared.fetch_add(1, Relaxed);
             }
         }
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{e}");
     }
+    let (c, s) = (compared.load(Relaxed), skipped.load(Relaxed));
+    eprintln!("interpreter against eval: {} values, {c} compared, {s} skipped (undefined)", c + s);
+    assert!(c * 10 >= (c + s) * 6, "only {c} of {} values compared", c + s);
 }
 
 #[cfg(feature = "jit")]

@@ -3,18 +3,41 @@
 
 use motus_expr::strategy::{arb_expr, symbols};
 use motus_expr::{Assumptions, Expr, Symbol, TimeDerivative, parse};
+use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+
 use proptest::prelude::*;
+use proptest::test_runner::TestRunner;
 
 fn at(e: &Expr, point: &[(Symbol, f64)]) -> Option<(f64, f64)> {
     e.eval_with_error(&|s| point.iter().find(|(x, _)| *x == s).map(|(_, v)| *v)).ok()
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(5_000))]
+/// The cases of the finite-difference test by outcome.
+#[derive(Default)]
+struct Tally {
+    compared: AtomicUsize,
+    /// `e` or its derivative has no bounded value at one of the nine points.
+    undefined: AtomicUsize,
+    /// The step does not resolve the function.
+    unresolved: AtomicUsize,
+    /// The differences' own error estimate is too large to decide.
+    undecided: AtomicUsize,
+}
 
-    /// `d e/dx` agrees with `(e(x + h) - e(x - h)) / 2h` wherever e is smooth enough to tell.
-    #[test]
-    fn partial_derivative_matches_finite_differences(e in arb_expr(), vals in prop::collection::vec(-2.0f64..2.0, 5)) {
+fn skip(counter: &AtomicUsize) -> Result<(), TestCaseError> {
+    counter.fetch_add(1, Relaxed);
+    Ok(())
+}
+
+/// `d e/dx` agrees with `(e(x + h) - e(x - h)) / 2h` wherever e is smooth enough to tell. Run
+/// as `proptest!` would (seeds saved in and replayed from diff.proptest-regressions), counting
+/// the cases compared and skipped by each rule: at least 60% must be compared.
+#[test]
+fn partial_derivative_matches_finite_differences() {
+    let tally = Tally::default();
+    let config = ProptestConfig { source_file: Some(file!()), ..ProptestConfig::with_cases(5_000) };
+    let strategy = (arb_expr(), prop::collection::vec(-2.0f64..2.0, 5));
+    let result = TestRunner::new(config).run(&strategy, |(e, vals)| {
         let x = Symbol::new("x");
         let d = e.diff(x).expect("scalar expressions differentiate");
         let point: Vec<(Symbol, f64)> = symbols().into_iter().zip(vals).collect();
@@ -22,21 +45,32 @@ proptest! {
         let shifted = |dx: f64| -> Vec<(Symbol, f64)> {
             point.iter().map(|(s, v)| (*s, if *s == x { v + dx } else { *v })).collect()
         };
-        let (Some((d0, de)), Some((fp, ep)), Some((fm, em)), Some((f2p, _)), Some((f2m, _))) =
-            (at(&d, &point), at(&e, &shifted(h)), at(&e, &shifted(-h)), at(&e, &shifted(2.0 * h)), at(&e, &shifted(-2.0 * h)))
-        else {
-            return Ok(());
+        // a difference needs the function (and the derivative) defined around the point: near
+        // a pole or a domain edge there is nothing to compare
+        let (Some((d0, de)), Some((fp, ep)), Some((fm, em)), Some((f2p, _)), Some((f2m, _))) = (
+            at(&d, &point),
+            at(&e, &shifted(h)),
+            at(&e, &shifted(-h)),
+            at(&e, &shifted(2.0 * h)),
+            at(&e, &shifted(-2.0 * h)),
+        ) else {
+            return skip(&tally.undefined);
         };
         // the step must resolve the function: by the derivative it changes over 2h by at most a
         // tenth of its size (or of 1); `cos(1/(x^3*z^3))` with a slope of 6.5e8 does not, and its
         // differences alias at any step of this size
-        prop_assume!(2.0 * h * d0.abs() <= 0.1 * (fp.abs() + fm.abs()).max(1.0));
-        // the same difference with a step incommensurate with h
+        if 2.0 * h * d0.abs() > 0.1 * (fp.abs() + fm.abs()).max(1.0) {
+            return skip(&tally.unresolved);
+        }
+        // the same difference with a step incommensurate with h (defined there too, as above)
         let g = h * 0.618_033_988_749_895;
-        let (Some((gp, _)), Some((gm, _)), Some((g2p, _)), Some((g2m, _))) =
-            (at(&e, &shifted(g)), at(&e, &shifted(-g)), at(&e, &shifted(2.0 * g)), at(&e, &shifted(-2.0 * g)))
-        else {
-            return Ok(());
+        let (Some((gp, _)), Some((gm, _)), Some((g2p, _)), Some((g2m, _))) = (
+            at(&e, &shifted(g)),
+            at(&e, &shifted(-g)),
+            at(&e, &shifted(2.0 * g)),
+            at(&e, &shifted(-2.0 * g)),
+        ) else {
+            return skip(&tally.undefined);
         };
         // fourth-order central difference; its truncation error is estimated by comparing
         // with the second-order one and with the one of the other step (a function that
@@ -46,11 +80,29 @@ proptest! {
         let fd2 = (fp - fm) / (2.0 * h);
         let fd4 = (8.0 * (fp - fm) - (f2p - f2m)) / (12.0 * h);
         let fd4g = (8.0 * (gp - gm) - (g2p - g2m)) / (12.0 * g);
-        let tolerance = 10.0 * (fd2 - fd4).abs() + 10.0 * (fd4 - fd4g).abs() + 10.0 * (ep + em) / h
-            + 10.0 * de + 1e-6 * d0.abs().max(1.0);
-        prop_assume!(tolerance < 1e-2 * d0.abs().max(1.0));
+        let tolerance = 10.0 * (fd2 - fd4).abs()
+            + 10.0 * (fd4 - fd4g).abs()
+            + 10.0 * (ep + em) / h
+            + 10.0 * de
+            + 1e-6 * d0.abs().max(1.0);
+        // an estimate of the differences' error above 1% of the slope decides nothing
+        if tolerance >= 1e-2 * d0.abs().max(1.0) {
+            return skip(&tally.undecided);
+        }
         prop_assert!((d0 - fd4).abs() <= tolerance, "d/dx {e} = {d} = {d0}, finite difference {fd4}");
+        tally.compared.fetch_add(1, Relaxed);
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{e}");
     }
+    let [c, u, r, t] =
+        [&tally.compared, &tally.undefined, &tally.unresolved, &tally.undecided].map(|n| n.load(Relaxed));
+    let total = c + u + r + t;
+    eprintln!(
+        "finite differences: {total} cases, {c} compared; skipped: {u} undefined, {r} unresolved, {t} undecided"
+    );
+    assert!(c * 10 >= total * 6, "only {c} of {total} cases compared");
 }
 
 #[test]

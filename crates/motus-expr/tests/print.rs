@@ -394,8 +394,14 @@ fn scratch_dir(tag: &str) -> PathBuf {
     dir
 }
 
-fn tool_exists(tool: &str) -> bool {
-    Command::new(tool).arg("--version").output().is_ok()
+/// Fails the test when `tool` is not on PATH: a check that needs a compiler must not pass
+/// without one (.ci/run installs `cc`; `rustc` comes with the toolchain).
+fn require_tool(tool: &str) {
+    if let Err(e) = Command::new(tool).arg("--version").output() {
+        panic!(
+            "`{tool}` is needed by this test and could not be run ({e}): install it (e.g. `apt-get install gcc` for cc)"
+        );
+    }
 }
 
 fn run(command: &mut Command) -> String {
@@ -421,10 +427,7 @@ fn compare(output: &str, cases: &[(Expr, f64)], language: &str) {
 
 #[test]
 fn generated_c_compiles_and_agrees() {
-    if !tool_exists("cc") {
-        eprintln!("note: no `cc` on PATH; skipping the compiled C check");
-        return;
-    }
+    require_tool("cc");
     let cases = numeric_cases();
     let params: Vec<String> = POINT
         .iter()
@@ -453,10 +456,7 @@ fn generated_c_compiles_and_agrees() {
 
 #[test]
 fn generated_rust_compiles_and_agrees() {
-    if !tool_exists("rustc") {
-        eprintln!("note: no `rustc` on PATH; skipping the compiled Rust check");
-        return;
-    }
+    require_tool("rustc");
     let cases = numeric_cases();
     let params: Vec<String> = POINT
         .iter()
@@ -571,10 +571,7 @@ fn random_cases(count: usize) -> Vec<(Expr, f64)> {
 /// Compile `cases` in a program of `language`, run it, and compare with the direct evaluation.
 fn compile_and_compare(language: &str, cases: &[(Expr, f64)]) {
     let (compiler, file_name) = if language == "C" { ("cc", "random.c") } else { ("rustc", "random.rs") };
-    if !tool_exists(compiler) {
-        eprintln!("note: no `{compiler}` on PATH; skipping the compiled {language} check");
-        return;
-    }
+    require_tool(compiler);
     let mut src = String::new();
     if language == "C" {
         src.push_str("#include <math.h>\n#include <stdio.h>\n\nint main(void) {\n");

@@ -87,6 +87,9 @@ fn cancels(e: &Expr, env: &dyn Fn(Symbol) -> Option<f64>) -> bool {
     found
 }
 
+/// The random points of [`compare_at_random_points`].
+const POINTS: usize = 64;
+
 /// Panics unless `a` and `b` are defined at the same random points and agree there to
 /// `tolerance` relative; returns at how many points both were defined. With `random_input`,
 /// points where a sum lands on an integer are skipped (see [`cancels`]).
@@ -104,7 +107,7 @@ fn compare_at_random_points(
     symbols.dedup();
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     let mut agreed = 0;
-    for _ in 0..64 {
+    for _ in 0..POINTS {
         let values: Vec<(Symbol, f64)> = symbols
             .iter()
             .map(|&s| {
@@ -666,11 +669,18 @@ fn random_expressions_keep_their_values_and_domains() {
         |name: &str, default: u64| std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default);
     let cfg = EgraphConfig { iter_limit: 8, node_limit: 5_000, ..config(&["l"]) };
     let mut rng = Rng(env("MOTUS_EGG_FUZZ_SEED", 0x0123_4567_89AB_CDEF));
-    for _ in 0..env("MOTUS_EGG_FUZZ_CASES", 300) {
+    let cases = env("MOTUS_EGG_FUZZ_CASES", 300);
+    let mut agreed = 0;
+    for _ in 0..cases {
         let e = random_expr(&mut rng, 4, &mut Vec::new());
         let out = egraph_simplify(&e, &cfg);
         assert!(out.cost_after <= out.cost_before);
         // looser: random nestings such as cos(exp(exp(x))) are badly conditioned
-        compare_at_random_points(&e, &out.expr, &cfg.assumptions, 1e-6, true);
+        agreed += compare_at_random_points(&e, &out.expr, &cfg.assumptions, 1e-6, true);
     }
+    // the skips (undefined, ill-conditioned, huge, rounding-decided points) leave most points
+    // compared (measured: 85% with the default seed)
+    let total = cases as usize * POINTS;
+    eprintln!("{agreed} of {total} points compared");
+    assert!(agreed * 10 >= total * 6, "only {agreed} of {total} points compared");
 }

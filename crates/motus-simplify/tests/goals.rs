@@ -31,12 +31,18 @@ fn assert_same_values(input: &Expr, output: &Expr, positive: &[Symbol]) {
             })
             .collect();
         let env = |s: Symbol| values.iter().find(|(x, _)| *x == s).map(|(_, v)| *v);
+        // outside either side's domain: nothing to compare (counted by `compared`)
         let (Ok(a), Ok(b)) = (input.eval(&env), output.eval(&env)) else { continue };
         let scale = a.abs().max(b.abs()).max(1.0);
         assert!((a - b).abs() <= 1e-9 * scale, "{input} = {a} but {output} = {b} at {values:?}");
         compared += 1;
     }
-    assert!(compared > 0 || symbols.is_empty(), "no point where both {input} and {output} are defined");
+    // a goal's domain may be half the box (`exp(log(x))`: 32 of the 64 points, the fewest of
+    // the table), not less: a quarter compared, or a constant (one point, 64 times)
+    assert!(
+        compared >= 16 || (symbols.is_empty() && compared > 0),
+        "{compared} of 64 points where both {input} and {output} are defined"
+    );
 }
 
 fn run(input: &str, positive: &[&str], expected: &str) {

@@ -3,23 +3,40 @@
 //! (`Expr::eval_with_error`). Points where either side is undefined are skipped. Across this
 //! file: 10^5 expressions, 3 points each.
 
+use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+
 use motus_expr::strategy::{arb_expr, arb_expr_with, symbols};
 use motus_expr::{Assumptions, Expr, Symbol};
 use motus_simplify::factor::factor;
 use motus_simplify::{Config, simplify};
 use proptest::prelude::*;
-use proptest::test_runner::Config as ProptestConfig;
+use proptest::test_runner::{Config as ProptestConfig, TestRunner};
 
-/// `Ok(true)` if `a` and `b` agree at `point`, `Ok(false)` if the point is skipped because a
-/// side is undefined there (or not distinguishable from undefined in f64: a divisor within its
-/// own rounding error of zero). The tolerance is the running error bound of both evaluations.
-fn agree_at(a: &Expr, b: &Expr, point: &[(Symbol, f64)]) -> Result<bool, String> {
+/// What became of one point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Outcome {
+    /// Both sides have a value with an error bound, and they agree within it.
+    Compared,
+    /// The original has no value there, or none that f64 can bound: a rewrite only has to be an
+    /// identity where the input is defined (`x/x` is 1, also at 0).
+    OriginalUndefined,
+    /// The original has a bounded value but the result has none. A result undefined where its
+    /// input is defined would be a bug, but `eval_with_error` also refuses points where rounding
+    /// alone decides (a divisor within its own error of zero, an underflow, a power of a rough
+    /// base), and a longer normal form meets those where the input does not: counted apart.
+    /// (Seen under the CI seed: 10 of 180,009 points, all `tanh(u)` as `sinh(u)/cosh(u)` with
+    /// |u| > 710, where both overflow f64 and tanh is ±1.)
+    ResultUndefined,
+}
+
+/// The outcome at `point`, or the disagreement. The tolerance is the running error bound of
+/// both evaluations, plus 1e-12 of the magnitude for the rounding the bound leaves out.
+fn agree_at(a: &Expr, b: &Expr, point: &[(Symbol, f64)]) -> Result<Outcome, String> {
     let env = |s: Symbol| point.iter().find(|(x, _)| *x == s).map(|(_, v)| *v);
-    let (Ok((va, ea)), Ok((vb, eb))) = (a.eval_with_error(&env), b.eval_with_error(&env)) else {
-        return Ok(false);
-    };
+    let Ok((va, ea)) = a.eval_with_error(&env) else { return Ok(Outcome::OriginalUndefined) };
+    let Ok((vb, eb)) = b.eval_with_error(&env) else { return Ok(Outcome::ResultUndefined) };
     if (va - vb).abs() <= 16.0 * (ea + eb) + 1e-12 * va.abs().max(vb.abs()).max(1.0) {
-        Ok(true)
+        Ok(Outcome::Compared)
     } else {
         Err(format!("{a} = {va} (± {ea:e}) but {b} = {vb} (± {eb:e}) at {point:?}"))
     }
@@ -31,61 +48,113 @@ fn points() -> impl Strategy<Value = Vec<Vec<(Symbol, f64)>>> {
         .prop_map(|pts| pts.into_iter().map(|vals| symbols().into_iter().zip(vals).collect()).collect())
 }
 
-fn check(original: &Expr, result: &Expr, pts: &[Vec<(Symbol, f64)>]) -> Result<(), TestCaseError> {
-    for p in pts {
-        agree_at(original, result, p).map_err(TestCaseError::fail)?;
-    }
-    Ok(())
+/// The points of one property test by outcome, over all its cases (the cases run one after
+/// another in the test's own thread; atomics only because the runner takes a `Fn`).
+#[derive(Default)]
+struct Tally {
+    compared: AtomicUsize,
+    original_undefined: AtomicUsize,
+    result_undefined: AtomicUsize,
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 60_000, ..ProptestConfig::default() })]
+impl Tally {
+    fn check(&self, original: &Expr, result: &Expr, pts: &[Vec<(Symbol, f64)>]) -> Result<(), TestCaseError> {
+        for p in pts {
+            let counter = match agree_at(original, result, p).map_err(TestCaseError::fail)? {
+                Outcome::Compared => &self.compared,
+                Outcome::OriginalUndefined => &self.original_undefined,
+                Outcome::ResultUndefined => &self.result_undefined,
+            };
+            counter.fetch_add(1, Relaxed);
+        }
+        Ok(())
+    }
+}
 
-    /// The normal form is an identity wherever the original is defined.
-    #[test]
-    fn normal_form_is_sound(e in arb_expr(), pts in points()) {
+/// Runs `test` on `cases` values of `strategy` as `proptest!` would (same configuration,
+/// seeds saved in and replayed from soundness.proptest-regressions), then reports the
+/// points compared and skipped and asserts that at least `min_compared` of them were
+/// compared: a skip rule that grows to swallow the points fails here, not silently.
+fn run_counted<S: Strategy>(
+    name: &str,
+    cases: u32,
+    strategy: S,
+    min_compared: f64,
+    test: impl Fn(S::Value, &Tally) -> Result<(), TestCaseError>,
+) {
+    let config = ProptestConfig { cases, source_file: Some(file!()), ..ProptestConfig::default() };
+    let tally = Tally::default();
+    if let Err(e) = TestRunner::new(config).run(&strategy, |value| test(value, &tally)) {
+        panic!("{name}: {e}");
+    }
+    let [c, o, r] =
+        [&tally.compared, &tally.original_undefined, &tally.result_undefined].map(|n| n.load(Relaxed));
+    let total = c + o + r;
+    eprintln!(
+        "{name}: {cases} cases, {total} points: {c} compared ({:.1}%), {o} skipped where the original is undefined, {r} where only the result is",
+        100.0 * c as f64 / total.max(1) as f64
+    );
+    assert!(
+        c as f64 >= min_compared * total as f64,
+        "{name}: only {c} of {total} points compared (at least {:.0}% expected)",
+        100.0 * min_compared
+    );
+}
+
+/// The normal form is an identity wherever the original is defined.
+#[test]
+fn normal_form_is_sound() {
+    run_counted("normal_form_is_sound", 60_000, (arb_expr(), points()), MIN_COMPARED, |(e, pts), tally| {
         let n = e.normal(&Assumptions::real());
-        check(&e, &n, &pts)?;
-    }
+        tally.check(&e, &n, &pts)
+    });
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 30_000, ..ProptestConfig::default() })]
-
-    /// The whole simplifier (normal form, then e-graph) is an identity too.
-    #[test]
-    fn simplify_is_sound(e in arb_expr_with(3, 16), pts in points()) {
+/// The whole simplifier (normal form, then e-graph) is an identity too.
+#[test]
+fn simplify_is_sound() {
+    let strategy = (arb_expr_with(3, 16), points());
+    run_counted("simplify_is_sound", 30_000, strategy, MIN_COMPARED, |(e, pts), tally| {
         let s = simplify(&e, &Config::default());
-        check(&e, &s, &pts)?;
-    }
+        tally.check(&e, &s, &pts)
+    });
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 20_000, ..ProptestConfig::default() })]
-
-    /// Taking out common factors (the presentation of derived equations) is an identity, on
-    /// the normal form (its input in the pipeline) and on arbitrary expressions.
-    #[test]
-    fn factor_is_sound(e in arb_expr_with(3, 16), pts in points()) {
+/// Taking out common factors (the presentation of derived equations) is an identity, on
+/// the normal form (its input in the pipeline) and on arbitrary expressions.
+#[test]
+fn factor_is_sound() {
+    let strategy = (arb_expr_with(3, 16), points());
+    run_counted("factor_is_sound", 20_000, strategy, MIN_COMPARED, |(e, pts), tally| {
         let n = e.normal(&Assumptions::real());
-        check(&e, &factor(&n), &pts)?;
-        check(&e, &factor(&e), &pts)?;
-    }
+        tally.check(&e, &factor(&n), &pts)?;
+        tally.check(&e, &factor(&e), &pts)
+    });
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 10_000, ..ProptestConfig::default() })]
-
-    /// With symbols declared positive, evaluated at positive points only.
-    #[test]
-    fn simplify_with_positive_symbols_is_sound(e in arb_expr_with(3, 16), pts in points()) {
-        let cfg = Config::with_assumptions(Assumptions::positive(symbols()));
-        let s = simplify(&e, &cfg);
-        let positive: Vec<Vec<(Symbol, f64)>> =
-            pts.into_iter().map(|p| p.into_iter().map(|(s, v)| (s, v.abs() + 0.1)).collect()).collect();
-        check(&e, &s, &positive)?;
-    }
+/// With symbols declared positive, evaluated at positive points only.
+#[test]
+fn simplify_with_positive_symbols_is_sound() {
+    let strategy = (arb_expr_with(3, 16), points());
+    run_counted(
+        "simplify_with_positive_symbols_is_sound",
+        10_000,
+        strategy,
+        MIN_COMPARED,
+        |(e, pts), tally| {
+            let cfg = Config::with_assumptions(Assumptions::positive(symbols()));
+            let s = simplify(&e, &cfg);
+            let positive: Vec<Vec<(Symbol, f64)>> =
+                pts.into_iter().map(|p| p.into_iter().map(|(s, v)| (s, v.abs() + 0.1)).collect()).collect();
+            tally.check(&e, &s, &positive)
+        },
+    );
 }
+
+/// The least fraction of points each test above compares. Measured under the CI seed: 81% for
+/// the normal form (60,000 cases, 180,009 points), 88% for simplify and factor, 93% with
+/// positive symbols; the tests print their figures (`--nocapture`).
+const MIN_COMPARED: f64 = 0.7;
 
 /// The comparisons above are not vacuous: most random points are points where both sides are
 /// defined and compared.
@@ -100,7 +169,7 @@ fn most_points_are_compared() {
         let s = simplify(&e, &Config::default());
         for p in &pts {
             total += 1;
-            compared += usize::from(agree_at(&e, &s, p).expect("sound"));
+            compared += usize::from(agree_at(&e, &s, p).expect("sound") == Outcome::Compared);
         }
     }
     assert!(compared * 10 >= total * 6, "only {compared} of {total} points compared");
