@@ -1,0 +1,197 @@
+//! The fuzz targets (fuzz/src/lib.rs, run by `cargo fuzz`, see docs/fuzzing.md) over their
+//! checked-in corpus, tests/data/fuzz/<target>/: every input runs without a panic and keeps
+//! the target's properties (spans inside the input, results that read back and keep their
+//! values, diagnostics on refusal), and the inputs below keep their expected outcome.
+//!
+//! The corpus holds the stress cases of issue 11. Where their fix is still open, only "no
+//! panic, terminates" is asserted (the `PENDING` lists); the expectations in the tables are what
+//! is right today.
+
+#[path = "../fuzz/src/lib.rs"]
+mod targets;
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::PathBuf;
+
+use targets::{ExprOutcome, ModelOutcome};
+
+/// The corpus of one target, sorted by file name.
+fn corpus(target: &str) -> Vec<(String, Vec<u8>)> {
+    let dir = PathBuf::from("tests/data/fuzz").join(target);
+    let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|entry| {
+            let path = entry.expect("entry").path();
+            let name = path.file_stem().expect("a file name").to_string_lossy().into_owned();
+            (name, std::fs::read(&path).expect("read"))
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+/// Runs `f` on every input of the corpus, and fails naming every input that panicked.
+fn run_all<T>(target: &str, min_inputs: usize, f: impl Fn(&[u8]) -> T) -> Vec<(String, T)> {
+    let inputs = corpus(target);
+    assert!(inputs.len() >= min_inputs, "{target}: {} inputs, at least {min_inputs} expected", inputs.len());
+    let mut outcomes = Vec::new();
+    let mut panicked = Vec::new();
+    for (name, data) in &inputs {
+        match catch_unwind(AssertUnwindSafe(|| f(data))) {
+            Ok(outcome) => outcomes.push((name.clone(), outcome)),
+            Err(e) => {
+                let message = e
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_default();
+                panicked.push(format!("{name}: {message}"));
+            }
+        }
+    }
+    assert!(panicked.is_empty(), "{target}: panics on\n{}", panicked.join("\n"));
+    outcomes
+}
+
+fn outcome<'a, T>(outcomes: &'a [(String, T)], name: &str) -> &'a T {
+    &outcomes.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("no corpus input {name}")).1
+}
+
+/// Inputs of issue 11 whose right outcome other parts of the issue are fixing: run for "no
+/// panic, terminates" only. After they land: `acos1-over-acos1`, `log0-minus-log0` refused as
+/// undefined; `huge-constant-power` bounded (and its full form `(1e1000 + x)^64` added).
+const EXPR_PENDING: [&str; 3] = ["acos1-over-acos1", "log0-minus-log0", "huge-constant-power"];
+
+#[test]
+fn expr_corpus() {
+    let outcomes = run_all("expr", 40, targets::expr_outcome);
+    for name in EXPR_PENDING {
+        eprintln!("pending: {name}: {:?}", outcome(&outcomes, name));
+    }
+    // refused by the parser or the divisor check, with a diagnostic (its span checked by the
+    // target)
+    for name in [
+        "zero-over-zero",
+        "one-over-zero",
+        "disguised-zero-divisor",
+        "pythagoras-divisor",
+        "implicit-product",
+        "double-star",
+        "stray-dollar",
+        "unknown-function",
+        "wrong-arity",
+        "empty",
+        "whitespace",
+        "trailing-operator",
+        "deep-unbalanced",
+        "nul-byte",
+        "terminal-escape",
+        "comment-injection",
+    ] {
+        assert!(
+            matches!(outcome(&outcomes, name), ExprOutcome::Refused(_)),
+            "{name}: {:?}",
+            outcome(&outcomes, name)
+        );
+    }
+    for (name, want) in [
+        ("z-minus-literal-zero", "z"),
+        ("primes", "x''' + x'"),
+        ("constant-angle-tanh", "tanh(sinh(pi - 5))"),
+    ] {
+        assert_eq!(outcome(&outcomes, name), &ExprOutcome::Simplified(want.to_owned()), "{name}");
+    }
+    assert_eq!(outcome(&outcomes, "invalid-utf8"), &ExprOutcome::Ignored);
+}
+
+/// Models of issue 11 being fixed elsewhere (today all but the last derive, silently wrong):
+/// after the fixes, `disguised-zero-fixed` (today `phi'' = 0`) and `unit-of-fixed-zero` (a zero
+/// force) are refused as undefined where the coordinate is fixed, `parameter-underscore` is
+/// refused by the reader, `z-minus-literal-zero-units` derives, and
+/// the hostile names (`name-with-*`, `latex-injection`) are escaped by codegen and derive's
+/// LaTeX (their own tests).
+const MODEL_PENDING: [&str; 4] =
+    ["disguised-zero-fixed", "unit-of-fixed-zero", "parameter-underscore", "z-minus-literal-zero-units"];
+
+#[test]
+fn model_corpus() {
+    let outcomes = run_all("model", 25, targets::model_outcome);
+    for name in MODEL_PENDING {
+        eprintln!("pending: {name}: {:?}", outcome(&outcomes, name));
+    }
+    for name in ["empty", "invalid-toml", "duplicate-key", "unknown-system", "bad-unit", "stop-condition-bad"]
+    {
+        assert!(
+            matches!(outcome(&outcomes, name), ModelOutcome::Unreadable(_)),
+            "{name}: {:?}",
+            outcome(&outcomes, name)
+        );
+    }
+    for name in
+        ["unknown-basis-vector", "zero-over-zero-force", "unknown-symbol", "not-linear", "dimension-mismatch"]
+    {
+        assert!(
+            matches!(outcome(&outcomes, name), ModelOutcome::Unreadable(_) | ModelOutcome::NotDerived(_)),
+            "{name}: {:?}",
+            outcome(&outcomes, name)
+        );
+    }
+    for name in [
+        "example-pendulum-cylindrical",
+        "example-damped-oscillator",
+        "example-slider-rotating",
+        "example-relativistic-constant-force",
+        "nested-unit-4",
+        "stop-condition-ok",
+        "huge-value",
+    ] {
+        assert!(
+            matches!(outcome(&outcomes, name), ModelOutcome::Derived(_)),
+            "{name}: {:?}",
+            outcome(&outcomes, name)
+        );
+    }
+}
+
+/// Settings of issue 11 being fixed elsewhere: `negative-t-end` gets a message about the
+/// interval (not "invalid value ' -5'"), `dt-many-digits` and `tiny-negative-dt` echo `dt`
+/// shortly.
+const SIMULATE_PENDING: [&str; 3] = ["negative-t-end", "dt-many-digits", "tiny-negative-dt"];
+
+#[test]
+fn simulate_corpus() {
+    let outcomes = run_all("simulate", 20, targets::simulate_outcome);
+    for name in SIMULATE_PENDING {
+        eprintln!("pending: {name}: {:?}", outcome(&outcomes, name));
+    }
+    let code = |name: &str| outcome(&outcomes, name).as_ref().map(|(c, _)| *c);
+    for name in [
+        "defaults",
+        "short-grid",
+        "steps-output",
+        "dopri5",
+        "radau5",
+        "bdf",
+        "loose-tolerances",
+        "stiff",
+        "set-rate",
+    ] {
+        assert_eq!(code(name), Some(0), "{name}: {:?}", outcome(&outcomes, name));
+    }
+    // the output options are not passed: the run is the default one
+    assert_eq!(code("ignored-lines"), Some(0));
+    for name in
+        ["unknown-method", "nan-t-end", "negative-dt", "set-unknown", "set-malformed", "tolerance-negative"]
+    {
+        assert!(code(name).is_some_and(|c| c != 0), "{name}: {:?}", outcome(&outcomes, name));
+    }
+}
+
+/// The bounds of the `simulate` target keep its runs small: a huge `t-end` or a tiny `dt` is
+/// dropped, output options never pass.
+#[test]
+fn simulate_target_bounds_its_settings() {
+    assert_eq!(targets::simulate_args("t-end 1e9\ndt 1e-9\nout x.csv\nplot x.svg"), Vec::<String>::new());
+    assert_eq!(targets::simulate_args("t-end 5\ndt 0\nphase"), ["--t-end", "5", "--dt", "0", "--phase"]);
+    assert_eq!(targets::simulate_args("set k_s=1e9\nset c=1"), ["--set", "c=1"]);
+}
