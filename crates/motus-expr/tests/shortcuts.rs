@@ -101,21 +101,6 @@ proptest! {
     }
 
     #[test]
-    fn claimed_fixed_points_are_fixed_points(e in arb_expr()) {
-        let positive = Assumptions::positive([Symbol::new("x"), Symbol::new("a")]);
-        for a in [&Assumptions::real(), &positive] {
-            let mut nz = Normalizer::new(a);
-            let n = nz.normalize(&e);
-            if nz.is_fixed_point(&n) {
-                prop_assert_eq!(Normalizer::new(a).normalize(&n.to_expr()), n.clone(), "{}", n.to_expr());
-            }
-            // what `normal_expr` remembers never changes a later normal form
-            let x = nz.normal_expr(&e);
-            prop_assert_eq!(nz.normalize(&x), Normalizer::new(a).normalize(&x), "{}", x);
-        }
-    }
-
-    #[test]
     fn cached_bottom_up_map_is_the_plain_one(a in arb_expr(), b in arb_expr()) {
         // a pure map: products of a symbol with itself squared
         let mut square = |x: Expr| match x.kind() {
@@ -143,4 +128,38 @@ fn powers_of_an_undefined_power_of_zero_stay_undefined() {
         assert_eq!(n.symbols(), x.symbols(), "{s}");
         assert_eq!(Normalizer::new(&real).normalize(&x), n, "{s}: {x}");
     }
+}
+
+/// A normal form that `is_fixed_point` claims is one normalises to itself. Run as `proptest!`
+/// would (seeds of shortcuts.proptest-regressions replayed), counting the claims checked: the
+/// check only applies where the claim is made, and most normal forms must make it.
+#[test]
+fn claimed_fixed_points_are_fixed_points() {
+    use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+    let (claimed, not_claimed) = (AtomicUsize::new(0), AtomicUsize::new(0));
+    let config = ProptestConfig { source_file: Some(file!()), ..ProptestConfig::with_cases(400) };
+    let result = proptest::test_runner::TestRunner::new(config).run(&arb_expr(), |e| {
+        let positive = Assumptions::positive([Symbol::new("x"), Symbol::new("a")]);
+        for a in [&Assumptions::real(), &positive] {
+            let mut nz = Normalizer::new(a);
+            let n = nz.normalize(&e);
+            // no claim (roots of constants, nested roots): nothing to check
+            if nz.is_fixed_point(&n) {
+                prop_assert_eq!(Normalizer::new(a).normalize(&n.to_expr()), n.clone(), "{}", n.to_expr());
+                claimed.fetch_add(1, Relaxed);
+            } else {
+                not_claimed.fetch_add(1, Relaxed);
+            }
+            // what `normal_expr` remembers never changes a later normal form
+            let x = nz.normal_expr(&e);
+            prop_assert_eq!(nz.normalize(&x), Normalizer::new(a).normalize(&x), "{}", x);
+        }
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+    let (c, n) = (claimed.load(Relaxed), not_claimed.load(Relaxed));
+    eprintln!("fixed points: {c} claimed and checked, {n} not claimed");
+    assert!(c * 10 >= (c + n) * 6, "only {c} of {} normal forms claimed to be fixed points", c + n);
 }
