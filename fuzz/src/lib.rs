@@ -69,11 +69,26 @@ pub fn expr_outcome(data: &[u8]) -> ExprOutcome {
     let text = output.to_string();
     let _ = motus::expr::to_latex(&output);
     match parse(&text) {
-        Ok(back) => assert!(back == output, "{src:?}: the result {text} reads back as {back}"),
-        Err(e) => panic!("{src:?}: the result {text} does not read back: {e:?}"),
+        Ok(back) => assert!(
+            back == output,
+            "{src:?}: the result {} reads back as {}",
+            short(&text),
+            short(&back.to_string())
+        ),
+        Err(e) => {
+            panic!("{src:?}: the result {} does not read back: {}", short(&text), short(&format!("{e:?}")))
+        }
     }
     assert_same_values(&input, &output, src);
     ExprOutcome::Simplified(text)
+}
+
+/// At most 200 characters of `text`, for messages (a folded constant can have 10^5 digits).
+fn short(text: &str) -> String {
+    match text.char_indices().nth(200) {
+        Some((i, _)) => format!("{}… ({} bytes)", &text[..i], text.len()),
+        None => text.to_owned(),
+    }
 }
 
 /// `a` and `b` agree at three fixed points wherever both have a bounded value (`a` undefined is
@@ -93,7 +108,9 @@ fn assert_same_values(a: &Expr, b: &Expr, src: &str) {
         };
         assert!(
             (va - vb).abs() <= 16.0 * (ea + eb) + 1e-9 * va.abs().max(vb.abs()).max(1.0),
-            "{src:?}: {a} = {va} but its simplification {b} = {vb} (point {k})"
+            "{src:?}: {} = {va} but its simplification {} = {vb} (point {k})",
+            short(&a.to_string()),
+            short(&b.to_string())
         );
     }
 }
