@@ -1,7 +1,7 @@
 //! Random expressions: the interpreter agrees with `motus_expr`'s evaluation of the tree, and
 //! (feature `jit`) native code agrees with the interpreter bit for bit.
 
-use motus_compile::{Inputs, Tape};
+use motus_compile::{CompileError, Inputs, Tape};
 use motus_expr::strategy::arb_expr;
 use motus_expr::{Expr, Symbol};
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
@@ -43,7 +43,16 @@ fn interpreter_agrees_with_eval() {
     let config = ProptestConfig { cases: 768, source_file: Some(file!()), ..ProptestConfig::default() };
     let strategy = (prop::collection::vec(arb_expr(), 1..6), prop::collection::vec(point(), 4));
     let result = TestRunner::new(config).run(&strategy, |(exprs, points)| {
-        let tape = Tape::compile(&exprs, &inputs()).expect("compiles");
+        let tape = match Tape::compile(&exprs, &inputs()) {
+            Ok(tape) => tape,
+            // a constant beyond f64 (a random rational of 300 digits): `eval` has no value for
+            // it either, so nothing to compare (random.proptest-regressions keeps one)
+            Err(CompileError::OutOfRange(_)) => {
+                skipped.fetch_add(exprs.len() * points.len(), Relaxed);
+                return Ok(());
+            }
+            Err(e) => panic!("{e}"),
+        };
         let mut out = vec![0.0; exprs.len()];
         for (y, a) in points {
             tape.eval(0.0, &y, &[a], &mut out);
