@@ -19,101 +19,13 @@ use std::sync::{Arc, Weak};
 
 use crate::Symbol;
 
-/// A named function of the expression language.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Func {
-    Sin,
-    Cos,
-    Tan,
-    Asin,
-    Acos,
-    Atan,
-    Atan2,
-    Sinh,
-    Cosh,
-    Tanh,
-    Exp,
-    Log,
-    Abs,
-    Sign,
-    /// Vector functions: parsed here, given meaning by the mechanics layer.
-    Dot,
-    Cross,
-    Norm,
-    Unit,
-}
+mod fold;
+mod func;
+mod order;
 
-impl Func {
-    /// Every function, in a fixed order.
-    pub const ALL: [Func; 18] = [
-        Func::Sin,
-        Func::Cos,
-        Func::Tan,
-        Func::Asin,
-        Func::Acos,
-        Func::Atan,
-        Func::Atan2,
-        Func::Sinh,
-        Func::Cosh,
-        Func::Tanh,
-        Func::Exp,
-        Func::Log,
-        Func::Abs,
-        Func::Sign,
-        Func::Dot,
-        Func::Cross,
-        Func::Norm,
-        Func::Unit,
-    ];
-
-    /// The name in the text syntax.
-    pub fn name(self) -> &'static str {
-        match self {
-            Func::Sin => "sin",
-            Func::Cos => "cos",
-            Func::Tan => "tan",
-            Func::Asin => "asin",
-            Func::Acos => "acos",
-            Func::Atan => "atan",
-            Func::Atan2 => "atan2",
-            Func::Sinh => "sinh",
-            Func::Cosh => "cosh",
-            Func::Tanh => "tanh",
-            Func::Exp => "exp",
-            Func::Log => "log",
-            Func::Abs => "abs",
-            Func::Sign => "sign",
-            Func::Dot => "dot",
-            Func::Cross => "cross",
-            Func::Norm => "norm",
-            Func::Unit => "unit",
-        }
-    }
-
-    /// Look a function up by its name in the text syntax.
-    pub fn from_name(name: &str) -> Option<Func> {
-        Func::ALL.into_iter().find(|f| f.name() == name)
-    }
-
-    /// Number of arguments.
-    pub fn arity(self) -> usize {
-        match self {
-            Func::Atan2 | Func::Dot | Func::Cross => 2,
-            _ => 1,
-        }
-    }
-
-    /// Whether the function takes or yields vectors (no numeric meaning in this crate).
-    pub fn is_vector(self) -> bool {
-        matches!(self, Func::Dot | Func::Cross | Func::Norm | Func::Unit)
-    }
-}
-
-impl fmt::Display for Func {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
+use fold::*;
+pub use func::Func;
+use order::*;
 
 /// The shape of an expression node.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -683,59 +595,6 @@ impl Expr {
     }
 }
 
-fn fold_call(func: Func, args: &[Expr]) -> Option<Expr> {
-    let n = args[0].as_num()?;
-    let zero = n.is_zero();
-    Some(match func {
-        Func::Sin | Func::Tan | Func::Asin | Func::Atan | Func::Sinh | Func::Tanh if zero => Expr::zero(),
-        Func::Cos | Func::Cosh | Func::Exp if zero => Expr::one(),
-        Func::Log if n.is_one() => Expr::zero(),
-        Func::Abs => Expr::num(n.abs()),
-        Func::Sign => Expr::int(if zero {
-            0
-        } else if n.is_positive() {
-            1
-        } else {
-            -1
-        }),
-        _ => return None,
-    })
-}
-
-/// `b^e` for rationals, when the result is rational: integer exponents always (except `0^-n`),
-/// rational exponents when numerator and denominator are perfect powers and `b >= 0`.
-pub(crate) fn fold_rational_power(b: &BigRational, e: &BigRational) -> Option<BigRational> {
-    if b.is_zero() {
-        return if e.is_positive() { Some(BigRational::zero()) } else { None };
-    }
-    let p = e.numer().to_i32()?;
-    let q = e.denom().to_u32()?;
-    let base = if q == 1 {
-        b.clone()
-    } else {
-        if b.is_negative() {
-            return None;
-        }
-        let n = exact_root(b.numer(), q)?;
-        let d = exact_root(b.denom(), q)?;
-        BigRational::new(n, d)
-    };
-    // Keep constants small; the expression stays symbolic. Both the exponent and the size of
-    // the result are bounded: `((2^4096)^4096)^4096` must not try to allocate gigabytes.
-    let base_bits = base.numer().bits() + base.denom().bits();
-    let result_bits = base_bits.saturating_mul(u64::from(p.unsigned_abs()));
-    if p.unsigned_abs() > 4096 || result_bits > 1 << 16 {
-        return None;
-    }
-    let v = num_traits::pow::Pow::pow(&base, p);
-    Some(v)
-}
-
-fn exact_root(n: &BigInt, q: u32) -> Option<BigInt> {
-    let r = n.nth_root(q);
-    if num_traits::pow::Pow::pow(&r, q) == *n { Some(r) } else { None }
-}
-
 /// The results of [`Expr::map_bottom_up_cached`] for one mapping.
 #[derive(Default)]
 pub struct MapCache(crate::hash::FxHashMap<Expr, Expr>);
@@ -770,61 +629,6 @@ impl Constant {
     }
 }
 
-/// Rank of a node's shape in the total order.
-fn rank(e: &Expr) -> u8 {
-    match e.kind() {
-        Kind::Num(_) => 0,
-        Kind::Pi => 1,
-        Kind::Sym(_) => 2,
-        Kind::Pow(..) => 3,
-        Kind::Mul(_) => 4,
-        Kind::Add(_) => 5,
-        Kind::Call(..) => 6,
-    }
-}
-
-fn cmp_slices(a: &[Expr], b: &[Expr]) -> Ordering {
-    for (x, y) in a.iter().zip(b) {
-        match x.cmp(y) {
-            Ordering::Equal => {}
-            o => return o,
-        }
-    }
-    a.len().cmp(&b.len())
-}
-
-/// The structural total order: deterministic, independent of creation order.
-impl Ord for Expr {
-    #[inline]
-    fn cmp(&self, other: &Expr) -> Ordering {
-        // the same node (most comparisons of monomials meet the same kernels): inlined
-        if self.ptr_eq(other) { Ordering::Equal } else { structural_cmp(self, other) }
-    }
-}
-
-/// [`Expr::cmp`] of two different nodes.
-fn structural_cmp(a: &Expr, b: &Expr) -> Ordering {
-    match rank(a).cmp(&rank(b)) {
-        Ordering::Equal => {}
-        o => return o,
-    }
-    match (a.kind(), b.kind()) {
-        (Kind::Num(a), Kind::Num(b)) => a.cmp(b),
-        (Kind::Pi, Kind::Pi) => Ordering::Equal,
-        (Kind::Sym(a), Kind::Sym(b)) => a.cmp(b),
-        (Kind::Pow(b1, e1), Kind::Pow(b2, e2)) => b1.cmp(b2).then_with(|| e1.cmp(e2)),
-        (Kind::Add(a), Kind::Add(b)) | (Kind::Mul(a), Kind::Mul(b)) => cmp_slices(a, b),
-        (Kind::Call(f, a), Kind::Call(g, b)) => f.cmp(g).then_with(|| cmp_slices(a, b)),
-        _ => unreachable!("equal ranks have equal shapes"),
-    }
-}
-
-impl PartialOrd for Expr {
-    fn partial_cmp(&self, other: &Expr) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
 impl PartialEq for Expr {
     fn eq(&self, other: &Expr) -> bool {
         self.ptr_eq(other) || (self.0.hash == other.0.hash && self.0.kind == other.0.kind)
@@ -836,69 +640,6 @@ impl Hash for Expr {
     fn hash<H: Hasher>(&self, state: &mut H) {
         state.write_u64(self.0.hash);
     }
-}
-
-/// Base and exponent of a factor, for ordering `x` next to `x^2`.
-fn base_exp(e: &Expr) -> (&Expr, Option<&Expr>) {
-    match e.kind() {
-        Kind::Pow(b, x) => (b, Some(x)),
-        _ => (e, None),
-    }
-}
-
-/// Class of a factor in a product, so that products read as engineers write them:
-/// the constant, then parameters and coordinates, then rates, then everything else
-/// (`2*r*phi'*theta'*cos(theta)`).
-fn factor_class(base: &Expr) -> u8 {
-    match base.kind() {
-        Kind::Num(_) => 0,
-        Kind::Pi => 1,
-        Kind::Sym(s) if s.order() == 0 => 1,
-        Kind::Sym(_) => 2,
-        _ => 3,
-    }
-}
-
-/// Order of factors in a product: by class, then by base, then by exponent.
-fn factor_order(a: &Expr, b: &Expr) -> Ordering {
-    let (ba, ea) = base_exp(a);
-    let (bb, eb) = base_exp(b);
-    factor_class(ba).cmp(&factor_class(bb)).then_with(|| ba.cmp(bb)).then_with(|| ea.cmp(&eb))
-}
-
-/// A term without its numeric coefficient, as a slice of factors.
-fn term_factors(e: &Expr) -> (&[Expr], Option<&BigRational>) {
-    match e.kind() {
-        Kind::Mul(fs) => match fs[0].as_num() {
-            Some(c) => (&fs[1..], Some(c)),
-            None => (fs, None),
-        },
-        _ => (std::slice::from_ref(e), None),
-    }
-}
-
-/// Order of terms in a sum: by the term without its coefficient, constants last, so
-/// `x - 2*y + 3`. Compares without building the coefficient-free terms.
-fn term_order(a: &Expr, b: &Expr) -> Ordering {
-    match (a.as_num().is_some(), b.as_num().is_some()) {
-        (true, false) => return Ordering::Greater,
-        (false, true) => return Ordering::Less,
-        (true, true) => return a.cmp(b),
-        _ => {}
-    }
-    let (fa, ca) = term_factors(a);
-    let (fb, cb) = term_factors(b);
-    let rest = if fa.len() == 1 && fb.len() == 1 {
-        fa[0].cmp(&fb[0])
-    } else if fa.len() == 1 {
-        // a single factor against a product: compare as the product it would be
-        rank(&fa[0]).cmp(&4).then_with(|| cmp_slices(fa, fb))
-    } else if fb.len() == 1 {
-        4.cmp(&rank(&fb[0])).then_with(|| cmp_slices(fa, fb))
-    } else {
-        cmp_slices(fa, fb)
-    };
-    rest.then_with(|| ca.cmp(&cb))
 }
 
 impl fmt::Debug for Expr {
