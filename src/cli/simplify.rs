@@ -2,7 +2,7 @@
 
 use anyhow::Context;
 use clap::Args;
-use motus_expr::{Assumptions, Expr, ParseError, Span, Symbol};
+use motus_expr::{Assumptions, Ast, AstKind, BinOp, Expr, Normalizer, ParseError, Span, Symbol};
 use motus_simplify::{Config, simplify};
 use std::io::Write;
 use std::path::PathBuf;
@@ -83,10 +83,28 @@ pub fn run(args: &SimplifyArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
     for input in &inputs {
         // a division by an identically zero expression is refused, not folded (`0/0` is not 0)
         let parsed = motus_expr::parse_ast(input.text)
-            .and_then(|ast| motus_expr::check_divisors(&ast).map(|()| ast.to_expr()).map_err(|e| vec![e]));
+            .and_then(|ast| motus_expr::check_divisors(&ast).map_err(|e| vec![e]).map(|()| ast))
+            .map(|ast| {
+                let e = ast.to_expr();
+                (ast, e)
+            });
         match parsed {
-            Ok(expr) => {
+            Ok((ast, expr)) => {
                 let simplified = simplify(&expr, &config);
+                // undefined is an error, never a result (`acos(1)/acos(1)` is not 1, nor
+                // `1/(sqrt(x^2) - x)` with x positive `0^(-1)`): the simplifier returns the
+                // undefined value for an undefined input or normal form
+                if simplified.contains_undefined() {
+                    failed = true;
+                    report_undefined(
+                        err,
+                        input,
+                        &ast,
+                        &config.assumptions,
+                        !args.assume_positive.is_empty(),
+                    )?;
+                    continue;
+                }
                 let shown = render(&simplified, args.latex);
                 if args.echo {
                     writeln!(out, "{}  =>  {shown}", input.text.trim())?;
@@ -107,6 +125,63 @@ pub fn run(args: &SimplifyArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
         }
     }
     Ok(u8::from(failed))
+}
+
+/// Inputs longer than this are reported undefined as a whole: finding the innermost
+/// undefined part normalises each part on the way down (quadratic in the depth).
+const MAX_LOCATED_INPUT: usize = 4096;
+
+/// The diagnostic of an input without a value: the innermost part that is undefined (under the
+/// assumptions), its place, and a hint.
+fn report_undefined(
+    err: &mut dyn Write,
+    input: &Input,
+    ast: &Ast,
+    assumptions: &Assumptions,
+    assumed: bool,
+) -> anyhow::Result<()> {
+    let mut normalizer = Normalizer::new(assumptions);
+    let mut culprit = ast;
+    if input.text.len() <= MAX_LOCATED_INPUT {
+        loop {
+            let children: Vec<&Ast> = match &culprit.kind {
+                AstKind::Num(_) | AstKind::Pi | AstKind::Sym(_) => Vec::new(),
+                AstKind::Neg(a) => vec![a],
+                AstKind::Binary(_, a, b) => vec![a, b],
+                AstKind::Call { args, .. } => args.iter().collect(),
+            };
+            match children.into_iter().find(|c| normalizer.is_undefined(&c.to_expr())) {
+                Some(c) => culprit = c,
+                None => break,
+            }
+        }
+    }
+    let part = &input.text[culprit.span.start..culprit.span.end];
+    let whole = input.text.trim();
+    let start = input.offset + culprit.span.start;
+    let line = input.source[..start].matches('\n').count() + 1;
+    let column = start - input.source[..start].rfind('\n').map_or(0, |i| i + 1) + 1;
+    writeln!(err, "error: `{whole}` is undefined")?;
+    writeln!(err, "  --> {}:{line}:{column}", input.origin)?;
+    let under = if assumed { " under the --assume-positive assumptions" } else { "" };
+    let divisor = match &culprit.kind {
+        AstKind::Binary(BinOp::Div, _, b) => Some(b),
+        AstKind::Binary(BinOp::Pow, b, _) => Some(b),
+        _ => None,
+    };
+    match divisor {
+        Some(b) if normalizer.is_zero(&b.to_expr()) => {
+            let b = &input.text[b.span.start..b.span.end];
+            writeln!(err, "  = `{part}` divides by `{b}`, which is 0{under}")?;
+        }
+        _ => writeln!(err, "  = `{part}` has no value{under}")?,
+    }
+    writeln!(
+        err,
+        "  = hint: a division by zero, or a function outside its domain (`log(0)`, `acos(2)`, \
+         `tan(pi/2)`), has no value; motus reports it instead of folding it to a number"
+    )?;
+    Ok(())
 }
 
 fn render(e: &Expr, latex: bool) -> String {

@@ -82,7 +82,7 @@ pub(crate) struct Ranges {
 pub(crate) fn periodic_in(e: &Expr, q: Symbol) -> bool {
     match e.kind() {
         Kind::Sym(s) => *s != q,
-        Kind::Num(_) | Kind::Pi => true,
+        Kind::Num(_) | Kind::Pi | Kind::Undefined => true,
         Kind::Call(Func::Sin | Func::Cos, args) if args[0].as_sym() == Some(q) => true,
         Kind::Pow(b, x) => periodic_in(b, q) && !x.contains(q),
         Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().all(|x| periodic_in(x, q)),

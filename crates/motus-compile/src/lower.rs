@@ -329,6 +329,10 @@ impl TapeBuilder {
         let v = match e.kind() {
             Kind::Num(n) => self.rational(n)?,
             Kind::Pi => self.constant(std::f64::consts::PI),
+            // the undefined value is NaN, what f64 arithmetic gives for `0/0`: it propagates to
+            // every output that depends on it (a solver stops on it). Derivations and
+            // `motus codegen` refuse undefined expressions before they get here.
+            Kind::Undefined => self.constant(f64::NAN),
             Kind::Sym(s) => self.lookup(*s)?,
             Kind::Add(_) => {
                 let (negative, v) = self.signed(e)?;

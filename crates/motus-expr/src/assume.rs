@@ -44,6 +44,7 @@ impl Assumptions {
     pub fn proves_positive(&self, e: &Expr) -> bool {
         match e.kind() {
             Kind::Num(n) => n > &num_traits::Zero::zero(),
+            Kind::Undefined => false,
             Kind::Pi => true,
             Kind::Sym(s) => self.is_positive(*s),
             Kind::Add(ts) => ts.iter().all(|t| self.proves_positive(t)),

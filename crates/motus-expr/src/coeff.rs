@@ -76,6 +76,16 @@ impl Q {
         }
     }
 
+    /// Bits of numerator plus denominator: the size of the coefficient.
+    pub fn bits(&self) -> u64 {
+        match self {
+            Q::Small(n, d) => {
+                u64::from(64 - n.unsigned_abs().leading_zeros()) + u64::from(64 - d.leading_zeros())
+            }
+            Q::Big(b) => b.numer().bits() + b.denom().bits(),
+        }
+    }
+
     pub fn is_zero(&self) -> bool {
         matches!(self, Q::Small(0, _))
     }

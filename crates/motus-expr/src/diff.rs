@@ -51,12 +51,17 @@ impl Expr {
         d_sym: &dyn Fn(Symbol) -> Expr,
         varies: &dyn Fn(&Expr) -> bool,
     ) -> Result<Expr, DiffError> {
+        // the derivative of an undefined value is undefined, not the 0 of a constant
+        if self.contains_undefined() {
+            return Ok(Expr::undefined());
+        }
         if !varies(self) {
             return Ok(Expr::zero());
         }
         let d = |e: &Expr| e.derive(d_sym, varies);
         Ok(match self.kind() {
             Kind::Num(_) | Kind::Pi => Expr::zero(),
+            Kind::Undefined => Expr::undefined(),
             Kind::Sym(s) => d_sym(*s),
             Kind::Add(ts) => Expr::add(ts.iter().map(d).collect::<Result<_, _>>()?),
             Kind::Mul(fs) => {

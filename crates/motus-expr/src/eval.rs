@@ -33,6 +33,7 @@ impl Expr {
     fn eval_node(&self, env: &dyn Fn(Symbol) -> Option<f64>) -> Result<f64, EvalError> {
         Ok(match self.kind() {
             Kind::Num(n) => n.to_f64().ok_or(EvalError::Undefined)?,
+            Kind::Undefined => return Err(EvalError::Undefined),
             Kind::Pi => std::f64::consts::PI,
             Kind::Sym(s) => env(*s).ok_or(EvalError::Unbound(*s))?,
             Kind::Add(ts) => {
@@ -79,7 +80,15 @@ impl Expr {
                     Func::Asin => a.asin(),
                     Func::Acos => a.acos(),
                     Func::Atan => a.atan(),
-                    Func::Atan2 => a.atan2(args[1].eval_raw(env)?),
+                    Func::Atan2 => {
+                        // the angle of the zero vector: undefined, as `atan2(0, 0)` is (IEEE's 0
+                        // is a convention that compiled code keeps)
+                        let x = args[1].eval_raw(env)?;
+                        if a == 0.0 && x == 0.0 {
+                            return Err(EvalError::Undefined);
+                        }
+                        a.atan2(x)
+                    }
                     Func::Sinh => a.sinh(),
                     Func::Cosh => a.cosh(),
                     Func::Tanh => a.tanh(),
@@ -116,7 +125,7 @@ impl Expr {
             if v.is_finite() && e.is_finite() { Ok((v, e)) } else { Err(EvalError::Undefined) }
         };
         match self.kind() {
-            Kind::Num(_) | Kind::Pi => {
+            Kind::Num(_) | Kind::Pi | Kind::Undefined => {
                 let v = self.eval(env)?;
                 checked(v, EPS * v.abs())
             }
@@ -205,6 +214,7 @@ impl Expr {
     pub fn eval_complex(&self, env: &dyn Fn(Symbol) -> Option<Complex64>) -> Result<Complex64, EvalError> {
         let v = match self.kind() {
             Kind::Num(n) => Complex64::new(n.to_f64().ok_or(EvalError::Undefined)?, 0.0),
+            Kind::Undefined => return Err(EvalError::Undefined),
             Kind::Pi => Complex64::new(std::f64::consts::PI, 0.0),
             Kind::Sym(s) => env(*s).ok_or(EvalError::Unbound(*s))?,
             Kind::Add(ts) => {
@@ -242,7 +252,7 @@ impl Expr {
                     Func::Atan => a.atan(),
                     Func::Atan2 => {
                         let x = args[1].eval_complex(env)?;
-                        if a.im != 0.0 || x.im != 0.0 {
+                        if a.im != 0.0 || x.im != 0.0 || (a.re == 0.0 && x.re == 0.0) {
                             return Err(EvalError::Undefined);
                         }
                         Complex64::new(a.re.atan2(x.re), 0.0)
@@ -301,7 +311,17 @@ mod tests {
         };
         let rough = Expr::pow(
             Expr::sym(x),
-            Expr::call(Func::Atan2, vec![Expr::call1(Func::Tan, Expr::pi()), Expr::sym(a)]),
+            // `tan(pi/3)^2 - 3`: 0, about -4e-16 in f64 (`tan(pi)` is folded to 0 exactly)
+            Expr::call(
+                Func::Atan2,
+                vec![
+                    Expr::add(vec![
+                        Expr::powi(Expr::call1(Func::Tan, Expr::pi() / Expr::int(3)), 2),
+                        Expr::int(-3),
+                    ]),
+                    Expr::sym(a),
+                ],
+            ),
         );
         assert_eq!(rough.eval_with_error(&env), Err(EvalError::Undefined));
         let exact = Expr::pow(Expr::sym(x), Expr::call(Func::Atan2, vec![Expr::zero(), Expr::sym(a)]));

@@ -190,6 +190,8 @@ impl Ast {
         match &self.kind {
             AstKind::Num(n) => Expr::num(n.clone()),
             AstKind::Pi => Expr::pi(),
+            // the printed undefined value reads back as itself
+            AstKind::Sym(s) if s.order() == 0 && s.name() == "undefined" => Expr::undefined(),
             AstKind::Sym(s) => Expr::sym(*s),
             AstKind::Neg(a) => Expr::neg(a.to_expr()),
             AstKind::Binary(BinOp::Add | BinOp::Sub, ..) => {

@@ -27,11 +27,16 @@ fn name_prefix(name: &str) -> u64 {
 #[derive(Clone, Copy)]
 pub struct Symbol(&'static SymbolData);
 
-type Table = HashMap<(&'static str, u8), &'static SymbolData>;
+/// The symbols by name and order, and each name once (leaked once, shared by its orders).
+#[derive(Default)]
+struct Table {
+    symbols: HashMap<(&'static str, u8), &'static SymbolData>,
+    names: std::collections::HashSet<&'static str>,
+}
 
 fn table() -> &'static Mutex<Table> {
     static TABLE: OnceLock<Mutex<Table>> = OnceLock::new();
-    TABLE.get_or_init(|| Mutex::new(HashMap::new()))
+    TABLE.get_or_init(|| Mutex::new(Table::default()))
 }
 
 impl Symbol {
@@ -43,19 +48,24 @@ impl Symbol {
     /// The `order`-th time derivative of the symbol `name`: `with_order("x", 2)` is `x''`.
     pub fn with_order(name: &str, order: u8) -> Symbol {
         let mut table = table().lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(&data) = table.get(&(name, order)) {
+        if let Some(&data) = table.symbols.get(&(name, order)) {
             return Symbol(data);
         }
         // Symbols live for the whole process: a model has tens of them, and leaking keeps
         // `Symbol` a plain reference that needs no lock to read.
-        let name: &'static str = match table.keys().find(|(n, _)| *n == name) {
-            Some((n, _)) => n,
-            None => Box::leak(name.to_owned().into_boxed_str()),
+        // (a lookup: a scan of the table made N new names cost N^2)
+        let name: &'static str = match table.names.get(name) {
+            Some(n) => n,
+            None => {
+                let leaked: &'static str = Box::leak(name.to_owned().into_boxed_str());
+                table.names.insert(leaked);
+                leaked
+            }
         };
-        let id = u32::try_from(table.len()).expect("fewer than 2^32 symbols");
+        let id = u32::try_from(table.symbols.len()).expect("fewer than 2^32 symbols");
         let prefix = name_prefix(name);
         let data: &'static SymbolData = Box::leak(Box::new(SymbolData { name, order, id, prefix }));
-        table.insert((name, order), data);
+        table.symbols.insert((name, order), data);
         Symbol(data)
     }
 

@@ -109,9 +109,9 @@ fn latex_powers() {
     check(Expr::pow(n(-2), x.clone()), r"\left(-2\right)^{x}");
     check(Expr::powi(d("x", 4), 2), r"\left(x^{(4)}\right)^{2}");
     check(Expr::powi(d("x", 1), 2), r"\dot{x}^{2}");
-    // `0^-1` is not folded, and is no quotient
-    check(Expr::powi(n(0), -1), r"0^{-1}");
-    check(&x * &Expr::powi(n(0), -1), r"0^{-1} x");
+    // `0^-1` is the undefined value, which absorbs a product
+    check(Expr::powi(n(0), -1), r"\text{undefined}");
+    check(&x * &Expr::powi(n(0), -1), r"\text{undefined}");
 }
 
 #[test]
@@ -133,7 +133,7 @@ fn latex_functions() {
     check(f(Func::Log, x.clone()), r"\ln x");
     check(f(Func::Log, n(2)), r"\ln 2");
     check(Expr::powi(f(Func::Log, n(2)), 2), r"\ln^{2}2");
-    check(Expr::cos(Expr::pi()), r"\cos\pi");
+    check(f(Func::Cosh, Expr::pi()), r"\cosh\pi");
     check(f(Func::Log, q(1, 2)), r"\ln\left(\frac{1}{2}\right)");
     check(f(Func::Tanh, d("x", 1)), r"\tanh\dot{x}");
     check(f(Func::Asin, x.clone()), r"\arcsin x");
@@ -229,7 +229,9 @@ fn code_powers() {
     check_code(Expr::pow(x.clone(), q(1, 3)), "x.powf(1.0 / 3.0)", "pow(x, 1.0 / 3.0)");
     check_code(Expr::pow(x.clone(), &y + &n(1)), "x.powf(y + 1.0)", "pow(x, y + 1.0)");
     check_code(Expr::pow(-&x, y.clone()), "(-x).powf(y)", "pow(-x, y)");
-    check_code(Expr::powi(n(0), -1), "0.0_f64.powi(-1)", "pow(0.0, -1.0)");
+    // no code for the undefined value `0^-1` (a NaN would go unnoticed)
+    assert_eq!(to_rust(&Expr::powi(n(0), -1), &default_name), Err(motus_expr::CodegenError::Undefined));
+    assert_eq!(to_c(&Expr::powi(n(0), -1), &default_name), Err(motus_expr::CodegenError::Undefined));
 }
 
 #[test]

@@ -86,7 +86,47 @@ pub fn cost(e: &Expr) -> usize {
 /// The order in which the e-graph's extraction ranks equivalent terms: `(cost, nodes, text)`,
 /// so that other stages break ties the same way.
 pub(crate) fn extraction_key(e: &Expr) -> (usize, usize, String) {
-    cost::Readable { with_text: true }.cost_rec(&language::to_rec(e)).owned_key()
+    let rec = language::to_rec(e);
+    let c = cost::Readable { with_text: false }.cost_rec(&rec);
+    (c.total, c.size, extraction_text(&rec))
+}
+
+/// The text that [`cost::Readable`] builds node by node (`(op child …)`, leaves as printed),
+/// written in one pass with an explicit stack: concatenating the children's texts at every node
+/// of a sum of N terms (a chain of N binary sums) is quadratic in time and memory (1.4 GB for
+/// 16,384 terms), and recursion over the chain would overflow the stack.
+fn extraction_text(rec: &egg::RecExpr<Math>) -> String {
+    use egg::{Id, Language};
+    enum Step {
+        Node(Id),
+        Space,
+        Close,
+    }
+    let nodes = rec.as_ref();
+    let mut out = String::new();
+    let Some(last) = nodes.len().checked_sub(1) else { return out };
+    let mut stack = vec![Step::Node(Id::from(last))];
+    while let Some(step) = stack.pop() {
+        match step {
+            Step::Space => out.push(' '),
+            Step::Close => out.push(')'),
+            Step::Node(id) => {
+                let node = &nodes[usize::from(id)];
+                if node.is_leaf() {
+                    out.push_str(&node.to_string());
+                } else {
+                    out.push('(');
+                    out.push_str(&node.to_string());
+                    stack.push(Step::Close);
+                    for &child in node.children().iter().rev() {
+                        stack.push(Step::Node(child));
+                        stack.push(Step::Space);
+                    }
+                }
+            }
+        }
+    }
+    out
 }
 
 fn rule_table() -> &'static [Rewrite<Math, Facts>] {
@@ -107,6 +147,17 @@ pub fn rule_count() -> usize {
 /// no time limit in effect; extraction breaks ties by the term's text.
 pub fn egraph_simplify(e: &Expr, cfg: &EgraphConfig) -> EgraphOutcome {
     let cost_before = cost(e);
+    // undefined stays undefined: no rule may see it (`x - x = 0`, `0*x = 0`)
+    if e.contains_undefined() {
+        return EgraphOutcome {
+            expr: e.clone(),
+            stop: StopReason::Other,
+            iterations: 0,
+            nodes: 0,
+            cost_before,
+            cost_after: cost_before,
+        };
+    }
     let runner = Runner::<Math, Facts>::new(Facts::new(cfg.assumptions.clone()))
         .with_iter_limit(cfg.iter_limit)
         .with_node_limit(cfg.node_limit)
@@ -125,7 +176,8 @@ pub fn egraph_simplify(e: &Expr, cfg: &EgraphConfig) -> EgraphOutcome {
     // `None`: the best term has no motus form with its domain (`0/y`, see `from_rec`); the
     // input stands
     let (expr, cost_after) = match language::from_rec(&best) {
-        Some(candidate) if cost(&candidate) < cost_before => {
+        // (a term the constructors fold to undefined, `0^-1`, has no value: not a candidate)
+        Some(candidate) if !candidate.contains_undefined() && cost(&candidate) < cost_before => {
             let c = cost(&candidate);
             (candidate, c)
         }
@@ -138,5 +190,29 @@ pub fn egraph_simplify(e: &Expr, cfg: &EgraphConfig) -> EgraphOutcome {
         nodes: runner.egraph.total_size(),
         cost_before,
         cost_after,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The key computed in one pass is the one the extractor's cost builds node by node.
+    #[test]
+    fn extraction_key_is_the_extractors() {
+        use proptest::strategy::{Strategy, ValueTree};
+        let mut runner = proptest::test_runner::TestRunner::deterministic();
+        let mut exprs: Vec<Expr> =
+            ["x", "-x", "2*x*y - sin(z)/3", "sqrt(x + 1)^3 + atan2(y, x)", "-a*(b + c)^-2"]
+                .iter()
+                .map(|s| motus_expr::parse(s).expect("parses"))
+                .collect();
+        for _ in 0..200 {
+            exprs.push(motus_expr::strategy::arb_expr().new_tree(&mut runner).expect("a tree").current());
+        }
+        for e in exprs {
+            let node_by_node = cost::Readable { with_text: true }.cost_rec(&language::to_rec(&e)).owned_key();
+            assert_eq!(extraction_key(&e), node_by_node, "{e}");
+        }
     }
 }

@@ -17,6 +17,7 @@
 
 use motus_expr::{Assumptions, BigInt, BigRational, Expr, Kind};
 use num_traits::{One, Signed, Zero};
+use std::collections::HashMap;
 
 use crate::egraph::{cost, extraction_key};
 
@@ -141,10 +142,16 @@ fn divide(t: &Term, by: &Term) -> Term {
 /// Like terms summed (a cancellation of powers can make two terms alike), zeros dropped.
 fn collect_like(terms: &[Term]) -> Vec<Term> {
     let mut out: Vec<Term> = Vec::with_capacity(terms.len());
+    // the index of each distinct product of powers in `out` (a search of `out` per term was
+    // quadratic in the number of terms)
+    let mut index: HashMap<&[(Expr, BigRational)], usize> = HashMap::with_capacity(terms.len());
     for t in terms {
-        match out.iter_mut().find(|u| u.factors == t.factors) {
-            Some(u) => u.coeff += &t.coeff,
-            None => out.push(t.clone()),
+        match index.get(t.factors.as_slice()) {
+            Some(&i) => out[i].coeff += &t.coeff,
+            None => {
+                index.insert(&t.factors, out.len());
+                out.push(t.clone());
+            }
         }
     }
     out.retain(|t| !t.coeff.is_zero());
@@ -170,26 +177,25 @@ fn group(terms: &[Term], depth: usize) -> Expr {
     if terms.len() < 3 || depth == 0 {
         return flat;
     }
-    // candidate bases: shared (with one sign) by at least two terms but not all
-    let mut candidates: Vec<(usize, Expr, bool)> = Vec::new();
+    // candidate bases: shared (with one sign) by at least two terms but not all, in the
+    // order they first occur, counted in one pass (a term names each base once)
+    let mut counts: HashMap<(&Expr, bool), usize> = HashMap::new();
+    let mut order: Vec<(&Expr, bool)> = Vec::new();
     for t in terms {
         for (b, x) in &t.factors {
-            let positive = x.is_positive();
-            if candidates.iter().any(|(_, c, p)| c == b && *p == positive) {
-                continue;
-            }
-            let n = terms
-                .iter()
-                .filter(|u| {
-                    let y = u.exponent(b);
-                    !y.is_zero() && y.is_positive() == positive
-                })
-                .count();
-            if n >= 2 && n < terms.len() {
-                candidates.push((n, b.clone(), positive));
-            }
+            let key = (b, x.is_positive());
+            let n = counts.entry(key).or_insert_with(|| {
+                order.push(key);
+                0
+            });
+            *n += 1;
         }
     }
+    let mut candidates: Vec<(usize, Expr, bool)> = order
+        .into_iter()
+        .map(|key| (counts[&key], key.0.clone(), key.1))
+        .filter(|(n, _, _)| *n >= 2 && *n < terms.len())
+        .collect();
     // the most frequent bases first (ties in term order); a few of them only, since each
     // is tried with two recursive searches: the work stays at most (2 * CANDIDATES)^DEPTH
     // groupings whatever the number of distinct bases

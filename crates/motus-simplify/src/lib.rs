@@ -13,6 +13,10 @@
 //! choice from the normal form (ties going to the later stage, then to the shorter text, so
 //! the choice is deterministic): simplification never makes an expression longer.
 //!
+//! An undefined input or normal form ([`motus_expr::Kind::Undefined`]: `0/0`, `log(0)`, a
+//! division by something zero under the assumptions) simplifies to the undefined value, never
+//! to a number; callers that take expressions from users report it.
+//!
 //! A choice to know: `(1/r)*d/dt(r^2*theta')` is presented expanded, `r*theta'' + 2*r'*theta'`
 //! — the normal form cancels the `1/r`, and the expanded sum is both shorter and the form the
 //! equations of motion are read in (one term per acceleration contribution).
@@ -110,6 +114,26 @@ pub fn simplify_all(exprs: &[Expr], cfg: &Config) -> Vec<Expr> {
 pub const EGRAPH_MAX_INPUT_COST: usize = 400;
 
 fn simplify_from_normal(e: &Expr, normal: Expr, cfg: &Config) -> Simplification {
+    // an undefined input or normal form is the result, whatever is cheaper: undefined stays
+    // undefined (`0/0` is not 1, `1/(sqrt(x^2) - x)` for positive x is not `0^(-1)`)
+    if e.contains_undefined() || normal.contains_undefined() {
+        let undefined = Expr::undefined();
+        let c = cost(&undefined);
+        let egraph = EgraphOutcome {
+            expr: undefined.clone(),
+            stop: StopReason::Other,
+            iterations: 0,
+            nodes: 0,
+            cost_before: c,
+            cost_after: c,
+        };
+        return Simplification {
+            expr: undefined.clone(),
+            normal: undefined,
+            egraph,
+            chosen: Chosen::NormalForm,
+        };
+    }
     let (input_cost, normal_cost) = (cost(e), cost(&normal));
     // common factors taken out directly (what the e-graph spends most of its rounds on), a
     // candidate of its own. Not for a normal form far longer than the input (a power of a sum
@@ -145,6 +169,11 @@ fn simplify_from_normal(e: &Expr, normal: Expr, cfg: &Config) -> Simplification 
         (Chosen::Factored, &factored, (cost(&factored), 1)),
         (Chosen::Egraph, &egraph.expr, (cost(&egraph.expr), 0)),
     ] {
+        // (a candidate is defined where the input is; one that folded to undefined is a bug
+        // of its stage, never chosen)
+        if candidate.contains_undefined() {
+            continue;
+        }
         let better = match k.cmp(&best.2) {
             std::cmp::Ordering::Less => true,
             std::cmp::Ordering::Equal => candidate.to_string() < best.1.to_string(),

@@ -7,6 +7,12 @@
 //! exactly, `0` and `1` identities are dropped, and the operands of `+` and `*` are sorted in
 //! a fixed order. Everything else (expansion, collection, identities) is the job of
 //! [`crate::normal`] and of the simplifier.
+//!
+//! [`Kind::Undefined`] is the value of an expression that has none: `0^(-1)` (so `1/0` and
+//! `0/0`), `log(0)`, `acos(2)`, `tan(pi/2)`, `atan2(0, 0)`. It absorbs: every sum, product,
+//! power and call with an undefined operand is undefined (`0*(1/0)` is undefined, not 0), so
+//! an undefined value never disappears into a number. `0^0` is 1, as `x^0` is 1 for every `x`
+//! (the convention of polynomials, applied before the base is looked at).
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -44,6 +50,9 @@ pub enum Kind {
     Pow(Expr, Expr),
     /// A function applied to its arguments.
     Call(Func, Box<[Expr]>),
+    /// The undefined value (printed `undefined`): what `0/0`, `1/0`, `log(0)` are. The
+    /// constructors never build a node with an undefined operand: they return this instead.
+    Undefined,
 }
 
 struct Node {
@@ -55,6 +64,9 @@ struct Node {
     symbols: u128,
     /// Occurrences of symbols and `pi` in the tree (each occurrence counted, saturating).
     atoms: u32,
+    /// Whether an undefined value is in the tree (the constructors absorb one, so this is
+    /// the node itself being undefined unless a node was made without them).
+    undefined: bool,
 }
 
 /// The bit of a symbol in a node's symbol mask. Symbol ids are consecutive, so the symbols of
@@ -66,7 +78,7 @@ fn symbol_bit(s: Symbol) -> u128 {
 /// The occurrences of symbols and `pi` of a node from its shape.
 fn atom_count(kind: &Kind) -> u32 {
     match kind {
-        Kind::Num(_) => 0,
+        Kind::Num(_) | Kind::Undefined => 0,
         Kind::Pi | Kind::Sym(_) => 1,
         Kind::Pow(b, e) => b.0.atoms.saturating_add(e.0.atoms),
         Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => {
@@ -78,10 +90,20 @@ fn atom_count(kind: &Kind) -> u32 {
 /// The symbol mask of a node from its shape (the union of its operands' masks).
 fn symbol_mask(kind: &Kind) -> u128 {
     match kind {
-        Kind::Num(_) | Kind::Pi => 0,
+        Kind::Num(_) | Kind::Pi | Kind::Undefined => 0,
         Kind::Sym(s) => symbol_bit(*s),
         Kind::Pow(b, e) => b.0.symbols | e.0.symbols,
         Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().fold(0, |m, x| m | x.0.symbols),
+    }
+}
+
+/// Whether an undefined value is in a node from its shape.
+fn undefined_below(kind: &Kind) -> bool {
+    match kind {
+        Kind::Undefined => true,
+        Kind::Num(_) | Kind::Pi | Kind::Sym(_) => false,
+        Kind::Pow(b, e) => b.0.undefined || e.0.undefined,
+        Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().any(|x| x.0.undefined),
     }
 }
 
@@ -123,7 +145,8 @@ impl ConsTable {
         }
         let symbols = symbol_mask(&kind);
         let atoms = atom_count(&kind);
-        let node = Arc::new(Node { kind, hash, symbols, atoms });
+        let undefined = undefined_below(&kind);
+        let node = Arc::new(Node { kind, hash, symbols, atoms, undefined });
         bucket.push(Arc::downgrade(&node));
         self.entries += 1;
         if self.entries > self.sweep_at.max(4096) {
@@ -193,6 +216,22 @@ impl Expr {
         Expr::make(Kind::Pi)
     }
 
+    /// The undefined value ([`Kind::Undefined`]).
+    pub fn undefined() -> Expr {
+        Expr::make(Kind::Undefined)
+    }
+
+    /// Whether this is the undefined value.
+    pub fn is_undefined(&self) -> bool {
+        matches!(self.kind(), Kind::Undefined)
+    }
+
+    /// Whether an undefined value occurs anywhere in the tree. O(1): kept in every node.
+    /// (Expressions built by the constructors are undefined as a whole when they contain one.)
+    pub fn contains_undefined(&self) -> bool {
+        self.0.undefined
+    }
+
     /// A symbol.
     pub fn sym(s: Symbol) -> Expr {
         Expr::make(Kind::Sym(s))
@@ -232,7 +271,7 @@ impl Expr {
     /// The operands of a sum, product or call; empty for atoms; `[base, exponent]` for powers.
     pub fn args(&self) -> Vec<Expr> {
         match self.kind() {
-            Kind::Num(_) | Kind::Pi | Kind::Sym(_) => Vec::new(),
+            Kind::Num(_) | Kind::Pi | Kind::Sym(_) | Kind::Undefined => Vec::new(),
             Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.to_vec(),
             Kind::Pow(b, e) => vec![b.clone(), e.clone()],
         }
@@ -256,7 +295,7 @@ impl Expr {
         fn walk(e: &Expr, out: &mut Vec<Symbol>, seen: &mut crate::hash::FxHashSet<*const Node>) {
             match e.kind() {
                 Kind::Sym(s) => out.push(*s),
-                Kind::Num(_) | Kind::Pi => {}
+                Kind::Num(_) | Kind::Pi | Kind::Undefined => {}
                 _ if e.0.symbols == 0 || !seen.insert(Arc::as_ptr(&e.0)) => {}
                 Kind::Pow(b, x) => {
                     walk(b, out, seen);
@@ -276,7 +315,7 @@ impl Expr {
     pub fn any_symbol(&self, pred: &dyn Fn(Symbol) -> bool) -> bool {
         match self.kind() {
             Kind::Sym(x) => pred(*x),
-            Kind::Num(_) | Kind::Pi => false,
+            Kind::Num(_) | Kind::Pi | Kind::Undefined => false,
             Kind::Pow(b, e) => b.any_symbol(pred) || e.any_symbol(pred),
             Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().any(|x| x.any_symbol(pred)),
         }
@@ -299,7 +338,7 @@ impl Expr {
         }
         match self.kind() {
             Kind::Sym(x) => *x == s,
-            Kind::Num(_) | Kind::Pi => false,
+            Kind::Num(_) | Kind::Pi | Kind::Undefined => false,
             Kind::Pow(b, e) => b.contains_bit(s, bit) || e.contains_bit(s, bit),
             Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().any(|x| x.contains_bit(s, bit)),
         }
@@ -309,7 +348,7 @@ impl Expr {
     pub fn visit(&self, f: &mut dyn FnMut(&Expr)) {
         f(self);
         match self.kind() {
-            Kind::Num(_) | Kind::Pi | Kind::Sym(_) => {}
+            Kind::Num(_) | Kind::Pi | Kind::Sym(_) | Kind::Undefined => {}
             Kind::Pow(b, e) => {
                 b.visit(f);
                 e.visit(f);
@@ -335,7 +374,7 @@ impl Expr {
     /// canonicalising constructors).
     pub fn map_bottom_up(&self, f: &mut dyn FnMut(Expr) -> Expr) -> Expr {
         let rebuilt = match self.kind() {
-            Kind::Num(_) | Kind::Pi | Kind::Sym(_) => self.clone(),
+            Kind::Num(_) | Kind::Pi | Kind::Sym(_) | Kind::Undefined => self.clone(),
             Kind::Add(a) => Expr::add(a.iter().map(|x| x.map_bottom_up(f)).collect()),
             Kind::Mul(a) => Expr::mul(a.iter().map(|x| x.map_bottom_up(f)).collect()),
             Kind::Pow(b, e) => Expr::pow(b.map_bottom_up(f), e.map_bottom_up(f)),
@@ -351,7 +390,7 @@ impl Expr {
             return done.clone();
         }
         let rebuilt = match self.kind() {
-            Kind::Num(_) | Kind::Pi | Kind::Sym(_) => self.clone(),
+            Kind::Num(_) | Kind::Pi | Kind::Sym(_) | Kind::Undefined => self.clone(),
             Kind::Add(a) => Expr::add(a.iter().map(|x| x.map_bottom_up_cached(f, cache)).collect()),
             Kind::Mul(a) => Expr::mul(a.iter().map(|x| x.map_bottom_up_cached(f, cache)).collect()),
             Kind::Pow(b, e) => Expr::pow(b.map_bottom_up_cached(f, cache), e.map_bottom_up_cached(f, cache)),
@@ -382,7 +421,7 @@ impl Expr {
             return self.clone();
         }
         let rebuilt = match self.kind() {
-            Kind::Num(_) | Kind::Pi | Kind::Sym(_) => self.clone(),
+            Kind::Num(_) | Kind::Pi | Kind::Sym(_) | Kind::Undefined => self.clone(),
             Kind::Add(a) => Expr::add(a.iter().map(|x| x.subs_rec(s, bit, by)).collect()),
             Kind::Mul(a) => Expr::mul(a.iter().map(|x| x.subs_rec(s, bit, by)).collect()),
             Kind::Pow(b, e) => Expr::pow(b.subs_rec(s, bit, by), e.subs_rec(s, bit, by)),
@@ -399,6 +438,7 @@ impl Expr {
         let mut constant = Constant::default();
         for t in terms {
             match t.kind() {
+                Kind::Undefined => return t,
                 Kind::Num(_) => constant.fold(&t, |a, b| a + b),
                 Kind::Add(inner) => {
                     for u in inner.iter() {
@@ -432,6 +472,8 @@ impl Expr {
         let mut constant = Constant::default();
         for f in factors {
             match f.kind() {
+                // before zero absorbs: `0*(1/0)` is undefined
+                Kind::Undefined => return f,
                 Kind::Num(_) => constant.fold(&f, |a, b| a * b),
                 Kind::Mul(inner) => {
                     for u in inner.iter() {
@@ -481,6 +523,13 @@ impl Expr {
     /// `base ^ exponent`, with `x^1 = x`, `x^0 = 1`, `1^y = 1` and exact folding of a rational
     /// raised to an integer (or to a rational, when the root is exact).
     pub fn pow(base: Expr, exponent: Expr) -> Expr {
+        if base.is_undefined() || exponent.is_undefined() {
+            return Expr::undefined();
+        }
+        // `0^e` for a negative constant `e` is a division by zero
+        if base.is_zero() && exponent.as_num().is_some_and(Signed::is_negative) {
+            return Expr::undefined();
+        }
         if exponent.is_one() {
             return base;
         }
@@ -500,9 +549,7 @@ impl Expr {
                 Kind::Mul(fs) => {
                     return Expr::mul(fs.iter().map(|f| Expr::pow(f.clone(), exponent.clone())).collect());
                 }
-                // `(0^-1)^-1` stays: `0^-1` is undefined, and an undefined value raised to a
-                // power is not `0` (exponents only multiply where the inner power is defined)
-                Kind::Pow(b, a) if a.as_num().is_some_and(|a| !(b.is_zero() && a.is_negative())) => {
+                Kind::Pow(b, a) if a.as_num().is_some() => {
                     let a = a.as_num().expect("numeric exponent");
                     return Expr::pow(b.clone(), Expr::num(a * n));
                 }
@@ -531,6 +578,7 @@ impl Expr {
         let constant_like = |f: &Expr| factor_class(base_exp(f).0) == 0;
         match x.kind() {
             Kind::Num(n) => Expr::num(-n),
+            Kind::Undefined => x,
             Kind::Mul(fs) => match fs[0].as_num() {
                 Some(c) if !fs[1..].iter().any(constant_like) => {
                     let c = -c;
@@ -571,11 +619,16 @@ impl Expr {
         Expr::mul(vec![a, Expr::powi(b, -1)])
     }
 
-    /// A function call, with exact values at the few points where they are rational
-    /// (`sin(0) = 0`, `cos(0) = 1`, `exp(0) = 1`, `log(1) = 0`, `abs` and `sign` of a constant).
+    /// A function call, with exact values at the points where they are rational or rational
+    /// multiples of `pi` (`sin(0) = 0`, `cos(pi) = -1`, `acos(1) = 0`, `log(1) = 0`, `abs` and
+    /// `sign` of a constant; see `fold_call`), and undefined at constants outside the domain
+    /// (`log(0)`, `asin(2)`, `tan(pi/2)`, `atan2(0, 0)`) or with an undefined argument.
     /// Panics on a wrong number of arguments: the parser reports that to users.
     pub fn call(func: Func, args: Vec<Expr>) -> Expr {
         assert_eq!(args.len(), func.arity(), "{func} takes {} argument(s)", func.arity());
+        if args.iter().any(Expr::is_undefined) {
+            return Expr::undefined();
+        }
         if let Some(v) = fold_call(func, &args) {
             return v;
         }

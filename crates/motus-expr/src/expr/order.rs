@@ -12,6 +12,7 @@ pub(super) fn rank(e: &Expr) -> u8 {
         Kind::Mul(_) => 4,
         Kind::Add(_) => 5,
         Kind::Call(..) => 6,
+        Kind::Undefined => 7,
     }
 }
 
@@ -41,7 +42,7 @@ pub(super) fn structural_cmp(a: &Expr, b: &Expr) -> Ordering {
     }
     match (a.kind(), b.kind()) {
         (Kind::Num(a), Kind::Num(b)) => a.cmp(b),
-        (Kind::Pi, Kind::Pi) => Ordering::Equal,
+        (Kind::Pi, Kind::Pi) | (Kind::Undefined, Kind::Undefined) => Ordering::Equal,
         (Kind::Sym(a), Kind::Sym(b)) => a.cmp(b),
         (Kind::Pow(b1, e1), Kind::Pow(b2, e2)) => b1.cmp(b2).then_with(|| e1.cmp(e2)),
         (Kind::Add(a), Kind::Add(b)) | (Kind::Mul(a), Kind::Mul(b)) => cmp_slices(a, b),

@@ -35,8 +35,25 @@ impl NormalForm {
         NormalForm { num: p, den: Poly::one(), settled: false }
     }
 
+    /// Whether the normal form is 0 (an undefined one is not).
     pub fn is_zero(&self) -> bool {
         self.num.is_zero()
+    }
+
+    /// The undefined value: the kernel [`Expr::undefined`] alone. Every operation of the
+    /// [`Normalizer`] returns it when an operand is undefined, so it is never part of a sum
+    /// or a product.
+    pub fn undefined() -> NormalForm {
+        NormalForm::from_poly(Poly::kernel(Expr::undefined()))
+    }
+
+    /// Whether this is the undefined value (`0/0`, `log(0)`, a division by an expression whose
+    /// normal form is 0).
+    pub fn is_undefined(&self) -> bool {
+        match self.num.terms.0.as_slice() {
+            [(m, _)] => m.len() == 1 && m[0].0.is_undefined(),
+            _ => false,
+        }
     }
 
     /// The constant, if the normal form is one.

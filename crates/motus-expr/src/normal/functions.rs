@@ -26,10 +26,9 @@ impl<'a> Normalizer<'a> {
                 let hyper = func == Func::Tanh;
                 let s = self.trig(&args[0], false, hyper);
                 let c = self.trig(&args[0], true, hyper);
-                match self.inv(&c) {
-                    Some(ic) => self.mul(&s, &ic),
-                    None => self.kernel_call(func, args),
-                }
+                // `tan(pi/2)`: a division by `cos(pi/2) = 0`, undefined
+                let ic = self.recip(&c);
+                self.mul(&s, &ic)
             }
             Func::Exp => self.exp(&args[0]),
             Func::Log => self.log(&args[0]),

@@ -50,6 +50,15 @@ const MAX_TERMS: usize = 20_000;
 const MAX_PRODUCTS: usize = 250_000;
 const MAX_ROOT_TERMS: usize = 500;
 const MAX_MULTIPLE_ANGLE: u32 = 24;
+/// A power `p^k` is expanded only while `k` times the largest coefficient's size (numerator
+/// and denominator bits) stays within this many bits: `(10^1000 + x)^64` (213,000-bit
+/// coefficients, 31 s of big-integer products) stays the kernel it is written as. The same
+/// bound as the folding of constant powers in `Expr::pow`.
+const MAX_POWER_BITS: u64 = 1 << 16;
+/// A monomial of free kernels raised to an integer beyond [`MAX_EXPAND_POWER`] is still
+/// multiplied out (one monomial, exponents multiplied: `pi^65`, `x^-100`) while its exponents
+/// stay within this bound, so that a product that makes such an exponent is a normal form.
+const MAX_MONOMIAL_EXPONENT: i64 = 1 << 20;
 
 mod form;
 mod functions;
@@ -64,8 +73,8 @@ pub use form::NormalForm;
 use gcd::*;
 pub use normalizer::Normalizer;
 use normalizer::*;
-pub use poly::Poly;
 use poly::*;
+pub use poly::{Poly, term_work};
 
 impl Expr {
     /// An expression that is itself a kernel (helper for positivity tests on kernels).
@@ -88,6 +97,12 @@ impl Expr {
     /// at one point that its rounding-error bound tells from zero settles "no" first (the
     /// normal form of the norm of a long difference costs as much as a derivation).
     pub fn is_identically_zero(&self) -> bool {
+        self.is_identically_zero_under(&Assumptions::real())
+    }
+
+    /// [`Self::is_identically_zero`] under `assumptions` (`sqrt(x^2) - x` is 0 for positive
+    /// `x`). An undefined expression is not zero: see [`Self::is_undefined_under`].
+    pub fn is_identically_zero_under(&self, assumptions: &Assumptions) -> bool {
         if self.is_zero() {
             return true;
         }
@@ -103,6 +118,13 @@ impl Expr {
         {
             return false;
         }
-        Normalizer::new(&Assumptions::real()).normalize(self).is_zero()
+        Normalizer::new(assumptions).is_zero(self)
+    }
+
+    /// Whether `self` has no value anywhere under `assumptions`: it contains the undefined
+    /// value, or its normal form is undefined (`1/(sqrt(x^2) - x)` for positive `x`,
+    /// `log(x - x)`).
+    pub fn is_undefined_under(&self, assumptions: &Assumptions) -> bool {
+        self.contains_undefined() || Normalizer::new(assumptions).is_undefined(self)
     }
 }

@@ -156,24 +156,47 @@ impl<'a> Normalizer<'a> {
     pub fn equivalent(&mut self, a: &Expr, b: &Expr) -> bool {
         let na = self.normalize(a);
         let nb = self.normalize(b);
+        // an undefined value equals nothing (not even itself: `0/0 = 0/0` proves nothing)
+        if na.is_undefined() || nb.is_undefined() {
+            return false;
+        }
         if na == nb {
             return true;
         }
         self.sub(&na, &nb).is_zero()
     }
 
+    /// Whether the normal form of `e` is 0 (under this normaliser's assumptions): `e` is 0
+    /// wherever it is defined. An undefined `e` is not zero.
+    pub fn is_zero(&mut self, e: &Expr) -> bool {
+        self.normalize_shared(e).is_zero()
+    }
+
+    /// Whether the normal form of `e` is undefined (under this normaliser's assumptions): `e`
+    /// divides by something whose normal form is 0, or applies a function outside its domain
+    /// (`log(0)`), so it has no value anywhere.
+    pub fn is_undefined(&mut self, e: &Expr) -> bool {
+        e.contains_undefined() || self.normalize_shared(e).is_undefined()
+    }
+
     pub(super) fn compute(&mut self, e: &Expr) -> NormalForm {
         match e.kind() {
+            Kind::Undefined => NormalForm::undefined(),
             Kind::Num(n) => NormalForm::q(Q::from(n)),
             Kind::Pi | Kind::Sym(_) => NormalForm::from_poly(Poly::kernel(e.clone())),
             Kind::Add(ts) => {
-                // polynomial terms are summed in place; quotients pairwise
-                let mut poly = Poly::zero();
+                // polynomial terms are collected and summed once (sorted, like terms added: no
+                // insertion into a sorted vector per term, which made a sum of N symbols N^2);
+                // quotients pairwise
+                let mut terms: Vec<(Mono, Q)> = Vec::new();
                 let mut quotient: Option<NormalForm> = None;
                 for t in ts.iter() {
                     let nt = self.normalize_shared(t);
+                    if nt.is_undefined() {
+                        return NormalForm::undefined();
+                    }
                     if nt.den.is_one() {
-                        poly.add_assign(&nt.num);
+                        terms.extend(nt.num.terms.iter().cloned());
                     } else {
                         quotient = Some(match quotient {
                             None => NormalForm::clone(&nt),
@@ -181,7 +204,7 @@ impl<'a> Normalizer<'a> {
                         });
                     }
                 }
-                let poly = NormalForm::from_poly(poly);
+                let poly = NormalForm::from_poly(Poly { terms: Terms::from_sum(terms) });
                 match quotient {
                     None => poly,
                     Some(q) => self.add_owned(q, &poly),
@@ -199,7 +222,9 @@ impl<'a> Normalizer<'a> {
                 let nb = self.normalize(b);
                 match x.as_num() {
                     Some(n) if n.is_integer() => match n.to_i32() {
-                        Some(k) if k.unsigned_abs() <= MAX_EXPAND_POWER => self.powi(&nb, k),
+                        Some(k) if k.unsigned_abs() <= MAX_EXPAND_POWER || free_monomial_power(&nb, k) => {
+                            self.powi(&nb, k)
+                        }
                         _ => self.opaque_pow(&nb, x),
                     },
                     Some(n) => self.rational_power(&nb, n, x),
@@ -211,6 +236,9 @@ impl<'a> Normalizer<'a> {
             }
             Kind::Call(func, args) => {
                 let nargs: Vec<NormalForm> = args.iter().map(|a| self.normalize(a)).collect();
+                if nargs.iter().any(NormalForm::is_undefined) {
+                    return NormalForm::undefined();
+                }
                 self.call(*func, &nargs)
             }
         }
@@ -219,6 +247,9 @@ impl<'a> Normalizer<'a> {
     // ----- arithmetic ------------------------------------------------------------------
 
     pub fn add(&mut self, a: &NormalForm, b: &NormalForm) -> NormalForm {
+        if a.is_undefined() || b.is_undefined() {
+            return NormalForm::undefined();
+        }
         if a.den.is_one() && b.den.is_one() {
             // sums of reduced polynomials are reduced
             return NormalForm::from_poly(a.num.add(&b.num));
@@ -244,6 +275,9 @@ impl<'a> Normalizer<'a> {
 
     /// [`Self::add`] of an owned `a`: its polynomials are moved where `add` would copy them.
     pub(super) fn add_owned(&mut self, a: NormalForm, b: &NormalForm) -> NormalForm {
+        if a.is_undefined() || b.is_undefined() {
+            return NormalForm::undefined();
+        }
         if !b.den.is_one() {
             return self.add(&a, b);
         }
@@ -265,6 +299,9 @@ impl<'a> Normalizer<'a> {
     }
 
     pub fn neg(&mut self, a: &NormalForm) -> NormalForm {
+        if a.is_undefined() {
+            return NormalForm::undefined();
+        }
         NormalForm { num: a.num.scale(&Q::int(-1)), den: a.den.clone(), settled: false }
     }
 
@@ -274,6 +311,10 @@ impl<'a> Normalizer<'a> {
     }
 
     pub fn mul(&mut self, a: &NormalForm, b: &NormalForm) -> NormalForm {
+        // before anything that would see a zero factor: `0 * (1/0)` is undefined
+        if a.is_undefined() || b.is_undefined() {
+            return NormalForm::undefined();
+        }
         if too_big(&[(&a.num, &b.num), (&a.den, &b.den)]) {
             return opaque(Expr::mul(vec![a.to_expr(), b.to_expr()]));
         }
@@ -290,20 +331,40 @@ impl<'a> Normalizer<'a> {
         self.canonical(num, a.den.mul_raw(&b.den))
     }
 
-    /// `1/a`, or `None` when `a` is zero.
+    /// `1/a`, or `None` when `a` is zero (see [`Self::recip`]).
     pub fn inv(&mut self, a: &NormalForm) -> Option<NormalForm> {
         if a.is_zero() {
             return None;
         }
+        if a.is_undefined() {
+            return Some(NormalForm::undefined());
+        }
         Some(self.canonical(a.den.clone(), a.num.clone()))
     }
 
+    /// `1/a`: undefined when `a` is 0 or undefined.
+    pub fn recip(&mut self, a: &NormalForm) -> NormalForm {
+        self.inv(a).unwrap_or_else(NormalForm::undefined)
+    }
+
+    /// `a/b`: undefined when `b` is 0 (whatever `a` is) or either is undefined.
+    pub fn div(&mut self, a: &NormalForm, b: &NormalForm) -> NormalForm {
+        let ib = self.recip(b);
+        self.mul(a, &ib)
+    }
+
     pub fn powi(&mut self, a: &NormalForm, k: i32) -> NormalForm {
+        if a.is_undefined() {
+            return NormalForm::undefined();
+        }
         if k < 0 {
-            return match self.inv(a) {
-                Some(inv) => self.powi(&inv, -k),
-                None => self.opaque_pow(a, &Expr::int(i64::from(k))),
-            };
+            let inv = self.recip(a);
+            return self.powi(&inv, -k);
+        }
+        // coefficients that would grow beyond the bound: the power stays as written
+        let largest = a.num.terms.values().chain(a.den.terms.values()).map(Q::bits).max().unwrap_or(0);
+        if k > 1 && largest.saturating_mul(k as u64) > MAX_POWER_BITS {
+            return self.opaque_pow(a, &Expr::int(i64::from(k)));
         }
         let mut result = NormalForm::q(Q::one());
         let mut base = a.clone();
@@ -340,8 +401,8 @@ impl<'a> Normalizer<'a> {
             return NormalForm::q(Q::zero());
         }
         if den.is_zero() {
-            // cannot happen for a nonzero denominator built from nonzero parts; stay sound
-            return NormalForm::from_poly(Poly::kernel(Expr::div(num.to_expr(), den.to_expr())));
+            // a denominator that reduces to zero (not from `inv`, which tests first): no value
+            return NormalForm::undefined();
         }
         if let Some(c) = den.as_constant_q() {
             return NormalForm::from_poly(num.scale(&c.recip()));
@@ -355,15 +416,18 @@ impl<'a> Normalizer<'a> {
         if let Some(c) = den.as_constant_q() {
             return NormalForm::from_poly(num.scale(&c.recip()));
         }
-        // a monomial denominator with roots is made rational: 1/sqrt(b) = sqrt(b)/b
+        // a monomial denominator with roots is made rational: 1/sqrt(b) = sqrt(b)/b. Only roots
+        // with a relation (`b` a polynomial): `sqrt(b)^2` of a quotient `b` is not reduced, and
+        // `sqrt(b)/sqrt(b)^2` would stay as it is (not canonical, not cancelled)
         if den.len() == 1 {
             let (m, _) = den.terms.iter().next().expect("one term");
-            let conjugate: Mono = m
-                .iter()
-                .filter_map(|(k, e)| {
-                    let q = root_index(k)?;
+            let roots: Vec<(Expr, i32, i32)> =
+                m.iter().filter_map(|(k, e)| Some((k.clone(), *e, root_index(k)?))).collect();
+            let conjugate: Mono = roots
+                .into_iter()
+                .filter_map(|(k, e, q)| {
                     let missing = (q - e % q) % q;
-                    (missing != 0).then(|| (k.clone(), missing))
+                    (missing != 0 && self.relation(&k).is_some()).then_some((k, missing))
                 })
                 .collect();
             if !conjugate.is_empty() {
@@ -413,6 +477,7 @@ impl<'a> Normalizer<'a> {
         let mut steps = 0usize;
         while let Some((m, c)) = work.pop() {
             steps += 1;
+            count_work(1);
             let hit = m.iter().enumerate().find_map(|(i, (k, e))| {
                 if *e < 2 || !has_relation(k) {
                     return None;
@@ -513,9 +578,23 @@ pub(super) fn too_big(pairs: &[(&Poly, &Poly)]) -> bool {
     pairs.iter().any(|(a, b)| a.len().saturating_mul(b.len()) > MAX_PRODUCTS)
 }
 
+/// Whether `n^k` is a monomial of free kernels, coefficient ±1, whose exponents times `k` stay
+/// within [`MAX_MONOMIAL_EXPONENT`]: then it is multiplied out at any `k` (no expansion).
+fn free_monomial_power(n: &NormalForm, k: i32) -> bool {
+    let [(m, c)] = n.num.terms.0.as_slice() else { return false };
+    n.den.is_one()
+        && (c.is_one() || c.neg().is_one())
+        && m.iter().all(|(kernel, e)| {
+            !has_relation(kernel)
+                && !kernel.is_undefined()
+                && (i64::from(*e) * i64::from(k)).abs() <= MAX_MONOMIAL_EXPONENT
+        })
+}
+
 /// An expression kept whole as a kernel of the normal form.
 pub(super) fn opaque(e: Expr) -> NormalForm {
     match e.kind() {
+        Kind::Undefined => NormalForm::undefined(),
         Kind::Num(n) => NormalForm::q(Q::from(n)),
         _ => NormalForm::from_poly(Poly::kernel(e)),
     }

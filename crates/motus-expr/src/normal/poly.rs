@@ -15,7 +15,7 @@ pub struct Poly {
 /// once, no zero coefficient. What a `BTreeMap<Mono, Q>` would hold, in one vector: most
 /// polynomials are built whole (products, sums by merging, sorted runs) and then only read.
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
-pub(super) struct Terms(Vec<(Mono, Q)>);
+pub(super) struct Terms(pub(super) Vec<(Mono, Q)>);
 
 impl Terms {
     /// From terms already sorted by monomial, each once, none zero.
@@ -27,6 +27,7 @@ impl Terms {
 
     /// The sum of terms in any order (like terms added, zeros dropped).
     pub(super) fn from_sum(mut v: Vec<(Mono, Q)>) -> Terms {
+        count_work(v.len() * (1 + v.len().max(1).ilog2() as usize));
         if !v.windows(2).all(|w| w[0].0 < w[1].0) {
             v.sort_by(|a, b| a.0.cmp(&b.0));
             let mut out: Vec<(Mono, Q)> = Vec::with_capacity(v.len());
@@ -234,7 +235,11 @@ impl Poly {
         }
         let terms = &mut self.terms.0;
         match terms.binary_search_by(|(k, _)| k.cmp(&m)) {
-            Err(i) => terms.insert(i, (m, c)),
+            Err(i) => {
+                // (the terms after `i` move)
+                count_work(terms.len() - i + 1);
+                terms.insert(i, (m, c));
+            }
             Ok(i) => {
                 let sum = terms[i].1.add(&c);
                 if sum.is_zero() {
@@ -261,6 +266,7 @@ impl Poly {
             return;
         }
         // one merge of the two sorted term lists
+        count_work(self.len() + other.len());
         let mine = std::mem::take(&mut self.terms);
         let mut merged: Vec<(Mono, Q)> = Vec::with_capacity(mine.len() + other.len());
         let mut theirs = other.terms.iter().peekable();
@@ -376,6 +382,7 @@ impl Poly {
                 buf.extend_from_slice(&ma[i..]);
                 buf.extend_from_slice(&mb[j..]);
                 products.push((start, buf.len(), c.mul(d)));
+                count_work(1);
             }
         }
         // short monomials sort by a key of their (number, exponent) pairs as bytes, padded
@@ -479,6 +486,7 @@ impl Poly {
         let mut steps = 0;
         while let Some((rm, rc)) = r.leading() {
             steps += 1;
+            count_work(1);
             if steps > 4 * MAX_TERMS.min(4096) || !mono_divides(&dm, rm) {
                 return None;
             }
@@ -533,4 +541,21 @@ pub(super) fn root_index(k: &Expr) -> Option<i32> {
 
 pub(super) fn is_unit_fraction(n: &BigRational) -> bool {
     n.numer().is_one() && !n.denom().is_one()
+}
+
+thread_local! {
+    static WORK: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
+
+/// Count `n` term operations (see [`term_work`]).
+pub(super) fn count_work(n: usize) {
+    WORK.with(|w| w.set(w.get().saturating_add(n as u64)));
+}
+
+/// Term operations of polynomial arithmetic done on this thread so far: terms merged, moved,
+/// sorted (times the logarithm of the count) and multiplied. A measure of the normal form's
+/// work that does not depend on the machine, for tests of its complexity (a sum of `N`
+/// symbols must cost about `N log N`, not `N^2`).
+pub fn term_work() -> u64 {
+    WORK.with(std::cell::Cell::get)
 }

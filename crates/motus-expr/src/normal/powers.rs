@@ -10,6 +10,9 @@ impl<'a> Normalizer<'a> {
     }
 
     pub(super) fn symbolic_power(&mut self, base: &NormalForm, x: &NormalForm) -> NormalForm {
+        if base.is_undefined() || x.is_undefined() {
+            return NormalForm::undefined();
+        }
         // exp(u)^x = exp(u*x)
         if let Some((k, c)) = single_kernel(base)
             && let Kind::Call(Func::Exp, a) = k.kind()
@@ -32,8 +35,11 @@ impl<'a> Normalizer<'a> {
         if base.num.len() > MAX_ROOT_TERMS || base.den.len() > MAX_ROOT_TERMS {
             return self.opaque_pow(base, x); // a root of a huge polynomial stays whole
         }
+        if base.is_undefined() {
+            return NormalForm::undefined();
+        }
         if base.is_zero() {
-            return if p > 0 { NormalForm::q(Q::zero()) } else { self.opaque_pow(base, x) };
+            return if p > 0 { NormalForm::q(Q::zero()) } else { NormalForm::undefined() };
         }
         if base.den.as_constant().is_none() {
             // a quotient under a root: split it only when the denominator is known positive
@@ -45,7 +51,10 @@ impl<'a> Normalizer<'a> {
                 let b = self.rational_power(&den, &-n, &Expr::num(-n));
                 return self.mul(&a, &b);
             }
-            return self.opaque_pow(base, x);
+            // the root `base^(1/q)` is the kernel, raised to `p` (a kernel `base^(-1/2)` would
+            // be a second form of `1/sqrt(base)`, which `to_expr` of the quotient builds)
+            let root = self.root_kernel(base, &Expr::rational(1, i64::from(q)));
+            return self.powi(&root, p);
         }
         // base = c * m * rest, with c a positive rational and m the monomial content
         let poly = &base.num;
@@ -69,11 +78,17 @@ impl<'a> Normalizer<'a> {
                     let kp = NormalForm::from_poly(Poly::kernel(k.clone()));
                     self.powi(&kp, ex.to_i32().unwrap_or(1))
                 } else {
+                    // k^(w + r/d) with 0 < r < d = k^w * (k^(1/d))^r: the kernel is the root
+                    // `k^(1/d)` (a power `k^(-1/2)` or `k^(3/4)` as a kernel of its own would
+                    // be another form of the same value, and not reduced by the relation)
                     let kn = NormalForm::from_poly(Poly::kernel(k.clone()));
-                    let frac = Expr::num(ex.fract());
-                    let whole = ex.trunc().to_i32().unwrap_or(0);
-                    let w = self.powi(&kn, whole);
-                    let f = self.root_kernel(&kn, &frac);
+                    let whole = ex.floor();
+                    let frac = &ex - &whole;
+                    let d = frac.denom().to_i64().unwrap_or(i64::MAX);
+                    let r = frac.numer().to_i32().unwrap_or(1);
+                    let w = self.powi(&kn, whole.to_i32().unwrap_or(0));
+                    let root = self.root_kernel(&kn, &Expr::rational(1, d));
+                    let f = self.powi(&root, r);
                     self.mul(&w, &f)
                 };
                 result = self.mul(&result, &part);

@@ -11,6 +11,7 @@ fn tree(e: &Expr) -> String {
     match e.kind() {
         Kind::Num(n) => format!("{n}"),
         Kind::Pi => "pi".to_owned(),
+        Kind::Undefined => "undefined".to_owned(),
         Kind::Sym(s) => s.to_string(),
         Kind::Add(a) => format!("Add[{}]", a.iter().map(tree).collect::<Vec<_>>().join(", ")),
         Kind::Mul(a) => format!("Mul[{}]", a.iter().map(tree).collect::<Vec<_>>().join(", ")),

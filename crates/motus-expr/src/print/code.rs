@@ -44,6 +44,9 @@ pub enum CodegenError {
     /// A constant beyond the range of `f64`.
     #[error("constant {0} is out of the range of f64")]
     OutOfRange(BigRational),
+    /// The undefined value: refused rather than compiled to a NaN that would go unnoticed.
+    #[error("the expression is undefined (a division by zero or a function outside its domain)")]
+    Undefined,
 }
 
 /// The default variable name of a symbol: `x` is `x`, `x'` is `x_d1`, `x''` is `x_d2`.
@@ -154,6 +157,7 @@ impl Gen<'_> {
     fn expr(&self, e: &Expr) -> Code {
         match e.kind() {
             Kind::Num(n) => self.number(n, false),
+            Kind::Undefined => Err(CodegenError::Undefined),
             Kind::Pi => Ok((
                 match self.lang {
                     Lang::Rust => "std::f64::consts::PI",

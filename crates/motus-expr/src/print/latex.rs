@@ -174,6 +174,7 @@ fn write_expr(out: &mut String, e: &Expr) {
     match e.kind() {
         Kind::Num(n) => write_number(out, n),
         Kind::Pi => out.push_str("\\pi"),
+        Kind::Undefined => out.push_str("\\text{undefined}"),
         Kind::Sym(s) => out.push_str(&symbol_latex(*s)),
         Kind::Add(terms) => {
             for (i, t) in terms.iter().enumerate() {

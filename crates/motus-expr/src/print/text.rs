@@ -73,7 +73,7 @@ pub(crate) fn precedence(e: &Expr) -> Prec {
                 Prec::Product
             }
         }
-        Kind::Pi | Kind::Sym(_) | Kind::Call(..) => Prec::Atom,
+        Kind::Pi | Kind::Sym(_) | Kind::Call(..) | Kind::Undefined => Prec::Atom,
         Kind::Add(_) => Prec::Sum,
         Kind::Mul(fs) => {
             // the sign of the quotient's coefficient (`quotient` keeps the last constant's)
@@ -187,6 +187,8 @@ fn write_product(out: &mut dyn Write, factors: &[Expr], coeff: &BigInt) -> fmt::
 
 fn write_expr(out: &mut dyn Write, e: &Expr) -> fmt::Result {
     match e.kind() {
+        // (the parser reads the name back as the undefined value)
+        Kind::Undefined => out.write_str("undefined"),
         Kind::Num(n) => {
             if n.is_negative() {
                 out.write_char('-')?;

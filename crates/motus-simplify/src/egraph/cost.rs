@@ -67,7 +67,8 @@ impl Cost {
         (self.total, self.size, &self.text)
     }
 
-    /// The extractor's ordering key, owned.
+    /// The extractor's ordering key, owned (what `extraction_key` computes in one pass).
+    #[cfg(test)]
     pub(crate) fn owned_key(&self) -> (usize, usize, String) {
         (self.total, self.size, self.text.to_string())
     }

@@ -186,6 +186,9 @@ fn add_expr(rec: &mut RecExpr<Math>, memo: &mut HashMap<Expr, Id>, e: &Expr) -> 
     let id = match e.kind() {
         Kind::Num(n) => rec.add(Math::Num(Constant(n.clone()))),
         Kind::Pi => rec.add(Math::Pi),
+        // an opaque symbol of its own: `egraph_simplify` never runs on an undefined value
+        // (rules such as `x - x = 0` would make it a number)
+        Kind::Undefined => rec.add(Math::Sym(Sym(motus_expr::Symbol::new("undefined")))),
         Kind::Sym(s) => rec.add(Math::Sym(Sym(*s))),
         Kind::Add(terms) => fold_binary(rec, memo, terms, Math::Add),
         Kind::Mul(factors) => fold_binary(rec, memo, factors, Math::Mul),
