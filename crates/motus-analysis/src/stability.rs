@@ -163,6 +163,10 @@ fn classify_numeric(j: &DMatrix<f64>, ev: &[Complex64]) -> Class {
 
 /// Whether the expression holds `0^(-n)`, what substituting a point into `1/sin(theta)` leaves.
 fn divides_by_zero(e: &Expr) -> bool {
+    // a division by zero is the undefined value (motus-expr), no longer a power `0^-n`
+    if e.contains_undefined() {
+        return true;
+    }
     let mut found = false;
     e.visit(&mut |x| {
         if let motus_expr::Kind::Pow(b, p) = x.kind()
