@@ -7,6 +7,12 @@
 //! exactly, `0` and `1` identities are dropped, and the operands of `+` and `*` are sorted in
 //! a fixed order. Everything else (expansion, collection, identities) is the job of
 //! [`crate::normal`] and of the simplifier.
+//!
+//! [`Kind::Undefined`] is the value of an expression that has none: `0^(-1)` (so `1/0` and
+//! `0/0`), `log(0)`, `acos(2)`, `tan(pi/2)`, `atan2(0, 0)`. It absorbs: every sum, product,
+//! power and call with an undefined operand is undefined (`0*(1/0)` is undefined, not 0), so
+//! an undefined value never disappears into a number. `0^0` is 1, as `x^0` is 1 for every `x`
+//! (the convention of polynomials, applied before the base is looked at).
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -19,101 +25,13 @@ use std::sync::{Arc, Weak};
 
 use crate::Symbol;
 
-/// A named function of the expression language.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Func {
-    Sin,
-    Cos,
-    Tan,
-    Asin,
-    Acos,
-    Atan,
-    Atan2,
-    Sinh,
-    Cosh,
-    Tanh,
-    Exp,
-    Log,
-    Abs,
-    Sign,
-    /// Vector functions: parsed here, given meaning by the mechanics layer.
-    Dot,
-    Cross,
-    Norm,
-    Unit,
-}
+mod fold;
+mod func;
+mod order;
 
-impl Func {
-    /// Every function, in a fixed order.
-    pub const ALL: [Func; 18] = [
-        Func::Sin,
-        Func::Cos,
-        Func::Tan,
-        Func::Asin,
-        Func::Acos,
-        Func::Atan,
-        Func::Atan2,
-        Func::Sinh,
-        Func::Cosh,
-        Func::Tanh,
-        Func::Exp,
-        Func::Log,
-        Func::Abs,
-        Func::Sign,
-        Func::Dot,
-        Func::Cross,
-        Func::Norm,
-        Func::Unit,
-    ];
-
-    /// The name in the text syntax.
-    pub fn name(self) -> &'static str {
-        match self {
-            Func::Sin => "sin",
-            Func::Cos => "cos",
-            Func::Tan => "tan",
-            Func::Asin => "asin",
-            Func::Acos => "acos",
-            Func::Atan => "atan",
-            Func::Atan2 => "atan2",
-            Func::Sinh => "sinh",
-            Func::Cosh => "cosh",
-            Func::Tanh => "tanh",
-            Func::Exp => "exp",
-            Func::Log => "log",
-            Func::Abs => "abs",
-            Func::Sign => "sign",
-            Func::Dot => "dot",
-            Func::Cross => "cross",
-            Func::Norm => "norm",
-            Func::Unit => "unit",
-        }
-    }
-
-    /// Look a function up by its name in the text syntax.
-    pub fn from_name(name: &str) -> Option<Func> {
-        Func::ALL.into_iter().find(|f| f.name() == name)
-    }
-
-    /// Number of arguments.
-    pub fn arity(self) -> usize {
-        match self {
-            Func::Atan2 | Func::Dot | Func::Cross => 2,
-            _ => 1,
-        }
-    }
-
-    /// Whether the function takes or yields vectors (no numeric meaning in this crate).
-    pub fn is_vector(self) -> bool {
-        matches!(self, Func::Dot | Func::Cross | Func::Norm | Func::Unit)
-    }
-}
-
-impl fmt::Display for Func {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
+use fold::*;
+pub use func::Func;
+use order::*;
 
 /// The shape of an expression node.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -132,6 +50,9 @@ pub enum Kind {
     Pow(Expr, Expr),
     /// A function applied to its arguments.
     Call(Func, Box<[Expr]>),
+    /// The undefined value (printed `undefined`): what `0/0`, `1/0`, `log(0)` are. The
+    /// constructors never build a node with an undefined operand: they return this instead.
+    Undefined,
 }
 
 struct Node {
@@ -143,6 +64,9 @@ struct Node {
     symbols: u128,
     /// Occurrences of symbols and `pi` in the tree (each occurrence counted, saturating).
     atoms: u32,
+    /// Whether an undefined value is in the tree (the constructors absorb one, so this is
+    /// the node itself being undefined unless a node was made without them).
+    undefined: bool,
 }
 
 /// The bit of a symbol in a node's symbol mask. Symbol ids are consecutive, so the symbols of
@@ -154,7 +78,7 @@ fn symbol_bit(s: Symbol) -> u128 {
 /// The occurrences of symbols and `pi` of a node from its shape.
 fn atom_count(kind: &Kind) -> u32 {
     match kind {
-        Kind::Num(_) => 0,
+        Kind::Num(_) | Kind::Undefined => 0,
         Kind::Pi | Kind::Sym(_) => 1,
         Kind::Pow(b, e) => b.0.atoms.saturating_add(e.0.atoms),
         Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => {
@@ -166,10 +90,20 @@ fn atom_count(kind: &Kind) -> u32 {
 /// The symbol mask of a node from its shape (the union of its operands' masks).
 fn symbol_mask(kind: &Kind) -> u128 {
     match kind {
-        Kind::Num(_) | Kind::Pi => 0,
+        Kind::Num(_) | Kind::Pi | Kind::Undefined => 0,
         Kind::Sym(s) => symbol_bit(*s),
         Kind::Pow(b, e) => b.0.symbols | e.0.symbols,
         Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().fold(0, |m, x| m | x.0.symbols),
+    }
+}
+
+/// Whether an undefined value is in a node from its shape.
+fn undefined_below(kind: &Kind) -> bool {
+    match kind {
+        Kind::Undefined => true,
+        Kind::Num(_) | Kind::Pi | Kind::Sym(_) => false,
+        Kind::Pow(b, e) => b.0.undefined || e.0.undefined,
+        Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().any(|x| x.0.undefined),
     }
 }
 
@@ -211,7 +145,8 @@ impl ConsTable {
         }
         let symbols = symbol_mask(&kind);
         let atoms = atom_count(&kind);
-        let node = Arc::new(Node { kind, hash, symbols, atoms });
+        let undefined = undefined_below(&kind);
+        let node = Arc::new(Node { kind, hash, symbols, atoms, undefined });
         bucket.push(Arc::downgrade(&node));
         self.entries += 1;
         if self.entries > self.sweep_at.max(4096) {
@@ -281,6 +216,22 @@ impl Expr {
         Expr::make(Kind::Pi)
     }
 
+    /// The undefined value ([`Kind::Undefined`]).
+    pub fn undefined() -> Expr {
+        Expr::make(Kind::Undefined)
+    }
+
+    /// Whether this is the undefined value.
+    pub fn is_undefined(&self) -> bool {
+        matches!(self.kind(), Kind::Undefined)
+    }
+
+    /// Whether an undefined value occurs anywhere in the tree. O(1): kept in every node.
+    /// (Expressions built by the constructors are undefined as a whole when they contain one.)
+    pub fn contains_undefined(&self) -> bool {
+        self.0.undefined
+    }
+
     /// A symbol.
     pub fn sym(s: Symbol) -> Expr {
         Expr::make(Kind::Sym(s))
@@ -320,7 +271,7 @@ impl Expr {
     /// The operands of a sum, product or call; empty for atoms; `[base, exponent]` for powers.
     pub fn args(&self) -> Vec<Expr> {
         match self.kind() {
-            Kind::Num(_) | Kind::Pi | Kind::Sym(_) => Vec::new(),
+            Kind::Num(_) | Kind::Pi | Kind::Sym(_) | Kind::Undefined => Vec::new(),
             Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.to_vec(),
             Kind::Pow(b, e) => vec![b.clone(), e.clone()],
         }
@@ -344,7 +295,7 @@ impl Expr {
         fn walk(e: &Expr, out: &mut Vec<Symbol>, seen: &mut crate::hash::FxHashSet<*const Node>) {
             match e.kind() {
                 Kind::Sym(s) => out.push(*s),
-                Kind::Num(_) | Kind::Pi => {}
+                Kind::Num(_) | Kind::Pi | Kind::Undefined => {}
                 _ if e.0.symbols == 0 || !seen.insert(Arc::as_ptr(&e.0)) => {}
                 Kind::Pow(b, x) => {
                     walk(b, out, seen);
@@ -364,7 +315,7 @@ impl Expr {
     pub fn any_symbol(&self, pred: &dyn Fn(Symbol) -> bool) -> bool {
         match self.kind() {
             Kind::Sym(x) => pred(*x),
-            Kind::Num(_) | Kind::Pi => false,
+            Kind::Num(_) | Kind::Pi | Kind::Undefined => false,
             Kind::Pow(b, e) => b.any_symbol(pred) || e.any_symbol(pred),
             Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().any(|x| x.any_symbol(pred)),
         }
@@ -387,7 +338,7 @@ impl Expr {
         }
         match self.kind() {
             Kind::Sym(x) => *x == s,
-            Kind::Num(_) | Kind::Pi => false,
+            Kind::Num(_) | Kind::Pi | Kind::Undefined => false,
             Kind::Pow(b, e) => b.contains_bit(s, bit) || e.contains_bit(s, bit),
             Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().any(|x| x.contains_bit(s, bit)),
         }
@@ -397,7 +348,7 @@ impl Expr {
     pub fn visit(&self, f: &mut dyn FnMut(&Expr)) {
         f(self);
         match self.kind() {
-            Kind::Num(_) | Kind::Pi | Kind::Sym(_) => {}
+            Kind::Num(_) | Kind::Pi | Kind::Sym(_) | Kind::Undefined => {}
             Kind::Pow(b, e) => {
                 b.visit(f);
                 e.visit(f);
@@ -423,7 +374,7 @@ impl Expr {
     /// canonicalising constructors).
     pub fn map_bottom_up(&self, f: &mut dyn FnMut(Expr) -> Expr) -> Expr {
         let rebuilt = match self.kind() {
-            Kind::Num(_) | Kind::Pi | Kind::Sym(_) => self.clone(),
+            Kind::Num(_) | Kind::Pi | Kind::Sym(_) | Kind::Undefined => self.clone(),
             Kind::Add(a) => Expr::add(a.iter().map(|x| x.map_bottom_up(f)).collect()),
             Kind::Mul(a) => Expr::mul(a.iter().map(|x| x.map_bottom_up(f)).collect()),
             Kind::Pow(b, e) => Expr::pow(b.map_bottom_up(f), e.map_bottom_up(f)),
@@ -439,7 +390,7 @@ impl Expr {
             return done.clone();
         }
         let rebuilt = match self.kind() {
-            Kind::Num(_) | Kind::Pi | Kind::Sym(_) => self.clone(),
+            Kind::Num(_) | Kind::Pi | Kind::Sym(_) | Kind::Undefined => self.clone(),
             Kind::Add(a) => Expr::add(a.iter().map(|x| x.map_bottom_up_cached(f, cache)).collect()),
             Kind::Mul(a) => Expr::mul(a.iter().map(|x| x.map_bottom_up_cached(f, cache)).collect()),
             Kind::Pow(b, e) => Expr::pow(b.map_bottom_up_cached(f, cache), e.map_bottom_up_cached(f, cache)),
@@ -470,7 +421,7 @@ impl Expr {
             return self.clone();
         }
         let rebuilt = match self.kind() {
-            Kind::Num(_) | Kind::Pi | Kind::Sym(_) => self.clone(),
+            Kind::Num(_) | Kind::Pi | Kind::Sym(_) | Kind::Undefined => self.clone(),
             Kind::Add(a) => Expr::add(a.iter().map(|x| x.subs_rec(s, bit, by)).collect()),
             Kind::Mul(a) => Expr::mul(a.iter().map(|x| x.subs_rec(s, bit, by)).collect()),
             Kind::Pow(b, e) => Expr::pow(b.subs_rec(s, bit, by), e.subs_rec(s, bit, by)),
@@ -487,6 +438,7 @@ impl Expr {
         let mut constant = Constant::default();
         for t in terms {
             match t.kind() {
+                Kind::Undefined => return t,
                 Kind::Num(_) => constant.fold(&t, |a, b| a + b),
                 Kind::Add(inner) => {
                     for u in inner.iter() {
@@ -520,6 +472,8 @@ impl Expr {
         let mut constant = Constant::default();
         for f in factors {
             match f.kind() {
+                // before zero absorbs: `0*(1/0)` is undefined
+                Kind::Undefined => return f,
                 Kind::Num(_) => constant.fold(&f, |a, b| a * b),
                 Kind::Mul(inner) => {
                     for u in inner.iter() {
@@ -569,6 +523,13 @@ impl Expr {
     /// `base ^ exponent`, with `x^1 = x`, `x^0 = 1`, `1^y = 1` and exact folding of a rational
     /// raised to an integer (or to a rational, when the root is exact).
     pub fn pow(base: Expr, exponent: Expr) -> Expr {
+        if base.is_undefined() || exponent.is_undefined() {
+            return Expr::undefined();
+        }
+        // `0^e` for a negative constant `e` is a division by zero
+        if base.is_zero() && exponent.as_num().is_some_and(Signed::is_negative) {
+            return Expr::undefined();
+        }
         if exponent.is_one() {
             return base;
         }
@@ -588,9 +549,7 @@ impl Expr {
                 Kind::Mul(fs) => {
                     return Expr::mul(fs.iter().map(|f| Expr::pow(f.clone(), exponent.clone())).collect());
                 }
-                // `(0^-1)^-1` stays: `0^-1` is undefined, and an undefined value raised to a
-                // power is not `0` (exponents only multiply where the inner power is defined)
-                Kind::Pow(b, a) if a.as_num().is_some_and(|a| !(b.is_zero() && a.is_negative())) => {
+                Kind::Pow(b, a) if a.as_num().is_some() => {
                     let a = a.as_num().expect("numeric exponent");
                     return Expr::pow(b.clone(), Expr::num(a * n));
                 }
@@ -619,6 +578,7 @@ impl Expr {
         let constant_like = |f: &Expr| factor_class(base_exp(f).0) == 0;
         match x.kind() {
             Kind::Num(n) => Expr::num(-n),
+            Kind::Undefined => x,
             Kind::Mul(fs) => match fs[0].as_num() {
                 Some(c) if !fs[1..].iter().any(constant_like) => {
                     let c = -c;
@@ -659,11 +619,16 @@ impl Expr {
         Expr::mul(vec![a, Expr::powi(b, -1)])
     }
 
-    /// A function call, with exact values at the few points where they are rational
-    /// (`sin(0) = 0`, `cos(0) = 1`, `exp(0) = 1`, `log(1) = 0`, `abs` and `sign` of a constant).
+    /// A function call, with exact values at the points where they are rational or rational
+    /// multiples of `pi` (`sin(0) = 0`, `cos(pi) = -1`, `acos(1) = 0`, `log(1) = 0`, `abs` and
+    /// `sign` of a constant; see `fold_call`), and undefined at constants outside the domain
+    /// (`log(0)`, `asin(2)`, `tan(pi/2)`, `atan2(0, 0)`) or with an undefined argument.
     /// Panics on a wrong number of arguments: the parser reports that to users.
     pub fn call(func: Func, args: Vec<Expr>) -> Expr {
         assert_eq!(args.len(), func.arity(), "{func} takes {} argument(s)", func.arity());
+        if args.iter().any(Expr::is_undefined) {
+            return Expr::undefined();
+        }
         if let Some(v) = fold_call(func, &args) {
             return v;
         }
@@ -681,59 +646,6 @@ impl Expr {
     pub fn cos(x: Expr) -> Expr {
         Expr::call1(Func::Cos, x)
     }
-}
-
-fn fold_call(func: Func, args: &[Expr]) -> Option<Expr> {
-    let n = args[0].as_num()?;
-    let zero = n.is_zero();
-    Some(match func {
-        Func::Sin | Func::Tan | Func::Asin | Func::Atan | Func::Sinh | Func::Tanh if zero => Expr::zero(),
-        Func::Cos | Func::Cosh | Func::Exp if zero => Expr::one(),
-        Func::Log if n.is_one() => Expr::zero(),
-        Func::Abs => Expr::num(n.abs()),
-        Func::Sign => Expr::int(if zero {
-            0
-        } else if n.is_positive() {
-            1
-        } else {
-            -1
-        }),
-        _ => return None,
-    })
-}
-
-/// `b^e` for rationals, when the result is rational: integer exponents always (except `0^-n`),
-/// rational exponents when numerator and denominator are perfect powers and `b >= 0`.
-pub(crate) fn fold_rational_power(b: &BigRational, e: &BigRational) -> Option<BigRational> {
-    if b.is_zero() {
-        return if e.is_positive() { Some(BigRational::zero()) } else { None };
-    }
-    let p = e.numer().to_i32()?;
-    let q = e.denom().to_u32()?;
-    let base = if q == 1 {
-        b.clone()
-    } else {
-        if b.is_negative() {
-            return None;
-        }
-        let n = exact_root(b.numer(), q)?;
-        let d = exact_root(b.denom(), q)?;
-        BigRational::new(n, d)
-    };
-    // Keep constants small; the expression stays symbolic. Both the exponent and the size of
-    // the result are bounded: `((2^4096)^4096)^4096` must not try to allocate gigabytes.
-    let base_bits = base.numer().bits() + base.denom().bits();
-    let result_bits = base_bits.saturating_mul(u64::from(p.unsigned_abs()));
-    if p.unsigned_abs() > 4096 || result_bits > 1 << 16 {
-        return None;
-    }
-    let v = num_traits::pow::Pow::pow(&base, p);
-    Some(v)
-}
-
-fn exact_root(n: &BigInt, q: u32) -> Option<BigInt> {
-    let r = n.nth_root(q);
-    if num_traits::pow::Pow::pow(&r, q) == *n { Some(r) } else { None }
 }
 
 /// The results of [`Expr::map_bottom_up_cached`] for one mapping.
@@ -770,61 +682,6 @@ impl Constant {
     }
 }
 
-/// Rank of a node's shape in the total order.
-fn rank(e: &Expr) -> u8 {
-    match e.kind() {
-        Kind::Num(_) => 0,
-        Kind::Pi => 1,
-        Kind::Sym(_) => 2,
-        Kind::Pow(..) => 3,
-        Kind::Mul(_) => 4,
-        Kind::Add(_) => 5,
-        Kind::Call(..) => 6,
-    }
-}
-
-fn cmp_slices(a: &[Expr], b: &[Expr]) -> Ordering {
-    for (x, y) in a.iter().zip(b) {
-        match x.cmp(y) {
-            Ordering::Equal => {}
-            o => return o,
-        }
-    }
-    a.len().cmp(&b.len())
-}
-
-/// The structural total order: deterministic, independent of creation order.
-impl Ord for Expr {
-    #[inline]
-    fn cmp(&self, other: &Expr) -> Ordering {
-        // the same node (most comparisons of monomials meet the same kernels): inlined
-        if self.ptr_eq(other) { Ordering::Equal } else { structural_cmp(self, other) }
-    }
-}
-
-/// [`Expr::cmp`] of two different nodes.
-fn structural_cmp(a: &Expr, b: &Expr) -> Ordering {
-    match rank(a).cmp(&rank(b)) {
-        Ordering::Equal => {}
-        o => return o,
-    }
-    match (a.kind(), b.kind()) {
-        (Kind::Num(a), Kind::Num(b)) => a.cmp(b),
-        (Kind::Pi, Kind::Pi) => Ordering::Equal,
-        (Kind::Sym(a), Kind::Sym(b)) => a.cmp(b),
-        (Kind::Pow(b1, e1), Kind::Pow(b2, e2)) => b1.cmp(b2).then_with(|| e1.cmp(e2)),
-        (Kind::Add(a), Kind::Add(b)) | (Kind::Mul(a), Kind::Mul(b)) => cmp_slices(a, b),
-        (Kind::Call(f, a), Kind::Call(g, b)) => f.cmp(g).then_with(|| cmp_slices(a, b)),
-        _ => unreachable!("equal ranks have equal shapes"),
-    }
-}
-
-impl PartialOrd for Expr {
-    fn partial_cmp(&self, other: &Expr) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
 impl PartialEq for Expr {
     fn eq(&self, other: &Expr) -> bool {
         self.ptr_eq(other) || (self.0.hash == other.0.hash && self.0.kind == other.0.kind)
@@ -836,69 +693,6 @@ impl Hash for Expr {
     fn hash<H: Hasher>(&self, state: &mut H) {
         state.write_u64(self.0.hash);
     }
-}
-
-/// Base and exponent of a factor, for ordering `x` next to `x^2`.
-fn base_exp(e: &Expr) -> (&Expr, Option<&Expr>) {
-    match e.kind() {
-        Kind::Pow(b, x) => (b, Some(x)),
-        _ => (e, None),
-    }
-}
-
-/// Class of a factor in a product, so that products read as engineers write them:
-/// the constant, then parameters and coordinates, then rates, then everything else
-/// (`2*r*phi'*theta'*cos(theta)`).
-fn factor_class(base: &Expr) -> u8 {
-    match base.kind() {
-        Kind::Num(_) => 0,
-        Kind::Pi => 1,
-        Kind::Sym(s) if s.order() == 0 => 1,
-        Kind::Sym(_) => 2,
-        _ => 3,
-    }
-}
-
-/// Order of factors in a product: by class, then by base, then by exponent.
-fn factor_order(a: &Expr, b: &Expr) -> Ordering {
-    let (ba, ea) = base_exp(a);
-    let (bb, eb) = base_exp(b);
-    factor_class(ba).cmp(&factor_class(bb)).then_with(|| ba.cmp(bb)).then_with(|| ea.cmp(&eb))
-}
-
-/// A term without its numeric coefficient, as a slice of factors.
-fn term_factors(e: &Expr) -> (&[Expr], Option<&BigRational>) {
-    match e.kind() {
-        Kind::Mul(fs) => match fs[0].as_num() {
-            Some(c) => (&fs[1..], Some(c)),
-            None => (fs, None),
-        },
-        _ => (std::slice::from_ref(e), None),
-    }
-}
-
-/// Order of terms in a sum: by the term without its coefficient, constants last, so
-/// `x - 2*y + 3`. Compares without building the coefficient-free terms.
-fn term_order(a: &Expr, b: &Expr) -> Ordering {
-    match (a.as_num().is_some(), b.as_num().is_some()) {
-        (true, false) => return Ordering::Greater,
-        (false, true) => return Ordering::Less,
-        (true, true) => return a.cmp(b),
-        _ => {}
-    }
-    let (fa, ca) = term_factors(a);
-    let (fb, cb) = term_factors(b);
-    let rest = if fa.len() == 1 && fb.len() == 1 {
-        fa[0].cmp(&fb[0])
-    } else if fa.len() == 1 {
-        // a single factor against a product: compare as the product it would be
-        rank(&fa[0]).cmp(&4).then_with(|| cmp_slices(fa, fb))
-    } else if fb.len() == 1 {
-        4.cmp(&rank(&fb[0])).then_with(|| cmp_slices(fa, fb))
-    } else {
-        cmp_slices(fa, fb)
-    };
-    rest.then_with(|| ca.cmp(&cb))
 }
 
 impl fmt::Debug for Expr {
