@@ -28,7 +28,7 @@ use motus_expr::BigRational;
 use motus_expr::{Expr, Func, Kind, NormalForm, Symbol};
 use num_complex::Complex64;
 
-use crate::linalg::{add, determinant, mul, solve_unique, sub};
+use crate::linalg::{ARITHMETIC, determinant, solve_unique};
 use crate::linear::{Linear, components, linear_part};
 use crate::poly::coefficients;
 use crate::sign::{Condition, Constraint, Decided, Relation, Sign};
@@ -69,6 +69,8 @@ pub enum Unavailable {
     Undecided { quantity: String },
     /// The solution failed its check (a limitation of the normal form).
     Unverified,
+    /// A coupled group larger than the symbolic characteristic polynomial is formed for.
+    TooLarge { coordinates: usize, limit: usize },
 }
 
 impl fmt::Display for Unavailable {
@@ -88,6 +90,10 @@ impl fmt::Display for Unavailable {
                 write!(f, "the sign of `{quantity}` decides the case and is not known")
             }
             Unavailable::Unverified => f.write_str("the solution could not be verified"),
+            Unavailable::TooLarge { coordinates, limit } => write!(
+                f,
+                "{coordinates} coupled coordinates: characteristic roots by formula are sought for at most {limit}"
+            ),
         }
     }
 }
@@ -185,7 +191,7 @@ fn derivative_matrix(ctx: &mut Ctx<'_>, clusters: &[Cluster], basis: &[BasisFn])
         }
         let mut put = |ctx: &mut Ctx<'_>, part: Part, v: &NormalForm| {
             let row = index(f.cluster, f.j, part).expect("same power in basis");
-            d[row][col] = add(&mut ctx.norm, &d[row][col], v);
+            d[row][col] = ARITHMETIC.add(&mut ctx.norm, &d[row][col], v);
         };
         match f.part {
             Part::Exp => put(ctx, Part::Exp, &a),
@@ -219,8 +225,8 @@ fn mat_mul(ctx: &mut Ctx<'_>, a: &[Vec<NormalForm>], b: &[Vec<NormalForm>]) -> V
                     let mut acc = q_int(0);
                     for (k, x) in row.iter().enumerate() {
                         if !x.is_zero() && !b[k][j].is_zero() {
-                            let p = mul(&mut ctx.norm, x, &b[k][j]);
-                            acc = add(&mut ctx.norm, &acc, &p);
+                            let p = ARITHMETIC.mul(&mut ctx.norm, x, &b[k][j]);
+                            acc = ARITHMETIC.add(&mut ctx.norm, &acc, &p);
                         }
                     }
                     acc
@@ -255,13 +261,22 @@ fn lambda() -> Symbol {
     Symbol::new("λ")
 }
 
-/// The coefficients in `λ` of `det(λ² I - λ P - K)` over the coordinates `comp`.
+/// The largest coupled group whose characteristic polynomial is formed symbolically: its
+/// degree is twice the group's size, and the root formulas go to degree four (after factors of
+/// `λ`), so a larger group rarely has them; above it the class is decided at the values.
+pub const MAX_SYMBOLIC_GROUP: usize = 6;
+
+/// The coefficients in `λ` of `det(λ² I - λ P - K)` over the coordinates `comp`, `None` when
+/// the group has more than [`MAX_SYMBOLIC_GROUP`] coordinates.
 pub(crate) fn characteristic(
     ctx: &mut Ctx<'_>,
     p: &[Vec<Expr>],
     k: &[Vec<Expr>],
     comp: &[usize],
 ) -> Option<Vec<Expr>> {
+    if comp.len() > MAX_SYMBOLIC_GROUP {
+        return None;
+    }
     let l = Expr::sym(lambda());
     let m: Vec<Vec<NormalForm>> = comp
         .iter()
@@ -275,7 +290,7 @@ pub(crate) fn characteristic(
                 .collect()
         })
         .collect();
-    let det = determinant(&mut ctx.norm, &m).to_expr();
+    let det = determinant(&mut ctx.norm, m).to_expr();
     coefficients(ctx, &det, lambda(), 2 * comp.len())
 }
 
@@ -551,8 +566,8 @@ fn decompose(ctx: &mut Ctx<'_>, h: &Expr, clusters: &[Cluster], t: Symbol) -> Op
                 let mut acc = q_int(0);
                 for (r, x) in row.iter().enumerate() {
                     if !x.is_zero() && !d[r][col].is_zero() {
-                        let p = mul(&mut ctx.norm, x, &d[r][col]);
-                        acc = add(&mut ctx.norm, &acc, &p);
+                        let p = ARITHMETIC.mul(&mut ctx.norm, x, &d[r][col]);
+                        acc = ARITHMETIC.add(&mut ctx.norm, &acc, &p);
                     }
                 }
                 acc
@@ -644,6 +659,9 @@ fn solve_group(
 ) -> Result<Group, Failure> {
     let sys = ctx.sys;
     let t = sys.time;
+    if comp.len() > MAX_SYMBOLIC_GROUP {
+        return Err(Unavailable::TooLarge { coordinates: comp.len(), limit: MAX_SYMBOLIC_GROUP }.into());
+    }
     let Some(c) = characteristic(ctx, &lin.p, &lin.k, comp) else {
         return Err(Unavailable::NotLinear.into());
     };
@@ -686,11 +704,11 @@ fn solve_group(
                         v = d2[b][b2].clone();
                     }
                     if !nf_p[ii][jj].is_zero() && !d[b][b2].is_zero() {
-                        let t1 = mul(&mut ctx.norm, &nf_p[ii][jj], &d[b][b2]);
-                        v = sub(&mut ctx.norm, &v, &t1);
+                        let t1 = ARITHMETIC.mul(&mut ctx.norm, &nf_p[ii][jj], &d[b][b2]);
+                        v = ARITHMETIC.sub(&mut ctx.norm, &v, &t1);
                     }
                     if b == b2 && !nf_k[ii][jj].is_zero() {
-                        v = sub(&mut ctx.norm, &v, &nf_k[ii][jj]);
+                        v = ARITHMETIC.sub(&mut ctx.norm, &v, &nf_k[ii][jj]);
                     }
                     row[jj * nb + b2] = v;
                 }
@@ -706,7 +724,7 @@ fn solve_group(
             let mut acc = q_int(0);
             for (r, x) in e0.iter().enumerate() {
                 if !x.is_zero() && !d[r][col].is_zero() {
-                    acc = add(&mut ctx.norm, &acc, &d[r][col]);
+                    acc = ARITHMETIC.add(&mut ctx.norm, &acc, &d[r][col]);
                 }
             }
             acc

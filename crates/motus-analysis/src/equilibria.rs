@@ -163,7 +163,7 @@ fn linear_equilibria(ctx: &mut Ctx<'_>, gs: &[Expr], coords: &[Symbol]) -> Optio
     // coefficients that vanish only at the parameter values make the solve degenerate there
     let mut exists_if = Condition::default();
     let e = echelon(&mut ctx.norm, &ctx.sys.assumptions, a, b, n);
-    if e.inconsistent {
+    if e.inconsistent(&mut ctx.norm).is_some() {
         return Some(Vec::new());
     }
     let mut values = Vec::new();
@@ -171,9 +171,11 @@ fn linear_equilibria(ctx: &mut Ctx<'_>, gs: &[Expr], coords: &[Symbol]) -> Optio
         match e.pivot_row[j] {
             None => values.push((*q, Value::Any)),
             Some(r) => {
-                let mut terms = vec![e.b[r].to_expr()];
-                for (f, col) in e.a[r].iter().enumerate() {
-                    if f != j && e.pivot_row[f].is_none() && !col.is_zero() {
+                let mut terms = vec![e.rows[r].rhs.to_expr()];
+                for (f, col) in e.rows[r].coeffs.iter().enumerate() {
+                    if let Some(col) =
+                        col.as_ref().filter(|c| f != j && e.pivot_row[f].is_none() && !c.is_zero())
+                    {
                         terms.push(-(col.to_expr() * Expr::sym(coords[f])));
                     }
                 }

@@ -44,6 +44,7 @@ mod poly;
 mod report;
 mod response;
 mod sign;
+pub mod spectrum;
 mod stability;
 mod system;
 

@@ -6,14 +6,16 @@
 
 use std::fmt;
 
-use motus_expr::{Expr, Symbol};
+use motus_expr::{BigRational, Expr, Symbol};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
+use num_traits::Zero;
 
 use crate::AnalysisError;
 use crate::closed_form::{Shape, group_clusters};
 use crate::linear::{components, jacobian};
 use crate::sign::{Condition, Decided, Sign};
+use crate::spectrum::classify_rational;
 use crate::system::Ctx;
 
 /// The classes of (6.105), in the chapter's words.
@@ -127,40 +129,6 @@ fn numeric_jacobian(ctx: &Ctx<'_>, k: &[Vec<Expr>], p: &[Vec<Expr>]) -> Option<D
     Some(j)
 }
 
-/// Whether an eigenvalue of multiplicity `m` has fewer than `m` eigenvectors.
-fn defective(j: &DMatrix<f64>, lambda: Complex64, m: usize) -> bool {
-    let n = j.nrows();
-    let a = DMatrix::<Complex64>::from_fn(n, n, |r, c| {
-        Complex64::new(j[(r, c)], 0.0) - if r == c { lambda } else { Complex64::new(0.0, 0.0) }
-    });
-    let sv = a.singular_values();
-    let scale = sv.iter().copied().fold(1.0f64, f64::max);
-    let nullity = sv.iter().filter(|s| **s <= 1e-7 * scale).count();
-    nullity < m
-}
-
-/// Class from eigenvalues: any with positive real part unstable; all negative asymptotically
-/// stable; on the imaginary axis, a defective one unstable, a zero one neutrally stable,
-/// otherwise infinitesimally stable (the table's cases generalised).
-fn classify_numeric(j: &DMatrix<f64>, ev: &[Complex64]) -> Class {
-    let scale = ev.iter().map(|z| z.norm()).fold(1.0f64, f64::max);
-    let tol = 1e-9 * scale;
-    if ev.iter().any(|z| z.re > tol) {
-        return Class::Unstable;
-    }
-    let axis: Vec<Complex64> = ev.iter().copied().filter(|z| z.re.abs() <= tol).collect();
-    if axis.is_empty() {
-        return Class::AsymptoticallyStable;
-    }
-    for z in &axis {
-        let m = axis.iter().filter(|w| (**w - *z).norm() <= 1e-6 * scale).count();
-        if m > 1 && defective(j, *z, m) {
-            return Class::Unstable;
-        }
-    }
-    if axis.iter().any(|z| z.im.abs() <= tol) { Class::NeutrallyStable } else { Class::InfinitesimallyStable }
-}
-
 /// Whether the expression holds `0^(-n)`, what substituting a point into `1/sin(theta)` leaves.
 fn divides_by_zero(e: &Expr) -> bool {
     let mut found = false;
@@ -241,6 +209,71 @@ pub(crate) fn linearize(ctx: &mut Ctx<'_>, point: &[(Symbol, Expr)]) -> Result<L
     Ok(lin)
 }
 
+/// `K` and `P` at the parameter values as exact rationals (the values as the decimals they
+/// print as), when every entry is a rational there.
+fn rational_matrices(ctx: &mut Ctx<'_>, k: &[Vec<Expr>], p: &[Vec<Expr>]) -> Option<RationalPair> {
+    let values: Vec<(Symbol, Expr)> =
+        ctx.values.iter().map(|(s, v)| (*s, crate::system::number(*v))).collect();
+    let mut at = |e: &Expr| -> Option<BigRational> {
+        if e.is_zero() {
+            return Some(BigRational::zero());
+        }
+        let mut x = e.clone();
+        for s in e.symbols() {
+            let (_, v) = values.iter().find(|(q, _)| *q == s)?;
+            x = x.subs(s, v);
+        }
+        ctx.normal(&x).as_num().cloned()
+    };
+    let mut convert = |m: &[Vec<Expr>]| -> Option<Vec<Vec<BigRational>>> {
+        m.iter().map(|row| row.iter().map(&mut at).collect()).collect()
+    };
+    Some((convert(k)?, convert(p)?))
+}
+
+type RationalPair = (Vec<Vec<BigRational>>, Vec<Vec<BigRational>>);
+
+/// The class at the parameter values: exactly ([`crate::spectrum`]) when the matrices are
+/// rational there and the method applies; else from the floating-point eigenvalues only when
+/// they are clearly off the imaginary axis (an eigenvalue on it, or near it, is a question of
+/// exact arithmetic: not decided).
+fn decide_at_values(
+    ctx: &mut Ctx<'_>,
+    k: &[Vec<Expr>],
+    p: &[Vec<Expr>],
+    jac: Option<&DMatrix<f64>>,
+    eigenvalues: &[Complex64],
+    notes: &mut Vec<String>,
+) -> Option<Class> {
+    let mut reason = None;
+    if let Some((kq, pq)) = rational_matrices(ctx, k, p) {
+        let exact = classify_rational(&kq, &pq);
+        if exact.class.is_some() {
+            notes.push(exact.reason);
+            return exact.class;
+        }
+        reason = Some(exact.reason);
+    }
+    jac?;
+    let scale = eigenvalues.iter().map(|z| z.norm()).fold(1.0f64, f64::max);
+    let margin = 1e-6 * scale;
+    let class = if eigenvalues.iter().any(|z| z.re > margin) {
+        Some(Class::Unstable)
+    } else if eigenvalues.iter().all(|z| z.re < -margin) {
+        Some(Class::AsymptoticallyStable)
+    } else {
+        None
+    };
+    match class {
+        Some(_) => notes.push("classified by the eigenvalues at the parameter values (floating point, clear of the imaginary axis)".to_owned()),
+        None => notes.push(format!(
+            "not decided: eigenvalues on or near the imaginary axis at the parameter values{}",
+            reason.map(|r| format!(" ({r})")).unwrap_or_default()
+        )),
+    }
+    class
+}
+
 fn classify_several(
     ctx: &mut Ctx<'_>,
     k: &[Vec<Expr>],
@@ -272,7 +305,10 @@ fn classify_several(
                     }
                 }
             }
-            Err(_) => symbolic = false,
+            Err(_) => {
+                symbolic = false;
+                break;
+            }
         }
     }
     if symbolic {
@@ -299,7 +335,7 @@ fn classify_several(
                     Some(Class::AsymptoticallyStable)
                 } else if axis.iter().any(|x| x.3 > 1) {
                     // a repeated root on the axis: unstable unless it has all its eigenvectors
-                    jac.map(|j| classify_numeric(j, &lin.eigenvalues))
+                    decide_at_values(ctx, k, p, jac, &lin.eigenvalues, &mut lin.notes)
                 } else if axis.iter().any(|x| x.4) {
                     Some(Class::NeutrallyStable)
                 } else {
@@ -310,12 +346,9 @@ fn classify_several(
                 lin.class = class;
                 lin.condition = c2;
                 lin.frequencies = frequencies;
-                return;
             }
+            return;
         }
     }
-    if let Some(j) = jac {
-        lin.class = Some(classify_numeric(j, &lin.eigenvalues));
-        lin.notes.push("classified by the eigenvalues at the parameter values".to_owned());
-    }
+    lin.class = decide_at_values(ctx, k, p, jac, &lin.eigenvalues, &mut lin.notes);
 }

@@ -28,6 +28,9 @@ pub use eval::EvalError;
 pub mod normal;
 pub use normal::{NormalForm, Normalizer, Poly};
 
+// Exact linear solves and determinants over normal forms (derive and analyze share them).
+pub mod linsolve;
+
 mod diff;
 pub use diff::{DiffError, TimeDerivative};
 

@@ -6,6 +6,7 @@
 //! `A(q, q', t) [q''; R] = b(q, q', t)` is solved, and each `q''` and `R` is given as an
 //! expression of `q`, `q'`, `t` and the parameters.
 
+use motus_expr::linsolve::{self, Arithmetic, Row, Unsolvable};
 use motus_expr::{Assumptions, Ast, Expr, MapCache, NormalForm, Normalizer, Symbol, TimeDerivative};
 use motus_simplify::{Config, cost, simplify};
 use std::borrow::Cow;
@@ -534,16 +535,9 @@ fn fixed_values(placement: &Placement, td: &TimeDerivative<'_>) -> Result<Vec<(S
     Ok(out)
 }
 
-/// A row of the linear system: the coefficients of the unknowns (`None` for zero), the right
-/// side, and the component it comes from.
-struct Row<'a> {
-    coeffs: Vec<Option<NormalForm>>,
-    b: Cow<'a, NormalForm>,
-    component: usize,
-}
-
-/// Solve `lhs_i - rhs_i = 0` for `unknowns` by exact Gaussian elimination over normal forms.
-/// `row_symbols` are the symbols of each `lhs_i - rhs_i`.
+/// Solve `lhs_i - rhs_i = 0` for `unknowns` by exact Gauss–Jordan elimination over normal
+/// forms ([`motus_expr::linsolve`], shared with the analysis). `row_symbols` are the symbols
+/// of each `lhs_i - rhs_i`.
 fn solve_linear(
     components: &[Component],
     row_symbols: &[RowSymbols],
@@ -551,11 +545,11 @@ fn solve_linear(
     nz: &mut Normalizer<'_>,
 ) -> Result<Vec<(Symbol, NormalForm)>, DeriveError> {
     let name = |c: &Component| format!("`{}` component of particle `{}`", c.basis, c.particle);
-    let zero = nz.normalize(&Expr::zero());
     // rows: coefficients of the unknowns (`None`: zero, which most are in a large system), and
-    // the right side b in A u = b (a row's right side is often a component's, unchanged)
+    // the right side b in A u = b (a row's right side is often a component's, unchanged);
+    // row i is component i
     let mut rows: Vec<Row<'_>> = Vec::new();
-    for (ci, (c, symbols)) in components.iter().zip(row_symbols).enumerate() {
+    for (c, symbols) in components.iter().zip(row_symbols) {
         // the unknowns this row names (a row of a large system names few of them)
         let present: Vec<Symbol> =
             unknowns.iter().copied().filter(|u| symbols.all.binary_search(u).is_ok()).collect();
@@ -600,71 +594,16 @@ fn solve_linear(
             }
             false => Cow::Owned(nz.normalize(&-rest)),
         };
-        rows.push(Row { coeffs, b, component: ci });
+        rows.push(Row { coeffs, rhs: b });
     }
-    // forward elimination with the first nonzero pivot (deterministic); zero entries are
-    // skipped where the arithmetic would give them back unchanged (0*x = 0, and x - 0 = x for
-    // a polynomial x), so a sparse system costs what its nonzero entries cost
-    let nonzero = |x: &Option<NormalForm>| x.as_ref().is_some_and(|x| !x.is_zero());
-    let n = unknowns.len();
-    let mut pivots: Vec<(usize, usize)> = Vec::new(); // (row, column)
-    let mut r = 0;
-    for col in 0..n {
-        let Some(p) = (r..rows.len()).find(|&i| nonzero(&rows[i].coeffs[col])) else { continue };
-        rows.swap(r, p);
-        let inv = nz.inv(rows[r].coeffs[col].as_ref().expect("the pivot")).expect("nonzero pivot");
-        let pivot = &mut rows[r];
-        for x in pivot.coeffs.iter_mut().flatten().filter(|x| !x.is_zero()) {
-            *x = nz.mul(x, &inv);
-        }
-        pivot.b = Cow::Owned(nz.mul(&pivot.b, &inv));
-        let (before, rest) = rows.split_at_mut(r);
-        let (pivot, after) = rest.split_first_mut().expect("the pivot row");
-        for row in before.iter_mut().chain(after.iter_mut()) {
-            let Some(f) = row.coeffs[col].clone().filter(|f| !f.is_zero()) else { continue };
-            for (x, p) in row.coeffs.iter_mut().zip(&pivot.coeffs) {
-                let p_zero = !nonzero(p);
-                if p_zero && x.as_ref().is_none_or(|x| x.is_zero() || x.denominator().is_one()) {
-                    continue;
-                }
-                let t = nz.mul(&f, p.as_ref().unwrap_or(&zero));
-                *x = Some(nz.sub(x.as_ref().unwrap_or(&zero), &t));
-            }
-            let t = nz.mul(&f, &pivot.b);
-            row.b = Cow::Owned(nz.sub(&row.b, &t));
-        }
-        pivots.push((r, col));
-        r += 1;
-    }
-    // rows without a pivot must read 0 = 0
-    for row in &rows[r..] {
-        debug_assert!(row.coeffs.iter().all(|x| !nonzero(x)));
-        if !row.b.is_zero() {
-            let c = &components[row.component];
-            return Err(DeriveError::Inconsistent {
-                component: name(c),
-                residual: row.b.to_expr().to_string(),
-            });
-        }
-    }
-    let mut pivot_of: Vec<Option<usize>> = vec![None; n];
-    for &(row, col) in &pivots {
-        pivot_of[col] = Some(row);
-    }
-    let mut rows: Vec<Option<Row<'_>>> = rows.into_iter().map(Some).collect();
-    let mut out = Vec::with_capacity(n);
-    for (col, u) in unknowns.iter().enumerate() {
-        match pivot_of[col] {
-            Some(row) => {
-                let pivot = rows[row].take().expect("one pivot per row");
-                // a pivot row may still involve a free (undetermined) unknown
-                if let Some(j) = (0..n).find(|&j| j != col && nonzero(&pivot.coeffs[j])) {
-                    return Err(DeriveError::Underdetermined { unknown: unknowns[j] });
-                }
-                out.push((*u, pivot.b.into_owned()));
-            }
-            None => return Err(DeriveError::Underdetermined { unknown: *u }),
-        }
-    }
-    Ok(out)
+    // the first nonzero pivot of each column (deterministic)
+    let echelon = linsolve::reduce(nz, Arithmetic::Plain, rows, unknowns.len(), |_| (0, 0));
+    echelon.solution(nz).map(|values| unknowns.iter().copied().zip(values).collect()).map_err(|why| match why
+    {
+        Unsolvable::Inconsistent { row, residual } => DeriveError::Inconsistent {
+            component: name(&components[row]),
+            residual: residual.to_expr().to_string(),
+        },
+        Unsolvable::Underdetermined { column } => DeriveError::Underdetermined { unknown: unknowns[column] },
+    })
 }
