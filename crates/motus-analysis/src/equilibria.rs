@@ -683,11 +683,13 @@ fn numeric_several(
         ctx.value_with(e, &env)
     };
     let mut found: Vec<Vec<f64>> = Vec::new();
-    let total = per.pow(m as u32);
+    // (m <= MAX_NUMERIC_COORDINATES: at most 7^3 starts; checked all the same, never wrapped)
+    let power = |d: usize| u32::try_from(d).ok().and_then(|d| per.checked_pow(d)).unwrap_or(usize::MAX);
+    let total = power(m);
     for idx in 0..total {
         let mut x: Vec<f64> = (0..m)
             .map(|d| {
-                let k = (idx / per.pow(d as u32)) % per;
+                let k = (idx / power(d)) % per;
                 let (lo, hi) = bounds[d];
                 lo + (hi - lo) * (k as f64 + 0.5) / per as f64
             })
