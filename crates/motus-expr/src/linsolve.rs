@@ -144,18 +144,14 @@ impl Echelon<'_> {
                 return Err(Unsolvable::Underdetermined { column: j });
             }
         }
-        // the values canonical: a caller tests them for zero and builds on them
+        // (the values as the arithmetic made them: canonical under `Arithmetic::Canonical`;
+        // under `Plain` a second normalisation of a large solution would cost as much as the
+        // solve, and the caller normalises what it prints)
         let mut rows: Vec<Option<Row<'_>>> = self.rows.into_iter().map(Some).collect();
         Ok(self
             .pivot_row
             .iter()
-            .map(|r| {
-                let value = rows[r.expect("checked")].take().expect("one pivot per row").rhs;
-                match canon(nz, &value) {
-                    c if c == *value => value.into_owned(),
-                    c => c,
-                }
-            })
+            .map(|r| rows[r.expect("checked")].take().expect("one pivot per row").rhs.into_owned())
             .collect())
     }
 }
