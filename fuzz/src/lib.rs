@@ -13,7 +13,7 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use motus::expr::{Expr, Span, Symbol, check_divisors, parse, parse_ast};
+use motus::expr::{Expr, Span, Symbol, check_divisors_real, parse, parse_ast};
 use motus::model::{derive_model, parse_model};
 use motus::simplify::{Config, simplify};
 
@@ -59,13 +59,17 @@ pub fn expr_outcome(data: &[u8]) -> ExprOutcome {
             return ExprOutcome::Refused(errors[0].to_string());
         }
     };
-    if let Err(e) = check_divisors(&ast) {
+    if let Err(e) = check_divisors_real(&ast) {
         assert_span_in(e.span, src, "division by zero");
         let _ = e.report("fuzz", src);
         return ExprOutcome::Refused(e.to_string());
     }
     let input = ast.to_expr();
     let output = simplify(&input, &Config::default());
+    if output.contains_undefined() {
+        // what `motus simplify` reports as an error, never prints as a result
+        return ExprOutcome::Refused(format!("undefined: {}", short(&input.to_string())));
+    }
     let text = output.to_string();
     let _ = motus::expr::to_latex(&output);
     match parse(&text) {

@@ -85,7 +85,9 @@ pub fn run(args: &SimplifyArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
     for input in &inputs {
         // a division by an identically zero expression is refused, not folded (`0/0` is not 0)
         let parsed = motus_expr::parse_ast(input.text)
-            .and_then(|ast| motus_expr::check_divisors(&ast, &config.assumptions).map_err(|e| vec![e]).map(|()| ast))
+            .and_then(|ast| {
+                motus_expr::check_divisors(&ast, &config.assumptions).map_err(|e| vec![e]).map(|()| ast)
+            })
             .map(|ast| {
                 let e = ast.to_expr();
                 (ast, e)
@@ -151,11 +153,8 @@ fn report_undefined(
     let mut normalizer = Normalizer::new(assumptions);
     let mut culprit = ast;
     if input.text.len() <= MAX_LOCATED_INPUT {
-        loop {
-            match culprit.children().find(|c| normalizer.is_undefined(&c.to_expr())) {
-                Some(c) => culprit = c,
-                None => break,
-            }
+        while let Some(c) = culprit.children().find(|c| normalizer.is_undefined(&c.to_expr())) {
+            culprit = c;
         }
     }
     let part = &input.text[culprit.span.start..culprit.span.end];

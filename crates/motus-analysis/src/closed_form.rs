@@ -28,11 +28,20 @@ use motus_expr::BigRational;
 use motus_expr::{Expr, Func, Kind, NormalForm, Symbol};
 use num_complex::Complex64;
 
-use crate::linalg::{add, determinant, mul, solve_unique, sub};
+use crate::linalg::{ARITHMETIC, determinant, solve_unique};
 use crate::linear::{Linear, components, linear_part};
 use crate::poly::coefficients;
 use crate::sign::{Condition, Constraint, Decided, Relation, Sign};
 use crate::system::{Ctx, System, has_root};
+
+mod forcing;
+mod roots;
+
+pub(crate) use forcing::forcing_clusters;
+use forcing::{decompose, merge};
+pub use roots::MAX_SYMBOLIC_GROUP;
+use roots::root_clusters;
+pub(crate) use roots::{characteristic, group_clusters, roots_of};
 
 /// A characteristic root `re + i im`; complex roots come in conjugate pairs, both listed.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -69,6 +78,8 @@ pub enum Unavailable {
     Undecided { quantity: String },
     /// The solution failed its check (a limitation of the normal form).
     Unverified,
+    /// A coupled group larger than the symbolic characteristic polynomial is formed for.
+    TooLarge { coordinates: usize, limit: usize },
 }
 
 impl fmt::Display for Unavailable {
@@ -88,6 +99,10 @@ impl fmt::Display for Unavailable {
                 write!(f, "the sign of `{quantity}` decides the case and is not known")
             }
             Unavailable::Unverified => f.write_str("the solution could not be verified"),
+            Unavailable::TooLarge { coordinates, limit } => write!(
+                f,
+                "{coordinates} coupled coordinates: characteristic roots by formula are sought for at most {limit}"
+            ),
         }
     }
 }
@@ -185,7 +200,7 @@ fn derivative_matrix(ctx: &mut Ctx<'_>, clusters: &[Cluster], basis: &[BasisFn])
         }
         let mut put = |ctx: &mut Ctx<'_>, part: Part, v: &NormalForm| {
             let row = index(f.cluster, f.j, part).expect("same power in basis");
-            d[row][col] = add(&mut ctx.norm, &d[row][col], v);
+            d[row][col] = ARITHMETIC.add(&mut ctx.norm, &d[row][col], v);
         };
         match f.part {
             Part::Exp => put(ctx, Part::Exp, &a),
@@ -219,8 +234,8 @@ fn mat_mul(ctx: &mut Ctx<'_>, a: &[Vec<NormalForm>], b: &[Vec<NormalForm>]) -> V
                     let mut acc = q_int(0);
                     for (k, x) in row.iter().enumerate() {
                         if !x.is_zero() && !b[k][j].is_zero() {
-                            let p = mul(&mut ctx.norm, x, &b[k][j]);
-                            acc = add(&mut ctx.norm, &acc, &p);
+                            let p = ARITHMETIC.mul(&mut ctx.norm, x, &b[k][j]);
+                            acc = ARITHMETIC.add(&mut ctx.norm, &acc, &p);
                         }
                     }
                     acc
@@ -248,386 +263,6 @@ fn basis_expr(cl: &Cluster, f: &BasisFn, t: &Expr) -> Expr {
     Expr::mul(vec![Expr::powi(t.clone(), f.j as i64), exp, part])
 }
 
-// ----- characteristic roots ------------------------------------------------------------------
-
-/// The symbol of the characteristic polynomial (a name no model can have).
-fn lambda() -> Symbol {
-    Symbol::new("λ")
-}
-
-/// The coefficients in `λ` of `det(λ² I - λ P - K)` over the coordinates `comp`.
-pub(crate) fn characteristic(
-    ctx: &mut Ctx<'_>,
-    p: &[Vec<Expr>],
-    k: &[Vec<Expr>],
-    comp: &[usize],
-) -> Option<Vec<Expr>> {
-    let l = Expr::sym(lambda());
-    let m: Vec<Vec<NormalForm>> = comp
-        .iter()
-        .map(|&i| {
-            comp.iter()
-                .map(|&j| {
-                    let diag = if i == j { Expr::powi(l.clone(), 2) } else { Expr::zero() };
-                    let e = diag - &l * &p[i][j] - &k[i][j];
-                    ctx.nf(&e)
-                })
-                .collect()
-        })
-        .collect();
-    let det = determinant(&mut ctx.norm, &m).to_expr();
-    coefficients(ctx, &det, lambda(), 2 * comp.len())
-}
-
-/// `sqrt(A + s*sqrt(B))`, denested to `sqrt((A+C)/2) + s*sqrt((A-C)/2)` when `C = sqrt(A^2 - B)`
-/// has no root (the frequencies `ω* ± ω` of (6.113j) come out this way).
-fn denest(ctx: &mut Ctx<'_>, a: &Expr, s: i64, b: &Expr) -> Expr {
-    let plain = ctx.normal(&Expr::sqrt(a + Expr::int(s) * Expr::sqrt(b.clone())));
-    let c2 = ctx.normal(&(Expr::powi(a.clone(), 2) - b));
-    let c = ctx.normal(&Expr::sqrt(c2));
-    if has_root(&c) {
-        return plain;
-    }
-    let half = Expr::rational(1, 2);
-    let x = ctx.normal(&(&half * (a + &c)));
-    let y = ctx.normal(&(&half * (a - &c)));
-    let denested = ctx.normal(&(Expr::sqrt(x) + Expr::int(s) * Expr::sqrt(y)));
-    // the identity needs A >= C >= 0, which holds where the plain root is real; check at the values
-    match (ctx.value(&plain), ctx.value(&denested)) {
-        (Some(u), Some(v)) if (u - v).abs() > 1e-9 * (1.0 + u.abs()) => plain,
-        _ => denested,
-    }
-}
-
-/// Decide a sign that chooses a case: proved, at the values (recorded), or fail.
-fn case_sign(ctx: &mut Ctx<'_>, e: &Expr, cond: &mut Condition) -> Result<Sign, Failure> {
-    let d = ctx.decide(e);
-    match d {
-        Decided::Proved(s) => Ok(s),
-        Decided::ByValue(Sign::Zero) => Err(Failure::Degenerate(e.clone())),
-        Decided::ByValue(s) => {
-            ctx.record(cond, e, d);
-            Ok(s)
-        }
-        Decided::Unknown => Err(Unavailable::Undecided { quantity: ctx.simplify(e).to_string() }.into()),
-    }
-}
-
-/// Clusters of the roots of `sum c_k λ^k`.
-fn root_clusters(ctx: &mut Ctx<'_>, c: &[Expr], cond: &mut Condition) -> Result<Vec<Cluster>, Failure> {
-    let zeros = c.iter().take_while(|x| x.is_zero()).count();
-    let mut out = Vec::new();
-    if zeros > 0 {
-        out.push(Cluster::exp(Expr::zero(), zeros));
-    }
-    let r = &c[zeros..];
-    let norm = |ctx: &mut Ctx<'_>, e: Expr| ctx.normal(&e);
-    match r.len() {
-        0 | 1 => {}
-        2 => {
-            let a = norm(ctx, -(&r[0] / &r[1]));
-            out.push(Cluster::exp(a, 1));
-        }
-        3 => {
-            let m = norm(ctx, -(&r[1] / (Expr::int(2) * &r[2])));
-            let disc = norm(ctx, Expr::powi(m.clone(), 2) - &r[0] / &r[2]);
-            match case_sign(ctx, &disc, cond)? {
-                Sign::Zero => out.push(Cluster::exp(m, 2)),
-                Sign::Positive => {
-                    let d = norm(ctx, Expr::sqrt(disc));
-                    if m.is_zero() {
-                        out.push(Cluster { a: m, b: d, shape: Shape::Hyper, mult: 1 });
-                    } else {
-                        out.push(Cluster::exp(norm(ctx, &m + &d), 1));
-                        out.push(Cluster::exp(norm(ctx, &m - &d), 1));
-                    }
-                }
-                Sign::Negative => {
-                    let b = norm(ctx, Expr::sqrt(-disc));
-                    out.push(Cluster { a: m, b, shape: Shape::Trig, mult: 1 });
-                }
-            }
-        }
-        5 if r[1].is_zero() && r[3].is_zero() => {
-            // a quadratic in μ = λ²
-            let m = norm(ctx, -(&r[2] / (Expr::int(2) * &r[4])));
-            let e = norm(ctx, Expr::powi(m.clone(), 2) - &r[0] / &r[4]);
-            match case_sign(ctx, &e, cond)? {
-                Sign::Positive => {
-                    for s in [-1, 1] {
-                        let mu = norm(ctx, &m + Expr::int(s) * Expr::sqrt(e.clone()));
-                        match case_sign(ctx, &mu, cond)? {
-                            Sign::Zero => out.push(Cluster::exp(Expr::zero(), 2)),
-                            Sign::Positive => {
-                                let b = denest(ctx, &m, s, &e);
-                                out.push(Cluster { a: Expr::zero(), b, shape: Shape::Hyper, mult: 1 });
-                            }
-                            Sign::Negative => {
-                                let neg_m = norm(ctx, -&m);
-                                let b = denest(ctx, &neg_m, -s, &e);
-                                out.push(Cluster { a: Expr::zero(), b, shape: Shape::Trig, mult: 1 });
-                            }
-                        }
-                    }
-                }
-                Sign::Zero => match case_sign(ctx, &m, cond)? {
-                    Sign::Zero => out.push(Cluster::exp(Expr::zero(), 4)),
-                    Sign::Positive => {
-                        let b = norm(ctx, Expr::sqrt(m));
-                        out.push(Cluster { a: Expr::zero(), b, shape: Shape::Hyper, mult: 2 });
-                    }
-                    Sign::Negative => {
-                        let b = norm(ctx, Expr::sqrt(-m));
-                        out.push(Cluster { a: Expr::zero(), b, shape: Shape::Trig, mult: 2 });
-                    }
-                },
-                Sign::Negative => {
-                    // μ = m ± i sqrt(-e); λ = ±(x + i y), x^2 - y^2 = m, x^2 + y^2 = |μ|
-                    let modulus = norm(ctx, Expr::sqrt(&r[0] / &r[4]));
-                    let half = Expr::rational(1, 2);
-                    let x = norm(ctx, Expr::sqrt(&half * (&modulus + &m)));
-                    let y = norm(ctx, Expr::sqrt(&half * (&modulus - &m)));
-                    out.push(Cluster { a: x.clone(), b: y.clone(), shape: Shape::Trig, mult: 1 });
-                    out.push(Cluster { a: norm(ctx, -x), b: y, shape: Shape::Trig, mult: 1 });
-                }
-            }
-        }
-        _ => {
-            let poly = crate::poly::polynomial(c, &Expr::sym(lambda()));
-            return Err(Unavailable::Roots { polynomial: ctx.simplify(&poly).to_string() }.into());
-        }
-    }
-    Ok(out)
-}
-
-pub(crate) fn roots_of(clusters: &[Cluster]) -> Vec<Root> {
-    let mut out = Vec::new();
-    for c in clusters {
-        match c.shape {
-            Shape::Exp => out.push(Root { re: c.a.clone(), im: Expr::zero(), multiplicity: c.mult }),
-            Shape::Trig => {
-                out.push(Root { re: c.a.clone(), im: c.b.clone(), multiplicity: c.mult });
-                out.push(Root { re: c.a.clone(), im: -&c.b, multiplicity: c.mult });
-            }
-            Shape::Hyper => {
-                out.push(Root { re: c.b.clone(), im: Expr::zero(), multiplicity: c.mult });
-                out.push(Root { re: -&c.b, im: Expr::zero(), multiplicity: c.mult });
-            }
-        }
-    }
-    out
-}
-
-/// The characteristic-root clusters of a coupled group (also used for stability).
-pub(crate) fn group_clusters(
-    ctx: &mut Ctx<'_>,
-    p: &[Vec<Expr>],
-    k: &[Vec<Expr>],
-    comp: &[usize],
-    cond: &mut Condition,
-) -> Result<Vec<Cluster>, Option<Expr>> {
-    let Some(c) = characteristic(ctx, p, k, comp) else { return Err(None) };
-    match root_clusters(ctx, &c, cond) {
-        Ok(cl) => Ok(cl),
-        Err(Failure::Degenerate(e)) => Err(Some(e)),
-        Err(Failure::Unavailable(_)) => Err(None),
-    }
-}
-
-// ----- forcing -----------------------------------------------------------------------------
-
-/// The clusters a forcing term needs: `t^deg e^(a t)` times a power of `cos/sin(b t)`.
-pub(crate) fn forcing_clusters(ctx: &mut Ctx<'_>, h: &Expr, t: Symbol) -> Option<Vec<Cluster>> {
-    let h = ctx.normal(h);
-    if h.is_zero() {
-        return Some(Vec::new());
-    }
-    let terms = match h.kind() {
-        Kind::Add(ts) => ts.to_vec(),
-        _ => vec![h.clone()],
-    };
-    let mut out: Vec<Cluster> = Vec::new();
-    for term in terms {
-        let factors = match term.kind() {
-            Kind::Mul(fs) => fs.to_vec(),
-            _ => vec![term.clone()],
-        };
-        let mut a = Expr::zero();
-        let mut b: Option<Expr> = None;
-        let mut trig_power = 0i64;
-        let mut degree = 0usize;
-        for f in factors {
-            if !f.contains(t) {
-                continue;
-            }
-            let (base, power) = match f.kind() {
-                Kind::Pow(base, e) => {
-                    (base.clone(), e.as_num().filter(|n| n.is_integer())?.to_integer().try_into().ok()?)
-                }
-                _ => (f.clone(), 1i64),
-            };
-            match base.kind() {
-                Kind::Sym(s) if *s == t && power > 0 => degree += usize::try_from(power).ok()?,
-                Kind::Call(func @ (Func::Exp | Func::Sin | Func::Cos), args) => {
-                    let rate = ctx.normal(&args[0].diff(t).ok()?);
-                    if rate.contains(t) {
-                        return None;
-                    }
-                    if *func == Func::Exp {
-                        a = ctx.normal(&(&a + Expr::int(power) * rate));
-                    } else {
-                        if !(0..=4).contains(&power) {
-                            return None;
-                        }
-                        if let Some(w) = &b {
-                            let same =
-                                ctx.equivalent(&Expr::powi(w.clone(), 2), &Expr::powi(rate.clone(), 2));
-                            if !same {
-                                return None;
-                            }
-                        } else {
-                            b = Some(rate);
-                        }
-                        trig_power += power;
-                    }
-                }
-                _ => return None,
-            }
-        }
-        let mult = degree + 1;
-        let mut add = |c: Cluster, ctx: &mut Ctx<'_>| {
-            for o in out.iter_mut() {
-                if o.shape == c.shape
-                    && ctx.equivalent(&o.a, &c.a)
-                    && ctx.equivalent(&Expr::powi(o.b.clone(), 2), &Expr::powi(c.b.clone(), 2))
-                {
-                    o.mult = o.mult.max(c.mult);
-                    return;
-                }
-            }
-            out.push(c);
-        };
-        match b {
-            None => add(Cluster::exp(a, mult), ctx),
-            Some(w) => {
-                // a power of cos/sin(w t) holds the frequencies k w, k = p, p-2, …
-                let mut kk = trig_power;
-                while kk >= 0 {
-                    if kk == 0 {
-                        add(Cluster::exp(a.clone(), mult), ctx);
-                    } else {
-                        let freq = ctx.normal(&(Expr::int(kk) * &w));
-                        add(Cluster { a: a.clone(), b: freq, shape: Shape::Trig, mult }, ctx);
-                    }
-                    kk -= 2;
-                }
-            }
-        }
-    }
-    Some(out)
-}
-
-/// The coefficients of `h` on the basis of `clusters`, from the derivatives at `t = 0`
-/// (the basis is a fundamental system, so its Wronskian at 0 is invertible), checked.
-fn decompose(ctx: &mut Ctx<'_>, h: &Expr, clusters: &[Cluster], t: Symbol) -> Option<Vec<NormalForm>> {
-    let basis = basis(clusters);
-    let n = basis.len();
-    if n == 0 {
-        return if ctx.is_zero(h) { Some(Vec::new()) } else { None };
-    }
-    let d = derivative_matrix(ctx, clusters, &basis);
-    // rows: (D^k φ_b)(0) = e0^T D^k
-    let mut row: Vec<NormalForm> = basis.iter().map(at_zero).collect();
-    let mut w = Vec::new();
-    let mut rhs = Vec::new();
-    let mut hk = h.clone();
-    for _ in 0..n {
-        w.push(row.clone());
-        rhs.push(ctx.nf(&hk.subs(t, &Expr::zero())));
-        hk = hk.diff(t).ok()?;
-        // next row: row * D
-        row = (0..n)
-            .map(|col| {
-                let mut acc = q_int(0);
-                for (r, x) in row.iter().enumerate() {
-                    if !x.is_zero() && !d[r][col].is_zero() {
-                        let p = mul(&mut ctx.norm, x, &d[r][col]);
-                        acc = add(&mut ctx.norm, &acc, &p);
-                    }
-                }
-                acc
-            })
-            .collect();
-    }
-    let c = solve_unique(&mut ctx.norm, &ctx.sys.assumptions, w, rhs, n)?;
-    let te = Expr::sym(t);
-    let sum = Expr::add(
-        basis.iter().zip(&c).map(|(f, ci)| ci.to_expr() * basis_expr(&clusters[f.cluster], f, &te)).collect(),
-    );
-    if ctx.equivalent(&sum, h) { Some(c) } else { None }
-}
-
-/// Merge the forcing's clusters into the roots': a forcing cluster on a root adds its
-/// multiplicity (resonance); one on a root only at the values is a boundary case.
-fn merge(
-    ctx: &mut Ctx<'_>,
-    roots: &mut Vec<Cluster>,
-    forcing: &[Cluster],
-    cond: &mut Condition,
-) -> Result<(), Failure> {
-    'next: for f in forcing {
-        // a forcing e^(a t) on one side of a cosh/sinh pair splits the pair
-        if f.shape == Shape::Exp
-            && let Some(i) = roots.iter().position(|r| {
-                r.shape == Shape::Hyper
-                    && ctx.equivalent(&Expr::powi(r.b.clone(), 2), &Expr::powi(f.a.clone(), 2))
-            })
-        {
-            let r = roots.remove(i);
-            roots.push(Cluster::exp(r.b.clone(), r.mult));
-            roots.push(Cluster::exp(ctx.normal(&-&r.b), r.mult));
-        }
-        for r in roots.iter_mut() {
-            let comparable =
-                matches!((r.shape, f.shape), (Shape::Exp, Shape::Exp) | (Shape::Trig, Shape::Trig));
-            if !comparable {
-                continue;
-            }
-            let da = ctx.normal(&(&r.a - &f.a));
-            let db = ctx.normal(&(Expr::powi(r.b.clone(), 2) - Expr::powi(f.b.clone(), 2)));
-            match (ctx.decide(&da), ctx.decide(&db)) {
-                (Decided::Proved(Sign::Zero), Decided::Proved(Sign::Zero)) => {
-                    r.mult += f.mult;
-                    continue 'next;
-                }
-                (
-                    Decided::ByValue(Sign::Zero),
-                    Decided::Proved(Sign::Zero) | Decided::ByValue(Sign::Zero),
-                ) => {
-                    return Err(Failure::Degenerate(da));
-                }
-                (Decided::Proved(Sign::Zero), Decided::ByValue(Sign::Zero)) => {
-                    return Err(Failure::Degenerate(db));
-                }
-                (Decided::Proved(Sign::Zero), d)
-                    if r.shape == Shape::Trig && !matches!(d, Decided::Proved(_)) =>
-                {
-                    // (6.92b): the forced frequency is not a natural one
-                    let c = Constraint { expr: ctx.simplify(&db), relation: Relation::NotEqual };
-                    cond.push(c);
-                }
-                (d, _) if r.shape == Shape::Exp && !matches!(d, Decided::Proved(_)) => {
-                    let c = Constraint { expr: ctx.simplify(&da), relation: Relation::NotEqual };
-                    cond.push(c);
-                }
-                _ => {}
-            }
-        }
-        roots.push(f.clone());
-    }
-    Ok(())
-}
-
 // ----- the solve ---------------------------------------------------------------------------
 
 struct Group {
@@ -644,6 +279,9 @@ fn solve_group(
 ) -> Result<Group, Failure> {
     let sys = ctx.sys;
     let t = sys.time;
+    if comp.len() > MAX_SYMBOLIC_GROUP {
+        return Err(Unavailable::TooLarge { coordinates: comp.len(), limit: MAX_SYMBOLIC_GROUP }.into());
+    }
     let Some(c) = characteristic(ctx, &lin.p, &lin.k, comp) else {
         return Err(Unavailable::NotLinear.into());
     };
@@ -686,11 +324,11 @@ fn solve_group(
                         v = d2[b][b2].clone();
                     }
                     if !nf_p[ii][jj].is_zero() && !d[b][b2].is_zero() {
-                        let t1 = mul(&mut ctx.norm, &nf_p[ii][jj], &d[b][b2]);
-                        v = sub(&mut ctx.norm, &v, &t1);
+                        let t1 = ARITHMETIC.mul(&mut ctx.norm, &nf_p[ii][jj], &d[b][b2]);
+                        v = ARITHMETIC.sub(&mut ctx.norm, &v, &t1);
                     }
                     if b == b2 && !nf_k[ii][jj].is_zero() {
-                        v = sub(&mut ctx.norm, &v, &nf_k[ii][jj]);
+                        v = ARITHMETIC.sub(&mut ctx.norm, &v, &nf_k[ii][jj]);
                     }
                     row[jj * nb + b2] = v;
                 }
@@ -706,7 +344,7 @@ fn solve_group(
             let mut acc = q_int(0);
             for (r, x) in e0.iter().enumerate() {
                 if !x.is_zero() && !d[r][col].is_zero() {
-                    acc = add(&mut ctx.norm, &acc, &d[r][col]);
+                    acc = ARITHMETIC.add(&mut ctx.norm, &acc, &d[r][col]);
                 }
             }
             acc

@@ -163,7 +163,7 @@ fn linear_equilibria(ctx: &mut Ctx<'_>, gs: &[Expr], coords: &[Symbol]) -> Optio
     // coefficients that vanish only at the parameter values make the solve degenerate there
     let mut exists_if = Condition::default();
     let e = echelon(&mut ctx.norm, &ctx.sys.assumptions, a, b, n);
-    if e.inconsistent {
+    if e.inconsistent(&mut ctx.norm).is_some() {
         return Some(Vec::new());
     }
     let mut values = Vec::new();
@@ -171,9 +171,11 @@ fn linear_equilibria(ctx: &mut Ctx<'_>, gs: &[Expr], coords: &[Symbol]) -> Optio
         match e.pivot_row[j] {
             None => values.push((*q, Value::Any)),
             Some(r) => {
-                let mut terms = vec![e.b[r].to_expr()];
-                for (f, col) in e.a[r].iter().enumerate() {
-                    if f != j && e.pivot_row[f].is_none() && !col.is_zero() {
+                let mut terms = vec![e.rows[r].rhs.to_expr()];
+                for (f, col) in e.rows[r].coeffs.iter().enumerate() {
+                    if let Some(col) =
+                        col.as_ref().filter(|c| f != j && e.pivot_row[f].is_none() && !c.is_zero())
+                    {
                         terms.push(-(col.to_expr() * Expr::sym(coords[f])));
                     }
                 }
@@ -681,11 +683,13 @@ fn numeric_several(
         ctx.value_with(e, &env)
     };
     let mut found: Vec<Vec<f64>> = Vec::new();
-    let total = per.pow(m as u32);
+    // (m <= MAX_NUMERIC_COORDINATES: at most 7^3 starts; checked all the same, never wrapped)
+    let power = |d: usize| u32::try_from(d).ok().and_then(|d| per.checked_pow(d)).unwrap_or(usize::MAX);
+    let total = power(m);
     for idx in 0..total {
         let mut x: Vec<f64> = (0..m)
             .map(|d| {
-                let k = (idx / per.pow(d as u32)) % per;
+                let k = (idx / power(d)) % per;
                 let (lo, hi) = bounds[d];
                 lo + (hi - lo) * (k as f64 + 0.5) / per as f64
             })

@@ -403,6 +403,9 @@ pub enum UndefinedPart {
     LogArgument,
     /// The argument of `unit`.
     UnitArgument,
+    /// A part with no value in itself: a function outside its domain (`acos(2)`,
+    /// `log(acos(1))`), or a quotient whose divisor the normal form finds to be 0.
+    NoValue,
 }
 
 impl UndefinedPart {
@@ -412,6 +415,7 @@ impl UndefinedPart {
             UndefinedPart::Divisor => format!("division by `{part}`"),
             UndefinedPart::LogArgument => format!("`log` of `{part}`"),
             UndefinedPart::UnitArgument => format!("`unit` of `{part}`"),
+            UndefinedPart::NoValue => format!("`{part}` has no value"),
         }
     }
 }
@@ -511,6 +515,12 @@ impl ParseError {
             ParseErrorKind::DivisionByZero { divisor } => {
                 format!("division by zero: `{divisor}` is identically 0")
             }
+            ParseErrorKind::Undefined { what: what @ UndefinedPart::NoValue, part, at } if at.is_empty() => {
+                format!("undefined: {}", what.describe(part))
+            }
+            ParseErrorKind::Undefined { what: what @ UndefinedPart::NoValue, part, at } => {
+                format!("undefined where {at}: {} there", what.describe(part))
+            }
             ParseErrorKind::Undefined { what, part, at } if at.is_empty() => {
                 format!("undefined: {}, which is identically 0", what.describe(part))
             }
@@ -581,6 +591,9 @@ impl ParseError {
             ParseErrorKind::DivisionByZero { .. } => {
                 "the expression is undefined for every value of its symbols: check the divisor".to_owned()
             }
+            ParseErrorKind::Undefined { what: UndefinedPart::NoValue, .. } => {
+                "a function outside its domain (`log(0)`, `acos(2)`, `tan(pi/2)`) or a division by zero has no value; motus reports it instead of folding it to a number".to_owned()
+            }
             ParseErrorKind::Undefined { at, .. } if at.is_empty() => {
                 "the expression is undefined for every value of its symbols: rewrite this part".to_owned()
             }
@@ -608,6 +621,7 @@ impl ParseError {
             ParseErrorKind::TooDeep { .. } => "too deep here".to_owned(),
             ParseErrorKind::TooManyPrimes { .. } => "too many primes".to_owned(),
             ParseErrorKind::DivisionByZero { .. } => "this is 0".to_owned(),
+            ParseErrorKind::Undefined { what: UndefinedPart::NoValue, .. } => "this has no value".to_owned(),
             ParseErrorKind::Undefined { at, .. } if at.is_empty() => "this is 0".to_owned(),
             ParseErrorKind::Undefined { .. } => "this is 0 there".to_owned(),
         }

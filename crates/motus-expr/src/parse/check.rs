@@ -144,7 +144,11 @@ impl<'a> Checker<'a> {
 
     /// The value of every node is settled here: the one place to refuse a value that is
     /// undefined in itself.
-    fn settle(&mut self, _node: &Ast, value: Expr) -> Result<Expr, ParseError> {
+    fn settle(&mut self, node: &Ast, value: Expr) -> Result<Expr, ParseError> {
+        // bottom-up, so the first node found undefined is the innermost one
+        if value.contains_undefined() {
+            return Err(self.undefined(node, UndefinedPart::NoValue));
+        }
         Ok(value)
     }
 
@@ -157,7 +161,7 @@ impl<'a> Checker<'a> {
                 Step::Enter(node) => {
                     let leaf = match &node.kind {
                         AstKind::Sym(s) => {
-                            Some(self.values.get(*s).cloned().unwrap_or_else(|| Expr::sym(*s)))
+                            Some(self.values.get(*s).cloned().unwrap_or_else(|| node.to_expr()))
                         }
                         AstKind::Num(_) | AstKind::Pi => Some(node.to_expr()),
                         _ => None,
