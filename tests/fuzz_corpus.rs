@@ -1,11 +1,9 @@
-//! The fuzz targets (fuzz/src/lib.rs, run by `cargo fuzz`, see docs/fuzzing.md) over their
+//! The fuzz targets (fuzz/src/lib.rs, run by `cargo fuzz`, see docs/reliability.md) over their
 //! checked-in corpus, tests/data/fuzz/<target>/: every input runs without a panic and keeps
 //! the target's properties (spans inside the input, results that read back and keep their
 //! values, diagnostics on refusal), and the inputs below keep their expected outcome.
 //!
-//! The corpus holds the stress cases of issue 11. Where their fix is still open, only "no
-//! panic, terminates" is asserted (the `PENDING` lists); the expectations in the tables are what
-//! is right today.
+//! The corpus holds the stress cases of issue 11, each with the outcome its fix gives.
 
 #[path = "../fuzz/src/lib.rs"]
 mod targets;
@@ -70,16 +68,26 @@ fn outcome<'a, T>(outcomes: &'a [(String, T)], name: &str) -> &'a T {
     &outcomes.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("no corpus input {name}")).1
 }
 
-/// Inputs of issue 11 whose right outcome other parts of the issue are fixing: run for "no
-/// panic, terminates" only. After they land: `acos1-over-acos1`, `log0-minus-log0` refused as
-/// undefined; `huge-constant-power` bounded (and its full form `(1e1000 + x)^64` added).
-const EXPR_PENDING: [&str; 3] = ["acos1-over-acos1", "log0-minus-log0", "huge-constant-power"];
-
 #[test]
 fn expr_corpus() {
     let outcomes = run_all("expr", 40, targets::expr_outcome);
-    for name in EXPR_PENDING {
-        eprintln!("pending: {name}: {:?}", outcome(&outcomes, name));
+    // issue 11: undefined values are refused, never folded (`acos(1)` is 0, `log(0)` has none)
+    for (name, message) in
+        [("acos1-over-acos1", "division by zero"), ("log0-minus-log0", "undefined: `log` of `0`")]
+    {
+        match outcome(&outcomes, name) {
+            ExprOutcome::Refused(m) => assert!(m.contains(message), "{name}: {m}"),
+            other => panic!("{name}: {other:?}"),
+        }
+    }
+    // a power of a sum with a huge constant is kept unexpanded (bounded work), at 8 and 64
+    for (name, exponent) in [("huge-constant-power", "^8"), ("huge-constant-power-64", "^64")] {
+        match outcome(&outcomes, name) {
+            ExprOutcome::Simplified(text) => {
+                assert!(text.starts_with("(x + 1000") && text.ends_with(exponent), "{name}: {text}")
+            }
+            other => panic!("{name}: {other:?}"),
+        }
     }
     // refused by the parser or the divisor check, with a diagnostic (its span checked by the
     // target)
@@ -117,21 +125,25 @@ fn expr_corpus() {
     assert_eq!(outcome(&outcomes, "invalid-utf8"), &ExprOutcome::Ignored);
 }
 
-/// Models of issue 11 being fixed elsewhere (today all but the last derive, silently wrong):
-/// after the fixes, `disguised-zero-fixed` (today `phi'' = 0`) and `unit-of-fixed-zero` (a zero
-/// force) are refused as undefined where the coordinate is fixed, `parameter-underscore` is
-/// refused by the reader, `z-minus-literal-zero-units` derives, and
-/// the hostile names (`name-with-*`, `latex-injection`) are escaped by codegen and derive's
-/// LaTeX (their own tests).
-const MODEL_PENDING: [&str; 4] =
-    ["disguised-zero-fixed", "unit-of-fixed-zero", "parameter-underscore", "z-minus-literal-zero-units"];
-
 #[test]
 fn model_corpus() {
     let outcomes = run_all("model", 25, targets::model_outcome);
-    for name in MODEL_PENDING {
-        eprintln!("pending: {name}: {:?}", outcome(&outcomes, name));
+    // issue 11: zeros that appear once the fixed coordinates are in are refused at their place
+    for (name, message) in [
+        ("disguised-zero-fixed", "undefined where r = l: division by `r - l`, which is 0 there"),
+        ("unit-of-fixed-zero", "undefined where z = 0: `unit` of `k*z`, which is 0 there"),
+    ] {
+        match outcome(&outcomes, name) {
+            ModelOutcome::NotDerived(m) => assert!(m.contains(message), "{name}: {m}"),
+            other => panic!("{name}: {other:?}"),
+        }
     }
+    match outcome(&outcomes, "parameter-underscore") {
+        ModelOutcome::Unreadable(m) => assert!(m.contains("`_` is not a symbol name"), "{m}"),
+        other => panic!("parameter-underscore: {other:?}"),
+    }
+    // the literal 0 has every dimension
+    assert!(matches!(outcome(&outcomes, "z-minus-literal-zero-units"), ModelOutcome::Derived(_)));
     for name in ["empty", "invalid-toml", "duplicate-key", "unknown-system", "bad-unit", "stop-condition-bad"]
     {
         assert!(
@@ -166,17 +178,20 @@ fn model_corpus() {
     }
 }
 
-/// Settings of issue 11 being fixed elsewhere: `negative-t-end` gets a message about the
-/// interval (not "invalid value ' -5'"), `dt-many-digits` and `tiny-negative-dt` echo `dt`
-/// shortly.
-const SIMULATE_PENDING: [&str; 3] = ["negative-t-end", "dt-many-digits", "tiny-negative-dt"];
-
 #[test]
 fn simulate_corpus() {
     let outcomes = run_all("simulate", 20, targets::simulate_outcome);
-    for name in SIMULATE_PENDING {
-        eprintln!("pending: {name}: {:?}", outcome(&outcomes, name));
+    // issue 11: a negative end time is read and explained; numbers are echoed in shortest form
+    for (name, message) in [
+        ("negative-t-end", "t_end = -5 must be finite and after the start time t0 = 0"),
+        ("tiny-negative-dt", "dt = -1e-300 must be positive"),
+    ] {
+        match outcome(&outcomes, name) {
+            Some((1, m)) => assert!(m.contains(message), "{name}: {m}"),
+            other => panic!("{name}: {other:?}"),
+        }
     }
+    assert_eq!(outcome(&outcomes, "dt-many-digits").as_ref().map(|(c, _)| *c), Some(0));
     let code = |name: &str| outcome(&outcomes, name).as_ref().map(|(c, _)| *c);
     for name in [
         "defaults",

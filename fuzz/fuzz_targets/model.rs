@@ -1,4 +1,4 @@
-//! `cargo fuzz run model`: see docs/fuzzing.md and `motus_fuzz::model`.
+//! `cargo fuzz run model`: see docs/reliability.md and `motus_fuzz::model`.
 #![no_main]
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| motus_fuzz::model(data));

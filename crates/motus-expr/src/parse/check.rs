@@ -122,7 +122,11 @@ impl<'a> Checker<'a> {
         ParseError {
             kind: ParseErrorKind::Undefined {
                 what,
-                part: part.to_expr().to_string(),
+                part: if what == UndefinedPart::NoValue {
+                    unfolded(part)
+                } else {
+                    part.to_expr().to_string()
+                },
                 at: self.values.describe(part),
             },
             span: part.span,
@@ -232,5 +236,37 @@ impl<'a> Checker<'a> {
                 Expr::call(*f, args)
             }
         })
+    }
+}
+
+/// `node` as written one level down: its children folded (they have values), the node itself
+/// not (its value is undefined, which says nothing of what was written).
+fn unfolded(node: &Ast) -> String {
+    let child = |a: &Ast| {
+        let text = a.to_expr().to_string();
+        if matches!(a.kind, AstKind::Num(_) | AstKind::Pi | AstKind::Sym(_) | AstKind::Call { .. }) {
+            text
+        } else {
+            format!("({text})")
+        }
+    };
+    match &node.kind {
+        AstKind::Call { func, args } => {
+            let args: Vec<String> = args.iter().map(|a| a.to_expr().to_string()).collect();
+            format!("{}({})", func.name(), args.join(", "))
+        }
+        AstKind::Pow(b, e) => format!("{}^{}", child(b), child(e)),
+        AstKind::Neg(a) => format!("-{}", child(a)),
+        AstKind::Sum(ops) | AstKind::Product(ops) => {
+            let mut text = String::new();
+            for (i, o) in ops.iter().enumerate() {
+                if i > 0 {
+                    text.push_str(&format!(" {} ", o.op.symbol()));
+                }
+                text.push_str(&child(&o.ast));
+            }
+            text
+        }
+        AstKind::Num(_) | AstKind::Pi | AstKind::Sym(_) => node.to_expr().to_string(),
     }
 }
