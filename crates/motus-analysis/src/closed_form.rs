@@ -28,7 +28,7 @@ use motus_expr::BigRational;
 use motus_expr::{Expr, Func, Kind, NormalForm, Symbol};
 use num_complex::Complex64;
 
-use crate::linalg::{ARITHMETIC, determinant, solve_unique};
+use crate::linalg::{determinant, solve_unique};
 use crate::linear::{Linear, components, linear_part};
 use crate::poly::coefficients;
 use crate::sign::{Condition, Constraint, Decided, Relation, Sign};
@@ -200,7 +200,7 @@ fn derivative_matrix(ctx: &mut Ctx<'_>, clusters: &[Cluster], basis: &[BasisFn])
         }
         let mut put = |ctx: &mut Ctx<'_>, part: Part, v: &NormalForm| {
             let row = index(f.cluster, f.j, part).expect("same power in basis");
-            d[row][col] = ARITHMETIC.add(&mut ctx.norm, &d[row][col], v);
+            d[row][col] = ctx.norm.add(&d[row][col], v);
         };
         match f.part {
             Part::Exp => put(ctx, Part::Exp, &a),
@@ -234,8 +234,8 @@ fn mat_mul(ctx: &mut Ctx<'_>, a: &[Vec<NormalForm>], b: &[Vec<NormalForm>]) -> V
                     let mut acc = q_int(0);
                     for (k, x) in row.iter().enumerate() {
                         if !x.is_zero() && !b[k][j].is_zero() {
-                            let p = ARITHMETIC.mul(&mut ctx.norm, x, &b[k][j]);
-                            acc = ARITHMETIC.add(&mut ctx.norm, &acc, &p);
+                            let p = ctx.norm.mul(x, &b[k][j]);
+                            acc = ctx.norm.add(&acc, &p);
                         }
                     }
                     acc
@@ -324,11 +324,11 @@ fn solve_group(
                         v = d2[b][b2].clone();
                     }
                     if !nf_p[ii][jj].is_zero() && !d[b][b2].is_zero() {
-                        let t1 = ARITHMETIC.mul(&mut ctx.norm, &nf_p[ii][jj], &d[b][b2]);
-                        v = ARITHMETIC.sub(&mut ctx.norm, &v, &t1);
+                        let t1 = ctx.norm.mul(&nf_p[ii][jj], &d[b][b2]);
+                        v = ctx.norm.sub(&v, &t1);
                     }
                     if b == b2 && !nf_k[ii][jj].is_zero() {
-                        v = ARITHMETIC.sub(&mut ctx.norm, &v, &nf_k[ii][jj]);
+                        v = ctx.norm.sub(&v, &nf_k[ii][jj]);
                     }
                     row[jj * nb + b2] = v;
                 }
@@ -344,7 +344,7 @@ fn solve_group(
             let mut acc = q_int(0);
             for (r, x) in e0.iter().enumerate() {
                 if !x.is_zero() && !d[r][col].is_zero() {
-                    acc = ARITHMETIC.add(&mut ctx.norm, &acc, &d[r][col]);
+                    acc = ctx.norm.add(&acc, &d[r][col]);
                 }
             }
             acc

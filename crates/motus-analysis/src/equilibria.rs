@@ -163,7 +163,7 @@ fn linear_equilibria(ctx: &mut Ctx<'_>, gs: &[Expr], coords: &[Symbol]) -> Optio
     // coefficients that vanish only at the parameter values make the solve degenerate there
     let mut exists_if = Condition::default();
     let e = echelon(&mut ctx.norm, &ctx.sys.assumptions, a, b, n);
-    if e.inconsistent(&mut ctx.norm).is_some() {
+    if e.inconsistent().is_some() {
         return Some(Vec::new());
     }
     let mut values = Vec::new();

@@ -2,11 +2,8 @@
 //! [`motus_expr::linsolve`] (shared with the derivation): reduced row echelon forms of linear
 //! systems with symbolic coefficients, pivots chosen for the analysis, and determinants.
 
-use motus_expr::linsolve::{self, Arithmetic, Echelon, Row};
+use motus_expr::linsolve::{self, Echelon, Row};
 use motus_expr::{Assumptions, NormalForm, Normalizer};
-
-/// The arithmetic of the analysis: canonical products (its systems are small, with roots).
-pub(crate) const ARITHMETIC: Arithmetic = Arithmetic::Canonical;
 
 /// The reduced row echelon form of `[a | b]`. Among the nonzero candidates of a column the
 /// pivot is a constant if there is one, then what the assumptions prove nonzero (`Omega`), so
@@ -30,7 +27,7 @@ pub(crate) fn echelon(
         };
         (rank, x.numerator().len() + x.denominator().len())
     };
-    linsolve::reduce(norm, ARITHMETIC, rows, unknowns, key)
+    linsolve::reduce(norm, rows, unknowns, key)
 }
 
 /// The unique solution of `a x = b`, or `None` when it is not unique or does not exist.
@@ -41,10 +38,10 @@ pub(crate) fn solve_unique(
     b: Vec<NormalForm>,
     unknowns: usize,
 ) -> Option<Vec<NormalForm>> {
-    echelon(norm, assumptions, a, b, unknowns).solution(norm).ok()
+    echelon(norm, assumptions, a, b, unknowns).solution().ok()
 }
 
 /// `det m`, by fraction-free elimination (`O(n^3)` products).
 pub(crate) fn determinant(norm: &mut Normalizer<'_>, m: Vec<Vec<NormalForm>>) -> NormalForm {
-    linsolve::determinant(norm, ARITHMETIC, m).0
+    linsolve::determinant(norm, m).0
 }

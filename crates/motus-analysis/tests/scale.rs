@@ -11,7 +11,7 @@
 
 use motus_analysis::Class;
 use motus_analysis::spectrum::classify_rational;
-use motus_expr::linsolve::{Arithmetic, determinant};
+use motus_expr::linsolve::determinant;
 use motus_expr::{Assumptions, BigRational, Expr, NormalForm, Normalizer};
 
 const SIZES: [usize; 9] = [4, 12, 22, 32, 63, 64, 65, 66, 128];
@@ -130,7 +130,7 @@ fn tridiagonal_determinants_take_linear_work() {
                     .collect()
             })
             .collect();
-        let (det, products) = determinant(&mut nz, Arithmetic::Plain, m);
+        let (det, products) = determinant(&mut nz, m);
         let (mut d0, mut d1) = (q(1), a.clone());
         for _ in 1..n {
             let d2 = &a * &d1 - &b * &b * &d0;
@@ -152,7 +152,7 @@ fn symbolic_determinant_of_a_chain_of_three() {
     let text = [["l^2 + 2*k/m", "-k/m", "0"], ["-k/m", "l^2 + 2*k/m", "-k/m"], ["0", "-k/m", "l^2 + 2*k/m"]];
     let m: Vec<Vec<NormalForm>> =
         text.iter().map(|r| r.iter().map(|x| nz.normalize(&e(x))).collect()).collect();
-    let (det, _) = determinant(&mut nz, Arithmetic::Canonical, m);
+    let (det, _) = determinant(&mut nz, m);
     // a^3 - 2 a b^2 with a = l^2 + 2k/m, b = k/m
     let want = e("(l^2 + 2*k/m)^3 - 2*(l^2 + 2*k/m)*(k/m)^2");
     let diff = Expr::add(vec![det.to_expr(), -want]);

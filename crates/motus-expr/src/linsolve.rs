@@ -9,71 +9,17 @@
 //!   divisions, and the entries stay polynomials when the matrix's are.
 //!
 //! Every decision (is this pivot nonzero, does this row read `0 = b`, does a pivot row leave
-//! an unknown free) is taken on [`canon`] of the entry, never on a raw product.
+//! an unknown free) is taken on the entry itself: `Normalizer`'s products, sums and inverses
+//! are canonical, so an entry that is zero is the zero form (crates/motus-expr/tests/canonical.rs).
 
 use std::borrow::Cow;
 
 use crate::{BigRational, NormalForm, Normalizer};
 
-/// The normal form of `x.to_expr()`: `Normalizer::mul` can leave a root kernel and its symbol
-/// unmerged (`sqrt(m)^2*m^-1`), so that a zero does not look zero; normalising the expression
-/// again merges them (the expression's constructors merge the powers of one base).
-/// (`Normalizer::is_fixed_point` is no shortcut here: it takes `sqrt(l)*l^-1` for one.)
-///
-/// TEMPORARY (issue 11): once `Normalizer::mul`, `add` and `sub` return canonical forms, this
-/// body becomes `x.clone()`, and this module's decisions are taken on the plain entries.
-pub fn canon(nz: &mut Normalizer<'_>, x: &NormalForm) -> NormalForm {
-    if x.is_zero() { x.clone() } else { nz.normalize(&x.to_expr()) }
-}
-
-/// How the products and sums of an elimination are formed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Arithmetic {
-    /// As `Normalizer` gives them; only the decisions are taken on [`canon`] (the
-    /// derivation's large sparse systems: a second normalisation of every entry would double
-    /// their cost).
-    Plain,
-    /// Each result passed through [`canon`] (the analysis's small systems with roots, whose
-    /// unmerged zeros would otherwise pile up: `sqrt(l)*l^-1 - l^(-1/2)`).
-    Canonical,
-}
-
-impl Arithmetic {
-    fn apply(self, nz: &mut Normalizer<'_>, x: NormalForm) -> NormalForm {
-        match self {
-            Arithmetic::Plain => x,
-            Arithmetic::Canonical => canon(nz, &x),
-        }
-    }
-
-    /// `a*b`.
-    pub fn mul(self, nz: &mut Normalizer<'_>, a: &NormalForm, b: &NormalForm) -> NormalForm {
-        let x = nz.mul(a, b);
-        self.apply(nz, x)
-    }
-
-    /// `a + b`.
-    pub fn add(self, nz: &mut Normalizer<'_>, a: &NormalForm, b: &NormalForm) -> NormalForm {
-        let x = nz.add(a, b);
-        self.apply(nz, x)
-    }
-
-    /// `a - b`.
-    pub fn sub(self, nz: &mut Normalizer<'_>, a: &NormalForm, b: &NormalForm) -> NormalForm {
-        let x = nz.sub(a, b);
-        self.apply(nz, x)
-    }
-
-    /// `1/a`, `None` for zero.
-    pub fn inv(self, nz: &mut Normalizer<'_>, a: &NormalForm) -> Option<NormalForm> {
-        let x = nz.inv(a)?;
-        Some(self.apply(nz, x))
-    }
-}
-
-/// Whether `x` is not zero, decided on its canonical form.
-pub fn is_nonzero(nz: &mut Normalizer<'_>, x: &NormalForm) -> bool {
-    !x.is_zero() && !canon(nz, x).is_zero()
+/// Whether `x` is not zero: normal forms are canonical (`Normalizer`'s operations return
+/// them), so a zero is the zero form.
+pub fn is_nonzero(x: &NormalForm) -> bool {
+    !x.is_zero()
 }
 
 /// One equation `sum_j coeffs[j] x_j = rhs`.
@@ -119,34 +65,30 @@ pub enum Unsolvable {
 
 impl Echelon<'_> {
     /// The first row without a pivot whose right side is not zero, as an index of the input.
-    pub fn inconsistent(&self, nz: &mut Normalizer<'_>) -> Option<usize> {
-        (self.rank..self.rows.len()).find(|&i| is_nonzero(nz, &self.rows[i].rhs)).map(|i| self.order[i])
+    pub fn inconsistent(&self) -> Option<usize> {
+        (self.rank..self.rows.len()).find(|&i| is_nonzero(&self.rows[i].rhs)).map(|i| self.order[i])
     }
 
     /// A column without a pivot (a free unknown) where row `r` has a nonzero coefficient. (The
     /// pivot columns are cleared exactly: see [`reduce`].)
-    pub fn free_in(&self, nz: &mut Normalizer<'_>, r: usize) -> Option<usize> {
+    pub fn free_in(&self, r: usize) -> Option<usize> {
         let row = &self.rows[r];
-        (0..row.coeffs.len()).find(|&j| {
-            self.pivot_row[j].is_none() && row.coeffs[j].as_ref().is_some_and(|x| is_nonzero(nz, x))
-        })
+        (0..row.coeffs.len())
+            .find(|&j| self.pivot_row[j].is_none() && row.coeffs[j].as_ref().is_some_and(is_nonzero))
     }
 
     /// The unique solution, one normal form per unknown.
-    pub fn solution(self, nz: &mut Normalizer<'_>) -> Result<Vec<NormalForm>, Unsolvable> {
-        if let Some(row) = self.inconsistent(nz) {
+    pub fn solution(self) -> Result<Vec<NormalForm>, Unsolvable> {
+        if let Some(row) = self.inconsistent() {
             let residual = self.rows[self.order.iter().position(|&i| i == row).expect("a row")].rhs.clone();
             return Err(Unsolvable::Inconsistent { row, residual: residual.into_owned() });
         }
         for (col, r) in self.pivot_row.iter().enumerate() {
             let Some(r) = *r else { return Err(Unsolvable::Underdetermined { column: col }) };
-            if let Some(j) = self.free_in(nz, r) {
+            if let Some(j) = self.free_in(r) {
                 return Err(Unsolvable::Underdetermined { column: j });
             }
         }
-        // (the values as the arithmetic made them: canonical under `Arithmetic::Canonical`;
-        // under `Plain` a second normalisation of a large solution would cost as much as the
-        // solve, and the caller normalises what it prints)
         let mut rows: Vec<Option<Row<'_>>> = self.rows.into_iter().map(Some).collect();
         Ok(self
             .pivot_row
@@ -157,13 +99,11 @@ impl Echelon<'_> {
 }
 
 /// Gauss–Jordan elimination of `rows` in `columns` unknowns. For each column the pivot is the
-/// candidate with the least `key` (ties: the first row), among the entries that are nonzero
-/// ([`canon`]); it is scaled to one and its column cleared in every other row. Zero entries
+/// candidate with the least `key` (ties: the first row), among the nonzero entries; it is scaled to one and its column cleared in every other row. Zero entries
 /// are skipped where the arithmetic would give them back unchanged (`0*x = 0`, and `x - 0 = x`
 /// for a polynomial `x`), so a sparse system costs what its nonzero entries cost.
 pub fn reduce<'a>(
     nz: &mut Normalizer<'_>,
-    arithmetic: Arithmetic,
     mut rows: Vec<Row<'a>>,
     columns: usize,
     mut key: impl FnMut(&NormalForm) -> (u8, usize),
@@ -171,15 +111,6 @@ pub fn reduce<'a>(
     let zero = NormalForm::constant(BigRational::from_integer(0.into()));
     let one = NormalForm::constant(BigRational::from_integer(1.into()));
     let raw_nonzero = |x: &Option<NormalForm>| x.as_ref().is_some_and(|x| !x.is_zero());
-    if arithmetic == Arithmetic::Canonical {
-        // canonical from the start (an entry the elimination does not touch is a result too)
-        for row in rows.iter_mut() {
-            for x in row.coeffs.iter_mut() {
-                *x = x.take().map(|x| canon(nz, &x)).filter(|x| !x.is_zero());
-            }
-            row.rhs = Cow::Owned(canon(nz, &row.rhs));
-        }
-    }
     let mut order: Vec<usize> = (0..rows.len()).collect();
     let mut pivot_row = vec![None; columns];
     let mut products = 0;
@@ -188,44 +119,27 @@ pub fn reduce<'a>(
         if r == rows.len() {
             break;
         }
-        let mut candidates: Vec<((u8, usize), usize)> = (r..rows.len())
+        let chosen = (r..rows.len())
             .filter(|&i| raw_nonzero(&rows[i].coeffs[col]))
             .map(|i| (key(rows[i].coeffs[col].as_ref().expect("nonzero")), i))
-            .collect();
-        candidates.sort();
-        let mut chosen = None;
-        for (_, i) in candidates {
-            let x = rows[i].coeffs[col].as_ref().expect("nonzero");
-            let c = canon(nz, x);
-            if c.is_zero() {
-                // a zero that did not look like one: it is none
-                rows[i].coeffs[col] = None;
-                continue;
-            }
-            if c != *x {
-                rows[i].coeffs[col] = Some(c);
-            }
-            chosen = Some(i);
-            break;
-        }
-        let Some(p) = chosen else { continue };
+            .min();
+        let Some((_, p)) = chosen else { continue };
         rows.swap(r, p);
         order.swap(r, p);
-        let inv =
-            arithmetic.inv(nz, rows[r].coeffs[col].as_ref().expect("the pivot")).expect("a nonzero pivot");
+        let inv = nz.inv(rows[r].coeffs[col].as_ref().expect("the pivot")).expect("a nonzero pivot");
         let pivot = &mut rows[r];
         for (j, x) in pivot.coeffs.iter_mut().enumerate() {
             match x {
                 // the pivot is one exactly (`p * (1/p)` may not look like one)
                 _ if j == col => *x = Some(one.clone()),
                 Some(v) if !v.is_zero() => {
-                    *v = arithmetic.mul(nz, v, &inv);
+                    *v = nz.mul(v, &inv);
                     products += 1;
                 }
                 _ => {}
             }
         }
-        pivot.rhs = Cow::Owned(arithmetic.mul(nz, &pivot.rhs, &inv));
+        pivot.rhs = Cow::Owned(nz.mul(&pivot.rhs, &inv));
         products += 1;
         let (before, rest) = rows.split_at_mut(r);
         let (pivot, after) = rest.split_first_mut().expect("the pivot row");
@@ -237,14 +151,14 @@ pub fn reduce<'a>(
                 if p_zero && x.as_ref().is_none_or(|x| x.is_zero() || x.denominator().is_one()) {
                     continue;
                 }
-                let t = arithmetic.mul(nz, &f, p.as_ref().unwrap_or(&zero));
+                let t = nz.mul(&f, p.as_ref().unwrap_or(&zero));
                 products += 1;
-                *x = Some(arithmetic.sub(nz, x.as_ref().unwrap_or(&zero), &t));
+                *x = Some(nz.sub(x.as_ref().unwrap_or(&zero), &t));
             }
             if !pivot.rhs.is_zero() || !row.rhs.denominator().is_one() {
-                let t = arithmetic.mul(nz, &f, &pivot.rhs);
+                let t = nz.mul(&f, &pivot.rhs);
                 products += 1;
-                row.rhs = Cow::Owned(arithmetic.sub(nz, &row.rhs, &t));
+                row.rhs = Cow::Owned(nz.sub(&row.rhs, &t));
             }
         }
         *pivot_of = Some(r);
@@ -255,24 +169,15 @@ pub fn reduce<'a>(
 
 /// `det m` of a square matrix by fraction-free elimination (Bareiss): step `k` replaces
 /// `a_ij` (`i, j > k`) by `(a_kk a_ij - a_ik a_kj) / a_(k-1)(k-1)`, an exact division (the
-/// entries after step `k` are minors of `m`). The pivot is the nonzero ([`canon`]) candidate
+/// entries after step `k` are minors of `m`). The pivot is the nonzero candidate
 /// with the fewest terms; a row swap changes the sign. Returns the determinant and the number
 /// of products of normal forms taken (`O(n^3)`, fewer for a sparse matrix).
-pub fn determinant(
-    nz: &mut Normalizer<'_>,
-    arithmetic: Arithmetic,
-    mut m: Vec<Vec<NormalForm>>,
-) -> (NormalForm, usize) {
+pub fn determinant(nz: &mut Normalizer<'_>, mut m: Vec<Vec<NormalForm>>) -> (NormalForm, usize) {
     let n = m.len();
     let one = NormalForm::constant(BigRational::from_integer(1.into()));
     let zero = NormalForm::constant(BigRational::from_integer(0.into()));
     assert!(m.iter().all(|row| row.len() == n), "a square matrix");
     let size = |x: &NormalForm| x.numerator().len() + x.denominator().len();
-    if arithmetic == Arithmetic::Canonical {
-        for x in m.iter_mut().flatten() {
-            *x = canon(nz, x);
-        }
-    }
     let mut products = 0;
     let mut negative = false;
     let mut prev_inv = one.clone();
@@ -280,18 +185,7 @@ pub fn determinant(
         let mut candidates: Vec<(usize, usize)> =
             (k..n).filter(|&i| !m[i][k].is_zero()).map(|i| (size(&m[i][k]), i)).collect();
         candidates.sort();
-        let mut chosen = None;
-        for (_, i) in candidates {
-            let c = canon(nz, &m[i][k]);
-            if c.is_zero() {
-                m[i][k] = zero.clone();
-                continue;
-            }
-            m[i][k] = c;
-            chosen = Some(i);
-            break;
-        }
-        let Some(p) = chosen else { return (zero, products) };
+        let Some(&(_, p)) = candidates.first() else { return (zero, products) };
         if p != k {
             m.swap(p, k);
             negative = !negative;
@@ -309,31 +203,31 @@ pub fn determinant(
                 }
                 let mut v = if keep {
                     products += 1;
-                    arithmetic.mul(nz, pivot, &row[j])
+                    nz.mul(pivot, &row[j])
                 } else {
                     zero.clone()
                 };
                 if cross {
                     products += 1;
-                    let t = arithmetic.mul(nz, &f, &pivot_row[j]);
-                    v = arithmetic.sub(nz, &v, &t);
+                    let t = nz.mul(&f, &pivot_row[j]);
+                    v = nz.sub(&v, &t);
                 }
                 if k > 0 && !v.is_zero() {
                     products += 1;
-                    v = arithmetic.mul(nz, &v, &prev_inv);
+                    v = nz.mul(&v, &prev_inv);
                 }
                 row[j] = v;
             }
             row[k] = zero.clone();
         }
         if k + 1 < n {
-            prev_inv = arithmetic.inv(nz, &m[k][k]).expect("a nonzero pivot");
+            prev_inv = nz.inv(&m[k][k]).expect("a nonzero pivot");
         }
     }
     let det = if n == 0 { one } else { m[n - 1][n - 1].clone() };
     if negative {
         let neg = nz.neg(&det);
-        return (arithmetic.apply(nz, neg), products);
+        return (neg, products);
     }
     (det, products)
 }

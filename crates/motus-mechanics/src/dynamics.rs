@@ -6,7 +6,7 @@
 //! `A(q, q', t) [q''; R] = b(q, q', t)` is solved, and each `q''` and `R` is given as an
 //! expression of `q`, `q'`, `t` and the parameters.
 
-use motus_expr::linsolve::{self, Arithmetic, Row, Unsolvable};
+use motus_expr::linsolve::{self, Row, Unsolvable};
 use motus_expr::{
     Assumptions, Ast, Expr, MapCache, NormalForm, Normalizer, Substitution, Symbol, TimeDerivative,
 };
@@ -608,9 +608,8 @@ fn solve_linear(
         rows.push(Row { coeffs, rhs: b });
     }
     // the first nonzero pivot of each column (deterministic)
-    let echelon = linsolve::reduce(nz, Arithmetic::Plain, rows, unknowns.len(), |_| (0, 0));
-    echelon.solution(nz).map(|values| unknowns.iter().copied().zip(values).collect()).map_err(|why| match why
-    {
+    let echelon = linsolve::reduce(nz, rows, unknowns.len(), |_| (0, 0));
+    echelon.solution().map(|values| unknowns.iter().copied().zip(values).collect()).map_err(|why| match why {
         Unsolvable::Inconsistent { row, residual } => DeriveError::Inconsistent {
             component: name(&components[row]),
             residual: residual.to_expr().to_string(),

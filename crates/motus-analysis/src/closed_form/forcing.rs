@@ -123,8 +123,8 @@ pub(super) fn decompose(
                 let mut acc = q_int(0);
                 for (r, x) in row.iter().enumerate() {
                     if !x.is_zero() && !d[r][col].is_zero() {
-                        let p = ARITHMETIC.mul(&mut ctx.norm, x, &d[r][col]);
-                        acc = ARITHMETIC.add(&mut ctx.norm, &acc, &p);
+                        let p = ctx.norm.mul(x, &d[r][col]);
+                        acc = ctx.norm.add(&acc, &p);
                     }
                 }
                 acc
