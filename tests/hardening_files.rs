@@ -7,47 +7,11 @@
 mod common;
 use common::motus;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::Duration;
 
-/// A fresh directory under the system's temporary directory, unique to this process and test.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(test: &str) -> TempDir {
-        let dir = std::env::temp_dir().join(format!("motus-files-{}-{test}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("temporary directory");
-        TempDir(dir)
-    }
-
-    fn path(&self, name: &str) -> String {
-        self.0.join(name).display().to_string()
-    }
-
-    fn write(&self, name: &str, text: &str) -> String {
-        let path = self.path(name);
-        std::fs::write(&path, text).expect("write");
-        path
-    }
-
-    /// The names of the files in the directory, sorted.
-    fn names(&self) -> Vec<String> {
-        let mut names: Vec<String> = std::fs::read_dir(&self.0)
-            .expect("read_dir")
-            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
-        names
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
+use common::temp_dir::TempDir;
 
 const DRIFT: &str = "tests/data/files/drift.toml";
 const OSCILLATOR: &str = "examples/damped-oscillator.toml";
@@ -66,7 +30,7 @@ fn oscillator_with(dir: &TempDir, name: &str, extra: &str) -> String {
 
 #[test]
 fn an_output_that_is_the_model_is_refused_and_the_model_kept() {
-    let dir = TempDir::new("model-as-output");
+    let dir = TempDir::new("files", "model-as-output");
     let model = dir.write("m.toml", &read(OSCILLATOR));
     // --plot m.toml: the extension is checked first
     let (code, out, err) = motus(&["simulate", &model, "--plot", &model]);
@@ -102,7 +66,7 @@ fn an_output_that_is_the_model_is_refused_and_the_model_kept() {
 
 #[test]
 fn two_outputs_that_are_one_file_are_refused() {
-    let dir = TempDir::new("same-outputs");
+    let dir = TempDir::new("files", "same-outputs");
     let out = dir.path("r.csv");
     // --out r.csv --plot r.csv: the plot must be an .svg
     let (code, _, err) = motus(&["simulate", OSCILLATOR, "--out", &out, "--plot", &out]);
@@ -130,7 +94,7 @@ fn two_outputs_that_are_one_file_are_refused() {
 /// never started, and nothing is written.
 #[test]
 fn output_extensions_are_checked_before_the_run() {
-    let dir = TempDir::new("extensions");
+    let dir = TempDir::new("files", "extensions");
     for bad in ["r.txt", "r", "r.CSV.bak"] {
         let path = dir.path(bad);
         let (code, out, err) = motus(&["simulate", OSCILLATOR, "--set", "x=1e300", "--out", &path]);
@@ -154,7 +118,7 @@ fn output_extensions_are_checked_before_the_run() {
 
 #[test]
 fn a_run_that_hits_max_steps_writes_its_rows_marked_partial() {
-    let dir = TempDir::new("max-steps");
+    let dir = TempDir::new("files", "max-steps");
     let model = oscillator_with(&dir, "m.toml", "[simulate]\nt_end = 100.0\nmax_steps = 60\n");
     let csv = dir.path("r.csv");
     std::fs::write(&csv, "an older run\n").unwrap();
@@ -207,7 +171,7 @@ fn a_run_that_hits_max_steps_writes_its_rows_marked_partial() {
 
 #[test]
 fn a_successful_run_has_no_partial_marker() {
-    let dir = TempDir::new("complete");
+    let dir = TempDir::new("files", "complete");
     let csv = dir.path("r.csv");
     let json = dir.path("r.json");
     assert_eq!(motus(&["simulate", OSCILLATOR, "--out", &csv]).0, 0);
@@ -231,7 +195,7 @@ fn binary() -> Command {
 /// named `.r.csv.motus-XXXXXX.tmp`.
 #[test]
 fn a_killed_run_leaves_the_previous_file_intact() {
-    let dir = TempDir::new("killed");
+    let dir = TempDir::new("files", "killed");
     let csv = dir.path("r.csv");
     std::fs::write(&csv, "t,x,x'\n0.0,0.0,1.0\n").unwrap();
     let mut child = binary()
@@ -289,7 +253,7 @@ fn peak_rss_kib(mut child: std::process::Child) -> (u64, usize, std::process::Ex
 #[test]
 fn ten_million_rows_stream_in_bounded_memory() {
     assert!(Path::new("/proc/self/status").exists(), "this test reads /proc (Linux)");
-    let dir = TempDir::new("memory");
+    let dir = TempDir::new("files", "memory");
     let csv = dir.path("big.csv");
     let svg = dir.path("big.svg");
     let child = binary()
@@ -385,7 +349,7 @@ fn an_overflow_is_named_with_time_and_coordinate() {
 /// fires it on landing, at 2 v0/g; `y < 0` (false at y = 0) fires at once for the dropped body.
 #[test]
 fn inclusive_stop_conditions_must_first_be_false() {
-    let dir = TempDir::new("inclusive");
+    let dir = TempDir::new("files", "inclusive");
     let model = |name: &str, v0: f64, condition: &str| {
         dir.write(
             name,
@@ -477,7 +441,7 @@ fn assert_well_formed(svg: &str) {
 
 #[test]
 fn a_hostile_model_name_gives_a_well_formed_svg() {
-    let dir = TempDir::new("svg");
+    let dir = TempDir::new("files", "svg");
     // TOML escapes put NUL, ESC and the others into the name
     let hostile =
         r#"evil\u0000\u001b[31m <script>alert('x')</script> ]]> & \"q\" \u0007\u000b\u000c\ufffe\uffff"#;
@@ -510,7 +474,7 @@ fn a_hostile_model_name_gives_a_well_formed_svg() {
 #[test]
 fn streamed_json_is_serdes_json() {
     use motus::cli::simulate::{Settings, json, simulate};
-    let dir = TempDir::new("json-bytes");
+    let dir = TempDir::new("files", "json-bytes");
     let mut compared = 0;
     for (model, method) in [
         (OSCILLATOR, motus_ode::Method::Dop853),

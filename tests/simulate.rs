@@ -731,37 +731,11 @@ fn solver_statistics() {
 // ----------------------------------------------------------------------------------------
 // the command line
 
-/// A fresh directory under the system's temporary directory, unique to this process and test.
-struct TempDir(std::path::PathBuf);
-
-impl TempDir {
-    fn new(test: &str) -> TempDir {
-        let dir = std::env::temp_dir().join(format!("motus-simulate-{}-{test}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("temporary directory");
-        TempDir(dir)
-    }
-
-    fn path(&self, name: &str) -> String {
-        self.0.join(name).display().to_string()
-    }
-
-    fn write(&self, name: &str, text: &str) -> String {
-        let path = self.path(name);
-        std::fs::write(&path, text).expect("write");
-        path
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
+use common::temp_dir::TempDir;
 
 #[test]
 fn cli_writes_csv_json_and_svg() {
-    let dir = TempDir::new("outputs");
+    let dir = TempDir::new("simulate", "outputs");
     let model = example("projectile-stokes.toml");
 
     // CSV on standard output by default; the same as --out x.csv
@@ -832,7 +806,7 @@ fn cli_writes_csv_json_and_svg() {
 
 #[test]
 fn error_missing_initial_value_names_it() {
-    let dir = TempDir::new("missing");
+    let dir = TempDir::new("simulate", "missing");
     // the charged particle with only x and y' given
     let src = std::fs::read_to_string(example("charged-particle.toml")).unwrap();
     let cut = src.find("[initial]").expect("[initial]");
@@ -904,7 +878,7 @@ fn stop_condition_that_never_fires_is_a_note() {
 /// A model whose right-hand side becomes NaN: `sqrt(y)` once the body falls below y = 0.
 #[test]
 fn error_non_finite_right_hand_side_names_time_and_equation() {
-    let dir = TempDir::new("nonfinite");
+    let dir = TempDir::new("simulate", "nonfinite");
     let src = r#"name = "a fall onto a lift sqrt(y)"
 
 [parameters]
@@ -949,7 +923,7 @@ t_end = 2.0
 /// `x = 0` at `(sqrt(3)/2)(2/3) B(2/3, 1/2)` with `x' = -sqrt(4/3)`.
 #[test]
 fn cli_stops_at_the_edge_of_the_equations_domain() {
-    let dir = TempDir::new("domain-edge");
+    let dir = TempDir::new("simulate", "domain-edge");
     let model = dir.write(
         "root-force.toml",
         "name = \"a force defined for x >= 0\"\n\n[parameters]\nm = { value = 1.0 }\n\

@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod solver_counts;
+pub mod temp_dir;
 
 use motus::expr::{Assumptions, Expr, Symbol, parse};
 
