@@ -81,15 +81,26 @@ fn interpreter_agrees_with_eval() {
     assert!(c * 10 >= (c + s) * 6, "only {c} of {} values compared", c + s);
 }
 
+/// Random expressions on one tape (sharing subexpressions across outputs), at points where
+/// they may be undefined too: the same bits, or NaN for NaN. Run as `proptest!` would (seeds
+/// saved in random.proptest-regressions), counting the tapes compared and skipped: at least
+/// 60% must be compared.
 #[cfg(feature = "jit")]
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
-
-    /// Random expressions on one tape (sharing subexpressions across outputs), at points
-    /// where they may be undefined too: the same bits, or NaN for NaN.
-    #[test]
-    fn jit_agrees_with_interpreter(exprs in prop::collection::vec(arb_expr(), 1..8), points in prop::collection::vec(point(), 8)) {
-        let tape = Tape::compile(&exprs, &inputs()).expect("compiles");
+#[test]
+fn jit_agrees_with_interpreter() {
+    let (compared, skipped) = (AtomicUsize::new(0), AtomicUsize::new(0));
+    let config = ProptestConfig { cases: 128, source_file: Some(file!()), ..ProptestConfig::default() };
+    let strategy = (prop::collection::vec(arb_expr(), 1..8), prop::collection::vec(point(), 8));
+    let result = TestRunner::new(config).run(&strategy, |(exprs, points)| {
+        let tape = match Tape::compile(&exprs, &inputs()) {
+            Ok(tape) => tape,
+            // a constant beyond f64 (a random rational of 300 digits) has no tape to compare
+            Err(CompileError::OutOfRange(_)) => {
+                skipped.fetch_add(1, Relaxed);
+                return Ok(());
+            }
+            Err(e) => panic!("{e}"),
+        };
         let jit = tape.jit().expect("native code");
         // the prelude and the body apart, the prelude run when the parameters change
         let mut bound = tape.jit().expect("native code").bind(&[0.0]).expect("one parameter");
@@ -105,12 +116,21 @@ proptest! {
                     let u = a[k];
                     prop_assert!(
                         u.to_bits() == v.to_bits() || (u.is_nan() && v.is_nan()),
-                        "{} at {y:?}, a = {p}: interpreter {u}, {w} {v}\n{tape}", exprs[k]
+                        "{} at {y:?}, a = {p}: interpreter {u}, {w} {v}\n{tape}",
+                        exprs[k]
                     );
                 }
             }
         }
+        compared.fetch_add(1, Relaxed);
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{e}");
     }
+    let (c, s) = (compared.load(Relaxed), skipped.load(Relaxed));
+    eprintln!("jit against interpreter: {} tapes, {c} compared, {s} skipped (out of range)", c + s);
+    assert!(c * 10 >= (c + s) * 6, "only {c} of {} tapes compared", c + s);
 }
 
 /// The expressions of the random tests, and a point, evaluated three ways.
