@@ -25,6 +25,7 @@ use std::sync::{Arc, Weak};
 
 use crate::Symbol;
 
+mod count;
 mod fold;
 mod func;
 mod order;
