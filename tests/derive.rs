@@ -246,8 +246,9 @@ fn latex_output() {
     let out = text("pendulum-cylindrical.toml", &["--format", "latex"]);
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines[0], "% simple pendulum (cylindrical coordinates) (6.67b)");
-    assert_eq!(lines[1], r"\ddot{\phi} = -\frac{g}{l}\sin\phi");
-    assert!(lines[2].starts_with("T = "), "{out}");
+    assert_eq!(lines[1..3], [r"\[", r"\begin{aligned}"]);
+    assert_eq!(lines[3], r"\ddot{\phi} &= -\frac{g}{l}\sin\phi \\");
+    assert!(lines[4].starts_with("T &= "), "{out}");
 }
 
 /// Several models: one block each; a bad one among them is reported and makes the exit code

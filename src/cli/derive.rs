@@ -236,17 +236,39 @@ fn trace_text(m: &Model, eom: &EquationsOfMotion) -> String {
     s
 }
 
+/// The LaTeX form: a `%` comment naming the model, then its equations and reactions in one
+/// display of amsmath's `aligned` (aligned on `=`, one `\\` between rows), which compiles as
+/// it is in a LaTeX document with `amsmath` and renders in KaTeX and MathJax:
+///
+/// ```text
+/// % simple pendulum (cylindrical coordinates) (6.67b)
+/// \[
+/// \begin{aligned}
+/// \ddot{\phi} &= -\frac{g}{l}\sin\phi \\
+/// T &= m \left(l \dot{\phi}^{2} + g\cos\phi\right)
+/// \end{aligned}
+/// \]
+/// ```
+///
+/// A model with neither equations nor reactions gets a comment saying so instead of an
+/// empty display.
 fn latex(m: &Model, eom: &EquationsOfMotion) -> String {
     let mut s = String::new();
     // the title is model text: escaped, so that it cannot end the comment or be a command
     let _ = writeln!(s, "% {}", latex_text(&title(m)));
-    for e in &eom.equations {
-        let lhs = to_latex(&Expr::sym(e.coordinate.derivative().derivative()));
-        let _ = writeln!(s, "{lhs} = {}", to_latex(&e.rhs));
+    let equations = eom.equations.iter().map(|e| (e.coordinate.derivative().derivative(), &e.rhs));
+    let reactions = eom.reactions.iter().map(|r| (r.name, &r.expr));
+    let rows: Vec<String> = equations
+        .chain(reactions)
+        .map(|(lhs, rhs)| format!("{} &= {}", to_latex(&Expr::sym(lhs)), to_latex(rhs)))
+        .collect();
+    if rows.is_empty() {
+        let _ = writeln!(s, "% no equations of motion (every coordinate is fixed) and no reactions");
+        return s;
     }
-    for r in &eom.reactions {
-        let _ = writeln!(s, "{} = {}", to_latex(&Expr::sym(r.name)), to_latex(&r.expr));
-    }
+    let _ = writeln!(s, "\\[\n\\begin{{aligned}}");
+    let _ = writeln!(s, "{}", rows.join(" \\\\\n"));
+    let _ = writeln!(s, "\\end{{aligned}}\n\\]");
     s
 }
 

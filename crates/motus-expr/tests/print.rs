@@ -90,7 +90,7 @@ fn latex_sums() {
     // r phi'' + 2 r' phi' (the transverse acceleration, (6.4))
     let r = v("r");
     let transverse = &(&r * &d("phi", 2)) + &(&n(2) * &(&d("r", 1) * &d("phi", 1)));
-    check(transverse, r"2 \dot{\phi} \dot{r} + r \ddot{\phi}");
+    check(transverse, r"r \ddot{\phi} + 2 \dot{\phi} \dot{r}");
     // r'' - r phi'^2
     let radial = &d("r", 2) - &(&r * &Expr::powi(d("phi", 1), 2));
     check(radial, r"\ddot{r} - r \dot{\phi}^{2}");

@@ -29,6 +29,8 @@
 //!   `sign` as `\operatorname{sign}`; `dot(a, b)` as `a \cdot b`, `cross(a, b)` as
 //!   `a \times b` (parenthesised as a factor of a larger product), `norm(a)` as
 //!   `\lVert a \rVert`, `unit(a)` as `\hat{a}` (`\widehat{…}` for a compound argument).
+//! - Sums in the text printer's order (highest time derivative first, then highest degree,
+//!   and a positive term first where there is one: `1 - \zeta^{2}`, not `-\zeta^{2} + 1`).
 //! - `pi` is `\pi`; a term with a negative coefficient is a subtraction; parentheses are
 //!   `\left( \right)`.
 
@@ -38,7 +40,7 @@ use num_traits::{One, Signed};
 
 use crate::Symbol;
 use crate::expr::{Expr, Func, Kind};
-use crate::print::text::{Prec, half, precedence, quotient};
+use crate::print::text::{Prec, display_order, half, precedence, quotient};
 
 /// The expression as LaTeX math (see the module documentation for the conventions).
 pub fn to_latex(e: &Expr) -> String {
@@ -177,7 +179,8 @@ fn write_expr(out: &mut String, e: &Expr) {
         Kind::Undefined => out.push_str("\\text{undefined}"),
         Kind::Sym(s) => out.push_str(&symbol_latex(*s)),
         Kind::Add(terms) => {
-            for (i, t) in terms.iter().enumerate() {
+            // the text printer's order: highest derivative, then degree, a positive term first
+            for (i, t) in display_order(terms).iter().enumerate() {
                 let (c, _) = t.split_coefficient();
                 if c.is_negative() {
                     out.push_str(if i == 0 { "-" } else { " - " });
