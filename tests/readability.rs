@@ -535,6 +535,28 @@ const CASES: &[Case] = &[
         "N_A",
         "2*m*omega*r1'",
     ),
+    case(
+        "ink jet y''",
+        "(6.28a): v = v0*i + (c*E - g)*t*j, c = q/m: y'' = c*E - g",
+        "tests/data/readability/ink-jet.toml",
+        "y''",
+        "q*E/m - g",
+    ),
+    case("ink jet x''", "(6.28a): v . i = v0: x'' = 0", "tests/data/readability/ink-jet.toml", "x''", "0"),
+    case(
+        "truck on a grade x''",
+        "(6.26e): N*j + M*g*(sin(alpha)*i - cos(alpha)*j) = M*a_T: a_T = g*sin(alpha)",
+        "tests/data/readability/truck-incline.toml",
+        "x''",
+        "g*sin(alpha)",
+    ),
+    case(
+        "truck on a grade N",
+        "(6.26e): N = M*g*cos(alpha)",
+        "tests/data/readability/truck-incline.toml",
+        "N",
+        "M*g*cos(alpha)",
+    ),
 ];
 
 /// One case, derived and measured.
