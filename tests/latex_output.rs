@@ -33,7 +33,7 @@ fn check_structure(tex: &str) -> Result<(), String> {
                 '\\' => {
                     let word: String = rest.chars().take_while(char::is_ascii_alphabetic).collect();
                     if word.is_empty() {
-                        // a control symbol: `\\`, `\[`, `\]`, `\{`, `\}`, `\,`
+                        // a control symbol: `\\`, `\[`, `\]`, `\{`, `\}`, `\,`, `\_`
                         let symbol = rest.chars().next().ok_or_else(|| at("a lone `\\`"))?;
                         rest = &rest[symbol.len_utf8()..];
                         match symbol {
@@ -42,7 +42,7 @@ fn check_structure(tex: &str) -> Result<(), String> {
                                 open.pop();
                             }
                             '\\' if open.last().is_some_and(|o| o == "aligned") => {}
-                            '{' | '}' | ',' | ' ' => {}
+                            '{' | '}' | '_' | ',' | ' ' => {}
                             _ => return Err(at(&format!("`\\{symbol}` out of place"))),
                         }
                         continue;
