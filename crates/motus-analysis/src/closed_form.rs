@@ -35,10 +35,12 @@ use crate::sign::{Condition, Constraint, Decided, Relation, Sign};
 use crate::system::{Ctx, System, has_root};
 
 mod forcing;
+mod named;
 mod roots;
 
 pub(crate) use forcing::forcing_clusters;
 use forcing::{decompose, merge};
+pub use named::{Definition, Named};
 pub use roots::MAX_SYMBOLIC_GROUP;
 use roots::root_clusters;
 pub(crate) use roots::{characteristic, group_clusters, roots_of};
@@ -63,6 +65,9 @@ pub struct ClosedForm {
     /// Parameters eliminated to sit on a boundary case the values are on (`k_s = m*omega^2`
     /// for `η = 1`).
     pub substitutions: Vec<(Symbol, Expr)>,
+    /// The same solution in the chapter's named quantities with their `where:` list (a damped
+    /// oscillator, Foucault's pendulum), when it is one of those ([`Named`]).
+    pub named: Option<Named>,
 }
 
 /// Why no closed form is given.
@@ -487,7 +492,8 @@ fn solve_once(sys: &System) -> Result<ClosedForm, Failure> {
             }
         }
     }
-    Ok(ClosedForm { solutions, roots, condition: cond.into_option(), substitutions: Vec::new() })
+    let named = named::named(&mut ctx, &solutions);
+    Ok(ClosedForm { solutions, roots, condition: cond.into_option(), substitutions: Vec::new(), named })
 }
 
 /// Solve `eq = 0` for one parameter, to sit exactly on a boundary case the values are on:

@@ -14,7 +14,9 @@
 //!    the table after (6.105) in the chapter's words ([`Class`]), and the small-oscillation
 //!    frequency;
 //! 3. the **closed-form solution** ([`closed_form()`]) of linear equations with constant
-//!    coefficients, one coordinate or several coupled, with the initial values;
+//!    coefficients, one coordinate or several coupled, with the initial values (symbolic
+//!    where the model writes them as expressions); for a damped oscillator and Foucault's
+//!    pendulum also in the chapter's named quantities with a `where:` list ([`Named`]);
 //! 4. the **forced response** ([`ForcedResponse`]) of one damped oscillator with a sinusoidal
 //!    forcing: `H`, `λ`, the magnification, `ξ*`, `α*`, `T_R` of §6.12.
 //!
@@ -50,7 +52,7 @@ mod system;
 
 use std::collections::BTreeMap;
 
-pub use closed_form::{ClosedForm, Root, Unavailable, closed_form};
+pub use closed_form::{ClosedForm, Definition, Named, Root, Unavailable, closed_form};
 pub use equilibria::{Value, format_number};
 pub use error::AnalysisError;
 pub use response::ForcedResponse;

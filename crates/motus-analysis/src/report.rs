@@ -3,7 +3,10 @@
 //! JSON: `{"equilibria": [{"values": {"<coord>": "<expr or number>"}, "class": "<class>"|null,
 //! "condition": "<condition>"|null, "alpha": "<expr>"|null, "beta": "<expr>"|null,
 //! "eigenvalues": [[re, im], …], "frequency": "<expr>"|null}], "closed_form": {"<coord>":
-//! "<expr in t>"}|null, "response": {…}|null}`. An equilibrium's `condition` joins its
+//! "<expr in t>"}|null, "named": {"solutions": {"<coord>": "<expr in t and the names>"},
+//! "where": [{"name": "<name>", "value": "<expr>", "about": "<what it is>"}, …]}|null,
+//! "response": {…}|null}`. `named` is the closed form in the chapter's named quantities
+//! (`where` in order: each value uses the parameters, the initial values and earlier names). An equilibrium's `condition` joins its
 //! existence condition and the signs its class rests on; `frequency` lists several
 //! frequencies separated by `, `.
 
@@ -47,9 +50,24 @@ struct JsonResponse {
 }
 
 #[derive(serde::Serialize)]
+struct JsonDefinition {
+    name: String,
+    value: String,
+    about: &'static str,
+}
+
+#[derive(serde::Serialize)]
+struct JsonNamed {
+    solutions: BTreeMap<String, String>,
+    #[serde(rename = "where")]
+    definitions: Vec<JsonDefinition>,
+}
+
+#[derive(serde::Serialize)]
 struct JsonAnalysis {
     equilibria: Vec<JsonEquilibrium>,
     closed_form: Option<BTreeMap<String, String>>,
+    named: Option<JsonNamed>,
     response: Option<JsonResponse>,
 }
 
@@ -91,6 +109,18 @@ impl Analysis {
             .closed_form
             .as_ref()
             .map(|cf| cf.solutions.iter().map(|(q, x)| (q.to_string(), x.to_string())).collect());
+        let named = self.closed_form.as_ref().and_then(|cf| cf.named.as_ref()).map(|n| JsonNamed {
+            solutions: n.solutions.iter().map(|(q, x)| (q.to_string(), x.clone())).collect(),
+            definitions: n
+                .definitions
+                .iter()
+                .map(|d| JsonDefinition {
+                    name: d.name.to_string(),
+                    value: d.value.to_string(),
+                    about: d.about,
+                })
+                .collect(),
+        });
         let response = self.response.as_ref().map(|r| JsonResponse {
             coordinate: r.coordinate.to_string(),
             natural_frequency: r.natural_frequency.to_string(),
@@ -115,7 +145,7 @@ impl Analysis {
                 c.into_option().map(|c| c.to_string())
             },
         });
-        JsonAnalysis { equilibria, closed_form, response }
+        JsonAnalysis { equilibria, closed_form, named, response }
     }
 
     /// The analysis as text, for reading and diffing.
@@ -172,8 +202,21 @@ impl Analysis {
             None => writeln!(s, "closed form: none")?,
             Some(cf) => {
                 writeln!(s, "closed form:")?;
-                for (q, x) in &cf.solutions {
-                    writeln!(s, "  {q}(t) = {x}")?;
+                match &cf.named {
+                    Some(named) => {
+                        for (q, x) in &named.solutions {
+                            writeln!(s, "  {q}(t) = {x}")?;
+                        }
+                        writeln!(s, "  where:")?;
+                        for d in &named.definitions {
+                            writeln!(s, "    {} = {}    # {}", d.name, d.value, d.about)?;
+                        }
+                    }
+                    None => {
+                        for (q, x) in &cf.solutions {
+                            writeln!(s, "  {q}(t) = {x}")?;
+                        }
+                    }
                 }
                 let roots: Vec<String> = cf
                     .roots

@@ -32,9 +32,17 @@ pub struct System {
 
 impl System {
     /// The system of a model and its derived equations: the model's time, parameter values,
-    /// assumptions and `[initial]` values.
+    /// assumptions and `[initial]` values (symbolic where the file writes an expression).
     pub fn from_model(model: &Model, eom: &EquationsOfMotion) -> Result<System, AnalysisError> {
-        let initial = model.initial.iter().map(|(s, v)| (*s, number(*v))).collect();
+        // an initial value written as an expression stays symbolic; a number is exact
+        let initial = model
+            .initial
+            .iter()
+            .map(|(s, v)| match model.initial_expressions.iter().find(|(q, _)| q == s) {
+                Some((_, e)) => (*s, e.clone()),
+                None => (*s, number(*v)),
+            })
+            .collect();
         System::from_equations(
             eom,
             model.problem.time,

@@ -116,6 +116,10 @@ pub enum ModelError {
     #[error("`{name}` in [initial] is not a free coordinate or its rate")]
     BadInitial { file: SourceFile, name: String, span: Span, free: Vec<String> },
 
+    /// An `[initial]` expression with no finite value at the parameter values (`sqrt(-a)`).
+    #[error("the initial value of `{name}` has no finite value at the parameter values")]
+    InitialValue { file: SourceFile, name: String, span: Span },
+
     /// A force expression with no vector value (a basis vector the system lacks, a scalar, …).
     #[error("in force `{force}`: {error}")]
     Force { file: SourceFile, force: String, error: ForceError },
@@ -227,6 +231,7 @@ impl ModelError {
             | DuplicateName { file, .. }
             | NoMass { file, .. }
             | BadInitial { file, .. }
+            | InitialValue { file, .. }
             | Force { file, .. }
             | Frame { file, .. }
             | Inconsistent { file, .. }
@@ -354,6 +359,12 @@ impl ModelError {
                     let names: Vec<&str> = free.iter().map(String::as_str).collect();
                     format!("initial values are for {} and their rates (`x'`)", one_of(&names))
                 }),
+            ),
+            InitialValue { file, span, .. } => parts(
+                file,
+                *span,
+                "no finite value here",
+                Some("an initial value is an expression of the parameters with a finite value at their values".into()),
             ),
             Force { file, error, .. } => parts(file, error.span, force_label(error), error.hint()),
             Frame { file, error, .. } => parts(

@@ -36,7 +36,7 @@ pub mod units;
 pub use error::{ModelError, SourceFile};
 pub use motus_mechanics;
 
-use motus_expr::{Span, Symbol};
+use motus_expr::{Expr, Span, Symbol};
 use motus_mechanics::{DeriveError, EquationsOfMotion, MechanicsError, Problem, SystemKind, derive};
 
 /// A parameter as declared: its default value and what the file says of it.
@@ -111,8 +111,13 @@ pub struct Model {
     pub parameter_info: Vec<ParameterInfo>,
     /// Each unknown reaction and its description.
     pub unknowns: Vec<(Symbol, String)>,
-    /// `[initial]`: values of free coordinates (`phi`) and rates (`phi'`), for simulation.
+    /// `[initial]`: values of free coordinates (`phi`) and rates (`phi'`), for simulation;
+    /// a value written as an expression is here at the parameter values.
     pub initial: Vec<(Symbol, f64)>,
+    /// The `[initial]` values written as expressions of the parameters (`x = "a"`), for the
+    /// analysis (which keeps them symbolic) and to re-evaluate `initial` when parameters change
+    /// ([`Model::evaluate_initial`]).
+    pub initial_expressions: Vec<(Symbol, Expr)>,
     /// `[simulate]`, kept as written for the simulator (its keys and types are checked).
     pub simulate: toml::Table,
     /// `[simulate] stop_when`: the conditions that end a simulation, in order.
@@ -156,6 +161,25 @@ pub fn derive_model_by_moment(model: &Model) -> Result<EquationsOfMotion, ModelE
 }
 
 impl Model {
+    /// Re-evaluate the `[initial]` values written as expressions at the current parameter
+    /// values (after a change of the parameters), and return the first that has no finite
+    /// value there, if one has not (the previous value is then kept).
+    pub fn evaluate_initial(&mut self) -> Result<(), Symbol> {
+        for (s, e) in &self.initial_expressions {
+            let params = &self.parameters;
+            let value = e
+                .eval(&|p| params.iter().find(|(q, _)| *q == p).map(|(_, v)| *v))
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or(*s)?;
+            match self.initial.iter_mut().find(|(q, _)| q == s) {
+                Some(q) => q.1 = value,
+                None => self.initial.push((*s, value)),
+            }
+        }
+        Ok(())
+    }
+
     /// Whether the model declares its particles in `[particles.NAME]` (rather than being the
     /// one particle `P` of top-level `[coordinates]` and `[forces]`).
     pub fn has_named_particles(&self) -> bool {

@@ -7,6 +7,7 @@
 
 mod dimensions;
 mod frame;
+mod initial;
 mod particles;
 mod simulate;
 
@@ -86,6 +87,7 @@ enum Scope {
     Path,
     Frame,
     Mass,
+    Initial,
 }
 
 /// A name and what it names, for clashes.
@@ -303,6 +305,7 @@ impl<'s> Reader<'s> {
             Scope::Mass => {
                 param || time || (order <= 1 && own.contains(&base)) || (plain && s == Symbol::new("speed"))
             }
+            Scope::Initial => param,
         }
     }
 
@@ -335,6 +338,7 @@ impl<'s> Reader<'s> {
                 names.extend(own);
                 names.push("speed".into());
             }
+            Scope::Initial => names.retain(|n| n != "t"),
         }
         names
     }
@@ -364,6 +368,12 @@ impl<'s> Reader<'s> {
                 && (self.parameter_set.contains(&base) || self.unknowns.contains(&base))
             {
                 format!("`{base}` is a constant here: only coordinates have time derivatives")
+            } else if scope == Scope::Initial
+                && (s == Symbol::new("t") || self.all_coordinates().any(|c| c == base))
+            {
+                format!(
+                    "an initial value is a number or an expression of the parameters only; `{s}` is not a parameter"
+                )
             } else if s.order() > 0 && self.all_coordinates().any(|c| c == base) {
                 format!("`{s}` is a higher derivative than {place} may use")
             } else if let Some(near) = motus_expr::suggest::nearest(&s.to_string(), self.candidates(scope)) {
@@ -376,6 +386,7 @@ impl<'s> Reader<'s> {
                     Scope::Path => "the path is an expression of the arc length `s` and the parameters".to_owned(),
                     Scope::Frame => "frame vectors are expressions of `t` and the parameters on `i`, `j`, `k`".to_owned(),
                     Scope::Mass => "declare it in [parameters] (with a value)".to_owned(),
+                    Scope::Initial => "an initial value is a number or an expression of the parameters: declare it in [parameters] (with a value)".to_owned(),
                 }
             };
             return Err(ModelError::UnknownSymbol {
@@ -624,23 +635,10 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
     let assumptions = Assumptions::positive(positive);
 
     // initial values
-    let mut initial = Vec::new();
-    let free = r.all_free();
-    if let Some((_, item)) = get("initial") {
-        for (k, v) in entries(r.table("initial", item)?) {
-            let name = k.get_ref().as_ref();
-            let symbol = symbol_name(name, 1).filter(|s| free.contains(&s.base()));
-            let Some(symbol) = symbol else {
-                return Err(ModelError::BadInitial {
-                    file,
-                    name: name.to_owned(),
-                    span: span(k),
-                    free: free.iter().map(|s| s.name().to_owned()).collect(),
-                });
-            };
-            initial.push((symbol, r.number(name, v)?));
-        }
-    }
+    let initial = match get("initial") {
+        Some((_, item)) => r.read_initial(item, &parameters)?,
+        None => initial::Initial { values: Vec::new(), expressions: Vec::new() },
+    };
 
     // simulation settings: checked here (keys, types, stop conditions), kept as written
     let mut stop_when = Vec::new();
@@ -712,7 +710,8 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         parameters,
         parameter_info,
         unknowns,
-        initial,
+        initial: initial.values,
+        initial_expressions: initial.expressions,
         simulate,
         stop_when,
         file,

@@ -186,6 +186,10 @@ fn apply_sets(model: &mut Model, sets: &[String]) -> anyhow::Result<()> {
         let Some(symbol) = symbol else { bail!("--set {s}: `{name}` is not a name") };
         if let Some(p) = model.parameters.iter_mut().find(|(p, _)| *p == symbol) {
             p.1 = v;
+            // `[initial]` values written as expressions of the parameters follow them
+            if let Err(q) = model.evaluate_initial() {
+                bail!("--set {s}: the initial value of `{q}` has no finite value with {name} = {value}");
+            }
             continue;
         }
         let free: Vec<Symbol> =
@@ -195,6 +199,8 @@ fn apply_sets(model: &mut Model, sets: &[String]) -> anyhow::Result<()> {
                 Some(q) => q.1 = v,
                 None => model.initial.push((symbol, v)),
             }
+            // a value set here replaces the file's expression, also when parameters change later
+            model.initial_expressions.retain(|(q, _)| *q != symbol);
             continue;
         }
         let mut names: Vec<String> = model.parameters.iter().map(|(p, _)| p.to_string()).collect();
