@@ -35,16 +35,16 @@ fn load_with(path: &str, sets: &[(&str, f64)]) -> Model {
     model
 }
 
-/// The named form of `model`'s analysis: (solutions as printed, where-list names, expanded).
-fn named(model: &Model) -> (Vec<(Symbol, String)>, Vec<String>, Vec<(Symbol, Expr)>) {
+/// A named form: the solutions as printed, the where-list's names, the solutions expanded.
+type NamedForm = (Vec<(Symbol, String)>, Vec<String>, Vec<(Symbol, Expr)>);
+
+/// The named form of `model`'s analysis.
+fn named(model: &Model) -> NamedForm {
     named_with(model, &[])
 }
 
 /// The same, with parameters replaced by expressions before the analysis (`--set`).
-fn named_with(
-    model: &Model,
-    set: &[(&str, &str)],
-) -> (Vec<(Symbol, String)>, Vec<String>, Vec<(Symbol, Expr)>) {
+fn named_with(model: &Model, set: &[(&str, &str)]) -> NamedForm {
     let eom = derive_model(model).unwrap_or_else(|e| panic!("{}", e.report()));
     let options = Options { set: set.iter().map(|(s, e)| (sym(s), p(e))).collect(), ..Options::default() };
     let analysis = analyze(model, &eom, &options).expect("analysis");
