@@ -244,3 +244,42 @@ fn json_has_the_where_list() {
     let v: serde_json::Value = serde_json::from_str(&out).expect("json");
     assert!(v["named"].is_null());
 }
+
+/// A sine, a cosine and a constant force: `H*cos(w*t - lambda - phi)` with the phase `phi` of
+/// the forcing, and the static offset `F2/k_s`; against the simulation.
+#[test]
+fn mixed_forcing_has_a_phase_and_an_offset() {
+    let model = load_with("tests/data/named/mixed-forcing.toml", &[]);
+    let (solutions, list, forms) = named(&model);
+    assert_eq!(
+        solutions[0].1,
+        "exp(-zeta*p*t)*(A*cos(p_d*t) + B*sin(p_d*t)) + H*cos(w*t - lambda - phi) + F2/k_s"
+    );
+    assert_eq!(list, names(&["p", "zeta", "p_d", "H", "lambda", "phi", "A", "B"]));
+    assert_eq!(agrees_with_simulation(&model, &forms, 15.0), 201);
+}
+
+/// The forced response (§6.12) is written in the same names as the closed form: the
+/// chapter's, suffixed where the model uses them, and its steady state (6.95a) in them.
+#[test]
+fn forced_response_uses_the_same_names() {
+    let (code, out, err) = motus(&["analyze", &example("forced-oscillator.toml")]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    assert!(out.contains("  forcing frequency Omega, amplitude Q = F0/m\n"), "{out}");
+    assert!(out.contains("  steady state: H*sin(Omega*t - lambda) = "), "{out}");
+    let (code, out, err) = motus(&["analyze", "tests/data/named/clashing-oscillator.toml"]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    for line in [
+        "  natural frequency p_1 = sqrt(p)/sqrt(m)\n",
+        "  damping ratio zeta_1 = zeta/(2*sqrt(m*p))\n",
+        "  amplitude H_1 = H/sqrt(",
+        "  phase lag lambda_1 = atan2(Omega*zeta/m, p/m - Omega^2)\n",
+        "  steady state: H_1*sin(Omega*t - lambda_1) = ",
+    ] {
+        assert!(out.contains(line), "{line}\n{out}");
+    }
+    // the JSON's steady state in names
+    let (_, out, _) = motus(&["analyze", &example("damped-oscillator.toml"), "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert_eq!(v["response"]["steady_state_named"].as_str(), Some("H*cos(w*t - lambda)"));
+}

@@ -40,6 +40,7 @@ mod roots;
 
 pub(crate) use forcing::forcing_clusters;
 use forcing::{decompose, merge};
+pub(crate) use named::Names;
 pub use named::{Definition, Named};
 pub use roots::MAX_SYMBOLIC_GROUP;
 use roots::root_clusters;
@@ -414,7 +415,7 @@ fn check_env(ctx: &Ctx<'_>, symbols: &[Symbol]) -> BTreeMap<Symbol, Complex64> {
 
 /// Whether `e` vanishes identically: by the normal form, or else numerically at several times
 /// (complex arithmetic, so that a case condition the check values violate does not matter).
-fn vanishes(ctx: &mut Ctx<'_>, e: &Expr, scale: &Expr) -> bool {
+pub(crate) fn vanishes(ctx: &mut Ctx<'_>, e: &Expr, scale: &Expr) -> bool {
     if ctx.is_zero(e) {
         return true;
     }

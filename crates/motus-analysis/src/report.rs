@@ -6,7 +6,8 @@
 //! "<expr in t>"}|null, "named": {"solutions": {"<coord>": "<expr in t and the names>"},
 //! "where": [{"name": "<name>", "value": "<expr>", "about": "<what it is>"}, …]}|null,
 //! "response": {…}|null}`. `named` is the closed form in the chapter's named quantities
-//! (`where` in order: each value uses the parameters, the initial values and earlier names). An equilibrium's `condition` joins its
+//! (`where` in order: each value uses the parameters, the initial values and earlier names);
+//! the response's `steady_state_named` is `H*sin(Omega*t - lambda)` in the same names. An equilibrium's `condition` joins its
 //! existence condition and the signs its class rests on; `frequency` lists several
 //! frequencies separated by `, `.
 
@@ -45,6 +46,7 @@ struct JsonResponse {
     peak_magnification: Option<String>,
     transmissibility: String,
     steady_state: String,
+    steady_state_named: Option<String>,
     class: Option<&'static str>,
     condition: Option<String>,
 }
@@ -136,6 +138,7 @@ impl Analysis {
             peak_magnification: r.peak_magnification.as_ref().map(ToString::to_string),
             transmissibility: r.transmissibility.to_string(),
             steady_state: r.steady_state.to_string(),
+            steady_state_named: r.steady_state_named.clone(),
             class: r.class.map(|c| c.as_str()),
             condition: {
                 let mut c = Condition::default();
@@ -240,25 +243,31 @@ impl Analysis {
             }
         }
         if let Some(r) = &self.response {
+            let l = &r.labels;
             writeln!(s, "forced response of {}:", r.coordinate)?;
-            writeln!(s, "  natural frequency p = {}", r.natural_frequency)?;
-            writeln!(s, "  damping ratio zeta = {}", r.damping_ratio)?;
+            writeln!(s, "  natural frequency {} = {}", l.natural_frequency, r.natural_frequency)?;
+            writeln!(s, "  damping ratio {} = {}", l.damping_ratio, r.damping_ratio)?;
+            let omega = if l.forcing_frequency == r.forcing_frequency.to_string() {
+                l.forcing_frequency.clone()
+            } else {
+                format!("{} = {}", l.forcing_frequency, r.forcing_frequency)
+            };
             writeln!(
                 s,
-                "  forcing frequency Omega = {}, amplitude Q = {}",
-                r.forcing_frequency, r.force_amplitude
+                "  forcing frequency {omega}, amplitude {} = {}",
+                l.force_amplitude, r.force_amplitude
             )?;
             writeln!(
                 s,
-                "  static deflection X_s = {}, frequency ratio xi = {}",
-                r.static_deflection, r.frequency_ratio
+                "  static deflection {} = {}, frequency ratio {} = {}",
+                l.static_deflection, r.static_deflection, l.frequency_ratio, r.frequency_ratio
             )?;
-            writeln!(s, "  amplitude H = {}", r.amplitude)?;
-            writeln!(s, "  phase lag lambda = {}", r.phase)?;
+            writeln!(s, "  amplitude {} = {}", l.amplitude, r.amplitude)?;
+            writeln!(s, "  phase lag {} = {}", l.phase, r.phase)?;
             writeln!(s, "  magnification = {}", r.magnification)?;
             match (&r.damped_resonance, &r.peak_magnification) {
                 (Some(x), Some(a)) => {
-                    writeln!(s, "  damped resonance xi* = {x}")?;
+                    writeln!(s, "  damped resonance {}* = {x}", l.frequency_ratio)?;
                     writeln!(s, "  peak magnification = {a}")?;
                     if let Some(c) = &r.resonance_condition {
                         writeln!(s, "  when: {c}")?;
@@ -266,8 +275,11 @@ impl Analysis {
                 }
                 _ => writeln!(s, "  damped resonance: none")?,
             }
-            writeln!(s, "  transmissibility T_R = {}", r.transmissibility)?;
-            writeln!(s, "  steady state: {}", r.steady_state)?;
+            writeln!(s, "  transmissibility {} = {}", l.transmissibility, r.transmissibility)?;
+            match &r.steady_state_named {
+                Some(named) => writeln!(s, "  steady state: {named} = {}", r.steady_state)?,
+                None => writeln!(s, "  steady state: {}", r.steady_state)?,
+            }
             if let Some(c) = r.class {
                 writeln!(s, "  free motion: {c}")?;
             }

@@ -15,7 +15,7 @@
 
 use motus_expr::{Expr, Func, Symbol};
 
-use crate::closed_form::Shape;
+use crate::closed_form::{Names, Shape, vanishes};
 use crate::poly::{coefficients, real_roots};
 use crate::sign::{Condition, Sign};
 use crate::stability::{Class, classify};
@@ -57,6 +57,28 @@ pub struct ForcedResponse {
     pub resonance_condition: Option<Condition>,
     /// The signs of `α`, `β` taken at the parameter values that the class rests on.
     pub class_condition: Option<Condition>,
+    /// The names the text gives these quantities: the chapter's, with a suffix where the
+    /// model uses one (those of the closed form's where-list).
+    pub labels: Labels,
+    /// The steady state in those names, `H*sin(Omega*t - lambda)` (6.95a) for a sine forcing,
+    /// `H*cos(Omega*t - lambda)` for a cosine, when it is one of these (checked against
+    /// `steady_state`).
+    pub steady_state_named: Option<String>,
+}
+
+/// The printed names of a forced response's quantities.
+#[derive(Clone, Debug)]
+pub struct Labels {
+    pub natural_frequency: String,
+    pub damping_ratio: String,
+    /// The forcing frequency's own name when it is one symbol (`w`), else `Omega`.
+    pub forcing_frequency: String,
+    pub force_amplitude: String,
+    pub static_deflection: String,
+    pub frequency_ratio: String,
+    pub amplitude: String,
+    pub phase: String,
+    pub transmissibility: String,
 }
 
 /// The forced response, when the equations are one linear oscillator with a sinusoidal forcing.
@@ -155,6 +177,23 @@ pub(crate) fn forced_response(ctx: &mut Ctx<'_>) -> Option<ForcedResponse> {
         }
         _ => None,
     };
+    let mut names = Names::new(ctx);
+    let labels = Labels {
+        natural_frequency: names.fresh("p"),
+        damping_ratio: names.fresh("zeta"),
+        forcing_frequency: match omega.as_sym() {
+            Some(w) => w.to_string(),
+            None => names.fresh("Omega"),
+        },
+        force_amplitude: names.fresh("Q"),
+        static_deflection: names.fresh("X_s"),
+        frequency_ratio: names.fresh("xi"),
+        amplitude: names.fresh("H"),
+        phase: names.fresh("lambda"),
+        transmissibility: names.fresh("T_R"),
+    };
+    let steady_state_named =
+        named_steady_state(ctx, &labels, [&qs, &qc, &k0], &omega, &amplitude, &phase, &steady_state);
     Some(ForcedResponse {
         coordinate: q,
         natural_frequency: p,
@@ -173,5 +212,37 @@ pub(crate) fn forced_response(ctx: &mut Ctx<'_>) -> Option<ForcedResponse> {
         class,
         resonance_condition: cond.into_option(),
         class_condition: class_cond.into_option(),
+        labels,
+        steady_state_named,
     })
+}
+
+/// `H*sin(Omega*t - lambda)` or `H*cos(Omega*t - lambda)` in `labels`' names, when the forcing
+/// `[Q_s, Q_c, K]` is one sine or one cosine, and it is `steady` with `H`, `lambda` and
+/// `Omega` substituted.
+fn named_steady_state(
+    ctx: &mut Ctx<'_>,
+    labels: &Labels,
+    [qs, qc, k0]: [&Expr; 3],
+    omega: &Expr,
+    amplitude: &Expr,
+    phase: &Expr,
+    steady: &Expr,
+) -> Option<String> {
+    if !ctx.is_zero(k0) {
+        return None;
+    }
+    let shape = match (ctx.is_zero(qs), ctx.is_zero(qc)) {
+        (false, true) => "sin",
+        (true, false) => "cos",
+        _ => return None,
+    };
+    let t = ctx.sys.time;
+    let (h, lambda, w) = (&labels.amplitude, &labels.phase, &labels.forcing_frequency);
+    let text = format!("{h}*{shape}({w}*{t} - {lambda})");
+    let mut e = motus_expr::parse(&text).ok()?;
+    e = e.subs(Symbol::new(h), amplitude).subs(Symbol::new(lambda), phase);
+    e = e.subs(Symbol::new(w), omega);
+    let scale = Expr::powi(steady.clone(), 2) + Expr::one();
+    vanishes(ctx, &(e - steady), &scale).then_some(text)
 }

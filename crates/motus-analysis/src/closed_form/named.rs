@@ -63,14 +63,14 @@ impl Named {
     }
 }
 
-/// Fresh names, none of which the model uses.
-struct Names {
+/// Fresh names, none of which the model uses (nor each other).
+pub(crate) struct Names {
     taken: BTreeSet<String>,
     definitions: Vec<Definition>,
 }
 
 impl Names {
-    fn new(ctx: &Ctx<'_>) -> Names {
+    pub(crate) fn new(ctx: &Ctx<'_>) -> Names {
         let sys = ctx.sys;
         let mut taken = BTreeSet::new();
         let mut add = |s: Symbol| {
@@ -85,8 +85,8 @@ impl Names {
         Names { taken, definitions: Vec::new() }
     }
 
-    /// Define a new name like `base`, with its value.
-    fn define(&mut self, base: &str, value: Expr, about: &'static str) -> Symbol {
+    /// `base`, or `base_1`, `base_2`, … : the first that is free; it is taken then.
+    pub(crate) fn fresh(&mut self, base: &str) -> String {
         let mut name = base.to_owned();
         let mut n = 0;
         while self.taken.contains(&name) {
@@ -94,7 +94,12 @@ impl Names {
             name = format!("{base}_{n}");
         }
         self.taken.insert(name.clone());
-        let s = Symbol::new(&name);
+        name
+    }
+
+    /// Define a new name like `base`, with its value.
+    fn define(&mut self, base: &str, value: Expr, about: &'static str) -> Symbol {
+        let s = Symbol::new(&self.fresh(base));
         self.definitions.push(Definition { name: s, value, about });
         s
     }
