@@ -283,3 +283,19 @@ fn forced_response_uses_the_same_names() {
     let v: serde_json::Value = serde_json::from_str(&out).expect("json");
     assert_eq!(v["response"]["steady_state_named"].as_str(), Some("H*cos(w*t - lambda)"));
 }
+
+/// A model with parameters `alpha` and `beta`: the linearisation's alpha, beta of (6.102)
+/// are printed `alpha_1`, `beta_1`; the free motion (6.86f) from x = x0 at rest.
+#[test]
+fn alpha_and_beta_of_the_linearisation_do_not_clash() {
+    let path = "tests/data/named/alpha-beta.toml";
+    let (code, out, err) = motus(&["analyze", path]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    assert!(out.contains("    alpha_1 = alpha/m, beta_1 = beta/m\n"), "{out}");
+    assert!(out.contains("  x(t) = exp(-zeta*p*t)*(A*cos(p_d*t) + B*sin(p_d*t))\n"), "{out}");
+    assert!(out.contains("    A = x0    #"), "{out}");
+    assert!(out.contains("    B = A*p*zeta/p_d    #"), "{out}");
+    let model = load_with(path, &[]);
+    let (_, _, forms) = named(&model);
+    assert_eq!(agrees_with_simulation(&model, &forms, 10.0), 201);
+}

@@ -122,6 +122,9 @@ pub struct Analysis {
     pub response: Option<ForcedResponse>,
     /// What could not be done and why, what was done numerically.
     pub notes: Vec<String>,
+    /// The names the text gives the chapter's `α`, `β` of (6.102): `alpha`, `beta`, or with a
+    /// suffix (`alpha_1`) when the model uses the name.
+    pub alpha_beta_names: (String, String),
 }
 
 /// Analyse the equations `eom` derived from `model` (see the crate documentation).
@@ -157,6 +160,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
                 "no free coordinate: the motion is prescribed (only the reactions are solved for), so there is nothing to analyse"
                     .to_owned(),
             ],
+            alpha_beta_names: ("alpha".to_owned(), "beta".to_owned()),
         });
     }
     let mut ctx = Ctx::new(&sys);
@@ -202,12 +206,15 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
         }
     };
     let response = response::forced_response(&mut ctx);
+    let mut names = closed_form::Names::new(&ctx);
+    let alpha_beta_names = (names.fresh("alpha"), names.fresh("beta"));
     Ok(Analysis {
         coordinates: sys.coordinates.clone(),
         equilibria: out,
         closed_form: closed,
         response,
         notes,
+        alpha_beta_names,
     })
 }
 

@@ -170,7 +170,8 @@ impl Analysis {
                 writeln!(s, "    exists if: {c}")?;
             }
             if let (Some(a), Some(b)) = (&e.alpha, &e.beta) {
-                writeln!(s, "    alpha = {a}, beta = {b}")?;
+                let (alpha, beta) = &self.alpha_beta_names;
+                writeln!(s, "    {alpha} = {a}, {beta} = {b}")?;
             } else if !e.stiffness.is_empty() {
                 let rows = |m: &Vec<Vec<motus_expr::Expr>>| {
                     m.iter()

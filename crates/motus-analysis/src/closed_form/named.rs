@@ -338,6 +338,9 @@ fn oscillator(ctx: &mut Ctx<'_>, lin: &Linear) -> Option<Named> {
         all.push(free);
     }
     all.extend(steady);
+    if all.is_empty() {
+        return None; // at rest for ever: nothing to name
+    }
     Some(Named { solutions: vec![(x, join(all))], definitions: names.definitions })
 }
 
