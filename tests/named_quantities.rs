@@ -178,14 +178,16 @@ fn every_damping_case_has_its_named_form() {
     assert_eq!(compared, 4 * 201);
 }
 
-/// (6.113o): Foucault's pendulum released from rest at x0, in `omega`, `omega_s` and `p`.
+/// (6.113o): Foucault's pendulum released from rest at `x = x0` (a symbolic initial value),
+/// `x0*(cos(omega*t)*cos(omega_s*t) + (omega/omega_s)*sin(omega*t)*sin(omega_s*t))`, in
+/// `omega`, `omega_s` and `p`.
 #[test]
 fn foucault_small_oscillations_are_written_with_omega_and_omega_star() {
     let (code, out, err) = motus(&["analyze", &example("foucault-small.toml")]);
     assert_eq!((code, err.as_str()), (0, ""));
     for line in [
-        "  x(t) = cos(omega*t)*cos(omega_s*t) + (omega/omega_s)*sin(omega*t)*sin(omega_s*t)",
-        "  y(t) = (omega/omega_s)*cos(omega*t)*sin(omega_s*t) - sin(omega*t)*cos(omega_s*t)",
+        "  x(t) = x0*cos(omega*t)*cos(omega_s*t) + (omega*x0/omega_s)*sin(omega*t)*sin(omega_s*t)",
+        "  y(t) = (omega*x0/omega_s)*cos(omega*t)*sin(omega_s*t) - x0*sin(omega*t)*cos(omega_s*t)",
         "    p = sqrt(g)/sqrt(l)    # circular frequency of the pendulum, (6.113f)",
         "    omega = Omega*sin(lambda)",
         "    omega_s = sqrt(omega^2 + p^2)    # omega*, (6.113j)",

@@ -105,11 +105,20 @@ impl Names {
     }
 }
 
-/// `c*rest` as text: nothing for a zero `c`, `rest` for 1, parentheses round a sum.
+/// `c*rest` as text: nothing for a zero `c`, `rest` for 1, `-…` for a negative `c`,
+/// parentheses round a coefficient other than a name or a number.
 fn term(ctx: &mut Ctx<'_>, c: &Expr, rest: &str) -> Option<String> {
     if ctx.is_zero(c) {
         return None;
     }
+    let negated = ctx.normal(&-c);
+    if c.to_string().starts_with('-') && !negated.to_string().starts_with('-') {
+        return positive_term(ctx, &negated, rest).map(|t| format!("-{t}"));
+    }
+    positive_term(ctx, c, rest)
+}
+
+fn positive_term(ctx: &mut Ctx<'_>, c: &Expr, rest: &str) -> Option<String> {
     if ctx.is_zero(&(c - Expr::one())) {
         return Some(rest.to_owned());
     }
