@@ -14,7 +14,9 @@
 //!    the table after (6.105) in the chapter's words ([`Class`]), and the small-oscillation
 //!    frequency;
 //! 3. the **closed-form solution** ([`closed_form()`]) of linear equations with constant
-//!    coefficients, one coordinate or several coupled, with the initial values;
+//!    coefficients, one coordinate or several coupled, with the initial values (symbolic
+//!    where the model writes them as expressions); for a damped oscillator and Foucault's
+//!    pendulum also in the chapter's named quantities with a `where:` list ([`Named`]);
 //! 4. the **forced response** ([`ForcedResponse`]) of one damped oscillator with a sinusoidal
 //!    forcing: `H`, `λ`, the magnification, `ξ*`, `α*`, `T_R` of §6.12.
 //!
@@ -50,7 +52,7 @@ mod system;
 
 use std::collections::BTreeMap;
 
-pub use closed_form::{ClosedForm, Root, Unavailable, closed_form};
+pub use closed_form::{ClosedForm, Definition, Named, Root, Unavailable, closed_form};
 pub use equilibria::{Value, format_number};
 pub use error::AnalysisError;
 pub use response::ForcedResponse;
@@ -120,6 +122,9 @@ pub struct Analysis {
     pub response: Option<ForcedResponse>,
     /// What could not be done and why, what was done numerically.
     pub notes: Vec<String>,
+    /// The names the text gives the chapter's `α`, `β` of (6.102): `alpha`, `beta`, or with a
+    /// suffix (`alpha_1`) when the model uses the name.
+    pub alpha_beta_names: (String, String),
 }
 
 /// Analyse the equations `eom` derived from `model` (see the crate documentation).
@@ -155,6 +160,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
                 "no free coordinate: the motion is prescribed (only the reactions are solved for), so there is nothing to analyse"
                     .to_owned(),
             ],
+            alpha_beta_names: ("alpha".to_owned(), "beta".to_owned()),
         });
     }
     let mut ctx = Ctx::new(&sys);
@@ -200,12 +206,15 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
         }
     };
     let response = response::forced_response(&mut ctx);
+    let mut names = closed_form::Names::new(&ctx);
+    let alpha_beta_names = (names.fresh("alpha"), names.fresh("beta"));
     Ok(Analysis {
         coordinates: sys.coordinates.clone(),
         equilibria: out,
         closed_form: closed,
         response,
         notes,
+        alpha_beta_names,
     })
 }
 

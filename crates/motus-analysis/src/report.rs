@@ -3,7 +3,11 @@
 //! JSON: `{"equilibria": [{"values": {"<coord>": "<expr or number>"}, "class": "<class>"|null,
 //! "condition": "<condition>"|null, "alpha": "<expr>"|null, "beta": "<expr>"|null,
 //! "eigenvalues": [[re, im], …], "frequency": "<expr>"|null}], "closed_form": {"<coord>":
-//! "<expr in t>"}|null, "response": {…}|null}`. An equilibrium's `condition` joins its
+//! "<expr in t>"}|null, "named": {"solutions": {"<coord>": "<expr in t and the names>"},
+//! "where": [{"name": "<name>", "value": "<expr>", "about": "<what it is>"}, …]}|null,
+//! "response": {…}|null}`. `named` is the closed form in the chapter's named quantities
+//! (`where` in order: each value uses the parameters, the initial values and earlier names);
+//! the response's `steady_state_named` is `H*sin(Omega*t - lambda)` in the same names. An equilibrium's `condition` joins its
 //! existence condition and the signs its class rests on; `frequency` lists several
 //! frequencies separated by `, `.
 
@@ -42,14 +46,30 @@ struct JsonResponse {
     peak_magnification: Option<String>,
     transmissibility: String,
     steady_state: String,
+    steady_state_named: Option<String>,
     class: Option<&'static str>,
     condition: Option<String>,
+}
+
+#[derive(serde::Serialize)]
+struct JsonDefinition {
+    name: String,
+    value: String,
+    about: &'static str,
+}
+
+#[derive(serde::Serialize)]
+struct JsonNamed {
+    solutions: BTreeMap<String, String>,
+    #[serde(rename = "where")]
+    definitions: Vec<JsonDefinition>,
 }
 
 #[derive(serde::Serialize)]
 struct JsonAnalysis {
     equilibria: Vec<JsonEquilibrium>,
     closed_form: Option<BTreeMap<String, String>>,
+    named: Option<JsonNamed>,
     response: Option<JsonResponse>,
 }
 
@@ -91,6 +111,18 @@ impl Analysis {
             .closed_form
             .as_ref()
             .map(|cf| cf.solutions.iter().map(|(q, x)| (q.to_string(), x.to_string())).collect());
+        let named = self.closed_form.as_ref().and_then(|cf| cf.named.as_ref()).map(|n| JsonNamed {
+            solutions: n.solutions.iter().map(|(q, x)| (q.to_string(), x.clone())).collect(),
+            definitions: n
+                .definitions
+                .iter()
+                .map(|d| JsonDefinition {
+                    name: d.name.to_string(),
+                    value: d.value.to_string(),
+                    about: d.about,
+                })
+                .collect(),
+        });
         let response = self.response.as_ref().map(|r| JsonResponse {
             coordinate: r.coordinate.to_string(),
             natural_frequency: r.natural_frequency.to_string(),
@@ -106,6 +138,7 @@ impl Analysis {
             peak_magnification: r.peak_magnification.as_ref().map(ToString::to_string),
             transmissibility: r.transmissibility.to_string(),
             steady_state: r.steady_state.to_string(),
+            steady_state_named: r.steady_state_named.clone(),
             class: r.class.map(|c| c.as_str()),
             condition: {
                 let mut c = Condition::default();
@@ -115,7 +148,7 @@ impl Analysis {
                 c.into_option().map(|c| c.to_string())
             },
         });
-        JsonAnalysis { equilibria, closed_form, response }
+        JsonAnalysis { equilibria, closed_form, named, response }
     }
 
     /// The analysis as text, for reading and diffing.
@@ -137,7 +170,8 @@ impl Analysis {
                 writeln!(s, "    exists if: {c}")?;
             }
             if let (Some(a), Some(b)) = (&e.alpha, &e.beta) {
-                writeln!(s, "    alpha = {a}, beta = {b}")?;
+                let (alpha, beta) = &self.alpha_beta_names;
+                writeln!(s, "    {alpha} = {a}, {beta} = {b}")?;
             } else if !e.stiffness.is_empty() {
                 let rows = |m: &Vec<Vec<motus_expr::Expr>>| {
                     m.iter()
@@ -172,8 +206,21 @@ impl Analysis {
             None => writeln!(s, "closed form: none")?,
             Some(cf) => {
                 writeln!(s, "closed form:")?;
-                for (q, x) in &cf.solutions {
-                    writeln!(s, "  {q}(t) = {x}")?;
+                match &cf.named {
+                    Some(named) => {
+                        for (q, x) in &named.solutions {
+                            writeln!(s, "  {q}(t) = {x}")?;
+                        }
+                        writeln!(s, "  where:")?;
+                        for d in &named.definitions {
+                            writeln!(s, "    {} = {}    # {}", d.name, d.value, d.about)?;
+                        }
+                    }
+                    None => {
+                        for (q, x) in &cf.solutions {
+                            writeln!(s, "  {q}(t) = {x}")?;
+                        }
+                    }
                 }
                 let roots: Vec<String> = cf
                     .roots
@@ -197,25 +244,31 @@ impl Analysis {
             }
         }
         if let Some(r) = &self.response {
+            let l = &r.labels;
             writeln!(s, "forced response of {}:", r.coordinate)?;
-            writeln!(s, "  natural frequency p = {}", r.natural_frequency)?;
-            writeln!(s, "  damping ratio zeta = {}", r.damping_ratio)?;
+            writeln!(s, "  natural frequency {} = {}", l.natural_frequency, r.natural_frequency)?;
+            writeln!(s, "  damping ratio {} = {}", l.damping_ratio, r.damping_ratio)?;
+            let omega = if l.forcing_frequency == r.forcing_frequency.to_string() {
+                l.forcing_frequency.clone()
+            } else {
+                format!("{} = {}", l.forcing_frequency, r.forcing_frequency)
+            };
             writeln!(
                 s,
-                "  forcing frequency Omega = {}, amplitude Q = {}",
-                r.forcing_frequency, r.force_amplitude
+                "  forcing frequency {omega}, amplitude {} = {}",
+                l.force_amplitude, r.force_amplitude
             )?;
             writeln!(
                 s,
-                "  static deflection X_s = {}, frequency ratio xi = {}",
-                r.static_deflection, r.frequency_ratio
+                "  static deflection {} = {}, frequency ratio {} = {}",
+                l.static_deflection, r.static_deflection, l.frequency_ratio, r.frequency_ratio
             )?;
-            writeln!(s, "  amplitude H = {}", r.amplitude)?;
-            writeln!(s, "  phase lag lambda = {}", r.phase)?;
+            writeln!(s, "  amplitude {} = {}", l.amplitude, r.amplitude)?;
+            writeln!(s, "  phase lag {} = {}", l.phase, r.phase)?;
             writeln!(s, "  magnification = {}", r.magnification)?;
             match (&r.damped_resonance, &r.peak_magnification) {
                 (Some(x), Some(a)) => {
-                    writeln!(s, "  damped resonance xi* = {x}")?;
+                    writeln!(s, "  damped resonance {}* = {x}", l.frequency_ratio)?;
                     writeln!(s, "  peak magnification = {a}")?;
                     if let Some(c) = &r.resonance_condition {
                         writeln!(s, "  when: {c}")?;
@@ -223,8 +276,11 @@ impl Analysis {
                 }
                 _ => writeln!(s, "  damped resonance: none")?,
             }
-            writeln!(s, "  transmissibility T_R = {}", r.transmissibility)?;
-            writeln!(s, "  steady state: {}", r.steady_state)?;
+            writeln!(s, "  transmissibility {} = {}", l.transmissibility, r.transmissibility)?;
+            match &r.steady_state_named {
+                Some(named) => writeln!(s, "  steady state: {named} = {}", r.steady_state)?,
+                None => writeln!(s, "  steady state: {}", r.steady_state)?,
+            }
             if let Some(c) = r.class {
                 writeln!(s, "  free motion: {c}")?;
             }
