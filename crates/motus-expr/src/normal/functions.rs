@@ -6,6 +6,11 @@ impl<'a> Normalizer<'a> {
     // ----- functions -------------------------------------------------------------------
 
     pub(super) fn kernel_call(&mut self, func: Func, args: &[NormalForm]) -> NormalForm {
+        if let [arg] = args
+            && let Some(n) = self.inverse_composition(func, arg)
+        {
+            return n;
+        }
         let args: Vec<Expr> = args.iter().map(NormalForm::to_expr).collect();
         let e = Expr::call(func, args);
         // a call may fold to a constant (sin(0))
@@ -235,6 +240,16 @@ impl<'a> Normalizer<'a> {
             return acc;
         }
         let u = if leading_negative(u) { self.neg(u) } else { u.clone() };
+        // the square of a polynomial is its own absolute value (`abs(x^2 - 2*x*y + y^2)`)
+        if u.den.is_one() && perfect_square_root(&u.num).is_some() {
+            return u;
+        }
+        // abs(c*u) = c*abs(u) for the positive rational content c (`abs(x/2 + y)` is
+        // `abs(x + 2*y)/2`: one kernel for one value up to a factor)
+        if let Some((c, primitive)) = without_rational_content(&u) {
+            let k = self.kernel_call(Func::Abs, &[primitive]);
+            return self.mul(&NormalForm::constant(c), &k);
+        }
         self.kernel_call(Func::Abs, &[u])
     }
 
@@ -248,9 +263,25 @@ impl<'a> Normalizer<'a> {
         }
         if leading_negative(u) {
             let n = self.neg(u);
-            let k = self.kernel_call(Func::Sign, &[n]);
+            let k = self.sign(&n);
             return self.neg(&k);
+        }
+        // sign(c*u) = sign(u) for a positive rational c (as for `abs`)
+        if let Some((_, primitive)) = without_rational_content(u) {
+            return self.kernel_call(Func::Sign, &[primitive]);
         }
         self.kernel_call(Func::Sign, std::slice::from_ref(u))
     }
+}
+
+/// `(c, u/c)` for the positive rational content `c != 1` of a polynomial `u` of several terms.
+fn without_rational_content(u: &NormalForm) -> Option<(BigRational, NormalForm)> {
+    if !u.den.is_one() || u.num.len() < 2 {
+        return None;
+    }
+    let c = u.num.rational_content();
+    if c.is_one() {
+        return None;
+    }
+    Some((c.clone(), NormalForm::from_poly(u.num.scale(&Q::from_big(c.recip())))))
 }

@@ -63,9 +63,12 @@ const MAX_MONOMIAL_EXPONENT: i64 = 1 << 20;
 mod form;
 mod functions;
 mod gcd;
+mod inverse;
 mod normalizer;
 mod poly;
 mod powers;
+mod signs;
+mod squares;
 #[cfg(test)]
 mod tests;
 
@@ -75,6 +78,8 @@ pub use normalizer::Normalizer;
 use normalizer::*;
 use poly::*;
 pub use poly::{Poly, term_work};
+use signs::*;
+use squares::*;
 
 impl Expr {
     /// An expression that is itself a kernel (helper for positivity tests on kernels).

@@ -326,6 +326,7 @@ impl<'a> Normalizer<'a> {
         let num = a.num.mul_raw(&b.num);
         if a.den.as_constant().is_some() && b.den.as_constant().is_some() {
             let num = self.reduce(num);
+            let num = self.abs_over_argument(num, &Poly::one());
             return NormalForm::from_poly(num);
         }
         self.canonical(num, a.den.mul_raw(&b.den))
@@ -405,6 +406,7 @@ impl<'a> Normalizer<'a> {
             return NormalForm::undefined();
         }
         if let Some(c) = den.as_constant_q() {
+            let num = self.abs_over_argument(num, &den);
             return NormalForm::from_poly(num.scale(&c.recip()));
         }
         let content = den.free_content();
@@ -413,16 +415,28 @@ impl<'a> Normalizer<'a> {
             den = den.mul_mono(&inv, &Q::one());
             num = num.mul_mono(&inv, &Q::one());
         }
+        // abs(u)/u = sign(u) (`u` a kernel with a negative exponent, or a factor of `den`)
+        num = self.abs_over_argument(num, &den);
+        if num.is_zero() {
+            return NormalForm::q(Q::zero());
+        }
         if let Some(c) = den.as_constant_q() {
             return NormalForm::from_poly(num.scale(&c.recip()));
         }
         // a monomial denominator with roots is made rational: 1/sqrt(b) = sqrt(b)/b. Only roots
         // with a relation (`b` a polynomial): `sqrt(b)^2` of a quotient `b` is not reduced, and
-        // `sqrt(b)/sqrt(b)^2` would stay as it is (not canonical, not cancelled)
+        // `sqrt(b)/sqrt(b)^2` would stay as it is (not canonical, not cancelled). An absolute
+        // value likewise, by `abs(u)^2 = u^2`: `u/abs(u) = u*abs(u)/u^2`, then `sign(u)`
         if den.len() == 1 {
             let (m, _) = den.terms.iter().next().expect("one term");
-            let roots: Vec<(Expr, i32, i32)> =
-                m.iter().filter_map(|(k, e)| Some((k.clone(), *e, root_index(k)?))).collect();
+            let roots: Vec<(Expr, i32, i32)> = m
+                .iter()
+                .filter_map(|(k, e)| {
+                    let q =
+                        root_index(k).or_else(|| matches!(k.kind(), Kind::Call(Func::Abs, _)).then_some(2));
+                    Some((k.clone(), *e, q?))
+                })
+                .collect();
             let conjugate: Mono = roots
                 .into_iter()
                 .filter_map(|(k, e, q)| {
@@ -554,6 +568,10 @@ pub(super) fn times_unit_monomial(q: &NormalForm, m: &NormalForm) -> Option<Norm
     }
     let (mono, c) = m.num.terms.iter().next()?;
     if !c.is_one() || mono.is_empty() || mono.iter().any(|(k, _)| has_relation(k)) {
+        return None;
+    }
+    // an `abs(k)` of the numerator may meet a power of `k` (`abs(u)/u = sign(u)`)
+    if has_abs_kernel(&q.num) {
         return None;
     }
     for (k, e) in mono {

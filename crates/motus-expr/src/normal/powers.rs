@@ -109,6 +109,21 @@ impl<'a> Normalizer<'a> {
         if rest.as_constant().is_some_and(|r| r.is_one()) {
             return result;
         }
+        // a square factor comes out of a square root: sqrt(w^2*v) = abs(w)*sqrt(v)
+        // (`sqrt(x'^2 + 2*V*x' + V^2) = abs(x' + V)`), when `v` is known nonnegative: where
+        // w = 0 and v < 0 the root has the value 0 and `sqrt(v)` none
+        if q == 2
+            && let Some((w, v)) = square_factor(&rest)
+            && self.assumptions.proves_nonnegative(&v.to_expr())
+        {
+            let w = NormalForm::from_poly(w);
+            let abs_w = self.abs(&w);
+            let part = self.powi(&abs_w, p);
+            result = self.mul(&result, &part);
+            let v = NormalForm::from_poly(v);
+            let root_v = self.rational_power(&v, n, x);
+            return self.mul(&result, &root_v);
+        }
         let rest = NormalForm::from_poly(rest);
         let root = self.root_kernel(&rest, &Expr::rational(1, i64::from(q)));
         let part = self.powi(&root, p);
