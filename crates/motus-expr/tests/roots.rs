@@ -184,3 +184,15 @@ fn sums_that_are_not_squares_keep_their_roots() {
         assert!(n.equivalent(&e(src), &real));
     }
 }
+
+#[test]
+fn products_of_a_sign_and_an_absolute_value_reduce() {
+    // identities at every real point, u = 0 included
+    check("abs(x + y)*sign(x + y)", "x + y", &[]);
+    check("abs(x)*sign(x)", "x", &[]);
+    check("sign(x - y)^3", "sign(x - y)", &[]);
+    check("1/abs(x + y)", "sign(x + y)/(x + y)", &[]);
+    // the spring between two blocks: -k*(|d| - L)*d/|d| with d = x + y
+    check("-z*(abs(x + y) - 2)*(x + y)/abs(x + y)", "z*(2*sign(x + y) - x - y)", &[]);
+    check("-z*(sqrt((x + y)^2) - 2)*(x + y)/sqrt((x + y)^2)", "z*(2*sign(x + y) - x - y)", &[]);
+}

@@ -326,7 +326,7 @@ impl<'a> Normalizer<'a> {
         let num = a.num.mul_raw(&b.num);
         if a.den.as_constant().is_some() && b.den.as_constant().is_some() {
             let num = self.reduce(num);
-            let num = self.abs_over_argument(num, &Poly::one());
+            let num = self.sign_products(num);
             return NormalForm::from_poly(num);
         }
         self.canonical(num, a.den.mul_raw(&b.den))
@@ -406,7 +406,7 @@ impl<'a> Normalizer<'a> {
             return NormalForm::undefined();
         }
         if let Some(c) = den.as_constant_q() {
-            let num = self.abs_over_argument(num, &den);
+            let num = self.sign_products(num);
             return NormalForm::from_poly(num.scale(&c.recip()));
         }
         let content = den.free_content();
@@ -415,8 +415,8 @@ impl<'a> Normalizer<'a> {
             den = den.mul_mono(&inv, &Q::one());
             num = num.mul_mono(&inv, &Q::one());
         }
-        // abs(u)/u = sign(u) (`u` a kernel with a negative exponent, or a factor of `den`)
-        num = self.abs_over_argument(num, &den);
+        // abs(k)/k = sign(k), sign(u)*abs(u) = u
+        num = self.sign_products(num);
         if num.is_zero() {
             return NormalForm::q(Q::zero());
         }
@@ -468,7 +468,14 @@ impl<'a> Normalizer<'a> {
             &shifted_owned
         };
         if let Some(q) = shifted.exact_div(&den) {
-            return NormalForm::from_poly(self.reduce(unshift(q)));
+            let q = self.reduce(unshift(q));
+            return NormalForm::from_poly(self.sign_products(q));
+        }
+        // abs(u)/u = sign(u) for a factor u of the denominator: abs(u) = u*sign(u), then divide
+        if depth < MAX_CANCEL_DEPTH
+            && let Some(with_signs) = self.abs_over_factor(&num, &den)
+        {
+            return self.canonical_at(with_signs, den, depth + 1);
         }
         // a common factor that is not the whole denominator; the cofactors are reduced (their
         // degree in a kernel with a relation is at most that of `num` or `den`), and the
