@@ -17,6 +17,8 @@ use crate::poly::{coefficients, real_roots};
 use crate::sign::{Condition, Constraint, Relation, Sign};
 use crate::system::Ctx;
 
+mod sign_cases;
+
 /// The value of a coordinate at an equilibrium.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Value {
@@ -131,6 +133,9 @@ impl Ctx<'_> {
 pub(crate) fn equilibria(ctx: &mut Ctx<'_>, ranges: &Ranges, notes: &mut Vec<String>) -> Vec<Found> {
     let coords = ctx.sys.coordinates.clone();
     let gs = ctx.at_rest();
+    if let Some(found) = sign_cases::sign_case_equilibria(ctx, &gs, ranges, notes) {
+        return found;
+    }
     if let Some(found) = linear_equilibria(ctx, &gs, &coords) {
         return found;
     }
