@@ -196,3 +196,10 @@ fn products_of_a_sign_and_an_absolute_value_reduce() {
     check("-z*(abs(x + y) - 2)*(x + y)/abs(x + y)", "z*(2*sign(x + y) - x - y)", &[]);
     check("-z*(sqrt((x + y)^2) - 2)*(x + y)/sqrt((x + y)^2)", "z*(2*sign(x + y) - x - y)", &[]);
 }
+
+#[test]
+fn powers_of_signs_reduce_in_quotients_too() {
+    // a settled quotient times a sign: the product of signs is still reduced
+    check("sign(x)^2/(y^2 + 1)*sign(x)", "sign(x)/(y^2 + 1)", &[]);
+    check("abs(x)/(y^2 + 1)*sign(x)", "x/(y^2 + 1)", &[]);
+}

@@ -577,8 +577,9 @@ pub(super) fn times_unit_monomial(q: &NormalForm, m: &NormalForm) -> Option<Norm
     if !c.is_one() || mono.is_empty() || mono.iter().any(|(k, _)| has_relation(k)) {
         return None;
     }
-    // an `abs(k)` of the numerator may meet a power of `k` (`abs(u)/u = sign(u)`)
-    if has_abs_kernel(&q.num) {
+    // an `abs(k)` of the numerator may meet a power of `k` (`abs(u)/u = sign(u)`), a sign
+    // another (`sign(u)^3 = sign(u)`)
+    if has_abs_kernel(&q.num) || mono.iter().any(|(k, _)| matches!(k.kind(), Kind::Call(Func::Sign, _))) {
         return None;
     }
     for (k, e) in mono {
