@@ -12,7 +12,11 @@
 //!   addition theorems, shifts by multiples of `pi/2` are exact, `tan = sin/cos`,
 //!   `tanh = sinh/cosh`, `exp` of a sum is a product;
 //! - the relations `cos(u)^2 = 1 - sin(u)^2`, `cosh(u)^2 = 1 + sinh(u)^2`,
-//!   `(b^(1/q))^q = b` and `abs(u)^2 = u^2` are applied until no monomial can be reduced.
+//!   `(b^(1/q))^q = b` and `abs(u)^2 = u^2` are applied until no monomial can be reduced;
+//! - square factors leave square roots, `sqrt(w^2*v) = abs(w)*sqrt(v)` for `v` known
+//!   nonnegative (`squares.rs`); `abs(u)/u = sign(u)`, `sign(u)*abs(u) = u`,
+//!   `sign(u)^3 = sign(u)` (`signs.rs`); `cos(acos(u)) = u`, `sin(acos(u)) = sqrt(1 - u^2)`,
+//!   `sin(atan(u)) = u/sqrt(1 + u^2)`, … (`inverse.rs`).
 //!
 //! Kernels that take part in a relation (`cos`, `cosh`, roots, `abs`) occur with nonnegative
 //! exponents only; others may have negative exponents (a Laurent polynomial), so a monomial

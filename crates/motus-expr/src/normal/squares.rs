@@ -28,7 +28,7 @@ pub(super) fn perfect_square_root(f: &Poly) -> Option<Poly> {
     let mut last = lead_m.clone();
     let mut r = f.clone();
     r.add_term(mono_mul(&lead_m, &lead_m), root_c.mul(&root_c).neg());
-    // `w` has at most as many terms as there are monomials between: bounded by the size of `f`
+    // a bound on the terms of `w` (a longer one is not searched for: `None`, still sound)
     for _ in 0..=2 * f.len() {
         let Some((rm, rc)) = r.leading() else { return Some(w) };
         if !mono_divides(&lead_m, rm) {
