@@ -12,7 +12,11 @@
 //!   addition theorems, shifts by multiples of `pi/2` are exact, `tan = sin/cos`,
 //!   `tanh = sinh/cosh`, `exp` of a sum is a product;
 //! - the relations `cos(u)^2 = 1 - sin(u)^2`, `cosh(u)^2 = 1 + sinh(u)^2`,
-//!   `(b^(1/q))^q = b` and `abs(u)^2 = u^2` are applied until no monomial can be reduced.
+//!   `(b^(1/q))^q = b` and `abs(u)^2 = u^2` are applied until no monomial can be reduced;
+//! - square factors leave square roots, `sqrt(w^2*v) = abs(w)*sqrt(v)` for `v` known
+//!   nonnegative (`squares.rs`); `abs(u)/u = sign(u)`, `sign(u)*abs(u) = u`,
+//!   `sign(u)^3 = sign(u)` (`signs.rs`); `cos(acos(u)) = u`, `sin(acos(u)) = sqrt(1 - u^2)`,
+//!   `sin(atan(u)) = u/sqrt(1 + u^2)`, … (`inverse.rs`).
 //!
 //! Kernels that take part in a relation (`cos`, `cosh`, roots, `abs`) occur with nonnegative
 //! exponents only; others may have negative exponents (a Laurent polynomial), so a monomial
@@ -63,9 +67,12 @@ const MAX_MONOMIAL_EXPONENT: i64 = 1 << 20;
 mod form;
 mod functions;
 mod gcd;
+mod inverse;
 mod normalizer;
 mod poly;
 mod powers;
+mod signs;
+mod squares;
 #[cfg(test)]
 mod tests;
 
@@ -75,6 +82,8 @@ pub use normalizer::Normalizer;
 use normalizer::*;
 use poly::*;
 pub use poly::{Poly, term_work};
+use signs::*;
+use squares::*;
 
 impl Expr {
     /// An expression that is itself a kernel (helper for positivity tests on kernels).

@@ -326,6 +326,7 @@ impl<'a> Normalizer<'a> {
         let num = a.num.mul_raw(&b.num);
         if a.den.as_constant().is_some() && b.den.as_constant().is_some() {
             let num = self.reduce(num);
+            let num = self.sign_products(num);
             return NormalForm::from_poly(num);
         }
         self.canonical(num, a.den.mul_raw(&b.den))
@@ -405,6 +406,7 @@ impl<'a> Normalizer<'a> {
             return NormalForm::undefined();
         }
         if let Some(c) = den.as_constant_q() {
+            let num = self.sign_products(num);
             return NormalForm::from_poly(num.scale(&c.recip()));
         }
         let content = den.free_content();
@@ -413,16 +415,28 @@ impl<'a> Normalizer<'a> {
             den = den.mul_mono(&inv, &Q::one());
             num = num.mul_mono(&inv, &Q::one());
         }
+        // abs(k)/k = sign(k), sign(u)*abs(u) = u
+        num = self.sign_products(num);
+        if num.is_zero() {
+            return NormalForm::q(Q::zero());
+        }
         if let Some(c) = den.as_constant_q() {
             return NormalForm::from_poly(num.scale(&c.recip()));
         }
         // a monomial denominator with roots is made rational: 1/sqrt(b) = sqrt(b)/b. Only roots
         // with a relation (`b` a polynomial): `sqrt(b)^2` of a quotient `b` is not reduced, and
-        // `sqrt(b)/sqrt(b)^2` would stay as it is (not canonical, not cancelled)
+        // `sqrt(b)/sqrt(b)^2` would stay as it is (not canonical, not cancelled). An absolute
+        // value likewise, by `abs(u)^2 = u^2`: `u/abs(u) = u*abs(u)/u^2`, then `sign(u)`
         if den.len() == 1 {
             let (m, _) = den.terms.iter().next().expect("one term");
-            let roots: Vec<(Expr, i32, i32)> =
-                m.iter().filter_map(|(k, e)| Some((k.clone(), *e, root_index(k)?))).collect();
+            let roots: Vec<(Expr, i32, i32)> = m
+                .iter()
+                .filter_map(|(k, e)| {
+                    let q =
+                        root_index(k).or_else(|| matches!(k.kind(), Kind::Call(Func::Abs, _)).then_some(2));
+                    Some((k.clone(), *e, q?))
+                })
+                .collect();
             let conjugate: Mono = roots
                 .into_iter()
                 .filter_map(|(k, e, q)| {
@@ -454,7 +468,14 @@ impl<'a> Normalizer<'a> {
             &shifted_owned
         };
         if let Some(q) = shifted.exact_div(&den) {
-            return NormalForm::from_poly(self.reduce(unshift(q)));
+            let q = self.reduce(unshift(q));
+            return NormalForm::from_poly(self.sign_products(q));
+        }
+        // abs(u)/u = sign(u) for a factor u of the denominator: abs(u) = u*sign(u), then divide
+        if depth < MAX_CANCEL_DEPTH
+            && let Some(with_signs) = self.abs_over_factor(&num, &den)
+        {
+            return self.canonical_at(with_signs, den, depth + 1);
         }
         // a common factor that is not the whole denominator; the cofactors are reduced (their
         // degree in a kernel with a relation is at most that of `num` or `den`), and the
@@ -554,6 +575,11 @@ pub(super) fn times_unit_monomial(q: &NormalForm, m: &NormalForm) -> Option<Norm
     }
     let (mono, c) = m.num.terms.iter().next()?;
     if !c.is_one() || mono.is_empty() || mono.iter().any(|(k, _)| has_relation(k)) {
+        return None;
+    }
+    // an `abs(k)` of the numerator may meet a power of `k` (`abs(u)/u = sign(u)`), a sign
+    // another (`sign(u)^3 = sign(u)`)
+    if has_abs_kernel(&q.num) || mono.iter().any(|(k, _)| matches!(k.kind(), Kind::Call(Func::Sign, _))) {
         return None;
     }
     for (k, e) in mono {
