@@ -28,6 +28,9 @@ pub(super) const GCD_MAX_DIV_WORK: usize = 100_000;
 /// Rounds of cancellation (or rationalisation) in one canonical call: each cancels a factor
 /// of the denominator or takes a root out of it, so the bound is only a guard.
 pub(super) const MAX_CANCEL_DEPTH: u32 = 16;
+/// Terms of a denominator above which no conjugate is tried (its product with the conjugate
+/// has up to the square of this many terms).
+pub(super) const GCD_MAX_CONJUGATE_TERMS: usize = 64;
 
 /// An integer polynomial over numbered variables: exponent vectors (all of one length) to
 /// nonzero coefficients. The key order is lexicographic, a monomial order, so the leading
@@ -490,4 +493,62 @@ pub(super) fn cancel_common_factor(a: &Poly, b: &Poly) -> Option<(Poly, Poly)> {
     let ma: Vec<u32> = ra.low.iter().zip(&lg).map(|(x, y)| x - y).collect();
     let mb: Vec<u32> = rb.low.iter().zip(&lg).map(|(x, y)| x - y).collect();
     Some((from_zpoly(&ca, &ma, &qa, &vars), from_zpoly(&cb, &mb, &qb, &vars)))
+}
+
+// ----- factors that a relation reveals ------------------------------------------------------
+//
+// The free ring does not see `cos(x)^2 = 1 - sin(x)^2` or `sqrt(c)^2 = c`: `(1 - sin(x)^2)/cos(x)`
+// and `(c - a^2)/(sqrt(c) - a)` share a factor that no gcd of the reduced polynomials finds.
+// With the denominator `A + B*k` of degree one in a kernel `k` whose relation is `k^2 = r`,
+// both sides are multiplied by the conjugate `A - B*k`: the denominator becomes
+// `A^2 - B^2*r`, free of `k`. The conjugate is kept only when that divides the numerator
+// times the conjugate exactly: the quotient is a polynomial, which every path to it reaches
+// (a partial cancellation could leave two forms of one quotient, one per path, when the
+// heuristic gcd meets its limits on one and not the other). A quotient without such a factor
+// (`sin(x)/cos(x)`, `1/(sqrt(c) - a)`) keeps its form.
+
+impl Normalizer<'_> {
+    /// `Some((q, 1))` with `q = num/den` a polynomial, when `den` divides `num` through the
+    /// relation of one of its kernels (see above); `None` otherwise. `num` has nonnegative
+    /// exponents, both are reduced.
+    pub(super) fn cancel_through_conjugate(&mut self, num: &Poly, den: &Poly) -> Option<(Poly, Poly)> {
+        if num.len() > GCD_MAX_TERMS || den.len() > GCD_MAX_TERMS || den.len() > GCD_MAX_CONJUGATE_TERMS {
+            return None;
+        }
+        let mut kernels: Vec<&Expr> =
+            den.terms.keys().flatten().filter(|(k, e)| *e == 1 && has_relation(k)).map(|(k, _)| k).collect();
+        kernels.sort();
+        kernels.dedup();
+        for k in kernels {
+            // degree one in `k` (a reduced denominator may hold a cube root squared)
+            if den.terms.keys().flatten().any(|(j, e)| j == k && *e != 1) {
+                continue;
+            }
+            if !matches!(self.relation(k), Some((2, _))) {
+                continue;
+            }
+            let conjugate = Poly {
+                terms: Terms::from_sorted(
+                    den.terms
+                        .iter()
+                        .map(|(m, c)| {
+                            (m.clone(), if m.iter().any(|(j, _)| j == k) { c.neg() } else { c.clone() })
+                        })
+                        .collect(),
+                ),
+            };
+            let rational = self.reduce(den.mul_raw(&conjugate));
+            if rational.is_zero() || rational.terms.keys().flatten().any(|(j, _)| j == k) {
+                continue;
+            }
+            let times = self.reduce(num.mul_raw(&conjugate));
+            if times.is_zero() {
+                continue;
+            }
+            if let Some(q) = times.exact_div(&rational) {
+                return Some((q, Poly::one()));
+            }
+        }
+        None
+    }
 }

@@ -464,6 +464,12 @@ impl<'a> Normalizer<'a> {
         {
             return self.canonical_at(unshift(a), b, depth + 1);
         }
+        // a common factor that only a relation reveals (`(1 - sin(x)^2)/cos(x)`)
+        if depth < MAX_CANCEL_DEPTH
+            && let Some((a, b)) = self.cancel_through_conjugate(shifted, &den)
+        {
+            return self.canonical_at(unshift(a), b, depth + 1);
+        }
         NormalForm { num, den, settled: depth < MAX_CANCEL_DEPTH }
     }
 
