@@ -375,38 +375,38 @@ fn as_written(
     None
 }
 
-/// `x*x` as `x^2`, `x^2*x^-3` as `x^-1`: equal factors of a product (up to integer powers)
-/// merged. The written form of `dot(v, v)` is a product of equal sums. `cache` remembers the
-/// subexpressions already merged (the forces as written share many).
+/// `x*x` as `x^2`, `x^2*x^-3` as `x^-1`, `D*sqrt(D)` as `D^(3/2)`: equal factors of a product
+/// merged. The written form of `dot(v, v)` is a product of equal sums; Coulomb's force
+/// divides by `norm(r)^2*norm(r)`. A rational exponent merges only where the domain is kept
+/// (both exponents of one sign, or a negative sum: `D^-1*D^(1/2)` is not `D^(-1/2)` at
+/// `D < 0`, but `D*D^(-1/2) = D^(1/2)` is left alone too, as it loses `D != 0`). `cache`
+/// remembers the subexpressions already merged (the forces as written share many).
 fn equal_factors_as_powers(e: &Expr, cache: &mut MapCache) -> Expr {
-    use motus_expr::Kind;
+    use motus_expr::{BigInt, BigRational, Kind};
+    let zero = BigRational::from_integer(BigInt::from(0));
     e.map_bottom_up_cached(
         &mut |e| {
             let Kind::Mul(factors) = e.kind() else { return e };
-            let mut merged: Vec<(Expr, i64)> = Vec::with_capacity(factors.len());
+            let mut merged: Vec<(Expr, BigRational)> = Vec::with_capacity(factors.len());
             for f in factors.iter() {
                 let (base, n) = match f.kind() {
-                    Kind::Pow(b, x) => {
-                        match x
-                            .as_num()
-                            .filter(|n| n.is_integer())
-                            .and_then(|n| n.to_integer().try_into().ok())
-                        {
-                            Some(n) => (b.clone(), n),
-                            None => (f.clone(), 1),
-                        }
+                    Kind::Pow(b, x) if x.as_num().is_some() => {
+                        (b.clone(), x.as_num().expect("numeric").clone())
                     }
-                    _ => (f.clone(), 1),
+                    _ => (f.clone(), BigRational::from_integer(BigInt::from(1))),
                 };
-                match merged.iter_mut().find(|(b, _)| *b == base) {
-                    Some((_, m)) => *m += n,
+                let keeps_domain = |m: &BigRational| {
+                    (m.is_integer() && n.is_integer()) || (*m < zero) == (n < zero) || (m + &n) < zero
+                };
+                match merged.iter_mut().find(|(b, m)| *b == base && keeps_domain(m)) {
+                    Some((_, m)) => *m = &*m + &n,
                     None => merged.push((base, n)),
                 }
             }
             if merged.len() == factors.len() {
                 return e;
             }
-            Expr::mul(merged.into_iter().map(|(b, n)| Expr::powi(b, n)).collect())
+            Expr::mul(merged.into_iter().map(|(b, n)| Expr::pow(b, Expr::num(n))).collect())
         },
         cache,
     )

@@ -15,8 +15,9 @@
 //! defined), and exponents of one base are added only when the result keeps a negative
 //! exponent if either had one (`sqrt(P)/P = 1/sqrt(P)`, both defined only where `P > 0`).
 
-use motus_expr::{Assumptions, BigInt, BigRational, Expr, Kind};
+use motus_expr::{Assumptions, BigInt, BigRational, Expr, Kind, NormalForm, Normalizer, Symbol};
 use num_traits::{One, Signed, Zero};
+use std::cell::RefCell;
 use std::collections::HashMap;
 
 use crate::egraph::{cost, extraction_key};
@@ -160,7 +161,7 @@ fn collect_like(terms: &[Term]) -> Vec<Term> {
 
 /// The cheapest grouping of a sum of terms (by [`cost`]): `content * rest`, returned apart so
 /// that a product can merge the content with its other factors.
-fn factor_terms(terms: &[Term], depth: usize) -> (Term, Expr) {
+fn factor_terms(cx: &Cx, terms: &[Term], depth: usize) -> (Term, Expr) {
     let collected = collect_like(terms);
     let terms = collected.as_slice();
     if terms.is_empty() {
@@ -168,14 +169,19 @@ fn factor_terms(terms: &[Term], depth: usize) -> (Term, Expr) {
     }
     let c = content(terms);
     let rest: Vec<Term> = terms.iter().map(|t| divide(t, &c)).collect();
-    (c, group(&rest, depth))
+    (c, group(cx, &rest, depth))
 }
 
 /// A sum of terms without common content, its terms grouped by shared bases where cheaper.
-fn group(terms: &[Term], depth: usize) -> Expr {
+fn group(cx: &Cx, terms: &[Term], depth: usize) -> Expr {
     let flat = Expr::add(terms.iter().map(Term::to_expr).collect());
     if terms.len() < 3 || depth == 0 {
         return flat;
+    }
+    if let Some(square) = perfect_square(cx, terms, &flat)
+        && extraction_key(&square) < extraction_key(&flat)
+    {
+        return square;
     }
     // candidate bases: shared (with one sign) by at least two terms but not all, in the
     // order they first occur, counted in one pass (a term names each base once)
@@ -207,9 +213,9 @@ fn group(terms: &[Term], depth: usize) -> Expr {
             let y = u.exponent(&base);
             !y.is_zero() && y.is_positive() == positive
         });
-        let (c, rest) = factor_terms(&inside, depth - 1);
-        let grouped = Expr::mul(vec![c.to_expr(), rest]);
-        let others = group(&outside, depth - 1);
+        let (c, rest) = factor_terms(cx, &inside, depth - 1);
+        let grouped = joined(cx, c, rest);
+        let others = group(cx, &outside, depth - 1);
         let candidate = Expr::add(vec![grouped, others]);
         let k = extraction_key(&candidate);
         if k < best.0 {
@@ -217,6 +223,71 @@ fn group(terms: &[Term], depth: usize) -> Expr {
         }
     }
     best.1
+}
+
+/// Terms of a sum tried as a perfect square, and terms of its root.
+const SQUARE_MAX_TERMS: usize = 10;
+const SQUARE_ROOT_TERMS: usize = 4;
+
+/// `Q^2` when the sum `flat` (its terms `terms`, without content) is the square of a sum `Q`:
+/// `Omega^2 + 2*Omega*omega + omega^2 = (omega + Omega)^2`. The terms of `Q` are the roots of
+/// the terms of `flat` that are squares (a square rational times even integer powers), with
+/// the signs that make `Q^2 - flat` vanish in the normal form; the first root is positive
+/// (the square is the same for `-Q`). `-Q^2` when every square term is negative.
+fn perfect_square(cx: &Cx, terms: &[Term], flat: &Expr) -> Option<Expr> {
+    if terms.len() > SQUARE_MAX_TERMS {
+        return None;
+    }
+    let negative = terms.iter().filter(|t| is_square(t, true)).count() >= 2;
+    let roots: Vec<Expr> = terms
+        .iter()
+        .filter(|t| is_square(t, negative))
+        .map(|t| {
+            let coeff = if negative { -t.coeff.clone() } else { t.coeff.clone() };
+            let c = BigRational::new(coeff.numer().sqrt(), coeff.denom().sqrt());
+            let mut fs = vec![Expr::num(c)];
+            for (b, x) in &t.factors {
+                fs.push(Expr::pow(b.clone(), Expr::num(x / BigRational::from_integer(2.into()))));
+            }
+            Expr::mul(fs)
+        })
+        .collect();
+    if roots.len() < 2 || roots.len() > SQUARE_ROOT_TERMS {
+        return None;
+    }
+    let target = cx.normal(&if negative { Expr::neg(flat.clone()) } else { flat.clone() });
+    for signs in 0u32..(1 << (roots.len() - 1)) {
+        let q = Expr::add(
+            roots
+                .iter()
+                .enumerate()
+                .map(
+                    |(i, r)| {
+                        if i > 0 && signs >> (i - 1) & 1 == 1 { Expr::neg(r.clone()) } else { r.clone() }
+                    },
+                )
+                .collect(),
+        );
+        if cx.normal(&Expr::pow(q.clone(), Expr::int(2))) == target {
+            let square = Expr::pow(factor_with(cx, &q), Expr::int(2));
+            return Some(if negative { Expr::neg(square) } else { square });
+        }
+    }
+    None
+}
+
+/// Whether `t` (or `-t`, when `negative`) is a square: a positive square rational times
+/// even integer powers.
+fn is_square(t: &Term, negative: bool) -> bool {
+    let c = if negative { -t.coeff.clone() } else { t.coeff.clone() };
+    let square = |n: &BigInt| {
+        let r = n.sqrt();
+        &r * &r == *n
+    };
+    c.is_positive()
+        && square(c.numer())
+        && square(c.denom())
+        && t.factors.iter().all(|(_, x)| x.is_integer() && !x.to_integer().bit(0))
 }
 
 /// Depth of nested groups tried.
@@ -230,12 +301,26 @@ pub fn factor(e: &Expr) -> Expr {
 /// [`factor`], with what is known of the symbols: a power of a base proved positive may cancel
 /// (`sqrt(l)/sqrt(l) = 1` for `l > 0`).
 pub fn factor_assuming(e: &Expr, assumptions: &Assumptions) -> Expr {
-    factor_with(&Cx { assumptions }, e)
+    factor_with(&Cx { assumptions, nz: RefCell::new(Normalizer::new(assumptions)) }, e)
 }
 
-/// What the factoring knows of the symbols.
+/// What the factoring knows of the symbols, and the normal form that decides the identities
+/// it tries (a part of a numerator over the denominator, a sum over a radicand, a square).
 struct Cx<'a> {
     assumptions: &'a Assumptions,
+    nz: RefCell<Normalizer<'a>>,
+}
+
+impl Cx<'_> {
+    fn normal(&self, e: &Expr) -> NormalForm {
+        self.nz.borrow_mut().normalize(e)
+    }
+
+    /// `a/b` when it is a monomial (a rational times powers of kernels: `-1`, `1/c^2`).
+    fn monomial_ratio(&self, a: &Expr, b: &Expr) -> Option<Expr> {
+        let q = self.normal(&Expr::mul(vec![a.clone(), Expr::pow(b.clone(), Expr::int(-1))]));
+        (!q.is_undefined() && q.denominator().is_one() && q.numerator().len() == 1).then(|| q.to_expr())
+    }
 }
 
 fn factor_with(cx: &Cx, e: &Expr) -> Expr {
@@ -247,15 +332,17 @@ fn factor_rec(cx: &Cx, e: &Expr) -> Expr {
     match e.kind() {
         Kind::Add(ts) => {
             let terms: Vec<Term> = ts.iter().map(|t| Term::of(cx, &factor_inside(cx, t))).collect();
-            let (c, rest) = factor_terms(&terms, DEPTH);
-            Expr::mul(vec![c.to_expr(), rest])
+            let (c, rest) = factor_terms(cx, &terms, DEPTH);
+            joined(cx, c, rest)
         }
         Kind::Mul(fs) => {
-            let grouped = factor_product(cx, fs);
-            match distribute_denominator(cx, fs) {
-                Some(d) if extraction_key(&d) < extraction_key(&grouped) => d,
-                _ => grouped,
+            let mut best = factor_product(cx, fs);
+            for candidate in [distribute_denominator(cx, fs), split_numerator(cx, fs)].into_iter().flatten() {
+                if extraction_key(&candidate) < extraction_key(&best) {
+                    best = candidate;
+                }
             }
+            best
         }
         _ => factor_inside(cx, e),
     }
@@ -270,7 +357,7 @@ fn factor_product(cx: &Cx, fs: &[Expr]) -> Expr {
         match f.kind() {
             Kind::Add(ts) => {
                 let ts: Vec<Term> = ts.iter().map(|t| Term::of(cx, &factor_inside(cx, t))).collect();
-                let (c, rest) = factor_terms(&ts, DEPTH);
+                let (c, rest) = factor_terms(cx, &ts, DEPTH);
                 whole = times_term(cx, &whole, &c, &mut apart);
                 sums.push(rest);
             }
@@ -282,7 +369,7 @@ fn factor_product(cx: &Cx, fs: &[Expr]) -> Expr {
                 let Kind::Add(ts) = b.kind() else { unreachable!() };
                 let k = k.as_num().expect("integer").clone();
                 let ts: Vec<Term> = ts.iter().map(|t| Term::of(cx, &factor_inside(cx, t))).collect();
-                let (c, rest) = factor_terms(&ts, DEPTH);
+                let (c, rest) = factor_terms(cx, &ts, DEPTH);
                 let power = Term {
                     coeff: num_traits::pow::Pow::pow(&c.coeff, k.to_integer()),
                     factors: c.factors.iter().map(|(b, x)| (b.clone(), x * &k)).collect(),
@@ -302,12 +389,152 @@ fn factor_product(cx: &Cx, fs: &[Expr]) -> Expr {
             }
         }
     }
+    merge_with_roots(cx, &mut whole, &mut sums, &mut apart);
     align_signs(cx, &mut whole);
     let mut out = vec![whole.to_expr()];
     out.extend(apart);
     out.extend(sums);
     Expr::mul(out)
 }
+
+/// `c * rest`, the sum `rest` merged with a root of the content where it is a multiple of
+/// the radicand ([`merge_with_roots`]).
+fn joined(cx: &Cx, mut c: Term, rest: Expr) -> Expr {
+    let mut sums = vec![rest];
+    let mut apart = Vec::new();
+    merge_with_roots(cx, &mut c, &mut sums, &mut apart);
+    let mut out = vec![c.to_expr()];
+    out.extend(apart);
+    out.extend(sums);
+    Expr::mul(out)
+}
+
+/// A sum that is a monomial `r` times the radicand `U` of a root in the product joins the
+/// root: `U^p*sqrt(U) = U^(p + 1/2)` (`sqrt(c^2 - v^2)*(1 - v^2/c^2)` is
+/// `(c^2 - v^2)^(3/2)/c^2`), for a sum factor (`p = 1`) and a sum to an integer power. `r`
+/// holds only powers the sum had (`1 - v^2/c^2` already divides by `c^2`), and the exponents
+/// of `U` merge only where the domain is kept.
+fn merge_with_roots(cx: &Cx, whole: &mut Term, sums: &mut Vec<Expr>, apart: &mut Vec<Expr>) {
+    let radicands: Vec<Expr> = whole
+        .factors
+        .iter()
+        .filter(|(b, x)| !x.is_integer() && matches!(b.kind(), Kind::Add(_)))
+        .map(|(b, _)| b.clone())
+        .collect();
+    for u in &radicands {
+        let mut i = 0;
+        while i < sums.len() {
+            match cx.monomial_ratio(&sums[i], u) {
+                Some(r) if matches!(sums[i].kind(), Kind::Add(_)) => {
+                    let mut t = Term::of(cx, &r);
+                    t.times(u, &BigRational::one());
+                    *whole = times_term(cx, whole, &t, apart);
+                    sums.remove(i);
+                }
+                _ => i += 1,
+            }
+        }
+        let powers: Vec<(Expr, BigRational)> = whole
+            .factors
+            .iter()
+            .filter(|(b, x)| x.is_integer() && b != u && matches!(b.kind(), Kind::Add(_)))
+            .cloned()
+            .collect();
+        for (b, k) in powers {
+            if let Some(r) = cx.monomial_ratio(&b, u) {
+                let r = Term::of(cx, &r);
+                let mut t = Term {
+                    coeff: num_traits::pow::Pow::pow(&r.coeff, k.to_integer()),
+                    factors: r.factors.iter().map(|(b, x)| (b.clone(), x * &k)).collect(),
+                };
+                t.times(u, &k);
+                let x = whole.exponent(u);
+                if merges_in_domain(cx, u, &k, &x) {
+                    whole.times(&b, &-k.clone());
+                    *whole = times_term(cx, whole, &t, apart);
+                }
+            }
+        }
+    }
+}
+
+/// `M*N/D^k` with the numerator `N` split into the parts that cancel separately against the
+/// denominator: the terms of `N` grouped by their factors free of the symbols of `D` (the
+/// Cartesian pendulum's `x*(x'^2 + g*sqrt(l^2 - x^2)*(1 - x^2/l^2))/(x^2 - l^2)` has the
+/// groups `x*x'^2` and `g*sqrt(l^2 - x^2)*(x - x^3/l^2)`), each group over `D^k` brought to
+/// its normal form (cancelled by the polynomial gcd: `-g*x*sqrt(l^2 - x^2)/l^2`), the groups
+/// that do not cancel kept together over `D^k`, and the sum factored again. `None` when no
+/// group cancels. The domain stays: what remains over `D^k` keeps `D != 0` wherever some
+/// group does not cancel, and a cancelled group's denominator divides `D^k`.
+fn split_numerator(cx: &Cx, fs: &[Expr]) -> Option<Expr> {
+    let mut num = None;
+    let mut den = None;
+    let mut others = Vec::new();
+    for f in fs {
+        match f.kind() {
+            Kind::Add(_) if num.is_none() => num = Some(f),
+            Kind::Pow(b, k)
+                if den.is_none()
+                    && matches!(b.kind(), Kind::Add(_))
+                    && k.as_num().is_some_and(|k| k.is_integer() && k.is_negative()) =>
+            {
+                den = Some(f)
+            }
+            _ => others.push(f.clone()),
+        }
+    }
+    let (Some(num), Some(den)) = (num, den) else { return None };
+    let (Kind::Add(ts), Kind::Pow(d, _)) = (num.kind(), den.kind()) else { return None };
+    if ts.len() < 2 || ts.len() > SPLIT_MAX_TERMS {
+        return None;
+    }
+    let inner: Vec<Symbol> = d.symbols();
+    let outer_part = |t: &Expr| -> Expr {
+        let (_, rest) = t.split_coefficient();
+        let parts = match rest.kind() {
+            Kind::Mul(fs) => fs.to_vec(),
+            _ => vec![rest.clone()],
+        };
+        Expr::mul(parts.into_iter().filter(|f| !inner.iter().any(|s| f.contains(*s))).collect())
+    };
+    let mut groups: Vec<(Expr, Vec<Expr>)> = Vec::new();
+    for t in ts.iter() {
+        let key = outer_part(t);
+        match groups.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, g)) => g.push(t.clone()),
+            None => groups.push((key, vec![t.clone()])),
+        }
+    }
+    if groups.len() < 2 {
+        return None;
+    }
+    let over_den = cx.normal(den);
+    let mut kept = Vec::new();
+    let mut cancelled = Vec::new();
+    for (_, g) in groups {
+        let part = Expr::add(g);
+        let q = cx.normal(&Expr::mul(vec![part.clone(), den.clone()]));
+        if q.is_undefined() || q.denominator() == over_den.denominator() {
+            kept.push(part);
+        } else {
+            cancelled.push(q.to_expr());
+        }
+    }
+    if cancelled.is_empty() {
+        return None;
+    }
+    let mut pieces = Vec::with_capacity(cancelled.len() + 1);
+    if !kept.is_empty() {
+        pieces.push(Expr::mul(vec![Expr::add(kept), den.clone()]));
+    }
+    pieces.extend(cancelled);
+    let m = Expr::mul(others);
+    let sum = Expr::add(pieces.into_iter().map(|p| Expr::mul(vec![m.clone(), p])).collect());
+    Some(factor_rec(cx, &sum))
+}
+
+/// Terms of a numerator above which it is not split (each group costs a normal form).
+const SPLIT_MAX_TERMS: usize = 24;
 
 /// `-P` with every term of the sum `P` negated.
 fn negated_sum(e: &Expr) -> Option<Expr> {
@@ -382,8 +609,8 @@ fn distribute_denominator(cx: &Cx, fs: &[Expr]) -> Option<Expr> {
             return None;
         }
     }
-    let (c, grouped) = factor_terms(&terms, DEPTH);
-    Some(Expr::mul(vec![c.to_expr(), grouped]))
+    let (c, grouped) = factor_terms(cx, &terms, DEPTH);
+    Some(joined(cx, c, grouped))
 }
 
 /// Whether `b^x * b^y = b^(x + y)` keeps the domain: a negative exponent (the base must not

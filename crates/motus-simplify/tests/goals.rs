@@ -236,8 +236,9 @@ goals_positive! {
     exp_log_positive: "exp(log(a) + log(b))" ["a", "b"] => "a*b";
     sign_positive: "sign(m*g)" ["m", "g"] => "1";
     sign_negative: "sign(-m)" ["m"] => "-1";
-    // no polynomial factorisation: the perfect square stays under the root
-    sqrt_square_sum_positive: "sqrt(a^2 + 2*a*b + b^2)" ["a", "b"] => "sqrt(a^2 + b^2 + 2*a*b)";
+    // the factoring folds the perfect square under the root (the root of a square is the
+    // normal form's business: powers.rs)
+    sqrt_square_sum_positive: "sqrt(a^2 + 2*a*b + b^2)" ["a", "b"] => "sqrt((a + b)^2)";
     natural_frequency: "sqrt(k/m)*sqrt(m/k)" ["k", "m"] => "1";
     // the rationalised c*m0/sqrt(c^2 - v^2) is no shorter
     relativistic_factor: "m0/sqrt(1 - v^2/c^2)" ["c", "m0"] => "m0/sqrt(1 - v^2/c^2)";
