@@ -10,6 +10,12 @@
 //! merges the content of its factored sums with its other factors, so that
 //! `(A*sqrt(P) + B*sqrt(P))/P` becomes `(A + B)/sqrt(P)`.
 //!
+//! Three steps decided by the normal form (a [`Normalizer`] in the context): a quotient's
+//! numerator split into the parts that cancel separately against its denominator
+//! (`split_numerator`: the Cartesian pendulum), a sum that is a monomial times the radicand
+//! of a root joined to it (`merge_with_roots`: `sqrt(U)*(1 - v^2/c^2) = U^(3/2)/c^2`), and
+//! a sum that is the square of a sum written as that square (`perfect_square`).
+//!
 //! Every step is an identity with the same domain on both sides: a base is only taken out at
 //! exponents it has in every term of the group (so nothing that was undefined becomes
 //! defined), and exponents of one base are added only when the result keeps a negative
@@ -235,7 +241,7 @@ const SQUARE_ROOT_TERMS: usize = 4;
 /// the signs that make `Q^2 - flat` vanish in the normal form; the first root is positive
 /// (the square is the same for `-Q`). `-Q^2` when every square term is negative.
 fn perfect_square(cx: &Cx, terms: &[Term], flat: &Expr) -> Option<Expr> {
-    if terms.len() > SQUARE_MAX_TERMS {
+    if terms.len() > SQUARE_MAX_TERMS || !Cx::small(&[flat]) {
         return None;
     }
     let negative = terms.iter().filter(|t| is_square(t, true)).count() >= 2;
@@ -311,13 +317,26 @@ struct Cx<'a> {
     nz: RefCell<Normalizer<'a>>,
 }
 
+/// The largest cost of an expression whose normal form the factoring takes (the normal form
+/// of a large or nested power can be far longer than its input: `factor` is public, and its
+/// input need not be a normal form).
+const NORMAL_MAX_COST: usize = 200;
+
 impl Cx<'_> {
     fn normal(&self, e: &Expr) -> NormalForm {
         self.nz.borrow_mut().normalize(e)
     }
 
+    /// Whether the expressions are small enough for [`NORMAL_MAX_COST`].
+    fn small(es: &[&Expr]) -> bool {
+        es.iter().map(|e| cost(e)).sum::<usize>() <= NORMAL_MAX_COST
+    }
+
     /// `a/b` when it is a monomial (a rational times powers of kernels: `-1`, `1/c^2`).
     fn monomial_ratio(&self, a: &Expr, b: &Expr) -> Option<Expr> {
+        if !Cx::small(&[a, b]) {
+            return None;
+        }
         let q = self.normal(&Expr::mul(vec![a.clone(), Expr::pow(b.clone(), Expr::int(-1))]));
         (!q.is_undefined() && q.denominator().is_one() && q.numerator().len() == 1).then(|| q.to_expr())
     }
@@ -389,7 +408,7 @@ fn factor_product(cx: &Cx, fs: &[Expr]) -> Expr {
             }
         }
     }
-    merge_with_roots(cx, &mut whole, &mut sums, &mut apart);
+    merge_with_roots(cx, &mut whole, &mut sums);
     align_signs(cx, &mut whole);
     let mut out = vec![whole.to_expr()];
     out.extend(apart);
@@ -401,10 +420,8 @@ fn factor_product(cx: &Cx, fs: &[Expr]) -> Expr {
 /// the radicand ([`merge_with_roots`]).
 fn joined(cx: &Cx, mut c: Term, rest: Expr) -> Expr {
     let mut sums = vec![rest];
-    let mut apart = Vec::new();
-    merge_with_roots(cx, &mut c, &mut sums, &mut apart);
+    merge_with_roots(cx, &mut c, &mut sums);
     let mut out = vec![c.to_expr()];
-    out.extend(apart);
     out.extend(sums);
     Expr::mul(out)
 }
@@ -414,7 +431,7 @@ fn joined(cx: &Cx, mut c: Term, rest: Expr) -> Expr {
 /// `(c^2 - v^2)^(3/2)/c^2`), for a sum factor (`p = 1`) and a sum to an integer power. `r`
 /// holds only powers the sum had (`1 - v^2/c^2` already divides by `c^2`), and the exponents
 /// of `U` merge only where the domain is kept.
-fn merge_with_roots(cx: &Cx, whole: &mut Term, sums: &mut Vec<Expr>, apart: &mut Vec<Expr>) {
+fn merge_with_roots(cx: &Cx, whole: &mut Term, sums: &mut Vec<Expr>) {
     let radicands: Vec<Expr> = whole
         .factors
         .iter()
@@ -424,12 +441,22 @@ fn merge_with_roots(cx: &Cx, whole: &mut Term, sums: &mut Vec<Expr>, apart: &mut
     for u in &radicands {
         let mut i = 0;
         while i < sums.len() {
-            match cx.monomial_ratio(&sums[i], u) {
-                Some(r) if matches!(sums[i].kind(), Kind::Add(_)) => {
+            let ratio =
+                if matches!(sums[i].kind(), Kind::Add(_)) { cx.monomial_ratio(&sums[i], u) } else { None };
+            match ratio {
+                Some(r) => {
                     let mut t = Term::of(cx, &r);
                     t.times(u, &BigRational::one());
-                    *whole = times_term(cx, whole, &t, apart);
-                    sums.remove(i);
+                    // only where every exponent merges (nothing set apart: `c^3*c^-2` is
+                    // no presentation)
+                    let mut unmerged = Vec::new();
+                    let merged = times_term(cx, whole, &t, &mut unmerged);
+                    if unmerged.is_empty() {
+                        *whole = merged;
+                        sums.remove(i);
+                    } else {
+                        i += 1;
+                    }
                 }
                 _ => i += 1,
             }
@@ -448,10 +475,12 @@ fn merge_with_roots(cx: &Cx, whole: &mut Term, sums: &mut Vec<Expr>, apart: &mut
                     factors: r.factors.iter().map(|(b, x)| (b.clone(), x * &k)).collect(),
                 };
                 t.times(u, &k);
-                let x = whole.exponent(u);
-                if merges_in_domain(cx, u, &k, &x) {
-                    whole.times(&b, &-k.clone());
-                    *whole = times_term(cx, whole, &t, apart);
+                let mut without = whole.clone();
+                without.times(&b, &-k.clone());
+                let mut unmerged = Vec::new();
+                let merged = times_term(cx, &without, &t, &mut unmerged);
+                if unmerged.is_empty() {
+                    *whole = merged;
                 }
             }
         }
@@ -485,7 +514,7 @@ fn split_numerator(cx: &Cx, fs: &[Expr]) -> Option<Expr> {
     }
     let (Some(num), Some(den)) = (num, den) else { return None };
     let (Kind::Add(ts), Kind::Pow(d, _)) = (num.kind(), den.kind()) else { return None };
-    if ts.len() < 2 || ts.len() > SPLIT_MAX_TERMS {
+    if ts.len() < 2 || ts.len() > SPLIT_MAX_TERMS || !Cx::small(&[num, den]) {
         return None;
     }
     let inner: Vec<Symbol> = d.symbols();
