@@ -236,7 +236,7 @@ goals_positive! {
     exp_log_positive: "exp(log(a) + log(b))" ["a", "b"] => "a*b";
     sign_positive: "sign(m*g)" ["m", "g"] => "1";
     sign_negative: "sign(-m)" ["m"] => "-1";
-    // no polynomial factorisation: the perfect square stays under the root
+    // the normal form takes the root of the perfect square (a, b positive)
     sqrt_square_sum_positive: "sqrt(a^2 + 2*a*b + b^2)" ["a", "b"] => "a + b";
     natural_frequency: "sqrt(k/m)*sqrt(m/k)" ["k", "m"] => "1";
     // the rationalised c*m0/sqrt(c^2 - v^2) is no shorter
