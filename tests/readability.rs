@@ -42,15 +42,7 @@ struct Case {
 /// The test fails when a case on this list meets its count: then remove it from the list.
 const AWAITING_SHORTER: &[&str] = &[
     "crate-sliding x''",
-    "pendulum-cartesian x''",
-    "pendulum-cartesian T",
     "relativistic-constant-force x''",
-    "two-charges x1''",
-    "two-charges y1''",
-    "two-charges x2''",
-    "two-charges y2''",
-    "turntable disk x''",
-    "pendulum on a turning table T",
     "inclined turning rod r''",
     "charge between plates x''",
 ];
