@@ -278,18 +278,19 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     // the symbols of each component equation, once (a large system has many rows and unknowns)
     let row_symbols: Vec<RowSymbols> = components.iter().map(RowSymbols::new).collect();
     let solution = solve_linear(&components, &row_symbols, &unknowns, &mut normalizer)?;
-    // No e-graph: the presentation is the normal form with its common factors taken out
-    // (motus_simplify::factor). On every bundled model that is what the e-graph chose (53 of
-    // 57 results) or cheaper (3, e.g. Foucault's tension 80 against 89), at 20-100x less
-    // time; the e-graph was 95 % of a derivation (docs/performance.md).
+    // No general e-graph (stage 2 of motus_simplify): the normal form with its common factors
+    // taken out (motus_simplify::factor) is what it chose on 53 of 57 bundled results, at
+    // 20-100x less time (it was 95 % of a derivation, docs/performance.md). The presentation
+    // stage (motus_simplify::present: `1 - sin(u)^2 = cos(u)^2`, `(a + b)^2`, a constant
+    // distributed) runs on the chosen form, on by default.
     let cfg = Config { iter_limit: 0, ..Config::with_assumptions(problem.assumptions.clone()) };
     // one normaliser for the written forms (its memo is only a cache: the same results)
     let mut written_nz = Normalizer::new(&problem.assumptions);
     let mut value = |u: Symbol| {
         let normal = &solution.iter().find(|(s, _)| *s == u).expect("solved").1;
         // the written form has the same normal form as the solution: when it is at most half
-        // as long, the e-graph (which rarely shortens a normal form by half, and is most of a
-        // derivation's time) is not run at all; otherwise the shorter of the two is kept
+        // as long, the normal form is not simplified at all; otherwise the shorter of the two
+        // is kept
         let candidate = as_written(&components, &row_symbols, u, &unknowns, &mut written_nz);
         let mut built = None;
         if let Some(c) = &candidate {
@@ -297,17 +298,17 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
             // large (a chain's normal forms have hundreds of terms)
             let twice = 2 * cost(c);
             if twice <= cost_lower_bound(normal) {
-                return c.clone();
+                return motus_simplify::present(c, &cfg);
             }
             let e = normal.to_expr();
             if twice <= cost(&e) {
-                return c.clone();
+                return motus_simplify::present(c, &cfg);
             }
             built = Some(e);
         }
         let solved = simplify(&built.unwrap_or_else(|| normal.to_expr()), &cfg);
         match candidate {
-            Some(c) if cost(&c) < cost(&solved) => c,
+            Some(c) if cost(&c) < cost(&solved) => motus_simplify::present(&c, &cfg),
             _ => solved,
         }
     };

@@ -6,6 +6,8 @@
 //! - `analysis`: per-class facts (exact constant, sign, defined everywhere) for the guards.
 //! - `rules`: the rewrite table.
 //! - `cost`: the readability measure, [`cost`] on motus expressions.
+//! - `presentation` and `presentation_rules`: the presentation stage ([`present`]), a few
+//!   identities on whole sums and products, cheap enough for every derivation.
 //!
 //! The run is bounded by an iteration limit and a node limit only, never by wall-clock time,
 //! so the result is the same on every machine. (egg's default 5 s time limit is replaced by
@@ -15,7 +17,11 @@
 mod analysis;
 mod cost;
 mod language;
+mod presentation;
+mod presentation_rules;
 mod rules;
+
+pub use presentation::{PRESENTATION_MAX_INPUT_COST, present, present_forms, presentation_config};
 
 use std::sync::OnceLock;
 use std::time::Duration;

@@ -7,11 +7,16 @@
 //!    for polynomial and trigonometric-polynomial expressions, and fast;
 //! 2. the **e-graph** ([`egraph`]) chooses the presentation: factoring and grouping
 //!    (`a*(b + c)`), identities that shorten (`sin(2*x)`, `tan(x)`), bounded by iteration and
-//!    node limits only.
+//!    node limits only;
+//! 3. the **presentation stage** ([`present`], on by default): a few identities on whole sums
+//!    and products (`1 - sin(u)^2 = cos(u)^2`, `a^2 + 2*a*b + b^2 = (a + b)^2`, a constant
+//!    distributed or collected), in an e-graph of their own, run on the best form of the
+//!    stages before; cheap enough for every derivation (which skips stage 2).
 //!
-//! The result is the cheapest by [`cost`] of the input, its normal form and the e-graph's
-//! choice from the normal form (ties going to the later stage, then to the shorter text, so
-//! the choice is deterministic): simplification never makes an expression longer.
+//! The result is the cheapest by [`cost`] of the input, its normal form, its factored form and
+//! the e-graph's choice from the normal form (ties going to the later stage, then to the
+//! shorter text, so the choice is deterministic), then presented; simplification never makes
+//! an expression longer.
 //!
 //! An undefined input or normal form ([`motus_expr::Kind::Undefined`]: `0/0`, `log(0)`, a
 //! division by something zero under the assumptions) simplifies to the undefined value, never
@@ -24,7 +29,9 @@
 pub mod egraph;
 pub mod factor;
 
-pub use egraph::{EgraphConfig, EgraphOutcome, StopReason, cost, egraph_simplify};
+pub use egraph::{
+    EgraphConfig, EgraphOutcome, PRESENTATION_MAX_INPUT_COST, StopReason, cost, egraph_simplify,
+};
 
 use motus_expr::{Assumptions, Expr, Normalizer};
 
@@ -38,12 +45,19 @@ pub struct Config {
     pub iter_limit: usize,
     /// E-graph nodes at most.
     pub node_limit: usize,
+    /// Run the presentation stage ([`present`]) on the chosen form.
+    pub presentation: bool,
 }
 
 impl Default for Config {
     fn default() -> Config {
         let e = EgraphConfig::default();
-        Config { assumptions: Assumptions::real(), iter_limit: e.iter_limit, node_limit: e.node_limit }
+        Config {
+            assumptions: Assumptions::real(),
+            iter_limit: e.iter_limit,
+            node_limit: e.node_limit,
+            presentation: true,
+        }
     }
 }
 
@@ -70,6 +84,8 @@ pub enum Chosen {
     /// The normal form with common factors taken out ([`factor::factor`]).
     Factored,
     Egraph,
+    /// The presentation stage's form of the best of the others ([`present`]).
+    Presentation,
 }
 
 /// A simplification with its stages, for `--trace` and for tests.
@@ -83,6 +99,16 @@ pub struct Simplification {
     pub egraph: EgraphOutcome,
     /// Where the result came from.
     pub chosen: Chosen,
+}
+
+/// The presentation stage alone on `e` (an expression already simplified, such as a
+/// derivation's written form): the cheapest form its identities reach, `e` itself unless one
+/// is strictly cheaper. Nothing when `cfg.presentation` is off.
+pub fn present(e: &Expr, cfg: &Config) -> Expr {
+    if !cfg.presentation {
+        return e.clone();
+    }
+    egraph::present(e, &egraph::presentation_config(&cfg.egraph())).expr
 }
 
 /// Simplify `e` (see the crate documentation).
@@ -181,6 +207,15 @@ fn simplify_from_normal(e: &Expr, normal: Expr, cfg: &Config) -> Simplification 
         };
         if better {
             best = (chosen, candidate.clone(), k);
+        }
+    }
+    if cfg.presentation {
+        // from the best form and the normal form, whose sums the factoring may have split
+        // (`4*x*y*(x*y + 3*z) + 9*z^2` hides the square the normal form shows)
+        let presented =
+            egraph::present_forms(&best.1, &[&normal], &egraph::presentation_config(&cfg.egraph()));
+        if presented.cost_after < presented.cost_before {
+            return Simplification { expr: presented.expr, normal, egraph, chosen: Chosen::Presentation };
         }
     }
     Simplification { expr: best.1, normal, egraph, chosen: best.0 }

@@ -1,0 +1,288 @@
+//! The identities of the presentation stage ([`super::presentation`]), on whole sums and
+//! products: each function returns the equivalent forms of one subterm, every one with the
+//! same domain of definition as the subterm (no factor cancels against another, no root of
+//! a square is taken).
+
+use std::collections::HashMap;
+
+use motus_expr::{BigInt, BigRational, Expr, Func, Kind};
+use num_traits::{One, Signed, Zero};
+
+/// A term of a sum: `coeff * prod(base^exponent)`, bases sorted and distinct, exponents
+/// non-zero.
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct Monomial {
+    coeff: BigRational,
+    factors: Vec<(Expr, BigRational)>,
+}
+
+impl Monomial {
+    fn of(e: &Expr) -> Monomial {
+        let (coeff, rest) = e.split_coefficient();
+        let parts = match rest.kind() {
+            Kind::Mul(fs) => fs.to_vec(),
+            _ if rest.is_one() => Vec::new(),
+            _ => vec![rest.clone()],
+        };
+        let mut factors: Vec<(Expr, BigRational)> = Vec::with_capacity(parts.len());
+        for f in parts {
+            let (b, x) = match f.kind() {
+                Kind::Pow(b, x) if x.as_num().is_some() => (b.clone(), x.as_num().expect("numeric").clone()),
+                _ => (f.clone(), BigRational::one()),
+            };
+            match factors.binary_search_by(|(c, _)| c.cmp(&b)) {
+                // a base twice (not a normal form): the rest is one opaque factor
+                Ok(_) => return Monomial { coeff, factors: vec![(rest, BigRational::one())] },
+                Err(i) => factors.insert(i, (b, x)),
+            }
+        }
+        Monomial { coeff, factors }
+    }
+
+    fn to_expr(&self) -> Expr {
+        let mut fs = Vec::with_capacity(self.factors.len() + 1);
+        fs.push(Expr::num(self.coeff.clone()));
+        fs.extend(self.factors.iter().map(|(b, x)| Expr::pow(b.clone(), Expr::num(x.clone()))));
+        Expr::mul(fs)
+    }
+
+    /// The product with `base^x`; `None` when an exponent would reach zero (the factor
+    /// would cancel, and with it the points where it is undefined) or change sign.
+    fn times(&self, base: &Expr, x: &BigRational) -> Option<Monomial> {
+        let mut m = self.clone();
+        match m.factors.binary_search_by(|(c, _)| c.cmp(base)) {
+            Ok(i) => {
+                let sum = &m.factors[i].1 + x;
+                if sum.is_zero() || sum.is_negative() != m.factors[i].1.is_negative() {
+                    return None;
+                }
+                m.factors[i].1 = sum;
+            }
+            Err(i) => m.factors.insert(i, (base.clone(), x.clone())),
+        }
+        Some(m)
+    }
+
+    /// The product of two monomials, exponents added and those that reach zero dropped: for
+    /// looking a term up only (the cross term of a square, whose domain the squares decide).
+    fn product(&self, other: &Monomial) -> Monomial {
+        let mut m = Monomial { coeff: &self.coeff * &other.coeff, factors: self.factors.clone() };
+        for (b, x) in &other.factors {
+            match m.factors.binary_search_by(|(c, _)| c.cmp(b)) {
+                Ok(i) => {
+                    let sum = &m.factors[i].1 + x;
+                    if sum.is_zero() {
+                        m.factors.remove(i);
+                    } else {
+                        m.factors[i].1 = sum;
+                    }
+                }
+                Err(i) => m.factors.insert(i, (b.clone(), x.clone())),
+            }
+        }
+        m
+    }
+
+    /// `r` with `r^2` this monomial, when the coefficient is the square of a positive
+    /// rational and every exponent an even integer (so `r` has integer exponents: the same
+    /// domain as the square).
+    fn square_root(&self) -> Option<Monomial> {
+        let coeff = rational_sqrt(&self.coeff)?;
+        let two = BigRational::from_integer(BigInt::from(2));
+        let factors = self
+            .factors
+            .iter()
+            .map(|(b, x)| {
+                let half = x / &two;
+                half.is_integer().then(|| (b.clone(), half))
+            })
+            .collect::<Option<Vec<_>>>()?;
+        Some(Monomial { coeff, factors })
+    }
+}
+
+/// The positive rational whose square is `q`, if there is one.
+fn rational_sqrt(q: &BigRational) -> Option<BigRational> {
+    if !q.is_positive() {
+        return None;
+    }
+    let root = |n: &BigInt| {
+        let r = n.sqrt();
+        (&r * &r == *n).then_some(r)
+    };
+    Some(BigRational::new(root(q.numer())?, root(q.denom())?))
+}
+
+/// The sum of `terms` without those at `drop`, plus `added`.
+fn replaced(terms: &[Expr], drop: &[usize], added: Expr) -> Expr {
+    let mut out: Vec<Expr> =
+        terms.iter().enumerate().filter(|(i, _)| !drop.contains(i)).map(|(_, t)| t.clone()).collect();
+    out.push(added);
+    Expr::add(out)
+}
+
+/// The equivalent forms of the sum of `terms` (a sum's operands, at least two); perfect
+/// squares only when `squares`.
+pub fn sum_forms(terms: &[Expr], squares: bool) -> Vec<Expr> {
+    let monomials: Vec<Monomial> = terms.iter().map(Monomial::of).collect();
+    // the terms by their factors (without the coefficient), for the searches below
+    let mut by_factors: HashMap<&[(Expr, BigRational)], Vec<usize>> = HashMap::new();
+    for (i, m) in monomials.iter().enumerate() {
+        by_factors.entry(m.factors.as_slice()).or_default().push(i);
+    }
+    let mut out = Vec::new();
+    pythagorean(terms, &monomials, &by_factors, &mut out);
+    if squares {
+        perfect_squares(terms, &monomials, &by_factors, &mut out);
+    }
+    if let Some(collected) = content_collected(&monomials) {
+        out.push(collected);
+    }
+    out
+}
+
+/// `k*M - k*M*sin(u)^2 = k*M*cos(u)^2`, `k*M - k*M*cos(u)^2 = k*M*sin(u)^2`,
+/// `k*M*cosh(u)^2 - k*M = k*M*sinh(u)^2`, `k*M + k*M*sinh(u)^2 = k*M*cosh(u)^2`: the two
+/// terms replaced by one (the functions are defined wherever `u` is).
+fn pythagorean(
+    terms: &[Expr],
+    monomials: &[Monomial],
+    by_factors: &HashMap<&[(Expr, BigRational)], Vec<usize>>,
+    out: &mut Vec<Expr>,
+) {
+    let two = BigRational::from_integer(BigInt::from(2));
+    for (j, m) in monomials.iter().enumerate() {
+        for (base, x) in &m.factors {
+            let Kind::Call(func, args) = base.kind() else { continue };
+            if !x.is_integer() || *x < two {
+                continue;
+            }
+            // the partner's coefficient, the new function and the result's coefficient
+            let (partner, other, coeff) = match func {
+                Func::Sin => (-&m.coeff, Func::Cos, -&m.coeff),
+                Func::Cos => (-&m.coeff, Func::Sin, -&m.coeff),
+                Func::Cosh => (-&m.coeff, Func::Sinh, m.coeff.clone()),
+                Func::Sinh => (m.coeff.clone(), Func::Cosh, m.coeff.clone()),
+                _ => continue,
+            };
+            let Some(rest) = m.times(base, &-&two).or_else(|| {
+                // `sin(u)^2` itself: the rest is the coefficient alone
+                (*x == two).then(|| Monomial {
+                    coeff: m.coeff.clone(),
+                    factors: m.factors.iter().filter(|(b, _)| b != base).cloned().collect(),
+                })
+            }) else {
+                continue;
+            };
+            let Some(partners) = by_factors.get(rest.factors.as_slice()) else { continue };
+            let Some(&i) = partners.iter().find(|&&i| i != j && monomials[i].coeff == partner) else {
+                continue;
+            };
+            let replacement = Expr::call(other, args.to_vec());
+            let Some(new) = (Monomial { coeff, factors: rest.factors.clone() }).times(&replacement, &two)
+            else {
+                continue;
+            };
+            out.push(replaced(terms, &[i, j], new.to_expr()));
+        }
+    }
+}
+
+/// `A^2 + 2*A*B + B^2 = (A + B)^2` and `A^2 - 2*A*B + B^2 = (A - B)^2` among the terms of a
+/// sum (and the same with every sign flipped), `A` and `B` monomials with integer exponents.
+fn perfect_squares(
+    terms: &[Expr],
+    monomials: &[Monomial],
+    by_factors: &HashMap<&[(Expr, BigRational)], Vec<usize>>,
+    out: &mut Vec<Expr>,
+) {
+    // (index, sign, root) of every term that is a square up to its sign
+    let squares: Vec<(usize, bool, Monomial)> = monomials
+        .iter()
+        .enumerate()
+        .filter_map(|(i, m)| {
+            let negative = m.coeff.is_negative();
+            let positive = Monomial { coeff: m.coeff.abs(), factors: m.factors.clone() };
+            positive.square_root().map(|r| (i, negative, r))
+        })
+        .collect();
+    let two = BigRational::from_integer(BigInt::from(2));
+    for (a, (i, negative, ra)) in squares.iter().enumerate() {
+        for (j, negative_j, rb) in &squares[a + 1..] {
+            if negative != negative_j {
+                continue;
+            }
+            // (the domain of `(A + B)^2` is that of `A^2` and `B^2`: the cross term's bases
+            // are theirs, and a cancelled one, `x*(1/x)`, excludes no point that `x^-2` does not)
+            let mut cross = ra.product(rb);
+            cross.coeff *= &two;
+            let Some(candidates) = by_factors.get(cross.factors.as_slice()) else { continue };
+            let sign = if *negative { -BigRational::one() } else { BigRational::one() };
+            for &k in candidates {
+                if k == *i || k == *j {
+                    continue;
+                }
+                let c = &monomials[k].coeff;
+                let plus = *c == &sign * &cross.coeff;
+                if !plus && *c != -&sign * &cross.coeff {
+                    continue;
+                }
+                let b = if plus { rb.to_expr() } else { Expr::neg(rb.to_expr()) };
+                let square = Expr::powi(Expr::add(vec![ra.to_expr(), b]), 2);
+                out.push(replaced(terms, &[*i, *j, k], Expr::mul(vec![Expr::num(sign.clone()), square])));
+            }
+        }
+    }
+}
+
+/// `c*(t1/c + t2/c + ...)` for the content `c` of the coefficients (their gcd over the lcm
+/// of their denominators, negative when every coefficient is), when it is not 1.
+fn content_collected(monomials: &[Monomial]) -> Option<Expr> {
+    let mut numer = BigInt::zero();
+    let mut denom = BigInt::one();
+    for m in monomials {
+        numer = gcd(numer, m.coeff.numer().clone());
+        let g = gcd(denom.clone(), m.coeff.denom().clone());
+        denom = &denom / &g * m.coeff.denom();
+    }
+    let mut content = BigRational::new(numer, denom);
+    if monomials.iter().all(|m| m.coeff.is_negative()) {
+        content = -content;
+    }
+    if content.is_one() || content.is_zero() {
+        return None;
+    }
+    let inner = monomials
+        .iter()
+        .map(|m| Monomial { coeff: &m.coeff / &content, factors: m.factors.clone() }.to_expr())
+        .collect();
+    Some(Expr::mul(vec![Expr::num(content), Expr::add(inner)]))
+}
+
+/// The nonnegative gcd of two integers (Euclid).
+fn gcd(mut a: BigInt, mut b: BigInt) -> BigInt {
+    while !b.is_zero() {
+        let r = &a % &b;
+        a = b;
+        b = r;
+    }
+    a.abs()
+}
+
+/// The equivalent forms of the product of `factors`: its constant distributed over each sum
+/// factor (`(2*a - 4*g)/2 = a - 2*g`).
+pub fn product_forms(factors: &[Expr]) -> Vec<Expr> {
+    let Some(c) = factors.first().and_then(Expr::as_num) else { return Vec::new() };
+    let rest = &factors[1..];
+    let mut out = Vec::new();
+    for (i, f) in rest.iter().enumerate() {
+        let Kind::Add(terms) = f.kind() else { continue };
+        let spread =
+            Expr::add(terms.iter().map(|t| Expr::mul(vec![Expr::num(c.clone()), t.clone()])).collect());
+        let mut fs: Vec<Expr> =
+            rest.iter().enumerate().filter(|(k, _)| *k != i).map(|(_, g)| g.clone()).collect();
+        fs.push(spread);
+        out.push(Expr::mul(fs));
+    }
+    out
+}

@@ -1,0 +1,212 @@
+//! Goal tests of the presentation stage (`motus_simplify::present`, and `simplify` with the
+//! configuration of `derive`: no general e-graph, the presentation on): `input => expected`,
+//! each checked numerically against the input at random points (the same values wherever the
+//! input is defined, and defined exactly there), and never costlier than the input.
+//!
+//! The inputs are the forms the factoring pass gives on the models of issue 12: a disk on a
+//! turntable, a pendulum on a turning table, a bead on a spinning hoop, a charge in a field
+//! switched by `sign`.
+
+use motus_expr::{Assumptions, Expr, Normalizer, Symbol, parse};
+use motus_simplify::{Config, cost, present, simplify};
+
+/// A deterministic stream of points: a linear congruential generator, so failures repeat.
+struct Points(u64);
+
+impl Points {
+    fn next_unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
+    }
+}
+
+/// The same value wherever either side is defined, and the same domain; at least 48 of the 64
+/// points compared.
+fn assert_same_function(input: &Expr, output: &Expr, positive: &[Symbol]) {
+    let mut symbols = input.symbols();
+    symbols.extend(output.symbols());
+    symbols.sort();
+    symbols.dedup();
+    let mut points = Points(0x9e37 ^ input.size() as u64);
+    let mut compared = 0;
+    for _ in 0..64 {
+        let values: Vec<(Symbol, f64)> = symbols
+            .iter()
+            .map(|s| {
+                let u = points.next_unit();
+                (*s, if positive.contains(s) { 0.2 + 2.0 * u } else { -2.0 + 4.0 * u })
+            })
+            .collect();
+        let env = |s: Symbol| values.iter().find(|(x, _)| *x == s).map(|(_, v)| *v);
+        match (input.eval(&env), output.eval(&env)) {
+            (Ok(a), Ok(b)) => {
+                let scale = a.abs().max(b.abs()).max(1.0);
+                assert!((a - b).abs() <= 1e-9 * scale, "{input} = {a} but {output} = {b} at {values:?}");
+                compared += 1;
+            }
+            (Err(_), Err(_)) => {}
+            (a, b) => panic!("{input} is {a:?} but {output} is {b:?} at {values:?}"),
+        }
+    }
+    assert!(compared >= 48, "{compared} of 64 points where {input} is defined");
+}
+
+fn symbols(names: &[&str]) -> Vec<Symbol> {
+    names.iter().map(|s| Symbol::new(s)).collect()
+}
+
+/// The derivation's configuration: the factored normal form, then the presentation stage.
+fn derive_config(positive: &[Symbol]) -> Config {
+    Config { iter_limit: 0, ..Config::with_assumptions(Assumptions::positive(positive.iter().copied())) }
+}
+
+/// `present(input)` is `expected` (as text), the same function, no costlier; and simplifying
+/// the input's normal form as `derive` does gives the same text.
+fn goal(input: &str, positive: &[&str], expected: &str) {
+    let e = parse(input).unwrap_or_else(|err| panic!("{input}: {err:?}"));
+    let positive = symbols(positive);
+    let cfg = derive_config(&positive);
+    let got = present(&e, &cfg);
+    assert_eq!(got.to_string(), expected, "present({input})");
+    assert_same_function(&e, &got, &positive);
+    assert!(cost(&got) <= cost(&e), "{got} ({}) costs more than {input} ({})", cost(&got), cost(&e));
+    // equal by the normal form too (an oracle of its own: the algebra, not the rules)
+    let mut nz = Normalizer::new(&cfg.assumptions);
+    assert!(nz.equivalent(&e, &got), "{input} and {got} have different normal forms");
+    // the whole derivation stage, from the normal form, reaches the same form
+    let normal = nz.normal_expr(&e);
+    assert_eq!(simplify(&normal, &cfg).to_string(), expected, "simplify of the normal form {normal}");
+    // presenting again changes nothing
+    assert_eq!(present(&got, &cfg), got, "present is not idempotent on {input}");
+}
+
+// ----- Pythagorean identities: the cheaper side -------------------------------------------
+
+#[test]
+fn one_minus_sine_squared_is_cosine_squared() {
+    goal("1 - sin(u)^2", &[], "cos(u)^2");
+}
+
+#[test]
+fn one_minus_cosine_squared_is_sine_squared() {
+    goal("1 - cos(u)^2", &[], "sin(u)^2");
+}
+
+#[test]
+fn cosh_squared_minus_one_is_sinh_squared() {
+    goal("cosh(u)^2 - 1", &[], "sinh(u)^2");
+}
+
+#[test]
+fn one_plus_sinh_squared_is_cosh_squared() {
+    goal("1 + sinh(u)^2", &[], "cosh(u)^2");
+}
+
+/// A bead on a hoop spinning about its vertical diameter: the factored form of its radial
+/// term, `omega^2*r*(1 - sin(alpha)^2)`, is `omega^2*r*cos(alpha)^2`.
+#[test]
+fn pythagoras_with_a_common_factor() {
+    goal("omega^2*r*(1 - sin(alpha)^2)", &["omega", "r"], "omega^2*r*cos(alpha)^2");
+    goal("omega^2*r - omega^2*r*sin(alpha)^2", &["omega", "r"], "omega^2*r*cos(alpha)^2");
+}
+
+/// Among other terms of a sum, with a common factor in a denominator.
+#[test]
+fn pythagoras_among_other_terms() {
+    goal("g*x - k/m + k*cosh(x)^2/m", &["k", "m", "g"], "g*x + k*sinh(x)^2/m");
+}
+
+// ----- a constant distributed or collected ------------------------------------------------
+
+/// A charge in a field switched off at `x = l`: `(E*q*(1 - sign(x - l))/m - 2*g)/2`.
+#[test]
+fn a_constant_distributed_over_a_sum() {
+    goal("(E*q*(1 - sign(x - l))/m - 2*g)/2", &["E", "q", "m", "g", "l"], "E*q*(1 - sign(x - l))/(2*m) - g");
+}
+
+#[test]
+fn a_constant_collected_from_a_sum() {
+    goal("2*a*c + 2*b*d + 2*e", &[], "2*(a*c + b*d + e)");
+}
+
+// ----- perfect squares --------------------------------------------------------------------
+
+/// A disk on a turntable: `x*(Omega^2 + omega^2 + 2*Omega*omega)`.
+#[test]
+fn a_perfect_square_inside_a_product() {
+    goal("x*(Omega^2 + omega^2 + 2*Omega*omega)", &["Omega", "omega"], "x*(Omega + omega)^2");
+}
+
+/// A pendulum on a turning table: `l*(phi'^2 + 2*omega*phi' + omega^2)`.
+#[test]
+fn a_perfect_square_of_a_rate() {
+    goal("l*(phi'^2 + 2*omega*phi' + omega^2)", &["l", "omega"], "l*(phi' + omega)^2");
+}
+
+#[test]
+fn a_perfect_square_of_a_difference_among_other_terms() {
+    goal("a^2 - 2*a*b + b^2 + sin(c)", &[], "(a - b)^2 + sin(c)");
+}
+
+#[test]
+fn a_perfect_square_of_monomials_with_coefficients() {
+    goal("4*x^2*y^2 + 12*x*y*z + 9*z^2", &[], "(2*x*y + 3*z)^2");
+}
+
+/// With a negative power, the square keeps the same domain (`x = 0` excluded on both sides).
+#[test]
+fn a_perfect_square_with_a_reciprocal() {
+    goal("x^2 + 2 + x^-2", &[], "(x + 1/x)^2");
+}
+
+// ----- what the stage must not do ---------------------------------------------------------
+
+/// Nothing cheaper: the input stands, unchanged.
+#[test]
+fn a_form_with_nothing_to_present_stands() {
+    for input in ["x^2 + y^2", "a*b + c", "sin(u)^2 + 2", "1 - sin(u)^3", "x*(a + b)/3"] {
+        let e = parse(input).expect("parses");
+        let got = present(&e, &derive_config(&[]));
+        assert_eq!(got, e, "{input}");
+    }
+}
+
+/// Not a square of monomials with integer exponents: `sqrt(x)^2` would widen the domain of
+/// `x + 2*sqrt(x*y) + y`, which is undefined for negative `x`.
+#[test]
+fn no_square_of_roots() {
+    let e = parse("x + 2*sqrt(x)*sqrt(y) + y").expect("parses");
+    let got = present(&e, &derive_config(&[]));
+    assert_eq!(got, e);
+}
+
+/// The stage is off when the configuration says so.
+#[test]
+fn presentation_off_is_the_identity() {
+    let e = parse("1 - sin(u)^2").expect("parses");
+    let cfg = Config { presentation: false, ..derive_config(&[]) };
+    assert_eq!(present(&e, &cfg), e);
+}
+
+/// Deterministic: the same text every run, also for a sum where several rules apply.
+#[test]
+fn presentation_is_deterministic() {
+    let e = parse("4*(1 - sin(u)^2)*(a^2 + 2*a*b + b^2) + 4*c - 4*c*cos(w)^2").expect("parses");
+    let cfg = derive_config(&[]);
+    let first = present(&e, &cfg);
+    assert!(cost(&first) < cost(&e), "{first}");
+    assert_same_function(&e, &first, &[]);
+    for _ in 0..5 {
+        assert_eq!(present(&e, &cfg).to_string(), first.to_string());
+    }
+}
+
+/// A sum under a root keeps its terms: `sqrt((a + b)^2)` is the normal form's to reduce (to
+/// `abs(a + b)`), not a presentation.
+#[test]
+fn no_perfect_square_under_a_root() {
+    let e = parse("sqrt(a^2 + 2*a*b + b^2) + x*(c^2 + 2*c*d + d^2)").expect("parses");
+    let got = present(&e, &derive_config(&[]));
+    assert_eq!(got.to_string(), "x*(c + d)^2 + sqrt(a^2 + b^2 + 2*a*b)");
+    assert_same_function(&e, &got, &[]);
+}
