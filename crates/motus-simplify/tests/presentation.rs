@@ -210,3 +210,19 @@ fn no_perfect_square_under_a_root() {
     assert_eq!(got.to_string(), "x*(c + d)^2 + sqrt(a^2 + b^2 + 2*a*b)");
     assert_same_function(&e, &got, &[]);
 }
+
+/// The common factor of a sum's terms, symbols too, each at the exponent nearest zero: from
+/// the normal form's numerator `F0*k_s - F0*m*w^2` of a forced oscillator's response.
+#[test]
+fn a_common_factor_collected_from_a_sum() {
+    goal("F0*k_s*x^-2 - F0*m*w^2*x^-3", &[], "F0*(k_s - m*w^2/x)/x^2");
+}
+
+/// Not `-Q*cos(u)^2/cos(u)`: inside a quotient by `cos(u)` the identity leaves a factor that
+/// cannot cancel (the input is undefined where `cos(u) = 0`); the form stands.
+#[test]
+fn no_base_above_and_below_the_line() {
+    let e = parse("Q*(sin(u)^2 - 1)/cos(u)").expect("parses");
+    let got = present(&e, &derive_config(&[]));
+    assert_eq!(got, e, "{got}");
+}

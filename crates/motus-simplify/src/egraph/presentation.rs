@@ -9,7 +9,8 @@
 //! - `presentation_rules::sum_forms`: the cheaper side of `1 - sin(u)^2 = cos(u)^2`,
 //!   `1 - cos(u)^2 = sin(u)^2`, `cosh(u)^2 - 1 = sinh(u)^2`, `1 + sinh(u)^2 = cosh(u)^2`, with
 //!   any common factor (`omega^2*r - omega^2*r*sin(alpha)^2`); `a^2 + 2*a*b + b^2 = (a + b)^2`
-//!   among any terms of a sum; a common constant collected (`2*a + 2*b = 2*(a + b)`);
+//!   among any terms of a sum; the common factor of the terms collected (`2*a + 2*b =
+//!   2*(a + b)`, `F0*k_s - F0*m*w^2 = F0*(k_s - m*w^2)`);
 //! - `presentation_rules::product_forms`: a constant distributed over a sum factor
 //!   (`(2*a - 4*g)/2 = a - 2*g`).
 //!
@@ -22,6 +23,7 @@ use std::collections::HashSet;
 
 use egg::{EGraph, Extractor, Id};
 use motus_expr::{Expr, Kind};
+use num_traits::Signed;
 
 use super::analysis::Facts;
 use super::language::{self, Math};
@@ -121,12 +123,39 @@ pub fn present_forms(e: &Expr, others: &[&Expr], cfg: &EgraphConfig) -> EgraphOu
     let extractor = Extractor::new(&egraph, super::cost::Readable { with_text: true });
     let (_, best) = extractor.find_best(root);
     match language::from_rec(&best) {
-        Some(candidate) if !candidate.contains_undefined() && cost(&candidate) < cost_before => {
+        Some(candidate)
+            if !candidate.contains_undefined()
+                && cost(&candidate) < cost_before
+                && opposite_powers(&candidate) <= opposite_powers(e) =>
+        {
             let cost_after = cost(&candidate);
             EgraphOutcome { expr: candidate, stop, iterations, nodes, cost_before, cost_after }
         }
         _ => unchanged(stop, iterations, nodes),
     }
+}
+
+/// The products of `e` with a base both in the numerator and the denominator
+/// (`Q*cos(u)^2/cos(u)`): a rule's result inside a quotient. They cannot be cancelled (the
+/// quotient is undefined where `cos(u) = 0`), and read worse than the form they came from, so
+/// a candidate with more of them than the input is not taken.
+fn opposite_powers(e: &Expr) -> usize {
+    let mut count = 0;
+    e.visit(&mut |x| {
+        let Kind::Mul(factors) = x.kind() else { return };
+        let mut signs: Vec<(&Expr, bool)> = Vec::with_capacity(factors.len());
+        for f in factors.iter() {
+            let (base, negative) = match f.kind() {
+                Kind::Pow(b, p) if p.as_num().is_some() => (b, p.as_num().is_some_and(|p| p.is_negative())),
+                _ => (f, false),
+            };
+            signs.push((base, negative));
+        }
+        if signs.iter().any(|(b, n)| signs.iter().any(|(c, m)| n != m && b == c)) {
+            count += 1;
+        }
+    });
+    count
 }
 
 /// The sums and products of `e` not seen before, in pre-order (deterministic), and the bases

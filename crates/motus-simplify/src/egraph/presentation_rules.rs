@@ -235,8 +235,11 @@ fn perfect_squares(
     }
 }
 
-/// `c*(t1/c + t2/c + ...)` for the content `c` of the coefficients (their gcd over the lcm
-/// of their denominators, negative when every coefficient is), when it is not 1.
+/// `c*(t1/c + t2/c + ...)` for the content `c` of the terms: the gcd of the coefficients over
+/// the lcm of their denominators (negative when every coefficient is), times every base whose
+/// exponents in all terms have one sign, at the exponent nearest zero (so no term's factor
+/// cancels: `x^2*a + x^3*b = x^2*(a + x*b)`, `a/x + b/x^2 = (a + b/x)/x`, the same domain);
+/// `None` when the content is 1.
 fn content_collected(monomials: &[Monomial]) -> Option<Expr> {
     let mut numer = BigInt::zero();
     let mut denom = BigInt::one();
@@ -245,18 +248,51 @@ fn content_collected(monomials: &[Monomial]) -> Option<Expr> {
         let g = gcd(denom.clone(), m.coeff.denom().clone());
         denom = &denom / &g * m.coeff.denom();
     }
-    let mut content = BigRational::new(numer, denom);
-    if monomials.iter().all(|m| m.coeff.is_negative()) {
-        content = -content;
+    if numer.is_zero() {
+        return None;
     }
-    if content.is_one() || content.is_zero() {
+    let mut content = Monomial { coeff: BigRational::new(numer, denom), factors: Vec::new() };
+    if monomials.iter().all(|m| m.coeff.is_negative()) {
+        content.coeff = -content.coeff;
+    }
+    let (first, rest) = monomials.split_first()?;
+    for (base, x) in &first.factors {
+        let mut common = x.clone();
+        for m in rest {
+            let Some((_, y)) = m.factors.iter().find(|(b, _)| b == base) else {
+                common = BigRational::zero();
+                break;
+            };
+            if y.is_negative() != x.is_negative() {
+                common = BigRational::zero();
+                break;
+            }
+            if y.abs() < common.abs() {
+                common = y.clone();
+            }
+        }
+        if !common.is_zero() {
+            content.factors.push((base.clone(), common));
+        }
+    }
+    if content.coeff.is_one() && content.factors.is_empty() {
         return None;
     }
     let inner = monomials
         .iter()
-        .map(|m| Monomial { coeff: &m.coeff / &content, factors: m.factors.clone() }.to_expr())
+        .map(|m| {
+            let mut q = Monomial { coeff: &m.coeff / &content.coeff, factors: m.factors.clone() };
+            for (b, x) in &content.factors {
+                let i = q.factors.binary_search_by(|(c, _)| c.cmp(b)).expect("a common base");
+                q.factors[i].1 -= x;
+                if q.factors[i].1.is_zero() {
+                    q.factors.remove(i);
+                }
+            }
+            q.to_expr()
+        })
         .collect();
-    Some(Expr::mul(vec![Expr::num(content), Expr::add(inner)]))
+    Some(Expr::mul(vec![content.to_expr(), Expr::add(inner)]))
 }
 
 /// The nonnegative gcd of two integers (Euclid).
