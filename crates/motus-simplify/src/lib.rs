@@ -210,10 +210,11 @@ fn simplify_from_normal(e: &Expr, normal: Expr, cfg: &Config) -> Simplification 
         }
     }
     if cfg.presentation {
-        // from the best form and the normal form, whose sums the factoring may have split
+        // from the best form and, with the general e-graph on (not in `derive`, where time
+        // counts), the normal form too: its sums are whole where the factoring split them
         // (`4*x*y*(x*y + 3*z) + 9*z^2` hides the square the normal form shows)
-        let presented =
-            egraph::present_forms(&best.1, &[&normal], &egraph::presentation_config(&cfg.egraph()));
+        let others: &[&Expr] = if cfg.iter_limit > 0 { &[&normal] } else { &[] };
+        let presented = egraph::present_forms(&best.1, others, &egraph::presentation_config(&cfg.egraph()));
         if presented.cost_after < presented.cost_before {
             return Simplification { expr: presented.expr, normal, egraph, chosen: Chosen::Presentation };
         }

@@ -37,7 +37,7 @@ pub const PRESENTATION_MAX_INPUT_COST: usize = 400;
 /// The limits of the presentation stage: rounds and nodes (the nodes are few: each rule adds
 /// one rewritten subterm per match, not every reordering of a sum).
 pub fn presentation_config(cfg: &EgraphConfig) -> EgraphConfig {
-    EgraphConfig { iter_limit: 4, node_limit: 4_000, assumptions: cfg.assumptions.clone() }
+    EgraphConfig { iter_limit: 3, node_limit: 4_000, assumptions: cfg.assumptions.clone() }
 }
 
 /// The cheapest form of `e` that the presentation identities reach within the limits of
@@ -62,22 +62,22 @@ pub fn present_forms(e: &Expr, others: &[&Expr], cfg: &EgraphConfig) -> EgraphOu
     if e.contains_undefined() || cost_before > PRESENTATION_MAX_INPUT_COST || cfg.iter_limit == 0 {
         return unchanged(StopReason::Other, 0, 0);
     }
-    let mut egraph: EGraph<Math, Facts> = EGraph::new(Facts::new(cfg.assumptions.clone()));
-    let root = egraph.add_expr(&language::to_rec(e));
     let mut seen = HashSet::new();
     let mut round = Vec::new();
     // sums under a root keep their terms: `sqrt((a + b)^2)` is `abs(a + b)`, which is the
     // normal form's to decide (its roots of perfect squares), not a presentation
     let mut root_bases = HashSet::new();
     push_subterms(e, &mut seen, &mut root_bases, &mut round);
-    for other in others {
-        if other.contains_undefined() || cost(other) > PRESENTATION_MAX_INPUT_COST || seen.contains(*other) {
-            continue;
-        }
-        let id = egraph.add_expr(&language::to_rec(other));
-        egraph.union(root, id);
+    let others: Vec<&Expr> = others
+        .iter()
+        .copied()
+        .filter(|o| !o.contains_undefined() && cost(o) <= PRESENTATION_MAX_INPUT_COST && *o != e)
+        .collect();
+    for other in &others {
         push_subterms(other, &mut seen, &mut root_bases, &mut round);
     }
+    // built at the first rule that applies: most forms have none, and then cost no graph
+    let mut graph: Option<(EGraph<Math, Facts>, Id)> = None;
     let mut iterations = 0;
     let mut stop = StopReason::Saturated;
     let mut changed = false;
@@ -94,9 +94,18 @@ pub fn present_forms(e: &Expr, others: &[&Expr], cfg: &EgraphConfig) -> EgraphOu
                 Kind::Mul(factors) => product_forms(factors),
                 _ => Vec::new(),
             };
-            if forms.is_empty() {
+            if forms.iter().all(Expr::contains_undefined) {
                 continue;
             }
+            let (egraph, _) = graph.get_or_insert_with(|| {
+                let mut egraph = EGraph::new(Facts::new(cfg.assumptions.clone()));
+                let root = egraph.add_expr(&language::to_rec(e));
+                for other in &others {
+                    let id = egraph.add_expr(&language::to_rec(other));
+                    egraph.union(root, id);
+                }
+                (egraph, root)
+            });
             let class = egraph.add_expr(&language::to_rec(&term));
             for form in forms {
                 if form.contains_undefined() {
@@ -111,9 +120,11 @@ pub fn present_forms(e: &Expr, others: &[&Expr], cfg: &EgraphConfig) -> EgraphOu
                 }
             }
         }
-        egraph.rebuild();
+        // (no rebuild between rounds: nothing searches the graph, and one at the end
+        // restores its invariants for extraction)
         round = next;
     }
+    let Some((mut egraph, root)) = graph else { return unchanged(stop, iterations, 0) };
     egraph.rebuild();
     let nodes = egraph.total_size();
     if !changed {
