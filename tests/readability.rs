@@ -43,8 +43,6 @@ struct Case {
 const AWAITING_SHORTER: &[&str] = &[
     "crate-sliding x''",
     "relativistic-constant-force x''",
-    "inclined turning rod r''",
-    "charge between plates x''",
 ];
 
 const fn case(
