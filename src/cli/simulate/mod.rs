@@ -75,11 +75,20 @@ pub struct SimulateArgs {
     /// With --plot, draw the phase plane (q', q) of a one-coordinate model instead.
     #[arg(long)]
     phase: bool,
-    /// Compile the right-hand side to native code (Cranelift) instead of interpreting it: for
-    /// long solves (the results are the same bits). Needs a motus built with `--features jit`.
-    #[arg(long)]
+    /// Native code (Cranelift) for the right-hand side: the default where this motus has it
+    /// (feature `jit`, on by default; x86-64 and aarch64 hosts), so the flag only insists on it
+    /// (an error in a build without it). Kept for scripts written when it was opt-in.
+    #[arg(long, conflicts_with = "interpreter")]
     jit: bool,
+    /// Interpret the right-hand side instead of compiling it to native code (the same output
+    /// bytes, slower on long solves; for hosts or builds without the JIT, and for comparison).
+    #[arg(long)]
+    interpreter: bool,
 }
+
+/// Native code is the default where this build has the JIT and Cranelift supports the host.
+pub const NATIVE_BY_DEFAULT: bool =
+    cfg!(all(feature = "jit", any(target_arch = "x86_64", target_arch = "aarch64")));
 
 /// The settings of one run: `[simulate]`, then the command line.
 #[derive(Clone, Debug)]
@@ -93,7 +102,8 @@ pub struct Settings {
     pub atol: f64,
     pub max_steps: usize,
     pub max_step: Option<f64>,
-    /// The right-hand side as native code (the `jit` feature) rather than interpreted.
+    /// The right-hand side as native code (the `jit` feature) rather than interpreted: the
+    /// default where the build and the host have it, `false` with `--interpreter`.
     pub jit: bool,
 }
 
@@ -166,7 +176,7 @@ fn settings(model: &Model, args: &SimulateArgs) -> anyhow::Result<Settings> {
         atol: args.atol.or_else(|| number(table, "atol")).unwrap_or(1e-12),
         max_steps,
         max_step: number(table, "max_step"),
-        jit: args.jit,
+        jit: !args.interpreter && (args.jit || NATIVE_BY_DEFAULT),
     })
 }
 
@@ -263,7 +273,8 @@ pub fn prepare(model: &Model, settings: &Settings) -> anyhow::Result<Prepared> {
     }
     if settings.jit && !cfg!(feature = "jit") && system.dimension() > 0 {
         bail!(
-            "--jit: this motus was built without native code; build it with `cargo build --release --features jit`"
+            "--jit: this motus was built without native code (`--no-default-features`); build it \
+             with the default features (`cargo build --release`, or `--features jit`), or leave out --jit"
         );
     }
     let mut columns = vec!["t".to_owned()];
@@ -407,7 +418,8 @@ pub fn run_into(model: &Model, settings: &Settings, prepared: &Prepared, sink: &
     let native = match settings.jit.then(|| system.jit_rhs()).transpose() {
         Ok(native) => native,
         Err(e) => {
-            let failure = anyhow::anyhow!("{file}: cannot compile to native code: {e}");
+            let failure =
+                anyhow::anyhow!("{file}: cannot compile to native code: {e} (--interpreter runs without it)");
             return Ended { stop: None, stats: Stats::default(), failure: Some(failure), sink_failed: false };
         }
     };
