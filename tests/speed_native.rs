@@ -22,7 +22,7 @@ fn native_code_is_the_default_on_supported_hosts() {
 #[test]
 fn native_and_interpreted_runs_give_the_same_bytes() {
     let dir = TempDir::new("speed_native", "same_bytes");
-    let mut compared = 0;
+    let (mut compared, mut refused) = (0, 0);
     for model in bundled_models() {
         let model = model.to_str().expect("utf-8 path").to_owned();
         let run = |engine: &[&str], json: &str| {
@@ -36,11 +36,14 @@ fn native_and_interpreted_runs_give_the_same_bytes() {
         let interpreted = run(&["--interpreter"], "interpreted.json");
         assert_eq!(default, interpreted, "{model}: default against --interpreter");
         let native = run(&["--jit"], "native.json");
-        if cfg!(feature = "jit") {
+        if cfg!(feature = "jit") || native == interpreted {
+            // without the JIT: a model that cannot run fails for its own reason before the
+            // engine is chosen, and one with prescribed motion only has no right-hand side
             assert_eq!(native, interpreted, "{model}: --jit against --interpreter");
         } else {
             assert_eq!(native.0.0, 1, "{model}: --jit without the JIT is an error");
             assert!(native.0.2.contains("--features jit"), "{}", native.0.2);
+            refused += 1;
         }
         if default.0.0 == 0 {
             assert!(default.2.contains("\"stats\""), "{model}: {}", default.2);
@@ -52,6 +55,9 @@ fn native_and_interpreted_runs_give_the_same_bytes() {
     }
     // most bundled models have initial values and simulate
     assert!(compared >= 15, "only {compared} models simulated");
+    if !cfg!(feature = "jit") {
+        assert!(refused >= 15, "--jit refused on only {refused} models");
+    }
 }
 
 /// `--jit` and `--interpreter` together are a usage error, not a choice made silently.
