@@ -26,13 +26,15 @@ enum Lang {
 
 /// The source of `model`: `rhs(t, y, p, dy)` with `y = [q1, q1', …]`, then, when the model
 /// has unknown reactions, `reactions(t, y, p, out)`; a comment lists the state, parameter and
-/// reaction order and the parameters' values.
+/// reaction order and the parameters' values. Each function comes also in two parts with the
+/// same results, `rhs_prelude(p, cache)` once per parameter values (`sin(lambda)`, `g/l`) and
+/// `rhs_cached(t, y, p, cache, dy)` at every call.
 pub fn source(model: &motus_model::Model, c: bool) -> anyhow::Result<String> {
     let eom = derive_model(model).map_err(|e| anyhow::anyhow!("{}", e.report()))?;
     let system = FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameters)
         .map_err(|e| anyhow::anyhow!("{}: cannot compile the equations: {e}", visible(model.file.name())))?;
     let export = |tape: &motus_compile::Tape, name: &str| -> anyhow::Result<String> {
-        Ok(if c { tape.to_c(name)? } else { tape.to_rust(name)? })
+        Ok(if c { tape.to_c_with_prelude(name)? } else { tape.to_rust_with_prelude(name)? })
     };
     // every header line is model text (name, source, file name, symbols): escaped so that
     // it stays one comment line, whatever the model says

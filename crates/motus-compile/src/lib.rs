@@ -58,7 +58,11 @@
 //!   outputs (stop conditions) compiled in the same graph, where `q''` and reaction names
 //!   stand for their computed values.
 //! - **Source export.** [`Tape::to_rust`], [`Tape::to_c`]: one `let` / `const double` per
-//!   instruction, the same operations in the same order.
+//!   instruction, the same operations in the same order; [`Tape::to_rust_with_prelude`] and
+//!   [`Tape::to_c_with_prelude`] also write the prelude and the body as two functions, so
+//!   that the parameters' values are computed once per parameter set (`motus codegen`).
+//! - **Reference tapes.** [`TapeBuilder::unoptimised`] shares and hoists nothing, with the
+//!   same operations otherwise: the tests check that sharing and hoisting change no bit.
 
 mod error;
 mod export;

@@ -71,11 +71,28 @@ pub struct TapeBuilder {
     symbols: HashMap<Symbol, Value>,
     /// What is being lowered, for errors.
     context: String,
+    /// Whether equal operations and equal expressions are one value (common subexpressions
+    /// computed once), and whether the parameters' values go to the prelude: both `false` only
+    /// in [`TapeBuilder::unoptimised`], the reference the optimised tapes are tested against.
+    share: bool,
+    hoist: bool,
 }
 
 impl TapeBuilder {
     /// A builder over `inputs`; an error if a symbol is declared twice.
     pub fn new(inputs: Inputs) -> Result<TapeBuilder, CompileError> {
+        Self::with_options(inputs, true)
+    }
+
+    /// A builder that shares nothing and hoists nothing: every occurrence of a subexpression
+    /// is computed again, and every instruction runs at every call (an empty prelude). The
+    /// same operations in the same order as [`TapeBuilder::new`]'s otherwise, so its tapes
+    /// give the same bits: the reference for tests and comparisons, never faster.
+    pub fn unoptimised(inputs: Inputs) -> Result<TapeBuilder, CompileError> {
+        Self::with_options(inputs, false)
+    }
+
+    fn with_options(inputs: Inputs, optimise: bool) -> Result<TapeBuilder, CompileError> {
         inputs.check()?;
         let mut b = TapeBuilder {
             inputs: inputs.clone(),
@@ -86,6 +103,8 @@ impl TapeBuilder {
             signed_memo: HashMap::new(),
             symbols: HashMap::new(),
             context: String::new(),
+            share: optimise,
+            hoist: optimise,
         };
         for (k, s) in inputs.symbols().enumerate() {
             let k = u32::try_from(k).map_err(|_| CompileError::TooLarge)?;
@@ -195,7 +214,7 @@ impl TapeBuilder {
         // the prelude: values of parameters only, each in a slot of its own, kept between calls
         let mut prelude = Vec::new();
         for (i, node) in self.nodes.iter().enumerate() {
-            if let (Node::Op(op, a, b), true, false) = (*node, live[i], self.varying[i]) {
+            if let (Node::Op(op, a, b), true, false, true) = (*node, live[i], self.varying[i], self.hoist) {
                 slot[i] = slot_index(next)?;
                 next += 1;
                 prelude.push(instr(op, slot[i], &slot, a, b));
@@ -206,13 +225,14 @@ impl TapeBuilder {
         let mut instrs = Vec::new();
         for (i, node) in self.nodes.iter().enumerate() {
             let Node::Op(op, a, b) = *node else { continue };
-            if !live[i] || !self.varying[i] {
+            let per_call = |v: usize| self.varying[v] || !self.hoist;
+            if !live[i] || !per_call(i) {
                 continue;
             }
             // free the operands that die here, so that the result may take one's slot
             for v in if a == b { vec![a] } else { vec![a, b] } {
                 let v = v.0 as usize;
-                if matches!(self.nodes[v], Node::Op(..)) && self.varying[v] && last_use[v] == i {
+                if matches!(self.nodes[v], Node::Op(..)) && per_call(v) && last_use[v] == i {
                     free.push(slot[v]);
                 }
             }
@@ -312,6 +332,9 @@ impl TapeBuilder {
         }
         let (a, b) = if op.is_commutative() && b < a { (b, a) } else { (a, b) };
         let key = Key::Op(op, a, b);
+        if !self.share {
+            return self.push(Node::Op(op, a, b));
+        }
         if let Some(v) = self.keys.get(&key) {
             return Ok(*v);
         }
@@ -351,7 +374,9 @@ impl TapeBuilder {
             },
             Kind::Call(func, args) => self.call(*func, args)?,
         };
-        self.memo.insert(e.clone(), v);
+        if self.share {
+            self.memo.insert(e.clone(), v);
+        }
         Ok(v)
     }
 
@@ -392,7 +417,9 @@ impl TapeBuilder {
             Kind::Num(n) if n.is_negative() => (true, self.rational(&-n)?),
             _ => (false, self.lower(e)?),
         };
-        self.signed_memo.insert(e.clone(), v);
+        if self.share {
+            self.signed_memo.insert(e.clone(), v);
+        }
         Ok(v)
     }
 
