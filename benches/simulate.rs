@@ -21,7 +21,8 @@
 //! Every hand-written closure is checked against the compiled one (to 1e-12, relative, at a
 //! few states) when its benchmark is set up, and the native code against the interpreter.
 //!
-//! Run: `cargo bench --bench simulate` and `cargo bench --bench simulate --features jit`.
+//! Run: `cargo bench --bench simulate` (the default features include the JIT); without it,
+//! `cargo bench --bench simulate --no-default-features`.
 
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -478,7 +479,7 @@ fn summary() {
     }
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     println!("load average at start: {}", load.split_whitespace().take(3).collect::<Vec<_>>().join(" "));
-    println!("jit: {}", if cfg!(feature = "jit") { "on" } else { "off (--features jit)" });
+    println!("jit: {}", if cfg!(feature = "jit") { "on" } else { "off (built with --no-default-features)" });
     println!(
         "\n| model | states | tape instr (prelude) | accepted | rejected | rhs evaluations | norm(y_end) | max diff y_end, hand vs interp | jit vs interp |"
     );
