@@ -148,9 +148,8 @@ fn a_perfect_square_of_a_difference_among_other_terms() {
     goal("a^2 - 2*a*b + b^2 + sin(c)", &[], "(a - b)^2 + sin(c)");
 }
 
-/// From the normal form: in `derive` the factoring pass runs first and splits the sum
-/// (`9*z^2 + 4*x*y*(x*y + 3*z)`), which hides the square from this stage (only `analyze` and
-/// `simplify`, with the general e-graph on, also present the normal form).
+/// From the normal form, and in `derive` too: the factoring pass folds the perfect square
+/// itself before this stage sees the sum.
 #[test]
 fn a_perfect_square_of_monomials_with_coefficients() {
     let e = parse("4*x^2*y^2 + 12*x*y*z + 9*z^2").expect("parses");
@@ -159,7 +158,7 @@ fn a_perfect_square_of_monomials_with_coefficients() {
     assert_same_function(&e, &got, &[]);
     assert!(Normalizer::new(&Assumptions::real()).equivalent(&e, &got));
     assert_eq!(simplify(&e, &Config::default()), got);
-    assert_eq!(simplify(&e, &derive_config(&[])).to_string(), "9*z^2 + 4*x*y*(x*y + 3*z)");
+    assert_eq!(simplify(&e, &derive_config(&[])).to_string(), "(2*x*y + 3*z)^2");
 }
 
 /// With a negative power, the square keeps the same domain (`x = 0` excluded on both sides).
@@ -234,4 +233,24 @@ fn no_base_above_and_below_the_line() {
     let e = parse("Q*(sin(u)^2 - 1)/cos(u)").expect("parses");
     let got = present(&e, &derive_config(&[]));
     assert_eq!(got, e, "{got}");
+}
+
+/// Friction against the sliding crate (6.8b), `m*a_CT = W*(sin(theta) - nu*cos(theta)) - m*a_T`
+/// with `W = m*g` and the friction's direction `sign(x')`: the factor `g*m` that two of the
+/// three terms share is collected: `m` from all, then `g` from the two only. (With `g` alone shared, `g*sin(theta) -
+/// g*nu*cos(theta)*sign(x') - a_T`, the two forms cost the same and the sum stays as it is.)
+#[test]
+fn a_factor_of_some_terms_collected() {
+    goal(
+        "g*m*sin(theta) - g*m*nu*cos(theta)*sign(x') - m*a_T",
+        &["g", "m", "nu"],
+        "m*(g*(sin(theta) - nu*cos(theta)*sign(x')) - a_T)",
+    );
+}
+
+/// No collection when it costs more than it saves (one shared factor of two one-factor terms
+/// among others is already as short as written).
+#[test]
+fn no_partial_collection_that_is_not_shorter() {
+    goal("a*b + a*c + d", &[], "a*b + a*c + d");
 }

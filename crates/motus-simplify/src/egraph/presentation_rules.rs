@@ -138,7 +138,45 @@ pub fn sum_forms(terms: &[Expr], squares: bool) -> Vec<Expr> {
     if let Some(collected) = content_collected(&monomials) {
         out.push(collected);
     }
+    partial_collections(terms, &monomials, &mut out);
     out
+}
+
+/// Bases whose partial collection is tried, at most (each gives one form).
+const MAX_PARTIAL_BASES: usize = 8;
+
+/// `A*x + B*x + C = x*(A + B) + C`: a base that some terms (at least two, not all) have with
+/// exponents of one sign, collected from those terms only, as [`content_collected`] collects
+/// from all (`g*sin(theta) - g*nu*cos(theta)*sign(x') - a_T = g*(sin(theta) -
+/// nu*cos(theta)*sign(x')) - a_T`, (6.8b)); the same domain, since no exponent reaches zero.
+fn partial_collections(terms: &[Expr], monomials: &[Monomial], out: &mut Vec<Expr>) {
+    let mut tried: Vec<&Expr> = Vec::new();
+    for m in monomials {
+        for (base, x) in &m.factors {
+            if tried.len() >= MAX_PARTIAL_BASES {
+                return;
+            }
+            if tried.contains(&base) {
+                continue;
+            }
+            tried.push(base);
+            let with: Vec<usize> = monomials
+                .iter()
+                .enumerate()
+                .filter(|(_, n)| {
+                    n.factors.iter().any(|(b, y)| b == base && y.is_negative() == x.is_negative())
+                })
+                .map(|(i, _)| i)
+                .collect();
+            if with.len() < 2 || with.len() == monomials.len() {
+                continue;
+            }
+            let subset: Vec<Monomial> = with.iter().map(|&i| monomials[i].clone()).collect();
+            if let Some(collected) = content_collected(&subset) {
+                out.push(replaced(terms, &with, collected));
+            }
+        }
+    }
 }
 
 /// `k*M - k*M*sin(u)^2 = k*M*cos(u)^2`, `k*M - k*M*cos(u)^2 = k*M*sin(u)^2`,
