@@ -282,7 +282,9 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     // taken out (motus_simplify::factor) is what it chose on 53 of 57 bundled results, at
     // 20-100x less time (it was 95 % of a derivation, docs/performance.md). The presentation
     // stage (motus_simplify::present: `1 - sin(u)^2 = cos(u)^2`, `(a + b)^2`, a constant
-    // distributed) runs on the chosen form, on by default.
+    // distributed) runs on the simplified solution (inside `simplify`), not on a form as
+    // written: on no bundled or readability result did it shorten one, and on the 16-particle
+    // chain (whose results are all as written) it was half of the derivation.
     let cfg = Config { iter_limit: 0, ..Config::with_assumptions(problem.assumptions.clone()) };
     // one normaliser for the written forms (its memo is only a cache: the same results)
     let mut written_nz = Normalizer::new(&problem.assumptions);
@@ -298,17 +300,17 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
             // large (a chain's normal forms have hundreds of terms)
             let twice = 2 * cost(c);
             if twice <= cost_lower_bound(normal) {
-                return motus_simplify::present(c, &cfg);
+                return c.clone();
             }
             let e = normal.to_expr();
             if twice <= cost(&e) {
-                return motus_simplify::present(c, &cfg);
+                return c.clone();
             }
             built = Some(e);
         }
         let solved = simplify(&built.unwrap_or_else(|| normal.to_expr()), &cfg);
         match candidate {
-            Some(c) if cost(&c) < cost(&solved) => motus_simplify::present(&c, &cfg),
+            Some(c) if cost(&c) < cost(&solved) => c,
             _ => solved,
         }
     };
