@@ -37,14 +37,10 @@ struct Case {
     textbook: &'static str,
 }
 
-/// The cases whose result is still longer than the textbook form by the operation count. The
-/// crate's `g*sin(theta) - g*nu*cos(theta)*sign(x') - a_T` (9) against `g*(sin(theta) -
-/// nu*cos(theta)*sign(x')) - a_T` (8): the readability cost (`motus_simplify::cost`) rates the
-/// two equal (the grouping costs what the second `g` saves), and ties keep the sum. The
-/// relativistic `F0*(c^2 - x'^2)^(3/2)/(c^3*m0)` (9) against `F0*(1 - x'^2/c^2)^(3/2)/m0` (8):
-/// equal only for `c > 0`, and no rule moves a constant into a fractional power yet.
-/// The test fails when a case on this list meets its count: then remove it from the list.
-const AWAITING_SHORTER: &[&str] = &["crate-sliding x''", "relativistic-constant-force x''"];
+/// The cases whose result is still longer than the textbook form by the operation count (none
+/// today). The test fails when a case on this list meets its count: then remove it from the
+/// list.
+const AWAITING_SHORTER: &[&str] = &[];
 
 const fn case(
     name: &'static str,

@@ -10,7 +10,7 @@ use motus_expr::linsolve::{self, Row, Unsolvable};
 use motus_expr::{
     Assumptions, Ast, Expr, MapCache, NormalForm, Normalizer, Substitution, Symbol, TimeDerivative,
 };
-use motus_simplify::{Config, cost, simplify};
+use motus_simplify::{Config, cost, readability_key, simplify};
 use std::borrow::Cow;
 use std::sync::OnceLock;
 
@@ -285,7 +285,11 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     // distributed) runs on the simplified solution (inside `simplify`), not on a form as
     // written: on no bundled or readability result did it shorten one, and on the 16-particle
     // chain (whose results are all as written) it was half of the derivation.
-    let cfg = Config { iter_limit: 0, ..Config::with_assumptions(problem.assumptions.clone()) };
+    let cfg = Config {
+        iter_limit: 0,
+        ties_to_fewer_operations: true,
+        ..Config::with_assumptions(problem.assumptions.clone())
+    };
     // one normaliser for the written forms (its memo is only a cache: the same results)
     let mut written_nz = Normalizer::new(&problem.assumptions);
     let mut value = |u: Symbol| {
@@ -310,7 +314,7 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
         }
         let solved = simplify(&built.unwrap_or_else(|| normal.to_expr()), &cfg);
         match candidate {
-            Some(c) if cost(&c) < cost(&solved) => c,
+            Some(c) if readability_key(&c) < readability_key(&solved) => c,
             _ => solved,
         }
     };

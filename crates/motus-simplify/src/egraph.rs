@@ -41,11 +41,19 @@ pub struct EgraphConfig {
     pub node_limit: usize,
     /// What is known about the symbols; it licenses `sqrt(l^2) = l`, `l/l = 1`, …
     pub assumptions: Assumptions,
+    /// The presentation stage takes a form that costs the same as its input but prints fewer
+    /// operations ([`readability_key`]); see [`crate::Config::ties_to_fewer_operations`].
+    pub ties_to_fewer_operations: bool,
 }
 
 impl Default for EgraphConfig {
     fn default() -> EgraphConfig {
-        EgraphConfig { iter_limit: 12, node_limit: 20_000, assumptions: Assumptions::real() }
+        EgraphConfig {
+            iter_limit: 12,
+            node_limit: 20_000,
+            assumptions: Assumptions::real(),
+            ties_to_fewer_operations: false,
+        }
     }
 }
 
@@ -87,6 +95,13 @@ pub struct EgraphOutcome {
 /// `x*x`, `a*(b + c)` less than `a*b + a*c`, `-sin(x)` less than `sin(-x)`.
 pub fn cost(e: &Expr) -> usize {
     cost::Readable { with_text: false }.cost_rec(&language::to_rec(e)).total
+}
+
+/// The ranking of equivalent forms where ties go to fewer printed operations: by [`cost`],
+/// then by [`Expr::operation_count`] (`g*(a - b*c) - d` over `g*a - g*b*c - d`, which the
+/// cost rates equal, the grouping's parentheses costing what the second `g` saves).
+pub fn readability_key(e: &Expr) -> (usize, usize) {
+    (cost(e), e.operation_count())
 }
 
 /// The order in which the e-graph's extraction ranks equivalent terms: `(cost, nodes, text)`,

@@ -15,8 +15,9 @@
 //!
 //! The result is the cheapest by [`cost`] of the input, its normal form, its factored form and
 //! the e-graph's choice from the normal form (ties going to the later stage, then to the
-//! shorter text, so the choice is deterministic), then presented; simplification never makes
-//! an expression longer.
+//! shorter text, so the choice is deterministic; with [`Config::ties_to_fewer_operations`],
+//! to fewer printed operations first), then presented; simplification never makes an
+//! expression costlier.
 //!
 //! An undefined input or normal form ([`motus_expr::Kind::Undefined`]: `0/0`, `log(0)`, a
 //! division by something zero under the assumptions) simplifies to the undefined value, never
@@ -31,6 +32,7 @@ pub mod factor;
 
 pub use egraph::{
     EgraphConfig, EgraphOutcome, PRESENTATION_MAX_INPUT_COST, StopReason, cost, egraph_simplify,
+    readability_key,
 };
 
 use motus_expr::{Assumptions, Expr, Normalizer};
@@ -47,6 +49,13 @@ pub struct Config {
     pub node_limit: usize,
     /// Run the presentation stage ([`present`]) on the chosen form.
     pub presentation: bool,
+    /// Between forms of equal [`cost`], take the one that prints fewer operations
+    /// ([`readability_key`]). `derive` sets it: an equation's common parameter factor is
+    /// collected, `g*(sin(theta) - nu*cos(theta)*sign(x')) - a_T` ((6.8b)). Off by default:
+    /// the calculator keeps a kinematic component one term per contribution,
+    /// `r'' - r*theta'^2 - r*phi'^2*sin(theta)^2` ((6.5)), which the cost rates equal to
+    /// `r'' - r*(theta'^2 + phi'^2*sin(theta)^2)`.
+    pub ties_to_fewer_operations: bool,
 }
 
 impl Default for Config {
@@ -57,6 +66,7 @@ impl Default for Config {
             iter_limit: e.iter_limit,
             node_limit: e.node_limit,
             presentation: true,
+            ties_to_fewer_operations: false,
         }
     }
 }
@@ -72,6 +82,7 @@ impl Config {
             iter_limit: self.iter_limit,
             node_limit: self.node_limit,
             assumptions: self.assumptions.clone(),
+            ties_to_fewer_operations: self.ties_to_fewer_operations,
         }
     }
 }
@@ -187,13 +198,15 @@ fn simplify_from_normal(e: &Expr, normal: Expr, cfg: &Config) -> Simplification 
             cost_after: c,
         }
     };
-    // ties go to the later stage (`x^2` over `x*x`), then to the shorter text (printed only
+    // ties go to fewer printed operations (when configured), then to the later stage (`x^2` over `x*x`), then to
+    // the shorter text (printed only
     // for such a tie: printing every candidate is a quarter of a large derivation)
-    let mut best = (Chosen::Input, e.clone(), (input_cost, 3u8));
+    let ops = |x: &Expr| if cfg.ties_to_fewer_operations { x.operation_count() } else { 0 };
+    let mut best = (Chosen::Input, e.clone(), (input_cost, ops(e), 3u8));
     for (chosen, candidate, k) in [
-        (Chosen::NormalForm, &normal, (normal_cost, 2)),
-        (Chosen::Factored, &factored, (cost(&factored), 1)),
-        (Chosen::Egraph, &egraph.expr, (cost(&egraph.expr), 0)),
+        (Chosen::NormalForm, &normal, (normal_cost, ops(&normal), 2)),
+        (Chosen::Factored, &factored, (cost(&factored), ops(&factored), 1)),
+        (Chosen::Egraph, &egraph.expr, (cost(&egraph.expr), ops(&egraph.expr), 0)),
     ] {
         // (a candidate is defined where the input is; one that folded to undefined is a bug
         // of its stage, never chosen)
@@ -215,7 +228,7 @@ fn simplify_from_normal(e: &Expr, normal: Expr, cfg: &Config) -> Simplification 
         // (`4*x*y*(x*y + 3*z) + 9*z^2` hides the square the normal form shows)
         let others: &[&Expr] = if cfg.iter_limit > 0 { &[&normal] } else { &[] };
         let presented = egraph::present_forms(&best.1, others, &egraph::presentation_config(&cfg.egraph()));
-        if presented.cost_after < presented.cost_before {
+        if presented.expr != best.1 {
             return Simplification { expr: presented.expr, normal, egraph, chosen: Chosen::Presentation };
         }
     }

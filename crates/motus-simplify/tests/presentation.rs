@@ -57,7 +57,11 @@ fn symbols(names: &[&str]) -> Vec<Symbol> {
 
 /// The derivation's configuration: the factored normal form, then the presentation stage.
 fn derive_config(positive: &[Symbol]) -> Config {
-    Config { iter_limit: 0, ..Config::with_assumptions(Assumptions::positive(positive.iter().copied())) }
+    Config {
+        iter_limit: 0,
+        ties_to_fewer_operations: true,
+        ..Config::with_assumptions(Assumptions::positive(positive.iter().copied()))
+    }
 }
 
 /// `present(input)` is `expected` (as text), the same function, no costlier; and simplifying
@@ -237,8 +241,9 @@ fn no_base_above_and_below_the_line() {
 
 /// Friction against the sliding crate (6.8b), `m*a_CT = W*(sin(theta) - nu*cos(theta)) - m*a_T`
 /// with `W = m*g` and the friction's direction `sign(x')`: the factor `g*m` that two of the
-/// three terms share is collected: `m` from all, then `g` from the two only. (With `g` alone shared, `g*sin(theta) -
-/// g*nu*cos(theta)*sign(x') - a_T`, the two forms cost the same and the sum stays as it is.)
+/// three terms share is collected: `m` from all, then `g` from the two only. With `g` alone
+/// shared the two forms cost the same, and derive's tie-break by printed operations (8 against
+/// 9) collects it too.
 #[test]
 fn a_factor_of_some_terms_collected() {
     goal(
@@ -246,11 +251,77 @@ fn a_factor_of_some_terms_collected() {
         &["g", "m", "nu"],
         "m*(g*(sin(theta) - nu*cos(theta)*sign(x')) - a_T)",
     );
+    goal(
+        "g*sin(theta) - g*nu*cos(theta)*sign(x') - a_T",
+        &["g", "nu"],
+        "g*(sin(theta) - nu*cos(theta)*sign(x')) - a_T",
+    );
 }
 
-/// No collection when it costs more than it saves (one shared factor of two one-factor terms
-/// among others is already as short as written).
+/// A collection that costs what it saves is taken by derive's tie-break (fewer printed
+/// operations) and not by the calculator's configuration, which keeps the sum as written
+/// (the kinematic components of (6.5), `r'' - r*theta'^2 - r*phi'^2*sin(theta)^2`).
 #[test]
-fn no_partial_collection_that_is_not_shorter() {
-    goal("a*b + a*c + d", &[], "a*b + a*c + d");
+fn a_partial_collection_that_only_ties() {
+    goal("a*b + a*c + d", &[], "d + a*(b + c)");
+    goal("a*b + a*c + d*e", &[], "d*e + a*(b + c)");
+    let calculator = Config { iter_limit: 0, ..Config::default() };
+    for input in ["a*b + a*c + d", "a*b + a*c + d*e", "r'' - r*theta'^2 - r*phi'^2*sin(theta)^2"] {
+        let e = parse(input).expect("parses");
+        assert_eq!(present(&e, &calculator), e, "{input}");
+    }
+}
+
+// ----- a positive factor taken into a fractional power ------------------------------------
+
+/// The relativistic constant force (6.25a): `F0*(c^2 - x'^2)^(3/2)/(c^3*m0)` is
+/// `F0*(1 - x'^2/c^2)^(3/2)/m0` for `c > 0`; the same with a square root (the Cartesian
+/// pendulum's `g*sqrt(l^2 - x^2)/l = g*sqrt(1 - x^2/l^2)`, the cosine of its angle).
+#[test]
+fn a_positive_reciprocal_into_a_power() {
+    for (input, positive, expected) in [
+        ("F0*(c^2 - v^2)^(3/2)/(c^3*m0)", &["F0", "c", "m0"][..], "F0*(1 - v^2/c^2)^(3/2)/m0"),
+        ("g*sqrt(l^2 - x^2)/l", &["g", "l"][..], "g*sqrt(1 - x^2/l^2)"),
+    ] {
+        let e = parse(input).expect("parses");
+        let positive = symbols(positive);
+        let cfg = derive_config(&positive);
+        let got = present(&e, &cfg);
+        assert_eq!(got.to_string(), expected, "present({input})");
+        assert!(cost(&got) < cost(&e), "{got} is not cheaper than {input}");
+        assert!(Normalizer::new(&cfg.assumptions).equivalent(&e, &got), "{input} and {got}");
+        assert_inside_the_root_agree(&e, &got);
+    }
+}
+
+/// The same values at points where the root's radicand is positive (`v`, `x` below `c`, `l`:
+/// the forms above are defined on half the usual sample box).
+fn assert_inside_the_root_agree(input: &Expr, output: &Expr) {
+    let mut points = Points(0x5eed);
+    for _ in 0..64 {
+        let radius = 0.2 + 2.0 * points.next_unit();
+        let inside = radius * (2.0 * points.next_unit() - 1.0);
+        let scale = 0.2 + 2.0 * points.next_unit();
+        let env = |s: Symbol| match s.name() {
+            "c" | "l" => Some(radius),
+            "v" | "x" => Some(inside),
+            _ => Some(scale),
+        };
+        let (a, b) = (input.eval(&env).expect("defined"), output.eval(&env).expect("defined"));
+        assert!((a - b).abs() <= 1e-9 * a.abs().max(1.0), "{input} = {a} but {output} = {b}");
+    }
+}
+
+/// Not for a symbol that may be negative (`(c^2 - v^2)^(3/2)/c^3` changes sign with `c`, the
+/// power does not), nor when the exponent does not divide the reciprocal's (`c^-1` into a
+/// `3/2` power would need `c^(-2/3)`).
+#[test]
+fn no_reciprocal_into_a_power_without_its_sign() {
+    for (input, positive) in
+        [("F0*(c^2 - v^2)^(3/2)/(c^3*m0)", &["F0", "m0"][..]), ("(c^2 - v^2)^(3/2)/c", &["c"][..])]
+    {
+        let e = parse(input).expect("parses");
+        let got = present(&e, &derive_config(&symbols(positive)));
+        assert_eq!(got, e, "{input} gave {got}");
+    }
 }

@@ -12,7 +12,8 @@
 //!   among any terms of a sum; the common factor of the terms collected (`2*a + 2*b =
 //!   2*(a + b)`, `F0*k_s - F0*m*w^2 = F0*(k_s - m*w^2)`);
 //! - `presentation_rules::product_forms`: a constant distributed over a sum factor
-//!   (`(2*a - 4*g)/2 = a - 2*g`).
+//!   (`(2*a - 4*g)/2 = a - 2*g`), a positive symbol's reciprocal taken into a fractional power
+//!   of a sum (`(c^2 - v^2)^(3/2)/c^3 = (1 - v^2/c^2)^(3/2)` for `c > 0`).
 //!
 //! Each result is added to the e-graph and merged with the class of the subterm it rewrites,
 //! so extraction combines the choices of every subterm. Every identity has the same domain on
@@ -28,7 +29,7 @@ use num_traits::Signed;
 use super::analysis::Facts;
 use super::language::{self, Math};
 use super::presentation_rules::{product_forms, sum_forms};
-use super::{EgraphConfig, EgraphOutcome, StopReason, cost};
+use super::{EgraphConfig, EgraphOutcome, StopReason, cost, readability_key};
 
 /// Above this cost the presentation stage is not run: a long normal form is read for its
 /// terms, and the rules' pairwise search of a sum's terms grows with their square.
@@ -37,7 +38,7 @@ pub const PRESENTATION_MAX_INPUT_COST: usize = 400;
 /// The limits of the presentation stage: rounds and nodes (the nodes are few: each rule adds
 /// one rewritten subterm per match, not every reordering of a sum).
 pub fn presentation_config(cfg: &EgraphConfig) -> EgraphConfig {
-    EgraphConfig { iter_limit: 3, node_limit: 4_000, assumptions: cfg.assumptions.clone() }
+    EgraphConfig { iter_limit: 3, node_limit: 4_000, ..cfg.clone() }
 }
 
 /// The cheapest form of `e` that the presentation identities reach within the limits of
@@ -91,7 +92,7 @@ pub fn present_forms(e: &Expr, others: &[&Expr], cfg: &EgraphConfig) -> EgraphOu
         for term in std::mem::take(&mut round) {
             let forms = match term.kind() {
                 Kind::Add(terms) => sum_forms(terms, !root_bases.contains(&term)),
-                Kind::Mul(factors) => product_forms(factors),
+                Kind::Mul(factors) => product_forms(factors, &cfg.assumptions),
                 _ => Vec::new(),
             };
             if forms.iter().all(Expr::contains_undefined) {
@@ -131,12 +132,13 @@ pub fn present_forms(e: &Expr, others: &[&Expr], cfg: &EgraphConfig) -> EgraphOu
         return unchanged(stop, iterations, nodes);
     }
     let root: Id = egraph.find(root);
+    let rank = |x: &Expr| if cfg.ties_to_fewer_operations { readability_key(x) } else { (cost(x), 0) };
     let extractor = Extractor::new(&egraph, super::cost::Readable { with_text: true });
     let (_, best) = extractor.find_best(root);
     match language::from_rec(&best) {
         Some(candidate)
             if !candidate.contains_undefined()
-                && cost(&candidate) < cost_before
+                && rank(&candidate) < rank(e)
                 && opposite_powers(&candidate) <= opposite_powers(e) =>
         {
             let cost_after = cost(&candidate);

@@ -5,7 +5,7 @@
 
 use std::collections::HashMap;
 
-use motus_expr::{BigInt, BigRational, Expr, Func, Kind};
+use motus_expr::{Assumptions, BigInt, BigRational, Expr, Func, Kind};
 use num_traits::{One, Signed, Zero};
 
 /// A term of a sum: `coeff * prod(base^exponent)`, bases sorted and distinct, exponents
@@ -344,11 +344,12 @@ fn gcd(mut a: BigInt, mut b: BigInt) -> BigInt {
 }
 
 /// The equivalent forms of the product of `factors`: its constant distributed over each sum
-/// factor (`(2*a - 4*g)/2 = a - 2*g`).
-pub fn product_forms(factors: &[Expr]) -> Vec<Expr> {
-    let Some(c) = factors.first().and_then(Expr::as_num) else { return Vec::new() };
+/// factor (`(2*a - 4*g)/2 = a - 2*g`), and a positive symbol's reciprocal taken into a
+/// fractional power of a sum ([`into_power`]).
+pub fn product_forms(factors: &[Expr], assumptions: &Assumptions) -> Vec<Expr> {
+    let mut out = into_power(factors, assumptions);
+    let Some(c) = factors.first().and_then(Expr::as_num) else { return out };
     let rest = &factors[1..];
-    let mut out = Vec::new();
     for (i, f) in rest.iter().enumerate() {
         let Kind::Add(terms) = f.kind() else { continue };
         let spread =
@@ -357,6 +358,44 @@ pub fn product_forms(factors: &[Expr]) -> Vec<Expr> {
             rest.iter().enumerate().filter(|(k, _)| *k != i).map(|(_, g)| g.clone()).collect();
         fs.push(spread);
         out.push(Expr::mul(fs));
+    }
+    out
+}
+
+/// `S^e * s^-n = (S * s^-(n/e))^e` for a symbol `s` known positive, a sum `S`, a fractional
+/// exponent `e > 0` and `n/e` a positive integer, with the reciprocal spread over the terms of
+/// `S`: `(c^2 - v^2)^(3/2)/c^3 = (1 - v^2/c^2)^(3/2)` (the relativistic factor of (6.25a)).
+/// The same domain: `s` is nonzero, and `s^-(n/e)` positive, so the sign of the base is kept.
+fn into_power(factors: &[Expr], assumptions: &Assumptions) -> Vec<Expr> {
+    let mut out = Vec::new();
+    for (i, f) in factors.iter().enumerate() {
+        let Kind::Pow(base, e) = f.kind() else { continue };
+        let (Kind::Add(terms), Some(e)) = (base.kind(), e.as_num()) else { continue };
+        if e.is_integer() || !e.is_positive() {
+            continue;
+        }
+        for (j, g) in factors.iter().enumerate() {
+            let Kind::Pow(s, n) = g.kind() else { continue };
+            let Some(n) = n.as_num() else { continue };
+            if s.as_sym().is_none_or(|s| !assumptions.is_positive(s)) || !n.is_integer() || !n.is_negative() {
+                continue;
+            }
+            let m = -n / e;
+            if !m.is_integer() {
+                continue;
+            }
+            let reciprocal = Monomial { coeff: BigRational::one(), factors: vec![(s.clone(), -m)] };
+            let inner =
+                Expr::add(terms.iter().map(|t| Monomial::of(t).product(&reciprocal).to_expr()).collect());
+            let mut fs: Vec<Expr> = factors
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| *k != i && *k != j)
+                .map(|(_, h)| h.clone())
+                .collect();
+            fs.push(Expr::pow(inner, Expr::num(e.clone())));
+            out.push(Expr::mul(fs));
+        }
     }
     out
 }
