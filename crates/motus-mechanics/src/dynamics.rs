@@ -15,7 +15,7 @@ use std::borrow::Cow;
 use std::sync::OnceLock;
 
 use crate::forces::{ALL_BASIS_NAMES, Context, ForceError, force_vector};
-use crate::kinematics::{Coordinate, Frame, Kinematics, Placement, kinematics};
+use crate::kinematics::{Coordinate, Frame, Kinematics, Placement, kinematics, kinematics_of_particles};
 use crate::{MechanicsError, Vector};
 
 /// A named force on a particle.
@@ -165,9 +165,13 @@ impl DeriveError {
     }
 }
 
-/// The vectors a force may name for one particle: the basis vectors, `pos`, `vel`, and the
-/// positions of every particle as `pos_<name>`.
-fn context_vectors(k: &Kinematics, all: &[(String, Kinematics)]) -> Vec<(Symbol, Vector)> {
+/// The vectors a force may name for one particle: the basis vectors, `pos`, `vel`, the
+/// positions and velocities of every particle as `pos_<name>`, `vel_<name>`, and the basis
+/// vectors of every particle whose basis is known on `i, j, k` as `<basis>_<name>` (`e_r_B`,
+/// `i_A`; the particle's own too). The names a force may write that have no vector here
+/// (a basis vector of another system, another particle's basis without a relation to
+/// `i, j, k`) are the second list: naming one is an error, never a scalar symbol.
+fn context_vectors(k: &Kinematics, all: &[(String, Kinematics)]) -> (Vec<(Symbol, Vector)>, Vec<Symbol>) {
     let mut v = Vec::new();
     let names = k.system.basis_names();
     match &k.basis {
@@ -194,6 +198,8 @@ fn context_vectors(k: &Kinematics, all: &[(String, Kinematics)]) -> Vec<(Symbol,
         }
         _ => v.push((Symbol::new("vel"), Vector(k.velocity_components.clone()))),
     }
+    let mut foreign: Vec<Symbol> =
+        ALL_BASIS_NAMES.iter().map(|n| Symbol::new(n)).filter(|s| !v.iter().any(|(n, _)| n == s)).collect();
     for (name, other) in all {
         if let Some(p) = &other.position {
             v.push((Symbol::new(&format!("pos_{name}")), p.clone()));
@@ -201,18 +207,39 @@ fn context_vectors(k: &Kinematics, all: &[(String, Kinematics)]) -> Vec<(Symbol,
         if let Some(vel) = &other.velocity {
             v.push((Symbol::new(&format!("vel_{name}")), vel.clone()));
         }
+        let basis_names = other.system.basis_names().map(|b| Symbol::new(&format!("{b}_{name}")));
+        match &other.basis {
+            Some(basis) => v.extend(basis_names.into_iter().zip(basis.iter().cloned())),
+            // the particle itself, on its own basis
+            None if std::ptr::eq(other, k) => {
+                v.extend(basis_names.into_iter().zip((0..3).map(Vector::unit)));
+            }
+            None => {}
+        }
     }
-    v
+    for (name, _) in all {
+        for b in ALL_BASIS_NAMES {
+            let s = Symbol::new(&format!("{b}_{name}"));
+            if !v.iter().any(|(n, _)| *n == s) {
+                foreign.push(s);
+            }
+        }
+    }
+    (v, foreign)
 }
 
 /// Derive the equations of motion of `problem`.
 pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     let mut normalizer = Normalizer::new(&problem.assumptions);
-    let mut all = Vec::with_capacity(problem.particles.len());
-    for p in &problem.particles {
-        let k = kinematics(&p.placement, &problem.frame, problem.time, &mut normalizer)?;
-        all.push((p.name.clone(), k));
-    }
+    // (a particle placed relative to another after it: its origin's kinematics first)
+    let placements: Vec<(&str, &Placement)> =
+        problem.particles.iter().map(|p| (p.name.as_str(), &p.placement)).collect();
+    let all: Vec<(String, Kinematics)> =
+        kinematics_of_particles(&placements, &problem.frame, problem.time, &mut normalizer)?
+            .into_iter()
+            .zip(&problem.particles)
+            .map(|(k, p)| (p.name.clone(), k))
+            .collect();
     let free: Vec<Symbol> = all.iter().flat_map(|(_, k)| k.free.iter().copied()).collect();
     let td = TimeDerivative { time: problem.time, coordinates: &free };
 
@@ -429,12 +456,7 @@ fn particle_loads(
     let at_fixed = |e: &Expr| fixed.iter().fold(e.clone(), |acc, (s, v)| acc.subs(*s, v));
     // put in where the forces name them, so that every divisor is tested with them in
     let fixed_in_forces = Substitution::new(fixed.iter().cloned());
-    let vectors = context_vectors(k, all);
-    let foreign: Vec<Symbol> = ALL_BASIS_NAMES
-        .iter()
-        .map(|n| Symbol::new(n))
-        .filter(|s| !vectors.iter().any(|(v, _)| v == s))
-        .collect();
+    let (vectors, foreign) = context_vectors(k, all);
     let speed = match &k.velocity {
         Some(v) => v.norm(),
         None => {

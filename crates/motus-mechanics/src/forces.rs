@@ -105,6 +105,15 @@ pub struct Context<'a> {
 pub const ALL_BASIS_NAMES: [&str; 10] =
     ["i", "j", "k", "e_r", "e_phi", "e_z", "e_theta", "e_t", "e_n", "e_b"];
 
+/// Whether `name` is a basis vector's: `e_r`, or another particle's, `e_r_B` (the vectors of a
+/// [`Context`] are the basis vectors, `pos`, `vel`, `pos_B`, `vel_B` and `<basis>_B`: no other
+/// name of them starts with a basis vector's name and `_`).
+pub fn is_basis_name(name: &str) -> bool {
+    ALL_BASIS_NAMES.iter().any(|b| {
+        name.strip_prefix(b).is_some_and(|rest| rest.is_empty() || (rest.len() > 1 && rest.starts_with('_')))
+    })
+}
+
 /// Evaluate a force expression to a vector.
 pub fn force_vector(ast: &Ast, cx: &Context<'_>) -> Result<Vector, ForceError> {
     match eval(ast, cx)? {
@@ -175,7 +184,7 @@ impl<'a> Evaluator<'_, 'a> {
             AstKind::Sym(s) => {
                 if let Some((_, v)) = cx.vectors.iter().find(|(n, _)| n == s) {
                     // the basis vectors are unit vectors
-                    let norm = ALL_BASIS_NAMES.contains(&s.name()).then(Expr::one);
+                    let norm = is_basis_name(s.name()).then(Expr::one);
                     Known { value: Value::Vector(v.clone()), norm }
                 } else if let Some((_, e)) = cx.scalars.iter().find(|(n, _)| n == s) {
                     Known::scalar(e.clone())

@@ -9,6 +9,10 @@
 //!
 //! and the model may keep only some of the fictitious terms (the Earth equations
 //! (6.109)–(6.111) keep Coriolis only, gravity being the apparent weight).
+//!
+//! A particle placed relative to another (`origin`, a double pendulum's second bob about the
+//! first) has `x = x_origin + x_own`, so `v_rel` and `a_rel` add the origin's; the fictitious
+//! terms are then those of the whole `x` and `v_rel` ([`kinematics_of_particles`]).
 
 use motus_expr::{DiffError, Expr, Normalizer, Symbol, TimeDerivative};
 
@@ -33,6 +37,9 @@ pub struct Placement {
     pub path: Option<Vector>,
     /// Intrinsic without a path: the curvature `kappa(s, t)`.
     pub curvature: Option<Expr>,
+    /// The particle (by name) whose position the coordinates are measured from; `None`: the
+    /// frame's origin.
+    pub origin: Option<String>,
 }
 
 impl Placement {
@@ -47,7 +54,14 @@ impl Placement {
                 .collect(),
             path: None,
             curvature: None,
+            origin: None,
         }
+    }
+
+    /// Measure the coordinates from particle `name`'s position.
+    pub fn relative_to(mut self, name: &str) -> Placement {
+        self.origin = Some(name.to_owned());
+        self
     }
 
     /// Fix coordinate `name` to `value`.
@@ -143,6 +157,9 @@ pub struct Kinematics {
     pub acceleration: [Expr; 3],
     /// The relative acceleration alone, components on the system's basis.
     pub relative_acceleration: [Expr; 3],
+    /// The relative acceleration on `i, j, k` (same absence as `position`), for the particles
+    /// placed relative to this one.
+    pub relative_acceleration_vector: Option<Vector>,
 }
 
 fn diff_err(e: DiffError) -> MechanicsError {
@@ -150,8 +167,89 @@ fn diff_err(e: DiffError) -> MechanicsError {
 }
 
 /// The kinematics of a particle placed by `placement` in `frame`; `time` is the time symbol.
+/// A placement with an `origin` needs [`kinematics_of_particles`] (the origin's kinematics).
 pub fn kinematics(
     placement: &Placement,
+    frame: &Frame,
+    time: Symbol,
+    normalizer: &mut Normalizer<'_>,
+) -> Result<Kinematics, MechanicsError> {
+    if let Some(origin) = &placement.origin {
+        return Err(MechanicsError::Origin(format!(
+            "the origin `{origin}` is another particle: derive the particles together"
+        )));
+    }
+    kinematics_from(placement, None, frame, time, normalizer)
+}
+
+/// The kinematics of every particle (name and placement, in order), each placed relative to
+/// the frame's origin or to another particle's position (`Placement::origin`), in the order of
+/// the particles; a particle's origin is worked out first, whatever the order (chains of any
+/// length). An origin that is not a particle of the list, a cycle, or an origin without a
+/// position on `i, j, k` (intrinsic coordinates with only the curvature) is an error.
+pub fn kinematics_of_particles(
+    particles: &[(&str, &Placement)],
+    frame: &Frame,
+    time: Symbol,
+    normalizer: &mut Normalizer<'_>,
+) -> Result<Vec<Kinematics>, MechanicsError> {
+    let index = |name: &str| particles.iter().position(|(n, _)| *n == name);
+    let mut origins = Vec::with_capacity(particles.len());
+    for (name, p) in particles {
+        origins.push(match &p.origin {
+            None => None,
+            Some(o) => Some(index(o).ok_or_else(|| {
+                MechanicsError::Origin(format!("the origin `{o}` of particle `{name}` is not a particle"))
+            })?),
+        });
+    }
+    let mut done: Vec<Option<Kinematics>> = vec![None; particles.len()];
+    // every round places at least one particle whose origin is placed; a round that places
+    // none leaves a cycle
+    let mut left = particles.len();
+    while left > 0 {
+        let before = left;
+        for i in 0..particles.len() {
+            if done[i].is_some() {
+                continue;
+            }
+            let origin = match origins[i] {
+                None => None,
+                Some(o) => match &done[o] {
+                    None => continue,
+                    Some(k) => Some(k),
+                },
+            };
+            let k =
+                kinematics_from(particles[i].1, origin, frame, time, normalizer).map_err(|e| match e {
+                    MechanicsError::Origin(why) => {
+                        MechanicsError::Origin(format!("particle `{}`: {why}", particles[i].0))
+                    }
+                    e => e,
+                })?;
+            done[i] = Some(k);
+            left -= 1;
+        }
+        if left == before {
+            let mut at = done.iter().position(Option::is_none).expect("a particle left");
+            let mut seen = Vec::new();
+            while !seen.contains(&at) {
+                seen.push(at);
+                at = origins[at].expect("a particle left has an origin");
+            }
+            let start = seen.iter().position(|s| *s == at).expect("in the cycle");
+            let mut cycle: Vec<&str> = seen[start..].iter().map(|i| particles[*i].0).collect();
+            cycle.push(particles[at].0);
+            return Err(MechanicsError::Origin(format!("the origins make a cycle: {}", cycle.join(" -> "))));
+        }
+    }
+    Ok(done.into_iter().map(|k| k.expect("placed")).collect())
+}
+
+/// The kinematics of one particle, relative to `origin`'s position when given.
+fn kinematics_from(
+    placement: &Placement,
+    origin: Option<&Kinematics>,
     frame: &Frame,
     time: Symbol,
     normalizer: &mut Normalizer<'_>,
@@ -162,7 +260,20 @@ pub fn kinematics(
     let q = placement.values();
     let s = placement.coordinates[0].0;
     let mut norm = |e: &Expr| normalizer.normal_expr(e);
-    match geometry(placement.system, &q, placement.path.as_ref(), placement.curvature.as_ref(), s) {
+    let geometry = geometry(placement.system, &q, placement.path.as_ref(), placement.curvature.as_ref(), s);
+    // the origin's position, velocity and relative acceleration on i, j, k
+    let from = match origin {
+        None => None,
+        Some(o) => match (&o.position, &o.velocity, &o.relative_acceleration_vector) {
+            (Some(x), Some(v), Some(a)) if matches!(geometry, Geometry::Frame { .. }) => Some((x, v, a)),
+            _ => {
+                return Err(MechanicsError::Origin(
+                    "a particle placed relative to another needs both positions on i, j, k (intrinsic coordinates with a path, or another system)".into(),
+                ));
+            }
+        },
+    };
+    match geometry {
         Geometry::Curvature { kappa } => {
             if !frame.is_inertial() {
                 return Err(MechanicsError::FrameNeedsCartesian);
@@ -180,11 +291,16 @@ pub fn kinematics(
                 velocity_components: [norm(&s_dot), Expr::zero(), Expr::zero()],
                 acceleration: a.clone(),
                 relative_acceleration: a,
+                relative_acceleration_vector: None,
             })
         }
         Geometry::Frame { position, basis } => {
-            let velocity = position.try_map(dt)?;
-            let a_rel = velocity.try_map(dt)?;
+            let own_velocity = position.try_map(dt)?;
+            let own_acceleration = own_velocity.try_map(dt)?;
+            let (position, velocity, a_rel) = match from {
+                None => (position, own_velocity, own_acceleration),
+                Some((x, v, a)) => (x.add(&position), v.add(&own_velocity), a.add(&own_acceleration)),
+            };
             let w = &frame.angular_velocity;
             let mut a = a_rel.clone();
             if !w.is_zero() {
@@ -217,6 +333,7 @@ pub fn kinematics(
                 velocity_components,
                 acceleration,
                 relative_acceleration,
+                relative_acceleration_vector: Some(a_rel),
             })
         }
     }

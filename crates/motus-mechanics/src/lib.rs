@@ -16,7 +16,9 @@ pub use dynamics::{
     moment_of_momentum,
 };
 pub use forces::{ForceError, ForceErrorKind};
-pub use kinematics::{Coordinate, Fictitious, Frame, Kinematics, Placement, kinematics};
+pub use kinematics::{
+    Coordinate, Fictitious, Frame, Kinematics, Placement, kinematics, kinematics_of_particles,
+};
 pub use system::SystemKind;
 pub use vector::Vector;
 
@@ -31,4 +33,8 @@ pub enum MechanicsError {
     MomentOfMomentum(&'static str),
     #[error("cannot differentiate: {0}")]
     Differentiation(String),
+    /// A particle placed relative to another that is not there, a cycle of origins, or an
+    /// origin without a position on `i, j, k`.
+    #[error("{0}")]
+    Origin(String),
 }

@@ -84,6 +84,24 @@ pub enum ModelError {
     #[error("`{key}` is only for intrinsic coordinates, not {system} ones")]
     NotForSystem { file: SourceFile, key: &'static str, system: &'static str, span: Span },
 
+    /// `origin` naming no particle of the model.
+    #[error("no particle `{name}` to measure the coordinates of `{particle}` from")]
+    UnknownOrigin { file: SourceFile, name: String, particle: String, span: Span, particles: Vec<String> },
+
+    /// Particles placed relative to each other in a circle (`cycle` from its first particle
+    /// back to it); `span` is the first `origin`, `more` the others.
+    #[error("the origins make a cycle: {}", cycle.join(" -> "))]
+    OriginCycle { file: SourceFile, cycle: Vec<String>, span: Span, more: Vec<Span> },
+
+    /// `origin` in a one-particle model (there is no other particle).
+    #[error("`origin` in a one-particle model")]
+    OriginAlone { file: SourceFile, span: Span },
+
+    /// An origin or a relative particle without a position on `i, j, k` (intrinsic
+    /// coordinates with only the curvature).
+    #[error("`{particle}` has no position on i, j, k, so it cannot be {role}")]
+    OriginWithoutPosition { file: SourceFile, particle: String, role: &'static str, span: Span },
+
     /// An expression string with a backslash escape, whose parts could not be located in the file.
     #[error("the expression in `{key}` contains an escape sequence")]
     Escape { file: SourceFile, key: String, span: Span },
@@ -224,6 +242,10 @@ impl ModelError {
             | UnknownSystem { file, .. }
             | NoSuchCoordinate { file, .. }
             | NotForSystem { file, .. }
+            | UnknownOrigin { file, .. }
+            | OriginCycle { file, .. }
+            | OriginAlone { file, .. }
+            | OriginWithoutPosition { file, .. }
             | Escape { file, .. }
             | Parse { file, .. }
             | InvalidName { file, .. }
@@ -315,6 +337,40 @@ impl ModelError {
                 *span,
                 "not for this system",
                 Some("remove it, or use `system = \"intrinsic\"`".into()),
+            ),
+            UnknownOrigin { file, name, span, particles, .. } => {
+                let names: Vec<&str> = particles.iter().map(String::as_str).collect();
+                // (one letter is one edit from every other: no guess among `A`, `B`)
+                let near = (name.chars().count() > 2)
+                    .then(|| motus_expr::suggest::nearest(name, particles.iter().cloned()))
+                    .flatten();
+                let hint = match near {
+                    Some(near) => format!("did you mean `{near}`?"),
+                    None => format!("`origin` names another particle of the model: {}", one_of(&names)),
+                };
+                parts(file, *span, "not a particle", Some(hint))
+            }
+            OriginCycle { file, span, more, .. } => Parts {
+                file,
+                span: *span,
+                label: "`origin` here".into(),
+                more: more.iter().map(|s| (*s, "and here".to_owned())).collect(),
+                hint: Some(
+                    "each particle is placed from one before it: the first of a chain has no `origin` (it is placed from the frame's origin)"
+                        .into(),
+                ),
+            },
+            OriginAlone { file, span } => parts(
+                file,
+                *span,
+                "no other particle",
+                Some("`origin` places a particle from another: declare both as `[particles.A]`, `[particles.B]` and give B `origin = \"A\"`, or remove `origin`".into()),
+            ),
+            OriginWithoutPosition { file, span, .. } => parts(
+                file,
+                *span,
+                "only the curvature is known here",
+                Some("give the intrinsic `path` instead of the curvature, or use another system".into()),
             ),
             Escape { file, span, .. } => parts(
                 file,

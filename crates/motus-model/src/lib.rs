@@ -262,9 +262,9 @@ impl Model {
                                 .to_owned(),
                         ),
                     ),
-                    MechanicsError::Differentiation(_) | MechanicsError::MomentOfMomentum(_) => {
-                        (first.coordinates, None)
-                    }
+                    MechanicsError::Differentiation(_)
+                    | MechanicsError::MomentOfMomentum(_)
+                    | MechanicsError::Origin(_) => (first.coordinates, None),
                 };
                 ModelError::Mechanics { file, message: m.to_string(), span, hint }
             }

@@ -22,7 +22,8 @@ use crate::units::{self, Dim};
 use crate::{Model, ModelSpans, ParameterInfo};
 use frame::read_frame;
 use particles::{
-    coordinate_dim, coordinate_system, fixed_substitution, name_spans, raw_particles, read_placement,
+    check_origins, coordinate_dim, coordinate_system, fixed_substitution, name_spans, raw_particles,
+    read_placement,
 };
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -43,8 +44,8 @@ const TOP_KEYS: [&str; 11] = [
     "simulate",
     "particles",
 ];
-/// The keys of a particle's coordinates; `names` only for a particle of several.
-const COORDINATE_KEYS: [&str; 5] = ["system", "fixed", "curvature", "path", "names"];
+/// The keys of a particle's coordinates; `names` and `origin` only for a particle of several.
+const COORDINATE_KEYS: [&str; 6] = ["system", "fixed", "curvature", "path", "names", "origin"];
 const PARTICLE_KEYS: [&str; 3] = ["mass", "coordinates", "forces"];
 const SIMULATE_KEYS: [&str; 9] =
     ["t0", "t_end", "dt", "method", "rtol", "atol", "max_steps", "max_step", "stop_when"];
@@ -309,12 +310,14 @@ impl<'s> Reader<'s> {
         }
     }
 
-    /// `pos`, `vel`, `speed` (of the particle itself) and `pos_X`, `vel_X` of every particle.
+    /// `pos`, `vel`, `speed` (of the particle itself) and `pos_X`, `vel_X` and the basis
+    /// vectors `e_r_X`, … of every particle.
     fn particle_names(&self) -> Vec<String> {
         let mut names: Vec<String> = vec!["pos".into(), "vel".into(), "speed".into()];
         for p in &self.particles {
             names.push(format!("pos_{}", p.name));
             names.push(format!("vel_{}", p.name));
+            names.extend(p.system.basis_names().map(|b| format!("{b}_{}", p.name)));
         }
         names
     }
@@ -467,6 +470,9 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         let pname = r.particles[i].name.clone();
         r.declare(Symbol::new(&format!("pos_{pname}")), "a particle's position vector", None)?;
         r.declare(Symbol::new(&format!("vel_{pname}")), "a particle's velocity", None)?;
+        for b in r.particles[i].system.basis_names() {
+            r.declare(Symbol::new(&format!("{b}_{pname}")), "a particle's basis vector", None)?;
+        }
     }
     for b in ALL_BASIS_NAMES {
         r.declare(Symbol::new(b), "a basis vector", None)?;
@@ -576,6 +582,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         placements.push(placement);
         spans.particles.push(particle_spans);
     }
+    check_origins(&r, &raw, &placements)?;
 
     // the frame
     let mut frame = Frame::default();

@@ -112,6 +112,9 @@ pub(super) fn coordinate_system(
         if several { format!("in [particles.{}.coordinates]", raw.name) } else { "in [coordinates]".into() };
     for (k, _) in &coords_entries {
         let key = k.get_ref().as_ref();
+        if key == "origin" && !several {
+            return Err(ModelError::OriginAlone { file, span: span(k) });
+        }
         if !COORDINATE_KEYS.contains(&key) || (key == "names" && !several) {
             let known: &[&'static str] = if several { &COORDINATE_KEYS } else { &COORDINATE_KEYS[..4] };
             return Err(r.unknown_key("key", k, &place, known));
@@ -251,6 +254,19 @@ pub(super) fn read_placement(
             placement = placement.fix(k.get_ref(), ast.to_expr());
         }
     }
+    if let Some((_, item)) = coord("origin") {
+        let name = r.string("origin", item)?;
+        if !r.particles.iter().any(|q| q.name == name) {
+            return Err(ModelError::UnknownOrigin {
+                file,
+                name: name.to_owned(),
+                particle: p.name.clone(),
+                span: span(item),
+                particles: r.particles.iter().map(|q| q.name.clone()).filter(|n| *n != p.name).collect(),
+            });
+        }
+        placement.origin = Some(name.to_owned());
+    }
     let curvature = coord("curvature");
     let path = coord("path");
     if system != SystemKind::Intrinsic {
@@ -304,4 +320,64 @@ pub(super) fn read_placement(
         }
     }
     Ok((placement, spans))
+}
+
+/// The span of particle `p`'s `origin` value (the file's start if it has none).
+fn origin_span(p: &RawParticle<'_, '_>) -> Span {
+    let table = p.coordinates.and_then(|c| c.get_ref().as_table());
+    table.and_then(|t| t.get("origin")).map(span).unwrap_or_default()
+}
+
+/// The particles placed relative to others (`origin`, each naming a particle: checked by
+/// [`read_placement`]) form chains that start at the frame's origin (no cycle), and every
+/// origin and every particle placed from one has a position on `i, j, k`.
+pub(super) fn check_origins(
+    r: &Reader<'_>,
+    raw: &[RawParticle<'_, '_>],
+    placements: &[Placement],
+) -> Result<(), ModelError> {
+    let index = |name: &str| raw.iter().position(|p| p.name == name);
+    let origin_of = |i: usize| placements[i].origin.as_deref().and_then(index);
+    for (i, p) in raw.iter().enumerate() {
+        let Some(o) = origin_of(i) else { continue };
+        // only the curvature: no position to add to, or to add
+        let no_position = |q: &Placement| q.system == SystemKind::Intrinsic && q.path.is_none();
+        for (who, role) in [(i, "placed relative to another particle"), (o, "the origin of another particle")]
+        {
+            if no_position(&placements[who]) {
+                return Err(ModelError::OriginWithoutPosition {
+                    file: r.file.clone(),
+                    particle: raw[who].name.clone(),
+                    role,
+                    span: if who == i {
+                        origin_span(p)
+                    } else {
+                        raw[who].coordinates.map(span).unwrap_or(raw[who].at)
+                    },
+                });
+            }
+        }
+        // follow the chain from `i`: it must end at a particle with no origin
+        let mut seen = vec![i];
+        let mut at = o;
+        loop {
+            if let Some(start) = seen.iter().position(|s| *s == at) {
+                let members = &seen[start..];
+                let mut cycle: Vec<String> = members.iter().map(|m| raw[*m].name.clone()).collect();
+                cycle.push(raw[at].name.clone());
+                return Err(ModelError::OriginCycle {
+                    file: r.file.clone(),
+                    cycle,
+                    span: origin_span(&raw[members[0]]),
+                    more: members[1..].iter().map(|m| origin_span(&raw[*m])).collect(),
+                });
+            }
+            seen.push(at);
+            match origin_of(at) {
+                Some(next) => at = next,
+                None => break,
+            }
+        }
+    }
+    Ok(())
 }
