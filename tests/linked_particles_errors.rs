@@ -132,3 +132,22 @@ fn another_particles_basis_vector_is_its_basis() {
         common::assert_equiv(x, y, &positive, "by basis against by positions");
     }
 }
+
+#[test]
+fn an_origin_without_a_position_is_refused() {
+    // a bead given by its path's curvature alone has no position to measure from
+    let text = format!(
+        "{PARAMETERS}\n[particles.Bead]\ncoordinates = {{ system = \"intrinsic\", names = [\"s\"], curvature = \"1/l\" }}\n\
+         forces = {{ push = \"T1*e_t\" }}\n\n\
+         [particles.Lower]\ncoordinates = {{ system = \"cylindrical\", origin = \"Bead\", names = [\"r2\", \"phi2\", \"z2\"], fixed = {{ r2 = \"l\", z2 = \"0\" }} }}\n\
+         forces = {{ {LOWER_FORCES} }}\n"
+    );
+    let (e, _, hint) = error_of(&text);
+    assert!(matches!(e, ModelError::OriginWithoutPosition { .. }), "{e:?}");
+    assert_eq!(
+        e.to_string(),
+        "`Bead` has no position on i, j, k, so it cannot be the origin of another particle"
+    );
+    assert!(hint.contains("`path`"), "{hint}");
+    cli_fails("no-position", &text, "has no position on i, j, k");
+}
