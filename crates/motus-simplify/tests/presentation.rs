@@ -71,8 +71,8 @@ fn goal(input: &str, positive: &[&str], expected: &str) {
     let positive = symbols(positive);
     let cfg = derive_config(&positive);
     let got = present(&e, &cfg);
-    assert_eq!(got.to_string(), expected, "present({input})");
     assert_same_function(&e, &got, &positive);
+    assert_eq!(got.to_string(), expected, "present({input})");
     assert!(cost(&got) <= cost(&e), "{got} ({}) costs more than {input} ({})", cost(&got), cost(&e));
     // equal by the normal form too (an oracle of its own: the algebra, not the rules)
     let mut nz = Normalizer::new(&cfg.assumptions);
@@ -323,5 +323,33 @@ fn no_reciprocal_into_a_power_without_its_sign() {
         let e = parse(input).expect("parses");
         let got = present(&e, &derive_config(&symbols(positive)));
         assert_eq!(got, e, "{input} gave {got}");
+    }
+}
+
+// ----- sines and cosines of sums and differences -------------------------------------------
+
+/// A linked particle's projections (the double pendulum, issue 13): the normal form expands
+/// `cos(phi1 - phi2)` into `sin(phi1)*sin(phi2) + cos(phi1)*cos(phi2)`; the presentation
+/// contracts it again, with any common factor and among other terms.
+#[test]
+fn an_angle_difference_contracted() {
+    goal("l2*m2*(sin(phi1)*sin(phi2) + cos(phi1)*cos(phi2))", &["l2", "m2"], "l2*m2*cos(phi1 - phi2)");
+    goal("a*sin(x)*cos(y) - a*cos(x)*sin(y) + z", &[], "z + a*sin(x - y)");
+    goal("cos(x)*cos(y) - sin(x)*sin(y)", &[], "cos(x + y)");
+    goal("2*sin(x)*cos(y) + 2*cos(x)*sin(y)", &[], "2*sin(x + y)");
+}
+
+/// No contraction of unlike products (`sin(x)*sin(y) + cos(x)*cos(z)`), nor of a sine and
+/// cosine of one angle (that is `sin(2*x)/2`, the e-graph's, not a sum's).
+#[test]
+fn no_angle_sum_without_its_partner() {
+    for input in ["sin(x)*sin(y) + cos(x)*cos(z)", "sin(x)*sin(y) + 2*cos(x)*cos(y)"] {
+        let e = parse(input).expect("parses");
+        let got = present(&e, &derive_config(&[]));
+        assert!(
+            !got.to_string().contains(" - y)") && !got.to_string().contains("(x + y)"),
+            "{input} gave {got}"
+        );
+        assert_same_function(&e, &got, &[]);
     }
 }

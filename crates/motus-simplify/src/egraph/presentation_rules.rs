@@ -63,6 +63,25 @@ impl Monomial {
         Some(m)
     }
 
+    /// The monomial over `base` once (its exponent a positive integer; the factor goes when
+    /// it reaches zero): for reading a term as a product with `base`, not for a new term's
+    /// domain.
+    fn divided_once(&self, base: &Expr) -> Option<Monomial> {
+        let mut m = self.clone();
+        let i = m.factors.binary_search_by(|(c, _)| c.cmp(base)).ok()?;
+        let x = &m.factors[i].1;
+        if !x.is_integer() || !x.is_positive() {
+            return None;
+        }
+        let less = x - BigRational::one();
+        if less.is_zero() {
+            m.factors.remove(i);
+        } else {
+            m.factors[i].1 = less;
+        }
+        Some(m)
+    }
+
     /// The product of two monomials, exponents added and those that reach zero dropped: for
     /// looking a term up only (the cross term of a square, whose domain the squares decide).
     fn product(&self, other: &Monomial) -> Monomial {
@@ -132,6 +151,7 @@ pub fn sum_forms(terms: &[Expr], squares: bool) -> Vec<Expr> {
     }
     let mut out = Vec::new();
     pythagorean(terms, &monomials, &by_factors, &mut out);
+    angle_sums(terms, &monomials, &by_factors, &mut out);
     if squares {
         perfect_squares(terms, &monomials, &by_factors, &mut out);
     }
@@ -224,6 +244,95 @@ fn pythagorean(
             out.push(replaced(terms, &[i, j], new.to_expr()));
         }
     }
+}
+
+/// `k*R*sin(a)*sin(b) + k*R*cos(a)*cos(b) = k*R*cos(a - b)` (`cos(a + b)` with the sine term
+/// negated) and `k*R*sin(a)*cos(b) - k*R*cos(a)*sin(b) = k*R*sin(a - b)` (`sin(a + b)` with
+/// both signs alike): the normal form expands the sine and cosine of a sum, and a linked
+/// particle's projections are full of them (the double pendulum's `cos(phi1 - phi2)`). The
+/// functions are defined wherever their arguments are: the same domain.
+fn angle_sums(
+    terms: &[Expr],
+    monomials: &[Monomial],
+    by_factors: &HashMap<&[(Expr, BigRational)], Vec<usize>>,
+    out: &mut Vec<Expr>,
+) {
+    let call = |f: Func, a: &Expr| Expr::call(f, vec![a.clone()]);
+    for (j, m) in monomials.iter().enumerate() {
+        // the arguments of the term's sines and cosines (to the first power or more)
+        let of = |func: Func| -> Vec<&Expr> {
+            m.factors
+                .iter()
+                .filter_map(|(b, x)| match b.kind() {
+                    Kind::Call(f, args)
+                        if *f == func && args.len() == 1 && x.is_integer() && x.is_positive() =>
+                    {
+                        Some(&args[0])
+                    }
+                    _ => None,
+                })
+                .collect()
+        };
+        let (sines, cosines) = (of(Func::Sin), of(Func::Cos));
+        // (first factor, second factor, partner's first, partner's second, whether the result
+        // is a cosine)
+        let mut pairs: Vec<(&Expr, &Expr, bool)> = Vec::new();
+        for (k, a) in sines.iter().enumerate() {
+            for b in &sines[k + 1..] {
+                pairs.push((a, b, true));
+            }
+            for b in &cosines {
+                if a != b {
+                    pairs.push((a, b, false));
+                }
+            }
+        }
+        for (a, b, cosine) in pairs {
+            let (first, second) = if cosine { (Func::Sin, Func::Sin) } else { (Func::Sin, Func::Cos) };
+            let (partner_first, partner_second) =
+                if cosine { (Func::Cos, Func::Cos) } else { (Func::Cos, Func::Sin) };
+            let Some(rest) = m.divided_once(&call(first, a)).and_then(|r| r.divided_once(&call(second, b)))
+            else {
+                continue;
+            };
+            let partner = rest.product(&Monomial {
+                coeff: BigRational::one(),
+                factors: sorted_factors(vec![call(partner_first, a), call(partner_second, b)]),
+            });
+            let Some(partners) = by_factors.get(partner.factors.as_slice()) else { continue };
+            for &i in partners {
+                if i == j {
+                    continue;
+                }
+                let alike = monomials[i].coeff == m.coeff;
+                if !alike && monomials[i].coeff != -&m.coeff {
+                    continue;
+                }
+                let (func, arg, coeff) = match (cosine, alike) {
+                    // sin a sin b + cos a cos b = cos(a - b); cos a cos b - sin a sin b = cos(a + b)
+                    (true, true) => {
+                        (Func::Cos, Expr::add(vec![a.clone(), Expr::neg(b.clone())]), m.coeff.clone())
+                    }
+                    (true, false) => (Func::Cos, Expr::add(vec![a.clone(), b.clone()]), -&m.coeff),
+                    // sin a cos b - cos a sin b = sin(a - b); sin a cos b + cos a sin b = sin(a + b)
+                    (false, false) => {
+                        (Func::Sin, Expr::add(vec![a.clone(), Expr::neg(b.clone())]), m.coeff.clone())
+                    }
+                    (false, true) => (Func::Sin, Expr::add(vec![a.clone(), b.clone()]), m.coeff.clone()),
+                };
+                let cofactor = Monomial { coeff, factors: rest.factors.clone() };
+                let new = Expr::mul(vec![cofactor.to_expr(), Expr::call(func, vec![arg])]);
+                out.push(replaced(terms, &[i, j], new));
+            }
+        }
+    }
+}
+
+/// Factors `base^1`, sorted by base as a [`Monomial`] keeps them (bases distinct).
+fn sorted_factors(bases: Vec<Expr>) -> Vec<(Expr, BigRational)> {
+    let mut fs: Vec<(Expr, BigRational)> = bases.into_iter().map(|b| (b, BigRational::one())).collect();
+    fs.sort_by(|x, y| x.0.cmp(&y.0));
+    fs
 }
 
 /// `A^2 + 2*A*B + B^2 = (A + B)^2` and `A^2 - 2*A*B + B^2 = (A - B)^2` among the terms of a
