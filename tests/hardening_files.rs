@@ -34,8 +34,11 @@ fn an_output_that_is_the_model_is_refused_and_the_model_kept() {
     let model = dir.write("m.toml", &read(OSCILLATOR));
     // --plot m.toml: the extension is checked first
     let (code, out, err) = motus(&["simulate", &model, "--plot", &model]);
-    assert_eq!((code, out.as_str()), (1, ""));
-    assert_eq!(err, format!("error: --plot {model}: the file must end in .svg\n"));
+    assert_eq!((code, out.as_str()), (2, ""));
+    assert_eq!(
+        err,
+        format!("error: --plot {model}: the file must end in .svg (SVG is the only plot format)\n")
+    );
     // a model named m.csv simulated --out m.csv, however the path is spelled
     let csv_model = dir.write("m.csv", &read(OSCILLATOR));
     let sub = dir.path("sub");
@@ -70,8 +73,11 @@ fn two_outputs_that_are_one_file_are_refused() {
     let out = dir.path("r.csv");
     // --out r.csv --plot r.csv: the plot must be an .svg
     let (code, _, err) = motus(&["simulate", OSCILLATOR, "--out", &out, "--plot", &out]);
-    assert_eq!(code, 1);
-    assert_eq!(err, format!("error: --plot {out}: the file must end in .svg\n"));
+    assert_eq!(code, 2);
+    assert_eq!(
+        err,
+        format!("error: --plot {out}: the file must end in .svg (SVG is the only plot format)\n")
+    );
     // the same file under two names (a link with the plot's extension)
     #[cfg(unix)]
     {
@@ -102,8 +108,8 @@ fn output_extensions_are_checked_before_the_run() {
         assert_eq!(err, format!("error: --out {path}: the file must end in .csv or .json\n"));
     }
     let (code, _, err) = motus(&["simulate", OSCILLATOR, "--set", "x=1e300", "--plot", &dir.path("p.png")]);
-    assert_eq!(code, 1);
-    assert!(err.ends_with("p.png: the file must end in .svg\n"), "{err}");
+    assert_eq!(code, 2);
+    assert!(err.ends_with("p.png: the file must end in .svg (SVG is the only plot format)\n"), "{err}");
     // a directory that does not exist: also before the run
     let missing = dir.path("no/such/dir/r.csv");
     let (code, _, err) = motus(&["simulate", OSCILLATOR, "--set", "x=1e300", "--out", &missing]);

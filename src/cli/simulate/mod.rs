@@ -1,5 +1,6 @@
-//! `motus simulate MODEL [--set k=v]… [--t-end T] [--dt D] [--method M] [--rtol R] [--atol A]
-//! [--out FILE.csv|FILE.json] [--plot FILE.svg] [--phase]`
+//! `motus simulate MODEL [--set k=v]… [--t0 T] [--t-end T] [--dt D] [--method M] [--rtol R]
+//! [--atol A] [--max-steps N] [--stop-when C]… [--out FILE.csv|FILE.json] [--plot FILE.svg
+//! [--plot-vars A,B… | --path X,Y | --phase] [--wrap-angles]]`
 //!
 //! The model is derived, its equations compiled to a first-order system
 //! `[q1, q1', q2, q2', …]` (motus-compile) and solved (motus-ode), with the reactions evaluated
@@ -13,6 +14,8 @@
 
 mod output;
 mod plot;
+mod plot_svg;
+mod plotting;
 
 pub use output::{RowSink, csv, json};
 
@@ -23,8 +26,8 @@ use motus_compile::FirstOrderSystem;
 use motus_expr::Symbol;
 use motus_model::{Model, StopCondition, derive_model};
 use motus_ode::{Direction, Event, Method, Num, Options, Output, Solution, SolveError, Stats, solve_into};
-use output::{CsvWriter, Ending, JsonWriter, Target, Tee, Writer, out_format};
-use plot::PlotData;
+use output::{CsvWriter, Ending, JsonWriter, Target, Writer, out_format};
+use plotting::Plot;
 use std::io::{Read, Seek, Write};
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
@@ -69,12 +72,24 @@ pub struct SimulateArgs {
     /// Write the trajectory to FILE.csv or FILE.json (default: CSV on standard output).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
-    /// Plot the coordinates against time to FILE.svg.
+    /// Plot to FILE.svg (the only format): the coordinates against time, one panel each (a
+    /// prescribed motion: its reactions), drawn from the solver's dense output at the plot's
+    /// own resolution, whatever --dt.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
+    /// With --plot, the quantities to draw against time, one panel each: coordinates, rates,
+    /// reactions, as in the CSV header (`--plot-vars "x,y'"`).
+    #[arg(long, value_name = "A,B,…", requires = "plot", conflicts_with_all = ["path", "phase"])]
+    plot_vars: Option<String>,
+    /// With --plot, the trajectory in a plane: Y against X (`--path x,y`).
+    #[arg(long, value_name = "X,Y", requires = "plot", conflicts_with = "phase")]
+    path: Option<String>,
     /// With --plot, draw the phase plane (q', q) of a one-coordinate model instead.
-    #[arg(long)]
+    #[arg(long, requires = "plot")]
     phase: bool,
+    /// With --plot, angles wrapped to (-pi, pi] (by default as computed, unwinding).
+    #[arg(long, requires = "plot")]
+    wrap_angles: bool,
     /// Native code (Cranelift) for the right-hand side: the default where this motus has it
     /// (feature `jit`, on by default; x86-64 and aarch64 hosts), so the flag only insists on it
     /// (an error in a build without it). Kept for scripts written when it was opt-in.
@@ -575,7 +590,13 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
     if let Some(path) = &args.plot
         && path.extension().and_then(|e| e.to_str()) != Some("svg")
     {
-        bail!("--plot {}: the file must end in .svg", path.display());
+        // a usage error, as clap's are: no other format is written
+        writeln!(
+            err,
+            "error: --plot {}: the file must end in .svg (SVG is the only plot format)",
+            path.display()
+        )?;
+        return Ok(2);
     }
     let outputs: Vec<(&str, &Path)> = [("--out", args.out.as_deref()), ("--plot", args.plot.as_deref())]
         .into_iter()
@@ -592,8 +613,10 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
     apply_sets(&mut model, &args.set)?;
     let settings = settings(&model, args)?;
     let prepared = prepare(&model, &settings)?;
-    let mut plot_data = match &args.plot {
-        Some(_) => Some(PlotData::new(prepared.dimension(), args.phase, (settings.t0, settings.t_end))?),
+    let request =
+        plot::Request { vars: args.plot_vars.as_deref(), path: args.path.as_deref(), phase: args.phase };
+    let plot = match &args.plot {
+        Some(path) => Some(Plot::new(path, &request, args.wrap_angles, &model, &prepared)?),
         None => None,
     };
     let target = match &args.out {
@@ -607,13 +630,7 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
     } else {
         Writer::Csv(CsvWriter::new(target, columns)?)
     };
-    let ended = {
-        let mut sinks: Vec<&mut dyn RowSink> = vec![&mut writer];
-        if let Some(p) = plot_data.as_mut() {
-            sinks.push(p);
-        }
-        run_into(&model, &settings, &prepared, &mut Tee(sinks))
-    };
+    let ended = run_into(&model, &settings, &prepared, &mut writer);
     if ended.sink_failed {
         // the output itself failed (a full disk): nothing is renamed into place
         return Err(ended.failure.unwrap_or_else(|| anyhow::anyhow!("cannot write the output")));
@@ -636,16 +653,8 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
             }
         }
     }
-    if let (Some(path), Some(data)) = (&args.plot, &plot_data) {
-        let title = match &ended.failure {
-            Some(_) => format!("{} (partial)", model.name),
-            None => model.name.clone(),
-        };
-        let text = plot::svg(data, &title, columns)
-            .map_err(|e| anyhow::anyhow!("--plot {}: {e}", path.display()))?;
-        let mut file = AtomicFile::create(path)?;
-        file.write_all(text.as_bytes()).with_context(|| format!("cannot write {}", path.display()))?;
-        file.commit()?;
+    if let Some(plot) = &plot {
+        plot.write(&model, &settings, &prepared, ended.stats.accepted, ended.failure.is_some())?;
     }
     if let Some(failure) = &ended.failure {
         writeln!(err, "error: {failure:#}")?;

@@ -16,15 +16,6 @@ pub trait RowSink {
     fn row(&mut self, row: &[f64]) -> anyhow::Result<()>;
 }
 
-/// Several sinks fed the same rows (the file and the plot).
-pub(crate) struct Tee<'a>(pub(crate) Vec<&'a mut dyn RowSink>);
-
-impl RowSink for Tee<'_> {
-    fn row(&mut self, row: &[f64]) -> anyhow::Result<()> {
-        self.0.iter_mut().try_for_each(|s| s.row(row))
-    }
-}
-
 /// How a run ended, for the trailer of its output.
 pub(crate) struct Ending<'a> {
     pub(crate) stop: Option<(f64, &'a str)>,

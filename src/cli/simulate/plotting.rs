@@ -1,0 +1,109 @@
+//! `--plot`: the columns described for the labels, the plot's own solve on its own grid, and
+//! the SVG written.
+
+use super::plot::{Column, Layout, PlotData, Request, layout, samples};
+use super::{Prepared, Settings, run_into};
+use crate::cli::atomic::AtomicFile;
+use anyhow::Context;
+use motus_model::Model;
+use motus_model::motus_mechanics::SystemKind;
+use std::io::Write;
+use std::path::Path;
+
+/// Units whose scale is SI's: only then is a length in metres and a time in seconds. A model
+/// that declares any other (`ft`, `min`, `deg`) or none at all gets names without units.
+const SI_UNITS: [&str; 14] = ["kg", "m", "s", "N", "J", "W", "Pa", "Hz", "rad", "A", "C", "V", "T", "ohm"];
+
+/// Whether the model gives units, all of them SI's.
+fn si_units(model: &Model) -> bool {
+    let declared: Vec<&str> = model.parameter_info.iter().filter_map(|p| p.unit.as_deref()).collect();
+    !declared.is_empty()
+        && declared.iter().all(|u| {
+            u.split(|c: char| !c.is_ascii_alphabetic())
+                .filter(|w| !w.is_empty())
+                .all(|w| SI_UNITS.contains(&w))
+        })
+}
+
+/// Whether coordinate `index` of `system` is an angle (else a length).
+fn is_angle(system: SystemKind, index: usize) -> bool {
+    matches!((system, index), (SystemKind::Cylindrical, 1) | (SystemKind::Spherical, 1 | 2))
+}
+
+/// The columns `t, states…, reactions…` of `prepared`, each with its unit where the model
+/// gives one (the reactions' dimensions are not known here: no unit).
+pub(crate) fn columns(model: &Model, prepared: &Prepared) -> Vec<Column> {
+    let si = si_units(model);
+    let angle_of = |base: motus_expr::Symbol| {
+        model.problem.particles.iter().find_map(|p| {
+            let i = p.placement.coordinates.iter().position(|(s, _)| *s == base)?;
+            Some(is_angle(p.placement.system, i))
+        })
+    };
+    let mut out = vec![Column { name: "t".to_owned(), unit: si.then(|| "s".to_owned()), angle: false }];
+    for s in prepared.system.states() {
+        let angle = angle_of(s.base()).unwrap_or(false);
+        let base = if angle { "rad" } else { "m" };
+        let unit = si.then(|| if s.order() == 0 { base.to_owned() } else { format!("{base}/s") });
+        out.push(Column { name: s.to_string(), unit, angle: angle && s.order() == 0 });
+    }
+    for r in prepared.system.reaction_names() {
+        out.push(Column { name: r, unit: None, angle: false });
+    }
+    out
+}
+
+/// What `--plot` draws, checked before the run.
+pub(crate) struct Plot<'a> {
+    pub(crate) path: &'a Path,
+    pub(crate) layout: Layout,
+    pub(crate) columns: Vec<Column>,
+    pub(crate) wrap: bool,
+}
+
+impl<'a> Plot<'a> {
+    pub(crate) fn new(
+        path: &'a Path,
+        request: &Request,
+        wrap: bool,
+        model: &Model,
+        prepared: &Prepared,
+    ) -> anyhow::Result<Self> {
+        let columns = columns(model, prepared);
+        let layout = layout(request, &columns, prepared.dimension())?;
+        Ok(Self { path, layout, columns, wrap })
+    }
+
+    /// Solve again on the plot's own grid (the solver's dense output: `steps` accepted steps
+    /// of the run give [`samples`] points) and write the SVG. The same steps as the run's (the
+    /// grid does not change them), so the same stop or failure, at the same time; `partial`
+    /// marks the title of a failed run.
+    pub(crate) fn write(
+        &self,
+        model: &Model,
+        settings: &Settings,
+        prepared: &Prepared,
+        steps: usize,
+        partial: bool,
+    ) -> anyhow::Result<()> {
+        let span = settings.t_end - settings.t0;
+        let plot_settings = Settings { dt: Some(span / samples(steps) as f64), ..settings.clone() };
+        let mut data =
+            PlotData::new(self.layout.clone(), &self.columns, self.wrap, (settings.t0, settings.t_end));
+        let ended = run_into(model, &plot_settings, prepared, &mut data);
+        if ended.failure.is_some() && !partial {
+            // the run succeeded on the same steps: a failure here is a bug, not the model's
+            let reason = ended.failure.map(|e| format!("{e:#}")).unwrap_or_default();
+            anyhow::bail!(
+                "--plot {}: the plot's solve failed where the run did not: {reason}",
+                self.path.display()
+            );
+        }
+        let title = if partial { format!("{} (partial)", model.name) } else { model.name.clone() };
+        let text = super::plot_svg::svg(&data, &title, &self.columns)
+            .map_err(|e| anyhow::anyhow!("--plot {}: {e}", self.path.display()))?;
+        let mut file = AtomicFile::create(self.path)?;
+        file.write_all(text.as_bytes()).with_context(|| format!("cannot write {}", self.path.display()))?;
+        file.commit()
+    }
+}
