@@ -217,7 +217,8 @@ fn a_prescribed_motion_plots_its_reactions() {
         assert!(c.last().unwrap().0 - c[0].0 > 700.0, "across the panel");
     }
     let labels = texts(&text);
-    for want in ["N", "f_φ", "f_z", "t (s)"] {
+    // the model's units are SI, and each reaction multiplies a unit vector in a force: newtons
+    for want in ["N (N)", "f_φ (N)", "f_z (N)", "t (s)"] {
         assert!(labels.iter().any(|t| t == want), "no label {want}: {labels:?}");
     }
     // the tick labels of the first panel bracket N = 70*3.048*2.84^2 = 1720.87 N
@@ -239,7 +240,7 @@ fn plot_vars_choose_the_panels() {
     let text = read(&svg);
     assert_eq!(curves(&text).len(), 3);
     let labels = texts(&text);
-    for want in ["φ (rad)", "φ&apos; (rad/s)", "T"] {
+    for want in ["φ (rad)", "φ&apos; (rad/s)", "T (N)"] {
         assert!(labels.iter().any(|t| t == want), "no label {want}: {labels:?}");
     }
     let (code, out, err) = motus(&["simulate", &model, "--plot", &svg, "--plot-vars", "phi,phii"]);

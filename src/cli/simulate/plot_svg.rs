@@ -29,6 +29,23 @@ pub(crate) fn xml_safe(text: &str) -> String {
     out
 }
 
+/// The curves' colours (those of matplotlib's "tab10", darkest first): distinct, and dark
+/// enough on white to read as thin lines.
+const COLORS: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(140, 86, 75),
+    RGBColor(23, 190, 207),
+    RGBColor(127, 127, 127),
+];
+
+/// Font sizes of the axis names and the tick labels.
+const AXIS_FONT: u32 = 15;
+const TICK_FONT: u32 = 12;
+
 /// The Greek letters by name, lower case then the capitals that differ from Latin ones.
 const GREEK: [(&str, &str); 34] = [
     ("alpha", "α"),
@@ -155,14 +172,17 @@ fn draw_panels(
             .map_err(error)?;
         let no_labels = |_: &f64| String::new();
         let mut mesh = chart.configure_mesh();
-        mesh.y_desc(label(&columns[column])).light_line_style(WHITE.mix(0.0));
+        mesh.y_desc(label(&columns[column]))
+            .light_line_style(WHITE.mix(0.0))
+            .axis_desc_style(("sans-serif", AXIS_FONT))
+            .label_style(("sans-serif", TICK_FONT));
         if lowest {
             mesh.x_desc(time.as_str());
         } else {
             mesh.x_label_formatter(&no_labels);
         }
         mesh.draw().map_err(error)?;
-        let color = Palette99::pick(i).to_rgba();
+        let color = COLORS[i % COLORS.len()];
         for piece in cut_jumps(points.clone(), false, data.is_wrapped(column)) {
             chart.draw_series(LineSeries::new(piece, color.stroke_width(2))).map_err(error)?;
         }
@@ -203,9 +223,11 @@ fn draw_plane(
         .x_desc(label(&columns[x]))
         .y_desc(label(&columns[y]))
         .light_line_style(WHITE.mix(0.0))
+        .axis_desc_style(("sans-serif", AXIS_FONT))
+        .label_style(("sans-serif", TICK_FONT))
         .draw()
         .map_err(error)?;
-    let color = Palette99::pick(0).to_rgba();
+    let color = COLORS[0];
     let start = points.first().copied();
     for piece in cut_jumps(points, data.is_wrapped(x), data.is_wrapped(y)) {
         chart.draw_series(LineSeries::new(piece, color.stroke_width(2))).map_err(error)?;

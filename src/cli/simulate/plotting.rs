@@ -5,8 +5,11 @@ use super::plot::{Column, Layout, PlotData, Request, layout, samples};
 use super::{Prepared, Settings, run_into};
 use crate::cli::atomic::AtomicFile;
 use anyhow::Context;
+use motus_expr::{AstKind, Symbol};
 use motus_model::Model;
 use motus_model::motus_mechanics::SystemKind;
+use motus_model::motus_mechanics::forces::ALL_BASIS_NAMES;
+use motus_model::units::{self, Dim};
 use std::io::Write;
 use std::path::Path;
 
@@ -30,8 +33,79 @@ fn is_angle(system: SystemKind, index: usize) -> bool {
     matches!((system, index), (SystemKind::Cylindrical, 1) | (SystemKind::Spherical, 1 | 2))
 }
 
+/// Whether the reaction `unknown` is a force by the model's units: every force it appears in
+/// checks with it a force and at least one fails with it a pure number (a term `-N*e_r`). A
+/// reaction whose place does not decide (a coefficient without a unit beside it) is not.
+fn reaction_is_force(model: &Model, unknown: Symbol) -> bool {
+    let coordinates: Vec<(Symbol, Dim)> = model
+        .problem
+        .particles
+        .iter()
+        .flat_map(|p| {
+            let system = p.placement.system;
+            p.placement
+                .coordinates
+                .iter()
+                .enumerate()
+                .map(move |(i, (s, _))| (*s, if is_angle(system, i) { Dim::NONE } else { Dim::LENGTH }))
+        })
+        .collect();
+    let vectors: Vec<String> = model.problem.particles.iter().map(|p| p.name.clone()).collect();
+    let velocity = Dim::LENGTH / Dim::TIME;
+    let dim_of = |candidate: Dim| {
+        let coordinates = &coordinates;
+        let vectors = &vectors;
+        move |kind: &AstKind| -> Option<Dim> {
+            let AstKind::Sym(s) = kind else { return None };
+            if let Some((_, d)) = coordinates.iter().find(|(c, _)| *c == s.base()) {
+                return Some((0..s.order()).fold(*d, |d, _| d / Dim::TIME));
+            }
+            if s.order() > 0 {
+                return None;
+            }
+            if *s == unknown {
+                return Some(candidate);
+            }
+            if let Some(p) = model.parameter_info.iter().find(|p| p.symbol == *s) {
+                return p.dimension;
+            }
+            let name = s.name();
+            let of_particle = |prefix: &str| {
+                name == prefix
+                    || name
+                        .strip_prefix(prefix)
+                        .and_then(|n| n.strip_prefix('_'))
+                        .is_some_and(|n| vectors.iter().any(|v| v == n))
+            };
+            if name == "t" {
+                Some(Dim::TIME)
+            } else if ALL_BASIS_NAMES.contains(&name) {
+                Some(Dim::NONE)
+            } else if name == "speed" || of_particle("vel") {
+                Some(velocity)
+            } else if of_particle("pos") {
+                Some(Dim::LENGTH)
+            } else {
+                None
+            }
+        }
+    };
+    let (as_force, as_number) = (dim_of(Dim::force()), dim_of(Dim::NONE));
+    let mut decided = false;
+    for force in model.problem.particles.iter().flat_map(|p| &p.forces) {
+        if !force.expr.symbols_with_spans().iter().any(|(s, _)| *s == unknown) {
+            continue;
+        }
+        if units::check(&force.expr, Dim::force(), "force", &as_force).is_err() {
+            return false;
+        }
+        decided |= units::check(&force.expr, Dim::force(), "force", &as_number).is_err();
+    }
+    decided
+}
+
 /// The columns `t, states…, reactions…` of `prepared`, each with its unit where the model
-/// gives one (the reactions' dimensions are not known here: no unit).
+/// gives one: SI units throughout, and for a reaction, a place in a force that decides it.
 pub(crate) fn columns(model: &Model, prepared: &Prepared) -> Vec<Column> {
     let si = si_units(model);
     let angle_of = |base: motus_expr::Symbol| {
@@ -47,8 +121,10 @@ pub(crate) fn columns(model: &Model, prepared: &Prepared) -> Vec<Column> {
         let unit = si.then(|| if s.order() == 0 { base.to_owned() } else { format!("{base}/s") });
         out.push(Column { name: s.to_string(), unit, angle: angle && s.order() == 0 });
     }
-    for r in prepared.system.reaction_names() {
-        out.push(Column { name: r, unit: None, angle: false });
+    for name in prepared.system.reaction_names() {
+        let unknown = model.unknowns.iter().map(|(u, _)| *u).find(|u| u.to_string() == name);
+        let unit = (si && unknown.is_some_and(|u| reaction_is_force(model, u))).then(|| "N".to_owned());
+        out.push(Column { name, unit, angle: false });
     }
     out
 }
