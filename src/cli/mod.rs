@@ -29,7 +29,8 @@ enum Command {
     /// Simplify expressions: the simplifier as a calculator.
     Simplify(simplify::SimplifyArgs),
     /// Solve a model's equations of motion: trajectory, reactions, stop conditions.
-    Simulate(simulate::SimulateArgs),
+    // boxed: its many flags make it by far the largest variant
+    Simulate(Box<simulate::SimulateArgs>),
     /// Export a model's right-hand side (and reactions) as Rust or C source.
     Codegen(codegen::CodegenArgs),
     /// Equilibria, stability, closed-form solutions and forced response of a model.

@@ -16,6 +16,7 @@ mod output;
 mod plot;
 mod plot_svg;
 mod plotting;
+mod stop_flag;
 
 pub use output::{RowSink, csv, json};
 
@@ -26,7 +27,7 @@ use motus_compile::FirstOrderSystem;
 use motus_expr::Symbol;
 use motus_model::{Model, StopCondition, derive_model};
 use motus_ode::{Direction, Event, Method, Num, Options, Output, Solution, SolveError, Stats, solve_into};
-use output::{CsvWriter, Ending, JsonWriter, Target, Writer, out_format};
+use output::{CsvWriter, Ending, JsonHeader, JsonWriter, Target, Writer, out_format};
 use plotting::Plot;
 use std::io::{Read, Seek, Write};
 use std::ops::ControlFlow;
@@ -46,6 +47,14 @@ fn number_arg(s: &str) -> Result<f64, String> {
     s.trim().parse::<f64>().map_err(|_| format!("`{}` is not a number", s.trim()))
 }
 
+/// A count of steps: a positive integer.
+fn steps_arg(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if n > 0 => Ok(n),
+        _ => Err(format!("`{}` is not a positive integer (a number of steps, e.g. 5000000)", s.trim())),
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     /// The model file (TOML, see docs/model-format.md).
@@ -54,6 +63,9 @@ pub struct SimulateArgs {
     /// Override a parameter or an initial value (`--set g=9.8 --set "phi'=0.1"`).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
+    /// Start time (default: `[simulate] t0`, else 0).
+    #[arg(long, value_parser = number_arg, allow_negative_numbers = true)]
+    t0: Option<f64>,
     /// End time (default: `[simulate] t_end`, else 10).
     #[arg(long, value_parser = number_arg, allow_negative_numbers = true)]
     t_end: Option<f64>,
@@ -69,6 +81,13 @@ pub struct SimulateArgs {
     /// Absolute tolerance (default 1e-12).
     #[arg(long, value_parser = number_arg, allow_negative_numbers = true)]
     atol: Option<f64>,
+    /// The solver gives up after so many steps (default: `[simulate] max_steps`, else 1000000).
+    #[arg(long, value_parser = steps_arg)]
+    max_steps: Option<usize>,
+    /// A condition that ends the run, as in `[simulate] stop_when` (`--stop-when "y < 0"`);
+    /// repeated for several; replaces the model's.
+    #[arg(long, value_name = "CONDITION")]
+    stop_when: Vec<String>,
     /// Write the trajectory to FILE.csv or FILE.json (default: CSV on standard output).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
@@ -144,7 +163,10 @@ fn number(table: &toml::Table, key: &str) -> Option<f64> {
 /// The settings of `model`'s `[simulate]` with the command line's overrides.
 fn settings(model: &Model, args: &SimulateArgs) -> anyhow::Result<Settings> {
     let table = &model.simulate;
-    let t0 = number(table, "t0").unwrap_or(0.0);
+    let t0 = args.t0.or_else(|| number(table, "t0")).unwrap_or(0.0);
+    if !t0.is_finite() {
+        bail!("the start time t0 = {} must be finite", Num(t0));
+    }
     let t_end = args.t_end.or_else(|| number(table, "t_end")).unwrap_or(10.0);
     if t_end.partial_cmp(&t0) != Some(std::cmp::Ordering::Greater) || !t_end.is_finite() {
         bail!(
@@ -177,18 +199,40 @@ fn settings(model: &Model, args: &SimulateArgs) -> anyhow::Result<Settings> {
         Some(name) => name.parse::<Method>().map_err(|e| anyhow::anyhow!("{e}"))?,
         None => Method::default(),
     };
-    let max_steps = match table.get("max_steps") {
-        Some(toml::Value::Integer(n)) if *n > 0 => *n as usize,
-        Some(_) => bail!("[simulate] max_steps must be a positive integer"),
-        None => 1_000_000,
+    let max_steps = match (args.max_steps, table.get("max_steps")) {
+        (Some(n), _) => n,
+        (None, Some(toml::Value::Integer(n))) if *n > 0 => *n as usize,
+        (None, Some(_)) => bail!("[simulate] max_steps must be a positive integer"),
+        (None, None) => 1_000_000,
     };
+    // the solver's own bounds, checked here so that the message names where the value came from
+    let where_from = |flag: Option<f64>, key: &str| match flag {
+        Some(_) => format!("--{key}"),
+        None => format!("[simulate] {key}"),
+    };
+    let rtol = args.rtol.or_else(|| number(table, "rtol")).unwrap_or(1e-10);
+    if !(rtol > 10.0 * f64::EPSILON && rtol < 1.0) {
+        bail!(
+            "{} = {}: a relative tolerance must be between 2.2e-15 (10 machine epsilons) and 1, e.g. 1e-8",
+            where_from(args.rtol, "rtol"),
+            Num(rtol)
+        );
+    }
+    let atol = args.atol.or_else(|| number(table, "atol")).unwrap_or(1e-12);
+    if !(atol > 0.0 && atol.is_finite()) {
+        bail!(
+            "{} = {}: an absolute tolerance must be positive and finite, e.g. 1e-10",
+            where_from(args.atol, "atol"),
+            Num(atol)
+        );
+    }
     Ok(Settings {
         t0,
         t_end,
         dt,
         method,
-        rtol: args.rtol.or_else(|| number(table, "rtol")).unwrap_or(1e-10),
-        atol: args.atol.or_else(|| number(table, "atol")).unwrap_or(1e-12),
+        rtol,
+        atol,
         max_steps,
         max_step: number(table, "max_step"),
         jit: !args.interpreter && (args.jit || NATIVE_BY_DEFAULT),
@@ -492,7 +536,7 @@ fn solve_error(file: &str, system: &FirstOrderSystem, error: SolveError) -> anyh
             Num(value),
         ),
         SolveError::TooManySteps { .. } => {
-            anyhow::anyhow!("{file}: {error}; raise [simulate] max_steps, or loosen --rtol")
+            anyhow::anyhow!("{file}: {error}; raise --max-steps (or [simulate] max_steps), or loosen --rtol")
         }
         other => anyhow::anyhow!("{file}: {other}"),
     }
@@ -611,6 +655,13 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
         }
     };
     apply_sets(&mut model, &args.set)?;
+    if !args.stop_when.is_empty() {
+        model.stop_when = args
+            .stop_when
+            .iter()
+            .map(|c| stop_flag::stop_condition(&model, c))
+            .collect::<anyhow::Result<_>>()?;
+    }
     let settings = settings(&model, args)?;
     let prepared = prepare(&model, &settings)?;
     let request =
@@ -625,8 +676,8 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
     };
     let columns = &prepared.columns;
     let mut writer = if json_out {
-        let tolerances = (settings.rtol, settings.atol);
-        Writer::Json(JsonWriter::new(target, &model.name, settings.method.name(), tolerances, columns)?)
+        let initial = prepared.system.state_names().into_iter().zip(prepared.y0.iter().copied()).collect();
+        Writer::Json(JsonWriter::new(target, &JsonHeader::new(&model, &settings, initial, columns))?)
     } else {
         Writer::Csv(CsvWriter::new(target, columns)?)
     };

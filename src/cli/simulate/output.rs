@@ -71,27 +71,12 @@ pub(crate) struct JsonWriter<W> {
 }
 
 impl<W: Write> JsonWriter<W> {
-    pub(crate) fn new(
-        mut out: W,
-        model: &str,
-        method: &str,
-        (rtol, atol): (f64, f64),
-        columns: &[String],
-    ) -> io::Result<Self> {
-        out.write_all(b"{\n  \"model\": ")?;
-        serde_json::to_writer(&mut out, model)?;
-        out.write_all(b",\n  \"method\": ")?;
-        serde_json::to_writer(&mut out, method)?;
-        out.write_all(b",\n  \"rtol\": ")?;
-        serde_json::to_writer(&mut out, &rtol)?;
-        out.write_all(b",\n  \"atol\": ")?;
-        serde_json::to_writer(&mut out, &atol)?;
-        out.write_all(b",\n  \"columns\": [")?;
-        for (i, c) in columns.iter().enumerate() {
-            out.write_all(if i == 0 { b"\n    " } else { b",\n    " })?;
-            serde_json::to_writer(&mut out, c)?;
-        }
-        out.write_all(if columns.is_empty() { b"]" } else { b"\n  ]" })?;
+    /// The header (everything before the rows) is serde's text of [`JsonHeader`] with its
+    /// closing brace left off, so the streamed file and [`json`] cannot drift apart.
+    pub(crate) fn new(mut out: W, header: &JsonHeader) -> io::Result<Self> {
+        let text = serde_json::to_string_pretty(header)?;
+        let open = text.strip_suffix("\n}").unwrap_or(&text);
+        out.write_all(open.as_bytes())?;
         out.write_all(b",\n  \"rows\": [")?;
         Ok(Self { out, rows: 0 })
     }
@@ -222,13 +207,70 @@ pub fn csv(tr: &Trajectory) -> String {
     String::from_utf8(out).unwrap_or_default()
 }
 
+/// Values by name, in the order given, as a JSON object.
+pub(crate) struct Named(pub(crate) Vec<(String, f64)>);
+
+impl Serialize for Named {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for (name, value) in &self.0 {
+            map.serialize_entry(name, value)?;
+        }
+        map.end()
+    }
+}
+
+/// What a JSON trajectory records before its rows: the model, the settings the run used, the
+/// parameter values (after `--set`) and the initial state, and the columns.
+#[derive(Serialize)]
+pub(crate) struct JsonHeader<'a> {
+    pub(crate) model: &'a str,
+    pub(crate) method: &'static str,
+    pub(crate) rtol: f64,
+    pub(crate) atol: f64,
+    pub(crate) t0: f64,
+    pub(crate) t_end: f64,
+    /// `null`: the solver's steps.
+    pub(crate) dt: Option<f64>,
+    pub(crate) max_steps: usize,
+    pub(crate) max_step: Option<f64>,
+    pub(crate) stop_when: Vec<&'a str>,
+    pub(crate) parameters: Named,
+    pub(crate) initial: Named,
+    pub(crate) columns: &'a [String],
+}
+
+impl<'a> JsonHeader<'a> {
+    /// The header of a run of `model` with `settings` from `initial` (the states by name).
+    pub(crate) fn new(
+        model: &'a Model,
+        settings: &super::Settings,
+        initial: Vec<(String, f64)>,
+        columns: &'a [String],
+    ) -> Self {
+        Self {
+            model: &model.name,
+            method: settings.method.name(),
+            rtol: settings.rtol,
+            atol: settings.atol,
+            t0: settings.t0,
+            t_end: settings.t_end,
+            dt: settings.dt,
+            max_steps: settings.max_steps,
+            max_step: settings.max_step,
+            stop_when: model.stop_when.iter().map(|c| c.text.as_str()).collect(),
+            parameters: Named(model.parameters.iter().map(|(p, v)| (p.to_string(), *v)).collect()),
+            initial: Named(initial),
+            columns,
+        }
+    }
+}
+
 #[derive(Serialize)]
 struct JsonTrajectory<'a> {
-    model: &'a str,
-    method: &'static str,
-    rtol: f64,
-    atol: f64,
-    columns: &'a [String],
+    #[serde(flatten)]
+    header: JsonHeader<'a>,
     rows: &'a [Vec<f64>],
     stop: Option<JsonStop>,
     stats: JsonStats,
@@ -252,12 +294,14 @@ struct JsonStats {
 /// streamed [`JsonWriter`] is tested against it.
 pub fn json(model: &Model, tr: &Trajectory) -> anyhow::Result<String> {
     let st = &tr.solution.stats;
+    // the initial state is the first row's
+    let dim = tr.solution.dim;
+    let initial = match tr.rows.first() {
+        Some(row) => tr.columns[1..=dim].iter().cloned().zip(row[1..=dim].iter().copied()).collect(),
+        None => Vec::new(),
+    };
     let j = JsonTrajectory {
-        model: &model.name,
-        method: tr.settings.method.name(),
-        rtol: tr.settings.rtol,
-        atol: tr.settings.atol,
-        columns: &tr.columns,
+        header: JsonHeader::new(model, &tr.settings, initial, &tr.columns),
         rows: &tr.rows,
         stop: tr.stop.as_ref().map(|(t, c)| JsonStop { t: *t, condition: c.clone() }),
         stats: JsonStats {
