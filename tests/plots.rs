@@ -262,7 +262,7 @@ fn angles_unwind_unless_wrapped() {
     let model = example("pendulum-cylindrical.toml");
     let ticks = |svg: &str| -> Vec<f64> { texts(&read(svg)).iter().filter_map(|t| t.parse().ok()).collect() };
     let (plain, wrapped) = (dir.path("plain.svg"), dir.path("wrapped.svg"));
-    // phi' = 5 rad/s at the bottom: 25/2 > 2*g/l = 9.81, so it goes round
+    // phi' = 5 rad/s at phi = 0.5: by energy it goes over the top when phi'^2 > 2*(g/l)*(1 + cos(0.5)) = 18.4
     let args = ["simulate", &model, "--set", "phi'=5", "--plot-vars", "phi"];
     let (code, _, err) = motus(&[&args[..], &["--plot", &plain]].concat());
     assert_eq!((code, err.as_str()), (0, ""));
