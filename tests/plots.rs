@@ -185,6 +185,20 @@ fn the_projectile_path_is_y_against_x() {
     assert!(labels.iter().any(|t| t == "x (m)") && labels.iter().any(|t| t == "y (m)"), "{labels:?}");
 }
 
+/// A run stopped long before `t_end` gets all the plot's points over the time it covered: the
+/// projectile lands at t = 4.76 s of a t_end of 10^5 s and its path still has its 2^15 points
+/// (decimated to at most 6 per interval of 1024), not the 2 points 2^15*4.76/10^5 would give.
+#[test]
+fn a_stop_long_before_t_end_keeps_the_plots_resolution() {
+    let dir = TempDir::new("plots", "early-stop");
+    let svg = dir.path("p.svg");
+    let model = example("projectile-drag.toml");
+    let (code, _, err) = motus(&["simulate", &model, "--plot", &svg, "--path", "x,y", "--t-end", "1e5"]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let drawn = curves(&read(&svg));
+    assert!(drawn[0].len() > 1000, "{} points", drawn[0].len());
+}
+
 /// Only SVG is written: `--plot x.png` is a usage error (exit 2) before any work, no file made.
 #[test]
 fn a_plot_not_in_svg_is_refused() {

@@ -542,6 +542,20 @@ fn solve_error(file: &str, system: &FirstOrderSystem, error: SolveError) -> anyh
     }
 }
 
+/// Passes the rows on and remembers the time of the last: the plot samples the span the run
+/// covered (a stop at 1% of `t_end` gets all the plot's points, not 1% of them).
+struct LastTime<'a> {
+    inner: &'a mut dyn RowSink,
+    t: f64,
+}
+
+impl RowSink for LastTime<'_> {
+    fn row(&mut self, row: &[f64]) -> anyhow::Result<()> {
+        self.t = row[0];
+        self.inner.row(row)
+    }
+}
+
 /// Keeps the rows in memory, for [`simulate`].
 #[derive(Default)]
 struct Collect {
@@ -681,7 +695,9 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
     } else {
         Writer::Csv(CsvWriter::new(target, columns)?)
     };
-    let ended = run_into(&model, &settings, &prepared, &mut writer);
+    let mut last = LastTime { inner: &mut writer, t: settings.t0 };
+    let ended = run_into(&model, &settings, &prepared, &mut last);
+    let t_last = last.t;
     if ended.sink_failed {
         // the output itself failed (a full disk): nothing is renamed into place
         return Err(ended.failure.unwrap_or_else(|| anyhow::anyhow!("cannot write the output")));
@@ -705,7 +721,7 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
         }
     }
     if let Some(plot) = &plot {
-        plot.write(&model, &settings, &prepared, ended.stats.accepted, ended.failure.is_some())?;
+        plot.write(&model, &settings, &prepared, (ended.stats.accepted, t_last), ended.failure.is_some())?;
     }
     if let Some(failure) = &ended.failure {
         writeln!(err, "error: {failure:#}")?;

@@ -13,6 +13,9 @@ use motus_model::units::{self, Dim};
 use std::io::Write;
 use std::path::Path;
 
+/// Below motus-ode's bound of 1e9 intervals on a grid.
+const MAX_GRID_INTERVALS: f64 = 5e8;
+
 /// Units whose scale is SI's: only then is a length in metres and a time in seconds. A model
 /// that declares any other (`ft`, `min`, `deg`) or none at all gets names without units.
 const SI_UNITS: [&str; 14] = ["kg", "m", "s", "N", "J", "W", "Pa", "Hz", "rad", "A", "C", "V", "T", "ohm"];
@@ -151,19 +154,22 @@ impl<'a> Plot<'a> {
     }
 
     /// Solve again on the plot's own grid (the solver's dense output: `steps` accepted steps
-    /// of the run give [`samples`] points) and write the SVG. The same steps as the run's (the
-    /// grid does not change them), so the same stop or failure, at the same time; `partial`
-    /// marks the title of a failed run.
+    /// of the run, which reached `t_last`, give [`samples`] points from t0 to there) and write
+    /// the SVG. The same options but the grid, so the same steps (the grid does not change
+    /// them) and the same stop or failure, at the same time; `partial` marks the title of a
+    /// failed run.
     pub(crate) fn write(
         &self,
         model: &Model,
         settings: &Settings,
         prepared: &Prepared,
-        steps: usize,
+        (steps, t_last): (usize, f64),
         partial: bool,
     ) -> anyhow::Result<()> {
-        let span = settings.t_end - settings.t0;
-        let plot_settings = Settings { dt: Some(span / samples(steps) as f64), ..settings.clone() };
+        let (covered, whole) = (t_last - settings.t0, settings.t_end - settings.t0);
+        // the solver refuses a grid of more than 1e9 intervals over [t0, t_end]
+        let dt = (covered / samples(steps) as f64).max(whole / MAX_GRID_INTERVALS);
+        let plot_settings = Settings { dt: Some(dt), ..settings.clone() };
         let mut data =
             PlotData::new(self.layout.clone(), &self.columns, self.wrap, (settings.t0, settings.t_end));
         let ended = run_into(model, &plot_settings, prepared, &mut data);
