@@ -721,7 +721,12 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
         }
     }
     if let Some(plot) = &plot {
-        plot.write(&model, &settings, &prepared, (ended.stats.accepted, t_last), ended.failure.is_some())?;
+        let failed = ended.failure.is_some();
+        if let Some(reason) =
+            plot.write(&model, &settings, &prepared, (ended.stats.accepted, t_last), failed)?
+        {
+            writeln!(err, "note: the plot's finer grid stopped short, it is marked partial: {reason}")?;
+        }
     }
     if let Some(failure) = &ended.failure {
         writeln!(err, "error: {failure:#}")?;

@@ -157,7 +157,8 @@ impl<'a> Plot<'a> {
     /// of the run, which reached `t_last`, give [`samples`] points from t0 to there) and write
     /// the SVG. The same options but the grid, so the same steps (the grid does not change
     /// them) and the same stop or failure, at the same time; `partial` marks the title of a
-    /// failed run.
+    /// failed run. A failure of the plot's solve alone (a reaction not finite at a time of
+    /// the plot's finer grid only) gives a plot titled partial too, and its reason, for a note.
     pub(crate) fn write(
         &self,
         model: &Model,
@@ -165,7 +166,7 @@ impl<'a> Plot<'a> {
         prepared: &Prepared,
         (steps, t_last): (usize, f64),
         partial: bool,
-    ) -> anyhow::Result<()> {
+    ) -> anyhow::Result<Option<String>> {
         let (covered, whole) = (t_last - settings.t0, settings.t_end - settings.t0);
         // the solver refuses a grid of more than 1e9 intervals over [t0, t_end]
         let dt = (covered / samples(steps) as f64).max(whole / MAX_GRID_INTERVALS);
@@ -173,19 +174,20 @@ impl<'a> Plot<'a> {
         let mut data =
             PlotData::new(self.layout.clone(), &self.columns, self.wrap, (settings.t0, settings.t_end));
         let ended = run_into(model, &plot_settings, prepared, &mut data);
-        if ended.failure.is_some() && !partial {
-            // the run succeeded on the same steps: a failure here is a bug, not the model's
-            let reason = ended.failure.map(|e| format!("{e:#}")).unwrap_or_default();
-            anyhow::bail!(
-                "--plot {}: the plot's solve failed where the run did not: {reason}",
-                self.path.display()
-            );
-        }
-        let title = if partial { format!("{} (partial)", model.name) } else { model.name.clone() };
+        let own_failure = match ended.failure {
+            Some(e) if !partial => Some(format!("{e:#}")),
+            _ => None,
+        };
+        let title = if partial || own_failure.is_some() {
+            format!("{} (partial)", model.name)
+        } else {
+            model.name.clone()
+        };
         let text = super::plot_svg::svg(&data, &title, &self.columns)
             .map_err(|e| anyhow::anyhow!("--plot {}: {e}", self.path.display()))?;
         let mut file = AtomicFile::create(self.path)?;
         file.write_all(text.as_bytes()).with_context(|| format!("cannot write {}", self.path.display()))?;
-        file.commit()
+        file.commit()?;
+        Ok(own_failure)
     }
 }
