@@ -1,5 +1,6 @@
-//! `motus simulate MODEL [--set k=v]… [--t-end T] [--dt D] [--method M] [--rtol R] [--atol A]
-//! [--out FILE.csv|FILE.json] [--plot FILE.svg] [--phase]`
+//! `motus simulate MODEL [--set k=v]… [--t0 T] [--t-end T] [--dt D] [--method M] [--rtol R]
+//! [--atol A] [--max-steps N] [--stop-when C]… [--out FILE.csv|FILE.json] [--plot FILE.svg
+//! [--plot-vars A,B… | --path X,Y | --phase] [--wrap-angles]]`
 //!
 //! The model is derived, its equations compiled to a first-order system
 //! `[q1, q1', q2, q2', …]` (motus-compile) and solved (motus-ode), with the reactions evaluated
@@ -13,6 +14,9 @@
 
 mod output;
 mod plot;
+mod plot_svg;
+mod plotting;
+mod stop_flag;
 
 pub use output::{RowSink, csv, json};
 
@@ -23,8 +27,8 @@ use motus_compile::FirstOrderSystem;
 use motus_expr::Symbol;
 use motus_model::{Model, StopCondition, derive_model};
 use motus_ode::{Direction, Event, Method, Num, Options, Output, Solution, SolveError, Stats, solve_into};
-use output::{CsvWriter, Ending, JsonWriter, Target, Tee, Writer, out_format};
-use plot::PlotData;
+use output::{CsvWriter, Ending, JsonHeader, JsonWriter, Target, Writer, out_format};
+use plotting::Plot;
 use std::io::{Read, Seek, Write};
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
@@ -43,6 +47,14 @@ fn number_arg(s: &str) -> Result<f64, String> {
     s.trim().parse::<f64>().map_err(|_| format!("`{}` is not a number", s.trim()))
 }
 
+/// A count of steps: a positive integer.
+fn steps_arg(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if n > 0 => Ok(n),
+        _ => Err(format!("`{}` is not a positive integer (a number of steps, e.g. 5000000)", s.trim())),
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     /// The model file (TOML, see docs/model-format.md).
@@ -51,6 +63,9 @@ pub struct SimulateArgs {
     /// Override a parameter or an initial value (`--set g=9.8 --set "phi'=0.1"`).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
+    /// Start time (default: `[simulate] t0`, else 0).
+    #[arg(long, value_parser = number_arg, allow_negative_numbers = true)]
+    t0: Option<f64>,
     /// End time (default: `[simulate] t_end`, else 10).
     #[arg(long, value_parser = number_arg, allow_negative_numbers = true)]
     t_end: Option<f64>,
@@ -66,15 +81,34 @@ pub struct SimulateArgs {
     /// Absolute tolerance (default 1e-12).
     #[arg(long, value_parser = number_arg, allow_negative_numbers = true)]
     atol: Option<f64>,
+    /// The solver gives up after so many steps (default: `[simulate] max_steps`, else 1000000).
+    #[arg(long, value_parser = steps_arg)]
+    max_steps: Option<usize>,
+    /// A condition that ends the run, as in `[simulate] stop_when` (`--stop-when "y < 0"`);
+    /// repeated for several; replaces the model's.
+    #[arg(long, value_name = "CONDITION")]
+    stop_when: Vec<String>,
     /// Write the trajectory to FILE.csv or FILE.json (default: CSV on standard output).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
-    /// Plot the coordinates against time to FILE.svg.
+    /// Plot to FILE.svg (the only format): the coordinates against time, one panel each (a
+    /// prescribed motion: its reactions), drawn from the solver's dense output at the plot's
+    /// own resolution, whatever --dt.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
+    /// With --plot, the quantities to draw against time, one panel each: coordinates, rates,
+    /// reactions, as in the CSV header (`--plot-vars "x,y'"`).
+    #[arg(long, value_name = "A,B,…", requires = "plot", conflicts_with_all = ["path", "phase"])]
+    plot_vars: Option<String>,
+    /// With --plot, the trajectory in a plane: Y against X (`--path x,y`).
+    #[arg(long, value_name = "X,Y", requires = "plot", conflicts_with = "phase")]
+    path: Option<String>,
     /// With --plot, draw the phase plane (q', q) of a one-coordinate model instead.
-    #[arg(long)]
+    #[arg(long, requires = "plot")]
     phase: bool,
+    /// With --plot, angles wrapped to (-pi, pi] (by default as computed, unwinding).
+    #[arg(long, requires = "plot")]
+    wrap_angles: bool,
     /// Native code (Cranelift) for the right-hand side: the default where this motus has it
     /// (feature `jit`, on by default; x86-64 and aarch64 hosts), so the flag only insists on it
     /// (an error in a build without it). Kept for scripts written when it was opt-in.
@@ -129,7 +163,10 @@ fn number(table: &toml::Table, key: &str) -> Option<f64> {
 /// The settings of `model`'s `[simulate]` with the command line's overrides.
 fn settings(model: &Model, args: &SimulateArgs) -> anyhow::Result<Settings> {
     let table = &model.simulate;
-    let t0 = number(table, "t0").unwrap_or(0.0);
+    let t0 = args.t0.or_else(|| number(table, "t0")).unwrap_or(0.0);
+    if !t0.is_finite() {
+        bail!("the start time t0 = {} must be finite", Num(t0));
+    }
     let t_end = args.t_end.or_else(|| number(table, "t_end")).unwrap_or(10.0);
     if t_end.partial_cmp(&t0) != Some(std::cmp::Ordering::Greater) || !t_end.is_finite() {
         bail!(
@@ -162,18 +199,40 @@ fn settings(model: &Model, args: &SimulateArgs) -> anyhow::Result<Settings> {
         Some(name) => name.parse::<Method>().map_err(|e| anyhow::anyhow!("{e}"))?,
         None => Method::default(),
     };
-    let max_steps = match table.get("max_steps") {
-        Some(toml::Value::Integer(n)) if *n > 0 => *n as usize,
-        Some(_) => bail!("[simulate] max_steps must be a positive integer"),
-        None => 1_000_000,
+    let max_steps = match (args.max_steps, table.get("max_steps")) {
+        (Some(n), _) => n,
+        (None, Some(toml::Value::Integer(n))) if *n > 0 => *n as usize,
+        (None, Some(_)) => bail!("[simulate] max_steps must be a positive integer"),
+        (None, None) => 1_000_000,
     };
+    // the solver's own bounds, checked here so that the message names where the value came from
+    let where_from = |flag: Option<f64>, key: &str| match flag {
+        Some(_) => format!("--{key}"),
+        None => format!("[simulate] {key}"),
+    };
+    let rtol = args.rtol.or_else(|| number(table, "rtol")).unwrap_or(1e-10);
+    if !(rtol > 10.0 * f64::EPSILON && rtol < 1.0) {
+        bail!(
+            "{} = {}: a relative tolerance must be between 2.2e-15 (10 machine epsilons) and 1, e.g. 1e-8",
+            where_from(args.rtol, "rtol"),
+            Num(rtol)
+        );
+    }
+    let atol = args.atol.or_else(|| number(table, "atol")).unwrap_or(1e-12);
+    if !(atol > 0.0 && atol.is_finite()) {
+        bail!(
+            "{} = {}: an absolute tolerance must be positive and finite, e.g. 1e-10",
+            where_from(args.atol, "atol"),
+            Num(atol)
+        );
+    }
     Ok(Settings {
         t0,
         t_end,
         dt,
         method,
-        rtol: args.rtol.or_else(|| number(table, "rtol")).unwrap_or(1e-10),
-        atol: args.atol.or_else(|| number(table, "atol")).unwrap_or(1e-12),
+        rtol,
+        atol,
         max_steps,
         max_step: number(table, "max_step"),
         jit: !args.interpreter && (args.jit || NATIVE_BY_DEFAULT),
@@ -477,9 +536,23 @@ fn solve_error(file: &str, system: &FirstOrderSystem, error: SolveError) -> anyh
             Num(value),
         ),
         SolveError::TooManySteps { .. } => {
-            anyhow::anyhow!("{file}: {error}; raise [simulate] max_steps, or loosen --rtol")
+            anyhow::anyhow!("{file}: {error}; raise --max-steps (or [simulate] max_steps), or loosen --rtol")
         }
         other => anyhow::anyhow!("{file}: {other}"),
+    }
+}
+
+/// Passes the rows on and remembers the time of the last: the plot samples the span the run
+/// covered (a stop at 1% of `t_end` gets all the plot's points, not 1% of them).
+struct LastTime<'a> {
+    inner: &'a mut dyn RowSink,
+    t: f64,
+}
+
+impl RowSink for LastTime<'_> {
+    fn row(&mut self, row: &[f64]) -> anyhow::Result<()> {
+        self.t = row[0];
+        self.inner.row(row)
     }
 }
 
@@ -575,7 +648,13 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
     if let Some(path) = &args.plot
         && path.extension().and_then(|e| e.to_str()) != Some("svg")
     {
-        bail!("--plot {}: the file must end in .svg", path.display());
+        // a usage error, as clap's are: no other format is written
+        writeln!(
+            err,
+            "error: --plot {}: the file must end in .svg (SVG is the only plot format)",
+            path.display()
+        )?;
+        return Ok(2);
     }
     let outputs: Vec<(&str, &Path)> = [("--out", args.out.as_deref()), ("--plot", args.plot.as_deref())]
         .into_iter()
@@ -590,10 +669,19 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
         }
     };
     apply_sets(&mut model, &args.set)?;
+    if !args.stop_when.is_empty() {
+        model.stop_when = args
+            .stop_when
+            .iter()
+            .map(|c| stop_flag::stop_condition(&model, c))
+            .collect::<anyhow::Result<_>>()?;
+    }
     let settings = settings(&model, args)?;
     let prepared = prepare(&model, &settings)?;
-    let mut plot_data = match &args.plot {
-        Some(_) => Some(PlotData::new(prepared.dimension(), args.phase, (settings.t0, settings.t_end))?),
+    let request =
+        plot::Request { vars: args.plot_vars.as_deref(), path: args.path.as_deref(), phase: args.phase };
+    let plot = match &args.plot {
+        Some(path) => Some(Plot::new(path, &request, args.wrap_angles, &model, &prepared)?),
         None => None,
     };
     let target = match &args.out {
@@ -602,18 +690,14 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
     };
     let columns = &prepared.columns;
     let mut writer = if json_out {
-        let tolerances = (settings.rtol, settings.atol);
-        Writer::Json(JsonWriter::new(target, &model.name, settings.method.name(), tolerances, columns)?)
+        let initial = prepared.system.state_names().into_iter().zip(prepared.y0.iter().copied()).collect();
+        Writer::Json(JsonWriter::new(target, &JsonHeader::new(&model, &settings, initial, columns))?)
     } else {
         Writer::Csv(CsvWriter::new(target, columns)?)
     };
-    let ended = {
-        let mut sinks: Vec<&mut dyn RowSink> = vec![&mut writer];
-        if let Some(p) = plot_data.as_mut() {
-            sinks.push(p);
-        }
-        run_into(&model, &settings, &prepared, &mut Tee(sinks))
-    };
+    let mut last = LastTime { inner: &mut writer, t: settings.t0 };
+    let ended = run_into(&model, &settings, &prepared, &mut last);
+    let t_last = last.t;
     if ended.sink_failed {
         // the output itself failed (a full disk): nothing is renamed into place
         return Err(ended.failure.unwrap_or_else(|| anyhow::anyhow!("cannot write the output")));
@@ -636,16 +720,13 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
             }
         }
     }
-    if let (Some(path), Some(data)) = (&args.plot, &plot_data) {
-        let title = match &ended.failure {
-            Some(_) => format!("{} (partial)", model.name),
-            None => model.name.clone(),
-        };
-        let text = plot::svg(data, &title, columns)
-            .map_err(|e| anyhow::anyhow!("--plot {}: {e}", path.display()))?;
-        let mut file = AtomicFile::create(path)?;
-        file.write_all(text.as_bytes()).with_context(|| format!("cannot write {}", path.display()))?;
-        file.commit()?;
+    if let Some(plot) = &plot {
+        let failed = ended.failure.is_some();
+        if let Some(reason) =
+            plot.write(&model, &settings, &prepared, (ended.stats.accepted, t_last), failed)?
+        {
+            writeln!(err, "note: the plot's finer grid stopped short, it is marked partial: {reason}")?;
+        }
     }
     if let Some(failure) = &ended.failure {
         writeln!(err, "error: {failure:#}")?;
