@@ -1,0 +1,353 @@
+//! motus-ode's explicit methods next to the other Rust DOP853s, in one run and on the same
+//! hand-written right-hand sides (issue 16, "the solver's fixed costs"): motus-ode DOP853 and
+//! DOPRI5, `ode_solvers` 0.6 DOP853 (a port of Hairer's code) and `differential-equations`
+//! 0.7.0 DOP853 (array state), at rtol 1e-10, atol 1e-12, with output on a grid of 200
+//! intervals and at the steps.
+//!
+//! `cargo bench -p motus-ode --bench peers` (`PEERS_ROUNDS=N` for N rounds, default 41).
+//!
+//! Every round times every solver once on a problem, one after the other (interleaved, so that
+//! the machine's load falls on all of them alike); a sample is the mean of enough solves to
+//! take about 0.3 ms. The table gives the fastest of the rounds (on a loaded machine the median
+//! measures the load; the median of the grid solves is given too), the counts of one solve, and the
+//! fixed costs derived from them with the right-hand side's own time per call (timed in the
+//! same rounds): the solver's own time per step attempt, `(t_steps - evals * t_rhs) / attempts`
+//! from the solve with a row per step, and per output row, `(t_grid - evals * t_rhs - attempts *
+//! per_step) / rows` from the solve on the grid. The largest difference of a grid row from
+//! motus-ode DOP853's row at the same time checks that the solvers solved the same problem.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use differential_equations::prelude::{ExplicitRungeKutta, IVP, ODE};
+use motus_ode::{FnSystem, Method, Options, Output, solve};
+use ode_solvers::{Dop853, OutputType, SVector, System};
+
+const RTOL: f64 = 1e-10;
+const ATOL: f64 = 1e-12;
+const INTERVALS: usize = 200;
+/// The time a sample takes, about: enough solves of a small problem to dwarf the clock's cost,
+/// short enough that many samples escape the other processes of a loaded machine.
+const SAMPLE_NS: f64 = 3e5;
+
+/// What one solve gave: counts and the rows.
+struct Outcome {
+    accepted: usize,
+    rejected: usize,
+    evaluations: usize,
+    t: Vec<f64>,
+    y: Vec<Vec<f64>>,
+}
+
+impl Outcome {
+    fn attempts(&self) -> usize {
+        self.accepted + self.rejected
+    }
+}
+
+/// A right-hand side on slices, the same closure for every solver.
+trait Rhs: Fn(f64, &[f64], &mut [f64]) + Copy {}
+impl<F: Fn(f64, &[f64], &mut [f64]) + Copy> Rhs for F {}
+
+/// The problem as `ode_solvers` wants it.
+struct OdeSolvers<F>(F);
+
+impl<F: Rhs, const N: usize> System<f64, SVector<f64, N>> for OdeSolvers<F> {
+    fn system(&self, t: f64, y: &SVector<f64, N>, dy: &mut SVector<f64, N>) {
+        (self.0)(t, y.as_slice(), dy.as_mut_slice());
+    }
+}
+
+/// The problem as `differential-equations` wants it (array state).
+struct DiffEq<F>(F);
+
+impl<F: Rhs, const N: usize> ODE<f64, [f64; N]> for DiffEq<F> {
+    fn diff(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]) {
+        (self.0)(t, y, dy);
+    }
+}
+
+/// The solvers, with output on the grid (`grid`) or at the steps.
+#[derive(Clone, Copy, PartialEq)]
+enum Solver {
+    Motus(Method),
+    OdeSolvers,
+    DiffEq,
+}
+
+impl Solver {
+    const ALL: [Solver; 4] =
+        [Solver::Motus(Method::Dop853), Solver::Motus(Method::Dopri5), Solver::OdeSolvers, Solver::DiffEq];
+
+    fn name(self) -> &'static str {
+        match self {
+            Solver::Motus(Method::Dop853) => "motus-ode DOP853",
+            Solver::Motus(_) => "motus-ode DOPRI5",
+            Solver::OdeSolvers => "ode_solvers 0.6 DOP853",
+            Solver::DiffEq => "differential-equations 0.7 DOP853",
+        }
+    }
+
+    fn solve<F: Rhs, const N: usize>(self, f: F, y0: [f64; N], t_end: f64, grid: bool) -> Outcome {
+        let dt = t_end / INTERVALS as f64;
+        match self {
+            Solver::Motus(method) => {
+                let system = FnSystem::new(N, f);
+                let output = if grid { Output::Grid(dt) } else { Output::Steps };
+                let options = Options {
+                    method,
+                    rtol: RTOL,
+                    atol: ATOL,
+                    output,
+                    max_steps: 1_000_000,
+                    ..Options::new(0.0, t_end)
+                };
+                let s = solve(&system, &y0, &options, &[]).expect("motus-ode solves");
+                Outcome {
+                    accepted: s.stats.accepted,
+                    rejected: s.stats.rejected.unwrap_or(0),
+                    evaluations: s.stats.rhs_evaluations,
+                    y: s.rows().map(|(_, y)| y.to_vec()).collect(),
+                    t: s.t,
+                }
+            }
+            Solver::OdeSolvers => {
+                let mut solver = Dop853::new(OdeSolvers(f), 0.0, t_end, dt, SVector::from(y0), RTOL, ATOL);
+                if !grid {
+                    solver.set_output(OutputType::Sparse);
+                }
+                let stats = solver.integrate().expect("ode_solvers solves");
+                Outcome {
+                    accepted: stats.accepted_steps as usize,
+                    rejected: stats.rejected_steps as usize,
+                    evaluations: stats.num_eval as usize,
+                    t: solver.x_out().clone(),
+                    y: solver.y_out().iter().map(|y| y.as_slice().to_vec()).collect(),
+                }
+            }
+            Solver::DiffEq => {
+                let method = ExplicitRungeKutta::dop853().rtol(RTOL).atol(ATOL);
+                let ode = DiffEq(f);
+                let problem = IVP::ode(&ode, 0.0, t_end, y0).method(method);
+                let s = if grid { problem.even(dt).solve() } else { problem.solve() }
+                    .expect("differential-equations solves");
+                Outcome {
+                    accepted: s.steps.accepted,
+                    rejected: s.steps.rejected,
+                    evaluations: s.evals.function,
+                    y: s.y.iter().map(|y| y.to_vec()).collect(),
+                    t: s.t,
+                }
+            }
+        }
+    }
+}
+
+/// Nanoseconds per call of `f` (the same state every call, kept opaque).
+fn rhs_ns<F: Rhs, const N: usize>(f: F, y0: [f64; N], calls: usize) -> f64 {
+    let mut dy = [0.0; N];
+    let start = Instant::now();
+    for k in 0..calls {
+        f(black_box(k as f64 * 1e-9), black_box(&y0), black_box(&mut dy));
+    }
+    start.elapsed().as_nanos() as f64 / calls as f64
+}
+
+/// Nanoseconds per solve, the mean of `iterations` solves.
+fn solve_ns<F: Rhs, const N: usize>(
+    solver: Solver,
+    f: F,
+    y0: [f64; N],
+    t_end: f64,
+    grid: bool,
+    iterations: usize,
+) -> f64 {
+    let start = Instant::now();
+    for _ in 0..iterations {
+        black_box(solver.solve(f, black_box(y0), t_end, grid));
+    }
+    start.elapsed().as_nanos() as f64 / iterations as f64
+}
+
+/// The fastest and the median sample.
+fn fastest_and_median(mut v: Vec<f64>) -> (f64, f64) {
+    v.sort_by(f64::total_cmp);
+    (v[0], v[v.len() / 2])
+}
+
+/// The largest difference of `rows` from `reference` at rows of the same time (to 1e-9): over
+/// the rows before the last, and at the last.
+fn max_difference(rows: &Outcome, reference: &Outcome) -> (f64, f64) {
+    let last = rows.t.len() - 1;
+    (
+        difference(&rows.t[..last], &rows.y[..last], reference),
+        difference(&rows.t[last..], &rows.y[last..], reference),
+    )
+}
+
+fn difference(times: &[f64], states: &[Vec<f64>], reference: &Outcome) -> f64 {
+    let mut worst: f64 = 0.0;
+    for (t, y) in times.iter().zip(states) {
+        let Some(k) = reference.t.iter().position(|r| (r - t).abs() <= 1e-9 * t.abs().max(1.0)) else {
+            continue;
+        };
+        for (a, b) in y.iter().zip(&reference.y[k]) {
+            worst = worst.max((a - b).abs());
+        }
+    }
+    worst
+}
+
+/// Times every solver on one problem, interleaved over `rounds` rounds, and prints its table.
+fn problem<F: Rhs, const N: usize>(name: &str, f: F, y0: [f64; N], t_end: f64, rounds: usize) {
+    let variants: Vec<(Solver, bool)> = Solver::ALL.iter().flat_map(|&s| [(s, true), (s, false)]).collect();
+    let outcomes: Vec<Outcome> = variants.iter().map(|&(s, grid)| s.solve(f, y0, t_end, grid)).collect();
+    // As many solves per sample as take about SAMPLE_NS (one timed solve to know).
+    let iterations: Vec<usize> = variants
+        .iter()
+        .map(|&(s, grid)| (SAMPLE_NS / solve_ns(s, f, y0, t_end, grid, 1)).clamp(1.0, 1e5) as usize)
+        .collect();
+    let rhs_calls = (SAMPLE_NS / rhs_ns(f, y0, 1000).max(0.1)) as usize;
+    let mut samples = vec![Vec::with_capacity(rounds); variants.len()];
+    let mut rhs_samples = Vec::with_capacity(rounds);
+    for _ in 0..rounds {
+        rhs_samples.push(rhs_ns(f, y0, rhs_calls));
+        for (i, &(s, grid)) in variants.iter().enumerate() {
+            samples[i].push(solve_ns(s, f, y0, t_end, grid, iterations[i]));
+        }
+    }
+    let t_rhs = fastest_and_median(rhs_samples).0;
+    let (times, medians): (Vec<f64>, Vec<f64>) = samples.into_iter().map(fastest_and_median).unzip();
+
+    println!("\n### {name} ({N} states, t in [0, {t_end}]): the right-hand side {t_rhs:.1} ns a call\n");
+    println!(
+        "| solver | grid µs (median) | steps µs | accepted + rejected | evaluations (grid / steps) | rows | per step ns | per row ns | grid / motus DOP853 | max abs. difference from motus DOP853 (last row) |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    let reference = &outcomes[0];
+    for (j, solver) in Solver::ALL.iter().enumerate() {
+        let (g, s) = (2 * j, 2 * j + 1);
+        let (grid, steps) = (&outcomes[g], &outcomes[s]);
+        let difference = max_difference(grid, reference);
+        let per_step = (times[s] - steps.evaluations as f64 * t_rhs) / steps.attempts() as f64;
+        let per_row = (times[g] - grid.evaluations as f64 * t_rhs - per_step * grid.attempts() as f64)
+            / grid.t.len() as f64;
+        println!(
+            "| {} | {:.2} ({:.2}) | {:.2} | {} + {} | {} / {} | {} | {:.0} | {:.0} | {:.2} | {:.1e} ({:.1e}) |",
+            solver.name(),
+            times[g] / 1e3,
+            medians[g] / 1e3,
+            times[s] / 1e3,
+            steps.accepted,
+            steps.rejected,
+            grid.evaluations,
+            steps.evaluations,
+            grid.t.len(),
+            per_step,
+            per_row,
+            times[g] / times[0],
+            difference.0,
+            difference.1,
+        );
+    }
+}
+
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg").map_or_else(|_| "unknown".into(), |s| s.trim().to_owned())
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; nothing else is read from the command line.
+    let rounds = std::env::var("PEERS_ROUNDS").ok().and_then(|r| r.parse().ok()).unwrap_or(41);
+    println!(
+        "rtol {RTOL:e}, atol {ATOL:e}, {INTERVALS} output intervals, {rounds} rounds; load average at the start: {}",
+        load_average()
+    );
+
+    // y'' = -4 y (motus-ode's own bench)
+    problem(
+        "harmonic oscillator",
+        |_t: f64, y: &[f64], dy: &mut [f64]| {
+            dy[0] = y[1];
+            dy[1] = -4.0 * y[0];
+        },
+        [1.0, 0.0],
+        10.0,
+        rounds,
+    );
+
+    // examples/spherical-pendulum.toml, g/l = 9.81 / 2:
+    // theta'' = (phi'^2*cos(theta) - g/l)*sin(theta), phi'' = -2*phi'*theta'*cos(theta)/sin(theta)
+    let g_l = 9.81 / 2.0;
+    problem(
+        "spherical pendulum",
+        move |_t: f64, y: &[f64], dy: &mut [f64]| {
+            let (th, thd, phd) = (y[0], y[1], y[3]);
+            let (s, c) = th.sin_cos();
+            dy[0] = thd;
+            dy[1] = (phd * phd * c - g_l) * s;
+            dy[2] = phd;
+            dy[3] = -2.0 * phd * thd * c / s;
+        },
+        [0.5, 0.0, 0.0, 1.0],
+        10.0,
+        rounds,
+    );
+
+    // examples/foucault.toml: theta'' = (phi'*(phi' + 2*Omega*sin(lambda))*cos(theta)
+    //   - 2*Omega*phi'*sin(theta)*cos(lambda)*cos(phi) + g/l)*sin(theta),
+    // phi'' = 2*theta'*(Omega*cos(lambda)*cos(phi) - (phi' + Omega*sin(lambda))*cos(theta)/sin(theta))
+    let (om, g_l) = (7.292e-5, 9.81 / 67.0);
+    let (sl, cl) = f64::sin_cos(0.8527);
+    let (osl, ocl) = (om * sl, om * cl);
+    problem(
+        "Foucault's pendulum",
+        move |_t: f64, y: &[f64], dy: &mut [f64]| {
+            let (th, thd, ph, phd) = (y[0], y[1], y[2], y[3]);
+            let (s, c) = th.sin_cos();
+            let cp = ph.cos();
+            dy[0] = thd;
+            dy[1] = (phd * (phd + 2.0 * osl) * c - 2.0 * ocl * phd * s * cp + g_l) * s;
+            dy[2] = phd;
+            dy[3] = 2.0 * thd * (ocl * cp - (phd + osl) * c / s);
+        },
+        [3.1266, 0.0, 0.0, 0.0],
+        10.0,
+        rounds,
+    );
+
+    // tests/common/chain.rs with 16 particles: springs k_s = 50 N/m, L = 0.1 m from the origin to
+    // P1 and between neighbours, m = 0.1 kg, gravity; state [x1, x1', y1, y1', z1, z1', x2, …].
+    const PARTICLES: usize = 16;
+    let (k_m, l, g) = (50.0 / 0.1, 0.1, 9.81);
+    let chain = move |_t: f64, y: &[f64], dy: &mut [f64]| {
+        for i in 0..PARTICLES {
+            for c in 0..3 {
+                dy[6 * i + 2 * c] = y[6 * i + 2 * c + 1];
+            }
+            dy[6 * i + 1] = 0.0;
+            dy[6 * i + 3] = 0.0;
+            dy[6 * i + 5] = -g;
+        }
+        for i in 0..PARTICLES {
+            let prev = |c: usize| if i == 0 { 0.0 } else { y[6 * (i - 1) + 2 * c] };
+            let d = [y[6 * i] - prev(0), y[6 * i + 2] - prev(1), y[6 * i + 4] - prev(2)];
+            let r = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            let f = -k_m * (r - l) / r;
+            for c in 0..3 {
+                dy[6 * i + 2 * c + 1] += f * d[c];
+                if i > 0 {
+                    dy[6 * (i - 1) + 2 * c + 1] -= f * d[c];
+                }
+            }
+        }
+    };
+    let mut y0 = [0.0; 6 * PARTICLES];
+    for i in 0..PARTICLES {
+        y0[6 * i] = 0.12 * (i + 1) as f64;
+        y0[6 * i + 2] = 0.01 * (i + 1) as f64;
+    }
+    problem("chain of 16 particles", chain, y0, 10.0, rounds);
+
+    println!("\nload average at the end: {}", load_average());
+}
