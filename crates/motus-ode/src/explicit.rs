@@ -43,13 +43,46 @@ const STIFFNESS_PERIOD: usize = 100;
 const STIFF_COUNT: usize = 15;
 const NON_STIFF_COUNT: usize = 6;
 
-/// The tableau of an explicit method.
-pub(crate) fn pair(method: Method) -> Option<&'static Pair> {
-    match method {
-        Method::Dop853 => Some(&DOP853),
-        Method::Dopri5 => Some(&DOPRI5),
-        Method::Radau5 | Method::Bdf => None,
-    }
+/// Whether `method` is one of the explicit methods solved here.
+pub(crate) fn is_explicit(method: Method) -> bool {
+    matches!(method, Method::Dop853 | Method::Dopri5)
+}
+
+/// A pair known at compile time: the stepper is compiled once per pair, so that every row of
+/// the tableau is a constant where it is used and the sums over its coefficients unroll (a
+/// small system's step is mostly these sums; read from a table at run time, each coefficient
+/// cost a load, an index computation and a bounds check).
+trait Tableau {
+    const PAIR: Pair;
+}
+
+struct Dop853Tableau;
+struct Dopri5Tableau;
+
+impl Tableau for Dop853Tableau {
+    const PAIR: Pair = DOP853;
+}
+
+impl Tableau for Dopri5Tableau {
+    const PAIR: Pair = DOPRI5;
+}
+
+/// `$body` once for every constant `$i` in `$from..$to` (at most 16), `$to` a constant
+/// expression: a loop over the stages unrolled, so that the stage's row of the tableau is a
+/// constant in `$body`.
+macro_rules! unrolled {
+    ($i:ident in $from:literal..$to:expr => $body:block) => {
+        unrolled!(@each $i, $from, $to, $body, 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15)
+    };
+    (@each $i:ident, $from:expr, $to:expr, $body:block, $($k:literal)*) => {
+        $(
+            #[allow(clippy::reversed_empty_ranges, clippy::absurd_extreme_comparisons)]
+            if $from <= $k && $k < $to {
+                const $i: usize = $k;
+                $body
+            }
+        )*
+    };
 }
 
 /// The right-hand side as the stepper calls it: counted, `dy` filled with NaN first (so that an
@@ -75,8 +108,9 @@ impl<S: OdeSystem + ?Sized> Rhs<'_, S> {
 
 /// `out = Σ_j a_j k_j` over the nonzero coefficients of `row`; stage `j` of `k` is
 /// `k[j * n..(j + 1) * n]`. Stage by stage, so that the components are independent sums (and
-/// the loops vectorise) rather than one chain of dependent additions per component.
-#[inline]
+/// the loops vectorise) rather than one chain of dependent additions per component. Always
+/// inlined, so that a constant `row` unrolls (see `Tableau`).
+#[inline(always)]
 fn sum_into<const N: usize>(k: &[f64], row: Row, out: &mut [f64]) {
     let n = dim::<N>(out.len());
     let out = &mut out[..n];
@@ -95,7 +129,7 @@ fn sum_into<const N: usize>(k: &[f64], row: Row, out: &mut [f64]) {
 }
 
 /// `out = y + h Σ_j a_j k_j` (see `sum_into`).
-#[inline]
+#[inline(always)]
 fn combine<const N: usize>(y: &[f64], k: &[f64], h: f64, row: Row, out: &mut [f64]) {
     let n = dim::<N>(out.len());
     sum_into::<N>(k, row, out);
@@ -154,9 +188,9 @@ fn dim<const N: usize>(len: usize) -> usize {
     if N == 0 { len } else { N }
 }
 
-/// The state and work buffers of an explicit solve.
-struct Stepper<const N: usize> {
-    pair: &'static Pair,
+/// The state and work buffers of an explicit solve with pair `T`.
+struct Stepper<T, const N: usize> {
+    pair: std::marker::PhantomData<T>,
     /// The stages, `pair.all_stages()` of them, stage `j` at `k[j * n..(j + 1) * n]`.
     k: Vec<f64>,
     /// The state at the start of the step, and at its end once computed.
@@ -172,11 +206,14 @@ struct Stepper<const N: usize> {
     dense: Vec<f64>,
 }
 
-impl<const N: usize> Stepper<N> {
-    fn new(pair: &'static Pair, y0: &[f64]) -> Self {
+impl<T: Tableau, const N: usize> Stepper<T, N> {
+    const PAIR: Pair = T::PAIR;
+
+    fn new(y0: &[f64]) -> Self {
         let n = y0.len();
+        let pair = Self::PAIR;
         Self {
-            pair,
+            pair: std::marker::PhantomData,
             k: vec![0.0; pair.all_stages() * n],
             y: y0.to_vec(),
             y_new: vec![0.0; n],
@@ -226,7 +263,7 @@ impl<const N: usize> Stepper<N> {
         let h1 = if d1 <= 1e-15 && d2 <= 1e-15 {
             (h0 * 1e-3).max(1e-6)
         } else {
-            (0.01 / d1.max(d2)).powf(1.0 / (self.pair.error_order + 1) as f64)
+            (0.01 / d1.max(d2)).powf(1.0 / (Self::PAIR.error_order + 1) as f64)
         };
         Ok((100.0 * h0).min(h1).min(interval).min(o.max_step.unwrap_or(f64::INFINITY)))
     }
@@ -240,13 +277,13 @@ impl<const N: usize> Stepper<N> {
         h: f64,
         (rtol, atol): (f64, f64),
     ) -> Result<f64, NonFinite> {
-        let p = self.pair;
+        let p = Self::PAIR;
         let n = self.n();
-        for i in 1..p.stages {
-            let state = if i + 1 == p.stages { &mut self.last_stage } else { &mut self.stage };
-            combine::<N>(&self.y, &self.k, h, p.a[i], state);
-            rhs.eval(t + p.c[i] * h, &state[..n], &mut self.k[i * n..i * n + n])?;
-        }
+        unrolled!(I in 1..Self::PAIR.stages => {
+            let state = if I + 1 == p.stages { &mut self.last_stage } else { &mut self.stage };
+            combine::<N>(&self.y, &self.k, h, p.a[I], state);
+            rhs.eval(t + p.c[I] * h, &state[..n], &mut self.k[I * n..I * n + n])?;
+        });
         combine::<N>(&self.y, &self.k, h, p.b, &mut self.y_new);
         let (y, y_new) = (&self.y[..n], &self.y_new[..n]);
         let scale = |m: usize| atol + rtol * y[m].abs().max(y_new[m].abs());
@@ -281,7 +318,7 @@ impl<const N: usize> Stepper<N> {
     /// Hairer's estimate of `|h λ|` along the step: the last stage and `f(t + h, y_new)`
     /// difference quotient.
     fn h_lambda(&self, h: f64) -> f64 {
-        let s = self.pair.stages;
+        let s = Self::PAIR.stages;
         let (last, next) = (self.stage(s - 1), self.stage(s));
         let num: f64 = next.iter().zip(last).map(|(a, b)| (a - b).powi(2)).sum();
         let den: f64 = self.y_new.iter().zip(&self.last_stage).map(|(a, b)| (a - b).powi(2)).sum();
@@ -291,8 +328,8 @@ impl<const N: usize> Stepper<N> {
 
 /// The dense output of the step `[t, t + h]` just accepted, its coefficients computed on the
 /// first request.
-struct Dense<'a, const N: usize> {
-    pair: &'static Pair,
+struct Dense<'a, T, const N: usize> {
+    pair: std::marker::PhantomData<T>,
     t: f64,
     h: f64,
     y: &'a [f64],
@@ -305,7 +342,9 @@ struct Dense<'a, const N: usize> {
     ready: bool,
 }
 
-impl<const N: usize> Dense<'_, N> {
+impl<T: Tableau, const N: usize> Dense<'_, T, N> {
+    const PAIR: Pair = T::PAIR;
+
     /// The state at `tc` in `[t, t + h)`.
     fn at<S: OdeSystem + ?Sized>(
         &mut self,
@@ -318,7 +357,7 @@ impl<const N: usize> Dense<'_, N> {
             self.ready = true;
         }
         let s = ((tc - self.t) * self.inv_h).clamp(0.0, 1.0);
-        match 3 + self.pair.dense.len() {
+        match 3 + Self::PAIR.dense.len() {
             7 => interpolate::<N, 7>(self.coefficients, self.y, s, out),
             4 => interpolate::<N, 4>(self.coefficients, self.y, s, out),
             nf => unreachable!("no pair has {nf} dense-output coefficients"),
@@ -328,12 +367,12 @@ impl<const N: usize> Dense<'_, N> {
 
     /// The extra stages and the coefficients `F` of every component.
     fn prepare<S: OdeSystem + ?Sized>(&mut self, rhs: &mut Rhs<S>) -> Result<(), SolveError> {
-        let (p, n, h) = (self.pair, dim::<N>(self.y.len()), self.h);
-        for (e, (c, row)) in p.extra_c.iter().zip(p.extra_a).enumerate() {
-            let i = p.stages + 1 + e;
-            combine::<N>(self.y, self.k, h, row, self.stage);
-            rhs.eval(self.t + c * h, &self.stage[..n], &mut self.k[i * n..i * n + n])?;
-        }
+        let (p, n, h) = (Self::PAIR, dim::<N>(self.y.len()), self.h);
+        unrolled!(E in 0..Self::PAIR.extra_c.len() => {
+            let i = p.stages + 1 + E;
+            combine::<N>(self.y, self.k, h, p.extra_a[E], self.stage);
+            rhs.eval(self.t + p.extra_c[E] * h, &self.stage[..n], &mut self.k[i * n..i * n + n])?;
+        });
         let (f, y, y_new, k) = (&mut *self.coefficients, &self.y[..n], &self.y_new[..n], &*self.k);
         let (f0, k1) = (&k[..n], &k[p.stages * n..p.stages * n + n]);
         for m in 0..n {
@@ -343,13 +382,13 @@ impl<const N: usize> Dense<'_, N> {
             f[n + m] = bspl;
             f[2 * n + m] = ydiff - h * k1[m] - bspl;
         }
-        for (r, row) in p.dense.iter().enumerate() {
-            let fr = &mut f[(3 + r) * n..(4 + r) * n];
-            sum_into::<N>(k, row, fr);
+        unrolled!(R in 0..Self::PAIR.dense.len() => {
+            let fr = &mut f[(3 + R) * n..(4 + R) * n];
+            sum_into::<N>(k, p.dense[R], fr);
             for x in fr.iter_mut() {
                 *x *= h;
             }
-        }
+        });
         Ok(())
     }
 }
@@ -406,7 +445,6 @@ fn stop_at_domain_edge(
 /// the rows to `sink`; `stats` holds the counts whatever the outcome.
 pub(crate) fn solve<S: OdeSystem + ?Sized>(
     system: &S,
-    pair: &'static Pair,
     y0: &[f64],
     o: &Options,
     events: &[Event],
@@ -415,39 +453,44 @@ pub(crate) fn solve<S: OdeSystem + ?Sized>(
 ) -> Result<Option<StopInfo>, SolveError> {
     let mut rhs = Rhs { system, evaluations: 0 };
     *stats = Stats { rejected: Some(0), lu_decompositions: Some(0), ..Stats::default() };
-    let args = (&mut rhs, pair, y0, o, events, sink, &mut *stats);
-    let result = match y0.len() {
-        1 => solve_n::<S, 1>(args),
-        2 => solve_n::<S, 2>(args),
-        3 => solve_n::<S, 3>(args),
-        4 => solve_n::<S, 4>(args),
-        6 => solve_n::<S, 6>(args),
-        8 => solve_n::<S, 8>(args),
-        _ => solve_n::<S, 0>(args),
+    let args = (&mut rhs, y0, o, events, sink, &mut *stats);
+    let result = match o.method {
+        Method::Dop853 => solve_pair::<S, Dop853Tableau>(args),
+        Method::Dopri5 => solve_pair::<S, Dopri5Tableau>(args),
+        Method::Radau5 | Method::Bdf => unreachable!("{} is not an explicit method", o.method),
     };
     stats.rhs_evaluations = rhs.evaluations;
     result
 }
 
-/// What `solve_n` works on.
-type Args<'a, 'r, 'k, S> = (
-    &'r mut Rhs<'a, S>,
-    &'static Pair,
-    &'r [f64],
-    &'r Options,
-    &'r [Event],
-    &'r mut (dyn Sink + 'k),
-    &'r mut Stats,
-);
+/// `solve` with pair `T`, for the number of components of `y0`.
+fn solve_pair<S: OdeSystem + ?Sized, T: Tableau>(
+    args: Args<'_, '_, '_, S>,
+) -> Result<Option<StopInfo>, SolveError> {
+    match args.1.len() {
+        1 => solve_n::<S, T, 1>(args),
+        2 => solve_n::<S, T, 2>(args),
+        3 => solve_n::<S, T, 3>(args),
+        4 => solve_n::<S, T, 4>(args),
+        6 => solve_n::<S, T, 6>(args),
+        8 => solve_n::<S, T, 8>(args),
+        _ => solve_n::<S, T, 0>(args),
+    }
+}
 
-/// `solve` for `N` components (`N = 0`: any number).
-fn solve_n<S: OdeSystem + ?Sized, const N: usize>(
-    (rhs, pair, y0, o, events, sink, stats): Args<'_, '_, '_, S>,
+/// What `solve_n` works on.
+type Args<'a, 'r, 'k, S> =
+    (&'r mut Rhs<'a, S>, &'r [f64], &'r Options, &'r [Event], &'r mut (dyn Sink + 'k), &'r mut Stats);
+
+/// `solve` with pair `T` for `N` components (`N = 0`: any number).
+fn solve_n<S: OdeSystem + ?Sized, T: Tableau, const N: usize>(
+    (rhs, y0, o, events, sink, stats): Args<'_, '_, '_, S>,
 ) -> Result<Option<StopInfo>, SolveError> {
     let method = o.method;
+    let pair = Stepper::<T, N>::PAIR;
     debug_assert!(N == 0 || N == y0.len());
     let n = dim::<N>(y0.len());
-    let mut st = Stepper::<N>::new(pair, y0);
+    let mut st = Stepper::<T, N>::new(y0);
     // The start needs finite derivatives (at t0 and at the step-size probe).
     rhs.eval(o.t0, y0, st.stage_mut(0))?;
     let mut h_abs = match o.h0 {
@@ -566,8 +609,8 @@ fn solve_n<S: OdeSystem + ?Sized, const N: usize>(
 
         {
             let Stepper { y, y_new, k, stage, dense, .. } = &mut st;
-            let mut dense = Dense::<N> {
-                pair,
+            let mut dense = Dense::<T, N> {
+                pair: std::marker::PhantomData,
                 t,
                 h,
                 y,

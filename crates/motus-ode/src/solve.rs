@@ -170,8 +170,8 @@ fn solve_counted<S: OdeSystem + ?Sized>(
         return Err(SolveError::NonFiniteInitialState { component, value });
     }
 
-    if let Some(pair) = explicit::pair(options.method) {
-        return explicit::solve(system, pair, y0, options, events, sink, stats);
+    if explicit::is_explicit(options.method) {
+        return explicit::solve(system, y0, options, events, sink, stats);
     }
 
     // Methods must be built and run while the guard sizes `Vector::zeros()`.

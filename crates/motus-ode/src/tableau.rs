@@ -60,7 +60,7 @@ impl Pair {
     }
 }
 
-pub(crate) static DOP853: Pair = Pair {
+pub(crate) const DOP853: Pair = Pair {
     stages: 12,
     c: &[
         0.0,
@@ -263,7 +263,7 @@ const DOP853_B: Row = &[
     (11, 0.04471061572777259),
 ];
 
-pub(crate) static DOPRI5: Pair = Pair {
+pub(crate) const DOPRI5: Pair = Pair {
     stages: 6,
     c: &[0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0],
     a: &[
