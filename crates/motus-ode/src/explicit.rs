@@ -104,14 +104,39 @@ impl<S: OdeSystem + ?Sized> Rhs<'_, S> {
         let component = dy.iter().position(|v| !v.is_finite()).unwrap_or(0);
         Err(NonFinite { t, component, value: dy[component] })
     }
+
+    /// `eval` in a stepper for `N` components: inlined for a known size, called for any size
+    /// (`N = 0`), where one copy of a large right-hand side serves every stage of the unrolled
+    /// loops (a copy per stage fills the instruction cache: the 96-state chain ran 1.5x slower).
+    #[inline(always)]
+    fn eval_n<const N: usize>(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), NonFinite> {
+        if N == 0 { self.eval_outlined(t, y, dy) } else { self.eval(t, y, dy) }
+    }
+
+    #[inline(never)]
+    fn eval_outlined(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), NonFinite> {
+        self.eval(t, y, dy)
+    }
 }
 
 /// `out = Σ_j a_j k_j` over the nonzero coefficients of `row`; stage `j` of `k` is
 /// `k[j * n..(j + 1) * n]`. Stage by stage, so that the components are independent sums (and
-/// the loops vectorise) rather than one chain of dependent additions per component. Always
-/// inlined, so that a constant `row` unrolls (see `Tableau`).
+/// the loops vectorise) rather than one chain of dependent additions per component. Inlined
+/// for a known size, so that a constant `row` unrolls (see `Tableau`); for any size (`N = 0`,
+/// large systems, where the loops over the components dominate) one function, whose loops
+/// vectorise better than the same loops inlined into the step.
 #[inline(always)]
 fn sum_into<const N: usize>(k: &[f64], row: Row, out: &mut [f64]) {
+    if N == 0 { sum_into_any(k, row, out) } else { sum_into_body::<N>(k, row, out) }
+}
+
+#[inline(never)]
+fn sum_into_any(k: &[f64], row: Row, out: &mut [f64]) {
+    sum_into_body::<0>(k, row, out);
+}
+
+#[inline(always)]
+fn sum_into_body<const N: usize>(k: &[f64], row: Row, out: &mut [f64]) {
     let n = dim::<N>(out.len());
     let out = &mut out[..n];
     let Some((&(j0, a0), rest)) = row.split_first() else {
@@ -282,7 +307,7 @@ impl<T: Tableau, const N: usize> Stepper<T, N> {
         unrolled!(I in 1..Self::PAIR.stages => {
             let state = if I + 1 == p.stages { &mut self.last_stage } else { &mut self.stage };
             combine::<N>(&self.y, &self.k, h, p.a[I], state);
-            rhs.eval(t + p.c[I] * h, &state[..n], &mut self.k[I * n..I * n + n])?;
+            rhs.eval_n::<N>(t + p.c[I] * h, &state[..n], &mut self.k[I * n..I * n + n])?;
         });
         combine::<N>(&self.y, &self.k, h, p.b, &mut self.y_new);
         let (y, y_new) = (&self.y[..n], &self.y_new[..n]);
@@ -371,7 +396,7 @@ impl<T: Tableau, const N: usize> Dense<'_, T, N> {
         unrolled!(E in 0..Self::PAIR.extra_c.len() => {
             let i = p.stages + 1 + E;
             combine::<N>(self.y, self.k, h, p.extra_a[E], self.stage);
-            rhs.eval(self.t + p.extra_c[E] * h, &self.stage[..n], &mut self.k[i * n..i * n + n])?;
+            rhs.eval_n::<N>(self.t + p.extra_c[E] * h, &self.stage[..n], &mut self.k[i * n..i * n + n])?;
         });
         let (f, y, y_new, k) = (&mut *self.coefficients, &self.y[..n], &self.y_new[..n], &*self.k);
         let (f0, k1) = (&k[..n], &k[p.stages * n..p.stages * n + n]);
