@@ -44,90 +44,119 @@ fn record(solution: &Solution) -> Record {
     }
 }
 
-/// `x'' = -x` from `(1, 0)`: `x = cos t`.
-fn oscillator(method: Method, output: Output) -> Solution {
-    let system = FnSystem::new(2, |_t, y: &[f64], dy: &mut [f64]| {
-        dy[0] = y[1];
-        dy[1] = -y[0];
-    });
-    let options = Options { method, output, ..Options::new(0.0, 10.0) };
-    let solution = solve(&system, &[1.0, 0.0], &options, &[]).expect("the oscillator solves");
-    for (k, &t) in solution.t.iter().enumerate() {
-        assert!((solution.y[2 * k] - t.cos()).abs() < 1e-8, "{method} at t = {t}");
-    }
-    solution
+/// A problem with a closed-form check: the right-hand side, the initial state, the end time, a
+/// stop condition, and the check of every row (or of the stop) against the closed form.
+struct Problem {
+    name: &'static str,
+    rhs: fn(f64, &[f64], &mut [f64]),
+    y0: &'static [f64],
+    t_end: f64,
+    /// The stop condition `y[0] < 0`, if the problem has one.
+    stops_below_zero: bool,
+    check: fn(&Solution, Method),
 }
 
-/// The spherical pendulum (6.5), theta'' = sin(theta) cos(theta) phi'^2 - (g/l) sin(theta),
-/// phi'' = -2 phi' theta' cos(theta) / sin(theta), with g/l = 9.81: the energy
-/// `theta'^2 + sin^2(theta) phi'^2 - 2 (g/l) cos(theta)` (halved, per unit m l^2) is conserved.
-fn spherical_pendulum(method: Method, output: Output) -> Solution {
-    let g_over_l = 9.81;
-    let system = FnSystem::new(4, move |_t, y: &[f64], dy: &mut [f64]| {
-        let (theta, theta_dot, phi_dot) = (y[0], y[1], y[3]);
-        let (s, c) = theta.sin_cos();
-        dy[0] = theta_dot;
-        dy[1] = s * c * phi_dot * phi_dot - g_over_l * s;
-        dy[2] = phi_dot;
-        dy[3] = -2.0 * phi_dot * theta_dot * c / s;
-    });
-    let energy = |y: &[f64]| y[1] * y[1] + y[0].sin().powi(2) * y[3] * y[3] - 2.0 * g_over_l * y[0].cos();
-    let y0 = [1.0, 0.0, 0.0, 2.0];
-    let options = Options { method, output, ..Options::new(0.0, 5.0) };
-    let solution = solve(&system, &y0, &options, &[]).expect("the pendulum solves");
-    for k in 0..solution.len() {
-        let e = energy(&solution.y[4 * k..4 * k + 4]);
-        assert!((e - energy(&y0)).abs() < 1e-6, "{method}: energy {e} at row {k}");
-    }
-    solution
+const G: f64 = 9.81;
+
+/// The spherical pendulum's energy `theta'^2 + sin^2(theta) phi'^2 - 2 (g/l) cos(theta)` (halved,
+/// per unit m l^2), g/l = 9.81.
+fn pendulum_energy(y: &[f64]) -> f64 {
+    y[1] * y[1] + y[0].sin().powi(2) * y[3] * y[3] - 2.0 * G * y[0].cos()
 }
 
-/// A projectile `y'' = -g` from height 0 at 10 m/s, stopped when `y < 0`: at `t = 20 / g`.
-fn projectile(method: Method, output: Output) -> Solution {
-    let g = 9.81;
-    let system = FnSystem::new(2, move |_t, y: &[f64], dy: &mut [f64]| {
-        dy[0] = y[1];
-        dy[1] = -g;
-    });
-    let ground = Event::falling("y < 0", |_t, y| y[0]);
-    let options = Options { method, output, ..Options::new(0.0, 10.0) };
-    let solution = solve(&system, &[0.0, 10.0], &options, &[ground]).expect("the projectile solves");
-    let stop = solution.stop.as_ref().expect("it lands");
-    assert!((stop.t - 20.0 / g).abs() < 1e-12, "{method}: lands at {}", stop.t);
-    solution
-}
-
-/// A nine-state system (beyond the specialised sizes): three uncoupled oscillators
-/// `x_i'' = -i^2 x_i`, with a time-dependent forcing on the third state pair, `x = cos(i t)` for
-/// the first two.
-fn nine_states(method: Method, output: Output) -> Solution {
-    let system = FnSystem::new(9, |t, y: &[f64], dy: &mut [f64]| {
-        for i in 0..3 {
-            let w = (i + 1) as f64;
-            dy[3 * i] = y[3 * i + 1];
-            dy[3 * i + 1] = -w * w * y[3 * i];
-            dy[3 * i + 2] = if i == 2 { t.sin() } else { 0.0 };
-        }
-    });
-    let y0 = [1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0];
-    let options = Options { method, output, ..Options::new(0.0, 3.0) };
-    let solution = solve(&system, &y0, &options, &[]).expect("the oscillators solve");
-    for (k, &t) in solution.t.iter().enumerate() {
-        assert!((solution.y[9 * k] - t.cos()).abs() < 1e-8);
-        assert!((solution.y[9 * k + 3] - (2.0 * t).cos()).abs() < 1e-8);
-        assert!((solution.y[9 * k + 8] - (1.0 - t.cos())).abs() < 1e-8);
-    }
-    solution
-}
-
-type Problem = fn(Method, Output) -> Solution;
-
-const PROBLEMS: [(&str, Problem); 4] = [
-    ("oscillator", oscillator),
-    ("spherical pendulum", spherical_pendulum),
-    ("projectile", projectile),
-    ("nine states", nine_states),
+const PROBLEMS: [Problem; 4] = [
+    // `x'' = -x` from `(1, 0)`: `x = cos t`.
+    Problem {
+        name: "oscillator",
+        rhs: |_t, y, dy| {
+            dy[0] = y[1];
+            dy[1] = -y[0];
+        },
+        y0: &[1.0, 0.0],
+        t_end: 10.0,
+        stops_below_zero: false,
+        check: |solution, method| {
+            for (k, &t) in solution.t.iter().enumerate() {
+                assert!((solution.y[2 * k] - t.cos()).abs() < 1e-8, "{method} at t = {t}");
+            }
+        },
+    },
+    // The spherical pendulum (6.5), theta'' = sin(theta) cos(theta) phi'^2 - (g/l) sin(theta),
+    // phi'' = -2 phi' theta' cos(theta) / sin(theta), with g/l = 9.81: the energy is conserved.
+    Problem {
+        name: "spherical pendulum",
+        rhs: |_t, y, dy| {
+            let (theta, theta_dot, phi_dot) = (y[0], y[1], y[3]);
+            let (s, c) = theta.sin_cos();
+            dy[0] = theta_dot;
+            dy[1] = s * c * phi_dot * phi_dot - G * s;
+            dy[2] = phi_dot;
+            dy[3] = -2.0 * phi_dot * theta_dot * c / s;
+        },
+        y0: &[1.0, 0.0, 0.0, 2.0],
+        t_end: 5.0,
+        stops_below_zero: false,
+        check: |solution, method| {
+            let e0 = pendulum_energy(&[1.0, 0.0, 0.0, 2.0]);
+            for k in 0..solution.len() {
+                let e = pendulum_energy(solution.row(k));
+                assert!((e - e0).abs() < 1e-6, "{method}: energy {e} at row {k}");
+            }
+        },
+    },
+    // A projectile `y'' = -g` from height 0 at 10 m/s, stopped when `y < 0`: at `t = 20 / g`.
+    Problem {
+        name: "projectile",
+        rhs: |_t, y, dy| {
+            dy[0] = y[1];
+            dy[1] = -G;
+        },
+        y0: &[0.0, 10.0],
+        t_end: 10.0,
+        stops_below_zero: true,
+        check: |solution, method| {
+            let stop = solution.stop.as_ref().expect("it lands");
+            assert!((stop.t - 20.0 / G).abs() < 1e-12, "{method}: lands at {}", stop.t);
+        },
+    },
+    // A nine-state system (beyond the specialised sizes): three uncoupled oscillators
+    // `x_i'' = -i^2 x_i`, with a time-dependent forcing on the third state pair, `x = cos(i t)`
+    // for the first two.
+    Problem {
+        name: "nine states",
+        rhs: |t, y, dy| {
+            for i in 0..3 {
+                let w = (i + 1) as f64;
+                dy[3 * i] = y[3 * i + 1];
+                dy[3 * i + 1] = -w * w * y[3 * i];
+                dy[3 * i + 2] = if i == 2 { t.sin() } else { 0.0 };
+            }
+        },
+        y0: &[1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+        t_end: 3.0,
+        stops_below_zero: false,
+        check: |solution, method| {
+            for (k, &t) in solution.t.iter().enumerate() {
+                let y = solution.row(k);
+                assert!((y[0] - t.cos()).abs() < 1e-8, "{method} at t = {t}");
+                assert!((y[3] - (2.0 * t).cos()).abs() < 1e-8, "{method} at t = {t}");
+                assert!((y[8] - (1.0 - t.cos())).abs() < 1e-8, "{method} at t = {t}");
+            }
+        },
+    },
 ];
+
+/// Solves `problem` and checks it against its closed form.
+fn solve_checked(problem: &Problem, method: Method, output: Output) -> Solution {
+    let system = FnSystem::new(problem.y0.len(), problem.rhs);
+    let options = Options { method, output, ..Options::new(0.0, problem.t_end) };
+    let events: Vec<Event> =
+        if problem.stops_below_zero { vec![Event::falling("y < 0", |_t, y| y[0])] } else { Vec::new() };
+    let solution = solve(&system, problem.y0, &options, &events)
+        .unwrap_or_else(|e| panic!("{} ({method}): {e}", problem.name));
+    (problem.check)(&solution, method);
+    solution
+}
 
 fn outputs() -> [(&'static str, Output); 2] {
     [("steps", Output::Steps), ("grid", Output::Grid(0.05))]
@@ -292,7 +321,8 @@ const RECORDED: [(&str, Method, &str, Record); 16] = [
 #[test]
 fn counts_and_bits_are_the_recorded_ones() {
     let mut compared = 0;
-    for (name, problem) in PROBLEMS {
+    for problem in &PROBLEMS {
+        let name = problem.name;
         for method in [Method::Dop853, Method::Dopri5] {
             for (out_name, output) in outputs() {
                 let expected = RECORDED
@@ -300,7 +330,8 @@ fn counts_and_bits_are_the_recorded_ones() {
                     .find(|(n, m, o, _)| *n == name && *m == method && *o == out_name)
                     .map(|(.., r)| r)
                     .unwrap_or_else(|| panic!("no record for {name}, {method}, {out_name}"));
-                assert_eq!(&record(&problem(method, output)), expected, "{name}, {method}, {out_name}");
+                let solution = solve_checked(problem, method, output);
+                assert_eq!(&record(&solution), expected, "{name}, {method}, {out_name}");
                 compared += 1;
             }
         }
@@ -311,10 +342,11 @@ fn counts_and_bits_are_the_recorded_ones() {
 /// Prints the current records in the form of `RECORDED` (run with `--nocapture` to re-record).
 #[test]
 fn print_current_records() {
-    for (name, problem) in PROBLEMS {
+    for problem in &PROBLEMS {
+        let name = problem.name;
         for method in [Method::Dop853, Method::Dopri5] {
             for (out_name, output) in outputs() {
-                let r = record(&problem(method, output));
+                let r = record(&solve_checked(problem, method, output));
                 println!(
                     "    ({name:?}, Method::{method:?}, {out_name:?}, Record {{ rows: {}, accepted: {}, rejected: {}, rhs_evaluations: {}, fingerprint: {:#018x} }}),",
                     r.rows, r.accepted, r.rejected, r.rhs_evaluations, r.fingerprint
