@@ -72,6 +72,7 @@ impl Tableau for Dopri5Tableau {
 /// constant in `$body`.
 macro_rules! unrolled {
     ($i:ident in $from:literal..$to:expr => $body:block) => {
+        const { assert!($to <= 16, "unrolled! covers the indices 0..16 only") };
         unrolled!(@each $i, $from, $to, $body, 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15)
     };
     (@each $i:ident, $from:expr, $to:expr, $body:block, $($k:literal)*) => {
@@ -107,7 +108,7 @@ impl<S: OdeSystem + ?Sized> Rhs<'_, S> {
 
     /// `eval` in a stepper for `N` components: inlined for a known size, called for any size
     /// (`N = 0`), where one copy of a large right-hand side serves every stage of the unrolled
-    /// loops (a copy per stage fills the instruction cache: the 96-state chain ran 1.5x slower).
+    /// loops (inlined, the 96-state chain's closure would be copied 15 times).
     #[inline(always)]
     fn eval_n<const N: usize>(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), NonFinite> {
         if N == 0 { self.eval_outlined(t, y, dy) } else { self.eval(t, y, dy) }
@@ -123,8 +124,7 @@ impl<S: OdeSystem + ?Sized> Rhs<'_, S> {
 /// `k[j * n..(j + 1) * n]`. Stage by stage, so that the components are independent sums (and
 /// the loops vectorise) rather than one chain of dependent additions per component. Inlined
 /// for a known size, so that a constant `row` unrolls (see `Tableau`); for any size (`N = 0`,
-/// large systems, where the loops over the components dominate) one function, whose loops
-/// vectorise better than the same loops inlined into the step.
+/// large systems, where the loops over the components dominate) one function for every stage.
 #[inline(always)]
 fn sum_into<const N: usize>(k: &[f64], row: Row, out: &mut [f64]) {
     if N == 0 { sum_into_any(k, row, out) } else { sum_into_body::<N>(k, row, out) }
