@@ -47,6 +47,23 @@ pub fn run(args: &AnalyzeArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
         }
     };
     let (model, eom) = model;
+    // The analysis linearises the equations in every free coordinate; with implicit
+    // constraints the motion lives on phi = 0, and equilibria and stability off it would be
+    // wrong answers: refused with a note until the analysis restricts itself to the constraints.
+    if !model.problem.constraints.is_empty() {
+        let note = "not analysed: the model has implicit constraints ([constraints]), and the analysis does not yet restrict equilibria and stability to them";
+        match args.format {
+            Format::Text => writeln!(out, "equilibria: {note}")?,
+            Format::Json => writeln!(
+                out,
+                "{}",
+                serde_json::to_string_pretty(
+                    &serde_json::json!({"equilibria": [], "closed_form": null, "notes": [note]})
+                )?
+            )?,
+        }
+        return Ok(0);
+    }
     let mut options = Options::default();
     for r in &args.ranges {
         let what = format!("--range {r}");

@@ -14,6 +14,7 @@ use motus_simplify::{Config, cost, simplify};
 use std::borrow::Cow;
 use std::sync::OnceLock;
 
+use crate::constraints::{CONSTRAINT_ROW, Constraint};
 use crate::forces::{ALL_BASIS_NAMES, Context, ForceError, force_vector};
 use crate::kinematics::{Coordinate, Frame, Kinematics, Placement, kinematics};
 use crate::{MechanicsError, Vector};
@@ -44,6 +45,8 @@ pub struct Problem {
     pub time: Symbol,
     /// What is known of the parameters (positive physical parameters).
     pub assumptions: Assumptions,
+    /// Implicit constraints `phi = 0`; each multiplier is also in `unknowns`.
+    pub constraints: Vec<Constraint>,
 }
 
 /// `coordinate'' = rhs`.
@@ -86,6 +89,23 @@ pub struct Component {
 }
 
 impl Component {
+    /// The row `phi'' = 0` of an implicit constraint (`particle` is `constraint NAME`).
+    fn constraint_row(c: &Constraint, phi_ddot: Expr, nz: &mut Normalizer<'_>) -> Component {
+        Component {
+            // (a particle's name is a symbol: no particle is called `constraint NAME`)
+            particle: format!("constraint {}", c.name),
+            basis: CONSTRAINT_ROW,
+            lhs: phi_ddot,
+            rhs_normal: nz.normalize(&Expr::zero()),
+            rhs: OnceLock::new(),
+            forces: Vec::new(),
+            acceleration: Expr::zero(),
+            rhs_as_written: Expr::zero(),
+            forces_as_written: Vec::new(),
+            varying_mass: false,
+        }
+    }
+
     /// `F_i`: the expression of [`Component::rhs_normal`].
     pub fn rhs(&self) -> &Expr {
         self.rhs.get_or_init(|| self.rhs_normal.to_expr())
@@ -221,7 +241,7 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     for (p, (_, k)) in problem.particles.iter().zip(&all) {
         let (mass, loads) = particle_loads(p, k, &all, &td, &problem.assumptions)?;
         // each force on the system's basis
-        let raw_on_basis: Vec<(String, [Expr; 3])> = loads
+        let mut raw_on_basis: Vec<(String, [Expr; 3])> = loads
             .iter()
             .map(|(name, v)| {
                 let on_basis = match &k.basis {
@@ -231,6 +251,8 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
                 (name.clone(), on_basis)
             })
             .collect();
+        // the implicit constraints' reactions `lambda * grad(phi)` (constraints.rs)
+        raw_on_basis.extend(crate::constraints::reactions_on_basis(&problem.constraints, p, k, &td)?);
         let forces_on_basis: Vec<(String, [Expr; 3])> = raw_on_basis
             .iter()
             .map(|(name, f)| (name.clone(), f.clone().map(|e| normalizer.normal_expr(&e))))
@@ -272,6 +294,11 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
         }
     }
 
+    // each implicit constraint's row `phi'' = 0` (constraints.rs)
+    for c in &problem.constraints {
+        let phi_ddot = crate::constraints::second_derivative(c, &problem.particles, &td)?;
+        components.push(Component::constraint_row(c, normalizer.normal_expr(&phi_ddot), &mut normalizer));
+    }
     let accelerations: Vec<Symbol> = free.iter().map(|q| q.derivative().derivative()).collect();
     let unknowns: Vec<Symbol> =
         accelerations.iter().copied().chain(problem.unknowns.iter().copied()).collect();
@@ -532,7 +559,10 @@ pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveErro
 }
 
 /// Each fixed coordinate `q = v` with its rates: `q -> v`, `q' -> v'`, `q'' -> v''`.
-fn fixed_values(placement: &Placement, td: &TimeDerivative<'_>) -> Result<Vec<(Symbol, Expr)>, DeriveError> {
+pub(crate) fn fixed_values(
+    placement: &Placement,
+    td: &TimeDerivative<'_>,
+) -> Result<Vec<(Symbol, Expr)>, DeriveError> {
     let mut out = Vec::new();
     for (q, c) in &placement.coordinates {
         if let Coordinate::Fixed(v) = c {
@@ -558,7 +588,12 @@ fn solve_linear(
     unknowns: &[Symbol],
     nz: &mut Normalizer<'_>,
 ) -> Result<Vec<(Symbol, NormalForm)>, DeriveError> {
-    let name = |c: &Component| format!("`{}` component of particle `{}`", c.basis, c.particle);
+    let name = |c: &Component| match c.basis {
+        CONSTRAINT_ROW => {
+            format!("second time derivative of constraint `{}`", c.particle.trim_start_matches("constraint "))
+        }
+        _ => format!("`{}` component of particle `{}`", c.basis, c.particle),
+    };
     // rows: coefficients of the unknowns (`None`: zero, which most are in a large system), and
     // the right side b in A u = b (a row's right side is often a component's, unchanged);
     // row i is component i

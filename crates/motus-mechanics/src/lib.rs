@@ -5,12 +5,14 @@
 //! - [`forces`]: force expressions evaluated to vectors.
 //! - [`dynamics`]: Newton–Euler components and the exact solve.
 
+pub mod constraints;
 pub mod dynamics;
 pub mod forces;
 pub mod kinematics;
 pub mod system;
 mod vector;
 
+pub use constraints::Constraint;
 pub use dynamics::{
     Component, DeriveError, Equation, EquationsOfMotion, Force, Particle, Problem, Reaction, derive,
     moment_of_momentum,
@@ -29,6 +31,10 @@ pub enum MechanicsError {
     FrameNeedsCartesian,
     #[error("the moment-of-momentum route needs {0}")]
     MomentOfMomentum(&'static str),
+    #[error(
+        "constraint `{0}` needs the particle's position on i, j, k: use cartesian, cylindrical or spherical coordinates"
+    )]
+    ConstraintNeedsPosition(String),
     #[error("cannot differentiate: {0}")]
     Differentiation(String),
 }

@@ -29,6 +29,7 @@ fn problem(
         unknowns: unknowns.iter().map(|u| Symbol::new(u)).collect(),
         time: Symbol::new("t"),
         assumptions: Assumptions::positive(positive.iter().map(|s| Symbol::new(s))),
+        constraints: Vec::new(),
     }
 }
 

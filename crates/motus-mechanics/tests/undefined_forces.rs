@@ -22,6 +22,7 @@ fn problem(placement: Placement, forces: &[&str], unknowns: &[&str]) -> Problem 
         unknowns: unknowns.iter().map(|u| Symbol::new(u)).collect(),
         time: Symbol::new("t"),
         assumptions: Assumptions::positive(["m", "g", "l"].map(Symbol::new)),
+        constraints: Vec::new(),
     }
 }
 

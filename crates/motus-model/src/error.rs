@@ -155,6 +155,18 @@ pub enum ModelError {
     #[error("{message}")]
     Mechanics { file: SourceFile, message: String, span: Span, hint: Option<String> },
 
+    /// An implicit constraint that cannot hold a motion (`[constraints]`): it names no free
+    /// coordinate, its gradient vanishes at the initial state, or it depends on others there.
+    #[error("constraint `{name}`: {message}")]
+    Constraint {
+        file: SourceFile,
+        name: String,
+        message: String,
+        span: Span,
+        label: &'static str,
+        hint: String,
+    },
+
     /// A `stop_when` condition that is not one comparison.
     #[error("the stop condition `{text}` is not a comparison: {message}")]
     BadCondition { file: SourceFile, text: String, message: String, span: Span },
@@ -238,6 +250,7 @@ impl ModelError {
             | Underdetermined { file, .. }
             | NotLinear { file, .. }
             | Mechanics { file, .. }
+            | Constraint { file, .. }
             | BadUnit { file, .. }
             | BadCondition { file, .. }
             | Dimension { file, .. } => Some(file),
@@ -385,6 +398,7 @@ impl ModelError {
                 parts(file, *span, &format!("`{unknown}` enters nonlinearly"), hint.clone())
             }
             Mechanics { file, span, hint, .. } => parts(file, *span, "here", hint.clone()),
+            Constraint { file, span, label, hint, .. } => parts(file, *span, label, Some(hint.clone())),
             BadCondition { file, span, .. } => parts(
                 file,
                 *span,

@@ -63,6 +63,8 @@ struct ModelSpans {
     frame: Option<Span>,
     /// Each particle's parts, in the order of the particles.
     particles: Vec<ParticleSpans>,
+    /// Each implicit constraint's name and expression.
+    constraints: Vec<(String, Span)>,
 }
 
 /// Where the parts of one particle are.
@@ -143,6 +145,8 @@ pub fn load(path: impl AsRef<std::path::Path>) -> Result<Model, ModelError> {
 
 /// Derive the equations of motion of `model`; a failure is located in the model's file.
 pub fn derive_model(model: &Model) -> Result<EquationsOfMotion, ModelError> {
+    // implicit constraints: gradients nonzero and independent at the initial state
+    read::check_at_start(model)?;
     derive(&model.problem).map_err(|e| model.locate(e))
 }
 
@@ -259,6 +263,18 @@ impl Model {
                         self.spans.frame.unwrap_or(first.coordinates),
                         Some(
                             "remove the [frame], or give the intrinsic `path` instead of the curvature"
+                                .to_owned(),
+                        ),
+                    ),
+                    MechanicsError::ConstraintNeedsPosition(name) => (
+                        self.spans
+                            .constraints
+                            .iter()
+                            .find(|(n, _)| n == name)
+                            .map(|(_, s)| *s)
+                            .unwrap_or(first.coordinates),
+                        Some(
+                            "write the particle in cartesian, cylindrical or spherical coordinates"
                                 .to_owned(),
                         ),
                     ),

@@ -5,11 +5,14 @@
 //! plus its opening quote), so that later errors about a part of an expression — those of
 //! [`motus_mechanics::derive`] included — point into the file directly.
 
+mod constraints;
 mod dimensions;
 mod frame;
 mod initial;
 mod particles;
 mod simulate;
+
+pub(crate) use constraints::check_at_start;
 
 use motus_expr::{Assumptions, Ast, AstKind, Span, Symbol, check_divisors, check_divisors_where, parse_ast};
 use motus_mechanics::forces::ALL_BASIS_NAMES;
@@ -30,7 +33,7 @@ use std::collections::{BTreeMap, BTreeSet};
 /// and velocity.
 pub(crate) const PARTICLE: &str = "P";
 
-const TOP_KEYS: [&str; 11] = [
+const TOP_KEYS: [&str; 12] = [
     "name",
     "source",
     "mass",
@@ -42,6 +45,7 @@ const TOP_KEYS: [&str; 11] = [
     "initial",
     "simulate",
     "particles",
+    "constraints",
 ];
 /// The keys of a particle's coordinates; `names` only for a particle of several.
 const COORDINATE_KEYS: [&str; 5] = ["system", "fixed", "curvature", "path", "names"];
@@ -577,6 +581,12 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         spans.particles.push(particle_spans);
     }
 
+    // implicit constraints: their multipliers join the unknowns (read/constraints.rs)
+    let constraints = match get("constraints") {
+        Some((_, item)) => r.read_constraints(item, &placements, &mut unknowns, &mut spans)?,
+        None => Vec::new(),
+    };
+
     // the frame
     let mut frame = Frame::default();
     if let Some((_, item)) = get("frame") {
@@ -701,6 +711,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         unknowns: unknowns.iter().map(|(s, _)| *s).collect(),
         time: Symbol::new("t"),
         assumptions,
+        constraints,
     };
     Ok(Model {
         name,

@@ -540,8 +540,15 @@ fn solve_n<S: OdeSystem + ?Sized, const N: usize>(
         if b <= t {
             return Err(rejected_non_finite.map_or(SolveError::StepSizeUnderflow { t }, Into::into));
         }
+        // A system that keeps its state on a manifold moves the step's end back onto it
+        // (`OdeSystem::after_step`: the projection of implicit constraints).
+        let projected = rhs.system.after_step(b, &mut st.y_new[..n]);
         if let ErrorEstimate::Dop853 { .. } = pair.error {
             // The first stage of the next step, which the error estimate did not need.
+            let s = pair.stages;
+            rhs.eval(b, &st.y_new, &mut st.k[s * n..(s + 1) * n])?;
+        } else if projected {
+            // the estimate's f(t + h, y_new) is the next first stage: at the projected state
             let s = pair.stages;
             rhs.eval(b, &st.y_new, &mut st.k[s * n..(s + 1) * n])?;
         }

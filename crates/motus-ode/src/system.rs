@@ -13,6 +13,15 @@ pub trait OdeSystem {
     /// Every component of `dy` must be written: the solver fills `dy` with NaN before each call,
     /// so a forgotten component is reported as [`NonFiniteRhs`](crate::SolveError::NonFiniteRhs).
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]);
+
+    /// Called by the explicit methods (DOP853, DOPRI5) after each accepted step with the state
+    /// `y` at its end `t`, before the next step starts from it: a system whose solutions stay on
+    /// a manifold may move `y` back onto it (the projection of implicit constraints). Returns
+    /// whether `y` changed (the derivative there is then evaluated again). The default keeps
+    /// `y`. Radau5 and BDF do not call it.
+    fn after_step(&self, _t: f64, _y: &mut [f64]) -> bool {
+        false
+    }
 }
 
 impl<S: OdeSystem + ?Sized> OdeSystem for &S {
@@ -22,6 +31,10 @@ impl<S: OdeSystem + ?Sized> OdeSystem for &S {
 
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
         (**self).rhs(t, y, dy);
+    }
+
+    fn after_step(&self, t: f64, y: &mut [f64]) -> bool {
+        (**self).after_step(t, y)
     }
 }
 

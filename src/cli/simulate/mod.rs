@@ -13,6 +13,7 @@
 
 mod output;
 mod plot;
+mod projection;
 
 pub use output::{RowSink, csv, json};
 
@@ -116,6 +117,8 @@ pub struct Trajectory {
     pub settings: Settings,
     /// The condition that stopped the run, as written, and when.
     pub stop: Option<(f64, String)>,
+    /// With `[constraints]`: the largest `|phi|` at the rows (projection.rs).
+    pub drift: Option<f64>,
 }
 
 fn number(table: &toml::Table, key: &str) -> Option<f64> {
@@ -234,12 +237,21 @@ pub struct Prepared {
     /// `t`, the states, the reactions.
     pub columns: Vec<String>,
     file: String,
+    /// With `[constraints]`: the projection onto them (projection.rs), and how far it moved
+    /// the initial state.
+    projection: Option<projection::Projection>,
+    initial_move: f64,
 }
 
 impl Prepared {
     /// The number of states (`q, q'` per free coordinate; 0 for a prescribed motion).
     pub fn dimension(&self) -> usize {
         self.system.dimension()
+    }
+
+    /// With `[constraints]`: the largest `|phi|` at the rows of the last run.
+    pub fn drift(&self) -> Option<f64> {
+        self.projection.as_ref().map(|p| p.drift())
     }
 }
 
@@ -286,7 +298,16 @@ pub fn prepare(model: &Model, settings: &Settings) -> anyhow::Result<Prepared> {
     let mut columns = vec!["t".to_owned()];
     columns.extend(system.state_names());
     columns.extend(system.reaction_names());
-    Ok(Prepared { system, y0, columns, file })
+    // implicit constraints: the initial state projected onto them too
+    let projection =
+        projection::Projection::new(model, &system).map_err(|e| anyhow::anyhow!("{file}: {e:#}"))?;
+    let (mut y0, mut initial_move) = (y0, 0.0);
+    if let Some(p) = &projection {
+        let before = y0.clone();
+        p.project(settings.t0, &mut y0);
+        initial_move = before.iter().zip(&y0).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    }
+    Ok(Prepared { system, y0, columns, file, projection, initial_move })
 }
 
 /// How a run ended; its rows went to the sink.
@@ -373,6 +394,9 @@ impl motus_ode::Sink for WithReactions<'_> {
 /// Solve a prepared model, every row to `sink` as it is computed.
 pub fn run_into(model: &Model, settings: &Settings, prepared: &Prepared, sink: &mut dyn RowSink) -> Ended {
     let Prepared { system, y0, file, .. } = prepared;
+    if let Some(p) = &prepared.projection {
+        p.reset();
+    }
     let mut rows = WithReactions::new(file, system, sink);
     if system.dimension() == 0 {
         return prescribed(model, settings, &mut rows);
@@ -436,8 +460,11 @@ pub fn run_into(model: &Model, settings: &Settings, prepared: &Prepared, sink: &
         }
         system.rhs(t, y, dy)
     };
-    let ode = motus_ode::FnSystem::new(system.dimension(), rhs);
-    match solve_into(&ode, y0, &options, &events, &mut rows) {
+    // implicit constraints: projected after each accepted step, the drift measured at the rows
+    let projection = prepared.projection.as_ref();
+    let ode = projection::Projected { dim: system.dimension(), rhs, projection };
+    let mut watched = projection::Watched { inner: &mut rows, projection };
+    match solve_into(&ode, y0, &options, &events, &mut watched) {
         Ok(done) => Ended {
             stop: done.stop.map(|s| (s.t, s.name)),
             stats: done.stats,
@@ -518,7 +545,15 @@ pub fn simulate(model: &Model, settings: &Settings) -> anyhow::Result<Trajectory
         }),
         stats: ended.stats,
     };
-    Ok(Trajectory { columns: prepared.columns, rows, solution, settings: settings.clone(), stop: ended.stop })
+    let drift = prepared.drift();
+    Ok(Trajectory {
+        columns: prepared.columns,
+        rows,
+        solution,
+        settings: settings.clone(),
+        stop: ended.stop,
+        drift,
+    })
 }
 
 /// A prescribed motion (every coordinate fixed: Examples 6.1, 6.6): nothing to integrate, the
@@ -623,6 +658,7 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
         stop: ended.stop.as_ref().map(|(t, c)| (*t, c.as_str())),
         stats: &ended.stats,
         partial: reason.as_deref(),
+        drift: prepared.drift(),
     };
     let written = writer.finish(&ending).context("cannot write the trajectory")?;
     match written {
@@ -673,6 +709,7 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
             settings.rtol
         )?;
     }
+    projection::report(&prepared, &settings, err)?;
     // a stop condition that never fires is reported, not an error
     if !model.stop_when.is_empty() && ended.stop.is_none() {
         let conditions: Vec<&str> = model.stop_when.iter().map(|c| c.text.as_str()).collect();

@@ -31,6 +31,8 @@ pub(crate) struct Ending<'a> {
     pub(crate) stats: &'a Stats,
     /// Why the run failed, when it did: the rows written are those computed before.
     pub(crate) partial: Option<&'a str>,
+    /// With `[constraints]`: the largest `|phi|` at the rows (`"constraint_drift"`).
+    pub(crate) drift: Option<f64>,
 }
 
 /// The reason of a partial output on one line.
@@ -130,6 +132,10 @@ impl<W: Write> JsonWriter<W> {
             ",\n    \"rhs_evaluations\": {},\n    \"jacobian_evaluations\": {}\n  }}",
             st.rhs_evaluations, st.jacobian_evaluations
         )?;
+        if let Some(drift) = ending.drift {
+            out.write_all(b",\n  \"constraint_drift\": ")?;
+            serde_json::to_writer(&mut *out, &drift)?;
+        }
         if let Some(reason) = ending.partial {
             out.write_all(b",\n  \"partial\": true,\n  \"reason\": ")?;
             serde_json::to_writer(&mut *out, &one_line(reason))?;
@@ -241,6 +247,8 @@ struct JsonTrajectory<'a> {
     rows: &'a [Vec<f64>],
     stop: Option<JsonStop>,
     stats: JsonStats,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    constraint_drift: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -275,6 +283,7 @@ pub fn json(model: &Model, tr: &Trajectory) -> anyhow::Result<String> {
             rhs_evaluations: st.rhs_evaluations,
             jacobian_evaluations: st.jacobian_evaluations,
         },
+        constraint_drift: tr.drift,
     };
     Ok(serde_json::to_string_pretty(&j)? + "\n")
 }
