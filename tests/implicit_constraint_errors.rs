@@ -1,7 +1,7 @@
 //! The mistakes of `[constraints]` (issue 13, item 5): each a diagnostic with the file, the
 //! line and column of the constraint, and a hint; never a panic or a wrong answer.
 
-use motus::model::{ModelError, derive_model, parse_model};
+use motus::model::{ModelError, derive_model, derive_model_by_moment, parse_model};
 
 /// A pendulum in the plane, Cartesian, with `constraints` (TOML lines) and `initial`.
 fn model(constraints: &str, initial: &str) -> String {
@@ -128,4 +128,13 @@ fn a_well_posed_pendulum_derives() {
         .expect("a value");
     // hanging straight down (g along +i) and moving at 3 m/s: T = m*g + m*v^2/l
     assert!((v - (9.81 + 9.0 / 2.0)).abs() < 1e-12, "T = {v}");
+}
+
+#[test]
+fn the_moment_route_refuses_constraints() {
+    // (6.79) has no rows for phi'' = 0: refused rather than derived without the constraint
+    let src = model("rod = \"x^2 + y^2 - l^2\"", START);
+    let m = parse_model("pendulum.toml", &src).unwrap_or_else(|e| panic!("{}", e.report()));
+    let e = derive_model_by_moment(&m).expect_err("refused");
+    assert_eq!(e.to_string(), "the moment-of-momentum route needs a model without [constraints]");
 }

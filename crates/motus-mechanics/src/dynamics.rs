@@ -506,6 +506,10 @@ pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveErro
     let [p] = problem.particles.as_slice() else {
         return Err(MechanicsError::MomentOfMomentum("one particle").into());
     };
+    if !problem.constraints.is_empty() {
+        // the route has no rows for `phi'' = 0` nor columns for the multipliers
+        return Err(MechanicsError::MomentOfMomentum("a model without [constraints]").into());
+    }
     let frame = &problem.frame;
     if !frame.angular_velocity.is_zero() {
         return Err(MechanicsError::MomentOfMomentum("a frame that does not turn").into());
