@@ -40,9 +40,12 @@
 mod closed_form;
 mod equilibria;
 mod error;
+mod first_integral;
+mod integrate;
 mod linalg;
 mod linear;
 mod poly;
+pub mod quadrature;
 mod report;
 mod response;
 mod sign;
@@ -55,6 +58,8 @@ use std::collections::BTreeMap;
 pub use closed_form::{ClosedForm, Definition, Named, Root, Unavailable, closed_form};
 pub use equilibria::{Value, format_number};
 pub use error::AnalysisError;
+pub use first_integral::{FirstIntegral, Oscillation, first_integral};
+pub use integrate::antiderivative;
 pub use response::ForcedResponse;
 pub use sign::{Condition, Constraint, Relation, Sign};
 pub use stability::{Class, classify};
@@ -80,11 +85,14 @@ pub struct Options {
     pub set: Vec<(Symbol, Expr)>,
     /// Grid points of the numeric root search in one coordinate.
     pub samples: usize,
+    /// Report why there is no first integral (6.98c) when there is none (`--period`); it is
+    /// reported whenever there is one.
+    pub period: bool,
 }
 
 impl Default for Options {
     fn default() -> Options {
-        Options { ranges: Vec::new(), set: Vec::new(), samples: 4000 }
+        Options { ranges: Vec::new(), set: Vec::new(), samples: 4000, period: false }
     }
 }
 
@@ -120,6 +128,9 @@ pub struct Analysis {
     pub equilibria: Vec<Equilibrium>,
     pub closed_form: Option<ClosedForm>,
     pub response: Option<ForcedResponse>,
+    /// The first integral (6.98c), the turning points and the period (6.99g) of one
+    /// autonomous coordinate; `Err`: why there is none (kept only when asked for).
+    pub first_integral: Option<Result<FirstIntegral, String>>,
     /// What could not be done and why, what was done numerically.
     pub notes: Vec<String>,
     /// The names the text gives the chapter's `α`, `β` of (6.102): `alpha`, `beta`, or with a
@@ -156,6 +167,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
             equilibria: Vec::new(),
             closed_form: None,
             response: None,
+            first_integral: None,
             notes: vec![
                 "no free coordinate: the motion is prescribed (only the reactions are solved for), so there is nothing to analyse"
                     .to_owned(),
@@ -206,6 +218,10 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
         }
     };
     let response = response::forced_response(&mut ctx);
+    let first_integral = match first_integral(&sys) {
+        Ok(fi) => Some(Ok(fi)),
+        Err(why) => options.period.then_some(Err(why)),
+    };
     let mut names = closed_form::Names::new(&ctx);
     let alpha_beta_names = (names.fresh("alpha"), names.fresh("beta"));
     Ok(Analysis {
@@ -213,6 +229,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
         equilibria: out,
         closed_form: closed,
         response,
+        first_integral,
         notes,
         alpha_beta_names,
     })

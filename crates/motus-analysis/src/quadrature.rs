@@ -1,0 +1,150 @@
+//! The numbers of a first integral `x'^2 = V(x)` (§6.13): the turning points `V(a) = V(b) = 0`
+//! that bracket the initial state, and the period (6.99g) `τ = 2 ∫_a^b dx/√V(x)`.
+//!
+//! The period's integrand has inverse-square-root singularities at both ends. With
+//! `x = (a + b)/2 - (b - a)/2 * cos(s)`, `s ∈ [0, π]`, and `V = (x - a)(b - x) W(x)`, it becomes
+//! `1/√W(x(s))`: smooth, even and 2π-periodic in `s`, so the midpoint rule converges
+//! exponentially (doubled until two estimates agree to 1e-11: the finer one's error is then about the square
+//! of that, and doubling further would only gather the rounding of `V` near the ends).
+
+/// Why there is no period.
+#[derive(Clone, Debug, PartialEq)]
+pub enum NoPeriod {
+    /// `V(x0) < 0`: the initial state is not on the curve (should not happen).
+    NegativeAtStart(f64),
+    /// `V(x) > 0` on one side as far as searched: the motion does not turn there.
+    NoTurningPoint { side: &'static str, searched_to: f64 },
+    /// `V` undefined before it vanishes (the edge of the equation's domain).
+    Undefined { at: f64 },
+    /// At rest where `V` is zero on both sides: an equilibrium, no oscillation.
+    AtRest,
+    /// `V ≤ 0` inside `(a, b)`, or the quadrature did not settle.
+    Quadrature(String),
+}
+
+impl std::fmt::Display for NoPeriod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NoPeriod::NegativeAtStart(v) => write!(f, "v^2 = {v} < 0 at the initial state"),
+            NoPeriod::NoTurningPoint { side, searched_to } => write!(
+                f,
+                "no turning point {side} of the initial state (v^2 > 0 up to {}): the motion is not an oscillation",
+                crate::format_number(*searched_to)
+            ),
+            NoPeriod::Undefined { at } => write!(
+                f,
+                "v^2 is undefined at {} before it vanishes: no turning point there",
+                crate::format_number(*at)
+            ),
+            NoPeriod::AtRest => write!(f, "at rest at an equilibrium: no oscillation"),
+            NoPeriod::Quadrature(why) => write!(f, "{why}"),
+        }
+    }
+}
+
+/// How far (in units of `max(1, |x0|)`) a turning point is searched for.
+const SEARCH_LIMIT: f64 = 1e3;
+
+/// The root of `v` in `[lo, hi]` (`v(lo) > 0 >= v(hi)` or the reverse) by bisection to the
+/// last bit.
+fn bisect(v: &dyn Fn(f64) -> Option<f64>, mut inside: f64, mut outside: f64) -> f64 {
+    loop {
+        let mid = 0.5 * (inside + outside);
+        if mid == inside || mid == outside {
+            return outside;
+        }
+        match v(mid) {
+            Some(y) if y > 0.0 => inside = mid,
+            _ => outside = mid,
+        }
+    }
+}
+
+/// March from `x0` in direction `dir` (±1) until `v` is no longer positive; the root.
+fn march(v: &dyn Fn(f64) -> Option<f64>, x0: f64, dir: f64) -> Result<f64, NoPeriod> {
+    let scale = x0.abs().max(1.0);
+    let (mut h, max_h) = (1e-6 * scale, 1e-2 * scale);
+    let mut inside = x0;
+    loop {
+        let x = inside + dir * h;
+        match v(x) {
+            Some(y) if y > 0.0 => inside = x,
+            Some(_) => return Ok(bisect(v, inside, x)),
+            None => {
+                // undefined: the root may lie just before; else the domain ends first
+                if h <= 1e-12 * scale {
+                    return Err(NoPeriod::Undefined { at: x });
+                }
+                h *= 0.5;
+                continue;
+            }
+        }
+        if (inside - x0).abs() > SEARCH_LIMIT * scale {
+            return Err(NoPeriod::NoTurningPoint {
+                side: if dir > 0.0 { "above" } else { "below" },
+                searched_to: inside,
+            });
+        }
+        h = (h * 1.2).min(max_h);
+    }
+}
+
+/// The turning points `a < b` around `x0`: `v(x0) > 0` (moving), or `x0` itself a turning
+/// point (at rest) with the motion on the side where `v > 0`.
+pub fn turning_points(v: &dyn Fn(f64) -> Option<f64>, x0: f64) -> Result<(f64, f64), NoPeriod> {
+    let v0 = v(x0).ok_or(NoPeriod::Undefined { at: x0 })?;
+    let scale = x0.abs().max(1.0);
+    if v0 > 0.0 {
+        return Ok((march(v, x0, -1.0)?, march(v, x0, 1.0)?));
+    }
+    if v0 < -1e-12 {
+        return Err(NoPeriod::NegativeAtStart(v0));
+    }
+    let h = 1e-7 * scale;
+    let up = v(x0 + h).is_some_and(|y| y > 0.0);
+    let down = v(x0 - h).is_some_and(|y| y > 0.0);
+    match (down, up) {
+        (false, true) => Ok((x0, march(v, x0 + h, 1.0)?)),
+        (true, false) => Ok((march(v, x0 - h, -1.0)?, x0)),
+        _ => Err(NoPeriod::AtRest),
+    }
+}
+
+/// `2 ∫_a^b dx/√v(x)` (6.99g) for `v > 0` on `(a, b)` with simple zeros at both ends.
+pub fn period(v: &dyn Fn(f64) -> Option<f64>, a: f64, b: f64) -> Result<f64, NoPeriod> {
+    let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+    let integrand = |s: f64| -> Result<f64, NoPeriod> {
+        let x = mid - half * s.cos();
+        match v(x) {
+            Some(y) if y > 0.0 => Ok(half * s.sin() / y.sqrt()),
+            _ => Err(NoPeriod::Quadrature(format!(
+                "v^2 is not positive at {} between the turning points",
+                crate::format_number(x)
+            ))),
+        }
+    };
+    let midpoint = |n: usize| -> Result<f64, NoPeriod> {
+        let ds = std::f64::consts::PI / n as f64;
+        let mut sum = 0.0;
+        for k in 0..n {
+            sum += integrand((k as f64 + 0.5) * ds)?;
+        }
+        Ok(sum * ds)
+    };
+    let mut n = 16;
+    let mut last = midpoint(n)?;
+    while n < (1 << 20) {
+        n *= 2;
+        let next = midpoint(n)?;
+        // exponential convergence: the finer estimate's error is about the square of this
+        // difference; going on would only gather the rounding of `V` near the ends
+        if (next - last).abs() <= 1e-11 * next.abs() {
+            return Ok(2.0 * next);
+        }
+        last = next;
+    }
+    Err(NoPeriod::Quadrature(
+        "the period's quadrature did not settle (a turning point that is a double root: an unbounded period?)"
+            .to_owned(),
+    ))
+}
