@@ -13,7 +13,11 @@ fn pendulum_equilibria_json() {
     let v: serde_json::Value = serde_json::from_str(&out).expect("json");
     let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
     keys.sort_by_key(|k| out.find(&format!("\"{k}\"")));
-    assert_eq!(keys, ["equilibria", "closed_form", "named", "response"], "the keys, in this order");
+    assert_eq!(
+        keys,
+        ["equilibria", "closed_form", "named", "response", "first_integral"],
+        "the keys, in this order"
+    );
     let eq = v["equilibria"].as_array().unwrap();
     let classes: Vec<(&str, &str)> =
         eq.iter().map(|e| (e["values"]["phi"].as_str().unwrap(), e["class"].as_str().unwrap())).collect();

@@ -1,6 +1,6 @@
-//! `motus analyze MODEL [--format text|json] [--range q=a:b]… [--set name=expr]…`:
-//! relative equilibria, their stability, closed-form solutions and the forced response
-//! (motus-analysis).
+//! `motus analyze MODEL [--format text|json] [--range q=a:b]… [--set name=expr]… [--period]`:
+//! relative equilibria, their stability, closed-form solutions, the forced response and the
+//! first integral with its period (motus-analysis).
 
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
@@ -23,6 +23,10 @@ pub struct AnalyzeArgs {
     /// Replace a parameter by an expression before the analysis (`--set "F0=0"`, `--set "omega=sqrt(k_s/m)"`).
     #[arg(long = "set", value_name = "NAME=EXPR")]
     set: Vec<String>,
+    /// The first integral, turning points and period of one autonomous coordinate (§6.13),
+    /// or why there is none (they are in the report whenever there is one).
+    #[arg(long)]
+    period: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -47,7 +51,7 @@ pub fn run(args: &AnalyzeArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
         }
     };
     let (model, eom) = model;
-    let mut options = Options::default();
+    let mut options = Options { period: args.period, ..Options::default() };
     for r in &args.ranges {
         let what = format!("--range {r}");
         let Some((q, range)) = r.split_once('=') else {

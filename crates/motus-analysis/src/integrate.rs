@@ -11,6 +11,8 @@ use motus_expr::{BigRational, Expr, Func, Kind, Normalizer, Symbol};
 
 /// How deep the rules may nest (by parts, substitution): bounds the work on any input.
 const MAX_DEPTH: usize = 6;
+/// How many rule applications one integral may take (the substitutions branch).
+const MAX_STEPS: usize = 400;
 
 /// `∫ f dx`, checked: its derivative is `f` by the normal form, and numerically at the sample
 /// points (`values` binds the other symbols; a point where either side is undefined is skipped,
@@ -23,7 +25,8 @@ pub fn antiderivative(
     samples: &[f64],
 ) -> Option<Expr> {
     let f = norm.normal_expr(f);
-    let result = integrate(norm, &f, x, MAX_DEPTH)?;
+    let mut budget = MAX_STEPS;
+    let result = integrate(norm, &f, x, MAX_DEPTH, &mut budget)?;
     let back = result.diff(x).ok()?;
     if !norm.normalize(&(&back - &f)).is_zero() {
         return None;
@@ -52,17 +55,24 @@ fn linear_slope(norm: &mut Normalizer<'_>, u: &Expr, x: Symbol) -> Option<Expr> 
     (!a.contains(x) && !a.is_zero()).then_some(a)
 }
 
-fn integrate(norm: &mut Normalizer<'_>, f: &Expr, x: Symbol, depth: usize) -> Option<Expr> {
+fn integrate(
+    norm: &mut Normalizer<'_>,
+    f: &Expr,
+    x: Symbol,
+    depth: usize,
+    budget: &mut usize,
+) -> Option<Expr> {
     if !f.contains(x) {
         return Some(f * &Expr::sym(x));
     }
-    if depth == 0 {
+    if depth == 0 || *budget == 0 {
         return None;
     }
+    *budget -= 1;
     if let Kind::Add(terms) = f.kind() {
         let mut parts = Vec::with_capacity(terms.len());
         for t in terms.iter() {
-            parts.push(integrate(norm, t, x, depth)?);
+            parts.push(integrate(norm, t, x, depth, budget)?);
         }
         return Some(Expr::add(parts));
     }
@@ -70,11 +80,16 @@ fn integrate(norm: &mut Normalizer<'_>, f: &Expr, x: Symbol, depth: usize) -> Op
     if let Kind::Mul(factors) = f.kind() {
         let (constant, rest): (Vec<Expr>, Vec<Expr>) = factors.iter().cloned().partition(|e| !e.contains(x));
         if !constant.is_empty() {
-            return Some(Expr::mul(constant) * integrate(norm, &Expr::mul(rest), x, depth)?);
+            return Some(Expr::mul(constant) * integrate(norm, &Expr::mul(rest), x, depth, budget)?);
         }
     }
     if let Some(r) = table(norm, f, x) {
         return Some(r);
+    }
+    if let Some(single) = combined_powers(norm, f, x)
+        && !matches!(single.kind(), Kind::Mul(fs) if fs.iter().filter(|e| e.contains(x)).count() > 1)
+    {
+        return integrate(norm, &single, x, depth - 1, budget);
     }
     // a fraction whose numerator is a sum: term by term (each term normalised on its own)
     let nf = norm.normalize(f);
@@ -86,14 +101,14 @@ fn integrate(norm: &mut Normalizer<'_>, f: &Expr, x: Symbol, depth: usize) -> Op
         let mut parts = Vec::with_capacity(terms.len());
         for t in terms.iter() {
             let term = norm.normal_expr(&(t / &den));
-            parts.push(integrate(norm, &term, x, depth - 1)?);
+            parts.push(integrate(norm, &term, x, depth - 1, budget)?);
         }
         return Some(Expr::add(parts));
     }
-    if let Some(r) = by_parts(norm, f, x, depth) {
+    if let Some(r) = by_parts(norm, f, x, depth, budget) {
         return Some(r);
     }
-    derivative_divides(norm, f, x, depth)
+    derivative_divides(norm, f, x, depth, budget)
 }
 
 /// The table: `x^n`, `(a*x + b)^n`, `log`-free elementary functions of a linear argument.
@@ -136,6 +151,39 @@ fn table(norm: &mut Normalizer<'_>, f: &Expr, x: Symbol) -> Option<Expr> {
     }
 }
 
+/// A product of powers of one base as a single power times a constant: `sqrt(2*x + 1)/(x + 1/2)`
+/// (how the normal form writes `2*(2*x + 1)^(-1/2)`, its bases monic) is `2*(2*x + 1)^(-1/2)`.
+/// A base that is `c` times the reference base must carry an integer exponent (`(c*u)^n =
+/// c^n*u^n` holds for those only); the reference is the base of a fractional power, if any.
+fn combined_powers(norm: &mut Normalizer<'_>, f: &Expr, x: Symbol) -> Option<Expr> {
+    let Kind::Mul(factors) = f.kind() else { return None };
+    let split = |e: &Expr| match e.kind() {
+        Kind::Pow(b, n) if n.as_num().is_some() => (b.clone(), n.clone()),
+        _ => (e.clone(), Expr::one()),
+    };
+    let (constant, varying): (Vec<Expr>, Vec<Expr>) = factors.iter().cloned().partition(|e| !e.contains(x));
+    if varying.len() < 2 {
+        return None;
+    }
+    let parts: Vec<(Expr, Expr)> = varying.iter().map(split).collect();
+    let fractional = |n: &Expr| n.as_num().is_some_and(|n| !n.is_integer());
+    let reference = parts.iter().find(|(_, n)| fractional(n)).unwrap_or(&parts[0]).0.clone();
+    let mut scale = constant;
+    let mut exponent = Vec::new();
+    for (b, n) in &parts {
+        if *b != reference {
+            let c = norm.normal_expr(&(b / &reference));
+            if c.contains(x) || fractional(n) {
+                return None;
+            }
+            scale.push(Expr::pow(c, n.clone()));
+        }
+        exponent.push(n.clone());
+    }
+    let single = Expr::pow(reference, Expr::add(exponent));
+    Some(Expr::mul(scale) * single)
+}
+
 /// The degree of `p` as a polynomial in `x` with coefficients free of `x`, if it is one.
 fn polynomial_degree(p: &Expr, x: Symbol) -> Option<u32> {
     match p.kind() {
@@ -154,7 +202,13 @@ fn polynomial_degree(p: &Expr, x: Symbol) -> Option<u32> {
 
 /// `∫ P(x)*g(x) dx = P*G - ∫ P'*G dx` for a polynomial `P` and `g` in the table whose
 /// antiderivative `G` is again in it (`sin`, `cos`, `exp`, … of a linear argument).
-fn by_parts(norm: &mut Normalizer<'_>, f: &Expr, x: Symbol, depth: usize) -> Option<Expr> {
+fn by_parts(
+    norm: &mut Normalizer<'_>,
+    f: &Expr,
+    x: Symbol,
+    depth: usize,
+    budget: &mut usize,
+) -> Option<Expr> {
     let Kind::Mul(factors) = f.kind() else { return None };
     let (poly, rest): (Vec<Expr>, Vec<Expr>) =
         factors.iter().cloned().partition(|e| polynomial_degree(e, x).is_some_and(|d| d > 0));
@@ -173,7 +227,7 @@ fn by_parts(norm: &mut Normalizer<'_>, f: &Expr, x: Symbol, depth: usize) -> Opt
     let big_g = table(norm, g, x)?;
     let dp = norm.normal_expr(&p.diff(x).ok()?);
     let rest = norm.normal_expr(&(&dp * &big_g));
-    Some(&p * &big_g - integrate(norm, &rest, x, depth - 1)?)
+    Some(&p * &big_g - integrate(norm, &rest, x, depth - 1, budget)?)
 }
 
 /// The subexpressions that may be the `u` of a substitution: arguments of functions and bases
@@ -213,7 +267,13 @@ fn replace(e: &Expr, u: &Expr, by: &Expr) -> Expr {
 }
 
 /// `∫ h(u)*u' dx = H(u)`: for each candidate `u`, `f/u'` written in `u` alone.
-fn derivative_divides(norm: &mut Normalizer<'_>, f: &Expr, x: Symbol, depth: usize) -> Option<Expr> {
+fn derivative_divides(
+    norm: &mut Normalizer<'_>,
+    f: &Expr,
+    x: Symbol,
+    depth: usize,
+    budget: &mut usize,
+) -> Option<Expr> {
     let fresh = Symbol::new("__motus_integration_u");
     for u in candidates(f, x) {
         let Ok(du) = u.diff(x) else { continue };
@@ -222,11 +282,14 @@ fn derivative_divides(norm: &mut Normalizer<'_>, f: &Expr, x: Symbol, depth: usi
         }
         let ratio = norm.normal_expr(&(f / &du));
         let u_normal = norm.normal_expr(&u);
-        let in_u = replace(&replace(&ratio, &u, &Expr::sym(fresh)), &u_normal, &Expr::sym(fresh));
+        let minus_u = norm.normal_expr(&-&u);
+        let big_u = Expr::sym(fresh);
+        let in_u = replace(&replace(&replace(&ratio, &u, &big_u), &u_normal, &big_u), &minus_u, &-&big_u);
+        let in_u = norm.normal_expr(&in_u);
         if in_u.contains(x) {
             continue;
         }
-        if let Some(h) = integrate(norm, &in_u, fresh, depth - 1) {
+        if let Some(h) = integrate(norm, &in_u, fresh, depth - 1, budget) {
             return Some(h.subs(fresh, &u));
         }
     }

@@ -28,7 +28,7 @@ impl std::fmt::Display for NoPeriod {
             NoPeriod::NegativeAtStart(v) => write!(f, "v^2 = {v} < 0 at the initial state"),
             NoPeriod::NoTurningPoint { side, searched_to } => write!(
                 f,
-                "no turning point {side} of the initial state (v^2 > 0 up to {}): the motion is not an oscillation",
+                "no turning point {side} the initial state (v^2 > 0 up to {}): the motion is not an oscillation",
                 crate::format_number(*searched_to)
             ),
             NoPeriod::Undefined { at } => write!(
@@ -43,7 +43,7 @@ impl std::fmt::Display for NoPeriod {
 }
 
 /// How far (in units of `max(1, |x0|)`) a turning point is searched for.
-const SEARCH_LIMIT: f64 = 1e3;
+const SEARCH_LIMIT: f64 = 1e2;
 
 /// The root of `v` in `[lo, hi]` (`v(lo) > 0 >= v(hi)` or the reverse) by bisection to the
 /// last bit.
@@ -85,6 +85,8 @@ fn march(v: &dyn Fn(f64) -> Option<f64>, x0: f64, dir: f64) -> Result<f64, NoPer
                 searched_to: inside,
             });
         }
+        // bounded: a wider step could pass over a narrow interval where v^2 < 0 (a dip the
+        // steps still miss makes v^2 negative inside (a, b): `period` then says so)
         h = (h * 1.2).min(max_h);
     }
 }
@@ -133,7 +135,7 @@ pub fn period(v: &dyn Fn(f64) -> Option<f64>, a: f64, b: f64) -> Result<f64, NoP
     };
     let mut n = 16;
     let mut last = midpoint(n)?;
-    while n < (1 << 20) {
+    while n < (1 << 16) {
         n *= 2;
         let next = midpoint(n)?;
         // exponential convergence: the finer estimate's error is about the square of this

@@ -9,7 +9,10 @@
 //! (`where` in order: each value uses the parameters, the initial values and earlier names);
 //! the response's `steady_state_named` is `H*sin(Omega*t - lambda)` in the same names. An equilibrium's `condition` joins its
 //! existence condition and the signs its class rests on; `frequency` lists several
-//! frequencies separated by `, `.
+//! frequencies separated by `, `. `first_integral` (one autonomous coordinate, (6.98c)):
+//! `{"coordinate", "factor": q, "p", "v_squared", "turning_points": [a, b]|null,
+//! "period": tau|null, "no_period": "<why>"|null}|null`; `no_first_integral`: why there is
+//! none, present only when asked for (`--period`).
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -66,11 +69,25 @@ struct JsonNamed {
 }
 
 #[derive(serde::Serialize)]
+struct JsonFirstIntegral {
+    coordinate: String,
+    factor: String,
+    p: String,
+    v_squared: String,
+    turning_points: Option<[f64; 2]>,
+    period: Option<f64>,
+    no_period: Option<String>,
+}
+
+#[derive(serde::Serialize)]
 struct JsonAnalysis {
     equilibria: Vec<JsonEquilibrium>,
     closed_form: Option<BTreeMap<String, String>>,
     named: Option<JsonNamed>,
     response: Option<JsonResponse>,
+    first_integral: Option<JsonFirstIntegral>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    no_first_integral: Option<String>,
 }
 
 fn joined(e: &Equilibrium) -> Option<String> {
@@ -148,7 +165,23 @@ impl Analysis {
                 c.into_option().map(|c| c.to_string())
             },
         });
-        JsonAnalysis { equilibria, closed_form, named, response }
+        let (first_integral, no_first_integral) = match &self.first_integral {
+            None => (None, None),
+            Some(Err(why)) => (None, Some(why.clone())),
+            Some(Ok(fi)) => (
+                Some(JsonFirstIntegral {
+                    coordinate: fi.coordinate.to_string(),
+                    factor: fi.factor.to_string(),
+                    p: fi.p.to_string(),
+                    v_squared: fi.v_squared.to_string(),
+                    turning_points: fi.motion.as_ref().ok().map(|m| [m.turning_points.0, m.turning_points.1]),
+                    period: fi.motion.as_ref().ok().map(|m| m.period),
+                    no_period: fi.motion.as_ref().err().cloned(),
+                }),
+                None,
+            ),
+        };
+        JsonAnalysis { equilibria, closed_form, named, response, first_integral, no_first_integral }
     }
 
     /// The analysis as text, for reading and diffing.
@@ -286,6 +319,31 @@ impl Analysis {
             }
             if let Some(c) = &r.class_condition {
                 writeln!(s, "  when: {c}")?;
+            }
+        }
+        match &self.first_integral {
+            None => {}
+            Some(Err(why)) => writeln!(s, "first integral: none ({why})")?,
+            Some(Ok(fi)) => {
+                let x = fi.coordinate;
+                writeln!(s, "first integral (6.98c), q({x})*{x}'^2 = p({x}):")?;
+                writeln!(s, "  {x}'^2 = {}", fi.v_squared)?;
+                if !fi.factor.is_one() {
+                    writeln!(s, "  q = {}, p = {}", fi.factor, fi.p)?;
+                }
+                match &fi.motion {
+                    Ok(m) => {
+                        let (a, b) = m.turning_points;
+                        writeln!(
+                            s,
+                            "  turning points: {x} = {}, {x} = {}",
+                            format_number(a),
+                            format_number(b)
+                        )?;
+                        writeln!(s, "  period (6.99g): tau = {}", format_number(m.period))?;
+                    }
+                    Err(why) => writeln!(s, "  period: none ({why})")?,
+                }
             }
         }
         if !self.notes.is_empty() {

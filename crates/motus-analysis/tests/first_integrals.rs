@@ -237,6 +237,8 @@ fn integrator_forms() {
         ("x/(1 + a^2*x^2)", "log(1 + a^2*x^2)/(2*a^2)"),
         ("cos(x)*sin(x)^3", "sin(x)^4/4"),
         ("(2*x + 1)^3", "(2*x + 1)^4/8"),
+        ("(2*x + 1)^(-1/2)", "sqrt(2*x + 1)"),
+        ("x/sqrt(a^2 - x^2)", "-sqrt(a^2 - x^2)"),
     ] {
         let got = antiderivative(&mut norm, &e(f), x, &values, &points).unwrap_or_else(|| panic!("∫ {f}"));
         // up to a constant: the difference at x = 1
