@@ -31,8 +31,12 @@ fn pendulum_equilibria_json() {
 fn slider_stability_condition_text() {
     let (code, out, err) = motus(&["analyze", &example("slider-spring.toml")]);
     assert_eq!((code, err.as_str()), (0, ""));
-    assert!(out.contains("class: infinitesimally stable"), "{out}");
-    assert!(out.contains("when: k_s/m - omega^2 > 0"), "{out}");
+    assert!(
+        out.contains(
+            "class: infinitesimally stable when k_s/m - omega^2 > 0; unstable when k_s/m - omega^2 < 0"
+        ),
+        "{out}"
+    );
     // with the table turning faster than p the same equilibrium is unstable
     let (code, out, _) = motus(&["analyze", &example("slider-spring.toml"), "--set", "omega=2*sqrt(k_s/m)"]);
     assert_eq!(code, 0);

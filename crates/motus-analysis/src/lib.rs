@@ -108,6 +108,9 @@ pub struct Equilibrium {
     pub class: Option<Class>,
     /// The signs taken at the parameter values that the class rests on; `None`: proved.
     pub condition: Option<Condition>,
+    /// The class on the other side of the one sign taken at the values, with its condition
+    /// (`unstable when k_s/m - omega^2 < 0`), for one coordinate.
+    pub otherwise: Option<(Class, Condition)>,
     /// `α`, `β` of (6.102), for one coordinate.
     pub alpha: Option<Expr>,
     pub beta: Option<Expr>,
@@ -192,6 +195,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
                 exists_if: found.exists_if.into_option(),
                 class: lin.class,
                 condition: lin.condition.into_option(),
+                otherwise: lin.otherwise,
                 alpha: lin.alpha,
                 beta: lin.beta,
                 stiffness: lin.stiffness,

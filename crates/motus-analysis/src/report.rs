@@ -8,7 +8,8 @@
 //! "response": {…}|null}`. `named` is the closed form in the chapter's named quantities
 //! (`where` in order: each value uses the parameters, the initial values and earlier names);
 //! the response's `steady_state_named` is `H*sin(Omega*t - lambda)` in the same names. An equilibrium's `condition` joins its
-//! existence condition and the signs its class rests on; `frequency` lists several
+//! existence condition and the signs its class rests on; `otherwise`: `[class, condition]` on
+//! the other side of the one sign taken at the values, or null; `frequency` lists several
 //! frequencies separated by `, `. `first_integral` (one autonomous coordinate, (6.98c)):
 //! `{"coordinate", "factor": q, "p", "v_squared", "turning_points": [a, b]|null,
 //! "period": tau|null, "no_period": "<why>"|null}|null`; `no_first_integral`: why there is
@@ -20,7 +21,7 @@ use std::fmt::Write;
 use serde::ser::{Serialize, Serializer};
 
 use crate::equilibria::format_number;
-use crate::{Analysis, Condition, Equilibrium};
+use crate::{Analysis, Class, Condition, Equilibrium};
 
 #[derive(serde::Serialize)]
 struct JsonEquilibrium {
@@ -31,6 +32,8 @@ struct JsonEquilibrium {
     beta: Option<String>,
     eigenvalues: Vec<[f64; 2]>,
     frequency: Option<String>,
+    /// The class on the other side of the one sign taken at the values, and when.
+    otherwise: Option<[String; 2]>,
 }
 
 #[derive(serde::Serialize)]
@@ -52,6 +55,8 @@ struct JsonResponse {
     steady_state_named: Option<String>,
     class: Option<&'static str>,
     condition: Option<String>,
+    /// `"not a steady state: the free motion is unstable"` when it is.
+    not_steady: Option<&'static str>,
 }
 
 #[derive(serde::Serialize)]
@@ -122,6 +127,7 @@ impl Analysis {
                 beta: e.beta.as_ref().map(ToString::to_string),
                 eigenvalues: e.eigenvalues.iter().map(|z| [z.re, z.im]).collect(),
                 frequency: frequency(e),
+                otherwise: e.otherwise.as_ref().map(|(c, when)| [c.to_string(), when.to_string()]),
             })
             .collect();
         let closed_form = self
@@ -164,6 +170,8 @@ impl Analysis {
                 }
                 c.into_option().map(|c| c.to_string())
             },
+            not_steady: (r.class == Some(Class::Unstable))
+                .then_some("not a steady state: the free motion is unstable"),
         });
         let (first_integral, no_first_integral) = match &self.first_integral {
             None => (None, None),
@@ -196,6 +204,14 @@ impl Analysis {
         if self.equilibria.is_empty() {
             writeln!(s, "  none")?;
         }
+        if self.equilibria.iter().any(|e| e.alpha.is_some()) {
+            let (alpha, beta) = &self.alpha_beta_names;
+            let q = self.coordinates.first().map(ToString::to_string).unwrap_or_default();
+            writeln!(
+                s,
+                "  ({alpha}, {beta}: the small motion chi = {q} - {q}_E about each obeys chi'' + {alpha}*chi' + {beta}*chi = 0 (6.102))"
+            )?;
+        }
         for e in &self.equilibria {
             let values: Vec<String> = e.values.iter().map(|(q, v)| format!("{q} = {}", v.text())).collect();
             writeln!(s, "  {}", values.join(", "))?;
@@ -217,12 +233,13 @@ impl Analysis {
                 writeln!(s, "    d(q'')/dq = [{}]", rows(&e.stiffness))?;
                 writeln!(s, "    d(q'')/dq' = [{}]", rows(&e.damping))?;
             }
-            match e.class {
-                Some(c) => writeln!(s, "    class: {c}")?,
-                None => writeln!(s, "    class: not decided")?,
-            }
-            if let Some(c) = &e.condition {
-                writeln!(s, "    when: {c}")?;
+            match (e.class, &e.condition, &e.otherwise) {
+                (None, _, _) => writeln!(s, "    class: not decided")?,
+                (Some(c), None, _) => writeln!(s, "    class: {c}")?,
+                (Some(c), Some(when), None) => writeln!(s, "    class: {c} when {when}")?,
+                (Some(c), Some(when), Some((other, other_when))) => {
+                    writeln!(s, "    class: {c} when {when}; {other} when {other_when}")?
+                }
             }
             if let Some(f) = frequency(e) {
                 writeln!(s, "    frequency: {f}")?;
@@ -277,49 +294,7 @@ impl Analysis {
             }
         }
         if let Some(r) = &self.response {
-            let l = &r.labels;
-            writeln!(s, "forced response of {}:", r.coordinate)?;
-            writeln!(s, "  natural frequency {} = {}", l.natural_frequency, r.natural_frequency)?;
-            writeln!(s, "  damping ratio {} = {}", l.damping_ratio, r.damping_ratio)?;
-            let omega = if l.forcing_frequency == r.forcing_frequency.to_string() {
-                l.forcing_frequency.clone()
-            } else {
-                format!("{} = {}", l.forcing_frequency, r.forcing_frequency)
-            };
-            writeln!(
-                s,
-                "  forcing frequency {omega}, amplitude {} = {}",
-                l.force_amplitude, r.force_amplitude
-            )?;
-            writeln!(
-                s,
-                "  static deflection {} = {}, frequency ratio {} = {}",
-                l.static_deflection, r.static_deflection, l.frequency_ratio, r.frequency_ratio
-            )?;
-            writeln!(s, "  amplitude {} = {}", l.amplitude, r.amplitude)?;
-            writeln!(s, "  phase lag {} = {}", l.phase, r.phase)?;
-            writeln!(s, "  magnification = {}", r.magnification)?;
-            match (&r.damped_resonance, &r.peak_magnification) {
-                (Some(x), Some(a)) => {
-                    writeln!(s, "  damped resonance {}* = {x}", l.frequency_ratio)?;
-                    writeln!(s, "  peak magnification = {a}")?;
-                    if let Some(c) = &r.resonance_condition {
-                        writeln!(s, "  when: {c}")?;
-                    }
-                }
-                _ => writeln!(s, "  damped resonance: none")?,
-            }
-            writeln!(s, "  transmissibility {} = {}", l.transmissibility, r.transmissibility)?;
-            match &r.steady_state_named {
-                Some(named) => writeln!(s, "  steady state: {named} = {}", r.steady_state)?,
-                None => writeln!(s, "  steady state: {}", r.steady_state)?,
-            }
-            if let Some(c) = r.class {
-                writeln!(s, "  free motion: {c}")?;
-            }
-            if let Some(c) = &r.class_condition {
-                writeln!(s, "  when: {c}")?;
-            }
+            self.write_response(s, r)?;
         }
         match &self.first_integral {
             None => {}
@@ -351,6 +326,68 @@ impl Analysis {
             for n in &self.notes {
                 writeln!(s, "  {n}")?;
             }
+        }
+        Ok(())
+    }
+}
+
+impl Analysis {
+    fn write_response(&self, s: &mut String, r: &crate::ForcedResponse) -> std::fmt::Result {
+        let l = &r.labels;
+        if r.class == Some(Class::Unstable) {
+            // an unstable free motion grows: the particular solution is no steady state
+            let when = r.class_condition.as_ref().map(|c| format!(" when {c}")).unwrap_or_default();
+            writeln!(
+                s,
+                "forced response of {}: not a steady state: the free motion is unstable{when}",
+                r.coordinate
+            )?;
+            return Ok(());
+        }
+        writeln!(s, "forced response of {}:", r.coordinate)?;
+        if r.real_natural_frequency {
+            writeln!(s, "  natural frequency {} = {}", l.natural_frequency, r.natural_frequency)?;
+            writeln!(s, "  damping ratio {} = {}", l.damping_ratio, r.damping_ratio)?;
+        } else {
+            writeln!(s, "  natural frequency: none (the stiffness is not positive)")?;
+        }
+        let omega = if l.forcing_frequency == r.forcing_frequency.to_string() {
+            l.forcing_frequency.clone()
+        } else {
+            format!("{} = {}", l.forcing_frequency, r.forcing_frequency)
+        };
+        writeln!(s, "  forcing frequency {omega}, amplitude {} = {}", l.force_amplitude, r.force_amplitude)?;
+        if r.real_natural_frequency {
+            writeln!(
+                s,
+                "  static deflection {} = {}, frequency ratio {} = {}",
+                l.static_deflection, r.static_deflection, l.frequency_ratio, r.frequency_ratio
+            )?;
+        }
+        writeln!(s, "  amplitude {} = {}", l.amplitude, r.amplitude)?;
+        writeln!(s, "  phase lag {} = {}", l.phase, r.phase)?;
+        if r.real_natural_frequency {
+            writeln!(s, "  magnification = {}", r.magnification)?;
+        }
+        match (&r.damped_resonance, &r.peak_magnification) {
+            (Some(x), Some(a)) => {
+                writeln!(s, "  damped resonance {}* = {x}", l.frequency_ratio)?;
+                writeln!(s, "  peak magnification = {a}")?;
+                if let Some(c) = &r.resonance_condition {
+                    writeln!(s, "  when: {c}")?;
+                }
+            }
+            _ => writeln!(s, "  damped resonance: none")?,
+        }
+        writeln!(s, "  transmissibility {} = {}", l.transmissibility, r.transmissibility)?;
+        match &r.steady_state_named {
+            Some(named) => writeln!(s, "  steady state: {named} = {}", r.steady_state)?,
+            None => writeln!(s, "  steady state: {}", r.steady_state)?,
+        }
+        match (r.class, &r.class_condition) {
+            (Some(c), Some(when)) => writeln!(s, "  free motion: {c} when {when}")?,
+            (Some(c), None) => writeln!(s, "  free motion: {c}")?,
+            (None, _) => {}
         }
         Ok(())
     }

@@ -27,6 +27,9 @@ pub struct ForcedResponse {
     pub coordinate: Symbol,
     /// `p = sqrt(β)`, the natural circular frequency.
     pub natural_frequency: Expr,
+    /// Whether `p` is real: `β > 0` (proved or at the values); otherwise `p`, `ζ`, `X_s` and
+    /// `ξ` are not printed.
+    pub real_natural_frequency: bool,
     /// `ζ = α/(2p)` (6.85).
     pub damping_ratio: Expr,
     /// `Ω`, the forcing frequency.
@@ -165,7 +168,8 @@ pub(crate) fn forced_response(ctx: &mut Ctx<'_>) -> Option<ForcedResponse> {
     // the steady state: Im/Re parts of (Q_s - i Q_c… ) / P(iΩ), written out
     let c1 = ctx.simplify(&((&qs * &re_p + &qc * &im_p) / &mod2));
     let c2 = ctx.simplify(&((&qc * &re_p - &qs * &im_p) / &mod2));
-    let k_part = ctx.simplify(&(&k0 / &beta));
+    // a constant force moves the rest point by K/β (none without one: not 0/0 when β = 0)
+    let k_part = if ctx.is_zero(&k0) { Expr::zero() } else { ctx.simplify(&(&k0 / &beta)) };
     let steady_state = Expr::add(vec![c1 * Expr::sin(wt.clone()), c2 * Expr::cos(wt), k_part]);
     let (da, db) = (ctx.decide(&alpha), ctx.decide(&beta));
     let mut class_cond = Condition::default();
@@ -194,9 +198,11 @@ pub(crate) fn forced_response(ctx: &mut Ctx<'_>) -> Option<ForcedResponse> {
     };
     let steady_state_named =
         named_steady_state(ctx, &labels, [&qs, &qc, &k0], &omega, &amplitude, &phase, &steady_state);
+    let real_natural_frequency = db.sign() == Some(Sign::Positive);
     Some(ForcedResponse {
         coordinate: q,
         natural_frequency: p,
+        real_natural_frequency,
         damping_ratio: zeta,
         forcing_frequency: omega,
         force_amplitude: q_amp,

@@ -67,6 +67,9 @@ pub struct Linearization {
     pub class: Option<Class>,
     /// The signs decided at the parameter values that the class rests on.
     pub condition: Condition,
+    /// One coordinate, the class resting on one sign taken at the values: the class with that
+    /// sign reversed, and its condition (`unstable when k_s/m - omega^2 < 0`).
+    pub otherwise: Option<(Class, Condition)>,
     /// The eigenvalues of the first-order Jacobian at the parameter values.
     pub eigenvalues: Vec<Complex64>,
     /// Circular frequencies of small oscillations (the imaginary parts of the roots).
@@ -92,6 +95,30 @@ fn table_condition(ctx: &mut Ctx<'_>, alpha: &Expr, da: Decided, beta: &Expr, db
     ctx.record(&mut cond, alpha, da);
     ctx.record(&mut cond, beta, db);
     cond
+}
+
+/// When exactly one of `α`, `β` has its sign taken at the values (nonzero) and the other is
+/// proved: the class with that sign reversed, and the reversed constraint.
+fn reversed(
+    ctx: &mut Ctx<'_>,
+    alpha: &Expr,
+    da: Decided,
+    beta: &Expr,
+    db: Decided,
+) -> Option<(Class, Condition)> {
+    let flip = |s: Sign| match s {
+        Sign::Positive => Some(Sign::Negative),
+        Sign::Negative => Some(Sign::Positive),
+        Sign::Zero => None,
+    };
+    let (class, e, s) = match (da, db) {
+        (Decided::ByValue(a), Decided::Proved(b)) => (classify(flip(a)?, b), alpha, flip(a)?),
+        (Decided::Proved(a), Decided::ByValue(b)) => (classify(a, flip(b)?), beta, flip(b)?),
+        _ => return None,
+    };
+    let mut cond = Condition::default();
+    cond.push(ctx.constraint(e, s));
+    Some((class, cond))
 }
 
 fn rounded(v: f64) -> f64 {
@@ -196,6 +223,7 @@ pub(crate) fn linearize(ctx: &mut Ctx<'_>, point: &[(Symbol, Expr)]) -> Result<L
         if let (Some(sa), Some(sb)) = (da.sign(), db.sign()) {
             lin.class = Some(classify(sa, sb));
             lin.condition = table_condition(ctx, &alpha, da, &beta, db);
+            lin.otherwise = reversed(ctx, &alpha, da, &beta, db);
         }
         // small oscillations: β - α²/4 > 0, the damped frequency (6.86e), (6.104d)
         let r2 = ctx.normal(&(&beta - Expr::rational(1, 4) * Expr::powi(alpha.clone(), 2)));
@@ -287,24 +315,31 @@ fn classify_several(
 ) {
     // symbolic roots, group by group
     let mut cond = Condition::default();
-    let mut real_parts: Vec<(Expr, usize, bool)> = Vec::new(); // (re, multiplicity, on a real root)
+    // the shape conditions of each group: an unstable class rests on its own group's only
+    let mut group_conds: Vec<Condition> = Vec::new();
+    let mut real_parts: Vec<(Expr, usize, bool, usize)> = Vec::new(); // (re, multiplicity, on a real root, group)
     let mut frequencies: Vec<Expr> = Vec::new();
     let mut symbolic = true;
     for comp in components(p, k) {
-        match group_clusters(ctx, p, k, &comp, &mut cond) {
+        let mut group_cond = Condition::default();
+        let group = group_conds.len();
+        let clusters = group_clusters(ctx, p, k, &comp, &mut group_cond);
+        cond.extend(&group_cond);
+        group_conds.push(group_cond);
+        match clusters {
             Ok(clusters) => {
                 for c in clusters {
                     match c.shape {
-                        Shape::Exp => real_parts.push((c.a, c.mult, true)),
+                        Shape::Exp => real_parts.push((c.a, c.mult, true, group)),
                         Shape::Trig => {
-                            real_parts.push((c.a.clone(), c.mult, false));
+                            real_parts.push((c.a.clone(), c.mult, false, group));
                             if !frequencies.iter().any(|f| ctx.equivalent(f, &c.b)) {
                                 frequencies.push(ctx.simplify(&c.b));
                             }
                         }
                         Shape::Hyper => {
-                            real_parts.push((c.b.clone(), c.mult, true));
-                            real_parts.push((ctx.normal(&-&c.b), c.mult, true));
+                            real_parts.push((c.b.clone(), c.mult, true, group));
+                            real_parts.push((ctx.normal(&-&c.b), c.mult, true, group));
                         }
                     }
                 }
@@ -317,21 +352,31 @@ fn classify_several(
     }
     if symbolic {
         let mut signs = Vec::new();
-        for (re, m, real) in &real_parts {
+        for (re, m, real, group) in &real_parts {
             let d = ctx.decide(re);
             let Some(s) = d.sign() else {
                 symbolic = false;
                 break;
             };
-            signs.push((s, d, re.clone(), *m, *real));
+            signs.push((s, d, re.clone(), *m, *real, *group));
         }
         if symbolic {
             let mut c2 = cond.clone();
-            let class = if let Some((_, d, re, _, _)) = signs.iter().find(|x| x.0 == Sign::Positive) {
+            // a root with a positive real part decides alone: proved, with no condition of its
+            // group, before one that rests on the values
+            let positive = |x: &&(Sign, Decided, Expr, usize, bool, usize)| x.0 == Sign::Positive;
+            let unconditional = signs
+                .iter()
+                .filter(positive)
+                .find(|x| matches!(x.1, Decided::Proved(_)) && group_conds[x.5].is_empty());
+            let class = if let Some((_, d, re, _, _, group)) =
+                unconditional.or_else(|| signs.iter().find(positive))
+            {
+                c2 = group_conds[*group].clone();
                 ctx.record(&mut c2, re, *d);
                 Some(Class::Unstable)
             } else {
-                for (_, d, re, _, _) in &signs {
+                for (_, d, re, _, _, _) in &signs {
                     ctx.record(&mut c2, re, *d);
                 }
                 let axis: Vec<_> = signs.iter().filter(|x| x.0 == Sign::Zero).collect();
