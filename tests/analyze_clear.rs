@@ -112,3 +112,17 @@ fn condition_printed_with_its_class() {
     }
     assert!(checked >= 20, "{checked}");
 }
+
+/// The two blocks on a turning rod: the common mode's root `omega` (> 0 for every value) makes
+/// every equilibrium unstable with no condition; the other mode's frequency is real only when
+/// `omega^2 - 2*k_s/m < 0`, and says so.
+#[test]
+fn always_unstable_has_no_condition_and_frequency_says_when_real() {
+    let out = analyze(&[&example("two-blocks-rod.toml")]);
+    let classes: Vec<&str> = out.lines().filter(|l| l.starts_with("    class:")).collect();
+    assert_eq!(classes, ["    class: unstable"; 3], "{out}");
+    assert!(
+        out.contains("    frequency: sqrt(2*k_s - m*omega^2)/sqrt(m) (real when omega^2 - 2*k_s/m < 0)\n"),
+        "{out}"
+    );
+}

@@ -121,6 +121,8 @@ pub struct Equilibrium {
     pub eigenvalues: Vec<Complex64>,
     /// The circular frequencies of small oscillations about it.
     pub frequencies: Vec<Expr>,
+    /// Where they are real, when decided at the parameter values; `None`: proved.
+    pub frequency_condition: Option<Condition>,
     pub notes: Vec<String>,
 }
 
@@ -202,6 +204,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
                 damping: lin.damping,
                 eigenvalues: lin.eigenvalues,
                 frequencies: lin.frequencies,
+                frequency_condition: lin.frequency_condition.into_option(),
                 notes: lin.notes,
             });
         }

@@ -32,6 +32,8 @@ struct JsonEquilibrium {
     beta: Option<String>,
     eigenvalues: Vec<[f64; 2]>,
     frequency: Option<String>,
+    /// Where the frequencies are real, when decided at the values.
+    frequency_condition: Option<String>,
     /// The class on the other side of the one sign taken at the values, and when.
     otherwise: Option<[String; 2]>,
 }
@@ -127,6 +129,7 @@ impl Analysis {
                 beta: e.beta.as_ref().map(ToString::to_string),
                 eigenvalues: e.eigenvalues.iter().map(|z| [z.re, z.im]).collect(),
                 frequency: frequency(e),
+                frequency_condition: e.frequency_condition.as_ref().map(ToString::to_string),
                 otherwise: e.otherwise.as_ref().map(|(c, when)| [c.to_string(), when.to_string()]),
             })
             .collect();
@@ -241,8 +244,10 @@ impl Analysis {
                     writeln!(s, "    class: {c} when {when}; {other} when {other_when}")?
                 }
             }
-            if let Some(f) = frequency(e) {
-                writeln!(s, "    frequency: {f}")?;
+            match (frequency(e), &e.frequency_condition) {
+                (Some(f), Some(c)) => writeln!(s, "    frequency: {f} (real when {c})")?,
+                (Some(f), None) => writeln!(s, "    frequency: {f}")?,
+                (None, _) => {}
             }
             if !e.eigenvalues.is_empty() {
                 let ev: Vec<String> = e.eigenvalues.iter().map(|z| complex(z.re, z.im)).collect();

@@ -74,6 +74,8 @@ pub struct Linearization {
     pub eigenvalues: Vec<Complex64>,
     /// Circular frequencies of small oscillations (the imaginary parts of the roots).
     pub frequencies: Vec<Expr>,
+    /// Where the frequencies are real, when that was decided at the parameter values.
+    pub frequency_condition: Condition,
     pub notes: Vec<String>,
 }
 
@@ -227,7 +229,9 @@ pub(crate) fn linearize(ctx: &mut Ctx<'_>, point: &[(Symbol, Expr)]) -> Result<L
         }
         // small oscillations: β - α²/4 > 0, the damped frequency (6.86e), (6.104d)
         let r2 = ctx.normal(&(&beta - Expr::rational(1, 4) * Expr::powi(alpha.clone(), 2)));
-        if ctx.decide(&r2).sign() == Some(Sign::Positive) {
+        let d2 = ctx.decide(&r2);
+        if d2.sign() == Some(Sign::Positive) {
+            ctx.record(&mut lin.frequency_condition, &r2, d2);
             let r = ctx.simplify(&Expr::sqrt(r2));
             lin.frequencies.push(r);
         }
@@ -362,17 +366,15 @@ fn classify_several(
         }
         if symbolic {
             let mut c2 = cond.clone();
-            // a root with a positive real part decides alone: proved, with no condition of its
-            // group, before one that rests on the values
+            // a root with a positive real part decides alone: one proved positive is there for
+            // every value of the parameters whatever the shape of its cluster (a ± i b or a ± b
+            // with a > 0, ±b with b > 0), so the class needs no condition; else the condition
+            // of its own group and its sign at the values
             let positive = |x: &&(Sign, Decided, Expr, usize, bool, usize)| x.0 == Sign::Positive;
-            let unconditional = signs
-                .iter()
-                .filter(positive)
-                .find(|x| matches!(x.1, Decided::Proved(_)) && group_conds[x.5].is_empty());
-            let class = if let Some((_, d, re, _, _, group)) =
-                unconditional.or_else(|| signs.iter().find(positive))
+            let proved = signs.iter().filter(positive).find(|x| matches!(x.1, Decided::Proved(_)));
+            let class = if let Some((_, d, re, _, _, group)) = proved.or_else(|| signs.iter().find(positive))
             {
-                c2 = group_conds[*group].clone();
+                c2 = if proved.is_some() { Condition::default() } else { group_conds[*group].clone() };
                 ctx.record(&mut c2, re, *d);
                 Some(Class::Unstable)
             } else {
@@ -394,6 +396,9 @@ fn classify_several(
             if class.is_some() {
                 lin.class = class;
                 lin.condition = c2;
+                if !frequencies.is_empty() {
+                    lin.frequency_condition = cond.clone();
+                }
                 lin.frequencies = frequencies;
             }
             return;

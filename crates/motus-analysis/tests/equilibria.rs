@@ -155,7 +155,17 @@ fn json_shape_and_determinism() {
     assert_eq!(keys(&json), ["closed_form", "equilibria", "first_integral", "named", "response"]);
     assert_eq!(
         keys(&json["equilibria"][0]),
-        ["alpha", "beta", "class", "condition", "eigenvalues", "frequency", "otherwise", "values"]
+        [
+            "alpha",
+            "beta",
+            "class",
+            "condition",
+            "eigenvalues",
+            "frequency",
+            "frequency_condition",
+            "otherwise",
+            "values"
+        ]
     );
     assert!(json["closed_form"].is_null());
     let again = analyze_system(&sys, &Options::default()).unwrap();
