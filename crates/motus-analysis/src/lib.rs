@@ -19,6 +19,9 @@
 //!    pendulum also in the chapter's named quantities with a `where:` list ([`Named`]);
 //! 4. the **forced response** ([`ForcedResponse`]) of one damped oscillator with a sinusoidal
 //!    forcing: `H`, `λ`, the magnification, `ξ*`, `α*`, `T_R` of §6.12.
+//! 5. the **first integral** ([`first_integral()`]) of one autonomous coordinate
+//!    `x'' = F(x) + G(x)*x'^2` (6.98a)–(6.98d) in closed form, the turning points and the
+//!    period (6.99g) for the initial state ([`quadrature`]).
 //!
 //! ## Symbolic first, numbers where a decision needs them
 //!
