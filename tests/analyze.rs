@@ -13,7 +13,11 @@ fn pendulum_equilibria_json() {
     let v: serde_json::Value = serde_json::from_str(&out).expect("json");
     let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
     keys.sort_by_key(|k| out.find(&format!("\"{k}\"")));
-    assert_eq!(keys, ["equilibria", "closed_form", "named", "response"], "the keys, in this order");
+    assert_eq!(
+        keys,
+        ["equilibria", "closed_form", "named", "response", "first_integral"],
+        "the keys, in this order"
+    );
     let eq = v["equilibria"].as_array().unwrap();
     let classes: Vec<(&str, &str)> =
         eq.iter().map(|e| (e["values"]["phi"].as_str().unwrap(), e["class"].as_str().unwrap())).collect();
@@ -27,8 +31,12 @@ fn pendulum_equilibria_json() {
 fn slider_stability_condition_text() {
     let (code, out, err) = motus(&["analyze", &example("slider-spring.toml")]);
     assert_eq!((code, err.as_str()), (0, ""));
-    assert!(out.contains("class: infinitesimally stable"), "{out}");
-    assert!(out.contains("when: k_s/m - omega^2 > 0"), "{out}");
+    assert!(
+        out.contains(
+            "class: infinitesimally stable when k_s/m - omega^2 > 0; unstable when k_s/m - omega^2 < 0"
+        ),
+        "{out}"
+    );
     // with the table turning faster than p the same equilibrium is unstable
     let (code, out, _) = motus(&["analyze", &example("slider-spring.toml"), "--set", "omega=2*sqrt(k_s/m)"]);
     assert_eq!(code, 0);

@@ -19,6 +19,9 @@
 //!    pendulum also in the chapter's named quantities with a `where:` list ([`Named`]);
 //! 4. the **forced response** ([`ForcedResponse`]) of one damped oscillator with a sinusoidal
 //!    forcing: `H`, `λ`, the magnification, `ξ*`, `α*`, `T_R` of §6.12.
+//! 5. the **first integral** ([`first_integral()`]) of one autonomous coordinate
+//!    `x'' = F(x) + G(x)*x'^2` (6.98a)–(6.98d) in closed form, the turning points and the
+//!    period (6.99g) for the initial state ([`quadrature`]).
 //!
 //! ## Symbolic first, numbers where a decision needs them
 //!
@@ -40,9 +43,12 @@
 mod closed_form;
 mod equilibria;
 mod error;
+mod first_integral;
+mod integrate;
 mod linalg;
 mod linear;
 mod poly;
+pub mod quadrature;
 mod report;
 mod response;
 mod sign;
@@ -55,6 +61,8 @@ use std::collections::BTreeMap;
 pub use closed_form::{ClosedForm, Definition, Named, Root, Unavailable, closed_form};
 pub use equilibria::{Value, format_number};
 pub use error::AnalysisError;
+pub use first_integral::{FirstIntegral, Oscillation, first_integral};
+pub use integrate::antiderivative;
 pub use response::ForcedResponse;
 pub use sign::{Condition, Constraint, Relation, Sign};
 pub use stability::{Class, classify};
@@ -80,11 +88,14 @@ pub struct Options {
     pub set: Vec<(Symbol, Expr)>,
     /// Grid points of the numeric root search in one coordinate.
     pub samples: usize,
+    /// Report why there is no first integral (6.98c) when there is none (`--period`); it is
+    /// reported whenever there is one.
+    pub period: bool,
 }
 
 impl Default for Options {
     fn default() -> Options {
-        Options { ranges: Vec::new(), set: Vec::new(), samples: 4000 }
+        Options { ranges: Vec::new(), set: Vec::new(), samples: 4000, period: false }
     }
 }
 
@@ -100,6 +111,9 @@ pub struct Equilibrium {
     pub class: Option<Class>,
     /// The signs taken at the parameter values that the class rests on; `None`: proved.
     pub condition: Option<Condition>,
+    /// The class on the other side of the one sign taken at the values, with its condition
+    /// (`unstable when k_s/m - omega^2 < 0`), for one coordinate.
+    pub otherwise: Option<(Class, Condition)>,
     /// `α`, `β` of (6.102), for one coordinate.
     pub alpha: Option<Expr>,
     pub beta: Option<Expr>,
@@ -110,6 +124,8 @@ pub struct Equilibrium {
     pub eigenvalues: Vec<Complex64>,
     /// The circular frequencies of small oscillations about it.
     pub frequencies: Vec<Expr>,
+    /// Where they are real, when decided at the parameter values; `None`: proved.
+    pub frequency_condition: Option<Condition>,
     pub notes: Vec<String>,
 }
 
@@ -120,6 +136,9 @@ pub struct Analysis {
     pub equilibria: Vec<Equilibrium>,
     pub closed_form: Option<ClosedForm>,
     pub response: Option<ForcedResponse>,
+    /// The first integral (6.98c), the turning points and the period (6.99g) of one
+    /// autonomous coordinate; `Err`: why there is none (kept only when asked for).
+    pub first_integral: Option<Result<FirstIntegral, String>>,
     /// What could not be done and why, what was done numerically.
     pub notes: Vec<String>,
     /// The names the text gives the chapter's `α`, `β` of (6.102): `alpha`, `beta`, or with a
@@ -156,6 +175,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
             equilibria: Vec::new(),
             closed_form: None,
             response: None,
+            first_integral: None,
             notes: vec![
                 "no free coordinate: the motion is prescribed (only the reactions are solved for), so there is nothing to analyse"
                     .to_owned(),
@@ -180,12 +200,14 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
                 exists_if: found.exists_if.into_option(),
                 class: lin.class,
                 condition: lin.condition.into_option(),
+                otherwise: lin.otherwise,
                 alpha: lin.alpha,
                 beta: lin.beta,
                 stiffness: lin.stiffness,
                 damping: lin.damping,
                 eigenvalues: lin.eigenvalues,
                 frequencies: lin.frequencies,
+                frequency_condition: lin.frequency_condition.into_option(),
                 notes: lin.notes,
             });
         }
@@ -206,6 +228,10 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
         }
     };
     let response = response::forced_response(&mut ctx);
+    let first_integral = match first_integral(&sys) {
+        Ok(fi) => Some(Ok(fi)),
+        Err(why) => options.period.then_some(Err(why)),
+    };
     let mut names = closed_form::Names::new(&ctx);
     let alpha_beta_names = (names.fresh("alpha"), names.fresh("beta"));
     Ok(Analysis {
@@ -213,6 +239,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
         equilibria: out,
         closed_form: closed,
         response,
+        first_integral,
         notes,
         alpha_beta_names,
     })
