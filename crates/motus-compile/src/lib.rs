@@ -57,6 +57,10 @@
 //!   `y = [q1, q1', q2, q2', …]`, `dy = [q1', q1'', …]`, with the reactions and extra scalar
 //!   outputs (stop conditions) compiled in the same graph, where `q''` and reaction names
 //!   stand for their computed values.
+//! - **Mass-matrix systems.** [`MassMatrixSystem`] compiles `M(q, t) q'' = f(q, q', t)`: one
+//!   tape (interpreted, or native with `into_native`) fills `M` and `f`, then an LU
+//!   factorisation with partial pivoting ([`lu_solve_in_place`]) gives `q''` in buffers
+//!   allocated at construction; a singular `M` is a [`SingularMassMatrix`] error.
 //! - **Source export.** [`Tape::to_rust`], [`Tape::to_c`]: one `let` / `const double` per
 //!   instruction, the same operations in the same order; [`Tape::to_rust_with_prelude`] and
 //!   [`Tape::to_c_with_prelude`] also write the prelude and the body as two functions, so
@@ -68,6 +72,7 @@ mod error;
 mod export;
 mod interp;
 mod lower;
+mod mass_matrix;
 mod system;
 mod tape;
 
@@ -77,6 +82,7 @@ mod jit;
 pub use error::CompileError;
 pub use interp::{Compiled, Scratch};
 pub use lower::{TapeBuilder, Value};
+pub use mass_matrix::{MassMatrixSystem, SingularMassMatrix, lu_solve_in_place};
 pub use system::FirstOrderSystem;
 pub use tape::{Inputs, Instr, Op, Tape};
 

@@ -208,9 +208,19 @@ fn context_vectors(k: &Kinematics, all: &[(String, Kinematics)]) -> Vec<(Symbol,
 /// Derive the equations of motion of `problem`.
 pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
     let mut normalizer = Normalizer::new(&problem.assumptions);
+    let (free, components) = newton_euler_components(problem, &mut normalizer)?;
+    solve_components(problem, free, components, &mut normalizer)
+}
+
+/// The free coordinates of `problem` and its Newton–Euler components, in particle and basis
+/// order (shared by the explicit solve and the mass-matrix form, crate::mass_matrix).
+pub(crate) fn newton_euler_components(
+    problem: &Problem,
+    normalizer: &mut Normalizer<'_>,
+) -> Result<(Vec<Symbol>, Vec<Component>), DeriveError> {
     let mut all = Vec::with_capacity(problem.particles.len());
     for p in &problem.particles {
-        let k = kinematics(&p.placement, &problem.frame, problem.time, &mut normalizer)?;
+        let k = kinematics(&p.placement, &problem.frame, problem.time, normalizer)?;
         all.push((p.name.clone(), k));
     }
     let free: Vec<Symbol> = all.iter().flat_map(|(_, k)| k.free.iter().copied()).collect();
@@ -272,12 +282,22 @@ pub fn derive(problem: &Problem) -> Result<EquationsOfMotion, DeriveError> {
         }
     }
 
+    Ok((free, components))
+}
+
+/// The explicit solve of the components for the accelerations and the reactions.
+fn solve_components(
+    problem: &Problem,
+    free: Vec<Symbol>,
+    components: Vec<Component>,
+    normalizer: &mut Normalizer<'_>,
+) -> Result<EquationsOfMotion, DeriveError> {
     let accelerations: Vec<Symbol> = free.iter().map(|q| q.derivative().derivative()).collect();
     let unknowns: Vec<Symbol> =
         accelerations.iter().copied().chain(problem.unknowns.iter().copied()).collect();
     // the symbols of each component equation, once (a large system has many rows and unknowns)
     let row_symbols: Vec<RowSymbols> = components.iter().map(RowSymbols::new).collect();
-    let solution = solve_linear(&components, &row_symbols, &unknowns, &mut normalizer)?;
+    let solution = solve_linear(&components, &row_symbols, &unknowns, normalizer)?;
     // No general e-graph (stage 2 of motus_simplify): the normal form with its common factors
     // taken out (motus_simplify::factor) is what it chose on 53 of 57 bundled results, at
     // 20-100x less time (it was 95 % of a derivation, docs/performance.md). The presentation

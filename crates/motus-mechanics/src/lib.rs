@@ -4,10 +4,12 @@
 //! - [`kinematics`]: velocity and acceleration with fixed coordinates and moving frames.
 //! - [`forces`]: force expressions evaluated to vectors.
 //! - [`dynamics`]: Newton–Euler components and the exact solve.
+//! - [`mass_matrix`]: the mass-matrix form `M q'' = f`, the reactions eliminated only.
 
 pub mod dynamics;
 pub mod forces;
 pub mod kinematics;
+pub mod mass_matrix;
 pub mod system;
 mod vector;
 
@@ -17,6 +19,7 @@ pub use dynamics::{
 };
 pub use forces::{ForceError, ForceErrorKind};
 pub use kinematics::{Coordinate, Fictitious, Frame, Kinematics, Placement, kinematics};
+pub use mass_matrix::{MassMatrixForm, derive_mass_matrix};
 pub use system::SystemKind;
 pub use vector::Vector;
 

@@ -1,0 +1,183 @@
+//! The mass-matrix form of the equations of motion: `M(q, t) q'' = f(q, q', t)`, with the
+//! reactions as expressions of `q''` and the state.
+//!
+//! The explicit solve ([`crate::derive`]) eliminates every unknown exactly; when every
+//! acceleration depends on every other (an n-link pendulum) its results grow steeply with the
+//! number of coordinates. Here only the reactions are eliminated: the Newton–Euler components
+//! are rows linear in the reactions `R` and the accelerations `q''`; Gauss–Jordan elimination
+//! over the reaction columns alone (the accelerations stay symbols of the right sides) reads
+//! each reaction off the component along it, and the rows left without a reaction are
+//! `0 = f - M q''`. A numeric solve of the small dense system at each call
+//! (motus-compile's `MassMatrixSystem`) then gives `q''`.
+
+use std::borrow::Cow;
+
+use motus_expr::linsolve::{self, Row};
+use motus_expr::{Expr, NormalForm, Normalizer, Symbol};
+use motus_simplify::{Config, simplify};
+
+use crate::MechanicsError;
+use crate::dynamics::{Component, DeriveError, Problem, Reaction, newton_euler_components};
+
+/// `M(q, t) q'' = f(q, q', t)`, and the reactions as expressions of `q''`, `q`, `q'`, `t`.
+#[derive(Clone, Debug)]
+pub struct MassMatrixForm {
+    /// The free coordinates `q`, in order: column `j` of `M` multiplies `q_j''`.
+    pub free_coordinates: Vec<Symbol>,
+    /// `M`, row by row (`mass_matrix[i][j]` multiplies `q_j''` in equation `i`; the equations
+    /// are the components without a reaction after the elimination, in component order).
+    pub mass_matrix: Vec<Vec<Expr>>,
+    /// `f`, one entry per row of `M`.
+    pub forcing: Vec<Expr>,
+    /// Each reaction, as an expression that may name the accelerations `q''`.
+    pub reactions: Vec<Reaction>,
+    /// The scalar equations before the elimination, in particle and basis order.
+    pub components: Vec<Component>,
+}
+
+impl MassMatrixForm {
+    /// The accelerations `q''`, in the order of the columns of `M`.
+    pub fn accelerations(&self) -> Vec<Symbol> {
+        self.free_coordinates.iter().map(|q| q.derivative().derivative()).collect()
+    }
+
+    /// The sum of the operation counts of `M`, `f` and the reactions (the size measure of
+    /// `Expr::operation_count`).
+    pub fn operation_count(&self) -> usize {
+        self.mass_matrix.iter().flatten().chain(&self.forcing).map(Expr::operation_count).sum::<usize>()
+            + self.reactions.iter().map(|r| r.expr.operation_count()).sum::<usize>()
+    }
+
+    /// Whether every acceleration is alone in its row (`M` diagonal): then `q_i'' = f_i/M_ii`
+    /// and the explicit form is no larger.
+    pub fn is_diagonal(&self) -> bool {
+        self.mass_matrix
+            .iter()
+            .enumerate()
+            .all(|(i, row)| row.iter().enumerate().all(|(j, m)| i == j || m.is_zero()))
+    }
+}
+
+/// Derive the mass-matrix form of `problem`.
+pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveError> {
+    let mut nz = Normalizer::new(&problem.assumptions);
+    let (free, components) = newton_euler_components(problem, &mut nz)?;
+    let accelerations: Vec<Symbol> = free.iter().map(|q| q.derivative().derivative()).collect();
+    let reactions = &problem.unknowns;
+    let name = |c: &Component| format!("`{}` component of particle `{}`", c.basis, c.particle);
+    let diff =
+        |e: &Expr, u: Symbol| e.diff(u).map_err(|err| MechanicsError::Differentiation(err.to_string()));
+
+    // rows over the reaction columns; the right side keeps the accelerations as symbols
+    let mut rows: Vec<Row<'static>> = Vec::with_capacity(components.len());
+    for c in &components {
+        let e = &c.lhs - c.rhs();
+        let symbols = e.symbols();
+        let present: Vec<Symbol> = reactions
+            .iter()
+            .chain(&accelerations)
+            .copied()
+            .filter(|u| symbols.binary_search(u).is_ok())
+            .collect();
+        // linear in the reactions and the accelerations together (as the explicit solve asks)
+        let mut coeffs = vec![None; reactions.len()];
+        for u in &present {
+            let d = diff(&e, *u)?;
+            for v in &present {
+                if !nz.normalize(&diff(&d, *v)?).is_zero() {
+                    return Err(DeriveError::NotLinear {
+                        unknown: *v,
+                        component: name(c),
+                        equation: format!("{} = {}", c.lhs, c.rhs()),
+                    });
+                }
+            }
+            if let Some(k) = reactions.iter().position(|r| r == u) {
+                coeffs[k] = Some(nz.normalize(&d));
+            }
+        }
+        let rest = reactions.iter().fold(e, |acc, r| acc.subs(*r, &Expr::zero()));
+        rows.push(Row { coeffs, rhs: Cow::Owned(nz.normalize(&-rest)) });
+    }
+    let echelon = linsolve::reduce(&mut nz, rows, reactions.len(), |_| (0, 0));
+    for (col, r) in echelon.pivot_row.iter().enumerate() {
+        let Some(r) = *r else { return Err(DeriveError::Underdetermined { unknown: reactions[col] }) };
+        if let Some(j) = echelon.free_in(r) {
+            return Err(DeriveError::Underdetermined { unknown: reactions[j] });
+        }
+    }
+    let rank = echelon.rank;
+    let reaction_values: Vec<NormalForm> =
+        echelon.rows[..rank].iter().map(|row| row.rhs.clone().into_owned()).collect();
+    // the rows without a reaction: `0 = g = f - M q''` (an identity `0 = 0` says nothing)
+    let mut equations: Vec<(usize, NormalForm)> = Vec::new();
+    for (row, input) in echelon.rows[rank..].iter().zip(&echelon.order[rank..]) {
+        if !row.rhs.is_zero() {
+            equations.push((*input, row.rhs.clone().into_owned()));
+        }
+    }
+    equations.sort_by_key(|(input, _)| *input);
+    let mut matrix_rows: Vec<(Vec<NormalForm>, NormalForm)> = Vec::with_capacity(equations.len());
+    for (input, g) in &equations {
+        let g_expr = g.to_expr();
+        let mut m_row = Vec::with_capacity(accelerations.len());
+        for a in &accelerations {
+            let d = diff(&g_expr, *a)?;
+            m_row.push(nz.normalize(&-d));
+        }
+        if m_row.iter().all(NormalForm::is_zero) {
+            return Err(DeriveError::Inconsistent {
+                component: name(&components[*input]),
+                residual: g_expr.to_string(),
+            });
+        }
+        let f = accelerations.iter().fold(g_expr, |acc, a| acc.subs(*a, &Expr::zero()));
+        matrix_rows.push((m_row, nz.normalize(&f)));
+    }
+    if matrix_rows.len() != accelerations.len() {
+        matrix_rows = independent_rows(&mut nz, matrix_rows, &accelerations, &equations, &components)?;
+    }
+    let cfg = Config { iter_limit: 0, ..Config::with_assumptions(problem.assumptions.clone()) };
+    let simplified = |n: &NormalForm| simplify(&n.to_expr(), &cfg);
+    Ok(MassMatrixForm {
+        mass_matrix: matrix_rows.iter().map(|(m, _)| m.iter().map(simplified).collect()).collect(),
+        forcing: matrix_rows.iter().map(|(_, f)| simplified(f)).collect(),
+        reactions: reactions
+            .iter()
+            .zip(&echelon.pivot_row)
+            .map(|(r, row)| Reaction { name: *r, expr: simplified(&reaction_values[row.expect("checked")]) })
+            .collect(),
+        free_coordinates: free,
+        components,
+    })
+}
+
+/// When the rows without a reaction are not one per acceleration: an exact elimination over
+/// the acceleration columns keeps the independent rows (as input), or tells which
+/// acceleration is not determined or which row cannot hold. Rare (a bundled model has one row
+/// per free coordinate), so the cost of the elimination is paid only here.
+fn independent_rows(
+    nz: &mut Normalizer<'_>,
+    rows: Vec<(Vec<NormalForm>, NormalForm)>,
+    accelerations: &[Symbol],
+    equations: &[(usize, NormalForm)],
+    components: &[Component],
+) -> Result<Vec<(Vec<NormalForm>, NormalForm)>, DeriveError> {
+    let name = |c: &Component| format!("`{}` component of particle `{}`", c.basis, c.particle);
+    let dense: Vec<Row<'static>> = rows.iter().map(|(m, f)| Row::dense(m.clone(), f.clone())).collect();
+    let echelon = linsolve::reduce(nz, dense, accelerations.len(), |_| (0, 0));
+    if let Some(row) = echelon.inconsistent() {
+        let at = echelon.order.iter().position(|&i| i == row).expect("a row");
+        return Err(DeriveError::Inconsistent {
+            component: name(&components[equations[row].0]),
+            residual: echelon.rows[at].rhs.to_expr().to_string(),
+        });
+    }
+    if let Some(col) = echelon.pivot_row.iter().position(Option::is_none) {
+        return Err(DeriveError::Underdetermined { unknown: accelerations[col] });
+    }
+    let mut keep: Vec<usize> = echelon.order[..echelon.rank].to_vec();
+    keep.sort_unstable();
+    let mut rows: Vec<Option<(Vec<NormalForm>, NormalForm)>> = rows.into_iter().map(Some).collect();
+    Ok(keep.into_iter().map(|i| rows[i].take().expect("once")).collect())
+}

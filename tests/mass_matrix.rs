@@ -1,0 +1,134 @@
+//! The mass-matrix form `M(q, t) q'' = f(q, q', t)` (issue 13, item 3) against the explicit
+//! solve: for every bundled model, `q''` from a numeric solve of `M q'' = f` (Gaussian
+//! elimination written here, independent of motus-compile's LU) equals the explicit `q''`
+//! at random states, and each reaction, with those `q''` put in, equals the explicit reaction.
+
+mod common;
+
+use motus::expr::{Expr, Symbol};
+use motus::mechanics::{EquationsOfMotion, MassMatrixForm, derive_mass_matrix};
+use motus::model::{Model, derive_model, load};
+
+/// A small deterministic generator (xorshift64*), so that the points are the same every run.
+struct Points(u64);
+
+impl Points {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let bits = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
+        bits as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// `x` solving `m x = f`, by Gaussian elimination with partial pivoting; `None` when a pivot
+/// is below `1e-12` times the largest entry (singular at this point).
+fn solve(mut m: Vec<Vec<f64>>, mut f: Vec<f64>) -> Option<Vec<f64>> {
+    let n = f.len();
+    let scale = m.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
+    for k in 0..n {
+        let p = (k..n).max_by(|&i, &j| m[i][k].abs().total_cmp(&m[j][k].abs()))?;
+        if m[p][k].abs() <= 1e-12 * scale {
+            return None;
+        }
+        m.swap(k, p);
+        f.swap(k, p);
+        for i in k + 1..n {
+            let r = m[i][k] / m[k][k];
+            let (upper, lower) = m.split_at_mut(i);
+            for (x, pk) in lower[0][k..].iter_mut().zip(&upper[k][k..]) {
+                *x -= r * pk;
+            }
+            f[i] -= r * f[k];
+        }
+    }
+    let mut x = vec![0.0; n];
+    for k in (0..n).rev() {
+        let s: f64 = (k + 1..n).map(|j| m[k][j] * x[j]).sum();
+        x[k] = (f[k] - s) / m[k][k];
+    }
+    Some(x)
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()))
+}
+
+/// How many points of `model` were compared (both forms finite there); panics on a
+/// disagreement.
+fn compare(model: &Model, explicit: &EquationsOfMotion, mm: &MassMatrixForm, points: &mut Points) -> usize {
+    assert_eq!(explicit.free_coordinates, mm.free_coordinates, "{}", model.name);
+    let n = mm.free_coordinates.len();
+    assert_eq!(mm.mass_matrix.len(), n, "{}: M is square", model.name);
+    assert!(mm.mass_matrix.iter().all(|r| r.len() == n));
+    let mut compared = 0;
+    for _ in 0..40 {
+        let mut values: Vec<(Symbol, f64)> = model.parameters.clone();
+        values.push((model.problem.time, 0.3 + 2.0 * points.next()));
+        for q in &mm.free_coordinates {
+            values.push((*q, 0.2 + 1.3 * points.next()));
+            values.push((q.derivative(), 2.0 * points.next() - 1.0));
+        }
+        let at = |vals: &[(Symbol, f64)], e: &Expr| {
+            e.eval(&|s| vals.iter().find(|(v, _)| *v == s).map(|(_, x)| *x)).ok().filter(|x| x.is_finite())
+        };
+        let m: Option<Vec<Vec<f64>>> =
+            mm.mass_matrix.iter().map(|row| row.iter().map(|e| at(&values, e)).collect()).collect();
+        let f: Option<Vec<f64>> = mm.forcing.iter().map(|e| at(&values, e)).collect();
+        let want: Option<Vec<f64>> = explicit.equations.iter().map(|e| at(&values, &e.rhs)).collect();
+        let (Some(m), Some(f), Some(want)) = (m, f, want) else { continue };
+        let got = solve(m, f).unwrap_or_else(|| panic!("{}: M singular at {values:?}", model.name));
+        for ((eq, g), w) in explicit.equations.iter().zip(&got).zip(&want) {
+            assert!(
+                close(*g, *w),
+                "{}: {}'' = {g} (mass matrix) vs {w} (explicit) at {values:?}",
+                model.name,
+                eq.coordinate
+            );
+        }
+        let mut with_accel = values.clone();
+        with_accel.extend(mm.accelerations().into_iter().zip(got));
+        for (r, e) in mm.reactions.iter().zip(&explicit.reactions) {
+            assert_eq!(r.name, e.name);
+            let (Some(g), Some(w)) = (at(&with_accel, &r.expr), at(&values, &e.expr)) else {
+                panic!("{}: reaction {} has no value at {values:?}", model.name, r.name)
+            };
+            assert!(close(g, w), "{}: {} = {g} (mass matrix) vs {w} (explicit)", model.name, r.name);
+        }
+        compared += 1;
+    }
+    compared
+}
+
+#[test]
+fn every_bundled_model_gives_the_explicit_accelerations_and_reactions() {
+    let mut points = Points(0x9e37_79b9_7f4a_7c15);
+    let mut models = 0;
+    let paths = common::bundled_models();
+    for path in &paths {
+        let model = load(path).expect("a bundled model loads");
+        let explicit = derive_model(&model).expect("derives");
+        let mm = derive_mass_matrix(&model.problem).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let compared = compare(&model, &explicit, &mm, &mut points);
+        // a few points may fall outside a model's domain (a square root, a denominator)
+        assert!(compared >= 20, "{}: only {compared} of 40 points compared", path.display());
+        models += 1;
+    }
+    assert_eq!(models, paths.len());
+    assert!(models >= 27, "{models} bundled models");
+}
+
+#[test]
+fn a_reaction_along_a_free_direction_is_read_off_as_an_expression_of_the_accelerations() {
+    // the Cartesian pendulum: the tension along -unit(pos) enters both the x and y
+    // components, and the fixed length couples x'' and y''
+    let model = load(common::example("pendulum-cartesian.toml")).expect("loads");
+    let mm = derive_mass_matrix(&model.problem).expect("derives");
+    let accelerations = mm.accelerations();
+    assert!(
+        mm.reactions.iter().any(|r| accelerations.iter().any(|a| r.expr.contains(*a))),
+        "{:?}",
+        mm.reactions
+    );
+}
