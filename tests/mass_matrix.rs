@@ -120,15 +120,29 @@ fn every_bundled_model_gives_the_explicit_accelerations_and_reactions() {
 }
 
 #[test]
-fn a_reaction_along_a_free_direction_is_read_off_as_an_expression_of_the_accelerations() {
-    // the Cartesian pendulum: the tension along -unit(pos) enters both the x and y
-    // components, and the fixed length couples x'' and y''
+fn the_cartesian_pendulum_keeps_the_bottom_of_its_swing() {
+    // (6.67b) in Cartesian coordinates, y = -sqrt(l^2 - x^2): the tension acts along
+    // -(x*i + y*j)/l in both components. Dividing the x component by its coefficient x/l
+    // would make M, f and T undefined at x = 0 (the bottom); the fraction-free elimination and
+    // the projection on the rod keep them defined there, and T is the explicit (6.67c) form
+    // T = m*(l*x'^2/(l^2 - x^2) + g*sqrt(l^2 - x^2)/l) (at x = 0: m*(x'^2/l + g)).
     let model = load(common::example("pendulum-cartesian.toml")).expect("loads");
     let mm = derive_mass_matrix(&model.problem).expect("derives");
-    let accelerations = mm.accelerations();
-    assert!(
-        mm.reactions.iter().any(|r| accelerations.iter().any(|a| r.expr.contains(*a))),
-        "{:?}",
-        mm.reactions
-    );
+    let (m, g, l) = (1.0, 9.81, 2.0);
+    let rate = 0.7;
+    let env = |s: Symbol| match s.to_string().as_str() {
+        "m" => Some(m),
+        "g" => Some(g),
+        "l" => Some(l),
+        "x" => Some(0.0),
+        "x'" => Some(rate),
+        "x''" => Some(0.0),
+        _ => None,
+    };
+    let value = |e: &Expr| e.eval(&env).unwrap_or_else(|err| panic!("{e} at x = 0: {err:?}"));
+    assert!(value(&mm.mass_matrix[0][0]).abs() > 0.1, "M is regular at the bottom: {}", mm.mass_matrix[0][0]);
+    assert_eq!(value(&mm.forcing[0]), 0.0, "no tangential force at the bottom: {}", mm.forcing[0]);
+    let t = value(&mm.reactions[0].expr);
+    let want = m * (rate * rate / l + g);
+    assert!((t - want).abs() <= 1e-12 * want, "T = {t}, want {want}: {}", mm.reactions[0].expr);
 }

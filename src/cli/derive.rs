@@ -1,10 +1,14 @@
-//! `motus derive MODEL… [--format text|json|latex] [--trace] [--route newton-euler|moment]`
+//! `motus derive MODEL… [--format text|json|latex] [--trace] [--route newton-euler|moment]
+//! [--form auto|explicit|mass-matrix]`
+
+mod mass_matrix;
 
 use clap::{Args, ValueEnum};
+use mass_matrix::{AUTO_COUPLED, Derived, largest_coupled_block};
 use motus_expr::print::escape::{latex_text, visible};
 use motus_expr::{Expr, Symbol, to_latex};
-use motus_model::motus_mechanics::{Coordinate, EquationsOfMotion};
-use motus_model::{Model, derive_model, derive_model_by_moment};
+use motus_model::motus_mechanics::{Component, Coordinate, EquationsOfMotion};
+use motus_model::{Model, ModelError, derive_model, derive_model_by_moment, derive_model_mass_matrix};
 use motus_simplify::{Config, cost, simplify};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -29,6 +33,18 @@ pub struct DeriveArgs {
     /// one particle whose unknown reactions pass through the origin (a pendulum's rod).
     #[arg(long, value_enum, default_value_t = Route::NewtonEuler)]
     route: Route,
+    /// The form of the equations: explicit `q'' = …`, the mass-matrix form `M*q'' = f` with
+    /// the reactions in terms of `q''`, or auto (the default): the mass-matrix form when `M`
+    /// couples 3 or more accelerations, whose explicit solution grows steeply.
+    #[arg(long, value_enum, default_value_t = Form::Auto)]
+    form: Form,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Form {
+    Auto,
+    Explicit,
+    MassMatrix,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -51,7 +67,18 @@ struct JsonModel {
     source: String,
     system: String,
     free_coordinates: Vec<String>,
-    equations: Vec<JsonEquation>,
+    /// `"mass-matrix"` for that form (absent for the explicit one, whose output is unchanged).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    form: Option<&'static str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    equations: Option<Vec<JsonEquation>>,
+    /// The mass-matrix form: the columns' accelerations, `M` row by row, and `f`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    accelerations: Option<Vec<String>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    mass_matrix: Option<Vec<Vec<String>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    forcing: Option<Vec<String>>,
     reactions: Vec<JsonReaction>,
     parameters: BTreeMap<String, f64>,
 }
@@ -71,13 +98,31 @@ struct JsonReaction {
 
 pub fn run(args: &DeriveArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<u8> {
     let mut failed = false;
-    let mut done: Vec<(Model, EquationsOfMotion)> = Vec::new();
+    let mut done: Vec<(Model, Derived)> = Vec::new();
     if args.trace && args.route == Route::Moment {
         anyhow::bail!("--trace shows the Newton–Euler steps; it is not available with --route moment");
     }
-    let derive = |m: &Model| match args.route {
-        Route::NewtonEuler => derive_model(m),
-        Route::Moment => derive_model_by_moment(m),
+    if args.form == Form::MassMatrix && args.route == Route::Moment {
+        anyhow::bail!(
+            "--form mass-matrix eliminates the Newton–Euler reactions; it is not available with --route moment"
+        );
+    }
+    let derive = |m: &Model| -> Result<Derived, ModelError> {
+        match (args.route, args.form) {
+            (Route::Moment, _) => derive_model_by_moment(m).map(Derived::Explicit),
+            (_, Form::Explicit) => derive_model(m).map(Derived::Explicit),
+            (_, Form::MassMatrix) => derive_model_mass_matrix(m).map(Derived::MassMatrix),
+            // the mass-matrix form first only where it can be chosen (it is the cheaper step)
+            (_, Form::Auto) if free_coordinate_count(m) >= AUTO_COUPLED => {
+                let form = derive_model_mass_matrix(m)?;
+                if largest_coupled_block(&form) >= AUTO_COUPLED {
+                    Ok(Derived::MassMatrix(form))
+                } else {
+                    derive_model(m).map(Derived::Explicit)
+                }
+            }
+            (_, Form::Auto) => derive_model(m).map(Derived::Explicit),
+        }
     };
     for path in &args.models {
         match motus_model::load(path).and_then(|m| derive(&m).map(|eom| (m, eom))) {
@@ -116,6 +161,15 @@ pub fn run(args: &DeriveArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
     Ok(u8::from(failed))
 }
 
+/// The number of free coordinates of a model, before any derivation.
+fn free_coordinate_count(m: &Model) -> usize {
+    let particles = &m.problem.particles;
+    particles
+        .iter()
+        .map(|p| p.placement.coordinates.iter().filter(|(_, c)| matches!(c, Coordinate::Free)).count())
+        .sum()
+}
+
 fn title(m: &Model) -> String {
     if m.source.is_empty() { m.name.clone() } else { format!("{} {}", m.name, m.source) }
 }
@@ -125,7 +179,7 @@ fn names(symbols: &[Symbol]) -> String {
 }
 
 /// The text form: the model, its coordinates, (the trace,) the equations and the reactions.
-fn text(m: &Model, eom: &EquationsOfMotion, trace: bool, route: Route) -> String {
+fn text(m: &Model, derived: &Derived, trace: bool, route: Route) -> String {
     let mut s = String::new();
     // model text (name, source, force names) is shown with its hidden characters escaped:
     // one line each, nothing a terminal acts on
@@ -162,14 +216,22 @@ fn text(m: &Model, eom: &EquationsOfMotion, trace: bool, route: Route) -> String
         }
         let _ = writeln!(s);
     }
-    let free = if eom.free_coordinates.is_empty() { "none".to_owned() } else { names(&eom.free_coordinates) };
+    let free_coordinates = derived.free_coordinates();
+    let free = if free_coordinates.is_empty() { "none".to_owned() } else { names(free_coordinates) };
     let _ = writeln!(s, "free coordinates: {free}");
     if route == Route::Moment {
         let _ = writeln!(s, "route: moment of momentum about the frame's origin, (6.79) / (6.80)");
     }
     if trace {
-        s.push_str(&trace_text(m, eom));
+        s.push_str(&trace_text(m, derived.components()));
     }
+    let eom = match derived {
+        Derived::Explicit(eom) => eom,
+        Derived::MassMatrix(form) => {
+            s.push_str(&mass_matrix::text(form));
+            return s;
+        }
+    };
     if eom.equations.is_empty() {
         let _ = writeln!(s, "equations of motion: none (every coordinate is fixed)");
     } else {
@@ -189,7 +251,7 @@ fn text(m: &Model, eom: &EquationsOfMotion, trace: bool, route: Route) -> String
 
 /// The steps before the solve, simplified for reading: particle by particle, the forces on
 /// the basis, the acceleration and the component equations.
-fn trace_text(m: &Model, eom: &EquationsOfMotion) -> String {
+fn trace_text(m: &Model, all_components: &[Component]) -> String {
     let config = Config::with_assumptions(m.problem.assumptions.clone());
     let show = |e: &Expr| simplify(e, &config).to_string();
     // the shorter of a simplified normal form and the same expression as written
@@ -200,7 +262,7 @@ fn trace_text(m: &Model, eom: &EquationsOfMotion) -> String {
     let mut s = String::new();
     let named = m.has_named_particles();
     for p in &m.problem.particles {
-        let components: Vec<_> = eom.components.iter().filter(|c| c.particle == p.name).collect();
+        let components: Vec<_> = all_components.iter().filter(|c| c.particle == p.name).collect();
         let of = if named { format!(" of {}", p.name) } else { String::new() };
         let basis: Vec<&str> = components.iter().map(|c| c.basis).collect();
         let _ = writeln!(s, "forces{of} on {}:", basis.join(", "));
@@ -252,16 +314,21 @@ fn trace_text(m: &Model, eom: &EquationsOfMotion) -> String {
 ///
 /// A model with neither equations nor reactions gets a comment saying so instead of an
 /// empty display.
-fn latex(m: &Model, eom: &EquationsOfMotion) -> String {
+fn latex(m: &Model, derived: &Derived) -> String {
     let mut s = String::new();
     // the title is model text: escaped, so that it cannot end the comment or be a command
     let _ = writeln!(s, "% {}", latex_text(&title(m)));
-    let equations = eom.equations.iter().map(|e| (e.coordinate.derivative().derivative(), &e.rhs));
-    let reactions = eom.reactions.iter().map(|r| (r.name, &r.expr));
-    let rows: Vec<String> = equations
-        .chain(reactions)
-        .map(|(lhs, rhs)| format!("{} &= {}", to_latex(&Expr::sym(lhs)), to_latex(rhs)))
-        .collect();
+    let rows: Vec<String> = match derived {
+        Derived::Explicit(eom) => {
+            let equations = eom.equations.iter().map(|e| (e.coordinate.derivative().derivative(), &e.rhs));
+            let reactions = eom.reactions.iter().map(|r| (r.name, &r.expr));
+            equations
+                .chain(reactions)
+                .map(|(lhs, rhs)| format!("{} &= {}", to_latex(&Expr::sym(lhs)), to_latex(rhs)))
+                .collect()
+        }
+        Derived::MassMatrix(form) => mass_matrix::latex_rows(form),
+    };
     if rows.is_empty() {
         let _ = writeln!(s, "% no equations of motion (every coordinate is fixed) and no reactions");
         return s;
@@ -272,7 +339,16 @@ fn latex(m: &Model, eom: &EquationsOfMotion) -> String {
     s
 }
 
-fn json(m: &Model, eom: &EquationsOfMotion) -> JsonModel {
+fn json(m: &Model, derived: &Derived) -> JsonModel {
+    let (eom, form) = match derived {
+        Derived::Explicit(eom) => (Some(eom), None),
+        Derived::MassMatrix(form) => (None, Some(form)),
+    };
+    let matrix = form.map(mass_matrix::json_matrix);
+    let reactions = match derived {
+        Derived::Explicit(eom) => &eom.reactions,
+        Derived::MassMatrix(form) => &form.reactions,
+    };
     JsonModel {
         model: m.name.clone(),
         source: m.source.clone(),
@@ -285,21 +361,27 @@ fn json(m: &Model, eom: &EquationsOfMotion) -> JsonModel {
             }
             systems.join(", ")
         },
-        free_coordinates: eom.free_coordinates.iter().map(|s| s.to_string()).collect(),
-        equations: eom
-            .equations
-            .iter()
-            .map(|e| JsonEquation {
-                coordinate: e.coordinate.to_string(),
-                lhs: e.coordinate.derivative().derivative().to_string(),
-                rhs: e.rhs.to_string(),
-            })
-            .collect(),
-        reactions: eom
-            .reactions
+        free_coordinates: derived.free_coordinates().iter().map(|s| s.to_string()).collect(),
+        form: form.map(|_| "mass-matrix"),
+        equations: eom.map(json_equations),
+        accelerations: matrix.as_ref().map(|m| m.0.clone()),
+        mass_matrix: matrix.as_ref().map(|m| m.1.clone()),
+        forcing: matrix.map(|m| m.2),
+        reactions: reactions
             .iter()
             .map(|r| JsonReaction { name: r.name.to_string(), expr: r.expr.to_string() })
             .collect(),
         parameters: m.parameters.iter().map(|(s, v)| (s.to_string(), *v)).collect(),
     }
+}
+
+fn json_equations(eom: &EquationsOfMotion) -> Vec<JsonEquation> {
+    eom.equations
+        .iter()
+        .map(|e| JsonEquation {
+            coordinate: e.coordinate.to_string(),
+            lhs: e.coordinate.derivative().derivative().to_string(),
+            rhs: e.rhs.to_string(),
+        })
+        .collect()
 }

@@ -4,10 +4,14 @@
 //! The explicit solve ([`crate::derive`]) eliminates every unknown exactly; when every
 //! acceleration depends on every other (an n-link pendulum) its results grow steeply with the
 //! number of coordinates. Here only the reactions are eliminated: the Newton–Euler components
-//! are rows linear in the reactions `R` and the accelerations `q''`; Gauss–Jordan elimination
-//! over the reaction columns alone (the accelerations stay symbols of the right sides) reads
-//! each reaction off the component along it, and the rows left without a reaction are
-//! `0 = f - M q''`. A numeric solve of the small dense system at each call
+//! are rows linear in the reactions `R` and the accelerations `q''` (which stay symbols of the
+//! right sides). Fraction-free elimination over the reaction columns (`row_i <- p*row_i -
+//! f*row_p`, no division) leaves rows `0 = f - M q''` that are defined wherever the components
+//! are: dividing by a pivot that vanishes somewhere (the Cartesian pendulum's `x/l`) would
+//! trade such points away. Each reaction is read off the component along it: the projection
+//! of the rows on the reaction's column `a_k` gives `R_k = a_k . b / |a_k|^2` when the columns
+//! are orthogonal (`|a_k|^2` vanishes only where the reaction has no direction); otherwise
+//! Gauss–Jordan elimination divides by pivots. A numeric solve of the small dense system at each call
 //! (motus-compile's `MassMatrixSystem`) then gives `q''`.
 
 use std::borrow::Cow;
@@ -99,23 +103,10 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
         let rest = reactions.iter().fold(e, |acc, r| acc.subs(*r, &Expr::zero()));
         rows.push(Row { coeffs, rhs: Cow::Owned(nz.normalize(&-rest)) });
     }
-    let echelon = linsolve::reduce(&mut nz, rows, reactions.len(), |_| (0, 0));
-    for (col, r) in echelon.pivot_row.iter().enumerate() {
-        let Some(r) = *r else { return Err(DeriveError::Underdetermined { unknown: reactions[col] }) };
-        if let Some(j) = echelon.free_in(r) {
-            return Err(DeriveError::Underdetermined { unknown: reactions[j] });
-        }
-    }
-    let rank = echelon.rank;
-    let reaction_values: Vec<NormalForm> =
-        echelon.rows[..rank].iter().map(|row| row.rhs.clone().into_owned()).collect();
-    // the rows without a reaction: `0 = g = f - M q''` (an identity `0 = 0` says nothing)
-    let mut equations: Vec<(usize, NormalForm)> = Vec::new();
-    for (row, input) in echelon.rows[rank..].iter().zip(&echelon.order[rank..]) {
-        if !row.rhs.is_zero() {
-            equations.push((*input, row.rhs.clone().into_owned()));
-        }
-    }
+    let reaction_values = read_reactions(&mut nz, &rows, reactions)?;
+    let mut equations = eliminate_fraction_free(&mut nz, rows, reactions)?;
+    // (an identity `0 = 0` says nothing)
+    equations.retain(|(_, g)| !g.is_zero());
     equations.sort_by_key(|(input, _)| *input);
     let mut matrix_rows: Vec<(Vec<NormalForm>, NormalForm)> = Vec::with_capacity(equations.len());
     for (input, g) in &equations {
@@ -144,8 +135,8 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
         forcing: matrix_rows.iter().map(|(_, f)| simplified(f)).collect(),
         reactions: reactions
             .iter()
-            .zip(&echelon.pivot_row)
-            .map(|(r, row)| Reaction { name: *r, expr: simplified(&reaction_values[row.expect("checked")]) })
+            .zip(&reaction_values)
+            .map(|(r, value)| Reaction { name: *r, expr: simplified(value) })
             .collect(),
         free_coordinates: free,
         components,
@@ -180,4 +171,109 @@ fn independent_rows(
     keep.sort_unstable();
     let mut rows: Vec<Option<(Vec<NormalForm>, NormalForm)>> = rows.into_iter().map(Some).collect();
     Ok(keep.into_iter().map(|i| rows[i].take().expect("once")).collect())
+}
+
+/// The reactions as expressions of `q''` and the state: by projection on each reaction's
+/// column when the columns are orthogonal (no divisor but `|a_k|^2`), otherwise by
+/// Gauss–Jordan elimination (first nonzero pivot of each column).
+fn read_reactions(
+    nz: &mut Normalizer<'_>,
+    rows: &[Row<'static>],
+    reactions: &[Symbol],
+) -> Result<Vec<NormalForm>, DeriveError> {
+    let zero = NormalForm::constant(motus_expr::BigRational::from_integer(0.into()));
+    let dot = |nz: &mut Normalizer<'_>, k: usize, l: usize| {
+        let mut acc = zero.clone();
+        for row in rows {
+            if let (Some(a), Some(b)) = (&row.coeffs[k], &row.coeffs[l]) {
+                let t = nz.mul(a, b);
+                acc = nz.add(&acc, &t);
+            }
+        }
+        acc
+    };
+    let mut orthogonal = true;
+    'pairs: for k in 0..reactions.len() {
+        for l in k + 1..reactions.len() {
+            if !dot(nz, k, l).is_zero() {
+                orthogonal = false;
+                break 'pairs;
+            }
+        }
+    }
+    if orthogonal {
+        let mut values = Vec::with_capacity(reactions.len());
+        for (k, r) in reactions.iter().enumerate() {
+            let norm2 = dot(nz, k, k);
+            if norm2.is_zero() {
+                return Err(DeriveError::Underdetermined { unknown: *r });
+            }
+            let mut acc = zero.clone();
+            for row in rows {
+                if let Some(a) = &row.coeffs[k] {
+                    let t = nz.mul(a, &row.rhs);
+                    acc = nz.add(&acc, &t);
+                }
+            }
+            values.push(nz.div(&acc, &norm2));
+        }
+        return Ok(values);
+    }
+    let echelon = linsolve::reduce(nz, rows.to_vec(), reactions.len(), |_| (0, 0));
+    for (col, r) in echelon.pivot_row.iter().enumerate() {
+        let Some(r) = *r else { return Err(DeriveError::Underdetermined { unknown: reactions[col] }) };
+        if let Some(j) = echelon.free_in(r) {
+            return Err(DeriveError::Underdetermined { unknown: reactions[j] });
+        }
+    }
+    Ok(echelon.rows[..echelon.rank].iter().map(|row| row.rhs.clone().into_owned()).collect())
+}
+
+/// Fraction-free elimination of the reaction columns: for each column, the pivot is a
+/// constant coefficient if there is one, else the one with the fewest terms (ties: the first
+/// row); every other remaining row `i` with a coefficient `f` there becomes `p*row_i -
+/// f*row_p`. Returns the rows left without a pivot, as `(input row, right side)`: their
+/// reaction coefficients are zero.
+fn eliminate_fraction_free(
+    nz: &mut Normalizer<'_>,
+    rows: Vec<Row<'static>>,
+    reactions: &[Symbol],
+) -> Result<Vec<(usize, NormalForm)>, DeriveError> {
+    let size = |x: &NormalForm| x.numerator().len() + x.denominator().len();
+    let mut rows: Vec<(usize, Vec<Option<NormalForm>>, NormalForm)> =
+        rows.into_iter().enumerate().map(|(i, r)| (i, r.coeffs, r.rhs.into_owned())).collect();
+    let nonzero = |x: &Option<NormalForm>| x.as_ref().is_some_and(|x| !x.is_zero());
+    for (col, r) in reactions.iter().enumerate() {
+        let pivot = rows
+            .iter()
+            .enumerate()
+            .filter(|(_, row)| nonzero(&row.1[col]))
+            .map(|(i, row)| {
+                let p = row.1[col].as_ref().expect("nonzero");
+                ((p.as_constant().is_none(), size(p)), i)
+            })
+            .min();
+        let Some((_, at)) = pivot else { return Err(DeriveError::Underdetermined { unknown: *r }) };
+        let (_, pivot_coeffs, pivot_rhs) = rows.remove(at);
+        let p = pivot_coeffs[col].clone().expect("the pivot");
+        for row in rows.iter_mut() {
+            let Some(f) = row.1[col].take().filter(|f| !f.is_zero()) else { continue };
+            for (x, q) in row.1.iter_mut().zip(&pivot_coeffs) {
+                let scaled = x.as_ref().map(|x| nz.mul(&p, x));
+                let cross = q.as_ref().map(|q| nz.mul(&f, q));
+                *x = match (scaled, cross) {
+                    (Some(a), Some(b)) => Some(nz.sub(&a, &b)),
+                    (Some(a), None) => Some(a),
+                    (None, Some(b)) => Some(nz.neg(&b)),
+                    (None, None) => None,
+                };
+            }
+            // the pivot column is cleared exactly (`p*f - f*p` is zero)
+            row.1[col] = None;
+            let a = nz.mul(&p, &row.2);
+            let b = nz.mul(&f, &pivot_rhs);
+            row.2 = nz.sub(&a, &b);
+        }
+    }
+    Ok(rows.into_iter().map(|(i, _, rhs)| (i, rhs)).collect())
 }

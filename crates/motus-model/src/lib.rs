@@ -146,6 +146,12 @@ pub fn derive_model(model: &Model) -> Result<EquationsOfMotion, ModelError> {
     derive(&model.problem).map_err(|e| model.locate(e))
 }
 
+/// Derive the mass-matrix form `M q'' = f` of `model` (the reactions as expressions of `q''`);
+/// a failure is located in the model's file.
+pub fn derive_model_mass_matrix(model: &Model) -> Result<motus_mechanics::MassMatrixForm, ModelError> {
+    motus_mechanics::derive_mass_matrix(&model.problem).map_err(|e| model.locate(e))
+}
+
 /// Derive the equations of motion of `model` by the moment of momentum about the frame's
 /// origin ((6.79); (6.80) about a moving origin), for one particle: the equations only, since
 /// the reactions whose line passes through the origin drop out and no other may be unknown.
