@@ -11,7 +11,7 @@
 //! trade such points away. Each reaction is read off the component along it: the projection
 //! of the rows on the reaction's column `a_k` gives `R_k = a_k . b / |a_k|^2` when the columns
 //! are orthogonal (`|a_k|^2` vanishes only where the reaction has no direction); otherwise
-//! Gauss–Jordan elimination divides by pivots. A numeric solve of the small dense system at each call
+//! Gauss–Jordan elimination divides by pivots, constant ones first. A numeric solve of the small dense system at each call
 //! (motus-compile's `MassMatrixSystem`) then gives `q''`.
 
 use std::borrow::Cow;
@@ -175,7 +175,8 @@ fn independent_rows(
 
 /// The reactions as expressions of `q''` and the state: by projection on each reaction's
 /// column when the columns are orthogonal (no divisor but `|a_k|^2`), otherwise by
-/// Gauss–Jordan elimination (first nonzero pivot of each column).
+/// Gauss–Jordan elimination (a constant pivot where a column has one: a rod's tension along
+/// its own particle's basis vector).
 fn read_reactions(
     nz: &mut Normalizer<'_>,
     rows: &[Row<'static>],
@@ -219,7 +220,10 @@ fn read_reactions(
         }
         return Ok(values);
     }
-    let echelon = linsolve::reduce(nz, rows.to_vec(), reactions.len(), |_| (0, 0));
+    // a constant pivot first (no divisor that vanishes somewhere), then the fewest terms
+    let key =
+        |x: &NormalForm| (u8::from(x.as_constant().is_none()), x.numerator().len() + x.denominator().len());
+    let echelon = linsolve::reduce(nz, rows.to_vec(), reactions.len(), key);
     for (col, r) in echelon.pivot_row.iter().enumerate() {
         let Some(r) = *r else { return Err(DeriveError::Underdetermined { unknown: reactions[col] }) };
         if let Some(j) = echelon.free_in(r) {
