@@ -1,5 +1,9 @@
-//! `motus codegen MODEL [--lang rust|c]`: the model's right-hand side (and its reactions) as
-//! straight-line source, the same computation as the compiled closure of `motus simulate`.
+//! `motus codegen MODEL [--lang rust|c] [--form auto|explicit|mass-matrix]`: the model's
+//! right-hand side (and its reactions) as straight-line source, the same computation as the
+//! compiled closure of `motus simulate`; in the mass-matrix form, a function that fills `M`
+//! and `f` and a right-hand side that solves `M q'' = f` (codegen/mass_matrix.rs).
+
+mod mass_matrix;
 
 use clap::{Args, ValueEnum};
 use motus_compile::FirstOrderSystem;
@@ -16,6 +20,17 @@ pub struct CodegenArgs {
     /// The language of the generated code.
     #[arg(long, value_enum, default_value_t = Lang::Rust)]
     lang: Lang,
+    /// The form of the equations, as in `motus derive --form` (auto: the mass-matrix form
+    /// when `M` couples 3 or more accelerations).
+    #[arg(long, value_enum, default_value_t = Form::Auto)]
+    form: Form,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Form {
+    Auto,
+    Explicit,
+    MassMatrix,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -79,6 +94,24 @@ pub fn run(args: &CodegenArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
             return Ok(1);
         }
     };
-    write!(out, "{}", source(&model, args.lang == Lang::C)?)?;
+    let c = args.lang == Lang::C;
+    let derived = match args.form {
+        Form::Explicit => None,
+        Form::MassMatrix => Some(motus_model::derive_model_mass_matrix(&model)),
+        Form::Auto => match crate::cli::derive::derive_auto(&model) {
+            Ok(crate::cli::derive::mass_matrix::Derived::MassMatrix(form)) => Some(Ok(form)),
+            Ok(_) => None,
+            Err(e) => Some(Err(e)),
+        },
+    };
+    let text = match derived {
+        None => source(&model, c)?,
+        Some(Ok(form)) => mass_matrix::source(&model, &form, c)?,
+        Some(Err(e)) => {
+            write!(err, "{}", e.report())?;
+            return Ok(1);
+        }
+    };
+    write!(out, "{text}")?;
     Ok(0)
 }

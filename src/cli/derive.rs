@@ -1,7 +1,7 @@
 //! `motus derive MODEL… [--format text|json|latex] [--trace] [--route newton-euler|moment]
 //! [--form auto|explicit|mass-matrix]`
 
-mod mass_matrix;
+pub(crate) mod mass_matrix;
 
 use clap::{Args, ValueEnum};
 use mass_matrix::{AUTO_COUPLED, Derived, largest_coupled_block};
@@ -112,16 +112,7 @@ pub fn run(args: &DeriveArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
             (Route::Moment, _) => derive_model_by_moment(m).map(Derived::Explicit),
             (_, Form::Explicit) => derive_model(m).map(Derived::Explicit),
             (_, Form::MassMatrix) => derive_model_mass_matrix(m).map(Derived::MassMatrix),
-            // the mass-matrix form first only where it can be chosen (it is the cheaper step)
-            (_, Form::Auto) if free_coordinate_count(m) >= AUTO_COUPLED => {
-                let form = derive_model_mass_matrix(m)?;
-                if largest_coupled_block(&form) >= AUTO_COUPLED {
-                    Ok(Derived::MassMatrix(form))
-                } else {
-                    derive_model(m).map(Derived::Explicit)
-                }
-            }
-            (_, Form::Auto) => derive_model(m).map(Derived::Explicit),
+            (_, Form::Auto) => derive_auto(m),
         }
     };
     for path in &args.models {
@@ -159,6 +150,19 @@ pub fn run(args: &DeriveArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
         }
     }
     Ok(u8::from(failed))
+}
+
+/// `--form auto`: the mass-matrix form when `M` couples [`AUTO_COUPLED`] or more
+/// accelerations, else the explicit form. The mass-matrix form is derived first only where it
+/// can be chosen (it is the cheaper step).
+pub(crate) fn derive_auto(m: &Model) -> Result<Derived, ModelError> {
+    if free_coordinate_count(m) >= AUTO_COUPLED {
+        let form = derive_model_mass_matrix(m)?;
+        if largest_coupled_block(&form) >= AUTO_COUPLED {
+            return Ok(Derived::MassMatrix(form));
+        }
+    }
+    derive_model(m).map(Derived::Explicit)
 }
 
 /// The number of free coordinates of a model, before any derivation.

@@ -244,6 +244,11 @@ impl MassMatrixSystem {
         &self.tape
     }
 
+    /// The reactions' tape, over `t`, `[y…, q''…]` and `p`.
+    pub fn reaction_tape(&self) -> &Tape {
+        &self.reaction_tape
+    }
+
     /// `M` (row-major, `n*n`) and `f` (`n`) at `(t, y)`, into `out`.
     ///
     /// # Panics
