@@ -4,11 +4,13 @@
 //! - [`kinematics`]: velocity and acceleration with fixed coordinates and moving frames.
 //! - [`forces`]: force expressions evaluated to vectors.
 //! - [`dynamics`]: Newton–Euler components and the exact solve.
+//! - [`mass_matrix`]: the mass-matrix form `M q'' = f`, the reactions eliminated only.
 
 pub mod constraints;
 pub mod dynamics;
 pub mod forces;
 pub mod kinematics;
+pub mod mass_matrix;
 pub mod system;
 mod vector;
 
@@ -21,6 +23,7 @@ pub use forces::{ForceError, ForceErrorKind};
 pub use kinematics::{
     Coordinate, Fictitious, Frame, Kinematics, Placement, kinematics, kinematics_of_particles,
 };
+pub use mass_matrix::{MassMatrixForm, derive_mass_matrix};
 pub use system::SystemKind;
 pub use vector::Vector;
 
