@@ -122,3 +122,23 @@ pub fn on_free_coordinates(
     }
     Ok(phi)
 }
+
+/// A constraint that names the coordinates of a particle placed relative to another
+/// (`origin`) is refused: such coordinates measure the position from the origin particle, so
+/// `phi` depends on that particle's position too and the reaction acts on it as well
+/// (`-lambda*grad(phi)` for a rod between them), which the reaction read off the particle's own
+/// coordinates ([`reactions_on_basis`]) leaves out: a double pendulum's first bob would swing
+/// as if alone.
+pub(crate) fn check_across_origins(c: &Constraint, particles: &[Particle]) -> Result<(), DeriveError> {
+    for p in particles {
+        let Some(origin) = &p.placement.origin else { continue };
+        if p.placement.coordinates.iter().any(|(q, _)| c.expr.contains(*q)) {
+            return Err(MechanicsError::Origin(format!(
+                "constraint `{}` names the coordinates of `{}`, which are measured from `{origin}` (`origin`): the reaction on `{origin}` is not derived for such a constraint yet; place `{}` from the frame's origin, or hold the link with a fixed coordinate and an unknown tension",
+                c.name, p.name, p.name
+            ))
+            .into());
+        }
+    }
+    Ok(())
+}

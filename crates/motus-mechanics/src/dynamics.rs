@@ -333,8 +333,9 @@ pub(crate) fn newton_euler_components(
 
     // each implicit constraint's row `phi'' = 0` (constraints.rs)
     for c in &problem.constraints {
+        crate::constraints::check_across_origins(c, &problem.particles)?;
         let phi_ddot = crate::constraints::second_derivative(c, &problem.particles, &td)?;
-        components.push(Component::constraint_row(c, normalizer.normal_expr(&phi_ddot), &mut normalizer));
+        components.push(Component::constraint_row(c, normalizer.normal_expr(&phi_ddot), normalizer));
     }
     Ok((free, components))
 }
