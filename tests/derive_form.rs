@@ -43,7 +43,9 @@ fn the_json_of_the_mass_matrix_form_has_m_and_f() {
 
 #[test]
 fn auto_keeps_the_explicit_form_of_every_bundled_model() {
-    // no bundled model couples three accelerations: auto is the explicit form, byte for byte
+    // no bundled model couples three accelerations with a long determinant (the Cartesian
+    // Foucault pendulum couples three, through its constraint, with one-term entries): auto is
+    // the explicit form, byte for byte
     let models = common::bundled_models();
     for path in &models {
         let path = path.to_str().expect("utf-8");
@@ -68,4 +70,17 @@ fn the_moment_route_has_no_mass_matrix_form() {
     ]);
     assert_ne!(code, 0);
     assert!(err.contains("not available with --route moment"), "{err}");
+}
+
+/// The triple pendulum couples its three accelerations with entries of several terms (each
+/// `cos(phi_i - phi_j)` expanded): auto prints the mass-matrix form, which reproduces the
+/// hand-derived accelerations (tests/mass_matrix_linked.rs).
+#[test]
+fn auto_prints_the_triple_pendulum_in_mass_matrix_form() {
+    let (code, out, err) = motus(&["derive", "tests/data/relative/triple-pendulum.toml"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("equations of motion (mass-matrix form M*q'' = f, q'' = [phi1'', phi2'', phi3''])"),
+        "{out}"
+    );
 }

@@ -4,7 +4,9 @@
 pub(crate) mod mass_matrix;
 
 use clap::{Args, ValueEnum};
-use mass_matrix::{AUTO_COUPLED, Derived, largest_coupled_block};
+use mass_matrix::{
+    AUTO_COUPLED, AUTO_DETERMINANT_TERMS, Derived, determinant_terms_bound, largest_coupled_block,
+};
 use motus_expr::print::escape::{latex_text, visible};
 use motus_expr::{Expr, Symbol, to_latex};
 use motus_model::motus_mechanics::{Component, Coordinate, EquationsOfMotion};
@@ -153,12 +155,15 @@ pub fn run(args: &DeriveArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
 }
 
 /// `--form auto`: the mass-matrix form when `M` couples [`AUTO_COUPLED`] or more
-/// accelerations, else the explicit form. The mass-matrix form is derived first only where it
+/// accelerations and its determinant may be long ([`AUTO_DETERMINANT_TERMS`]), else the
+/// explicit form. The mass-matrix form is derived first only where it
 /// can be chosen (it is the cheaper step).
 pub(crate) fn derive_auto(m: &Model) -> Result<Derived, ModelError> {
     if free_coordinate_count(m) >= AUTO_COUPLED {
         let form = derive_model_mass_matrix(m)?;
-        if largest_coupled_block(&form) >= AUTO_COUPLED {
+        if largest_coupled_block(&form) >= AUTO_COUPLED
+            && determinant_terms_bound(&form) >= AUTO_DETERMINANT_TERMS
+        {
             return Ok(Derived::MassMatrix(form));
         }
     }

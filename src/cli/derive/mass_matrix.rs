@@ -2,18 +2,37 @@
 //! automatic choice between them.
 //!
 //! `--form auto` (the default) keeps the explicit solve unless some block of the mass matrix
-//! couples at least [`AUTO_COUPLED`] accelerations (each depends on every other through `M`):
-//! there the exact inverse grows steeply (SymPy's `M^-1 f` for the n-link pendulum: 202
-//! operations at n = 2, 1.7 million at n = 6, issue 13), while `M` and `f` stay a few terms
-//! per entry. Fewer than [`AUTO_COUPLED`] free coordinates never pay for the mass-matrix
-//! derivation at all.
+//! couples at least [`AUTO_COUPLED`] accelerations (each depends on every other through `M`)
+//! and its determinant may have [`AUTO_DETERMINANT_TERMS`] terms or more (the product over the
+//! rows of `M` of their entries' terms, [`determinant_terms_bound`]): there the exact inverse
+//! grows steeply (SymPy's `M^-1 f` for the n-link pendulum: 202 operations at n = 2, 1.7
+//! million at n = 6, issue 13), while `M` and `f` stay a few terms per entry. A coupled `M` of
+//! one-term entries (the Cartesian Foucault pendulum's, from its constraint: a bound of 18) is
+//! solved explicitly, into short results. Fewer than [`AUTO_COUPLED`] free coordinates never
+//! pay for the mass-matrix derivation at all.
 
-use motus_expr::{Expr, Symbol, to_latex};
+use motus_expr::{Assumptions, Expr, Normalizer, Symbol, to_latex};
 use motus_model::motus_mechanics::{Component, EquationsOfMotion, MassMatrixForm};
 use std::fmt::Write as _;
 
 /// The smallest coupled block of `M` for which `--form auto` prints the mass-matrix form.
 pub const AUTO_COUPLED: usize = 3;
+
+/// The smallest [`determinant_terms_bound`] for which `--form auto` prints the mass-matrix form.
+pub const AUTO_DETERMINANT_TERMS: usize = 200;
+
+/// An upper bound of the terms of `det(M)` expanded: the product over the rows of the sum of
+/// their entries' terms (numerator terms of the normal form).
+pub fn determinant_terms_bound(form: &MassMatrixForm) -> usize {
+    let real = Assumptions::real();
+    let mut nz = Normalizer::new(&real);
+    form.mass_matrix
+        .iter()
+        .map(|row| {
+            row.iter().filter(|m| !m.is_zero()).map(|m| nz.normalize(m).numerator().len()).sum::<usize>()
+        })
+        .fold(1usize, usize::saturating_mul)
+}
 
 /// A derivation in the form asked for.
 pub enum Derived {
