@@ -47,35 +47,78 @@ fn diff_err(e: motus_expr::DiffError) -> DeriveError {
 }
 
 /// The reactions of `constraints` on particle `p` (kinematics `k`), each as its components on
-/// the particle's basis, named `constraint NAME`. A constraint that names none of `p`'s
-/// coordinates exerts no force on it.
+/// the particle's basis, named `constraint NAME`: `lambda * grad(phi)` with respect to `p`'s
+/// position. `G_X = sum_j (1/h_j) d(phi)/d(q_j) e_j` over a particle's own coordinates is the
+/// gradient with respect to its position plus those of every particle placed relative to it
+/// (`origin`: their positions move with it, their own coordinates measured from it), so the
+/// force on `p` is `lambda * (G_p - sum over p's children C of G_C)`: a rod written in B's
+/// coordinates about A pulls A too. A constraint that names none of the coordinates of `p` or
+/// of its children exerts no force on it.
 pub(crate) fn reactions_on_basis(
     constraints: &[Constraint],
-    p: &Particle,
-    k: &Kinematics,
+    (p, k): (&Particle, &Kinematics),
+    (particles, kinematics): (&[Particle], &[(String, Kinematics)]),
     td: &TimeDerivative<'_>,
 ) -> Result<Vec<(String, [Expr; 3])>, DeriveError> {
-    let coordinates: Vec<Symbol> = p.placement.coordinates.iter().map(|(s, _)| *s).collect();
+    let children: Vec<(&Particle, &Kinematics)> = particles
+        .iter()
+        .zip(kinematics)
+        .filter(|(c, _)| c.placement.origin.as_deref() == Some(p.name.as_str()))
+        .map(|(c, (_, ck))| (c, ck))
+        .collect();
     let mut out = Vec::new();
     for c in constraints {
-        if !coordinates.iter().any(|q| c.expr.contains(*q)) {
+        let own = own_gradient(c, p, k, td)?;
+        let mut from_children = Vec::new();
+        for (child, ck) in &children {
+            if let Some(g) = own_gradient(c, child, ck, td)? {
+                let basis = ck.basis.as_ref().expect("own_gradient needs a basis");
+                from_children
+                    .push(basis[0].scale(&g[0]).add(&basis[1].scale(&g[1])).add(&basis[2].scale(&g[2])));
+            }
+        }
+        if own.is_none() && from_children.is_empty() {
             continue;
         }
-        if p.placement.system == SystemKind::Intrinsic || k.basis.is_none() {
+        let Some(basis) = &k.basis else {
             return Err(MechanicsError::ConstraintNeedsPosition(c.name.clone()).into());
-        }
-        let scale = scale_factors(p)?;
-        let fixed = fixed_values(&p.placement, td)?;
-        let at_fixed = |e: Expr| fixed.iter().fold(e, |acc, (s, v)| acc.subs(*s, v));
-        let lambda = Expr::sym(c.multiplier);
-        let mut on_basis: [Expr; 3] = std::array::from_fn(|_| Expr::zero());
-        for (j, q) in coordinates.iter().enumerate() {
-            let d = c.expr.diff(*q).map_err(diff_err)?;
-            on_basis[j] = at_fixed(&lambda * &d / scale[j].clone());
+        };
+        let mut on_basis = own.unwrap_or_else(|| std::array::from_fn(|_| Expr::zero()));
+        for g in &from_children {
+            for (i, e) in basis.iter().enumerate() {
+                on_basis[i] = &on_basis[i] - &g.dot(e);
+            }
         }
         out.push((format!("constraint {}", c.name), on_basis));
     }
     Ok(out)
+}
+
+/// `lambda * G_p` on `p`'s basis (`G_p = sum_j (1/h_j) d(phi)/d(q_j) e_j`, fixed coordinates
+/// put in after differentiating); `None` when `phi` names none of `p`'s coordinates.
+fn own_gradient(
+    c: &Constraint,
+    p: &Particle,
+    k: &Kinematics,
+    td: &TimeDerivative<'_>,
+) -> Result<Option<[Expr; 3]>, DeriveError> {
+    let coordinates: Vec<Symbol> = p.placement.coordinates.iter().map(|(s, _)| *s).collect();
+    if !coordinates.iter().any(|q| c.expr.contains(*q)) {
+        return Ok(None);
+    }
+    if p.placement.system == SystemKind::Intrinsic || k.basis.is_none() {
+        return Err(MechanicsError::ConstraintNeedsPosition(c.name.clone()).into());
+    }
+    let scale = scale_factors(p)?;
+    let fixed = fixed_values(&p.placement, td)?;
+    let at_fixed = |e: Expr| fixed.iter().fold(e, |acc, (s, v)| acc.subs(*s, v));
+    let lambda = Expr::sym(c.multiplier);
+    let mut on_basis: [Expr; 3] = std::array::from_fn(|_| Expr::zero());
+    for (j, q) in coordinates.iter().enumerate() {
+        let d = c.expr.diff(*q).map_err(diff_err)?;
+        on_basis[j] = at_fixed(&lambda * &d / scale[j].clone());
+    }
+    Ok(Some(on_basis))
 }
 
 /// `h_j = e_j · dr/dq_j` for each coordinate of `p`'s system, with the coordinates as
@@ -121,24 +164,4 @@ pub fn on_free_coordinates(
         }
     }
     Ok(phi)
-}
-
-/// A constraint that names the coordinates of a particle placed relative to another
-/// (`origin`) is refused: such coordinates measure the position from the origin particle, so
-/// `phi` depends on that particle's position too and the reaction acts on it as well
-/// (`-lambda*grad(phi)` for a rod between them), which the reaction read off the particle's own
-/// coordinates ([`reactions_on_basis`]) leaves out: a double pendulum's first bob would swing
-/// as if alone.
-pub(crate) fn check_across_origins(c: &Constraint, particles: &[Particle]) -> Result<(), DeriveError> {
-    for p in particles {
-        let Some(origin) = &p.placement.origin else { continue };
-        if p.placement.coordinates.iter().any(|(q, _)| c.expr.contains(*q)) {
-            return Err(MechanicsError::Origin(format!(
-                "constraint `{}` names the coordinates of `{}`, which are measured from `{origin}` (`origin`): the reaction on `{origin}` is not derived for such a constraint yet; place `{}` from the frame's origin, or hold the link with a fixed coordinate and an unknown tension",
-                c.name, p.name, p.name
-            ))
-            .into());
-        }
-    }
-    Ok(())
 }

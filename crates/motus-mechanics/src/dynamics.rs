@@ -289,7 +289,12 @@ pub(crate) fn newton_euler_components(
             })
             .collect();
         // the implicit constraints' reactions `lambda * grad(phi)` (constraints.rs)
-        raw_on_basis.extend(crate::constraints::reactions_on_basis(&problem.constraints, p, k, &td)?);
+        raw_on_basis.extend(crate::constraints::reactions_on_basis(
+            &problem.constraints,
+            (p, k),
+            (&problem.particles, &all),
+            &td,
+        )?);
         let forces_on_basis: Vec<(String, [Expr; 3])> = raw_on_basis
             .iter()
             .map(|(name, f)| (name.clone(), f.clone().map(|e| normalizer.normal_expr(&e))))
@@ -333,7 +338,6 @@ pub(crate) fn newton_euler_components(
 
     // each implicit constraint's row `phi'' = 0` (constraints.rs)
     for c in &problem.constraints {
-        crate::constraints::check_across_origins(c, &problem.particles)?;
         let phi_ddot = crate::constraints::second_derivative(c, &problem.particles, &td)?;
         components.push(Component::constraint_row(c, normalizer.normal_expr(&phi_ddot), normalizer));
     }
