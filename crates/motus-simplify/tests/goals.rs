@@ -5,42 +5,17 @@
 use motus_expr::{Assumptions, Expr, Symbol, parse};
 use motus_simplify::{Config, simplify};
 
-/// A deterministic stream of points: a linear congruential generator, so failures repeat.
-struct Points(u64);
+mod common;
+use common::{Domain, compare_at_random_points};
 
-impl Points {
-    fn next_unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
-    }
-}
-
+/// The same value wherever both sides are defined (a goal may widen the domain).
 fn assert_same_values(input: &Expr, output: &Expr, positive: &[Symbol]) {
-    let mut symbols = input.symbols();
-    symbols.extend(output.symbols());
-    symbols.sort();
-    symbols.dedup();
-    let mut points = Points(0x5eed ^ input.size() as u64);
-    let mut compared = 0;
-    for _ in 0..64 {
-        let values: Vec<(Symbol, f64)> = symbols
-            .iter()
-            .map(|s| {
-                let u = points.next_unit();
-                (*s, if positive.contains(s) { 0.2 + 2.0 * u } else { -2.0 + 4.0 * u })
-            })
-            .collect();
-        let env = |s: Symbol| values.iter().find(|(x, _)| *x == s).map(|(_, v)| *v);
-        // outside either side's domain: nothing to compare (counted by `compared`)
-        let (Ok(a), Ok(b)) = (input.eval(&env), output.eval(&env)) else { continue };
-        let scale = a.abs().max(b.abs()).max(1.0);
-        assert!((a - b).abs() <= 1e-9 * scale, "{input} = {a} but {output} = {b} at {values:?}");
-        compared += 1;
-    }
+    let compared = compare_at_random_points(input, output, positive, 0x5eed, Domain::Skip);
     // a goal's domain may be half the box (`exp(log(x))`: 32 of the 64 points, the fewest of
     // the table), not less: a quarter compared, or a constant (one point, 64 times)
+    let constant = input.symbols().is_empty() && output.symbols().is_empty();
     assert!(
-        compared >= 16 || (symbols.is_empty() && compared > 0),
+        compared >= 16 || (constant && compared > 0),
         "{compared} of 64 points where both {input} and {output} are defined"
     );
 }

@@ -10,44 +10,13 @@
 use motus_expr::{Assumptions, Expr, Normalizer, Symbol, parse};
 use motus_simplify::{Config, cost, present, simplify};
 
-/// A deterministic stream of points: a linear congruential generator, so failures repeat.
-struct Points(u64);
-
-impl Points {
-    fn next_unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
-    }
-}
+mod common;
+use common::{Domain, Points, compare_at_random_points};
 
 /// The same value wherever either side is defined, and the same domain; at least 48 of the 64
 /// points compared.
 fn assert_same_function(input: &Expr, output: &Expr, positive: &[Symbol]) {
-    let mut symbols = input.symbols();
-    symbols.extend(output.symbols());
-    symbols.sort();
-    symbols.dedup();
-    let mut points = Points(0x9e37 ^ input.size() as u64);
-    let mut compared = 0;
-    for _ in 0..64 {
-        let values: Vec<(Symbol, f64)> = symbols
-            .iter()
-            .map(|s| {
-                let u = points.next_unit();
-                (*s, if positive.contains(s) { 0.2 + 2.0 * u } else { -2.0 + 4.0 * u })
-            })
-            .collect();
-        let env = |s: Symbol| values.iter().find(|(x, _)| *x == s).map(|(_, v)| *v);
-        match (input.eval(&env), output.eval(&env)) {
-            (Ok(a), Ok(b)) => {
-                let scale = a.abs().max(b.abs()).max(1.0);
-                assert!((a - b).abs() <= 1e-9 * scale, "{input} = {a} but {output} = {b} at {values:?}");
-                compared += 1;
-            }
-            (Err(_), Err(_)) => {}
-            (a, b) => panic!("{input} is {a:?} but {output} is {b:?} at {values:?}"),
-        }
-    }
+    let compared = compare_at_random_points(input, output, positive, 0x9e37, Domain::Same);
     assert!(compared >= 48, "{compared} of 64 points where {input} is defined");
 }
 
@@ -346,10 +315,7 @@ fn no_angle_sum_without_its_partner() {
     for input in ["sin(x)*sin(y) + cos(x)*cos(z)", "sin(x)*sin(y) + 2*cos(x)*cos(y)"] {
         let e = parse(input).expect("parses");
         let got = present(&e, &derive_config(&[]));
-        assert!(
-            !got.to_string().contains(" - y)") && !got.to_string().contains("(x + y)"),
-            "{input} gave {got}"
-        );
+        assert_eq!(got, e, "{input} gave {got}");
         assert_same_function(&e, &got, &[]);
     }
 }
