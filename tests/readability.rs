@@ -541,6 +541,39 @@ const CASES: &[Case] = &[
         "N",
         "M*g*cos(alpha)",
     ),
+    // --- linked particles (issue 13): the double pendulum, d = phi1 - phi2 ----------------
+    // (6.4) for each bob, B's acceleration A's plus its own about A; the textbook solves
+    // (m1 + m2)*l1*phi1'' + m2*l2*(phi2''*cos(d) + phi2'^2*sin(d)) + (m1 + m2)*g*sin(phi1) = 0 and
+    // l2*phi2'' + l1*(phi1''*cos(d) - phi1'^2*sin(d)) + g*sin(phi2) = 0 with the determinant
+    // l1*l2*(m1 + m2*sin(d)^2), then the tensions from the bobs' e_r components.
+    case(
+        "double pendulum phi1''",
+        "(6.4) twice: phi1'' = (m2*g*sin(phi2)*cos(d) - m2*sin(d)*(l1*phi1'^2*cos(d) + l2*phi2'^2) - (m1 + m2)*g*sin(phi1))/(l1*(m1 + m2*sin(d)^2))",
+        "tests/data/relative/double-pendulum.toml",
+        "phi1''",
+        "(m2*g*sin(phi2)*cos(phi1 - phi2) - m2*sin(phi1 - phi2)*(l1*phi1'^2*cos(phi1 - phi2) + l2*phi2'^2) - (m1 + m2)*g*sin(phi1))/(l1*(m1 + m2*sin(phi1 - phi2)^2))",
+    ),
+    case(
+        "double pendulum phi2''",
+        "(6.4) twice: phi2'' = sin(d)*((m1 + m2)*(l1*phi1'^2 + g*cos(phi1)) + m2*l2*phi2'^2*cos(d))/(l2*(m1 + m2*sin(d)^2))",
+        "tests/data/relative/double-pendulum.toml",
+        "phi2''",
+        "sin(phi1 - phi2)*((m1 + m2)*(l1*phi1'^2 + g*cos(phi1)) + m2*l2*phi2'^2*cos(phi1 - phi2))/(l2*(m1 + m2*sin(phi1 - phi2)^2))",
+    ),
+    case(
+        "double pendulum T2",
+        "(6.4), B's e_r component: T2 = m2*(l2*phi2'^2 + l1*phi1'^2*cos(d) + g*cos(phi2) + l1*phi1''*sin(d)), phi1'' above",
+        "tests/data/relative/double-pendulum.toml",
+        "T2",
+        "m1*m2*(l2*phi2'^2 + (l1*phi1'^2 + g*cos(phi1))*cos(phi1 - phi2))/(m1 + m2*sin(phi1 - phi2)^2)",
+    ),
+    case(
+        "double pendulum T1",
+        "(6.4), A's e_r component: T1 = m1*(l1*phi1'^2 + g*cos(phi1)) + T2*cos(d), T2 above",
+        "tests/data/relative/double-pendulum.toml",
+        "T1",
+        "m1*(l1*phi1'^2 + g*cos(phi1)) + m1*m2*(l2*phi2'^2 + (l1*phi1'^2 + g*cos(phi1))*cos(phi1 - phi2))*cos(phi1 - phi2)/(m1 + m2*sin(phi1 - phi2)^2)",
+    ),
 ];
 
 /// One case, derived and measured.

@@ -369,6 +369,7 @@ fn solve_components(
         ties_to_fewer_operations: true,
         ..Config::with_assumptions(problem.assumptions.clone())
     };
+    let linked = crate::relative_angles::linked_pairs(problem);
     // one normaliser for the written forms (its memo is only a cache: the same results)
     let mut written_nz = Normalizer::new(&problem.assumptions);
     let mut value = |u: Symbol| {
@@ -391,7 +392,18 @@ fn solve_components(
             }
             built = Some(e);
         }
-        let solved = simplify(&built.unwrap_or_else(|| normal.to_expr()), &cfg);
+        let normal_e = built.unwrap_or_else(|| normal.to_expr());
+        let mut solved = simplify(&normal_e, &cfg);
+        // a linked particle's angles: the same result in the angle between the links, when
+        // that reads shorter (relative_angles.rs)
+        for (a, b) in &linked {
+            if let Some(alt) =
+                crate::relative_angles::with_difference(&normal_e, *a, *b, &cfg, &mut written_nz)
+                && readability_key(&alt) < readability_key(&solved)
+            {
+                solved = alt;
+            }
+        }
         match candidate {
             Some(c) if readability_key(&c) < readability_key(&solved) => c,
             _ => solved,

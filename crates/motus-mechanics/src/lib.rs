@@ -11,6 +11,7 @@ pub mod dynamics;
 pub mod forces;
 pub mod kinematics;
 pub mod mass_matrix;
+mod relative_angles;
 pub mod system;
 mod vector;
 
