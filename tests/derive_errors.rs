@@ -373,7 +373,7 @@ drag = "-c*vel"
     );
     // a unit that is not one
     let e = error(&SRC.replace("unit = \"kg/s\"", "unit = \"kg/sec\""));
-    assert!(matches!(&e, ModelError::BadUnit { parameter, .. } if parameter == "c"), "{e:?}");
+    assert!(matches!(&e, ModelError::BadUnit { name, .. } if name == "c"), "{e:?}");
     assert_eq!(at(&e), (4, 31));
     // without units nothing is checked
     let bare = "[parameters]\nm = 1.0\nc = 0.1\n[coordinates]\nsystem = \"cartesian\"\n[forces]\ndrag = \"-c*speed*vel\"\n";

@@ -2,6 +2,7 @@
 //! [--form auto|explicit|mass-matrix]`
 
 pub(crate) mod mass_matrix;
+mod outputs;
 
 use clap::{Args, ValueEnum};
 use mass_matrix::{
@@ -81,7 +82,10 @@ struct JsonModel {
     mass_matrix: Option<Vec<Vec<String>>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     forcing: Option<Vec<String>>,
-    reactions: Vec<JsonReaction>,
+    reactions: Vec<JsonNamedExpr>,
+    /// `[outputs]`, by name (absent without them, so that other models' output is unchanged).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    outputs: Vec<JsonNamedExpr>,
     parameters: BTreeMap<String, f64>,
 }
 
@@ -93,7 +97,7 @@ struct JsonEquation {
 }
 
 #[derive(Serialize)]
-struct JsonReaction {
+struct JsonNamedExpr {
     name: String,
     expr: String,
 }
@@ -238,6 +242,7 @@ fn text(m: &Model, derived: &Derived, trace: bool, route: Route) -> String {
         Derived::Explicit(eom) => eom,
         Derived::MassMatrix(form) => {
             s.push_str(&mass_matrix::text(form));
+            s.push_str(&outputs_text(m));
             return s;
         }
     };
@@ -253,6 +258,20 @@ fn text(m: &Model, derived: &Derived, trace: bool, route: Route) -> String {
         let _ = writeln!(s, "reactions:");
         for r in &eom.reactions {
             let _ = writeln!(s, "  {} = {}", r.name, r.expr);
+        }
+    }
+    s.push_str(&outputs_text(m));
+    s
+}
+
+/// The `outputs:` block (empty without `[outputs]`).
+fn outputs_text(m: &Model) -> String {
+    let mut s = String::new();
+    let outputs = outputs::outputs(m);
+    if !outputs.is_empty() {
+        let _ = writeln!(s, "outputs:");
+        for (name, e) in &outputs {
+            let _ = writeln!(s, "  {name} = {e}");
         }
     }
     s
@@ -337,7 +356,14 @@ fn latex(m: &Model, derived: &Derived) -> String {
                 .collect()
         }
         Derived::MassMatrix(form) => mass_matrix::latex_rows(form),
-    };
+    }
+    .into_iter()
+    .chain(
+        outputs::outputs(m)
+            .iter()
+            .map(|(name, e)| format!("{} &= {}", to_latex(&Expr::sym(*name)), to_latex(e))),
+    )
+    .collect();
     if rows.is_empty() {
         let _ = writeln!(s, "% no equations of motion (every coordinate is fixed) and no reactions");
         return s;
@@ -378,7 +404,11 @@ fn json(m: &Model, derived: &Derived) -> JsonModel {
         forcing: matrix.map(|m| m.2),
         reactions: reactions
             .iter()
-            .map(|r| JsonReaction { name: r.name.to_string(), expr: r.expr.to_string() })
+            .map(|r| JsonNamedExpr { name: r.name.to_string(), expr: r.expr.to_string() })
+            .collect(),
+        outputs: outputs::outputs(m)
+            .iter()
+            .map(|(name, e)| JsonNamedExpr { name: name.to_string(), expr: e.to_string() })
             .collect(),
         parameters: m.parameters.iter().map(|(s, v)| (s.to_string(), *v)).collect(),
     }

@@ -189,9 +189,9 @@ pub enum ModelError {
     #[error("the stop condition `{text}` is not a comparison: {message}")]
     BadCondition { file: SourceFile, text: String, message: String, span: Span },
 
-    /// A parameter's `unit` that is not a unit.
-    #[error("the unit of parameter `{parameter}` is not a unit: {message}")]
-    BadUnit { file: SourceFile, parameter: String, message: String, span: Span },
+    /// A parameter's or an output's `unit` that is not a unit.
+    #[error("the unit of {what} `{name}` is not a unit: {message}")]
+    BadUnit { file: SourceFile, what: &'static str, name: String, message: String, span: Span },
 
     /// An expression whose dimension is not what its place needs (with the parameters' units).
     #[error("wrong dimension in {place}: `{}` is {found}, but {what} is {expected}", span.text(file.text()))]

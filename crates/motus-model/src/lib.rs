@@ -95,6 +95,21 @@ pub struct StopCondition {
     pub span: Span,
 }
 
+/// A quantity of `[outputs]`: a function of the state and `t` the user names
+/// (`height = "l*(1 - cos(phi))"`), printed by `derive` and a column of `simulate`.
+#[derive(Clone, Debug)]
+pub struct Output {
+    pub symbol: Symbol,
+    /// As written, with the fixed coordinates and their rates put in: an expression of `t`,
+    /// the parameters, the free coordinates and their rates.
+    pub expr: Expr,
+    /// Where the expression is in the file.
+    pub span: Span,
+    /// The unit, as written (its dimension is checked where the parameters' units decide it).
+    pub unit: Option<String>,
+    pub about: Option<String>,
+}
+
 /// A model read from a file.
 #[derive(Clone, Debug)]
 pub struct Model {
@@ -124,6 +139,8 @@ pub struct Model {
     pub simulate: toml::Table,
     /// `[simulate] stop_when`: the conditions that end a simulation, in order.
     pub stop_when: Vec<StopCondition>,
+    /// `[outputs]`, in the order of the file.
+    pub outputs: Vec<Output>,
     /// The file the model was read from.
     pub file: SourceFile,
     spans: ModelSpans,

@@ -9,6 +9,7 @@ mod constraints;
 mod dimensions;
 mod frame;
 mod initial;
+mod outputs;
 mod particles;
 mod simulate;
 
@@ -34,7 +35,7 @@ use std::collections::{BTreeMap, BTreeSet};
 /// and velocity.
 pub(crate) const PARTICLE: &str = "P";
 
-const TOP_KEYS: [&str; 12] = [
+const TOP_KEYS: [&str; 13] = [
     "name",
     "source",
     "mass",
@@ -47,6 +48,7 @@ const TOP_KEYS: [&str; 12] = [
     "simulate",
     "particles",
     "constraints",
+    "outputs",
 ];
 /// The keys of a particle's coordinates; `names` and `origin` only for a particle of several.
 const COORDINATE_KEYS: [&str; 6] = ["system", "fixed", "curvature", "path", "names", "origin"];
@@ -350,14 +352,16 @@ impl<'s> Reader<'s> {
         names
     }
 
-    /// The dimension of a parameter's `unit` (the string `text` of value `item`).
-    fn unit(&self, parameter: &str, text: &str, item: &Item<'_>) -> Result<Dim, ModelError> {
+    /// The dimension of the `unit` of `what` `name` (a parameter, an output): the string
+    /// `text` of value `item`.
+    fn unit(&self, what: &'static str, name: &str, text: &str, item: &Item<'_>) -> Result<Dim, ModelError> {
         units::parse_unit(text).map_err(|e| {
             let at = span(item);
             let start = text_offset(at.text(self.src), text).map(|o| at.start + o);
             ModelError::BadUnit {
                 file: self.file.clone(),
-                parameter: parameter.to_owned(),
+                what,
+                name: name.to_owned(),
                 message: e.message,
                 span: start.map(|s| Span::new(s + e.at.0, s + e.at.1)).unwrap_or(at),
             }
@@ -523,7 +527,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
                             "value" => value = Some(r.number(&field, pv)?),
                             "unit" => {
                                 let text = r.string(&field, pv)?;
-                                info.dimension = Some(r.unit(&key, text, pv)?);
+                                info.dimension = Some(r.unit("parameter", &key, text, pv)?);
                                 info.unit = Some(text.to_owned());
                             }
                             "about" => info.about = Some(r.string(&field, pv)?.to_owned()),
@@ -591,6 +595,12 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
     // implicit constraints: their multipliers join the unknowns (read/constraints.rs)
     let constraints = match get("constraints") {
         Some((_, item)) => r.read_constraints(item, &placements, &mut unknowns, &mut spans)?,
+        None => Vec::new(),
+    };
+
+    // derived quantities the user names (read/outputs.rs)
+    let outputs = match get("outputs") {
+        Some((_, item)) => r.read_outputs(item, &placements)?,
         None => Vec::new(),
     };
 
@@ -732,6 +742,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         initial_expressions: initial.expressions,
         simulate,
         stop_when,
+        outputs,
         file,
         spans,
     })
