@@ -93,14 +93,6 @@ fn source(name: &str) -> String {
     std::fs::read_to_string(format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"))).expect("example")
 }
 
-fn number(table: &toml::Table, key: &str) -> Option<f64> {
-    match table.get(key)? {
-        toml::Value::Float(f) => Some(*f),
-        toml::Value::Integer(i) => Some(*i as f64),
-        _ => None,
-    }
-}
-
 fn load(name: &str) -> Case {
     let model = parse_model(name, &source(name)).expect("model");
     let eom = derive_model(&model).expect("derivation");
@@ -112,8 +104,8 @@ fn load(name: &str) -> Case {
         .iter()
         .map(|s| model.initial.iter().find(|(q, _)| q == s).map_or(0.0, |(_, v)| *v))
         .collect();
-    let t0 = number(&model.simulate, "t0").unwrap_or(0.0);
-    let t_end = number(&model.simulate, "t_end").unwrap_or(10.0);
+    let t0 = model.simulate.t0.as_ref().map_or(0.0, |s| s.value);
+    let t_end = model.simulate.t_end.as_ref().map_or(10.0, |s| s.value);
     Case { name: name.to_owned(), model, sys, y0, t0, t_end }
 }
 

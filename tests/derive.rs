@@ -602,8 +602,9 @@ fn model_keeps_parameters_initial_values_and_simulation_settings() {
     assert!(model.problem.assumptions.is_positive(Symbol::new("c")));
     let initial: Vec<String> = model.initial.iter().map(|(s, v)| format!("{s}={v}")).collect();
     assert_eq!(initial, ["x=0", "y=0", "x'=30", "y'=30"]);
-    assert_eq!(model.simulate.get("stop_when").and_then(|v| v.as_str()), Some("y < 0"));
-    assert_eq!(model.simulate.get("t_end").and_then(|v| v.as_float()), Some(10.0));
+    let stop_when: Vec<&str> = model.stop_when.iter().map(|c| c.text.as_str()).collect();
+    assert_eq!(stop_when, ["y < 0"]);
+    assert_eq!(model.simulate.t_end.as_ref().map(|s| s.value), Some(10.0));
     let earth = motus_model::load(example("earth-relative.toml")).unwrap();
     assert!(!earth.problem.assumptions.is_positive(Symbol::new("lambda")), "positive = false");
     assert!(earth.problem.assumptions.is_positive(Symbol::new("Omega")));

@@ -9,7 +9,7 @@ mod analyze;
 // Output files written whole or not at all (simulate; codegen and derive may use it too).
 pub(crate) mod atomic;
 mod codegen;
-mod derive;
+pub(crate) mod derive;
 mod simplify;
 pub mod simulate;
 mod terminal;

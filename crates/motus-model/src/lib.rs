@@ -35,6 +35,7 @@ pub mod units;
 
 pub use error::{ModelError, SourceFile};
 pub use motus_mechanics;
+pub use read::{Setting, SimulateSettings};
 
 use motus_expr::{Expr, Span, Symbol};
 use motus_mechanics::{DeriveError, EquationsOfMotion, MechanicsError, Problem, SystemKind, derive};
@@ -120,8 +121,8 @@ pub struct Model {
     /// analysis (which keeps them symbolic) and to re-evaluate `initial` when parameters change
     /// ([`Model::evaluate_initial`]).
     pub initial_expressions: Vec<(Symbol, Expr)>,
-    /// `[simulate]`, kept as written for the simulator (its keys and types are checked).
-    pub simulate: toml::Table,
+    /// `[simulate]`: each setting as written, with its place (keys and types checked).
+    pub simulate: SimulateSettings,
     /// `[simulate] stop_when`: the conditions that end a simulation, in order.
     pub stop_when: Vec<StopCondition>,
     /// The file the model was read from.

@@ -10,9 +10,11 @@ mod dimensions;
 mod frame;
 mod initial;
 mod particles;
+mod settings;
 mod simulate;
 
 pub(crate) use constraints::check_at_start;
+pub use settings::{Setting, SimulateSettings};
 
 use motus_expr::{Assumptions, Ast, AstKind, Span, Symbol, check_divisors, check_divisors_where, parse_ast};
 use motus_mechanics::forces::ALL_BASIS_NAMES;
@@ -657,54 +659,10 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         None => initial::Initial { values: Vec::new(), expressions: Vec::new() },
     };
 
-    // simulation settings: checked here (keys, types, stop conditions), kept as written
-    let mut stop_when = Vec::new();
-    let simulate = match get("simulate") {
-        Some((_, item)) => {
-            for (k, v) in entries(r.table("simulate", item)?) {
-                let key = k.get_ref().as_ref();
-                match key {
-                    "t0" | "t_end" | "dt" | "rtol" | "atol" | "max_step" => {
-                        r.number(key, v)?;
-                    }
-                    "max_steps" => {
-                        if !matches!(v.get_ref(), DeValue::Integer(_)) {
-                            return Err(r.wrong_type(key, "an integer", v));
-                        }
-                    }
-                    "method" => {
-                        r.string(key, v)?;
-                    }
-                    "stop_when" => {
-                        let items: Vec<&Item<'_>> = match v.get_ref() {
-                            DeValue::String(_) => vec![v],
-                            DeValue::Array(a) => a.iter().collect(),
-                            _ => {
-                                return Err(r.wrong_type(
-                                    key,
-                                    "a condition such as \"y < 0\", or an array of them",
-                                    v,
-                                ));
-                            }
-                        };
-                        for c in items {
-                            stop_when.push(r.stop_condition(c)?);
-                        }
-                    }
-                    _ => return Err(r.unknown_key("key", k, "in [simulate]", &SIMULATE_KEYS)),
-                }
-            }
-            let whole: toml::Table = src.parse().map_err(|e: toml::de::Error| ModelError::Toml {
-                file: file.clone(),
-                message: e.message().to_owned(),
-                span: e.span().map(Span::from).unwrap_or_default(),
-            })?;
-            match whole.get("simulate") {
-                Some(toml::Value::Table(t)) => t.clone(),
-                _ => toml::Table::new(),
-            }
-        }
-        None => toml::Table::new(),
+    // simulation settings: typed, with their spans (ranges are the simulator's to check)
+    let (simulate, stop_when) = match get("simulate") {
+        Some((_, item)) => r.simulate_settings(r.table("simulate", item)?)?,
+        None => Default::default(),
     };
 
     // dimensions, where the parameters' units decide them

@@ -38,10 +38,6 @@ pub enum SolveError {
     #[error("invalid option `max_steps` = 0: must be at least 1")]
     ZeroMaxSteps,
 
-    /// The system has no equations.
-    #[error("the system has no equations (dimension 0)")]
-    EmptySystem,
-
     /// The initial state does not have one value per equation.
     #[error("the initial state has {found} components but the system has {expected}")]
     InitialStateLength { expected: usize, found: usize },

@@ -81,6 +81,7 @@ mod repair;
 mod solve;
 mod system;
 mod tableau;
+mod zero;
 
 pub use error::{Num, SolveError};
 pub use event::{Direction, Event};

@@ -161,7 +161,11 @@ fn solve_counted<S: OdeSystem + ?Sized>(
     options.validate()?;
     let dim = system.dim();
     if dim == 0 {
-        return Err(SolveError::EmptySystem);
+        // a prescribed motion: output times and events only
+        if !y0.is_empty() {
+            return Err(SolveError::InitialStateLength { expected: 0, found: y0.len() });
+        }
+        return crate::zero::solve(options, events, sink);
     }
     if y0.len() != dim {
         return Err(SolveError::InitialStateLength { expected: dim, found: y0.len() });

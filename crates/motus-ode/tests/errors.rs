@@ -61,7 +61,10 @@ fn invalid_initial_states_are_errors() {
         SolveError::NonFiniteInitialState { component: 1, .. }
     ));
     let empty = FnSystem::new(0, |_t, _y: &[f64], _dy: &mut [f64]| {});
-    assert_eq!(solve(&empty, &[], &options, &[]).unwrap_err(), SolveError::EmptySystem);
+    assert_eq!(
+        solve(&empty, &[1.0], &options, &[]).unwrap_err(),
+        SolveError::InitialStateLength { expected: 0, found: 1 }
+    );
 }
 
 #[test]

@@ -11,10 +11,7 @@ use serde::Serialize;
 use std::io::{self, Write};
 use std::path::Path;
 
-/// Where the rows `t, y…, reactions…` of a run go, in increasing `t`.
-pub trait RowSink {
-    fn row(&mut self, row: &[f64]) -> anyhow::Result<()>;
-}
+pub use crate::simulation::RowSink;
 
 /// How a run ended, for the trailer of its output.
 pub(crate) struct Ending<'a> {

@@ -174,11 +174,7 @@ pub(crate) fn check_at_start(model: &Model) -> Result<(), ModelError> {
     }
     let free: Vec<Symbol> = problem.particles.iter().flat_map(|p| p.placement.free_coordinates()).collect();
     let Some(state) = initial_state(model, &free) else { return Ok(()) };
-    let t0 = match model.simulate.get("t0") {
-        Some(toml::Value::Float(f)) => *f,
-        Some(toml::Value::Integer(i)) => *i as f64,
-        _ => 0.0,
-    };
+    let t0 = model.simulate.t0.as_ref().map_or(0.0, |s| s.value);
     let env = |s: Symbol| {
         if s == problem.time {
             return Some(t0);

@@ -235,9 +235,9 @@ impl<S: Sink> Sink for Watched<'_, S> {
 
 /// The notes of a run with constraints on standard error: the initial state moved onto them,
 /// a drift above [`DRIFT_NOTE`], and a method that is not projected.
-pub(super) fn report(
+pub(crate) fn report(
     prepared: &super::Prepared,
-    settings: &super::Settings,
+    settings: &super::RunSettings,
     err: &mut dyn std::io::Write,
 ) -> anyhow::Result<()> {
     let Some(p) = &prepared.projection else { return Ok(()) };

@@ -1,0 +1,174 @@
+//! The pipeline of one model: [`Model`] loaded, its [`Equations`] derived, [`Compiled`], and
+//! simulated into a [`Trajectory`].
+
+use crate::error::Error;
+use crate::simulation::{self, Collect, Settings};
+use crate::trajectory::{Stop, Trajectory};
+use motus_mechanics::EquationsOfMotion;
+
+/// A model read from a file (see docs/model-format.md): the particles, forces, parameters,
+/// initial state and `[simulate]` settings.
+///
+/// ```
+/// // a projectile without drag, from y = 0 at 20 m/s upwards: it lands at 2*v0/g
+/// let model = motus::Model::from_toml(r#"
+///     name = "projectile"
+///     [parameters]
+///     m = 1.0
+///     g = 9.81
+///     [coordinates]
+///     system = "cartesian"
+///     fixed = { x = "0", z = "0" }
+///     [forces]
+///     weight = "-m*g*j"
+///     [initial]
+///     y = 0.0
+///     "y'" = 20.0
+/// "#)?;
+/// let trajectory = model.simulate(&motus::Settings::default().t_end(10.0).stop_when("y < 0"))?;
+/// let stop = trajectory.stop.as_ref().expect("it lands");
+/// assert!((stop.t - 2.0 * 20.0 / 9.81).abs() < 1e-9);
+/// let y = trajectory.column("y").unwrap();
+/// assert!(*y.last().unwrap() < 0.0 && y.last().unwrap().abs() < 1e-12);
+/// # Ok::<(), motus::Error>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct Model {
+    inner: motus_model::Model,
+}
+
+impl Model {
+    /// Read the model file at `path`.
+    pub fn load(path: impl AsRef<std::path::Path>) -> Result<Model, Error> {
+        Ok(Model { inner: motus_model::load(path)? })
+    }
+
+    /// Read a model from its TOML text (diagnostics name the file `<model>`).
+    pub fn from_toml(text: &str) -> Result<Model, Error> {
+        Model::from_toml_named("<model>", text)
+    }
+
+    /// Read a model from its TOML text, `file_name` naming it in diagnostics.
+    pub fn from_toml_named(file_name: &str, text: &str) -> Result<Model, Error> {
+        Ok(Model { inner: motus_model::parse_model(file_name, text)? })
+    }
+
+    /// The model as motus-model reads it (the crates' own types).
+    pub fn inner(&self) -> &motus_model::Model {
+        &self.inner
+    }
+
+    /// `name`, or the file name.
+    pub fn name(&self) -> &str {
+        &self.inner.name
+    }
+
+    /// The parameters and their values, in the order of the file.
+    pub fn parameters(&self) -> Vec<(String, f64)> {
+        self.inner.parameters.iter().map(|(p, v)| (p.to_string(), *v)).collect()
+    }
+
+    /// The free coordinates, in the order of the state (`x` then `x'` per coordinate).
+    pub fn free_coordinates(&self) -> Vec<String> {
+        self.inner
+            .problem
+            .particles
+            .iter()
+            .flat_map(|p| p.placement.free_coordinates())
+            .map(|q| q.to_string())
+            .collect()
+    }
+
+    /// The equations of motion, solved for the accelerations and the reactions.
+    ///
+    /// ```
+    /// let m = motus::Model::load("examples/pendulum-cylindrical.toml")?;
+    /// let eqs = m.derive()?;
+    /// let (phi, rhs) = &eqs.accelerations()[0];
+    /// assert_eq!(phi, "phi''");
+    /// assert_eq!(rhs, "-g*sin(phi)/l"); // (6.67b): phi'' = -(g/l) sin(phi)
+    /// # Ok::<(), motus::Error>(())
+    /// ```
+    pub fn derive(&self) -> Result<Equations, Error> {
+        Ok(Equations { eom: motus_model::derive_model(&self.inner)? })
+    }
+
+    /// Derive and compile the equations once, to simulate them many times.
+    pub fn compile(&self) -> Result<Compiled, Error> {
+        let eom = self.derive()?.eom;
+        Ok(Compiled { model: self.inner.clone(), eom })
+    }
+
+    /// Derive, compile and solve, the settings defaulting to the model's `[simulate]`.
+    pub fn simulate(&self, settings: &Settings) -> Result<Trajectory, Error> {
+        self.compile()?.simulate(settings)
+    }
+
+    /// The analysis of `motus analyze` (equilibria, stability, closed forms, forced response)
+    /// with its default options.
+    pub fn analyze(&self) -> Result<motus_analysis::Analysis, Error> {
+        let eom = motus_model::derive_model(&self.inner)?;
+        motus_analysis::analyze(&self.inner, &eom, &motus_analysis::Options::default())
+            .map_err(|e| Error::Solve(format!("{}: {e}", self.inner.file.name())))
+    }
+}
+
+/// The derived equations of motion: each acceleration `q''` and each reaction as an
+/// expression of `q`, `q'`, `t` and the parameters.
+#[derive(Clone, Debug)]
+pub struct Equations {
+    eom: EquationsOfMotion,
+}
+
+impl Equations {
+    /// `(q'', its expression)` per free coordinate, as text `motus simplify` reads back.
+    pub fn accelerations(&self) -> Vec<(String, String)> {
+        self.eom
+            .equations
+            .iter()
+            .map(|e| (e.coordinate.derivative().derivative().to_string(), e.rhs.to_string()))
+            .collect()
+    }
+
+    /// `(reaction, its expression)` per unknown reaction, as text.
+    pub fn reactions(&self) -> Vec<(String, String)> {
+        self.eom.reactions.iter().map(|r| (r.name.to_string(), r.expr.to_string())).collect()
+    }
+
+    /// The equations as motus-mechanics gives them (expressions as [`motus_expr::Expr`]).
+    pub fn inner(&self) -> &EquationsOfMotion {
+        &self.eom
+    }
+}
+
+/// A model with its equations derived, ready to be simulated any number of times (each run
+/// compiles the equations at its own parameter values; the derivation is not repeated).
+#[derive(Clone, Debug)]
+pub struct Compiled {
+    model: motus_model::Model,
+    eom: EquationsOfMotion,
+}
+
+impl Compiled {
+    /// Solve with `settings` (over the model's `[simulate]`, then the defaults).
+    pub fn simulate(&self, settings: &Settings) -> Result<Trajectory, Error> {
+        let (model, run) = settings.apply(&self.model)?;
+        let prepared = simulation::prepare_derived(&model, &self.eom, &run).map_err(compile_error)?;
+        let mut rows = Collect::default();
+        let ended = simulation::run_into(&model, &run, &prepared, &mut rows);
+        if let Some(failure) = ended.failure {
+            return Err(Error::Solve(format!("{failure:#}")));
+        }
+        let stop = ended.stop.map(|(t, condition)| Stop {
+            index: model.stop_when.iter().position(|c| c.text == condition).unwrap_or(0),
+            condition,
+            t,
+        });
+        Ok(Trajectory::from_rows(prepared.columns.clone(), &rows.rows, stop, ended.stats, prepared.drift()))
+    }
+}
+
+/// A failure to prepare a run: the initial state incomplete, or the equations not compiled.
+fn compile_error(e: anyhow::Error) -> Error {
+    Error::Compile(format!("{e:#}"))
+}

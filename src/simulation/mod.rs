@@ -1,0 +1,288 @@
+//! The engine under [`Model::simulate`](crate::Model::simulate) and `motus simulate`: a model
+//! derived and compiled to a first-order system `[q1, q1', q2, q2', …]` (motus-compile), its
+//! initial state found (and projected onto `[constraints]`), then solved (motus-ode) with the
+//! reactions evaluated at every output row and the stop conditions as the solver's events.
+//! Rows are handed to a [`RowSink`] as they are computed (the command line streams them to a
+//! file; the library collects them into a [`Trajectory`](crate::Trajectory)).
+
+pub(crate) mod projection;
+pub(crate) mod settings;
+pub(crate) mod stop;
+
+use anyhow::bail;
+use motus_compile::FirstOrderSystem;
+use motus_mechanics::EquationsOfMotion;
+use motus_model::Model;
+use motus_ode::{Num, Options, Output, SolveError, Stats, solve_into};
+pub use settings::{MAX_GRID_ROWS, NATIVE_BY_DEFAULT, RunSettings, Settings};
+use std::ops::ControlFlow;
+use std::sync::Arc;
+
+/// Where the rows `t, y…, reactions…` of a run go, in increasing `t`.
+pub trait RowSink {
+    fn row(&mut self, row: &[f64]) -> anyhow::Result<()>;
+}
+
+/// A model derived and compiled, ready to run.
+pub struct Prepared {
+    pub(crate) system: FirstOrderSystem,
+    /// The initial state, in the order of `system.states()`.
+    pub(crate) y0: Vec<f64>,
+    /// `t`, the states, the reactions.
+    pub columns: Vec<String>,
+    file: String,
+    /// With `[constraints]`: the projection onto them (projection.rs), and how far it moved
+    /// the initial state.
+    pub(crate) projection: Option<projection::Projection>,
+    pub(crate) initial_move: f64,
+}
+
+impl Prepared {
+    /// The number of states (`q, q'` per free coordinate; 0 for a prescribed motion).
+    pub fn dimension(&self) -> usize {
+        self.system.dimension()
+    }
+
+    /// With `[constraints]`: the largest `|phi|` at the rows of the last run.
+    pub fn drift(&self) -> Option<f64> {
+        self.projection.as_ref().map(|p| p.drift())
+    }
+}
+
+/// Derive and compile `model`, and find its initial state: every error here comes before any
+/// output is written.
+pub fn prepare(model: &Model, settings: &RunSettings) -> anyhow::Result<Prepared> {
+    let eom = motus_model::derive_model(model).map_err(|e| anyhow::anyhow!("{}", e.report()))?;
+    prepare_derived(model, &eom, settings)
+}
+
+/// [`prepare`] with the equations already derived (they do not depend on the values of the
+/// parameters or the initial state).
+pub(crate) fn prepare_derived(
+    model: &Model,
+    eom: &EquationsOfMotion,
+    settings: &RunSettings,
+) -> anyhow::Result<Prepared> {
+    let file = model.file.name().to_owned();
+    let time = model.problem.time;
+    let extras: Vec<(String, motus_expr::Expr)> =
+        model.stop_when.iter().map(|c| (c.text.clone(), c.value.clone())).collect();
+    let system = FirstOrderSystem::from_equations_with(eom, time, &model.parameters, &extras)
+        .map_err(|e| anyhow::anyhow!("{file}: cannot compile the equations: {e}"))?;
+    let y0 = initial_state(model, system.states())?;
+    if settings.jit && !cfg!(feature = "jit") && system.dimension() > 0 {
+        bail!(
+            "--jit: this motus was built without native code (`--no-default-features`); build it \
+             with the default features (`cargo build --release`, or `--features jit`), or leave out --jit"
+        );
+    }
+    let mut columns = vec!["t".to_owned()];
+    columns.extend(system.state_names());
+    columns.extend(system.reaction_names());
+    // implicit constraints: the initial state projected onto them too
+    let projection =
+        projection::Projection::new(model, &system).map_err(|e| anyhow::anyhow!("{file}: {e:#}"))?;
+    let (mut y0, mut initial_move) = (y0, 0.0);
+    if let Some(p) = &projection {
+        let before = y0.clone();
+        p.project(settings.t0, &mut y0);
+        initial_move = before.iter().zip(&y0).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    }
+    Ok(Prepared { system, y0, columns, file, projection, initial_move })
+}
+
+/// The initial state of `states` from `model`'s `[initial]`, every value named.
+fn initial_state(model: &Model, states: &[motus_expr::Symbol]) -> anyhow::Result<Vec<f64>> {
+    let file = model.file.name();
+    let mut missing = Vec::new();
+    let y0: Vec<f64> = states
+        .iter()
+        .map(|s| match model.initial.iter().find(|(q, _)| q == s) {
+            Some((_, v)) => *v,
+            None => {
+                missing.push(format!("\"{s}\" = 0.0"));
+                f64::NAN
+            }
+        })
+        .collect();
+    if !missing.is_empty() {
+        bail!(
+            "{file}: no initial value for {}; add to [initial]: {} (or --set)",
+            missing
+                .iter()
+                .map(|m| m.split(" = ").next().unwrap_or("").trim_matches('"'))
+                .collect::<Vec<_>>()
+                .join(", "),
+            missing.join(", ")
+        );
+    }
+    Ok(y0)
+}
+
+/// How a run ended; its rows went to the sink.
+pub struct Ended {
+    /// The condition that stopped the run, as written, and when.
+    pub stop: Option<(f64, String)>,
+    pub stats: Stats,
+    /// Why the run failed, if it did: the sink has the rows computed before.
+    pub failure: Option<anyhow::Error>,
+    /// Whether the failure is the sink's own (a write error): then its output is incomplete.
+    pub sink_failed: bool,
+}
+
+/// Feeds the rows of the solver, completed with the reactions, to a [`RowSink`].
+struct WithReactions<'a> {
+    file: &'a str,
+    system: &'a FirstOrderSystem,
+    names: Vec<String>,
+    reactions: Vec<f64>,
+    row: Vec<f64>,
+    sink: &'a mut dyn RowSink,
+    /// The error that stopped the solve: a reaction that is not finite, or the sink's.
+    error: Option<(anyhow::Error, bool)>,
+}
+
+impl<'a> WithReactions<'a> {
+    fn new(file: &'a str, system: &'a FirstOrderSystem, sink: &'a mut dyn RowSink) -> Self {
+        let names = system.reaction_names();
+        let reactions = vec![0.0; names.len()];
+        let row = Vec::with_capacity(1 + system.dimension() + names.len());
+        Self { file, system, names, reactions, row, sink, error: None }
+    }
+
+    /// The row at `(t, y)`; a reaction that is not finite is an error naming it (a silent `inf`
+    /// column would be a wrong answer).
+    fn push(&mut self, t: f64, y: &[f64]) -> Result<(), (anyhow::Error, bool)> {
+        self.system.reactions(t, y, &mut self.reactions);
+        if let Some(i) = self.reactions.iter().position(|r| !r.is_finite()) {
+            let e = anyhow::anyhow!(
+                "{}: the reaction `{}` is not finite at t = {} ({}); check the parameters and initial values",
+                self.file,
+                self.names[i],
+                Num(t),
+                self.reactions[i]
+            );
+            return Err((e, false));
+        }
+        self.row.clear();
+        self.row.push(t);
+        self.row.extend_from_slice(y);
+        self.row.extend_from_slice(&self.reactions);
+        self.sink.row(&self.row).map_err(|e| (e, true))
+    }
+}
+
+impl motus_ode::Sink for WithReactions<'_> {
+    fn row(&mut self, t: f64, y: &[f64]) -> ControlFlow<()> {
+        match self.push(t, y) {
+            Ok(()) => ControlFlow::Continue(()),
+            Err(e) => {
+                self.error = Some(e);
+                ControlFlow::Break(())
+            }
+        }
+    }
+}
+
+/// Solve a prepared model, every row to `sink` as it is computed.
+pub fn run_into(model: &Model, settings: &RunSettings, prepared: &Prepared, sink: &mut dyn RowSink) -> Ended {
+    let Prepared { system, y0, file, .. } = prepared;
+    if let Some(p) = &prepared.projection {
+        p.reset();
+    }
+    let mut rows = WithReactions::new(file, system, sink);
+    let mut options = Options::new(settings.t0, settings.t_end);
+    options.method = settings.method;
+    options.rtol = settings.rtol;
+    options.atol = settings.atol;
+    options.max_steps = settings.max_steps;
+    options.max_step = settings.max_step;
+    options.output = match settings.dt {
+        Some(dt) => Output::Grid(dt),
+        // a prescribed motion has no steps: its reactions on the default grid
+        None if system.dimension() == 0 => Output::Grid((settings.t_end - settings.t0) / 200.0),
+        None => Output::Steps,
+    };
+    let params: Vec<f64> = system.parameter_values().to_vec();
+    let extra_tape = Arc::new(system.extra_tape().clone());
+    let values = move |t: f64, y: &[f64], out: &mut [f64]| extra_tape.eval(t, y, &params, out);
+    let events = stop::events(&model.stop_when, Arc::new(values));
+    // native code computes the interpreter's bits (motus-compile's tests): only the speed differs
+    #[cfg(feature = "jit")]
+    let native = match (settings.jit && system.dimension() > 0).then(|| system.jit_rhs()).transpose() {
+        Ok(native) => native,
+        Err(e) => {
+            let failure =
+                anyhow::anyhow!("{file}: cannot compile to native code: {e} (--interpreter runs without it)");
+            return Ended { stop: None, stats: Stats::default(), failure: Some(failure), sink_failed: false };
+        }
+    };
+    let rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
+        #[cfg(feature = "jit")]
+        if let Some(native) = &native {
+            return native.call(t, y, dy);
+        }
+        system.rhs(t, y, dy)
+    };
+    // implicit constraints: projected after each accepted step, the drift measured at the rows
+    let projection = prepared.projection.as_ref();
+    let ode = projection::Projected { dim: system.dimension(), rhs, projection };
+    let mut watched = projection::Watched { inner: &mut rows, projection };
+    match solve_into(&ode, y0, &options, &events, &mut watched) {
+        Ok(done) => Ended {
+            stop: done.stop.map(|s| (s.t, s.name)),
+            stats: done.stats,
+            failure: None,
+            sink_failed: false,
+        },
+        Err(f) => {
+            let (failure, sink_failed) = match (f.error, rows.error.take()) {
+                (SolveError::Halted { .. }, Some((e, sink))) => (e, sink),
+                (error, _) => (solve_error(file, system, error), false),
+            };
+            Ended { stop: None, stats: f.stats, failure: Some(failure), sink_failed }
+        }
+    }
+}
+
+/// A failure of the solver, with the equation or state it concerns named.
+fn solve_error(file: &str, system: &FirstOrderSystem, error: SolveError) -> anyhow::Error {
+    let state = |c: usize| system.states().get(c).map(|s| s.to_string()).unwrap_or_else(|| "?".into());
+    let base = |c: usize| system.states().get(c).map(|s| s.base().to_string()).unwrap_or_default();
+    match error {
+        SolveError::NonFiniteRhs { t, component, value } => anyhow::anyhow!(
+            "{file}: the right-hand side is not finite at t = {}: {} = {value} (the equation of `{}`); check the parameters and initial values",
+            Num(t),
+            system.states().get(component).map(|s| s.derivative().to_string()).unwrap_or_else(|| "?".into()),
+            base(component),
+        ),
+        SolveError::NonFiniteState { t, component, value } => anyhow::anyhow!(
+            "{file}: the state became non-finite at t = {}: {} = {value} (an overflow); check the parameters and initial values",
+            Num(t),
+            state(component),
+        ),
+        SolveError::Overflow { t, component, value } => anyhow::anyhow!(
+            "{file}: the numbers overflow at t = {}: `{}` or its rate reaches {}, beyond what f64 and the error control can handle; check the parameters and initial values for huge values",
+            Num(t),
+            state(component),
+            Num(value),
+        ),
+        SolveError::TooManySteps { .. } => {
+            anyhow::anyhow!("{file}: {error}; raise --max-steps (or [simulate] max_steps), or loosen --rtol")
+        }
+        other => anyhow::anyhow!("{file}: {other}"),
+    }
+}
+
+/// Keeps the rows in memory.
+#[derive(Default)]
+pub(crate) struct Collect {
+    pub(crate) rows: Vec<Vec<f64>>,
+}
+
+impl RowSink for Collect {
+    fn row(&mut self, row: &[f64]) -> anyhow::Result<()> {
+        self.rows.push(row.to_vec());
+        Ok(())
+    }
+}

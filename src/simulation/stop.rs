@@ -1,0 +1,116 @@
+//! Stop conditions given to a run (`Settings::stop_when`, `--stop-when CONDITION`), read as
+//! `[simulate] stop_when` reads one (one comparison `<`, `<=`, `>`, `>=` between expressions of
+//! `t`, the parameters, the free coordinates and their rates, and the reactions), the
+//! diagnostics naming the setting or the flag instead of a place in the file; and each
+//! condition as the solver's event.
+
+use anyhow::bail;
+use motus_expr::{Span, Symbol, check_divisors, parse_ast};
+use motus_model::{Model, StopCondition};
+use motus_ode::{Direction, Event};
+use std::sync::Arc;
+
+/// The names a stop condition may use in `model`.
+fn allowed(model: &Model) -> Vec<Symbol> {
+    let mut names: Vec<Symbol> = model.parameters.iter().map(|(p, _)| *p).collect();
+    names.extend(model.unknowns.iter().map(|(u, _)| *u));
+    for p in &model.problem.particles {
+        for q in p.placement.free_coordinates() {
+            names.push(q);
+            names.push(q.derivative());
+        }
+    }
+    names.push(model.problem.time);
+    names
+}
+
+/// `text` read as a stop condition of `model`; `flag`: given on the command line.
+pub(crate) fn stop_condition(model: &Model, text: &str, flag: bool) -> anyhow::Result<StopCondition> {
+    let text = text.trim();
+    let (name, example) =
+        if flag { ("--stop-when", "--stop-when \"y < 0\"") } else { ("stop_when", "\"y < 0\"") };
+    let mut places: Vec<usize> =
+        ["<=", ">=", "<", ">"].iter().flat_map(|op| text.match_indices(op).map(|(i, _)| i)).collect();
+    places.sort_unstable();
+    places.dedup();
+    let [place] = places[..] else {
+        let why = if places.is_empty() {
+            "no comparison: write it as `lhs < rhs` or `lhs > rhs`"
+        } else {
+            "more than one comparison"
+        };
+        bail!("{name} \"{text}\": {why}, e.g. {example}");
+    };
+    let op_len = if text[place..].starts_with("<=") || text[place..].starts_with(">=") { 2 } else { 1 };
+    let names = allowed(model);
+    let side = |piece: &str| -> anyhow::Result<motus_expr::Expr> {
+        let ast = parse_ast(piece).map_err(|errors| {
+            let messages: Vec<String> = errors.iter().map(|e| e.message()).collect();
+            anyhow::anyhow!("{name} \"{text}\": `{}`: {}", piece.trim(), messages.join("; "))
+        })?;
+        check_divisors(&ast, &model.problem.assumptions)
+            .map_err(|e| anyhow::anyhow!("{name} \"{text}\": {}", e.message()))?;
+        for (s, _) in ast.symbols_with_spans() {
+            if !names.contains(&s) {
+                let written: Vec<String> = names.iter().map(Symbol::to_string).collect();
+                let hint = match motus_expr::suggest::nearest(&s.to_string(), written) {
+                    Some(near) => format!("did you mean `{near}`?"),
+                    None => "a stop condition may use `t`, the parameters, the free coordinates and their rates (`y'`), and the reactions".into(),
+                };
+                bail!("{name} \"{text}\": `{s}` is not a name of this model; {hint}");
+            }
+        }
+        Ok(ast.to_expr())
+    };
+    let lhs = side(&text[..place])?;
+    let rhs = side(&text[place + op_len..])?;
+    Ok(StopCondition {
+        text: text.to_owned(),
+        value: lhs - rhs,
+        below: text[place..].starts_with('<'),
+        // not in the file: the flag's diagnostics do not point into it
+        span: Span::new(0, 0),
+    })
+}
+
+/// Whether a stop condition includes equality (`<=`, `>=`): the text holds one comparison,
+/// and expressions have no other `<` or `>`.
+fn inclusive(c: &StopCondition) -> bool {
+    c.text.contains("<=") || c.text.contains(">=")
+}
+
+/// Every condition's `value` at `(t, y)`, into `out`.
+pub(crate) type ConditionValues = Arc<dyn Fn(f64, &[f64], &mut [f64]) + Send + Sync>;
+
+/// The stop conditions as the solver's events: `value < 0` becomes true falling through zero.
+/// `values(t, y, out)` computes every condition's `value` at once (one tape).
+pub(crate) fn events(conditions: &[StopCondition], values: ConditionValues) -> Vec<Event> {
+    let n = conditions.len();
+    conditions
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let values = values.clone();
+            // Evaluated at 8 points of every step and in the root search: no allocation for
+            // the usual handful of conditions.
+            let g = move |t: f64, y: &[f64]| {
+                let (mut small, mut large) = ([0.0; 8], Vec::new());
+                let out = if n <= small.len() {
+                    &mut small[..n]
+                } else {
+                    large.resize(n, 0.0);
+                    &mut large[..]
+                };
+                values(t, y, out);
+                out[i]
+            };
+            let direction = match (c.below, inclusive(c)) {
+                (true, false) => Direction::Falling,
+                (true, true) => Direction::FallingToZero,
+                (false, false) => Direction::Rising,
+                (false, true) => Direction::RisingToZero,
+            };
+            Event::new(c.text.clone(), direction, g)
+        })
+        .collect()
+}
