@@ -2,7 +2,7 @@
 //! simulated into a [`Trajectory`].
 
 use crate::error::Error;
-use crate::simulation::{self, Collect, Settings};
+use crate::simulation::{self, Collect, Derivation, Form, Settings};
 use crate::trajectory::{Stop, Trajectory};
 use motus_mechanics::EquationsOfMotion;
 
@@ -93,15 +93,21 @@ impl Model {
         Ok(Equations { eom: motus_model::derive_model(&self.inner)? })
     }
 
-    /// Derive and compile the equations once, to simulate them many times.
+    /// Derive the equations once (in the form `motus derive --form auto` picks), to simulate
+    /// them many times.
     pub fn compile(&self) -> Result<Compiled, Error> {
-        let eom = self.derive()?.eom;
-        Ok(Compiled { model: self.inner.clone(), eom })
+        self.compile_form(Form::Auto)
+    }
+
+    /// [`compile`](Model::compile) in the form asked for.
+    pub fn compile_form(&self, form: Form) -> Result<Compiled, Error> {
+        let derived = Derivation::of(&self.inner, form)?;
+        Ok(Compiled { model: self.inner.clone(), derived })
     }
 
     /// Derive, compile and solve, the settings defaulting to the model's `[simulate]`.
     pub fn simulate(&self, settings: &Settings) -> Result<Trajectory, Error> {
-        self.compile()?.simulate(settings)
+        self.compile_form(settings.form)?.simulate(settings)
     }
 
     /// The analysis of `motus analyze` (equilibria, stability, closed forms, forced response)
@@ -146,14 +152,20 @@ impl Equations {
 #[derive(Clone, Debug)]
 pub struct Compiled {
     model: motus_model::Model,
-    eom: EquationsOfMotion,
+    derived: Derivation,
 }
 
 impl Compiled {
-    /// Solve with `settings` (over the model's `[simulate]`, then the defaults).
+    /// Whether the equations are in the mass-matrix form (else explicit).
+    pub fn is_mass_matrix(&self) -> bool {
+        matches!(self.derived, Derivation::MassMatrix(_))
+    }
+
+    /// Solve with `settings` (over the model's `[simulate]`, then the defaults; the form is
+    /// this one's, whatever `settings` asks).
     pub fn simulate(&self, settings: &Settings) -> Result<Trajectory, Error> {
         let (model, run) = settings.apply(&self.model)?;
-        let prepared = simulation::prepare_derived(&model, &self.eom, &run).map_err(compile_error)?;
+        let prepared = simulation::prepare_derived(&model, &self.derived, &run).map_err(compile_error)?;
         let mut rows = Collect::default();
         let ended = simulation::run_into(&model, &run, &prepared, &mut rows);
         if let Some(failure) = ended.failure {

@@ -5,16 +5,20 @@
 //! Rows are handed to a [`RowSink`] as they are computed (the command line streams them to a
 //! file; the library collects them into a [`Trajectory`](crate::Trajectory)).
 
+pub(crate) mod mass_matrix;
 pub(crate) mod projection;
 pub(crate) mod settings;
 pub(crate) mod stop;
 
 use anyhow::bail;
+use mass_matrix::MassMatrixRun;
 use motus_compile::FirstOrderSystem;
-use motus_mechanics::EquationsOfMotion;
+use motus_compile::SingularMassMatrix;
+use motus_expr::Symbol;
+use motus_mechanics::{EquationsOfMotion, MassMatrixForm};
 use motus_model::Model;
 use motus_ode::{Num, Options, Output, SolveError, Stats, solve_into};
-pub use settings::{MAX_GRID_ROWS, NATIVE_BY_DEFAULT, RunSettings, Settings};
+pub use settings::{Form, MAX_GRID_ROWS, NATIVE_BY_DEFAULT, RunSettings, Settings};
 use std::ops::ControlFlow;
 use std::sync::Arc;
 
@@ -23,9 +27,93 @@ pub trait RowSink {
     fn row(&mut self, row: &[f64]) -> anyhow::Result<()>;
 }
 
+/// The equations of a model in the form a run integrates.
+#[derive(Clone, Debug)]
+pub(crate) enum Derivation {
+    Explicit(EquationsOfMotion),
+    MassMatrix(MassMatrixForm),
+}
+
+impl Derivation {
+    /// `model` derived in `form` (`Auto`: as `motus derive --form auto` chooses).
+    pub(crate) fn of(model: &Model, form: Form) -> Result<Derivation, motus_model::ModelError> {
+        use crate::cli::derive::mass_matrix::Derived;
+        Ok(match form {
+            Form::Explicit => Derivation::Explicit(motus_model::derive_model(model)?),
+            Form::MassMatrix => Derivation::MassMatrix(motus_model::derive_model_mass_matrix(model)?),
+            // [constraints] are projected on the explicit system only
+            Form::Auto if !model.problem.constraints.is_empty() => {
+                Derivation::Explicit(motus_model::derive_model(model)?)
+            }
+            Form::Auto => match crate::cli::derive::derive_auto(model)? {
+                Derived::Explicit(eom) => Derivation::Explicit(eom),
+                Derived::MassMatrix(form) => Derivation::MassMatrix(form),
+            },
+        })
+    }
+}
+
+/// A compiled system: the explicit first-order system, or the mass-matrix form.
+pub(crate) enum System {
+    Explicit(FirstOrderSystem),
+    MassMatrix(MassMatrixRun),
+}
+
+impl System {
+    /// The number of states (`q, q'` per free coordinate; 0 for a prescribed motion).
+    pub(crate) fn dimension(&self) -> usize {
+        match self {
+            System::Explicit(s) => s.dimension(),
+            System::MassMatrix(m) => m.system.dimension(),
+        }
+    }
+
+    /// The states `q1, q1', q2, q2', …`.
+    pub(crate) fn states(&self) -> &[Symbol] {
+        match self {
+            System::Explicit(s) => s.states(),
+            System::MassMatrix(m) => m.states(),
+        }
+    }
+
+    pub(crate) fn state_names(&self) -> Vec<String> {
+        self.states().iter().map(Symbol::to_string).collect()
+    }
+
+    pub(crate) fn reaction_names(&self) -> Vec<String> {
+        let symbols = match self {
+            System::Explicit(s) => s.reaction_symbols(),
+            System::MassMatrix(m) => m.system.reaction_symbols(),
+        };
+        symbols.iter().map(Symbol::to_string).collect()
+    }
+
+    fn reactions(&self, t: f64, y: &[f64], out: &mut [f64]) -> Result<(), SingularMassMatrix> {
+        match self {
+            System::Explicit(s) => {
+                s.reactions(t, y, out);
+                Ok(())
+            }
+            System::MassMatrix(m) => m.system.reactions(t, y, out),
+        }
+    }
+
+    /// The stop conditions' values at `(t, y)`, all at once.
+    fn condition_values(&self) -> stop::ConditionValues {
+        match self {
+            System::Explicit(s) => {
+                let params: Vec<f64> = s.parameter_values().to_vec();
+                let extra_tape = Arc::new(s.extra_tape().clone());
+                Arc::new(move |t: f64, y: &[f64], out: &mut [f64]| extra_tape.eval(t, y, &params, out))
+            }
+            System::MassMatrix(m) => m.condition_values(),
+        }
+    }
+}
+
 /// A model derived and compiled, ready to run.
 pub struct Prepared {
-    pub(crate) system: FirstOrderSystem,
+    pub(crate) system: System,
     /// The initial state, in the order of `system.states()`.
     pub(crate) y0: Vec<f64>,
     /// `t`, the states, the reactions.
@@ -52,18 +140,41 @@ impl Prepared {
 /// Derive and compile `model`, and find its initial state: every error here comes before any
 /// output is written.
 pub fn prepare(model: &Model, settings: &RunSettings) -> anyhow::Result<Prepared> {
-    let eom = motus_model::derive_model(model).map_err(|e| anyhow::anyhow!("{}", e.report()))?;
-    prepare_derived(model, &eom, settings)
+    prepare_form(model, Form::Explicit, settings)
+}
+
+/// [`prepare`] on the equations in `form`.
+pub fn prepare_form(model: &Model, form: Form, settings: &RunSettings) -> anyhow::Result<Prepared> {
+    let derived = Derivation::of(model, form).map_err(|e| anyhow::anyhow!("{}", e.report()))?;
+    prepare_derived(model, &derived, settings)
 }
 
 /// [`prepare`] with the equations already derived (they do not depend on the values of the
 /// parameters or the initial state).
 pub(crate) fn prepare_derived(
     model: &Model,
-    eom: &EquationsOfMotion,
+    derived: &Derivation,
     settings: &RunSettings,
 ) -> anyhow::Result<Prepared> {
     let file = model.file.name().to_owned();
+    let eom = match derived {
+        Derivation::Explicit(eom) => eom,
+        Derivation::MassMatrix(form) => {
+            let run = MassMatrixRun::new(model, form, settings.jit && cfg!(feature = "jit"))?;
+            let y0 = initial_state(model, run.states())?;
+            let system = System::MassMatrix(run);
+            let mut columns = vec!["t".to_owned()];
+            columns.extend(system.state_names());
+            columns.extend(system.reaction_names());
+            if settings.jit && !cfg!(feature = "jit") {
+                bail!(
+                    "--jit: this motus was built without native code (`--no-default-features`); build it \
+                     with the default features (`cargo build --release`, or `--features jit`), or leave out --jit"
+                );
+            }
+            return Ok(Prepared { system, y0, columns, file, projection: None, initial_move: 0.0 });
+        }
+    };
     let time = model.problem.time;
     let extras: Vec<(String, motus_expr::Expr)> =
         model.stop_when.iter().map(|c| (c.text.clone(), c.value.clone())).collect();
@@ -88,11 +199,11 @@ pub(crate) fn prepare_derived(
         p.project(settings.t0, &mut y0);
         initial_move = before.iter().zip(&y0).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
     }
-    Ok(Prepared { system, y0, columns, file, projection, initial_move })
+    Ok(Prepared { system: System::Explicit(system), y0, columns, file, projection, initial_move })
 }
 
 /// The initial state of `states` from `model`'s `[initial]`, every value named.
-fn initial_state(model: &Model, states: &[motus_expr::Symbol]) -> anyhow::Result<Vec<f64>> {
+fn initial_state(model: &Model, states: &[Symbol]) -> anyhow::Result<Vec<f64>> {
     let file = model.file.name();
     let mut missing = Vec::new();
     let y0: Vec<f64> = states
@@ -133,7 +244,7 @@ pub struct Ended {
 /// Feeds the rows of the solver, completed with the reactions, to a [`RowSink`].
 struct WithReactions<'a> {
     file: &'a str,
-    system: &'a FirstOrderSystem,
+    system: &'a System,
     names: Vec<String>,
     reactions: Vec<f64>,
     row: Vec<f64>,
@@ -143,7 +254,7 @@ struct WithReactions<'a> {
 }
 
 impl<'a> WithReactions<'a> {
-    fn new(file: &'a str, system: &'a FirstOrderSystem, sink: &'a mut dyn RowSink) -> Self {
+    fn new(file: &'a str, system: &'a System, sink: &'a mut dyn RowSink) -> Self {
         let names = system.reaction_names();
         let reactions = vec![0.0; names.len()];
         let row = Vec::with_capacity(1 + system.dimension() + names.len());
@@ -153,7 +264,9 @@ impl<'a> WithReactions<'a> {
     /// The row at `(t, y)`; a reaction that is not finite is an error naming it (a silent `inf`
     /// column would be a wrong answer).
     fn push(&mut self, t: f64, y: &[f64]) -> Result<(), (anyhow::Error, bool)> {
-        self.system.reactions(t, y, &mut self.reactions);
+        if let Err(singular) = self.system.reactions(t, y, &mut self.reactions) {
+            return Err((anyhow::anyhow!("{}: {singular}", self.file), false));
+        }
         if let Some(i) = self.reactions.iter().position(|r| !r.is_finite()) {
             let e = anyhow::anyhow!(
                 "{}: the reaction `{}` is not finite at t = {} ({}); check the parameters and initial values",
@@ -203,13 +316,16 @@ pub fn run_into(model: &Model, settings: &RunSettings, prepared: &Prepared, sink
         None if system.dimension() == 0 => Output::Grid((settings.t_end - settings.t0) / 200.0),
         None => Output::Steps,
     };
-    let params: Vec<f64> = system.parameter_values().to_vec();
-    let extra_tape = Arc::new(system.extra_tape().clone());
-    let values = move |t: f64, y: &[f64], out: &mut [f64]| extra_tape.eval(t, y, &params, out);
-    let events = stop::events(&model.stop_when, Arc::new(values));
+    let events = stop::events(&model.stop_when, system.condition_values());
     // native code computes the interpreter's bits (motus-compile's tests): only the speed differs
+    // (the mass-matrix form was made native when compiled)
     #[cfg(feature = "jit")]
-    let native = match (settings.jit && system.dimension() > 0).then(|| system.jit_rhs()).transpose() {
+    let explicit_native = match system {
+        System::Explicit(s) if settings.jit && s.dimension() > 0 => Some(s.jit_rhs()).transpose(),
+        _ => Ok(None),
+    };
+    #[cfg(feature = "jit")]
+    let native = match explicit_native {
         Ok(native) => native,
         Err(e) => {
             let failure =
@@ -222,7 +338,10 @@ pub fn run_into(model: &Model, settings: &RunSettings, prepared: &Prepared, sink
         if let Some(native) = &native {
             return native.call(t, y, dy);
         }
-        system.rhs(t, y, dy)
+        match system {
+            System::Explicit(s) => s.rhs(t, y, dy),
+            System::MassMatrix(m) => m.system.rhs(t, y, dy),
+        }
     };
     // implicit constraints: projected after each accepted step, the drift measured at the rows
     let projection = prepared.projection.as_ref();
@@ -246,7 +365,13 @@ pub fn run_into(model: &Model, settings: &RunSettings, prepared: &Prepared, sink
 }
 
 /// A failure of the solver, with the equation or state it concerns named.
-fn solve_error(file: &str, system: &FirstOrderSystem, error: SolveError) -> anyhow::Error {
+fn solve_error(file: &str, system: &System, error: SolveError) -> anyhow::Error {
+    // the mass-matrix form's NaN derivative: `M` was singular there
+    if let System::MassMatrix(m) = system
+        && let Some(singular) = m.system.take_singular()
+    {
+        return anyhow::anyhow!("{file}: {singular}; the model may be at a singular configuration");
+    }
     let state = |c: usize| system.states().get(c).map(|s| s.to_string()).unwrap_or_else(|| "?".into());
     let base = |c: usize| system.states().get(c).map(|s| s.base().to_string()).unwrap_or_default();
     match error {

@@ -16,6 +16,32 @@ pub const MAX_GRID_ROWS: f64 = 1e8;
 pub const NATIVE_BY_DEFAULT: bool =
     cfg!(all(feature = "jit", any(target_arch = "x86_64", target_arch = "aarch64")));
 
+/// Which form of the equations a run integrates.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Form {
+    /// The form `motus derive --form auto` prints: the mass-matrix form where `M` couples 3 or
+    /// more accelerations with long entries (the explicit solve grows steeply there), else the
+    /// explicit one (always with `[constraints]`, which are projected on the explicit system).
+    #[default]
+    Auto,
+    /// `q'' = g(q, q', t)`, solved exactly for the accelerations and the reactions.
+    Explicit,
+    /// `M(q, t) q'' = f(q, q', t)`, `q''` solved numerically (LU) at each evaluation.
+    MassMatrix,
+}
+
+impl std::str::FromStr for Form {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Form, String> {
+        match s.trim() {
+            "auto" => Ok(Form::Auto),
+            "explicit" => Ok(Form::Explicit),
+            "mass-matrix" => Ok(Form::MassMatrix),
+            other => Err(format!("`{other}` is not a form: expected auto, explicit or mass-matrix")),
+        }
+    }
+}
+
 /// A parameter or initial value set for one run.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Override {
@@ -49,6 +75,7 @@ pub struct Settings {
     max_step: Option<f64>,
     stop_when: Option<Vec<String>>,
     pub(crate) overrides: Vec<Override>,
+    pub(crate) form: Form,
     native: Option<bool>,
     /// Messages name the command line's flags (`--rtol`) rather than the setting.
     pub(crate) from_command_line: bool,
@@ -103,6 +130,12 @@ impl Settings {
     /// A parameter's value, or a free coordinate's (`"x"`) or its rate's (`"x'"`) initial value.
     pub fn set(mut self, name: impl Into<String>, value: f64) -> Self {
         self.overrides.push(Override { name: name.into(), value, written: None });
+        self
+    }
+    /// The form of the equations integrated by [`Model::simulate`](crate::Model::simulate)
+    /// (a [`Compiled`](crate::Compiled) model has its form already).
+    pub fn form(mut self, form: Form) -> Self {
+        self.form = form;
         self
     }
     /// Native code (`true`, an error in a build without the `jit` feature) or the interpreter

@@ -44,6 +44,10 @@ fn number_arg(s: &str) -> Result<f64, String> {
     s.trim().parse::<f64>().map_err(|_| format!("`{}` is not a number", s.trim()))
 }
 
+fn form_arg(s: &str) -> Result<crate::Form, String> {
+    s.parse()
+}
+
 /// A count of steps: a positive integer.
 fn steps_arg(s: &str) -> Result<usize, String> {
     match s.trim().parse::<usize>() {
@@ -106,6 +110,10 @@ pub struct SimulateArgs {
     /// With --plot, angles wrapped to (-pi, pi] (by default as computed, unwinding).
     #[arg(long, requires = "plot")]
     wrap_angles: bool,
+    /// The form integrated, as `motus derive --form`: auto (the mass-matrix form where derive
+    /// prints it), explicit, or mass-matrix (`M q'' = f`, q'' solved by LU at each step).
+    #[arg(long, value_parser = form_arg, default_value = "auto")]
+    form: crate::Form,
     /// Native code (Cranelift) for the right-hand side: the default where this motus has it
     /// (feature `jit`, on by default; x86-64 and aarch64 hosts), so the flag only insists on it
     /// (an error in a build without it). Kept for scripts written when it was opt-in.
@@ -204,7 +212,7 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
     };
     let (model, settings) =
         settings_of(args)?.apply(model.inner()).map_err(|e| anyhow::anyhow!("{}", e.message()))?;
-    let prepared = prepare(&model, &settings)?;
+    let prepared = crate::simulation::prepare_form(&model, args.form, &settings)?;
     let request =
         plot::Request { vars: args.plot_vars.as_deref(), path: args.path.as_deref(), phase: args.phase };
     let plot = match &args.plot {

@@ -1,0 +1,92 @@
+//! A run on the mass-matrix form `M(q, t) q'' = f(q, q', t)` (motus-compile's
+//! `MassMatrixSystem`: `q''` by LU at each evaluation), for the models whose explicit solution
+//! is too long to derive or to evaluate (the n-link pendulum).
+
+use super::stop::ConditionValues;
+use anyhow::bail;
+use motus_compile::{Inputs, MassMatrixSystem, Tape, TapeBuilder, lu_solve_in_place};
+use motus_expr::Symbol;
+use motus_mechanics::MassMatrixForm;
+use motus_model::Model;
+use std::sync::Arc;
+
+/// The compiled form and the stop conditions over `(t, [y, reactions], p)`.
+pub(crate) struct MassMatrixRun {
+    pub(crate) system: MassMatrixSystem,
+    states: Vec<Symbol>,
+    values: Vec<f64>,
+    conditions: Arc<Tape>,
+}
+
+impl MassMatrixRun {
+    /// `form` of `model` compiled, natively when `native` (and the build has the JIT).
+    pub(crate) fn new(model: &Model, form: &MassMatrixForm, native: bool) -> anyhow::Result<MassMatrixRun> {
+        let file = model.file.name();
+        if !model.problem.constraints.is_empty() {
+            // the projection onto [constraints] works on the explicit system's tapes
+            bail!("{file}: the mass-matrix form is not simulated with [constraints]; use --form explicit");
+        }
+        let time = model.problem.time;
+        let system = MassMatrixSystem::from_form(form, time, &model.parameters)
+            .map_err(|e| anyhow::anyhow!("{file}: cannot compile the equations: {e}"))?;
+        #[cfg(feature = "jit")]
+        let system = if native {
+            system.into_native().map_err(|e| {
+                anyhow::anyhow!("{file}: cannot compile to native code: {e} (--interpreter runs without it)")
+            })?
+        } else {
+            system
+        };
+        #[cfg(not(feature = "jit"))]
+        let _ = native;
+        let states: Vec<Symbol> = form.free_coordinates.iter().flat_map(|q| [*q, q.derivative()]).collect();
+        let inputs: Vec<Symbol> = states.iter().chain(system.reaction_symbols()).copied().collect();
+        let parameters: Vec<Symbol> = model.parameters.iter().map(|(p, _)| *p).collect();
+        let compile = |e: motus_compile::CompileError| {
+            anyhow::anyhow!("{file}: cannot compile the stop conditions: {e}")
+        };
+        let mut b = TapeBuilder::new(Inputs::new(time, inputs, parameters)).map_err(compile)?;
+        let outputs = model
+            .stop_when
+            .iter()
+            .map(|c| b.expr(&c.value, &c.text))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(compile)?;
+        let conditions = Arc::new(b.tape(&outputs).map_err(compile)?);
+        let values = model.parameters.iter().map(|(_, v)| *v).collect();
+        Ok(MassMatrixRun { system, states, values, conditions })
+    }
+
+    /// The states `q1, q1', q2, q2', …`.
+    pub(crate) fn states(&self) -> &[Symbol] {
+        &self.states
+    }
+
+    /// The stop conditions' values at `(t, y)`: the reactions need `q''`, so `M q'' = f` is
+    /// solved there too (on copies of the tapes: events are evaluated apart from the solve);
+    /// a singular `M` gives NaN (the condition counts as false, the solve reports it).
+    pub(crate) fn condition_values(&self) -> ConditionValues {
+        let tape = Arc::new(self.system.tape().clone());
+        let reaction_tape = Arc::new(self.system.reaction_tape().clone());
+        let conditions = self.conditions.clone();
+        let values = self.values.clone();
+        let n = self.system.coordinates().len();
+        let reactions = self.system.reaction_symbols().len();
+        Arc::new(move |t: f64, y: &[f64], out: &mut [f64]| {
+            let mut mf = vec![0.0; n * n + n];
+            tape.eval(t, y, &values, &mut mf);
+            let (m, f) = mf.split_at_mut(n * n);
+            let mut perm = vec![0; n];
+            if lu_solve_in_place(n, m, f, &mut perm, t).is_err() {
+                out.fill(f64::NAN);
+                return;
+            }
+            let mut extended: Vec<f64> = y.iter().chain(f.iter()).copied().collect();
+            let mut r = vec![0.0; reactions];
+            reaction_tape.eval(t, &extended, &values, &mut r);
+            extended.truncate(y.len());
+            extended.extend_from_slice(&r);
+            conditions.eval(t, &extended, &values, out);
+        })
+    }
+}
