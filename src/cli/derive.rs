@@ -1,6 +1,7 @@
 //! `motus derive MODEL… [--format text|json|latex] [--trace] [--route newton-euler|moment]
 //! [--form auto|explicit|mass-matrix]`
 
+mod frame_terms;
 pub(crate) mod mass_matrix;
 
 use clap::{Args, ValueEnum};
@@ -289,6 +290,8 @@ fn trace_text(m: &Model, all_components: &[Component]) -> String {
         let acc: Vec<String> = components.iter().map(|c| show(&c.acceleration)).collect();
         let _ = writeln!(s, "acceleration{of} on {}:", basis.join(", "));
         let _ = writeln!(s, "  a = ({})", acc.join(", "));
+        // frames within frames: each frame's own terms (derive/frame_terms.rs)
+        s.push_str(&frame_terms::frame_terms_text(m, &p.name, &of, &basis, &show));
         let varies = components.first().is_some_and(|c| c.varying_mass);
         let law = if varies { "d(m*v)/dt . e_i = F_i" } else { "m*a_i = F_i" };
         let _ = writeln!(s, "component equations{of} ({law}):");

@@ -218,6 +218,14 @@ fn context_vectors(k: &Kinematics, all: &[(String, Kinematics)]) -> (Vec<(Symbol
         }
         _ => v.push((Symbol::new("vel"), Vector(k.velocity_components.clone()))),
     }
+    // the axes of the frames the particle's frame moves in (and its own), `i_earth`, …
+    if k.basis.is_some() {
+        for (frame, axes) in &k.frame_axes {
+            for (n, axis) in ["i", "j", "k"].iter().zip(axes) {
+                v.push((Symbol::new(&format!("{n}_{frame}")), axis.clone()));
+            }
+        }
+    }
     let mut foreign: Vec<Symbol> =
         ALL_BASIS_NAMES.iter().map(|n| Symbol::new(n)).filter(|s| !v.iter().any(|(n, _)| n == s)).collect();
     for (name, other) in all {
@@ -562,7 +570,7 @@ pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveErro
         return Err(MechanicsError::MomentOfMomentum("a model without [constraints]").into());
     }
     let frame = &problem.frame;
-    if !frame.angular_velocity.is_zero() {
+    if !frame.angular_velocity.is_zero() || frame.parent.is_some() {
         return Err(MechanicsError::MomentOfMomentum("a frame that does not turn").into());
     }
     let mut normalizer = Normalizer::new(&problem.assumptions);

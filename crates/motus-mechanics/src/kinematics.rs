@@ -115,26 +115,48 @@ impl Default for Fictitious {
     }
 }
 
-/// The frame the coordinates are measured in.
+/// The frame the coordinates are measured in, and the frames it moves in (`parent`,
+/// [`crate::frames`]).
 #[derive(Clone, Debug)]
 pub struct Frame {
-    /// `ω(t)` on the frame's own `i, j, k`.
+    /// `ω(t)` on the frame's own `i, j, k`, relative to the parent (inertial when none).
     pub angular_velocity: Vector,
-    /// `a_O(t)`.
+    /// `a_O(t)` on the frame's own `i, j, k` (a frame without a parent only).
     pub origin_acceleration: Vector,
+    /// The frame's own terms kept.
     pub keep: Fictitious,
+    /// The name of a `[frames.NAME]` frame; `None` for the one `[frame]`.
+    pub name: Option<String>,
+    /// The frame this one moves in; `None`: an inertial frame.
+    pub parent: Option<Box<Frame>>,
+    /// The origin's velocity relative to the parent, constant, on the parent's `i, j, k`
+    /// (the origin is the parent's at `t = 0`).
+    pub origin_velocity: Vector,
+    /// The frame's axes at `t = 0` on the parent's (the columns of a constant rotation);
+    /// `None`: the parent's axes. The axes then turn with `angular_velocity`.
+    pub orientation: Option<[Vector; 3]>,
 }
 
 impl Default for Frame {
     /// An inertial frame.
     fn default() -> Frame {
-        Frame { angular_velocity: Vector::zero(), origin_acceleration: Vector::zero(), keep: Fictitious::ALL }
+        Frame {
+            angular_velocity: Vector::zero(),
+            origin_acceleration: Vector::zero(),
+            keep: Fictitious::ALL,
+            name: None,
+            parent: None,
+            origin_velocity: Vector::zero(),
+            orientation: None,
+        }
     }
 }
 
 impl Frame {
     pub fn is_inertial(&self) -> bool {
-        self.angular_velocity.is_zero() && self.origin_acceleration.is_zero()
+        self.angular_velocity.is_zero()
+            && self.origin_acceleration.is_zero()
+            && self.parent.as_ref().is_none_or(|p| p.is_inertial())
     }
 }
 
@@ -160,6 +182,12 @@ pub struct Kinematics {
     /// The relative acceleration on `i, j, k` (same absence as `position`), for the particles
     /// placed relative to this one.
     pub relative_acceleration_vector: Option<Vector>,
+    /// Each frame's fictitious terms on the system's basis (`(frame, term, components,
+    /// kept)`), for a frame within others only (the trace); empty otherwise.
+    pub frame_terms: Vec<(String, &'static str, [Expr; 3], bool)>,
+    /// Each frame's own `i, j, k` on this frame's, by frame name (a frame within others
+    /// only): the vectors `i_NAME`, `j_NAME`, `k_NAME` of the forces.
+    pub frame_axes: Vec<(String, [Vector; 3])>,
 }
 
 fn diff_err(e: DiffError) -> MechanicsError {
@@ -292,6 +320,8 @@ fn kinematics_from(
                 acceleration: a.clone(),
                 relative_acceleration: a,
                 relative_acceleration_vector: None,
+                frame_terms: Vec::new(),
+                frame_axes: Vec::new(),
             })
         }
         Geometry::Frame { position, basis } => {
@@ -303,7 +333,16 @@ fn kinematics_from(
             };
             let w = &frame.angular_velocity;
             let mut a = a_rel.clone();
-            if !w.is_zero() {
+            let (mut chained, mut frame_axes) = (Vec::new(), Vec::new());
+            let named = frame.parent.is_some() || frame.name.is_some();
+            if named {
+                // frames within frames (frames.rs); the one-frame case below is unchanged
+                let levels = crate::frames::frame_levels(frame, time)?;
+                let (composed, terms) = crate::frames::compose(&levels, &position, &velocity, &a_rel);
+                a = composed;
+                chained = terms;
+                frame_axes = levels.into_iter().map(|l| (l.name, l.axes)).collect();
+            } else if !w.is_zero() {
                 if frame.keep.coriolis {
                     a = a.add(&w.cross(&velocity).scale(&Expr::int(2)));
                 }
@@ -315,7 +354,7 @@ fn kinematics_from(
                     a = a.add(&w_dot.cross(&position));
                 }
             }
-            if frame.keep.translation {
+            if frame.keep.translation && !named {
                 a = a.add(&frame.origin_acceleration);
             }
             let project = |v: &Vector, norm: &mut dyn FnMut(&Expr) -> Expr| {
@@ -324,6 +363,11 @@ fn kinematics_from(
             let velocity_components = project(&velocity, &mut norm);
             let acceleration = project(&a, &mut norm);
             let relative_acceleration = project(&a_rel, &mut norm);
+            let frame_terms = chained
+                .into_iter()
+                .flat_map(|f| f.terms.into_iter().map(move |(n, t, kept)| (f.frame.clone(), n, t, kept)))
+                .map(|(f, n, t, kept)| (f, n, project(&t, &mut norm), kept))
+                .collect();
             Ok(Kinematics {
                 system: placement.system,
                 free,
@@ -334,6 +378,8 @@ fn kinematics_from(
                 acceleration,
                 relative_acceleration,
                 relative_acceleration_vector: Some(a_rel),
+                frame_terms,
+                frame_axes,
             })
         }
     }

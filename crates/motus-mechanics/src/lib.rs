@@ -9,6 +9,7 @@
 pub mod constraints;
 pub mod dynamics;
 pub mod forces;
+pub mod frames;
 pub mod kinematics;
 pub mod mass_matrix;
 pub mod system;
@@ -46,4 +47,7 @@ pub enum MechanicsError {
     /// origin without a position on `i, j, k`.
     #[error("{0}")]
     Origin(String),
+    /// A frame within another that cannot be composed (`frames.rs`).
+    #[error("{0}")]
+    Frame(String),
 }

@@ -84,6 +84,7 @@ fn earth_frame_keeps_coriolis_6_108() {
         angular_velocity: Vector::new(p("-Omega*cos(lambda)"), Expr::zero(), p("Omega*sin(lambda)")),
         origin_acceleration: Vector::zero(),
         keep: Fictitious { coriolis: true, centripetal: false, euler: false, translation: false },
+        ..Frame::default()
     };
     // a_rel + 2 Omega x v, (6.108)
     let a = accel(&Placement::free(SystemKind::Cartesian), &frame);

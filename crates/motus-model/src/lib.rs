@@ -287,6 +287,7 @@ impl Model {
                     MechanicsError::Differentiation(_)
                     | MechanicsError::MomentOfMomentum(_)
                     | MechanicsError::Origin(_) => (first.coordinates, None),
+                    MechanicsError::Frame(_) => (self.spans.frame.unwrap_or(first.coordinates), None),
                 };
                 ModelError::Mechanics { file, message: m.to_string(), span, hint }
             }

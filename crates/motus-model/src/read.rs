@@ -8,6 +8,7 @@
 mod constraints;
 mod dimensions;
 mod frame;
+mod frames;
 mod initial;
 mod particles;
 mod simulate;
@@ -34,7 +35,7 @@ use std::collections::{BTreeMap, BTreeSet};
 /// and velocity.
 pub(crate) const PARTICLE: &str = "P";
 
-const TOP_KEYS: [&str; 12] = [
+const TOP_KEYS: [&str; 13] = [
     "name",
     "source",
     "mass",
@@ -43,6 +44,7 @@ const TOP_KEYS: [&str; 12] = [
     "unknowns",
     "forces",
     "frame",
+    "frames",
     "initial",
     "simulate",
     "particles",
@@ -127,6 +129,9 @@ struct Reader<'s> {
     /// Expressions whose dimension must be checked once every unit is known: the
     /// expression, the dimension its place needs, the place (`force `drag``) and what it is.
     dim_checks: Vec<(Ast, Dim, String, &'static str)>,
+    /// The frames whose axes a force may name (`i_earth`): the particles' frame and those it
+    /// moves in (read/frames.rs).
+    frame_names: Vec<String>,
 }
 
 /// The offset of a string value's text within its TOML literal `raw` (after the opening
@@ -302,6 +307,7 @@ impl<'s> Reader<'s> {
                     || (order <= 2 && self.all_coordinates().any(|c| c == base))
                     || basis
                     || (plain && self.particle_names().contains(&s.name().to_owned()))
+                    || (plain && self.is_frame_axis(s))
             }
             Scope::Fixed => param || time || (plain && self.particle().free.contains(&s)),
             Scope::Curvature => param || time || arc_length,
@@ -312,6 +318,15 @@ impl<'s> Reader<'s> {
             }
             Scope::Initial => param,
         }
+    }
+
+    /// Whether `s` is `i_F`, `j_F` or `k_F` of a frame `F` of the particles' chain.
+    fn is_frame_axis(&self, s: Symbol) -> bool {
+        let name = s.name();
+        ["i_", "j_", "k_"]
+            .iter()
+            .filter_map(|p| name.strip_prefix(p))
+            .any(|rest| self.frame_names.iter().any(|f| f == rest))
     }
 
     /// `pos`, `vel`, `speed` (of the particle itself) and `pos_X`, `vel_X` and the basis
@@ -337,6 +352,9 @@ impl<'s> Reader<'s> {
                 names.extend(self.all_coordinates().map(|s| s.name().to_owned()));
                 names.extend(ALL_BASIS_NAMES.iter().map(|s| (*s).to_owned()));
                 names.extend(self.particle_names());
+                for f in &self.frame_names {
+                    names.extend(["i", "j", "k"].map(|a| format!("{a}_{f}")));
+                }
             }
             Scope::Fixed => names.extend(self.particle().free.iter().map(|s| s.name().to_owned())),
             Scope::Curvature | Scope::Path => names.extend(own.into_iter().take(1)),
@@ -383,6 +401,8 @@ impl<'s> Reader<'s> {
                 )
             } else if s.order() > 0 && self.all_coordinates().any(|c| c == base) {
                 format!("`{s}` is a higher derivative than {place} may use")
+            } else if let Some(hint) = (scope == Scope::Force).then(|| self.frame_axis_hint(s)).flatten() {
+                hint
             } else if let Some(near) = motus_expr::suggest::nearest(&s.to_string(), self.candidates(scope)) {
                 format!("did you mean `{near}`?")
             } else {
@@ -429,6 +449,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         declared: BTreeMap::new(),
         assumptions: Assumptions::real(),
         dim_checks: Vec::new(),
+        frame_names: Vec::new(),
     };
 
     // top level
@@ -599,6 +620,12 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
     if let Some((_, item)) = get("frame") {
         spans.frame = Some(span(item));
         frame = read_frame(&mut r, item)?;
+    }
+    // frames within frames (read/frames.rs)
+    let frames_item = get("frames").map(|(_, v)| v);
+    if let Some(chain) = r.read_frames(frames_item, get("frame").map(|(_, v)| v), &raw)? {
+        spans.frame = frames_item.map(span);
+        frame = chain;
     }
 
     // each particle's forces and mass

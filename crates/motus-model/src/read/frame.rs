@@ -14,7 +14,25 @@ use crate::units::Dim;
 
 /// The `[frame]` table.
 pub(super) fn read_frame(r: &mut Reader<'_>, item: &Item<'_>) -> Result<Frame, ModelError> {
+    read_frame_table(r, item, None)
+}
+
+/// A frame's table: `[frame]` (`name` None), or `[frames.NAME]`, whose extra keys
+/// (`parent`, `origin_velocity`, `orientation`) are read by read/frames.rs and skipped here.
+pub(super) fn read_frame_table(
+    r: &mut Reader<'_>,
+    item: &Item<'_>,
+    name: Option<&str>,
+) -> Result<Frame, ModelError> {
     let file = r.file.clone();
+    let section = match name {
+        None => "[frame]".to_owned(),
+        Some(n) => format!("[frames.{n}]"),
+    };
+    let table_key = match name {
+        None => "frame".to_owned(),
+        Some(n) => format!("frames.{n}"),
+    };
     let mut frame = Frame::default();
     let ijk: Vec<(Symbol, Vector)> =
         ["i", "j", "k"].iter().zip(0..).map(|(n, a)| (Symbol::new(n), Vector::unit(a))).collect();
@@ -27,30 +45,24 @@ pub(super) fn read_frame(r: &mut Reader<'_>, item: &Item<'_>) -> Result<Frame, M
         fixed: &no_values,
         assumptions: &r.assumptions,
     };
-    for (k, v) in entries(r.table("frame", item)?) {
+    for (k, v) in entries(r.table(&table_key, item)?) {
         let key = k.get_ref().as_ref();
         match key {
+            "parent" | "origin_velocity" | "orientation" if name.is_some() => {}
             "angular_velocity" | "origin_acceleration" => {
                 let ast = r.expr(key, v)?;
-                r.check_symbols(&ast, Scope::Frame, &format!("[frame] {key}"))?;
+                r.check_symbols(&ast, Scope::Frame, &format!("{section} {key}"))?;
                 let (dim, what) = if key == "angular_velocity" {
                     (Dim::NONE.div(Dim::TIME), "an angular velocity")
                 } else {
                     (Dim::LENGTH.div(Dim::TIME).div(Dim::TIME), "an acceleration")
                 };
-                r.dim_checks.push((ast.clone(), dim, format!("[frame] {key}"), what));
-                let frame_error =
-                    |error| ModelError::Frame { file: file.clone(), key: key.to_owned(), error };
-                let vector = match eval(&ast, &cx).map_err(frame_error)? {
-                    Value::Vector(v) => v,
-                    Value::Scalar(e) if e.is_zero() => Vector::zero(),
-                    Value::Scalar(_) => {
-                        return Err(frame_error(ForceError {
-                            kind: ForceErrorKind::NotAVector,
-                            span: ast.span,
-                        }));
-                    }
+                r.dim_checks.push((ast.clone(), dim, format!("{section} {key}"), what));
+                let key_name = match name {
+                    None => key.to_owned(),
+                    Some(n) => format!("frames.{n}.{key}"),
                 };
+                let vector = frame_vector(&ast, &cx, &file, &key_name)?;
                 if key == "angular_velocity" {
                     frame.angular_velocity = vector;
                 } else {
@@ -77,7 +89,7 @@ pub(super) fn read_frame(r: &mut Reader<'_>, item: &Item<'_>) -> Result<Frame, M
                                 file,
                                 what: "fictitious term",
                                 name: n.to_owned(),
-                                place: "in [frame]".into(),
+                                place: format!("in {section}"),
                                 span: span(name),
                                 known: FICTITIOUS.to_vec(),
                             });
@@ -86,8 +98,26 @@ pub(super) fn read_frame(r: &mut Reader<'_>, item: &Item<'_>) -> Result<Frame, M
                 }
                 frame.keep = keep;
             }
+            _ if name.is_some() => {
+                return Err(r.unknown_key("key", k, &format!("in {section}"), &super::frames::FRAMES_KEYS));
+            }
             _ => return Err(r.unknown_key("key", k, "in [frame]", &FRAME_KEYS)),
         }
     }
     Ok(frame)
+}
+
+/// The vector value of a frame's vector expression `ast` (`0` is the zero vector).
+pub(super) fn frame_vector(
+    ast: &motus_expr::Ast,
+    cx: &Context<'_>,
+    file: &crate::error::SourceFile,
+    key: &str,
+) -> Result<Vector, ModelError> {
+    let frame_error = |error| ModelError::Frame { file: file.clone(), key: key.to_owned(), error };
+    match eval(ast, cx).map_err(frame_error)? {
+        Value::Vector(v) => Ok(v),
+        Value::Scalar(e) if e.is_zero() => Ok(Vector::zero()),
+        Value::Scalar(_) => Err(frame_error(ForceError { kind: ForceErrorKind::NotAVector, span: ast.span })),
+    }
 }
