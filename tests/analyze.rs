@@ -178,6 +178,7 @@ fn every_closed_form_agrees_with_the_simulation() {
             "foucault-small.toml",
             "projectile-stokes.toml",
             "relativistic-tube.toml",
+            "ship-gun.toml",
             "slider-rotating.toml",
             "slider-spring.toml",
             "time-force.toml"

@@ -182,9 +182,9 @@ pub struct Kinematics {
     /// The relative acceleration on `i, j, k` (same absence as `position`), for the particles
     /// placed relative to this one.
     pub relative_acceleration_vector: Option<Vector>,
-    /// Each frame's fictitious terms on the system's basis (`(frame, term, components,
-    /// kept)`), for a frame within others only (the trace); empty otherwise.
-    pub frame_terms: Vec<(String, &'static str, [Expr; 3], bool)>,
+    /// Each frame's fictitious terms on `i, j, k` (`(frame, term, vector, kept)`), for a
+    /// `[frames]` frame only (the trace); empty otherwise.
+    pub frame_terms: Vec<(String, &'static str, Vector, bool)>,
     /// Each frame's own `i, j, k` on this frame's, by frame name (a frame within others
     /// only): the vectors `i_NAME`, `j_NAME`, `k_NAME` of the forces.
     pub frame_axes: Vec<(String, [Vector; 3])>,
@@ -363,10 +363,10 @@ fn kinematics_from(
             let velocity_components = project(&velocity, &mut norm);
             let acceleration = project(&a, &mut norm);
             let relative_acceleration = project(&a_rel, &mut norm);
+            // (on i, j, k, not normalised: only the trace projects them, dropped terms too)
             let frame_terms = chained
                 .into_iter()
                 .flat_map(|f| f.terms.into_iter().map(move |(n, t, kept)| (f.frame.clone(), n, t, kept)))
-                .map(|(f, n, t, kept)| (f, n, project(&t, &mut norm), kept))
                 .collect();
             Ok(Kinematics {
                 system: placement.system,

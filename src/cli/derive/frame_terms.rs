@@ -35,8 +35,9 @@ pub(super) fn frame_terms_text(
     if k.frame_terms.is_empty() {
         let _ = writeln!(s, "  (none: the frames do not move)");
     }
-    for (frame, term, components, kept) in &k.frame_terms {
-        let parts: Vec<String> = components.iter().map(show).collect();
+    let Some(on) = &k.basis else { return s };
+    for (frame, term, vector, kept) in &k.frame_terms {
+        let parts: Vec<String> = on.iter().map(|b| show(&normalizer.normal_expr(&vector.dot(b)))).collect();
         let status = if *kept { "kept" } else { "dropped" };
         let _ = writeln!(s, "  {frame} {term} = ({})  {status}", parts.join(", "));
     }
