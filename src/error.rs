@@ -30,6 +30,8 @@ pub enum Error {
     Compile(String),
     /// The solver failed (too many steps, a non-finite right-hand side, …).
     Solve(String),
+    /// The analysis failed (motus-analysis's error, with the file named).
+    Analysis(String),
 }
 
 impl Error {
@@ -37,9 +39,10 @@ impl Error {
     pub fn message(&self) -> String {
         match self {
             Error::Model(e) => e.report(),
-            Error::Settings { message, .. } | Error::Compile(message) | Error::Solve(message) => {
-                message.clone()
-            }
+            Error::Settings { message, .. }
+            | Error::Compile(message)
+            | Error::Solve(message)
+            | Error::Analysis(message) => message.clone(),
         }
     }
 
@@ -51,7 +54,7 @@ impl Error {
                 Some(Location { file: e.file()?.name().to_owned(), line, column })
             }
             Error::Settings { location, .. } => location.clone(),
-            Error::Compile(_) | Error::Solve(_) => None,
+            Error::Compile(_) | Error::Solve(_) | Error::Analysis(_) => None,
         }
     }
 
@@ -66,7 +69,10 @@ impl fmt::Display for Error {
             // the report starts with the message and names file:line:column below it
             Error::Model(e) => write!(f, "{}", e.report().trim_end()),
             Error::Settings { message, location: Some(at) } => write!(f, "{at}: {message}"),
-            Error::Settings { message, location: None } | Error::Compile(message) | Error::Solve(message) => {
+            Error::Settings { message, location: None }
+            | Error::Compile(message)
+            | Error::Solve(message)
+            | Error::Analysis(message) => {
                 write!(f, "{message}")
             }
         }

@@ -39,3 +39,8 @@ pub use simulation::{Form, Settings};
 pub use trajectory::{Stats, Stop, Trajectory};
 
 pub mod cli;
+
+/// The walk-through of `docs/library.md`, run as a doctest so that the page stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/library.md")]
+pub struct LibraryWalkThrough;

@@ -111,11 +111,18 @@ impl Model {
     }
 
     /// The analysis of `motus analyze` (equilibria, stability, closed forms, forced response)
-    /// with its default options.
+    /// with its default options: a pass-through to [`motus_analysis::analyze`].
+    ///
+    /// ```
+    /// let m = motus::Model::load("examples/damped-oscillator.toml")?;
+    /// let analysis = m.analyze()?;
+    /// assert!(!analysis.to_text().is_empty());
+    /// # Ok::<(), motus::Error>(())
+    /// ```
     pub fn analyze(&self) -> Result<motus_analysis::Analysis, Error> {
         let eom = motus_model::derive_model(&self.inner)?;
         motus_analysis::analyze(&self.inner, &eom, &motus_analysis::Options::default())
-            .map_err(|e| Error::Solve(format!("{}: {e}", self.inner.file.name())))
+            .map_err(|e| Error::Analysis(format!("{}: {e}", self.inner.file.name())))
     }
 }
 
