@@ -108,3 +108,53 @@ fn mistakes_in_outputs() {
     let (e, _) = error("h = true");
     assert!(matches!(&e, ModelError::WrongType { .. }), "{e:?}");
 }
+
+/// `simulate` adds each output as a column after the reactions, at every row the value of
+/// its definition (here evaluated by hand from the row's `t`, `phi`, `phi'`), with `--set`
+/// parameters in; the library's trajectory has the same columns.
+#[test]
+fn outputs_are_columns_of_a_run() {
+    let run = motus::Model::load(MODEL)
+        .and_then(|m| m.simulate(&motus::Settings::default().t_end(3.0).dt(0.1).set("a", 0.2)))
+        .expect("runs");
+    let names = run.names().to_vec();
+    assert_eq!(names, ["t", "phi", "phi'", "T", "x_bob", "y_bob", "height", "speed_squared", "lengthening"]);
+    let (l, a, w) = (2.0, 0.2, 3.0);
+    let col = |n: &str| run.column(n).expect(n);
+    let mut compared = 0;
+    for i in 0..run.len() {
+        let (t, phi, rate) = (col("t")[i], col("phi")[i], col("phi'")[i]);
+        let r = l + a * (w * t).sin();
+        let r_rate = a * w * (w * t).cos();
+        let by_hand = [
+            ("x_bob", r * phi.cos()),
+            ("y_bob", r * phi.sin()),
+            ("height", l - r * phi.cos()),
+            ("speed_squared", r_rate * r_rate + r * r * rate * rate),
+            ("lengthening", r_rate),
+        ];
+        for (n, want) in by_hand {
+            assert!(
+                (col(n)[i] - want).abs() <= 1e-12 * want.abs().max(1.0),
+                "{n} at t = {t}: {} vs {want}",
+                col(n)[i]
+            );
+            compared += 1;
+        }
+    }
+    assert_eq!(compared, 5 * 31);
+    // the command line writes the same header
+    let (code, csv, err) = motus(&["simulate", MODEL, "--t-end", "0.2", "--dt", "0.1"]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    assert_eq!(csv.lines().next(), Some("t,phi,phi',T,x_bob,y_bob,height,speed_squared,lengthening"));
+}
+
+/// An output without a value at a row (`1/sin(phi)` at `phi = 0`) stops the run with a
+/// message naming it, never a silent `inf` column.
+#[test]
+fn an_output_without_a_value_is_an_error() {
+    let src = format!("{HEAD}cosecant = \"1/sin(phi)\"\n[initial]\nphi = 0.0\n\"phi'\" = 0.0\n");
+    let m = motus::Model::from_toml_named("bad.toml", &src).expect("reads");
+    let e = m.simulate(&motus::Settings::default().t_end(1.0)).expect_err("no value at phi = 0");
+    assert!(e.to_string().contains("the output `cosecant` is not finite at t = 0"), "{e}");
+}

@@ -116,9 +116,11 @@ pub struct Prepared {
     pub(crate) system: System,
     /// The initial state, in the order of `system.states()`.
     pub(crate) y0: Vec<f64>,
-    /// `t`, the states, the reactions.
+    /// `t`, the states, the reactions, the `[outputs]`.
     pub columns: Vec<String>,
     file: String,
+    /// `[outputs]` compiled over `(t, y, p)`, when the model has them.
+    pub(crate) outputs: Option<OutputTape>,
     /// With `[constraints]`: the projection onto them (projection.rs), and how far it moved
     /// the initial state.
     pub(crate) projection: Option<projection::Projection>,
@@ -163,16 +165,18 @@ pub(crate) fn prepare_derived(
             let run = MassMatrixRun::new(model, form, settings.jit && cfg!(feature = "jit"))?;
             let y0 = initial_state(model, run.states())?;
             let system = System::MassMatrix(run);
+            let outputs = OutputTape::new(model, system.states())?;
             let mut columns = vec!["t".to_owned()];
             columns.extend(system.state_names());
             columns.extend(system.reaction_names());
+            columns.extend(outputs.iter().flat_map(|o| o.names.iter().cloned()));
             if settings.jit && !cfg!(feature = "jit") {
                 bail!(
                     "--jit: this motus was built without native code (`--no-default-features`); build it \
                      with the default features (`cargo build --release`, or `--features jit`), or leave out --jit"
                 );
             }
-            return Ok(Prepared { system, y0, columns, file, projection: None, initial_move: 0.0 });
+            return Ok(Prepared { system, y0, columns, file, outputs, projection: None, initial_move: 0.0 });
         }
     };
     let time = model.problem.time;
@@ -187,9 +191,11 @@ pub(crate) fn prepare_derived(
              with the default features (`cargo build --release`, or `--features jit`), or leave out --jit"
         );
     }
+    let outputs = OutputTape::new(model, system.states())?;
     let mut columns = vec!["t".to_owned()];
     columns.extend(system.state_names());
     columns.extend(system.reaction_names());
+    columns.extend(outputs.iter().flat_map(|o| o.names.iter().cloned()));
     // implicit constraints: the initial state projected onto them too
     let projection =
         projection::Projection::new(model, &system).map_err(|e| anyhow::anyhow!("{file}: {e:#}"))?;
@@ -199,7 +205,40 @@ pub(crate) fn prepare_derived(
         p.project(settings.t0, &mut y0);
         initial_move = before.iter().zip(&y0).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
     }
-    Ok(Prepared { system: System::Explicit(system), y0, columns, file, projection, initial_move })
+    Ok(Prepared { system: System::Explicit(system), y0, columns, file, outputs, projection, initial_move })
+}
+
+/// `[outputs]` compiled: each a function of `t`, the states and the parameters.
+pub(crate) struct OutputTape {
+    tape: motus_compile::Tape,
+    parameters: Vec<f64>,
+    names: Vec<String>,
+}
+
+impl OutputTape {
+    /// `model`'s outputs over `states` at its parameter values; `None` without `[outputs]`.
+    fn new(model: &Model, states: &[Symbol]) -> anyhow::Result<Option<OutputTape>> {
+        if model.outputs.is_empty() {
+            return Ok(None);
+        }
+        let file = model.file.name();
+        let compile =
+            |e: motus_compile::CompileError| anyhow::anyhow!("{file}: cannot compile the outputs: {e}");
+        let parameters: Vec<Symbol> = model.parameters.iter().map(|(p, _)| *p).collect();
+        let inputs = motus_compile::Inputs::new(model.problem.time, states.to_vec(), parameters);
+        let mut b = motus_compile::TapeBuilder::new(inputs).map_err(compile)?;
+        let values = model
+            .outputs
+            .iter()
+            .map(|o| b.expr(&o.expr, o.symbol.name()))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(compile)?;
+        Ok(Some(OutputTape {
+            tape: b.tape(&values).map_err(compile)?,
+            parameters: model.parameters.iter().map(|(_, v)| *v).collect(),
+            names: model.outputs.iter().map(|o| o.symbol.to_string()).collect(),
+        }))
+    }
 }
 
 /// The initial state of `states` from `model`'s `[initial]`, every value named.
@@ -247,6 +286,7 @@ struct WithReactions<'a> {
     system: &'a System,
     names: Vec<String>,
     reactions: Vec<f64>,
+    outputs: Option<(&'a OutputTape, Vec<f64>)>,
     row: Vec<f64>,
     sink: &'a mut dyn RowSink,
     /// The error that stopped the solve: a reaction that is not finite, or the sink's.
@@ -254,11 +294,18 @@ struct WithReactions<'a> {
 }
 
 impl<'a> WithReactions<'a> {
-    fn new(file: &'a str, system: &'a System, sink: &'a mut dyn RowSink) -> Self {
+    fn new(
+        file: &'a str,
+        system: &'a System,
+        outputs: Option<&'a OutputTape>,
+        sink: &'a mut dyn RowSink,
+    ) -> Self {
         let names = system.reaction_names();
         let reactions = vec![0.0; names.len()];
-        let row = Vec::with_capacity(1 + system.dimension() + names.len());
-        Self { file, system, names, reactions, row, sink, error: None }
+        let outputs = outputs.map(|o| (o, vec![0.0; o.names.len()]));
+        let extra = outputs.as_ref().map_or(0, |(_, v)| v.len());
+        let row = Vec::with_capacity(1 + system.dimension() + names.len() + extra);
+        Self { file, system, names, reactions, outputs, row, sink, error: None }
     }
 
     /// The row at `(t, y)`; a reaction that is not finite is an error naming it (a silent `inf`
@@ -281,6 +328,21 @@ impl<'a> WithReactions<'a> {
         self.row.push(t);
         self.row.extend_from_slice(y);
         self.row.extend_from_slice(&self.reactions);
+        if let Some((tape, values)) = &mut self.outputs {
+            tape.tape.eval(t, y, &tape.parameters, values);
+            // an output without a value is an error naming it, as a reaction's is
+            if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+                let e = anyhow::anyhow!(
+                    "{}: the output `{}` is not finite at t = {} ({}); check its expression",
+                    self.file,
+                    tape.names[i],
+                    Num(t),
+                    values[i]
+                );
+                return Err((e, false));
+            }
+            self.row.extend_from_slice(values);
+        }
         self.sink.row(&self.row).map_err(|e| (e, true))
     }
 }
@@ -303,7 +365,7 @@ pub fn run_into(model: &Model, settings: &RunSettings, prepared: &Prepared, sink
     if let Some(p) = &prepared.projection {
         p.reset();
     }
-    let mut rows = WithReactions::new(file, system, sink);
+    let mut rows = WithReactions::new(file, system, prepared.outputs.as_ref(), sink);
     let mut options = Options::new(settings.t0, settings.t_end);
     options.method = settings.method;
     options.rtol = settings.rtol;
