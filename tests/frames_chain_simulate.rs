@@ -88,9 +88,10 @@ fn the_shell_from_the_ship_is_deflected_as_6_117_says() {
         let order = v * OMEGA / G;
         for lambda in [50.0, -50.0] {
             let (sim, formula) = deflection(v, alpha, lambda);
+            // (about 3e-4 here: a twentieth of V*Omega/g)
             let relative = ((sim - formula) / formula).abs();
             assert!(
-                relative < 3.0 * order,
+                relative < order,
                 "V = {v}, alpha = {alpha}, lambda = {lambda}: simulated {sim} ft, (6.117) {formula} ft, relative {relative} (V*Omega/g = {order})"
             );
             // west (negative y) in the north, east in the south
