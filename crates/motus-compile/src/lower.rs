@@ -6,7 +6,7 @@
 //! what the requested outputs need (dead code elimination), lays out the slots and reuses the
 //! slot of every temporary after its last use.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use motus_expr::{BigRational, Expr, Func, Kind, Symbol};
 use num_traits::{Signed, ToPrimitive, Zero};
@@ -162,9 +162,17 @@ impl TapeBuilder {
         self.lower(e)
     }
 
-    /// A tape computing `outputs`, in order: only what they need, slots reused.
+    /// A tape computing `outputs`, in order: only what they need, slots reused, and a
+    /// reciprocal computed once for a divisor that varies and divides several values
+    /// ([`shared_reciprocals`]).
     pub fn tape(&self, outputs: &[Value]) -> Result<Tape, CompileError> {
-        let n = self.nodes.len();
+        let (nodes, varying, outputs) = shared_reciprocals(&self.nodes, &self.varying, outputs, self.share)?;
+        self.layout(&nodes, &varying, &outputs)
+    }
+
+    /// The tape of `nodes` (this builder's, or rewritten from them) for `outputs`.
+    fn layout(&self, nodes: &[Node], varying: &[bool], outputs: &[Value]) -> Result<Tape, CompileError> {
+        let n = nodes.len();
         if n >= u32::MAX as usize {
             return Err(CompileError::TooLarge);
         }
@@ -174,7 +182,7 @@ impl TapeBuilder {
             live[o.0 as usize] = true;
         }
         for i in (0..n).rev() {
-            if let (true, Node::Op(_, a, b)) = (live[i], self.nodes[i]) {
+            if let (true, Node::Op(_, a, b)) = (live[i], nodes[i]) {
                 live[a.0 as usize] = true;
                 live[b.0 as usize] = true;
             }
@@ -182,7 +190,7 @@ impl TapeBuilder {
         // the instruction index of each value's last use; outputs live to the end
         const FOREVER: usize = usize::MAX;
         let mut last_use = vec![0usize; n];
-        for (i, node) in self.nodes.iter().enumerate() {
+        for (i, node) in nodes.iter().enumerate() {
             if let (true, Node::Op(_, a, b)) = (live[i], node) {
                 last_use[a.0 as usize] = i;
                 last_use[b.0 as usize] = i;
@@ -194,7 +202,7 @@ impl TapeBuilder {
         let n_inputs = self.inputs.len();
         let mut slot = vec![u32::MAX; n];
         let mut consts = Vec::new();
-        for (i, node) in self.nodes.iter().enumerate() {
+        for (i, node) in nodes.iter().enumerate() {
             match node {
                 Node::Input(k) => slot[i] = *k,
                 Node::Const(c) if live[i] => {
@@ -213,8 +221,8 @@ impl TapeBuilder {
         };
         // the prelude: values of parameters only, each in a slot of its own, kept between calls
         let mut prelude = Vec::new();
-        for (i, node) in self.nodes.iter().enumerate() {
-            if let (Node::Op(op, a, b), true, false, true) = (*node, live[i], self.varying[i], self.hoist) {
+        for (i, node) in nodes.iter().enumerate() {
+            if let (Node::Op(op, a, b), true, false, true) = (*node, live[i], varying[i], self.hoist) {
                 slot[i] = slot_index(next)?;
                 next += 1;
                 prelude.push(instr(op, slot[i], &slot, a, b));
@@ -223,16 +231,16 @@ impl TapeBuilder {
         // the body: temporaries reuse the slots of dead ones
         let mut free: Vec<u32> = Vec::new();
         let mut instrs = Vec::new();
-        for (i, node) in self.nodes.iter().enumerate() {
+        for (i, node) in nodes.iter().enumerate() {
             let Node::Op(op, a, b) = *node else { continue };
-            let per_call = |v: usize| self.varying[v] || !self.hoist;
+            let per_call = |v: usize| varying[v] || !self.hoist;
             if !live[i] || !per_call(i) {
                 continue;
             }
             // free the operands that die here, so that the result may take one's slot
             for v in if a == b { vec![a] } else { vec![a, b] } {
                 let v = v.0 as usize;
-                if matches!(self.nodes[v], Node::Op(..)) && per_call(v) && last_use[v] == i {
+                if matches!(nodes[v], Node::Op(..)) && per_call(v) && last_use[v] == i {
                     free.push(slot[v]);
                 }
             }
@@ -364,7 +372,7 @@ impl TapeBuilder {
             Kind::Mul(factors) => self.product(factors, true)?.1,
             Kind::Pow(b, x) => match x.as_num() {
                 Some(n) => {
-                    let b = self.lower(b)?;
+                    let b = self.power_base(b, n)?;
                     self.power(b, n)?
                 }
                 None => {
@@ -473,12 +481,19 @@ impl TapeBuilder {
         for f in factors {
             let (v, divides) = match f.kind() {
                 Kind::Num(c) => {
-                    negative = c.is_negative();
+                    negative ^= c.is_negative();
                     (self.rational(&c.abs())?, false)
                 }
+                // a negative sum's sign joins the product's (exact: `(-s)*c` is `s*(-c)`), so
+                // that `(-a - b)/m` is `(a + b) * -(1/m)`, the negation computed once
+                Kind::Add(_) => {
+                    let (neg, v) = self.signed(f)?;
+                    negative ^= neg;
+                    (v, false)
+                }
                 Kind::Pow(b, x) if x.as_num().is_some_and(Signed::is_negative) => {
-                    let b = self.lower(b)?;
                     let n = -x.as_num().expect("numeric exponent");
+                    let b = self.power_base(b, &n)?;
                     (self.power(b, &n)?, true)
                 }
                 _ => (self.lower(f)?, false),
@@ -525,6 +540,25 @@ impl TapeBuilder {
             });
         }
         Ok(acc)
+    }
+
+    /// The base of `b^n` lowered. For an even integer `n` the sign of the base does not matter,
+    /// and it is taken in one orientation: `(x2 - x1)^2` is computed as `(x1 - x2)^2` (the
+    /// lower value first) and `(-u)^2` as `u^2`, so that the length of a spring between two
+    /// particles, `sqrt((x1 - x2)^2 + ...)` in one equation and `sqrt((x2 - x1)^2 + ...)` in the
+    /// other, is one value. Exact: `a - b` rounds to exactly `-(b - a)` (round to nearest is
+    /// symmetric), and a square loses the sign, so no bit of any result changes.
+    fn power_base(&mut self, b: &Expr, n: &BigRational) -> Result<Value, CompileError> {
+        let even = n.is_integer() && n.numer().to_i32().is_some_and(|p| p != 0 && p % 2 == 0);
+        if !even {
+            return self.lower(b);
+        }
+        let (_, v) = self.signed(b)?;
+        Ok(match self.node(v) {
+            Node::Op(Op::Sub, x, y) if y < x => self.op(Op::Sub, y, x)?,
+            Node::Op(Op::Neg, u, _) => u,
+            _ => v,
+        })
     }
 
     /// `b^n` for a constant exponent: integer powers by repeated multiplication (a negative one
@@ -620,6 +654,111 @@ impl TapeBuilder {
         let a = self.lower(&args[0])?;
         self.op1(op, a)
     }
+}
+
+/// Nodes, whether each varies, and the outputs.
+type Graph = (Vec<Node>, Vec<bool>, Vec<Value>);
+
+/// The node graph with `n / d` as `n * (1/d)` wherever the same varying divisor `d` divides
+/// two or more values: the spring chain's `k_s*(x1 - x2)*(r - L)/r` and its five siblings
+/// share one division by `r` (divisions are the slowest arithmetic, 4–5 times a
+/// multiplication's throughput). The divisors are told apart by value numbering (the same
+/// operation of the same operands), not by node, so that a builder that does not share
+/// (`TapeBuilder::unoptimised`) rewrites the same quotients and computes the same bits, its
+/// reciprocal once per use. `n * (1/d)` rounds twice where `n / d` rounds once (within an
+/// ulp of each other); both are infinite or NaN at `d = 0`.
+fn shared_reciprocals(
+    nodes: &[Node],
+    varying: &[bool],
+    outputs: &[Value],
+    share: bool,
+) -> Result<Graph, CompileError> {
+    // value numbers: equal for the same input, constant bits, or operation of equal numbers
+    #[derive(PartialEq, Eq, Hash)]
+    enum Key {
+        Input(u32),
+        Const(u64),
+        Op(Op, u32, u32),
+    }
+    let mut numbers: HashMap<Key, u32> = HashMap::new();
+    let mut number = Vec::with_capacity(nodes.len());
+    for node in nodes {
+        let key = match *node {
+            Node::Input(k) => Key::Input(k),
+            Node::Const(c) => Key::Const(if c.is_nan() { f64::NAN.to_bits() } else { c.to_bits() }),
+            Node::Op(op, a, b) => {
+                let (x, y) = (number[a.0 as usize], number[b.0 as usize]);
+                let (x, y) = if op.is_commutative() && y < x { (y, x) } else { (x, y) };
+                Key::Op(op, x, y)
+            }
+        };
+        let next = u32::try_from(numbers.len()).map_err(|_| CompileError::TooLarge)?;
+        number.push(*numbers.entry(key).or_insert(next));
+    }
+    let is_one = |v: Value| matches!(nodes[v.0 as usize], Node::Const(c) if c.to_bits() == 1f64.to_bits());
+    // live quotients by their divisor's number
+    let mut live = vec![false; nodes.len()];
+    for o in outputs {
+        live[o.0 as usize] = true;
+    }
+    // the distinct quotients (by number, so that unshared copies count once) of each divisor
+    let mut quotients: HashSet<(u32, u32)> = HashSet::new();
+    for i in (0..nodes.len()).rev() {
+        if let (true, Node::Op(op, a, b)) = (live[i], nodes[i]) {
+            live[a.0 as usize] = true;
+            live[b.0 as usize] = true;
+            if op == Op::Div && varying[b.0 as usize] && !is_one(a) {
+                quotients.insert((number[b.0 as usize], number[i]));
+            }
+        }
+    }
+    let mut uses: HashMap<u32, usize> = HashMap::new();
+    for (divisor, _) in &quotients {
+        *uses.entry(*divisor).or_default() += 1;
+    }
+    if uses.values().all(|&n| n < 2) {
+        return Ok((nodes.to_vec(), varying.to_vec(), outputs.to_vec()));
+    }
+    let mut new_nodes: Vec<Node> = Vec::with_capacity(nodes.len() + 8);
+    let mut new_varying: Vec<bool> = Vec::with_capacity(nodes.len() + 8);
+    let mut map: Vec<Value> = Vec::with_capacity(nodes.len());
+    let mut one: Option<Value> = None;
+    let mut reciprocals: HashMap<u32, Value> = HashMap::new();
+    let push = |nodes: &mut Vec<Node>, varying: &mut Vec<bool>, node: Node, v: bool| {
+        let value = Value(u32::try_from(nodes.len()).map_err(|_| CompileError::TooLarge)?);
+        nodes.push(node);
+        varying.push(v);
+        Ok::<Value, CompileError>(value)
+    };
+    for (i, node) in nodes.iter().enumerate() {
+        let rewritten = match *node {
+            Node::Op(Op::Div, a, b)
+                if live[i] && varying[b.0 as usize] && !is_one(a) && uses[&number[b.0 as usize]] >= 2 =>
+            {
+                let one = match one {
+                    Some(v) => v,
+                    None => *one.insert(push(&mut new_nodes, &mut new_varying, Node::Const(1.0), false)?),
+                };
+                let d = map[b.0 as usize];
+                let r = match reciprocals.get(&number[b.0 as usize]) {
+                    Some(r) if share => *r,
+                    _ => {
+                        let r = push(&mut new_nodes, &mut new_varying, Node::Op(Op::Div, one, d), true)?;
+                        reciprocals.insert(number[b.0 as usize], r);
+                        r
+                    }
+                };
+                Some(Node::Op(Op::Mul, map[a.0 as usize], r))
+            }
+            _ => None,
+        };
+        let node = rewritten.unwrap_or(match *node {
+            Node::Op(op, a, b) => Node::Op(op, map[a.0 as usize], map[b.0 as usize]),
+            other => other,
+        });
+        map.push(push(&mut new_nodes, &mut new_varying, node, varying[i])?);
+    }
+    Ok((new_nodes, new_varying, outputs.iter().map(|o| map[o.0 as usize]).collect()))
 }
 
 fn slot_index(i: usize) -> Result<u32, CompileError> {
