@@ -1,11 +1,11 @@
 //! Native code for a tape, by Cranelift (feature `jit`).
 //!
-//! The tape becomes three functions of the platform's C calling convention, in one module:
-//! - `full(t: f64, y: *const f64, p: *const f64, out: *mut f64)`, the whole tape, for
-//!   [`JitTape::eval`];
-//! - `prelude(p, cache: *mut f64)`, the values of the parameters only, into a cache, and
-//!   `body(t, y, p, cache: *const f64, out)`, the rest, for [`JitCompiled`], which runs the
-//!   prelude when its parameters are set.
+//! The tape becomes two functions of the platform's C calling convention, in one module:
+//! `prelude(p: *const f64, cache: *mut f64)`, the values of the parameters only, into a cache,
+//! and `body(t: f64, y: *const f64, p, cache: *const f64, out: *mut f64)`, the rest.
+//! [`JitCompiled`] runs the prelude when its parameters are set, [`JitTape::eval`] at every
+//! call. (A third function for the whole tape, as there was, doubled the compile time for
+//! a call path no solve takes: the 16-particle chain compiled in twice the time.)
 //!
 //! Each is one basic block that loads the inputs it uses, computes every instruction in SSA
 //! form (the slots' reuse is just renaming here) with constants as immediates, and stores
@@ -28,13 +28,11 @@ use cranelift_module::{FuncId, Linkage, Module, default_libcall_names};
 use crate::CompileError;
 use crate::tape::{Op, Tape};
 
-type Entry = unsafe extern "C" fn(f64, *const f64, *const f64, *mut f64);
 type PreludeEntry = unsafe extern "C" fn(*const f64, *mut f64);
 type BodyEntry = unsafe extern "C" fn(f64, *const f64, *const f64, *const f64, *mut f64);
 
 /// A tape compiled to native code. The code lives as long as the value.
 pub struct JitTape {
-    full: Entry,
     prelude: PreludeEntry,
     body: BodyEntry,
     /// Number of values the prelude computes (the cache's length).
@@ -123,8 +121,6 @@ fn helper(op: Op) -> Option<(&'static str, *const u8)> {
 /// Which function of a tape to define.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Part {
-    /// `(t, y, p, out)`: prelude and body.
-    Full,
     /// `(p, cache)`: the prelude, its values stored in `cache`.
     Prelude,
     /// `(t, y, p, cache, out)`: the body, the prelude's values loaded from `cache`.
@@ -136,7 +132,6 @@ fn define(module: &mut JITModule, name: &str, tape: &Tape, part: Part) -> Result
     let ptr = module.target_config().pointer_type();
     let mut sig = module.make_signature();
     let params: &[_] = match part {
-        Part::Full => &[types::F64, ptr, ptr, ptr],
         Part::Prelude => &[ptr, ptr],
         Part::Body => &[types::F64, ptr, ptr, ptr, ptr],
     };
@@ -155,7 +150,6 @@ fn define(module: &mut JITModule, name: &str, tape: &Tape, part: Part) -> Result
     bcx.seal_block(block);
     let args = bcx.block_params(block).to_vec();
     let (t, y, p, cache, out) = match part {
-        Part::Full => (Some(args[0]), Some(args[1]), args[2], None, Some(args[3])),
         Part::Prelude => (None, None, args[0], Some(args[1]), None),
         Part::Body => (Some(args[0]), Some(args[1]), args[2], Some(args[3]), Some(args[4])),
     };
@@ -187,7 +181,6 @@ fn define(module: &mut JITModule, name: &str, tape: &Tape, part: Part) -> Result
         v
     };
     let instrs: Vec<_> = match part {
-        Part::Full => tape.all_instructions().copied().collect(),
         Part::Prelude => tape.prelude.clone(),
         Part::Body => tape.instrs.clone(),
     };
@@ -268,8 +261,7 @@ fn define(module: &mut JITModule, name: &str, tape: &Tape, part: Part) -> Result
 }
 
 impl JitTape {
-    /// Compile `tape` to native code for this machine: one function for the whole tape, and
-    /// its prelude and body apart for [`JitCompiled`].
+    /// Compile `tape` to native code for this machine: its prelude and its body.
     pub fn compile(tape: &Tape) -> Result<JitTape, CompileError> {
         let mut flags = settings::builder();
         let set = |flags: &mut settings::Builder, k: &str, v: &str| {
@@ -289,21 +281,18 @@ impl JitTape {
             }
         }
         let mut module = JITModule::new(builder);
-        let full = define(&mut module, "motus_full", tape, Part::Full)?;
         let prelude = define(&mut module, "motus_prelude", tape, Part::Prelude)?;
         let body = define(&mut module, "motus_body", tape, Part::Body)?;
         module.finalize_definitions().map_err(|e| jit_error("link")(e.to_string()))?;
         // SAFETY: each address is a function just defined with the matching signature in the
         // platform's default (C) calling convention.
-        let (full, prelude, body) = unsafe {
+        let (prelude, body) = unsafe {
             (
-                std::mem::transmute::<*const u8, Entry>(module.get_finalized_function(full)),
                 std::mem::transmute::<*const u8, PreludeEntry>(module.get_finalized_function(prelude)),
                 std::mem::transmute::<*const u8, BodyEntry>(module.get_finalized_function(body)),
             )
         };
         Ok(JitTape {
-            full,
             prelude,
             body,
             n_prelude: tape.prelude.len(),
@@ -340,9 +329,22 @@ impl JitTape {
         check("states", self.n_states, y.len())?;
         check("parameters", self.n_params, p.len())?;
         check("outputs", self.n_outputs, out.len())?;
-        // SAFETY: the code reads `y[..n_states]` and `p[..n_params]` and writes
-        // `out[..n_outputs]`, whose lengths were just checked; it touches no other memory.
-        unsafe { (self.full)(t, y.as_ptr(), p.as_ptr(), out.as_mut_ptr()) };
+        // the prelude's values on the stack for a short prelude (no allocation per call)
+        let mut small = [0.0; 32];
+        let mut large = Vec::new();
+        let cache: &mut [f64] = if self.n_prelude <= small.len() {
+            &mut small[..self.n_prelude]
+        } else {
+            large.resize(self.n_prelude, 0.0);
+            &mut large
+        };
+        // SAFETY: the prelude reads `p[..n_params]` and writes `cache[..n_prelude]`; the body
+        // reads `y[..n_states]`, `p`, the cache and writes `out[..n_outputs]`, whose lengths
+        // were just checked; neither touches other memory.
+        unsafe {
+            (self.prelude)(p.as_ptr(), cache.as_mut_ptr());
+            (self.body)(t, y.as_ptr(), p.as_ptr(), cache.as_ptr(), out.as_mut_ptr());
+        }
         Ok(())
     }
 

@@ -67,6 +67,11 @@ pub struct TapeBuilder {
     /// Each lowered expression node, and each term lowered with its sign split off.
     memo: HashMap<Expr, Value>,
     signed_memo: HashMap<Expr, (bool, Value)>,
+    /// Each node's value number (equal for the same input, constant, or operation of equal
+    /// numbers), in order of first appearance: the same for a builder that shares and one that
+    /// does not, so that choices made by it ([`TapeBuilder::power_base`]) are the same in both.
+    number: Vec<u32>,
+    numbers: HashMap<NumberKey, u32>,
     /// Inputs and bound symbols.
     symbols: HashMap<Symbol, Value>,
     /// What is being lowered, for errors.
@@ -101,6 +106,8 @@ impl TapeBuilder {
             keys: HashMap::new(),
             memo: HashMap::new(),
             signed_memo: HashMap::new(),
+            number: Vec::new(),
+            numbers: HashMap::new(),
             symbols: HashMap::new(),
             context: String::new(),
             share: optimise,
@@ -142,6 +149,7 @@ impl TapeBuilder {
         }
         // a constant is never the 2^32-th node in practice; the error surfaces in `tape`
         let v = Value(u32::try_from(self.nodes.len()).unwrap_or(u32::MAX));
+        self.number_node(Node::Const(c));
         self.nodes.push(Node::Const(c));
         self.varying.push(false);
         self.keys.insert(Key::Const(bits), v);
@@ -277,12 +285,21 @@ impl TapeBuilder {
             Node::Const(_) => false,
             Node::Op(_, a, b) => self.is_varying(a) || self.is_varying(b),
         };
+        self.number_node(node);
         self.nodes.push(node);
         self.varying.push(varying);
         Ok(v)
     }
 
     /// Whether `v` depends on the time or the state.
+    /// Give the node about to be pushed its value number.
+    fn number_node(&mut self, node: Node) {
+        let key = number_key(node, &self.number);
+        let next = u32::try_from(self.numbers.len()).unwrap_or(u32::MAX);
+        let n = *self.numbers.entry(key).or_insert(next);
+        self.number.push(n);
+    }
+
     fn is_varying(&self, v: Value) -> bool {
         self.varying[v.0 as usize]
     }
@@ -544,7 +561,7 @@ impl TapeBuilder {
 
     /// The base of `b^n` lowered. For an even integer `n` the sign of the base does not matter,
     /// and it is taken in one orientation: `(x2 - x1)^2` is computed as `(x1 - x2)^2` (the
-    /// lower value first) and `(-u)^2` as `u^2`, so that the length of a spring between two
+    /// operand of the lower value number first: the same in a builder that does not share) and `(-u)^2` as `u^2`, so that the length of a spring between two
     /// particles, `sqrt((x1 - x2)^2 + ...)` in one equation and `sqrt((x2 - x1)^2 + ...)` in the
     /// other, is one value. Exact: `a - b` rounds to exactly `-(b - a)` (round to nearest is
     /// symmetric), and a square loses the sign, so no bit of any result changes.
@@ -555,7 +572,9 @@ impl TapeBuilder {
         }
         let (_, v) = self.signed(b)?;
         Ok(match self.node(v) {
-            Node::Op(Op::Sub, x, y) if y < x => self.op(Op::Sub, y, x)?,
+            Node::Op(Op::Sub, x, y) if self.number[y.0 as usize] < self.number[x.0 as usize] => {
+                self.op(Op::Sub, y, x)?
+            }
             Node::Op(Op::Neg, u, _) => u,
             _ => v,
         })
@@ -656,6 +675,27 @@ impl TapeBuilder {
     }
 }
 
+/// What decides a value number.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum NumberKey {
+    Input(u32),
+    Const(u64),
+    Op(Op, u32, u32),
+}
+
+/// The key of `node`, whose operands have the numbers `number`.
+fn number_key(node: Node, number: &[u32]) -> NumberKey {
+    match node {
+        Node::Input(k) => NumberKey::Input(k),
+        Node::Const(c) => NumberKey::Const(if c.is_nan() { f64::NAN.to_bits() } else { c.to_bits() }),
+        Node::Op(op, a, b) => {
+            let (x, y) = (number[a.0 as usize], number[b.0 as usize]);
+            let (x, y) = if op.is_commutative() && y < x { (y, x) } else { (x, y) };
+            NumberKey::Op(op, x, y)
+        }
+    }
+}
+
 /// Nodes, whether each varies, and the outputs.
 type Graph = (Vec<Node>, Vec<bool>, Vec<Value>);
 
@@ -673,25 +713,11 @@ fn shared_reciprocals(
     outputs: &[Value],
     share: bool,
 ) -> Result<Graph, CompileError> {
-    // value numbers: equal for the same input, constant bits, or operation of equal numbers
-    #[derive(PartialEq, Eq, Hash)]
-    enum Key {
-        Input(u32),
-        Const(u64),
-        Op(Op, u32, u32),
-    }
-    let mut numbers: HashMap<Key, u32> = HashMap::new();
+    // value numbers, as the builder's own (recomputed: the graph may come from elsewhere)
+    let mut numbers: HashMap<NumberKey, u32> = HashMap::new();
     let mut number = Vec::with_capacity(nodes.len());
     for node in nodes {
-        let key = match *node {
-            Node::Input(k) => Key::Input(k),
-            Node::Const(c) => Key::Const(if c.is_nan() { f64::NAN.to_bits() } else { c.to_bits() }),
-            Node::Op(op, a, b) => {
-                let (x, y) = (number[a.0 as usize], number[b.0 as usize]);
-                let (x, y) = if op.is_commutative() && y < x { (y, x) } else { (x, y) };
-                Key::Op(op, x, y)
-            }
-        };
+        let key = number_key(*node, &number);
         let next = u32::try_from(numbers.len()).map_err(|_| CompileError::TooLarge)?;
         number.push(*numbers.entry(key).or_insert(next));
     }

@@ -239,3 +239,21 @@ fn the_chain_takes_one_square_root_and_one_division_per_spring() {
     }
     assert_eq!(compared, 20 * 48);
 }
+
+/// A case the property test found: `(x + x - 1)^2` written twice. The builder that does not
+/// share made a new `x + x` for the second, and orienting a difference by node (not by value
+/// number) squared `1 - (x + x)` there: a divisor the value numbering did not recognise, so
+/// one quotient stayed a division and its bits differed by an ulp.
+#[test]
+fn a_repeated_divisor_is_oriented_alike_in_both_builders() {
+    let x = parse("x").expect("parses");
+    let outputs = sharing(&[x.clone(), x], &parse("(x + x - 1)^2").expect("parses"));
+    let (optimised, reference) = tapes(&outputs).expect("tapes");
+    assert_eq!(count(&optimised, Op::Div), 1, "{optimised}");
+    assert!(reference.to_string().lines().all(|l| !l.contains("div x")), "{reference}");
+    let (mut a, mut b) = (vec![0.0; outputs.len()], vec![0.0; outputs.len()]);
+    let y = [0.5400899063546976, 0.0, 0.0, 0.0];
+    reference.eval(0.0, &y, &[-2.5], &mut a);
+    optimised.eval(0.0, &y, &[-2.5], &mut b);
+    assert!(a.iter().zip(&b).all(|(u, v)| same(*u, *v)), "{a:?} against {b:?}");
+}
