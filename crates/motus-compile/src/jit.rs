@@ -4,8 +4,8 @@
 //! `prelude(p: *const f64, cache: *mut f64)`, the values of the parameters only, into a cache,
 //! and `body(t: f64, y: *const f64, p, cache: *const f64, out: *mut f64)`, the rest.
 //! [`JitCompiled`] runs the prelude when its parameters are set, [`JitTape::eval`] at every
-//! call. (A third function for the whole tape, as there was, doubled the compile time for
-//! a call path no solve takes: the 16-particle chain compiled in twice the time.)
+//! call. (A third function for the whole tape, as there was, compiled every instruction a
+//! second time for a call path no solve takes.)
 //!
 //! Each is one basic block that loads the inputs it uses, computes every instruction in SSA
 //! form (the slots' reuse is just renaming here) with constants as immediates, and stores
