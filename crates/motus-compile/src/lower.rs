@@ -11,6 +11,10 @@ use std::collections::HashMap;
 use motus_expr::{BigRational, Expr, Func, Kind, Symbol};
 use num_traits::{Signed, ToPrimitive, Zero};
 
+mod reciprocals;
+
+use reciprocals::{NumberKey, number_key, shared_reciprocals};
+
 use crate::CompileError;
 use crate::interp::Code;
 use crate::tape::{Inputs, Instr, Op, Tape, next_tape_id};
@@ -67,6 +71,11 @@ pub struct TapeBuilder {
     /// Each lowered expression node, and each term lowered with its sign split off.
     memo: HashMap<Expr, Value>,
     signed_memo: HashMap<Expr, (bool, Value)>,
+    /// Each node's value number (equal for the same input, constant, or operation of equal
+    /// numbers), in order of first appearance: the same for a builder that shares and one that
+    /// does not, so that choices made by it ([`TapeBuilder::power_base`]) are the same in both.
+    number: Vec<u32>,
+    numbers: HashMap<NumberKey, u32>,
     /// Inputs and bound symbols.
     symbols: HashMap<Symbol, Value>,
     /// What is being lowered, for errors.
@@ -101,6 +110,8 @@ impl TapeBuilder {
             keys: HashMap::new(),
             memo: HashMap::new(),
             signed_memo: HashMap::new(),
+            number: Vec::new(),
+            numbers: HashMap::new(),
             symbols: HashMap::new(),
             context: String::new(),
             share: optimise,
@@ -142,6 +153,7 @@ impl TapeBuilder {
         }
         // a constant is never the 2^32-th node in practice; the error surfaces in `tape`
         let v = Value(u32::try_from(self.nodes.len()).unwrap_or(u32::MAX));
+        self.number_node(Node::Const(c));
         self.nodes.push(Node::Const(c));
         self.varying.push(false);
         self.keys.insert(Key::Const(bits), v);
@@ -162,9 +174,17 @@ impl TapeBuilder {
         self.lower(e)
     }
 
-    /// A tape computing `outputs`, in order: only what they need, slots reused.
+    /// A tape computing `outputs`, in order: only what they need, slots reused, and a
+    /// reciprocal computed once for a divisor that varies and divides several values
+    /// ([`shared_reciprocals`]).
     pub fn tape(&self, outputs: &[Value]) -> Result<Tape, CompileError> {
-        let n = self.nodes.len();
+        let (nodes, varying, outputs) = shared_reciprocals(&self.nodes, &self.varying, outputs, self.share)?;
+        self.layout(&nodes, &varying, &outputs)
+    }
+
+    /// The tape of `nodes` (this builder's, or rewritten from them) for `outputs`.
+    fn layout(&self, nodes: &[Node], varying: &[bool], outputs: &[Value]) -> Result<Tape, CompileError> {
+        let n = nodes.len();
         if n >= u32::MAX as usize {
             return Err(CompileError::TooLarge);
         }
@@ -174,7 +194,7 @@ impl TapeBuilder {
             live[o.0 as usize] = true;
         }
         for i in (0..n).rev() {
-            if let (true, Node::Op(_, a, b)) = (live[i], self.nodes[i]) {
+            if let (true, Node::Op(_, a, b)) = (live[i], nodes[i]) {
                 live[a.0 as usize] = true;
                 live[b.0 as usize] = true;
             }
@@ -182,7 +202,7 @@ impl TapeBuilder {
         // the instruction index of each value's last use; outputs live to the end
         const FOREVER: usize = usize::MAX;
         let mut last_use = vec![0usize; n];
-        for (i, node) in self.nodes.iter().enumerate() {
+        for (i, node) in nodes.iter().enumerate() {
             if let (true, Node::Op(_, a, b)) = (live[i], node) {
                 last_use[a.0 as usize] = i;
                 last_use[b.0 as usize] = i;
@@ -194,7 +214,7 @@ impl TapeBuilder {
         let n_inputs = self.inputs.len();
         let mut slot = vec![u32::MAX; n];
         let mut consts = Vec::new();
-        for (i, node) in self.nodes.iter().enumerate() {
+        for (i, node) in nodes.iter().enumerate() {
             match node {
                 Node::Input(k) => slot[i] = *k,
                 Node::Const(c) if live[i] => {
@@ -213,8 +233,8 @@ impl TapeBuilder {
         };
         // the prelude: values of parameters only, each in a slot of its own, kept between calls
         let mut prelude = Vec::new();
-        for (i, node) in self.nodes.iter().enumerate() {
-            if let (Node::Op(op, a, b), true, false, true) = (*node, live[i], self.varying[i], self.hoist) {
+        for (i, node) in nodes.iter().enumerate() {
+            if let (Node::Op(op, a, b), true, false, true) = (*node, live[i], varying[i], self.hoist) {
                 slot[i] = slot_index(next)?;
                 next += 1;
                 prelude.push(instr(op, slot[i], &slot, a, b));
@@ -223,16 +243,16 @@ impl TapeBuilder {
         // the body: temporaries reuse the slots of dead ones
         let mut free: Vec<u32> = Vec::new();
         let mut instrs = Vec::new();
-        for (i, node) in self.nodes.iter().enumerate() {
+        for (i, node) in nodes.iter().enumerate() {
             let Node::Op(op, a, b) = *node else { continue };
-            let per_call = |v: usize| self.varying[v] || !self.hoist;
+            let per_call = |v: usize| varying[v] || !self.hoist;
             if !live[i] || !per_call(i) {
                 continue;
             }
             // free the operands that die here, so that the result may take one's slot
             for v in if a == b { vec![a] } else { vec![a, b] } {
                 let v = v.0 as usize;
-                if matches!(self.nodes[v], Node::Op(..)) && per_call(v) && last_use[v] == i {
+                if matches!(nodes[v], Node::Op(..)) && per_call(v) && last_use[v] == i {
                     free.push(slot[v]);
                 }
             }
@@ -269,12 +289,21 @@ impl TapeBuilder {
             Node::Const(_) => false,
             Node::Op(_, a, b) => self.is_varying(a) || self.is_varying(b),
         };
+        self.number_node(node);
         self.nodes.push(node);
         self.varying.push(varying);
         Ok(v)
     }
 
     /// Whether `v` depends on the time or the state.
+    /// Give the node about to be pushed its value number.
+    fn number_node(&mut self, node: Node) {
+        let key = number_key(node, &self.number);
+        let next = u32::try_from(self.numbers.len()).unwrap_or(u32::MAX);
+        let n = *self.numbers.entry(key).or_insert(next);
+        self.number.push(n);
+    }
+
     fn is_varying(&self, v: Value) -> bool {
         self.varying[v.0 as usize]
     }
@@ -364,7 +393,7 @@ impl TapeBuilder {
             Kind::Mul(factors) => self.product(factors, true)?.1,
             Kind::Pow(b, x) => match x.as_num() {
                 Some(n) => {
-                    let b = self.lower(b)?;
+                    let b = self.power_base(b, n)?;
                     self.power(b, n)?
                 }
                 None => {
@@ -473,12 +502,19 @@ impl TapeBuilder {
         for f in factors {
             let (v, divides) = match f.kind() {
                 Kind::Num(c) => {
-                    negative = c.is_negative();
+                    negative ^= c.is_negative();
                     (self.rational(&c.abs())?, false)
                 }
+                // a negative sum's sign joins the product's (exact: `(-s)*c` is `s*(-c)`), so
+                // that `(-a - b)/m` is `(a + b) * -(1/m)`, the negation computed once
+                Kind::Add(_) => {
+                    let (neg, v) = self.signed(f)?;
+                    negative ^= neg;
+                    (v, false)
+                }
                 Kind::Pow(b, x) if x.as_num().is_some_and(Signed::is_negative) => {
-                    let b = self.lower(b)?;
                     let n = -x.as_num().expect("numeric exponent");
+                    let b = self.power_base(b, &n)?;
                     (self.power(b, &n)?, true)
                 }
                 _ => (self.lower(f)?, false),
@@ -525,6 +561,27 @@ impl TapeBuilder {
             });
         }
         Ok(acc)
+    }
+
+    /// The base of `b^n` lowered. For an even integer `n` the sign of the base does not matter,
+    /// and it is taken in one orientation: `(x2 - x1)^2` is computed as `(x1 - x2)^2` (the
+    /// operand of the lower value number first: the same in a builder that does not share) and `(-u)^2` as `u^2`, so that the length of a spring between two
+    /// particles, `sqrt((x1 - x2)^2 + ...)` in one equation and `sqrt((x2 - x1)^2 + ...)` in the
+    /// other, is one value. Exact: `a - b` rounds to exactly `-(b - a)` (round to nearest is
+    /// symmetric), and a square loses the sign, so no bit of any result changes.
+    fn power_base(&mut self, b: &Expr, n: &BigRational) -> Result<Value, CompileError> {
+        let even = n.is_integer() && n.numer().to_i32().is_some_and(|p| p != 0 && p % 2 == 0);
+        if !even {
+            return self.lower(b);
+        }
+        let (_, v) = self.signed(b)?;
+        Ok(match self.node(v) {
+            Node::Op(Op::Sub, x, y) if self.number[y.0 as usize] < self.number[x.0 as usize] => {
+                self.op(Op::Sub, y, x)?
+            }
+            Node::Op(Op::Neg, u, _) => u,
+            _ => v,
+        })
     }
 
     /// `b^n` for a constant exponent: integer powers by repeated multiplication (a negative one
