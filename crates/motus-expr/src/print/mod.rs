@@ -3,4 +3,5 @@
 pub mod code;
 pub mod escape;
 pub mod latex;
+pub mod mathml;
 pub mod text;
