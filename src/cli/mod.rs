@@ -9,7 +9,11 @@ mod analyze;
 // Output files written whole or not at all (simulate; codegen and derive may use it too).
 pub(crate) mod atomic;
 mod codegen;
+// `motus completions`, `motus man`: generated from the clap definition.
+mod completions;
 mod derive;
+// `motus report`: one self-contained HTML page of a model.
+mod report;
 mod simplify;
 pub mod simulate;
 mod terminal;
@@ -35,16 +39,25 @@ enum Command {
     Codegen(codegen::CodegenArgs),
     /// Equilibria, stability, closed-form solutions and forced response of a model.
     Analyze(analyze::AnalyzeArgs),
+    /// One self-contained HTML page of a model: equations (MathML), analysis, plot, derivation.
+    Report(report::ReportArgs),
+    /// Print a shell completion script (bash, zsh or fish).
+    Completions(completions::CompletionsArgs),
+    /// Print the man page (roff) of motus and its subcommands.
+    Man(completions::ManArgs),
 }
 
-/// motus has no short flags but `-h` and `-V`, so an argument such as `-g*sin(phi)/l` is an
+/// motus has no short flags but `-h`, `-V` and `-o` (`motus report`), so an argument such as `-g*sin(phi)/l` is an
 /// expression, not a flag: it gets a leading space (which the expression reader removes), so
 /// that clap takes it as a value.
 fn protect_negative_expressions(args: Vec<OsString>) -> Vec<OsString> {
     args.into_iter()
         .map(|a| match a.to_str() {
             Some(s)
-                if s.starts_with('-') && !s.starts_with("--") && s != "-h" && s != "-V" && s.len() > 1 =>
+                if s.starts_with('-')
+                    && !s.starts_with("--")
+                    && !["-h", "-V", "-o"].contains(&s)
+                    && s.len() > 1 =>
             {
                 OsString::from(format!(" {s}"))
             }
@@ -81,6 +94,9 @@ fn run_unfiltered(args: Vec<OsString>, out: &mut dyn Write, err: &mut dyn Write)
         Command::Simulate(args) => simulate::run(&args, out, err),
         Command::Codegen(args) => codegen::run(&args, out, err),
         Command::Analyze(args) => analyze::run(&args, out, err),
+        Command::Report(args) => report::run(&args, out, err),
+        Command::Completions(args) => completions::completions(&args, out),
+        Command::Man(args) => completions::man(&args, out),
     };
     match result {
         Ok(code) => code,
