@@ -12,8 +12,12 @@ mod codegen;
 // `motus completions`, `motus man`: generated from the clap definition.
 mod completions;
 mod derive;
+// `motus new`: a commented template model.
+mod new;
 // `motus report`: one self-contained HTML page of a model.
 mod report;
+// `motus schema`: the JSON Schema of the model format.
+mod schema;
 mod simplify;
 pub mod simulate;
 mod terminal;
@@ -41,6 +45,10 @@ enum Command {
     Analyze(analyze::AnalyzeArgs),
     /// One self-contained HTML page of a model: equations (MathML), analysis, plot, derivation.
     Report(report::ReportArgs),
+    /// Write a commented template model (NAME.toml) that derives and simulates as it is.
+    New(new::NewArgs),
+    /// Print a JSON Schema of the model format, for editors that complete and check TOML.
+    Schema(schema::SchemaArgs),
     /// Print a shell completion script (bash, zsh or fish).
     Completions(completions::CompletionsArgs),
     /// Print the man page (roff) of motus and its subcommands.
@@ -95,6 +103,8 @@ fn run_unfiltered(args: Vec<OsString>, out: &mut dyn Write, err: &mut dyn Write)
         Command::Codegen(args) => codegen::run(&args, out, err),
         Command::Analyze(args) => analyze::run(&args, out, err),
         Command::Report(args) => report::run(&args, out, err),
+        Command::New(args) => new::run(&args, out, err),
+        Command::Schema(args) => schema::run(&args, out),
         Command::Completions(args) => completions::completions(&args, out),
         Command::Man(args) => completions::man(&args, out),
     };
