@@ -242,3 +242,27 @@ fn report_refuses_other_extensions() {
     assert!(String::from_utf8_lossy(&run.stderr).contains("must end in .html"));
     assert!(!dir.path().join("r.pdf").exists());
 }
+
+/// Every bundled example gives a report that Chromium's XML parser takes and that shows
+/// MathML (the full checks run on the models above; this is the breadth).
+#[test]
+fn every_bundled_example_reports() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut files: Vec<PathBuf> = std::fs::read_dir(root().join("examples"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 30, "{} examples", files.len());
+    for file in &files {
+        let name = file.file_stem().unwrap().to_string_lossy().into_owned();
+        let (_, html) = report(file, dir.path(), &name);
+        assert!(html.contains("<math ") && html.contains("<svg"), "{name}: no MathML or no plot");
+        let xhtml = dir.path().join(format!("{name}.xhtml"));
+        std::fs::write(&xhtml, &html).unwrap();
+        let parsed = chromium(dir.path(), &xhtml, &["--dump-dom"]);
+        assert!(!parsed.stdout.contains("parsererror"), "{name}: not well-formed XML:\n{}", parsed.stdout);
+        assert!(console_messages(&parsed).is_empty(), "{name}: console: {:?}", console_messages(&parsed));
+    }
+}

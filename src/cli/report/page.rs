@@ -123,7 +123,7 @@ fn analysis_tables(s: &mut String, analysis: &Analysis) {
             let _ = writeln!(
                 s,
                 "<tr><td>{}</td><td>{}</td><td>{}</td></tr>",
-                values.join(" "),
+                values.join(", "),
                 xml_text(&class),
                 xml_text(&provided.join("; "))
             );
