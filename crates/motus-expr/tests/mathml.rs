@@ -153,3 +153,66 @@ fn text_is_escaped() {
         "<math xmlns=\"http://www.w3.org/1998/Math/MathML\" display=\"block\"><mrow><mi>x</mi></mrow></math>"
     );
 }
+
+/// Whether `s` is a well-formed XML fragment of the printer's kind: every element closed in
+/// order (or self-closed), attributes quoted, and `&` only in the five predefined entities.
+fn well_formed(s: &str) -> Result<(), String> {
+    let mut stack: Vec<&str> = Vec::new();
+    let mut rest = s;
+    while let Some(i) = rest.find(['<', '&', '>']) {
+        let (text_end, c) = (i, rest.as_bytes()[i]);
+        if c == b'>' {
+            return Err(format!("a raw `>` in text at {text_end}"));
+        }
+        if c == b'&' {
+            let entity =
+                ["&amp;", "&lt;", "&gt;", "&quot;", "&#39;"].iter().find(|e| rest[i..].starts_with(*e));
+            let Some(e) = entity else { return Err(format!("a raw `&` at {}", &rest[i..])) };
+            rest = &rest[i + e.len()..];
+            continue;
+        }
+        let close = i + rest[i..].find('>').ok_or("an unclosed tag")?;
+        let tag = &rest[i + 1..close];
+        if let Some(name) = tag.strip_prefix('/') {
+            if stack.pop() != Some(name) {
+                return Err(format!("`</{name}>` closes another element"));
+            }
+        } else {
+            let self_closed = tag.ends_with('/');
+            let tag = tag.trim_end_matches('/');
+            let name = tag.split(' ').next().unwrap();
+            if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric()) {
+                return Err(format!("a bad element name `{name}`"));
+            }
+            for attr in tag.split(' ').skip(1) {
+                let (k, v) = attr.split_once('=').ok_or("an attribute without a value")?;
+                if k.is_empty() || !(v.starts_with('"') && v.ends_with('"') && v.len() >= 2) {
+                    return Err(format!("a bad attribute `{attr}`"));
+                }
+            }
+            if !self_closed {
+                stack.push(name);
+            }
+        }
+        rest = &rest[close + 1..];
+    }
+    if stack.is_empty() { Ok(()) } else { Err(format!("unclosed: {stack:?}")) }
+}
+
+#[test]
+fn the_checker_catches_broken_markup() {
+    assert!(well_formed("<mrow><mi>x</mi></mrow>").is_ok());
+    for bad in ["<mrow><mi>x</mrow></mi>", "<mi>a<b</mi>", "<mi>a & b</mi>", "<mi>x", "<mo>></mo>"] {
+        assert!(well_formed(bad).is_err(), "{bad}");
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2000))]
+    /// Every random expression prints as well-formed MathML in a `<math>` element.
+    #[test]
+    fn random_expressions_give_well_formed_mathml(e in motus_expr::strategy::arb_expr()) {
+        let block = math_block(&to_mathml(&e));
+        proptest::prop_assert!(well_formed(&block).is_ok(), "{e}: {:?}\n{block}", well_formed(&block));
+    }
+}
