@@ -216,7 +216,7 @@ fn inline_svg(svg: &str) -> &str {
 fn trajectory(s: &mut String, simulation: &Captured, svg: Option<&str>) {
     s.push_str("<section id=\"trajectory\"><h2>Trajectory (<code>motus simulate --plot</code>)</h2>\n");
     match svg {
-        Some(svg) if svg.trim_start().starts_with("<svg") || svg.contains("<svg") => {
+        Some(svg) if svg.contains("<svg") => {
             s.push_str("<figure>");
             s.push_str(inline_svg(svg).trim_end());
             s.push_str("</figure>\n");
