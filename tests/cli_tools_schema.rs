@@ -126,6 +126,12 @@ fn schema_keys_are_the_readers() {
             "CONSTRAINT_KEYS",
             keys_of(&p["constraints"]["additionalProperties"]["anyOf"][1]["properties"]),
         ),
+        ("read/frames.rs", "FRAMES_KEYS", keys_of(&p["frames"]["additionalProperties"]["properties"])),
+        (
+            "read/outputs.rs",
+            "OUTPUT_KEYS",
+            keys_of(&p["outputs"]["additionalProperties"]["anyOf"][1]["properties"]),
+        ),
     ];
     for (file, table, in_schema) in pairs {
         assert_eq!(in_schema, key_table(file, table), "{table} of {file} against the schema");

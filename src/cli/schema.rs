@@ -46,6 +46,49 @@ pub const SCHEMA: &str = r##"{
         }
       }
     },
+    "frames": {
+      "type": "object",
+      "description": "A chain of frames by name, each within its parent (the innermost is the particles' frame).",
+      "additionalProperties": {
+        "type": "object",
+        "additionalProperties": false,
+        "properties": {
+          "parent": { "type": "string", "description": "The frame this one moves in (none: an inertial frame)." },
+          "angular_velocity": { "$ref": "#/$defs/expression" },
+          "origin_acceleration": { "$ref": "#/$defs/expression" },
+          "origin_velocity": { "$ref": "#/$defs/expression" },
+          "orientation": {
+            "type": "object",
+            "description": "A constant rotation of the axes relative to the parent's at t = 0.",
+            "additionalProperties": false,
+            "properties": { "axis": { "$ref": "#/$defs/expression" }, "angle": { "$ref": "#/$defs/expression" } }
+          },
+          "fictitious": {
+            "type": "array",
+            "description": "This frame's fictitious forces kept (all of them when absent).",
+            "items": { "enum": ["coriolis", "centripetal", "euler", "translation"] }
+          }
+        }
+      }
+    },
+    "outputs": {
+      "type": "object",
+      "description": "Named quantities of the state: an expression, or one with its unit and meaning.",
+      "additionalProperties": {
+        "anyOf": [
+          { "$ref": "#/$defs/expression" },
+          {
+            "type": "object",
+            "additionalProperties": false,
+            "properties": {
+              "expr": { "$ref": "#/$defs/expression" },
+              "unit": { "type": "string" },
+              "about": { "type": "string" }
+            }
+          }
+        ]
+      }
+    },
     "initial": {
       "type": "object",
       "description": "Initial values of the coordinates and their rates (\"x'\"): numbers or expressions of the parameters.",
@@ -136,6 +179,7 @@ pub const SCHEMA: &str = r##"{
           "description": "Intrinsic coordinates: the path's position in s, three expressions.",
           "items": { "$ref": "#/$defs/expression" }
         },
+        "frame": { "type": "string", "description": "The frame of [frames] the coordinates are measured in." },
         "names": { "type": "array", "items": { "type": "string" }, "description": "A particle of several: its coordinates' names." },
         "origin": { "type": "string", "description": "A particle of several: the particle its coordinates are measured from." }
       }

@@ -54,8 +54,9 @@ const TOP_KEYS: [&str; 14] = [
     "constraints",
     "outputs",
 ];
-/// The keys of a particle's coordinates; `names` and `origin` only for a particle of several.
-const COORDINATE_KEYS: [&str; 6] = ["system", "fixed", "curvature", "path", "names", "origin"];
+/// The keys of a particle's coordinates (`frame`: the frame they are measured in,
+/// read/frames.rs); the last two, `names` and `origin`, only for a particle of several.
+const COORDINATE_KEYS: [&str; 7] = ["system", "fixed", "curvature", "path", "frame", "names", "origin"];
 const PARTICLE_KEYS: [&str; 3] = ["mass", "coordinates", "forces"];
 const SIMULATE_KEYS: [&str; 9] =
     ["t0", "t_end", "dt", "method", "rtol", "atol", "max_steps", "max_step", "stop_when"];

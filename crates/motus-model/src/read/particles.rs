@@ -115,9 +115,8 @@ pub(super) fn coordinate_system(
         if key == "origin" && !several {
             return Err(ModelError::OriginAlone { file, span: span(k) });
         }
-        // `frame`: the frame the coordinates are measured in (read/frames.rs)
-        if key != "frame" && (!COORDINATE_KEYS.contains(&key) || (key == "names" && !several)) {
-            let known: &[&'static str] = if several { &COORDINATE_KEYS } else { &COORDINATE_KEYS[..4] };
+        if !COORDINATE_KEYS.contains(&key) || (key == "names" && !several) {
+            let known: &[&'static str] = if several { &COORDINATE_KEYS } else { &COORDINATE_KEYS[..5] };
             return Err(r.unknown_key("key", k, &place, known));
         }
     }
