@@ -15,7 +15,7 @@ fn pendulum_equilibria_json() {
     keys.sort_by_key(|k| out.find(&format!("\"{k}\"")));
     assert_eq!(
         keys,
-        ["equilibria", "closed_form", "named", "response", "first_integral"],
+        ["equilibria", "closed_form", "named", "response", "first_integral", "notes"],
         "the keys, in this order"
     );
     let eq = v["equilibria"].as_array().unwrap();

@@ -49,6 +49,14 @@ fn auto_keeps_the_explicit_form_of_every_bundled_model() {
     let models = common::bundled_models();
     for path in &models {
         let path = path.to_str().expect("utf-8");
+        // (but the triple pendulum, whose explicit solve is tens of thousands of operations:
+        // auto prints its mass-matrix form)
+        if path.ends_with("triple-pendulum.toml") {
+            let (code, out, _) = motus(&["derive", path]);
+            assert_eq!(code, 0);
+            assert!(out.contains("equations of motion (mass-matrix form"), "{path}: {out}");
+            continue;
+        }
         let auto = motus(&["derive", path]);
         let explicit = motus(&["derive", path, "--form", "explicit"]);
         assert_eq!(auto.0, 0, "{path}: {}", auto.2);

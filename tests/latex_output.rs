@@ -189,6 +189,11 @@ fn every_bundled_example_is_one_aligned_display_in_the_text_order() {
     let mut rows_checked = 0;
     for path in &models {
         let file = path.to_string_lossy().into_owned();
+        // the rows below are the explicit form's; the triple pendulum is printed in the
+        // mass-matrix form (tests/derive_form.rs)
+        if file.ends_with("triple-pendulum.toml") {
+            continue;
+        }
         let (code, tex, err) = motus(&["derive", &file, "--format", "latex"]);
         assert_eq!((code, err.as_str()), (0, ""), "{file}");
         check_structure(&tex).unwrap_or_else(|e| panic!("{file}: {e}\n{tex}"));

@@ -85,10 +85,24 @@ pub(crate) fn periodic_in(e: &Expr, q: Symbol) -> bool {
     match e.kind() {
         Kind::Sym(s) => *s != q,
         Kind::Num(_) | Kind::Pi | Kind::Undefined => true,
-        Kind::Call(Func::Sin | Func::Cos, args) if args[0].as_sym() == Some(q) => true,
+        Kind::Call(Func::Sin | Func::Cos, args) if integer_multiple_plus_rest(&args[0], q) => true,
         Kind::Pow(b, x) => periodic_in(b, q) && !x.contains(q),
         Kind::Add(a) | Kind::Mul(a) | Kind::Call(_, a) => a.iter().all(|x| periodic_in(x, q)),
     }
+}
+
+/// Whether `u` is `c*q + r` with `c` a nonzero integer and `r` free of `q` (`phi1 - phi2` in
+/// `phi1`): `sin(u)`, `cos(u)` then have the period `2*pi` in `q`, as `sin(q)` has.
+fn integer_multiple_plus_rest(u: &Expr, q: Symbol) -> bool {
+    if u.as_sym() == Some(q) {
+        return true;
+    }
+    let Ok(d) = u.diff(q) else { return false };
+    let Some(c) = d.as_num() else { return false };
+    if !c.is_integer() || d.is_zero() {
+        return false;
+    }
+    !(u - Expr::num(c.clone()) * Expr::sym(q)).normal(&motus_expr::Assumptions::real()).contains(q)
 }
 
 /// How `q` enters a polynomial of kernels.
@@ -141,6 +155,9 @@ pub(crate) fn equilibria(ctx: &mut Ctx<'_>, ranges: &Ranges, notes: &mut Vec<Str
     }
     let mut out = Vec::new();
     search(ctx, Vec::new(), gs, Condition::default(), ranges, &mut out, notes);
+    if out.len() >= MAX_BRANCHES {
+        notes.push(format!("the search for equilibria stopped at {MAX_BRANCHES}: there may be more"));
+    }
     out
 }
 
@@ -262,7 +279,8 @@ fn search(
         return;
     };
     let g = rest.remove(i);
-    let periodic = ctx.sys.rhs.iter().all(|f| periodic_in(f, q));
+    let periodic =
+        ctx.sys.rhs.iter().chain(ctx.sys.mass_matrix.iter().flatten().flatten()).all(|f| periodic_in(f, q));
     for (value, c) in solve_one(ctx, &g, q, periodic, ranges, notes) {
         let mut cond2 = cond.clone();
         cond2.extend(&c);
@@ -520,7 +538,7 @@ fn existence(ctx: &mut Ctx<'_>, r: &Expr, cond: Condition) -> Option<Condition> 
 /// equations hold only in `sin`, `cos`), else `[-R, R]` with `R` ten times the largest
 /// parameter or initial value (at least 10).
 pub(crate) fn default_range(ctx: &Ctx<'_>, q: Symbol) -> (f64, f64) {
-    if ctx.sys.rhs.iter().all(|f| periodic_in(f, q)) {
+    if ctx.sys.rhs.iter().chain(ctx.sys.mass_matrix.iter().flatten().flatten()).all(|f| periodic_in(f, q)) {
         return (-PI, PI);
     }
     let mut r = 1.0f64;

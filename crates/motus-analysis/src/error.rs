@@ -17,6 +17,8 @@ pub enum AnalysisError {
     InitialNotCoordinate(Symbol),
     #[error("`{0}` cannot be set: it is a coordinate, a rate or the time")]
     SetNotParameter(Symbol),
+    #[error("the equations are in the mass-matrix form M*q'' = f: solve them for q'' first")]
+    MassMatrixForm,
     #[error("cannot differentiate the equations: {0}")]
     Differentiation(String),
 }

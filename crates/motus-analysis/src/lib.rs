@@ -151,6 +151,16 @@ pub fn analyze(model: &Model, eom: &EquationsOfMotion, options: &Options) -> Res
     analyze_system(&System::from_model(model, eom)?, options)
 }
 
+/// Analyse the mass-matrix form `M q'' = f` of `model` (a coupled chain, whose explicit solve
+/// is long): equilibria from `f(q, 0) = 0`, the linearisation `M(q_E)^-1` times `f`'s.
+pub fn analyze_mass_matrix(
+    model: &Model,
+    form: &motus_mechanics::MassMatrixForm,
+    options: &Options,
+) -> Result<Analysis, AnalysisError> {
+    analyze_system(&System::from_mass_matrix(model, form)?, options)
+}
+
 /// Analyse a system of equations (hand-built, or from [`System::from_model`]).
 pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, AnalysisError> {
     let sys = system.with_substitutions(&options.set)?;
@@ -186,7 +196,8 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
     let mut ctx = Ctx::new(&sys);
     let mut notes = Vec::new();
     let t = sys.time;
-    let time_dependent = sys.rhs.iter().any(|f| ctx.normal(f).contains(t));
+    let time_dependent =
+        sys.rhs.iter().chain(sys.mass_matrix.iter().flatten().flatten()).any(|f| ctx.normal(f).contains(t));
     let mut out = Vec::new();
     if time_dependent {
         notes.push(format!("the equations depend on `{t}`: there are no relative equilibria"));
@@ -220,17 +231,34 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
             notes.push("no relative equilibrium: f(q, 0) = 0 has no solution".to_owned());
         }
     }
-    let closed = match closed_form(&sys) {
-        Ok(cf) => Some(cf),
-        Err(u) => {
-            notes.push(format!("no closed form: {u}"));
-            None
-        }
-    };
-    let response = response::forced_response(&mut ctx);
-    let first_integral = match first_integral(&sys) {
-        Ok(fi) => Some(Ok(fi)),
-        Err(why) => options.period.then_some(Err(why)),
+    // closed forms, the forced response and first integrals read explicit equations
+    // `q'' = f`; the mass-matrix form is kept for coupled chains, which are nonlinear
+    let (closed, response, first_integral) = if sys.mass_matrix.is_some() {
+        notes.push(
+            "no closed form: the equations are in the mass-matrix form M*q'' = f (coupled accelerations), which the closed forms do not solve"
+                .to_owned(),
+        );
+        (
+            None,
+            None,
+            options.period.then(|| {
+                Err("the equations are in the mass-matrix form (several coupled coordinates)".to_owned())
+            }),
+        )
+    } else {
+        let closed = match closed_form(&sys) {
+            Ok(cf) => Some(cf),
+            Err(u) => {
+                notes.push(format!("no closed form: {u}"));
+                None
+            }
+        };
+        let response = response::forced_response(&mut ctx);
+        let first_integral = match first_integral(&sys) {
+            Ok(fi) => Some(Ok(fi)),
+            Err(why) => options.period.then_some(Err(why)),
+        };
+        (closed, response, first_integral)
     };
     let mut names = closed_form::Names::new(&ctx);
     let alpha_beta_names = (names.fresh("alpha"), names.fresh("beta"));
@@ -249,6 +277,9 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
 /// time dependence: `f(point, 0, t) + ∂f/∂q (q - point) + ∂f/∂q' q'`, the small-motion
 /// equations of Example 6.15 ((6.93a)). Coordinates not in `point` are expanded about zero.
 pub fn linearized(system: &System, point: &[(Symbol, Expr)]) -> Result<System, AnalysisError> {
+    if system.mass_matrix.is_some() {
+        return Err(AnalysisError::MassMatrixForm);
+    }
     let mut ctx = Ctx::new(system);
     let coords = system.coordinates.clone();
     let at = |e: &Expr| {

@@ -2,7 +2,8 @@
 //!
 //! JSON: `{"equilibria": [{"values": {"<coord>": "<expr or number>"}, "class": "<class>"|null,
 //! "condition": "<condition>"|null, "alpha": "<expr>"|null, "beta": "<expr>"|null,
-//! "eigenvalues": [[re, im], …], "frequency": "<expr>"|null}], "closed_form": {"<coord>":
+//! "eigenvalues": [[re, im], …], "frequency": "<expr>"|null, "stiffness": [["<expr>", …], …],
+//! "damping": [[…], …], "class_notes": ["…", …]}], "closed_form": {"<coord>":
 //! "<expr in t>"}|null, "named": {"solutions": {"<coord>": "<expr in t and the names>"},
 //! "where": [{"name": "<name>", "value": "<expr>", "about": "<what it is>"}, …]}|null,
 //! "response": {…}|null}`. `named` is the closed form in the chapter's named quantities
@@ -13,7 +14,8 @@
 //! frequencies separated by `, `. `first_integral` (one autonomous coordinate, (6.98c)):
 //! `{"coordinate", "factor": q, "p", "v_squared", "turning_points": [a, b]|null,
 //! "period": tau|null, "no_period": "<why>"|null}|null`; `no_first_integral`: why there is
-//! none, present only when asked for (`--period`).
+//! none, present only when asked for (`--period`). `notes` (last): the report's notes, as the
+//! text prints them (a "not analysed: …" reason among them).
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -36,6 +38,12 @@ struct JsonEquilibrium {
     frequency_condition: Option<String>,
     /// The class on the other side of the one sign taken at the values, and when.
     otherwise: Option<[String; 2]>,
+    /// The linearisation `χ'' = D χ' + K χ` there: `K = d(q'')/dq`, `D = d(q'')/dq'` by rows
+    /// (in the mass-matrix form `M(q_E)^-1` times `f`'s), as the text prints them.
+    stiffness: Vec<Vec<String>>,
+    damping: Vec<Vec<String>>,
+    /// The notes the text prints under the equilibrium (how the class was decided).
+    class_notes: Vec<String>,
 }
 
 #[derive(serde::Serialize)]
@@ -95,6 +103,8 @@ struct JsonAnalysis {
     first_integral: Option<JsonFirstIntegral>,
     #[serde(skip_serializing_if = "Option::is_none")]
     no_first_integral: Option<String>,
+    /// The report's notes (what could not be done and why).
+    notes: Vec<String>,
 }
 
 fn joined(e: &Equilibrium) -> Option<String> {
@@ -131,6 +141,9 @@ impl Analysis {
                 frequency: frequency(e),
                 frequency_condition: e.frequency_condition.as_ref().map(ToString::to_string),
                 otherwise: e.otherwise.as_ref().map(|(c, when)| [c.to_string(), when.to_string()]),
+                stiffness: e.stiffness.iter().map(|r| r.iter().map(ToString::to_string).collect()).collect(),
+                damping: e.damping.iter().map(|r| r.iter().map(ToString::to_string).collect()).collect(),
+                class_notes: e.notes.clone(),
             })
             .collect();
         let closed_form = self
@@ -192,7 +205,8 @@ impl Analysis {
                 None,
             ),
         };
-        JsonAnalysis { equilibria, closed_form, named, response, first_integral, no_first_integral }
+        let notes = self.notes.clone();
+        JsonAnalysis { equilibria, closed_form, named, response, first_integral, no_first_integral, notes }
     }
 
     /// The analysis as text, for reading and diffing.

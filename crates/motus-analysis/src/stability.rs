@@ -6,14 +6,14 @@
 
 use std::fmt;
 
-use motus_expr::{BigRational, Expr, Symbol};
+use motus_expr::{BigRational, Expr, NormalForm, Symbol};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use num_traits::Zero;
 
 use crate::AnalysisError;
 use crate::closed_form::{Shape, group_clusters};
-use crate::linear::{components, jacobian};
+use crate::linear::{Matrix, components, jacobian};
 use crate::sign::{Condition, Decided, Sign};
 use crate::spectrum::classify_rational;
 use crate::system::Ctx;
@@ -208,8 +208,20 @@ pub(crate) fn linearize(ctx: &mut Ctx<'_>, point: &[(Symbol, Expr)]) -> Result<L
         }
     }
     let (k, p) = jacobian(ctx, &sys.rhs, &coords)?;
-    let k: Vec<Vec<Expr>> = k.iter().map(|r| r.iter().map(|e| ctx.simplify(&at(e))).collect()).collect();
-    let p: Vec<Vec<Expr>> = p.iter().map(|r| r.iter().map(|e| ctx.simplify(&at(e))).collect()).collect();
+    let at_all =
+        |m: &[Vec<Expr>]| -> Vec<Vec<Expr>> { m.iter().map(|r| r.iter().map(&at).collect()).collect() };
+    let (k, p) = match &sys.mass_matrix {
+        None => (at_all(&k), at_all(&p)),
+        Some(m) => match mass_inverse_times(ctx, &at_all(m), &at_all(&k), &at_all(&p)) {
+            Some(pair) => pair,
+            None => {
+                lin.notes.push("the mass matrix M is singular here: not classified".to_owned());
+                return Ok(lin);
+            }
+        },
+    };
+    let k: Vec<Vec<Expr>> = k.iter().map(|r| r.iter().map(|e| ctx.simplify(e)).collect()).collect();
+    let p: Vec<Vec<Expr>> = p.iter().map(|r| r.iter().map(|e| ctx.simplify(e)).collect()).collect();
     if k.iter().chain(p.iter()).flatten().any(divides_by_zero) {
         lin.notes.push("the equations are singular here (a division by zero): not classified".to_owned());
         return Ok(lin);
@@ -237,12 +249,103 @@ pub(crate) fn linearize(ctx: &mut Ctx<'_>, point: &[(Symbol, Expr)]) -> Result<L
         }
         lin.alpha = Some(alpha);
         lin.beta = Some(beta);
+    } else if let Some((class, notes)) = classify_without_cyclic(ctx, &coords, &k, &p) {
+        lin.class = class;
+        lin.notes.extend(notes);
     } else {
         classify_several(ctx, &k, &p, jac.as_ref(), &mut lin);
     }
     lin.stiffness = k;
     lin.damping = p;
     Ok(lin)
+}
+
+/// The class when some coordinates are cyclic (their columns of `K` and `P` are zero: no
+/// linearised equation depends on them or their rates, as the cart's `y`): the equilibria are
+/// a family along them, and the class is that of the other coordinates about it, whose
+/// equations (rows and columns of the cyclic ones dropped) stand alone. Along the family the
+/// cyclic coordinate drifts, `y = a + b*t` (a double root 0, case (d) of the table after
+/// (6.105) alone): said in a note. `None` when no coordinate, or every one, is cyclic.
+fn classify_without_cyclic(
+    ctx: &mut Ctx<'_>,
+    coords: &[Symbol],
+    k: &[Vec<Expr>],
+    p: &[Vec<Expr>],
+) -> Option<(Option<Class>, Vec<String>)> {
+    let n = k.len();
+    let cyclic: Vec<usize> =
+        (0..n).filter(|&c| (0..n).all(|i| k[i][c].is_zero() && p[i][c].is_zero())).collect();
+    if cyclic.is_empty() || cyclic.len() == n {
+        return None;
+    }
+    let rest: Vec<usize> = (0..n).filter(|i| !cyclic.contains(i)).collect();
+    let pick = |m: &[Vec<Expr>]| -> Vec<Vec<Expr>> {
+        rest.iter().map(|&i| rest.iter().map(|&j| m[i][j].clone()).collect()).collect()
+    };
+    let (kr, pr) = (pick(k), pick(p));
+    let names: Vec<String> = cyclic.iter().map(|&c| format!("`{}`", coords[c])).collect();
+    let others: Vec<String> = rest.iter().map(|&c| format!("`{}`", coords[c])).collect();
+    let mut notes = vec![format!(
+        "{} cyclic (no linearised equation depends on it or its rate): the equilibria are a family along it, and the class is that of {} about it; along the family {} drifts as a + b*t (a double root 0, alone case (d) of the table after (6.105))",
+        if names.len() == 1 { format!("{} is", names[0]) } else { format!("{} are", names.join(", ")) },
+        others.join(", "),
+        names.join(", ")
+    )];
+    let class = if rest.len() == 1 {
+        let alpha = ctx.simplify(&-&pr[0][0]);
+        let beta = ctx.simplify(&-&kr[0][0]);
+        let (da, db) = (ctx.decide(&alpha), ctx.decide(&beta));
+        match (da.sign(), db.sign()) {
+            (Some(sa), Some(sb)) => {
+                let cond = table_condition(ctx, &alpha, da, &beta, db);
+                let how = if cond.is_empty() {
+                    "signs proved".to_owned()
+                } else {
+                    format!("signs at the parameter values: {cond}")
+                };
+                notes.push(format!("alpha = {alpha}, beta = {beta} of (6.102) for {} ({how})", others[0]));
+                Some(classify(sa, sb))
+            }
+            _ => None,
+        }
+    } else {
+        let mut sub = Linearization::default();
+        let jac = numeric_jacobian(ctx, &kr, &pr);
+        if let Some(j) = &jac {
+            sub.eigenvalues = tidy(j.complex_eigenvalues().iter().copied().collect());
+        }
+        classify_several(ctx, &kr, &pr, jac.as_ref(), &mut sub);
+        notes.extend(sub.notes);
+        sub.class
+    };
+    Some((class, notes))
+}
+
+/// `(M0^-1 Kf, M0^-1 Pf)` for the mass matrix `M0` at an equilibrium of `M q'' = f` and
+/// `f`'s derivatives `Kf`, `Pf` there: at `f(q_E, 0) = 0` the derivative of `M^-1 f` is
+/// `M^-1` times `f`'s (the term of `M^-1`'s own derivative is multiplied by `f = 0`). Exact
+/// (Gauss–Jordan over normal forms, one right side per column); `None` when `M0` is singular.
+fn mass_inverse_times(
+    ctx: &mut Ctx<'_>,
+    m0: &[Vec<Expr>],
+    kf: &[Vec<Expr>],
+    pf: &[Vec<Expr>],
+) -> Option<(Matrix, Matrix)> {
+    let n = m0.len();
+    let a: Vec<Vec<NormalForm>> = m0.iter().map(|r| r.iter().map(|e| ctx.nf(e)).collect()).collect();
+    let solve = |ctx: &mut Ctx<'_>, b: &[Vec<Expr>]| -> Option<Vec<Vec<Expr>>> {
+        let mut out = vec![vec![Expr::zero(); n]; n];
+        for c in 0..n {
+            let col: Vec<NormalForm> = (0..n).map(|i| ctx.nf(&b[i][c])).collect();
+            let assumptions = &ctx.sys.assumptions;
+            let x = crate::linalg::solve_unique(&mut ctx.norm, assumptions, a.clone(), col, n)?;
+            for (i, v) in x.iter().enumerate() {
+                out[i][c] = v.to_expr();
+            }
+        }
+        Some(out)
+    };
+    Some((solve(ctx, kf)?, solve(ctx, pf)?))
 }
 
 /// `K` and `P` at the parameter values as exact rationals (the values as the decimals they
@@ -310,6 +413,10 @@ fn decide_at_values(
     class
 }
 
+/// The largest total operation count of `K` and `P` for which the characteristic roots are
+/// sought symbolically (the bundled linear models' are below 40).
+pub(crate) const SYMBOLIC_ROOTS_MAX_OPERATIONS: usize = 60;
+
 fn classify_several(
     ctx: &mut Ctx<'_>,
     k: &[Vec<Expr>],
@@ -323,6 +430,17 @@ fn classify_several(
     let mut group_conds: Vec<Condition> = Vec::new();
     let mut real_parts: Vec<(Expr, usize, bool, usize)> = Vec::new(); // (re, multiplicity, on a real root, group)
     let mut frequencies: Vec<Expr> = Vec::new();
+    // the symbolic roots of a group take its characteristic polynomial's discriminants and
+    // their signs through the simplifier: bounded by the size of the entries (the explicit
+    // double pendulum's took minutes); above it the class is decided at the values
+    let size: usize = k.iter().chain(p).flatten().map(Expr::operation_count).sum();
+    if size > SYMBOLIC_ROOTS_MAX_OPERATIONS {
+        lin.notes.push(format!(
+            "symbolic roots not attempted: the linearisation's entries have {size} operations (more than {SYMBOLIC_ROOTS_MAX_OPERATIONS})"
+        ));
+        lin.class = decide_at_values(ctx, k, p, jac, &lin.eigenvalues, &mut lin.notes);
+        return;
+    }
     let mut symbolic = true;
     for comp in components(p, k) {
         let mut group_cond = Condition::default();

@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 
 use motus_expr::{Assumptions, BigRational, Expr, Kind, NormalForm, Normalizer, Symbol};
-use motus_mechanics::EquationsOfMotion;
+use motus_mechanics::{EquationsOfMotion, MassMatrixForm};
 use motus_model::Model;
 use motus_simplify::{Config, simplify};
 
@@ -18,8 +18,13 @@ pub struct System {
     pub time: Symbol,
     /// The free coordinates `q_i`, in the order of the equations.
     pub coordinates: Vec<Symbol>,
-    /// `f_i`: each `q_i''` as an expression of `t`, the parameters, `q` and `q'`.
+    /// `f_i`: each `q_i''` as an expression of `t`, the parameters, `q` and `q'`; in the
+    /// mass-matrix form (`mass_matrix` given) the right sides of `M q'' = f` instead.
     pub rhs: Vec<Expr>,
+    /// `M(q, t)` of `M q'' = f` when the equations are in the mass-matrix form (the explicit
+    /// solve of a coupled chain is too long to analyse): then `f(q, 0) = 0` at an equilibrium
+    /// where `M` is regular, and the linearisation there is `M(q_E)^-1` times `f`'s.
+    pub mass_matrix: Option<Vec<Vec<Expr>>>,
     /// Parameter values, for the decisions that need numbers (a sign no assumption proves, a
     /// root no formula gives). May be empty: then such decisions are left open.
     pub parameters: Vec<(Symbol, f64)>,
@@ -71,7 +76,30 @@ impl System {
             coordinates.push(*q);
             rhs.push(eq.rhs.clone());
         }
-        let system = System { time, coordinates, rhs, parameters, assumptions, initial };
+        let system = System { time, coordinates, rhs, mass_matrix: None, parameters, assumptions, initial };
+        system.check_initial()?;
+        Ok(system)
+    }
+
+    /// The system of a model in the mass-matrix form `M(q, t) q'' = f(q, q', t)`.
+    pub fn from_mass_matrix(model: &Model, form: &MassMatrixForm) -> Result<System, AnalysisError> {
+        let initial = model
+            .initial
+            .iter()
+            .map(|(s, v)| match model.initial_expressions.iter().find(|(q, _)| q == s) {
+                Some((_, e)) => (*s, e.clone()),
+                None => (*s, number(*v)),
+            })
+            .collect();
+        let system = System {
+            time: model.problem.time,
+            coordinates: form.free_coordinates.clone(),
+            rhs: form.forcing.clone(),
+            mass_matrix: Some(form.mass_matrix.clone()),
+            parameters: model.parameters.clone(),
+            assumptions: model.problem.assumptions.clone(),
+            initial,
+        };
         system.check_initial()?;
         Ok(system)
     }
@@ -99,6 +127,9 @@ impl System {
                 return Err(AnalysisError::SetNotParameter(*s));
             }
             out.rhs = out.rhs.iter().map(|e| e.subs(*s, by)).collect();
+            if let Some(m) = &mut out.mass_matrix {
+                *m = m.iter().map(|row| row.iter().map(|e| e.subs(*s, by)).collect()).collect();
+            }
             out.initial = out.initial.iter().map(|(q, e)| (*q, e.subs(*s, by))).collect();
         }
         Ok(out)

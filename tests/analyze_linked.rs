@@ -1,0 +1,227 @@
+//! `motus analyze` of linked and constrained systems (issue 13 item 4): the double and triple
+//! pendulum and the pendulum on a cart in the mass-matrix form `M q'' = f`, whose
+//! equilibria solve `f(q, 0) = 0` and whose linearisation there is `M(q_E)^-1` times `f`'s
+//! derivatives; models with implicit constraints refused with the reason; the size bound.
+//!
+//! Oracles: the linearised textbook equations, written by hand below, evaluated at the
+//! parameter values (and at other values through `--set`), against the matrices and
+//! eigenvalues of the JSON report.
+
+mod common;
+#[path = "common/n_link.rs"]
+mod n_link;
+
+use common::{example, motus};
+use motus::expr::{Symbol, parse};
+use serde_json::Value;
+
+fn analysis(args: &[&str]) -> Value {
+    let mut all = vec!["analyze"];
+    all.extend(args);
+    all.extend(["--format", "json"]);
+    let (code, out, err) = motus(&all);
+    assert_eq!((code, err.as_str()), (0, ""), "{args:?}");
+    serde_json::from_str(&out).expect("json")
+}
+
+/// The value of an expression of the report at the given parameter values.
+fn value(text: &str, params: &[(&str, f64)]) -> f64 {
+    let e = parse(text).unwrap_or_else(|e| panic!("{text}: {e:?}"));
+    e.eval(&|s: Symbol| params.iter().find(|(n, _)| Symbol::new(n) == s).map(|(_, v)| *v))
+        .unwrap_or_else(|e| panic!("{text}: {e:?}"))
+}
+
+fn matrix(v: &Value, params: &[(&str, f64)]) -> Vec<Vec<f64>> {
+    v.as_array()
+        .expect("rows")
+        .iter()
+        .map(|r| {
+            r.as_array().expect("row").iter().map(|x| value(x.as_str().expect("expr"), params)).collect()
+        })
+        .collect()
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()))
+}
+
+/// `+1` for an angle `2*pi*n`, `-1` for `pi + 2*pi*n` (its cosine).
+fn cosine_of(v: &Value) -> f64 {
+    match v.as_str().expect("value") {
+        "2*pi*n" => 1.0,
+        "pi + 2*pi*n" => -1.0,
+        other => panic!("an angle 2*pi*n or pi + 2*pi*n, not {other}"),
+    }
+}
+
+/// The double pendulum's textbook equations (examples/double-pendulum.toml's header),
+/// linearised about phi1 = a1, phi2 = a2 at rest (c1 = cos(a1), c2 = cos(a2), c12 = c1*c2):
+///   (m1 + m2)*l1*x1'' + m2*l2*c12*x2'' + (m1 + m2)*g*c1*x1 = 0
+///   l1*c12*x1'' + l2*x2'' + g*c2*x2 = 0
+/// so x'' = K x with K = -M^-1 diag((m1 + m2)*g*c1, g*c2), M = [[(m1+m2)*l1, m2*l2*c12],
+/// [l1*c12, l2]] (inverted by hand).
+fn double_pendulum_stiffness(p: &[(&str, f64)], c1: f64, c2: f64) -> [[f64; 2]; 2] {
+    let get = |n: &str| p.iter().find(|(k, _)| *k == n).expect("parameter").1;
+    let (m1, m2, l1, l2, g) = (get("m1"), get("m2"), get("l1"), get("l2"), get("g"));
+    let c12 = c1 * c2;
+    let (a, b, c, d) = ((m1 + m2) * l1, m2 * l2 * c12, l1 * c12, l2);
+    let det = a * d - b * c;
+    let inv = [[d / det, -b / det], [-c / det, a / det]];
+    let kf = [-(m1 + m2) * g * c1, -g * c2];
+    [[inv[0][0] * kf[0], inv[0][1] * kf[1]], [inv[1][0] * kf[0], inv[1][1] * kf[1]]]
+}
+
+fn check_double_pendulum(sets: &[(&str, f64)]) {
+    let mut params = vec![("m1", 1.0), ("m2", 0.5), ("l1", 1.0), ("l2", 0.7), ("g", 9.81)];
+    let mut args = vec![example("double-pendulum.toml")];
+    for (name, v) in sets {
+        params.iter_mut().find(|(k, _)| k == name).expect("parameter").1 = *v;
+        args.push("--set".to_owned());
+        args.push(format!("{name}={v}"));
+    }
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let a = analysis(&args);
+    let eqs = a["equilibria"].as_array().expect("equilibria");
+    assert_eq!(eqs.len(), 4, "{a:#}");
+    let mut seen = Vec::new();
+    for e in eqs {
+        let (c1, c2) = (cosine_of(&e["values"]["phi1"]), cosine_of(&e["values"]["phi2"]));
+        seen.push((c1 as i32, c2 as i32));
+        let k = matrix(&e["stiffness"], &params);
+        let want = double_pendulum_stiffness(&params, c1, c2);
+        for i in 0..2 {
+            for j in 0..2 {
+                assert!(
+                    close(k[i][j], want[i][j]),
+                    "K[{i}][{j}] at ({c1}, {c2}): {} vs {}",
+                    k[i][j],
+                    want[i][j]
+                );
+            }
+        }
+        assert!(matrix(&e["damping"], &params).iter().flatten().all(|x| *x == 0.0));
+        // the roots lambda = ±sqrt(mu), mu the eigenvalues of the hand K (tr/2 ± sqrt(...))
+        let (tr, det) = (want[0][0] + want[1][1], want[0][0] * want[1][1] - want[0][1] * want[1][0]);
+        let disc = tr * tr / 4.0 - det;
+        assert!(disc > 0.0);
+        let mus = [tr / 2.0 - disc.sqrt(), tr / 2.0 + disc.sqrt()];
+        let roots = e["eigenvalues"].as_array().expect("eigenvalues");
+        assert_eq!(roots.len(), 4);
+        for mu in mus {
+            let (re, im) = if mu < 0.0 { (0.0, (-mu).sqrt()) } else { (mu.sqrt(), 0.0) };
+            for sign in [-1.0, 1.0] {
+                assert!(
+                    roots.iter().any(|z| {
+                        (z[0].as_f64().unwrap() - sign * re).abs() <= 1e-8 * (1.0 + re)
+                            && (z[1].as_f64().unwrap() - sign * im).abs() <= 1e-8 * (1.0 + im)
+                    }),
+                    "root {} + {} i missing at ({c1}, {c2}): {roots:?}",
+                    sign * re,
+                    sign * im
+                );
+            }
+        }
+        // only the hanging equilibrium has no root with a positive real part
+        let stable = c1 > 0.0 && c2 > 0.0;
+        assert_eq!(mus.iter().all(|m| *m < 0.0), stable, "the oracle's own class at ({c1}, {c2})");
+        let want_class = if stable { "infinitesimally stable" } else { "unstable" };
+        assert_eq!(e["class"], want_class, "({c1}, {c2}): {e:#}");
+    }
+    seen.sort();
+    assert_eq!(seen, [(-1, -1), (-1, 1), (1, -1), (1, 1)]);
+}
+
+/// Four equilibria phi1, phi2 in {0, pi}, only (0, 0) infinitesimally stable; the
+/// linearisation and its roots equal the hand linearisation of the textbook equations.
+#[test]
+fn double_pendulum_has_four_equilibria_one_stable() {
+    check_double_pendulum(&[]);
+    // and at other values of the parameters (a heavy lower bob, a long lower rod)
+    check_double_pendulum(&[("m2", 3.0), ("l2", 1.6)]);
+}
+
+/// The triple pendulum: eight equilibria (each angle 0 or pi), only the hanging one stable.
+#[test]
+fn triple_pendulum_has_eight_equilibria_one_stable() {
+    let a = analysis(&[&example("triple-pendulum.toml")]);
+    let eqs = a["equilibria"].as_array().expect("equilibria");
+    assert_eq!(eqs.len(), 8, "{a:#}");
+    let mut stable = 0;
+    for e in eqs {
+        let hanging = ["phi1", "phi2", "phi3"].iter().all(|q| cosine_of(&e["values"][q]) > 0.0);
+        let class = e["class"].as_str().expect("a class");
+        assert_eq!(class == "infinitesimally stable", hanging, "{e:#}");
+        if !hanging {
+            assert_eq!(class, "unstable", "{e:#}");
+            // a root with a positive real part is the reason
+            assert!(
+                e["eigenvalues"].as_array().unwrap().iter().any(|z| z[0].as_f64().unwrap() > 1e-6),
+                "{e:#}"
+            );
+        }
+        stable += usize::from(hanging);
+    }
+    assert_eq!(stable, 1);
+}
+
+/// The pendulum on a cart (examples/pendulum-on-cart.toml). Linearised by hand about
+/// phi = a at rest (c = cos(a)): (M + m)*y'' + m*l*c*phi'' = 0, l*phi'' + c*y'' + g*c*phi = 0,
+/// so phi'' = -g*c*(M + m)/(M*l)*phi and y'' = g*m/M*phi (c^2 = 1). `y` is cyclic: the
+/// equilibria are a family along the track, the class that of phi about it (hanging:
+/// beta = g*(M + m)/(M*l) > 0, infinitesimally stable; upright: beta < 0, unstable), and the
+/// drift of `y` is said in a note.
+#[test]
+fn pendulum_on_cart_is_unstable_upright_and_stable_hanging() {
+    let params = [("M", 2.0), ("m", 0.5), ("l", 0.8), ("g", 9.81)];
+    let a = analysis(&[&example("pendulum-on-cart.toml")]);
+    let eqs = a["equilibria"].as_array().expect("equilibria");
+    assert_eq!(eqs.len(), 2, "{a:#}");
+    for e in eqs {
+        assert_eq!(e["values"]["y"], "any");
+        let c = cosine_of(&e["values"]["phi"]);
+        let k = matrix(&e["stiffness"], &params);
+        let (big_m, m, l, g) = (2.0, 0.5, 0.8, 9.81);
+        let want = [[0.0, g * m / big_m], [0.0, -g * c * (big_m + m) / (big_m * l)]];
+        for i in 0..2 {
+            for j in 0..2 {
+                assert!(close(k[i][j], want[i][j]), "K[{i}][{j}]: {} vs {}", k[i][j], want[i][j]);
+            }
+        }
+        let want_class = if c > 0.0 { "infinitesimally stable" } else { "unstable" };
+        assert_eq!(e["class"], want_class, "{e:#}");
+        let notes: Vec<&str> =
+            e["class_notes"].as_array().unwrap().iter().map(|n| n.as_str().unwrap()).collect();
+        assert!(notes.iter().any(|n| n.starts_with("`y` is cyclic") && n.contains("a + b*t")), "{notes:?}");
+    }
+}
+
+/// A model with implicit constraints is not analysed, with the reason: never equilibria off
+/// the constraint (the Cartesian Foucault pendulum at rest anywhere in space would satisfy
+/// its unconstrained f(q, 0) = 0 rows trivially).
+#[test]
+fn constrained_models_are_refused_with_the_reason() {
+    for name in ["foucault-cartesian.toml", "bead-hoop-implicit.toml"] {
+        let a = analysis(&[&example(name)]);
+        assert_eq!(a["equilibria"].as_array().map(Vec::len), Some(0), "{name}");
+        let note = a["notes"][0].as_str().expect("a note");
+        assert!(note.starts_with("not analysed: the model has implicit constraints"), "{name}: {note}");
+        let (_, text, _) = motus(&["analyze", &example(name)]);
+        assert!(text.starts_with("equilibria: not analysed: the model has implicit constraints"), "{text}");
+    }
+}
+
+/// The work is bounded: a model whose M and f are longer than the limit (the 4-link
+/// pendulum) gets "not analysed" and the sizes, instead of a long search.
+#[test]
+fn a_large_chain_is_refused_with_its_size() {
+    let dir = common::temp_dir::TempDir::new("analyze-linked", "large-chain");
+    let path = dir.write("four-link.toml", &n_link::NLink::new(4).model());
+    let (code, out, err) = motus(&["analyze", &path]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let Some(rest) = out.strip_prefix("equilibria: not analysed: the equations are too large to analyse (")
+    else {
+        panic!("{out}")
+    };
+    let size: usize = rest.split(' ').next().unwrap().parse().expect("a size");
+    assert!(size > 2000, "{out}");
+}
