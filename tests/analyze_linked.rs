@@ -225,3 +225,76 @@ fn a_large_chain_is_refused_with_its_size() {
     let size: usize = rest.split(' ').next().unwrap().parse().expect("a size");
     assert!(size > 2000, "{out}");
 }
+
+/// What the text shows is in the JSON (issue 15 item 3): for each equilibrium its
+/// `d(q'')/dq`, `d(q'')/dq'` rows (alpha, beta for one coordinate), its class, frequency and
+/// notes; the report's notes.
+#[test]
+fn the_json_holds_what_the_text_shows() {
+    for name in
+        ["pendulum-on-cart.toml", "pendulum-cylindrical.toml", "slider-spring.toml", "foucault-small.toml"]
+    {
+        let (_, text, _) = motus(&["analyze", &example(name)]);
+        let json = analysis(&[&example(name)]);
+        let rows = |v: &Value| {
+            let rows: Vec<String> = v
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|r| {
+                    let entries: Vec<&str> =
+                        r.as_array().unwrap().iter().map(|x| x.as_str().unwrap()).collect();
+                    format!("[{}]", entries.join(", "))
+                })
+                .collect();
+            format!("[{}]", rows.join(", "))
+        };
+        let eqs = json["equilibria"].as_array().unwrap();
+        let mut compared = 0;
+        for e in eqs {
+            if let (Some(a), Some(b)) = (e["alpha"].as_str(), e["beta"].as_str()) {
+                // one coordinate: the text prints the chapter's alpha, beta of (6.102)
+                assert!(text.contains(&format!("    alpha = {a}, beta = {b}\n")), "{name}: {e:#}\n{text}");
+                compared += 1;
+            } else if !e["stiffness"].as_array().unwrap().is_empty() {
+                assert!(
+                    text.contains(&format!("    d(q'')/dq = {}\n", rows(&e["stiffness"]))),
+                    "{name}: {e:#}\n{text}"
+                );
+                assert!(
+                    text.contains(&format!("    d(q'')/dq' = {}\n", rows(&e["damping"]))),
+                    "{name}: {e:#}\n{text}"
+                );
+                compared += 1;
+            }
+            if let Some(class) = e["class"].as_str() {
+                assert!(text.contains(&format!("    class: {class}")), "{name}: {class}\n{text}");
+            }
+            if let Some(f) = e["frequency"].as_str() {
+                assert!(text.contains(&format!("    frequency: {f}")), "{name}: {f}\n{text}");
+            }
+            for n in e["class_notes"].as_array().unwrap() {
+                assert!(
+                    text.contains(&format!("    note: {}\n", n.as_str().unwrap())),
+                    "{name}: {n}\n{text}"
+                );
+            }
+        }
+        assert_eq!(compared, eqs.len(), "{name}: every equilibrium has its matrices");
+        // every note line of the text is in the JSON
+        let notes: Vec<&str> = eqs
+            .iter()
+            .flat_map(|e| e["class_notes"].as_array().unwrap().iter())
+            .chain(json["notes"].as_array().unwrap())
+            .map(|n| n.as_str().unwrap())
+            .collect();
+        for line in text.lines() {
+            if let Some(n) = line.trim_start().strip_prefix("note: ") {
+                assert!(notes.contains(&n), "{name}: `{n}` not in the JSON");
+            }
+        }
+        for n in json["notes"].as_array().unwrap() {
+            assert!(text.contains(&format!("  {}\n", n.as_str().unwrap())), "{name}: {n}\n{text}");
+        }
+    }
+}

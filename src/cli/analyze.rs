@@ -38,7 +38,7 @@ pub struct AnalyzeArgs {
 pub const MAX_ANALYSED_OPERATIONS: usize = 2000;
 
 /// The equations an analysis works on, or why there is none.
-enum Form {
+pub(crate) enum Form {
     /// `q'' = f(q, q', t)`, one row per coordinate.
     Explicit(EquationsOfMotion),
     /// `M q'' = f` when the mass matrix couples two or more accelerations: the explicit solve
@@ -52,7 +52,7 @@ enum Form {
 /// taken on the constraint, which the analysis does not yet do) and above
 /// [`MAX_ANALYSED_OPERATIONS`]; the mass-matrix form where `M` couples accelerations;
 /// else the explicit solve.
-fn choose_form(model: &Model) -> Result<Form, ModelError> {
+pub(crate) fn choose_form(model: &Model) -> Result<Form, ModelError> {
     if !model.problem.constraints.is_empty() {
         return Ok(Form::Refused(
             "the model has implicit constraints ([constraints]); equilibria and stability must be taken on the constraint, and the analysis does not yet restrict itself to it (write the coordinates the constraint leaves free instead)"

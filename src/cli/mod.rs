@@ -6,6 +6,7 @@ use std::ffi::OsString;
 use std::io::Write;
 
 mod analyze;
+mod linearize;
 // Output files written whole or not at all (simulate; codegen and derive may use it too).
 pub(crate) mod atomic;
 mod codegen;
@@ -35,6 +36,8 @@ enum Command {
     Codegen(codegen::CodegenArgs),
     /// Equilibria, stability, closed-form solutions and forced response of a model.
     Analyze(analyze::AnalyzeArgs),
+    /// The linear equations of a model about an equilibrium (given, or one of analyze's).
+    Linearize(linearize::LinearizeArgs),
 }
 
 /// motus has no short flags but `-h` and `-V`, so an argument such as `-g*sin(phi)/l` is an
@@ -81,6 +84,7 @@ fn run_unfiltered(args: Vec<OsString>, out: &mut dyn Write, err: &mut dyn Write)
         Command::Simulate(args) => simulate::run(&args, out, err),
         Command::Codegen(args) => codegen::run(&args, out, err),
         Command::Analyze(args) => analyze::run(&args, out, err),
+        Command::Linearize(args) => linearize::run(&args, out, err),
     };
     match result {
         Ok(code) => code,

@@ -152,18 +152,21 @@ fn json_shape_and_determinism() {
     let a = analyze_system(&sys, &Options::default()).unwrap();
     let json = serde_json::to_value(&a).unwrap();
     let keys = |v: &serde_json::Value| v.as_object().unwrap().keys().cloned().collect::<Vec<_>>();
-    assert_eq!(keys(&json), ["closed_form", "equilibria", "first_integral", "named", "response"]);
+    assert_eq!(keys(&json), ["closed_form", "equilibria", "first_integral", "named", "notes", "response"]);
     assert_eq!(
         keys(&json["equilibria"][0]),
         [
             "alpha",
             "beta",
             "class",
+            "class_notes",
             "condition",
+            "damping",
             "eigenvalues",
             "frequency",
             "frequency_condition",
             "otherwise",
+            "stiffness",
             "values"
         ]
     );
