@@ -85,20 +85,44 @@ impl NLink {
         self.masses[i..].iter().sum()
     }
 
+    /// The mass matrix at angles `phi`: `M_jk = S_max(j,k) l_j l_k cos(phi_j - phi_k)`.
+    pub fn mass_matrix(&self, phi: &[f64]) -> Vec<Vec<f64>> {
+        let n = self.n();
+        let l = &self.lengths;
+        (0..n)
+            .map(|j| (0..n).map(|k| self.below(j.max(k)) * l[j] * l[k] * (phi[j] - phi[k]).cos()).collect())
+            .collect()
+    }
+
+    /// The forcing at angles `phi` and rates `rate`:
+    /// `f_j = -sum_k S_max(j,k) l_j l_k sin(phi_j - phi_k) phi_k'^2 - S_j g l_j sin(phi_j)`.
+    pub fn forcing(&self, phi: &[f64], rate: &[f64]) -> Vec<f64> {
+        let n = self.n();
+        let l = &self.lengths;
+        (0..n)
+            .map(|j| {
+                let coupling: f64 = (0..n)
+                    .map(|k| self.below(j.max(k)) * l[j] * l[k] * (phi[j] - phi[k]).sin() * rate[k] * rate[k])
+                    .sum();
+                -coupling - self.below(j) * self.g * l[j] * phi[j].sin()
+            })
+            .collect()
+    }
+
     /// The accelerations `phi''` at angles `phi` and rates `rate`: `M phi'' = f` (see the
     /// module's comment) solved by Gaussian elimination with partial pivoting.
     pub fn accelerations(&self, phi: &[f64], rate: &[f64]) -> Vec<f64> {
         let n = self.n();
-        let l = &self.lengths;
-        let mut a = vec![vec![0.0; n + 1]; n];
-        for j in 0..n {
-            for k in 0..n {
-                let s = self.below(j.max(k)) * l[j] * l[k];
-                a[j][k] = s * (phi[j] - phi[k]).cos();
-                a[j][n] -= s * (phi[j] - phi[k]).sin() * rate[k] * rate[k];
-            }
-            a[j][n] -= self.below(j) * self.g * l[j] * phi[j].sin();
-        }
+        let f = self.forcing(phi, rate);
+        let mut a: Vec<Vec<f64>> = self
+            .mass_matrix(phi)
+            .into_iter()
+            .zip(f)
+            .map(|(mut row, f)| {
+                row.push(f);
+                row
+            })
+            .collect();
         for c in 0..n {
             let p = (c..n).max_by(|x, y| a[*x][c].abs().total_cmp(&a[*y][c].abs())).expect("a row");
             a.swap(c, p);

@@ -23,6 +23,11 @@ use motus_simplify::{Config, simplify};
 use crate::MechanicsError;
 use crate::dynamics::{Component, DeriveError, Problem, Reaction, newton_euler_components};
 
+mod projection;
+
+/// `M` and `f` row by row, and the reactions' values.
+type MatrixAndReactions = (Vec<(Vec<NormalForm>, NormalForm)>, Vec<NormalForm>);
+
 /// `M(q, t) q'' = f(q, q', t)`, and the reactions as expressions of `q''`, `q`, `q'`, `t`.
 #[derive(Clone, Debug)]
 pub struct MassMatrixForm {
@@ -103,31 +108,12 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
         let rest = reactions.iter().fold(e, |acc, r| acc.subs(*r, &Expr::zero()));
         rows.push(Row { coeffs, rhs: Cow::Owned(nz.normalize(&-rest)) });
     }
-    let reaction_values = read_reactions(&mut nz, &rows, reactions)?;
-    let mut equations = eliminate_fraction_free(&mut nz, rows, reactions)?;
-    // (an identity `0 = 0` says nothing)
-    equations.retain(|(_, g)| !g.is_zero());
-    equations.sort_by_key(|(input, _)| *input);
-    let mut matrix_rows: Vec<(Vec<NormalForm>, NormalForm)> = Vec::with_capacity(equations.len());
-    for (input, g) in &equations {
-        let g_expr = g.to_expr();
-        let mut m_row = Vec::with_capacity(accelerations.len());
-        for a in &accelerations {
-            let d = diff(&g_expr, *a)?;
-            m_row.push(nz.normalize(&-d));
-        }
-        if m_row.iter().all(NormalForm::is_zero) {
-            return Err(DeriveError::Inconsistent {
-                component: name(&components[*input]),
-                residual: g_expr.to_string(),
-            });
-        }
-        let f = accelerations.iter().fold(g_expr, |acc, a| acc.subs(*a, &Expr::zero()));
-        matrix_rows.push((m_row, nz.normalize(&f)));
-    }
-    if matrix_rows.len() != accelerations.len() {
-        matrix_rows = independent_rows(&mut nz, matrix_rows, &accelerations, &equations, &components)?;
-    }
+    // linked particles: one row per coordinate, by the partial velocities (projection.rs)
+    let (matrix_rows, reaction_values) = match projection::project(problem, &mut nz, &rows, &free, reactions)?
+    {
+        Some(projected) => projected,
+        None => eliminate(&mut nz, rows, reactions, &accelerations, &components)?,
+    };
     let cfg = Config { iter_limit: 0, ..Config::with_assumptions(problem.assumptions.clone()) };
     let simplified = |n: &NormalForm| simplify(&n.to_expr(), &cfg);
     Ok(MassMatrixForm {
@@ -141,6 +127,46 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
         free_coordinates: free,
         components,
     })
+}
+
+/// `M`, `f` and the reactions by elimination over the component rows: the reactions read off
+/// the rows, then fraction-free elimination of the reaction columns.
+fn eliminate(
+    nz: &mut Normalizer<'_>,
+    rows: Vec<Row<'static>>,
+    reactions: &[Symbol],
+    accelerations: &[Symbol],
+    components: &[Component],
+) -> Result<MatrixAndReactions, DeriveError> {
+    let name = |c: &Component| format!("`{}` component of particle `{}`", c.basis, c.particle);
+    let diff =
+        |e: &Expr, u: Symbol| e.diff(u).map_err(|err| MechanicsError::Differentiation(err.to_string()));
+    let reaction_values = read_reactions(nz, &rows, reactions)?;
+    let mut equations = eliminate_fraction_free(nz, rows, reactions)?;
+    // (an identity `0 = 0` says nothing)
+    equations.retain(|(_, g)| !g.is_zero());
+    equations.sort_by_key(|(input, _)| *input);
+    let mut matrix_rows: Vec<(Vec<NormalForm>, NormalForm)> = Vec::with_capacity(equations.len());
+    for (input, g) in &equations {
+        let g_expr = g.to_expr();
+        let mut m_row = Vec::with_capacity(accelerations.len());
+        for a in accelerations {
+            let d = diff(&g_expr, *a)?;
+            m_row.push(nz.normalize(&-d));
+        }
+        if m_row.iter().all(NormalForm::is_zero) {
+            return Err(DeriveError::Inconsistent {
+                component: name(&components[*input]),
+                residual: g_expr.to_string(),
+            });
+        }
+        let f = accelerations.iter().fold(g_expr, |acc, a| acc.subs(*a, &Expr::zero()));
+        matrix_rows.push((m_row, nz.normalize(&f)));
+    }
+    if matrix_rows.len() != accelerations.len() {
+        matrix_rows = independent_rows(nz, matrix_rows, accelerations, &equations, components)?;
+    }
+    Ok((matrix_rows, reaction_values))
 }
 
 /// When the rows without a reaction are not one per acceleration: an exact elimination over

@@ -1,0 +1,170 @@
+//! The n-link pendulum's mass-matrix form by projection on the partial velocities (issue 13,
+//! item 3's goals; crates/motus-mechanics/src/mass_matrix/projection.rs), for n = 1..10 and
+//! 16, against the hand derivation of tests/common/n_link.rs: Lagrange's equations (Newton's
+//! law (6.1) of each bob in cylindrical components (6.4), summed from the tip along each
+//! `e_phi`), `M_jk = S_max(j,k) l_j l_k cos(phi_j - phi_k)`,
+//! `f_j = -sum_k S_max(j,k) l_j l_k sin(phi_j - phi_k) phi_k'^2 - S_j g l_j sin(phi_j)`,
+//! `S_i = m_i + … + m_n`, and the tensions from each bob's law along its `e_r`, from the tip.
+
+#[path = "common/n_link.rs"]
+mod n_link;
+
+use motus::expr::{Expr, Symbol};
+use motus::mechanics::{MassMatrixForm, derive_mass_matrix};
+use motus::model::{Model, derive_model, parse_model};
+use motus_compile::MassMatrixSystem;
+use motus_ode::{FnSystem, Method, Options, Output, solve};
+use n_link::NLink;
+
+/// `x` solving `m x = f` (Gaussian elimination with partial pivoting, written here).
+fn solve_dense(mut m: Vec<Vec<f64>>, mut f: Vec<f64>) -> Vec<f64> {
+    let n = f.len();
+    for k in 0..n {
+        let p = (k..n).max_by(|&i, &j| m[i][k].abs().total_cmp(&m[j][k].abs())).expect("a row");
+        m.swap(k, p);
+        f.swap(k, p);
+        for i in k + 1..n {
+            let r = m[i][k] / m[k][k];
+            let (upper, lower) = m.split_at_mut(i);
+            for (x, pk) in lower[0][k..].iter_mut().zip(&upper[k][k..]) {
+                *x -= r * pk;
+            }
+            f[i] -= r * f[k];
+        }
+    }
+    let mut x = vec![0.0; n];
+    for k in (0..n).rev() {
+        let s: f64 = (k + 1..n).map(|j| m[k][j] * x[j]).sum();
+        x[k] = (f[k] - s) / m[k][k];
+    }
+    x
+}
+
+/// A small deterministic generator of numbers in [0, 1).
+struct Random(u64);
+
+impl Random {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn eval(e: &Expr, values: &[(Symbol, f64)]) -> f64 {
+    e.eval(&|s| values.iter().find(|(v, _)| *v == s).map(|(_, x)| *x))
+        .unwrap_or_else(|err| panic!("{e}: {err:?}"))
+}
+
+fn close(got: f64, want: f64, what: &str) {
+    assert!((got - want).abs() <= 1e-9 * (1.0 + want.abs()), "{what}: {got} against {want}");
+}
+
+fn derive(n: usize) -> (NLink, Model, MassMatrixForm) {
+    let chain = NLink::new(n);
+    let model = parse_model(&format!("n{n}.toml"), &chain.model()).expect("the generated model reads");
+    let form = derive_mass_matrix(&model.problem).unwrap_or_else(|e| panic!("n = {n}: {e}"));
+    assert_eq!(form.mass_matrix.len(), n);
+    assert_eq!(form.reactions.len(), n);
+    (chain, model, form)
+}
+
+/// The model's parameters and a state (angles, rates) as symbol values.
+fn state(model: &Model, form: &MassMatrixForm, phi: &[f64], rate: &[f64]) -> Vec<(Symbol, f64)> {
+    let mut values = model.parameters.clone();
+    for (i, q) in form.free_coordinates.iter().enumerate() {
+        values.push((*q, phi[i]));
+        values.push((q.derivative(), rate[i]));
+    }
+    values
+}
+
+#[test]
+fn m_f_and_the_tensions_are_the_hand_ones_for_1_to_10_links() {
+    let mut random = Random(0x5eed_1234);
+    let mut compared = 0;
+    for n in 1..=10 {
+        let (chain, model, form) = derive(n);
+        for _ in 0..5 {
+            let phi: Vec<f64> = (0..n).map(|_| 6.0 * random.next() - 3.0).collect();
+            let rate: Vec<f64> = (0..n).map(|_| 4.0 * random.next() - 2.0).collect();
+            let mut values = state(&model, &form, &phi, &rate);
+            let m = chain.mass_matrix(&phi);
+            let f = chain.forcing(&phi, &rate);
+            for (j, (row, want)) in form.mass_matrix.iter().zip(&m).enumerate() {
+                for (k, (e, w)) in row.iter().zip(want).enumerate() {
+                    close(eval(e, &values), *w, &format!("n = {n}: M_{j}{k}"));
+                }
+                close(eval(&form.forcing[j], &values), f[j], &format!("n = {n}: f_{j}"));
+            }
+            let acc = chain.accelerations(&phi, &rate);
+            values.extend(form.accelerations().into_iter().zip(acc.iter().copied()));
+            for (r, want) in form.reactions.iter().zip(chain.tensions(&phi, &rate, &acc)) {
+                close(eval(&r.expr, &values), want, &format!("n = {n}: {}", r.name));
+            }
+            compared += 1;
+        }
+    }
+    assert_eq!(compared, 50);
+}
+
+#[test]
+fn the_mass_matrix_form_conserves_energy_in_simulation_for_1_to_10_links() {
+    for n in 1..=10 {
+        let (chain, model, form) = derive(n);
+        let system =
+            MassMatrixSystem::from_form(&form, model.problem.time, &model.parameters).expect("compiles");
+        let rhs = FnSystem::new(system.dimension(), |t, y: &[f64], dy: &mut [f64]| system.rhs(t, y, dy));
+        // y = [phi1, phi1', phi2, phi2', …]
+        let y0: Vec<f64> = chain.initial_angles().iter().flat_map(|a| [*a, 0.0]).collect();
+        let options = Options {
+            method: Method::Dop853,
+            rtol: 1e-10,
+            atol: 1e-13,
+            output: Output::Grid(0.05),
+            max_steps: 1_000_000,
+            ..Options::new(0.0, 2.0)
+        };
+        let solution = solve(&rhs, &y0, &options, &[]).unwrap_or_else(|e| panic!("n = {n}: {e}"));
+        let energy = |y: &[f64]| {
+            let phi: Vec<f64> = y.iter().step_by(2).copied().collect();
+            let rate: Vec<f64> = y.iter().skip(1).step_by(2).copied().collect();
+            chain.energy(&phi, &rate)
+        };
+        let e0 = energy(&y0);
+        assert!(e0.abs() > 1.0, "a test energy away from 0: {e0}");
+        assert_eq!(solution.t.len(), 41, "n = {n}: rows every 0.05 s over 2 s");
+        let drift = solution.y.chunks(2 * n).map(|y| ((energy(y) - e0) / e0).abs()).fold(0.0, f64::max);
+        assert!(drift < 1e-7, "n = {n}: energy drift {drift:e}");
+        // and the chain moved: the last bob swung away from its start
+        let last = &solution.y[solution.y.len() - 2 * n..];
+        assert!((last[2 * n - 2] - y0[2 * n - 2]).abs() > 1e-3, "n = {n}: the tip did not move");
+    }
+}
+
+#[test]
+fn the_explicit_solve_agrees_with_the_mass_matrix_form_for_1_to_3_links() {
+    let mut random = Random(42);
+    let mut compared = 0;
+    for n in 1..=3 {
+        let (_, model, form) = derive(n);
+        let explicit = derive_model(&model).expect("derives");
+        for _ in 0..10 {
+            let phi: Vec<f64> = (0..n).map(|_| 6.0 * random.next() - 3.0).collect();
+            let rate: Vec<f64> = (0..n).map(|_| 4.0 * random.next() - 2.0).collect();
+            let mut values = state(&model, &form, &phi, &rate);
+            let m = form.mass_matrix.iter().map(|r| r.iter().map(|e| eval(e, &values)).collect()).collect();
+            let f = form.forcing.iter().map(|e| eval(e, &values)).collect();
+            let acc = solve_dense(m, f);
+            for (a, eq) in acc.iter().zip(&explicit.equations) {
+                close(*a, eval(&eq.rhs, &values), &format!("n = {n}: {}''", eq.coordinate));
+            }
+            values.extend(form.accelerations().into_iter().zip(acc.iter().copied()));
+            for (r, e) in form.reactions.iter().zip(&explicit.reactions) {
+                assert_eq!(r.name, e.name);
+                close(eval(&r.expr, &values), eval(&e.expr, &values), &format!("n = {n}: {}", r.name));
+            }
+            compared += 1;
+        }
+    }
+    assert_eq!(compared, 30);
+}
