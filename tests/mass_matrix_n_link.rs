@@ -6,6 +6,9 @@
 //! `f_j = -sum_k S_max(j,k) l_j l_k sin(phi_j - phi_k) phi_k'^2 - S_j g l_j sin(phi_j)`,
 //! `S_i = m_i + … + m_n`, and the tensions from each bob's law along its `e_r`, from the tip.
 
+mod common;
+use common::p;
+
 #[path = "common/n_link.rs"]
 mod n_link;
 
@@ -167,4 +170,64 @@ fn the_explicit_solve_agrees_with_the_mass_matrix_form_for_1_to_3_links() {
         }
     }
     assert_eq!(compared, 30);
+}
+
+/// The printed size of `M`, `f` and the tensions (the operation count of `Expr`).
+fn printed_size(form: &MassMatrixForm) -> (usize, usize, usize) {
+    let m = form.mass_matrix.iter().flatten().map(Expr::operation_count).sum();
+    let f = form.forcing.iter().map(Expr::operation_count).sum();
+    let t = form.reactions.iter().map(|r| r.expr.operation_count()).sum();
+    (m, f, t)
+}
+
+/// The tensions written by hand for n links: the law of the bobs below rod i along `e_r_i`,
+/// `T_i = S_i (l_i phi_i'^2 + g cos(phi_i)) + sum_(j != i) S_max(i,j) l_j (phi_j'' sin(phi_j - phi_i)
+/// + phi_j'^2 cos(phi_j - phi_i))`, `S_i = m_i + … + m_n`.
+fn hand_tensions(n: usize) -> Vec<Expr> {
+    let below = |i: usize| format!("({})", (i..=n).map(|k| format!("m{k}")).collect::<Vec<_>>().join(" + "));
+    (1..=n)
+        .map(|i| {
+            let mut t = format!("{}*(l{i}*phi{i}'^2 + g*cos(phi{i}))", below(i));
+            for j in (1..=n).filter(|j| *j != i) {
+                t += &format!(
+                    " + {}*l{j}*(phi{j}''*sin(phi{j} - phi{i}) + phi{j}'^2*cos(phi{j} - phi{i}))",
+                    below(i.max(j))
+                );
+            }
+            p(&t)
+        })
+        .collect()
+}
+
+/// Sizes, not times: the printed `M`, `f` and tensions grow as the hand derivation does, as
+/// n^3 (n^2 entries of `M` and n^2 terms of `f` and of the tensions, each with a sum of up to
+/// n masses and at most 14 other operations: `3 n^2 (n + 14)`, 23,040 at n = 16), within a
+/// factor 2 of it; and from 8 to 16 links by at most 9x (the fraction-free elimination grew
+/// 250x from 4 to 8 links: 31 kB to 7.7 MB). For n <= 3 each tension is no longer than the
+/// hand one (and equal to it in value: see the test above).
+#[test]
+fn the_printed_form_grows_as_the_hand_derivation_for_up_to_16_links() {
+    let (_, _, eight) = derive(8);
+    let (_, _, sixteen) = derive(16);
+    let (m8, f8, t8) = printed_size(&eight);
+    let (m16, f16, t16) = printed_size(&sixteen);
+    let hand = |n: usize| 3 * n * n * (n + 14);
+    assert!(m16 + f16 + t16 <= 2 * hand(16), "n = 16: M {m16}, f {f16}, T {t16} against {}", hand(16));
+    assert!(m16 + f16 + t16 <= 9 * (m8 + f8 + t8), "n = 8 to 16: {} to {}", m8 + f8 + t8, m16 + f16 + t16);
+    // M is the textbook one, entry by entry: S_max(j,k) l_j l_k cos(phi_j - phi_k)
+    assert_eq!(
+        sixteen.mass_matrix[2][9].to_string(),
+        "l10*l3*(m10 + m11 + m12 + m13 + m14 + m15 + m16)*cos(phi10 - phi3)"
+    );
+    for n in 1..=3 {
+        let (_, _, form) = derive(n);
+        for (r, hand) in form.reactions.iter().zip(hand_tensions(n)) {
+            assert!(
+                r.expr.operation_count() <= hand.operation_count(),
+                "n = {n}: {} = {} is longer than {hand}",
+                r.name,
+                r.expr
+            );
+        }
+    }
 }

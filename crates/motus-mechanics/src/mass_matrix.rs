@@ -109,20 +109,45 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
         rows.push(Row { coeffs, rhs: Cow::Owned(nz.normalize(&-rest)) });
     }
     // linked particles: one row per coordinate, by the partial velocities (projection.rs)
-    let (matrix_rows, reaction_values) = match projection::project(problem, &mut nz, &rows, &free, reactions)?
-    {
-        Some(projected) => projected,
-        None => eliminate(&mut nz, rows, reactions, &accelerations, &components)?,
-    };
     let cfg = Config { iter_limit: 0, ..Config::with_assumptions(problem.assumptions.clone()) };
-    let simplified = |n: &NormalForm| simplify(&n.to_expr(), &cfg);
+    let simplified = |e: &Expr| simplify(e, &cfg);
+    let (mass_matrix, forcing, reaction_exprs) =
+        match projection::project(problem, &mut nz, &rows, &free, reactions)? {
+            Some(p) => {
+                let (matrix_rows, values) = &p.matrix_and_reactions;
+                let mass_matrix = matrix_rows
+                    .iter()
+                    .map(|(m, _)| m.iter().map(|e| simplified(&e.to_expr())).collect())
+                    .collect();
+                let forcing = matrix_rows
+                    .iter()
+                    .zip(&p.row_references)
+                    .map(|((_, f), r)| projection::relative_angles(&mut nz, f, *r, &p.angles, &simplified))
+                    .collect();
+                let reaction_exprs = values
+                    .iter()
+                    .zip(&p.reaction_references)
+                    .map(|(v, r)| projection::relative_angles(&mut nz, v, *r, &p.angles, &simplified))
+                    .collect();
+                (mass_matrix, forcing, reaction_exprs)
+            }
+            None => {
+                let (matrix_rows, values) = eliminate(&mut nz, rows, reactions, &accelerations, &components)?;
+                let simplified = |n: &NormalForm| simplified(&n.to_expr());
+                (
+                    matrix_rows.iter().map(|(m, _)| m.iter().map(simplified).collect()).collect(),
+                    matrix_rows.iter().map(|(_, f)| simplified(f)).collect(),
+                    values.iter().map(simplified).collect::<Vec<Expr>>(),
+                )
+            }
+        };
     Ok(MassMatrixForm {
-        mass_matrix: matrix_rows.iter().map(|(m, _)| m.iter().map(simplified).collect()).collect(),
-        forcing: matrix_rows.iter().map(|(_, f)| simplified(f)).collect(),
+        mass_matrix,
+        forcing,
         reactions: reactions
             .iter()
-            .zip(&reaction_values)
-            .map(|(r, value)| Reaction { name: *r, expr: simplified(value) })
+            .zip(reaction_exprs)
+            .map(|(r, expr)| Reaction { name: *r, expr })
             .collect(),
         free_coordinates: free,
         components,

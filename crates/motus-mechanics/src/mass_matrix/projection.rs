@@ -24,6 +24,18 @@ use crate::dynamics::{DeriveError, Problem, fixed_values};
 use crate::kinematics::{Coordinate, Placement, kinematics_of_particles};
 use crate::system::SystemKind;
 
+/// `M`, `f` and the reactions by projection, with the angle each row and each reaction is best
+/// read against (see [`relative_angles`]).
+pub(super) struct Projected {
+    pub matrix_and_reactions: super::MatrixAndReactions,
+    /// The free azimuths of the cylindrical particles.
+    pub angles: Vec<Symbol>,
+    /// Per row of `M` (and entry of `f`): the azimuth of its coordinate's particle.
+    pub row_references: Vec<Option<Symbol>>,
+    /// Per reaction: the azimuth of the particle of the fixed coordinate it is read from.
+    pub reaction_references: Vec<Option<Symbol>>,
+}
+
 /// The mass-matrix form of `problem` by projection on the partial velocities, from its
 /// component rows `rows` (three per particle, in particle and basis order: the caller passes
 /// them only when there is no implicit constraint). `None` when the projection does not apply
@@ -34,7 +46,7 @@ pub(super) fn project(
     rows: &[Row<'static>],
     free: &[Symbol],
     reactions: &[Symbol],
-) -> Result<Option<super::MatrixAndReactions>, DeriveError> {
+) -> Result<Option<Projected>, DeriveError> {
     let particles = &problem.particles;
     if !problem.constraints.is_empty()
         || rows.len() != 3 * particles.len()
@@ -57,16 +69,31 @@ pub(super) fn project(
     let kinematics = kinematics_of_particles(&named, &problem.frame, problem.time, nz)?;
     // the fixed coordinates' values (their rates do not enter: a velocity is linear in the rates)
     let mut fixed: Vec<(Symbol, Expr)> = Vec::new();
-    let mut coordinates: Vec<(Symbol, bool)> = Vec::new();
+    // each coordinate, whether it is free, and its particle's free azimuth
+    let mut coordinates: Vec<(Symbol, bool, Option<Symbol>)> = Vec::new();
     let td = TimeDerivative { time: problem.time, coordinates: free };
     for p in particles {
         fixed.extend(fixed_values(&p.placement, &td)?);
-        coordinates.extend(p.placement.coordinates.iter().map(|(q, c)| (*q, matches!(c, Coordinate::Free))));
+        let azimuth = match (p.placement.system, p.placement.coordinates.get(1)) {
+            (SystemKind::Cylindrical, Some((phi, Coordinate::Free))) => Some(*phi),
+            _ => None,
+        };
+        coordinates.extend(
+            p.placement.coordinates.iter().map(|(q, c)| (*q, matches!(c, Coordinate::Free), azimuth)),
+        );
     }
+    let angles: Vec<Symbol> = coordinates.iter().filter_map(|(_, _, a)| *a).fold(Vec::new(), |mut v, a| {
+        if !v.contains(&a) {
+            v.push(a);
+        }
+        v
+    });
+    let mut row_references = Vec::with_capacity(free.len());
+    let mut reaction_references: Vec<Option<Symbol>> = vec![None; reactions.len()];
     let zero = nz.normalize(&Expr::zero());
     let mut matrix_rows = Vec::with_capacity(free.len());
     let mut reaction_rows: Vec<Row<'static>> = Vec::new();
-    for (u, is_free) in &coordinates {
+    for (u, is_free, azimuth) in &coordinates {
         let rate = u.derivative();
         let mut coeffs: Vec<Option<NormalForm>> = vec![None; reactions.len()];
         let mut rhs = zero.clone();
@@ -103,8 +130,18 @@ pub(super) fn project(
         match (is_free, names_a_reaction) {
             // a reaction that works on a free coordinate's motion: not this route
             (true, true) => return Ok(None),
-            (true, false) => matrix_rows.push(rhs),
-            (false, true) => reaction_rows.push(Row { coeffs, rhs: std::borrow::Cow::Owned(rhs) }),
+            (true, false) => {
+                matrix_rows.push(rhs);
+                row_references.push(*azimuth);
+            }
+            (false, true) => {
+                for (reference, c) in reaction_references.iter_mut().zip(&coeffs) {
+                    if reference.is_none() && c.is_some() {
+                        *reference = *azimuth;
+                    }
+                }
+                reaction_rows.push(Row { coeffs, rhs: std::borrow::Cow::Owned(rhs) });
+            }
             // a fixed direction with nothing to hold it, unless nothing pushes along it either
             (false, false) if rhs.is_zero() => {}
             (false, false) => return Ok(None),
@@ -126,8 +163,45 @@ pub(super) fn project(
         out.push((m_row, nz.normalize(&f)));
     }
     match super::read_reactions(nz, &reaction_rows, reactions) {
-        Ok(values) => Ok(Some((out, values))),
+        Ok(values) => Ok(Some(Projected {
+            matrix_and_reactions: (out, values),
+            angles,
+            row_references,
+            reaction_references,
+        })),
         Err(DeriveError::Underdetermined { .. }) => Ok(None),
         Err(e) => Err(e),
     }
+}
+
+/// `value` simplified, written with the angles of `angles` relative to `reference`: each other
+/// angle `phi_k` is `psi_k + reference` while the normal form and the simplifier work (a
+/// projection on a link's basis depends on the other links through `phi_k - reference` alone,
+/// but for the loads: the n-link pendulum's `f_j` and `T_j` are sums of
+/// `sin(phi_k - phi_j)`, `cos(phi_k - phi_j)` terms, each two products once expanded), then
+/// `psi_k` is written back as `phi_k - reference`. The value is unchanged (an exact
+/// substitution, back and forth); `None` for `reference`: simplified as it is.
+pub(super) fn relative_angles(
+    nz: &mut Normalizer<'_>,
+    value: &NormalForm,
+    reference: Option<Symbol>,
+    angles: &[Symbol],
+    simplify: &dyn Fn(&Expr) -> Expr,
+) -> Expr {
+    let Some(reference) = reference else { return simplify(&value.to_expr()) };
+    let symbols = value.symbols();
+    let relative: Vec<(Symbol, Symbol)> = angles
+        .iter()
+        .filter(|a| **a != reference && symbols.binary_search(a).is_ok())
+        .map(|a| (*a, Symbol::new(&format!("({} - {})", a.name(), reference.name()))))
+        .collect();
+    if relative.is_empty() {
+        return simplify(&value.to_expr());
+    }
+    let phi = Expr::sym(reference);
+    let shifted =
+        relative.iter().fold(value.to_expr(), |e, (a, psi)| e.subs(*a, &(Expr::sym(*psi) + phi.clone())));
+    let shifted = nz.normalize(&shifted);
+    let simplified = simplify(&shifted.to_expr());
+    relative.iter().fold(simplified, |e, (a, psi)| e.subs(*psi, &(Expr::sym(*a) - phi.clone())))
 }
