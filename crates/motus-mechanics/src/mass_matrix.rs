@@ -23,6 +23,11 @@ use motus_simplify::{Config, simplify};
 use crate::MechanicsError;
 use crate::dynamics::{Component, DeriveError, Problem, Reaction, newton_euler_components};
 
+mod projection;
+
+/// `M` and `f` row by row, and the reactions' values.
+type MatrixAndReactions = (Vec<(Vec<NormalForm>, NormalForm)>, Vec<NormalForm>);
+
 /// `M(q, t) q'' = f(q, q', t)`, and the reactions as expressions of `q''`, `q`, `q'`, `t`.
 #[derive(Clone, Debug)]
 pub struct MassMatrixForm {
@@ -103,8 +108,66 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
         let rest = reactions.iter().fold(e, |acc, r| acc.subs(*r, &Expr::zero()));
         rows.push(Row { coeffs, rhs: Cow::Owned(nz.normalize(&-rest)) });
     }
-    let reaction_values = read_reactions(&mut nz, &rows, reactions)?;
-    let mut equations = eliminate_fraction_free(&mut nz, rows, reactions)?;
+    // linked particles: one row per coordinate, by the partial velocities (projection.rs)
+    let cfg = Config { iter_limit: 0, ..Config::with_assumptions(problem.assumptions.clone()) };
+    let simplified = |e: &Expr| simplify(e, &cfg);
+    let (mass_matrix, forcing, reaction_exprs) =
+        match projection::project(problem, &mut nz, &rows, &free, reactions)? {
+            Some(p) => {
+                let (matrix_rows, values) = &p.matrix_and_reactions;
+                let mass_matrix = matrix_rows
+                    .iter()
+                    .map(|(m, _)| m.iter().map(|e| simplified(&e.to_expr())).collect())
+                    .collect();
+                let forcing = matrix_rows
+                    .iter()
+                    .zip(&p.row_references)
+                    .map(|((_, f), r)| projection::relative_angles(&mut nz, f, *r, &p.angles, &simplified))
+                    .collect();
+                let reaction_exprs = values
+                    .iter()
+                    .zip(&p.reaction_references)
+                    .map(|(v, r)| projection::relative_angles(&mut nz, v, *r, &p.angles, &simplified))
+                    .collect();
+                (mass_matrix, forcing, reaction_exprs)
+            }
+            None => {
+                let (matrix_rows, values) = eliminate(&mut nz, rows, reactions, &accelerations, &components)?;
+                let simplified = |n: &NormalForm| simplified(&n.to_expr());
+                (
+                    matrix_rows.iter().map(|(m, _)| m.iter().map(simplified).collect()).collect(),
+                    matrix_rows.iter().map(|(_, f)| simplified(f)).collect(),
+                    values.iter().map(simplified).collect::<Vec<Expr>>(),
+                )
+            }
+        };
+    Ok(MassMatrixForm {
+        mass_matrix,
+        forcing,
+        reactions: reactions
+            .iter()
+            .zip(reaction_exprs)
+            .map(|(r, expr)| Reaction { name: *r, expr })
+            .collect(),
+        free_coordinates: free,
+        components,
+    })
+}
+
+/// `M`, `f` and the reactions by elimination over the component rows: the reactions read off
+/// the rows, then fraction-free elimination of the reaction columns.
+fn eliminate(
+    nz: &mut Normalizer<'_>,
+    rows: Vec<Row<'static>>,
+    reactions: &[Symbol],
+    accelerations: &[Symbol],
+    components: &[Component],
+) -> Result<MatrixAndReactions, DeriveError> {
+    let name = |c: &Component| format!("`{}` component of particle `{}`", c.basis, c.particle);
+    let diff =
+        |e: &Expr, u: Symbol| e.diff(u).map_err(|err| MechanicsError::Differentiation(err.to_string()));
+    let reaction_values = read_reactions(nz, &rows, reactions)?;
+    let mut equations = eliminate_fraction_free(nz, rows, reactions)?;
     // (an identity `0 = 0` says nothing)
     equations.retain(|(_, g)| !g.is_zero());
     equations.sort_by_key(|(input, _)| *input);
@@ -112,7 +175,7 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
     for (input, g) in &equations {
         let g_expr = g.to_expr();
         let mut m_row = Vec::with_capacity(accelerations.len());
-        for a in &accelerations {
+        for a in accelerations {
             let d = diff(&g_expr, *a)?;
             m_row.push(nz.normalize(&-d));
         }
@@ -126,21 +189,9 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
         matrix_rows.push((m_row, nz.normalize(&f)));
     }
     if matrix_rows.len() != accelerations.len() {
-        matrix_rows = independent_rows(&mut nz, matrix_rows, &accelerations, &equations, &components)?;
+        matrix_rows = independent_rows(nz, matrix_rows, accelerations, &equations, components)?;
     }
-    let cfg = Config { iter_limit: 0, ..Config::with_assumptions(problem.assumptions.clone()) };
-    let simplified = |n: &NormalForm| simplify(&n.to_expr(), &cfg);
-    Ok(MassMatrixForm {
-        mass_matrix: matrix_rows.iter().map(|(m, _)| m.iter().map(simplified).collect()).collect(),
-        forcing: matrix_rows.iter().map(|(_, f)| simplified(f)).collect(),
-        reactions: reactions
-            .iter()
-            .zip(&reaction_values)
-            .map(|(r, value)| Reaction { name: *r, expr: simplified(value) })
-            .collect(),
-        free_coordinates: free,
-        components,
-    })
+    Ok((matrix_rows, reaction_values))
 }
 
 /// When the rows without a reaction are not one per acceleration: an exact elimination over
