@@ -27,6 +27,7 @@ pub use motus_model as model;
 pub use motus_ode as ode;
 pub use motus_simplify as simplify;
 
+mod derivation;
 mod error;
 mod pipeline;
 pub(crate) mod simulation;

@@ -5,10 +5,9 @@ mod frame_terms;
 pub(crate) mod mass_matrix;
 mod outputs;
 
+pub(crate) use crate::derivation::derive_auto;
 use clap::{Args, ValueEnum};
-use mass_matrix::{
-    AUTO_COUPLED, AUTO_DETERMINANT_TERMS, Derived, determinant_terms_bound, largest_coupled_block,
-};
+use mass_matrix::Derived;
 use motus_expr::print::escape::{latex_text, visible};
 use motus_expr::{Expr, Symbol, to_latex};
 use motus_model::motus_mechanics::{Component, Coordinate, EquationsOfMotion};
@@ -157,31 +156,6 @@ pub fn run(args: &DeriveArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
         }
     }
     Ok(u8::from(failed))
-}
-
-/// `--form auto`: the mass-matrix form when `M` couples [`AUTO_COUPLED`] or more
-/// accelerations and its determinant may be long ([`AUTO_DETERMINANT_TERMS`]), else the
-/// explicit form. The mass-matrix form is derived first only where it
-/// can be chosen (it is the cheaper step).
-pub(crate) fn derive_auto(m: &Model) -> Result<Derived, ModelError> {
-    if free_coordinate_count(m) >= AUTO_COUPLED {
-        let form = derive_model_mass_matrix(m)?;
-        if largest_coupled_block(&form) >= AUTO_COUPLED
-            && determinant_terms_bound(&form) >= AUTO_DETERMINANT_TERMS
-        {
-            return Ok(Derived::MassMatrix(form));
-        }
-    }
-    derive_model(m).map(Derived::Explicit)
-}
-
-/// The number of free coordinates of a model, before any derivation.
-fn free_coordinate_count(m: &Model) -> usize {
-    let particles = &m.problem.particles;
-    particles
-        .iter()
-        .map(|p| p.placement.coordinates.iter().filter(|(_, c)| matches!(c, Coordinate::Free)).count())
-        .sum()
 }
 
 fn title(m: &Model) -> String {

@@ -12,7 +12,7 @@ pub(crate) mod atomic;
 mod codegen;
 // `motus completions`, `motus man`: generated from the clap definition.
 mod completions;
-pub(crate) mod derive;
+mod derive;
 // `motus new`: a commented template model.
 mod new;
 // `motus report`: one self-contained HTML page of a model.

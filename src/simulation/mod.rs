@@ -37,7 +37,7 @@ pub(crate) enum Derivation {
 impl Derivation {
     /// `model` derived in `form` (`Auto`: as `motus derive --form auto` chooses).
     pub(crate) fn of(model: &Model, form: Form) -> Result<Derivation, motus_model::ModelError> {
-        use crate::cli::derive::mass_matrix::Derived;
+        use crate::derivation::Derived;
         Ok(match form {
             Form::Explicit => Derivation::Explicit(motus_model::derive_model(model)?),
             Form::MassMatrix => Derivation::MassMatrix(motus_model::derive_model_mass_matrix(model)?),
@@ -45,7 +45,7 @@ impl Derivation {
             Form::Auto if !model.problem.constraints.is_empty() => {
                 Derivation::Explicit(motus_model::derive_model(model)?)
             }
-            Form::Auto => match crate::cli::derive::derive_auto(model)? {
+            Form::Auto => match crate::derivation::derive_auto(model)? {
                 Derived::Explicit(eom) => Derivation::Explicit(eom),
                 Derived::MassMatrix(form) => Derivation::MassMatrix(form),
             },

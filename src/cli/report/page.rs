@@ -3,10 +3,10 @@
 
 use super::Captured;
 use crate::cli::derive::mass_matrix::Derived;
-use motus_analysis::{Analysis, Options, Value, analyze, format_number};
+use motus_analysis::{Analysis, Options, Value, analyze, analyze_mass_matrix, format_number};
 use motus_expr::print::mathml::{math_block, math_inline, symbol_mathml, to_mathml, xml_text};
 use motus_expr::{Expr, Symbol};
-use motus_model::{Model, derive_model};
+use motus_model::Model;
 use std::fmt::Write as _;
 
 /// What the page is made of.
@@ -168,38 +168,27 @@ fn analysis_tables(s: &mut String, analysis: &Analysis) {
     }
 }
 
-fn analysis(s: &mut String, model: &Model, derived: &Derived) {
+fn analysis(s: &mut String, model: &Model) {
     s.push_str("<section id=\"analysis\"><h2>Analysis</h2>\n");
-    if !model.problem.constraints.is_empty() {
-        s.push_str("<p class=\"note\">Not analysed: the model has implicit constraints ([constraints]), and the analysis does not yet restrict equilibria and stability to them.</p>\n</section>\n");
-        return;
-    }
-    let own;
-    let eom = match derived {
-        Derived::Explicit(eom) => eom,
-        Derived::MassMatrix(_) => match derive_model(model) {
-            Ok(eom) => {
-                own = eom;
-                &own
-            }
-            Err(e) => {
-                let _ = writeln!(
-                    s,
-                    "<p class=\"note\">Not analysed: {}</p>\n</section>",
-                    xml_text(&e.to_string())
-                );
-                return;
-            }
-        },
+    // the form `motus analyze` works on (the mass-matrix form of linked particles; refused,
+    // with the reason, for [constraints] and equations too large to analyse)
+    use crate::cli::analyze::{Form, choose_form};
+    let result = match choose_form(model) {
+        Err(e) => Err(e.to_string()),
+        Ok(Form::Refused(why)) => Err(why),
+        Ok(Form::Explicit(eom)) => analyze(model, &eom, &Options::default()).map_err(|e| e.to_string()),
+        Ok(Form::MassMatrix(form)) => {
+            analyze_mass_matrix(model, &form, &Options::default()).map_err(|e| e.to_string())
+        }
     };
-    match analyze(model, eom, &Options::default()) {
+    match result {
         Ok(a) => {
             analysis_tables(s, &a);
             s.push_str("<h3>In full (<code>motus analyze</code>)</h3>\n");
             s.push_str(&pre(&a.to_text()));
         }
-        Err(e) => {
-            let _ = writeln!(s, "<p class=\"note\">Not analysed: {}</p>", xml_text(&e.to_string()));
+        Err(why) => {
+            let _ = writeln!(s, "<p class=\"note\">Not analysed: {}</p>", xml_text(&why));
         }
     }
     s.push_str("</section>\n");
@@ -254,7 +243,7 @@ pub(crate) fn html(parts: &Parts) -> String {
     );
     s.push_str("<nav><a href=\"#equations\">Equations</a> · <a href=\"#analysis\">Analysis</a> · <a href=\"#trajectory\">Trajectory</a> · <a href=\"#derivation\">Derivation</a> · <a href=\"#model\">Model file</a></nav>\n");
     equations(&mut s, parts.derived);
-    analysis(&mut s, m, parts.derived);
+    analysis(&mut s, m);
     trajectory(&mut s, parts.simulation, parts.svg);
     s.push_str("<section id=\"derivation\"><h2>Derivation (<code>motus derive --trace</code>)</h2>\n");
     if parts.trace.code == 0 {
