@@ -210,12 +210,13 @@ fn constrained_models_are_refused_with_the_reason() {
     }
 }
 
-/// The work is bounded: a model whose M and f are longer than the limit (the 4-link
-/// pendulum) gets "not analysed" and the sizes, instead of a long search.
+/// The work is bounded: a model whose M and f are longer than the limit (the 10-link
+/// pendulum: the 4-link's are short enough since the projection route) gets "not analysed"
+/// and the sizes, instead of a long search.
 #[test]
 fn a_large_chain_is_refused_with_its_size() {
     let dir = common::temp_dir::TempDir::new("analyze-linked", "large-chain");
-    let path = dir.write("four-link.toml", &n_link::NLink::new(4).model());
+    let path = dir.write("ten-link.toml", &n_link::NLink::new(10).model());
     let (code, out, err) = motus(&["analyze", &path]);
     assert_eq!((code, err.as_str()), (0, ""));
     let Some(rest) = out.strip_prefix("equilibria: not analysed: the equations are too large to analyse (")

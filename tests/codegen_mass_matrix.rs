@@ -9,7 +9,7 @@ use motus_compile::MassMatrixSystem;
 mod common;
 use common::motus;
 
-const MODEL: &str = "tests/data/relative/double-pendulum.toml";
+const MODEL: &str = "examples/double-pendulum.toml";
 
 #[test]
 fn exported_c_of_the_double_pendulum_solves_as_the_compiled_system() {

@@ -85,7 +85,7 @@ fn the_moment_route_has_no_mass_matrix_form() {
 /// hand-derived accelerations (tests/mass_matrix_linked.rs).
 #[test]
 fn auto_prints_the_triple_pendulum_in_mass_matrix_form() {
-    let (code, out, err) = motus(&["derive", "tests/data/relative/triple-pendulum.toml"]);
+    let (code, out, err) = motus(&["derive", "examples/triple-pendulum.toml"]);
     assert_eq!(code, 0, "{err}");
     assert!(
         out.contains("equations of motion (mass-matrix form M*q'' = f, q'' = [phi1'', phi2'', phi3''])"),

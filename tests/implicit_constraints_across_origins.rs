@@ -2,12 +2,12 @@
 //! together): the rod between two bobs written as `x2^2 + y2^2 - l2^2 = 0` in B's Cartesian
 //! coordinates about A pulls both bobs (`lambda*grad(phi)` on B and its opposite on A). The
 //! motion must be the double pendulum's with the rod as a fixed coordinate and an unknown
-//! tension (tests/data/relative/double-pendulum.toml), at random states on the constraint.
+//! tension (examples/double-pendulum.toml), at random states on the constraint.
 
 use motus::expr::{Expr, Symbol};
 use motus::model::{derive_model, load, parse_model};
 
-/// The double pendulum of tests/data/relative/double-pendulum.toml, with B in Cartesian
+/// The double pendulum of examples/double-pendulum.toml, with B in Cartesian
 /// coordinates about A and the second rod a constraint of multiplier `lambda2`.
 const IMPLICIT: &str = r#"
 [parameters]
@@ -46,7 +46,7 @@ fn value(e: &Expr, values: &[(&str, f64)]) -> f64 {
 fn a_rod_written_as_a_constraint_about_another_bob_pulls_both() {
     let implicit = derive_model(&parse_model("implicit.toml", IMPLICIT).expect("reads")).expect("derives");
     let fixed =
-        derive_model(&load("tests/data/relative/double-pendulum.toml").expect("reads")).expect("derives");
+        derive_model(&load("examples/double-pendulum.toml").expect("reads")).expect("derives");
     let rhs = |eom: &motus::mechanics::EquationsOfMotion, q: &str| {
         eom.equations.iter().find(|e| e.coordinate.to_string() == q).expect(q).rhs.clone()
     };

@@ -1,5 +1,5 @@
 //! Simulation on the mass-matrix form `M(q) q'' = f(q, q')` (issue 14 item 2): the triple
-//! pendulum of tests/data/relative/ integrated in both forms gives the same trajectory, and the
+//! pendulum of examples/triple-pendulum.toml integrated in both forms gives the same trajectory, and the
 //! mass-matrix run conserves the energy
 //! `E = sum_k m_k/2 (x_k'^2 + y_k'^2) - sum_k m_k g x_k` (`i` points down: the weight `m g i`
 //! has the potential `-m g x`), each bob at `(x_k, y_k) = sum_{j<=k} l_j (cos phi_j, sin phi_j)`
@@ -8,7 +8,7 @@
 use motus::{Form, Model, Settings};
 
 fn triple() -> Model {
-    Model::load(format!("{}/tests/data/relative/triple-pendulum.toml", env!("CARGO_MANIFEST_DIR"))).unwrap()
+    Model::load(format!("{}/examples/triple-pendulum.toml", env!("CARGO_MANIFEST_DIR"))).unwrap()
 }
 
 /// The energy at row `i`, from the columns by name and the model's parameter values.
@@ -68,7 +68,7 @@ fn both_forms_give_the_same_triple_pendulum_and_the_mass_matrix_run_keeps_its_en
 /// form is a flag like derive's.
 #[test]
 fn the_command_line_takes_the_form() {
-    let path = format!("{}/tests/data/relative/triple-pendulum.toml", env!("CARGO_MANIFEST_DIR"));
+    let path = format!("{}/examples/triple-pendulum.toml", env!("CARGO_MANIFEST_DIR"));
     let args = [
         "motus",
         "simulate",

@@ -120,7 +120,7 @@ fn double_pendulum_links() -> NLink {
 
 #[test]
 fn double_pendulum_equations_are_the_textbook_ones() {
-    let model = load("tests/data/relative/double-pendulum.toml").expect("reads");
+    let model = load("examples/double-pendulum.toml").expect("reads");
     let eom = derive_model(&model).expect("derives");
     let names: Vec<String> = eom.free_coordinates.iter().map(|s| s.to_string()).collect();
     assert_eq!(names, ["phi1", "phi2"]);
@@ -145,10 +145,10 @@ fn double_pendulum_equations_are_the_textbook_ones() {
 
 #[test]
 fn double_pendulum_tensions_are_the_hand_ones() {
-    let model = load("tests/data/relative/double-pendulum.toml").expect("reads");
+    let model = load("examples/double-pendulum.toml").expect("reads");
     let eom = derive_model(&model).expect("derives");
     let pos = positive(&model);
-    // B's law along its e_r, then A's (the header of tests/data/relative/double-pendulum.toml)
+    // B's law along its e_r, then A's (the header of examples/double-pendulum.toml)
     let acc1 = equation(&eom, "phi1");
     let t2 = subs(
         &p("m2*(l2*phi2'^2 + l1*phi1'^2*cos(phi1 - phi2) + g*cos(phi2) + l1*A1*sin(phi1 - phi2))"),
@@ -172,7 +172,7 @@ fn double_pendulum_tensions_are_the_hand_ones() {
 
 #[test]
 fn double_pendulum_conserves_energy_over_10_s() {
-    let model = load("tests/data/relative/double-pendulum.toml").expect("reads");
+    let model = load("examples/double-pendulum.toml").expect("reads");
     let tr = simulate(&model, &settings(10.0, 1e-12)).expect("simulates");
     assert!(tr.rows.len() > 150, "{} rows", tr.rows.len());
     assert!((tr.rows.last().expect("a row")[0] - 10.0).abs() < 1e-12);
@@ -222,7 +222,7 @@ fn pendulum_on_a_cart_is_the_hand_derivation() {
 
 #[test]
 fn triple_pendulum_follows_the_mass_matrix_and_conserves_energy() {
-    let model = load("tests/data/relative/triple-pendulum.toml").expect("reads");
+    let model = load("examples/triple-pendulum.toml").expect("reads");
     let eom = derive_model(&model).expect("derives");
     let links = NLink { masses: vec![1.0, 0.5, 0.3], lengths: vec![1.0, 0.7, 0.5], g: 9.81 };
     check_against_the_mass_matrix(&model, &eom, &links, 5);
@@ -297,7 +297,7 @@ fn one_and_two_links_are_the_hand_equations() {
 /// The order of the tables does not matter: B written before its origin A derives the same.
 #[test]
 fn a_chain_is_resolved_whatever_the_order_of_the_tables() {
-    let text = std::fs::read_to_string("tests/data/relative/double-pendulum.toml").expect("reads");
+    let text = std::fs::read_to_string("examples/double-pendulum.toml").expect("reads");
     let a_at = text.find("[particles.A]").expect("A");
     let b_at = text.find("[particles.B]").expect("B");
     let end = text.find("[initial]").expect("initial");

@@ -90,7 +90,7 @@ fn the_n_link_pendulum_in_mass_matrix_form_gives_the_hand_accelerations_and_tens
 fn the_tensions_have_no_divisor_that_vanishes_on_a_straight_chain() {
     // the explicit solve's tensions are defined at phi1 = phi2 (the chain hanging straight);
     // a reaction read off by dividing by sin(phi1 - phi2) would not be
-    let model = load("tests/data/relative/double-pendulum.toml").expect("loads");
+    let model = load("examples/double-pendulum.toml").expect("loads");
     let form = derive_mass_matrix(&model.problem).expect("derives");
     let mut values = model.parameters.clone();
     for q in &form.free_coordinates {
