@@ -45,8 +45,7 @@ fn value(e: &Expr, values: &[(&str, f64)]) -> f64 {
 #[test]
 fn a_rod_written_as_a_constraint_about_another_bob_pulls_both() {
     let implicit = derive_model(&parse_model("implicit.toml", IMPLICIT).expect("reads")).expect("derives");
-    let fixed =
-        derive_model(&load("examples/double-pendulum.toml").expect("reads")).expect("derives");
+    let fixed = derive_model(&load("examples/double-pendulum.toml").expect("reads")).expect("derives");
     let rhs = |eom: &motus::mechanics::EquationsOfMotion, q: &str| {
         eom.equations.iter().find(|e| e.coordinate.to_string() == q).expect(q).rhs.clone()
     };
