@@ -5,6 +5,10 @@
 
 mod common;
 
+#[path = "common/dense.rs"]
+mod dense;
+use dense::solve;
+
 use motus::expr::{Expr, Symbol};
 use motus::mechanics::{EquationsOfMotion, MassMatrixForm, derive_mass_matrix};
 use motus::model::{Model, derive_model, load};
@@ -20,35 +24,6 @@ impl Points {
         let bits = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
         bits as f64 / (1u64 << 53) as f64
     }
-}
-
-/// `x` solving `m x = f`, by Gaussian elimination with partial pivoting; `None` when a pivot
-/// is below `1e-12` times the largest entry (singular at this point).
-fn solve(mut m: Vec<Vec<f64>>, mut f: Vec<f64>) -> Option<Vec<f64>> {
-    let n = f.len();
-    let scale = m.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
-    for k in 0..n {
-        let p = (k..n).max_by(|&i, &j| m[i][k].abs().total_cmp(&m[j][k].abs()))?;
-        if m[p][k].abs() <= 1e-12 * scale {
-            return None;
-        }
-        m.swap(k, p);
-        f.swap(k, p);
-        for i in k + 1..n {
-            let r = m[i][k] / m[k][k];
-            let (upper, lower) = m.split_at_mut(i);
-            for (x, pk) in lower[0][k..].iter_mut().zip(&upper[k][k..]) {
-                *x -= r * pk;
-            }
-            f[i] -= r * f[k];
-        }
-    }
-    let mut x = vec![0.0; n];
-    for k in (0..n).rev() {
-        let s: f64 = (k + 1..n).map(|j| m[k][j] * x[j]).sum();
-        x[k] = (f[k] - s) / m[k][k];
-    }
-    Some(x)
 }
 
 fn close(a: f64, b: f64) -> bool {

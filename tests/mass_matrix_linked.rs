@@ -8,33 +8,17 @@
 #[path = "common/n_link.rs"]
 mod n_link;
 
+#[path = "common/dense.rs"]
+mod dense;
+
 use motus::expr::{Expr, Symbol};
 use motus::mechanics::derive_mass_matrix;
 use motus::model::{derive_model, load, parse_model};
 use n_link::NLink;
 
-/// `x` solving `m x = f` (Gaussian elimination with partial pivoting, written here).
-fn solve(mut m: Vec<Vec<f64>>, mut f: Vec<f64>) -> Vec<f64> {
-    let n = f.len();
-    for k in 0..n {
-        let p = (k..n).max_by(|&i, &j| m[i][k].abs().total_cmp(&m[j][k].abs())).expect("a row");
-        m.swap(k, p);
-        f.swap(k, p);
-        for i in k + 1..n {
-            let r = m[i][k] / m[k][k];
-            let (upper, lower) = m.split_at_mut(i);
-            for (x, pk) in lower[0][k..].iter_mut().zip(&upper[k][k..]) {
-                *x -= r * pk;
-            }
-            f[i] -= r * f[k];
-        }
-    }
-    let mut x = vec![0.0; n];
-    for k in (0..n).rev() {
-        let s: f64 = (k + 1..n).map(|j| m[k][j] * x[j]).sum();
-        x[k] = (f[k] - s) / m[k][k];
-    }
-    x
+/// `x` solving `m x = f` (M is regular at every state these tests draw).
+fn solve(m: Vec<Vec<f64>>, f: Vec<f64>) -> Vec<f64> {
+    dense::solve(m, f).expect("a regular mass matrix")
 }
 
 fn next(seed: &mut u64) -> f64 {
