@@ -31,6 +31,8 @@ mod derivation;
 mod error;
 mod pipeline;
 pub(crate) mod simulation;
+// Parameter sweeps of a compiled model on a pool of threads (`motus sweep`).
+pub mod sweep;
 mod trajectory;
 
 pub use error::{Error, Location};

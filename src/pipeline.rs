@@ -102,7 +102,7 @@ impl Model {
     /// [`compile`](Model::compile) in the form asked for.
     pub fn compile_form(&self, form: Form) -> Result<Compiled, Error> {
         let derived = Derivation::of(&self.inner, form)?;
-        Ok(Compiled { model: self.inner.clone(), derived })
+        Ok(Compiled { model: self.inner.clone(), derived, pool: Default::default() })
     }
 
     /// Derive, compile and solve, the settings defaulting to the model's `[simulate]`.
@@ -154,12 +154,39 @@ impl Equations {
     }
 }
 
-/// A model with its equations derived, ready to be simulated any number of times (each run
-/// compiles the equations at its own parameter values; the derivation is not repeated).
+/// A model with its equations derived and compiled, ready to be simulated any number of times
+/// with other parameter values and initial states: the derivation is done once, the tapes
+/// (and the native code) are compiled by the first run and kept for the next ones (the
+/// parameters are inputs of the tapes, not constants folded in). `Send + Sync`: threads share
+/// one `Compiled`, each run taking a compiled system from a pool (one per thread at most);
+/// clones share the pool.
+///
+/// ```
+/// let compiled = motus::Model::load("examples/pendulum-cylindrical.toml")?.compile()?;
+/// let t_end = |phi0: f64| -> Result<f64, motus::Error> {
+///     let run = compiled.simulate(&motus::Settings::default().t_end(1.0).set("phi", phi0))?;
+///     Ok(*run.column("t").unwrap().last().unwrap())
+/// };
+/// assert_eq!(t_end(0.1)?, 1.0);
+/// assert_eq!(t_end(0.2)?, 1.0); // the second run reuses the first one's tapes
+/// # Ok::<(), motus::Error>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct Compiled {
     model: motus_model::Model,
     derived: Derivation,
+    pool: std::sync::Arc<Pool>,
+}
+
+/// The compiled systems not in use by a run.
+#[derive(Default)]
+struct Pool(std::sync::Mutex<Vec<simulation::Prepared>>);
+
+impl std::fmt::Debug for Pool {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let n = self.0.lock().map(|p| p.len()).unwrap_or(0);
+        f.debug_struct("Pool").field("idle", &n).finish()
+    }
 }
 
 impl Compiled {
@@ -168,25 +195,82 @@ impl Compiled {
         matches!(self.derived, Derivation::MassMatrix(_))
     }
 
+    /// The model as read (before any settings).
+    pub(crate) fn model(&self) -> &motus_model::Model {
+        &self.model
+    }
+
     /// Solve with `settings` (over the model's `[simulate]`, then the defaults; the form is
     /// this one's, whatever `settings` asks).
     pub fn simulate(&self, settings: &Settings) -> Result<Trajectory, Error> {
-        let (model, run) = settings.apply(&self.model)?;
-        let prepared = simulation::prepare_derived(&model, &self.derived, &run).map_err(compile_error)?;
         let mut rows = Collect::default();
-        let ended = simulation::run_into(&model, &run, &prepared, &mut rows);
+        let (ended, columns, drift) = self.run_into(settings, &mut rows)?;
         if let Some(failure) = ended.failure {
             return Err(Error::Solve(format!("{failure:#}")));
         }
+        Ok(Trajectory::from_rows(columns, &rows.rows, ended.stop, ended.stats, drift))
+    }
+
+    /// One run with `settings`, its rows to `sink`: how it ended (a failure of the solve is
+    /// in it), the columns of the rows, the drift from `[constraints]`. An error here comes
+    /// before any row (settings, initial state, compilation).
+    pub(crate) fn run_into(
+        &self,
+        settings: &Settings,
+        sink: &mut dyn simulation::RowSink,
+    ) -> Result<(RunEnded, Vec<String>, Option<f64>), Error> {
+        let (model, run) = settings.apply(&self.model)?;
+        let prepared = self.take(&model, &run)?;
+        let ended = simulation::run_into(&model, &run, &prepared, sink);
         let stop = ended.stop.map(|(t, condition)| Stop {
             index: model.stop_when.iter().position(|c| c.text == condition).unwrap_or(0),
             condition,
             t,
         });
-        Ok(Trajectory::from_rows(prepared.columns.clone(), &rows.rows, stop, ended.stats, prepared.drift()))
+        let (columns, drift) = (prepared.columns.clone(), prepared.drift());
+        self.give_back(prepared);
+        Ok((RunEnded { stop, stats: ended.stats, failure: ended.failure }, columns, drift))
+    }
+
+    /// The columns of a run with `settings` (`t`, the states, the reactions, the `[outputs]`):
+    /// compiling for it if no run did yet.
+    pub(crate) fn columns(&self, settings: &Settings) -> Result<Vec<String>, Error> {
+        let (model, run) = settings.apply(&self.model)?;
+        let prepared = self.take(&model, &run)?;
+        let columns = prepared.columns.clone();
+        self.give_back(prepared);
+        Ok(columns)
+    }
+
+    fn give_back(&self, prepared: simulation::Prepared) {
+        if let Ok(mut pool) = self.pool.0.lock() {
+            pool.push(prepared);
+        }
+    }
+
+    /// A compiled system for `model` (this one's, with its run's values) from the pool, or a
+    /// new one.
+    fn take(
+        &self,
+        model: &motus_model::Model,
+        run: &simulation::RunSettings,
+    ) -> Result<simulation::Prepared, Error> {
+        let idle = self.pool.0.lock().ok().and_then(|mut pool| pool.pop());
+        if let Some(mut prepared) = idle
+            && prepared.rebind(model, run).map_err(compile_error)?
+        {
+            return Ok(prepared);
+        }
+        simulation::prepare_derived(model, &self.derived, run).map_err(compile_error)
     }
 }
 
+/// How a run of [`Compiled::run_into`] ended.
+pub(crate) struct RunEnded {
+    pub(crate) stop: Option<Stop>,
+    pub(crate) stats: motus_ode::Stats,
+    pub(crate) failure: Option<anyhow::Error>,
+}
 /// A failure to prepare a run: the initial state incomplete, or the equations not compiled.
 fn compile_error(e: anyhow::Error) -> Error {
     Error::Compile(format!("{e:#}"))

@@ -21,6 +21,8 @@ mod report;
 mod schema;
 mod simplify;
 pub mod simulate;
+// `motus sweep`: many runs of one compiled model (crate::sweep).
+mod sweep;
 mod terminal;
 
 /// motus: equations of motion of a particle, derived, simplified, compiled and solved.
@@ -40,6 +42,8 @@ enum Command {
     /// Solve a model's equations of motion: trajectory, reactions, stop conditions.
     // boxed: its many flags make it by far the largest variant
     Simulate(Box<simulate::SimulateArgs>),
+    /// Simulate a model at every point of grids and random draws of its parameters and initial values.
+    Sweep(Box<sweep::SweepArgs>),
     /// Export a model's right-hand side (and reactions) as Rust or C source.
     Codegen(codegen::CodegenArgs),
     /// Equilibria, stability, closed-form solutions and forced response of a model.
@@ -103,6 +107,7 @@ fn run_unfiltered(args: Vec<OsString>, out: &mut dyn Write, err: &mut dyn Write)
         Command::Derive(args) => derive::run(&args, out, err),
         Command::Simplify(args) => simplify::run(&args, out, err),
         Command::Simulate(args) => simulate::run(&args, out, err),
+        Command::Sweep(args) => sweep::run(&args, out, err),
         Command::Codegen(args) => codegen::run(&args, out, err),
         Command::Analyze(args) => analyze::run(&args, out, err),
         Command::Linearize(args) => linearize::run(&args, out, err),

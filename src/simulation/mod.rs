@@ -125,6 +125,15 @@ pub struct Prepared {
     /// the initial state.
     pub(crate) projection: Option<projection::Projection>,
     pub(crate) initial_move: f64,
+    /// Whether it was prepared for native code (`RunSettings::jit`).
+    jit: bool,
+    /// The stop conditions compiled with the system (as written), to tell whether it can be
+    /// reused for another run.
+    stop_texts: Vec<String>,
+    /// The explicit right-hand side as native code, compiled by the first run that needs it
+    /// and rebound to new parameter values by [`Prepared::rebind`] (the error as text).
+    #[cfg(feature = "jit")]
+    native: std::cell::OnceCell<Result<motus_compile::JitCompiled, String>>,
 }
 
 impl Prepared {
@@ -136,6 +145,40 @@ impl Prepared {
     /// With `[constraints]`: the largest `|phi|` at the rows of the last run.
     pub fn drift(&self) -> Option<f64> {
         self.projection.as_ref().map(|p| p.drift())
+    }
+
+    /// Ready this compiled system for another run of the same derivation: `model` with other
+    /// parameter values and initial state (`Settings::apply`'s result), `settings` resolved.
+    /// The tapes (and the native code) are kept; the parameters are inputs of every tape (the
+    /// prelude of each runs again), so a run gives the bits a freshly prepared system gives.
+    /// `Ok(false)` when it cannot be reused (another engine or other stop conditions, the
+    /// mass-matrix form, `[constraints]`): prepare a new one then.
+    pub(crate) fn rebind(&mut self, model: &Model, settings: &RunSettings) -> anyhow::Result<bool> {
+        let same_stops = model.stop_when.len() == self.stop_texts.len()
+            && model.stop_when.iter().zip(&self.stop_texts).all(|(c, t)| c.text == *t);
+        let System::Explicit(system) = &mut self.system else { return Ok(false) };
+        if self.jit != settings.jit || !same_stops || self.projection.is_some() {
+            return Ok(false);
+        }
+        let mut changed = false;
+        for (i, (p, v)) in model.parameters.iter().enumerate() {
+            if system.parameter_values().get(i).map(|c| c.to_bits()) != Some(v.to_bits()) {
+                system.set_parameter(*p, *v).map_err(|e| anyhow::anyhow!("{}: {e}", self.file))?;
+                changed = true;
+            }
+        }
+        if changed {
+            let values: Vec<f64> = model.parameters.iter().map(|(_, v)| *v).collect();
+            if let Some(outputs) = &mut self.outputs {
+                outputs.parameters.clone_from(&values);
+            }
+            #[cfg(feature = "jit")]
+            if let Some(Ok(native)) = self.native.get_mut() {
+                native.set_parameters(&values).map_err(|e| anyhow::anyhow!("{}: {e}", self.file))?;
+            }
+        }
+        self.y0 = initial_state(model, system.states())?;
+        Ok(true)
     }
 }
 
@@ -176,7 +219,19 @@ pub(crate) fn prepare_derived(
                      with the default features (`cargo build --release`, or `--features jit`), or leave out --jit"
                 );
             }
-            return Ok(Prepared { system, y0, columns, file, outputs, projection: None, initial_move: 0.0 });
+            return Ok(Prepared {
+                system,
+                y0,
+                columns,
+                file,
+                outputs,
+                projection: None,
+                initial_move: 0.0,
+                jit: settings.jit,
+                stop_texts: model.stop_when.iter().map(|c| c.text.clone()).collect(),
+                #[cfg(feature = "jit")]
+                native: Default::default(),
+            });
         }
     };
     let time = model.problem.time;
@@ -205,7 +260,19 @@ pub(crate) fn prepare_derived(
         p.project(settings.t0, &mut y0);
         initial_move = before.iter().zip(&y0).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
     }
-    Ok(Prepared { system: System::Explicit(system), y0, columns, file, outputs, projection, initial_move })
+    Ok(Prepared {
+        system: System::Explicit(system),
+        y0,
+        columns,
+        file,
+        outputs,
+        projection,
+        initial_move,
+        jit: settings.jit,
+        stop_texts: model.stop_when.iter().map(|c| c.text.clone()).collect(),
+        #[cfg(feature = "jit")]
+        native: Default::default(),
+    })
 }
 
 /// `[outputs]` compiled: each a function of `t`, the states and the parameters.
@@ -381,9 +448,12 @@ pub fn run_into(model: &Model, settings: &RunSettings, prepared: &Prepared, sink
     let events = stop::events(&model.stop_when, system.condition_values());
     // native code computes the interpreter's bits (motus-compile's tests): only the speed differs
     // (the mass-matrix form was made native when compiled)
+    // compiled once per prepared system, rebound to new parameters by `Prepared::rebind`
     #[cfg(feature = "jit")]
     let explicit_native = match system {
-        System::Explicit(s) if settings.jit && s.dimension() > 0 => Some(s.jit_rhs()).transpose(),
+        System::Explicit(s) if settings.jit && s.dimension() > 0 => {
+            prepared.native.get_or_init(|| s.jit_rhs().map_err(|e| e.to_string())).as_ref().map(Some)
+        }
         _ => Ok(None),
     };
     #[cfg(feature = "jit")]
