@@ -1,8 +1,8 @@
 //! Mistakes in `[frames]` (issue 18): a `parent` that names no frame (the close name
 //! suggested), parents that make a cycle, two frames with one name, a force on the axes of a
 //! frame the model lacks, `[frame]` and `[frames]` together, a particle measured in a frame
-//! that does not exist, and a frame within another that turns at a varying rate or whose
-//! origin accelerates. Each is a diagnostic with the file, the place and a hint, and
+//! that does not exist, a frame within another whose axis moves or whose rate or origin's
+//! motion is no polynomial in t, and a first frame whose origin's velocity varies. Each is a diagnostic with the file, the place and a hint, and
 //! `motus derive` exits non-zero.
 
 use motus_model::{ModelError, parse_model};
@@ -132,17 +132,27 @@ fn a_particle_in_a_frame_that_does_not_exist_is_refused() {
 }
 
 #[test]
-fn a_frame_within_another_turns_at_a_constant_rate_and_its_origin_does_not_accelerate() {
-    let varying = format!("{EARTH}\n[frames.c]\nparent = \"earth\"\nangular_velocity = \"omega*t*k\"\n");
-    let (e, under, hint) = error_of(&model(&varying, "c", WEIGHT));
-    assert!(e.to_string().contains("depends on `t`"), "{e}");
-    assert_eq!(under, "\"omega*t*k\"");
-    assert!(hint.contains("constant rate"), "{hint}");
-    let accelerating = format!("{EARTH}\n[frames.c]\nparent = \"earth\"\norigin_acceleration = \"g*i\"\n");
+fn a_frame_within_another_keeps_its_axis_and_moves_by_polynomials_in_t() {
+    // a rate that is no polynomial in t, and an axis that moves: no closed-form orientation
+    for (rate, what) in [("omega*sin(t)*k", "sine"), ("omega*(t*i + k)", "moving axis")] {
+        let varying = format!("{EARTH}\n[frames.c]\nparent = \"earth\"\nangular_velocity = \"{rate}\"\n");
+        let (e, under, hint) = error_of(&model(&varying, "c", WEIGHT));
+        assert!(e.to_string().contains("turns its direction or its rate is not a polynomial"), "{what}: {e}");
+        assert_eq!(under, format!("\"{rate}\""), "{what}");
+        assert!(hint.contains("one axis of its own"), "{what}: {hint}");
+    }
+    let accelerating =
+        format!("{EARTH}\n[frames.c]\nparent = \"earth\"\norigin_acceleration = \"g*cos(t)*i\"\n");
     let (e, under, hint) = error_of(&model(&accelerating, "c", WEIGHT));
-    assert!(e.to_string().contains("within another"), "{e}");
-    assert_eq!(under, "\"g*i\"");
-    assert!(hint.contains("origin_velocity"), "{hint}");
+    assert!(e.to_string().contains("`origin_acceleration` of [frames.c] is not a polynomial"), "{e}");
+    assert_eq!(under, "\"g*cos(t)*i\"");
+    assert!(hint.contains("parent's i, j, k"), "{hint}");
+    // the first frame's origin velocity is constant
+    let root = "[frames.earth]\nangular_velocity = \"Omega*k\"\norigin_velocity = \"g*t*i\"\n";
+    let (e, under, hint) = error_of(&model(root, "earth", WEIGHT));
+    assert!(e.to_string().contains("depends on `t`"), "{e}");
+    assert_eq!(under, "\"g*t*i\"");
+    assert!(hint.contains("origin_acceleration"), "{hint}");
     let unknown_key = format!("{EARTH}\n[frames.c]\nparent = \"earth\"\nspin = \"omega*k\"\n");
     let (e, under, _) = error_of(&model(&unknown_key, "c", WEIGHT));
     assert!(matches!(e, ModelError::UnknownKey { .. }), "{e:?}");

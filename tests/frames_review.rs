@@ -21,8 +21,11 @@
 //! A wrong cross term (`Ω × ω` rate, `2Ω × (ω × x)`), a term on the wrong axes or a frame's
 //! choice applied to another frame's terms makes the two sides differ at a random point.
 
-use motus::expr::{Expr, Symbol};
+use motus::expr::{Assumptions, Expr, Symbol};
 use motus_model::{derive_model, parse_model};
+
+mod common;
+use common::{assert_equiv, p};
 
 type V3 = [f64; 3];
 /// `m[row][column]`; for an orientation the columns are the frame's axes on its parent's.
@@ -304,4 +307,103 @@ fn three_frames_each_with_its_own_choice() {
         },
     ];
     agrees_with_the_oracle("three frames", &model(frames, "turret", "earth"), &levels);
+}
+
+#[test]
+fn a_centrifuge_spun_up_with_an_accelerating_origin_within_the_earth() {
+    // the inner frame's rate grows (its Euler term and, through the Earth's Coriolis term on
+    // its transport, the cross terms), its origin accelerates on the Earth's axes: velocity
+    // (0.1*t^2, 0, 0.4) plus the integral of (0.3, 0.2*t, 0), so the position
+    // (0.1*t^3/3 + 0.15*t^2, 0.2*t^3/6, 0.4*t)
+    let frames = "[frames.earth]\nangular_velocity = \"0.3*(-cos(0.7)*i + sin(0.7)*k)\"\n\
+                  fictitious = [\"coriolis\"]\n\n\
+                  [frames.centrifuge]\nparent = \"earth\"\nangular_velocity = \"(0.5 + 0.7*t)*k\"\n\
+                  origin_velocity = \"0.1*t^2*i + 0.4*k\"\norigin_acceleration = \"0.3*i + 0.2*t*j\"\n";
+    let levels = [
+        Level {
+            omega: Box::new(|t| [0.0, 0.0, 0.5 + 0.7 * t]),
+            r0: IDENTITY,
+            origin: Box::new(|t| [0.1 * t.powi(3) / 3.0 + 0.15 * t * t, 0.2 * t.powi(3) / 6.0, 0.4 * t]),
+            keep: ALL,
+        },
+        Level {
+            omega: Box::new(|_| [-0.3 * 0.7f64.cos(), 0.0, 0.3 * 0.7f64.sin()]),
+            r0: IDENTITY,
+            origin: Box::new(|_| [0.0; 3]),
+            keep: [false, true, false, false],
+        },
+    ];
+    agrees_with_the_oracle("spun-up centrifuge", &model(frames, "centrifuge", "earth"), &levels);
+}
+
+#[test]
+fn three_frames_with_varying_rates_off_the_axes() {
+    // a root whose axis moves; a middle frame turning at a growing rate about i + 2*j (off its
+    // axes), tilted at t = 0, keeping its Euler and Coriolis terms only; an inner frame spun
+    // up as t^2 about its k, its origin accelerating on the middle frame's axes
+    let frames = "[frames.earth]\nangular_velocity = \"0.3*k + 0.1*t*i\"\n\
+                  origin_acceleration = \"0.2*cos(t)*j\"\nfictitious = [\"centripetal\", \"translation\"]\n\n\
+                  [frames.arm]\nparent = \"earth\"\nangular_velocity = \"0.4*t*(i + 2*j)\"\n\
+                  orientation = { axis = \"k\", angle = \"0.5\" }\norigin_velocity = \"0.2*i\"\n\
+                  fictitious = [\"euler\", \"coriolis\"]\n\n\
+                  [frames.hand]\nparent = \"arm\"\nangular_velocity = \"(1 + 0.5*t^2)*k\"\n\
+                  origin_acceleration = \"0.5*j - 0.3*t*k\"\n";
+    let levels = [
+        Level {
+            omega: Box::new(|t| [0.0, 0.0, 1.0 + 0.5 * t * t]),
+            r0: IDENTITY,
+            origin: Box::new(|t| [0.0, 0.25 * t * t, -0.05 * t.powi(3)]),
+            keep: ALL,
+        },
+        Level {
+            omega: Box::new(|t| [0.4 * t, 0.8 * t, 0.0]),
+            r0: rotation([0.0, 0.0, 1.0], 0.5),
+            origin: Box::new(|t| [0.2 * t, 0.0, 0.0]),
+            keep: [false, true, false, true],
+        },
+        Level {
+            omega: Box::new(|t| [0.1 * t, 0.0, 0.3]),
+            r0: IDENTITY,
+            origin: Box::new(|t| [0.0, 0.2 * t.cos(), 0.0]),
+            keep: [true, false, true, false],
+        },
+    ];
+    agrees_with_the_oracle("three varying frames", &model(frames, "hand", "earth"), &levels);
+}
+
+/// The centrifuge on the Earth (examples/centrifuge-on-earth.toml) spun up from `w0` at the
+/// constant angular acceleration `alpha`, by hand. Its rate is `w = w0 + alpha*t` and it has
+/// turned by `theta = w0*t + alpha*t^2/2` about the Earth's `k`, so the Earth's (6.107)
+/// `Omega*(-cos(lambda)*I + sin(lambda)*K)` is on its axes `(A, B, C)` =
+/// `(-Omega*cos(lambda)*cos(theta), Omega*cos(lambda)*sin(theta), Omega*sin(lambda))`. The
+/// centrifuge keeps all its terms, now with the Euler term `alpha*k x x = (-alpha*y, alpha*x, 0)`;
+/// the Earth its Coriolis term on the velocity relative to the Earth,
+/// `u = v + w*k x x = (x' - w*y, y' + w*x, z')`:
+/// `a_rel + 2*w*k x v + w*k x (w*k x x) + alpha*k x x + 2*(A, B, C) x u = -g*k`.
+#[test]
+fn a_centrifuge_spun_up_at_a_constant_angular_acceleration_is_the_hand_derivation() {
+    let text = "name = \"spun-up centrifuge on the Earth\"\n\
+                [parameters]\nm = 0.2\ng = 9.81\nOmega = 7.292e-5\nlambda = { value = 0.7854, positive = false }\n\
+                w0 = 0.5\nalpha = 0.3\n\n\
+                [coordinates]\nsystem = \"cartesian\"\nframe = \"centrifuge\"\n\n\
+                [frames.earth]\nangular_velocity = \"Omega*(-cos(lambda)*i + sin(lambda)*k)\"\nfictitious = [\"coriolis\"]\n\n\
+                [frames.centrifuge]\nparent = \"earth\"\nangular_velocity = \"(w0 + alpha*t)*k\"\n\n\
+                [forces]\nweight = \"-m*g*k_earth\"\n";
+    let model = parse_model("spin-up.toml", text).expect("reads");
+    let eom = derive_model(&model).expect("derives");
+    let (w, theta) = ("(w0 + alpha*t)", "(w0*t + alpha*t^2/2)");
+    let a = format!("(-Omega*cos(lambda)*cos({theta}))");
+    let b = format!("(Omega*cos(lambda)*sin({theta}))");
+    let c = "(Omega*sin(lambda))";
+    let (ux, uy, uz) = (format!("(x' - {w}*y)"), format!("(y' + {w}*x)"), "z'");
+    let hand = [
+        format!("2*{w}*y' + {w}^2*x + alpha*y - 2*({b}*{uz} - {c}*{uy})"),
+        format!("-2*{w}*x' + {w}^2*y - alpha*x - 2*({c}*{ux} - {a}*{uz})"),
+        format!("-g - 2*({a}*{uy} - {b}*{ux})"),
+    ];
+    let positive = Assumptions::positive(["m", "g", "Omega", "w0", "alpha"].map(Symbol::new));
+    for (q, want) in ["x", "y", "z"].iter().zip(hand) {
+        let got = &eom.equations.iter().find(|e| e.coordinate.name() == *q).expect("an equation").rhs;
+        assert_equiv(got, &p(&want), &positive, &format!("{q}''"));
+    }
 }

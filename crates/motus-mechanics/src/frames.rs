@@ -3,25 +3,33 @@
 //! choice.
 //!
 //! Frame `F_k` moves in its parent `F_(k-1)` (the root's parent is inertial) with angular
-//! velocity `ω_k` (written on `F_k`'s own axes; constant for a frame with a parent, whose axes
-//! then turn with it: `R_k(t) = R0_k · Rot(ω_k/|ω_k|, |ω_k| t)`, `R0_k` its constant
-//! orientation at `t = 0`) and its origin moving at the constant velocity `V_k` of the parent's
-//! axes (origin at the parent's at `t = 0`), or, for the root only, accelerating at `a_O`.
+//! velocity `ω_k` (written on `F_k`'s own axes). A frame with a parent keeps the direction of
+//! its `ω_k = w(t) u` (`u` constant, `w` a polynomial in `t`), so its axes turn about `u` by
+//! the angle `|u| ∫_0^t w`: `R_k(t) = R0_k · Rot(u/|u|, |u| ∫_0^t w)`, `R0_k` its constant
+//! orientation at `t = 0`. Its origin (the parent's at `t = 0`) moves at `origin_velocity`
+//! plus `∫_0^t origin_acceleration`, both on the parent's axes and polynomials in `t`, so
+//! that its position in the parent is known in closed form. The root's `origin_acceleration`
+//! `a_O` is on its own axes (as the one `[frame]`'s) and its rate may be any function of `t`:
+//! nothing is composed beyond the root, so its orientation is never needed.
 //! A point at `x`, with velocity `v` and acceleration `a` relative to `F_k`, has relative to
-//! the parent (the transport theorem, (5.102), applied once per frame, exact)
+//! the parent (the transport theorem, (5.102) `d/dt|_parent = d/dt|_k + ω_k ×`, applied once
+//! per frame, exact)
 //!
-//! `x' = O_k + x`, `v' = V_k + v + ω_k×x`,
-//! `a' = a + [a_O] + [2ω_k×v] + [ω_k×(ω_k×x)] + [ω̇_k×x]`,
+//! `x' = O_k + x`, `v' = O_k' + v + ω_k×x`,
+//! `a' = a + [O_k'' or a_O] + [2ω_k×v] + [ω_k×(ω_k×x)] + [ω̇_k×x]`,
 //!
 //! and the bracketed terms are frame `k`'s (translation, Coriolis, centripetal, Euler), each
 //! kept or dropped by `k`'s `fictitious` choice. Composed from the innermost frame outwards,
 //! the cross terms come out of the outer frame's terms applied to the inner frame's transport:
-//! the Earth's Coriolis term `2Ω×(v + ω×x)` holds `2Ω×(ω×x)`, and the identity
+//! the Earth's Coriolis term `2Ω×(v + ω×x)` holds `2Ω×(ω×x)`, its Euler term and the rate of
+//! the inner `ω` seen from outside, `d/dt|_earth ω = ω̇ + Ω×ω`, appear as
+//! `2Ω×(ω×x) + ω̇×x` against `(Ω̇ + ω̇ + Ω×ω)×x + …` by the identity
 //! `(Ω + ω)×((Ω + ω)×x) + (Ω̇ + ω̇ + Ω×ω)×x = Ω×(Ω×x) + ω×(ω×x) + 2Ω×(ω×x) + Ω̇×x + ω̇×x`
-//! (Jacobi) is why nothing else is needed. Every vector is carried on the innermost frame's
-//! axes, those the coordinates are measured on.
+//! (Jacobi), which is why nothing else is needed. Every vector is carried on the innermost
+//! frame's axes, those the coordinates are measured on. tests/frames_review.rs checks the
+//! whole against a numeric oracle (orientations integrated from `R' = R[ω]×`).
 
-use motus_expr::{Expr, Symbol, TimeDerivative};
+use motus_expr::{Assumptions, Expr, Kind, Normalizer, Symbol, TimeDerivative};
 
 use crate::kinematics::{Fictitious, Frame};
 use crate::{MechanicsError, Vector};
@@ -36,11 +44,12 @@ pub struct FrameLevel {
     pub angular_velocity: Vector,
     /// `ω̇_k`, its rate (the same seen from the frame and from its parent).
     pub angular_acceleration: Vector,
-    /// `a_O` (the root frame only).
+    /// The origin's acceleration relative to the parent (the frame's translation term).
     pub origin_acceleration: Vector,
-    /// The origin's velocity relative to the parent.
+    /// The origin's velocity relative to the parent (zero for the root: nothing is composed
+    /// beyond it).
     pub origin_velocity: Vector,
-    /// The origin's position relative to the parent's origin.
+    /// The origin's position relative to the parent's origin (zero for the root).
     pub origin_position: Vector,
     /// The frame's own `i, j, k`.
     pub axes: [Vector; 3],
@@ -69,17 +78,7 @@ fn turning(w: &Vector, time: Symbol) -> [Vector; 3] {
         return [Vector::unit(0), Vector::unit(1), Vector::unit(2)];
     }
     if let [a] = nonzero[..] {
-        let angle = &w.0[a] * &t;
-        let (c, s) = (Expr::cos(angle.clone()), Expr::sin(angle));
-        let (b, d) = ((a + 1) % 3, (a + 2) % 3);
-        let mut columns = [Vector::zero(), Vector::zero(), Vector::zero()];
-        columns[a] = Vector::unit(a);
-        // e_b -> cos e_b + sin e_d, e_d -> -sin e_b + cos e_d (right-handed about e_a)
-        columns[b].0[b] = c.clone();
-        columns[b].0[d] = s.clone();
-        columns[d].0[b] = -&s;
-        columns[d].0[d] = c;
-        return columns;
+        return about_axis(a, &(&w.0[a] * &t));
     }
     let norm = w.norm();
     let angle = &norm * &t;
@@ -90,6 +89,96 @@ fn turning(w: &Vector, time: Symbol) -> [Vector; 3] {
             .add(&w.scale(&(&w.dot(&u) * &((Expr::one() - &c) / Expr::powi(norm.clone(), 2)))))
     };
     [rotate(Vector::unit(0)), rotate(Vector::unit(1)), rotate(Vector::unit(2))]
+}
+
+/// The rotation by `angle` about the axis `e_a`, by its columns.
+fn about_axis(a: usize, angle: &Expr) -> [Vector; 3] {
+    let (c, s) = (Expr::cos(angle.clone()), Expr::sin(angle.clone()));
+    let (b, d) = ((a + 1) % 3, (a + 2) % 3);
+    let mut columns = [Vector::zero(), Vector::zero(), Vector::zero()];
+    columns[a] = Vector::unit(a);
+    // e_b -> cos e_b + sin e_d, e_d -> -sin e_b + cos e_d (right-handed about e_a)
+    columns[b].0[b] = c.clone();
+    columns[b].0[d] = s.clone();
+    columns[d].0[b] = -&s;
+    columns[d].0[d] = c;
+    columns
+}
+
+/// The turning of a frame's axes in its parent's from `t = 0` at the angular velocity `w` (on
+/// its own axes), by its columns: `w` constant, or `w(t) u` with `u` constant and `w` a
+/// polynomial in `t` (turned by `|u| ∫_0^t w` about `u`); `None` otherwise (a direction that
+/// moves: the orientation has no closed form).
+pub fn turning_of(w: &Vector, time: Symbol) -> Option<[Vector; 3]> {
+    if !w.0.iter().any(|c| c.contains(time)) {
+        return Some(turning(w, time));
+    }
+    let a = (0..3).find(|a| !w.0[*a].is_zero())?;
+    let real = Assumptions::real();
+    let mut normalizer = Normalizer::new(&real);
+    let u = Vector::new(
+        normalizer.normal_expr(&(&w.0[0] / &w.0[a])),
+        normalizer.normal_expr(&(&w.0[1] / &w.0[a])),
+        normalizer.normal_expr(&(&w.0[2] / &w.0[a])),
+    );
+    if u.0.iter().any(|c| c.contains(time)) {
+        return None;
+    }
+    let angle = antiderivative(&w.0[a], time)?;
+    if (0..3).all(|b| b == a || u.0[b].is_zero()) {
+        return Some(about_axis(a, &angle));
+    }
+    Some(rotation(&u, &(&angle * &u.norm())))
+}
+
+/// `∫_0^t e` for `e` a polynomial in `t` (its coefficients free of `t`); `None` otherwise.
+pub fn antiderivative(e: &Expr, time: Symbol) -> Option<Expr> {
+    polynomial_antiderivative(e, time).or_else(|| {
+        let expanded = Normalizer::new(&Assumptions::real()).normal_expr(e);
+        polynomial_antiderivative(&expanded, time)
+    })
+}
+
+fn polynomial_antiderivative(e: &Expr, time: Symbol) -> Option<Expr> {
+    let t = Expr::sym(time);
+    if !e.contains(time) {
+        return Some(e * &t);
+    }
+    // the power of `t` that `f` is, if it is one
+    let power = |f: &Expr| -> Option<i64> {
+        match f.kind() {
+            Kind::Sym(s) if *s == time => Some(1),
+            Kind::Pow(b, x) if b.as_sym() == Some(time) => (0..=32).find(|n| *x == Expr::int(*n)),
+            _ => None,
+        }
+    };
+    let rise = |n: i64| Expr::powi(t.clone(), n + 1) / Expr::int(n + 1);
+    match e.kind() {
+        Kind::Add(terms) => terms
+            .iter()
+            .map(|x| polynomial_antiderivative(x, time))
+            .collect::<Option<Vec<_>>>()
+            .map(Expr::add),
+        Kind::Mul(factors) => {
+            let (with, without): (Vec<Expr>, Vec<Expr>) =
+                factors.iter().cloned().partition(|f| f.contains(time));
+            let [f] = &with[..] else { return None };
+            Some(Expr::mul(without) * rise(power(f)?))
+        }
+        _ => Some(rise(power(e)?)),
+    }
+}
+
+/// `∫_0^t` of each component of `v`, for [`frame_levels`].
+fn integrated(v: &Vector, time: Symbol, what: &str) -> Result<Vector, MechanicsError> {
+    let one = |e: &Expr| {
+        antiderivative(e, time).ok_or_else(|| {
+            MechanicsError::Frame(format!(
+                "{what} is not a polynomial in t: its integral has no closed form here"
+            ))
+        })
+    };
+    Ok(Vector::new(one(&v.0[0])?, one(&v.0[1])?, one(&v.0[2])?))
 }
 
 /// The constant rotation by `angle` about `axis` (any nonzero vector), by its columns.
@@ -104,13 +193,13 @@ pub fn rotation(axis: &Vector, angle: &Expr) -> [Vector; 3] {
 }
 
 /// The frames from `frame` (the innermost, level 0) out to the root, their vectors on
-/// `frame`'s axes. A frame with a parent must turn at a constant rate and have no
-/// `origin_acceleration` (its origin's position in the parent would be unknown); its origin
-/// velocity must be constant.
+/// `frame`'s axes. A frame with a parent must keep the direction of its angular velocity, and
+/// its rate and its origin's velocity and acceleration must be polynomials in `t` (the
+/// orientation and the origin's position in the parent are their integrals); the root's
+/// `origin_velocity` is constant.
 pub fn frame_levels(frame: &Frame, time: Symbol) -> Result<Vec<FrameLevel>, MechanicsError> {
     let td = TimeDerivative { time, coordinates: &[] };
     let dt = |e: &Expr| e.time_derivative(&td).map_err(|e| MechanicsError::Differentiation(e.to_string()));
-    let t = Expr::sym(time);
     let mut levels = Vec::new();
     // the current frame's own axes on the innermost axes
     let mut to_leaf = [Vector::unit(0), Vector::unit(1), Vector::unit(2)];
@@ -118,47 +207,51 @@ pub fn frame_levels(frame: &Frame, time: Symbol) -> Result<Vec<FrameLevel>, Mech
     while let Some(f) = at {
         let name = f.name.clone().unwrap_or_else(|| "frame".into());
         let w = &f.angular_velocity;
-        if f.parent.is_some() {
-            if w.0.iter().any(|c| c.contains(time)) {
-                return Err(MechanicsError::Frame(format!(
-                    "frame `{name}` is within another: its angular velocity must be constant (its axes turn with it)"
-                )));
-            }
-            if !f.origin_acceleration.is_zero() {
-                return Err(MechanicsError::Frame(format!(
-                    "frame `{name}` is within another: give its origin's `origin_velocity` (constant, on the parent's axes), not an `origin_acceleration`"
-                )));
-            }
-        }
-        if f.origin_velocity.0.iter().any(|c| c.contains(time)) {
-            return Err(MechanicsError::Frame(format!(
-                "the `origin_velocity` of frame `{name}` must be constant"
-            )));
-        }
         let w_dot = w.try_map(dt)?;
+        let mut level = FrameLevel {
+            name: name.clone(),
+            keep: f.keep,
+            angular_velocity: apply(&to_leaf, w),
+            angular_acceleration: apply(&to_leaf, &w_dot),
+            origin_acceleration: Vector::zero(),
+            origin_velocity: Vector::zero(),
+            origin_position: Vector::zero(),
+            axes: to_leaf.clone(),
+        };
+        if f.parent.is_none() {
+            if f.origin_velocity.0.iter().any(|c| c.contains(time)) {
+                return Err(MechanicsError::Frame(format!(
+                    "the `origin_velocity` of frame `{name}` must be constant (give its `origin_acceleration`)"
+                )));
+            }
+            level.origin_acceleration = apply(&to_leaf, &f.origin_acceleration);
+            levels.push(level);
+            break;
+        }
+        let turn = turning_of(w, time).ok_or_else(|| {
+            MechanicsError::Frame(format!(
+                "frame `{name}` is within another: its angular velocity must keep one direction and its rate be a polynomial in t"
+            ))
+        })?;
         // the parent's axes on the innermost axes: R_k = R0 · turning; the parent's axis j on
         // the frame's own axes is row j of R_k
         let r = match &f.orientation {
-            Some(r0) => {
-                let turn = turning(w, time);
-                [apply(r0, &turn[0]), apply(r0, &turn[1]), apply(r0, &turn[2])]
-            }
-            None => turning(w, time),
+            Some(r0) => [apply(r0, &turn[0]), apply(r0, &turn[1]), apply(r0, &turn[2])],
+            None => turn,
         };
         let parent_axes: [Vector; 3] = std::array::from_fn(|j| {
             apply(&to_leaf, &Vector::new(r[0].0[j].clone(), r[1].0[j].clone(), r[2].0[j].clone()))
         });
         let on_parent = |u: &Vector| apply(&parent_axes, u);
-        levels.push(FrameLevel {
-            name,
-            keep: f.keep,
-            angular_velocity: apply(&to_leaf, w),
-            angular_acceleration: apply(&to_leaf, &w_dot),
-            origin_acceleration: apply(&to_leaf, &f.origin_acceleration),
-            origin_velocity: on_parent(&f.origin_velocity),
-            origin_position: on_parent(&f.origin_velocity.scale(&t)),
-            axes: to_leaf.clone(),
-        });
+        // the origin's motion in the parent, on the parent's axes
+        let what = format!("the origin's motion of frame `{name}`");
+        let velocity = f.origin_velocity.add(&integrated(&f.origin_acceleration, time, &what)?);
+        let position = integrated(&velocity, time, &what)?;
+        let acceleration = f.origin_velocity.try_map(dt)?.add(&f.origin_acceleration);
+        level.origin_acceleration = on_parent(&acceleration);
+        level.origin_velocity = on_parent(&velocity);
+        level.origin_position = on_parent(&position);
+        levels.push(level);
         to_leaf = parent_axes;
         at = f.parent.as_deref();
     }

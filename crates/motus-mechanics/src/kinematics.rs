@@ -121,7 +121,8 @@ impl Default for Fictitious {
 pub struct Frame {
     /// `ω(t)` on the frame's own `i, j, k`, relative to the parent (inertial when none).
     pub angular_velocity: Vector,
-    /// `a_O(t)` on the frame's own `i, j, k` (a frame without a parent only).
+    /// `a_O(t)` on the frame's own `i, j, k`; for a frame with a parent, on the parent's
+    /// `i, j, k` and a polynomial in `t` (frames.rs).
     pub origin_acceleration: Vector,
     /// The frame's own terms kept.
     pub keep: Fictitious,
@@ -129,8 +130,8 @@ pub struct Frame {
     pub name: Option<String>,
     /// The frame this one moves in; `None`: an inertial frame.
     pub parent: Option<Box<Frame>>,
-    /// The origin's velocity relative to the parent, constant, on the parent's `i, j, k`
-    /// (the origin is the parent's at `t = 0`).
+    /// The origin's velocity relative to the parent, on the parent's `i, j, k` (the origin is
+    /// the parent's at `t = 0`): constant for a root, a polynomial in `t` within another.
     pub origin_velocity: Vector,
     /// The frame's axes at `t = 0` on the parent's (the columns of a constant rotation);
     /// `None`: the parent's axes. The axes then turn with `angular_velocity`.

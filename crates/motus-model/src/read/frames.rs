@@ -8,7 +8,7 @@ use std::ops::Div;
 
 use motus_expr::{Span, Substitution, Symbol};
 use motus_mechanics::forces::Context;
-use motus_mechanics::frames::rotation;
+use motus_mechanics::frames::{antiderivative, rotation, turning_of};
 use motus_mechanics::{Frame, Vector};
 
 use super::frame::{frame_vector, read_frame_table};
@@ -203,11 +203,11 @@ impl Reader<'_> {
         if let Some(v) = get("origin_velocity") {
             let ast = self.expr("origin_velocity", v)?;
             self.check_symbols(&ast, Scope::Frame, &format!("{section} origin_velocity"))?;
-            if ast.to_expr().contains(t) {
+            if parent.is_none() && ast.to_expr().contains(t) {
                 return Err(self.frame_error(
                     format!("the `origin_velocity` of {section} depends on `t`"),
                     span(v),
-                    Some("a frame's origin moves at a constant velocity (on its parent's i, j, k)".into()),
+                    Some("the first frame of a chain moves at a constant velocity: give its `origin_acceleration` (on its own i, j, k)".into()),
                 ));
             }
             self.dim_checks.push((
@@ -223,20 +223,30 @@ impl Reader<'_> {
             frame.orientation = Some(self.orientation(&section, v, &cx)?);
         }
         if parent.is_some() {
+            // the orientation and the origin's position in the parent are integrals over t
             let value = |key: &str| get(key).map(span).unwrap_or(at);
-            if frame.angular_velocity.0.iter().any(|c| c.contains(t)) {
+            if turning_of(&frame.angular_velocity, t).is_none() {
                 return Err(self.frame_error(
-                    format!("the angular velocity of {section} depends on `t`"),
+                    format!("the angular velocity of {section} turns its direction or its rate is not a polynomial in `t`"),
                     value("angular_velocity"),
-                    Some("a frame within another turns at a constant rate (its axes turn with it)".into()),
+                    Some("a frame within another turns about one axis of its own, at a rate polynomial in t, as in `(w0 + alpha*t)*k` (its axes turn by the rate's integral)".into()),
                 ));
             }
-            if !frame.origin_acceleration.is_zero() {
-                return Err(self.frame_error(
-                    format!("{section} is within another: its origin's position there would be unknown"),
-                    value("origin_acceleration"),
-                    Some("give `origin_velocity` (constant, on the parent's i, j, k) instead".into()),
-                ));
+            for key in ["origin_velocity", "origin_acceleration"] {
+                let vector = if key == "origin_velocity" {
+                    &frame.origin_velocity
+                } else {
+                    &frame.origin_acceleration
+                };
+                let twice =
+                    |e: &motus_expr::Expr| antiderivative(e, t).and_then(|once| antiderivative(&once, t));
+                if vector.0.iter().any(|c| twice(c).is_none()) {
+                    return Err(self.frame_error(
+                        format!("the `{key}` of {section} is not a polynomial in `t`"),
+                        value(key),
+                        Some("the origin of a frame within another moves by polynomials in t, on its parent's i, j, k (its position there is their integral)".into()),
+                    ));
+                }
             }
         }
         Ok(NamedFrame { name: name.to_owned(), at, frame, parent })
