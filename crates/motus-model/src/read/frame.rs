@@ -1,5 +1,6 @@
-//! The `[frame]` table: the frame's angular velocity, its origin's acceleration and the
-//! fictitious terms to keep.
+//! A frame's table, `[frame]` or one `[frames.NAME]`: the frame's angular velocity, its
+//! origin's acceleration (and, in a chain, velocity), its orientation and the fictitious terms
+//! to keep.
 
 use std::ops::Div;
 
@@ -17,8 +18,9 @@ pub(super) fn read_frame(r: &mut Reader<'_>, item: &Item<'_>) -> Result<Frame, M
     read_frame_table(r, item, None)
 }
 
-/// A frame's table: `[frame]` (`name` None), or `[frames.NAME]`, whose extra keys
-/// (`parent`, `origin_velocity`, `orientation`) are read by read/frames.rs and skipped here.
+/// A frame's table: `[frame]` (`name` None), or `[frames.NAME]`, with the keys of a frame
+/// of a chain (`origin_velocity`, `orientation`; `parent` is resolved by read/frames.rs, which
+/// also checks what a frame within another may be).
 pub(super) fn read_frame_table(
     r: &mut Reader<'_>,
     item: &Item<'_>,
@@ -37,25 +39,29 @@ pub(super) fn read_frame_table(
     let ijk: Vec<(Symbol, Vector)> =
         ["i", "j", "k"].iter().zip(0..).map(|(n, a)| (Symbol::new(n), Vector::unit(a))).collect();
     let no_values = Substitution::default();
+    let assumptions = r.assumptions.clone();
     let cx = Context {
         system: "cartesian",
         vectors: &ijk,
         foreign_vectors: &[],
         scalars: &[],
         fixed: &no_values,
-        assumptions: &r.assumptions,
+        assumptions: &assumptions,
     };
     for (k, v) in entries(r.table(&table_key, item)?) {
         let key = k.get_ref().as_ref();
         match key {
-            "parent" | "origin_velocity" | "orientation" if name.is_some() => {}
-            "angular_velocity" | "origin_acceleration" => {
+            "parent" if name.is_some() => {}
+            "orientation" if name.is_some() => frame.orientation = Some(r.orientation(&section, v, &cx)?),
+            "angular_velocity" | "origin_acceleration" | "origin_velocity"
+                if key != "origin_velocity" || name.is_some() =>
+            {
                 let ast = r.expr(key, v)?;
                 r.check_symbols(&ast, Scope::Frame, &format!("{section} {key}"))?;
-                let (dim, what) = if key == "angular_velocity" {
-                    (Dim::NONE.div(Dim::TIME), "an angular velocity")
-                } else {
-                    (Dim::LENGTH.div(Dim::TIME).div(Dim::TIME), "an acceleration")
+                let (dim, what) = match key {
+                    "angular_velocity" => (Dim::NONE.div(Dim::TIME), "an angular velocity"),
+                    "origin_velocity" => (Dim::LENGTH.div(Dim::TIME), "a velocity"),
+                    _ => (Dim::LENGTH.div(Dim::TIME).div(Dim::TIME), "an acceleration"),
                 };
                 r.dim_checks.push((ast.clone(), dim, format!("{section} {key}"), what));
                 let key_name = match name {
@@ -63,10 +69,10 @@ pub(super) fn read_frame_table(
                     Some(n) => format!("frames.{n}.{key}"),
                 };
                 let vector = frame_vector(&ast, &cx, &file, &key_name)?;
-                if key == "angular_velocity" {
-                    frame.angular_velocity = vector;
-                } else {
-                    frame.origin_acceleration = vector;
+                match key {
+                    "angular_velocity" => frame.angular_velocity = vector,
+                    "origin_velocity" => frame.origin_velocity = vector,
+                    _ => frame.origin_acceleration = vector,
                 }
             }
             "fictitious" => {

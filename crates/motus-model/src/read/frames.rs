@@ -1,12 +1,11 @@
 //! `[frames.NAME]`: frames within frames. Each table is a frame (read by
-//! `frame::read_frame_table`, with `parent`, `origin_velocity` and `orientation` read here);
+//! `frame::read_frame_table`, as `[frame]` is, with the orientation read here; what a frame
+//! within another may be is checked here);
 //! `parent` names the frame it moves in (none: an inertial one). The particles name the frame
 //! their coordinates are measured in (`frame = "NAME"` in their coordinates table), all the
 //! same one; that frame and its ancestors become the problem's [`Frame`] chain.
 
-use std::ops::Div;
-
-use motus_expr::{Span, Substitution, Symbol};
+use motus_expr::{Span, Symbol};
 use motus_mechanics::forces::Context;
 use motus_mechanics::frames::{antiderivative, rotation, turning_of};
 use motus_mechanics::{Frame, Vector};
@@ -187,40 +186,13 @@ impl Reader<'_> {
             Some(v) => Some((self.string("parent", v)?.to_owned(), span(v))),
             None => None,
         };
-        let ijk: Vec<(Symbol, Vector)> =
-            ["i", "j", "k"].iter().zip(0..).map(|(n, a)| (Symbol::new(n), Vector::unit(a))).collect();
-        let no_values = Substitution::default();
-        let assumptions = self.assumptions.clone();
-        let cx = Context {
-            system: "cartesian",
-            vectors: &ijk,
-            foreign_vectors: &[],
-            scalars: &[],
-            fixed: &no_values,
-            assumptions: &assumptions,
-        };
         let t = Symbol::new("t");
-        if let Some(v) = get("origin_velocity") {
-            let ast = self.expr("origin_velocity", v)?;
-            self.check_symbols(&ast, Scope::Frame, &format!("{section} origin_velocity"))?;
-            if parent.is_none() && ast.to_expr().contains(t) {
-                return Err(self.frame_error(
-                    format!("the `origin_velocity` of {section} depends on `t`"),
-                    span(v),
-                    Some("the first frame of a chain moves at a constant velocity: give its `origin_acceleration` (on its own i, j, k)".into()),
-                ));
-            }
-            self.dim_checks.push((
-                ast.clone(),
-                crate::units::Dim::LENGTH.div(crate::units::Dim::TIME),
-                format!("{section} origin_velocity"),
-                "a velocity",
+        if parent.is_none() && frame.origin_velocity.0.iter().any(|c| c.contains(t)) {
+            return Err(self.frame_error(
+                format!("the `origin_velocity` of {section} depends on `t`"),
+                get("origin_velocity").map(span).unwrap_or(at),
+                Some("the first frame of a chain moves at a constant velocity: give its `origin_acceleration` (on its own i, j, k)".into()),
             ));
-            frame.origin_velocity =
-                frame_vector(&ast, &cx, &self.file, &format!("frames.{name}.origin_velocity"))?;
-        }
-        if let Some(v) = get("orientation") {
-            frame.orientation = Some(self.orientation(&section, v, &cx)?);
         }
         if parent.is_some() {
             // the orientation and the origin's position in the parent are integrals over t
@@ -254,7 +226,7 @@ impl Reader<'_> {
 
     /// `orientation = { axis = "VECTOR", angle = "ANGLE" }`: the frame's axes at `t = 0` are
     /// the parent's turned by `angle` about `axis` (on the parent's axes), both constant.
-    fn orientation(
+    pub(super) fn orientation(
         &mut self,
         section: &str,
         v: &Item<'_>,
