@@ -83,15 +83,18 @@ fn parents_that_make_a_cycle_are_named() {
 fn two_frames_with_one_name_are_refused() {
     let frames = format!("{EARTH}\n[frames.earth]\nangular_velocity = \"omega*k\"\n");
     let text = model(&frames, "earth", WEIGHT);
-    let (e, under, _) = error_of(&text);
+    let (e, under, hint) = error_of(&text);
     assert!(matches!(e, ModelError::Toml { .. }), "{e:?}");
     assert!(e.to_string().contains("duplicate"), "{e}");
     assert!(under.contains("earth"), "{under}");
+    assert!(hint.contains("two frames need two names"), "{hint}");
     cli_fails("duplicate", &text, "duplicate");
     // a frame named as a particle's basis vector would be: `i_P` is the one particle's `i`
     let clash = model("[frames.P]\nangular_velocity = \"omega*k\"\n", "P", "weight = \"-m*g*k\"");
-    let (e, _, _) = error_of(&clash);
+    let (e, under, hint) = error_of(&clash);
     assert!(matches!(e, ModelError::DuplicateName { .. }), "{e:?}");
+    assert_eq!(under, "P");
+    assert!(hint.contains("choose another name"), "{hint}");
 }
 
 #[test]

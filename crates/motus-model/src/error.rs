@@ -309,7 +309,15 @@ impl ModelError {
         };
         Some(match self {
             Io { .. } => return None,
-            Toml { file, span, .. } => parts(file, *span, "here", Some("see the TOML syntax in docs/model-format.md".into())),
+            Toml { file, span, message } => {
+                let hint = if message == "duplicate key" {
+                    // two `[frames.NAME]` (or two keys) with one name: TOML refuses the second
+                    "a name is given twice here: each table and key once (two frames need two names)"
+                } else {
+                    "see the TOML syntax in docs/model-format.md"
+                };
+                parts(file, *span, "here", Some(hint.into()))
+            }
             UnknownKey { file, what, name, span, known, .. } => {
                 let hint = match motus_expr::suggest::nearest_key(name, known.iter().copied()) {
                     Some(near) => format!("did you mean `{near}`?"),
