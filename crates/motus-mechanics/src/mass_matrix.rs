@@ -22,6 +22,7 @@ use motus_simplify::{Config, simplify};
 
 use crate::MechanicsError;
 use crate::dynamics::{Component, DeriveError, Problem, Reaction, newton_euler_components};
+use crate::relative_angles::written_relative_to;
 
 mod projection;
 
@@ -115,6 +116,12 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
         match projection::project(problem, &mut nz, &rows, &free, reactions)? {
             Some(p) => {
                 let (matrix_rows, values) = &p.matrix_and_reactions;
+                // each entry of f and each reaction against the link of its row
+                let written =
+                    |nz: &mut Normalizer<'_>, v: &NormalForm, reference: Option<Symbol>| match reference {
+                        Some(r) => written_relative_to(nz, &v.to_expr(), r, &p.angles, &simplified),
+                        None => simplified(&v.to_expr()),
+                    };
                 let mass_matrix = matrix_rows
                     .iter()
                     .map(|(m, _)| m.iter().map(|e| simplified(&e.to_expr())).collect())
@@ -122,13 +129,10 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
                 let forcing = matrix_rows
                     .iter()
                     .zip(&p.row_references)
-                    .map(|((_, f), r)| projection::relative_angles(&mut nz, f, *r, &p.angles, &simplified))
+                    .map(|((_, f), r)| written(&mut nz, f, *r))
                     .collect();
-                let reaction_exprs = values
-                    .iter()
-                    .zip(&p.reaction_references)
-                    .map(|(v, r)| projection::relative_angles(&mut nz, v, *r, &p.angles, &simplified))
-                    .collect();
+                let reaction_exprs =
+                    values.iter().zip(&p.reaction_references).map(|(v, r)| written(&mut nz, v, *r)).collect();
                 (mass_matrix, forcing, reaction_exprs)
             }
             None => {

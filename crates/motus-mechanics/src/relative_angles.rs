@@ -6,7 +6,9 @@
 //! Written in the angles `phi2` and `D = phi1 - phi2` instead (`phi1 = phi2 + D` substituted,
 //! normalised and simplified as usual, then `D` written back as `phi1 - phi2`), the same
 //! function comes out in the textbook's terms. Every step is an identity, so the result is
-//! the same function; the caller keeps it only when it reads shorter.
+//! the same function; the caller keeps it only when it reads shorter. The mass-matrix form's
+//! `f` and reactions are written the same way, each against its row's link
+//! ([`written_relative_to`], the one function for both).
 
 use motus_expr::{Expr, Func, Kind, Normalizer, Symbol};
 use motus_simplify::{Config, simplify};
@@ -31,12 +33,6 @@ pub(crate) fn linked_pairs(problem: &Problem) -> Vec<(Symbol, Symbol)> {
     pairs
 }
 
-/// The symbol that stands for `a - b` while the result is simplified: a name no model can
-/// declare (model names are identifiers without a leading underscore).
-fn difference_symbol() -> Symbol {
-    Symbol::new("__angle_difference")
-}
-
 /// Whether `a` occurs in `e` only as the whole argument of a sine or cosine (and at least
 /// once): then `a = b + D` touches only trigonometric kernels, and writing `D` back as
 /// `a - b` leaves no `b + (a - b)` behind.
@@ -52,8 +48,44 @@ fn only_as_an_angle(e: &Expr, a: Symbol) -> bool {
     all > 0 && all == in_trig
 }
 
-/// `e` (a solution) written with `D = a - b` for `a`, simplified with `cfg`; `None` when `a`
-/// or `b` is not only an angle of `e`.
+/// The symbol that stands for `angle - reference` while a value is simplified: a name no model
+/// can declare (model names are identifiers), printed as the difference it stands for.
+fn difference_symbol(angle: Symbol, reference: Symbol) -> Symbol {
+    Symbol::new(&format!("({} - {})", angle.name(), reference.name()))
+}
+
+/// `e` written with each angle of `angles` that occurs in it (but `reference`) relative to
+/// `reference`: `phi_k = D_k + reference` is substituted, the result normalised and simplified
+/// (`simplify`), then `D_k` written back as `phi_k - reference`. A projection on a link's basis
+/// depends on the other links through `phi_k - reference` alone (the n-link pendulum's `f_j` and
+/// `T_j` are sums of `sin(phi_k - phi_j)`, `cos(phi_k - phi_j)` terms, each two products once
+/// expanded), and a double pendulum's explicit solution is the textbook's in `phi1 - phi2`.
+/// Every step is an identity, so the result is the same function as `e`. When no such angle
+/// occurs, `e` simplified as it is.
+pub(crate) fn written_relative_to(
+    nz: &mut Normalizer<'_>,
+    e: &Expr,
+    reference: Symbol,
+    angles: &[Symbol],
+    simplify: &dyn Fn(&Expr) -> Expr,
+) -> Expr {
+    let symbols = e.symbols();
+    let relative: Vec<(Symbol, Symbol)> = angles
+        .iter()
+        .filter(|a| **a != reference && symbols.binary_search(a).is_ok())
+        .map(|a| (*a, difference_symbol(*a, reference)))
+        .collect();
+    if relative.is_empty() {
+        return simplify(e);
+    }
+    let phi = Expr::sym(reference);
+    let shifted = relative.iter().fold(e.clone(), |e, (a, d)| e.subs(*a, &(Expr::sym(*d) + phi.clone())));
+    let simplified = simplify(&nz.normal_expr(&shifted));
+    relative.iter().fold(simplified, |e, (a, d)| e.subs(*d, &(Expr::sym(*a) - phi.clone())))
+}
+
+/// `e` (a solution) written with `D = a - b` for `a` ([`written_relative_to`] with reference
+/// `b`), simplified with `cfg`; `None` when `a` or `b` is not only an angle of `e`.
 pub(crate) fn with_difference(
     e: &Expr,
     a: Symbol,
@@ -64,8 +96,5 @@ pub(crate) fn with_difference(
     if !only_as_an_angle(e, a) || !only_as_an_angle(e, b) {
         return None;
     }
-    let d = difference_symbol();
-    let shifted = e.subs(a, &(Expr::sym(b) + Expr::sym(d)));
-    let simplified = simplify(&nz.normal_expr(&shifted), cfg);
-    Some(simplified.subs(d, &(Expr::sym(a) - Expr::sym(b))))
+    Some(written_relative_to(nz, e, b, &[a], &|x| simplify(x, cfg)))
 }

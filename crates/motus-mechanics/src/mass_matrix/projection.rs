@@ -25,7 +25,7 @@ use crate::kinematics::{Coordinate, Placement, kinematics_of_particles};
 use crate::system::SystemKind;
 
 /// `M`, `f` and the reactions by projection, with the angle each row and each reaction is best
-/// read against (see [`relative_angles`]).
+/// read against (see [`crate::relative_angles::written_relative_to`]).
 pub(super) struct Projected {
     pub matrix_and_reactions: super::MatrixAndReactions,
     /// The free azimuths of the cylindrical particles.
@@ -172,36 +172,4 @@ pub(super) fn project(
         Err(DeriveError::Underdetermined { .. }) => Ok(None),
         Err(e) => Err(e),
     }
-}
-
-/// `value` simplified, written with the angles of `angles` relative to `reference`: each other
-/// angle `phi_k` is `psi_k + reference` while the normal form and the simplifier work (a
-/// projection on a link's basis depends on the other links through `phi_k - reference` alone,
-/// but for the loads: the n-link pendulum's `f_j` and `T_j` are sums of
-/// `sin(phi_k - phi_j)`, `cos(phi_k - phi_j)` terms, each two products once expanded), then
-/// `psi_k` is written back as `phi_k - reference`. The value is unchanged (an exact
-/// substitution, back and forth); `None` for `reference`: simplified as it is.
-pub(super) fn relative_angles(
-    nz: &mut Normalizer<'_>,
-    value: &NormalForm,
-    reference: Option<Symbol>,
-    angles: &[Symbol],
-    simplify: &dyn Fn(&Expr) -> Expr,
-) -> Expr {
-    let Some(reference) = reference else { return simplify(&value.to_expr()) };
-    let symbols = value.symbols();
-    let relative: Vec<(Symbol, Symbol)> = angles
-        .iter()
-        .filter(|a| **a != reference && symbols.binary_search(a).is_ok())
-        .map(|a| (*a, Symbol::new(&format!("({} - {})", a.name(), reference.name()))))
-        .collect();
-    if relative.is_empty() {
-        return simplify(&value.to_expr());
-    }
-    let phi = Expr::sym(reference);
-    let shifted =
-        relative.iter().fold(value.to_expr(), |e, (a, psi)| e.subs(*a, &(Expr::sym(*psi) + phi.clone())));
-    let shifted = nz.normalize(&shifted);
-    let simplified = simplify(&shifted.to_expr());
-    relative.iter().fold(simplified, |e, (a, psi)| e.subs(*psi, &(Expr::sym(*a) - phi.clone())))
 }
