@@ -15,6 +15,8 @@
 //! (motus-compile's `MassMatrixSystem`) then gives `q''`.
 
 use std::borrow::Cow;
+use std::cell::RefCell;
+use std::collections::HashMap;
 
 use motus_expr::linsolve::{self, Row};
 use motus_expr::{Expr, NormalForm, Normalizer, Symbol};
@@ -111,7 +113,18 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
     }
     // linked particles: one row per coordinate, by the partial velocities (projection.rs)
     let cfg = Config { iter_limit: 0, ..Config::with_assumptions(problem.assumptions.clone()) };
-    let simplified = |e: &Expr| simplify(e, &cfg);
+    // each distinct value simplified once: `M` is symmetric (`M_uv` and `M_vu` are one normal
+    // form, so one simplification; the simplifier is deterministic, so the same output), and
+    // the simplification is most of a large derivation
+    let memo: RefCell<HashMap<Expr, Expr>> = RefCell::new(HashMap::new());
+    let simplified = |e: &Expr| {
+        if let Some(x) = memo.borrow().get(e) {
+            return x.clone();
+        }
+        let x = simplify(e, &cfg);
+        memo.borrow_mut().insert(e.clone(), x.clone());
+        x
+    };
     let (mass_matrix, forcing, reaction_exprs) =
         match projection::project(problem, &mut nz, &rows, &free, reactions)? {
             Some(p) => {

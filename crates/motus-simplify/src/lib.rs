@@ -150,7 +150,19 @@ pub fn simplify_all(exprs: &[Expr], cfg: &Config) -> Vec<Expr> {
 /// form is read for its terms, not its factoring.
 pub const EGRAPH_MAX_INPUT_COST: usize = 400;
 
+thread_local! {
+    static SIMPLIFICATIONS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
+
+/// Simplifications ([`simplify`], [`simplify_traced`], [`simplify_all`]'s entries) run on this
+/// thread so far: a count of the simplifier's work that does not depend on the machine, for
+/// tests that a derivation simplifies each value once (motus-mechanics' mass-matrix form).
+pub fn simplifications() -> u64 {
+    SIMPLIFICATIONS.with(std::cell::Cell::get)
+}
+
 fn simplify_from_normal(e: &Expr, normal: Expr, cfg: &Config) -> Simplification {
+    SIMPLIFICATIONS.with(|n| n.set(n.get() + 1));
     // an undefined input or normal form is the result, whatever is cheaper: undefined stays
     // undefined (`0/0` is not 1, `1/(sqrt(x^2) - x)` for positive x is not `0^(-1)`)
     if e.contains_undefined() || normal.contains_undefined() {
