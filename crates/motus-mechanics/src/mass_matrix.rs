@@ -15,6 +15,8 @@
 //! (motus-compile's `MassMatrixSystem`) then gives `q''`.
 
 use std::borrow::Cow;
+use std::cell::RefCell;
+use std::collections::HashMap;
 
 use motus_expr::linsolve::{self, Row};
 use motus_expr::{Expr, NormalForm, Normalizer, Symbol};
@@ -22,6 +24,7 @@ use motus_simplify::{Config, simplify};
 
 use crate::MechanicsError;
 use crate::dynamics::{Component, DeriveError, Problem, Reaction, newton_euler_components};
+use crate::relative_angles::written_relative_to;
 
 mod projection;
 
@@ -110,11 +113,28 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
     }
     // linked particles: one row per coordinate, by the partial velocities (projection.rs)
     let cfg = Config { iter_limit: 0, ..Config::with_assumptions(problem.assumptions.clone()) };
-    let simplified = |e: &Expr| simplify(e, &cfg);
+    // each distinct value simplified once: `M` is symmetric (`M_uv` and `M_vu` are one normal
+    // form, so one simplification; the simplifier is deterministic, so the same output), and
+    // the simplification is most of a large derivation
+    let memo: RefCell<HashMap<Expr, Expr>> = RefCell::new(HashMap::new());
+    let simplified = |e: &Expr| {
+        if let Some(x) = memo.borrow().get(e) {
+            return x.clone();
+        }
+        let x = simplify(e, &cfg);
+        memo.borrow_mut().insert(e.clone(), x.clone());
+        x
+    };
     let (mass_matrix, forcing, reaction_exprs) =
         match projection::project(problem, &mut nz, &rows, &free, reactions)? {
             Some(p) => {
                 let (matrix_rows, values) = &p.matrix_and_reactions;
+                // each entry of f and each reaction against the link of its row
+                let written =
+                    |nz: &mut Normalizer<'_>, v: &NormalForm, reference: Option<Symbol>| match reference {
+                        Some(r) => written_relative_to(nz, &v.to_expr(), r, &p.angles, &simplified),
+                        None => simplified(&v.to_expr()),
+                    };
                 let mass_matrix = matrix_rows
                     .iter()
                     .map(|(m, _)| m.iter().map(|e| simplified(&e.to_expr())).collect())
@@ -122,13 +142,10 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
                 let forcing = matrix_rows
                     .iter()
                     .zip(&p.row_references)
-                    .map(|((_, f), r)| projection::relative_angles(&mut nz, f, *r, &p.angles, &simplified))
+                    .map(|((_, f), r)| written(&mut nz, f, *r))
                     .collect();
-                let reaction_exprs = values
-                    .iter()
-                    .zip(&p.reaction_references)
-                    .map(|(v, r)| projection::relative_angles(&mut nz, v, *r, &p.angles, &simplified))
-                    .collect();
+                let reaction_exprs =
+                    values.iter().zip(&p.reaction_references).map(|(v, r)| written(&mut nz, v, *r)).collect();
                 (mass_matrix, forcing, reaction_exprs)
             }
             None => {
