@@ -407,3 +407,27 @@ fn a_centrifuge_spun_up_at_a_constant_angular_acceleration_is_the_hand_derivatio
         assert_equiv(got, &p(&want), &positive, &format!("{q}''"));
     }
 }
+
+#[test]
+fn a_rate_whose_common_factor_is_not_written_out() {
+    // (0.2 + 0.4*t)*(i + 2*j) written component by component: the axis i + 2*j is found by
+    // the ratio of the components
+    let frames = "[frames.earth]\nangular_velocity = \"0.3*(-cos(0.7)*i + sin(0.7)*k)\"\n\n\
+                  [frames.arm]\nparent = \"earth\"\nangular_velocity = \"(0.2 + 0.4*t)*i + (0.4 + 0.8*t)*j\"\n\
+                  fictitious = [\"euler\", \"centripetal\"]\n";
+    let levels = [
+        Level {
+            omega: Box::new(|t| [0.2 + 0.4 * t, 0.4 + 0.8 * t, 0.0]),
+            r0: IDENTITY,
+            origin: Box::new(|_| [0.0; 3]),
+            keep: [true, false, true, true],
+        },
+        Level {
+            omega: Box::new(|_| [-0.3 * 0.7f64.cos(), 0.0, 0.3 * 0.7f64.sin()]),
+            r0: IDENTITY,
+            origin: Box::new(|_| [0.0; 3]),
+            keep: ALL,
+        },
+    ];
+    agrees_with_the_oracle("common factor by the ratio", &model(frames, "arm", "earth"), &levels);
+}

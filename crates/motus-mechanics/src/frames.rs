@@ -114,21 +114,53 @@ pub fn turning_of(w: &Vector, time: Symbol) -> Option<[Vector; 3]> {
         return Some(turning(w, time));
     }
     let a = (0..3).find(|a| !w.0[*a].is_zero())?;
-    let real = Assumptions::real();
-    let mut normalizer = Normalizer::new(&real);
-    let u = Vector::new(
-        normalizer.normal_expr(&(&w.0[0] / &w.0[a])),
-        normalizer.normal_expr(&(&w.0[1] / &w.0[a])),
-        normalizer.normal_expr(&(&w.0[2] / &w.0[a])),
-    );
-    if u.0.iter().any(|c| c.contains(time)) {
-        return None;
+    if (0..3).all(|b| b == a || w.0[b].is_zero()) {
+        return Some(about_axis(a, &antiderivative(&w.0[a], time)?));
     }
-    let angle = antiderivative(&w.0[a], time)?;
-    if (0..3).all(|b| b == a || u.0[b].is_zero()) {
-        return Some(about_axis(a, &angle));
-    }
+    let (rate, u) = rate_and_axis(w, time).or_else(|| {
+        // `w / w_a`, constant: divides by a component, so only when the common factor is not
+        // written out as such
+        let real = Assumptions::real();
+        let mut normalizer = Normalizer::new(&real);
+        let u = Vector::new(
+            normalizer.normal_expr(&(&w.0[0] / &w.0[a])),
+            normalizer.normal_expr(&(&w.0[1] / &w.0[a])),
+            normalizer.normal_expr(&(&w.0[2] / &w.0[a])),
+        );
+        (!u.0.iter().any(|c| c.contains(time))).then(|| (w.0[a].clone(), u))
+    })?;
+    let angle = antiderivative(&rate, time)?;
     Some(rotation(&u, &(&angle * &u.norm())))
+}
+
+/// `w = rate(t) u` read off the components: each nonzero one the same factor in `t` times
+/// one free of `t` (as `alpha*t*(i + 2*j)` is), without dividing by any.
+fn rate_and_axis(w: &Vector, time: Symbol) -> Option<(Expr, Vector)> {
+    let split = |c: &Expr| -> (Expr, Expr) {
+        match c.kind() {
+            Kind::Mul(factors) => {
+                let (with, without): (Vec<Expr>, Vec<Expr>) =
+                    factors.iter().cloned().partition(|f| f.contains(time));
+                (Expr::mul(with), Expr::mul(without))
+            }
+            _ if c.contains(time) => (c.clone(), Expr::one()),
+            _ => (Expr::one(), c.clone()),
+        }
+    };
+    let mut rate: Option<Expr> = None;
+    let mut u = Vector::zero();
+    for b in 0..3 {
+        if w.0[b].is_zero() {
+            continue;
+        }
+        let (in_t, free) = split(&w.0[b]);
+        match &rate {
+            Some(r) if *r != in_t => return None,
+            _ => rate = Some(in_t),
+        }
+        u.0[b] = free;
+    }
+    rate.map(|r| (r, u))
 }
 
 /// `∫_0^t e` for `e` a polynomial in `t` (its coefficients free of `t`); `None` otherwise.
