@@ -47,3 +47,8 @@ pub mod cli;
 #[cfg(doctest)]
 #[doc = include_str!("../docs/library.md")]
 pub struct LibraryWalkThrough;
+
+/// The walk-through of `docs/sweep.md`, run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/sweep.md")]
+pub struct SweepWalkThrough;
