@@ -16,8 +16,8 @@ sweep row keeps (the final state).
 Run:  python3 benches/baselines/sweep_scipy.py [RUNS]
 RUNS (default 10000) runs are timed, the first RUNS of the grid in motus's order (phi0 slowest);
 the time is also given per run and scaled to 10,000 runs. Needs SymPy and SciPy (a venv:
-`python3 -m venv V && V/bin/pip install scipy sympy`). Wall time with perf_counter; the load
-average is printed.
+`python3 -m venv V && V/bin/pip install scipy sympy`). Wall time with perf_counter and CPU time with
+process_time (the machine is shared: compare CPU times); the load average is printed.
 """
 import os
 import sys
@@ -49,17 +49,18 @@ def main():
     lengths = np.linspace(0.5, 2.0, 100)
     grid = [(p, l) for p in phis for l in lengths][:runs]
     t_eval = np.linspace(0.0, 10.0, 201)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     finals = []
     for phi0, l in grid:
         sol = solve_ivp(f, (0.0, 10.0), [phi0, 0.0], method="DOP853", rtol=1e-10, atol=1e-12,
                         t_eval=t_eval, args=(9.81, l))
         finals.append(sol.y[:, -1])
-    elapsed = time.perf_counter() - start
+    elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
     print(f"SciPy {scipy.__version__}, SymPy {sp.__version__}, NumPy {np.__version__}, Python {sys.version.split()[0]}")
     print(f"load average {os.getloadavg()}")
     print(f"{len(grid)} runs: {elapsed:.2f} s, {1e3 * elapsed / len(grid):.3f} ms per run, "
-          f"{elapsed * 10000 / len(grid):.1f} s per 10,000 runs")
+          f"{elapsed * 10000 / len(grid):.1f} s per 10,000 runs; CPU {cpu:.2f} s, "
+          f"{cpu * 10000 / len(grid):.1f} s per 10,000 runs")
     print(f"first final state {finals[0]}, last {finals[-1]}")
 
 
