@@ -521,7 +521,7 @@ fn equal_factors_as_powers(e: &Expr, cache: &mut MapCache) -> Expr {
 /// A particle's mass and its forces as vectors on the working basis (`i, j, k`, or the
 /// system's own basis for intrinsic coordinates without a path), with fixed coordinates and
 /// their rates replaced by their values and `speed` in the mass by the speed.
-fn particle_loads(
+pub(crate) fn particle_loads(
     p: &Particle,
     k: &Kinematics,
     all: &[(String, Kinematics)],

@@ -12,6 +12,7 @@ pub mod forces;
 pub mod frames;
 pub mod kinematics;
 pub mod mass_matrix;
+pub mod quantities;
 mod relative_angles;
 pub mod system;
 mod vector;

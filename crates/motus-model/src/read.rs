@@ -716,6 +716,8 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         assumptions,
         constraints,
     };
+    let mut outputs = outputs;
+    r.put_in_builtin_quantities(&mut outputs, &problem)?;
     Ok(Model {
         name,
         source,

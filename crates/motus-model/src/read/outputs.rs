@@ -9,7 +9,8 @@
 //! hint), and its dimension against `unit` where the parameters' units decide it.
 
 use motus_expr::{Ast, Expr, Symbol, TimeDerivative};
-use motus_mechanics::{Coordinate, Placement};
+use motus_mechanics::quantities;
+use motus_mechanics::{Coordinate, Placement, Problem};
 
 use super::{Item, Reader, entries, span, symbol_name};
 use crate::Output;
@@ -70,7 +71,9 @@ impl Reader<'_> {
             self.declare(symbol, "an output", Some(span(k)))?;
             let ast = self.expr(&name, expr_item)?;
             self.check_output_symbols(&ast, &name)?;
-            if let Some((_, dim)) = &unit {
+            // a built-in quantity's dimension is not a parameter's: its unit is not checked
+            let builtin = ast.symbols_with_spans().iter().any(|(s, _)| is_builtin_here(self, *s));
+            if let (Some((_, dim)), false) = (&unit, builtin) {
                 self.dim_checks.push((ast.clone(), *dim, format!("output `{name}`"), "its unit"));
             }
             let expr = with_fixed_coordinates(&ast.to_expr(), placements, &self.all_free()).map_err(|q| {
@@ -94,7 +97,8 @@ impl Reader<'_> {
         for (s, at) in ast.symbols_with_spans() {
             let coordinate = self.all_coordinates().any(|c| c == s.base());
             let ok = (s.order() == 0 && (self.parameter_set.contains(&s) || s == Symbol::new("t")))
-                || (coordinate && s.order() <= 1);
+                || (coordinate && s.order() <= 1)
+                || is_builtin_here(self, s);
             if ok {
                 continue;
             }
@@ -104,6 +108,7 @@ impl Reader<'_> {
                 names.push(c.derivative().to_string());
             }
             names.push("t".into());
+            names.extend(quantities::names().into_iter().map(str::to_owned));
             let hint = if coordinate {
                 format!("an output is a function of the state: `{s}` is a higher derivative than it may use")
             } else if self.unknowns.contains(&s) {
@@ -124,6 +129,51 @@ impl Reader<'_> {
         }
         Ok(())
     }
+}
+
+impl Reader<'_> {
+    /// Each built-in quantity an output names (`kinetic_energy`, …, motus_mechanics::quantities)
+    /// put in, derived from `problem`; a quantity the model does not have (a force without a
+    /// potential) is an error at the output's expression.
+    pub(super) fn put_in_builtin_quantities(
+        &self,
+        outputs: &mut [Output],
+        problem: &Problem,
+    ) -> Result<(), ModelError> {
+        let mut derived: Vec<(Symbol, Expr)> = Vec::new();
+        for o in outputs.iter_mut() {
+            for s in o.expr.symbols() {
+                if !is_builtin_here(self, s) {
+                    continue;
+                }
+                if !derived.iter().any(|(d, _)| *d == s) {
+                    let value = quantities::builtin(problem, s.name()).expect("a built-in name").map_err(|e| {
+                        ModelError::Mechanics {
+                            file: self.file.clone(),
+                            message: format!("output `{}`: {e}", o.symbol),
+                            span: o.span,
+                            hint: Some(
+                                "kinetic_energy, the angular momentum and, where the forces have one, potential_energy are derived from the model; write this output as an expression instead".into(),
+                            ),
+                        }
+                    })?;
+                    derived.push((s, value));
+                }
+                let value = &derived.iter().find(|(d, _)| *d == s).expect("derived").1;
+                o.expr = o.expr.subs(s, value);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Whether `s` names a built-in quantity here: not declared by the model (a parameter, a
+/// coordinate or an output of that name is the model's own).
+fn is_builtin_here(r: &Reader<'_>, s: Symbol) -> bool {
+    s.order() == 0
+        && quantities::is_builtin(s.name())
+        && !r.parameter_set.contains(&s)
+        && !r.all_coordinates().any(|c| c == s)
 }
 
 /// `e` with every fixed coordinate and its rate replaced by its value (`r -> l`, `r' -> l'`),
