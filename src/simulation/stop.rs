@@ -1,12 +1,12 @@
 //! Stop conditions given to a run (`Settings::stop_when`, `--stop-when CONDITION`), read as
-//! `[simulate] stop_when` reads one (one comparison `<`, `<=`, `>`, `>=` between expressions of
+//! `[simulate] stop_when` reads one (comparisons `<`, `<=`, `>`, `>=` joined by `and`/`or`, between expressions of
 //! `t`, the parameters, the free coordinates and their rates, and the reactions), the
 //! diagnostics naming the setting or the flag instead of a place in the file; and each
 //! condition as the solver's event.
 
 use anyhow::bail;
 use motus_expr::{Span, Symbol, check_divisors, parse_ast};
-use motus_model::{Model, StopCondition};
+use motus_model::{ConditionTree, Model, StopCondition, condition_tree};
 use motus_ode::{Direction, Event};
 use std::sync::Arc;
 
@@ -29,19 +29,10 @@ pub(crate) fn stop_condition(model: &Model, text: &str, flag: bool) -> anyhow::R
     let text = text.trim();
     let (name, example) =
         if flag { ("--stop-when", "--stop-when \"y < 0\"") } else { ("stop_when", "\"y < 0\"") };
-    let mut places: Vec<usize> =
-        ["<=", ">=", "<", ">"].iter().flat_map(|op| text.match_indices(op).map(|(i, _)| i)).collect();
-    places.sort_unstable();
-    places.dedup();
-    let [place] = places[..] else {
-        let why = if places.is_empty() {
-            "no comparison: write it as `lhs < rhs` or `lhs > rhs`"
-        } else {
-            "more than one comparison"
-        };
-        bail!("{name} \"{text}\": {why}, e.g. {example}");
-    };
-    let op_len = if text[place..].starts_with("<=") || text[place..].starts_with(">=") { 2 } else { 1 };
+    // comparisons joined by `and`/`or`
+    let tree = condition_tree(text).map_err(|e| {
+        anyhow::anyhow!("{name} \"{text}\": {} (at `{}`), e.g. {example}", e.message, &text[e.at.clone()])
+    })?;
     let names = allowed(model);
     let side = |piece: &str| -> anyhow::Result<motus_expr::Expr> {
         let ast = parse_ast(piece).map_err(|errors| {
@@ -62,21 +53,27 @@ pub(crate) fn stop_condition(model: &Model, text: &str, flag: bool) -> anyhow::R
         }
         Ok(ast.to_expr())
     };
-    let lhs = side(&text[..place])?;
-    let rhs = side(&text[place + op_len..])?;
+    let (value, below) = match &tree {
+        ConditionTree::Compare { lhs, op, rhs } => {
+            (side(&text[lhs.clone()])? - side(&text[rhs.clone()])?, op.starts_with('<'))
+        }
+        _ => {
+            (tree.value(&mut |lhs, rhs| Ok::<_, anyhow::Error>(side(&text[lhs])? - side(&text[rhs])?))?, true)
+        }
+    };
     Ok(StopCondition {
         text: text.to_owned(),
-        value: lhs - rhs,
-        below: text[place..].starts_with('<'),
+        value,
+        below,
         // not in the file: the flag's diagnostics do not point into it
         span: Span::new(0, 0),
     })
 }
 
-/// Whether a stop condition includes equality (`<=`, `>=`): the text holds one comparison,
-/// and expressions have no other `<` or `>`.
+/// Whether a stop condition includes equality: every comparison is `<=` or `>=` (the text was
+/// read as a condition, so it reads again).
 fn inclusive(c: &StopCondition) -> bool {
-    c.text.contains("<=") || c.text.contains(">=")
+    condition_tree(&c.text).is_ok_and(|t| t.inclusive())
 }
 
 /// Every condition's `value` at `(t, y)`, into `out`.

@@ -35,7 +35,7 @@ pub mod units;
 
 pub use error::{ModelError, SourceFile};
 pub use motus_mechanics;
-pub use read::{Setting, SimulateSettings};
+pub use read::{ConditionError, ConditionTree, Setting, SimulateSettings, condition_tree};
 
 use motus_expr::{Expr, Span, Symbol};
 use motus_mechanics::{DeriveError, EquationsOfMotion, MechanicsError, Problem, SystemKind, derive};

@@ -1,8 +1,9 @@
-//! `[simulate]` stop conditions: `lhs < rhs` over the time, parameters, free coordinates and
+//! `[simulate]` stop conditions: `lhs < rhs`, or comparisons joined by `and`/`or`, over the time, parameters, free coordinates and
 //! their rates, and the reactions.
 
 use motus_expr::{Ast, Span, check_divisors, parse_ast};
 
+use super::settings::ConditionTree;
 use super::{Item, Reader, span, text_offset};
 use crate::StopCondition;
 use crate::error::ModelError;
@@ -20,32 +21,14 @@ impl Reader<'_> {
         })?;
         let start = at.start + offset;
         let whole = Span::new(start, start + text.len());
-        let found: Vec<(usize, &str)> = ["<=", ">=", "<", ">"]
-            .iter()
-            .flat_map(|op| text.match_indices(op).map(|(i, _)| (i, *op)).collect::<Vec<_>>())
-            .collect();
-        // one comparison: `<=` also matches `<` at the same place
-        let mut places: Vec<usize> = found.iter().map(|(i, _)| *i).collect();
-        places.sort_unstable();
-        places.dedup();
-        let bad = |message: &str| ModelError::BadCondition {
+        let bad = |message: &str, at: std::ops::Range<usize>| ModelError::BadCondition {
             file: self.file.clone(),
             text: text.to_owned(),
             message: message.to_owned(),
-            span: whole,
+            span: Span::new(start + at.start, start + at.end),
         };
-        let [place] = places.as_slice() else {
-            return Err(bad(if places.is_empty() {
-                "no comparison: write it as `lhs < rhs` or `lhs > rhs`"
-            } else {
-                "more than one comparison"
-            }));
-        };
-        let op = if text[*place..].starts_with("<=") || text[*place..].starts_with(">=") {
-            &text[*place..*place + 2]
-        } else {
-            &text[*place..*place + 1]
-        };
+        // comparisons joined by `and`/`or` (read/settings.rs)
+        let tree = super::settings::condition_tree(text).map_err(|e| bad(&e.message, e.at))?;
         let part = |from: usize, to: usize| -> Result<Ast, ModelError> {
             let piece = &text[from..to];
             let mut ast = parse_ast(piece)
@@ -84,13 +67,20 @@ impl Reader<'_> {
             }
             Ok(ast)
         };
-        let lhs = part(0, *place)?;
-        let rhs = part(*place + op.len(), text.len())?;
-        Ok(StopCondition {
-            text: text.to_owned(),
-            value: lhs.to_expr() - rhs.to_expr(),
-            below: op.starts_with('<'),
-            span: whole,
-        })
+        let (value, below) = match &tree {
+            ConditionTree::Compare { lhs, op, rhs } => (
+                part(lhs.start, lhs.end)?.to_expr() - part(rhs.start, rhs.end)?.to_expr(),
+                op.starts_with('<'),
+            ),
+            _ => (
+                tree.value(&mut |lhs, rhs| {
+                    Ok::<_, ModelError>(
+                        part(lhs.start, lhs.end)?.to_expr() - part(rhs.start, rhs.end)?.to_expr(),
+                    )
+                })?,
+                true,
+            ),
+        };
+        Ok(StopCondition { text: text.to_owned(), value, below, span: whole })
     }
 }
