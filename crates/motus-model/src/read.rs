@@ -16,7 +16,7 @@ mod settings;
 mod simulate;
 
 pub(crate) use constraints::check_at_start;
-pub use settings::{Setting, SimulateSettings};
+pub use settings::{ConditionError, ConditionTree, Setting, SimulateSettings, condition_tree};
 
 use motus_expr::{Assumptions, Ast, AstKind, Span, Symbol, check_divisors, check_divisors_where, parse_ast};
 use motus_mechanics::forces::ALL_BASIS_NAMES;
@@ -716,6 +716,8 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         assumptions,
         constraints,
     };
+    let mut outputs = outputs;
+    r.put_in_builtin_quantities(&mut outputs, &problem)?;
     Ok(Model {
         name,
         source,
