@@ -191,3 +191,65 @@ impl Compiled {
 fn compile_error(e: anyhow::Error) -> Error {
     Error::Compile(format!("{e:#}"))
 }
+
+/// The first-order right-hand side `y' = f(t, y)` of a model at one run's parameter values,
+/// for a solver outside motus (the Python package's `rhs()`, for SciPy's `solve_ivp`). The
+/// states are those of [`Trajectory`] (`q, q'` per free coordinate); `[constraints]` are not
+/// projected (only motus's own runs project).
+pub struct Rhs {
+    prepared: simulation::Prepared,
+    t0: f64,
+    t_end: f64,
+}
+
+impl Rhs {
+    /// The state names, in the order of `y`.
+    pub fn states(&self) -> Vec<String> {
+        self.prepared.system.state_names()
+    }
+
+    /// The initial state at [`t0`](Rhs::t0), from the model and the settings' overrides.
+    pub fn y0(&self) -> &[f64] {
+        &self.prepared.y0
+    }
+
+    /// The run's start time.
+    pub fn t0(&self) -> f64 {
+        self.t0
+    }
+
+    /// The run's end time.
+    pub fn t_end(&self) -> f64 {
+        self.t_end
+    }
+
+    /// `dy = f(t, y)`; `y` and `dy` must have [`states`](Rhs::states)' length (else an error,
+    /// never a panic). A singular mass matrix gives NaN.
+    pub fn eval(&self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), Error> {
+        let n = self.prepared.dimension();
+        if y.len() != n || dy.len() != n {
+            return Err(Error::settings(format!("the state has {n} entries, not {}", y.len())));
+        }
+        match &self.prepared.system {
+            simulation::System::Explicit(s) => s.rhs(t, y, dy),
+            simulation::System::MassMatrix(m) => m.system.rhs(t, y, dy),
+        }
+        Ok(())
+    }
+}
+
+impl Compiled {
+    /// The right-hand side at the parameter values and initial state of `settings`.
+    pub fn rhs(&self, settings: &Settings) -> Result<Rhs, Error> {
+        let (model, run) = settings.apply(&self.model)?;
+        let prepared = simulation::prepare_derived(&model, &self.derived, &run).map_err(compile_error)?;
+        Ok(Rhs { prepared, t0: run.t0, t_end: run.t_end })
+    }
+}
+
+impl Model {
+    /// [`Compiled::rhs`] of this model in the settings' form.
+    pub fn rhs(&self, settings: &Settings) -> Result<Rhs, Error> {
+        self.compile_form(settings.form)?.rhs(settings)
+    }
+}

@@ -1,9 +1,10 @@
-//! `motus derive MODEL… [--format text|json|latex] [--trace] [--route newton-euler|moment]
+//! `motus derive MODEL… [--format text|json|latex|sympy] [--trace] [--route newton-euler|moment]
 //! [--form auto|explicit|mass-matrix]`
 
 mod frame_terms;
 pub(crate) mod mass_matrix;
 mod outputs;
+mod sympy_script;
 
 pub(crate) use crate::derivation::derive_auto;
 use clap::{Args, ValueEnum};
@@ -24,7 +25,8 @@ pub struct DeriveArgs {
     /// Model files (TOML, see docs/model-format.md).
     #[arg(value_name = "MODEL", required = true)]
     models: Vec<PathBuf>,
-    /// Output format: text to read and diff, json for programs, latex for documents.
+    /// Output format: text to read and diff, json for programs, latex for documents, sympy
+    /// for a Python script that builds the equations in SymPy.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
     /// With text output, show each step: the forces on the basis, the acceleration
@@ -61,6 +63,7 @@ enum Format {
     Text,
     Json,
     Latex,
+    Sympy,
 }
 
 /// One model's result for `--format json`; field order is key order.
@@ -138,6 +141,15 @@ pub fn run(args: &DeriveArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
         }
         Format::Latex => {
             let blocks: Vec<String> = done.iter().map(|(m, eom)| latex(m, eom)).collect();
+            write!(out, "{}", blocks.join("\n"))?;
+        }
+        Format::Sympy => {
+            let blocks = done
+                .iter()
+                .map(|(m, eom)| {
+                    sympy_script::script(m, eom).map_err(|e| anyhow::anyhow!("{}: {e}", m.file.name()))
+                })
+                .collect::<anyhow::Result<Vec<String>>>()?;
             write!(out, "{}", blocks.join("\n"))?;
         }
         Format::Json => {

@@ -4,4 +4,5 @@ pub mod code;
 pub mod escape;
 pub mod latex;
 pub mod mathml;
+pub mod sympy;
 pub mod text;
