@@ -314,6 +314,17 @@ fn rust_op(op: Op, a: &str, b: &str) -> String {
         Op::PowEven => return format!("if {a} < 0.0 {{ (-{a}).powf({b}) }} else {{ {a}.powf({b}) }}"),
         Op::Sign => return format!("if {a} > 0.0 {{ 1.0_f64 }} else if {a} < 0.0 {{ -1.0 }} else {{ 0.0 }}"),
         Op::Powi(n) => return format!("{a}.powi({n})"),
+        Op::Step => {
+            return format!(
+                "if {a} > 0.0 {{ 1.0_f64 }} else if {a} < 0.0 {{ 0.0 }} else if {a} == 0.0 {{ 0.5 }} else {{ f64::NAN }}"
+            );
+        }
+        Op::Min => return format!("{a}.min({b})"),
+        Op::Max => return format!("{a}.max({b})"),
+        Op::Less => return format!("if {a} < {b} {{ 1.0_f64 }} else {{ 0.0 }}"),
+        Op::LessEq => return format!("if {a} <= {b} {{ 1.0_f64 }} else {{ 0.0 }}"),
+        Op::Pick => return format!("if {a} != 0.0 {{ {b} }} else {{ 0.0 }}"),
+        Op::PickElse => return format!("if {a} != 0.0 {{ 0.0 }} else {{ {b} }}"),
         Op::Sqrt => "sqrt",
         Op::Cbrt => "cbrt",
         Op::Abs => "abs",
@@ -345,6 +356,14 @@ fn c_op(op: Op, a: &str, b: &str) -> String {
         Op::PowEven => return format!("{a} < 0.0 ? pow(-{a}, {b}) : pow({a}, {b})"),
         Op::Sign => return format!("(double)(({a} > 0.0) - ({a} < 0.0))"),
         Op::Powi(n) => return format!("pow({a}, {n}.0)"),
+        Op::Step => return format!("{a} > 0.0 ? 1.0 : {a} < 0.0 ? 0.0 : {a} == 0.0 ? 0.5 : NAN"),
+        // (`fmin`/`fmax` skip a NaN operand, as `f64::min`/`max` do)
+        Op::Min => return format!("fmin({a}, {b})"),
+        Op::Max => return format!("fmax({a}, {b})"),
+        Op::Less => return format!("{a} < {b} ? 1.0 : 0.0"),
+        Op::LessEq => return format!("{a} <= {b} ? 1.0 : 0.0"),
+        Op::Pick => return format!("{a} != 0.0 ? {b} : 0.0"),
+        Op::PickElse => return format!("{a} != 0.0 ? 0.0 : {b}"),
         Op::Sqrt => "sqrt",
         Op::Cbrt => "cbrt",
         Op::Abs => "fabs",

@@ -115,6 +115,13 @@ fn helper(op: Op) -> Option<(&'static str, *const u8)> {
         Op::Tanh => unary!("motus_tanh", Op::Tanh),
         Op::Exp => unary!("motus_exp", Op::Exp),
         Op::Ln => unary!("motus_ln", Op::Ln),
+        Op::Step => unary!("motus_step", Op::Step),
+        Op::Min => binary!("motus_min", Op::Min),
+        Op::Max => binary!("motus_max", Op::Max),
+        Op::Less => binary!("motus_less", Op::Less),
+        Op::LessEq => binary!("motus_less_eq", Op::LessEq),
+        Op::Pick => binary!("motus_pick", Op::Pick),
+        Op::PickElse => binary!("motus_pick_else", Op::PickElse),
     }
 }
 

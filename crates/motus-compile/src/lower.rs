@@ -660,6 +660,26 @@ impl TapeBuilder {
             Func::Dot | Func::Cross | Func::Norm | Func::Unit => {
                 return Err(CompileError::VectorFunction(func));
             }
+            Func::Min | Func::Max | Func::Less | Func::LessEq | Func::And | Func::Or => {
+                let (a, b) = (self.lower(&args[0])?, self.lower(&args[1])?);
+                // conditions are 1 or 0: `and` is their product, `or` their max
+                let op = match func {
+                    Func::Min => Op::Min,
+                    Func::Max | Func::Or => Op::Max,
+                    Func::Less => Op::Less,
+                    Func::LessEq => Op::LessEq,
+                    _ => Op::Mul,
+                };
+                return self.op(op, a, b);
+            }
+            Func::If => {
+                // both branches on the straight-line tape; the value is the chosen one only
+                let c = self.lower(&args[0])?;
+                let (a, b) = (self.lower(&args[1])?, self.lower(&args[2])?);
+                let (a, b) = (self.op(Op::Pick, c, a)?, self.op(Op::PickElse, c, b)?);
+                return self.op(Op::Add, a, b);
+            }
+            Func::Step => Op::Step,
             Func::Sin => Op::Sin,
             Func::Cos => Op::Cos,
             Func::Tan => Op::Tan,

@@ -50,6 +50,18 @@ pub enum Op {
     /// `a^n` for a constant integer `n` by `f64::powi`, where repeated multiplication would be
     /// long (small powers are multiplications on the tape).
     Powi(i32),
+    /// `step(a)`: 0, 1/2 at 0, 1 (NaN stays NaN).
+    Step,
+    /// `min(a, b)`, `max(a, b)` by `f64::min`, `f64::max`.
+    Min,
+    Max,
+    /// `a < b`, `a <= b`: 1 or 0 (a condition; `and` is a product, `or` a `max`).
+    Less,
+    LessEq,
+    /// `if(c, a, b)` is `pick(c, a) + pick_else(c, b)`: `a` where `c != 0`, else 0 (so an
+    /// untaken branch's NaN never reaches the value), and the converse.
+    Pick,
+    PickElse,
 }
 
 impl Op {
@@ -57,6 +69,7 @@ impl Op {
     pub fn arity(self) -> usize {
         match self {
             Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Powf | Op::Atan2 | Op::PowOdd | Op::PowEven => 2,
+            Op::Min | Op::Max | Op::Less | Op::LessEq | Op::Pick | Op::PickElse => 2,
             _ => 1,
         }
     }
@@ -94,6 +107,13 @@ impl Op {
             Op::Exp => "exp",
             Op::Ln => "ln",
             Op::Powi(_) => "powi",
+            Op::Step => "step",
+            Op::Min => "min",
+            Op::Max => "max",
+            Op::Less => "less",
+            Op::LessEq => "less_eq",
+            Op::Pick => "pick",
+            Op::PickElse => "pick_else",
         }
     }
 
@@ -127,8 +147,47 @@ impl Op {
             Op::Exp => a.exp(),
             Op::Ln => a.ln(),
             Op::Powi(n) => a.powi(n),
+            Op::Step => step(a),
+            Op::Min => a.min(b),
+            Op::Max => a.max(b),
+            Op::Less => truth(a < b),
+            Op::LessEq => truth(a <= b),
+            Op::Pick => {
+                if a != 0.0 {
+                    b
+                } else {
+                    0.0
+                }
+            }
+            Op::PickElse => {
+                if a != 0.0 {
+                    0.0
+                } else {
+                    b
+                }
+            }
         }
     }
+}
+
+/// `step(a)`, as `motus_expr` evaluates it: 1/2 at 0.
+#[inline]
+pub(crate) fn step(a: f64) -> f64 {
+    if a > 0.0 {
+        1.0
+    } else if a < 0.0 {
+        0.0
+    } else if a == 0.0 {
+        0.5
+    } else {
+        f64::NAN
+    }
+}
+
+/// A condition's value: 1 or 0.
+#[inline]
+fn truth(holds: bool) -> f64 {
+    if holds { 1.0 } else { 0.0 }
 }
 
 /// `a^e` for an exponent with odd numerator and odd denominator (as `motus_expr` evaluates it).

@@ -92,6 +92,23 @@ impl Expr {
                     Expr::mul(vec![x.clone(), Expr::pow(b.clone(), n_minus_1), db])
                 }
             }
+            // Switching functions: the derivative away from the switch. The switch itself (a
+            // jump of `step(u)` at `u = 0`, of a branch of `if`) is an event for the solver,
+            // never a Dirac term: a force with a jump has a derivative with a jump.
+            Kind::Call(Func::Step, _) => Expr::zero(),
+            Kind::Call(Func::If, args) => {
+                Expr::call(Func::If, vec![args[0].clone(), d(&args[1])?, d(&args[2])?])
+            }
+            Kind::Call(func @ (Func::Min | Func::Max), args) => {
+                // min(a, b) = if(a <= b, a, b), max(a, b) = if(b <= a, a, b)
+                let (a, b) = (&args[0], &args[1]);
+                let first = if *func == Func::Min { [a, b] } else { [b, a] };
+                let cond = Expr::call(Func::LessEq, vec![first[0].clone(), first[1].clone()]);
+                Expr::call(Func::If, vec![cond, d(a)?, d(b)?])
+            }
+            // a condition is constant away from its switch (reached only by itself: `if`
+            // keeps its condition)
+            Kind::Call(func, _) if func.is_condition() => Expr::zero(),
             Kind::Call(func, args) => {
                 let u = &args[0];
                 let du = d(u)?;
@@ -122,6 +139,7 @@ impl Expr {
                     Func::Dot | Func::Cross | Func::Norm | Func::Unit => {
                         return Err(DiffError::VectorFunction(*func));
                     }
+                    _ => unreachable!("switching functions and conditions are taken above"),
                 };
                 outer * du
             }

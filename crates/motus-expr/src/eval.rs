@@ -72,7 +72,13 @@ impl Expr {
                 if func.is_vector() {
                     return Err(EvalError::VectorFunction(*func));
                 }
+                if *func == Func::If {
+                    // only the chosen branch: `if(x > 0, 1/x, 0)` is 0 at `x = 0`
+                    let chosen = if args[0].eval_raw(env)? != 0.0 { &args[1] } else { &args[2] };
+                    return chosen.eval_raw(env);
+                }
                 let a = args[0].eval_raw(env)?;
+                let truth = |b: bool| if b { 1.0 } else { 0.0 };
                 match func {
                     Func::Sin => a.sin(),
                     Func::Cos => a.cos(),
@@ -109,7 +115,26 @@ impl Expr {
                             0.0
                         }
                     }
-                    Func::Dot | Func::Cross | Func::Norm | Func::Unit => unreachable!(),
+                    Func::Step => {
+                        if a > 0.0 {
+                            1.0
+                        } else if a < 0.0 {
+                            0.0
+                        } else {
+                            0.5
+                        }
+                    }
+                    Func::Min => a.min(args[1].eval_raw(env)?),
+                    Func::Max => a.max(args[1].eval_raw(env)?),
+                    Func::Less => truth(a < args[1].eval_raw(env)?),
+                    Func::LessEq => truth(a <= args[1].eval_raw(env)?),
+                    // both sides evaluated: a condition with no value at a point has none there
+                    Func::And => truth(a != 0.0 && args[1].eval_raw(env)? != 0.0),
+                    Func::Or => {
+                        let b = args[1].eval_raw(env)?;
+                        truth(a != 0.0 || b != 0.0)
+                    }
+                    Func::If | Func::Dot | Func::Cross | Func::Norm | Func::Unit => unreachable!(),
                 }
             }
         })
@@ -175,6 +200,25 @@ impl Expr {
                 let db = v.abs() * rel_b;
                 let dx = if xe == 0.0 { 0.0 } else { v.abs() * rel_x };
                 checked(v, db + dx + 4.0 * EPS * v.abs())
+            }
+            Kind::Call(Func::If, args) => {
+                // the condition is decided (error 0) or there is no bound
+                let (c, _) = args[0].eval_with_error(env)?;
+                if c != 0.0 { args[1].eval_with_error(env) } else { args[2].eval_with_error(env) }
+            }
+            Kind::Call(Func::Less | Func::LessEq, args) => {
+                let (av, ae) = args[0].eval_with_error(env)?;
+                let (bv, be) = args[1].eval_with_error(env)?;
+                if (av - bv).abs() <= ae + be {
+                    return Err(EvalError::Undefined); // the sides' order is not decided
+                }
+                Ok((self.eval(env)?, 0.0))
+            }
+            Kind::Call(Func::And | Func::Or, args) => {
+                for a in args.iter() {
+                    a.eval_with_error(env)?;
+                }
+                Ok((self.eval(env)?, 0.0))
             }
             Kind::Call(func, args) => {
                 let v = self.eval(env)?;
@@ -242,6 +286,11 @@ impl Expr {
                 if func.is_vector() {
                     return Err(EvalError::VectorFunction(*func));
                 }
+                if matches!(func, Func::Step | Func::Min | Func::Max | Func::If) || func.is_condition() {
+                    // defined for real values only: the real value where every symbol is real
+                    let real = |s: Symbol| env(s).and_then(|z| (z.im == 0.0).then_some(z.re));
+                    return self.eval(&real).map(|v| Complex64::new(v, 0.0));
+                }
                 let a = args[0].eval_complex(env)?;
                 match func {
                     Func::Sin => a.sin(),
@@ -270,7 +319,7 @@ impl Expr {
                             a / a.norm()
                         }
                     }
-                    Func::Dot | Func::Cross | Func::Norm | Func::Unit => unreachable!(),
+                    _ => unreachable!("vector and switching functions are taken above"),
                 }
             }
         };

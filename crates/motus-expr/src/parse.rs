@@ -8,7 +8,10 @@
 //! x  e_r  phi''            names; each `'` is one time derivative (`phi''` is phi's second)
 //! pi                       the constant π
 //! sin(x)  atan2(y, x)      calls of sin cos tan asin acos atan atan2 sinh cosh tanh exp log
-//!                          sqrt abs sign dot cross norm unit
+//!                          sqrt abs sign step min max dot cross norm unit
+//! if(x < a and v > 0, p, q) a value chosen by a condition: comparisons `< <= > >=` of two
+//!                          values, `and` (binding tighter) and `or` of them, parentheses;
+//!                          allowed only as the first argument of `if`
 //! a + b  a - b  a*b  a/b   arithmetic; `+ -` bind weakest, then `* /`
 //! -a  +a                   signs bind tighter than `* /`, looser than `^`: `-x^2` is -(x^2)
 //! a^b                      powers, right-associative (`a^b^c` is a^(b^c)); an exponent may
@@ -392,6 +395,9 @@ pub enum ParseErrorKind {
     /// the `r - l` of `(r - l)/(r - l)` with `r` fixed to `l`. Found by [`check_divisors`]
     /// and [`check_divisors_where`]. The span is the part.
     Undefined { what: UndefinedPart, part: String, at: String },
+    /// A comparison (`<`, `<=`, `>`, `>=`) where a value is due: comparisons are only the
+    /// condition of `if`. The span is the whole comparison.
+    ComparisonOutsideIf { op: String },
 }
 
 /// What an undefined part of an expression is.
@@ -430,7 +436,7 @@ pub struct ParseError {
 
 /// Names that can be called, for "did you mean" hints.
 fn callable_names() -> impl Iterator<Item = &'static str> {
-    Func::ALL.into_iter().map(Func::name).chain(["sqrt"])
+    Func::ALL.into_iter().filter(|f| !f.is_condition()).map(Func::name).chain(["sqrt"])
 }
 
 /// The known function closest to `name`: a common other spelling, or one within a third of
@@ -465,7 +471,8 @@ fn nearest_function(name: &str) -> Option<&'static str> {
 fn usage(func: &str) -> String {
     match func {
         "atan2" => "atan2(y, x)".to_owned(),
-        "dot" | "cross" => format!("{func}(a, b)"),
+        "dot" | "cross" | "min" | "max" => format!("{func}(a, b)"),
+        "if" => "if(x < a, then, else)".to_owned(),
         _ => format!("{func}(x)"),
     }
 }
@@ -526,6 +533,9 @@ impl ParseError {
             }
             ParseErrorKind::Undefined { what, part, at } => {
                 format!("undefined where {at}: {}, which is 0 there", what.describe(part))
+            }
+            ParseErrorKind::ComparisonOutsideIf { op } => {
+                format!("a comparison (`{op}`) is not a value: comparisons are conditions of `if`")
             }
         }
     }
@@ -598,6 +608,9 @@ impl ParseError {
                 "the expression is undefined for every value of its symbols: rewrite this part".to_owned()
             }
             ParseErrorKind::Undefined { .. } => "with these values put in, this part is 0 for every state, so the expression is undefined: rewrite it without this part, or free the coordinate".to_owned(),
+            ParseErrorKind::ComparisonOutsideIf { .. } => {
+                "choose a value by the condition, `if(x < a, then, else)`, or write `step(a - x)` for 1 where `x < a` and 0 where `x > a`".to_owned()
+            }
         })
     }
 
@@ -624,6 +637,7 @@ impl ParseError {
             ParseErrorKind::Undefined { what: UndefinedPart::NoValue, .. } => "this has no value".to_owned(),
             ParseErrorKind::Undefined { at, .. } if at.is_empty() => "this is 0".to_owned(),
             ParseErrorKind::Undefined { .. } => "this is 0 there".to_owned(),
+            ParseErrorKind::ComparisonOutsideIf { .. } => "a condition, not a value".to_owned(),
         }
     }
 

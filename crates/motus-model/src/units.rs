@@ -351,6 +351,34 @@ pub fn dimension(ast: &Ast, dim_of: &dyn Fn(&AstKind) -> Option<Dim>) -> Result<
                     (Some(x), Some(y)) => Some(x.mul(y)),
                     _ => None,
                 },
+                // switching functions: sides compared, and branches, in one dimension
+                Func::Step => {
+                    dimension(&args[0], dim_of)?;
+                    Some(Dim::NONE)
+                }
+                Func::Min | Func::Max | Func::Less | Func::LessEq | Func::If => {
+                    let first = usize::from(*f == Func::If);
+                    if first == 1 {
+                        dimension(&args[0], dim_of)?;
+                    }
+                    let (x, y) = (dimension(&args[first], dim_of)?, dimension(&args[first + 1], dim_of)?);
+                    if let (Some(x), Some(y)) = (x, y)
+                        && x != y
+                    {
+                        return Err(Mismatch {
+                            span: args[first + 1].span,
+                            found: y,
+                            expected: x,
+                            what: "both sides in one dimension",
+                        });
+                    }
+                    if f.is_condition() { Some(Dim::NONE) } else { x.or(y) }
+                }
+                Func::And | Func::Or => {
+                    dimension(&args[0], dim_of)?;
+                    dimension(&args[1], dim_of)?;
+                    Some(Dim::NONE)
+                }
                 Func::Atan2 => {
                     match (dimension(&args[0], dim_of)?, dimension(&args[1], dim_of)?) {
                         (Some(x), Some(y)) if x != y => {

@@ -10,8 +10,25 @@ use super::*;
 /// - `atan2(y, x)` when one of them is 0: undefined at `(0, 0)` (the angle of the zero
 ///   vector; IEEE's `atan2(0, 0) = 0` would hide the division by zero of its derivative);
 /// - `sinh`, `tanh` at 0 (0), `cosh`, `exp` at 0 (1), `log` at 1 (0), undefined at `c <= 0`;
-/// - `abs`, `sign` of every constant.
+/// - `abs`, `sign`, `step` of every constant, `min`, `max` of two (and of an argument with
+///   itself), `if` whose condition compares constants (its value is the branch chosen).
 pub(super) fn fold_call(func: Func, args: &[Expr]) -> Option<Expr> {
+    match func {
+        // the same value either way (where the condition has no value, the input has none:
+        // only an undefined point becomes defined)
+        Func::If if args[1] == args[2] => return Some(args[1].clone()),
+        Func::If => {
+            return decided(&args[0]).map(|holds| if holds { args[1].clone() } else { args[2].clone() });
+        }
+        Func::Min | Func::Max if args[0] == args[1] => return Some(args[0].clone()),
+        Func::Min | Func::Max => {
+            let (a, b) = (args[0].as_num()?, args[1].as_num()?);
+            let first = (a <= b) == (func == Func::Min);
+            return Some(if first { args[0].clone() } else { args[1].clone() });
+        }
+        _ if func.is_condition() => return None,
+        _ => {}
+    }
     let pi_times = |c: BigRational| Expr::mul(vec![Expr::num(c), Expr::pi()]);
     let half = || BigRational::new(1.into(), 2.into());
     if matches!(func, Func::Sin | Func::Cos | Func::Tan)
@@ -60,6 +77,8 @@ pub(super) fn fold_call(func: Func, args: &[Expr]) -> Option<Expr> {
         Func::Log if one => Expr::zero(),
         Func::Log if !n.is_positive() => Expr::undefined(),
         Func::Abs => Expr::num(n.abs()),
+        Func::Step if zero => Expr::num(half()),
+        Func::Step => Expr::int(i64::from(n.is_positive())),
         Func::Sign => Expr::int(if zero {
             0
         } else if n.is_positive() {
@@ -67,6 +86,23 @@ pub(super) fn fold_call(func: Func, args: &[Expr]) -> Option<Expr> {
         } else {
             -1
         }),
+        _ => return None,
+    })
+}
+
+/// Whether a condition holds, when it compares rational constants only.
+fn decided(condition: &Expr) -> Option<bool> {
+    let Kind::Call(func, args) = condition.kind() else { return None };
+    Some(match func {
+        Func::Less => args[0].as_num()? < args[1].as_num()?,
+        Func::LessEq => args[0].as_num()? <= args[1].as_num()?,
+        // `and`/`or` decided only when both sides are: a side with no value at a point makes
+        // the condition have none there
+        Func::And => decided(&args[0])? && decided(&args[1])?,
+        Func::Or => {
+            let (a, b) = (decided(&args[0])?, decided(&args[1])?);
+            a || b
+        }
         _ => return None,
     })
 }

@@ -49,7 +49,16 @@ impl<'a> Normalizer<'a> {
                     self.kernel_call(func, args)
                 }
             }
-            Func::Dot => {
+            // step(-u) = 1 - step(u) at every point (step(0) = 1/2): one kernel per |u|
+            Func::Step if leading_negative(&args[0]) => {
+                let n = self.neg(&args[0]);
+                let k = self.kernel_call(func, &[n]);
+                let one = NormalForm::q(Q::one());
+                self.sub(&one, &k)
+            }
+            // symmetric: the arguments in one order (the other functions of two or three
+            // arguments, conditions included, are opaque kernels of normalised arguments)
+            Func::Dot | Func::Min | Func::Max => {
                 let mut sorted = args.to_vec();
                 sorted.sort_by_key(|a| a.to_expr());
                 self.kernel_call(func, &sorted)

@@ -39,6 +39,11 @@ pub(crate) enum Tok {
     LParen,
     RParen,
     Comma,
+    /// Comparisons, only in the condition of `if`: `<`, `<=`, `>`, `>=`.
+    Less,
+    LessEq,
+    Greater,
+    GreaterEq,
     /// Something that stands where an operand does but was already reported (a bad number).
     BadAtom,
     /// A character that is not part of the language, already reported.
@@ -63,6 +68,18 @@ pub(crate) fn lex(src: &str, errors: &mut Vec<ParseError>) -> Vec<Token> {
         if b == b'*' && bytes.get(i + 1) == Some(&b'*') {
             i += 2;
             toks.push(Token { tok: Tok::StarStar, span: Span::new(start, i) });
+            continue;
+        }
+        if matches!(b, b'<' | b'>') {
+            let or_equal = bytes.get(i + 1) == Some(&b'=');
+            i += 1 + usize::from(or_equal);
+            let tok = match (b, or_equal) {
+                (b'<', false) => Tok::Less,
+                (b'<', true) => Tok::LessEq,
+                (_, false) => Tok::Greater,
+                (_, true) => Tok::GreaterEq,
+            };
+            toks.push(Token { tok, span: Span::new(start, i) });
             continue;
         }
         let single = match b {

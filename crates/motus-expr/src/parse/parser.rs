@@ -6,7 +6,13 @@
 //! unary   = ("-" | "+") unary | power
 //! power   = atom ("^" unary)?          -- right-associative; the exponent may be negated
 //! atom    = number | name | "pi" | name "(" [sum ("," sum)*] ")" | "(" sum ")"
+//!         | "if" "(" condition "," sum "," sum ")"
+//! condition   = conjunction ("or" conjunction)*      -- left-associative
+//! conjunction = comparison ("and" comparison)*       -- left-associative
+//! comparison  = sum ("<" | "<=" | ">" | ">=") sum | "(" condition ")"
 //! ```
+//!
+//! A comparison anywhere else (`step(x < 1)`, `x < 1` alone) is an error spanning it.
 //!
 //! Every error is recorded and parsing goes on from a sensible point, so that independent
 //! mistakes are all reported; what the parser builds after an error is a placeholder that is
@@ -21,6 +27,17 @@ use crate::{Func, Symbol};
 
 /// Deepest nesting of parentheses, signs, powers and calls.
 pub const MAX_DEPTH: usize = 256;
+/// The condition a comparison token builds, and whether its sides swap (`a > b` is `b < a`).
+fn comparison_op(tok: &Tok) -> Option<(Func, bool)> {
+    Some(match tok {
+        Tok::Less => (Func::Less, false),
+        Tok::LessEq => (Func::LessEq, false),
+        Tok::Greater => (Func::Less, true),
+        Tok::GreaterEq => (Func::LessEq, true),
+        _ => return None,
+    })
+}
+
 /// After this many errors the parser stops: the rest would be noise.
 pub(crate) const MAX_ERRORS: usize = 16;
 
@@ -136,7 +153,122 @@ impl<'s> Parser<'s> {
     // ----- grammar -----------------------------------------------------------------------
 
     fn sum(&mut self) -> Parsed {
-        self.binary(1)
+        let lhs = self.binary(1);
+        if self.fatal || comparison_op(&self.peek().tok).is_none() {
+            return lhs;
+        }
+        // a comparison where a value is due: reported as a whole, read on after it
+        let op = self.bump();
+        let rhs = self.binary(1);
+        let op = self.src[op.span.start..op.span.end].to_owned();
+        self.error(ParseErrorKind::ComparisonOutsideIf { op }, Span::new(lhs.outer.start, rhs.outer.end));
+        lhs
+    }
+
+    /// The condition of `if`: comparisons joined by `and` and `or`.
+    fn condition(&mut self) -> Parsed {
+        self.logical(Func::Or)
+    }
+
+    /// A left-associative chain of `or` (of `and` chains) or of `and` (of comparisons). Each
+    /// link is one level of nesting (counted against [`MAX_DEPTH`]): the chain is a tree.
+    fn logical(&mut self, join: Func) -> Parsed {
+        let operand = |p: &mut Self| if join == Func::Or { p.logical(Func::And) } else { p.comparison() };
+        let mut left = operand(self);
+        let depth_before = self.depth;
+        while !self.fatal && self.at_word(join.name()) {
+            if self.depth >= MAX_DEPTH {
+                let span = self.peek().span;
+                self.error(ParseErrorKind::TooDeep { limit: MAX_DEPTH }, span);
+                self.fatal = true;
+                break;
+            }
+            self.depth += 1;
+            self.bump();
+            let right = operand(self);
+            let span = Span::new(left.outer.start, right.outer.end);
+            let kind = AstKind::Call { func: Callee::Func(join), args: vec![left.ast, right.ast] };
+            left = Parsed::plain(Ast { kind, span });
+        }
+        self.depth = depth_before;
+        left
+    }
+
+    /// Whether the next token is the bare name `word` (`and`, `or`).
+    fn at_word(&self, word: &str) -> bool {
+        let t = self.peek();
+        matches!(t.tok, Tok::Ident { primes: 0, .. }) && &self.src[t.span.start..t.span.end] == word
+    }
+
+    /// `a < b` (and `<=`, `>`, `>=`; `a > b` is read as `b < a`), or a condition in
+    /// parentheses.
+    fn comparison(&mut self) -> Parsed {
+        if self.peek().tok == Tok::LParen && self.group_is_condition() {
+            let open = self.bump();
+            self.open += 1;
+            self.depth += 1;
+            let inner = self.condition();
+            self.depth -= 1;
+            let end = match self.peek().tok {
+                _ if self.fatal => inner.outer.end,
+                Tok::RParen => self.bump().span.end,
+                _ => {
+                    let next = self.peek().clone();
+                    let found = self.describe(&next);
+                    let expected = "`and`, `or` or `)`".to_owned();
+                    self.error(ParseErrorKind::UnexpectedToken { expected, found }, next.span);
+                    self.skip_past_close().map_or(inner.outer.end, |s| s.end)
+                }
+            };
+            self.open -= 1;
+            return Parsed { ast: inner.ast, outer: Span::new(open.span.start, end) };
+        }
+        let lhs = self.binary(1);
+        if self.fatal {
+            return lhs;
+        }
+        let Some((func, swap)) = comparison_op(&self.peek().tok) else {
+            let next = self.peek().clone();
+            let found = self.describe(&next);
+            let expected = "a comparison (`<`, `<=`, `>`, `>=`) in the condition of `if`".to_owned();
+            self.error(ParseErrorKind::UnexpectedToken { expected, found }, next.span);
+            return lhs;
+        };
+        self.bump();
+        let rhs = self.binary(1);
+        if !self.fatal && comparison_op(&self.peek().tok).is_some() {
+            let next = self.peek().clone();
+            let found = self.describe(&next);
+            let expected = "`and` or `or` between comparisons (`a < b and b < c`)".to_owned();
+            self.error(ParseErrorKind::UnexpectedToken { expected, found }, next.span);
+        }
+        let span = Span::new(lhs.outer.start, rhs.outer.end);
+        let args = if swap { vec![rhs.ast, lhs.ast] } else { vec![lhs.ast, rhs.ast] };
+        Parsed::plain(Ast { kind: AstKind::Call { func: Callee::Func(func), args }, span })
+    }
+
+    /// Whether the group opening at the current `(` holds a condition: a comparison, `and` or
+    /// `or` directly inside it (not inside a nested group or call).
+    fn group_is_condition(&self) -> bool {
+        let mut nested = 0usize;
+        for t in &self.toks[self.pos..] {
+            match t.tok {
+                Tok::LParen => nested += 1,
+                Tok::RParen if nested <= 1 => return false,
+                Tok::RParen => nested -= 1,
+                Tok::Comma if nested <= 1 => return false,
+                Tok::Eof => return false,
+                Tok::Less | Tok::LessEq | Tok::Greater | Tok::GreaterEq if nested == 1 => return true,
+                Tok::Ident { primes: 0, .. } if nested == 1 => {
+                    let word = &self.src[t.span.start..t.span.end];
+                    if word == "and" || word == "or" {
+                        return true;
+                    }
+                }
+                _ => {}
+            }
+        }
+        false
     }
 
     /// Left-associative operators of binding strength `min` or more (1: `+ -`, 2: `* /`),
@@ -346,11 +478,13 @@ impl<'s> Parser<'s> {
         let mut end;
         // Whether the argument list was malformed (and reported): then its length means nothing.
         let mut malformed = false;
+        let name = &self.src[name_tok.span.start..name_tok.span.end];
+        let condition_first = name == "if";
         if self.peek().tok == Tok::RParen {
             end = self.bump().span.end;
         } else {
             loop {
-                let arg = self.sum();
+                let arg = if condition_first && args.is_empty() { self.condition() } else { self.sum() };
                 end = arg.outer.end;
                 args.push(arg.ast);
                 if self.fatal {
@@ -384,7 +518,6 @@ impl<'s> Parser<'s> {
         }
         self.open -= 1;
         let span = Span::new(name_tok.span.start, end);
-        let name = &self.src[name_tok.span.start..name_tok.span.end];
         let callee = match name {
             "sqrt" => Some(Callee::Sqrt),
             _ => Func::from_name(name).map(Callee::Func),

@@ -266,6 +266,9 @@ impl Gen<'_> {
             return Err(CodegenError::VectorFunction(func));
         }
         let primary = |s: String| Ok((s, Prec::Primary));
+        if let Some(code) = self.switching(func, args)? {
+            return primary(code);
+        }
         match self.lang {
             Lang::Rust => {
                 let method = match func {
@@ -298,5 +301,29 @@ impl Gen<'_> {
                 primary(format!("{name}({})", args.join(", ")))
             }
         }
+    }
+
+    /// `step`, `min`, `max`, `if` and conditions, parenthesised; `None` for other functions.
+    /// `if` evaluates only the chosen branch, as the interpreter does.
+    fn switching(&self, func: Func, args: &[Expr]) -> Result<Option<String>, CodegenError> {
+        let side = |i: usize| self.at(&args[i], Prec::Additive);
+        let rust = self.lang == Lang::Rust;
+        Ok(Some(match func {
+            Func::Step if rust => {
+                format!("(match {} {{ v if v > 0.0 => 1.0_f64, v if v < 0.0 => 0.0, _ => 0.5 }})", side(0)?)
+            }
+            Func::Step => {
+                let a = side(0)?;
+                format!("(({a} > 0.0) ? 1.0 : (({a} < 0.0) ? 0.0 : 0.5))")
+            }
+            Func::Min | Func::Max if rust => format!("{}.{func}({})", self.operand(&args[0])?, side(1)?),
+            Func::Min | Func::Max => format!("f{func}({}, {})", side(0)?, side(1)?),
+            Func::If if rust => format!("(if {} {{ {} }} else {{ {} }})", side(0)?, side(1)?, side(2)?),
+            Func::If => format!("({} ? {} : {})", side(0)?, self.operand(&args[1])?, self.operand(&args[2])?),
+            Func::Less | Func::LessEq => format!("({} {func} {})", side(0)?, side(1)?),
+            Func::And => format!("({} && {})", side(0)?, side(1)?),
+            Func::Or => format!("({} || {})", side(0)?, side(1)?),
+            _ => return Ok(None),
+        }))
     }
 }

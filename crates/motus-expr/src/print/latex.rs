@@ -388,6 +388,63 @@ fn write_call(out: &mut String, func: Func, args: &[Expr], power: Option<&Expr>)
                 }
             }
         }
+        Func::Step | Func::Min | Func::Max => {
+            let name = match func {
+                Func::Step => "\\operatorname{step}",
+                Func::Min => "\\min",
+                _ => "\\max",
+            };
+            out.push_str(name);
+            out.push_str("\\left(");
+            for (i, a) in args.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                write_expr(out, a);
+            }
+            out.push_str("\\right)");
+        }
+        Func::If => {
+            out.push_str("\\begin{cases} ");
+            write_expr(out, &args[1]);
+            out.push_str(" & \\text{if } ");
+            write_condition(out, &args[0]);
+            out.push_str(" \\\\ ");
+            write_expr(out, &args[2]);
+            out.push_str(" & \\text{otherwise} \\end{cases}");
+        }
+        Func::Less | Func::LessEq | Func::And | Func::Or => {
+            write_condition(out, &Expr::call(func, args.to_vec()))
+        }
         _ => unreachable!("operator-style functions are handled above"),
+    }
+}
+
+/// A condition of `if`: `a < b`, `a \le b`, `and` and `or` in words, an `or` under an `and`
+/// in parentheses.
+fn write_condition(out: &mut String, e: &Expr) {
+    let Kind::Call(func, args) = e.kind() else { return write_expr(out, e) };
+    match func {
+        Func::Less | Func::LessEq => {
+            write_expr(out, &args[0]);
+            out.push_str(if *func == Func::Less { " < " } else { " \\le " });
+            write_expr(out, &args[1]);
+        }
+        Func::And | Func::Or => {
+            for (i, side) in args.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(if *func == Func::And { " \\text{ and } " } else { " \\text{ or } " });
+                }
+                let grouped = matches!(side.kind(), Kind::Call(Func::Or, _)) && *func == Func::And;
+                if grouped {
+                    out.push_str("\\left(");
+                }
+                write_condition(out, side);
+                if grouped {
+                    out.push_str("\\right)");
+                }
+            }
+        }
+        _ => write_expr(out, e),
     }
 }

@@ -503,6 +503,69 @@ fn write_call(out: &mut String, func: Func, args: &[Expr], power: Option<&Expr>)
             }
             out.push_str("</mrow>");
         }
+        Func::Step | Func::Min | Func::Max => {
+            out.push_str("<mrow>");
+            out.push_str(&mi(func.name()));
+            out.push_str(APPLY);
+            out.push_str("<mrow><mo>(</mo>");
+            for (i, a) in args.iter().enumerate() {
+                if i > 0 {
+                    out.push_str("<mo>,</mo>");
+                }
+                write_expr(out, a);
+            }
+            out.push_str("<mo>)</mo></mrow></mrow>");
+        }
+        Func::If => {
+            // a brace and a two-row table, as `cases` in LaTeX
+            out.push_str("<mrow><mo>{</mo><mtable columnalign=\"left\"><mtr><mtd>");
+            write_expr(out, &args[1]);
+            out.push_str("</mtd><mtd><mtext>if&#xA0;</mtext>");
+            write_condition(out, &args[0]);
+            out.push_str("</mtd></mtr><mtr><mtd>");
+            write_expr(out, &args[2]);
+            out.push_str("</mtd><mtd><mtext>otherwise</mtext></mtd></mtr></mtable></mrow>");
+        }
+        Func::Less | Func::LessEq | Func::And | Func::Or => {
+            write_condition(out, &Expr::call(func, args.to_vec()))
+        }
         _ => unreachable!("operator-style functions are handled above"),
+    }
+}
+
+/// A condition of `if`: `a < b`, `a ≤ b`, `and` and `or` in words, an `or` under an `and` in
+/// parentheses.
+fn write_condition(out: &mut String, e: &Expr) {
+    let Kind::Call(func, args) = e.kind() else { return write_expr(out, e) };
+    match func {
+        Func::Less | Func::LessEq => {
+            out.push_str("<mrow>");
+            write_expr(out, &args[0]);
+            out.push_str(&mo(if *func == Func::Less { "<" } else { "≤" }));
+            write_expr(out, &args[1]);
+            out.push_str("</mrow>");
+        }
+        Func::And | Func::Or => {
+            out.push_str("<mrow>");
+            for (i, side) in args.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(if *func == Func::And {
+                        "<mtext>&#xA0;and&#xA0;</mtext>"
+                    } else {
+                        "<mtext>&#xA0;or&#xA0;</mtext>"
+                    });
+                }
+                let grouped = matches!(side.kind(), Kind::Call(Func::Or, _)) && *func == Func::And;
+                if grouped {
+                    out.push_str("<mo>(</mo>");
+                }
+                write_condition(out, side);
+                if grouped {
+                    out.push_str("<mo>)</mo>");
+                }
+            }
+            out.push_str("</mrow>");
+        }
+        _ => write_expr(out, e),
     }
 }

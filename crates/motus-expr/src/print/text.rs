@@ -9,7 +9,7 @@ use num_rational::BigRational;
 use num_traits::{One, Signed};
 use std::fmt::{self, Write};
 
-use crate::expr::{Expr, Kind};
+use crate::expr::{Expr, Func, Kind};
 
 /// Binding strength of what is printed: a child weaker than its context is parenthesised.
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -252,6 +252,7 @@ fn write_expr(out: &mut dyn Write, e: &Expr) -> fmt::Result {
             out.write_char('^')?;
             write_at(out, x, Prec::Atom)
         }
+        Kind::Call(func, _) if func.is_condition() => write_condition(out, e),
         Kind::Call(func, args) => {
             write!(out, "{func}(")?;
             for (i, a) in args.iter().enumerate() {
@@ -262,6 +263,41 @@ fn write_expr(out: &mut dyn Write, e: &Expr) -> fmt::Result {
             }
             out.write_char(')')
         }
+    }
+}
+
+/// A condition as the parser reads it: `a < b`, `a <= b`, `and` binding tighter than `or`,
+/// both left-associative (a right operand of the same kind, and an `or` under an `and`, in
+/// parentheses).
+fn write_condition(out: &mut dyn Write, e: &Expr) -> fmt::Result {
+    let Kind::Call(func, args) = e.kind() else { return write_expr(out, e) };
+    match func {
+        Func::Less | Func::LessEq => {
+            write_expr(out, &args[0])?;
+            write!(out, " {func} ")?;
+            write_expr(out, &args[1])
+        }
+        Func::And | Func::Or => {
+            let grouped = |side: &Expr, right: bool| match side.kind() {
+                Kind::Call(Func::Or, _) => *func == Func::And || right,
+                Kind::Call(Func::And, _) => *func == Func::And && right,
+                _ => false,
+            };
+            for (i, side) in args.iter().enumerate() {
+                if i > 0 {
+                    write!(out, " {func} ")?;
+                }
+                if grouped(side, i > 0) {
+                    out.write_char('(')?;
+                    write_condition(out, side)?;
+                    out.write_char(')')?;
+                } else {
+                    write_condition(out, side)?;
+                }
+            }
+            Ok(())
+        }
+        _ => write_expr(out, e),
     }
 }
 

@@ -191,6 +191,13 @@ fn pow_facts(base: &ClassFacts, exp: &ClassFacts) -> ClassFacts {
 fn call_facts(func: motus_expr::Func, args: &[&ClassFacts]) -> ClassFacts {
     use motus_expr::Func;
     let a = args[0];
+    // switching functions and conditions: opaque (only `step` is known nonnegative)
+    if func.is_condition() || matches!(func, Func::Min | Func::Max | Func::If) {
+        return ClassFacts::default();
+    }
+    if func == Func::Step {
+        return ClassFacts { nonnegative: true, total: a.total, ..ClassFacts::default() };
+    }
     if let Some(c) = &a.constant
         && let Some(v) = fold_call(func, c)
     {
@@ -216,6 +223,7 @@ fn call_facts(func: motus_expr::Func, args: &[&ClassFacts]) -> ClassFacts {
         Func::Log => ClassFacts { total: a.total && a.positive, ..ClassFacts::default() },
         // `tan` has poles; `atan2(0, 0)` is undefined; vector functions are opaque
         Func::Tan | Func::Atan2 | Func::Dot | Func::Cross | Func::Norm | Func::Unit => ClassFacts::default(),
+        _ => ClassFacts::default(),
     }
 }
 

@@ -86,7 +86,9 @@ impl fmt::Display for Sym {
 
 define_language! {
     /// Nodes of the e-graph. Every function of [`Func`] has its own node; the vector ones are
-    /// opaque (no rule looks inside them).
+    /// opaque (no rule looks inside them), and so are the switching functions and conditions
+    /// (no rule has them on either side; their arguments are rewritten like any value, which
+    /// keeps every point where a branch is defined).
     pub enum Math {
         "+" = Add([Id; 2]),
         "*" = Mul([Id; 2]),
@@ -109,6 +111,14 @@ define_language! {
         "cross" = Cross([Id; 2]),
         "norm" = Norm(Id),
         "unit" = Unit(Id),
+        "step" = Step(Id),
+        "min" = Min([Id; 2]),
+        "max" = Max([Id; 2]),
+        "if" = If([Id; 3]),
+        "<" = Less([Id; 2]),
+        "<=" = LessEq([Id; 2]),
+        "and" = And([Id; 2]),
+        "or" = Or([Id; 2]),
         "pi" = Pi,
         Num(Constant),
         Sym(Sym),
@@ -139,6 +149,14 @@ impl Math {
             Func::Cross => Math::Cross(two()),
             Func::Norm => Math::Norm(one()),
             Func::Unit => Math::Unit(one()),
+            Func::Step => Math::Step(one()),
+            Func::Min => Math::Min(two()),
+            Func::Max => Math::Max(two()),
+            Func::If => Math::If([args[0], args[1], args[2]]),
+            Func::Less => Math::Less(two()),
+            Func::LessEq => Math::LessEq(two()),
+            Func::And => Math::And(two()),
+            Func::Or => Math::Or(two()),
         }
     }
 
@@ -166,6 +184,14 @@ impl Math {
             Math::Cross(_) => Func::Cross,
             Math::Norm(_) => Func::Norm,
             Math::Unit(_) => Func::Unit,
+            Math::Step(_) => Func::Step,
+            Math::Min(_) => Func::Min,
+            Math::Max(_) => Func::Max,
+            Math::If(_) => Func::If,
+            Math::Less(_) => Func::Less,
+            Math::LessEq(_) => Func::LessEq,
+            Math::And(_) => Func::And,
+            Math::Or(_) => Func::Or,
         };
         Some((func, egg::Language::children(self)))
     }
