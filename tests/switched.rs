@@ -159,3 +159,13 @@ fn switching_mistakes_are_located() {
     let e = model_error("if(i < 1, m*g, 0)*j");
     assert!(e.contains("<") && e.contains(":9:"), "{e}");
 }
+
+/// `motus analyze` refuses a switched force (closed forms do not apply across a switch)
+/// rather than giving the closed form of one side.
+#[test]
+fn analysis_refuses_a_switched_force() {
+    let model = Model::from_toml(JET).unwrap();
+    let err = model.analyze().expect_err("a switched force is not analysed");
+    let text = err.to_string();
+    assert!(text.contains("switch") && text.contains("step(x - d)") && text.contains("y''"), "{text}");
+}

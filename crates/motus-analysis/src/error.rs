@@ -19,6 +19,12 @@ pub enum AnalysisError {
     SetNotParameter(Symbol),
     #[error("the equations are in the mass-matrix form M*q'' = f: solve them for q'' first")]
     MassMatrixForm,
+    /// A switched force (`step`, `min`, `max`, `if`): equilibria, linearisation and closed
+    /// forms hold on one side of a switch only, so none is given across one.
+    #[error(
+        "the equation of `{coordinate}''` switches (`{call}`): equilibria, stability and closed forms do not apply across a switch; analyse each side as its own model (write the force of that side without `{func}`)"
+    )]
+    Switched { coordinate: Symbol, call: String, func: String },
     #[error("cannot differentiate the equations: {0}")]
     Differentiation(String),
 }

@@ -163,6 +163,7 @@ pub fn analyze_mass_matrix(
 
 /// Analyse a system of equations (hand-built, or from [`System::from_model`]).
 pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, AnalysisError> {
+    refuse_switched(system)?;
     let sys = system.with_substitutions(&options.set)?;
     let mut ranges = BTreeMap::new();
     for (q, lo, hi) in &options.ranges {
@@ -303,4 +304,31 @@ pub fn linearized(system: &System, point: &[(Symbol, Expr)]) -> Result<System, A
         rhs.push(ctx.simplify(&Expr::add(terms)));
     }
     Ok(System { rhs, ..system.clone() })
+}
+
+/// A switched force (issue 15 item 4) is refused: a closed form or a linearisation holds on one
+/// side of the switch only. (`sign` and `abs` are split into their cases by the equilibrium
+/// search instead.)
+fn refuse_switched(system: &System) -> Result<(), AnalysisError> {
+    use motus_expr::{Func, Kind};
+    let rows = system.mass_matrix.iter().flatten().flatten();
+    for (i, e) in system.rhs.iter().enumerate().chain(rows.map(|e| (0, e))) {
+        let mut found = None;
+        e.visit(&mut |x| {
+            if found.is_none()
+                && let Kind::Call(f @ (Func::Step | Func::Min | Func::Max | Func::If), _) = x.kind()
+            {
+                found = Some((*f, x.clone()));
+            }
+        });
+        if let Some((func, call)) = found {
+            let coordinate = system.coordinates.get(i).copied().unwrap_or(system.time);
+            return Err(AnalysisError::Switched {
+                coordinate,
+                call: call.to_string(),
+                func: func.to_string(),
+            });
+        }
+    }
+    Ok(())
 }
