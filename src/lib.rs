@@ -19,7 +19,6 @@
 //! # Ok::<(), motus::Error>(())
 //! ```
 
-pub use motus_analysis as analysis;
 pub use motus_compile as compile;
 pub use motus_expr as expr;
 pub use motus_mechanics as mechanics;
@@ -27,6 +26,7 @@ pub use motus_model as model;
 pub use motus_ode as ode;
 pub use motus_simplify as simplify;
 
+pub mod analysis;
 mod derivation;
 mod error;
 mod pipeline;

@@ -111,7 +111,10 @@ impl Model {
     }
 
     /// The analysis of `motus analyze` (equilibria, stability, closed forms, forced response)
-    /// with its default options: a pass-through to [`motus_analysis::analyze`].
+    /// with its default options, in the form `motus analyze` chooses
+    /// ([`crate::analysis::choose_form`]: the mass-matrix form where `M` couples accelerations).
+    /// A model the analysis refuses (`[constraints]`, equations too large) is an
+    /// [`Error::Analysis`] with the reason.
     ///
     /// ```
     /// let m = motus::Model::load("examples/damped-oscillator.toml")?;
@@ -120,9 +123,17 @@ impl Model {
     /// # Ok::<(), motus::Error>(())
     /// ```
     pub fn analyze(&self) -> Result<motus_analysis::Analysis, Error> {
-        let eom = motus_model::derive_model(&self.inner)?;
-        motus_analysis::analyze(&self.inner, &eom, &motus_analysis::Options::default())
-            .map_err(|e| Error::Analysis(format!("{}: {e}", self.inner.file.name())))
+        use crate::analysis::{AnalysedForm, Options, analyze, analyze_mass_matrix, choose_form};
+        let file = self.inner.file.name();
+        let options = Options::default();
+        match choose_form(&self.inner)? {
+            AnalysedForm::Explicit(eom) => analyze(&self.inner, &eom, &options),
+            AnalysedForm::MassMatrix(form) => analyze_mass_matrix(&self.inner, &form, &options),
+            AnalysedForm::Refused(why) => {
+                return Err(Error::Analysis(format!("{file}: not analysed: {why}")));
+            }
+        }
+        .map_err(|e| Error::Analysis(format!("{file}: {e}")))
     }
 }
 

@@ -14,10 +14,10 @@
 mod common;
 
 use common::{example, motus, p};
+use motus::analysis::{Options, analyze};
 use motus::cli::simulate::{Settings, simulate};
 use motus::expr::{Expr, Symbol};
 use motus::model::{Model, derive_model, load};
-use motus_analysis::{Options, analyze};
 use motus_ode::Method;
 
 fn sym(name: &str) -> Symbol {

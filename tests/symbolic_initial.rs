@@ -8,10 +8,10 @@ mod common;
 
 use common::temp_dir::TempDir;
 use common::{example, motus, p};
+use motus::analysis::{Options, analyze};
 use motus::cli::simulate::{Settings, simulate};
 use motus::expr::{Assumptions, Expr, Symbol};
 use motus::model::{derive_model, load, parse_model};
-use motus_analysis::{Options, analyze};
 use motus_ode::Method;
 
 fn sym(name: &str) -> Symbol {

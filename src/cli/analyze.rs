@@ -2,13 +2,10 @@
 //! relative equilibria, their stability, closed-form solutions, the forced response and the
 //! first integral with its period (motus-analysis).
 
-use super::derive::mass_matrix::largest_coupled_block;
+use crate::analysis::{AnalysisRefused, Options, analyze, analyze_mass_matrix};
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
-use motus_analysis::{Options, analyze, analyze_mass_matrix};
-use motus_expr::Expr;
-use motus_model::motus_mechanics::{Coordinate, EquationsOfMotion, MassMatrixForm};
-use motus_model::{Model, ModelError, derive_model, derive_model_mass_matrix};
+use motus_model::motus_mechanics::EquationsOfMotion;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -32,68 +29,15 @@ pub struct AnalyzeArgs {
     period: bool,
 }
 
-/// The largest mass-matrix form (operations of `M` and `f`, `MassMatrixForm::operation_count`
-/// without the reactions) that is analysed: above it the report says so instead of working
-/// for minutes.
-pub const MAX_ANALYSED_OPERATIONS: usize = 2000;
-
-/// The equations an analysis works on, or why there is none.
-pub(crate) enum Form {
-    /// `q'' = f(q, q', t)`, one row per coordinate.
-    Explicit(EquationsOfMotion),
-    /// `M q'' = f` when the mass matrix couples two or more accelerations: the explicit solve
-    /// of a chain grows steeply, and its linearisation is `M(q_E)^-1` times `f`'s.
-    MassMatrix(MassMatrixForm),
-    /// Not analysed, and why (the text after "not analysed: ").
-    Refused(String),
-}
-
-/// The form analysed: refused with implicit constraints (equilibria and stability must be
-/// taken on the constraint, which the analysis does not yet do) and above
-/// [`MAX_ANALYSED_OPERATIONS`]; the mass-matrix form where `M` couples accelerations;
-/// else the explicit solve.
-pub(crate) fn choose_form(model: &Model) -> Result<Form, ModelError> {
-    if !model.problem.constraints.is_empty() {
-        return Ok(Form::Refused(
-            "the model has implicit constraints ([constraints]); equilibria and stability must be taken on the constraint, and the analysis does not yet restrict itself to it (write the coordinates the constraint leaves free instead)"
-                .to_owned(),
-        ));
-    }
-    let free: usize = model
-        .problem
-        .particles
-        .iter()
-        .map(|p| p.placement.coordinates.iter().filter(|(_, c)| matches!(c, Coordinate::Free)).count())
-        .sum();
-    // (one coordinate has nothing to couple: no mass-matrix derivation; one that fails falls
-    // back to the explicit solve, whose error is the one reported)
-    if free >= 2
-        && let Ok(form) = derive_model_mass_matrix(model)
-        && largest_coupled_block(&form) >= 2
-    {
-        let size: usize =
-            form.mass_matrix.iter().flatten().chain(&form.forcing).map(Expr::operation_count).sum();
-        if size > MAX_ANALYSED_OPERATIONS {
-            return Ok(Form::Refused(format!(
-                "the equations are too large to analyse ({size} operations in M and f, more than {MAX_ANALYSED_OPERATIONS})"
-            )));
-        }
-        return Ok(Form::MassMatrix(form));
-    }
-    derive_model(model).map(Form::Explicit)
-}
+/// The form analysed and its bound are the library's (`motus::analysis`), shared with
+/// `linearize`, `report` and `Model::analyze`.
+pub(crate) use crate::analysis::{AnalysedForm as Form, choose_form};
 
 fn not_analysed(args: &AnalyzeArgs, out: &mut dyn Write, why: &str) -> anyhow::Result<()> {
     let note = format!("not analysed: {why}");
     match args.format {
         Format::Text => writeln!(out, "equilibria: {note}")?,
-        Format::Json => writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(
-                &serde_json::json!({"equilibria": [], "closed_form": null, "notes": [note]})
-            )?
-        )?,
+        Format::Json => writeln!(out, "{}", serde_json::to_string_pretty(&AnalysisRefused::new(why))?)?,
     }
     Ok(())
 }

@@ -3,18 +3,16 @@
 
 mod frame_terms;
 pub(crate) mod mass_matrix;
-mod outputs;
 
+use crate::derivation::DerivedJson;
 pub(crate) use crate::derivation::derive_auto;
 use clap::{Args, ValueEnum};
 use mass_matrix::Derived;
 use motus_expr::print::escape::{latex_text, visible};
 use motus_expr::{Expr, Symbol, to_latex};
-use motus_model::motus_mechanics::{Component, Coordinate, EquationsOfMotion};
+use motus_model::motus_mechanics::{Component, Coordinate};
 use motus_model::{Model, ModelError, derive_model, derive_model_by_moment, derive_model_mass_matrix};
 use motus_simplify::{Config, cost, simplify};
-use serde::Serialize;
-use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::io::Write;
 use std::path::PathBuf;
@@ -63,45 +61,6 @@ enum Format {
     Latex,
 }
 
-/// One model's result for `--format json`; field order is key order.
-#[derive(Serialize)]
-struct JsonModel {
-    model: String,
-    source: String,
-    system: String,
-    free_coordinates: Vec<String>,
-    /// `"mass-matrix"` for that form (absent for the explicit one, whose output is unchanged).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    form: Option<&'static str>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    equations: Option<Vec<JsonEquation>>,
-    /// The mass-matrix form: the columns' accelerations, `M` row by row, and `f`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    accelerations: Option<Vec<String>>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    mass_matrix: Option<Vec<Vec<String>>>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    forcing: Option<Vec<String>>,
-    reactions: Vec<JsonNamedExpr>,
-    /// `[outputs]`, by name (absent without them, so that other models' output is unchanged).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    outputs: Vec<JsonNamedExpr>,
-    parameters: BTreeMap<String, f64>,
-}
-
-#[derive(Serialize)]
-struct JsonEquation {
-    coordinate: String,
-    lhs: String,
-    rhs: String,
-}
-
-#[derive(Serialize)]
-struct JsonNamedExpr {
-    name: String,
-    expr: String,
-}
-
 pub fn run(args: &DeriveArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<u8> {
     let mut failed = false;
     let mut done: Vec<(Model, Derived)> = Vec::new();
@@ -141,7 +100,7 @@ pub fn run(args: &DeriveArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
             write!(out, "{}", blocks.join("\n"))?;
         }
         Format::Json => {
-            let models: Vec<JsonModel> = done.iter().map(|(m, eom)| json(m, eom)).collect();
+            let models: Vec<DerivedJson> = done.iter().map(|(m, eom)| DerivedJson::new(m, eom)).collect();
             let text = if args.models.len() == 1 {
                 match models.first() {
                     Some(one) => serde_json::to_string_pretty(one)?,
@@ -164,6 +123,11 @@ fn title(m: &Model) -> String {
 
 fn names(symbols: &[Symbol]) -> String {
     symbols.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", ")
+}
+
+/// `motus derive --trace`'s text of one model derived in `derived` (`motus report` shows it).
+pub(crate) fn trace_block(m: &Model, derived: &Derived) -> String {
+    text(m, derived, true, Route::NewtonEuler)
 }
 
 /// The text form: the model, its coordinates, (the trace,) the equations and the reactions.
@@ -242,7 +206,7 @@ fn text(m: &Model, derived: &Derived, trace: bool, route: Route) -> String {
 /// The `outputs:` block (empty without `[outputs]`).
 fn outputs_text(m: &Model) -> String {
     let mut s = String::new();
-    let outputs = outputs::outputs(m);
+    let outputs = crate::derivation::outputs(m);
     if !outputs.is_empty() {
         let _ = writeln!(s, "outputs:");
         for (name, e) in &outputs {
@@ -336,7 +300,7 @@ fn latex(m: &Model, derived: &Derived) -> String {
     }
     .into_iter()
     .chain(
-        outputs::outputs(m)
+        crate::derivation::outputs(m)
             .iter()
             .map(|(name, e)| format!("{} &= {}", to_latex(&Expr::sym(*name)), to_latex(e))),
     )
@@ -349,55 +313,4 @@ fn latex(m: &Model, derived: &Derived) -> String {
     let _ = writeln!(s, "{}", rows.join(" \\\\\n"));
     let _ = writeln!(s, "\\end{{aligned}}\n\\]");
     s
-}
-
-fn json(m: &Model, derived: &Derived) -> JsonModel {
-    let (eom, form) = match derived {
-        Derived::Explicit(eom) => (Some(eom), None),
-        Derived::MassMatrix(form) => (None, Some(form)),
-    };
-    let matrix = form.map(mass_matrix::json_matrix);
-    let reactions = match derived {
-        Derived::Explicit(eom) => &eom.reactions,
-        Derived::MassMatrix(form) => &form.reactions,
-    };
-    JsonModel {
-        model: m.name.clone(),
-        source: m.source.clone(),
-        system: {
-            let mut systems: Vec<&str> = Vec::new();
-            for p in &m.problem.particles {
-                if !systems.contains(&p.placement.system.name()) {
-                    systems.push(p.placement.system.name());
-                }
-            }
-            systems.join(", ")
-        },
-        free_coordinates: derived.free_coordinates().iter().map(|s| s.to_string()).collect(),
-        form: form.map(|_| "mass-matrix"),
-        equations: eom.map(json_equations),
-        accelerations: matrix.as_ref().map(|m| m.0.clone()),
-        mass_matrix: matrix.as_ref().map(|m| m.1.clone()),
-        forcing: matrix.map(|m| m.2),
-        reactions: reactions
-            .iter()
-            .map(|r| JsonNamedExpr { name: r.name.to_string(), expr: r.expr.to_string() })
-            .collect(),
-        outputs: outputs::outputs(m)
-            .iter()
-            .map(|(name, e)| JsonNamedExpr { name: name.to_string(), expr: e.to_string() })
-            .collect(),
-        parameters: m.parameters.iter().map(|(s, v)| (s.to_string(), *v)).collect(),
-    }
-}
-
-fn json_equations(eom: &EquationsOfMotion) -> Vec<JsonEquation> {
-    eom.equations
-        .iter()
-        .map(|e| JsonEquation {
-            coordinate: e.coordinate.to_string(),
-            lhs: e.coordinate.derivative().derivative().to_string(),
-            rhs: e.rhs.to_string(),
-        })
-        .collect()
 }

@@ -7,9 +7,9 @@
 //! a family `2*pi*n` at `n = 0`). Models with implicit constraints are refused (the
 //! linearisation must be taken on the constraint, not done yet).
 
+use crate::analysis::{Options, System, analyze, analyze_mass_matrix, linearized};
 use anyhow::{Context, bail};
 use clap::Args;
-use motus_analysis::{Options, System, analyze, analyze_mass_matrix, linearized};
 use motus_expr::{Expr, Symbol};
 use motus_model::{Model, derive_model};
 use std::io::Write;
@@ -49,7 +49,7 @@ pub fn run(args: &LinearizeArgs, out: &mut dyn Write, err: &mut dyn Write) -> an
             return Ok(1);
         }
     };
-    let system = System::from_model(&model, &eom).map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+    let system = crate::analysis::system(&model, &eom).map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
     let point = match args.about.trim().strip_prefix("equilibrium:") {
         Some(n) => equilibrium(&model, &eom, n)?,
         None => given_point(&args.about, &system.coordinates)?,

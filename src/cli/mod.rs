@@ -16,7 +16,7 @@ mod derive;
 // `motus new`: a commented template model.
 mod new;
 // `motus report`: one self-contained HTML page of a model.
-mod report;
+pub mod report;
 // `motus schema`: the JSON Schema of the model format.
 mod schema;
 mod simplify;

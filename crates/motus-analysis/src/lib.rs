@@ -1,7 +1,7 @@
 //! motus-analysis: what the derived equations of motion mean (no IO).
 //!
 //! Given second-order equations `q_i'' = f_i(q, q', t)` (from [`motus_mechanics::derive`]),
-//! [`analyze`] reports
+//! [`analyze_system`] reports
 //!
 //! 1. the **relative equilibria** `f(q_E, 0) = 0` (6.100) ([`equilibria`](crate::Equilibrium)):
 //!    exactly where a formula applies (at-rest equations linear in the coordinates; one
@@ -69,8 +69,6 @@ pub use stability::{Class, classify};
 pub use system::{System, number};
 
 use motus_expr::{Expr, Symbol};
-use motus_mechanics::EquationsOfMotion;
-use motus_model::Model;
 use num_complex::Complex64;
 
 use crate::equilibria::{Ranges, equilibria};
@@ -129,7 +127,7 @@ pub struct Equilibrium {
     pub notes: Vec<String>,
 }
 
-/// Everything [`analyze`] finds.
+/// Everything [`analyze_system`] finds.
 #[derive(Clone, Debug)]
 pub struct Analysis {
     pub coordinates: Vec<Symbol>,
@@ -146,22 +144,8 @@ pub struct Analysis {
     pub alpha_beta_names: (String, String),
 }
 
-/// Analyse the equations `eom` derived from `model` (see the crate documentation).
-pub fn analyze(model: &Model, eom: &EquationsOfMotion, options: &Options) -> Result<Analysis, AnalysisError> {
-    analyze_system(&System::from_model(model, eom)?, options)
-}
-
-/// Analyse the mass-matrix form `M q'' = f` of `model` (a coupled chain, whose explicit solve
-/// is long): equilibria from `f(q, 0) = 0`, the linearisation `M(q_E)^-1` times `f`'s.
-pub fn analyze_mass_matrix(
-    model: &Model,
-    form: &motus_mechanics::MassMatrixForm,
-    options: &Options,
-) -> Result<Analysis, AnalysisError> {
-    analyze_system(&System::from_mass_matrix(model, form)?, options)
-}
-
-/// Analyse a system of equations (hand-built, or from [`System::from_model`]).
+/// Analyse a system of equations ([`System::from_equations`], [`System::from_mass_matrix`];
+/// the facade `motus::analysis` builds them from a model file).
 pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, AnalysisError> {
     let sys = system.with_substitutions(&options.set)?;
     let mut ranges = BTreeMap::new();

@@ -5,7 +5,6 @@ use std::collections::BTreeMap;
 
 use motus_expr::{Assumptions, BigRational, Expr, Kind, NormalForm, Normalizer, Symbol};
 use motus_mechanics::{EquationsOfMotion, MassMatrixForm};
-use motus_model::Model;
 use motus_simplify::{Config, simplify};
 
 use crate::AnalysisError;
@@ -36,27 +35,6 @@ pub struct System {
 }
 
 impl System {
-    /// The system of a model and its derived equations: the model's time, parameter values,
-    /// assumptions and `[initial]` values (symbolic where the file writes an expression).
-    pub fn from_model(model: &Model, eom: &EquationsOfMotion) -> Result<System, AnalysisError> {
-        // an initial value written as an expression stays symbolic; a number is exact
-        let initial = model
-            .initial
-            .iter()
-            .map(|(s, v)| match model.initial_expressions.iter().find(|(q, _)| q == s) {
-                Some((_, e)) => (*s, e.clone()),
-                None => (*s, number(*v)),
-            })
-            .collect();
-        System::from_equations(
-            eom,
-            model.problem.time,
-            model.parameters.clone(),
-            model.problem.assumptions.clone(),
-            initial,
-        )
-    }
-
     /// The system of hand-built or derived equations, with the given context.
     pub fn from_equations(
         eom: &EquationsOfMotion,
@@ -81,23 +59,22 @@ impl System {
         Ok(system)
     }
 
-    /// The system of a model in the mass-matrix form `M(q, t) q'' = f(q, q', t)`.
-    pub fn from_mass_matrix(model: &Model, form: &MassMatrixForm) -> Result<System, AnalysisError> {
-        let initial = model
-            .initial
-            .iter()
-            .map(|(s, v)| match model.initial_expressions.iter().find(|(q, _)| q == s) {
-                Some((_, e)) => (*s, e.clone()),
-                None => (*s, number(*v)),
-            })
-            .collect();
+    /// The system of equations in the mass-matrix form `M(q, t) q'' = f(q, q', t)`, with the
+    /// given context.
+    pub fn from_mass_matrix(
+        form: &MassMatrixForm,
+        time: Symbol,
+        parameters: Vec<(Symbol, f64)>,
+        assumptions: Assumptions,
+        initial: Vec<(Symbol, Expr)>,
+    ) -> Result<System, AnalysisError> {
         let system = System {
-            time: model.problem.time,
+            time,
             coordinates: form.free_coordinates.clone(),
             rhs: form.forcing.clone(),
             mass_matrix: Some(form.mass_matrix.clone()),
-            parameters: model.parameters.clone(),
-            assumptions: model.problem.assumptions.clone(),
+            parameters,
+            assumptions,
             initial,
         };
         system.check_initial()?;

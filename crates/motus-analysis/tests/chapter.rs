@@ -4,10 +4,8 @@
 
 mod common;
 
-use common::{agrees_with_rk4, e, evaluate, example, hand_built, same, sym, system, with_value};
-use motus_analysis::{
-    Class, Options, Relation, System, Value, analyze, analyze_system, closed_form, linearized,
-};
+use common::{agrees_with_rk4, analyze, e, evaluate, example, hand_built, same, sym, system, with_value};
+use motus_analysis::{Class, Options, Relation, System, Value, analyze_system, closed_form, linearized};
 use motus_expr::{Assumptions, Expr};
 
 fn positive(names: &[&str]) -> Assumptions {

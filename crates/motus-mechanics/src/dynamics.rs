@@ -15,7 +15,8 @@ use std::borrow::Cow;
 use std::sync::OnceLock;
 
 use crate::constraints::{CONSTRAINT_ROW, Constraint};
-use crate::forces::{ALL_BASIS_NAMES, Context, ForceError, force_vector};
+pub use crate::error::{DeriveError, ForceAt, RowAt, ScalarRow};
+use crate::forces::{ALL_BASIS_NAMES, Context, force_vector};
 use crate::kinematics::{Coordinate, Frame, Kinematics, Placement, kinematics, kinematics_of_particles};
 use crate::{MechanicsError, Vector};
 
@@ -66,6 +67,8 @@ pub struct Reaction {
 /// One scalar component `lhs = rhs` of a particle's Newton–Euler law, for the trace.
 #[derive(Clone, Debug)]
 pub struct Component {
+    /// Which row this is (indices into the problem), for locating a failure.
+    pub row: ScalarRow,
     pub particle: String,
     /// The basis vector's name (`e_r`, `k`, …).
     pub basis: &'static str,
@@ -90,8 +93,9 @@ pub struct Component {
 
 impl Component {
     /// The row `phi'' = 0` of an implicit constraint (`particle` is `constraint NAME`).
-    fn constraint_row(c: &Constraint, phi_ddot: Expr, nz: &mut Normalizer<'_>) -> Component {
+    fn constraint_row(index: usize, c: &Constraint, phi_ddot: Expr, nz: &mut Normalizer<'_>) -> Component {
         Component {
+            row: ScalarRow::Constraint { constraint: index },
             // (a particle's name is a symbol: no particle is called `constraint NAME`)
             particle: format!("constraint {}", c.name),
             basis: CONSTRAINT_ROW,
@@ -104,6 +108,11 @@ impl Component {
             forces_as_written: Vec::new(),
             varying_mass: false,
         }
+    }
+
+    /// Where this row is and its names, for an error about it.
+    pub fn at(&self) -> RowAt {
+        RowAt { row: self.row, particle: self.particle.clone(), basis: self.basis }
     }
 
     /// `F_i`: the expression of [`Component::rhs_normal`].
@@ -147,42 +156,6 @@ pub struct EquationsOfMotion {
     pub reactions: Vec<Reaction>,
     /// The scalar equations before the solve, in particle and basis order.
     pub components: Vec<Component>,
-}
-
-/// Why a derivation failed.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-pub enum DeriveError {
-    #[error(transparent)]
-    Mechanics(#[from] MechanicsError),
-    #[error("in force `{force}` of particle `{particle}`: {error}")]
-    Force { particle: String, force: String, error: ForceError },
-    #[error("the equations are not linear in `{unknown}` (the {component}: {equation})")]
-    NotLinear { unknown: Symbol, component: String, equation: String },
-    #[error("the {component} reads `0 = {residual}`: nothing balances it")]
-    Inconsistent { component: String, residual: String },
-    #[error("`{unknown}` is not determined by the equations")]
-    Underdetermined { unknown: Symbol },
-}
-
-impl DeriveError {
-    /// A hint for the user.
-    pub fn hint(&self) -> Option<String> {
-        match self {
-            DeriveError::Inconsistent { .. } => Some(
-                "free a coordinate along this direction, or add an unknown reaction that acts along it"
-                    .into(),
-            ),
-            DeriveError::Underdetermined { .. } => {
-                Some("an unknown reaction must act along a direction whose coordinate is fixed".into())
-            }
-            DeriveError::NotLinear { .. } => Some(
-                "reactions and accelerations must enter linearly; products of unknowns cannot be solved for"
-                    .into(),
-            ),
-            DeriveError::Force { error, .. } => error.hint(),
-            DeriveError::Mechanics(_) => None,
-        }
-    }
 }
 
 /// The vectors a force may name for one particle: the basis vectors, `pos`, `vel`, the
@@ -283,8 +256,8 @@ pub(crate) fn newton_euler_components(
 
     let mut components = Vec::new();
     let mut merged = MapCache::default();
-    for (p, (_, k)) in problem.particles.iter().zip(&all) {
-        let (mass, loads) = particle_loads(p, k, &all, &td, &problem.assumptions)?;
+    for (index, (p, (_, k))) in problem.particles.iter().zip(&all).enumerate() {
+        let (mass, loads) = particle_loads((index, p), k, &all, &td, &problem.assumptions)?;
         // each force on the system's basis
         let mut raw_on_basis: Vec<(String, [Expr; 3])> = loads
             .iter()
@@ -318,6 +291,7 @@ pub(crate) fn newton_euler_components(
             std::array::from_fn(|i| &mass * &k.acceleration[i])
         };
         for (i, basis) in k.system.basis_names().into_iter().enumerate() {
+            let row = ScalarRow::Component { particle: index, basis: i };
             let forces: Vec<(String, Expr)> =
                 forces_on_basis.iter().map(|(n, f)| (n.clone(), f[i].clone())).collect();
             let rhs = Expr::add(forces.iter().map(|(_, f)| f.clone()).collect());
@@ -330,6 +304,7 @@ pub(crate) fn newton_euler_components(
                 .map(|(n, f)| (n.clone(), equal_factors_as_powers(&f[i], &mut merged)))
                 .collect();
             components.push(Component {
+                row,
                 particle: p.name.clone(),
                 basis,
                 lhs: normalizer.normal_expr(&lhs[i]),
@@ -345,9 +320,9 @@ pub(crate) fn newton_euler_components(
     }
 
     // each implicit constraint's row `phi'' = 0` (constraints.rs)
-    for c in &problem.constraints {
+    for (index, c) in problem.constraints.iter().enumerate() {
         let phi_ddot = crate::constraints::second_derivative(c, &problem.particles, &td)?;
-        components.push(Component::constraint_row(c, normalizer.normal_expr(&phi_ddot), normalizer));
+        components.push(Component::constraint_row(index, c, normalizer.normal_expr(&phi_ddot), normalizer));
     }
     Ok((free, components))
 }
@@ -522,7 +497,7 @@ fn equal_factors_as_powers(e: &Expr, cache: &mut MapCache) -> Expr {
 /// system's own basis for intrinsic coordinates without a path), with fixed coordinates and
 /// their rates replaced by their values and `speed` in the mass by the speed.
 fn particle_loads(
-    p: &Particle,
+    (index, p): (usize, &Particle),
     k: &Kinematics,
     all: &[(String, Kinematics)],
     td: &TimeDerivative<'_>,
@@ -551,10 +526,10 @@ fn particle_loads(
         assumptions,
     };
     let mut loads = Vec::with_capacity(p.forces.len());
-    for f in &p.forces {
+    for (i, f) in p.forces.iter().enumerate() {
         let v = force_vector(&f.expr, &cx).map_err(|error| DeriveError::Force {
-            particle: p.name.clone(),
-            force: f.name.clone(),
+            at: ForceAt { particle: index, force: i },
+            names: Box::new((p.name.clone(), f.name.clone())),
             error,
         })?;
         loads.push((f.name.clone(), v.map(at_fixed)));
@@ -592,7 +567,7 @@ pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveErro
     };
     let all = [(p.name.clone(), k.clone())];
     let td = TimeDerivative { time: problem.time, coordinates: &k.free };
-    let (mass, loads) = particle_loads(p, &k, &all, &td, &problem.assumptions)?;
+    let (mass, loads) = particle_loads((0, p), &k, &all, &td, &problem.assumptions)?;
     let h = x.cross(&v.scale(&mass));
     let mut h_dot =
         h.try_map(|e| e.time_derivative(&td)).map_err(|e| MechanicsError::Differentiation(e.to_string()))?;
@@ -610,6 +585,7 @@ pub fn moment_of_momentum(problem: &Problem) -> Result<Vec<Equation>, DeriveErro
         .into_iter()
         .enumerate()
         .map(|(i, basis)| Component {
+            row: ScalarRow::Moment { particle: 0, axis: i },
             particle: p.name.clone(),
             basis,
             lhs: normalizer.normal_expr(&h_dot.0[i]),
@@ -663,12 +639,6 @@ fn solve_linear(
     unknowns: &[Symbol],
     nz: &mut Normalizer<'_>,
 ) -> Result<Vec<(Symbol, NormalForm)>, DeriveError> {
-    let name = |c: &Component| match c.basis {
-        CONSTRAINT_ROW => {
-            format!("second time derivative of constraint `{}`", c.particle.trim_start_matches("constraint "))
-        }
-        _ => format!("`{}` component of particle `{}`", c.basis, c.particle),
-    };
     // rows: coefficients of the unknowns (`None`: zero, which most are in a large system), and
     // the right side b in A u = b (a row's right side is often a component's, unchanged);
     // row i is component i
@@ -696,7 +666,7 @@ fn solve_linear(
                 if !nz.normalize(&dd).is_zero() {
                     return Err(DeriveError::NotLinear {
                         unknown: *v,
-                        component: name(c),
+                        at: c.at(),
                         equation: format!("{} = {}", c.lhs, c.rhs()),
                     });
                 }
@@ -723,10 +693,9 @@ fn solve_linear(
     // the first nonzero pivot of each column (deterministic)
     let echelon = linsolve::reduce(nz, rows, unknowns.len(), |_| (0, 0));
     echelon.solution().map(|values| unknowns.iter().copied().zip(values).collect()).map_err(|why| match why {
-        Unsolvable::Inconsistent { row, residual } => DeriveError::Inconsistent {
-            component: name(&components[row]),
-            residual: residual.to_expr().to_string(),
-        },
+        Unsolvable::Inconsistent { row, residual } => {
+            DeriveError::Inconsistent { at: components[row].at(), residual: residual.to_expr().to_string() }
+        }
         Unsolvable::Underdetermined { column } => DeriveError::Underdetermined { unknown: unknowns[column] },
     })
 }

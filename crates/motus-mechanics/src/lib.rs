@@ -8,6 +8,7 @@
 
 pub mod constraints;
 pub mod dynamics;
+mod error;
 pub mod forces;
 pub mod frames;
 pub mod kinematics;
@@ -18,8 +19,8 @@ mod vector;
 
 pub use constraints::Constraint;
 pub use dynamics::{
-    Component, DeriveError, Equation, EquationsOfMotion, Force, Particle, Problem, Reaction, derive,
-    moment_of_momentum,
+    Component, DeriveError, Equation, EquationsOfMotion, Force, ForceAt, Particle, Problem, Reaction, RowAt,
+    ScalarRow, derive, moment_of_momentum,
 };
 pub use forces::{ForceError, ForceErrorKind};
 pub use kinematics::{

@@ -73,7 +73,6 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
     let (free, components) = newton_euler_components(problem, &mut nz)?;
     let accelerations: Vec<Symbol> = free.iter().map(|q| q.derivative().derivative()).collect();
     let reactions = &problem.unknowns;
-    let name = |c: &Component| format!("`{}` component of particle `{}`", c.basis, c.particle);
     let diff =
         |e: &Expr, u: Symbol| e.diff(u).map_err(|err| MechanicsError::Differentiation(err.to_string()));
 
@@ -96,7 +95,7 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
                 if !nz.normalize(&diff(&d, *v)?).is_zero() {
                     return Err(DeriveError::NotLinear {
                         unknown: *v,
-                        component: name(c),
+                        at: c.at(),
                         equation: format!("{} = {}", c.lhs, c.rhs()),
                     });
                 }
@@ -163,7 +162,6 @@ fn eliminate(
     accelerations: &[Symbol],
     components: &[Component],
 ) -> Result<MatrixAndReactions, DeriveError> {
-    let name = |c: &Component| format!("`{}` component of particle `{}`", c.basis, c.particle);
     let diff =
         |e: &Expr, u: Symbol| e.diff(u).map_err(|err| MechanicsError::Differentiation(err.to_string()));
     let reaction_values = read_reactions(nz, &rows, reactions)?;
@@ -181,7 +179,7 @@ fn eliminate(
         }
         if m_row.iter().all(NormalForm::is_zero) {
             return Err(DeriveError::Inconsistent {
-                component: name(&components[*input]),
+                at: components[*input].at(),
                 residual: g_expr.to_string(),
             });
         }
@@ -205,13 +203,12 @@ fn independent_rows(
     equations: &[(usize, NormalForm)],
     components: &[Component],
 ) -> Result<Vec<(Vec<NormalForm>, NormalForm)>, DeriveError> {
-    let name = |c: &Component| format!("`{}` component of particle `{}`", c.basis, c.particle);
     let dense: Vec<Row<'static>> = rows.iter().map(|(m, f)| Row::dense(m.clone(), f.clone())).collect();
     let echelon = linsolve::reduce(nz, dense, accelerations.len(), |_| (0, 0));
     if let Some(row) = echelon.inconsistent() {
         let at = echelon.order.iter().position(|&i| i == row).expect("a row");
         return Err(DeriveError::Inconsistent {
-            component: name(&components[equations[row].0]),
+            at: components[equations[row].0].at(),
             residual: echelon.rows[at].rhs.to_expr().to_string(),
         });
     }

@@ -97,10 +97,7 @@ fn inconsistent_without_a_normal_reaction() {
     let placement = Placement::free(SystemKind::Cartesian).fix("z", Expr::zero());
     let pr = problem(placement, "m", &[("weight", "-m*g*k")], &[], &["m", "g"]);
     let err = derive(&pr).unwrap_err();
-    assert!(
-        matches!(&err, DeriveError::Inconsistent { component, .. } if component.starts_with("`k`")),
-        "{err}"
-    );
+    assert!(matches!(&err, DeriveError::Inconsistent { at, .. } if at.basis == "k"), "{err}");
     assert_eq!(err.to_string(), "the `k` component of particle `P` reads `0 = -g*m`: nothing balances it");
 }
 

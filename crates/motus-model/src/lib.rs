@@ -38,13 +38,16 @@ pub use motus_mechanics;
 pub use read::{Setting, SimulateSettings};
 
 use motus_expr::{Expr, Span, Symbol};
-use motus_mechanics::{DeriveError, EquationsOfMotion, MechanicsError, Problem, SystemKind, derive};
+use motus_mechanics::{
+    DeriveError, EquationsOfMotion, MechanicsError, Problem, ScalarRow, SystemKind, derive,
+};
 
-/// A parameter as declared: its default value and what the file says of it.
+/// What the file declares of a parameter besides its value: the unit, the description, the
+/// sign. The value is kept in one place only, [`Model::parameters`] (which `--set` and sweeps
+/// change), so the two never disagree.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParameterInfo {
     pub symbol: Symbol,
-    pub value: f64,
     /// The unit, as written.
     pub unit: Option<String>,
     /// The unit's dimension: expressions are checked against it.
@@ -123,9 +126,11 @@ pub struct Model {
     /// What [`motus_mechanics::derive`] needs: the one particle `P` of a model with top-level
     /// `[coordinates]` and `[forces]`, or the particles of `[particles.NAME]`, in order.
     pub problem: Problem,
-    /// Each parameter and its default value, in the order of the file.
+    /// Each parameter and its value, in the order of the file: the one place a parameter's
+    /// value is kept.
     pub parameters: Vec<(Symbol, f64)>,
-    /// Each parameter's unit, description and sign, in the same order.
+    /// Each parameter's unit, description and sign (no value), in the order of the file; look
+    /// one up by its symbol with [`Model::parameter_declaration`].
     pub parameter_info: Vec<ParameterInfo>,
     /// Each unknown reaction and its description.
     pub unknowns: Vec<(Symbol, String)>,
@@ -189,6 +194,11 @@ pub fn derive_model_by_moment(model: &Model) -> Result<EquationsOfMotion, ModelE
 }
 
 impl Model {
+    /// The declaration of parameter `s` (unit, description, sign), if it is one.
+    pub fn parameter_declaration(&self, s: Symbol) -> Option<&ParameterInfo> {
+        self.parameter_info.iter().find(|p| p.symbol == s)
+    }
+
     /// Re-evaluate the `[initial]` values written as expressions at the current parameter
     /// values (after a change of the parameters), and return the first that has no finite
     /// value there, if one has not (the previous value is then kept).
@@ -226,48 +236,79 @@ impl Model {
             .unwrap_or_else(|| particles.first().map(|p| p.forces).unwrap_or_default())
     }
 
-    /// The index of the particle a component (`` `k` component of particle `A` ``) is about.
-    fn particle_of(&self, component: &str) -> usize {
-        let name = component.split('`').nth(3).unwrap_or("");
-        self.problem.particles.iter().position(|p| p.name == name).unwrap_or(0)
+    /// The message's name of a row of the solve: "the `k` component of particle `A`" ("the `k`
+    /// component" in a one-particle model), or the constraint's.
+    fn row_text(&self, row: ScalarRow) -> String {
+        let particles = &self.problem.particles;
+        let (particle, basis) = match row {
+            ScalarRow::Constraint { constraint } => {
+                let name = self.problem.constraints.get(constraint).map(|c| c.name.as_str()).unwrap_or("");
+                return format!("second time derivative of constraint `{name}`");
+            }
+            ScalarRow::Component { particle, basis } => {
+                let names = particles.get(particle).map(|p| p.placement.system.basis_names());
+                (particle, names.and_then(|n| n.get(basis).copied()).unwrap_or(""))
+            }
+            ScalarRow::Moment { particle, axis } => {
+                (particle, ["i", "j", "k"].get(axis).copied().unwrap_or(""))
+            }
+        };
+        match (self.has_named_particles(), particles.get(particle)) {
+            (true, Some(p)) => format!("`{basis}` component of particle `{}`", p.name),
+            _ => format!("`{basis}` component"),
+        }
     }
 
-    /// A derivation failure as an error located in the file.
+    /// The coordinate along a row's direction, with its `fixed` key's place, when it is fixed.
+    fn fixed_along(&self, row: ScalarRow) -> Option<(Symbol, Span)> {
+        let (particle, direction) = match row {
+            ScalarRow::Component { particle, basis } => (particle, Some(basis)),
+            // the moment's axis is a coordinate's direction only in Cartesian coordinates
+            ScalarRow::Moment { particle, axis } => {
+                let system = self.problem.particles.get(particle)?.placement.system;
+                (particle, (system == SystemKind::Cartesian).then_some(axis))
+            }
+            ScalarRow::Constraint { .. } => return None,
+        };
+        let coordinate = self.problem.particles.get(particle)?.placement.coordinates.get(direction?)?.0;
+        let spans = self.spans.particles.get(particle)?;
+        spans.fixed.iter().find(|(s, _)| *s == coordinate).copied()
+    }
+
+    /// A derivation failure as an error located in the file: the indices the failure carries
+    /// (particle, basis vector, constraint, force) are mapped to the spans of the file.
     fn locate(&self, e: DeriveError) -> ModelError {
         let file = self.file.clone();
         let hint = e.hint();
-        // a one-particle model: "the `k` component", not "… of particle `P`"
-        let particle = format!(" of particle `{}`", read::PARTICLE);
-        let named = self.has_named_particles();
-        let short = |component: String| if named { component } else { component.replace(&particle, "") };
         let first = self.spans.particles.first().cloned().unwrap_or_default();
         match e {
-            DeriveError::Force { force, error, .. } => ModelError::Force { file, force, error },
-            DeriveError::NotLinear { unknown, component, equation } => ModelError::NotLinear {
+            DeriveError::Force { at, error, .. } => {
+                let force = self.problem.particles[at.particle].forces[at.force].name.clone();
+                ModelError::Force { file, force, error }
+            }
+            DeriveError::NotLinear { unknown, at, equation } => ModelError::NotLinear {
                 file,
                 unknown,
-                component: short(component),
+                component: self.row_text(at.row),
                 equation,
                 span: self.where_used(unknown),
                 hint,
             },
-            DeriveError::Inconsistent { component, residual } => {
-                let index = self.particle_of(&component);
-                let spans = self.spans.particles.get(index).cloned().unwrap_or_default();
-                let placement = &self.problem.particles[index].placement;
-                // the basis vector is the first `…` of "`k` component of particle `P`"
-                let basis = component.split('`').nth(1).unwrap_or("").to_owned();
-                let at = placement.system.basis_names().iter().position(|b| *b == basis);
-                let coordinate = at.and_then(|i| placement.coordinates.get(i)).map(|(c, _)| *c);
-                let fixed = coordinate
-                    .and_then(|c| spans.fixed.iter().find(|(s, _)| *s == c))
-                    .map(|(s, at)| (*s, *at));
+            DeriveError::Inconsistent { at, residual } => {
+                let span = match at.row {
+                    ScalarRow::Constraint { constraint } => {
+                        self.spans.constraints.get(constraint).map(|(_, s)| *s).unwrap_or(first.forces)
+                    }
+                    ScalarRow::Component { particle, .. } | ScalarRow::Moment { particle, .. } => {
+                        self.spans.particles.get(particle).map(|p| p.forces).unwrap_or(first.forces)
+                    }
+                };
                 ModelError::Inconsistent {
                     file,
-                    component: short(component),
+                    component: self.row_text(at.row),
                     residual,
-                    span: spans.forces,
-                    fixed,
+                    span,
+                    fixed: self.fixed_along(at.row),
                     hint,
                 }
             }

@@ -534,21 +534,15 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         for (k, v) in entries(r.table("parameters", item)?) {
             let symbol = r.name(k, "a parameter")?;
             let key = k.get_ref().to_string();
-            let mut info = ParameterInfo {
-                symbol,
-                value: 0.0,
-                unit: None,
-                dimension: None,
-                about: None,
-                positive: true,
-            };
+            let value: f64;
+            let mut info = ParameterInfo { symbol, unit: None, dimension: None, about: None, positive: true };
             match v.get_ref() {
                 DeValue::Table(t) => {
-                    let mut value = None;
+                    let mut given = None;
                     for (pk, pv) in entries(t) {
                         let field = format!("{key}.{}", pk.get_ref());
                         match pk.get_ref().as_ref() {
-                            "value" => value = Some(r.number(&field, pv)?),
+                            "value" => given = Some(r.number(&field, pv)?),
                             "unit" => {
                                 let text = r.string(&field, pv)?;
                                 info.dimension = Some(r.unit("parameter", &key, text, pv)?);
@@ -571,7 +565,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
                             }
                         }
                     }
-                    info.value = value.ok_or_else(|| ModelError::MissingKey {
+                    value = given.ok_or_else(|| ModelError::MissingKey {
                         file: file.clone(),
                         key: "value",
                         place: format!("in parameter `{key}`"),
@@ -579,12 +573,12 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
                         hint: format!("give the parameter's value: `{key} = {{ value = 1.0 }}`"),
                     })?;
                 }
-                _ => info.value = r.number(&key, v)?,
+                _ => value = r.number(&key, v)?,
             }
             if info.positive {
                 positive.push(symbol);
             }
-            parameters.push((symbol, info.value));
+            parameters.push((symbol, value));
             r.parameters.push(symbol);
             r.parameter_set.insert(symbol);
             parameter_info.push(info);

@@ -5,7 +5,7 @@ use motus_expr::{Expr, Symbol, to_latex};
 use motus_model::motus_mechanics::MassMatrixForm;
 use std::fmt::Write as _;
 
-pub(crate) use crate::derivation::{Derived, largest_coupled_block};
+pub(crate) use crate::derivation::Derived;
 
 /// Row `i` of `M q'' = f` as its left side `sum_j M_ij q_j''` (zero entries left out).
 fn row_lhs(form: &MassMatrixForm, i: usize) -> Expr {
@@ -49,13 +49,4 @@ pub fn latex_rows(form: &MassMatrixForm) -> Vec<String> {
     let reactions =
         form.reactions.iter().map(|r| format!("{} &= {}", to_latex(&Expr::sym(r.name)), to_latex(&r.expr)));
     rows.chain(reactions).collect()
-}
-
-/// `M` row by row and `f`, as text, for `--format json`.
-pub fn json_matrix(form: &MassMatrixForm) -> (Vec<String>, Vec<Vec<String>>, Vec<String>) {
-    (
-        form.accelerations().iter().map(Symbol::to_string).collect(),
-        form.mass_matrix.iter().map(|row| row.iter().map(Expr::to_string).collect()).collect(),
-        form.forcing.iter().map(Expr::to_string).collect(),
-    )
 }

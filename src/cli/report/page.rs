@@ -2,11 +2,11 @@
 //! ([`xml_text`]), the equations as MathML, nothing fetched and no script.
 
 use super::Captured;
+use crate::analysis::{AnalysedForm, Analysis, Options, Value, analyze, analyze_mass_matrix, format_number};
 use crate::cli::derive::mass_matrix::Derived;
-use motus_analysis::{Analysis, Options, Value, analyze, analyze_mass_matrix, format_number};
 use motus_expr::print::mathml::{math_block, math_inline, symbol_mathml, to_mathml, xml_text};
 use motus_expr::{Expr, Symbol};
-use motus_model::Model;
+use motus_model::{Model, ModelError};
 use std::fmt::Write as _;
 
 /// What the page is made of.
@@ -15,8 +15,10 @@ pub(crate) struct Parts<'a> {
     /// The model file as written.
     pub(crate) source: &'a str,
     pub(crate) derived: &'a Derived,
-    /// `motus derive --trace`.
-    pub(crate) trace: &'a Captured,
+    /// The form `motus analyze` works on (from the same derivations), or why none.
+    pub(crate) analysis: Result<AnalysedForm, ModelError>,
+    /// `motus derive --trace`'s text.
+    pub(crate) trace: &'a str,
     /// `motus simulate --plot` and the SVG it wrote.
     pub(crate) simulation: &'a Captured,
     pub(crate) svg: Option<&'a str>,
@@ -45,7 +47,7 @@ fn acceleration(q: Symbol) -> String {
     symbol_mathml(q.derivative().derivative())
 }
 
-fn equations(s: &mut String, derived: &Derived) {
+fn equations(s: &mut String, model: &Model, derived: &Derived) {
     s.push_str("<section id=\"equations\"><h2>Equations of motion</h2>\n");
     match derived {
         Derived::Explicit(eom) => {
@@ -80,6 +82,14 @@ fn equations(s: &mut String, derived: &Derived) {
                     s.push_str(&equation(&symbol_mathml(r.name), &r.expr));
                 }
             }
+        }
+    }
+    // `[outputs]`, as `motus derive` prints them
+    let outputs = crate::derivation::outputs(model);
+    if !outputs.is_empty() {
+        s.push_str("<h3>Outputs</h3>\n");
+        for (name, e) in &outputs {
+            s.push_str(&equation(&symbol_mathml(*name), e));
         }
     }
     s.push_str("</section>\n");
@@ -168,17 +178,18 @@ fn analysis_tables(s: &mut String, analysis: &Analysis) {
     }
 }
 
-fn analysis(s: &mut String, model: &Model) {
+fn analysis(s: &mut String, model: &Model, form: &Result<AnalysedForm, ModelError>) {
     s.push_str("<section id=\"analysis\"><h2>Analysis</h2>\n");
     // the form `motus analyze` works on (the mass-matrix form of linked particles; refused,
     // with the reason, for [constraints] and equations too large to analyse)
-    use crate::cli::analyze::{Form, choose_form};
-    let result = match choose_form(model) {
+    let result = match form {
         Err(e) => Err(e.to_string()),
-        Ok(Form::Refused(why)) => Err(why),
-        Ok(Form::Explicit(eom)) => analyze(model, &eom, &Options::default()).map_err(|e| e.to_string()),
-        Ok(Form::MassMatrix(form)) => {
-            analyze_mass_matrix(model, &form, &Options::default()).map_err(|e| e.to_string())
+        Ok(AnalysedForm::Refused(why)) => Err(why.clone()),
+        Ok(AnalysedForm::Explicit(eom)) => {
+            analyze(model, eom, &Options::default()).map_err(|e| e.to_string())
+        }
+        Ok(AnalysedForm::MassMatrix(form)) => {
+            analyze_mass_matrix(model, form, &Options::default()).map_err(|e| e.to_string())
         }
     };
     match result {
@@ -242,15 +253,11 @@ pub(crate) fn html(parts: &Parts) -> String {
         if free.is_empty() { "none".to_owned() } else { free.join(", ") }
     );
     s.push_str("<nav><a href=\"#equations\">Equations</a> · <a href=\"#analysis\">Analysis</a> · <a href=\"#trajectory\">Trajectory</a> · <a href=\"#derivation\">Derivation</a> · <a href=\"#model\">Model file</a></nav>\n");
-    equations(&mut s, parts.derived);
-    analysis(&mut s, m);
+    equations(&mut s, m, parts.derived);
+    analysis(&mut s, m, &parts.analysis);
     trajectory(&mut s, parts.simulation, parts.svg);
     s.push_str("<section id=\"derivation\"><h2>Derivation (<code>motus derive --trace</code>)</h2>\n");
-    if parts.trace.code == 0 {
-        s.push_str(&pre(&parts.trace.out));
-    } else {
-        s.push_str(&pre(&parts.trace.err));
-    }
+    s.push_str(&pre(parts.trace));
     s.push_str("</section>\n<section id=\"model\"><h2>Model file</h2>\n");
     s.push_str(&pre(parts.source));
     let _ = writeln!(

@@ -185,6 +185,17 @@ impl RowSink for LastTime<'_> {
 }
 
 pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<u8> {
+    run_derived(args, None, out, err)
+}
+
+/// [`run`] on equations derived already (`motus report` derives once for all its parts);
+/// `None`: derived here, in `--form`.
+pub(crate) fn run_derived(
+    args: &SimulateArgs,
+    derived: Option<&crate::simulation::Derivation>,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> anyhow::Result<u8> {
     // every path is checked before any work: a mistake found after an hour's run loses it
     let json_out = args.out.as_deref().map(out_format).transpose()?.unwrap_or(false);
     if let Some(path) = &args.plot
@@ -212,7 +223,10 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
     };
     let (model, settings) =
         settings_of(args)?.apply(model.inner()).map_err(|e| anyhow::anyhow!("{}", e.message()))?;
-    let prepared = crate::simulation::prepare_form(&model, args.form, &settings)?;
+    let prepared = match derived {
+        Some(derived) => crate::simulation::prepare_derived(&model, derived, &settings)?,
+        None => crate::simulation::prepare_form(&model, args.form, &settings)?,
+    };
     let request =
         plot::Request { vars: args.plot_vars.as_deref(), path: args.path.as_deref(), phase: args.phase };
     let plot = match &args.plot {

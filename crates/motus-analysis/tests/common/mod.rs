@@ -16,9 +16,41 @@ pub fn example(name: &str) -> (motus_model::Model, EquationsOfMotion) {
     (model, eom)
 }
 
+/// The system of a model and its derived equations: the model's time, parameter values,
+/// assumptions and `[initial]` values (symbolic where the file writes an expression), as
+/// `motus::analysis::system` builds it.
+pub fn model_system(model: &motus_model::Model, eom: &EquationsOfMotion) -> System {
+    let initial = model
+        .initial
+        .iter()
+        .map(|(s, v)| match model.initial_expressions.iter().find(|(q, _)| q == s) {
+            Some((_, e)) => (*s, e.clone()),
+            None => (*s, motus_analysis::number(*v)),
+        })
+        .collect();
+    System::from_equations(
+        eom,
+        model.problem.time,
+        model.parameters.clone(),
+        model.problem.assumptions.clone(),
+        initial,
+    )
+    .expect("system")
+}
+
+/// The system of a bundled example.
 pub fn system(name: &str) -> System {
     let (model, eom) = example(name);
-    System::from_model(&model, &eom).expect("system")
+    model_system(&model, &eom)
+}
+
+/// The analysis of a model's derived equations (`motus::analysis::analyze`).
+pub fn analyze(
+    model: &motus_model::Model,
+    eom: &EquationsOfMotion,
+    options: &motus_analysis::Options,
+) -> Result<motus_analysis::Analysis, motus_analysis::AnalysisError> {
+    motus_analysis::analyze_system(&model_system(model, eom), options)
 }
 
 pub fn e(s: &str) -> Expr {
