@@ -115,8 +115,9 @@ impl<'p> Quantities<'p> {
             .particles
             .iter()
             .zip(&self.all)
-            .map(|(p, (_, k))| {
-                let (mass, loads) = particle_loads(p, k, &self.all, &td, &self.problem.assumptions)
+            .enumerate()
+            .map(|(index, (p, (_, k)))| {
+                let (mass, loads) = particle_loads((index, p), k, &self.all, &td, &self.problem.assumptions)
                     .map_err(|e| QuantityError::Derive(e.to_string()))?;
                 Ok((p.name.as_str(), k, mass, loads))
             })

@@ -3,7 +3,7 @@
 //! uses).
 
 use super::mass_matrix::Derived;
-use super::outputs;
+use crate::derivation::outputs;
 use motus_expr::print::escape::visible;
 use motus_expr::print::sympy::{Sympy, SympyError, python_string};
 use motus_expr::{Expr, Symbol};
@@ -49,7 +49,7 @@ pub(super) fn script(m: &Model, derived: &Derived) -> Result<String, SympyError>
         let _ = writeln!(body, "    {}: {},", python_string(r.name.name()), p.expr(&r.expr)?);
     }
     body.push_str("}\noutputs = {\n");
-    for (name, e) in outputs::outputs(m) {
+    for (name, e) in outputs(m) {
         let _ = writeln!(body, "    {}: {},", python_string(name.name()), p.expr(&e)?);
     }
     body.push_str("}\n");

@@ -53,12 +53,20 @@ pub struct Binding {
 }
 
 /// The names SymPy's source uses itself, never a model's variable.
-const USED: [&str; 22] = [
+const USED: [&str; 30] = [
     "Abs",
+    "And",
     "Derivative",
     "Function",
+    "Heaviside",
     "Integer",
+    "LessThan",
+    "Max",
+    "Min",
+    "Or",
+    "Piecewise",
     "Rational",
+    "StrictLessThan",
     "Symbol",
     "acos",
     "asin",
@@ -259,6 +267,23 @@ impl Sympy {
                     Func::Log => "log",
                     Func::Abs => "Abs",
                     Func::Sign => "sign",
+                    Func::Min => "Min",
+                    Func::Max => "Max",
+                    Func::Less => "StrictLessThan",
+                    Func::LessEq => "LessThan",
+                    Func::And => "And",
+                    Func::Or => "Or",
+                    // step(0) = 1/2 in motus: SymPy's second argument is the value at 0
+                    Func::Step => {
+                        let u = self.at(&args[0], Prec::Sum)?;
+                        return Ok((format!("Heaviside({u}, Rational(1, 2))"), Prec::Atom));
+                    }
+                    Func::If => {
+                        let c = self.at(&args[0], Prec::Sum)?;
+                        let a = self.at(&args[1], Prec::Sum)?;
+                        let b = self.at(&args[2], Prec::Sum)?;
+                        return Ok((format!("Piecewise(({a}, {c}), ({b}, True))"), Prec::Atom));
+                    }
                     Func::Dot | Func::Cross | Func::Norm | Func::Unit => {
                         return Err(SympyError::VectorFunction(*f));
                     }
@@ -331,6 +356,21 @@ mod tests {
         assert!(pre.contains("phi = Function('phi')(t)\n"), "{pre}");
         assert!(pre.contains("g = Symbol('g')\n"), "{pre}");
         assert!(pre.contains("t = Symbol('t')\n"), "{pre}");
+    }
+
+    #[test]
+    fn switching_functions_are_sympy_piecewise_forms() {
+        // step(0) = 1/2 in motus, SymPy's Heaviside(u, 1/2); `a > b` is stored as `b < a`
+        assert_eq!(print("step(x - d)", &["x"]).0, "Heaviside(x - d, Rational(1, 2))");
+        let (s, pre) = print("if(x > 0 and x <= d, min(x, d), max(x, 0))", &["x"]);
+        assert!(s.starts_with("Piecewise(("), "{s}");
+        for name in ["And", "StrictLessThan", "LessThan", "Min", "Max", "True"] {
+            assert!(s.contains(name), "{name} in {s}");
+        }
+        assert!(pre.starts_with("from sympy import "), "{pre}");
+        for name in ["And", "Heaviside", "LessThan", "Max", "Min", "Piecewise", "StrictLessThan"] {
+            assert!(pre.lines().next().unwrap().contains(name), "{name} imported: {pre}");
+        }
     }
 
     #[test]
