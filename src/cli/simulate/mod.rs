@@ -127,45 +127,79 @@ pub struct SimulateArgs {
 
 /// The library's settings of the command line's flags (over `[simulate]`, as for any caller).
 fn settings_of(args: &SimulateArgs) -> anyhow::Result<crate::Settings> {
+    let native = if args.interpreter {
+        Some(false)
+    } else if args.jit {
+        Some(true)
+    } else {
+        None
+    };
+    settings_of_flags(&RunFlags {
+        set: &args.set,
+        stop_when: &args.stop_when,
+        t0: args.t0,
+        t_end: args.t_end,
+        dt: args.dt,
+        rtol: args.rtol,
+        atol: args.atol,
+        method: args.method.as_deref(),
+        max_steps: args.max_steps,
+        native,
+    })
+}
+
+/// The run-settings flags `simulate` and `sweep` share, as given.
+pub(crate) struct RunFlags<'a> {
+    pub(crate) set: &'a [String],
+    pub(crate) stop_when: &'a [String],
+    pub(crate) t0: Option<f64>,
+    pub(crate) t_end: Option<f64>,
+    pub(crate) dt: Option<f64>,
+    pub(crate) rtol: Option<f64>,
+    pub(crate) atol: Option<f64>,
+    pub(crate) method: Option<&'a str>,
+    pub(crate) max_steps: Option<usize>,
+    /// `Some(false)` for `--interpreter`, `Some(true)` for `--jit`, `None` for the default.
+    pub(crate) native: Option<bool>,
+}
+
+/// The library's settings of the shared run flags (range checks are the library's).
+pub(crate) fn settings_of_flags(flags: &RunFlags<'_>) -> anyhow::Result<crate::Settings> {
     let mut s = crate::Settings::default();
     s.from_command_line = true;
-    for set in &args.set {
+    for set in flags.set {
         let Some((name, value)) = set.split_once('=') else {
             bail!("--set {set}: expected NAME=VALUE, e.g. --set g=9.81");
         };
         let (name, value) = (name.trim(), value.trim());
-        let v: f64 = value
-            .parse()
-            .ok()
-            .filter(|v: &f64| v.is_finite())
-            .with_context(|| format!("--set {set}: `{value}` is not a finite number"))?;
+        let Some(v) = value.parse::<f64>().ok().filter(|v| v.is_finite()) else {
+            bail!("--set {set}: `{value}` is not a finite number");
+        };
         s = s.set_written(name, v, (set.clone(), value.to_owned()));
     }
-    for c in &args.stop_when {
+    for c in flags.stop_when {
         s = s.stop_when(c.as_str());
     }
     let numbers = [
-        (args.t0, crate::Settings::t0 as fn(crate::Settings, f64) -> crate::Settings),
-        (args.t_end, crate::Settings::t_end),
-        (args.dt, crate::Settings::dt),
-        (args.rtol, crate::Settings::rtol),
-        (args.atol, crate::Settings::atol),
+        (flags.t0, crate::Settings::t0 as fn(crate::Settings, f64) -> crate::Settings),
+        (flags.t_end, crate::Settings::t_end),
+        (flags.dt, crate::Settings::dt),
+        (flags.rtol, crate::Settings::rtol),
+        (flags.atol, crate::Settings::atol),
     ];
     for (value, setter) in numbers {
         if let Some(v) = value {
             s = setter(s, v);
         }
     }
-    if let Some(name) = &args.method {
+    if let Some(name) = flags.method {
         s = s.method_named(name);
     }
-    if let Some(n) = args.max_steps {
+    if let Some(n) = flags.max_steps {
         s = s.max_steps(n);
     }
-    if args.interpreter {
-        s = s.native(false);
-    } else if args.jit {
-        s = s.native(true);
+    if let Some(native) = flags.native {
+        s = s.native(native);
     }
     Ok(s)
 }

@@ -97,41 +97,16 @@ pub(super) fn shard(text: &str) -> anyhow::Result<(usize, usize)> {
 
 /// The settings every run shares.
 pub(super) fn settings_of(args: &SweepArgs) -> anyhow::Result<crate::Settings> {
-    let mut s = crate::Settings::default();
-    s.from_command_line = true;
-    for set in &args.set {
-        let Some((name, value)) = set.split_once('=') else {
-            bail!("--set {set}: expected NAME=VALUE, e.g. --set g=9.81");
-        };
-        let (name, value) = (name.trim(), value.trim());
-        let Some(v) = value.parse::<f64>().ok().filter(|v| v.is_finite()) else {
-            bail!("--set {set}: `{value}` is not a finite number");
-        };
-        s = s.set_written(name, v, (set.clone(), value.to_owned()));
-    }
-    for c in &args.stop_when {
-        s = s.stop_when(c.as_str());
-    }
-    let numbers = [
-        (args.t0, crate::Settings::t0 as fn(crate::Settings, f64) -> crate::Settings),
-        (args.t_end, crate::Settings::t_end),
-        (args.dt, crate::Settings::dt),
-        (args.rtol, crate::Settings::rtol),
-        (args.atol, crate::Settings::atol),
-    ];
-    for (value, setter) in numbers {
-        if let Some(v) = value {
-            s = setter(s, v);
-        }
-    }
-    if let Some(name) = &args.method {
-        s = s.method_named(name);
-    }
-    if let Some(n) = args.max_steps {
-        s = s.max_steps(n);
-    }
-    if args.interpreter {
-        s = s.native(false);
-    }
-    Ok(s)
+    crate::cli::simulate::settings_of_flags(&crate::cli::simulate::RunFlags {
+        set: &args.set,
+        stop_when: &args.stop_when,
+        t0: args.t0,
+        t_end: args.t_end,
+        dt: args.dt,
+        rtol: args.rtol,
+        atol: args.atol,
+        method: args.method.as_deref(),
+        max_steps: args.max_steps,
+        native: args.interpreter.then_some(false),
+    })
 }

@@ -128,7 +128,7 @@ impl Func {
     }
 
     /// Whether the function switches (jumps, or has a kink) where an argument crosses a
-    /// value: the solver must stop there (`sign`, `abs` included).
+    /// value: the solver must stop there (`sign` included; `abs`, continuous, is not).
     pub fn is_switching(self) -> bool {
         matches!(self, Func::Step | Func::Min | Func::Max | Func::If | Func::Sign)
     }
