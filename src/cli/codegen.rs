@@ -1,12 +1,17 @@
-//! `motus codegen MODEL [--lang rust|c] [--form auto|explicit|mass-matrix]`: the model's
-//! right-hand side (and its reactions) as straight-line source, the same computation as the
-//! compiled closure of `motus simulate`; in the mass-matrix form, a function that fills `M`
-//! and `f` and a right-hand side that solves `M q'' = f` (codegen/mass_matrix.rs).
+//! `motus codegen MODEL [--lang rust|c] [--form auto|explicit|mass-matrix] [--prefix NAME]
+//! [--header FILE.h] [--jacobian]`: the model's right-hand side (and its reactions) as
+//! straight-line source, the same computation as the compiled closure of `motus simulate`; in
+//! the mass-matrix form, a function that fills `M` and `f` and a right-hand side that solves
+//! `M q'' = f` (codegen/mass_matrix.rs); with `--jacobian`, `d(rhs)/dy` derived symbolically
+//! (codegen/jacobian.rs); with `--header`, the C declarations in a header the source includes
+//! (codegen/c_header.rs). docs/codegen.md is the user's guide.
 
+mod c_header;
+mod jacobian;
 mod mass_matrix;
 
 use clap::{Args, ValueEnum};
-use motus_compile::FirstOrderSystem;
+use motus_compile::{FirstOrderSystem, Tape};
 use motus_expr::print::escape::{code_comment, visible};
 use motus_model::derive_model;
 use std::io::Write;
@@ -24,6 +29,19 @@ pub struct CodegenArgs {
     /// when `M` couples 3 or more accelerations).
     #[arg(long, value_enum, default_value_t = Form::Auto)]
     form: Form,
+    /// Prefix every emitted function and constant with `NAME_` (`NAME_rhs`, `NAME_RHS_CACHE_LEN`),
+    /// so that the code of two models can be linked into one program. Lower-case ASCII letters,
+    /// digits and `_`, starting with a letter.
+    #[arg(long, value_name = "NAME")]
+    prefix: Option<String>,
+    /// C only: write the declarations (with the state and parameter layout) to FILE.h, which
+    /// the source includes by its file name.
+    #[arg(long, value_name = "FILE.h")]
+    header: Option<PathBuf>,
+    /// Also emit `jacobian(t, y, p, jac)`: `jac[i*n + j] = d dy_i / d y_j`, derived
+    /// symbolically (explicit form only).
+    #[arg(long)]
+    jacobian: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -39,21 +57,58 @@ enum Lang {
     C,
 }
 
-/// The source of `model`: `rhs(t, y, p, dy)` with `y = [q1, q1', …]`, then, when the model
-/// has unknown reactions, `reactions(t, y, p, out)`; a comment lists the state, parameter and
-/// reaction order and the parameters' values. Each function comes also in two parts with the
-/// same results, `rhs_prelude(p, cache)` once per parameter values (`sin(lambda)`, `g/l`) and
-/// `rhs_cached(t, y, p, cache, dy)` at every call.
-pub fn source(model: &motus_model::Model, c: bool) -> anyhow::Result<String> {
-    let eom = derive_model(model).map_err(|e| anyhow::anyhow!("{}", e.report()))?;
-    let system = FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameters)
-        .map_err(|e| anyhow::anyhow!("{}: cannot compile the equations: {e}", visible(model.file.name())))?;
-    let export = |tape: &motus_compile::Tape, name: &str| -> anyhow::Result<String> {
-        Ok(if c { tape.to_c_with_prelude(name)? } else { tape.to_rust_with_prelude(name)? })
-    };
-    // every header line is model text (name, source, file name, symbols): escaped so that
-    // it stays one comment line, whatever the model says
-    let mut header = vec![
+/// What the source is written for: the language and the prefix of every name.
+#[derive(Clone, Debug)]
+pub struct Target {
+    pub c: bool,
+    /// Empty, or `NAME` (already checked to be a lower-case identifier).
+    pub prefix: String,
+}
+
+impl Target {
+    /// The emitted name of the function `base`: `base`, or `PREFIX_base`.
+    pub fn name(&self, base: &str) -> String {
+        if self.prefix.is_empty() { base.to_owned() } else { format!("{}_{base}", self.prefix) }
+    }
+
+    /// `tape` as the function `name(base)` with its `_prelude` / `_cached` parts; in C,
+    /// `#include <math.h>` only before the `first` function of the file.
+    fn export(&self, tape: &Tape, base: &str, first: bool) -> anyhow::Result<String> {
+        let name = self.name(base);
+        let mut src = if self.c { tape.to_c_with_prelude(&name)? } else { tape.to_rust_with_prelude(&name)? };
+        if self.c && !first {
+            src = src.replacen("#include <math.h>\n", "", 1);
+        }
+        Ok(src)
+    }
+}
+
+/// One exported function of a tape (with its parts), for the C header.
+#[derive(Clone, Debug)]
+pub struct Exported {
+    pub name: String,
+    /// The cache length of its `_prelude` (at least 1, as the `#define` says).
+    pub cache_len: usize,
+}
+
+/// The generated code and what a C header declares of it.
+#[derive(Clone, Debug, Default)]
+pub struct Generated {
+    /// The source, from its first function on (the header lines are added by [`finish`]).
+    pub body: String,
+    /// The comment lines at the top (model text, escaped when written).
+    pub about: Vec<String>,
+    /// The tape functions, `void NAME(t, y, p, out)` and their parts.
+    pub tapes: Vec<Exported>,
+    /// Other C prototypes (`int rhs(...)` of the mass-matrix form), without the `;`.
+    pub prototypes: Vec<String>,
+    /// `(NAME, value)` of the layout's `#define`s (`N_STATES`, ...), without the prefix.
+    pub sizes: Vec<(&'static str, usize)>,
+}
+
+/// The first comment lines of a model's source: its name and source, the generator.
+fn about_model(model: &motus_model::Model) -> Vec<String> {
+    vec![
         [model.name.as_str(), model.source.as_str()]
             .iter()
             .filter(|t| !t.is_empty())
@@ -61,32 +116,115 @@ pub fn source(model: &motus_model::Model, c: bool) -> anyhow::Result<String> {
             .collect::<Vec<_>>()
             .join(" "),
         format!("generated by motus {} from {}", env!("CARGO_PKG_VERSION"), model.file.name()),
-        format!("y = [{}]", system.state_names().join(", ")),
-    ];
+    ]
+}
+
+fn parameter_line(model: &motus_model::Model) -> String {
     let params: Vec<String> = model.parameters.iter().map(|(p, v)| format!("{p} = {v:?}")).collect();
-    header.push(format!("p = [{}]", params.join(", ")));
+    format!("p = [{}]", params.join(", "))
+}
+
+/// The explicit form of `model`: `rhs(t, y, p, dy)` with `y = [q1, q1', …]`, then, when the
+/// model has unknown reactions, `reactions(t, y, p, out)`, then with `jacobian`
+/// `jacobian(t, y, p, jac)`; a comment lists the state, parameter and reaction order and the
+/// parameters' values. Each function comes also in two parts with the same results,
+/// `rhs_prelude(p, cache)` once per parameter values (`sin(lambda)`, `g/l`) and
+/// `rhs_cached(t, y, p, cache, dy)` at every call.
+pub fn explicit(
+    model: &motus_model::Model,
+    target: &Target,
+    with_jacobian: bool,
+) -> anyhow::Result<Generated> {
+    let eom = derive_model(model).map_err(|e| anyhow::anyhow!("{}", e.report()))?;
+    let system = FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameters)
+        .map_err(|e| anyhow::anyhow!("{}: cannot compile the equations: {e}", visible(model.file.name())))?;
+    let mut g = Generated { about: about_model(model), ..Generated::default() };
+    g.about.push(format!("y = [{}]", system.state_names().join(", ")));
+    g.about.push(parameter_line(model));
     if !system.reaction_names().is_empty() {
-        header.push(format!("reactions = [{}]", system.reaction_names().join(", ")));
+        g.about.push(format!("reactions = [{}]", system.reaction_names().join(", ")));
     }
+    let n = system.dimension();
+    g.sizes = vec![
+        ("N_STATES", n),
+        ("N_PARAMETERS", model.parameters.len()),
+        ("N_REACTIONS", system.reaction_names().len()),
+    ];
+    let mut tapes: Vec<(Tape, &str)> = vec![(system.tape().clone(), "rhs")];
+    if !system.reaction_names().is_empty() {
+        tapes.push((system.reaction_tape().clone(), "reactions"));
+    }
+    if with_jacobian {
+        let tape = jacobian::tape(model, &eom, system.tape().inputs())?;
+        g.about.push(format!("jacobian: jac[i*{n} + j] = d dy_i / d y_j (row-major {n}x{n})"));
+        tapes.push((tape, "jacobian"));
+    }
+    for (k, (tape, base)) in tapes.iter().enumerate() {
+        if k > 0 {
+            g.body.push('\n');
+        }
+        g.body.push_str(&target.export(tape, base, k == 0)?);
+        g.tapes.push(Exported { name: target.name(base), cache_len: tape.prelude().len().max(1) });
+    }
+    Ok(g)
+}
+
+/// The whole source: the comment lines, then (C with a header) `#include "HEADER"`, then the
+/// body.
+pub fn finish(g: &Generated, header_name: Option<&str>) -> String {
     let mut s = String::new();
-    for line in header {
-        s.push_str(&format!("// {}\n", code_comment(&line)));
+    for line in &g.about {
+        s.push_str(&format!("// {}\n", code_comment(line)));
     }
     s.push('\n');
-    s.push_str(&export(system.tape(), "rhs")?);
-    if !system.reaction_names().is_empty() {
-        s.push('\n');
-        let mut reactions = export(system.reaction_tape(), "reactions")?;
-        if c {
-            // one `#include <math.h>` is enough
-            reactions = reactions.replacen("#include <math.h>\n", "", 1);
-        }
-        s.push_str(&reactions);
+    if let Some(h) = header_name {
+        s.push_str(&format!("#include \"{h}\"\n"));
     }
-    Ok(s)
+    s.push_str(&g.body);
+    s
+}
+
+/// A prefix is a lower-case identifier (so that the Rust names stay snake case and the C
+/// macros, its upper-case form, stay distinct).
+fn check_prefix(prefix: &str) -> Result<(), String> {
+    let ok = prefix.chars().next().is_some_and(|c| c.is_ascii_lowercase())
+        && prefix.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
+    if ok {
+        Ok(())
+    } else {
+        Err(format!(
+            "error: --prefix {:?}: not a name for C and Rust functions\n  hint: lower-case ASCII letters, digits and `_`, starting with a letter (e.g. --prefix foucault)\n",
+            visible(prefix)
+        ))
+    }
 }
 
 pub fn run(args: &CodegenArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<u8> {
+    let c = args.lang == Lang::C;
+    let prefix = args.prefix.clone().unwrap_or_default();
+    if args.prefix.is_some()
+        && let Err(message) = check_prefix(&prefix)
+    {
+        write!(err, "{message}")?;
+        return Ok(2);
+    }
+    let header_name = match &args.header {
+        None => None,
+        Some(_) if !c => {
+            write!(err, "error: --header writes C declarations\n  hint: add --lang c\n")?;
+            return Ok(2);
+        }
+        Some(path) => match c_header::include_name(path) {
+            Ok(name) => Some(name),
+            Err(message) => {
+                write!(err, "{message}")?;
+                return Ok(2);
+            }
+        },
+    };
+    if let Some(path) = &args.header {
+        crate::cli::atomic::check_outputs(&[("--header", path)], &[("model", &args.model)])?;
+    }
     let model = match motus_model::load(&args.model) {
         Ok(m) => m,
         Err(e) => {
@@ -94,7 +232,6 @@ pub fn run(args: &CodegenArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
             return Ok(1);
         }
     };
-    let c = args.lang == Lang::C;
     let derived = match args.form {
         Form::Explicit => None,
         Form::MassMatrix => Some(motus_model::derive_model_mass_matrix(&model)),
@@ -104,14 +241,28 @@ pub fn run(args: &CodegenArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
             Err(e) => Some(Err(e)),
         },
     };
-    let text = match derived {
-        None => source(&model, c)?,
-        Some(Ok(form)) => mass_matrix::source(&model, &form, c)?,
+    let target = Target { c, prefix };
+    let generated = match derived {
+        None => explicit(&model, &target, args.jacobian)?,
+        Some(Ok(_)) if args.jacobian => {
+            write!(
+                err,
+                "error: {}: --jacobian is written for the explicit form, and this model is in the mass-matrix form\n  hint: add --form explicit\n",
+                visible(model.file.name())
+            )?;
+            return Ok(2);
+        }
+        Some(Ok(form)) => mass_matrix::source(&model, &form, &target)?,
         Some(Err(e)) => {
             write!(err, "{}", e.report())?;
             return Ok(1);
         }
     };
-    write!(out, "{text}")?;
+    if let (Some(path), Some(name)) = (&args.header, &header_name) {
+        let mut file = crate::cli::atomic::AtomicFile::create(path)?;
+        file.write_all(c_header::header(&generated, &target, name).as_bytes())?;
+        file.commit()?;
+    }
+    write!(out, "{}", finish(&generated, header_name.as_deref()))?;
     Ok(0)
 }

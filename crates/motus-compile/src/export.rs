@@ -276,6 +276,10 @@ impl Tape {
                         let _ = writeln!(w, "    (void){n};");
                     }
                 }
+                // a tape of no outputs (a prescribed motion's right-hand side) writes no `out`
+                if part != Part::Prelude && no == 0 {
+                    let _ = writeln!(w, "    (void)out;");
+                }
             }
         }
         src.push_str(&body);

@@ -9,18 +9,21 @@
 //!   status (on a singular `M`, `dy` is not written);
 //! - `reactions(t, yq, p, out)` when there are reactions, over `yq = [y…, q''…]`.
 
+use super::{Exported, Generated, Target, about_model, parameter_line};
 use motus_compile::MassMatrixSystem;
-use motus_expr::print::escape::{code_comment, visible};
+use motus_expr::print::escape::visible;
 use motus_model::motus_mechanics::MassMatrixForm;
 
-/// The C helpers for `n` coordinates.
-fn c_helpers(n: usize) -> String {
+/// The C helpers for `n` coordinates, named by `target`.
+fn c_helpers(n: usize, target: &Target) -> String {
+    let (solve, mmf, rhs) =
+        (target.name("solve_mass_matrix"), target.name("mass_matrix_and_forcing"), target.name("rhs"));
     format!(
         r#"
 /* M x = f in place (M row-major {n}x{n}, overwritten by its LU factors; f becomes x), by LU
    with partial pivoting. Returns 0, or 1 + the column without a pivot (|pivot| <= 1e-13 *
    max |M_ij|): M is singular there. */
-static int solve_mass_matrix(double *m, double *f) {{
+static int {solve}(double *m, double *f) {{
   const int n = {n};
   double scale = 0.0;
   for (int i = 0; i < n * n; i++) scale = fmax(scale, fabs(m[i]));
@@ -50,30 +53,32 @@ static int solve_mass_matrix(double *m, double *f) {{
   return 0;
 }}
 
-/* dy = [q1', q1'', ...] with q'' solving M q'' = f; the status of solve_mass_matrix (dy is
+/* dy = [q1', q1'', ...] with q'' solving M q'' = f; the status of {solve} (dy is
    not written when M is singular). */
-int rhs(double t, const double *y, const double *p, double *dy) {{
-  double buf[{len}];
-  mass_matrix_and_forcing(t, y, p, buf);
-  int status = solve_mass_matrix(buf, buf + {nn});
+int {rhs}(double t, const double *y, const double *p, double *dy) {{
+  double buf[{buf_len}]; /* (at least 1: C has no empty arrays) */
+  {mmf}(t, y, p, buf);
+  int status = {solve}(buf, buf + {nn});
   if (status != 0) return status;
   for (int i = 0; i < {n}; i++) {{ dy[2 * i] = y[2 * i + 1]; dy[2 * i + 1] = buf[{nn} + i]; }}
   return 0;
 }}
 "#,
         nn = n * n,
-        len = n * n + n
+        buf_len = (n * n + n).max(1)
     )
 }
 
-/// The Rust helpers for `n` coordinates.
-fn rust_helpers(n: usize) -> String {
+/// The Rust helpers for `n` coordinates, named by `target`.
+fn rust_helpers(n: usize, target: &Target) -> String {
+    let (solve, mmf, rhs) =
+        (target.name("solve_mass_matrix"), target.name("mass_matrix_and_forcing"), target.name("rhs"));
     format!(
         r#"
 /// `M x = f` in place (`m` row-major {n}x{n}, overwritten by its LU factors; `f` becomes `x`),
 /// by LU with partial pivoting: `Err(column)` where no pivot exceeds 1e-13 times the largest
 /// entry of `M` (singular).
-pub fn solve_mass_matrix(m: &mut [f64], f: &mut [f64]) -> Result<(), usize> {{
+pub fn {solve}(m: &mut [f64], f: &mut [f64]) -> Result<(), usize> {{
     let n = {n};
     let scale = m.iter().fold(0.0f64, |a, x| a.max(x.abs()));
     for k in 0..n {{
@@ -115,11 +120,11 @@ pub fn solve_mass_matrix(m: &mut [f64], f: &mut [f64]) -> Result<(), usize> {{
 
 /// `dy = [q1', q1'', …]` with `q''` solving `M q'' = f`; `Err(column)` where `M` is singular
 /// (`dy` not written).
-pub fn rhs(t: f64, y: &[f64], p: &[f64], dy: &mut [f64]) -> Result<(), usize> {{
+pub fn {rhs}(t: f64, y: &[f64], p: &[f64], dy: &mut [f64]) -> Result<(), usize> {{
     let mut buf = [0.0f64; {len}];
-    mass_matrix_and_forcing(t, y, p, &mut buf);
+    {mmf}(t, y, p, &mut buf);
     let (m, f) = buf.split_at_mut({nn});
-    solve_mass_matrix(m, f)?;
+    {solve}(m, f)?;
     for i in 0..{n} {{
         dy[2 * i] = y[2 * i + 1];
         dy[2 * i + 1] = f[i];
@@ -133,53 +138,54 @@ pub fn rhs(t: f64, y: &[f64], p: &[f64], dy: &mut [f64]) -> Result<(), usize> {{
 }
 
 /// The source of `form` (see the module's comment), with a header like the explicit form's.
-pub fn source(model: &motus_model::Model, form: &MassMatrixForm, c: bool) -> anyhow::Result<String> {
+pub fn source(
+    model: &motus_model::Model,
+    form: &MassMatrixForm,
+    target: &Target,
+) -> anyhow::Result<Generated> {
     let system = MassMatrixSystem::from_form(form, model.problem.time, &model.parameters).map_err(|e| {
         anyhow::anyhow!("{}: cannot compile the mass matrix: {e}", visible(model.file.name()))
     })?;
-    let export = |tape: &motus_compile::Tape, name: &str| -> anyhow::Result<String> {
-        Ok(if c { tape.to_c_with_prelude(name)? } else { tape.to_rust_with_prelude(name)? })
-    };
     let n = form.free_coordinates.len();
     let states: Vec<String> =
         form.free_coordinates.iter().flat_map(|q| [q.to_string(), q.derivative().to_string()]).collect();
     let accelerations: Vec<String> = form.accelerations().iter().map(|a| a.to_string()).collect();
-    let mut header = vec![
-        [model.name.as_str(), model.source.as_str()]
-            .iter()
-            .filter(|t| !t.is_empty())
-            .copied()
-            .collect::<Vec<_>>()
-            .join(" "),
-        format!("generated by motus {} from {}", env!("CARGO_PKG_VERSION"), model.file.name()),
-        format!("mass-matrix form M*q'' = f, q'' = [{}]", accelerations.join(", ")),
-        format!("y = [{}]", states.join(", ")),
-    ];
-    let params: Vec<String> = model.parameters.iter().map(|(p, v)| format!("{p} = {v:?}")).collect();
-    header.push(format!("p = [{}]", params.join(", ")));
-    header.push(format!("mass_matrix_and_forcing: out = [M row-major ({n}x{n}), f ({n})]"));
+    let mut g = Generated { about: about_model(model), ..Generated::default() };
+    g.about.push(format!("mass-matrix form M*q'' = f, q'' = [{}]", accelerations.join(", ")));
+    g.about.push(format!("y = [{}]", states.join(", ")));
+    g.about.push(parameter_line(model));
+    g.about.push(format!("mass_matrix_and_forcing: out = [M row-major ({n}x{n}), f ({n})]"));
     let reactions: Vec<String> = form.reactions.iter().map(|r| r.name.to_string()).collect();
     if !reactions.is_empty() {
-        header.push(format!(
+        g.about.push(format!(
             "reactions = [{}], over yq = [y, {}]",
             reactions.join(", "),
             accelerations.join(", ")
         ));
     }
-    let mut s = String::new();
-    for line in header {
-        s.push_str(&format!("// {}\n", code_comment(&line)));
+    g.sizes =
+        vec![("N_STATES", 2 * n), ("N_PARAMETERS", model.parameters.len()), ("N_REACTIONS", reactions.len())];
+    g.body.push_str(&target.export(system.tape(), "mass_matrix_and_forcing", true)?);
+    g.tapes.push(Exported {
+        name: target.name("mass_matrix_and_forcing"),
+        cache_len: system.tape().prelude().len().max(1),
+    });
+    if target.c {
+        g.body.push_str(&c_helpers(n, target));
+        g.prototypes.push(format!(
+            "int {}(double t, const double *y, const double *p, double *dy)",
+            target.name("rhs")
+        ));
+    } else {
+        g.body.push_str(&rust_helpers(n, target));
     }
-    s.push('\n');
-    s.push_str(&export(system.tape(), "mass_matrix_and_forcing")?);
-    s.push_str(&if c { c_helpers(n) } else { rust_helpers(n) });
     if !reactions.is_empty() {
-        s.push('\n');
-        let mut r = export(system.reaction_tape(), "reactions")?;
-        if c {
-            r = r.replacen("#include <math.h>\n", "", 1);
-        }
-        s.push_str(&r);
+        g.body.push('\n');
+        g.body.push_str(&target.export(system.reaction_tape(), "reactions", false)?);
+        g.tapes.push(Exported {
+            name: target.name("reactions"),
+            cache_len: system.reaction_tape().prelude().len().max(1),
+        });
     }
-    Ok(s)
+    Ok(g)
 }
