@@ -283,6 +283,15 @@ fn bad_prefix_and_header_names_are_diagnosed() {
         motus(&["codegen", &example("triple-pendulum.toml"), "--form", "mass-matrix", "--jacobian"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--form explicit"), "{err}");
+    // `auto` takes the explicit form for the Jacobian (the triple pendulum's auto form is the
+    // mass-matrix form)
+    let auto = codegen(&[&example("triple-pendulum.toml"), "--lang", "c"]);
+    assert!(auto.contains("mass_matrix_and_forcing("), "the auto form is the mass-matrix form");
+    let with_jacobian = codegen(&[&example("triple-pendulum.toml"), "--lang", "c", "--jacobian"]);
+    assert!(
+        with_jacobian.contains("void jacobian(") && !with_jacobian.contains("mass_matrix"),
+        "{with_jacobian}"
+    );
 }
 
 #[test]
