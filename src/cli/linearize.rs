@@ -6,8 +6,14 @@
 //! residual). `equilibrium:N` takes the N-th equilibrium of `motus analyze`'s list (1-based;
 //! a family `2*pi*n` at `n = 0`). Models with implicit constraints are refused (the
 //! linearisation must be taken on the constraint, not done yet).
+//!
+//! `--model OUT.toml` also writes a model file of the linear equations (`model_file.rs`),
+//! atomically, and never over the input.
+
+mod model_file;
 
 use crate::analysis::{Options, System, analyze, analyze_mass_matrix, linearized};
+use crate::cli::atomic::{AtomicFile, check_outputs};
 use anyhow::{Context, bail};
 use clap::Args;
 use motus_expr::{Expr, Symbol};
@@ -21,15 +27,21 @@ use super::analyze::{Form, choose_form};
 pub struct LinearizeArgs {
     /// The model file (TOML, see docs/model-format.md).
     #[arg(value_name = "MODEL")]
-    model: PathBuf,
+    input: PathBuf,
     /// The rest point: every free coordinate's value (`--about "x=0,y=0"`), or the N-th
     /// equilibrium of `motus analyze` (`--about equilibrium:1`).
     #[arg(long, value_name = "POINT")]
     about: String,
+    /// Also write a model file of the linear equations here (read back by every command).
+    #[arg(long, value_name = "OUT.toml")]
+    model: Option<PathBuf>,
 }
 
 pub fn run(args: &LinearizeArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<u8> {
-    let model = match motus_model::load(&args.model) {
+    if let Some(out) = &args.model {
+        check_outputs(&[("--model", out)], &[("model", &args.input)])?;
+    }
+    let model = match motus_model::load(&args.input) {
         Ok(m) => m,
         Err(e) => {
             write!(err, "{}", e.report())?;
@@ -70,6 +82,13 @@ pub fn run(args: &LinearizeArgs, out: &mut dyn Write, err: &mut dyn Write) -> an
     writeln!(out, "equations of motion (linear in the displacements from it):")?;
     for (q, f) in lin.coordinates.iter().zip(&lin.rhs) {
         writeln!(out, "  {q}'' = {f}")?;
+    }
+    if let Some(path) = &args.model {
+        let text = model_file::model_text(&model, &file, &point, &lin.coordinates, &lin.rhs);
+        let mut target = AtomicFile::create(path)?;
+        target.write_all(text.as_bytes()).with_context(|| format!("cannot write {}", path.display()))?;
+        target.commit()?;
+        writeln!(out, "model file: {}", path.display())?;
     }
     Ok(0)
 }
