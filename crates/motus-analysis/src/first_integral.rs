@@ -142,6 +142,9 @@ fn oscillation(ctx: &Ctx<'_>, x: Symbol, v2: &Expr, x0: &Expr) -> Result<Oscilla
     let Some(x0) = ctx.value(x0) else {
         return Err(NoPeriod::Quadrature("the parameters or the initial state have no values".to_owned()));
     };
+    if !v2.contains(x) {
+        return Err(NoPeriod::Uniform);
+    }
     let v = |at: f64| ctx.value_with(v2, &BTreeMap::from([(x, at)]));
     let (a, b) = quadrature::turning_points(&v, x0)?;
     let period = quadrature::period(&v, a, b)?;

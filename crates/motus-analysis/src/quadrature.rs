@@ -18,6 +18,8 @@ pub enum NoPeriod {
     Undefined { at: f64 },
     /// At rest where `V` is zero on both sides: an equilibrium, no oscillation.
     AtRest,
+    /// `V` does not depend on the coordinate: a constant speed, no turning point anywhere.
+    Uniform,
     /// `V ≤ 0` inside `(a, b)`, or the quadrature did not settle.
     Quadrature(String),
 }
@@ -37,6 +39,10 @@ impl std::fmt::Display for NoPeriod {
                 crate::format_number(*at)
             ),
             NoPeriod::AtRest => write!(f, "at rest at an equilibrium: no oscillation"),
+            NoPeriod::Uniform => write!(
+                f,
+                "v^2 does not depend on the coordinate: the speed is constant, no turning point anywhere (uniform motion, not an oscillation)"
+            ),
             NoPeriod::Quadrature(why) => write!(f, "{why}"),
         }
     }

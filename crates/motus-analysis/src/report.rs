@@ -6,7 +6,9 @@
 //! "damping": [[…], …], "class_notes": ["…", …]}], "closed_form": {"<coord>":
 //! "<expr in t>"}|null, "named": {"solutions": {"<coord>": "<expr in t and the names>"},
 //! "where": [{"name": "<name>", "value": "<expr>", "about": "<what it is>"}, …]}|null,
-//! "response": {…}|null}`. `named` is the closed form in the chapter's named quantities
+//! "closed_form_details": {"characteristic_roots": [{"re", "im", "multiplicity"}], "when":
+//! "<condition>"|null, "with": [{"name", "value"}]} (only with a closed form), "response":
+//! {…, "real_natural_frequency", "names": {the text's names of each quantity}}|null}`. `named` is the closed form in the chapter's named quantities
 //! (`where` in order: each value uses the parameters, the initial values and earlier names);
 //! the response's `steady_state_named` is `H*sin(Omega*t - lambda)` in the same names. An equilibrium's `condition` joins its
 //! existence condition and the signs its class rests on; `otherwise`: `[class, condition]` on
@@ -15,7 +17,9 @@
 //! `{"coordinate", "factor": q, "p", "v_squared", "turning_points": [a, b]|null,
 //! "period": tau|null, "no_period": "<why>"|null}|null`; `no_first_integral`: why there is
 //! none, present only when asked for (`--period`). `notes` (last): the report's notes, as the
-//! text prints them (a "not analysed: …" reason among them).
+//! text prints them (a "not analysed: …" reason among them). An equilibrium also has
+//! `exists_if` (when it has a condition of existence) and `alpha_beta_names` (with `alpha`):
+//! everything the text prints is in the JSON (tests/analyze_json.rs walks the text).
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -44,6 +48,50 @@ struct JsonEquilibrium {
     damping: Vec<Vec<String>>,
     /// The notes the text prints under the equilibrium (how the class was decided).
     class_notes: Vec<String>,
+    /// When it exists (also joined into `condition`), as the text's `exists if:`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    exists_if: Option<String>,
+    /// The names the text gives `alpha`, `beta` (`alpha_1` when the model has an `alpha`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    alpha_beta_names: Option<[String; 2]>,
+}
+
+/// A characteristic root `re + im*i` and its multiplicity.
+#[derive(serde::Serialize)]
+struct JsonRoot {
+    re: String,
+    im: String,
+    multiplicity: usize,
+}
+
+/// A parameter eliminated on a boundary case (`with: c = 2*sqrt(k_s*m)`).
+#[derive(serde::Serialize)]
+struct JsonSubstitution {
+    name: String,
+    value: String,
+}
+
+/// What the text prints under the closed form: its characteristic roots, the condition of its
+/// case (`when:`) and the substitutions of a boundary case (`with:`).
+#[derive(serde::Serialize)]
+struct JsonClosedFormDetails {
+    characteristic_roots: Vec<JsonRoot>,
+    when: Option<String>,
+    with: Vec<JsonSubstitution>,
+}
+
+/// The names the text gives the response's quantities (`p`, `zeta`, `X_s`, …).
+#[derive(serde::Serialize)]
+struct JsonLabels {
+    natural_frequency: String,
+    damping_ratio: String,
+    forcing_frequency: String,
+    force_amplitude: String,
+    static_deflection: String,
+    frequency_ratio: String,
+    amplitude: String,
+    phase: String,
+    transmissibility: String,
 }
 
 #[derive(serde::Serialize)]
@@ -67,6 +115,10 @@ struct JsonResponse {
     condition: Option<String>,
     /// `"not a steady state: the free motion is unstable"` when it is.
     not_steady: Option<&'static str>,
+    /// Whether the natural frequency is real (the text prints none otherwise).
+    real_natural_frequency: bool,
+    /// The names the text gives the quantities above.
+    names: JsonLabels,
 }
 
 #[derive(serde::Serialize)]
@@ -99,6 +151,8 @@ struct JsonAnalysis {
     equilibria: Vec<JsonEquilibrium>,
     closed_form: Option<BTreeMap<String, String>>,
     named: Option<JsonNamed>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    closed_form_details: Option<JsonClosedFormDetails>,
     response: Option<JsonResponse>,
     first_integral: Option<JsonFirstIntegral>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -144,6 +198,11 @@ impl Analysis {
                 stiffness: e.stiffness.iter().map(|r| r.iter().map(ToString::to_string).collect()).collect(),
                 damping: e.damping.iter().map(|r| r.iter().map(ToString::to_string).collect()).collect(),
                 class_notes: e.notes.clone(),
+                exists_if: e.exists_if.as_ref().map(ToString::to_string),
+                alpha_beta_names: e
+                    .alpha
+                    .as_ref()
+                    .map(|_| [self.alpha_beta_names.0.clone(), self.alpha_beta_names.1.clone()]),
             })
             .collect();
         let closed_form = self
@@ -160,6 +219,23 @@ impl Analysis {
                     value: d.value.to_string(),
                     about: d.about,
                 })
+                .collect(),
+        });
+        let closed_form_details = self.closed_form.as_ref().map(|cf| JsonClosedFormDetails {
+            characteristic_roots: cf
+                .roots
+                .iter()
+                .map(|r| JsonRoot {
+                    re: r.re.to_string(),
+                    im: r.im.to_string(),
+                    multiplicity: r.multiplicity,
+                })
+                .collect(),
+            when: cf.condition.as_ref().map(ToString::to_string),
+            with: cf
+                .substitutions
+                .iter()
+                .map(|(p, v)| JsonSubstitution { name: p.to_string(), value: v.to_string() })
                 .collect(),
         });
         let response = self.response.as_ref().map(|r| JsonResponse {
@@ -188,6 +264,18 @@ impl Analysis {
             },
             not_steady: (r.class == Some(Class::Unstable))
                 .then_some("not a steady state: the free motion is unstable"),
+            real_natural_frequency: r.real_natural_frequency,
+            names: JsonLabels {
+                natural_frequency: r.labels.natural_frequency.clone(),
+                damping_ratio: r.labels.damping_ratio.clone(),
+                forcing_frequency: r.labels.forcing_frequency.clone(),
+                force_amplitude: r.labels.force_amplitude.clone(),
+                static_deflection: r.labels.static_deflection.clone(),
+                frequency_ratio: r.labels.frequency_ratio.clone(),
+                amplitude: r.labels.amplitude.clone(),
+                phase: r.labels.phase.clone(),
+                transmissibility: r.labels.transmissibility.clone(),
+            },
         });
         let (first_integral, no_first_integral) = match &self.first_integral {
             None => (None, None),
@@ -206,7 +294,16 @@ impl Analysis {
             ),
         };
         let notes = self.notes.clone();
-        JsonAnalysis { equilibria, closed_form, named, response, first_integral, no_first_integral, notes }
+        JsonAnalysis {
+            equilibria,
+            closed_form,
+            named,
+            closed_form_details,
+            response,
+            first_integral,
+            no_first_integral,
+            notes,
+        }
     }
 
     /// The analysis as text, for reading and diffing.
@@ -321,7 +418,8 @@ impl Analysis {
             Some(Ok(fi)) => {
                 let x = fi.coordinate;
                 writeln!(s, "first integral (6.98c), q({x})*{x}'^2 = p({x}):")?;
-                writeln!(s, "  {x}'^2 = {}", fi.v_squared)?;
+                let v_squared = powers_of_ten(&fi.v_squared).unwrap_or_else(|| fi.v_squared.to_string());
+                writeln!(s, "  {x}'^2 = {v_squared}")?;
                 if !fi.factor.is_one() {
                     writeln!(s, "  q = {}, p = {}", fi.factor, fi.p)?;
                 }
@@ -426,4 +524,22 @@ impl Serialize for Analysis {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         self.json().serialize(serializer)
     }
+}
+
+/// A constant integer with six or more trailing zeros as `d*10^k` (`10^16` for the
+/// relativistic tube's `s'^2 = (1e8)^2`, where the exact digits are unreadable); it reads back
+/// as the same number. `None` for anything else.
+fn powers_of_ten(e: &motus_expr::Expr) -> Option<String> {
+    let r = e.as_num()?;
+    if !r.is_integer() {
+        return None;
+    }
+    let digits = r.numer().to_string();
+    let (sign, digits) = digits.strip_prefix('-').map_or(("", digits.as_str()), |d| ("-", d));
+    let mantissa = digits.trim_end_matches('0');
+    let k = digits.len() - mantissa.len();
+    if k < 6 || mantissa.is_empty() {
+        return None;
+    }
+    Some(if mantissa == "1" { format!("{sign}10^{k}") } else { format!("{sign}{mantissa}*10^{k}") })
 }

@@ -157,6 +157,7 @@ fn json_shape_and_determinism() {
         keys(&json["equilibria"][0]),
         [
             "alpha",
+            "alpha_beta_names",
             "beta",
             "class",
             "class_notes",
