@@ -122,6 +122,8 @@ fn helper(op: Op) -> Option<(&'static str, *const u8)> {
         Op::LessEq => binary!("motus_less_eq", Op::LessEq),
         Op::Pick => binary!("motus_pick", Op::Pick),
         Op::PickElse => binary!("motus_pick_else", Op::PickElse),
+        Op::NanIfAbove => binary!("motus_nan_if_above", Op::NanIfAbove),
+        Op::NanIfBelow => binary!("motus_nan_if_below", Op::NanIfBelow),
     }
 }
 

@@ -81,7 +81,7 @@ mod jit;
 
 pub use error::CompileError;
 pub use interp::{Compiled, Scratch};
-pub use lower::{TapeBuilder, Value};
+pub use lower::{Switch, TapeBuilder, Value};
 pub use mass_matrix::{MassMatrixSystem, SingularMassMatrix, lu_solve_in_place};
 pub use system::FirstOrderSystem;
 pub use tape::{Inputs, Instr, Op, Tape};

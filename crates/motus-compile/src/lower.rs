@@ -85,6 +85,30 @@ pub struct TapeBuilder {
     /// in [`TapeBuilder::unoptimised`], the reference the optimised tapes are tested against.
     share: bool,
     hoist: bool,
+    /// With [`TapeBuilder::hold_switches`]: the switching sites held so far.
+    held: Option<Held>,
+}
+
+/// The held switching sites of a builder (issue 15 item 4): each site's branch is read from
+/// a *mode* input (appended to the parameters, but varying: never in the prelude, never
+/// grouped with the parameters, so the tape keeps the free tape's operations and order)
+/// instead of from the sign of its argument.
+#[derive(Clone, Debug, Default)]
+struct Held {
+    /// The index of the first mode input (the parameters before it are the model's).
+    first_mode: u32,
+    switches: Vec<Switch>,
+    /// The mode input of each argument already held (`step(u)` and `sign(u)` share one).
+    by_argument: HashMap<Value, Value>,
+}
+
+/// A held switching site: its argument (`u` of `step(u)` and `sign(u)`; `a - b` of
+/// `min(a, b)`, `max(a, b)`, `a < b` and `a <= b`), watched for a change of sign, and the
+/// expression written, for messages.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Switch {
+    pub argument: Value,
+    pub text: String,
 }
 
 impl TapeBuilder {
@@ -116,6 +140,7 @@ impl TapeBuilder {
             context: String::new(),
             share: optimise,
             hoist: optimise,
+            held: None,
         };
         for (k, s) in inputs.symbols().enumerate() {
             let k = u32::try_from(k).map_err(|_| CompileError::TooLarge)?;
@@ -178,8 +203,13 @@ impl TapeBuilder {
     /// reciprocal computed once for a divisor that varies and divides several values
     /// ([`shared_reciprocals`]).
     pub fn tape(&self, outputs: &[Value]) -> Result<Tape, CompileError> {
-        let (nodes, varying, outputs) = shared_reciprocals(&self.nodes, &self.varying, outputs, self.share)?;
-        self.layout(&nodes, &varying, &outputs)
+        // held switches: their arguments count as used, as the free tape's switching functions
+        // use them, so that a divisor shared with an argument is rewritten the same way
+        let mut roots = outputs.to_vec();
+        roots.extend(self.switches().iter().map(|s| s.argument));
+        let (nodes, varying, mut roots) = shared_reciprocals(&self.nodes, &self.varying, &roots, self.share)?;
+        roots.truncate(outputs.len());
+        self.layout(&nodes, &varying, &roots)
     }
 
     /// The tape of `nodes` (this builder's, or rewritten from them) for `outputs`.
@@ -285,7 +315,10 @@ impl TapeBuilder {
     fn push(&mut self, node: Node) -> Result<Value, CompileError> {
         let v = Value(u32::try_from(self.nodes.len()).map_err(|_| CompileError::TooLarge)?);
         let varying = match node {
-            Node::Input(k) => k as usize <= self.inputs.states.len(),
+            Node::Input(k) => {
+                k as usize <= self.inputs.states.len()
+                    || self.held.as_ref().is_some_and(|h| k >= h.first_mode)
+            }
             Node::Const(_) => false,
             Node::Op(_, a, b) => self.is_varying(a) || self.is_varying(b),
         };
@@ -401,7 +434,7 @@ impl TapeBuilder {
                     self.op(Op::Powf, b, x)?
                 }
             },
-            Kind::Call(func, args) => self.call(*func, args)?,
+            Kind::Call(func, args) => self.call(*func, args, e)?,
         };
         if self.share {
             self.memo.insert(e.clone(), v);
@@ -651,7 +684,10 @@ impl TapeBuilder {
         Ok(acc.expect("k > 0"))
     }
 
-    fn call(&mut self, func: Func, args: &[Expr]) -> Result<Value, CompileError> {
+    fn call(&mut self, func: Func, args: &[Expr], e: &Expr) -> Result<Value, CompileError> {
+        if let Some(v) = self.held_call(func, args, e)? {
+            return Ok(v);
+        }
         let op = match func {
             Func::Atan2 => {
                 let (y, x) = (self.lower(&args[0])?, self.lower(&args[1])?);
@@ -696,6 +732,85 @@ impl TapeBuilder {
         };
         let a = self.lower(&args[0])?;
         self.op1(op, a)
+    }
+}
+
+impl TapeBuilder {
+    /// Hold the switching functions lowered from now on (issue 15 item 4): each `step(u)`,
+    /// `sign(u)`, `min(a, b)`, `max(a, b)`, `a < b`, `a <= b` whose argument depends on the
+    /// time or the state reads its branch from a mode input, appended to the parameters (one
+    /// per distinct argument, in order of appearance, named `mode#k`), instead of from the
+    /// sign of its argument; [`TapeBuilder::switches`] lists the arguments, to watch. With
+    /// each mode set to the sign of its argument at the point (`1`, `-1`, `0`, NaN for NaN),
+    /// the held tape gives the free tape's bits: `step(m)`, `sign(m)`, `m < 0`, `m <= 0`, and
+    /// `min(a, b)` as `min(nan_if_above(m, a), nan_if_below(m, b))` (the dropped operand NaN,
+    /// which `f64::min` skips; `max` likewise). `and`/`or` of conditions and `abs` are not
+    /// sites: they switch only through their comparisons, or not at all. Call before lowering.
+    pub fn hold_switches(&mut self) {
+        let first_mode = u32::try_from(self.inputs.len()).unwrap_or(u32::MAX);
+        self.held.get_or_insert(Held { first_mode, ..Held::default() });
+    }
+
+    /// The held sites, in the order of their mode inputs.
+    pub fn switches(&self) -> &[Switch] {
+        self.held.as_ref().map_or(&[], |h| &h.switches)
+    }
+
+    /// The mode input of the site watching `argument` (a new one for a new argument).
+    fn mode(&mut self, argument: Value, e: &Expr) -> Result<Value, CompileError> {
+        let share = self.share;
+        let held = self.held.as_mut().expect("held");
+        if let Some(&m) = held.by_argument.get(&argument).filter(|_| share) {
+            return Ok(m);
+        }
+        let k = held.switches.len();
+        held.switches.push(Switch { argument, text: e.to_string() });
+        self.inputs.parameters.push(Symbol::new(&format!("mode#{k}")));
+        let index = u32::try_from(self.inputs.len() - 1).map_err(|_| CompileError::TooLarge)?;
+        let m = self.push(Node::Input(index))?;
+        self.held.as_mut().expect("held").by_argument.insert(argument, m);
+        Ok(m)
+    }
+
+    /// A switching function lowered held, or `None` (not held, or not varying).
+    fn held_call(&mut self, func: Func, args: &[Expr], e: &Expr) -> Result<Option<Value>, CompileError> {
+        if self.held.is_none() {
+            return Ok(None);
+        }
+        match func {
+            Func::Step | Func::Sign => {
+                let u = self.lower(&args[0])?;
+                if !self.is_varying(u) {
+                    return Ok(None);
+                }
+                let m = self.mode(u, e)?;
+                let op = if func == Func::Step { Op::Step } else { Op::Sign };
+                self.op1(op, m).map(Some)
+            }
+            Func::Min | Func::Max | Func::Less | Func::LessEq => {
+                let (a, b) = (self.lower(&args[0])?, self.lower(&args[1])?);
+                if !self.is_varying(a) && !self.is_varying(b) {
+                    return Ok(None);
+                }
+                let w = self.op(Op::Sub, a, b)?;
+                let m = self.mode(w, e)?;
+                let zero = self.constant(0.0);
+                let v = match func {
+                    Func::Min => {
+                        let (a, b) = (self.op(Op::NanIfAbove, m, a)?, self.op(Op::NanIfBelow, m, b)?);
+                        self.op(Op::Min, a, b)?
+                    }
+                    Func::Max => {
+                        let (a, b) = (self.op(Op::NanIfBelow, m, a)?, self.op(Op::NanIfAbove, m, b)?);
+                        self.op(Op::Max, a, b)?
+                    }
+                    Func::Less => self.op(Op::Less, m, zero)?,
+                    _ => self.op(Op::LessEq, m, zero)?,
+                };
+                Ok(Some(v))
+            }
+            _ => Ok(None),
+        }
     }
 }
 

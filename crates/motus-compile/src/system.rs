@@ -38,6 +38,10 @@ pub struct FirstOrderSystem {
     extra_tape: Tape,
     all: Tape,
     frames: [RefCell<Frame>; 4],
+    /// Held switches ([`FirstOrderSystem::from_equations_held`]): each site's text, and the
+    /// tape of their arguments; the modes are the last parameters.
+    switches: Vec<String>,
+    switch_tape: Option<Arc<Tape>>,
 }
 
 impl FirstOrderSystem {
@@ -59,10 +63,37 @@ impl FirstOrderSystem {
         parameters: &[(Symbol, f64)],
         extras: &[(String, Expr)],
     ) -> Result<FirstOrderSystem, CompileError> {
+        FirstOrderSystem::build(eom, time, parameters, extras, false)
+    }
+
+    /// [`FirstOrderSystem::from_equations_with`] with the switching functions held
+    /// ([`TapeBuilder::hold_switches`]): every tape reads each site's branch from a mode,
+    /// the last [`FirstOrderSystem::switch_count`] parameters (set by
+    /// [`FirstOrderSystem::set_modes`], `1` to start with), and
+    /// [`FirstOrderSystem::switch_arguments`] computes the arguments to watch.
+    pub fn from_equations_held(
+        eom: &EquationsOfMotion,
+        time: Symbol,
+        parameters: &[(Symbol, f64)],
+        extras: &[(String, Expr)],
+    ) -> Result<FirstOrderSystem, CompileError> {
+        FirstOrderSystem::build(eom, time, parameters, extras, true)
+    }
+
+    fn build(
+        eom: &EquationsOfMotion,
+        time: Symbol,
+        parameters: &[(Symbol, f64)],
+        extras: &[(String, Expr)],
+        held: bool,
+    ) -> Result<FirstOrderSystem, CompileError> {
         let coordinates = eom.free_coordinates.clone();
         let states: Vec<Symbol> = coordinates.iter().flat_map(|q| [*q, q.derivative()]).collect();
         let symbols: Vec<Symbol> = parameters.iter().map(|(s, _)| *s).collect();
         let mut b = TapeBuilder::new(Inputs::new(time, states.clone(), symbols.clone()))?;
+        if held {
+            b.hold_switches();
+        }
         let mut dy = Vec::with_capacity(states.len());
         for q in &coordinates {
             let eq =
@@ -84,7 +115,13 @@ impl FirstOrderSystem {
             .map(|(name, e)| b.expr(e, &format!("`{name}`")))
             .collect::<Result<Vec<Value>, _>>()?;
         let all: Vec<Value> = dy.iter().chain(&reactions).chain(&extra_values).copied().collect();
-        let values: Vec<f64> = parameters.iter().map(|(_, v)| *v).collect();
+        let switches = b.switches().to_vec();
+        let arguments: Vec<Value> = switches.iter().map(|s| s.argument).collect();
+        let switch_tape = if held { Some(Arc::new(b.tape(&arguments)?)) } else { None };
+        // the modes are parameters after the model's (1 until set)
+        let symbols: Vec<Symbol> = b.inputs().parameters.clone();
+        let mut values: Vec<f64> = parameters.iter().map(|(_, v)| *v).collect();
+        values.resize(symbols.len(), 1.0);
         let (rhs, reaction_tape, extra_tape, all) =
             (Arc::new(b.tape(&dy)?), b.tape(&reactions)?, b.tape(&extra_values)?, b.tape(&all)?);
         let frames = [&rhs, &reaction_tape, &extra_tape, &all].map(|t| RefCell::new(Frame::new(t, &values)));
@@ -99,7 +136,54 @@ impl FirstOrderSystem {
             extra_tape,
             all,
             frames,
+            switches: switches.into_iter().map(|s| s.text).collect(),
+            switch_tape,
         })
+    }
+
+    /// Number of held switching sites (0 unless built by
+    /// [`FirstOrderSystem::from_equations_held`]).
+    pub fn switch_count(&self) -> usize {
+        self.switches.len()
+    }
+
+    /// Each held site as written (`step(d - x)`), in the order of the modes.
+    pub fn switch_texts(&self) -> &[String] {
+        &self.switches
+    }
+
+    /// The current modes (the last [`FirstOrderSystem::switch_count`] parameter values).
+    pub fn modes(&self) -> &[f64] {
+        &self.values[self.values.len() - self.switches.len()..]
+    }
+
+    /// Set every held site's mode (`1` or `-1`: the side of its argument's sign the branch is
+    /// held on); every tape's prelude runs again.
+    ///
+    /// # Panics
+    /// If `modes` has not [`FirstOrderSystem::switch_count`] elements.
+    pub fn set_modes(&mut self, modes: &[f64]) {
+        assert_eq!(modes.len(), self.switches.len(), "one mode per switching site");
+        let first = self.values.len() - modes.len();
+        self.values[first..].copy_from_slice(modes);
+        let tapes = [&*self.rhs, &self.reaction_tape, &self.extra_tape, &self.all];
+        for (f, t) in self.frames.iter_mut().zip(tapes) {
+            f.get_mut().set_parameters(t, &self.values);
+        }
+    }
+
+    /// The held sites' arguments, a function of `(t, y)` and the parameters (the modes
+    /// included: an argument may contain another switch); `None` unless held.
+    pub fn switch_tape(&self) -> Option<&Arc<Tape>> {
+        self.switch_tape.as_ref()
+    }
+
+    /// The held sites' arguments at `(t, y)` with the current modes.
+    ///
+    /// # Panics
+    /// If the system is not held, or a slice has the wrong length.
+    pub fn switch_arguments(&self, t: f64, y: &[f64], out: &mut [f64]) {
+        self.switch_tape.as_ref().expect("a held system").eval(t, y, &self.values, out);
     }
 
     /// The free coordinates, in order.

@@ -62,6 +62,11 @@ pub enum Op {
     /// untaken branch's NaN never reaches the value), and the converse.
     Pick,
     PickElse,
+    /// `b`, or NaN where `a > 0`; and `b`, or NaN where `a < 0`: a held `min`/`max`
+    /// (`TapeBuilder::hold_switches`) passes its mode `a` (the sign of the held argument) to
+    /// the operand the held side drops, which `f64::min`/`max` then skip.
+    NanIfAbove,
+    NanIfBelow,
 }
 
 impl Op {
@@ -70,6 +75,7 @@ impl Op {
         match self {
             Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Powf | Op::Atan2 | Op::PowOdd | Op::PowEven => 2,
             Op::Min | Op::Max | Op::Less | Op::LessEq | Op::Pick | Op::PickElse => 2,
+            Op::NanIfAbove | Op::NanIfBelow => 2,
             _ => 1,
         }
     }
@@ -114,6 +120,8 @@ impl Op {
             Op::LessEq => "less_eq",
             Op::Pick => "pick",
             Op::PickElse => "pick_else",
+            Op::NanIfAbove => "nan_if_above",
+            Op::NanIfBelow => "nan_if_below",
         }
     }
 
@@ -162,6 +170,20 @@ impl Op {
             Op::PickElse => {
                 if a != 0.0 {
                     0.0
+                } else {
+                    b
+                }
+            }
+            Op::NanIfAbove => {
+                if a > 0.0 {
+                    f64::NAN
+                } else {
+                    b
+                }
+            }
+            Op::NanIfBelow => {
+                if a < 0.0 {
+                    f64::NAN
                 } else {
                     b
                 }
