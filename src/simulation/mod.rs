@@ -9,6 +9,7 @@ pub(crate) mod mass_matrix;
 pub(crate) mod projection;
 pub(crate) mod settings;
 pub(crate) mod stop;
+mod switching;
 
 use anyhow::bail;
 use mass_matrix::MassMatrixRun;
@@ -157,7 +158,7 @@ impl Prepared {
         let same_stops = model.stop_when.len() == self.stop_texts.len()
             && model.stop_when.iter().zip(&self.stop_texts).all(|(c, t)| c.text == *t);
         let System::Explicit(system) = &mut self.system else { return Ok(false) };
-        if self.jit != settings.jit || !same_stops || self.projection.is_some() {
+        if self.jit != settings.jit || !same_stops || self.projection.is_some() || system.switch_count() > 0 {
             return Ok(false);
         }
         let mut changed = false;
@@ -237,8 +238,13 @@ pub(crate) fn prepare_derived(
     let time = model.problem.time;
     let extras: Vec<(String, motus_expr::Expr)> =
         model.stop_when.iter().map(|c| (c.text.clone(), c.value.clone())).collect();
-    let system = FirstOrderSystem::from_equations_with(eom, time, &model.parameters, &extras)
-        .map_err(|e| anyhow::anyhow!("{file}: cannot compile the equations: {e}"))?;
+    // switches held (a restart at each, switching.rs), except with [constraints] (projected)
+    let system = if model.problem.constraints.is_empty() {
+        FirstOrderSystem::from_equations_held(eom, time, &model.parameters, &extras)
+    } else {
+        FirstOrderSystem::from_equations_with(eom, time, &model.parameters, &extras)
+    }
+    .map_err(|e| anyhow::anyhow!("{file}: cannot compile the equations: {e}"))?;
     let y0 = initial_state(model, system.states())?;
     if settings.jit && !cfg!(feature = "jit") && system.dimension() > 0 {
         bail!(
@@ -432,7 +438,6 @@ pub fn run_into(model: &Model, settings: &RunSettings, prepared: &Prepared, sink
     if let Some(p) = &prepared.projection {
         p.reset();
     }
-    let mut rows = WithReactions::new(file, system, prepared.outputs.as_ref(), sink);
     let mut options = Options::new(settings.t0, settings.t_end);
     options.method = settings.method;
     options.rtol = settings.rtol;
@@ -445,6 +450,12 @@ pub fn run_into(model: &Model, settings: &RunSettings, prepared: &Prepared, sink
         None if system.dimension() == 0 => Output::Grid((settings.t_end - settings.t0) / 200.0),
         None => Output::Steps,
     };
+    if let System::Explicit(held) = system
+        && held.switch_count() > 0
+    {
+        return switching::run(model, prepared, held, &options, settings.jit, sink);
+    }
+    let mut rows = WithReactions::new(file, system, prepared.outputs.as_ref(), sink);
     let events = stop::events(&model.stop_when, system.condition_values());
     // native code computes the interpreter's bits (motus-compile's tests): only the speed differs
     // (the mass-matrix form was made native when compiled)
