@@ -81,6 +81,11 @@ impl DeriveError {
                 "free a coordinate along this direction, or add an unknown reaction that acts along it"
                     .into(),
             ),
+            // an acceleration: the mass matrix is singular (mass_matrix/rank.rs)
+            DeriveError::Underdetermined { unknown } if unknown.order() == 2 => Some(format!(
+                "the mass matrix is singular: `{}` moves no mass that the coordinates before it do not (a redundant coordinate); fix it, or give the particle it moves a mass",
+                unknown.base()
+            )),
             DeriveError::Underdetermined { .. } => {
                 Some("an unknown reaction must act along a direction whose coordinate is fixed".into())
             }

@@ -12,7 +12,8 @@
 //! of the rows on the reaction's column `a_k` gives `R_k = a_k . b / |a_k|^2` when the columns
 //! are orthogonal (`|a_k|^2` vanishes only where the reaction has no direction); otherwise
 //! Gauss–Jordan elimination divides by pivots, constant ones first. A numeric solve of the small dense system at each call
-//! (motus-compile's `MassMatrixSystem`) then gives `q''`.
+//! (motus-compile's `MassMatrixSystem`) then gives `q''`; an `M` singular at every state (a
+//! redundant coordinate) is refused as `Underdetermined` first (`rank.rs`).
 
 use std::borrow::Cow;
 use std::cell::RefCell;
@@ -27,6 +28,7 @@ use crate::dynamics::{Component, DeriveError, Problem, Reaction, newton_euler_co
 use crate::relative_angles::written_relative_to;
 
 mod projection;
+mod rank;
 
 /// `M` and `f` row by row, and the reactions' values.
 type MatrixAndReactions = (Vec<(Vec<NormalForm>, NormalForm)>, Vec<NormalForm>);
@@ -124,7 +126,7 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
         memo.borrow_mut().insert(e.clone(), x.clone());
         x
     };
-    let (mass_matrix, forcing, reaction_exprs) =
+    let (mass_matrix, forcing, reaction_exprs): (Vec<Vec<Expr>>, Vec<Expr>, Vec<Expr>) =
         match projection::project(problem, &mut nz, &rows, &free, reactions)? {
             Some(p) => {
                 let (matrix_rows, values) = &p.matrix_and_reactions;
@@ -157,6 +159,11 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
                 )
             }
         };
+    // a redundant coordinate leaves `M` singular at every state, one row per acceleration
+    // all the same: refused here, not left to the numeric solve (rank.rs)
+    if let Some(col) = rank::dependent_column(&mass_matrix, &problem.assumptions) {
+        return Err(DeriveError::Underdetermined { unknown: accelerations[col] });
+    }
     Ok(MassMatrixForm {
         mass_matrix,
         forcing,

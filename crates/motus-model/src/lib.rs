@@ -319,6 +319,13 @@ impl Model {
                     .iter()
                     .find(|(s, _)| *s == unknown)
                     .map(|(_, at)| *at)
+                    // an acceleration: the coordinates of its own particle
+                    .or_else(|| {
+                        let p = self.problem.particles.iter().position(|p| {
+                            p.placement.coordinates.iter().any(|(q, _)| *q == unknown.base())
+                        })?;
+                        self.spans.particles.get(p).map(|s| s.coordinates)
+                    })
                     .unwrap_or(first.coordinates);
                 ModelError::Underdetermined { file, unknown, span, hint }
             }
