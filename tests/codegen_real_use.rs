@@ -1,6 +1,6 @@
 //! `motus codegen` for real use (issue 17 item 4, issue 13 item 4): every bundled example's C
 //! compiles with `cc -std=c99 -Wall -Wextra -pedantic -Werror` and its Rust with
-//! `rustc -D warnings` (explicit, mass-matrix and `--jacobian` code); `--prefix` lets two
+//! `rustc -D warnings` (explicit, mass-matrix and `--jacobian` code of both forms); `--prefix` lets two
 //! models link into one program; `--header` declares them for a separate `main.c`; model text
 //! cannot break the file. The tests fail when `cc` or `rustc` is missing (`.ci/run` installs
 //! a C compiler; rustc comes with the toolchain).
@@ -58,6 +58,7 @@ fn every_example_compiles_as_strict_c99_in_every_form() {
         let sources = [
             ("auto", codegen(&[&path, "--lang", "c"])),
             ("mass-matrix", codegen(&[&path, "--lang", "c", "--form", "mass-matrix"])),
+            ("mass-matrix-jacobian", codegen(&[&path, "--lang", "c", "--form", "mass-matrix", "--jacobian"])),
             (
                 "jacobian",
                 codegen(&[
@@ -84,7 +85,7 @@ fn every_example_compiles_as_strict_c99_in_every_form() {
         }
     }
     assert!(models.len() >= 30, "the bundled examples: {}", models.len());
-    assert_eq!(compiled, 3 * models.len());
+    assert_eq!(compiled, 4 * models.len());
 }
 
 #[test]
@@ -96,6 +97,7 @@ fn every_example_compiles_as_rust_without_warnings_in_every_form() {
         ("auto", &[][..]),
         ("mass_matrix", &["--form", "mass-matrix"][..]),
         ("jacobian", &["--form", "explicit", "--jacobian"][..]),
+        ("mass_matrix_jacobian", &["--form", "mass-matrix", "--jacobian"][..]),
     ] {
         let mut krate = String::new();
         for model in &models {
@@ -278,20 +280,9 @@ fn bad_prefix_and_header_names_are_diagnosed() {
     let copy = dir.write("m.h", &std::fs::read_to_string(&model).unwrap());
     let (code, _, err) = motus(&["codegen", &copy, "--lang", "c", "--header", &copy]);
     assert_ne!(code, 0, "{err}");
-    // the mass-matrix form has no --jacobian: said, with the way out
-    let (code, _, err) =
-        motus(&["codegen", &example("triple-pendulum.toml"), "--form", "mass-matrix", "--jacobian"]);
-    assert_eq!(code, 2, "{err}");
-    assert!(err.contains("--form explicit"), "{err}");
-    // `auto` takes the explicit form for the Jacobian (the triple pendulum's auto form is the
-    // mass-matrix form)
-    let auto = codegen(&[&example("triple-pendulum.toml"), "--lang", "c"]);
-    assert!(auto.contains("mass_matrix_and_forcing("), "the auto form is the mass-matrix form");
-    let with_jacobian = codegen(&[&example("triple-pendulum.toml"), "--lang", "c", "--jacobian"]);
-    assert!(
-        with_jacobian.contains("void jacobian(") && !with_jacobian.contains("mass_matrix"),
-        "{with_jacobian}"
-    );
+    // `--jacobian` in the mass-matrix form (the triple pendulum's auto form) solves with `M`
+    let auto = codegen(&[&example("triple-pendulum.toml"), "--lang", "c", "--jacobian"]);
+    assert!(auto.contains("int jacobian(double t, const double *y, const double *p, double *jac)"), "{auto}");
 }
 
 #[test]
@@ -432,4 +423,52 @@ fn the_symbolic_jacobian_matches_central_differences_of_the_compiled_rhs_and_the
         }
     }
     assert_eq!(compared, 4 * models.len());
+}
+
+#[test]
+fn the_mass_matrix_jacobian_matches_central_differences_of_the_compiled_rhs_and_the_interpreter() {
+    let dir = TempDir::new("codegen-real-use", "mm-jacobian");
+    let mut compared = 0;
+    for name in ["double-pendulum.toml", "triple-pendulum.toml", "pendulum-on-cart.toml"] {
+        let src =
+            codegen(&[&example(name), "--lang", "c", "--form", "mass-matrix", "--jacobian", "--prefix", "m"]);
+        let model = load(example(name)).unwrap();
+        let form = motus::mechanics::derive_mass_matrix(&model.problem).unwrap();
+        let system = MassMatrixSystem::from_form(&form, model.problem.time, &model.parameters).unwrap();
+        let n = system.dimension(); // the states, 2 per coordinate
+        let main = format!(
+            "{src}\n#include <stdio.h>\n#include <stdlib.h>\nint main(int argc, char **argv) {{\n  \
+             double y[{n}], up[{n}], down[{n}], jac[{nn}], p[] = {{{p}}};\n  (void)argc;\n  \
+             for (int i = 0; i < {n}; i++) y[i] = strtod(argv[i + 1], 0);\n  \
+             if (m_jacobian(0.0, y, p, jac) != 0) return 1;\n  for (int i = 0; i < {nn}; i++) printf(\"%.17g \", jac[i]);\n  printf(\"\\n\");\n  \
+             for (int j = 0; j < {n}; j++) {{\n    double h = 1e-5 * fmax(1.0, fabs(y[j])), yj = y[j];\n    \
+             y[j] = yj + h; double hu = y[j]; if (m_rhs(0.0, y, p, up) != 0) return 1;\n    \
+             y[j] = yj - h; double hd = y[j]; if (m_rhs(0.0, y, p, down) != 0) return 1;\n    y[j] = yj;\n    \
+             for (int i = 0; i < {n}; i++) jac[i * {n} + j] = (up[i] - down[i]) / (hu - hd);\n  }}\n  \
+             for (int i = 0; i < {nn}; i++) printf(\"%.17g \", jac[i]);\n  printf(\"\\n\");\n  return 0;\n}}\n",
+            nn = n * n,
+            p = parameters(&model)
+        );
+        let file = dir.write(&format!("{}.c", name.replace('.', "_")), &main);
+        let exe = dir.path(&name.replace('.', "_"));
+        cc(&STRICT_C.iter().copied().chain(["-o", &exe, &file, "-lm"]).collect::<Vec<_>>(), name);
+        let mut rng = Lcg(41);
+        for _ in 0..4 {
+            let y: Vec<f64> = (0..n).map(|_| rng.next(-1.0, 1.0)).collect();
+            let argv: Vec<String> = y.iter().map(|v| format!("{v:?}")).collect();
+            let run = Command::new(&exe).args(&argv).output().expect("runs");
+            assert!(run.status.success(), "{name}: a regular M at {y:?}");
+            let text = String::from_utf8(run.stdout).unwrap();
+            let lines: Vec<Vec<f64>> = text.lines().map(numbers).collect();
+            assert_eq!(lines.len(), 2, "{text}");
+            let (jac, fd_compiled) = (&lines[0], &lines[1]);
+            assert_eq!(jac.len(), n * n);
+            assert_close_rows(jac, fd_compiled, n, &format!("{name}: compiled rhs"));
+            let fd_interpreter =
+                central_differences(&|y, dy| system.try_rhs(0.0, y, dy).expect("regular"), &y);
+            assert_close_rows(jac, &fd_interpreter, n, &format!("{name}: interpreter"));
+            compared += 1;
+        }
+    }
+    assert_eq!(compared, 12);
 }

@@ -39,7 +39,7 @@ pub struct CodegenArgs {
     #[arg(long, value_name = "FILE.h")]
     header: Option<PathBuf>,
     /// Also emit `jacobian(t, y, p, jac)`: `jac[i*n + j] = d dy_i / d y_j`, derived
-    /// symbolically (explicit form only: with `--form auto`, the explicit form).
+    /// symbolically (in the mass-matrix form, from `d(M q'')/dy = df/dy`, solved by `M`).
     #[arg(long)]
     jacobian: bool,
 }
@@ -208,13 +208,6 @@ pub fn run(args: &CodegenArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
         write!(err, "{message}")?;
         return Ok(2);
     }
-    if args.jacobian && args.form == Form::MassMatrix {
-        write!(
-            err,
-            "error: --jacobian is written for the explicit form, not the mass-matrix form\n  hint: use --form explicit (or auto)\n"
-        )?;
-        return Ok(2);
-    }
     let header_name = match &args.header {
         None => None,
         Some(_) if !c => {
@@ -240,9 +233,7 @@ pub fn run(args: &CodegenArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
         }
     };
     let derived = match args.form {
-        // the Jacobian is written for the explicit form: `auto` chooses it
         Form::Explicit => None,
-        Form::Auto if args.jacobian => None,
         Form::MassMatrix => Some(motus_model::derive_model_mass_matrix(&model)),
         Form::Auto => match crate::cli::derive::derive_auto(&model) {
             Ok(crate::cli::derive::mass_matrix::Derived::MassMatrix(form)) => Some(Ok(form)),
@@ -253,7 +244,7 @@ pub fn run(args: &CodegenArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
     let target = Target { c, prefix };
     let generated = match derived {
         None => explicit(&model, &target, args.jacobian)?,
-        Some(Ok(form)) => mass_matrix::source(&model, &form, &target)?,
+        Some(Ok(form)) => mass_matrix::source(&model, &form, &target, args.jacobian)?,
         Some(Err(e)) => {
             write!(err, "{}", e.report())?;
             return Ok(1);

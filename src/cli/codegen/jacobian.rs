@@ -58,3 +58,36 @@ pub fn tape(model: &motus_model::Model, eom: &EquationsOfMotion, inputs: &Inputs
     Tape::compile(&entries, inputs)
         .map_err(|e| anyhow::anyhow!("--jacobian: cannot compile the Jacobian: {e}"))
 }
+
+/// The tape of the mass-matrix form's Jacobian terms over `yq = [y…, q''…]`:
+/// `G[i][j] = d f_i/d y_j - sum_k d M_ik/d y_j q_k''`, row-major `n x 2n`. Differentiating
+/// `M(y) q'' = f(y)` at a solution gives `M d q''/d y_j = G[.][j]`: the generated
+/// `jacobian` solves that for every column.
+pub fn mass_matrix_terms_tape(
+    model: &motus_model::Model,
+    form: &motus_mechanics::MassMatrixForm,
+) -> anyhow::Result<Tape> {
+    let n = form.free_coordinates.len();
+    let states: Vec<Symbol> = form.free_coordinates.iter().flat_map(|q| [*q, q.derivative()]).collect();
+    let accelerations = form.accelerations();
+    let d = |e: &Expr, s: Symbol| e.diff(s).map_err(|err| anyhow::anyhow!("--jacobian: d/d{s}: {err}"));
+    let mut entries = Vec::with_capacity(2 * n * n);
+    for i in 0..n {
+        for s in &states {
+            let mut terms = vec![d(&form.forcing[i], *s)?];
+            for (k, a) in accelerations.iter().enumerate() {
+                let dm = d(&form.mass_matrix[i][k], *s)?;
+                if !dm.is_zero() {
+                    terms.push(-Expr::mul(vec![dm, Expr::sym(*a)]));
+                }
+            }
+            entries.push(Expr::add(terms));
+        }
+    }
+    let simplified = simplify_all(&entries, &Config::with_assumptions(model.problem.assumptions.clone()));
+    let parameters: Vec<Symbol> = model.parameters.iter().map(|(s, _)| *s).collect();
+    let inputs =
+        Inputs::new(model.problem.time, states.iter().chain(&accelerations).copied().collect(), parameters);
+    Tape::compile(&simplified, &inputs)
+        .map_err(|e| anyhow::anyhow!("--jacobian: cannot compile the Jacobian terms: {e}"))
+}

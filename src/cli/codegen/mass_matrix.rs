@@ -137,11 +137,104 @@ pub fn {rhs}(t: f64, y: &[f64], p: &[f64], dy: &mut [f64]) -> Result<(), usize> 
     )
 }
 
+/// The C `jacobian` for `n` coordinates: `q''` by the solve, then `G` over `yq`, then
+/// `M X = G` column by column (`M` factored again for each: the helper solves in place).
+fn c_jacobian(n: usize, target: &Target) -> String {
+    let (solve, mmf, terms, jac) = (
+        target.name("solve_mass_matrix"),
+        target.name("mass_matrix_and_forcing"),
+        target.name("jacobian_terms"),
+        target.name("jacobian"),
+    );
+    format!(
+        r#"
+/* jac[i*{ny} + j] = d dy_i / d y_j (row-major {ny}x{ny}): the rates' rows are unit rows, the
+   accelerations' rows solve M d(q'')/d y_j = G[.][j] ({terms}). The status of
+   {solve} (jac is not written when M is singular). */
+int {jac}(double t, const double *y, const double *p, double *jac) {{
+  double buf[{buf_len}], m[{m_len}], yq[{yq_len}], g[{g_len}], col[{n1}];
+  {mmf}(t, y, p, buf);
+  for (int i = 0; i < {nn}; i++) m[i] = buf[i];
+  int status = {solve}(m, buf + {nn});
+  if (status != 0) return status;
+  for (int i = 0; i < {ny}; i++) yq[i] = y[i];
+  for (int i = 0; i < {n}; i++) yq[{ny} + i] = buf[{nn} + i];
+  {terms}(t, yq, p, g);
+  for (int c = 0; c < {ny}; c++) {{
+    {mmf}(t, y, p, buf);
+    for (int i = 0; i < {n}; i++) col[i] = g[i * {ny} + c];
+    status = {solve}(buf, col);
+    if (status != 0) return status;
+    for (int i = 0; i < {n}; i++) {{
+      jac[(2 * i) * {ny} + c] = c == 2 * i + 1 ? 1.0 : 0.0;
+      jac[(2 * i + 1) * {ny} + c] = col[i];
+    }}
+  }}
+  return 0;
+}}
+"#,
+        ny = 2 * n,
+        nn = n * n,
+        buf_len = (n * n + n).max(1),
+        m_len = (n * n).max(1),
+        yq_len = (3 * n).max(1),
+        g_len = (2 * n * n).max(1),
+        n1 = n.max(1),
+    )
+}
+
+/// The Rust `jacobian`, as the C one.
+fn rust_jacobian(n: usize, target: &Target) -> String {
+    let (solve, mmf, terms, jac) = (
+        target.name("solve_mass_matrix"),
+        target.name("mass_matrix_and_forcing"),
+        target.name("jacobian_terms"),
+        target.name("jacobian"),
+    );
+    format!(
+        r#"
+/// `jac[i*{ny} + j] = d dy_i / d y_j` (row-major {ny}x{ny}): the rates' rows are unit rows, the
+/// accelerations' rows solve `M d(q'')/d y_j = G[.][j]` (`{terms}`); `Err(column)` where `M`
+/// is singular (`jac` not written).
+pub fn {jac}(t: f64, y: &[f64], p: &[f64], jac: &mut [f64]) -> Result<(), usize> {{
+    let mut buf = [0.0f64; {len}];
+    {mmf}(t, y, p, &mut buf);
+    let (m, f) = buf.split_at_mut({nn});
+    {solve}(m, f)?;
+    let mut yq = [0.0f64; {yq_len}];
+    yq[..{ny}].copy_from_slice(y);
+    yq[{ny}..].copy_from_slice(f);
+    let mut g = [0.0f64; {g_len}];
+    {terms}(t, &yq, p, &mut g);
+    for c in 0..{ny} {{
+        {mmf}(t, y, p, &mut buf);
+        let mut col = [0.0f64; {n}];
+        for i in 0..{n} {{
+            col[i] = g[i * {ny} + c];
+        }}
+        {solve}(&mut buf[..{nn}], &mut col)?;
+        for i in 0..{n} {{
+            jac[(2 * i) * {ny} + c] = if c == 2 * i + 1 {{ 1.0 }} else {{ 0.0 }};
+            jac[(2 * i + 1) * {ny} + c] = col[i];
+        }}
+    }}
+    Ok(())
+}}
+"#,
+        ny = 2 * n,
+        nn = n * n,
+        len = n * n + n,
+        yq_len = 3 * n,
+        g_len = 2 * n * n,
+    )
+}
+
 /// The source of `form` (see the module's comment), with a header like the explicit form's.
 pub fn source(
     model: &motus_model::Model,
     form: &MassMatrixForm,
     target: &Target,
+    with_jacobian: bool,
 ) -> anyhow::Result<Generated> {
     let system = MassMatrixSystem::from_form(form, model.problem.time, &model.parameters).map_err(|e| {
         anyhow::anyhow!("{}: cannot compile the mass matrix: {e}", visible(model.file.name()))
@@ -186,6 +279,26 @@ pub fn source(
             name: target.name("reactions"),
             cache_len: system.reaction_tape().prelude().len().max(1),
         });
+    }
+    if with_jacobian {
+        let tape = super::jacobian::mass_matrix_terms_tape(model, form)?;
+        g.about.push(format!(
+            "jacobian: jac[i*{ny} + j] = d dy_i / d y_j (row-major {ny}x{ny}); jacobian_terms: G over yq, row-major {n}x{ny}",
+            ny = 2 * n
+        ));
+        g.body.push('\n');
+        g.body.push_str(&target.export(&tape, "jacobian_terms", false)?);
+        g.tapes
+            .push(Exported { name: target.name("jacobian_terms"), cache_len: tape.prelude().len().max(1) });
+        if target.c {
+            g.body.push_str(&c_jacobian(n, target));
+            g.prototypes.push(format!(
+                "int {}(double t, const double *y, const double *p, double *jac)",
+                target.name("jacobian")
+            ));
+        } else {
+            g.body.push_str(&rust_jacobian(n, target));
+        }
     }
     Ok(g)
 }
