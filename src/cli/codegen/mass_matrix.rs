@@ -8,6 +8,10 @@
 //! - `rhs(t, y, p, dy)`: `dy = [q1', q1'', …]`, the two above on a stack buffer; the same
 //!   status (on a singular `M`, `dy` is not written);
 //! - `reactions(t, yq, p, out)` when there are reactions, over `yq = [y…, q''…]`.
+//! - with `--jacobian`, `jacobian_terms(t, yq, p, g)` (codegen/jacobian.rs) and
+//!   `jacobian(t, y, p, jac)`, which solves `M d(q'')/d y_j = G[.][j]` for every column.
+//!
+//! Every name carries the `--prefix`.
 
 use super::{Exported, Generated, Target, about_model, parameter_line};
 use motus_compile::MassMatrixSystem;
