@@ -51,6 +51,7 @@ enum Section {
     Where,
     Response,
     FirstIntegral,
+    Quadrature,
     Notes,
 }
 
@@ -98,6 +99,10 @@ fn walk(model: &str, text: &str, json: &Value) -> usize {
                     let why = &b["first integral: none (".len()..b.len() - 1];
                     check(s(&json["no_first_integral"]) == why, "no_first_integral");
                     Section::Top
+                }
+                "period by quadrature of (6.98c) (2*q*F has no elementary antiderivative):" => {
+                    check(json["period_by_quadrature"].is_object(), "period_by_quadrature");
+                    Section::Quadrature
                 }
                 b if b.starts_with("first integral (6.98c), q(") => {
                     let rest = &b["first integral (6.98c), q(".len()..];
@@ -334,6 +339,25 @@ fn walk(model: &str, text: &str, json: &Value) -> usize {
                     fail(line, "an unknown first-integral item")
                 };
                 check(ok, "the first integral");
+            }
+            Section::Quadrature if indent == 2 => {
+                let q = &json["period_by_quadrature"];
+                let ok = if let Some(tp) = body.strip_prefix("turning points: ") {
+                    let t = q["turning_points"].as_array().unwrap();
+                    let x = tp.split_once(" = ").unwrap().0;
+                    tp == format!(
+                        "{x} = {}, {x} = {}",
+                        format_number(t[0].as_f64().unwrap()),
+                        format_number(t[1].as_f64().unwrap())
+                    )
+                } else if let Some(tau) = body.strip_prefix("period (6.99g): tau = ") {
+                    format_number(q["period"].as_f64().unwrap()) == tau
+                } else if let Some(why) = body.strip_prefix("period: none (") {
+                    s(&q["no_period"]) == &why[..why.len() - 1]
+                } else {
+                    fail(line, "an unknown quadrature item")
+                };
+                check(ok, "period_by_quadrature");
             }
             Section::Notes if indent == 2 => {
                 check(json["notes"].as_array().unwrap().iter().any(|n| s(n) == body), "notes");

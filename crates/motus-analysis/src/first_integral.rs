@@ -41,10 +41,20 @@ fn samples(x0: f64) -> Vec<f64> {
     [0.13, -0.29, 0.41, -0.07, 0.73].iter().flat_map(|d| [x0 + d * s, x0 * (1.0 + d)]).collect()
 }
 
-/// The first integral of `system` when it has one coordinate and `x''` is `F(x) + G(x)*x'^2`;
-/// otherwise why not, in one line.
-pub fn first_integral(system: &System) -> Result<FirstIntegral, String> {
-    let mut ctx = Ctx::new(system);
+/// `x'' = F(x) + G(x)*x'^2` reduced: the integrating factor `q` and `g = 2*q*F`, with the
+/// initial state.
+struct Reduced {
+    x: Symbol,
+    big_f: Expr,
+    big_g: Expr,
+    factor: Expr,
+    g: Expr,
+    x0: Expr,
+    v0: Expr,
+    points: Vec<f64>,
+}
+
+fn reduced(ctx: &mut Ctx<'_>, system: &System) -> Result<Reduced, String> {
     if system.coordinates.len() != 1 {
         return Err(format!(
             "a first integral (6.98c) is formed for one coordinate; this model has {}",
@@ -84,6 +94,15 @@ pub fn first_integral(system: &System) -> Result<FirstIntegral, String> {
         }
     };
     let g = ctx.normal(&(Expr::int(2) * &big_f * &factor));
+    Ok(Reduced { x, big_f, big_g, factor, g, x0, v0, points })
+}
+
+/// The first integral of `system` when it has one coordinate and `x''` is `F(x) + G(x)*x'^2`;
+/// otherwise why not, in one line.
+pub fn first_integral(system: &System) -> Result<FirstIntegral, String> {
+    let mut ctx = Ctx::new(system);
+    let Reduced { x, big_f, big_g, factor, g, x0, v0, points } = reduced(&mut ctx, system)?;
+    let values = ctx.values.clone();
     let big_p = antiderivative(&mut ctx.norm, &g, x, &values, &points)
         .ok_or_else(|| format!("no elementary antiderivative found for 2*q*F = {}", ctx.simplify(&g)))?;
     let p = &big_p - big_p.subs(x, &x0) + Expr::powi(v0.clone(), 2) * factor.subs(x, &x0);
@@ -149,4 +168,29 @@ fn oscillation(ctx: &Ctx<'_>, x: Symbol, v2: &Expr, x0: &Expr) -> Result<Oscilla
     let (a, b) = quadrature::turning_points(&v, x0)?;
     let period = quadrature::period(&v, a, b)?;
     Ok(Oscillation { turning_points: (a, b), period })
+}
+
+/// When `q` is elementary but `2*q*F` has no elementary antiderivative, the turning points and
+/// the period (6.99g) from the energy relation evaluated by quadrature:
+/// `v(x)^2 = (x0'^2*q(x0) + ∫_{x0}^{x} 2*q*F ds)/q(x)`, the integral by Gauss-Legendre panels
+/// ([`quadrature::integral`]). `None` when the closed form exists or does not apply.
+pub fn period_by_quadrature(system: &System) -> Option<Result<Oscillation, String>> {
+    let mut ctx = Ctx::new(system);
+    let Reduced { x, factor, g, x0, v0, points, .. } = reduced(&mut ctx, system).ok()?;
+    let values = ctx.values.clone();
+    if antiderivative(&mut ctx.norm, &g, x, &values, &points).is_some() {
+        return None;
+    }
+    let (Some(x0), Some(v0)) = (ctx.value(&x0), ctx.value(&v0)) else {
+        return Some(Err("the parameters or the initial state have no values".to_owned()));
+    };
+    let at = |e: &Expr, s: f64| ctx.value_with(e, &BTreeMap::from([(x, s)]));
+    let start = at(&factor, x0).map(|q0| v0 * v0 * q0);
+    let v = |s: f64| -> Option<f64> {
+        let work = quadrature::integral(&|u| at(&g, u), x0, s)?;
+        Some((start? + work) / at(&factor, s)?)
+    };
+    let motion = quadrature::turning_points(&v, x0)
+        .and_then(|(a, b)| Ok(Oscillation { turning_points: (a, b), period: quadrature::period(&v, a, b)? }));
+    Some(motion.map_err(|e| e.to_string()))
 }

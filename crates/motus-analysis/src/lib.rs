@@ -61,7 +61,7 @@ use std::collections::BTreeMap;
 pub use closed_form::{ClosedForm, Definition, Named, Root, Unavailable, closed_form};
 pub use equilibria::{Value, format_number};
 pub use error::AnalysisError;
-pub use first_integral::{FirstIntegral, Oscillation, first_integral};
+pub use first_integral::{FirstIntegral, Oscillation, first_integral, period_by_quadrature};
 pub use integrate::antiderivative;
 pub use response::ForcedResponse;
 pub use sign::{Condition, Constraint, Relation, Sign};
@@ -137,6 +137,9 @@ pub struct Analysis {
     /// The first integral (6.98c), the turning points and the period (6.99g) of one
     /// autonomous coordinate; `Err`: why there is none (kept only when asked for).
     pub first_integral: Option<Result<FirstIntegral, String>>,
+    /// The turning points and the period (6.99g) by quadrature of the energy relation, when
+    /// `2*q*F` has no elementary antiderivative ([`period_by_quadrature`]); `Err`: why not.
+    pub period_by_quadrature: Option<Result<Oscillation, String>>,
     /// What could not be done and why, what was done numerically.
     pub notes: Vec<String>,
     /// The names the text gives the chapter's `α`, `β` of (6.102): `alpha`, `beta`, or with a
@@ -171,6 +174,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
             closed_form: None,
             response: None,
             first_integral: None,
+            period_by_quadrature: None,
             notes: vec![
                 "no free coordinate: the motion is prescribed (only the reactions are solved for), so there is nothing to analyse"
                     .to_owned(),
@@ -218,7 +222,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
     }
     // closed forms, the forced response and first integrals read explicit equations
     // `q'' = f`; the mass-matrix form is kept for coupled chains, which are nonlinear
-    let (closed, response, first_integral) = if sys.mass_matrix.is_some() {
+    let (closed, response, first_integral, by_quadrature) = if sys.mass_matrix.is_some() {
         notes.push(
             "no closed form: the equations are in the mass-matrix form M*q'' = f (coupled accelerations), which the closed forms do not solve"
                 .to_owned(),
@@ -229,6 +233,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
             options.period.then(|| {
                 Err("the equations are in the mass-matrix form (several coupled coordinates)".to_owned())
             }),
+            None,
         )
     } else {
         let closed = match closed_form(&sys) {
@@ -243,7 +248,9 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
             Ok(fi) => Some(Ok(fi)),
             Err(why) => options.period.then_some(Err(why)),
         };
-        (closed, response, first_integral)
+        let by_quadrature =
+            if matches!(first_integral, Some(Ok(_))) { None } else { period_by_quadrature(&sys) };
+        (closed, response, first_integral, by_quadrature)
     };
     let mut names = closed_form::Names::new(&ctx);
     let alpha_beta_names = (names.fresh("alpha"), names.fresh("beta"));
@@ -253,6 +260,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
         closed_form: closed,
         response,
         first_integral,
+        period_by_quadrature: by_quadrature,
         notes,
         alpha_beta_names,
     })

@@ -156,3 +156,68 @@ pub fn period(v: &dyn Fn(f64) -> Option<f64>, a: f64, b: f64) -> Result<f64, NoP
             .to_owned(),
     ))
 }
+
+/// The nodes and weights of `n`-point Gauss-Legendre quadrature on `[-1, 1]` (Newton's method
+/// on the Legendre polynomial from the Chebyshev guess, to the last bit).
+fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        let mut derivative = 1.0;
+        for _ in 0..100 {
+            // P_n(x) and P_n'(x) by the three-term recurrence
+            let (mut p0, mut p1) = (1.0, x);
+            for k in 2..=n {
+                let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
+                p0 = p1;
+                p1 = p2;
+            }
+            derivative = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+            let step = p1 / derivative;
+            x -= step;
+            if step.abs() <= 1e-16 {
+                break;
+            }
+        }
+        out.push((x, 2.0 / ((1.0 - x * x) * derivative * derivative)));
+    }
+    out
+}
+
+/// `∫_a^b g(s) ds` for a smooth `g` by 16-point Gauss-Legendre on panels, the panels doubled
+/// until two estimates agree to 1e-14 of `∫|g|` (at most 4096 panels); `None` where `g` has no
+/// value or the estimates do not settle.
+pub fn integral(g: &dyn Fn(f64) -> Option<f64>, a: f64, b: f64) -> Option<f64> {
+    if a == b {
+        return Some(0.0);
+    }
+    thread_local! {
+        static NODES: Vec<(f64, f64)> = gauss_legendre(16);
+    }
+    let estimate = |panels: usize| -> Option<(f64, f64)> {
+        NODES.with(|nodes| {
+            let h = (b - a) / panels as f64;
+            let (mut sum, mut size) = (0.0, 0.0);
+            for k in 0..panels {
+                let mid = a + (k as f64 + 0.5) * h;
+                for (x, w) in nodes {
+                    let y = g(mid + 0.5 * h * x)?;
+                    sum += w * y;
+                    size += w * y.abs();
+                }
+            }
+            Some((0.5 * h * sum, 0.5 * h.abs() * size))
+        })
+    };
+    let mut panels = 1;
+    let (mut last, _) = estimate(panels)?;
+    while panels < 4096 {
+        panels *= 2;
+        let (next, size) = estimate(panels)?;
+        if (next - last).abs() <= 1e-14 * size {
+            return Some(next);
+        }
+        last = next;
+    }
+    None
+}

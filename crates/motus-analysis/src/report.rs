@@ -146,6 +146,14 @@ struct JsonFirstIntegral {
     no_period: Option<String>,
 }
 
+/// The period by quadrature when `2*q*F` has no elementary antiderivative.
+#[derive(serde::Serialize)]
+struct JsonQuadrature {
+    turning_points: Option<[f64; 2]>,
+    period: Option<f64>,
+    no_period: Option<String>,
+}
+
 #[derive(serde::Serialize)]
 struct JsonAnalysis {
     equilibria: Vec<JsonEquilibrium>,
@@ -157,6 +165,8 @@ struct JsonAnalysis {
     first_integral: Option<JsonFirstIntegral>,
     #[serde(skip_serializing_if = "Option::is_none")]
     no_first_integral: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    period_by_quadrature: Option<JsonQuadrature>,
     /// The report's notes (what could not be done and why).
     notes: Vec<String>,
 }
@@ -293,6 +303,11 @@ impl Analysis {
                 None,
             ),
         };
+        let period_by_quadrature = self.period_by_quadrature.as_ref().map(|m| JsonQuadrature {
+            turning_points: m.as_ref().ok().map(|m| [m.turning_points.0, m.turning_points.1]),
+            period: m.as_ref().ok().map(|m| m.period),
+            no_period: m.as_ref().err().cloned(),
+        });
         let notes = self.notes.clone();
         JsonAnalysis {
             equilibria,
@@ -302,6 +317,7 @@ impl Analysis {
             response,
             first_integral,
             no_first_integral,
+            period_by_quadrature,
             notes,
         }
     }
@@ -436,6 +452,18 @@ impl Analysis {
                     }
                     Err(why) => writeln!(s, "  period: none ({why})")?,
                 }
+            }
+        }
+        if let Some(m) = &self.period_by_quadrature {
+            let x = self.coordinates.first().map(ToString::to_string).unwrap_or_default();
+            writeln!(s, "period by quadrature of (6.98c) (2*q*F has no elementary antiderivative):")?;
+            match m {
+                Ok(m) => {
+                    let (a, b) = m.turning_points;
+                    writeln!(s, "  turning points: {x} = {}, {x} = {}", format_number(a), format_number(b))?;
+                    writeln!(s, "  period (6.99g): tau = {}", format_number(m.period))?;
+                }
+                Err(why) => writeln!(s, "  period: none ({why})")?,
             }
         }
         if !self.notes.is_empty() {
