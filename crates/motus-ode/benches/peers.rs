@@ -6,6 +6,12 @@
 //!
 //! `cargo bench -p motus-ode --bench peers` (`PEERS_ROUNDS=N` for N rounds, default 41).
 //!
+//! For instruction counts (`valgrind --tool=callgrind`, which the machine's load does not move),
+//! `PEERS_REPEAT=PROBLEM/SOLVER/OUTPUT/COUNT` runs only `COUNT` solves of one solver on the
+//! problem whose name starts with `PROBLEM`, without timing: `SOLVER` is one of `motus-dop853`,
+//! `motus-dopri5`, `ode_solvers`, `diffeq`, or `rhs` (`COUNT` calls of the right-hand side
+//! alone), `OUTPUT` is `grid` or `steps`; e.g. `PEERS_REPEAT=harmonic/motus-dop853/grid/200`.
+//!
 //! Every round times every solver once on a problem, one after the other (interleaved, so that
 //! the machine's load falls on all of them alike); a sample is the mean of enough solves to
 //! take about 0.3 ms. The table gives the fastest of the rounds (on a loaded machine the median
@@ -88,7 +94,32 @@ impl Solver {
         }
     }
 
+    /// The name `PEERS_REPEAT` gives the solver.
+    fn key(self) -> &'static str {
+        match self {
+            Solver::Motus(Method::Dop853) => "motus-dop853",
+            Solver::Motus(_) => "motus-dopri5",
+            Solver::OdeSolvers => "ode_solvers",
+            Solver::DiffEq => "diffeq",
+        }
+    }
+
+    /// One solve, and what it gave.
     fn solve<F: Rhs, const N: usize>(self, f: F, y0: [f64; N], t_end: f64, grid: bool) -> Outcome {
+        self.run(f, y0, t_end, grid, true).expect("kept")
+    }
+
+    /// One solve; its outcome copied out of the solver's own result only if `keep` (the timed
+    /// solves leave the solver's result as it is: copying every row into a `Vec` of its own
+    /// would add an allocation per row to every solver's time).
+    fn run<F: Rhs, const N: usize>(
+        self,
+        f: F,
+        y0: [f64; N],
+        t_end: f64,
+        grid: bool,
+        keep: bool,
+    ) -> Option<Outcome> {
         let dt = t_end / INTERVALS as f64;
         match self {
             Solver::Motus(method) => {
@@ -103,13 +134,17 @@ impl Solver {
                     ..Options::new(0.0, t_end)
                 };
                 let s = solve(&system, &y0, &options, &[]).expect("motus-ode solves");
-                Outcome {
+                if !keep {
+                    black_box(&s);
+                    return None;
+                }
+                Some(Outcome {
                     accepted: s.stats.accepted,
                     rejected: s.stats.rejected.unwrap_or(0),
                     evaluations: s.stats.rhs_evaluations,
                     y: s.rows().map(|(_, y)| y.to_vec()).collect(),
                     t: s.t,
-                }
+                })
             }
             Solver::OdeSolvers => {
                 let mut solver = Dop853::new(OdeSolvers(f), 0.0, t_end, dt, SVector::from(y0), RTOL, ATOL);
@@ -117,13 +152,17 @@ impl Solver {
                     solver.set_output(OutputType::Sparse);
                 }
                 let stats = solver.integrate().expect("ode_solvers solves");
-                Outcome {
+                if !keep {
+                    black_box((&stats, solver.x_out(), solver.y_out()));
+                    return None;
+                }
+                Some(Outcome {
                     accepted: stats.accepted_steps as usize,
                     rejected: stats.rejected_steps as usize,
                     evaluations: stats.num_eval as usize,
                     t: solver.x_out().clone(),
                     y: solver.y_out().iter().map(|y| y.as_slice().to_vec()).collect(),
-                }
+                })
             }
             Solver::DiffEq => {
                 let method = ExplicitRungeKutta::dop853().rtol(RTOL).atol(ATOL);
@@ -131,13 +170,17 @@ impl Solver {
                 let problem = IVP::ode(&ode, 0.0, t_end, y0).method(method);
                 let s = if grid { problem.even(dt).solve() } else { problem.solve() }
                     .expect("differential-equations solves");
-                Outcome {
+                if !keep {
+                    black_box(&s);
+                    return None;
+                }
+                Some(Outcome {
                     accepted: s.steps.accepted,
                     rejected: s.steps.rejected,
                     evaluations: s.evals.function,
                     y: s.y.iter().map(|y| y.to_vec()).collect(),
                     t: s.t,
-                }
+                })
             }
         }
     }
@@ -164,7 +207,7 @@ fn solve_ns<F: Rhs, const N: usize>(
 ) -> f64 {
     let start = Instant::now();
     for _ in 0..iterations {
-        black_box(solver.solve(f, black_box(y0), t_end, grid));
+        solver.run(f, black_box(y0), t_end, grid, false);
     }
     start.elapsed().as_nanos() as f64 / iterations as f64
 }
@@ -198,8 +241,73 @@ fn difference(times: &[f64], states: &[Vec<f64>], reference: &Outcome) -> f64 {
     worst
 }
 
-/// Times every solver on one problem, interleaved over `rounds` rounds, and prints its table.
+/// What `PEERS_REPEAT` asks for: the problem's name prefix, the solver (`None`: the right-hand
+/// side alone), grid output or not, and the number of solves (or calls).
+struct Repeat {
+    problem: String,
+    solver: Option<Solver>,
+    grid: bool,
+    count: usize,
+}
+
+impl Repeat {
+    fn from_env() -> Option<Repeat> {
+        let spec = std::env::var("PEERS_REPEAT").ok()?;
+        let parts: Vec<&str> = spec.split('/').collect();
+        let usage = "PEERS_REPEAT=PROBLEM/SOLVER/grid|steps/COUNT";
+        let [problem, solver, output, count] = parts[..] else { panic!("{usage}, not {spec:?}") };
+        let solver = match solver {
+            "rhs" => None,
+            key => Some(
+                *Solver::ALL
+                    .iter()
+                    .find(|s| s.key() == key)
+                    .unwrap_or_else(|| panic!("{usage}: no solver {key:?}")),
+            ),
+        };
+        let grid = match output {
+            "grid" => true,
+            "steps" => false,
+            other => panic!("{usage}: no output {other:?}"),
+        };
+        let count = count.parse().unwrap_or_else(|_| panic!("{usage}: count {count:?}"));
+        Some(Repeat { problem: problem.to_owned(), solver, grid, count })
+    }
+
+    /// Runs the repetition if it is for the problem `name`.
+    fn run<F: Rhs, const N: usize>(&self, name: &str, f: F, y0: [f64; N], t_end: f64) {
+        if !name.starts_with(&self.problem) {
+            return;
+        }
+        match self.solver {
+            None => {
+                rhs_ns(f, y0, self.count);
+                println!("{name}: {} calls of the right-hand side", self.count);
+            }
+            Some(solver) => {
+                let outcome = solver.solve(f, y0, t_end, self.grid);
+                solve_ns(solver, f, y0, t_end, self.grid, self.count - 1);
+                println!(
+                    "{name}, {}: {} solves, each {} + {} attempts, {} evaluations, {} rows",
+                    solver.name(),
+                    self.count,
+                    outcome.accepted,
+                    outcome.rejected,
+                    outcome.evaluations,
+                    outcome.t.len()
+                );
+            }
+        }
+    }
+}
+
+/// Times every solver on one problem, interleaved over `rounds` rounds, and prints its table
+/// (or only runs what `PEERS_REPEAT` asks for).
 fn problem<F: Rhs, const N: usize>(name: &str, f: F, y0: [f64; N], t_end: f64, rounds: usize) {
+    if let Some(repeat) = Repeat::from_env() {
+        repeat.run(name, f, y0, t_end);
+        return;
+    }
     let variants: Vec<(Solver, bool)> = Solver::ALL.iter().flat_map(|&s| [(s, true), (s, false)]).collect();
     let outcomes: Vec<Outcome> = variants.iter().map(|&(s, grid)| s.solve(f, y0, t_end, grid)).collect();
     // As many solves per sample as take about SAMPLE_NS (one timed solve to know).

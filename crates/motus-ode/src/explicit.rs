@@ -26,7 +26,7 @@
 //! and the dense-output coefficients.
 
 use crate::adapter::NonFinite;
-use crate::output::{Events, Recorder, Sink, step_to};
+use crate::output::{Events, Recorder, Target, step_to};
 use crate::solve::{Stats, StopInfo};
 use crate::tableau::{DOP853, DOPRI5, ErrorEstimate, Pair, Row};
 use crate::{Event, Method, OdeSystem, Options, SolveError};
@@ -96,10 +96,17 @@ struct Rhs<'a, S: ?Sized> {
 impl<S: OdeSystem + ?Sized> Rhs<'_, S> {
     #[inline]
     fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), NonFinite> {
+        self.eval_inlined(t, y, dy)
+    }
+
+    /// `eval`, always inlined (the stages of a small system's unrolled step).
+    #[inline(always)]
+    fn eval_inlined(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), NonFinite> {
         dy.fill(f64::NAN);
         self.system.rhs(t, y, dy);
         self.evaluations += 1;
-        if dy.iter().all(|v| v.is_finite()) {
+        // Without short-circuit, so that the test runs over several components at a time.
+        if dy.iter().fold(true, |finite, v| finite & v.is_finite()) {
             return Ok(());
         }
         let component = dy.iter().position(|v| !v.is_finite()).unwrap_or(0);
@@ -111,7 +118,7 @@ impl<S: OdeSystem + ?Sized> Rhs<'_, S> {
     /// loops (inlined, the 96-state chain's closure would be copied 15 times).
     #[inline(always)]
     fn eval_n<const N: usize>(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), NonFinite> {
-        if N == 0 { self.eval_outlined(t, y, dy) } else { self.eval(t, y, dy) }
+        if N == 0 { self.eval_outlined(t, y, dy) } else { self.eval_inlined(t, y, dy) }
     }
 
     #[inline(never)]
@@ -120,46 +127,111 @@ impl<S: OdeSystem + ?Sized> Rhs<'_, S> {
     }
 }
 
+/// Components interpolated side by side, in registers, for any number of components.
+const BLOCK: usize = 8;
+
 /// `out = Σ_j a_j k_j` over the nonzero coefficients of `row`; stage `j` of `k` is
-/// `k[j * n..(j + 1) * n]`. Stage by stage, so that the components are independent sums (and
-/// the loops vectorise) rather than one chain of dependent additions per component. Inlined
-/// for a known size, so that a constant `row` unrolls (see `Tableau`); for any size (`N = 0`,
-/// large systems, where the loops over the components dominate) one function for every stage.
+/// `k[j * n..(j + 1) * n]`. Inlined for a known size, so that a constant `row` unrolls (see
+/// `Tableau`); for any size (`N = 0`, large systems, where the loops over the components
+/// dominate) one function for every stage.
 #[inline(always)]
 fn sum_into<const N: usize>(k: &[f64], row: Row, out: &mut [f64]) {
-    if N == 0 { sum_into_any(k, row, out) } else { sum_into_body::<N>(k, row, out) }
-}
-
-#[inline(never)]
-fn sum_into_any(k: &[f64], row: Row, out: &mut [f64]) {
-    sum_into_body::<0>(k, row, out);
-}
-
-#[inline(always)]
-fn sum_into_body<const N: usize>(k: &[f64], row: Row, out: &mut [f64]) {
-    let n = dim::<N>(out.len());
-    let out = &mut out[..n];
-    let Some((&(j0, a0), rest)) = row.split_first() else {
-        out.fill(0.0);
-        return;
-    };
-    for (o, x) in out.iter_mut().zip(&k[j0 * n..j0 * n + n]) {
-        *o = a0 * x;
-    }
-    for &(j, a) in rest {
-        for (o, x) in out.iter_mut().zip(&k[j * n..j * n + n]) {
-            *o += a * x;
-        }
-    }
+    if N == 0 { sum_any(k, row, None, out) } else { sum_block::<N>(k, N, 0, row, None, out) }
 }
 
 /// `out = y + h Σ_j a_j k_j` (see `sum_into`).
 #[inline(always)]
 fn combine<const N: usize>(y: &[f64], k: &[f64], h: f64, row: Row, out: &mut [f64]) {
-    let n = dim::<N>(out.len());
-    sum_into::<N>(k, row, out);
-    for (o, ym) in out[..n].iter_mut().zip(&y[..n]) {
-        *o = ym + h * *o;
+    if N == 0 { sum_any(k, row, Some((y, h)), out) } else { sum_block::<N>(k, N, 0, row, Some((y, h)), out) }
+}
+
+/// `sum_into` or `combine` for any number of components: stage by stage over all components
+/// (so the loops vectorise), four stages a pass, so that `out` is loaded and stored once per
+/// four terms rather than per term; each component's sum keeps the row's order,
+/// `((o + a_1 k_1) + a_2 k_2) + …`.
+#[inline(never)]
+fn sum_any(k: &[f64], row: Row, base: Option<(&[f64], f64)>, out: &mut [f64]) {
+    let n = out.len();
+    let stage = |j: usize| &k[j * n..j * n + n];
+    let Some((&(j0, a0), rest)) = row.split_first() else {
+        out.fill(0.0);
+        return add_base(base, out);
+    };
+    for (o, x) in out.iter_mut().zip(stage(j0)) {
+        *o = a0 * x;
+    }
+    for group in rest.chunks(4) {
+        match *group {
+            [(j1, a1), (j2, a2), (j3, a3), (j4, a4)] => {
+                let xs = stage(j1).iter().zip(stage(j2)).zip(stage(j3)).zip(stage(j4));
+                for (o, (((x1, x2), x3), x4)) in out.iter_mut().zip(xs) {
+                    *o = *o + a1 * x1 + a2 * x2 + a3 * x3 + a4 * x4;
+                }
+            }
+            [(j1, a1), (j2, a2), (j3, a3)] => {
+                let xs = stage(j1).iter().zip(stage(j2)).zip(stage(j3));
+                for (o, ((x1, x2), x3)) in out.iter_mut().zip(xs) {
+                    *o = *o + a1 * x1 + a2 * x2 + a3 * x3;
+                }
+            }
+            [(j1, a1), (j2, a2)] => {
+                for (o, (x1, x2)) in out.iter_mut().zip(stage(j1).iter().zip(stage(j2))) {
+                    *o = *o + a1 * x1 + a2 * x2;
+                }
+            }
+            [(j1, a1)] => {
+                for (o, x1) in out.iter_mut().zip(stage(j1)) {
+                    *o += a1 * x1;
+                }
+            }
+            _ => unreachable!("chunks of 1 to 4"),
+        }
+    }
+    add_base(base, out);
+}
+
+/// `out = y + h out` for `combine`.
+#[inline(always)]
+fn add_base(base: Option<(&[f64], f64)>, out: &mut [f64]) {
+    if let Some((y, h)) = base {
+        for (o, y) in out.iter_mut().zip(y) {
+            *o = y + h * *o;
+        }
+    }
+}
+
+/// Components `at..at + B` of `Σ_j a_j k_j` (plus `y + h ·` the sum, with `base`), `n`
+/// components a stage. The `B` sums are kept in registers over the whole row (stored once, not
+/// after every term) and are independent, so they run side by side; each is still
+/// `((a_0 k_0 + a_1 k_1) + a_2 k_2) + …` in the row's order.
+#[inline(always)]
+fn sum_block<const B: usize>(
+    k: &[f64],
+    n: usize,
+    at: usize,
+    row: Row,
+    base: Option<(&[f64], f64)>,
+    out: &mut [f64],
+) {
+    let mut acc = [0.0; B];
+    if let Some((&(j0, a0), rest)) = row.split_first() {
+        for (sum, x) in acc.iter_mut().zip(&k[j0 * n + at..][..B]) {
+            *sum = a0 * x;
+        }
+        for &(j, a) in rest {
+            for (sum, x) in acc.iter_mut().zip(&k[j * n + at..][..B]) {
+                *sum += a * x;
+            }
+        }
+    }
+    let out = &mut out[at..at + B];
+    match base {
+        None => out.copy_from_slice(&acc),
+        Some((y, h)) => {
+            for ((o, y), a) in out.iter_mut().zip(&y[at..at + B]).zip(acc) {
+                *o = y + h * a;
+            }
+        }
     }
 }
 
@@ -169,27 +241,48 @@ fn combine<const N: usize>(y: &[f64], k: &[f64], h: f64, row: Row, out: &mut [f6
 /// make the cubic Hermite interpolant; the rest are the method's (Hairer's `contd8` and
 /// `contd5`). Evaluated regrouped by pairs, `s Σ_j p^j (F_2j + (1-s) F_2j+1)` with `p = s (1-s)`,
 /// a chain half as long.
-#[inline]
+#[inline(always)]
 fn interpolate<const N: usize, const NF: usize>(f: &[f64], y: &[f64], s: f64, out: &mut [f64]) {
     let n = dim::<N>(y.len());
+    if N != 0 {
+        return interpolate_block::<N, NF>(f, y, n, 0, s, out);
+    }
+    let whole = n - n % BLOCK;
+    for at in (0..whole).step_by(BLOCK) {
+        interpolate_block::<BLOCK, NF>(f, y, n, at, s, out);
+    }
+    for at in whole..n {
+        interpolate_block::<1, NF>(f, y, n, at, s, out);
+    }
+}
+
+/// Components `at..at + B` of `interpolate`, the sums in registers (see `sum_block`).
+#[inline(always)]
+fn interpolate_block<const B: usize, const NF: usize>(
+    f: &[f64],
+    y: &[f64],
+    n: usize,
+    at: usize,
+    s: f64,
+    out: &mut [f64],
+) {
     let (s1, p) = (1.0 - s, s * (1.0 - s));
-    let (f, y, out) = (&f[..NF * n], &y[..n], &mut out[..n]);
-    out.fill(0.0);
+    let mut acc = [0.0; B];
     for j in (0..NF.div_ceil(2)).rev() {
-        let even = &f[2 * j * n..2 * j * n + n];
+        let even = &f[2 * j * n + at..][..B];
         if 2 * j + 1 < NF {
-            let odd = &f[(2 * j + 1) * n..(2 * j + 1) * n + n];
-            for ((o, e), d) in out.iter_mut().zip(even).zip(odd) {
-                *o = e + s1 * d + p * *o;
+            let odd = &f[(2 * j + 1) * n + at..][..B];
+            for ((sum, e), d) in acc.iter_mut().zip(even).zip(odd) {
+                *sum = e + s1 * d + p * *sum;
             }
         } else {
-            for (o, e) in out.iter_mut().zip(even) {
-                *o = e + p * *o;
+            for (sum, e) in acc.iter_mut().zip(even) {
+                *sum = e + p * *sum;
             }
         }
     }
-    for (o, y) in out.iter_mut().zip(y) {
-        *o = y + s * *o;
+    for ((o, y), a) in out[at..at + B].iter_mut().zip(&y[at..at + B]).zip(acc) {
+        *o = y + s * a;
     }
 }
 
@@ -473,12 +566,12 @@ pub(crate) fn solve<S: OdeSystem + ?Sized>(
     y0: &[f64],
     o: &Options,
     events: &[Event],
-    sink: &mut dyn Sink,
+    target: Target<'_>,
     stats: &mut Stats,
 ) -> Result<Option<StopInfo>, SolveError> {
     let mut rhs = Rhs { system, evaluations: 0 };
     *stats = Stats { rejected: Some(0), lu_decompositions: Some(0), ..Stats::default() };
-    let args = (&mut rhs, y0, o, events, sink, &mut *stats);
+    let args = (&mut rhs, y0, o, events, target, &mut *stats);
     let result = match o.method {
         Method::Dop853 => solve_pair::<S, Dop853Tableau>(args),
         Method::Dopri5 => solve_pair::<S, Dopri5Tableau>(args),
@@ -505,11 +598,11 @@ fn solve_pair<S: OdeSystem + ?Sized, T: Tableau>(
 
 /// What `solve_n` works on.
 type Args<'a, 'r, 'k, S> =
-    (&'r mut Rhs<'a, S>, &'r [f64], &'r Options, &'r [Event], &'r mut (dyn Sink + 'k), &'r mut Stats);
+    (&'r mut Rhs<'a, S>, &'r [f64], &'r Options, &'r [Event], Target<'k>, &'r mut Stats);
 
 /// `solve` with pair `T` for `N` components (`N = 0`: any number).
 fn solve_n<S: OdeSystem + ?Sized, T: Tableau, const N: usize>(
-    (rhs, y0, o, events, sink, stats): Args<'_, '_, '_, S>,
+    (rhs, y0, o, events, target, stats): Args<'_, '_, '_, S>,
 ) -> Result<Option<StopInfo>, SolveError> {
     let method = o.method;
     let pair = Stepper::<T, N>::PAIR;
@@ -524,7 +617,7 @@ fn solve_n<S: OdeSystem + ?Sized, T: Tableau, const N: usize>(
     };
     let max_step = o.max_step.unwrap_or(f64::INFINITY);
 
-    let mut out = Recorder::new(n, o, sink);
+    let mut out = Recorder::new(n, o, target);
     out.push(o.t0, y0)?;
     let mut events = Events::new(events, o.t0, y0);
 

@@ -37,6 +37,23 @@ impl Rows {
     }
 }
 
+/// Where a solve's rows go: the rows kept in memory for [`solve`](crate::solve), written in
+/// place (a grid row's state is interpolated straight into the rows' buffer), or any sink.
+pub(crate) enum Target<'s> {
+    Rows(&'s mut Rows),
+    Sink(&'s mut dyn Sink),
+}
+
+impl Target<'_> {
+    /// The target as a sink, for the step loops that write a row at a time.
+    pub(crate) fn as_sink(&mut self) -> &mut dyn Sink {
+        match self {
+            Target::Rows(rows) => *rows,
+            Target::Sink(sink) => *sink,
+        }
+    }
+}
+
 impl Sink for Rows {
     fn row(&mut self, t: f64, y: &[f64]) -> ControlFlow<()> {
         self.t.push(t);
@@ -148,7 +165,7 @@ impl<'e> Events<'e> {
 /// The rows of the solution as they are produced, handed to the sink.
 pub(crate) struct Recorder<'s> {
     dim: usize,
-    sink: &'s mut dyn Sink,
+    target: Target<'s>,
     /// The state of a grid row from the dense output (reused: no allocation per row).
     row: Vec<f64>,
     grid: Option<Grid>,
@@ -157,19 +174,43 @@ pub(crate) struct Recorder<'s> {
 }
 
 impl<'s> Recorder<'s> {
-    pub(crate) fn new(dim: usize, o: &Options, sink: &'s mut dyn Sink) -> Self {
+    pub(crate) fn new(dim: usize, o: &Options, target: Target<'s>) -> Self {
         let grid = match o.output {
             Output::Steps => None,
             Output::Grid(dt) => Some(Grid::new(o.t0, o.t_end, dt)),
         };
-        Self { dim, sink, row: vec![0.0; dim], grid, next: 1 }
+        Self { dim, target, row: vec![0.0; dim], grid, next: 1 }
     }
 
     pub(crate) fn push(&mut self, t: f64, y: &[f64]) -> Result<(), SolveError> {
         debug_assert_eq!(y.len(), self.dim);
-        match self.sink.row(t, y) {
+        let flow = match &mut self.target {
+            Target::Rows(rows) => rows.row(t, y),
+            Target::Sink(sink) => sink.row(t, y),
+        };
+        match flow {
             ControlFlow::Continue(()) => Ok(()),
             ControlFlow::Break(()) => Err(SolveError::Halted { t }),
+        }
+    }
+
+    /// The row at `t` whose state `state` writes: into the rows' own buffer when they are kept
+    /// in memory, through the reused row buffer otherwise.
+    fn push_from(&mut self, t: f64, state: &mut StateAt) -> Result<(), SolveError> {
+        match &mut self.target {
+            Target::Rows(rows) => {
+                let start = rows.y.len();
+                rows.y.resize(start + self.dim, 0.0);
+                state(t, &mut rows.y[start..])?;
+                rows.t.push(t);
+                Ok(())
+            }
+            Target::Sink(_) => {
+                let mut row = std::mem::take(&mut self.row);
+                let pushed = state(t, &mut row).and_then(|()| self.push(t, &row));
+                self.row = row;
+                pushed
+            }
         }
     }
 
@@ -219,11 +260,7 @@ impl<'s> Recorder<'s> {
             if tk == end {
                 self.push(tk, y_end)?;
             } else {
-                let mut row = std::mem::take(&mut self.row);
-                state(tk, &mut row)?;
-                let pushed = self.push(tk, &row);
-                self.row = row;
-                pushed?;
+                self.push_from(tk, state)?;
             }
             self.next += 1;
         }

@@ -12,7 +12,7 @@ use differential_equations::{
 };
 
 use crate::adapter::{Counted, DimGuard, NonFinite, Vector};
-use crate::output::{Events, Recorder, Rows, Sink, step_to};
+use crate::output::{Events, Recorder, Rows, Sink, Target, step_to};
 use crate::repair::bdf_initial_step;
 use crate::{Event, Method, OdeSystem, Options, SolveError, explicit};
 
@@ -111,7 +111,8 @@ pub fn solve<S: OdeSystem + ?Sized>(
     events: &[Event],
 ) -> Result<Solution, SolveError> {
     let mut rows = Rows::for_options(y0.len(), options);
-    let Streamed { stop, stats } = solve_into(system, y0, options, events, &mut rows).map_err(|f| f.error)?;
+    let mut stats = Stats::default();
+    let stop = solve_counted(system, y0, options, events, Target::Rows(&mut rows), &mut stats)?;
     Ok(Solution { dim: y0.len(), t: rows.t, y: rows.y, stop, stats })
 }
 
@@ -143,7 +144,7 @@ pub fn solve_into<S: OdeSystem + ?Sized>(
     sink: &mut dyn Sink,
 ) -> Result<Streamed, Failure> {
     let mut stats = Stats::default();
-    match solve_counted(system, y0, options, events, sink, &mut stats) {
+    match solve_counted(system, y0, options, events, Target::Sink(sink), &mut stats) {
         Ok(stop) => Ok(Streamed { stop, stats }),
         Err(error) => Err(Failure { error, stats }),
     }
@@ -155,7 +156,7 @@ fn solve_counted<S: OdeSystem + ?Sized>(
     y0: &[f64],
     options: &Options,
     events: &[Event],
-    sink: &mut dyn Sink,
+    mut target: Target<'_>,
     stats: &mut Stats,
 ) -> Result<Option<StopInfo>, SolveError> {
     options.validate()?;
@@ -165,7 +166,7 @@ fn solve_counted<S: OdeSystem + ?Sized>(
         if !y0.is_empty() {
             return Err(SolveError::InitialStateLength { expected: 0, found: y0.len() });
         }
-        return crate::zero::solve(options, events, sink);
+        return crate::zero::solve(options, events, target.as_sink());
     }
     if y0.len() != dim {
         return Err(SolveError::InitialStateLength { expected: dim, found: y0.len() });
@@ -175,7 +176,7 @@ fn solve_counted<S: OdeSystem + ?Sized>(
     }
 
     if explicit::is_explicit(options.method) {
-        return explicit::solve(system, y0, options, events, sink, stats);
+        return explicit::solve(system, y0, options, events, target, stats);
     }
 
     // Methods must be built and run while the guard sizes `Vector::zeros()`.
@@ -195,7 +196,7 @@ fn solve_counted<S: OdeSystem + ?Sized>(
             if let Some(h) = o.max_step {
                 m = m.h_max(h);
             }
-            driver.run(m, sink, stats)
+            driver.run(m, target.as_sink(), stats)
         }
         Method::Bdf => {
             let h0 = o
@@ -209,7 +210,7 @@ fn solve_counted<S: OdeSystem + ?Sized>(
             if let Some(h) = o.max_step {
                 m = m.h_max(h);
             }
-            driver.run(m, sink, stats)
+            driver.run(m, target.as_sink(), stats)
         }
         Method::Dop853 | Method::Dopri5 => unreachable!("explicit methods are solved by explicit.rs"),
     }
@@ -271,7 +272,7 @@ impl<S: OdeSystem + ?Sized> Driver<'_, S> {
         }
         m.set_status(Status::Solving);
 
-        let mut out = Recorder::new(self.y0.len(), o, sink);
+        let mut out = Recorder::new(self.y0.len(), o, Target::Sink(sink));
         out.push(o.t0, self.y0)?;
         let mut events = Events::new(self.events, o.t0, self.y0);
 
