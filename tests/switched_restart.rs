@@ -62,7 +62,7 @@ fn check_times(t: &[f64], dt: Option<f64>, t_end: f64) {
 
 /// The rejected steps of the jump solved without a restart: the same force on motus-ode
 /// directly, the jump inside the steps (what a run did before the restart).
-fn jet_rejected_without_restart() -> usize {
+fn jet_without_restart() -> (usize, usize) {
     let a = 2.0 * 10.0;
     let jet = FnSystem::new(4, move |_t, y: &[f64], dy: &mut [f64]| {
         let field = if 1.0 - y[0] > 0.0 {
@@ -79,13 +79,13 @@ fn jet_rejected_without_restart() -> usize {
     });
     let options = Options { rtol: 1e-12, atol: 1e-12, output: Output::Steps, ..Options::new(0.0, 1.5) };
     let solution = solve(&jet, &[0.0, 2.0, 0.0, 0.0], &options, &[]).unwrap();
-    solution.stats.rejected.unwrap()
+    (solution.stats.accepted, solution.stats.rejected.unwrap())
 }
 
 #[test]
 fn the_jet_follows_its_closed_form_with_few_rejected_steps() {
     let model = Model::from_toml(JET).unwrap();
-    let before = jet_rejected_without_restart();
+    let (accepted_before, before) = jet_without_restart();
     for dt in [Some(0.05), Some(0.07), None] {
         let mut settings = Settings::default().t_end(1.5).rtol(1e-12).atol(1e-12);
         if let Some(dt) = dt {
@@ -103,7 +103,8 @@ fn the_jet_follows_its_closed_form_with_few_rejected_steps() {
         check_times(t, dt, 1.5);
         let rejected = run.stats.rejected.expect("DOP853 counts its rejections");
         eprintln!(
-            "jet, dt {dt:?}: {} accepted, {rejected} rejected with the restart (without: {before} rejected)",
+            "jet, dt {dt:?}: {} accepted, {rejected} rejected with the restart \
+             (without: {accepted_before} accepted, {before} rejected)",
             run.stats.accepted
         );
         assert!(rejected <= 3, "dt {dt:?}: {rejected} rejected steps at one switch");
@@ -231,4 +232,15 @@ fn max_steps_counts_every_segment() {
         .expect_err("one attempt short");
     assert!(format!("{err:#}").contains("max"), "{err:#}");
     model.simulate(&Settings::default().t_end(1.5).rtol(1e-12).atol(1e-12).max_steps(attempts)).unwrap();
+}
+
+/// The held system run natively and by the interpreter: the same rows and counts, bit for bit
+/// (the JIT computes the interpreter's bits, modes included).
+#[test]
+fn native_and_interpreted_segments_agree() {
+    let model = Model::from_toml(JET).unwrap();
+    let settings = Settings::default().t_end(1.5).rtol(1e-12).atol(1e-12).dt(0.07);
+    let interpreted = model.simulate(&settings.clone().native(false)).unwrap();
+    let native = model.simulate(&settings.native(true)).unwrap();
+    assert_eq!(interpreted, native);
 }
