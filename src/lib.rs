@@ -37,7 +37,7 @@ mod trajectory;
 
 pub use error::{Error, Location};
 pub use motus_ode::Method;
-pub use pipeline::{Compiled, Equations, Model, Rhs};
+pub use pipeline::{Analyzed, Compiled, Equations, Model, Rhs};
 pub use simulation::{Form, Settings};
 pub use trajectory::{Stats, Stop, Trajectory};
 

@@ -2,7 +2,7 @@
 //! simulated into a [`Trajectory`].
 
 use crate::error::Error;
-use crate::simulation::{self, Collect, Derivation, Form, Settings};
+use crate::simulation::{self, Collect, Derivation, Form, RunValues, Settings};
 use crate::trajectory::{Stop, Trajectory};
 use motus_mechanics::EquationsOfMotion;
 
@@ -113,27 +113,78 @@ impl Model {
     /// The analysis of `motus analyze` (equilibria, stability, closed forms, forced response)
     /// with its default options, in the form `motus analyze` chooses
     /// ([`crate::analysis::choose_form`]: the mass-matrix form where `M` couples accelerations).
-    /// A model the analysis refuses (`[constraints]`, equations too large) is an
-    /// [`Error::Analysis`] with the reason.
+    ///
+    /// A model the analysis does not take up (`[constraints]`, equations too large) is a
+    /// normal answer, [`Analyzed::Refused`] with the reason, as `motus analyze` prints it with
+    /// exit status 0; an error is a model that cannot be derived or an analysis that fails
+    /// (a switched force, [`Error::Analysis`]), as `motus analyze` exits with status 1.
     ///
     /// ```
     /// let m = motus::Model::load("examples/damped-oscillator.toml")?;
     /// let analysis = m.analyze()?;
-    /// assert!(!analysis.to_text().is_empty());
+    /// assert!(analysis.analysis().is_some_and(|a| a.closed_form.is_some()));
+    /// let refused = motus::Model::load("examples/bead-hoop-implicit.toml")?.analyze()?;
+    /// assert!(refused.refusal().is_some_and(|why| why.contains("[constraints]")));
+    /// assert!(refused.to_text().starts_with("equilibria: not analysed: "));
     /// # Ok::<(), motus::Error>(())
     /// ```
-    pub fn analyze(&self) -> Result<motus_analysis::Analysis, Error> {
+    pub fn analyze(&self) -> Result<Analyzed, Error> {
         use crate::analysis::{AnalysedForm, Options, analyze, analyze_mass_matrix, choose_form};
         let file = self.inner.file.name();
         let options = Options::default();
         match choose_form(&self.inner)? {
             AnalysedForm::Explicit(eom) => analyze(&self.inner, &eom, &options),
             AnalysedForm::MassMatrix(form) => analyze_mass_matrix(&self.inner, &form, &options),
-            AnalysedForm::Refused(why) => {
-                return Err(Error::Analysis(format!("{file}: not analysed: {why}")));
-            }
+            AnalysedForm::Refused(why) => return Ok(Analyzed::Refused(why)),
         }
+        .map(|a| Analyzed::Done(Box::new(a)))
         .map_err(|e| Error::Analysis(format!("{file}: {e}")))
+    }
+}
+
+/// What [`Model::analyze`] and `motus analyze` answer: the analysis, or why the model is not
+/// analysed. Its text and JSON are the command line's.
+#[derive(Clone, Debug)]
+pub enum Analyzed {
+    /// (boxed: an analysis is large, a refusal a line)
+    Done(Box<motus_analysis::Analysis>),
+    /// Not analysed, and why (the text after "not analysed: ").
+    Refused(String),
+}
+
+impl Analyzed {
+    /// The analysis, unless it was refused.
+    pub fn analysis(&self) -> Option<&motus_analysis::Analysis> {
+        match self {
+            Analyzed::Done(a) => Some(a),
+            Analyzed::Refused(_) => None,
+        }
+    }
+
+    /// Why the model is not analysed, if it is not.
+    pub fn refusal(&self) -> Option<&str> {
+        match self {
+            Analyzed::Done(_) => None,
+            Analyzed::Refused(why) => Some(why),
+        }
+    }
+
+    /// The text of `motus analyze`.
+    pub fn to_text(&self) -> String {
+        match self {
+            Analyzed::Done(a) => a.to_text(),
+            Analyzed::Refused(why) => format!("equilibria: not analysed: {why}\n"),
+        }
+    }
+}
+
+/// The JSON of `motus analyze --format json`.
+impl serde::Serialize for Analyzed {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Analyzed::Done(a) => a.serialize(serializer),
+            Analyzed::Refused(why) => crate::analysis::AnalysisRefused::new(why).serialize(serializer),
+        }
     }
 }
 
@@ -189,13 +240,24 @@ pub struct Compiled {
     pool: std::sync::Arc<Pool>,
 }
 
-/// The compiled systems not in use by a run.
+/// The compiled systems not in use by a run, and how many were compiled.
 #[derive(Default)]
-struct Pool(std::sync::Mutex<Vec<simulation::Prepared>>);
+struct Pool {
+    idle: std::sync::Mutex<Vec<simulation::Prepared>>,
+    compilations: std::sync::atomic::AtomicUsize,
+}
+
+impl Pool {
+    fn give_back(&self, prepared: simulation::Prepared) {
+        if let Ok(mut idle) = self.idle.lock() {
+            idle.push(prepared);
+        }
+    }
+}
 
 impl std::fmt::Debug for Pool {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let n = self.0.lock().map(|p| p.len()).unwrap_or(0);
+        let n = self.idle.lock().map(|p| p.len()).unwrap_or(0);
         f.debug_struct("Pool").field("idle", &n).finish()
     }
 }
@@ -211,6 +273,23 @@ impl Compiled {
         &self.model
     }
 
+    /// How many times the equations were compiled to a system (tapes, native code) for the
+    /// runs and right-hand sides of this `Compiled` and its clones: once per thread that ran
+    /// at the same time, plus once per change of engine or of stop conditions; other values of
+    /// the parameters and of the initial state reuse a compiled system.
+    ///
+    /// ```
+    /// let compiled = motus::Model::load("examples/double-pendulum.toml")?.compile()?;
+    /// for phi in [0.1, 0.2, 0.3] {
+    ///     compiled.simulate(&motus::Settings::default().t_end(0.1).set("l1", 1.0 + phi))?;
+    /// }
+    /// assert_eq!(compiled.compilations(), 1);
+    /// # Ok::<(), motus::Error>(())
+    /// ```
+    pub fn compilations(&self) -> usize {
+        self.pool.compilations.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
     /// Solve with `settings` (over the model's `[simulate]`, then the defaults; the form is
     /// this one's, whatever `settings` asks).
     pub fn simulate(&self, settings: &Settings) -> Result<Trajectory, Error> {
@@ -224,55 +303,55 @@ impl Compiled {
 
     /// One run with `settings`, its rows to `sink`: how it ended (a failure of the solve is
     /// in it), the columns of the rows, the drift from `[constraints]`. An error here comes
-    /// before any row (settings, initial state, compilation).
+    /// before any row (settings, initial state, compilation). The model is not copied (only
+    /// a compilation copies it).
     pub(crate) fn run_into(
         &self,
         settings: &Settings,
         sink: &mut dyn simulation::RowSink,
     ) -> Result<(RunEnded, Vec<String>, Option<f64>), Error> {
-        let (model, run) = settings.apply(&self.model)?;
-        let prepared = self.take(&model, &run)?;
-        let ended = simulation::run_into(&model, &run, &prepared, sink);
-        let stop = ended.stop.map(|(t, condition)| Stop {
-            index: model.stop_when.iter().position(|c| c.text == condition).unwrap_or(0),
-            condition,
-            t,
-        });
+        let (values, run) = settings.values(&self.model)?;
+        let prepared = self.take(&values, &run)?;
+        let stop_when = values.stop_when(&self.model);
+        let ended = simulation::run_stopping_at(stop_when, &run, &prepared, sink);
+        let stop = match ended.stop {
+            None => None,
+            Some((t, condition)) => {
+                let Some(index) = stop_when.iter().position(|c| c.text == condition) else {
+                    self.pool.give_back(prepared);
+                    return Err(Error::Solve(format!(
+                        "the run stopped on an unknown condition `{condition}`"
+                    )));
+                };
+                Some(Stop { index, condition, t })
+            }
+        };
         let (columns, drift) = (prepared.columns.clone(), prepared.drift());
-        self.give_back(prepared);
+        self.pool.give_back(prepared);
         Ok((RunEnded { stop, stats: ended.stats, failure: ended.failure }, columns, drift))
     }
 
     /// The columns of a run with `settings` (`t`, the states, the reactions, the `[outputs]`):
     /// compiling for it if no run did yet.
     pub(crate) fn columns(&self, settings: &Settings) -> Result<Vec<String>, Error> {
-        let (model, run) = settings.apply(&self.model)?;
-        let prepared = self.take(&model, &run)?;
+        let (values, run) = settings.values(&self.model)?;
+        let prepared = self.take(&values, &run)?;
         let columns = prepared.columns.clone();
-        self.give_back(prepared);
+        self.pool.give_back(prepared);
         Ok(columns)
     }
 
-    fn give_back(&self, prepared: simulation::Prepared) {
-        if let Ok(mut pool) = self.pool.0.lock() {
-            pool.push(prepared);
-        }
-    }
-
-    /// A compiled system for `model` (this one's, with its run's values) from the pool, or a
-    /// new one.
-    fn take(
-        &self,
-        model: &motus_model::Model,
-        run: &simulation::RunSettings,
-    ) -> Result<simulation::Prepared, Error> {
-        let idle = self.pool.0.lock().ok().and_then(|mut pool| pool.pop());
+    /// A compiled system for a run of `values` from the pool (rebound to them), or a new one.
+    fn take(&self, values: &RunValues, run: &simulation::RunSettings) -> Result<simulation::Prepared, Error> {
+        let idle = self.pool.idle.lock().ok().and_then(|mut pool| pool.pop());
         if let Some(mut prepared) = idle
-            && prepared.rebind(model, run).map_err(compile_error)?
+            && prepared.rebind(&self.model, values, run).map_err(compile_error)?
         {
             return Ok(prepared);
         }
-        simulation::prepare_derived(model, &self.derived, run).map_err(compile_error)
+        self.pool.compilations.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let model = values.clone().applied_to(&self.model);
+        simulation::prepare_derived(&model, &self.derived, run).map_err(compile_error)
     }
 }
 
@@ -291,21 +370,37 @@ fn compile_error(e: anyhow::Error) -> Error {
 /// for a solver outside motus (the Python package's `rhs()`, for SciPy's `solve_ivp`). The
 /// states are those of [`Trajectory`] (`q, q'` per free coordinate); `[constraints]` are not
 /// projected (only motus's own runs project).
+///
+/// It holds one of its [`Compiled`]'s systems, given back when it is dropped (the next
+/// `rhs` or run reuses it).
 pub struct Rhs {
-    prepared: simulation::Prepared,
+    prepared: Option<simulation::Prepared>,
+    pool: std::sync::Arc<Pool>,
     t0: f64,
     t_end: f64,
 }
 
+impl Drop for Rhs {
+    fn drop(&mut self) {
+        if let Some(prepared) = self.prepared.take() {
+            self.pool.give_back(prepared);
+        }
+    }
+}
+
 impl Rhs {
+    fn prepared(&self) -> &simulation::Prepared {
+        self.prepared.as_ref().expect("an Rhs holds its system until it is dropped")
+    }
+
     /// The state names, in the order of `y`.
     pub fn states(&self) -> Vec<String> {
-        self.prepared.system.state_names()
+        self.prepared().system.state_names()
     }
 
     /// The initial state at [`t0`](Rhs::t0), from the model and the settings' overrides.
     pub fn y0(&self) -> &[f64] {
-        &self.prepared.y0
+        &self.prepared().y0
     }
 
     /// The run's start time.
@@ -321,11 +416,14 @@ impl Rhs {
     /// `dy = f(t, y)`; `y` and `dy` must have [`states`](Rhs::states)' length (else an error,
     /// never a panic). A singular mass matrix gives NaN.
     pub fn eval(&self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), Error> {
-        let n = self.prepared.dimension();
-        if y.len() != n || dy.len() != n {
-            return Err(Error::settings(format!("the state has {n} entries, not {}", y.len())));
+        let prepared = self.prepared();
+        let n = prepared.dimension();
+        for (name, v) in [("y", y.len()), ("dy", dy.len())] {
+            if v != n {
+                return Err(Error::settings(format!("{name} has {v} entries, not the {n} of the state")));
+            }
         }
-        match &self.prepared.system {
+        match &prepared.system {
             simulation::System::Explicit(s) => s.rhs(t, y, dy),
             simulation::System::MassMatrix(m) => m.system.rhs(t, y, dy),
         }
@@ -334,11 +432,12 @@ impl Rhs {
 }
 
 impl Compiled {
-    /// The right-hand side at the parameter values and initial state of `settings`.
+    /// The right-hand side at the parameter values and initial state of `settings` (a
+    /// compiled system of the pool, as a run takes one).
     pub fn rhs(&self, settings: &Settings) -> Result<Rhs, Error> {
-        let (model, run) = settings.apply(&self.model)?;
-        let prepared = simulation::prepare_derived(&model, &self.derived, &run).map_err(compile_error)?;
-        Ok(Rhs { prepared, t0: run.t0, t_end: run.t_end })
+        let (values, run) = settings.values(&self.model)?;
+        let prepared = self.take(&values, &run)?;
+        Ok(Rhs { prepared: Some(prepared), pool: self.pool.clone(), t0: run.t0, t_end: run.t_end })
     }
 }
 

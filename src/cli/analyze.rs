@@ -2,7 +2,7 @@
 //! relative equilibria, their stability, closed-form solutions, the forced response and the
 //! first integral with its period (motus-analysis).
 
-use crate::analysis::{AnalysisRefused, Options, analyze, analyze_mass_matrix};
+use crate::analysis::{Options, analyze, analyze_mass_matrix};
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use motus_model::motus_mechanics::EquationsOfMotion;
@@ -33,11 +33,12 @@ pub struct AnalyzeArgs {
 /// `linearize`, `report` and `Model::analyze`.
 pub(crate) use crate::analysis::{AnalysedForm as Form, choose_form};
 
+/// A refusal is a normal answer (exit status 0), printed as `Model::analyze`'s `Analyzed`.
 fn not_analysed(args: &AnalyzeArgs, out: &mut dyn Write, why: &str) -> anyhow::Result<()> {
-    let note = format!("not analysed: {why}");
+    let refused = crate::Analyzed::Refused(why.to_owned());
     match args.format {
-        Format::Text => writeln!(out, "equilibria: {note}")?,
-        Format::Json => writeln!(out, "{}", serde_json::to_string_pretty(&AnalysisRefused::new(why))?)?,
+        Format::Text => write!(out, "{}", refused.to_text())?,
+        Format::Json => writeln!(out, "{}", serde_json::to_string_pretty(&refused)?)?,
     }
     Ok(())
 }

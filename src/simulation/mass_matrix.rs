@@ -16,6 +16,9 @@ pub(crate) struct MassMatrixRun {
     states: Vec<Symbol>,
     values: Vec<f64>,
     conditions: Arc<Tape>,
+    /// Copies of the system's tapes for the stop conditions (made once, shared by the runs).
+    tape: Arc<Tape>,
+    reaction_tape: Arc<Tape>,
 }
 
 impl MassMatrixRun {
@@ -54,7 +57,22 @@ impl MassMatrixRun {
             .map_err(compile)?;
         let conditions = Arc::new(b.tape(&outputs).map_err(compile)?);
         let values = model.parameters.iter().map(|(_, v)| *v).collect();
-        Ok(MassMatrixRun { system, states, values, conditions })
+        let (tape, reaction_tape) =
+            (Arc::new(system.tape().clone()), Arc::new(system.reaction_tape().clone()));
+        Ok(MassMatrixRun { system, states, values, conditions, tape, reaction_tape })
+    }
+
+    /// The parameter values, in the order of the model's parameters.
+    pub(crate) fn parameter_values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// New parameter values for the next runs (the compiled tapes and native code kept).
+    pub(crate) fn set_parameters(&mut self, values: &[f64]) -> Result<(), motus_compile::CompileError> {
+        self.system.set_parameters(values)?;
+        self.values.clear();
+        self.values.extend_from_slice(values);
+        Ok(())
     }
 
     /// The states `q1, q1', q2, q2', …`.
@@ -63,11 +81,10 @@ impl MassMatrixRun {
     }
 
     /// The stop conditions' values at `(t, y)`: the reactions need `q''`, so `M q'' = f` is
-    /// solved there too (on copies of the tapes: events are evaluated apart from the solve);
+    /// solved there too (on copies of the tapes, made once: events are evaluated apart from the solve);
     /// a singular `M` gives NaN (the condition counts as false, the solve reports it).
     pub(crate) fn condition_values(&self) -> ConditionValues {
-        let tape = Arc::new(self.system.tape().clone());
-        let reaction_tape = Arc::new(self.system.reaction_tape().clone());
+        let (tape, reaction_tape) = (self.tape.clone(), self.reaction_tape.clone());
         let conditions = self.conditions.clone();
         let values = self.values.clone();
         let n = self.system.coordinates().len();

@@ -18,6 +18,7 @@ use motus_expr::Symbol;
 use motus_mechanics::{EquationsOfMotion, MassMatrixForm};
 use motus_model::Model;
 use motus_ode::{Num, Options, Output, SolveError, Stats, solve_into};
+pub(crate) use settings::RunValues;
 pub use settings::{Form, MAX_GRID_ROWS, NATIVE_BY_DEFAULT, RunSettings, Settings};
 use std::ops::ControlFlow;
 use std::sync::Arc;
@@ -98,13 +99,14 @@ impl System {
         }
     }
 
-    /// The stop conditions' values at `(t, y)`, all at once.
-    fn condition_values(&self) -> stop::ConditionValues {
+    /// The stop conditions' values at `(t, y)`, all at once; `extra_tape`: the explicit
+    /// system's extras' tape, shared (not copied per run).
+    fn condition_values(&self, extra_tape: &Option<Arc<motus_compile::Tape>>) -> stop::ConditionValues {
         match self {
             System::Explicit(s) => {
-                let params: Vec<f64> = s.parameter_values().to_vec();
-                let extra_tape = Arc::new(s.extra_tape().clone());
-                Arc::new(move |t: f64, y: &[f64], out: &mut [f64]| extra_tape.eval(t, y, &params, out))
+                let params = s.parameter_values().to_vec();
+                let tape = extra_tape.clone().unwrap_or_else(|| Arc::new(s.extra_tape().clone()));
+                Arc::new(move |t: f64, y: &[f64], out: &mut [f64]| tape.eval(t, y, &params, out))
             }
             System::MassMatrix(m) => m.condition_values(),
         }
@@ -130,6 +132,8 @@ pub struct Prepared {
     /// The stop conditions compiled with the system (as written), to tell whether it can be
     /// reused for another run.
     stop_texts: Vec<String>,
+    /// The explicit system's tape of the stop conditions, shared by its runs' events.
+    extra_tape: Option<Arc<motus_compile::Tape>>,
     /// The explicit right-hand side as native code, compiled by the first run that needs it
     /// and rebound to new parameter values by [`Prepared::rebind`] (the error as text).
     #[cfg(feature = "jit")]
@@ -147,39 +151,71 @@ impl Prepared {
         self.projection.as_ref().map(|p| p.drift())
     }
 
-    /// Ready this compiled system for another run of the same derivation: `model` with other
-    /// parameter values and initial state (`Settings::apply`'s result), `settings` resolved.
-    /// The tapes (and the native code) are kept; the parameters are inputs of every tape (the
-    /// prelude of each runs again), so a run gives the bits a freshly prepared system gives.
-    /// `Ok(false)` when it cannot be reused (another engine or other stop conditions, the
-    /// mass-matrix form, `[constraints]`): prepare a new one then.
-    pub(crate) fn rebind(&mut self, model: &Model, settings: &RunSettings) -> anyhow::Result<bool> {
-        let same_stops = model.stop_when.len() == self.stop_texts.len()
-            && model.stop_when.iter().zip(&self.stop_texts).all(|(c, t)| c.text == *t);
-        let System::Explicit(system) = &mut self.system else { return Ok(false) };
-        if self.jit != settings.jit || !same_stops || self.projection.is_some() {
+    /// Ready this compiled system for another run of the same derivation, with other
+    /// parameter values and initial state (`values`, of `model`; `Settings::values`), and
+    /// `settings` resolved. The tapes (and the native code) are kept; the parameters are inputs
+    /// of every tape (the prelude of each runs again), so a run gives the bits a freshly
+    /// prepared system gives; with `[constraints]` the initial state is projected again.
+    /// `Ok(false)` when it cannot be reused (another engine or other stop conditions): prepare
+    /// a new one then.
+    pub(crate) fn rebind(
+        &mut self,
+        model: &Model,
+        values: &RunValues,
+        settings: &RunSettings,
+    ) -> anyhow::Result<bool> {
+        let stop_when = values.stop_when(model);
+        let same_stops = stop_when.len() == self.stop_texts.len()
+            && stop_when.iter().zip(&self.stop_texts).all(|(c, t)| c.text == *t);
+        if self.jit != settings.jit || !same_stops {
             return Ok(false);
         }
-        let mut changed = false;
-        for (i, (p, v)) in model.parameters.iter().enumerate() {
-            if system.parameter_values().get(i).map(|c| c.to_bits()) != Some(v.to_bits()) {
-                system.set_parameter(*p, *v).map_err(|e| anyhow::anyhow!("{}: {e}", self.file))?;
-                changed = true;
-            }
-        }
+        let file = &self.file;
+        let current = match &self.system {
+            System::Explicit(s) => s.parameter_values(),
+            System::MassMatrix(m) => m.parameter_values(),
+        };
+        let changed = current.len() != values.parameters.len()
+            || current.iter().zip(&values.parameters).any(|(c, (_, v))| c.to_bits() != v.to_bits());
         if changed {
-            let values: Vec<f64> = model.parameters.iter().map(|(_, v)| *v).collect();
-            if let Some(outputs) = &mut self.outputs {
-                outputs.parameters.clone_from(&values);
+            let numbers: Vec<f64> = values.parameters.iter().map(|(_, v)| *v).collect();
+            match &mut self.system {
+                System::Explicit(system) => {
+                    for (i, (p, v)) in values.parameters.iter().enumerate() {
+                        if system.parameter_values().get(i).map(|c| c.to_bits()) != Some(v.to_bits()) {
+                            system.set_parameter(*p, *v).map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+                        }
+                    }
+                    #[cfg(feature = "jit")]
+                    if let Some(Ok(native)) = self.native.get_mut() {
+                        native.set_parameters(&numbers).map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+                    }
+                }
+                System::MassMatrix(m) => {
+                    m.set_parameters(&numbers).map_err(|e| anyhow::anyhow!("{file}: {e}"))?
+                }
             }
-            #[cfg(feature = "jit")]
-            if let Some(Ok(native)) = self.native.get_mut() {
-                native.set_parameters(&values).map_err(|e| anyhow::anyhow!("{}: {e}", self.file))?;
+            if let Some(outputs) = &mut self.outputs {
+                outputs.parameters.clone_from(&numbers);
+            }
+            if let Some(projection) = &mut self.projection {
+                projection.set_parameters(&numbers);
             }
         }
-        self.y0 = initial_state(model, system.states())?;
+        self.y0 = initial_state(file, &values.initial, self.system.states())?;
+        self.initial_move = 0.0;
+        if let Some(p) = &self.projection {
+            self.initial_move = project_initial(p, settings.t0, &mut self.y0);
+        }
         Ok(true)
     }
+}
+
+/// Project the initial state `y0` onto the constraints at `t0`: how far it moved.
+fn project_initial(p: &projection::Projection, t0: f64, y0: &mut [f64]) -> f64 {
+    let before = y0.to_vec();
+    p.project(t0, y0);
+    before.iter().zip(y0.iter()).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
 }
 
 /// Derive and compile `model`, and find its initial state: every error here comes before any
@@ -206,7 +242,7 @@ pub(crate) fn prepare_derived(
         Derivation::Explicit(eom) => eom,
         Derivation::MassMatrix(form) => {
             let run = MassMatrixRun::new(model, form, settings.jit && cfg!(feature = "jit"))?;
-            let y0 = initial_state(model, run.states())?;
+            let y0 = initial_state(&file, &model.initial, run.states())?;
             let system = System::MassMatrix(run);
             let outputs = OutputTape::new(model, system.states())?;
             let mut columns = vec!["t".to_owned()];
@@ -229,6 +265,7 @@ pub(crate) fn prepare_derived(
                 initial_move: 0.0,
                 jit: settings.jit,
                 stop_texts: model.stop_when.iter().map(|c| c.text.clone()).collect(),
+                extra_tape: None,
                 #[cfg(feature = "jit")]
                 native: Default::default(),
             });
@@ -239,7 +276,7 @@ pub(crate) fn prepare_derived(
         model.stop_when.iter().map(|c| (c.text.clone(), c.value.clone())).collect();
     let system = FirstOrderSystem::from_equations_with(eom, time, &model.parameters, &extras)
         .map_err(|e| anyhow::anyhow!("{file}: cannot compile the equations: {e}"))?;
-    let y0 = initial_state(model, system.states())?;
+    let y0 = initial_state(&file, &model.initial, system.states())?;
     if settings.jit && !cfg!(feature = "jit") && system.dimension() > 0 {
         bail!(
             "--jit: this motus was built without native code (`--no-default-features`); build it \
@@ -256,10 +293,9 @@ pub(crate) fn prepare_derived(
         projection::Projection::new(model, &system).map_err(|e| anyhow::anyhow!("{file}: {e:#}"))?;
     let (mut y0, mut initial_move) = (y0, 0.0);
     if let Some(p) = &projection {
-        let before = y0.clone();
-        p.project(settings.t0, &mut y0);
-        initial_move = before.iter().zip(&y0).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        initial_move = project_initial(p, settings.t0, &mut y0);
     }
+    let extra_tape = Some(Arc::new(system.extra_tape().clone()));
     Ok(Prepared {
         system: System::Explicit(system),
         y0,
@@ -270,6 +306,7 @@ pub(crate) fn prepare_derived(
         initial_move,
         jit: settings.jit,
         stop_texts: model.stop_when.iter().map(|c| c.text.clone()).collect(),
+        extra_tape,
         #[cfg(feature = "jit")]
         native: Default::default(),
     })
@@ -308,13 +345,13 @@ impl OutputTape {
     }
 }
 
-/// The initial state of `states` from `model`'s `[initial]`, every value named.
-fn initial_state(model: &Model, states: &[Symbol]) -> anyhow::Result<Vec<f64>> {
-    let file = model.file.name();
+/// The initial state of `states` from the `[initial]` values `initial` (of `file`), every
+/// value named.
+fn initial_state(file: &str, initial: &[(Symbol, f64)], states: &[Symbol]) -> anyhow::Result<Vec<f64>> {
     let mut missing = Vec::new();
     let y0: Vec<f64> = states
         .iter()
-        .map(|s| match model.initial.iter().find(|(q, _)| q == s) {
+        .map(|s| match initial.iter().find(|(q, _)| q == s) {
             Some((_, v)) => *v,
             None => {
                 missing.push(format!("\"{s}\" = 0.0"));
@@ -428,6 +465,16 @@ impl motus_ode::Sink for WithReactions<'_> {
 
 /// Solve a prepared model, every row to `sink` as it is computed.
 pub fn run_into(model: &Model, settings: &RunSettings, prepared: &Prepared, sink: &mut dyn RowSink) -> Ended {
+    run_stopping_at(&model.stop_when, settings, prepared, sink)
+}
+
+/// [`run_into`] with the stop conditions `stop_when` (those `prepared` was compiled with).
+pub(crate) fn run_stopping_at(
+    stop_when: &[motus_model::StopCondition],
+    settings: &RunSettings,
+    prepared: &Prepared,
+    sink: &mut dyn RowSink,
+) -> Ended {
     let Prepared { system, y0, file, .. } = prepared;
     if let Some(p) = &prepared.projection {
         p.reset();
@@ -445,7 +492,7 @@ pub fn run_into(model: &Model, settings: &RunSettings, prepared: &Prepared, sink
         None if system.dimension() == 0 => Output::Grid((settings.t_end - settings.t0) / 200.0),
         None => Output::Steps,
     };
-    let events = stop::events(&model.stop_when, system.condition_values());
+    let events = stop::events(stop_when, system.condition_values(&prepared.extra_tape));
     // native code computes the interpreter's bits (motus-compile's tests): only the speed differs
     // (the mass-matrix form was made native when compiled)
     // compiled once per prepared system, rebound to new parameters by `Prepared::rebind`

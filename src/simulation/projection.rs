@@ -93,6 +93,12 @@ impl Projection {
         }))
     }
 
+    /// New parameter values (in the order of the system's) for the next runs.
+    pub fn set_parameters(&mut self, values: &[f64]) {
+        self.parameters.clear();
+        self.parameters.extend_from_slice(values);
+    }
+
     /// Forget the drift and count of an earlier run.
     pub fn reset(&self) {
         self.drift.set(0.0);

@@ -5,7 +5,7 @@
 use super::stop::stop_condition;
 use crate::error::{Error, Location};
 use motus_expr::{Span, Symbol};
-use motus_model::{Model, Setting};
+use motus_model::{Model, Setting, StopCondition};
 use motus_ode::{Method, Num};
 
 /// The most output intervals a grid may have: 10^8 rows are gigabytes of CSV already; a finer
@@ -158,19 +158,34 @@ impl Settings {
     /// `model` with the overrides and stop conditions applied, and the settings resolved
     /// against its `[simulate]`.
     pub(crate) fn apply(&self, model: &Model) -> Result<(Model, RunSettings), Error> {
-        let mut model = model.clone();
-        apply_overrides(&mut model, &self.overrides)?;
+        let (values, run) = self.values(model)?;
+        Ok((values.applied_to(model), run))
+    }
+
+    /// What a run with these settings changes of `model` (its parameter values, initial state
+    /// and stop conditions), and the settings resolved against its `[simulate]`: what
+    /// [`apply`](Settings::apply) gives, without copying the model.
+    pub(crate) fn values(&self, model: &Model) -> Result<(RunValues, RunSettings), Error> {
+        let mut values = RunValues {
+            parameters: model.parameters.clone(),
+            initial: model.initial.clone(),
+            initial_expressions: model.initial_expressions.clone(),
+            stop_when: None,
+        };
+        apply_overrides(model, &mut values, &self.overrides)?;
         if let Some(conditions) = &self.stop_when {
-            model.stop_when = conditions
-                .iter()
-                .map(|c| {
-                    stop_condition(&model, c, self.from_command_line)
-                        .map_err(|e| Error::settings(format!("{e:#}")))
-                })
-                .collect::<Result<_, _>>()?;
+            values.stop_when = Some(
+                conditions
+                    .iter()
+                    .map(|c| {
+                        stop_condition(model, c, self.from_command_line)
+                            .map_err(|e| Error::settings(format!("{e:#}")))
+                    })
+                    .collect::<Result<_, _>>()?,
+            );
         }
-        let run = self.resolve(&model)?;
-        Ok((model, run))
+        let run = self.resolve(model)?;
+        Ok((values, run))
     }
 
     /// The settings of one run: these, then `model`'s `[simulate]`, then the defaults; each
@@ -310,8 +325,38 @@ pub struct RunSettings {
     pub jit: bool,
 }
 
-/// Set the parameters and initial values of `overrides` in `model`.
-pub(crate) fn apply_overrides(model: &mut Model, overrides: &[Override]) -> Result<(), Error> {
+/// What one run changes of its model: the parameter values and the initial state (the
+/// overrides applied), and the stop conditions when the settings replace the model's.
+#[derive(Clone, Debug)]
+pub(crate) struct RunValues {
+    pub(crate) parameters: Vec<(Symbol, f64)>,
+    pub(crate) initial: Vec<(Symbol, f64)>,
+    /// The `[initial]` expressions still followed (a value set for a run replaces its own).
+    initial_expressions: Vec<(Symbol, motus_expr::Expr)>,
+    pub(crate) stop_when: Option<Vec<StopCondition>>,
+}
+
+impl RunValues {
+    /// The stop conditions of the run: these, or `model`'s.
+    pub(crate) fn stop_when<'a>(&'a self, model: &'a Model) -> &'a [StopCondition] {
+        self.stop_when.as_deref().unwrap_or(&model.stop_when)
+    }
+
+    /// `model` with these values: a whole copy of the model, made only to compile it.
+    pub(crate) fn applied_to(self, model: &Model) -> Model {
+        let mut model = model.clone();
+        model.parameters = self.parameters;
+        model.initial = self.initial;
+        model.initial_expressions = self.initial_expressions;
+        if let Some(stop_when) = self.stop_when {
+            model.stop_when = stop_when;
+        }
+        model
+    }
+}
+
+/// Set the parameters and initial values of `overrides` (of `model`) in `values`.
+fn apply_overrides(model: &Model, values: &mut RunValues, overrides: &[Override]) -> Result<(), Error> {
     for o in overrides {
         let (name, value) = (o.name.trim(), o.value);
         let (label, value_text) = match &o.written {
@@ -325,10 +370,11 @@ pub(crate) fn apply_overrides(model: &mut Model, overrides: &[Override]) -> Resu
         let Some(symbol) = symbol else {
             return Err(Error::settings(format!("{label}: `{name}` is not a name")));
         };
-        if let Some(p) = model.parameters.iter_mut().find(|(p, _)| *p == symbol) {
+        if let Some(p) = values.parameters.iter_mut().find(|(p, _)| *p == symbol) {
             p.1 = value;
             // `[initial]` values written as expressions of the parameters follow them
-            if let Err(q) = model.evaluate_initial() {
+            let RunValues { parameters, initial, initial_expressions, .. } = &mut *values;
+            if let Err(q) = motus_model::evaluate_initial(parameters, initial_expressions, initial) {
                 return Err(Error::settings(format!(
                     "{label}: the initial value of `{q}` has no finite value with {name} = {value_text}"
                 )));
@@ -338,12 +384,12 @@ pub(crate) fn apply_overrides(model: &mut Model, overrides: &[Override]) -> Resu
         let free: Vec<Symbol> =
             model.problem.particles.iter().flat_map(|p| p.placement.free_coordinates()).collect();
         if symbol.order() <= 1 && free.contains(&symbol.base()) {
-            match model.initial.iter_mut().find(|(q, _)| *q == symbol) {
+            match values.initial.iter_mut().find(|(q, _)| *q == symbol) {
                 Some(q) => q.1 = value,
-                None => model.initial.push((symbol, value)),
+                None => values.initial.push((symbol, value)),
             }
             // a value set here replaces the file's expression, also when parameters change later
-            model.initial_expressions.retain(|(q, _)| *q != symbol);
+            values.initial_expressions.retain(|(q, _)| *q != symbol);
             continue;
         }
         let mut names: Vec<String> = model.parameters.iter().map(|(p, _)| p.to_string()).collect();

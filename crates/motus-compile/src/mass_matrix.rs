@@ -214,6 +214,26 @@ impl MassMatrixSystem {
         Ok(self)
     }
 
+    /// New parameter values `p` (in the order of [`MassMatrixSystem::parameters`]) for the
+    /// next calls: the tapes (and the native code) are kept, their preludes run again.
+    pub fn set_parameters(&mut self, p: &[f64]) -> Result<(), CompileError> {
+        if p.len() != self.values.len() {
+            return Err(CompileError::Shape {
+                what: "parameters",
+                expected: self.values.len(),
+                got: p.len(),
+            });
+        }
+        self.values.copy_from_slice(p);
+        match &mut self.engine {
+            Engine::Interpreted(frame) => frame.get_mut().set_parameters(&self.tape, p),
+            #[cfg(feature = "jit")]
+            Engine::Native(native) => native.set_parameters(p)?,
+        }
+        self.reaction_frame.get_mut().set_parameters(&self.reaction_tape, p);
+        Ok(())
+    }
+
     /// Whether `M` and `f` run as native code.
     pub fn is_native(&self) -> bool {
         !matches!(self.engine, Engine::Interpreted(_))

@@ -193,6 +193,27 @@ pub fn derive_model_by_moment(model: &Model) -> Result<EquationsOfMotion, ModelE
     })
 }
 
+/// [`Model::evaluate_initial`] on the parts of a model it reads and writes (a run's copies of
+/// them, without a copy of the whole model).
+pub fn evaluate_initial(
+    parameters: &[(Symbol, f64)],
+    initial_expressions: &[(Symbol, Expr)],
+    initial: &mut Vec<(Symbol, f64)>,
+) -> Result<(), Symbol> {
+    for (s, e) in initial_expressions {
+        let value = e
+            .eval(&|p| parameters.iter().find(|(q, _)| *q == p).map(|(_, v)| *v))
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or(*s)?;
+        match initial.iter_mut().find(|(q, _)| q == s) {
+            Some(q) => q.1 = value,
+            None => initial.push((*s, value)),
+        }
+    }
+    Ok(())
+}
+
 impl Model {
     /// The declaration of parameter `s` (unit, description, sign), if it is one.
     pub fn parameter_declaration(&self, s: Symbol) -> Option<&ParameterInfo> {
@@ -203,19 +224,7 @@ impl Model {
     /// values (after a change of the parameters), and return the first that has no finite
     /// value there, if one has not (the previous value is then kept).
     pub fn evaluate_initial(&mut self) -> Result<(), Symbol> {
-        for (s, e) in &self.initial_expressions {
-            let params = &self.parameters;
-            let value = e
-                .eval(&|p| params.iter().find(|(q, _)| *q == p).map(|(_, v)| *v))
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or(*s)?;
-            match self.initial.iter_mut().find(|(q, _)| q == s) {
-                Some(q) => q.1 = value,
-                None => self.initial.push((*s, value)),
-            }
-        }
-        Ok(())
+        evaluate_initial(&self.parameters, &self.initial_expressions, &mut self.initial)
     }
 
     /// Whether the model declares its particles in `[particles.NAME]` (rather than being the

@@ -243,23 +243,16 @@ def test_stop_when():
 # ---- analyze -------------------------------------------------------------------------------
 
 
-# `motus analyze` decides more than `Model::analyze` does: a model with [constraints] is "not
-# analysed" (and linked particles are analysed in their mass-matrix form, while the library
-# analyses the explicit one: the double pendulum's takes minutes, left out). Those differ from the
-# library's analysis (strict: the mark fails once they agree). The other models' analyses take
-# minutes each in a debug build, so the comparison runs on these.
+# `motus analyze` and `Model::analyze` choose the same form (motus::analysis::choose_form); a model
+# they do not analyse ([constraints]) is a normal answer in both, the same "not analysed" document.
+# The other models' analyses take minutes each in a debug build, so the comparison runs on these.
 ANALYZED = ["damped-oscillator", "forced-oscillator", "pendulum-cylindrical", "spherical-pendulum", "slider-spring",
-            "bead-on-wire"]
-ANALYZE_DIFFERS = {
-    "bead-hoop-implicit": "the CLI does not analyse [constraints]; Model::analyze does",
-}
+            "bead-on-wire", "bead-hoop-implicit"]
 
 
 @pytest.mark.parametrize(
     "path",
-    [ROOT / "examples" / f"{n}.toml" for n in ANALYZED]
-    + [pytest.param(ROOT / "examples" / f"{n}.toml", marks=pytest.mark.xfail(reason=r, strict=True))
-       for n, r in ANALYZE_DIFFERS.items()],
+    [ROOT / "examples" / f"{n}.toml" for n in ANALYZED],
     ids=lambda p: p.stem,
 )
 def test_analyze_equals_cli_json(motus_bin, path):
@@ -329,3 +322,15 @@ def test_settings_error_is_model_error():
 def test_load_missing_file():
     with pytest.raises(motus.ModelError):
         motus.load(ROOT / "examples" / "no-such-model.toml")
+
+
+def test_a_refused_analysis_is_an_answer_in_both(motus_bin):
+    """bead-hoop-implicit has [constraints]: exit 0 and a "not analysed" note from the CLI, the same
+    document (not an exception) from the library."""
+    path = ROOT / "examples" / "bead-hoop-implicit.toml"
+    code, out, err = cli(motus_bin, "analyze", "--format", "json", path)
+    assert code == 0, err
+    answer = motus.load(path).analyze()
+    assert answer["equilibria"] == [] and answer["notes"][0].startswith("not analysed: ")
+    assert "[constraints]" in answer["notes"][0]
+    assert answer == json.loads(out)
