@@ -38,7 +38,8 @@ pub(crate) fn determinant_terms_bound(form: &MassMatrixForm) -> usize {
         .fold(1usize, usize::saturating_mul)
 }
 
-/// A derivation in the form asked for.
+/// A derivation in the form asked for (derive's output, and what a run integrates).
+#[derive(Clone, Debug)]
 pub(crate) enum Derived {
     Explicit(EquationsOfMotion),
     MassMatrix(MassMatrixForm),

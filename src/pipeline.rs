@@ -1,8 +1,9 @@
 //! The pipeline of one model: [`Model`] loaded, its [`Equations`] derived, [`Compiled`], and
 //! simulated into a [`Trajectory`].
 
+use crate::derivation::Derived;
 use crate::error::Error;
-use crate::simulation::{self, Collect, Derivation, Form, RunValues, Settings};
+use crate::simulation::{self, Collect, Form, RunValues, Settings};
 use crate::trajectory::{Stop, Trajectory};
 use motus_mechanics::EquationsOfMotion;
 
@@ -101,7 +102,7 @@ impl Model {
 
     /// [`compile`](Model::compile) in the form asked for.
     pub fn compile_form(&self, form: Form) -> Result<Compiled, Error> {
-        let derived = Derivation::of(&self.inner, form)?;
+        let derived = Derived::of(&self.inner, form)?;
         Ok(Compiled { model: self.inner.clone(), derived, pool: Default::default() })
     }
 
@@ -236,7 +237,7 @@ impl Equations {
 #[derive(Clone, Debug)]
 pub struct Compiled {
     model: motus_model::Model,
-    derived: Derivation,
+    derived: Derived,
     pool: std::sync::Arc<Pool>,
 }
 
@@ -265,7 +266,7 @@ impl std::fmt::Debug for Pool {
 impl Compiled {
     /// Whether the equations are in the mass-matrix form (else explicit).
     pub fn is_mass_matrix(&self) -> bool {
-        matches!(self.derived, Derivation::MassMatrix(_))
+        matches!(self.derived, Derived::MassMatrix(_))
     }
 
     /// The model as read (before any settings).

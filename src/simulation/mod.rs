@@ -15,7 +15,6 @@ use mass_matrix::MassMatrixRun;
 use motus_compile::FirstOrderSystem;
 use motus_compile::SingularMassMatrix;
 use motus_expr::Symbol;
-use motus_mechanics::{EquationsOfMotion, MassMatrixForm};
 use motus_model::Model;
 use motus_ode::{Num, Options, Output, SolveError, Stats, solve_into};
 pub(crate) use settings::RunValues;
@@ -28,28 +27,22 @@ pub trait RowSink {
     fn row(&mut self, row: &[f64]) -> anyhow::Result<()>;
 }
 
-/// The equations of a model in the form a run integrates.
-#[derive(Clone, Debug)]
-pub(crate) enum Derivation {
-    Explicit(EquationsOfMotion),
-    MassMatrix(MassMatrixForm),
-}
+/// The equations of a model in the form a run integrates: derive's [`Derived`] (one enum; the
+/// command line's simulate and report still call it by this name).
+pub(crate) use crate::derivation::Derived as Derivation;
+use crate::derivation::Derived;
 
-impl Derivation {
+impl Derived {
     /// `model` derived in `form` (`Auto`: as `motus derive --form auto` chooses).
-    pub(crate) fn of(model: &Model, form: Form) -> Result<Derivation, motus_model::ModelError> {
-        use crate::derivation::Derived;
+    pub(crate) fn of(model: &Model, form: Form) -> Result<Derived, motus_model::ModelError> {
         Ok(match form {
-            Form::Explicit => Derivation::Explicit(motus_model::derive_model(model)?),
-            Form::MassMatrix => Derivation::MassMatrix(motus_model::derive_model_mass_matrix(model)?),
+            Form::Explicit => Derived::Explicit(motus_model::derive_model(model)?),
+            Form::MassMatrix => Derived::MassMatrix(motus_model::derive_model_mass_matrix(model)?),
             // [constraints] are projected on the explicit system only
             Form::Auto if !model.problem.constraints.is_empty() => {
-                Derivation::Explicit(motus_model::derive_model(model)?)
+                Derived::Explicit(motus_model::derive_model(model)?)
             }
-            Form::Auto => match crate::derivation::derive_auto(model)? {
-                Derived::Explicit(eom) => Derivation::Explicit(eom),
-                Derived::MassMatrix(form) => Derivation::MassMatrix(form),
-            },
+            Form::Auto => crate::derivation::derive_auto(model)?,
         })
     }
 }
@@ -226,7 +219,7 @@ pub fn prepare(model: &Model, settings: &RunSettings) -> anyhow::Result<Prepared
 
 /// [`prepare`] on the equations in `form`.
 pub fn prepare_form(model: &Model, form: Form, settings: &RunSettings) -> anyhow::Result<Prepared> {
-    let derived = Derivation::of(model, form).map_err(|e| anyhow::anyhow!("{}", e.report()))?;
+    let derived = Derived::of(model, form).map_err(|e| anyhow::anyhow!("{}", e.report()))?;
     prepare_derived(model, &derived, settings)
 }
 
@@ -234,13 +227,13 @@ pub fn prepare_form(model: &Model, form: Form, settings: &RunSettings) -> anyhow
 /// parameters or the initial state).
 pub(crate) fn prepare_derived(
     model: &Model,
-    derived: &Derivation,
+    derived: &Derived,
     settings: &RunSettings,
 ) -> anyhow::Result<Prepared> {
     let file = model.file.name().to_owned();
     let eom = match derived {
-        Derivation::Explicit(eom) => eom,
-        Derivation::MassMatrix(form) => {
+        Derived::Explicit(eom) => eom,
+        Derived::MassMatrix(form) => {
             let run = MassMatrixRun::new(model, form, settings.jit && cfg!(feature = "jit"))?;
             let y0 = initial_state(&file, &model.initial, run.states())?;
             let system = System::MassMatrix(run);

@@ -191,22 +191,20 @@ impl PyModel {
         let settings = options.settings()?;
         let model = self.inner.clone();
         let run = py.detach(move || model.simulate(&settings)).map_err(model_error)?;
-        let out = PyDict::new(py);
-        let stop = run.stop.as_ref().map(|s| (s.condition.clone(), s.index, s.t));
-        out.set_item("stop", stop)?;
-        let stats = PyDict::new(py);
-        stats.set_item("accepted", run.stats.accepted)?;
-        stats.set_item("rejected", run.stats.rejected)?;
-        stats.set_item("rhs_evaluations", run.stats.rhs_evaluations)?;
-        stats.set_item("jacobian_evaluations", run.stats.jacobian_evaluations)?;
-        out.set_item("stats", stats)?;
-        out.set_item("drift", run.drift)?;
-        let columns = PyList::empty(py);
-        for (name, values) in run.into_columns() {
-            columns.append((name, PyArray1::from_vec(py, values)))?;
-        }
-        out.set_item("columns", columns)?;
-        Ok(out)
+        trajectory(py, run)
+    }
+
+    /// Derive once (in `form`: auto, explicit or mass-matrix) for many runs; the first run
+    /// compiles, the next ones rebind the parameters and the initial state.
+    #[pyo3(signature = (form = None))]
+    fn compile(&self, py: Python<'_>, form: Option<String>) -> PyResult<PyCompiled> {
+        let form: Form = match form {
+            Some(f) => f.parse().map_err(PyValueError::new_err)?,
+            None => Form::Auto,
+        };
+        let model = self.inner.clone();
+        let inner = py.detach(move || model.compile_form(form)).map_err(model_error)?;
+        Ok(PyCompiled { inner })
     }
 
     /// The mean time of `n` runs of the Rust library's `simulate` alone (no Python objects):
@@ -235,6 +233,89 @@ impl PyModel {
     fn rhs(&self, options: RunOptions) -> PyResult<PyRhs> {
         let settings = options.settings()?;
         self.inner.rhs(&settings).map(|rhs| PyRhs { rhs }).map_err(model_error)
+    }
+}
+
+/// A run as Python data: `stop`, `stats`, `drift` and the columns as NumPy arrays.
+fn trajectory(py: Python<'_>, run: motus::Trajectory) -> PyResult<Bound<'_, PyDict>> {
+    let out = PyDict::new(py);
+    let stop = run.stop.as_ref().map(|s| (s.condition.clone(), s.index, s.t));
+    out.set_item("stop", stop)?;
+    let stats = PyDict::new(py);
+    stats.set_item("accepted", run.stats.accepted)?;
+    stats.set_item("rejected", run.stats.rejected)?;
+    stats.set_item("rhs_evaluations", run.stats.rhs_evaluations)?;
+    stats.set_item("jacobian_evaluations", run.stats.jacobian_evaluations)?;
+    out.set_item("stats", stats)?;
+    out.set_item("drift", run.drift)?;
+    let columns = PyList::empty(py);
+    for (name, values) in run.into_columns() {
+        columns.append((name, PyArray1::from_vec(py, values)))?;
+    }
+    out.set_item("columns", columns)?;
+    Ok(out)
+}
+
+/// A model derived once (`motus::Compiled`): its runs and right-hand sides reuse the compiled
+/// tapes and native code.
+#[pyclass(module = "motus._motus", name = "Compiled", frozen)]
+struct PyCompiled {
+    inner: motus::Compiled,
+}
+
+#[pymethods]
+impl PyCompiled {
+    /// As `Model.simulate`, without deriving or compiling again (the form is this one's).
+    fn simulate<'py>(&self, py: Python<'py>, options: RunOptions) -> PyResult<Bound<'py, PyDict>> {
+        let settings = options.settings()?;
+        let run = py.detach(|| self.inner.simulate(&settings)).map_err(model_error)?;
+        trajectory(py, run)
+    }
+
+    /// The right-hand side at the settings' values, from the compiled systems.
+    fn rhs(&self, options: RunOptions) -> PyResult<PyRhs> {
+        let settings = options.settings()?;
+        self.inner.rhs(&settings).map(|rhs| PyRhs { rhs }).map_err(model_error)
+    }
+
+    /// Whether the equations are in the mass-matrix form.
+    #[getter]
+    fn is_mass_matrix(&self) -> bool {
+        self.inner.is_mass_matrix()
+    }
+
+    /// How many times the equations were compiled (`motus::Compiled::compilations`).
+    #[getter]
+    fn compilations(&self) -> usize {
+        self.inner.compilations()
+    }
+
+    /// The mean time of `n` runs of `Compiled::simulate` in Rust alone (no Python objects):
+    /// the baseline of the overhead bench (crates/motus-python/bench/overhead.py).
+    fn _simulate_seconds(&self, py: Python<'_>, options: RunOptions, n: usize) -> PyResult<f64> {
+        let settings = options.settings()?;
+        py.detach(|| {
+            let start = std::time::Instant::now();
+            for _ in 0..n {
+                std::hint::black_box(self.inner.simulate(std::hint::black_box(&settings))?);
+            }
+            Ok(start.elapsed().as_secs_f64() / n.max(1) as f64)
+        })
+        .map_err(model_error)
+    }
+
+    /// The mean time of `n` calls of `Rhs::eval` in Rust alone at `(t, y)`: the baseline of
+    /// the overhead of `rhs(t, y)` from Python.
+    fn _rhs_seconds(&self, options: RunOptions, t: f64, y: Vec<f64>, n: usize) -> PyResult<f64> {
+        let settings = options.settings()?;
+        let rhs = self.inner.rhs(&settings).map_err(model_error)?;
+        let mut dy = vec![0.0; y.len()];
+        let start = std::time::Instant::now();
+        for _ in 0..n {
+            rhs.eval(std::hint::black_box(t), std::hint::black_box(&y), &mut dy).map_err(model_error)?;
+            std::hint::black_box(&dy);
+        }
+        Ok(start.elapsed().as_secs_f64() / n.max(1) as f64)
     }
 }
 
@@ -286,6 +367,7 @@ fn _motus(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ModelError", m.py().get_type::<ModelError>())?;
     m.add_class::<PyModel>()?;
     m.add_class::<PyRhs>()?;
+    m.add_class::<PyCompiled>()?;
     m.add_class::<sweep::PyPlan>()?;
     m.add_function(wrap_pyfunction!(sweep::plan, m)?)?;
     m.add_function(wrap_pyfunction!(load, m)?)?;

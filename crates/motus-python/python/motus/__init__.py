@@ -19,7 +19,7 @@ import json as _json
 from . import _motus
 from ._motus import ModelError
 
-__all__ = ["ModelError", "Model", "Expression", "Equation", "Equations", "Result", "Sweep", "load", "from_toml", "sweep"]
+__all__ = ["ModelError", "Model", "Compiled", "Expression", "Equation", "Equations", "Result", "Sweep", "load", "from_toml", "sweep"]
 
 _RUN_KEYS = (
     "t0",
@@ -232,6 +232,13 @@ class Model:
         model's ``[simulate]``, then motus's defaults."""
         return Result(self._native.simulate(_options(settings)))
 
+    def compile(self, form=None):
+        """Derive the equations once (``form``: ``"auto"``, ``"explicit"`` or ``"mass-matrix"``)
+        for many runs: a :class:`Compiled` whose ``simulate`` and ``rhs`` neither derive nor
+        compile again (the first run compiles; the next ones rebind the parameters and the
+        initial state)."""
+        return Compiled(self._native.compile(form), self, form)
+
     def analyze(self):
         """The analysis of ``motus analyze --format json``, as dicts and lists."""
         return _json.loads(self._native.analyze_json())
@@ -243,6 +250,46 @@ class Model:
 
     def __repr__(self):
         return f"motus.Model({self.name!r})"
+
+
+def _compiled(text, file_name, form):
+    return from_toml(text, file_name).compile(form)
+
+
+class Compiled:
+    """A model derived once (``Model.compile()``), to simulate many times: ``simulate`` and
+    ``rhs`` take the settings of ``Model.simulate`` (its form is fixed). Picklable (compiled
+    again where it is unpickled)."""
+
+    def __init__(self, native, model, form=None):
+        self._native = native
+        self.model = model
+        self._form = form
+
+    def __reduce__(self):
+        return (_compiled, (self.model._text, self.model._file_name, self._form))
+
+    @property
+    def is_mass_matrix(self):
+        """Whether the equations are in the mass-matrix form ``M q'' = f``."""
+        return self._native.is_mass_matrix
+
+    @property
+    def compilations(self):
+        """How many times the equations were compiled to tapes (and native code) so far."""
+        return self._native.compilations
+
+    def simulate(self, **settings):
+        """As ``Model.simulate``, without deriving or compiling again."""
+        return Result(self._native.simulate(_options(settings)))
+
+    def rhs(self, **settings):
+        """As ``Model.rhs``, from the compiled equations."""
+        return self._native.rhs(_options(settings))
+
+    def __repr__(self):
+        form = "mass-matrix" if self.is_mass_matrix else "explicit"
+        return f"motus.Compiled({self.model.name!r}, {form})"
 
 
 def load(path):
