@@ -22,7 +22,6 @@
 
 use super::{Ended, Prepared, RowSink, System, WithReactions, solve_error, stop};
 use motus_compile::FirstOrderSystem;
-use motus_model::Model;
 use motus_ode::{Direction, Event, FnSystem, Num, Options, Output, SolveError, Stats, solve_into};
 use std::ops::ControlFlow;
 use std::sync::Arc;
@@ -197,7 +196,7 @@ enum PieceEnd {
 /// Solve `held` (a held system with at least one switch) from `options.t0` to `options.t_end`,
 /// segment by segment; `options` has the run's method, tolerances, output and limits.
 pub(super) fn run(
-    model: &Model,
+    stop_when: &[motus_model::StopCondition],
     prepared: &Prepared,
     held: &FirstOrderSystem,
     options: &Options,
@@ -254,7 +253,7 @@ pub(super) fn run(
             ..options.clone()
         };
         let System::Explicit(s) = &system else { unreachable!("explicit") };
-        let mut events = stop::events(&model.stop_when, system.condition_values());
+        let mut events = stop::events(stop_when, system.condition_values(&prepared.extra_tape));
         let n_stops = events.len();
         events.extend(switch_events(s));
         #[cfg(feature = "jit")]
