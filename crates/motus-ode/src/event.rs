@@ -49,6 +49,8 @@ pub struct Event {
     pub name: String,
     pub direction: Direction,
     g: Box<EventFunction>,
+    /// Whether a transition ends the solve; a recorded event ([`Event::recorded`]) does not.
+    terminal: bool,
 }
 
 /// The function `g(t, y)` of an event.
@@ -61,7 +63,23 @@ impl Event {
         direction: Direction,
         g: impl Fn(f64, &[f64]) -> f64 + Send + Sync + 'static,
     ) -> Self {
-        Self { name: name.into(), direction, g: Box::new(g) }
+        Self { name: name.into(), direction, g: Box::new(g), terminal: true }
+    }
+
+    /// An event that does not stop the solve: each transition (located as a stop's is) goes to
+    /// [`Sink::crossing`](crate::Sink::crossing), and the event fires again once its condition
+    /// has been false again.
+    pub fn recorded(
+        name: impl Into<String>,
+        direction: Direction,
+        g: impl Fn(f64, &[f64]) -> f64 + Send + Sync + 'static,
+    ) -> Self {
+        Self { terminal: false, ..Self::new(name, direction, g) }
+    }
+
+    /// Whether a transition ends the solve (`false` for [`Event::recorded`]).
+    pub fn is_terminal(&self) -> bool {
+        self.terminal
     }
 
     /// "Stop when `g < 0`" ([`Direction::Falling`]).
@@ -85,6 +103,7 @@ impl fmt::Debug for Event {
         f.debug_struct("Event")
             .field("name", &self.name)
             .field("direction", &self.direction)
+            .field("terminal", &self.terminal)
             .finish_non_exhaustive()
     }
 }

@@ -16,6 +16,14 @@ pub trait Sink {
     /// (the solver reuses the buffer). [`ControlFlow::Break`] ends the solve with
     /// [`SolveError::Halted`] (say, after a write error the sink keeps for its caller).
     fn row(&mut self, t: f64, y: &[f64]) -> ControlFlow<()>;
+
+    /// A transition of the recorded event `event` (index in the slice given to the solve,
+    /// [`Event::recorded`]) located at `t` with the state `y` there. Crossings come in
+    /// increasing `t` (none after a stop), each before the rows of the step it lies in.
+    /// [`ControlFlow::Break`] ends the solve as for [`Sink::row`]. The default ignores them.
+    fn crossing(&mut self, _event: usize, _t: f64, _y: &[f64]) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
 }
 
 /// The rows kept in memory, as [`Solution`](crate::Solution) has them.
@@ -73,6 +81,8 @@ pub(crate) struct Events<'e> {
     /// The interior sample times of the current step, and the states there (row-major).
     times: [f64; EVENT_SAMPLES - 1],
     states: Vec<f64>,
+    /// The transitions of recorded events found in the current step: `(event, t, y)`.
+    crossings: Vec<(usize, f64, Vec<f64>)>,
 }
 
 impl<'e> Events<'e> {
@@ -81,11 +91,13 @@ impl<'e> Events<'e> {
         let dim = y0.len();
         let watches = events.iter().map(|e| Watch::new(e.value(t0, y0))).collect();
         let states = if events.is_empty() { Vec::new() } else { vec![0.0; (EVENT_SAMPLES - 1) * dim] };
-        Self { events, watches, dim, times: [0.0; EVENT_SAMPLES - 1], states }
+        Self { events, watches, dim, times: [0.0; EVENT_SAMPLES - 1], states, crossings: Vec::new() }
     }
 
-    /// The earliest transition of any event in the step `(a, b]` (state `yb` at `b`), located:
-    /// `(event, t, y)`. Updates every watch that did not fire.
+    /// The earliest transition of any terminal event in the step `(a, b]` (state `yb` at `b`),
+    /// located: `(event, t, y)`. Updates every watch that did not fire. Every transition of a
+    /// recorded event in the step is located into `self.crossings` (the watch re-arms when the
+    /// condition is false again at a later sample).
     pub(crate) fn detect(
         &mut self,
         (a, b): (f64, f64),
@@ -112,6 +124,12 @@ impl<'e> Events<'e> {
                 {
                     let (te, ye) =
                         locate(event, target, (previous, watch.value()), (tj, g), yj.to_vec(), state)?;
+                    if !event.is_terminal() {
+                        self.crossings.push((i, te, ye));
+                        watch.observe(g);
+                        previous = tj;
+                        continue;
+                    }
                     if first.as_ref().is_none_or(|(_, t_first, _)| te < *t_first) {
                         first = Some((i, te, ye));
                     }
@@ -122,6 +140,26 @@ impl<'e> Events<'e> {
             }
         }
         Ok(first)
+    }
+
+    /// The crossings of the step up to the stop at `until` (all without a stop) to the sink,
+    /// in increasing time (the lower index first on a tie).
+    fn deliver_crossings(&mut self, until: Option<f64>, out: &mut Recorder) -> Result<(), SolveError> {
+        if self.crossings.is_empty() {
+            return Ok(());
+        }
+        let mut crossings = std::mem::take(&mut self.crossings);
+        crossings.sort_by(|(i, a, _), (j, b, _)| a.total_cmp(b).then(i.cmp(j)));
+        for (i, t, y) in crossings.drain(..) {
+            if until.is_some_and(|te| t > te) {
+                break;
+            }
+            if out.sink.crossing(i, t, &y).is_break() {
+                return Err(SolveError::Halted { t });
+            }
+        }
+        self.crossings = crossings;
+        Ok(())
     }
 
     /// The name of event `i`.
@@ -138,7 +176,9 @@ impl<'e> Events<'e> {
         state: &mut StateAt,
         out: &mut Recorder,
     ) -> Result<Option<StopInfo>, SolveError> {
-        let Some((event, te, ye)) = self.detect(span, yb, state)? else { return Ok(None) };
+        let first = self.detect(span, yb, state)?;
+        self.deliver_crossings(first.as_ref().map(|(_, te, _)| *te), out)?;
+        let Some((event, te, ye)) = first else { return Ok(None) };
         out.record_until(te, state)?;
         out.push(te, &ye)?;
         Ok(Some(StopInfo { t: te, event, name: self.name(event).to_owned() }))

@@ -38,6 +38,7 @@ pub(crate) fn solve(
                 before + (after - before) * j as f64 / WATCH_POINTS as f64
             };
             let mut first: Option<(f64, usize)> = None;
+            let mut crossings: Vec<(f64, usize)> = Vec::new();
             for (i, (event, watch)) in events.iter().zip(&mut watches).enumerate() {
                 let g = event.value(t, &[]);
                 if let Some(target) = watch.target(event.direction)
@@ -45,13 +46,25 @@ pub(crate) fn solve(
                 {
                     let a = (last, watch.value());
                     let (at, _) = locate(event, target, a, (t, g), Vec::new(), &mut |_, _| Ok(()))?;
-                    if first.is_none_or(|(best, _)| at < best) {
+                    if !event.is_terminal() {
+                        crossings.push((at, i));
+                    } else if first.is_none_or(|(best, _)| at < best) {
                         first = Some((at, i));
                     }
                 }
                 watch.observe(g);
             }
             last = t;
+            // recorded events: in time order, none after the stop
+            crossings.sort_by(|(a, i), (b, j)| a.total_cmp(b).then(i.cmp(j)));
+            for (at, i) in crossings {
+                if first.is_some_and(|(stop, _)| at > stop) {
+                    break;
+                }
+                if sink.crossing(i, at, &[]).is_break() {
+                    return Err(SolveError::Halted { t: at });
+                }
+            }
             if let Some((at, i)) = first {
                 emit(sink, at)?;
                 return Ok(Some(StopInfo { t: at, event: i, name: events[i].name.clone() }));
