@@ -39,7 +39,7 @@ pub use error::{Error, Location};
 pub use motus_ode::Method;
 pub use pipeline::{Compiled, Equations, Model, Rhs};
 pub use simulation::{Form, Settings};
-pub use trajectory::{Stats, Stop, Trajectory};
+pub use trajectory::{Crossing, Stats, Stop, Trajectory};
 
 pub mod cli;
 

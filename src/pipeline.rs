@@ -219,7 +219,7 @@ impl Compiled {
         if let Some(failure) = ended.failure {
             return Err(Error::Solve(format!("{failure:#}")));
         }
-        Ok(Trajectory::from_rows(columns, &rows.rows, ended.stop, ended.stats, drift))
+        Ok(Trajectory::from_rows(columns, &rows.rows, ended.stop, ended.stats, drift, ended.crossings))
     }
 
     /// One run with `settings`, its rows to `sink`: how it ended (a failure of the solve is
@@ -233,14 +233,10 @@ impl Compiled {
         let (model, run) = settings.apply(&self.model)?;
         let prepared = self.take(&model, &run)?;
         let ended = simulation::run_into(&model, &run, &prepared, sink);
-        let stop = ended.stop.map(|(t, condition)| Stop {
-            index: model.stop_when.iter().position(|c| c.text == condition).unwrap_or(0),
-            condition,
-            t,
-        });
         let (columns, drift) = (prepared.columns.clone(), prepared.drift());
         self.give_back(prepared);
-        Ok((RunEnded { stop, stats: ended.stats, failure: ended.failure }, columns, drift))
+        let (stop, crossings) = (ended.stop, ended.crossings);
+        Ok((RunEnded { stop, crossings, stats: ended.stats, failure: ended.failure }, columns, drift))
     }
 
     /// The columns of a run with `settings` (`t`, the states, the reactions, the `[outputs]`):
@@ -279,6 +275,7 @@ impl Compiled {
 /// How a run of [`Compiled::run_into`] ended.
 pub(crate) struct RunEnded {
     pub(crate) stop: Option<Stop>,
+    pub(crate) crossings: Vec<crate::Crossing>,
     pub(crate) stats: motus_ode::Stats,
     pub(crate) failure: Option<anyhow::Error>,
 }

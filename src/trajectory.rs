@@ -13,6 +13,21 @@ pub struct Stop {
     pub t: f64,
 }
 
+/// A crossing of a recorded condition (`[simulate] record_when`, [`Settings::record_when`](crate::Settings::record_when)):
+/// the run went on.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Crossing {
+    /// The condition as written (`"phi' < 0"`).
+    pub condition: String,
+    /// Its index among the run's recorded conditions.
+    pub index: usize,
+    /// The located time: the condition holds there (as at a stop).
+    pub t: f64,
+    /// The row at `t`, in the order of the run's columns (`t`, the states, the reactions, the
+    /// `[outputs]`).
+    pub values: Vec<f64>,
+}
+
 /// A solved trajectory: one column per quantity, `t` first, then the coordinates and their
 /// rates (`x`, `x'`, …, in the order of the model's free coordinates), then the reactions;
 /// one entry per output time.
@@ -26,6 +41,8 @@ pub struct Trajectory {
     pub stats: Stats,
     /// With `[constraints]`: the largest `|phi|` at the output rows.
     pub drift: Option<f64>,
+    /// Every crossing of the recorded conditions (`record_when`), in time order.
+    pub crossings: Vec<Crossing>,
 }
 
 impl Trajectory {
@@ -35,9 +52,49 @@ impl Trajectory {
         stop: Option<Stop>,
         stats: Stats,
         drift: Option<f64>,
+        crossings: Vec<Crossing>,
     ) -> Self {
         let columns = (0..names.len()).map(|j| rows.iter().map(|r| r[j]).collect()).collect();
-        Trajectory { names, columns, stop, stats, drift }
+        Trajectory { names, columns, stop, stats, drift, crossings }
+    }
+
+    /// The crossings of the recorded conditions (`[simulate] record_when`,
+    /// [`Settings::record_when`](crate::Settings::record_when)), in time order: each with its
+    /// condition, the located time and the row there ([`Crossing::values`], in the order of
+    /// [`names`](Trajectory::names)). The period of a pendulum from one run:
+    ///
+    /// ```
+    /// let model = motus::Model::from_toml(r#"
+    ///     [coordinates]
+    ///     system = "cylindrical"
+    ///     fixed = { r = "l", z = "0" }
+    ///     [parameters]
+    ///     m = 1.0
+    ///     g = 9.81
+    ///     l = 1.0
+    ///     [forces]
+    ///     gravity = "m*g*i"
+    ///     tension = "-N*e_r"
+    ///     [unknowns]
+    ///     N = "the tension"
+    ///     [initial]
+    ///     phi = 0.5
+    ///     "phi'" = 0.0
+    /// "#)?;
+    /// // phi' becomes negative once a swing: at t = 0+ and then once a period
+    /// let settings = motus::Settings::default().t_end(10.0).record_when("phi' < 0");
+    /// let run = model.simulate(&settings)?;
+    /// let times: Vec<f64> = run.crossings().iter().map(|c| c.t).collect();
+    /// let period = times[2] - times[1];
+    /// // 4*sqrt(l/g)*K(sin(phi0/2)) = 2.0378679…
+    /// assert!((period - 2.0378679).abs() < 1e-6, "{period}");
+    /// // the row at a crossing: phi' is 0 there (to the located time's accuracy)
+    /// let rate = run.names().iter().position(|n| n == "phi'").unwrap();
+    /// assert!(run.crossings()[1].values[rate].abs() < 1e-9);
+    /// # Ok::<(), motus::Error>(())
+    /// ```
+    pub fn crossings(&self) -> &[Crossing] {
+        &self.crossings
     }
 
     /// The column names: `t`, the states, the reactions.

@@ -110,6 +110,10 @@ pub const SCHEMA: &str = r##"{
         "stop_when": {
           "anyOf": [{ "type": "string" }, { "type": "array", "items": { "type": "string" } }],
           "description": "A condition such as \"y < 0\" (or several) that ends the run."
+        },
+        "record_when": {
+          "anyOf": [{ "type": "string" }, { "type": "array", "items": { "type": "string" } }],
+          "description": "A condition such as \"phi' < 0\" (or several) whose every crossing is recorded (time and state) without stopping."
         }
       }
     },

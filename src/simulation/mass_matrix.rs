@@ -46,9 +46,7 @@ impl MassMatrixRun {
             anyhow::anyhow!("{file}: cannot compile the stop conditions: {e}")
         };
         let mut b = TapeBuilder::new(Inputs::new(time, inputs, parameters)).map_err(compile)?;
-        let outputs = model
-            .stop_when
-            .iter()
+        let outputs = super::record::watched(model)
             .map(|c| b.expr(&c.value, &c.text))
             .collect::<Result<Vec<_>, _>>()
             .map_err(compile)?;

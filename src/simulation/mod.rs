@@ -7,6 +7,7 @@
 
 pub(crate) mod mass_matrix;
 pub(crate) mod projection;
+pub(crate) mod record;
 pub(crate) mod settings;
 pub(crate) mod stop;
 
@@ -154,8 +155,8 @@ impl Prepared {
     /// `Ok(false)` when it cannot be reused (another engine or other stop conditions, the
     /// mass-matrix form, `[constraints]`): prepare a new one then.
     pub(crate) fn rebind(&mut self, model: &Model, settings: &RunSettings) -> anyhow::Result<bool> {
-        let same_stops = model.stop_when.len() == self.stop_texts.len()
-            && model.stop_when.iter().zip(&self.stop_texts).all(|(c, t)| c.text == *t);
+        let same_stops = record::watched(model).count() == self.stop_texts.len()
+            && record::watched(model).zip(&self.stop_texts).all(|(c, t)| c.text == *t);
         let System::Explicit(system) = &mut self.system else { return Ok(false) };
         if self.jit != settings.jit || !same_stops || self.projection.is_some() {
             return Ok(false);
@@ -228,7 +229,7 @@ pub(crate) fn prepare_derived(
                 projection: None,
                 initial_move: 0.0,
                 jit: settings.jit,
-                stop_texts: model.stop_when.iter().map(|c| c.text.clone()).collect(),
+                stop_texts: record::watched(model).map(|c| c.text.clone()).collect(),
                 #[cfg(feature = "jit")]
                 native: Default::default(),
             });
@@ -236,7 +237,7 @@ pub(crate) fn prepare_derived(
     };
     let time = model.problem.time;
     let extras: Vec<(String, motus_expr::Expr)> =
-        model.stop_when.iter().map(|c| (c.text.clone(), c.value.clone())).collect();
+        record::watched(model).map(|c| (c.text.clone(), c.value.clone())).collect();
     let system = FirstOrderSystem::from_equations_with(eom, time, &model.parameters, &extras)
         .map_err(|e| anyhow::anyhow!("{file}: cannot compile the equations: {e}"))?;
     let y0 = initial_state(model, system.states())?;
@@ -269,7 +270,7 @@ pub(crate) fn prepare_derived(
         projection,
         initial_move,
         jit: settings.jit,
-        stop_texts: model.stop_when.iter().map(|c| c.text.clone()).collect(),
+        stop_texts: record::watched(model).map(|c| c.text.clone()).collect(),
         #[cfg(feature = "jit")]
         native: Default::default(),
     })
@@ -338,8 +339,10 @@ fn initial_state(model: &Model, states: &[Symbol]) -> anyhow::Result<Vec<f64>> {
 
 /// How a run ended; its rows went to the sink.
 pub struct Ended {
-    /// The condition that stopped the run, as written, and when.
-    pub stop: Option<(f64, String)>,
+    /// The condition that stopped the run (as written, its index, when).
+    pub stop: Option<crate::Stop>,
+    /// The crossings of the recorded conditions, in time order (up to the stop or failure).
+    pub crossings: Vec<crate::Crossing>,
     pub stats: Stats,
     /// Why the run failed, if it did: the sink has the rows computed before.
     pub failure: Option<anyhow::Error>,
@@ -356,6 +359,11 @@ struct WithReactions<'a> {
     outputs: Option<(&'a OutputTape, Vec<f64>)>,
     row: Vec<f64>,
     sink: &'a mut dyn RowSink,
+    /// The recorded crossings so far, the number of stop conditions (the first events), the
+    /// recorded conditions as written.
+    crossings: Vec<crate::Crossing>,
+    stops: usize,
+    record_texts: Vec<String>,
     /// The error that stopped the solve: a reaction that is not finite, or the sink's.
     error: Option<(anyhow::Error, bool)>,
 }
@@ -372,12 +380,31 @@ impl<'a> WithReactions<'a> {
         let outputs = outputs.map(|o| (o, vec![0.0; o.names.len()]));
         let extra = outputs.as_ref().map_or(0, |(_, v)| v.len());
         let row = Vec::with_capacity(1 + system.dimension() + names.len() + extra);
-        Self { file, system, names, reactions, outputs, row, sink, error: None }
+        let (crossings, stops, record_texts) = (Vec::new(), 0, Vec::new());
+        Self {
+            file,
+            system,
+            names,
+            reactions,
+            outputs,
+            row,
+            sink,
+            error: None,
+            crossings,
+            stops,
+            record_texts,
+        }
     }
 
-    /// The row at `(t, y)`; a reaction that is not finite is an error naming it (a silent `inf`
-    /// column would be a wrong answer).
+    /// The row at `(t, y)` to the sink.
     fn push(&mut self, t: f64, y: &[f64]) -> Result<(), (anyhow::Error, bool)> {
+        self.fill(t, y)?;
+        self.sink.row(&self.row).map_err(|e| (e, true))
+    }
+
+    /// The row at `(t, y)` into `self.row`; a reaction that is not finite is an error naming it
+    /// (a silent `inf` column would be a wrong answer).
+    fn fill(&mut self, t: f64, y: &[f64]) -> Result<(), (anyhow::Error, bool)> {
         if let Err(singular) = self.system.reactions(t, y, &mut self.reactions) {
             return Err((anyhow::anyhow!("{}: {singular}", self.file), false));
         }
@@ -410,7 +437,7 @@ impl<'a> WithReactions<'a> {
             }
             self.row.extend_from_slice(values);
         }
-        self.sink.row(&self.row).map_err(|e| (e, true))
+        Ok(())
     }
 }
 
@@ -424,6 +451,22 @@ impl motus_ode::Sink for WithReactions<'_> {
             }
         }
     }
+
+    /// A recorded crossing: its row computed as an output row is, kept.
+    fn crossing(&mut self, event: usize, t: f64, y: &[f64]) -> ControlFlow<()> {
+        if let Err(e) = self.fill(t, y) {
+            self.error = Some(e);
+            return ControlFlow::Break(());
+        }
+        let index = event - self.stops;
+        self.crossings.push(crate::Crossing {
+            condition: self.record_texts[index].clone(),
+            index,
+            t,
+            values: self.row.clone(),
+        });
+        ControlFlow::Continue(())
+    }
 }
 
 /// Solve a prepared model, every row to `sink` as it is computed.
@@ -433,6 +476,8 @@ pub fn run_into(model: &Model, settings: &RunSettings, prepared: &Prepared, sink
         p.reset();
     }
     let mut rows = WithReactions::new(file, system, prepared.outputs.as_ref(), sink);
+    rows.stops = model.stop_when.len();
+    rows.record_texts = model.record_when.iter().map(|c| c.text.clone()).collect();
     let mut options = Options::new(settings.t0, settings.t_end);
     options.method = settings.method;
     options.rtol = settings.rtol;
@@ -445,7 +490,7 @@ pub fn run_into(model: &Model, settings: &RunSettings, prepared: &Prepared, sink
         None if system.dimension() == 0 => Output::Grid((settings.t_end - settings.t0) / 200.0),
         None => Output::Steps,
     };
-    let events = stop::events(&model.stop_when, system.condition_values());
+    let events = stop::events(&model.stop_when, &model.record_when, system.condition_values());
     // native code computes the interpreter's bits (motus-compile's tests): only the speed differs
     // (the mass-matrix form was made native when compiled)
     // compiled once per prepared system, rebound to new parameters by `Prepared::rebind`
@@ -462,7 +507,14 @@ pub fn run_into(model: &Model, settings: &RunSettings, prepared: &Prepared, sink
         Err(e) => {
             let failure =
                 anyhow::anyhow!("{file}: cannot compile to native code: {e} (--interpreter runs without it)");
-            return Ended { stop: None, stats: Stats::default(), failure: Some(failure), sink_failed: false };
+            let stats = Stats::default();
+            return Ended {
+                stop: None,
+                crossings: Vec::new(),
+                stats,
+                failure: Some(failure),
+                sink_failed: false,
+            };
         }
     };
     let rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
@@ -481,7 +533,9 @@ pub fn run_into(model: &Model, settings: &RunSettings, prepared: &Prepared, sink
     let mut watched = projection::Watched { inner: &mut rows, projection };
     match solve_into(&ode, y0, &options, &events, &mut watched) {
         Ok(done) => Ended {
-            stop: done.stop.map(|s| (s.t, s.name)),
+            // the stop conditions are the first events: the event's index is the condition's
+            stop: done.stop.map(|s| crate::Stop { condition: s.name, index: s.event, t: s.t }),
+            crossings: std::mem::take(&mut rows.crossings),
             stats: done.stats,
             failure: None,
             sink_failed: false,
@@ -491,7 +545,8 @@ pub fn run_into(model: &Model, settings: &RunSettings, prepared: &Prepared, sink
                 (SolveError::Halted { .. }, Some((e, sink))) => (e, sink),
                 (error, _) => (solve_error(file, system, error), false),
             };
-            Ended { stop: None, stats: f.stats, failure: Some(failure), sink_failed }
+            let crossings = std::mem::take(&mut rows.crossings);
+            Ended { stop: None, crossings, stats: f.stats, failure: Some(failure), sink_failed }
         }
     }
 }

@@ -231,6 +231,10 @@ impl<S: Sink> Sink for Watched<'_, S> {
         }
         self.inner.row(t, y)
     }
+
+    fn crossing(&mut self, event: usize, t: f64, y: &[f64]) -> ControlFlow<()> {
+        self.inner.crossing(event, t, y)
+    }
 }
 
 /// The notes of a run with constraints on standard error: the initial state moved onto them,

@@ -74,6 +74,7 @@ pub struct Settings {
     max_steps: Option<usize>,
     max_step: Option<f64>,
     stop_when: Option<Vec<String>>,
+    record_when: Option<Vec<String>>,
     pub(crate) overrides: Vec<Override>,
     pub(crate) form: Form,
     native: Option<bool>,
@@ -127,6 +128,14 @@ impl Settings {
         self.stop_when.get_or_insert_with(Vec::new).push(condition.into());
         self
     }
+    /// A condition whose every crossing the run records without stopping, as
+    /// `[simulate] record_when` writes one (`"phi' < 0"`): see
+    /// [`Trajectory::crossings`](crate::Trajectory::crossings); the conditions given here
+    /// replace the model's.
+    pub fn record_when(mut self, condition: impl Into<String>) -> Self {
+        self.record_when.get_or_insert_with(Vec::new).push(condition.into());
+        self
+    }
     /// A parameter's value, or a free coordinate's (`"x"`) or its rate's (`"x'"`) initial value.
     pub fn set(mut self, name: impl Into<String>, value: f64) -> Self {
         self.overrides.push(Override { name: name.into(), value, written: None });
@@ -165,6 +174,15 @@ impl Settings {
                 .iter()
                 .map(|c| {
                     stop_condition(&model, c, self.from_command_line)
+                        .map_err(|e| Error::settings(format!("{e:#}")))
+                })
+                .collect::<Result<_, _>>()?;
+        }
+        if let Some(conditions) = &self.record_when {
+            model.record_when = conditions
+                .iter()
+                .map(|c| {
+                    super::stop::condition(&model, c, super::stop::Purpose::Record, self.from_command_line)
                         .map_err(|e| Error::settings(format!("{e:#}")))
                 })
                 .collect::<Result<_, _>>()?;

@@ -1,4 +1,5 @@
-//! Stop conditions given to a run (`Settings::stop_when`, `--stop-when CONDITION`), read as
+//! Stop conditions given to a run (`Settings::stop_when`, `--stop-when CONDITION`) and
+//! recorded ones (`Settings::record_when`, `--record-when CONDITION`), read as
 //! `[simulate] stop_when` reads one (comparisons `<`, `<=`, `>`, `>=` joined by `and`/`or`, between expressions of
 //! `t`, the parameters, the free coordinates and their rates, and the reactions), the
 //! diagnostics naming the setting or the flag instead of a place in the file; and each
@@ -24,11 +25,34 @@ fn allowed(model: &Model) -> Vec<Symbol> {
     names
 }
 
+/// What a condition given to a run is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Purpose {
+    /// It ends the run (`stop_when`).
+    Stop,
+    /// Its crossings are recorded (`record_when`).
+    Record,
+}
+
 /// `text` read as a stop condition of `model`; `flag`: given on the command line.
 pub(crate) fn stop_condition(model: &Model, text: &str, flag: bool) -> anyhow::Result<StopCondition> {
+    condition(model, text, Purpose::Stop, flag)
+}
+
+/// `text` read as a condition of `model` for `purpose`; `flag`: given on the command line.
+pub(crate) fn condition(
+    model: &Model,
+    text: &str,
+    purpose: Purpose,
+    flag: bool,
+) -> anyhow::Result<StopCondition> {
     let text = text.trim();
-    let (name, example) =
-        if flag { ("--stop-when", "--stop-when \"y < 0\"") } else { ("stop_when", "\"y < 0\"") };
+    let (name, example) = match (purpose, flag) {
+        (Purpose::Stop, true) => ("--stop-when", "--stop-when \"y < 0\""),
+        (Purpose::Stop, false) => ("stop_when", "\"y < 0\""),
+        (Purpose::Record, true) => ("--record-when", "--record-when \"phi' < 0\""),
+        (Purpose::Record, false) => ("record_when", "\"phi' < 0\""),
+    };
     // comparisons joined by `and`/`or`
     let tree = condition_tree(text).map_err(|e| {
         anyhow::anyhow!("{name} \"{text}\": {} (at `{}`), e.g. {example}", e.message, &text[e.at.clone()])
@@ -46,7 +70,7 @@ pub(crate) fn stop_condition(model: &Model, text: &str, flag: bool) -> anyhow::R
                 let written: Vec<String> = names.iter().map(Symbol::to_string).collect();
                 let hint = match motus_expr::suggest::nearest(&s.to_string(), written) {
                     Some(near) => format!("did you mean `{near}`?"),
-                    None => "a stop condition may use `t`, the parameters, the free coordinates and their rates (`y'`), and the reactions".into(),
+                    None => "a condition may use `t`, the parameters, the free coordinates and their rates (`y'`), and the reactions".into(),
                 };
                 bail!("{name} \"{text}\": `{s}` is not a name of this model; {hint}");
             }
@@ -79,12 +103,20 @@ fn inclusive(c: &StopCondition) -> bool {
 /// Every condition's `value` at `(t, y)`, into `out`.
 pub(crate) type ConditionValues = Arc<dyn Fn(f64, &[f64], &mut [f64]) + Send + Sync>;
 
-/// The stop conditions as the solver's events: `value < 0` becomes true falling through zero.
-/// `values(t, y, out)` computes every condition's `value` at once (one tape).
-pub(crate) fn events(conditions: &[StopCondition], values: ConditionValues) -> Vec<Event> {
-    let n = conditions.len();
-    conditions
+/// The stop conditions, then the recorded ones (`records`), as the solver's events (the
+/// recorded ones [`Event::recorded`]: they do not stop the run): `value < 0` becomes true
+/// falling through zero. `values(t, y, out)` computes every condition's `value` at once (one
+/// tape, in this order), so event `i` is stop condition `i`, and event `stops.len() + j`
+/// recorded condition `j`.
+pub(crate) fn events(
+    stops: &[StopCondition],
+    records: &[StopCondition],
+    values: ConditionValues,
+) -> Vec<Event> {
+    let n = stops.len() + records.len();
+    stops
         .iter()
+        .chain(records)
         .enumerate()
         .map(|(i, c)| {
             let values = values.clone();
@@ -107,7 +139,11 @@ pub(crate) fn events(conditions: &[StopCondition], values: ConditionValues) -> V
                 (false, false) => Direction::Rising,
                 (false, true) => Direction::RisingToZero,
             };
-            Event::new(c.text.clone(), direction, g)
+            if i < stops.len() {
+                Event::new(c.text.clone(), direction, g)
+            } else {
+                Event::recorded(c.text.clone(), direction, g)
+            }
         })
         .collect()
 }

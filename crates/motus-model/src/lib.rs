@@ -145,6 +145,9 @@ pub struct Model {
     pub simulate: SimulateSettings,
     /// `[simulate] stop_when`: the conditions that end a simulation, in order.
     pub stop_when: Vec<StopCondition>,
+    /// `[simulate] record_when`: conditions whose every crossing a simulation records (time
+    /// and state) without stopping, in order.
+    pub record_when: Vec<StopCondition>,
     /// `[outputs]`, in the order of the file.
     pub outputs: Vec<Output>,
     /// The file the model was read from.

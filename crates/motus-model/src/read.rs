@@ -58,8 +58,8 @@ const TOP_KEYS: [&str; 14] = [
 /// read/frames.rs); the last two, `names` and `origin`, only for a particle of several.
 const COORDINATE_KEYS: [&str; 7] = ["system", "fixed", "curvature", "path", "frame", "names", "origin"];
 const PARTICLE_KEYS: [&str; 3] = ["mass", "coordinates", "forces"];
-const SIMULATE_KEYS: [&str; 9] =
-    ["t0", "t_end", "dt", "method", "rtol", "atol", "max_steps", "max_step", "stop_when"];
+const SIMULATE_KEYS: [&str; 10] =
+    ["t0", "t_end", "dt", "method", "rtol", "atol", "max_steps", "max_step", "stop_when", "record_when"];
 const FRAME_KEYS: [&str; 3] = ["angular_velocity", "origin_acceleration", "fictitious"];
 const PARAMETER_KEYS: [&str; 4] = ["value", "unit", "about", "positive"];
 const FICTITIOUS: [&str; 4] = ["coriolis", "centripetal", "euler", "translation"];
@@ -692,7 +692,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
     };
 
     // simulation settings: typed, with their spans (ranges are the simulator's to check)
-    let (simulate, stop_when) = match get("simulate") {
+    let (simulate, stop_when, record_when) = match get("simulate") {
         Some((_, item)) => r.simulate_settings(r.table("simulate", item)?)?,
         None => Default::default(),
     };
@@ -724,6 +724,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         initial_expressions: initial.expressions,
         simulate,
         stop_when,
+        record_when,
         outputs,
         file,
         spans,

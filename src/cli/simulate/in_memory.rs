@@ -17,6 +17,8 @@ pub struct Trajectory {
     pub stop: Option<(f64, String)>,
     /// With `[constraints]`: the largest `|phi|` at the rows.
     pub drift: Option<f64>,
+    /// The crossings of the recorded conditions, in time order.
+    pub crossings: Vec<crate::Crossing>,
 }
 
 /// Derive, compile and solve `model`, the trajectory in memory (`motus simulate` streams it
@@ -34,10 +36,10 @@ pub fn simulate(model: &Model, settings: &Settings) -> anyhow::Result<Trajectory
         dim,
         t: rows.iter().map(|r| r[0]).collect(),
         y: rows.iter().flat_map(|r| r[1..=dim].iter().copied()).collect(),
-        stop: ended.stop.as_ref().map(|(t, c)| motus_ode::StopInfo {
-            t: *t,
-            event: model.stop_when.iter().position(|s| s.text == *c).unwrap_or(0),
-            name: c.clone(),
+        stop: ended.stop.as_ref().map(|s| motus_ode::StopInfo {
+            t: s.t,
+            event: s.index,
+            name: s.condition.clone(),
         }),
         stats: ended.stats,
     };
@@ -47,7 +49,8 @@ pub fn simulate(model: &Model, settings: &Settings) -> anyhow::Result<Trajectory
         rows,
         solution,
         settings: settings.clone(),
-        stop: ended.stop,
+        stop: ended.stop.map(|s| (s.t, s.condition)),
         drift,
+        crossings: ended.crossings,
     })
 }

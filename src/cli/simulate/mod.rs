@@ -1,6 +1,7 @@
 //! `motus simulate MODEL [--set k=v]… [--t0 T] [--t-end T] [--dt D] [--method M] [--rtol R]
-//! [--atol A] [--max-steps N] [--stop-when C]… [--out FILE.csv|FILE.json] [--plot FILE.svg
-//! [--plot-vars A,B… | --path X,Y | --phase] [--wrap-angles]]`
+//! [--atol A] [--max-steps N] [--stop-when C]… [--record-when C]… [--out FILE.csv|FILE.json]
+//! [--crossings FILE.csv] [--plot FILE.svg [--plot-vars A,B… | --path X,Y | --phase]
+//! [--wrap-angles]] [--quiet]`
 //!
 //! A thin layer over the library (`crate::simulation`, the engine of `motus::Model::simulate`):
 //! the flags become a [`crate::Settings`], the rows are streamed to the outputs as the engine
@@ -89,6 +90,16 @@ pub struct SimulateArgs {
     /// repeated for several; replaces the model's.
     #[arg(long, value_name = "CONDITION")]
     stop_when: Vec<String>,
+    /// A condition whose every crossing is recorded without stopping, as in `[simulate]
+    /// record_when` (`--record-when "phi' < 0"`): the condition, the time located as a stop's,
+    /// and the row there; in the JSON output (`"crossings"`) and with --crossings. Repeated
+    /// for several; replaces the model's.
+    #[arg(long, value_name = "CONDITION")]
+    record_when: Vec<String>,
+    /// Write the recorded crossings to FILE.csv: `condition,` then the trajectory's columns,
+    /// one line per crossing in time order (written whole or not at all, as --out).
+    #[arg(long, value_name = "FILE")]
+    crossings: Option<PathBuf>,
     /// Write the trajectory to FILE.csv or FILE.json (default: CSV on standard output).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
@@ -134,7 +145,7 @@ fn settings_of(args: &SimulateArgs) -> anyhow::Result<crate::Settings> {
     } else {
         None
     };
-    settings_of_flags(&RunFlags {
+    let settings = settings_of_flags(&RunFlags {
         set: &args.set,
         stop_when: &args.stop_when,
         t0: args.t0,
@@ -145,7 +156,8 @@ fn settings_of(args: &SimulateArgs) -> anyhow::Result<crate::Settings> {
         method: args.method.as_deref(),
         max_steps: args.max_steps,
         native,
-    })
+    })?;
+    Ok(args.record_when.iter().fold(settings, |s, c| s.record_when(c.as_str())))
 }
 
 /// The run-settings flags `simulate` and `sweep` share, as given.
@@ -243,10 +255,20 @@ pub(crate) fn run_derived(
         )?;
         return Ok(2);
     }
-    let outputs: Vec<(&str, &Path)> = [("--out", args.out.as_deref()), ("--plot", args.plot.as_deref())]
-        .into_iter()
-        .filter_map(|(o, p)| Some((o, p?)))
-        .collect();
+    if let Some(path) = &args.crossings
+        && path.extension().and_then(|e| e.to_str()) != Some("csv")
+    {
+        writeln!(err, "error: --crossings {}: the file must end in .csv", path.display())?;
+        return Ok(2);
+    }
+    let outputs: Vec<(&str, &Path)> = [
+        ("--out", args.out.as_deref()),
+        ("--plot", args.plot.as_deref()),
+        ("--crossings", args.crossings.as_deref()),
+    ]
+    .into_iter()
+    .filter_map(|(o, p)| Some((o, p?)))
+    .collect();
     check_outputs(&outputs, &[("model", &args.model)])?;
     let model = match crate::Model::load(&args.model) {
         Ok(m) => m,
@@ -287,12 +309,20 @@ pub(crate) fn run_derived(
     }
     let reason = ended.failure.as_ref().map(|e| format!("{e:#}"));
     let ending = Ending {
-        stop: ended.stop.as_ref().map(|(t, c)| (*t, c.as_str())),
+        stop: ended.stop.as_ref().map(|s| (s.t, s.condition.as_str())),
+        crossings: &ended.crossings,
         stats: &ended.stats,
         partial: reason.as_deref(),
         drift: prepared.drift(),
     };
     let written = writer.finish(&ending).context("cannot write the trajectory")?;
+    if let Some(path) = &args.crossings {
+        // whole or not at all, as --out; a failed run's crossings are those before the failure
+        let mut file = AtomicFile::create(path)?;
+        crate::simulation::record::write_csv(&mut file, columns, &ended.crossings)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        file.commit()?;
+    }
     match written {
         Target::File(file) => file.commit()?,
         Target::Stdout(mut spool) => {
@@ -314,8 +344,11 @@ pub(crate) fn run_derived(
     }
     if let Some(failure) = &ended.failure {
         writeln!(err, "error: {failure:#}")?;
-        let files: Vec<String> =
-            [&args.out, &args.plot].into_iter().flatten().map(|p| p.display().to_string()).collect();
+        let files: Vec<String> = [&args.out, &args.plot, &args.crossings]
+            .into_iter()
+            .flatten()
+            .map(|p| p.display().to_string())
+            .collect();
         if !files.is_empty() {
             writeln!(
                 err,

@@ -16,6 +16,8 @@ pub use crate::simulation::RowSink;
 /// How a run ended, for the trailer of its output.
 pub(crate) struct Ending<'a> {
     pub(crate) stop: Option<(f64, &'a str)>,
+    /// The recorded crossings (`"crossings"`, left out when there are none).
+    pub(crate) crossings: &'a [crate::Crossing],
     pub(crate) stats: &'a Stats,
     /// Why the run failed, when it did: the rows written are those computed before.
     pub(crate) partial: Option<&'a str>,
@@ -67,6 +69,8 @@ impl<W: Write> RowSink for CsvWriter<W> {
 pub(crate) struct JsonWriter<W> {
     out: W,
     rows: usize,
+    /// The column names, for the crossings' values.
+    columns: Vec<String>,
 }
 
 impl<W: Write> JsonWriter<W> {
@@ -77,7 +81,7 @@ impl<W: Write> JsonWriter<W> {
         let open = text.strip_suffix("\n}").unwrap_or(&text);
         out.write_all(open.as_bytes())?;
         out.write_all(b",\n  \"rows\": [")?;
-        Ok(Self { out, rows: 0 })
+        Ok(Self { out, rows: 0, columns: header.columns.to_vec() })
     }
 
     pub(crate) fn finish(mut self, ending: &Ending) -> io::Result<W> {
@@ -93,6 +97,14 @@ impl<W: Write> JsonWriter<W> {
                 serde_json::to_writer(&mut *out, condition)?;
                 out.write_all(b"\n  }")?;
             }
+        }
+        if !ending.crossings.is_empty() {
+            // serde's text of the one field, so the streamed file and [`json`] cannot differ
+            let field = JsonCrossings { crossings: json_crossings(&self.columns, ending.crossings) };
+            let text = serde_json::to_string_pretty(&field)?;
+            let inner = text.strip_prefix("{\n").and_then(|t| t.strip_suffix("\n}")).unwrap_or(&text);
+            out.write_all(b",\n")?;
+            out.write_all(inner.as_bytes())?;
         }
         let st = ending.stats;
         write!(out, ",\n  \"stats\": {{\n    \"steps\": {},\n    \"rejected\": ", st.accepted)?;
@@ -239,6 +251,8 @@ pub(crate) struct JsonHeader<'a> {
     pub(crate) max_steps: usize,
     pub(crate) max_step: Option<f64>,
     pub(crate) stop_when: Vec<&'a str>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub(crate) record_when: Vec<&'a str>,
     pub(crate) parameters: Named,
     pub(crate) initial: Named,
     pub(crate) columns: &'a [String],
@@ -263,6 +277,7 @@ impl<'a> JsonHeader<'a> {
             max_steps: settings.max_steps,
             max_step: settings.max_step,
             stop_when: model.stop_when.iter().map(|c| c.text.as_str()).collect(),
+            record_when: model.record_when.iter().map(|c| c.text.as_str()).collect(),
             parameters: Named(model.parameters.iter().map(|(p, v)| (p.to_string(), *v)).collect()),
             initial: Named(initial),
             columns,
@@ -276,6 +291,8 @@ struct JsonTrajectory<'a> {
     header: JsonHeader<'a>,
     rows: &'a [Vec<f64>],
     stop: Option<JsonStop>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    crossings: Vec<JsonCrossing>,
     stats: JsonStats,
     #[serde(skip_serializing_if = "Option::is_none")]
     constraint_drift: Option<f64>,
@@ -285,6 +302,33 @@ struct JsonTrajectory<'a> {
 struct JsonStop {
     t: f64,
     condition: String,
+}
+
+/// A recorded crossing in the JSON output: the condition, its index among the recorded
+/// conditions, the located time, and the row there by column name.
+#[derive(Serialize)]
+struct JsonCrossing {
+    condition: String,
+    index: usize,
+    t: f64,
+    values: Named,
+}
+
+#[derive(Serialize)]
+struct JsonCrossings {
+    crossings: Vec<JsonCrossing>,
+}
+
+fn json_crossings(columns: &[String], crossings: &[crate::Crossing]) -> Vec<JsonCrossing> {
+    crossings
+        .iter()
+        .map(|c| JsonCrossing {
+            condition: c.condition.clone(),
+            index: c.index,
+            t: c.t,
+            values: Named(columns.iter().cloned().zip(c.values.iter().copied()).collect()),
+        })
+        .collect()
 }
 
 #[derive(Serialize)]
@@ -309,6 +353,7 @@ pub fn json(model: &Model, tr: &Trajectory) -> anyhow::Result<String> {
         header: JsonHeader::new(model, &tr.settings, initial, &tr.columns),
         rows: &tr.rows,
         stop: tr.stop.as_ref().map(|(t, c)| JsonStop { t: *t, condition: c.clone() }),
+        crossings: json_crossings(&tr.columns, &tr.crossings),
         stats: JsonStats {
             steps: st.accepted,
             rejected: st.rejected,

@@ -35,13 +35,14 @@ pub struct SimulateSettings {
 }
 
 impl Reader<'_> {
-    /// `[simulate]`: its settings, and its stop conditions in order.
+    /// `[simulate]`: its settings, its stop conditions and its recorded conditions
+    /// (`record_when`), each in order.
     pub(super) fn simulate_settings(
         &self,
         table: &DeTable<'_>,
-    ) -> Result<(SimulateSettings, Vec<StopCondition>), ModelError> {
+    ) -> Result<(SimulateSettings, Vec<StopCondition>, Vec<StopCondition>), ModelError> {
         let mut settings = SimulateSettings::default();
-        let mut stop_when = Vec::new();
+        let (mut stop_when, mut record_when) = (Vec::new(), Vec::new());
         for (k, v) in entries(table) {
             let key = k.get_ref().as_ref();
             let number = || -> Result<Option<Setting<f64>>, ModelError> {
@@ -67,7 +68,7 @@ impl Reader<'_> {
                 "method" => {
                     settings.method = Some(Setting { value: self.string(key, v)?.to_owned(), span: span(v) })
                 }
-                "stop_when" => {
+                "stop_when" | "record_when" => {
                     let items: Vec<&Item<'_>> = match v.get_ref() {
                         DeValue::String(_) => vec![v],
                         DeValue::Array(a) => a.iter().collect(),
@@ -79,14 +80,15 @@ impl Reader<'_> {
                             ));
                         }
                     };
+                    let conditions = if key == "stop_when" { &mut stop_when } else { &mut record_when };
                     for c in items {
-                        stop_when.push(self.stop_condition(c)?);
+                        conditions.push(self.stop_condition(key, c)?);
                     }
                 }
                 _ => return Err(self.unknown_key("key", k, "in [simulate]", &SIMULATE_KEYS)),
             }
         }
-        Ok((settings, stop_when))
+        Ok((settings, stop_when, record_when))
     }
 }
 

@@ -11,12 +11,13 @@ use crate::error::ModelError;
 impl Reader<'_> {
     /// A stop condition `lhs < rhs` (or `<=`, `>`, `>=`) in a string of [simulate] `stop_when`,
     /// over `t`, the parameters, the free coordinates and their rates, and the reactions.
-    pub(super) fn stop_condition(&self, item: &Item<'_>) -> Result<StopCondition, ModelError> {
-        let text = self.string("stop_when", item)?;
+    /// `key`: `stop_when`, or `record_when` (the same conditions, recorded without stopping).
+    pub(super) fn stop_condition(&self, key: &str, item: &Item<'_>) -> Result<StopCondition, ModelError> {
+        let text = self.string(key, item)?;
         let at = span(item);
         let offset = text_offset(at.text(self.src), text).ok_or_else(|| ModelError::Escape {
             file: self.file.clone(),
-            key: "stop_when".into(),
+            key: key.into(),
             span: at,
         })?;
         let start = at.start + offset;
@@ -35,7 +36,7 @@ impl Reader<'_> {
                 .and_then(|ast| check_divisors(&ast, &self.assumptions).map(|()| ast).map_err(|e| vec![e]))
                 .map_err(|errors| ModelError::Parse {
                     file: self.file.clone(),
-                    key: "stop_when".into(),
+                    key: key.into(),
                     errors: errors.into_iter().map(|e| e.shifted(start + from)).collect(),
                 })?;
             ast.for_each_node_mut(&mut |n| n.span = n.span.shifted(start + from));
@@ -59,7 +60,12 @@ impl Reader<'_> {
                     return Err(ModelError::UnknownSymbol {
                         file: self.file.clone(),
                         name: s.to_string(),
-                        place: "the stop condition".into(),
+                        place: if key == "record_when" {
+                            "the recorded condition"
+                        } else {
+                            "the stop condition"
+                        }
+                        .into(),
                         span,
                         hint,
                     });
