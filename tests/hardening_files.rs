@@ -375,13 +375,13 @@ fn inclusive_stop_conditions_must_first_be_false() {
     assert_eq!(last_row(&out)[0], 3.0);
     // `y < 0` is false at y = 0 and fires on the way down, at once
     let (code, out, err) = motus(&["simulate", &model("drop-strict.toml", 0.0, "y < 0")]);
-    assert_eq!((code, err.as_str()), (0, ""));
     let t = last_row(&out)[0];
+    assert_eq!((code, common::stop_note(&err, "y < 0")), (0, Some(t)), "{err}");
     assert!(t > 0.0 && t < 1e-6, "stopped at {t}");
     // thrown up from y = 0: false once in the air, true again on landing at 2 v0 / g
     let (code, out, err) = motus(&["simulate", &model("throw.toml", 10.0, "y <= 0")]);
-    assert_eq!((code, err.as_str()), (0, ""));
     let row = last_row(&out);
+    assert_eq!((code, common::stop_note(&err, "y <= 0")), (0, Some(row[0])), "{err}");
     let landing = 2.0 * 10.0 / 9.81;
     assert!((row[0] - landing).abs() <= 1e-12 * landing, "{} vs {landing}", row[0]);
     assert!(row[1] <= 0.0 && row[1] > -1e-12, "y = {}", row[1]);
@@ -489,7 +489,8 @@ fn streamed_json_is_serdes_json() {
     ] {
         let path = dir.path("r.json");
         let (code, _, err) = motus(&["simulate", model, "--method", method.name(), "--out", &path]);
-        assert_eq!((code, err.as_str()), (0, ""), "{model}");
+        assert_eq!(code, 0, "{model}");
+        assert!(err.is_empty() || common::stop_note(&err, "y < 0").is_some(), "{model}: {err}");
         let m = motus::model::load(model).unwrap();
         // the command line's defaults: t_end 10, 200 intervals, rtol 1e-10, atol 1e-12
         let settings = Settings {

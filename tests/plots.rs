@@ -143,7 +143,8 @@ fn the_projectile_path_is_y_against_x() {
     let model = example("projectile-drag.toml");
     let (code, _, err) =
         motus(&["simulate", &model, "--plot", &svg, "--path", "x,y", "--out", &csv, "--dt", "0.001"]);
-    assert_eq!((code, err.as_str()), (0, ""));
+    assert_eq!(code, 0);
+    assert!(common::stop_note(&err, "y < 0").is_some(), "{err}");
     let text = read(&csv);
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -194,7 +195,8 @@ fn a_stop_long_before_t_end_keeps_the_plots_resolution() {
     let svg = dir.path("p.svg");
     let model = example("projectile-drag.toml");
     let (code, _, err) = motus(&["simulate", &model, "--plot", &svg, "--path", "x,y", "--t-end", "1e5"]);
-    assert_eq!((code, err.as_str()), (0, ""));
+    assert_eq!(code, 0);
+    assert!(common::stop_note(&err, "y < 0").is_some(), "{err}");
     let drawn = curves(&read(&svg));
     assert!(drawn[0].len() > 1000, "{} points", drawn[0].len());
 }
@@ -303,7 +305,8 @@ fn model_strings_are_escaped() {
     let svg = dir.path("evil.svg");
     for extra in [&[][..], &["--path", "x,y"][..]] {
         let (code, _, err) = motus(&[&["simulate", &model, "--plot", &svg][..], extra].concat());
-        assert_eq!((code, err.as_str()), (0, ""));
+        assert_eq!(code, 0);
+        assert!(common::stop_note(&err, "y < 0").is_some(), "{err}");
         let text = read(&svg);
         assert_well_formed(&text);
         assert!(!text.contains("<b>"), "markup from the name");

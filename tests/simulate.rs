@@ -27,7 +27,7 @@
 
 mod common;
 
-use common::{example, motus, solver_counts};
+use common::{example, motus, solver_counts, stop_note};
 use motus::cli::simulate::{Settings, Trajectory, csv, json, simulate};
 use motus::model::{Model, load, parse_model};
 use motus_ode::Method;
@@ -740,11 +740,12 @@ fn cli_writes_csv_json_and_svg() {
 
     // CSV on standard output by default; the same as --out x.csv
     let (code, stdout, stderr) = motus(&["simulate", &model]);
-    assert_eq!((code, stderr.as_str()), (0, ""));
+    assert_eq!(code, 0);
+    assert!(common::stop_note(&stderr, "y < 0").is_some(), "{stderr}");
     assert!(stdout.starts_with("t,x,x',y,y'\n"), "{stdout}");
     let csv_path = dir.path("x.csv");
     let (code, out, err) = motus(&["simulate", &model, "--out", &csv_path]);
-    assert_eq!((code, out.as_str(), err.as_str()), (0, "", ""));
+    assert_eq!((code, out.as_str(), stop_note(&err, "y < 0").is_some()), (0, "", true), "{err}");
     let text = std::fs::read_to_string(&csv_path).unwrap();
     assert_eq!(text, stdout);
     let mut lines = text.lines();
@@ -756,7 +757,7 @@ fn cli_writes_csv_json_and_svg() {
     // JSON: the stop and the solver's statistics
     let json_path = dir.path("x.json");
     let (code, _, err) = motus(&["simulate", &model, "--out", &json_path]);
-    assert_eq!((code, err.as_str()), (0, ""));
+    assert_eq!((code, stop_note(&err, "y < 0").is_some()), (0, true), "{err}");
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
     assert_eq!(v["model"], "projectile with Stokes resistance (Example 6.12)");
     assert_eq!(v["method"], "dop853");
@@ -781,7 +782,7 @@ fn cli_writes_csv_json_and_svg() {
     // --plot: an SVG, coordinates against time or (one coordinate) the phase plane
     let svg = dir.path("x.svg");
     let (code, _, err) = motus(&["simulate", &model, "--out", &csv_path, "--plot", &svg]);
-    assert_eq!((code, err.as_str()), (0, ""));
+    assert_eq!((code, stop_note(&err, "y < 0").is_some()), (0, true), "{err}");
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.starts_with("<svg"), "{}", &text[..text.len().min(80)]);
     assert!(text.trim_end().ends_with("</svg>"));
@@ -797,7 +798,7 @@ fn cli_writes_csv_json_and_svg() {
     // --set, --t-end, --dt, --method: no drag (c = 0), the vacuum's time of flight 2 v0 sin(beta)/g
     let (code, out, err) =
         motus(&["simulate", &model, "--set", "c=0", "--t-end", "8", "--dt", "0.5", "--method", "dopri5"]);
-    assert_eq!((code, err.as_str()), (0, ""));
+    assert_eq!((code, stop_note(&err, "y < 0").is_some()), (0, true), "{err}");
     let last: Vec<f64> = out.lines().last().unwrap().split(',').map(|c| c.parse().unwrap()).collect();
     let flight = 2.0 * 35.35533905932738 / 9.81;
     assert!((last[0] - flight).abs() < 1e-9 * flight, "{} vs {flight}", last[0]);
@@ -932,8 +933,8 @@ fn cli_stops_at_the_edge_of_the_equations_domain() {
          [initial]\nx = 1.0\n\"x'\" = 0.0\n\n[simulate]\nt_end = 10.0\nstop_when = \"x < 0\"\n",
     );
     let (code, stdout, stderr) = motus(&["simulate", &model]);
-    assert_eq!((code, stderr.as_str()), (0, ""));
     let last: Vec<f64> = stdout.lines().last().unwrap().split(',').map(|c| c.parse().unwrap()).collect();
+    assert_eq!((code, common::stop_note(&stderr, "x < 0")), (0, Some(last[0])), "{stderr}");
     assert!((last[0] - 1.493_668_400_444_373_2).abs() <= 1e-9, "stopped at {}", last[0]);
     assert!(last[1] < 0.0 && last[1] > -1e-12, "x = {}", last[1]);
     assert!((last[2] + (4.0f64 / 3.0).sqrt()).abs() <= 1e-8, "x' = {}", last[2]);

@@ -26,7 +26,8 @@ fn rows(text: &str) -> Vec<Vec<f64>> {
 fn stop_when_on_the_command_line_replaces_the_models() {
     let model = example("projectile-drag.toml");
     let (code, out, err) = motus(&["simulate", &model, "--stop-when", "x > 20", "--dt", "0.1"]);
-    assert_eq!((code, err.as_str()), (0, ""));
+    assert_eq!(code, 0);
+    assert!(common::stop_note(&err, "x > 20").is_some(), "{err}");
     let table = rows(&out);
     let last = table.last().unwrap();
     assert!((last[1] - 20.0).abs() < 1e-9, "{last:?}");

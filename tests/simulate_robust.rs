@@ -93,7 +93,8 @@ fn radau5_grid_output_carries_a_note() {
     assert_eq!(code, 0);
     assert!(err.contains("note: radau5 interpolates between its steps with order 3"), "{err}");
     let (code, _, err) = motus(&["simulate", &example("projectile-stokes.toml"), "--method", "bdf"]);
-    assert_eq!((code, err.as_str()), (0, ""));
+    assert_eq!(code, 0);
+    assert!(common::stop_note(&err, "y < 0").is_some(), "{err}");
 }
 
 /// A prescribed motion (every coordinate fixed) has nothing to integrate: the reactions are

@@ -180,3 +180,12 @@ pub fn text(name: &str, extra: &[&str]) -> String {
     assert_eq!((code, err.as_str()), (0, ""), "{name}");
     out
 }
+
+/// Whether `stderr` is exactly `simulate`'s note that the stop condition `condition` ended the
+/// run (the rule of docs/model-format.md "Why a run stopped"); the time there, if so.
+pub fn stop_note(stderr: &str, condition: &str) -> Option<f64> {
+    let rest = stderr.strip_prefix("note: stopped at t = ")?;
+    let (t, rest) = rest.split_once(": ")?;
+    (rest == format!("\"{condition}\" became true\n")).then_some(())?;
+    t.parse().ok()
+}

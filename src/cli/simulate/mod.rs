@@ -18,6 +18,7 @@ mod output;
 mod plot;
 mod plot_svg;
 mod plotting;
+mod progress;
 
 pub use crate::simulation::{
     Ended, MAX_GRID_ROWS, NATIVE_BY_DEFAULT, Prepared, RowSink, RunSettings as Settings, prepare, run_into,
@@ -134,6 +135,12 @@ pub struct SimulateArgs {
     /// bytes, slower on long solves; for hosts or builds without the JIT, and for comparison).
     #[arg(long)]
     interpreter: bool,
+    /// No notes on standard error (why the run stopped, accuracy and drift notes, the
+    /// progress indicator); errors are still written. By default a run that a stop condition
+    /// ended says so (`note: stopped at t = T: "y < 0" became true`), a failed run says why
+    /// (`error: …`, e.g. too many steps), and a run that reached t_end writes nothing there.
+    #[arg(long)]
+    quiet: bool,
 }
 
 /// The library's settings of the command line's flags (over `[simulate]`, as for any caller).
@@ -217,15 +224,18 @@ pub(crate) fn settings_of_flags(flags: &RunFlags<'_>) -> anyhow::Result<crate::S
 }
 
 /// Passes the rows on and remembers the time of the last: the plot samples the span the run
-/// covered (a stop at 1% of `t_end` gets all the plot's points, not 1% of them).
+/// covered (a stop at 1% of `t_end` gets all the plot's points, not 1% of them); and moves
+/// the progress indicator.
 struct LastTime<'a> {
     inner: &'a mut dyn RowSink,
     t: f64,
+    progress: progress::Progress,
 }
 
 impl RowSink for LastTime<'_> {
     fn row(&mut self, row: &[f64]) -> anyhow::Result<()> {
         self.t = row[0];
+        self.progress.at(self.t);
         self.inner.row(row)
     }
 }
@@ -300,8 +310,10 @@ pub(crate) fn run_derived(
     } else {
         Writer::Csv(CsvWriter::new(target, columns)?)
     };
-    let mut last = LastTime { inner: &mut writer, t: settings.t0 };
+    let progress = progress::Progress::new(settings.t0, settings.t_end, args.quiet);
+    let mut last = LastTime { inner: &mut writer, t: settings.t0, progress };
     let ended = run_into(&model, &settings, &prepared, &mut last);
+    last.progress.finish();
     let t_last = last.t;
     if ended.sink_failed {
         // the output itself failed (a full disk): nothing is renamed into place
@@ -334,15 +346,20 @@ pub(crate) fn run_derived(
             }
         }
     }
+    // --quiet: the notes go nowhere (errors still to `err`)
+    let mut nowhere = std::io::sink();
+    let notes: &mut dyn Write = if args.quiet { &mut nowhere } else { &mut *err };
     if let Some(plot) = &plot {
         let failed = ended.failure.is_some();
         if let Some(reason) =
             plot.write(&model, &settings, &prepared, (ended.stats.accepted, t_last), failed)?
         {
-            writeln!(err, "note: the plot's finer grid stopped short, it is marked partial: {reason}")?;
+            writeln!(notes, "note: the plot's finer grid stopped short, it is marked partial: {reason}")?;
         }
     }
     if let Some(failure) = &ended.failure {
+        // a failure is said whatever --quiet (`notes` is `err` unless it is given)
+        let err = if args.quiet { err } else { notes };
         writeln!(err, "error: {failure:#}")?;
         let files: Vec<String> = [&args.out, &args.plot, &args.crossings]
             .into_iter()
@@ -366,17 +383,22 @@ pub(crate) fn run_derived(
         && settings.rtol < 1e-6
     {
         writeln!(
-            err,
+            notes,
             "note: radau5 interpolates between its steps with order 3: grid rows and stop times are accurate to about 1e-6, not rtol = {:e}; use --dt 0 for the steps themselves, or bdf",
             settings.rtol
         )?;
     }
-    projection::report(&prepared, &settings, err)?;
+    projection::report(&prepared, &settings, notes)?;
+    // why the run ended, when a stop condition ended it (the rule of docs/model-format.md
+    // "Why a run stopped": nothing when it reached t_end)
+    if let Some(stop) = &ended.stop {
+        writeln!(notes, "note: stopped at t = {}: \"{}\" became true", Num(stop.t), stop.condition)?;
+    }
     // a stop condition that never fires is reported, not an error
     if !model.stop_when.is_empty() && ended.stop.is_none() {
         let conditions: Vec<&str> = model.stop_when.iter().map(|c| c.text.as_str()).collect();
         writeln!(
-            err,
+            notes,
             "note: no stop condition fired before t = {} ({})",
             Num(settings.t_end),
             conditions.join(", ")
