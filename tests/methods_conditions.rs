@@ -90,7 +90,8 @@ fn or_stops_at_the_first() {
     // true at t = 0.1
     assert!((run.stop.as_ref().expect("stops").t - 0.1).abs() < 1e-9);
     let (code, _, err) = motus(&["simulate", STOPS, "--stop-when", "phi < 0 and phi' > 0", "--dt", "0.5"]);
-    assert_eq!((code, err.as_str()), (0, ""));
+    assert_eq!(code, 0);
+    assert!(common::stop_note(&err, "phi < 0 and phi' > 0").is_some(), "{err}");
 }
 
 /// A model whose `[simulate] stop_when` is `condition`: its error and the text at its span.

@@ -102,3 +102,32 @@ fn the_progress_indicator_is_quiet_when_stderr_is_piped() {
     // the run went to t_end: 201 rows and the header
     assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 202);
 }
+
+#[test]
+fn a_condition_is_read_by_the_expression_parser() {
+    let model = motus::Model::load("examples/projectile-drag.toml").unwrap();
+    let stop = |condition: &str| {
+        let run = model.simulate(&motus::Settings::default().stop_when(condition)).unwrap();
+        run.stop.map(|s| s.t)
+    };
+    // `if(…)` and `step(…)` inside a condition: the same set as the plain comparisons
+    let landing = stop("y < 0").expect("it lands");
+    let far = stop("if(x > 20, y, 1) < 0").expect("it lands beyond x = 20");
+    assert_eq!(Some(far), stop("y < 0 and x > 20"));
+    assert!((far - landing).abs() < 1e-12, "{far} vs {landing}");
+    let at_20 = stop("x > 20").expect("it passes x = 20");
+    let stepped = stop("step(x - 20) > 1/2").expect("the step says x > 20");
+    assert!((stepped - at_20).abs() < 1e-12 * at_20, "{stepped} vs {at_20}");
+    // mistakes located in the condition's text, with the flag's name
+    for (condition, expected) in [
+        ("y <", "ends where an expression is due"),
+        ("if(x > 20, y) < 0", "if"),
+        ("y < 0 and", "--stop-when \"y < 0 and\""),
+        ("sin(y < 0) > 1", "--stop-when"),
+    ] {
+        let (code, _, err) = motus(&["simulate", "examples/projectile-drag.toml", "--stop-when", condition]);
+        assert_eq!(code, 1, "{condition}: {err}");
+        assert!(err.contains(expected) && err.contains(condition), "{condition}: {err}");
+        assert!(!err.contains("if(if("), "{condition}: {err}");
+    }
+}
