@@ -299,7 +299,7 @@ impl Compiled {
         if let Some(failure) = ended.failure {
             return Err(Error::Solve(format!("{failure:#}")));
         }
-        Ok(Trajectory::from_rows(columns, &rows.rows, ended.stop, ended.stats, drift))
+        Ok(Trajectory::from_rows(columns, &rows.rows, ended.stop, ended.stats, drift, ended.crossings))
     }
 
     /// One run with `settings`, its rows to `sink`: how it ended (a failure of the solve is
@@ -313,23 +313,12 @@ impl Compiled {
     ) -> Result<(RunEnded, Vec<String>, Option<f64>), Error> {
         let (values, run) = settings.values(&self.model)?;
         let prepared = self.take(&values, &run)?;
-        let stop_when = values.stop_when(&self.model);
-        let ended = simulation::run_stopping_at(stop_when, &run, &prepared, sink);
-        let stop = match ended.stop {
-            None => None,
-            Some((t, condition)) => {
-                let Some(index) = stop_when.iter().position(|c| c.text == condition) else {
-                    self.pool.give_back(prepared);
-                    return Err(Error::Solve(format!(
-                        "the run stopped on an unknown condition `{condition}`"
-                    )));
-                };
-                Some(Stop { index, condition, t })
-            }
-        };
+        let (stop_when, record_when) = (values.stop_when(&self.model), values.record_when(&self.model));
+        let ended = simulation::run_stopping_at(stop_when, record_when, &run, &prepared, sink);
         let (columns, drift) = (prepared.columns.clone(), prepared.drift());
         self.pool.give_back(prepared);
-        Ok((RunEnded { stop, stats: ended.stats, failure: ended.failure }, columns, drift))
+        let (stop, crossings) = (ended.stop, ended.crossings);
+        Ok((RunEnded { stop, crossings, stats: ended.stats, failure: ended.failure }, columns, drift))
     }
 
     /// The columns of a run with `settings` (`t`, the states, the reactions, the `[outputs]`):
@@ -359,6 +348,7 @@ impl Compiled {
 /// How a run of [`Compiled::run_into`] ended.
 pub(crate) struct RunEnded {
     pub(crate) stop: Option<Stop>,
+    pub(crate) crossings: Vec<crate::Crossing>,
     pub(crate) stats: motus_ode::Stats,
     pub(crate) failure: Option<anyhow::Error>,
 }

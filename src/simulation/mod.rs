@@ -7,6 +7,7 @@
 
 pub(crate) mod mass_matrix;
 pub(crate) mod projection;
+pub(crate) mod record;
 pub(crate) mod settings;
 pub(crate) mod stop;
 mod switching;
@@ -158,9 +159,9 @@ impl Prepared {
         values: &RunValues,
         settings: &RunSettings,
     ) -> anyhow::Result<bool> {
-        let stop_when = values.stop_when(model);
-        let same_stops = stop_when.len() == self.stop_texts.len()
-            && stop_when.iter().zip(&self.stop_texts).all(|(c, t)| c.text == *t);
+        let watched = || values.stop_when(model).iter().chain(values.record_when(model));
+        let same_stops = watched().count() == self.stop_texts.len()
+            && watched().zip(&self.stop_texts).all(|(c, t)| c.text == *t);
         let switched = matches!(&self.system, System::Explicit(s) if s.switch_count() > 0);
         if self.jit != settings.jit || !same_stops || switched {
             return Ok(false);
@@ -259,7 +260,7 @@ pub(crate) fn prepare_derived(
                 projection: None,
                 initial_move: 0.0,
                 jit: settings.jit,
-                stop_texts: model.stop_when.iter().map(|c| c.text.clone()).collect(),
+                stop_texts: record::watched(model).map(|c| c.text.clone()).collect(),
                 extra_tape: None,
                 #[cfg(feature = "jit")]
                 native: Default::default(),
@@ -268,7 +269,7 @@ pub(crate) fn prepare_derived(
     };
     let time = model.problem.time;
     let extras: Vec<(String, motus_expr::Expr)> =
-        model.stop_when.iter().map(|c| (c.text.clone(), c.value.clone())).collect();
+        record::watched(model).map(|c| (c.text.clone(), c.value.clone())).collect();
     // switches held (a restart at each, switching.rs), except with [constraints] (projected)
     let system = if model.problem.constraints.is_empty() {
         FirstOrderSystem::from_equations_held(eom, time, &model.parameters, &extras)
@@ -305,7 +306,7 @@ pub(crate) fn prepare_derived(
         projection,
         initial_move,
         jit: settings.jit,
-        stop_texts: model.stop_when.iter().map(|c| c.text.clone()).collect(),
+        stop_texts: record::watched(model).map(|c| c.text.clone()).collect(),
         extra_tape,
         #[cfg(feature = "jit")]
         native: Default::default(),
@@ -375,8 +376,10 @@ fn initial_state(file: &str, initial: &[(Symbol, f64)], states: &[Symbol]) -> an
 
 /// How a run ended; its rows went to the sink.
 pub struct Ended {
-    /// The condition that stopped the run, as written, and when.
-    pub stop: Option<(f64, String)>,
+    /// The condition that stopped the run (as written, its index, when).
+    pub stop: Option<crate::Stop>,
+    /// The crossings of the recorded conditions, in time order (up to the stop or failure).
+    pub crossings: Vec<crate::Crossing>,
     pub stats: Stats,
     /// Why the run failed, if it did: the sink has the rows computed before.
     pub failure: Option<anyhow::Error>,
@@ -393,6 +396,11 @@ struct WithReactions<'a> {
     outputs: Option<(&'a OutputTape, Vec<f64>)>,
     row: Vec<f64>,
     sink: &'a mut dyn RowSink,
+    /// The recorded crossings so far, the number of stop conditions (the first events), the
+    /// recorded conditions as written.
+    crossings: Vec<crate::Crossing>,
+    stops: usize,
+    record_texts: Vec<String>,
     /// The error that stopped the solve: a reaction that is not finite, or the sink's.
     error: Option<(anyhow::Error, bool)>,
 }
@@ -409,12 +417,31 @@ impl<'a> WithReactions<'a> {
         let outputs = outputs.map(|o| (o, vec![0.0; o.names.len()]));
         let extra = outputs.as_ref().map_or(0, |(_, v)| v.len());
         let row = Vec::with_capacity(1 + system.dimension() + names.len() + extra);
-        Self { file, system, names, reactions, outputs, row, sink, error: None }
+        let (crossings, stops, record_texts) = (Vec::new(), 0, Vec::new());
+        Self {
+            file,
+            system,
+            names,
+            reactions,
+            outputs,
+            row,
+            sink,
+            error: None,
+            crossings,
+            stops,
+            record_texts,
+        }
     }
 
-    /// The row at `(t, y)`; a reaction that is not finite is an error naming it (a silent `inf`
-    /// column would be a wrong answer).
+    /// The row at `(t, y)` to the sink.
     fn push(&mut self, t: f64, y: &[f64]) -> Result<(), (anyhow::Error, bool)> {
+        self.fill(t, y)?;
+        self.sink.row(&self.row).map_err(|e| (e, true))
+    }
+
+    /// The row at `(t, y)` into `self.row`; a reaction that is not finite is an error naming it
+    /// (a silent `inf` column would be a wrong answer).
+    fn fill(&mut self, t: f64, y: &[f64]) -> Result<(), (anyhow::Error, bool)> {
         if let Err(singular) = self.system.reactions(t, y, &mut self.reactions) {
             return Err((anyhow::anyhow!("{}: {singular}", self.file), false));
         }
@@ -447,7 +474,7 @@ impl<'a> WithReactions<'a> {
             }
             self.row.extend_from_slice(values);
         }
-        self.sink.row(&self.row).map_err(|e| (e, true))
+        Ok(())
     }
 }
 
@@ -461,16 +488,33 @@ impl motus_ode::Sink for WithReactions<'_> {
             }
         }
     }
+
+    /// A recorded crossing: its row computed as an output row is, kept.
+    fn crossing(&mut self, event: usize, t: f64, y: &[f64]) -> ControlFlow<()> {
+        if let Err(e) = self.fill(t, y) {
+            self.error = Some(e);
+            return ControlFlow::Break(());
+        }
+        let index = event - self.stops;
+        self.crossings.push(crate::Crossing {
+            condition: self.record_texts[index].clone(),
+            index,
+            t,
+            values: self.row.clone(),
+        });
+        ControlFlow::Continue(())
+    }
 }
 
 /// Solve a prepared model, every row to `sink` as it is computed.
 pub fn run_into(model: &Model, settings: &RunSettings, prepared: &Prepared, sink: &mut dyn RowSink) -> Ended {
-    run_stopping_at(&model.stop_when, settings, prepared, sink)
+    run_stopping_at(&model.stop_when, &model.record_when, settings, prepared, sink)
 }
 
 /// [`run_into`] with the stop conditions `stop_when` (those `prepared` was compiled with).
 pub(crate) fn run_stopping_at(
     stop_when: &[motus_model::StopCondition],
+    record_when: &[motus_model::StopCondition],
     settings: &RunSettings,
     prepared: &Prepared,
     sink: &mut dyn RowSink,
@@ -494,10 +538,12 @@ pub(crate) fn run_stopping_at(
     if let System::Explicit(held) = system
         && held.switch_count() > 0
     {
-        return switching::run(stop_when, prepared, held, &options, settings.jit, sink);
+        return switching::run(stop_when, record_when, prepared, held, &options, settings.jit, sink);
     }
     let mut rows = WithReactions::new(file, system, prepared.outputs.as_ref(), sink);
-    let events = stop::events(stop_when, system.condition_values(&prepared.extra_tape));
+    rows.stops = stop_when.len();
+    rows.record_texts = record_when.iter().map(|c| c.text.clone()).collect();
+    let events = stop::events(stop_when, record_when, system.condition_values(&prepared.extra_tape));
     // native code computes the interpreter's bits (motus-compile's tests): only the speed differs
     // (the mass-matrix form was made native when compiled)
     // compiled once per prepared system, rebound to new parameters by `Prepared::rebind`
@@ -514,7 +560,14 @@ pub(crate) fn run_stopping_at(
         Err(e) => {
             let failure =
                 anyhow::anyhow!("{file}: cannot compile to native code: {e} (--interpreter runs without it)");
-            return Ended { stop: None, stats: Stats::default(), failure: Some(failure), sink_failed: false };
+            let stats = Stats::default();
+            return Ended {
+                stop: None,
+                crossings: Vec::new(),
+                stats,
+                failure: Some(failure),
+                sink_failed: false,
+            };
         }
     };
     let rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
@@ -533,7 +586,9 @@ pub(crate) fn run_stopping_at(
     let mut watched = projection::Watched { inner: &mut rows, projection };
     match solve_into(&ode, y0, &options, &events, &mut watched) {
         Ok(done) => Ended {
-            stop: done.stop.map(|s| (s.t, s.name)),
+            // the stop conditions are the first events: the event's index is the condition's
+            stop: done.stop.map(|s| crate::Stop { condition: s.name, index: s.event, t: s.t }),
+            crossings: std::mem::take(&mut rows.crossings),
             stats: done.stats,
             failure: None,
             sink_failed: false,
@@ -543,7 +598,8 @@ pub(crate) fn run_stopping_at(
                 (SolveError::Halted { .. }, Some((e, sink))) => (e, sink),
                 (error, _) => (solve_error(file, system, error), false),
             };
-            Ended { stop: None, stats: f.stats, failure: Some(failure), sink_failed }
+            let crossings = std::mem::take(&mut rows.crossings);
+            Ended { stop: None, crossings, stats: f.stats, failure: Some(failure), sink_failed }
         }
     }
 }

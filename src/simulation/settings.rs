@@ -74,6 +74,7 @@ pub struct Settings {
     max_steps: Option<usize>,
     max_step: Option<f64>,
     stop_when: Option<Vec<String>>,
+    record_when: Option<Vec<String>>,
     pub(crate) overrides: Vec<Override>,
     pub(crate) form: Form,
     native: Option<bool>,
@@ -127,6 +128,14 @@ impl Settings {
         self.stop_when.get_or_insert_with(Vec::new).push(condition.into());
         self
     }
+    /// A condition whose every crossing the run records without stopping, as
+    /// `[simulate] record_when` writes one (`"phi' < 0"`): see
+    /// [`Trajectory::crossings`](crate::Trajectory::crossings); the conditions given here
+    /// replace the model's.
+    pub fn record_when(mut self, condition: impl Into<String>) -> Self {
+        self.record_when.get_or_insert_with(Vec::new).push(condition.into());
+        self
+    }
     /// A parameter's value, or a free coordinate's (`"x"`) or its rate's (`"x'"`) initial value.
     pub fn set(mut self, name: impl Into<String>, value: f64) -> Self {
         self.overrides.push(Override { name: name.into(), value, written: None });
@@ -171,6 +180,7 @@ impl Settings {
             initial: model.initial.clone(),
             initial_expressions: model.initial_expressions.clone(),
             stop_when: None,
+            record_when: None,
         };
         apply_overrides(model, &mut values, &self.overrides)?;
         if let Some(conditions) = &self.stop_when {
@@ -179,6 +189,17 @@ impl Settings {
                     .iter()
                     .map(|c| {
                         stop_condition(model, c, self.from_command_line)
+                            .map_err(|e| Error::settings(format!("{e:#}")))
+                    })
+                    .collect::<Result<_, _>>()?,
+            );
+        }
+        if let Some(conditions) = &self.record_when {
+            values.record_when = Some(
+                conditions
+                    .iter()
+                    .map(|c| {
+                        super::stop::condition(model, c, super::stop::Purpose::Record, self.from_command_line)
                             .map_err(|e| Error::settings(format!("{e:#}")))
                     })
                     .collect::<Result<_, _>>()?,
@@ -334,12 +355,18 @@ pub(crate) struct RunValues {
     /// The `[initial]` expressions still followed (a value set for a run replaces its own).
     initial_expressions: Vec<(Symbol, motus_expr::Expr)>,
     pub(crate) stop_when: Option<Vec<StopCondition>>,
+    pub(crate) record_when: Option<Vec<StopCondition>>,
 }
 
 impl RunValues {
     /// The stop conditions of the run: these, or `model`'s.
     pub(crate) fn stop_when<'a>(&'a self, model: &'a Model) -> &'a [StopCondition] {
         self.stop_when.as_deref().unwrap_or(&model.stop_when)
+    }
+
+    /// The recorded conditions of the run: these, or `model`'s.
+    pub(crate) fn record_when<'a>(&'a self, model: &'a Model) -> &'a [StopCondition] {
+        self.record_when.as_deref().unwrap_or(&model.record_when)
     }
 
     /// `model` with these values: a whole copy of the model, made only to compile it.
@@ -350,6 +377,9 @@ impl RunValues {
         model.initial_expressions = self.initial_expressions;
         if let Some(stop_when) = self.stop_when {
             model.stop_when = stop_when;
+        }
+        if let Some(record_when) = self.record_when {
+            model.record_when = record_when;
         }
         model
     }

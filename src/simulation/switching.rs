@@ -121,6 +121,10 @@ impl motus_ode::Sink for Piece<'_, '_> {
         self.pending = Some((t, y.to_vec()));
         ControlFlow::Continue(())
     }
+
+    fn crossing(&mut self, event: usize, t: f64, y: &[f64]) -> ControlFlow<()> {
+        self.rows.crossing(event, t, y)
+    }
 }
 
 /// The sign of `w` as a mode: `1` or `-1`; `keep` where `w` is 0 or NaN.
@@ -188,7 +192,7 @@ enum PieceEnd {
     /// At its `t_end`.
     End,
     /// A stop condition: the run ends.
-    Stop(f64, String),
+    Stop(f64, String, usize),
     /// Switch `k` crossed at `t`, state `y`.
     Switch(usize, f64, Vec<f64>),
 }
@@ -197,6 +201,7 @@ enum PieceEnd {
 /// segment by segment; `options` has the run's method, tolerances, output and limits.
 pub(super) fn run(
     stop_when: &[motus_model::StopCondition],
+    record_when: &[motus_model::StopCondition],
     prepared: &Prepared,
     held: &FirstOrderSystem,
     options: &Options,
@@ -206,11 +211,9 @@ pub(super) fn run(
     let (file, y0, outputs) = (prepared.file.as_str(), prepared.y0.as_slice(), prepared.outputs.as_ref());
     let mut system = System::Explicit(held.clone());
     let mut stats = Stats { rejected: Some(0), lu_decompositions: Some(0), ..Stats::default() };
-    let fail = |stats: Stats, failure: anyhow::Error, sink_failed: bool| Ended {
-        stop: None,
-        stats,
-        failure: Some(failure),
-        sink_failed,
+    let mut crossings = Vec::new();
+    let fail = |stats: Stats, failure: anyhow::Error, sink_failed: bool, crossings: Vec<crate::Crossing>| {
+        Ended { stop: None, crossings, stats, failure: Some(failure), sink_failed }
     };
     let System::Explicit(s) = &mut system else { unreachable!("explicit") };
     initial_modes(s, options.t0, y0);
@@ -220,7 +223,7 @@ pub(super) fn run(
         Err(e) => {
             let e =
                 anyhow::anyhow!("{file}: cannot compile to native code: {e} (--interpreter runs without it)");
-            return fail(stats, e, false);
+            return fail(stats, e, false, std::mem::take(&mut crossings));
         }
     };
     #[cfg(not(feature = "jit"))]
@@ -243,7 +246,7 @@ pub(super) fn run(
         let used = stats.accepted + stats.rejected.unwrap_or(0);
         if used >= options.max_steps {
             let error = SolveError::TooManySteps { t, max_steps: options.max_steps };
-            return fail(stats, solve_error(file, &system, error), false);
+            return fail(stats, solve_error(file, &system, error), false, std::mem::take(&mut crossings));
         }
         let piece_options = Options {
             t0: t,
@@ -253,14 +256,15 @@ pub(super) fn run(
             ..options.clone()
         };
         let System::Explicit(s) = &system else { unreachable!("explicit") };
-        let mut events = stop::events(stop_when, system.condition_values(&prepared.extra_tape));
+        // the stop conditions, then the recorded ones, then the switches
+        let mut events = stop::events(stop_when, record_when, system.condition_values(&prepared.extra_tape));
         let n_stops = events.len();
         events.extend(switch_events(s));
         #[cfg(feature = "jit")]
         if let Some(native) = &mut native
             && let Err(e) = native.set_parameters(s.parameter_values())
         {
-            return fail(stats, anyhow::anyhow!("{file}: {e}"), false);
+            return fail(stats, anyhow::anyhow!("{file}: {e}"), false, std::mem::take(&mut crossings));
         }
         let result = {
             let rhs = |tt: f64, yy: &[f64], dy: &mut [f64]| {
@@ -272,6 +276,8 @@ pub(super) fn run(
             };
             let ode = FnSystem::new(s.dimension(), rhs);
             let mut rows = WithReactions::new(file, &system, outputs, &mut *sink);
+            rows.stops = stop_when.len();
+            rows.record_texts = record_when.iter().map(|c| c.text.clone()).collect();
             let mut piece = Piece { rows: &mut rows, keep, grid, first: !first_row, pending: None };
             let solved = solve_into(&ode, &y, &piece_options, &events, &mut piece);
             let last = piece.pending.clone();
@@ -283,11 +289,14 @@ pub(super) fn run(
                         let on_grid = grid.is_none_or(|g| g.grid_time_at(tc) == Some(tc));
                         piece.flush(on_grid).map(|()| PieceEnd::Switch(stop.event - n_stops, tc, yc))
                     }
-                    Some(stop) => piece.flush(true).map(|()| PieceEnd::Stop(stop.t, stop.name.clone())),
+                    Some(stop) => {
+                        piece.flush(true).map(|()| PieceEnd::Stop(stop.t, stop.name.clone(), stop.event))
+                    }
                     None => piece.flush(true).map(|()| PieceEnd::End),
                 },
                 Err(_) => Ok(PieceEnd::End),
             };
+            crossings.append(&mut rows.crossings);
             (solved, end, rows.error.take(), last)
         };
         let (solved, end, row_error, last) = result;
@@ -299,24 +308,26 @@ pub(super) fn run(
                     (SolveError::Halted { .. }, Some((e, sink))) => (e, sink),
                     (error, _) => (solve_error(file, &system, error), false),
                 };
-                return fail(stats, failure, sink_failed);
+                return fail(stats, failure, sink_failed, std::mem::take(&mut crossings));
             }
         }
         first_row = false;
         let end = match end {
             Ok(end) => end,
-            Err((e, sink_failed)) => return fail(stats, e, sink_failed),
+            Err((e, sink_failed)) => return fail(stats, e, sink_failed, std::mem::take(&mut crossings)),
         };
         match end {
             PieceEnd::End if piece_end >= options.t_end => {
-                return Ended { stop: None, stats, failure: None, sink_failed: false };
+                return Ended { stop: None, crossings, stats, failure: None, sink_failed: false };
             }
             PieceEnd::End => {
                 let (tc, yc) = last.expect("the piece's last row");
                 (t, y) = (tc, yc);
             }
-            PieceEnd::Stop(ts, name) => {
-                return Ended { stop: Some((ts, name)), stats, failure: None, sink_failed: false };
+            PieceEnd::Stop(t, condition, index) => {
+                // the stop conditions are the first events: the event's index is the condition's
+                let stop = Some(crate::Stop { condition, index, t });
+                return Ended { stop, crossings, stats, failure: None, sink_failed: false };
             }
             PieceEnd::Switch(k, tc, yc) => {
                 zero_length = if tc - t <= ZERO_LENGTH * span { zero_length + 1 } else { 0 };
@@ -332,7 +343,7 @@ pub(super) fn run(
                         Num(tc),
                         state.join(", ")
                     );
-                    return fail(stats, e, false);
+                    return fail(stats, e, false, std::mem::take(&mut crossings));
                 }
                 // the crossed site flips; any other found past its side at the crossing too
                 let mut modes = s.modes().to_vec();

@@ -1,6 +1,7 @@
 //! `motus simulate MODEL [--set k=v]… [--t0 T] [--t-end T] [--dt D] [--method M] [--rtol R]
-//! [--atol A] [--max-steps N] [--stop-when C]… [--out FILE.csv|FILE.json] [--plot FILE.svg
-//! [--plot-vars A,B… | --path X,Y | --phase] [--wrap-angles]]`
+//! [--atol A] [--max-steps N] [--stop-when C]… [--record-when C]… [--out FILE.csv|FILE.json]
+//! [--crossings FILE.csv] [--plot FILE.svg [--plot-vars A,B… | --path X,Y | --phase]
+//! [--wrap-angles]] [--quiet]`
 //!
 //! A thin layer over the library (`crate::simulation`, the engine of `motus::Model::simulate`):
 //! the flags become a [`crate::Settings`], the rows are streamed to the outputs as the engine
@@ -17,6 +18,7 @@ mod output;
 mod plot;
 mod plot_svg;
 mod plotting;
+mod progress;
 
 pub use crate::simulation::{
     Ended, MAX_GRID_ROWS, NATIVE_BY_DEFAULT, Prepared, RowSink, RunSettings as Settings, prepare, run_into,
@@ -89,6 +91,16 @@ pub struct SimulateArgs {
     /// repeated for several; replaces the model's.
     #[arg(long, value_name = "CONDITION")]
     stop_when: Vec<String>,
+    /// A condition whose every crossing is recorded without stopping, as in `[simulate]
+    /// record_when` (`--record-when "phi' < 0"`): the condition, the time located as a stop's,
+    /// and the row there; in the JSON output (`"crossings"`) and with --crossings. Repeated
+    /// for several; replaces the model's.
+    #[arg(long, value_name = "CONDITION")]
+    record_when: Vec<String>,
+    /// Write the recorded crossings to FILE.csv: `condition,` then the trajectory's columns,
+    /// one line per crossing in time order (written whole or not at all, as --out).
+    #[arg(long, value_name = "FILE")]
+    crossings: Option<PathBuf>,
     /// Write the trajectory to FILE.csv or FILE.json (default: CSV on standard output).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
@@ -123,6 +135,12 @@ pub struct SimulateArgs {
     /// bytes, slower on long solves; for hosts or builds without the JIT, and for comparison).
     #[arg(long)]
     interpreter: bool,
+    /// No notes on standard error (why the run stopped, accuracy and drift notes, the
+    /// progress indicator); errors are still written. By default a run that a stop condition
+    /// ended says so (`note: stopped at t = T: "y < 0" became true`), a failed run says why
+    /// (`error: …`, e.g. too many steps), and a run that reached t_end writes nothing there.
+    #[arg(long)]
+    quiet: bool,
 }
 
 /// The library's settings of the command line's flags (over `[simulate]`, as for any caller).
@@ -134,7 +152,7 @@ fn settings_of(args: &SimulateArgs) -> anyhow::Result<crate::Settings> {
     } else {
         None
     };
-    settings_of_flags(&RunFlags {
+    let settings = settings_of_flags(&RunFlags {
         set: &args.set,
         stop_when: &args.stop_when,
         t0: args.t0,
@@ -145,7 +163,8 @@ fn settings_of(args: &SimulateArgs) -> anyhow::Result<crate::Settings> {
         method: args.method.as_deref(),
         max_steps: args.max_steps,
         native,
-    })
+    })?;
+    Ok(args.record_when.iter().fold(settings, |s, c| s.record_when(c.as_str())))
 }
 
 /// The run-settings flags `simulate` and `sweep` share, as given.
@@ -205,15 +224,18 @@ pub(crate) fn settings_of_flags(flags: &RunFlags<'_>) -> anyhow::Result<crate::S
 }
 
 /// Passes the rows on and remembers the time of the last: the plot samples the span the run
-/// covered (a stop at 1% of `t_end` gets all the plot's points, not 1% of them).
+/// covered (a stop at 1% of `t_end` gets all the plot's points, not 1% of them); and moves
+/// the progress indicator.
 struct LastTime<'a> {
     inner: &'a mut dyn RowSink,
     t: f64,
+    progress: progress::Progress,
 }
 
 impl RowSink for LastTime<'_> {
     fn row(&mut self, row: &[f64]) -> anyhow::Result<()> {
         self.t = row[0];
+        self.progress.at(self.t);
         self.inner.row(row)
     }
 }
@@ -243,10 +265,20 @@ pub(crate) fn run_derived(
         )?;
         return Ok(2);
     }
-    let outputs: Vec<(&str, &Path)> = [("--out", args.out.as_deref()), ("--plot", args.plot.as_deref())]
-        .into_iter()
-        .filter_map(|(o, p)| Some((o, p?)))
-        .collect();
+    if let Some(path) = &args.crossings
+        && path.extension().and_then(|e| e.to_str()) != Some("csv")
+    {
+        writeln!(err, "error: --crossings {}: the file must end in .csv", path.display())?;
+        return Ok(2);
+    }
+    let outputs: Vec<(&str, &Path)> = [
+        ("--out", args.out.as_deref()),
+        ("--plot", args.plot.as_deref()),
+        ("--crossings", args.crossings.as_deref()),
+    ]
+    .into_iter()
+    .filter_map(|(o, p)| Some((o, p?)))
+    .collect();
     check_outputs(&outputs, &[("model", &args.model)])?;
     let model = match crate::Model::load(&args.model) {
         Ok(m) => m,
@@ -278,8 +310,10 @@ pub(crate) fn run_derived(
     } else {
         Writer::Csv(CsvWriter::new(target, columns)?)
     };
-    let mut last = LastTime { inner: &mut writer, t: settings.t0 };
+    let progress = progress::Progress::new(settings.t0, settings.t_end, args.quiet);
+    let mut last = LastTime { inner: &mut writer, t: settings.t0, progress };
     let ended = run_into(&model, &settings, &prepared, &mut last);
+    last.progress.finish();
     let t_last = last.t;
     if ended.sink_failed {
         // the output itself failed (a full disk): nothing is renamed into place
@@ -287,12 +321,20 @@ pub(crate) fn run_derived(
     }
     let reason = ended.failure.as_ref().map(|e| format!("{e:#}"));
     let ending = Ending {
-        stop: ended.stop.as_ref().map(|(t, c)| (*t, c.as_str())),
+        stop: ended.stop.as_ref().map(|s| (s.t, s.condition.as_str())),
+        crossings: &ended.crossings,
         stats: &ended.stats,
         partial: reason.as_deref(),
         drift: prepared.drift(),
     };
     let written = writer.finish(&ending).context("cannot write the trajectory")?;
+    if let Some(path) = &args.crossings {
+        // whole or not at all, as --out; a failed run's crossings are those before the failure
+        let mut file = AtomicFile::create(path)?;
+        crate::simulation::record::write_csv(&mut file, columns, &ended.crossings)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        file.commit()?;
+    }
     match written {
         Target::File(file) => file.commit()?,
         Target::Stdout(mut spool) => {
@@ -304,18 +346,26 @@ pub(crate) fn run_derived(
             }
         }
     }
+    // --quiet: the notes go nowhere (errors still to `err`)
+    let mut nowhere = std::io::sink();
+    let notes: &mut dyn Write = if args.quiet { &mut nowhere } else { &mut *err };
     if let Some(plot) = &plot {
         let failed = ended.failure.is_some();
         if let Some(reason) =
             plot.write(&model, &settings, &prepared, (ended.stats.accepted, t_last), failed)?
         {
-            writeln!(err, "note: the plot's finer grid stopped short, it is marked partial: {reason}")?;
+            writeln!(notes, "note: the plot's finer grid stopped short, it is marked partial: {reason}")?;
         }
     }
     if let Some(failure) = &ended.failure {
+        // a failure is said whatever --quiet (`notes` is `err` unless it is given)
+        let err = if args.quiet { err } else { notes };
         writeln!(err, "error: {failure:#}")?;
-        let files: Vec<String> =
-            [&args.out, &args.plot].into_iter().flatten().map(|p| p.display().to_string()).collect();
+        let files: Vec<String> = [&args.out, &args.plot, &args.crossings]
+            .into_iter()
+            .flatten()
+            .map(|p| p.display().to_string())
+            .collect();
         if !files.is_empty() {
             writeln!(
                 err,
@@ -333,17 +383,22 @@ pub(crate) fn run_derived(
         && settings.rtol < 1e-6
     {
         writeln!(
-            err,
+            notes,
             "note: radau5 interpolates between its steps with order 3: grid rows and stop times are accurate to about 1e-6, not rtol = {:e}; use --dt 0 for the steps themselves, or bdf",
             settings.rtol
         )?;
     }
-    projection::report(&prepared, &settings, err)?;
+    projection::report(&prepared, &settings, notes)?;
+    // why the run ended, when a stop condition ended it (the rule of docs/model-format.md
+    // "Why a run stopped": nothing when it reached t_end)
+    if let Some(stop) = &ended.stop {
+        writeln!(notes, "note: stopped at t = {}: \"{}\" became true", Num(stop.t), stop.condition)?;
+    }
     // a stop condition that never fires is reported, not an error
     if !model.stop_when.is_empty() && ended.stop.is_none() {
         let conditions: Vec<&str> = model.stop_when.iter().map(|c| c.text.as_str()).collect();
         writeln!(
-            err,
+            notes,
             "note: no stop condition fired before t = {} ({})",
             Num(settings.t_end),
             conditions.join(", ")
