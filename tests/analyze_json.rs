@@ -79,6 +79,14 @@ fn walk(model: &str, text: &str, json: &Value) -> usize {
                     Section::Top
                 }
                 "closed form:" => Section::ClosedForm,
+                // a refused analysis (`Analyzed::Refused`): no equilibria, the reason a note
+                b if b.starts_with("equilibria: not analysed: ") => {
+                    let why = &b["equilibria: not analysed: ".len()..];
+                    check(equilibria.is_empty(), "equilibria of a refused analysis");
+                    let notes = json["notes"].as_array().map(Vec::as_slice).unwrap_or(&[]);
+                    check(notes.iter().any(|n| s(n).contains(why)), "the refusal in notes");
+                    Section::Top
+                }
                 "notes:" => Section::Notes,
                 b if b.starts_with("forced response of ") => {
                     let r = &json["response"];
@@ -390,12 +398,18 @@ fn every_text_item_is_in_the_json() {
         let text = analysis.to_text();
         let json = serde_json::to_value(&analysis).unwrap();
         let n = walk(&model, &text, &json);
+        if let motus::Analyzed::Refused(why) = &analysis {
+            // a refusal is an answer (one line, its reason in the JSON's notes)
+            assert_eq!(n, 1, "{model}: refused ({why}) but {n} lines\n{text}");
+            refused += 1;
+            continue;
+        }
         assert!(n >= 4, "{model}: {n} lines matched\n{text}");
         lines += n;
         analysed += 1;
         all_text.push_str(&text);
     }
-    assert!(analysed >= 30, "{analysed} analysed, {refused} refused");
+    assert!(analysed >= 30 && refused >= 1, "{analysed} analysed, {refused} refused");
     for item in [
         "alpha = ",
         "d(q'')/dq = ",

@@ -244,3 +244,42 @@ fn native_and_interpreted_segments_agree() {
     let native = model.simulate(&settings.native(true)).unwrap();
     assert_eq!(interpreted, native);
 }
+
+/// Recorded crossings and a stop condition across the jet's switch (the segment loop passes
+/// both to the solver with the switches): the crossing of `x > 1/4` (t = 1/8, before the
+/// plates' edge), the apex `y' < 0` past the plates (`y' = a T - g (t - T) = 0`, so
+/// `t = T + a T/g`, `a = c E - g`), and the stop `x > 2.8` (t = 1.4), each to 1e-10, with the
+/// row at each crossing on the closed form.
+#[test]
+fn the_jet_records_crossings_and_stops_across_its_switch() {
+    let model = Model::from_toml(JET).unwrap();
+    let settings = Settings::default()
+        .t_end(1.5)
+        .rtol(1e-12)
+        .atol(1e-12)
+        .record_when("x > 1/4")
+        .record_when("y' < 0")
+        .stop_when("x > 2.8");
+    let run = model.simulate(&settings).unwrap();
+    let (a, big_t) = (2.0 * 10.0 - G, 0.5);
+    let expected = [("x > 1/4", 0usize, 0.125), ("y' < 0", 1, big_t + a * big_t / G)];
+    assert_eq!(run.crossings.len(), expected.len(), "{:?}", run.crossings);
+    let names = run.names();
+    let col = |c: &motus::Crossing, name: &str| c.values[names.iter().position(|n| n == name).unwrap()];
+    for (c, (condition, index, t)) in run.crossings.iter().zip(expected) {
+        assert_eq!((c.condition.as_str(), c.index), (condition, index));
+        assert!((c.t - t).abs() < 1e-10, "{condition}: at {} against {t}", c.t);
+        let (x, y, v) = jet_closed_form(c.t);
+        assert!((col(c, "x") - x).abs() < 1e-10 && (col(c, "y") - y).abs() < 1e-10, "{condition}: {c:?}");
+        assert!((col(c, "y'") - v).abs() < 1e-9, "{condition}: {c:?}");
+    }
+    let stop = run.stop.as_ref().expect("the run stops at x > 2.8");
+    assert_eq!((stop.condition.as_str(), stop.index), ("x > 2.8", 0));
+    assert!((stop.t - 1.4).abs() < 1e-10, "stopped at {}", stop.t);
+    assert!(run.stats.rejected.unwrap() <= 3, "{:?}", run.stats);
+    // a switching function in a condition is evaluated free (not held per segment), so its
+    // becoming true is a transition the solver sees: x = 2 t passes 1.2 at t = 0.6
+    let settings = Settings::default().t_end(1.5).rtol(1e-12).atol(1e-12).stop_when("step(x - 1.2) > 1/2");
+    let stop = model.simulate(&settings).unwrap().stop.expect("the run stops where x > 1.2");
+    assert!((stop.t - 0.6).abs() < 1e-10, "stopped at {}", stop.t);
+}

@@ -110,10 +110,10 @@ impl FirstOrderSystem {
             b.bind(r.name, v)?;
             reactions.push(v);
         }
-        let extra_values = extras
-            .iter()
-            .map(|(name, e)| b.expr(e, &format!("`{name}`")))
-            .collect::<Result<Vec<Value>, _>>()?;
+        // the conditions see the switches free (TapeBuilder::lowering_free)
+        let extra_values = b.lowering_free(|b| {
+            extras.iter().map(|(name, e)| b.expr(e, &format!("`{name}`"))).collect::<Result<Vec<Value>, _>>()
+        })?;
         let all: Vec<Value> = dy.iter().chain(&reactions).chain(&extra_values).copied().collect();
         let switches = b.switches().to_vec();
         let arguments: Vec<Value> = switches.iter().map(|s| s.argument).collect();

@@ -47,6 +47,17 @@ impl TapeBuilder {
         self.held.get_or_insert(Held { first_mode, ..Held::default() });
     }
 
+    /// `lower` with the switching functions it meets lowered free: the stop and recorded
+    /// conditions, whose becoming true at a switch must be a transition the solver sees within
+    /// a step (held, it would already be true when the segment after the switch starts). A
+    /// value the equations already hold is shared as it is.
+    pub(crate) fn lowering_free<R>(&mut self, lower: impl FnOnce(&mut Self) -> R) -> R {
+        let held = self.held.take();
+        let lowered = lower(self);
+        self.held = held;
+        lowered
+    }
+
     /// The held sites, in the order of their mode inputs.
     pub fn switches(&self) -> &[Switch] {
         self.held.as_ref().map_or(&[], |h| &h.switches)
