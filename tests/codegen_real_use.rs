@@ -353,6 +353,46 @@ fn assert_close_rows(jac: &[f64], fd: &[f64], n: usize, what: &str) {
     }
 }
 
+/// Builds a C program around the generated `src` (prefix `m`, `n` states, parameters `p`) that
+/// reads `t` and `y` from its arguments and prints `m_jacobian`'s J, then the central differences
+/// of `m_rhs`. With `status`, the functions return an int (the mass-matrix form) and a
+/// non-zero one (a singular M) exits 1.
+fn jacobian_program(dir: &TempDir, name: &str, src: &str, n: usize, p: &str, status: bool) -> String {
+    let check = if status { "if ((call) != 0) return 1" } else { "call" };
+    let main = format!(
+        "{src}\n#include <stdio.h>\n#include <stdlib.h>\n\
+         #define CHECK(call) {check}\n\
+         int main(int argc, char **argv) {{\n  \
+         double y[{n}], up[{n}], down[{n}], jac[{nn}], p[] = {{{p}}};\n  (void)argc;\n  \
+         double t = strtod(argv[1], 0);\n  for (int i = 0; i < {n}; i++) y[i] = strtod(argv[i + 2], 0);\n  \
+         CHECK(m_jacobian(t, y, p, jac));\n  for (int i = 0; i < {nn}; i++) printf(\"%.17g \", jac[i]);\n  printf(\"\\n\");\n  \
+         for (int j = 0; j < {n}; j++) {{\n    double h = 1e-5 * fmax(1.0, fabs(y[j])), yj = y[j];\n    \
+         y[j] = yj + h; double hu = y[j]; CHECK(m_rhs(t, y, p, up));\n    \
+         y[j] = yj - h; double hd = y[j]; CHECK(m_rhs(t, y, p, down));\n    y[j] = yj;\n    \
+         for (int i = 0; i < {n}; i++) jac[i * {n} + j] = (up[i] - down[i]) / (hu - hd);\n  }}\n  \
+         for (int i = 0; i < {nn}; i++) printf(\"%.17g \", jac[i]);\n  printf(\"\\n\");\n  return 0;\n}}\n",
+        nn = n * n,
+    );
+    let file = dir.write(&format!("{}.c", name.replace('.', "_")), &main);
+    let exe = dir.path(&name.replace('.', "_"));
+    cc(&STRICT_C.iter().copied().chain(["-o", &exe, &file, "-lm"]).collect::<Vec<_>>(), name);
+    exe
+}
+
+/// Runs a [`jacobian_program`] at `(t, y)`: its J and the central differences, each `n*n` long.
+fn run_jacobian_program(exe: &str, t: f64, y: &[f64], name: &str) -> (Vec<f64>, Vec<f64>) {
+    let argv: Vec<String> = std::iter::once(t).chain(y.iter().copied()).map(|v| format!("{v:?}")).collect();
+    let run = Command::new(exe).args(&argv).output().expect("runs");
+    assert!(run.status.success(), "{name}: a regular M at {y:?}");
+    let text = String::from_utf8(run.stdout).unwrap();
+    let mut lines: Vec<Vec<f64>> = text.lines().map(numbers).collect();
+    assert_eq!(lines.len(), 2, "{text}");
+    let n2 = y.len() * y.len();
+    assert!(lines.iter().all(|line| line.len() == n2), "{name}: {text}");
+    let fd = lines.pop().unwrap();
+    (lines.pop().unwrap(), fd)
+}
+
 #[test]
 fn the_symbolic_jacobian_matches_central_differences_of_the_compiled_rhs_and_the_interpreter() {
     let dir = TempDir::new("codegen-real-use", "jacobian");
@@ -374,39 +414,16 @@ fn the_symbolic_jacobian_matches_central_differences_of_the_compiled_rhs_and_the
         let eom = derive_model(&model).unwrap();
         let system = FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameters).unwrap();
         let n = system.dimension();
-        // the program prints J, then the central differences of the compiled m_rhs
-        let main = format!(
-            "{src}\n#include <stdio.h>\n#include <stdlib.h>\nint main(int argc, char **argv) {{\n  \
-             double y[{n}], up[{n}], down[{n}], jac[{nn}], p[] = {{{p}}};\n  (void)argc;\n  \
-             double t = strtod(argv[1], 0);\n  for (int i = 0; i < {n}; i++) y[i] = strtod(argv[i + 2], 0);\n  \
-             m_jacobian(t, y, p, jac);\n  for (int i = 0; i < {nn}; i++) printf(\"%.17g \", jac[i]);\n  printf(\"\\n\");\n  \
-             for (int j = 0; j < {n}; j++) {{\n    double h = 1e-5 * fmax(1.0, fabs(y[j])), yj = y[j];\n    \
-             y[j] = yj + h; m_rhs(t, y, p, up);\n    double hu = y[j];\n    y[j] = yj - h; m_rhs(t, y, p, down);\n    \
-             double hd = y[j];\n    y[j] = yj;\n    \
-             for (int i = 0; i < {n}; i++) jac[i * {n} + j] = (up[i] - down[i]) / (hu - hd);\n  }}\n  \
-             for (int i = 0; i < {nn}; i++) printf(\"%.17g \", jac[i]);\n  printf(\"\\n\");\n  return 0;\n}}\n",
-            nn = n * n,
-            p = parameters(&model)
-        );
-        let file = dir.write(&format!("{}.c", name.replace('.', "_")), &main);
-        let exe = dir.path(&name.replace('.', "_"));
-        cc(&STRICT_C.iter().copied().chain(["-o", &exe, &file, "-lm"]).collect::<Vec<_>>(), name);
+        let exe = jacobian_program(&dir, name, &src, n, &parameters(&model), false);
         let mut rng = Lcg(29);
         for _ in 0..4 {
             let t = rng.next(0.0, 3.0);
             // states away from the coordinate singularities (theta = 0 of a spherical pendulum)
             let y: Vec<f64> = (0..n).map(|_| rng.next(0.3, 1.3)).collect();
-            let argv: Vec<String> =
-                std::iter::once(t).chain(y.iter().copied()).map(|v| format!("{v:?}")).collect();
-            let run = Command::new(&exe).args(&argv).output().expect("runs");
-            let text = String::from_utf8(run.stdout).unwrap();
-            let lines: Vec<Vec<f64>> = text.lines().map(numbers).collect();
-            assert_eq!(lines.len(), 2, "{text}");
-            let (jac, fd_compiled) = (&lines[0], &lines[1]);
-            assert_eq!(jac.len(), n * n);
-            assert_close_rows(jac, fd_compiled, n, &format!("{name}: compiled rhs"));
+            let (jac, fd_compiled) = run_jacobian_program(&exe, t, &y, name);
+            assert_close_rows(&jac, &fd_compiled, n, &format!("{name}: compiled rhs"));
             let fd_interpreter = central_differences(&|y, dy| system.rhs(t, y, dy), &y);
-            assert_close_rows(jac, &fd_interpreter, n, &format!("{name}: interpreter"));
+            assert_close_rows(&jac, &fd_interpreter, n, &format!("{name}: interpreter"));
             // the rates' rows are exact unit rows
             for i in (0..n).step_by(2) {
                 for j in 0..n {
@@ -436,37 +453,15 @@ fn the_mass_matrix_jacobian_matches_central_differences_of_the_compiled_rhs_and_
         let form = motus::mechanics::derive_mass_matrix(&model.problem).unwrap();
         let system = MassMatrixSystem::from_form(&form, model.problem.time, &model.parameters).unwrap();
         let n = system.dimension(); // the states, 2 per coordinate
-        let main = format!(
-            "{src}\n#include <stdio.h>\n#include <stdlib.h>\nint main(int argc, char **argv) {{\n  \
-             double y[{n}], up[{n}], down[{n}], jac[{nn}], p[] = {{{p}}};\n  (void)argc;\n  \
-             for (int i = 0; i < {n}; i++) y[i] = strtod(argv[i + 1], 0);\n  \
-             if (m_jacobian(0.0, y, p, jac) != 0) return 1;\n  for (int i = 0; i < {nn}; i++) printf(\"%.17g \", jac[i]);\n  printf(\"\\n\");\n  \
-             for (int j = 0; j < {n}; j++) {{\n    double h = 1e-5 * fmax(1.0, fabs(y[j])), yj = y[j];\n    \
-             y[j] = yj + h; double hu = y[j]; if (m_rhs(0.0, y, p, up) != 0) return 1;\n    \
-             y[j] = yj - h; double hd = y[j]; if (m_rhs(0.0, y, p, down) != 0) return 1;\n    y[j] = yj;\n    \
-             for (int i = 0; i < {n}; i++) jac[i * {n} + j] = (up[i] - down[i]) / (hu - hd);\n  }}\n  \
-             for (int i = 0; i < {nn}; i++) printf(\"%.17g \", jac[i]);\n  printf(\"\\n\");\n  return 0;\n}}\n",
-            nn = n * n,
-            p = parameters(&model)
-        );
-        let file = dir.write(&format!("{}.c", name.replace('.', "_")), &main);
-        let exe = dir.path(&name.replace('.', "_"));
-        cc(&STRICT_C.iter().copied().chain(["-o", &exe, &file, "-lm"]).collect::<Vec<_>>(), name);
+        let exe = jacobian_program(&dir, name, &src, n, &parameters(&model), true);
         let mut rng = Lcg(41);
         for _ in 0..4 {
             let y: Vec<f64> = (0..n).map(|_| rng.next(-1.0, 1.0)).collect();
-            let argv: Vec<String> = y.iter().map(|v| format!("{v:?}")).collect();
-            let run = Command::new(&exe).args(&argv).output().expect("runs");
-            assert!(run.status.success(), "{name}: a regular M at {y:?}");
-            let text = String::from_utf8(run.stdout).unwrap();
-            let lines: Vec<Vec<f64>> = text.lines().map(numbers).collect();
-            assert_eq!(lines.len(), 2, "{text}");
-            let (jac, fd_compiled) = (&lines[0], &lines[1]);
-            assert_eq!(jac.len(), n * n);
-            assert_close_rows(jac, fd_compiled, n, &format!("{name}: compiled rhs"));
+            let (jac, fd_compiled) = run_jacobian_program(&exe, 0.0, &y, name);
+            assert_close_rows(&jac, &fd_compiled, n, &format!("{name}: compiled rhs"));
             let fd_interpreter =
                 central_differences(&|y, dy| system.try_rhs(0.0, y, dy).expect("regular"), &y);
-            assert_close_rows(jac, &fd_interpreter, n, &format!("{name}: interpreter"));
+            assert_close_rows(&jac, &fd_interpreter, n, &format!("{name}: interpreter"));
             compared += 1;
         }
     }

@@ -141,15 +141,17 @@ pub fn {rhs}(t: f64, y: &[f64], p: &[f64], dy: &mut [f64]) -> Result<(), usize> 
     )
 }
 
+/// The functions a `jacobian` calls and its own name, as `target` prefixes them: the solve, the
+/// `M`-and-`f` filler, the terms `G`, the jacobian.
+fn jacobian_names(target: &Target) -> [String; 4] {
+    ["solve_mass_matrix", "mass_matrix_and_forcing", "jacobian_terms", "jacobian"]
+        .map(|name| target.name(name))
+}
+
 /// The C `jacobian` for `n` coordinates: `q''` by the solve, then `G` over `yq`, then
 /// `M X = G` column by column (`M` factored again for each: the helper solves in place).
 fn c_jacobian(n: usize, target: &Target) -> String {
-    let (solve, mmf, terms, jac) = (
-        target.name("solve_mass_matrix"),
-        target.name("mass_matrix_and_forcing"),
-        target.name("jacobian_terms"),
-        target.name("jacobian"),
-    );
+    let [solve, mmf, terms, jac] = jacobian_names(target);
     format!(
         r#"
 /* jac[i*{ny} + j] = d dy_i / d y_j (row-major {ny}x{ny}): the rates' rows are unit rows, the
@@ -189,12 +191,7 @@ int {jac}(double t, const double *y, const double *p, double *jac) {{
 
 /// The Rust `jacobian`, as the C one.
 fn rust_jacobian(n: usize, target: &Target) -> String {
-    let (solve, mmf, terms, jac) = (
-        target.name("solve_mass_matrix"),
-        target.name("mass_matrix_and_forcing"),
-        target.name("jacobian_terms"),
-        target.name("jacobian"),
-    );
+    let [solve, mmf, terms, jac] = jacobian_names(target);
     format!(
         r#"
 /// `jac[i*{ny} + j] = d dy_i / d y_j` (row-major {ny}x{ny}): the rates' rows are unit rows, the
