@@ -40,7 +40,12 @@ use num_traits::{One, Signed};
 
 use crate::Symbol;
 use crate::expr::{Expr, Func, Kind};
-use crate::print::text::{Prec, display_order, half, precedence, quotient};
+use crate::print::layout::{
+    bare_operator_argument, bare_power_base, condition_side_grouped, fraction, is_operator_factor,
+    is_quotient, operator_name, positive_integer, power_on_name, product, sum_terms,
+    vector_operand_bracketed,
+};
+use crate::print::text::half;
 
 /// The expression as LaTeX math (see the module documentation for the conventions).
 pub fn to_latex(e: &Expr) -> String {
@@ -111,48 +116,12 @@ fn name_latex(name: &str) -> String {
     format!("\\mathrm{{{}}}", name.replace('_', "\\_"))
 }
 
-/// Functions written like `\sin x`: their argument follows without brackets when it is a
-/// symbol, so nothing may follow them in a product.
-fn operator(func: Func) -> Option<&'static str> {
-    Some(match func {
-        Func::Sin => "\\sin",
-        Func::Cos => "\\cos",
-        Func::Tan => "\\tan",
-        Func::Sinh => "\\sinh",
-        Func::Cosh => "\\cosh",
-        Func::Tanh => "\\tanh",
-        Func::Log => "\\ln",
-        Func::Asin => "\\arcsin",
-        Func::Acos => "\\arccos",
-        Func::Atan => "\\arctan",
-        Func::Sign => "\\operatorname{sign}",
-        _ => return None,
+/// The LaTeX of an operator-style function's name: `\sin`, `\ln`, `\operatorname{sign}`.
+fn operator(func: Func) -> Option<String> {
+    operator_name(func).map(|name| match func {
+        Func::Sign => format!("\\operatorname{{{name}}}"),
+        _ => format!("\\{name}"),
     })
-}
-
-/// Operators whose integer powers are written on the name: `\sin^{2}x`.
-fn power_on_name(func: Func) -> bool {
-    matches!(func, Func::Sin | Func::Cos | Func::Tan | Func::Sinh | Func::Cosh | Func::Tanh | Func::Log)
-}
-
-fn positive_integer(e: &Expr) -> Option<&BigRational> {
-    e.as_num().filter(|n| n.is_integer() && n.is_positive())
-}
-
-/// Whether a factor is printed as an operator-style function (possibly with a power on it).
-fn is_operator_factor(e: &Expr) -> bool {
-    match e.kind() {
-        Kind::Call(f, _) => operator(*f).is_some(),
-        Kind::Pow(b, x) => match b.kind() {
-            Kind::Call(f, _) => power_on_name(*f) && positive_integer(x).is_some(),
-            _ => false,
-        },
-        _ => false,
-    }
-}
-
-fn is_vector_product(e: &Expr) -> bool {
-    matches!(e.kind(), Kind::Call(Func::Dot | Func::Cross, _))
 }
 
 fn parenthesised(out: &mut String, e: &Expr) {
@@ -179,80 +148,57 @@ fn write_expr(out: &mut String, e: &Expr) {
         Kind::Undefined => out.push_str("\\text{undefined}"),
         Kind::Sym(s) => out.push_str(&symbol_latex(*s)),
         Kind::Add(terms) => {
-            // the text printer's order: highest derivative, then degree, a positive term first
-            for (i, t) in display_order(terms).iter().enumerate() {
-                let (c, _) = t.split_coefficient();
-                if c.is_negative() {
+            for (i, term) in sum_terms(terms).iter().enumerate() {
+                if term.minus {
                     out.push_str(if i == 0 { "-" } else { " - " });
-                    // `-(a + b)` is a term whose negation is a sum
-                    let negated = Expr::neg(t.clone());
-                    if precedence(&negated) == Prec::Sum {
-                        parenthesised(out, &negated);
-                    } else {
-                        write_expr(out, &negated);
-                    }
+                } else if i > 0 {
+                    out.push_str(" + ");
+                }
+                if term.bracketed {
+                    parenthesised(out, &term.shown);
                 } else {
-                    if i > 0 {
-                        out.push_str(" + ");
-                    }
-                    write_expr(out, t);
+                    write_expr(out, &term.shown);
                 }
             }
         }
         Kind::Mul(_) => write_quotient(out, e),
-        // a negative power is a quotient, except `0^-n`, which [`quotient`] keeps as it is
-        Kind::Pow(b, x) if x.as_num().is_some_and(Signed::is_negative) && !b.is_zero() => {
-            write_quotient(out, e)
-        }
+        Kind::Pow(..) if is_quotient(e) => write_quotient(out, e),
         Kind::Pow(b, x) => write_power(out, b, x),
         Kind::Call(func, args) => write_call(out, *func, args, None),
     }
 }
 
-/// A product, possibly with a denominator, through [`quotient`].
+/// A product, possibly a fraction, laid out by [`fraction`].
 fn write_quotient(out: &mut String, e: &Expr) {
-    let q = quotient(e);
+    let q = fraction(e);
     if q.negative {
         out.push('-');
     }
-    let (ops, plain): (Vec<Expr>, Vec<Expr>) = q.numer.iter().cloned().partition(is_operator_factor);
-    let has_denom = !q.denom.is_empty() || !q.denom_coeff.is_one();
-    if !has_denom {
-        let factors: Vec<Expr> = plain.into_iter().chain(ops).collect();
-        write_product(out, &q.numer_coeff, &factors, false);
-        return;
-    }
-    let split = !ops.is_empty() && (!plain.is_empty() || !q.numer_coeff.is_one());
+    let Some((denom_coeff, denom)) = &q.denom else {
+        return write_product(out, &q.numer_coeff, &q.numer, false);
+    };
     out.push_str("\\frac{");
-    if split {
-        write_product(out, &q.numer_coeff, &plain, true);
-    } else {
-        let factors: Vec<Expr> = plain.into_iter().chain(ops.iter().cloned()).collect();
-        write_product(out, &q.numer_coeff, &factors, true);
-    }
+    write_product(out, &q.numer_coeff, &q.numer, true);
     out.push_str("}{");
-    write_product(out, &q.denom_coeff, &q.denom, true);
+    write_product(out, denom_coeff, denom, true);
     out.push('}');
-    if split {
-        for f in &ops {
-            write_expr(out, f);
-        }
+    for f in &q.after {
+        write_expr(out, f);
     }
 }
 
-/// Coefficient (when not 1, or when there are no factors) and factors, juxtaposed. A lone sum
-/// is bracketed only outside a fraction (`-\left(a + b\right)`, but `\frac{a + b}{c}`).
+/// A [`product`], juxtaposed: `r\cos\theta` (an operator attached), `2 \cdot 3^{x}` (a
+/// factor starting with a digit after a `\cdot`), `g m` otherwise.
 fn write_product(out: &mut String, coeff: &BigInt, factors: &[Expr], in_fraction: bool) {
+    let layout = product(coeff, factors, in_fraction);
     let mut first = true;
-    if !coeff.is_one() || factors.is_empty() {
-        out.push_str(&coeff.to_string());
+    if let Some(c) = layout.coefficient {
+        out.push_str(&c.to_string());
         first = false;
     }
-    let several = factors.len() + usize::from(!first) > 1;
-    for f in factors {
+    for (f, bracketed) in layout.factors {
         let mut piece = String::new();
-        let sum = precedence(f) == Prec::Sum && (several || !in_fraction);
-        if sum || (several && is_vector_product(f)) {
+        if bracketed {
             parenthesised(&mut piece, f);
         } else {
             write_expr(&mut piece, f);
@@ -293,14 +239,7 @@ fn write_power(out: &mut String, b: &Expr, x: &Expr) {
         write_call(out, *f, args, Some(x));
         return;
     }
-    let bare_base = match b.kind() {
-        Kind::Sym(s) => s.order() < 4,
-        Kind::Pi => true,
-        Kind::Num(n) => n.is_integer() && !n.is_negative(),
-        Kind::Call(f, _) => matches!(f, Func::Abs | Func::Norm | Func::Atan2),
-        _ => false,
-    };
-    if bare_base {
+    if bare_power_base(b) {
         write_expr(out, b);
     } else {
         parenthesised(out, b);
@@ -318,27 +257,22 @@ fn write_power(out: &mut String, b: &Expr, x: &Expr) {
 /// A call; `power` is a positive integer power written on an operator's name.
 fn write_call(out: &mut String, func: Func, args: &[Expr], power: Option<&Expr>) {
     if let Some(name) = operator(func) {
-        out.push_str(name);
+        out.push_str(&name);
         if let Some(p) = power {
             out.push_str("^{");
             write_expr(out, p);
             out.push('}');
         }
         let arg = &args[0];
-        let bare = match arg.kind() {
-            Kind::Sym(s) => Some(symbol_latex(*s)),
-            Kind::Pi => Some("\\pi".to_owned()),
-            Kind::Num(n) if n.is_integer() && !n.is_negative() => Some(n.to_string()),
-            _ => None,
-        };
-        match bare {
-            Some(a) => {
-                if power.is_none() && !a.starts_with('\\') {
-                    out.push(' ');
-                }
-                out.push_str(&a);
+        if bare_operator_argument(arg) {
+            let mut bare = String::new();
+            write_expr(&mut bare, arg);
+            if power.is_none() && !bare.starts_with('\\') {
+                out.push(' ');
             }
-            None => parenthesised(out, arg),
+            out.push_str(&bare);
+        } else {
+            parenthesised(out, arg);
         }
         return;
     }
@@ -380,8 +314,7 @@ fn write_call(out: &mut String, func: Func, args: &[Expr], power: Option<&Expr>)
                 if i > 0 {
                     out.push_str(op);
                 }
-                let negative = i > 0 && precedence(a) == Prec::Unary;
-                if precedence(a) == Prec::Sum || is_vector_product(a) || negative {
+                if vector_operand_bracketed(i, a) {
                     parenthesised(out, a);
                 } else {
                     write_expr(out, a);
@@ -435,7 +368,7 @@ fn write_condition(out: &mut String, e: &Expr) {
                 if i > 0 {
                     out.push_str(if *func == Func::And { " \\text{ and } " } else { " \\text{ or } " });
                 }
-                let grouped = matches!(side.kind(), Kind::Call(Func::Or, _)) && *func == Func::And;
+                let grouped = condition_side_grouped(*func, side);
                 if grouped {
                     out.push_str("\\left(");
                 }

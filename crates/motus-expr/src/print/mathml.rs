@@ -35,7 +35,11 @@ use num_traits::{One, Signed};
 use crate::Symbol;
 use crate::expr::{Expr, Func, Kind};
 use crate::print::escape::visible;
-use crate::print::text::{Prec, display_order, half, precedence, quotient};
+use crate::print::layout::{
+    bare_operator_argument, bare_power_base, condition_side_grouped, fraction, is_quotient, operator_name,
+    positive_integer, power_on_name, product, sum_terms, vector_operand_bracketed,
+};
+use crate::print::text::half;
 
 /// The MathML namespace, for [`math_block`].
 pub const MATHML_NS: &str = "http://www.w3.org/1998/Math/MathML";
@@ -192,50 +196,6 @@ fn name_mathml(name: &str) -> String {
     mi(name)
 }
 
-/// Functions written like `sin x`: their argument follows without brackets when it is a
-/// symbol, so nothing may follow them in a product.
-fn operator(func: Func) -> Option<&'static str> {
-    Some(match func {
-        Func::Sin => "sin",
-        Func::Cos => "cos",
-        Func::Tan => "tan",
-        Func::Sinh => "sinh",
-        Func::Cosh => "cosh",
-        Func::Tanh => "tanh",
-        Func::Log => "ln",
-        Func::Asin => "arcsin",
-        Func::Acos => "arccos",
-        Func::Atan => "arctan",
-        Func::Sign => "sign",
-        _ => return None,
-    })
-}
-
-/// Operators whose integer powers are written on the name: `sin² x`.
-fn power_on_name(func: Func) -> bool {
-    matches!(func, Func::Sin | Func::Cos | Func::Tan | Func::Sinh | Func::Cosh | Func::Tanh | Func::Log)
-}
-
-fn positive_integer(e: &Expr) -> Option<&BigRational> {
-    e.as_num().filter(|n| n.is_integer() && n.is_positive())
-}
-
-/// Whether a factor is printed as an operator-style function (possibly with a power on it).
-fn is_operator_factor(e: &Expr) -> bool {
-    match e.kind() {
-        Kind::Call(f, _) => operator(*f).is_some(),
-        Kind::Pow(b, x) => match b.kind() {
-            Kind::Call(f, _) => power_on_name(*f) && positive_integer(x).is_some(),
-            _ => false,
-        },
-        _ => false,
-    }
-}
-
-fn is_vector_product(e: &Expr) -> bool {
-    matches!(e.kind(), Kind::Call(Func::Dot | Func::Cross, _))
-}
-
 fn parenthesised(out: &mut String, e: &Expr) {
     out.push_str("<mrow><mo>(</mo>");
     write_expr(out, e);
@@ -265,96 +225,70 @@ fn write_expr(out: &mut String, e: &Expr) {
         Kind::Sym(s) => out.push_str(&symbol_mathml(*s)),
         Kind::Add(terms) => {
             out.push_str("<mrow>");
-            for (i, t) in display_order(terms).iter().enumerate() {
-                let (c, _) = t.split_coefficient();
-                if c.is_negative() {
+            for (i, term) in sum_terms(terms).iter().enumerate() {
+                if term.minus {
                     out.push_str(&mo("\u{2212}"));
-                    let negated = Expr::neg(t.clone());
-                    if precedence(&negated) == Prec::Sum {
-                        parenthesised(out, &negated);
-                    } else {
-                        write_expr(out, &negated);
-                    }
+                } else if i > 0 {
+                    out.push_str(&mo("+"));
+                }
+                if term.bracketed {
+                    parenthesised(out, &term.shown);
                 } else {
-                    if i > 0 {
-                        out.push_str(&mo("+"));
-                    }
-                    write_expr(out, t);
+                    write_expr(out, &term.shown);
                 }
             }
             out.push_str("</mrow>");
         }
         Kind::Mul(_) => write_quotient(out, e),
-        // a negative power is a quotient, except `0^-n`, which [`quotient`] keeps as it is
-        Kind::Pow(b, x) if x.as_num().is_some_and(Signed::is_negative) && !b.is_zero() => {
-            write_quotient(out, e)
-        }
+        Kind::Pow(..) if is_quotient(e) => write_quotient(out, e),
         Kind::Pow(b, x) => write_power(out, b, x),
         Kind::Call(func, args) => write_call(out, *func, args, None),
     }
 }
 
-/// A product, possibly with a denominator, through [`quotient`].
+/// A product, possibly a fraction, laid out by [`fraction`].
 fn write_quotient(out: &mut String, e: &Expr) {
-    let q = quotient(e);
+    let q = fraction(e);
     out.push_str("<mrow>");
     if q.negative {
         out.push_str(&mo("\u{2212}"));
     }
-    let (ops, plain): (Vec<Expr>, Vec<Expr>) = q.numer.iter().cloned().partition(is_operator_factor);
-    let has_denom = !q.denom.is_empty() || !q.denom_coeff.is_one();
-    if !has_denom {
-        let factors: Vec<Expr> = plain.into_iter().chain(ops).collect();
-        write_product(out, &q.numer_coeff, &factors, false);
-        out.push_str("</mrow>");
-        return;
-    }
-    let split = !ops.is_empty() && (!plain.is_empty() || !q.numer_coeff.is_one());
-    out.push_str("<mfrac><mrow>");
-    if split {
-        write_product(out, &q.numer_coeff, &plain, true);
-    } else {
-        let factors: Vec<Expr> = plain.into_iter().chain(ops.iter().cloned()).collect();
-        write_product(out, &q.numer_coeff, &factors, true);
-    }
-    out.push_str("</mrow><mrow>");
-    write_product(out, &q.denom_coeff, &q.denom, true);
-    out.push_str("</mrow></mfrac>");
-    if split {
-        for f in &ops {
-            out.push_str(TIMES);
-            write_expr(out, f);
+    match &q.denom {
+        None => write_product(out, &q.numer_coeff, &q.numer, false),
+        Some((denom_coeff, denom)) => {
+            out.push_str("<mfrac><mrow>");
+            write_product(out, &q.numer_coeff, &q.numer, true);
+            out.push_str("</mrow><mrow>");
+            write_product(out, denom_coeff, denom, true);
+            out.push_str("</mrow></mfrac>");
+            for f in &q.after {
+                out.push_str(TIMES);
+                write_expr(out, f);
+            }
         }
     }
     out.push_str("</mrow>");
 }
 
-/// Coefficient (when not 1, or when there are no factors) and factors, juxtaposed. A lone sum
-/// is bracketed only outside a fraction.
+/// A [`product`], with an invisible times between factors, `·` before one that starts with a
+/// digit.
 fn write_product(out: &mut String, coeff: &BigInt, factors: &[Expr], in_fraction: bool) {
+    let layout = product(coeff, factors, in_fraction);
     let mut first = true;
-    if !coeff.is_one() || factors.is_empty() {
-        out.push_str(&mn(&coeff.to_string()));
+    if let Some(c) = layout.coefficient {
+        out.push_str(&mn(&c.to_string()));
         first = false;
     }
-    let several = factors.len() + usize::from(!first) > 1;
-    for f in factors {
-        let mut piece = String::new();
-        let sum = precedence(f) == Prec::Sum && (several || !in_fraction);
-        if sum || (several && is_vector_product(f)) {
-            parenthesised(&mut piece, f);
-        } else {
-            write_expr(&mut piece, f);
-        }
+    for (f, bracketed) in layout.factors {
         if !first {
-            if starts_with_digit(f) {
-                out.push_str(&mo("·"));
-            } else {
-                out.push_str(TIMES);
-            }
+            out.push_str(if starts_with_digit(f) { "<mo>·</mo>" } else { TIMES });
         }
         first = false;
-        out.push_str(&piece);
+        if bracketed {
+            parenthesised(out, f);
+        } else {
+            write_expr(out, f);
+        }
     }
 }
 
@@ -395,15 +329,8 @@ fn write_power(out: &mut String, b: &Expr, x: &Expr) {
         write_call(out, *f, args, Some(x));
         return;
     }
-    let bare_base = match b.kind() {
-        Kind::Sym(s) => s.order() < 4,
-        Kind::Pi => true,
-        Kind::Num(n) => n.is_integer() && !n.is_negative(),
-        Kind::Call(f, _) => matches!(f, Func::Abs | Func::Norm | Func::Atan2),
-        _ => false,
-    };
     out.push_str("<msup>");
-    if bare_base {
+    if bare_power_base(b) {
         out.push_str("<mrow>");
         write_expr(out, b);
         out.push_str("</mrow>");
@@ -427,7 +354,7 @@ fn write_power(out: &mut String, b: &Expr, x: &Expr) {
 
 /// A call; `power` is a positive integer power written on an operator's name.
 fn write_call(out: &mut String, func: Func, args: &[Expr], power: Option<&Expr>) {
-    if let Some(name) = operator(func) {
+    if let Some(name) = operator_name(func) {
         out.push_str("<mrow>");
         match power {
             Some(p) => {
@@ -441,12 +368,7 @@ fn write_call(out: &mut String, func: Func, args: &[Expr], power: Option<&Expr>)
         }
         out.push_str(APPLY);
         let arg = &args[0];
-        let bare = match arg.kind() {
-            Kind::Sym(_) | Kind::Pi => true,
-            Kind::Num(n) => n.is_integer() && !n.is_negative(),
-            _ => false,
-        };
-        if bare {
+        if bare_operator_argument(arg) {
             write_expr(out, arg);
         } else {
             parenthesised(out, arg);
@@ -494,8 +416,7 @@ fn write_call(out: &mut String, func: Func, args: &[Expr], power: Option<&Expr>)
                 if i > 0 {
                     out.push_str(&mo(op));
                 }
-                let negative = i > 0 && precedence(a) == Prec::Unary;
-                if precedence(a) == Prec::Sum || is_vector_product(a) || negative {
+                if vector_operand_bracketed(i, a) {
                     parenthesised(out, a);
                 } else {
                     write_expr(out, a);
@@ -555,7 +476,7 @@ fn write_condition(out: &mut String, e: &Expr) {
                         "<mtext>&#xA0;or&#xA0;</mtext>"
                     });
                 }
-                let grouped = matches!(side.kind(), Kind::Call(Func::Or, _)) && *func == Func::And;
+                let grouped = condition_side_grouped(*func, side);
                 if grouped {
                     out.push_str("<mo>(</mo>");
                 }

@@ -3,6 +3,7 @@
 pub mod code;
 pub mod escape;
 pub mod latex;
+mod layout;
 pub mod mathml;
 pub mod sympy;
 pub mod text;
