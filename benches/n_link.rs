@@ -86,14 +86,14 @@ fn main() {
         });
         let model = parse_model("n-link.toml", &text).expect("reads");
         let form = derive_model_mass_matrix(&model).expect("derives");
-        let interpreted =
-            MassMatrixSystem::from_form(&form, model.problem.time, &model.parameters).expect("compiles");
+        let interpreted = MassMatrixSystem::from_form(&form, model.problem.time, &model.parameter_values())
+            .expect("compiles");
         let y0: Vec<f64> = chain.initial_angles().iter().flat_map(|a| [*a, 0.0]).collect();
         let rhs_interp = per_call(&interpreted, &y0);
         let (solve_interp, calls) = solve_time(&interpreted, &y0);
         #[cfg(feature = "jit")]
         let (rhs_jit, solve_jit) = {
-            let native = MassMatrixSystem::from_form(&form, model.problem.time, &model.parameters)
+            let native = MassMatrixSystem::from_form(&form, model.problem.time, &model.parameter_values())
                 .and_then(MassMatrixSystem::into_native)
                 .expect("native code");
             let mut dy_i = vec![0.0; y0.len()];

@@ -30,7 +30,7 @@ use std::rc::Rc;
 use std::time::Instant;
 
 use divan::{Bencher, black_box};
-use motus::model::{Model, derive_model, parse_model};
+use motus::model::{Initial, Model, derive_model, parse_model};
 use motus_compile::FirstOrderSystem;
 use motus_ode::{FnSystem, Method, Options, Output, Solution, solve};
 
@@ -96,14 +96,10 @@ fn source(name: &str) -> String {
 fn load(name: &str) -> Case {
     let model = parse_model(name, &source(name)).expect("model");
     let eom = derive_model(&model).expect("derivation");
-    let sys =
-        FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameters).expect("compiles");
+    let sys = FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameter_values())
+        .expect("compiles");
     // a value missing from [initial] is 0 (charged-particle gives x and y' only)
-    let y0 = sys
-        .states()
-        .iter()
-        .map(|s| model.initial.iter().find(|(q, _)| q == s).map_or(0.0, |(_, v)| *v))
-        .collect();
+    let y0 = sys.states().iter().map(|s| model.initial_value(*s).unwrap_or(0.0)).collect();
     let t0 = model.simulate.t0.as_ref().map_or(0.0, |s| s.value);
     let t_end = model.simulate.t_end.as_ref().map_or(10.0, |s| s.value);
     Case { name: name.to_owned(), model, sys, y0, t0, t_end }
@@ -400,8 +396,8 @@ fn simulate_end_to_end(bencher: Bencher, model: &str) {
     let mut m = c.model.clone();
     // simulate requires every initial value
     for (s, v) in c.sys.states().iter().zip(&c.y0) {
-        if !m.initial.iter().any(|(q, _)| q == s) {
-            m.initial.push((*s, *v));
+        if m.initial_value(*s).is_none() {
+            m.initial.push(Initial { coordinate: *s, value: *v, expression: None, span: None });
         }
     }
     bencher.bench_local(|| simulate(black_box(&m), &settings).expect("simulates"));
@@ -432,7 +428,7 @@ mod chain {
         let model = parse_model("chain", &chain_model(n)).expect("model");
         let eom = derive_model(&model).expect("derivation");
         bencher.bench_local(|| {
-            FirstOrderSystem::from_equations(black_box(&eom), model.problem.time, &model.parameters)
+            FirstOrderSystem::from_equations(black_box(&eom), model.problem.time, &model.parameter_values())
                 .expect("compiles")
         });
     }
@@ -443,8 +439,8 @@ mod chain {
     fn jit_compile(bencher: Bencher, n: usize) {
         let model = parse_model("chain", &chain_model(n)).expect("model");
         let eom = derive_model(&model).expect("derivation");
-        let sys =
-            FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameters).expect("compiles");
+        let sys = FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameter_values())
+            .expect("compiles");
         bencher.bench_local(|| sys.jit_rhs().expect("native code"));
     }
 
@@ -455,7 +451,8 @@ mod chain {
         bencher.bench_local(|| {
             let model = parse_model("chain", black_box(&src)).expect("model");
             let eom = derive_model(&model).expect("derivation");
-            FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameters).expect("compiles")
+            FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameter_values())
+                .expect("compiles")
         });
     }
 }
@@ -523,8 +520,8 @@ fn summary() {
         let t1 = Instant::now();
         let eom = derive_model(&model).expect("derivation");
         let t2 = Instant::now();
-        let sys =
-            FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameters).expect("compiles");
+        let sys = FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameter_values())
+            .expect("compiles");
         let t3 = Instant::now();
         let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
         println!(

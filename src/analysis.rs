@@ -24,9 +24,9 @@ fn initial_values(model: &Model) -> Vec<(Symbol, Expr)> {
     model
         .initial
         .iter()
-        .map(|(s, v)| match model.initial_expressions.iter().find(|(q, _)| q == s) {
-            Some((_, e)) => (*s, e.clone()),
-            None => (*s, number(*v)),
+        .map(|i| match &i.expression {
+            Some(e) => (i.coordinate, e.clone()),
+            None => (i.coordinate, number(i.value)),
         })
         .collect()
 }
@@ -37,7 +37,7 @@ pub fn system(model: &Model, eom: &EquationsOfMotion) -> Result<System, Analysis
     System::from_equations(
         eom,
         model.problem.time,
-        model.parameters.clone(),
+        model.parameter_values(),
         model.problem.assumptions.clone(),
         initial_values(model),
     )
@@ -48,7 +48,7 @@ pub fn system_mass_matrix(model: &Model, form: &MassMatrixForm) -> Result<System
     System::from_mass_matrix(
         form,
         model.problem.time,
-        model.parameters.clone(),
+        model.parameter_values(),
         model.problem.assumptions.clone(),
         initial_values(model),
     )

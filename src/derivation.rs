@@ -303,7 +303,7 @@ impl DerivedJson {
             forcing: form.map(|f| f.forcing.iter().map(Expr::to_string).collect()),
             reactions: reactions.iter().map(|r| named(r.name, &r.expr)).collect(),
             outputs: outputs(m).iter().map(|(name, e)| named(*name, e)).collect(),
-            parameters: m.parameters.iter().map(|(s, v)| (s.to_string(), *v)).collect(),
+            parameters: m.parameters.iter().map(|p| (p.symbol.to_string(), p.value)).collect(),
         }
     }
 }

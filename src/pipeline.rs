@@ -66,7 +66,7 @@ impl Model {
 
     /// The parameters and their values, in the order of the file.
     pub fn parameters(&self) -> Vec<(String, f64)> {
-        self.inner.parameters.iter().map(|(p, v)| (p.to_string(), *v)).collect()
+        self.inner.parameters.iter().map(|p| (p.symbol.to_string(), p.value)).collect()
     }
 
     /// The free coordinates, in the order of the state (`x` then `x'` per coordinate).

@@ -112,12 +112,8 @@ fn closed_form_agrees_with_simulation(
     let rows: Vec<Vec<f64>> =
         lines.map(|l| l.split(',').map(|x| x.parse().expect("a number")).collect()).collect();
     assert_eq!(rows.len(), 101, "{model}: the whole run, no stop");
-    let mut values: Vec<(motus::expr::Symbol, f64)> = motus::model::load(&path)
-        .unwrap_or_else(|e| panic!("{}", e.report()))
-        .parameters
-        .iter()
-        .map(|(s, v)| (*s, *v))
-        .collect();
+    let mut values: Vec<(motus::expr::Symbol, f64)> =
+        motus::model::load(&path).unwrap_or_else(|e| panic!("{}", e.report())).parameter_values();
     for (k, x) in sets {
         let s = p(k).as_sym().unwrap();
         values.iter_mut().filter(|(q, _)| *q == s).for_each(|(_, v)| *v = *x);

@@ -89,8 +89,8 @@ fn chain_of_16_particles_follows_the_spring_law() {
         }
     }
     // and it compiles: the right-hand side of the first-order system agrees
-    let sys =
-        FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameters).expect("compiles");
+    let sys = FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameter_values())
+        .expect("compiles");
     assert_eq!(sys.dimension(), 6 * n);
     let pos: Vec<[f64; 3]> = (1..=n).map(|i| [0.12 * i as f64, 0.01 * i as f64, 0.0]).collect();
     let states = sys.states().to_vec();

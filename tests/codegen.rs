@@ -51,9 +51,10 @@ fn exported_c_matches_the_closure() {
         assert_eq!((code, err.as_str()), (0, ""), "{name}");
         let model = load(example(name)).unwrap();
         let eom = derive_model(&model).unwrap();
-        let system = FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameters).unwrap();
+        let system =
+            FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameter_values()).unwrap();
         let (n, np, nr) = (system.dimension(), model.parameters.len(), system.reaction_names().len());
-        let params: Vec<String> = model.parameters.iter().map(|(_, v)| format!("{v:?}")).collect();
+        let params: Vec<String> = model.parameter_values().iter().map(|(_, v)| format!("{v:?}")).collect();
         let mut main = format!(
             "{src}\n#include <stdio.h>\n#include <stdlib.h>\nint main(int argc, char **argv) {{\n  double y[{n}], p[{np}] = {{{}}}, out[{}];\n",
             params.join(", "),
@@ -96,9 +97,10 @@ fn exported_rust_matches_the_closure() {
     assert_eq!((code, err.as_str()), (0, ""));
     let model = load(example(name)).unwrap();
     let eom = derive_model(&model).unwrap();
-    let system = FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameters).unwrap();
+    let system =
+        FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameter_values()).unwrap();
     let (n, nr) = (system.dimension(), system.reaction_names().len());
-    let params: Vec<String> = model.parameters.iter().map(|(_, v)| format!("{v:?}")).collect();
+    let params: Vec<String> = model.parameter_values().iter().map(|(_, v)| format!("{v:?}")).collect();
     let main = format!(
         "{src}\nfn main() {{\n    let y: Vec<f64> = std::env::args().skip(1).map(|a| a.parse().unwrap()).collect();\n    let p = [{}];\n    let mut out = vec![0.0; {n}];\n    rhs(0.7, &y, &p, &mut out);\n    let mut r = vec![0.0; {nr}];\n    reactions(0.7, &y, &p, &mut r);\n    for v in out.iter().chain(&r) {{ print!(\"{{v:?}} \"); }}\n    println!();\n}}\n",
         params.join(", ")

@@ -18,8 +18,9 @@ fn exported_c_of_the_double_pendulum_solves_as_the_compiled_system() {
     assert!(src.contains("int rhs(double t, const double *y, const double *p, double *dy)"), "{src}");
     let model = load(MODEL).expect("loads");
     let form = derive_mass_matrix(&model.problem).expect("derives");
-    let system = MassMatrixSystem::from_form(&form, model.problem.time, &model.parameters).expect("compiles");
-    let params: Vec<String> = model.parameters.iter().map(|(_, v)| format!("{v:?}")).collect();
+    let system =
+        MassMatrixSystem::from_form(&form, model.problem.time, &model.parameter_values()).expect("compiles");
+    let params: Vec<String> = model.parameter_values().iter().map(|(_, v)| format!("{v:?}")).collect();
     let main = format!(
         "{src}\n#include <stdio.h>\n#include <stdlib.h>\nint main(int argc, char **argv) {{\n  double y[4], dy[4], p[] = {{{}}};\n  for (int i = 0; i < 4; i++) y[i] = strtod(argv[i + 1], 0);\n  int status = rhs(0.0, y, p, dy);\n  printf(\"%d\", status);\n  if (status == 0) for (int i = 0; i < 4; i++) printf(\" %.17g\", dy[i]);\n  printf(\"\\n\");\n  return 0;\n}}\n",
         params.join(", ")

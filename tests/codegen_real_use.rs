@@ -131,7 +131,7 @@ impl Lcg {
 }
 
 fn parameters(model: &motus::model::Model) -> String {
-    model.parameters.iter().map(|(_, v)| format!("{v:?}")).collect::<Vec<_>>().join(", ")
+    model.parameter_values().iter().map(|(_, v)| format!("{v:?}")).collect::<Vec<_>>().join(", ")
 }
 
 fn numbers(text: &str) -> Vec<f64> {
@@ -169,7 +169,8 @@ fn two_prefixed_models_link_into_one_program_through_their_headers() {
         files.push(dir.write(&format!("{prefix}.c"), &src));
         let model = load(example(name)).unwrap();
         let eom = derive_model(&model).unwrap();
-        let system = FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameters).unwrap();
+        let system =
+            FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameter_values()).unwrap();
         let (up, n) = (prefix.to_ascii_uppercase(), system.dimension());
         assert!(h.contains(&format!("#define {up}_N_STATES {n}\n")), "{h}");
         // the sizes of the header dimension main's arrays; the states are read from argv
@@ -291,7 +292,7 @@ fn exported_rust_of_the_mass_matrix_form_solves_as_the_compiled_system() {
     let src = codegen(&[&example(name), "--form", "mass-matrix", "--prefix", "dp"]);
     let model = load(example(name)).unwrap();
     let form = motus::mechanics::derive_mass_matrix(&model.problem).unwrap();
-    let system = MassMatrixSystem::from_form(&form, model.problem.time, &model.parameters).unwrap();
+    let system = MassMatrixSystem::from_form(&form, model.problem.time, &model.parameter_values()).unwrap();
     let main = format!(
         "{src}\nfn main() {{\n    let y: Vec<f64> = std::env::args().skip(1).map(|a| a.parse().unwrap()).collect();\n    \
          let p = [{}];\n    let mut dy = [0.0; 4];\n    dp_rhs(0.0, &y, &p, &mut dy).unwrap();\n    \
@@ -372,7 +373,8 @@ fn the_symbolic_jacobian_matches_central_differences_of_the_compiled_rhs_and_the
             codegen(&[&example(name), "--lang", "c", "--form", "explicit", "--jacobian", "--prefix", "m"]);
         let model = load(example(name)).unwrap();
         let eom = derive_model(&model).unwrap();
-        let system = FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameters).unwrap();
+        let system =
+            FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameter_values()).unwrap();
         let n = system.dimension();
         // the program prints J, then the central differences of the compiled m_rhs
         let main = format!(
@@ -415,7 +417,8 @@ fn the_symbolic_jacobian_matches_central_differences_of_the_compiled_rhs_and_the
             }
             if name == "damped-oscillator.toml" {
                 // (6.82) m x'' + c x' + k x = F(t): d x''/dx = -k/m, d x''/dx' = -c/m
-                let value = |s: &str| model.parameters.iter().find(|(p, _)| p.to_string() == s).unwrap().1;
+                let value =
+                    |s: &str| model.parameter_values().iter().find(|(p, _)| p.to_string() == s).unwrap().1;
                 let (m, k, c) = (value("m"), value("k_s"), value("c"));
                 assert_eq!(jac[2..], [-k / m, -c / m], "{name}");
             }
@@ -434,7 +437,8 @@ fn the_mass_matrix_jacobian_matches_central_differences_of_the_compiled_rhs_and_
             codegen(&[&example(name), "--lang", "c", "--form", "mass-matrix", "--jacobian", "--prefix", "m"]);
         let model = load(example(name)).unwrap();
         let form = motus::mechanics::derive_mass_matrix(&model.problem).unwrap();
-        let system = MassMatrixSystem::from_form(&form, model.problem.time, &model.parameters).unwrap();
+        let system =
+            MassMatrixSystem::from_form(&form, model.problem.time, &model.parameter_values()).unwrap();
         let n = system.dimension(); // the states, 2 per coordinate
         let main = format!(
             "{src}\n#include <stdio.h>\n#include <stdlib.h>\nint main(int argc, char **argv) {{\n  \

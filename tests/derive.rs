@@ -327,11 +327,12 @@ fictitious = ["translation"]
 #[test]
 fn model_keeps_parameters_initial_values_and_simulation_settings() {
     let model = motus_model::load(example("projectile-drag.toml")).unwrap();
-    let names: Vec<String> = model.parameters.iter().map(|(s, v)| format!("{s}={v}")).collect();
+    let names: Vec<String> = model.parameter_values().iter().map(|(s, v)| format!("{s}={v}")).collect();
     assert_eq!(names, ["m=1", "g=9.81", "c=0.01"]);
-    assert_eq!(model.parameter_info[1].unit.as_deref(), Some("m/s^2"));
+    assert_eq!(model.parameters[1].unit.as_deref(), Some("m/s^2"));
     assert!(model.problem.assumptions.is_positive(Symbol::new("c")));
-    let initial: Vec<String> = model.initial.iter().map(|(s, v)| format!("{s}={v}")).collect();
+    let initial: Vec<String> =
+        model.initial.iter().map(|i| format!("{}={}", i.coordinate, i.value)).collect();
     assert_eq!(initial, ["x=0", "y=0", "x'=30", "y'=30"]);
     let stop_when: Vec<&str> = model.stop_when.iter().map(|c| c.text.as_str()).collect();
     assert_eq!(stop_when, ["y < 0"]);

@@ -343,7 +343,7 @@ weight = "-m*g*j"
 drag = "-c*vel"
 "#;
     let model = parse_model("ok.toml", SRC).expect("consistent units");
-    assert_eq!(model.parameter_info[2].dimension.map(|d| d.to_string()).as_deref(), Some("kg/s"));
+    assert_eq!(model.parameters[2].dimension.map(|d| d.to_string()).as_deref(), Some("kg/s"));
     // quadratic drag with the Stokes coefficient's unit
     let e = error(&SRC.replace("drag = \"-c*vel\"", "drag = \"-c*speed*vel\""));
     let ModelError::Dimension { place, found, expected, span, .. } = &e else { panic!("{e:?}") };

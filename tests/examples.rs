@@ -19,7 +19,7 @@ fn value(model: &str, e: &Expr, extra: &[(&str, f64)]) -> f64 {
             .iter()
             .find(|(n, _)| p(n).as_sym() == Some(s))
             .map(|(_, v)| *v)
-            .or_else(|| m.parameters.iter().find(|(q, _)| *q == s).map(|(_, v)| *v))
+            .or_else(|| m.parameter(s).map(|p| p.value))
     };
     e.eval(&env).unwrap_or_else(|err| panic!("{e}: {err:?}"))
 }

@@ -138,7 +138,7 @@ fn exact_against_uniform_motion(inner: &str, to_inner: impl Fn(&[Expr; 3]) -> [E
         let point: Vec<(&str, f64)> = ["X1", "X2", "X3", "V1", "V2", "V3", "t"]
             .into_iter()
             .map(|n| (n, 2.0 * rng.next()))
-            .chain(model.parameters.iter().map(|(s, v)| (s.name(), *v)))
+            .chain(model.parameter_values().iter().map(|(s, v)| (s.name(), *v)))
             .collect();
         let at = |e: &Expr| {
             e.eval(&|s: Symbol| point.iter().find(|(n, _)| *n == s.name()).map(|(_, v)| *v)).expect("a value")

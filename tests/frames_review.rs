@@ -186,7 +186,7 @@ fn agrees_with_the_oracle(what: &str, text: &str, levels: &[Level]) {
                 (Some(i), 0) => Some(x[i]),
                 (Some(i), 1) => Some(v[i]),
                 (None, 0) if s.name() == "t" => Some(t),
-                (None, 0) => model.parameters.iter().find(|(p, _)| *p == s).map(|(_, value)| *value),
+                (None, 0) => model.parameter(s).map(|p| p.value),
                 _ => None,
             }
         };

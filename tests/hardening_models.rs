@@ -248,7 +248,10 @@ fn many_parameters() {
     src.push_str("[coordinates]\nsystem = \"cartesian\"\n[forces]\nweight = \"-m*k\"\n");
     let model = parse_model("many.toml", &src).unwrap();
     assert_eq!(model.parameters.len(), n + 1);
-    assert_eq!(model.parameters[n], (motus::expr::Symbol::new(&format!("p{}", n - 1)), (n - 1) as f64 + 0.5));
+    assert_eq!(
+        model.parameter_values()[n],
+        (motus::expr::Symbol::new(&format!("p{}", n - 1)), (n - 1) as f64 + 0.5)
+    );
     assert_eq!(derive_model(&model).unwrap().equations.len(), 3);
     let clash = src.replace("[coordinates]", "[unknowns]\np7 = \"taken\"\n[coordinates]");
     let e = parse_model("many.toml", &clash).expect_err("p7 twice");

@@ -40,7 +40,7 @@ fn column(tr: &Trajectory, name: &str) -> usize {
 }
 
 fn param(model: &Model, name: &str) -> f64 {
-    model.parameters.iter().find(|(s, _)| s.name() == name).unwrap_or_else(|| panic!("no {name}")).1
+    model.parameter_values().iter().find(|(s, _)| s.name() == name).unwrap_or_else(|| panic!("no {name}")).1
 }
 
 /// `e` with `values` put in.

@@ -29,7 +29,7 @@ impl Random {
 }
 
 fn positive(model: &Model) -> Assumptions {
-    Assumptions::positive(model.parameter_info.iter().filter(|i| i.positive).map(|i| i.symbol))
+    Assumptions::positive(model.parameters.iter().filter(|i| i.positive).map(|i| i.symbol))
 }
 
 fn equation<'e>(eom: &'e EquationsOfMotion, q: &str) -> &'e Expr {
@@ -49,7 +49,7 @@ fn subs(e: &Expr, name: &str, by: &Expr) -> Expr {
 /// (`("phi1", angle, rate)`).
 fn value(model: &Model, e: &Expr, state: &[(&str, f64, f64)]) -> f64 {
     let env = |s: Symbol| {
-        model.parameters.iter().find(|(q, _)| *q == s).map(|(_, v)| *v).or_else(|| {
+        model.parameter(s).map(|p| p.value).or_else(|| {
             let (_, a, r) = state.iter().find(|(n, _, _)| *n == s.name())?;
             match s.order() {
                 0 => Some(*a),

@@ -117,7 +117,7 @@ fn another_particles_basis_vector_is_its_basis() {
     let derive = |text: &str| {
         let model = parse_model("linked.toml", text).expect("reads");
         let eom = motus_model::derive_model(&model).expect("derives");
-        let positive = motus::expr::Assumptions::positive(model.parameters.iter().map(|(s, _)| *s));
+        let positive = motus::expr::Assumptions::positive(model.parameter_values().iter().map(|(s, _)| *s));
         (eom, positive)
     };
     let (a, positive) = derive(&by_basis);

@@ -39,7 +39,7 @@ fn compare(model: &Model, explicit: &EquationsOfMotion, mm: &MassMatrixForm, poi
     assert!(mm.mass_matrix.iter().all(|r| r.len() == n));
     let mut compared = 0;
     for _ in 0..40 {
-        let mut values: Vec<(Symbol, f64)> = model.parameters.clone();
+        let mut values: Vec<(Symbol, f64)> = model.parameter_values();
         values.push((model.problem.time, 0.3 + 2.0 * points.next()));
         for q in &mm.free_coordinates {
             values.push((*q, 0.2 + 1.3 * points.next()));

@@ -45,7 +45,7 @@ fn the_n_link_pendulum_in_mass_matrix_form_gives_the_hand_accelerations_and_tens
         for _ in 0..10 {
             let phi: Vec<f64> = (0..n).map(|_| 6.0 * next(&mut seed) - 3.0).collect();
             let rate: Vec<f64> = (0..n).map(|_| 4.0 * next(&mut seed) - 2.0).collect();
-            let mut values = model.parameters.clone();
+            let mut values = model.parameter_values();
             for (i, q) in form.free_coordinates.iter().enumerate() {
                 values.push((*q, phi[i]));
                 values.push((q.derivative(), rate[i]));
@@ -76,7 +76,7 @@ fn the_tensions_have_no_divisor_that_vanishes_on_a_straight_chain() {
     // a reaction read off by dividing by sin(phi1 - phi2) would not be
     let model = load("examples/double-pendulum.toml").expect("loads");
     let form = derive_mass_matrix(&model.problem).expect("derives");
-    let mut values = model.parameters.clone();
+    let mut values = model.parameter_values();
     for q in &form.free_coordinates {
         values.extend([(*q, 0.4), (q.derivative(), 0.3), (q.derivative().derivative(), -0.2)]);
     }
@@ -87,7 +87,7 @@ fn the_tensions_have_no_divisor_that_vanishes_on_a_straight_chain() {
     let explicit = derive_model(&model).expect("derives");
     let mut seed = 7u64;
     for _ in 0..20 {
-        let mut values = model.parameters.clone();
+        let mut values = model.parameter_values();
         for q in &form.free_coordinates {
             values.extend([(*q, 6.0 * next(&mut seed) - 3.0), (q.derivative(), 4.0 * next(&mut seed) - 2.0)]);
         }

@@ -57,7 +57,7 @@ fn derive(n: usize) -> (NLink, Model, MassMatrixForm) {
 
 /// The model's parameters and a state (angles, rates) as symbol values.
 fn state(model: &Model, form: &MassMatrixForm, phi: &[f64], rate: &[f64]) -> Vec<(Symbol, f64)> {
-    let mut values = model.parameters.clone();
+    let mut values = model.parameter_values();
     for (i, q) in form.free_coordinates.iter().enumerate() {
         values.push((*q, phi[i]));
         values.push((q.derivative(), rate[i]));
@@ -98,8 +98,8 @@ fn m_f_and_the_tensions_are_the_hand_ones_for_1_to_10_links() {
 fn the_mass_matrix_form_conserves_energy_in_simulation_for_1_to_10_links() {
     for n in 1..=10 {
         let (chain, model, form) = derive(n);
-        let system =
-            MassMatrixSystem::from_form(&form, model.problem.time, &model.parameters).expect("compiles");
+        let system = MassMatrixSystem::from_form(&form, model.problem.time, &model.parameter_values())
+            .expect("compiles");
         let rhs = FnSystem::new(system.dimension(), |t, y: &[f64], dy: &mut [f64]| system.rhs(t, y, dy));
         // y = [phi1, phi1', phi2, phi2', …]
         let y0: Vec<f64> = chain.initial_angles().iter().flat_map(|a| [*a, 0.0]).collect();

@@ -28,8 +28,8 @@ fn load_with(path: &str, sets: &[(&str, f64)]) -> Model {
     let mut model = load(path).unwrap_or_else(|e| panic!("{}", e.report()));
     for (name, v) in sets {
         let s = sym(name);
-        let slot = model.parameters.iter_mut().find(|(q, _)| *q == s).unwrap_or_else(|| panic!("no {name}"));
-        slot.1 = *v;
+        let slot = model.parameters.iter_mut().find(|q| q.symbol == s).unwrap_or_else(|| panic!("no {name}"));
+        slot.value = *v;
     }
     model.evaluate_initial().unwrap_or_else(|q| panic!("no initial value of {q}"));
     model
@@ -72,15 +72,11 @@ fn agrees_with_simulation(model: &Model, forms: &[(Symbol, Expr)], t_end: f64) -
     let t = sym("t");
     let mut compared = 0;
     for (q, form) in forms {
-        assert!(!form.symbols().iter().any(|s| model.initial.iter().any(|(i, _)| i == s)));
+        assert!(!form.symbols().iter().any(|s| model.initial.iter().any(|i| i.coordinate == *s)));
         let column = tr.columns.iter().position(|c| *c == q.to_string()).expect("column");
         let at = |time: f64| {
             form.eval(&|s| {
-                if s == t {
-                    Some(time)
-                } else {
-                    model.parameters.iter().find(|(n, _)| *n == s).map(|(_, v)| *v)
-                }
+                if s == t { Some(time) } else { model.parameter(s).map(|p| p.value) }
             })
             .unwrap_or_else(|e| panic!("{}: {q}(t) = {form}: {e:?}", model.name))
         };
@@ -217,7 +213,7 @@ fn names_never_clash_with_the_models_parameters() {
     );
     assert_eq!(list, names(&["p_1", "zeta_1", "p_d", "H_1", "lambda_1", "A_1", "B"]));
     for n in &list {
-        assert!(!model.parameters.iter().any(|(q, _)| q.to_string() == *n), "{n} is a parameter");
+        assert!(!model.parameter_values().iter().any(|(q, _)| q.to_string() == *n), "{n} is a parameter");
     }
     assert_eq!(agrees_with_simulation(&model, &forms, 10.0), 201);
 }

@@ -29,7 +29,7 @@ mod common;
 
 use common::{example, motus, solver_counts, stop_note};
 use motus::cli::simulate::{Settings, Trajectory, csv, json, simulate};
-use motus::model::{Model, load, parse_model};
+use motus::model::{Initial, Model, load, parse_model};
 use motus_ode::Method;
 
 const RTOL: f64 = 1e-10;
@@ -50,13 +50,13 @@ fn load_model(name: &str) -> Model {
 /// Set a parameter, or else an initial value (`x`, `x'`), as `--set` does.
 fn set(model: &mut Model, name: &str, value: f64) {
     let s = sym(name);
-    if let Some(p) = model.parameters.iter_mut().find(|(p, _)| *p == s) {
-        p.1 = value;
+    if let Some(p) = model.parameters.iter_mut().find(|p| p.symbol == s) {
+        p.value = value;
         return;
     }
-    match model.initial.iter_mut().find(|(q, _)| *q == s) {
-        Some(q) => q.1 = value,
-        None => model.initial.push((s, value)),
+    match model.initial.iter_mut().find(|q| q.coordinate == s) {
+        Some(q) => q.value = value,
+        None => model.initial.push(Initial { coordinate: s, value, expression: None, span: None }),
     }
 }
 
@@ -64,12 +64,10 @@ fn set(model: &mut Model, name: &str, value: f64) {
 fn get(model: &Model, name: &str) -> f64 {
     let s = sym(name);
     model
-        .parameters
-        .iter()
-        .chain(model.initial.iter())
-        .find(|(p, _)| *p == s)
+        .parameter(s)
+        .map(|p| p.value)
+        .or_else(|| model.initial_value(s))
         .unwrap_or_else(|| panic!("no parameter or initial value `{name}`"))
-        .1
 }
 
 fn settings(t_end: f64, dt: f64, atol: f64) -> Settings {

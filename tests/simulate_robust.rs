@@ -40,7 +40,7 @@ fn bad_parameter_values_are_errors_not_panics() {
                         continue;
                     }
                     let mut m = model.clone();
-                    m.parameters[i].1 = value;
+                    m.parameters[i].value = value;
                     let settings = short(method);
                     match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| simulate(&m, &settings))) {
                         Ok(Ok(tr)) => {
@@ -50,7 +50,7 @@ fn bad_parameter_values_are_errors_not_panics() {
                                     row.iter().all(|v| v.is_finite()),
                                     "{}: {} = {value}: non-finite row {row:?}",
                                     path.display(),
-                                    m.parameters[i].0
+                                    m.parameters[i].symbol
                                 );
                             }
                             solved += 1;
@@ -63,7 +63,7 @@ fn bad_parameter_values_are_errors_not_panics() {
                         Err(_) => panic!(
                             "{}: {} = {value} with {method:?} panicked",
                             path.display(),
-                            m.parameters[i].0
+                            m.parameters[i].symbol
                         ),
                     }
                 }
@@ -77,7 +77,7 @@ fn bad_parameter_values_are_errors_not_panics() {
 #[test]
 fn a_non_finite_reaction_is_an_error() {
     let mut m = load("examples/relativistic-tube.toml").unwrap();
-    m.parameters.iter_mut().find(|(p, _)| p.name() == "m0").unwrap().1 = 1e300;
+    m.parameters.iter_mut().find(|p| p.symbol.name() == "m0").unwrap().value = 1e300;
     let settings = short(Method::Dop853);
     let e = format!("{:#}", simulate(&m, &settings).unwrap_err());
     assert!(

@@ -47,7 +47,14 @@ fn slider_from_x_equal_a_is_a_cosh() {
     assert_eq!((code, err.as_str()), (0, ""));
     assert!(out.contains("  x(t) = a*cosh(omega*t)\n"), "{out}");
     let model = load(example("slider-rotating.toml")).unwrap_or_else(|e| panic!("{}", e.report()));
-    assert_eq!(model.initial_expressions, vec![(sym("x"), p("a"))]);
+    assert_eq!(
+        model
+            .initial
+            .iter()
+            .filter_map(|i| i.expression.clone().map(|e| (i.coordinate, e)))
+            .collect::<Vec<_>>(),
+        vec![(sym("x"), p("a"))]
+    );
     let eom = derive_model(&model).unwrap_or_else(|e| panic!("{}", e.report()));
     let cf = analyze(&model, &eom, &Options::default()).expect("analysis").closed_form.expect("closed form");
     let got = &cf.solutions[0].1;
@@ -75,8 +82,8 @@ fn slider_from_x_equal_a_is_a_cosh() {
 #[test]
 fn simulate_uses_the_parameter_values() {
     let mut model = load(example("slider-rotating.toml")).unwrap_or_else(|e| panic!("{}", e.report()));
-    assert_eq!(model.initial.iter().find(|(q, _)| *q == sym("x")).map(|(_, v)| *v), Some(0.17678));
-    model.parameters.iter_mut().filter(|(q, _)| *q == sym("a")).for_each(|(_, v)| *v = 0.3);
+    assert_eq!(model.initial_value(sym("x")), Some(0.17678));
+    model.parameters.iter_mut().filter(|q| q.symbol == sym("a")).for_each(|q| q.value = 0.3);
     model.evaluate_initial().expect("finite");
     let tr = simulate(&model, &settings(0.1)).unwrap_or_else(|e| panic!("{e:#}"));
     let x = tr.columns.iter().position(|c| c == "x").expect("x");
@@ -107,8 +114,15 @@ fn simulate_uses_the_parameter_values() {
 fn numbers_and_expressions_together() {
     let model = parse_model("m.toml", &slider("x = 0.25\n\"x'\" = \"a*omega/2\""))
         .unwrap_or_else(|e| panic!("{}", e.report()));
-    assert_eq!(model.initial_expressions, vec![(sym("x'"), p("a*omega/2"))]);
-    let v = model.initial.iter().find(|(q, _)| *q == sym("x'")).map(|(_, v)| *v).unwrap();
+    assert_eq!(
+        model
+            .initial
+            .iter()
+            .filter_map(|i| i.expression.clone().map(|e| (i.coordinate, e)))
+            .collect::<Vec<_>>(),
+        vec![(sym("x'"), p("a*omega/2"))]
+    );
+    let v = model.initial_value(sym("x'")).unwrap();
     assert!((v - 0.17678 * 20.944 / 2.0).abs() < 1e-12);
     let eom = derive_model(&model).unwrap_or_else(|e| panic!("{}", e.report()));
     let cf = analyze(&model, &eom, &Options::default()).expect("analysis").closed_form.expect("closed form");
@@ -203,7 +217,7 @@ fn analysis_and_simulation_agree_on_a_symbolic_start() {
     let x = tr.columns.iter().position(|c| c == "x").expect("x");
     let form: Expr = cf.solutions[0].1.clone();
     let values = |s: Symbol| {
-        if s == sym("t") { None } else { model.parameters.iter().find(|(q, _)| *q == s).map(|(_, v)| *v) }
+        if s == sym("t") { None } else { model.parameter(s).map(|p| p.value) }
     };
     for row in &tr.rows {
         let want = form.eval(&|s| if s == sym("t") { Some(row[0]) } else { values(s) }).expect("value");

@@ -111,7 +111,7 @@ pub fn run(args: &AnalyzeArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
         let what = format!("--set {s}");
         let Some((p, e)) = s.split_once('=') else { bail!("{what}: expected NAME=EXPR, e.g. F0=0") };
         let p = name(p, &what)?;
-        if !model.parameters.iter().any(|(q, _)| *q == p) {
+        if !model.parameters.iter().any(|q| q.symbol == p) {
             bail!("{what}: `{p}` is not a parameter of the model");
         }
         let e = motus_expr::parse(e.trim())

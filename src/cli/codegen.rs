@@ -120,7 +120,8 @@ fn about_model(model: &motus_model::Model) -> Vec<String> {
 }
 
 fn parameter_line(model: &motus_model::Model) -> String {
-    let params: Vec<String> = model.parameters.iter().map(|(p, v)| format!("{p} = {v:?}")).collect();
+    let params: Vec<String> =
+        model.parameters.iter().map(|p| format!("{} = {:?}", p.symbol, p.value)).collect();
     format!("p = [{}]", params.join(", "))
 }
 
@@ -136,7 +137,7 @@ pub fn explicit(
     with_jacobian: bool,
 ) -> anyhow::Result<Generated> {
     let eom = derive_model(model).map_err(|e| anyhow::anyhow!("{}", e.report()))?;
-    let system = FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameters)
+    let system = FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameter_values())
         .map_err(|e| anyhow::anyhow!("{}: cannot compile the equations: {e}", visible(model.file.name())))?;
     let mut g = Generated { about: about_model(model), ..Generated::default() };
     g.about.push(format!("y = [{}]", system.state_names().join(", ")));

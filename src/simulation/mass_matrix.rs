@@ -30,7 +30,7 @@ impl MassMatrixRun {
             bail!("{file}: the mass-matrix form is not simulated with [constraints]; use --form explicit");
         }
         let time = model.problem.time;
-        let system = MassMatrixSystem::from_form(form, time, &model.parameters)
+        let system = MassMatrixSystem::from_form(form, time, &model.parameter_values())
             .map_err(|e| anyhow::anyhow!("{file}: cannot compile the equations: {e}"))?;
         #[cfg(feature = "jit")]
         let system = if native {
@@ -44,7 +44,7 @@ impl MassMatrixRun {
         let _ = native;
         let states: Vec<Symbol> = form.free_coordinates.iter().flat_map(|q| [*q, q.derivative()]).collect();
         let inputs: Vec<Symbol> = states.iter().chain(system.reaction_symbols()).copied().collect();
-        let parameters: Vec<Symbol> = model.parameters.iter().map(|(p, _)| *p).collect();
+        let parameters: Vec<Symbol> = model.parameters.iter().map(|p| p.symbol).collect();
         let compile = |e: motus_compile::CompileError| {
             anyhow::anyhow!("{file}: cannot compile the stop conditions: {e}")
         };
@@ -54,7 +54,7 @@ impl MassMatrixRun {
             .collect::<Result<Vec<_>, _>>()
             .map_err(compile)?;
         let conditions = Arc::new(b.tape(&outputs).map_err(compile)?);
-        let values = model.parameters.iter().map(|(_, v)| *v).collect();
+        let values = model.parameters.iter().map(|p| p.value).collect();
         let (tape, reaction_tape) =
             (Arc::new(system.tape().clone()), Arc::new(system.reaction_tape().clone()));
         Ok(MassMatrixRun { system, states, values, conditions, tape, reaction_tape })

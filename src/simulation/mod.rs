@@ -17,7 +17,7 @@ use mass_matrix::MassMatrixRun;
 use motus_compile::FirstOrderSystem;
 use motus_compile::SingularMassMatrix;
 use motus_expr::Symbol;
-use motus_model::Model;
+use motus_model::{Initial, Model};
 use motus_ode::{Num, Options, Output, SolveError, Stats, solve_into};
 pub(crate) use settings::RunValues;
 pub use settings::{Form, MAX_GRID_ROWS, NATIVE_BY_DEFAULT, RunSettings, Settings};
@@ -31,7 +31,6 @@ pub trait RowSink {
 
 /// The equations of a model in the form a run integrates: derive's [`Derived`] (one enum; the
 /// command line's simulate and report still call it by this name).
-pub(crate) use crate::derivation::Derived as Derivation;
 use crate::derivation::Derived;
 
 impl Derived {
@@ -172,14 +171,16 @@ impl Prepared {
             System::MassMatrix(m) => m.parameter_values(),
         };
         let changed = current.len() != values.parameters.len()
-            || current.iter().zip(&values.parameters).any(|(c, (_, v))| c.to_bits() != v.to_bits());
+            || current.iter().zip(&values.parameters).any(|(c, p)| c.to_bits() != p.value.to_bits());
         if changed {
-            let numbers: Vec<f64> = values.parameters.iter().map(|(_, v)| *v).collect();
+            let numbers: Vec<f64> = values.parameters.iter().map(|p| p.value).collect();
             match &mut self.system {
                 System::Explicit(system) => {
-                    for (i, (p, v)) in values.parameters.iter().enumerate() {
-                        if system.parameter_values().get(i).map(|c| c.to_bits()) != Some(v.to_bits()) {
-                            system.set_parameter(*p, *v).map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+                    for (i, p) in values.parameters.iter().enumerate() {
+                        if system.parameter_values().get(i).map(|c| c.to_bits()) != Some(p.value.to_bits()) {
+                            system
+                                .set_parameter(p.symbol, p.value)
+                                .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
                         }
                     }
                     #[cfg(feature = "jit")]
@@ -271,10 +272,11 @@ pub(crate) fn prepare_derived(
     let extras: Vec<(String, motus_expr::Expr)> =
         record::watched(model).map(|c| (c.text.clone(), c.value.clone())).collect();
     // switches held (a restart at each, switching.rs), except with [constraints] (projected)
+    let parameters = model.parameter_values();
     let system = if model.problem.constraints.is_empty() {
-        FirstOrderSystem::from_equations_held(eom, time, &model.parameters, &extras)
+        FirstOrderSystem::from_equations_held(eom, time, &parameters, &extras)
     } else {
-        FirstOrderSystem::from_equations_with(eom, time, &model.parameters, &extras)
+        FirstOrderSystem::from_equations_with(eom, time, &parameters, &extras)
     }
     .map_err(|e| anyhow::anyhow!("{file}: cannot compile the equations: {e}"))?;
     let y0 = initial_state(&file, &model.initial, system.states())?;
@@ -329,7 +331,7 @@ impl OutputTape {
         let file = model.file.name();
         let compile =
             |e: motus_compile::CompileError| anyhow::anyhow!("{file}: cannot compile the outputs: {e}");
-        let parameters: Vec<Symbol> = model.parameters.iter().map(|(p, _)| *p).collect();
+        let parameters: Vec<Symbol> = model.parameters.iter().map(|p| p.symbol).collect();
         let inputs = motus_compile::Inputs::new(model.problem.time, states.to_vec(), parameters);
         let mut b = motus_compile::TapeBuilder::new(inputs).map_err(compile)?;
         let values = model
@@ -340,7 +342,7 @@ impl OutputTape {
             .map_err(compile)?;
         Ok(Some(OutputTape {
             tape: b.tape(&values).map_err(compile)?,
-            parameters: model.parameters.iter().map(|(_, v)| *v).collect(),
+            parameters: model.parameters.iter().map(|p| p.value).collect(),
             names: model.outputs.iter().map(|o| o.symbol.to_string()).collect(),
         }))
     }
@@ -348,12 +350,12 @@ impl OutputTape {
 
 /// The initial state of `states` from the `[initial]` values `initial` (of `file`), every
 /// value named.
-fn initial_state(file: &str, initial: &[(Symbol, f64)], states: &[Symbol]) -> anyhow::Result<Vec<f64>> {
+fn initial_state(file: &str, initial: &[Initial], states: &[Symbol]) -> anyhow::Result<Vec<f64>> {
     let mut missing = Vec::new();
     let y0: Vec<f64> = states
         .iter()
-        .map(|s| match initial.iter().find(|(q, _)| q == s) {
-            Some((_, v)) => *v,
+        .map(|s| match motus_model::initial_value(initial, *s) {
+            Some(v) => v,
             None => {
                 missing.push(format!("\"{s}\" = 0.0"));
                 f64::NAN

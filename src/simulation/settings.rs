@@ -5,7 +5,7 @@
 use super::stop::stop_condition;
 use crate::error::{Error, Location};
 use motus_expr::{Span, Symbol};
-use motus_model::{Model, Setting, StopCondition};
+use motus_model::{Initial, Model, Parameter, Setting, StopCondition};
 use motus_ode::{Method, Num};
 
 /// The most output intervals a grid may have: 10^8 rows are gigabytes of CSV already; a finer
@@ -178,7 +178,6 @@ impl Settings {
         let mut values = RunValues {
             parameters: model.parameters.clone(),
             initial: model.initial.clone(),
-            initial_expressions: model.initial_expressions.clone(),
             stop_when: None,
             record_when: None,
         };
@@ -350,10 +349,10 @@ pub struct RunSettings {
 /// overrides applied), and the stop conditions when the settings replace the model's.
 #[derive(Clone, Debug)]
 pub(crate) struct RunValues {
-    pub(crate) parameters: Vec<(Symbol, f64)>,
-    pub(crate) initial: Vec<(Symbol, f64)>,
-    /// The `[initial]` expressions still followed (a value set for a run replaces its own).
-    initial_expressions: Vec<(Symbol, motus_expr::Expr)>,
+    pub(crate) parameters: Vec<Parameter>,
+    /// The initial values, with the `[initial]` expressions still followed (a value set for a
+    /// run replaces its own).
+    pub(crate) initial: Vec<Initial>,
     pub(crate) stop_when: Option<Vec<StopCondition>>,
     pub(crate) record_when: Option<Vec<StopCondition>>,
 }
@@ -374,7 +373,6 @@ impl RunValues {
         let mut model = model.clone();
         model.parameters = self.parameters;
         model.initial = self.initial;
-        model.initial_expressions = self.initial_expressions;
         if let Some(stop_when) = self.stop_when {
             model.stop_when = stop_when;
         }
@@ -400,11 +398,11 @@ fn apply_overrides(model: &Model, values: &mut RunValues, overrides: &[Override]
         let Some(symbol) = symbol else {
             return Err(Error::settings(format!("{label}: `{name}` is not a name")));
         };
-        if let Some(p) = values.parameters.iter_mut().find(|(p, _)| *p == symbol) {
-            p.1 = value;
+        if let Some(p) = values.parameters.iter_mut().find(|p| p.symbol == symbol) {
+            p.value = value;
             // `[initial]` values written as expressions of the parameters follow them
-            let RunValues { parameters, initial, initial_expressions, .. } = &mut *values;
-            if let Err(q) = motus_model::evaluate_initial(parameters, initial_expressions, initial) {
+            let RunValues { parameters, initial, .. } = &mut *values;
+            if let Err(q) = motus_model::evaluate_initial(parameters, initial) {
                 return Err(Error::settings(format!(
                     "{label}: the initial value of `{q}` has no finite value with {name} = {value_text}"
                 )));
@@ -414,15 +412,19 @@ fn apply_overrides(model: &Model, values: &mut RunValues, overrides: &[Override]
         let free: Vec<Symbol> =
             model.problem.particles.iter().flat_map(|p| p.placement.free_coordinates()).collect();
         if symbol.order() <= 1 && free.contains(&symbol.base()) {
-            match values.initial.iter_mut().find(|(q, _)| *q == symbol) {
-                Some(q) => q.1 = value,
-                None => values.initial.push((symbol, value)),
-            }
             // a value set here replaces the file's expression, also when parameters change later
-            values.initial_expressions.retain(|(q, _)| *q != symbol);
+            match values.initial.iter_mut().find(|q| q.coordinate == symbol) {
+                Some(q) => {
+                    q.value = value;
+                    q.expression = None;
+                }
+                None => {
+                    values.initial.push(Initial { coordinate: symbol, value, expression: None, span: None })
+                }
+            }
             continue;
         }
-        let mut names: Vec<String> = model.parameters.iter().map(|(p, _)| p.to_string()).collect();
+        let mut names: Vec<String> = model.parameters.iter().map(|p| p.symbol.to_string()).collect();
         for q in &free {
             names.push(q.to_string());
             names.push(q.derivative().to_string());

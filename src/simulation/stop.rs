@@ -14,7 +14,7 @@ use std::sync::Arc;
 
 /// The names a stop condition may use in `model`.
 fn allowed(model: &Model) -> Vec<Symbol> {
-    let mut names: Vec<Symbol> = model.parameters.iter().map(|(p, _)| *p).collect();
+    let mut names: Vec<Symbol> = model.parameters.iter().map(|p| p.symbol).collect();
     names.extend(model.unknowns.iter().map(|(u, _)| *u));
     for p in &model.problem.particles {
         for q in p.placement.free_coordinates() {

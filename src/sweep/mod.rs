@@ -89,7 +89,7 @@ impl Plan {
         seed: u64,
     ) -> Result<Plan, Error> {
         let model = compiled.model();
-        let mut known: Vec<String> = model.parameters.iter().map(|(p, _)| p.to_string()).collect();
+        let mut known: Vec<String> = model.parameters.iter().map(|p| p.symbol.to_string()).collect();
         for q in model.problem.particles.iter().flat_map(|p| p.placement.free_coordinates()) {
             known.push(q.to_string());
             known.push(q.derivative().to_string());

@@ -19,7 +19,7 @@ fn system(model: &str) -> FirstOrderSystem {
     let path = format!("{}/../../examples/{model}.toml", env!("CARGO_MANIFEST_DIR"));
     let m = motus_model::load(&path).expect("loads");
     let eom = motus_model::derive_model(&m).expect("derives");
-    FirstOrderSystem::from_equations(&eom, m.problem.time, &m.parameters).expect("compiles")
+    FirstOrderSystem::from_equations(&eom, m.problem.time, &m.parameter_values()).expect("compiles")
 }
 
 fn parameter(sys: &FirstOrderSystem, name: &str) -> f64 {

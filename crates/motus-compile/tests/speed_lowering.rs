@@ -189,8 +189,8 @@ fn a_square_of_a_difference_does_not_depend_on_its_orientation() {
 fn the_chain_takes_one_square_root_and_one_division_per_spring() {
     let model = motus_model::parse_model("chain", &chain_file::chain_model(16)).expect("model");
     let eom = motus_model::derive_model(&model).expect("derives");
-    let sys =
-        FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameters).expect("compiles");
+    let sys = FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameter_values())
+        .expect("compiles");
     let tape = sys.tape();
     assert_eq!(count(tape, Op::Sqrt), 16, "{tape}");
     assert_eq!(count(tape, Op::Div), 16, "{tape}");
@@ -198,7 +198,7 @@ fn the_chain_takes_one_square_root_and_one_division_per_spring() {
     #[cfg(feature = "jit")]
     let native = sys.jit_rhs().expect("native code");
     let names: Vec<Symbol> = sys.states().to_vec();
-    let params: Vec<(Symbol, f64)> = model.parameters.iter().map(|(p, v)| (*p, *v)).collect();
+    let params: Vec<(Symbol, f64)> = model.parameter_values().iter().map(|(p, v)| (*p, *v)).collect();
     let mut rng = 0x9e37_79b9_7f4a_7c15u64;
     let mut next = || {
         rng ^= rng << 13;

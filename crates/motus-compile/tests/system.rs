@@ -119,11 +119,11 @@ fn example(name: &str) -> (motus_model::Model, EquationsOfMotion) {
 #[test]
 fn pendulum_from_the_model_file() {
     let (model, eom) = example("pendulum-cylindrical.toml");
-    let sys =
-        FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameters).expect("compiles");
+    let sys = FirstOrderSystem::from_equations(&eom, model.problem.time, &model.parameter_values())
+        .expect("compiles");
     assert_eq!(sys.state_names(), ["phi", "phi'"]);
     assert_eq!(sys.reaction_names(), ["T"]);
-    let value = |n: &str| model.parameters.iter().find(|(p, _)| p.name() == n).unwrap().1;
+    let value = |n: &str| model.parameter_values().iter().find(|(p, _)| p.name() == n).unwrap().1;
     let (m, g, l) = (value("m"), value("g"), value("l"));
     for (phi, omega) in [(0.5f64, 0.0f64), (-1.2, 0.7), (3.0, -2.5)] {
         let mut dy = [0.0; 2];
@@ -140,8 +140,9 @@ fn pendulum_from_the_model_file() {
 fn spherical_pendulum_from_the_model_file() {
     let (model, eom) = example("spherical-pendulum.toml");
     let stop = [("below_equator".to_owned(), Expr::cos(Expr::var("theta")))];
-    let sys = FirstOrderSystem::from_equations_with(&eom, model.problem.time, &model.parameters, &stop)
-        .expect("compiles");
+    let sys =
+        FirstOrderSystem::from_equations_with(&eom, model.problem.time, &model.parameter_values(), &stop)
+            .expect("compiles");
     assert_eq!(sys.state_names(), ["theta", "theta'", "phi", "phi'"]);
     let (g, l) = (9.81, 2.0);
     let y = [0.5f64, 0.3, 0.2, 1.1];

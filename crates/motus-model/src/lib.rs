@@ -42,12 +42,12 @@ use motus_mechanics::{
     DeriveError, EquationsOfMotion, MechanicsError, Problem, ScalarRow, SystemKind, derive,
 };
 
-/// What the file declares of a parameter besides its value: the unit, the description, the
-/// sign. The value is kept in one place only, [`Model::parameters`] (which `--set` and sweeps
-/// change), so the two never disagree.
+/// A parameter of `[parameters]`: its value (which `--set` and sweeps change) and what the
+/// file declares of it besides (unit, description, sign), in one record.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ParameterInfo {
+pub struct Parameter {
     pub symbol: Symbol,
+    pub value: f64,
     /// The unit, as written.
     pub unit: Option<String>,
     /// The unit's dimension: expressions are checked against it.
@@ -56,6 +56,32 @@ pub struct ParameterInfo {
     /// Declared positive in the problem's assumptions (the default; `positive = false` for a
     /// parameter that may be negative or zero, such as a force component or a latitude).
     pub positive: bool,
+    /// The parameter's key in the file.
+    pub span: Span,
+}
+
+/// An initial value of `[initial]`: of a free coordinate (`phi`) or its rate (`phi'`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Initial {
+    pub coordinate: Symbol,
+    /// The value; one written as an expression is here at the parameter values.
+    pub value: f64,
+    /// The value written as an expression of the parameters (`x = "a"`), for the analysis
+    /// (which keeps it symbolic) and to re-evaluate `value` when parameters change
+    /// ([`Model::evaluate_initial`]); `None` for a number (or a value set for a run).
+    pub expression: Option<Expr>,
+    /// The key in the file; `None` for a value set from outside it (`--set`).
+    pub span: Option<Span>,
+}
+
+/// The value of parameter `s` among `parameters`, if it is one.
+pub fn parameter_value(parameters: &[Parameter], s: Symbol) -> Option<f64> {
+    parameters.iter().find(|p| p.symbol == s).map(|p| p.value)
+}
+
+/// The initial value of `s` (a coordinate or a rate) among `initial`, if it has one.
+pub fn initial_value(initial: &[Initial], s: Symbol) -> Option<f64> {
+    initial.iter().find(|i| i.coordinate == s).map(|i| i.value)
 }
 
 /// Where the parts of a model are in its file, to locate the derivation's failures.
@@ -126,21 +152,14 @@ pub struct Model {
     /// What [`motus_mechanics::derive`] needs: the one particle `P` of a model with top-level
     /// `[coordinates]` and `[forces]`, or the particles of `[particles.NAME]`, in order.
     pub problem: Problem,
-    /// Each parameter and its value, in the order of the file: the one place a parameter's
-    /// value is kept.
-    pub parameters: Vec<(Symbol, f64)>,
-    /// Each parameter's unit, description and sign (no value), in the order of the file; look
-    /// one up by its symbol with [`Model::parameter_declaration`].
-    pub parameter_info: Vec<ParameterInfo>,
+    /// Each parameter (value, unit, description, sign), in the order of the file; look one up
+    /// by its symbol with [`Model::parameter`].
+    pub parameters: Vec<Parameter>,
     /// Each unknown reaction and its description.
     pub unknowns: Vec<(Symbol, String)>,
-    /// `[initial]`: values of free coordinates (`phi`) and rates (`phi'`), for simulation;
-    /// a value written as an expression is here at the parameter values.
-    pub initial: Vec<(Symbol, f64)>,
-    /// The `[initial]` values written as expressions of the parameters (`x = "a"`), for the
-    /// analysis (which keeps them symbolic) and to re-evaluate `initial` when parameters change
-    /// ([`Model::evaluate_initial`]).
-    pub initial_expressions: Vec<(Symbol, Expr)>,
+    /// `[initial]`: values of free coordinates (`phi`) and rates (`phi'`), in the order of the
+    /// file, each with its expression when it is written as one.
+    pub initial: Vec<Initial>,
     /// `[simulate]`: each setting as written, with its place (keys and types checked).
     pub simulate: SimulateSettings,
     /// `[simulate] stop_when`: the conditions that end a simulation, in order.
@@ -198,36 +217,36 @@ pub fn derive_model_by_moment(model: &Model) -> Result<EquationsOfMotion, ModelE
 
 /// [`Model::evaluate_initial`] on the parts of a model it reads and writes (a run's copies of
 /// them, without a copy of the whole model).
-pub fn evaluate_initial(
-    parameters: &[(Symbol, f64)],
-    initial_expressions: &[(Symbol, Expr)],
-    initial: &mut Vec<(Symbol, f64)>,
-) -> Result<(), Symbol> {
-    for (s, e) in initial_expressions {
-        let value = e
-            .eval(&|p| parameters.iter().find(|(q, _)| *q == p).map(|(_, v)| *v))
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or(*s)?;
-        match initial.iter_mut().find(|(q, _)| q == s) {
-            Some(q) => q.1 = value,
-            None => initial.push((*s, value)),
-        }
+pub fn evaluate_initial(parameters: &[Parameter], initial: &mut [Initial]) -> Result<(), Symbol> {
+    for i in initial.iter_mut() {
+        let Some(e) = &i.expression else { continue };
+        i.value =
+            e.eval(&|p| parameter_value(parameters, p)).ok().filter(|v| v.is_finite()).ok_or(i.coordinate)?;
     }
     Ok(())
 }
 
 impl Model {
-    /// The declaration of parameter `s` (unit, description, sign), if it is one.
-    pub fn parameter_declaration(&self, s: Symbol) -> Option<&ParameterInfo> {
-        self.parameter_info.iter().find(|p| p.symbol == s)
+    /// Parameter `s` (value, unit, description, sign), if it is one.
+    pub fn parameter(&self, s: Symbol) -> Option<&Parameter> {
+        self.parameters.iter().find(|p| p.symbol == s)
+    }
+
+    /// Each parameter and its value, in the order of the file (what the compiled systems take).
+    pub fn parameter_values(&self) -> Vec<(Symbol, f64)> {
+        self.parameters.iter().map(|p| (p.symbol, p.value)).collect()
+    }
+
+    /// The initial value of `s` (a coordinate or a rate), if `[initial]` gives one.
+    pub fn initial_value(&self, s: Symbol) -> Option<f64> {
+        initial_value(&self.initial, s)
     }
 
     /// Re-evaluate the `[initial]` values written as expressions at the current parameter
     /// values (after a change of the parameters), and return the first that has no finite
     /// value there, if one has not (the previous value is then kept).
     pub fn evaluate_initial(&mut self) -> Result<(), Symbol> {
-        evaluate_initial(&self.parameters, &self.initial_expressions, &mut self.initial)
+        evaluate_initial(&self.parameters, &mut self.initial)
     }
 
     /// Whether the model declares its particles in `[particles.NAME]` (rather than being the

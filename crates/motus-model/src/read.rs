@@ -26,7 +26,7 @@ use toml::de::{DeString, DeTable, DeValue};
 
 use crate::error::{ModelError, SourceFile};
 use crate::units::{self, Dim};
-use crate::{Model, ModelSpans, ParameterInfo};
+use crate::{Model, ModelSpans, Parameter};
 use frame::read_frame;
 use particles::{
     check_origins, coordinate_dim, coordinate_system, fixed_substitution, name_spans, raw_particles,
@@ -525,8 +525,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
     }
 
     // parameters
-    let mut parameters = Vec::new();
-    let mut parameter_info = Vec::new();
+    let mut parameters: Vec<Parameter> = Vec::new();
     let mut positive = Vec::new();
     let mut spans = ModelSpans::default();
     if let Some((_, item)) = get("parameters") {
@@ -534,8 +533,15 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         for (k, v) in entries(r.table("parameters", item)?) {
             let symbol = r.name(k, "a parameter")?;
             let key = k.get_ref().to_string();
-            let value: f64;
-            let mut info = ParameterInfo { symbol, unit: None, dimension: None, about: None, positive: true };
+            let mut info = Parameter {
+                symbol,
+                value: 0.0,
+                unit: None,
+                dimension: None,
+                about: None,
+                positive: true,
+                span: span(k),
+            };
             match v.get_ref() {
                 DeValue::Table(t) => {
                     let mut given = None;
@@ -565,7 +571,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
                             }
                         }
                     }
-                    value = given.ok_or_else(|| ModelError::MissingKey {
+                    info.value = given.ok_or_else(|| ModelError::MissingKey {
                         file: file.clone(),
                         key: "value",
                         place: format!("in parameter `{key}`"),
@@ -573,15 +579,14 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
                         hint: format!("give the parameter's value: `{key} = {{ value = 1.0 }}`"),
                     })?;
                 }
-                _ => value = r.number(&key, v)?,
+                _ => info.value = r.number(&key, v)?,
             }
             if info.positive {
                 positive.push(symbol);
             }
-            parameters.push((symbol, value));
             r.parameters.push(symbol);
             r.parameter_set.insert(symbol);
-            parameter_info.push(info);
+            parameters.push(info);
         }
     }
 
@@ -688,7 +693,7 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
     // initial values
     let initial = match get("initial") {
         Some((_, item)) => r.read_initial(item, &parameters)?,
-        None => initial::Initial { values: Vec::new(), expressions: Vec::new() },
+        None => Vec::new(),
     };
 
     // simulation settings: typed, with their spans (ranges are the simulator's to check)
@@ -698,8 +703,8 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
     };
 
     // dimensions, where the parameters' units decide them
-    if parameter_info.iter().any(|p| p.dimension.is_some()) {
-        r.check_dimensions(&parameter_info)?;
+    if parameters.iter().any(|p| p.dimension.is_some()) {
+        r.check_dimensions(&parameters)?;
     }
 
     let problem = Problem {
@@ -718,10 +723,8 @@ pub(crate) fn read(file_name: &str, src: &str) -> Result<Model, ModelError> {
         system,
         problem,
         parameters,
-        parameter_info,
         unknowns,
-        initial: initial.values,
-        initial_expressions: initial.expressions,
+        initial,
         simulate,
         stop_when,
         record_when,

@@ -85,7 +85,7 @@ pub fn mass_matrix_terms_tape(
         }
     }
     let simplified = simplify_all(&entries, &Config::with_assumptions(model.problem.assumptions.clone()));
-    let parameters: Vec<Symbol> = model.parameters.iter().map(|(s, _)| *s).collect();
+    let parameters: Vec<Symbol> = model.parameters.iter().map(|p| p.symbol).collect();
     let inputs =
         Inputs::new(model.problem.time, states.iter().chain(&accelerations).copied().collect(), parameters);
     Tape::compile(&simplified, &inputs)

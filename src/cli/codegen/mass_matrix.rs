@@ -240,9 +240,10 @@ pub fn source(
     target: &Target,
     with_jacobian: bool,
 ) -> anyhow::Result<Generated> {
-    let system = MassMatrixSystem::from_form(form, model.problem.time, &model.parameters).map_err(|e| {
-        anyhow::anyhow!("{}: cannot compile the mass matrix: {e}", visible(model.file.name()))
-    })?;
+    let system =
+        MassMatrixSystem::from_form(form, model.problem.time, &model.parameter_values()).map_err(|e| {
+            anyhow::anyhow!("{}: cannot compile the mass matrix: {e}", visible(model.file.name()))
+        })?;
     let n = form.free_coordinates.len();
     let states: Vec<String> =
         form.free_coordinates.iter().flat_map(|q| [q.to_string(), q.derivative().to_string()]).collect();

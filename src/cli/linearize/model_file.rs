@@ -29,7 +29,7 @@ pub(super) fn model_text(
     rhs: &[Expr],
 ) -> String {
     let mut used: BTreeSet<String> = BTreeSet::new();
-    used.extend(model.parameters.iter().map(|(s, _)| s.name().to_owned()));
+    used.extend(model.parameters.iter().map(|p| p.symbol.name().to_owned()));
     used.extend(model.unknowns.iter().map(|(s, _)| s.name().to_owned()));
     for particle in &model.problem.particles {
         used.insert(particle.name.clone());
@@ -44,7 +44,7 @@ pub(super) fn model_text(
         name
     };
     let angles: Vec<bool> = coordinates.iter().map(|q| is_angle(model, *q)).collect();
-    let with_units = model.parameter_info.iter().any(|p| p.unit.is_some());
+    let with_units = model.parameters.iter().any(|p| p.unit.is_some());
     let mass = fresh("mass_lin");
     let radius = angles.iter().any(|a| *a).then(|| fresh("radius_lin"));
     let at: Vec<String> = point.iter().map(|(q, v)| format!("{q} = {v}")).collect();
@@ -82,9 +82,8 @@ pub(super) fn model_text(
         let _ = writeln!(s, "source = {}", quoted(&model.source));
     }
     s.push_str("\n[parameters]\n");
-    for info in &model.parameter_info {
-        let value = model.parameters.iter().find(|(p, _)| *p == info.symbol).map(|(_, v)| *v).unwrap_or(0.0);
-        let mut fields = vec![format!("value = {}", number(value))];
+    for info in &model.parameters {
+        let mut fields = vec![format!("value = {}", number(info.value))];
         if let Some(unit) = &info.unit {
             fields.push(format!("unit = {}", quoted(unit)));
         }
@@ -143,12 +142,12 @@ pub(super) fn model_text(
     }
     if !model.initial.is_empty() {
         s.push_str("\n[initial]\n");
-        for (q, v) in &model.initial {
-            let value = match model.initial_expressions.iter().find(|(s, _)| s == q) {
-                Some((_, e)) => quoted(&e.to_string()),
-                None => number(*v),
+        for initial in &model.initial {
+            let value = match &initial.expression {
+                Some(e) => quoted(&e.to_string()),
+                None => number(initial.value),
             };
-            let _ = writeln!(s, "{} = {value}", quoted(&q.to_string()));
+            let _ = writeln!(s, "{} = {value}", quoted(&initial.coordinate.to_string()));
         }
     }
     let settings = &model.simulate;

@@ -11,7 +11,6 @@ mod page;
 
 use crate::cli::atomic::{AtomicFile, check_outputs};
 use crate::derivation::{Derived, Forms};
-use crate::simulation::Derivation;
 use anyhow::Context;
 use clap::{Args, Parser};
 use std::ffi::OsString;
@@ -49,7 +48,7 @@ pub(crate) struct Captured {
 
 /// `motus simulate MODEL --plot DIR/plot.svg --out DIR/rows.csv` on the equations derived
 /// already, and the SVG it wrote.
-fn plot(model: &Path, derived: &Derivation) -> anyhow::Result<(Captured, Option<String>)> {
+fn plot(model: &Path, derived: &Derived) -> anyhow::Result<(Captured, Option<String>)> {
     let dir = tempfile::tempdir().context("cannot make a temporary directory for the plot")?;
     let (svg, csv) = (dir.path().join("plot.svg"), dir.path().join("rows.csv"));
     let args: super::simulate::SimulateArgs = sub_args(&[
@@ -101,10 +100,10 @@ pub fn report(path: &Path) -> anyhow::Result<Result<Report, String>> {
     let analysis = crate::analysis::choose_form_in(&mut forms);
     // the form a simulation integrates: auto's, except the explicit solve with [constraints]
     let simulated = match (&derived, model.problem.constraints.is_empty()) {
-        (Derived::MassMatrix(form), true) => Derivation::MassMatrix(form.clone()),
-        (Derived::Explicit(eom), _) => Derivation::Explicit(eom.clone()),
+        (Derived::MassMatrix(form), true) => Derived::MassMatrix(form.clone()),
+        (Derived::Explicit(eom), _) => Derived::Explicit(eom.clone()),
         (Derived::MassMatrix(_), false) => match forms.explicit() {
-            Ok(eom) => Derivation::Explicit(eom.clone()),
+            Ok(eom) => Derived::Explicit(eom.clone()),
             Err(e) => return Ok(Err(e.report())),
         },
     };

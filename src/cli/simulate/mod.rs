@@ -248,7 +248,7 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write, err: &mut dyn Write) -> any
 /// `None`: derived here, in `--form`.
 pub(crate) fn run_derived(
     args: &SimulateArgs,
-    derived: Option<&crate::simulation::Derivation>,
+    derived: Option<&crate::derivation::Derived>,
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> anyhow::Result<u8> {

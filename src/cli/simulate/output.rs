@@ -278,7 +278,7 @@ impl<'a> JsonHeader<'a> {
             max_step: settings.max_step,
             stop_when: model.stop_when.iter().map(|c| c.text.as_str()).collect(),
             record_when: model.record_when.iter().map(|c| c.text.as_str()).collect(),
-            parameters: Named(model.parameters.iter().map(|(p, v)| (p.to_string(), *v)).collect()),
+            parameters: Named(model.parameters.iter().map(|p| (p.symbol.to_string(), p.value)).collect()),
             initial: Named(initial),
             columns,
         }

@@ -22,7 +22,7 @@ const SI_UNITS: [&str; 14] = ["kg", "m", "s", "N", "J", "W", "Pa", "Hz", "rad", 
 
 /// Whether the model gives units, all of them SI's.
 fn si_units(model: &Model) -> bool {
-    let declared: Vec<&str> = model.parameter_info.iter().filter_map(|p| p.unit.as_deref()).collect();
+    let declared: Vec<&str> = model.parameters.iter().filter_map(|p| p.unit.as_deref()).collect();
     !declared.is_empty()
         && declared.iter().all(|u| {
             u.split(|c: char| !c.is_ascii_alphabetic())
@@ -69,7 +69,7 @@ fn reaction_is_force(model: &Model, unknown: Symbol) -> bool {
             if *s == unknown {
                 return Some(candidate);
             }
-            if let Some(p) = model.parameter_info.iter().find(|p| p.symbol == *s) {
+            if let Some(p) = model.parameters.iter().find(|p| p.symbol == *s) {
                 return p.dimension;
             }
             let name = s.name();

@@ -23,15 +23,15 @@ pub fn model_system(model: &motus_model::Model, eom: &EquationsOfMotion) -> Syst
     let initial = model
         .initial
         .iter()
-        .map(|(s, v)| match model.initial_expressions.iter().find(|(q, _)| q == s) {
-            Some((_, e)) => (*s, e.clone()),
-            None => (*s, motus_analysis::number(*v)),
+        .map(|i| match &i.expression {
+            Some(e) => (i.coordinate, e.clone()),
+            None => (i.coordinate, motus_analysis::number(i.value)),
         })
         .collect();
     System::from_equations(
         eom,
         model.problem.time,
-        model.parameters.clone(),
+        model.parameter_values(),
         model.problem.assumptions.clone(),
         initial,
     )

@@ -161,7 +161,7 @@ impl Reader<'_> {
 /// The initial state as `(coordinate, value)` and `(rate, value)`, when every free coordinate
 /// has a value; `None` otherwise (nothing to check yet: `simulate` asks for them).
 fn initial_state(model: &Model, free: &[Symbol]) -> Option<Vec<(Symbol, f64)>> {
-    free.iter().map(|q| model.initial.iter().find(|(s, _)| s == q).map(|(_, v)| (*q, *v))).collect()
+    free.iter().map(|q| model.initial_value(*q).map(|v| (*q, v))).collect()
 }
 
 /// At the initial state (every free coordinate given in `[initial]`; `t = t0`): each
@@ -179,7 +179,7 @@ pub(crate) fn check_at_start(model: &Model) -> Result<(), ModelError> {
         if s == problem.time {
             return Some(t0);
         }
-        state.iter().chain(&model.parameters).find(|(q, _)| *q == s).map(|(_, v)| *v)
+        state.iter().find(|(q, _)| *q == s).map(|(_, v)| *v).or_else(|| model.parameter(s).map(|p| p.value))
     };
     let td = TimeDerivative { time: problem.time, coordinates: &free };
     let where_ = |name: &str| {

@@ -7,13 +7,13 @@ use motus_expr::{AstKind, Symbol};
 use motus_mechanics::forces::ALL_BASIS_NAMES;
 
 use super::{Reader, coordinate_dim};
-use crate::ParameterInfo;
+use crate::Parameter;
 use crate::error::ModelError;
 use crate::units::{self, Dim};
 
 impl Reader<'_> {
     /// Check the dimension of every expression recorded in `dim_checks`.
-    pub(super) fn check_dimensions(&self, parameters: &[ParameterInfo]) -> Result<(), ModelError> {
+    pub(super) fn check_dimensions(&self, parameters: &[Parameter]) -> Result<(), ModelError> {
         let velocity = Dim::LENGTH.div(Dim::TIME);
         let coordinates: Vec<(Symbol, Dim)> = self
             .particles

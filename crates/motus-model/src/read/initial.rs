@@ -6,25 +6,19 @@ use motus_expr::{Expr, Symbol};
 use super::{Item, Key, Reader, Scope, coordinate_dim, entries, span, symbol_name};
 use crate::error::ModelError;
 use crate::units::Dim;
-
-/// The `[initial]` table read: every value at the file's parameter values, and the ones
-/// written as expressions.
-pub(super) struct Initial {
-    pub values: Vec<(Symbol, f64)>,
-    pub expressions: Vec<(Symbol, Expr)>,
-}
+use crate::{Initial, Parameter, parameter_value};
 
 impl Reader<'_> {
-    /// Read `[initial]` (the table `item`); `parameters` are the values the expressions are
-    /// evaluated at. Each expression is checked as the rest of the file is: names (parameters
+    /// Read `[initial]` (the table `item`): every value at the file's parameter values
+    /// (`parameters`), with its expression when it is written as one. Each expression is checked as the rest of the file is: names (parameters
     /// only), divisors, and its dimension (that of the coordinate, over time for a rate).
     pub(super) fn read_initial(
         &mut self,
         item: &Item<'_>,
-        parameters: &[(Symbol, f64)],
-    ) -> Result<Initial, ModelError> {
+        parameters: &[Parameter],
+    ) -> Result<Vec<Initial>, ModelError> {
         let free = self.all_free();
-        let mut out = Initial { values: Vec::new(), expressions: Vec::new() };
+        let mut out = Vec::new();
         for (k, v) in entries(self.table("initial", item)?) {
             let name = k.get_ref().as_ref();
             let Some(symbol) = symbol_name(name, 1).filter(|s| free.contains(&s.base())) else {
@@ -35,13 +29,18 @@ impl Reader<'_> {
                     free: free.iter().map(|s| s.name().to_owned()).collect(),
                 });
             };
+            let at = Some(span(k));
             if v.get_ref().as_str().is_none() {
-                out.values.push((symbol, self.number(name, v)?));
+                out.push(Initial {
+                    coordinate: symbol,
+                    value: self.number(name, v)?,
+                    expression: None,
+                    span: at,
+                });
                 continue;
             }
             let (expr, value) = self.initial_expression(k, v, symbol, parameters)?;
-            out.values.push((symbol, value));
-            out.expressions.push((symbol, expr));
+            out.push(Initial { coordinate: symbol, value, expression: Some(expr), span: at });
         }
         Ok(out)
     }
@@ -52,7 +51,7 @@ impl Reader<'_> {
         key: &Key<'_>,
         item: &Item<'_>,
         symbol: Symbol,
-        parameters: &[(Symbol, f64)],
+        parameters: &[Parameter],
     ) -> Result<(Expr, f64), ModelError> {
         let name = key.get_ref().as_ref();
         let ast = self.expr(name, item)?;
@@ -68,10 +67,7 @@ impl Reader<'_> {
             if symbol.order() == 1 { "the dimension of the rate" } else { "the dimension of the coordinate" };
         self.dim_checks.push((ast.clone(), dim, format!("the initial value of `{symbol}`"), what));
         let expr = ast.to_expr();
-        let value = expr
-            .eval(&|s| parameters.iter().find(|(p, _)| *p == s).map(|(_, v)| *v))
-            .ok()
-            .filter(|v| v.is_finite());
+        let value = expr.eval(&|s| parameter_value(parameters, s)).ok().filter(|v| v.is_finite());
         let Some(value) = value else {
             return Err(ModelError::InitialValue {
                 file: self.file.clone(),
