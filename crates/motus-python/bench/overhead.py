@@ -1,7 +1,9 @@
 """The per-call overhead of motus from Python (docs/performance.md "Python overhead"): a
 compiled model's `rhs(t, y)` and a short `simulate` from Python, against the same calls made
 in Rust by the extension itself (`_rhs_seconds`, `_simulate_seconds`: no Python objects). The
-goal is under 20 us of overhead per call.
+goal is under 20 us of overhead per call. Also `Model.simulate` (derives and compiles on every
+call) against `Model::simulate` in Rust, and the pendulum's `rhs(t, y)` against a lambdified
+SymPy right-hand side of (6.67b), `phi'' = -g*sin(phi)/l`.
 
     cd crates/motus-python && maturin develop --release     # a release build of the module
     python crates/motus-python/bench/overhead.py            # from the repository root
@@ -15,6 +17,7 @@ import sys
 import time
 
 import numpy as np
+import sympy
 
 import motus
 
@@ -62,6 +65,20 @@ def main():
         row(f"{name}: simulate(t_end=0.01, set=g)", python, rust)
         # one compiled system for the runs, one more while the first rhs held its own
         assert c.compilations <= 2, c.compilations
+        # without compile(): each call derives and compiles (milliseconds: 2 calls a batch)
+        m = motus.load(f"examples/{name}.toml")
+        python = per_call(lambda: m.simulate(**short), 2)
+        rust = fastest(lambda: m._native._simulate_seconds(motus._options(short), 2))
+        row(f"{name}: Model.simulate(t_end=0.01), uncompiled", python, rust)
+    # the pendulum's rhs against a lambdified SymPy one, [w, -g*sin(phi)/l] (6.67b)
+    m = motus.load("examples/pendulum-cylindrical.toml")
+    f = m.rhs()
+    y = np.array([0.7, 0.3])
+    phi, w, g, l = sympy.symbols("phi w g l")
+    lam = sympy.lambdify((sympy.Symbol("t"), (phi, w), g, l), [w, -g * sympy.sin(phi) / l], "numpy")
+    pars = (m.parameters["g"], m.parameters["l"])
+    print(f"pendulum: m.rhs()(t, y) {per_call(lambda: f(0.0, y), 2000) * 1e6:.2f} us per call, a lambdified "
+          f"SymPy rhs {per_call(lambda: np.array(lam(0.0, y, *pars)), 2000) * 1e6:.2f} us per call")
 
 
 if __name__ == "__main__":
