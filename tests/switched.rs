@@ -1,6 +1,6 @@
 //! Switched forces (issue 15 item 4): a force written with `step`, `sign` or `if` derives and
-//! simulates, and the rows follow the piecewise closed form. (The restart at each switch, which
-//! would bound the rejected steps there, is not in this branch: the counts are printed.)
+//! simulates, and the rows follow the piecewise closed form. (The restart at each switch and
+//! its bound on the rejected steps are tested in tests/switched_restart.rs.)
 
 use motus::{Model, Settings};
 
@@ -10,26 +10,7 @@ use motus::{Model, Settings};
 /// `-m g j` acts everywhere. With `c = q/m`, between the plates (6.28b)
 /// `y = (c E - g) t^2/2`, `x = v0 t`; past the plates (`t > T = d/v0`) a free flight from
 /// `h = (c E - g) T^2/2` (6.28d) with `y' = (c E - g) T`: `y = h + (c E - g) T (t - T) - g (t - T)^2/2`.
-const JET: &str = r#"
-name = "ink jet between two plates, (6.28a)-(6.28d)"
-[parameters]
-m = 1.0
-g = 9.81
-q = 2.0
-E = 10.0
-d = 1.0
-[coordinates]
-system = "cartesian"
-fixed = { z = "0" }
-[forces]
-weight = "-m*g*j"
-field = "step(d - x)*q*E*j"
-[initial]
-x = 0.0
-y = 0.0
-"x'" = 2.0
-"y'" = 0.0
-"#;
+const JET: &str = include_str!("data/switched/jet.toml");
 
 fn jet_closed_form(t: f64) -> (f64, f64, f64) {
     let (g, c_e, v0, d) = (9.81, 2.0 * 10.0 / 1.0, 2.0, 1.0);
@@ -55,13 +36,11 @@ fn the_jet_follows_its_piecewise_closed_form_at_every_row() {
         let run = model.simulate(&settings).unwrap();
         let (t, x, y, v) =
             (run.t(), run.column("x").unwrap(), run.column("y").unwrap(), run.column("y'").unwrap());
-        // 1e-9, not the issue's 1e-10: without a restart at the switch the step across the
-        // jump of the force costs a few 1e-10 of y' (and about 28 rejected steps)
         for i in 0..run.len() {
             let (xc, yc, vc) = jet_closed_form(t[i]);
             assert!((x[i] - xc).abs() < 1e-10, "dt {dt:?}: x at t = {}: {} vs {xc}", t[i], x[i]);
-            assert!((y[i] - yc).abs() < 1e-9, "dt {dt:?}: y at t = {}: {} vs {yc}", t[i], y[i]);
-            assert!((v[i] - vc).abs() < 1e-9, "dt {dt:?}: y' at t = {}: {} vs {vc}", t[i], v[i]);
+            assert!((y[i] - yc).abs() < 1e-10, "dt {dt:?}: y at t = {}: {} vs {yc}", t[i], y[i]);
+            assert!((v[i] - vc).abs() < 1e-10, "dt {dt:?}: y' at t = {}: {} vs {vc}", t[i], v[i]);
         }
         // rows in increasing time, each once, ending at t_end
         assert!(t.windows(2).all(|w| w[0] < w[1]), "dt {dt:?}: {t:?}");
@@ -125,8 +104,8 @@ x = 1.0
     };
     for i in 0..run.len() {
         let (xc, vc) = closed(t[i]);
-        assert!((x[i] - xc).abs() < 1e-9, "x at t = {}: {} vs {xc}", t[i], x[i]);
-        assert!((v[i] - vc).abs() < 1e-9, "x' at t = {}: {} vs {vc}", t[i], v[i]);
+        assert!((x[i] - xc).abs() < 1e-10, "x at t = {}: {} vs {xc}", t[i], x[i]);
+        assert!((v[i] - vc).abs() < 1e-10, "x' at t = {}: {} vs {vc}", t[i], v[i]);
     }
     let rejected = run.stats.rejected.unwrap();
     eprintln!("{} accepted, {rejected} rejected for {swings} switches", run.stats.accepted);

@@ -11,26 +11,7 @@ use motus_ode::{FnSystem, Options, Output, solve};
 /// between the plates (6.28b) `x = v0 t`, `y = (c E - g) t^2/2`; past them (`t > T = d/v0`)
 /// a free flight from (6.28d) `h = (c E - g) T^2/2` with `y' = (c E - g) T`:
 /// `y = h + (c E - g) T (t - T) - g (t - T)^2/2`.
-const JET: &str = r#"
-name = "ink jet between two plates, (6.28a)-(6.28d)"
-[parameters]
-m = 1.0
-g = 9.81
-q = 2.0
-E = 10.0
-d = 1.0
-[coordinates]
-system = "cartesian"
-fixed = { z = "0" }
-[forces]
-weight = "-m*g*j"
-field = "step(d - x)*q*E*j"
-[initial]
-x = 0.0
-y = 0.0
-"x'" = 2.0
-"y'" = 0.0
-"#;
+const JET: &str = include_str!("data/switched/jet.toml");
 
 const G: f64 = 9.81;
 

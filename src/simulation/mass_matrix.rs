@@ -10,6 +10,31 @@ use motus_mechanics::MassMatrixForm;
 use motus_model::Model;
 use std::sync::Arc;
 
+/// The first switching function of `form` (in `M`, then `f`, then the reactions) that depends
+/// on the time or the state (`step(p)` of a parameter `p` does not switch along a run): the
+/// mass-matrix runs do not hold switches, so such a form is refused rather than solved
+/// across its jumps (issue 15 item 4; `motus_compile::TapeBuilder::hold_switches` serves
+/// the explicit system).
+pub(crate) fn first_switch(form: &MassMatrixForm, parameters: &[(Symbol, f64)]) -> Option<motus_expr::Expr> {
+    let rows = form.mass_matrix.iter().flatten().chain(&form.forcing);
+    let mut found = None;
+    for e in rows.chain(form.reactions.iter().map(|r| &r.expr)) {
+        e.visit(&mut |x| {
+            if found.is_none()
+                && let motus_expr::Kind::Call(f, _) = x.kind()
+                && f.is_switching()
+                && x.symbols().iter().any(|s| parameters.iter().all(|(p, _)| p != s))
+            {
+                found = Some(x.clone());
+            }
+        });
+        if found.is_some() {
+            break;
+        }
+    }
+    found
+}
+
 /// The compiled form and the stop conditions over `(t, [y, reactions], p)`.
 pub(crate) struct MassMatrixRun {
     pub(crate) system: MassMatrixSystem,
@@ -28,6 +53,13 @@ impl MassMatrixRun {
         if !model.problem.constraints.is_empty() {
             // the projection onto [constraints] works on the explicit system's tapes
             bail!("{file}: the mass-matrix form is not simulated with [constraints]; use --form explicit");
+        }
+        if let Some(switch) = first_switch(form, &model.parameters) {
+            bail!(
+                "{file}: the switch `{switch}` is in the mass-matrix form, whose runs do not restart at \
+                 switches (the steps would cross its jump with the error control alone); use --form \
+                 explicit (Form::Explicit), which holds each switch and restarts the solve there"
+            );
         }
         let time = model.problem.time;
         let system = MassMatrixSystem::from_form(form, time, &model.parameters)

@@ -44,7 +44,15 @@ impl Derived {
             Form::Auto if !model.problem.constraints.is_empty() => {
                 Derived::Explicit(motus_model::derive_model(model)?)
             }
-            Form::Auto => crate::derivation::derive_auto(model)?,
+            Form::Auto => match crate::derivation::derive_auto(model)? {
+                // the mass-matrix runs do not restart at switches (mass_matrix::first_switch)
+                Derived::MassMatrix(form)
+                    if mass_matrix::first_switch(&form, &model.parameters).is_some() =>
+                {
+                    Derived::Explicit(motus_model::derive_model(model)?)
+                }
+                derived => derived,
+            },
         })
     }
 }
@@ -133,6 +141,9 @@ pub struct Prepared {
     /// and rebound to new parameter values by [`Prepared::rebind`] (the error as text).
     #[cfg(feature = "jit")]
     native: std::cell::OnceCell<Result<motus_compile::JitCompiled, String>>,
+    /// With switches: the runs' copy of the held system and its native code (switching.rs),
+    /// made by the first run, kept across rebinds.
+    held_run: std::cell::RefCell<Option<switching::HeldRun>>,
 }
 
 impl Prepared {
@@ -162,8 +173,8 @@ impl Prepared {
         let watched = || values.stop_when(model).iter().chain(values.record_when(model));
         let same_stops = watched().count() == self.stop_texts.len()
             && watched().zip(&self.stop_texts).all(|(c, t)| c.text == *t);
-        let switched = matches!(&self.system, System::Explicit(s) if s.switch_count() > 0);
-        if self.jit != settings.jit || !same_stops || switched {
+        // (a held system too: its runs' copy takes the parameters from it, switching.rs)
+        if self.jit != settings.jit || !same_stops {
             return Ok(false);
         }
         let file = &self.file;
@@ -264,19 +275,16 @@ pub(crate) fn prepare_derived(
                 extra_tape: None,
                 #[cfg(feature = "jit")]
                 native: Default::default(),
+                held_run: Default::default(),
             });
         }
     };
     let time = model.problem.time;
     let extras: Vec<(String, motus_expr::Expr)> =
         record::watched(model).map(|c| (c.text.clone(), c.value.clone())).collect();
-    // switches held (a restart at each, switching.rs), except with [constraints] (projected)
-    let system = if model.problem.constraints.is_empty() {
-        FirstOrderSystem::from_equations_held(eom, time, &model.parameters, &extras)
-    } else {
-        FirstOrderSystem::from_equations_with(eom, time, &model.parameters, &extras)
-    }
-    .map_err(|e| anyhow::anyhow!("{file}: cannot compile the equations: {e}"))?;
+    // switches held (a restart at each, switching.rs; with [constraints] projected too)
+    let system = FirstOrderSystem::from_equations_held(eom, time, &model.parameters, &extras)
+        .map_err(|e| anyhow::anyhow!("{file}: cannot compile the equations: {e}"))?;
     let y0 = initial_state(&file, &model.initial, system.states())?;
     if settings.jit && !cfg!(feature = "jit") && system.dimension() > 0 {
         bail!(
@@ -310,6 +318,7 @@ pub(crate) fn prepare_derived(
         extra_tape,
         #[cfg(feature = "jit")]
         native: Default::default(),
+        held_run: Default::default(),
     })
 }
 

@@ -74,13 +74,16 @@ impl Projection {
             phis.push(phi);
         }
         let outputs: Vec<Expr> = phis.into_iter().chain(jac).chain(rates).collect();
-        let inputs = Inputs::new(problem.time, system.states().to_vec(), system.parameters().to_vec());
+        // the model's parameters (a held system's modes after them are not the constraints')
+        let n_parameters = system.parameters().len() - system.switch_count();
+        let parameters = system.parameters()[..n_parameters].to_vec();
+        let inputs = Inputs::new(problem.time, system.states().to_vec(), parameters);
         let tape = Tape::compile(&outputs, &inputs)
             .map_err(|e| anyhow::anyhow!("cannot compile the constraints: {e}"))?;
         let (m, n) = (problem.constraints.len(), free.len());
         Ok(Some(Projection {
             tape,
-            parameters: system.parameter_values().to_vec(),
+            parameters: system.parameter_values()[..n_parameters].to_vec(),
             m,
             n,
             work: RefCell::new(Work {

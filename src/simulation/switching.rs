@@ -20,9 +20,9 @@
 //! [`ZERO_LENGTH`] of the run, the run fails with a message naming the switch, the time and
 //! the state: a Filippov sliding solution is not computed (never a silent wrong answer).
 
-use super::{Ended, Prepared, RowSink, System, WithReactions, solve_error, stop};
+use super::{Ended, Prepared, RowSink, System, WithReactions, projection, solve_error, stop};
 use motus_compile::FirstOrderSystem;
-use motus_ode::{Direction, Event, FnSystem, Num, Options, Output, SolveError, Stats, solve_into};
+use motus_ode::{Direction, Num, Options, Output, SolveError, Stats, solve_into};
 use std::ops::ControlFlow;
 use std::sync::Arc;
 
@@ -151,32 +151,64 @@ fn initial_modes(system: &mut FirstOrderSystem, t: f64, y: &[f64]) {
     }
 }
 
-/// The events of the switches: site `k` leaves its mode's side.
-fn switch_events(system: &FirstOrderSystem) -> Vec<Event> {
-    let tape = system.switch_tape().expect("a held system").clone();
-    let values: Arc<[f64]> = system.parameter_values().into();
-    let n = system.switch_count();
-    system
-        .modes()
-        .iter()
-        .enumerate()
-        .map(|(k, &m)| {
-            let (tape, values) = (tape.clone(), values.clone());
-            let g = move |t: f64, y: &[f64]| {
-                let (mut small, mut large) = ([0.0; 8], Vec::new());
-                let out = if n <= small.len() {
-                    &mut small[..n]
-                } else {
-                    large.resize(n, 0.0);
-                    &mut large[..]
-                };
-                tape.eval(t, y, &values, out);
-                out[k]
-            };
-            let direction = if m > 0.0 { Direction::Falling } else { Direction::Rising };
-            Event::new(system.switch_texts()[k].clone(), direction, g)
-        })
-        .collect()
+/// Every watched value of a segment at once, for [`stop::shared_events`]: the conditions'
+/// values (`conditions`, `n_conditions` of them), then the switches' arguments.
+fn segment_values(
+    system: &System,
+    conditions: stop::ConditionValues,
+    n_conditions: usize,
+) -> stop::ConditionValues {
+    let System::Explicit(s) = system else { unreachable!("explicit") };
+    let tape = s.switch_tape().expect("a held system").clone();
+    let values: Arc<[f64]> = s.parameter_values().into();
+    Arc::new(move |t: f64, y: &[f64], out: &mut [f64]| {
+        let (condition_values, arguments) = out.split_at_mut(n_conditions);
+        if n_conditions > 0 {
+            conditions(t, y, condition_values);
+        }
+        tape.eval(t, y, &values, arguments);
+    })
+}
+
+/// The switches as watched values: site `k` leaves its mode's side.
+fn switches_watched(system: &FirstOrderSystem) -> impl Iterator<Item = stop::Watched> + '_ {
+    system.modes().iter().zip(system.switch_texts()).map(|(&m, text)| {
+        let direction = if m > 0.0 { Direction::Falling } else { Direction::Rising };
+        stop::Watched { name: text.clone(), direction, terminal: true }
+    })
+}
+
+/// A switched run's own copy of the held system (its modes change segment by segment) and
+/// its native code: made by the first run of a prepared system, kept for its next runs (a
+/// sweep or `Compiled::simulate` compiles once), its parameters set from the prepared
+/// system's (`Prepared::rebind`) at each run.
+pub(crate) struct HeldRun {
+    system: System,
+    #[cfg(feature = "jit")]
+    native: Option<motus_compile::JitCompiled>,
+}
+
+impl HeldRun {
+    fn new(held: &FirstOrderSystem) -> HeldRun {
+        HeldRun {
+            system: System::Explicit(held.clone()),
+            #[cfg(feature = "jit")]
+            native: None,
+        }
+    }
+
+    /// The model's parameter values (those before the modes) set to `held`'s.
+    fn take_parameters(&mut self, held: &FirstOrderSystem) -> Result<(), motus_compile::CompileError> {
+        let System::Explicit(s) = &mut self.system else { unreachable!("explicit") };
+        let n = held.parameter_values().len() - held.switch_count();
+        for i in 0..n {
+            let v = held.parameter_values()[i];
+            if s.parameter_values()[i].to_bits() != v.to_bits() {
+                s.set_parameter(held.parameters()[i], v)?;
+            }
+        }
+        Ok(())
+    }
 }
 
 fn add(total: &mut Stats, s: &Stats) {
@@ -198,7 +230,8 @@ enum PieceEnd {
 }
 
 /// Solve `held` (a held system with at least one switch) from `options.t0` to `options.t_end`,
-/// segment by segment; `options` has the run's method, tolerances, output and limits.
+/// segment by segment; `options` has the run's method, tolerances, output and limits. The
+/// run's copy of the system and its native code are `prepared`'s, made by its first run.
 pub(super) fn run(
     stop_when: &[motus_model::StopCondition],
     record_when: &[motus_model::StopCondition],
@@ -208,24 +241,53 @@ pub(super) fn run(
     jit: bool,
     sink: &mut dyn RowSink,
 ) -> Ended {
+    let mut copy = prepared.held_run.take().unwrap_or_else(|| HeldRun::new(held));
+    let ended = run_held(stop_when, record_when, prepared, held, &mut copy, options, jit, sink);
+    prepared.held_run.replace(Some(copy));
+    ended
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_held(
+    stop_when: &[motus_model::StopCondition],
+    record_when: &[motus_model::StopCondition],
+    prepared: &Prepared,
+    held: &FirstOrderSystem,
+    copy: &mut HeldRun,
+    options: &Options,
+    jit: bool,
+    sink: &mut dyn RowSink,
+) -> Ended {
     let (file, y0, outputs) = (prepared.file.as_str(), prepared.y0.as_slice(), prepared.outputs.as_ref());
-    let mut system = System::Explicit(held.clone());
+    let projection = prepared.projection.as_ref();
     let mut stats = Stats { rejected: Some(0), lu_decompositions: Some(0), ..Stats::default() };
     let mut crossings = Vec::new();
     let fail = |stats: Stats, failure: anyhow::Error, sink_failed: bool, crossings: Vec<crate::Crossing>| {
         Ended { stop: None, crossings, stats, failure: Some(failure), sink_failed }
     };
-    let System::Explicit(s) = &mut system else { unreachable!("explicit") };
+    if let Err(e) = copy.take_parameters(held) {
+        return fail(stats, anyhow::anyhow!("{file}: {e}"), false, crossings);
+    }
+    #[cfg(feature = "jit")]
+    let HeldRun { system, native } = copy;
+    #[cfg(not(feature = "jit"))]
+    let HeldRun { system } = copy;
+    let System::Explicit(s) = &mut *system else { unreachable!("explicit") };
     initial_modes(s, options.t0, y0);
     #[cfg(feature = "jit")]
-    let mut native = match (jit && s.dimension() > 0).then(|| s.jit_rhs()).transpose() {
-        Ok(n) => n,
-        Err(e) => {
-            let e =
-                anyhow::anyhow!("{file}: cannot compile to native code: {e} (--interpreter runs without it)");
-            return fail(stats, e, false, std::mem::take(&mut crossings));
+    if jit && s.dimension() > 0 && native.is_none() {
+        match s.jit_rhs() {
+            Ok(compiled) => *native = Some(compiled),
+            Err(e) => {
+                let e = anyhow::anyhow!(
+                    "{file}: cannot compile to native code: {e} (--interpreter runs without it)"
+                );
+                return fail(stats, e, false, crossings);
+            }
         }
-    };
+    }
+    #[cfg(feature = "jit")]
+    let mut native = if jit { native.as_mut() } else { None };
     #[cfg(not(feature = "jit"))]
     let _ = jit;
     let grid = match options.output {
@@ -246,7 +308,7 @@ pub(super) fn run(
         let used = stats.accepted + stats.rejected.unwrap_or(0);
         if used >= options.max_steps {
             let error = SolveError::TooManySteps { t, max_steps: options.max_steps };
-            return fail(stats, solve_error(file, &system, error), false, std::mem::take(&mut crossings));
+            return fail(stats, solve_error(file, system, error), false, std::mem::take(&mut crossings));
         }
         let piece_options = Options {
             t0: t,
@@ -255,11 +317,14 @@ pub(super) fn run(
             max_steps: options.max_steps - used,
             ..options.clone()
         };
-        let System::Explicit(s) = &system else { unreachable!("explicit") };
-        // the stop conditions, then the recorded ones, then the switches
-        let mut events = stop::events(stop_when, record_when, system.condition_values(&prepared.extra_tape));
-        let n_stops = events.len();
-        events.extend(switch_events(s));
+        let System::Explicit(s) = &*system else { unreachable!("explicit") };
+        // the stop conditions, then the recorded ones, then the switches: one evaluation of
+        // all their values per point
+        let mut watched = stop::watched(stop_when, record_when);
+        let n_stops = watched.len();
+        watched.extend(switches_watched(s));
+        let conditions = system.condition_values(&prepared.extra_tape);
+        let events = stop::shared_events(watched, segment_values(system, conditions, n_stops));
         #[cfg(feature = "jit")]
         if let Some(native) = &mut native
             && let Err(e) = native.set_parameters(s.parameter_values())
@@ -274,12 +339,14 @@ pub(super) fn run(
                 }
                 s.rhs(tt, yy, dy)
             };
-            let ode = FnSystem::new(s.dimension(), rhs);
-            let mut rows = WithReactions::new(file, &system, outputs, &mut *sink);
+            // with [constraints]: projected after each accepted step, the drift measured
+            let ode = projection::Projected { dim: s.dimension(), rhs, projection };
+            let mut rows = WithReactions::new(file, system, outputs, &mut *sink);
             rows.stops = stop_when.len();
             rows.record_texts = record_when.iter().map(|c| c.text.clone()).collect();
             let mut piece = Piece { rows: &mut rows, keep, grid, first: !first_row, pending: None };
-            let solved = solve_into(&ode, &y, &piece_options, &events, &mut piece);
+            let mut watched = projection::Watched { inner: &mut piece, projection };
+            let solved = solve_into(&ode, &y, &piece_options, &events, &mut watched);
             let last = piece.pending.clone();
             let end = match &solved {
                 Ok(done) => match &done.stop {
@@ -306,7 +373,7 @@ pub(super) fn run(
                 add(&mut stats, &f.stats);
                 let (failure, sink_failed) = match (f.error, row_error) {
                     (SolveError::Halted { .. }, Some((e, sink))) => (e, sink),
-                    (error, _) => (solve_error(file, &system, error), false),
+                    (error, _) => (solve_error(file, system, error), false),
                 };
                 return fail(stats, failure, sink_failed, std::mem::take(&mut crossings));
             }
@@ -321,7 +388,11 @@ pub(super) fn run(
                 return Ended { stop: None, crossings, stats, failure: None, sink_failed: false };
             }
             PieceEnd::End => {
-                let (tc, yc) = last.expect("the piece's last row");
+                let (tc, mut yc) = last.expect("the piece's last row");
+                // (a grid row comes from the dense output: back onto the constraints)
+                if let Some(p) = projection {
+                    p.project(tc, &mut yc);
+                }
                 (t, y) = (tc, yc);
             }
             PieceEnd::Stop(t, condition, index) => {
@@ -331,7 +402,7 @@ pub(super) fn run(
             }
             PieceEnd::Switch(k, tc, yc) => {
                 zero_length = if tc - t <= ZERO_LENGTH * span { zero_length + 1 } else { 0 };
-                let System::Explicit(s) = &mut system else { unreachable!("explicit") };
+                let System::Explicit(s) = &mut *system else { unreachable!("explicit") };
                 if zero_length >= MAX_ZERO_LENGTH_SEGMENTS {
                     let state: Vec<String> =
                         s.state_names().iter().zip(&yc).map(|(n, v)| format!("{n} = {}", Num(*v))).collect();
@@ -357,6 +428,11 @@ pub(super) fn run(
                     }
                 }
                 s.set_modes(&modes);
+                // the located crossing comes from the dense output: back onto the constraints
+                let mut yc = yc;
+                if let Some(p) = projection {
+                    p.project(tc, &mut yc);
+                }
                 (t, y) = (tc, yc);
             }
         }

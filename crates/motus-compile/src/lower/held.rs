@@ -20,6 +20,12 @@ pub(super) struct Held {
     pub(super) switches: Vec<Switch>,
     /// The mode input of each argument already held (`step(u)` and `sign(u)` share one).
     by_argument: HashMap<Value, Value>,
+    /// The builder's memos of expressions lowered free ([`TapeBuilder::lowering_free`]),
+    /// kept apart from those lowered held: `step(x - a)` is the mode's step held and the
+    /// argument's step free, so the memo key is the expression *and* held/free. (Equal
+    /// operations are still one value across both: the operation keys see the operands.)
+    free_memo: HashMap<Expr, Value>,
+    free_signed_memo: HashMap<Expr, (bool, Value)>,
 }
 
 /// A held switching site: its argument (`u` of `step(u)` and `sign(u)`; `a - b` of
@@ -49,12 +55,19 @@ impl TapeBuilder {
 
     /// `lower` with the switching functions it meets lowered free: the stop and recorded
     /// conditions, whose becoming true at a switch must be a transition the solver sees within
-    /// a step (held, it would already be true when the segment after the switch starts). A
-    /// value the equations already hold is shared as it is.
+    /// a step (held, it would already be true when the segment after the switch starts). The
+    /// expressions are lowered with the free memos: a switch the equations hold is lowered
+    /// again, free, not shared held.
     pub(crate) fn lowering_free<R>(&mut self, lower: impl FnOnce(&mut Self) -> R) -> R {
-        let held = self.held.take();
+        let Some(mut held) = self.held.take() else {
+            return lower(self);
+        };
+        std::mem::swap(&mut self.memo, &mut held.free_memo);
+        std::mem::swap(&mut self.signed_memo, &mut held.free_signed_memo);
         let lowered = lower(self);
-        self.held = held;
+        std::mem::swap(&mut self.memo, &mut held.free_memo);
+        std::mem::swap(&mut self.signed_memo, &mut held.free_signed_memo);
+        self.held = Some(held);
         lowered
     }
 
