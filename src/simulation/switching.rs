@@ -12,7 +12,12 @@
 //! (its times are the run's grid `t0 + k dt`, to which the solver's agree within an ulp).
 //! Stop conditions are watched in every segment (listed first: a stop at a switch's time
 //! ends the run), `max_steps` bounds the attempts of all segments together, the counts are
-//! summed.
+//! summed. With `[constraints]` each segment is projected after its steps (projection.rs) and
+//! restarts from the projected crossing. Every event of a segment (the conditions, then the
+//! switches' arguments) reads one evaluation of all their values per point
+//! ([`stop::shared_events`]). The run's copy of the held system, whose modes change, and its
+//! native code are kept by the [`Prepared`] for its next runs ([`HeldRun`]): a sweep compiles
+//! once.
 //!
 //! **Chattering** (a sliding mode): when the flow on both sides pushes into the switching
 //! surface (dry friction `sign(x')` once the block sticks), each flip is followed at once by
