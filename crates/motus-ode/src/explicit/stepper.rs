@@ -1,0 +1,210 @@
+//! The Runge–Kutta stepper of a pair known at compile time: its buffers, the initial step, one
+//! attempt with its error norm, and the stiffness estimate.
+
+use super::kernels::{combine, dim, sum_into};
+use crate::adapter::NonFinite;
+use crate::tableau::{DOP853, DOPRI5, ErrorEstimate, Pair};
+use crate::{OdeSystem, Options};
+
+/// A pair known at compile time: the stepper is compiled once per pair, so that every row of
+/// the tableau is a constant where it is used and the sums over its coefficients unroll (a
+/// small system's step is mostly these sums; read from a table at run time, each coefficient
+/// cost a load, an index computation and a bounds check).
+pub(super) trait Tableau {
+    const PAIR: Pair;
+}
+
+pub(super) struct Dop853Tableau;
+pub(super) struct Dopri5Tableau;
+
+impl Tableau for Dop853Tableau {
+    const PAIR: Pair = DOP853;
+}
+
+impl Tableau for Dopri5Tableau {
+    const PAIR: Pair = DOPRI5;
+}
+
+/// The right-hand side as the stepper calls it: counted, `dy` filled with NaN first (so that an
+/// unwritten component shows), the first non-finite component reported.
+pub(super) struct Rhs<'a, S: ?Sized> {
+    pub(super) system: &'a S,
+    pub(super) evaluations: usize,
+}
+
+impl<S: OdeSystem + ?Sized> Rhs<'_, S> {
+    #[inline]
+    pub(super) fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), NonFinite> {
+        self.eval_inlined(t, y, dy)
+    }
+
+    /// `eval`, always inlined (the stages of a small system's unrolled step).
+    #[inline(always)]
+    fn eval_inlined(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), NonFinite> {
+        dy.fill(f64::NAN);
+        self.system.rhs(t, y, dy);
+        self.evaluations += 1;
+        // Without short-circuit, so that the test runs over several components at a time.
+        if dy.iter().fold(true, |finite, v| finite & v.is_finite()) {
+            return Ok(());
+        }
+        let component = dy.iter().position(|v| !v.is_finite()).unwrap_or(0);
+        Err(NonFinite { t, component, value: dy[component] })
+    }
+
+    /// `eval` in a stepper for `N` components: inlined for a known size, called for any size
+    /// (`N = 0`), where one copy of a large right-hand side serves every stage of the unrolled
+    /// loops (inlined, the 96-state chain's closure would be copied 15 times).
+    #[inline(always)]
+    pub(super) fn eval_n<const N: usize>(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        dy: &mut [f64],
+    ) -> Result<(), NonFinite> {
+        if N == 0 { self.eval_outlined(t, y, dy) } else { self.eval_inlined(t, y, dy) }
+    }
+
+    #[inline(never)]
+    fn eval_outlined(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), NonFinite> {
+        self.eval(t, y, dy)
+    }
+}
+
+/// The state and work buffers of an explicit solve with pair `T`.
+pub(super) struct Stepper<T, const N: usize> {
+    pub(super) pair: std::marker::PhantomData<T>,
+    /// The stages, `pair.all_stages()` of them, stage `j` at `k[j * n..(j + 1) * n]`.
+    pub(super) k: Vec<f64>,
+    /// The state at the start of the step, and at its end once computed.
+    pub(super) y: Vec<f64>,
+    pub(super) y_new: Vec<f64>,
+    /// The state of the stage being evaluated.
+    pub(super) stage: Vec<f64>,
+    /// The state of the last stage (at `t + h`), for the stiffness test.
+    pub(super) last_stage: Vec<f64>,
+    /// The error estimates of an attempt (DOP853: order 5 and order 3).
+    pub(super) error: [Vec<f64>; 2],
+    /// Dense-output coefficients, coefficient-major: `F_i` of component `m` at `i * n + m`.
+    pub(super) dense: Vec<f64>,
+}
+
+impl<T: Tableau, const N: usize> Stepper<T, N> {
+    pub(super) const PAIR: Pair = T::PAIR;
+
+    pub(super) fn new(y0: &[f64]) -> Self {
+        let n = y0.len();
+        let pair = Self::PAIR;
+        Self {
+            pair: std::marker::PhantomData,
+            k: vec![0.0; pair.all_stages() * n],
+            y: y0.to_vec(),
+            y_new: vec![0.0; n],
+            stage: vec![0.0; n],
+            last_stage: vec![0.0; n],
+            error: [vec![0.0; n], vec![0.0; n]],
+            dense: vec![0.0; (3 + pair.dense.len()) * n],
+        }
+    }
+
+    #[inline(always)]
+    fn n(&self) -> usize {
+        dim::<N>(self.y.len())
+    }
+
+    pub(super) fn stage_mut(&mut self, j: usize) -> &mut [f64] {
+        let n = self.n();
+        &mut self.k[j * n..(j + 1) * n]
+    }
+
+    pub(super) fn stage(&self, j: usize) -> &[f64] {
+        let n = self.n();
+        &self.k[j * n..(j + 1) * n]
+    }
+
+    /// SciPy's `select_initial_step` (`common.py`), with `f(t0, y0)` in stage 0: one evaluation.
+    pub(super) fn initial_step<S: OdeSystem + ?Sized>(
+        &mut self,
+        rhs: &mut Rhs<S>,
+        o: &Options,
+    ) -> Result<f64, NonFinite> {
+        let n = self.n();
+        let interval = o.t_end - o.t0;
+        let rms = |v: &mut dyn Iterator<Item = f64>| (v.map(|x| x * x).sum::<f64>() / n as f64).sqrt();
+        let scale = |y: f64| o.atol + y.abs() * o.rtol;
+        let (y0, f0) = (&self.y, &self.k[..n]);
+        let d0 = rms(&mut y0.iter().map(|y| y / scale(*y)));
+        let d1 = rms(&mut y0.iter().zip(f0).map(|(y, f)| f / scale(*y)));
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 }.min(interval);
+        for ((s, y), f) in self.stage.iter_mut().zip(y0).zip(f0) {
+            *s = y + h0 * f;
+        }
+        let (f0, f1) = self.k.split_at_mut(n);
+        rhs.eval(o.t0 + h0, &self.stage, &mut f1[..n])?;
+        let d2 =
+            rms(&mut self.y.iter().zip(f0.iter().zip(&f1[..n])).map(|(y, (a, b))| (b - a) / scale(*y))) / h0;
+        let h1 = if d1 <= 1e-15 && d2 <= 1e-15 {
+            (h0 * 1e-3).max(1e-6)
+        } else {
+            (0.01 / d1.max(d2)).powf(1.0 / (Self::PAIR.error_order + 1) as f64)
+        };
+        Ok((100.0 * h0).min(h1).min(interval).min(o.max_step.unwrap_or(f64::INFINITY)))
+    }
+
+    /// One attempt of the step `h` from `(t, y)` (stage 0 holds `f(t, y)`): the stages and
+    /// `y_new`, and the error norm, or the first non-finite derivative.
+    pub(super) fn attempt<S: OdeSystem + ?Sized>(
+        &mut self,
+        rhs: &mut Rhs<S>,
+        t: f64,
+        h: f64,
+        (rtol, atol): (f64, f64),
+    ) -> Result<f64, NonFinite> {
+        let p = Self::PAIR;
+        let n = self.n();
+        unrolled!(I in 1..Self::PAIR.stages => {
+            let state = if I + 1 == p.stages { &mut self.last_stage } else { &mut self.stage };
+            combine::<N>(&self.y, &self.k, h, p.a[I], state);
+            rhs.eval_n::<N>(t + p.c[I] * h, &state[..n], &mut self.k[I * n..I * n + n])?;
+        });
+        combine::<N>(&self.y, &self.k, h, p.b, &mut self.y_new);
+        let (y, y_new) = (&self.y[..n], &self.y_new[..n]);
+        let scale = |m: usize| atol + rtol * y[m].abs().max(y_new[m].abs());
+        let [ea, eb] = &mut self.error;
+        Ok(match &p.error {
+            ErrorEstimate::Dop853 { e5, e3 } => {
+                sum_into::<N>(&self.k, e5, ea);
+                sum_into::<N>(&self.k, e3, eb);
+                let (mut err5, mut err3) = (0.0, 0.0);
+                for (m, (e5, e3)) in ea[..n].iter().zip(&eb[..n]).enumerate() {
+                    let sk = scale(m);
+                    err5 += (e5 / sk).powi(2);
+                    err3 += (e3 / sk).powi(2);
+                }
+                if err5 == 0.0 && err3 == 0.0 {
+                    0.0
+                } else {
+                    h.abs() * err5 / ((err5 + 0.01 * err3) * n as f64).sqrt()
+                }
+            }
+            ErrorEstimate::Single { e } => {
+                // The estimate uses f(t + h, y_new), the first stage of the next step.
+                let s = p.stages;
+                rhs.eval(t + h, y_new, &mut self.k[s * n..s * n + n])?;
+                sum_into::<N>(&self.k, e, ea);
+                let err: f64 = ea[..n].iter().enumerate().map(|(m, e)| (h * e / scale(m)).powi(2)).sum();
+                (err / n as f64).sqrt()
+            }
+        })
+    }
+
+    /// Hairer's estimate of `|h λ|` along the step: the last stage and `f(t + h, y_new)`
+    /// difference quotient.
+    pub(super) fn h_lambda(&self, h: f64) -> f64 {
+        let s = Self::PAIR.stages;
+        let (last, next) = (self.stage(s - 1), self.stage(s));
+        let num: f64 = next.iter().zip(last).map(|(a, b)| (a - b).powi(2)).sum();
+        let den: f64 = self.y_new.iter().zip(&self.last_stage).map(|(a, b)| (a - b).powi(2)).sum();
+        if den > 0.0 { h.abs() * (num / den).sqrt() } else { 0.0 }
+    }
+}
