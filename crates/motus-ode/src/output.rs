@@ -179,6 +179,13 @@ impl<'e> Events<'e> {
         Ok(())
     }
 
+    /// Whether there are events to watch: without, a step has nothing to detect, deliver or
+    /// stop at, and the step loops skip `stop` (a call a step).
+    #[inline]
+    pub(crate) fn watching(&self) -> bool {
+        !self.events.is_empty()
+    }
+
     /// The name of event `i`.
     pub(crate) fn name(&self, i: usize) -> &str {
         &self.events[i].name
@@ -248,7 +255,9 @@ impl<'s> Recorder<'s> {
         match &mut self.target {
             Target::Rows(rows) => {
                 let start = rows.y.len();
-                rows.y.resize(start + self.dim, 0.0);
+                // Room for the row (`state` writes every component): a copy of the row buffer
+                // costs less than `resize`'s fill loop.
+                rows.y.extend_from_slice(&self.row);
                 state(t, &mut rows.y[start..])?;
                 rows.t.push(t);
                 Ok(())

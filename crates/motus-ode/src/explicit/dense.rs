@@ -45,15 +45,21 @@ impl<T: Tableau, const N: usize> Dense<'_, T, N> {
         Ok(())
     }
 
-    /// The extra stages and the coefficients `F` of every component.
+    /// The extra stages and the coefficients `F` of every component. Not inlined into `at`: once
+    /// a step, where `at` runs once a row (inlined, its frame made every row's call dearer).
+    #[inline(never)]
     fn prepare<S: OdeSystem + ?Sized>(&mut self, rhs: &mut Rhs<S>) -> Result<(), SolveError> {
         let (p, n, h) = (Self::PAIR, dim::<N>(self.y.len()), self.h);
+        // The buffers cut to their lengths once (see `Stepper::attempt`).
+        let nf = 3 + p.dense.len();
+        let (y, y_new) = (&self.y[..n], &self.y_new[..n]);
+        let (k, stage) = (&mut self.k[..p.all_stages() * n], &mut self.stage[..n]);
         unrolled!(E in 0..Self::PAIR.extra_c.len() => {
             let i = p.stages + 1 + E;
-            combine::<N>(self.y, self.k, h, p.extra_a[E], self.stage);
-            rhs.eval_n::<N>(self.t + p.extra_c[E] * h, &self.stage[..n], &mut self.k[i * n..i * n + n])?;
+            combine::<N>(y, k, h, p.extra_a[E], stage);
+            rhs.eval_n::<N>(self.t + p.extra_c[E] * h, stage, &mut k[i * n..i * n + n])?;
         });
-        let (f, y, y_new, k) = (&mut *self.coefficients, &self.y[..n], &self.y_new[..n], &*self.k);
+        let (f, k) = (&mut self.coefficients[..nf * n], &*k);
         let (f0, k1) = (&k[..n], &k[p.stages * n..p.stages * n + n]);
         for m in 0..n {
             let ydiff = y_new[m] - y[m];

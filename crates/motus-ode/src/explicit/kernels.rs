@@ -89,6 +89,11 @@ pub(super) fn sum_block<const B: usize>(
     base: Option<(&[f64], f64)>,
     out: &mut [f64],
 ) {
+    // One bounds check for the whole row: the stages it reads, cut to the last one it reads
+    // (a constant for a constant row), so that the terms' own checks fold away.
+    let extent = row.iter().fold(0, |last, &(j, _)| last.max(j + 1));
+    let k = &k[..extent * n];
+    assert!(at + B <= n);
     let mut acc = [0.0; B];
     if let Some((&(j0, a0), rest)) = row.split_first() {
         for (sum, x) in acc.iter_mut().zip(&k[j0 * n + at..][..B]) {
@@ -142,6 +147,9 @@ pub(super) fn interpolate_block<const B: usize, const NF: usize>(
     s: f64,
     out: &mut [f64],
 ) {
+    // One bounds check for all the coefficients (see `sum_block`).
+    let f = &f[..NF * n];
+    assert!(at + B <= n);
     let (s1, p) = (1.0 - s, s * (1.0 - s));
     let mut acc = [0.0; B];
     for j in (0..NF.div_ceil(2)).rev() {

@@ -321,7 +321,9 @@ fn solve_n<S: OdeSystem + ?Sized, T: Tableau, const N: usize>(
                 }
             };
             let yb: &[f64] = y_new;
-            if let Some(s) = events.stop((t, b), yb, &mut state, &mut out)? {
+            if events.watching()
+                && let Some(s) = events.stop((t, b), yb, &mut state, &mut out)?
+            {
                 stop = Some(s);
                 break;
             }
@@ -333,7 +335,9 @@ fn solve_n<S: OdeSystem + ?Sized, T: Tableau, const N: usize>(
         // The step's end starts the next one, and its derivative is the next stage 0.
         std::mem::swap(&mut st.y, &mut st.y_new);
         let s = pair.stages;
-        st.k.copy_within(s * n..(s + 1) * n, 0);
+        // (a copy of `n` components, a constant for the specialised sizes: no `memmove` call)
+        let (first, rest) = st.k.split_at_mut(s * n);
+        first[..n].copy_from_slice(&rest[..n]);
         t = b;
     }
 

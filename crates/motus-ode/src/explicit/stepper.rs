@@ -162,21 +162,28 @@ impl<T: Tableau, const N: usize> Stepper<T, N> {
     ) -> Result<f64, NonFinite> {
         let p = Self::PAIR;
         let n = self.n();
+        // Every buffer cut to its length once (a constant for the specialised sizes), so that
+        // the stages' and sums' own bounds checks fold away.
+        let k = &mut self.k[..p.all_stages() * n];
+        let y = &self.y[..n];
+        let (stage, last_stage) = (&mut self.stage[..n], &mut self.last_stage[..n]);
+        let y_new = &mut self.y_new[..n];
         unrolled!(I in 1..Self::PAIR.stages => {
-            let state = if I + 1 == p.stages { &mut self.last_stage } else { &mut self.stage };
-            combine::<N>(&self.y, &self.k, h, p.a[I], state);
-            rhs.eval_n::<N>(t + p.c[I] * h, &state[..n], &mut self.k[I * n..I * n + n])?;
+            let state: &mut [f64] = if I + 1 == p.stages { &mut *last_stage } else { &mut *stage };
+            combine::<N>(y, k, h, p.a[I], state);
+            rhs.eval_n::<N>(t + p.c[I] * h, state, &mut k[I * n..I * n + n])?;
         });
-        combine::<N>(&self.y, &self.k, h, p.b, &mut self.y_new);
-        let (y, y_new) = (&self.y[..n], &self.y_new[..n]);
+        combine::<N>(y, k, h, p.b, y_new);
+        let y_new = &*y_new;
         let scale = |m: usize| atol + rtol * y[m].abs().max(y_new[m].abs());
         let [ea, eb] = &mut self.error;
+        let (ea, eb) = (&mut ea[..n], &mut eb[..n]);
         Ok(match &p.error {
             ErrorEstimate::Dop853 { e5, e3 } => {
-                sum_into::<N>(&self.k, e5, ea);
-                sum_into::<N>(&self.k, e3, eb);
+                sum_into::<N>(k, e5, ea);
+                sum_into::<N>(k, e3, eb);
                 let (mut err5, mut err3) = (0.0, 0.0);
-                for (m, (e5, e3)) in ea[..n].iter().zip(&eb[..n]).enumerate() {
+                for (m, (e5, e3)) in ea.iter().zip(&*eb).enumerate() {
                     let sk = scale(m);
                     err5 += (e5 / sk).powi(2);
                     err3 += (e3 / sk).powi(2);
@@ -190,9 +197,9 @@ impl<T: Tableau, const N: usize> Stepper<T, N> {
             ErrorEstimate::Single { e } => {
                 // The estimate uses f(t + h, y_new), the first stage of the next step.
                 let s = p.stages;
-                rhs.eval(t + h, y_new, &mut self.k[s * n..s * n + n])?;
-                sum_into::<N>(&self.k, e, ea);
-                let err: f64 = ea[..n].iter().enumerate().map(|(m, e)| (h * e / scale(m)).powi(2)).sum();
+                rhs.eval(t + h, y_new, &mut k[s * n..s * n + n])?;
+                sum_into::<N>(k, e, ea);
+                let err: f64 = ea.iter().enumerate().map(|(m, e)| (h * e / scale(m)).powi(2)).sum();
                 (err / n as f64).sqrt()
             }
         })
