@@ -10,7 +10,7 @@ pub use motus_analysis::*;
 
 pub use crate::derivation::mass_matrix_may_couple;
 use crate::derivation::{Forms, largest_coupled_block};
-use motus_expr::{Expr, Symbol};
+use motus_expr::{Assumptions, Expr, Symbol};
 use motus_mechanics::{EquationsOfMotion, MassMatrixForm};
 use motus_model::{Model, ModelError};
 
@@ -34,18 +34,21 @@ fn initial_values(model: &Model) -> Vec<(Symbol, Expr)> {
 /// The system of a model and its explicit equations: the model's time, parameter values,
 /// assumptions and `[initial]` values.
 pub fn system(model: &Model, eom: &EquationsOfMotion) -> Result<System, AnalysisError> {
-    System::from_equations(
-        eom,
-        model.problem.time,
-        model.parameters.clone(),
-        model.problem.assumptions.clone(),
-        initial_values(model),
-    )
+    with_context(model, System::from_equations, eom)
 }
 
 /// The system of a model in the mass-matrix form `M(q, t) q'' = f(q, q', t)`.
 pub fn system_mass_matrix(model: &Model, form: &MassMatrixForm) -> Result<System, AnalysisError> {
-    System::from_mass_matrix(
+    with_context(model, System::from_mass_matrix, form)
+}
+
+/// A [`System`] constructor given the model's context (time, parameter values, assumptions,
+/// initial values), read here once for both forms.
+type FromForm<F> =
+    fn(&F, Symbol, Vec<(Symbol, f64)>, Assumptions, Vec<(Symbol, Expr)>) -> Result<System, AnalysisError>;
+
+fn with_context<F>(model: &Model, build: FromForm<F>, form: &F) -> Result<System, AnalysisError> {
+    build(
         form,
         model.problem.time,
         model.parameters.clone(),

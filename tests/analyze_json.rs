@@ -9,7 +9,7 @@
 mod common;
 
 use common::{bundled_models, p};
-use motus::analysis::format_number;
+use motus::analysis::{format_complex, format_number};
 use serde_json::Value;
 
 fn s(v: &Value) -> &str {
@@ -21,16 +21,6 @@ fn s(v: &Value) -> &str {
 fn same_expression(text: &str, json: &Value) -> bool {
     let j = s(json);
     text == j || p(text).equivalent(&p(j), &motus::expr::Assumptions::default())
-}
-
-fn complex(re: f64, im: f64) -> String {
-    if im == 0.0 {
-        format_number(re)
-    } else if im > 0.0 {
-        format!("{} + {}*i", format_number(re), format_number(im))
-    } else {
-        format!("{} - {}*i", format_number(re), format_number(-im))
-    }
 }
 
 fn rows(m: &Value) -> String {
@@ -52,6 +42,7 @@ enum Section {
     Response,
     FirstIntegral,
     Quadrature,
+    Separable,
     Notes,
 }
 
@@ -111,6 +102,17 @@ fn walk(model: &str, text: &str, json: &Value) -> usize {
                 "period by quadrature of (6.98c) (2*q*F has no elementary antiderivative):" => {
                     check(json["period_by_quadrature"].is_object(), "period_by_quadrature");
                     Section::Quadrature
+                }
+                b if b.starts_with("first integral (separable, ") => {
+                    let rest = &b["first integral (separable, ".len()..];
+                    let x = &rest[..rest.find("''").unwrap()];
+                    let si = &json["separable_integral"];
+                    check(s(&si["coordinate"]) == x, "separable_integral.coordinate");
+                    let header = format!(
+                        "first integral (separable, {x}'' = f({x})*g({x}')): integral({x}'/g({x}'), {x}') = integral(f({x}), {x}) + C, H({x}') = Phi({x}) + C:"
+                    );
+                    check(b == header, "the separable header");
+                    Section::Separable
                 }
                 b if b.starts_with("first integral (6.98c), q(") => {
                     let rest = &b["first integral (6.98c), q(".len()..];
@@ -199,7 +201,7 @@ fn walk(model: &str, text: &str, json: &Value) -> usize {
                         .as_array()
                         .unwrap()
                         .iter()
-                        .map(|z| complex(z[0].as_f64().unwrap(), z[1].as_f64().unwrap()))
+                        .map(|z| format_complex(z[0].as_f64().unwrap(), z[1].as_f64().unwrap()))
                         .collect();
                     check(json.join(", ") == ev, "eigenvalues");
                 } else if let Some(n) = body.strip_prefix("note: ") {
@@ -367,6 +369,32 @@ fn walk(model: &str, text: &str, json: &Value) -> usize {
                 };
                 check(ok, "period_by_quadrature");
             }
+            Section::Separable if indent == 2 => {
+                let si = &json["separable_integral"];
+                let ok = if let Some(rest) = body.strip_prefix("f = ") {
+                    let (f, rest) = rest.split_once(", g = ").unwrap();
+                    let (g, c) = rest.rsplit_once(", C = ").unwrap();
+                    s(&si["f"]) == f && s(&si["g"]) == g && s(&si["constant"]) == c
+                } else if let Some(tp) = body.strip_prefix("turning points: ") {
+                    let t = si["turning_points"].as_array().unwrap();
+                    let x = s(&si["coordinate"]);
+                    tp == format!(
+                        "{x} = {}, {x} = {}",
+                        format_number(t[0].as_f64().unwrap()),
+                        format_number(t[1].as_f64().unwrap())
+                    )
+                } else if let Some(tau) = body.strip_prefix("period (6.99g): tau = ") {
+                    format_number(si["period"].as_f64().unwrap()) == tau
+                } else if let Some(why) = body.strip_prefix("period: none (") {
+                    s(&si["no_period"]) == &why[..why.len() - 1]
+                } else if let Some(relation) = body.strip_suffix(" + C") {
+                    let (h, phi) = relation.split_once(" = ").unwrap();
+                    s(&si["h"]) == h && s(&si["phi"]) == phi
+                } else {
+                    fail(line, "an unknown separable-integral item")
+                };
+                check(ok, "separable_integral");
+            }
             Section::Notes if indent == 2 => {
                 check(json["notes"].as_array().unwrap().iter().any(|n| s(n) == body), "notes");
             }
@@ -419,6 +447,7 @@ fn every_text_item_is_in_the_json() {
         "forced response of ",
         "turning points: ",
         "period (6.99g)",
+        "first integral (separable, ",
         "notes:",
         "exists if: ",
         "when: ",

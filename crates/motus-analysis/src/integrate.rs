@@ -284,6 +284,7 @@ fn derivative_divides(
         let u_normal = norm.normal_expr(&u);
         let minus_u = norm.normal_expr(&-&u);
         let big_u = Expr::sym(fresh);
+        let ratio = expanded_powers(norm, &ratio, &u, &big_u, x);
         let in_u = replace(&replace(&replace(&ratio, &u, &big_u), &u_normal, &big_u), &minus_u, &-&big_u);
         let in_u = norm.normal_expr(&in_u);
         if in_u.contains(x) {
@@ -294,6 +295,42 @@ fn derivative_divides(
         }
     }
     None
+}
+
+/// `e` with each factor that is a constant times an integer power of `u`, `(c*u^m)^n` with a
+/// polynomial base of `m` times `u`'s degree, written `c^n*U^(m*n)`: the normal form expands
+/// `u^m` (`(c^2 - v^2)^(-3/2)` is `sqrt(c^2 - v^2)/(c^4 - 2*c^2*v^2 + v^4)`), which the
+/// substitution `U = u` must see as a power of `U`.
+fn expanded_powers(norm: &mut Normalizer<'_>, e: &Expr, u: &Expr, big_u: &Expr, x: Symbol) -> Expr {
+    let Some(du) = polynomial_degree(u, x).filter(|d| *d > 0) else { return e.clone() };
+    let factors: Vec<Expr> = match e.kind() {
+        Kind::Mul(fs) => fs.to_vec(),
+        _ => vec![e.clone()],
+    };
+    let mapped = factors
+        .into_iter()
+        .map(|factor| {
+            let (base, n) = match factor.kind() {
+                Kind::Pow(b, n) => (b.clone(), rational(n)),
+                _ => (factor.clone(), Some(BigRational::from_integer(1.into()))),
+            };
+            let Some(n) = n.filter(|n| n.is_integer()).and_then(|n| i64::try_from(n.to_integer()).ok())
+            else {
+                return factor;
+            };
+            let Some(db) = polynomial_degree(&base, x) else { return factor };
+            if base == *u || db == 0 || db % du != 0 {
+                return factor;
+            }
+            let m = db / du;
+            let c = norm.normal_expr(&(&base / Expr::powi(u.clone(), m as i64)));
+            if c.contains(x) {
+                return factor;
+            }
+            Expr::powi(c, n) * Expr::powi(big_u.clone(), m as i64 * n)
+        })
+        .collect();
+    Expr::mul(mapped)
 }
 
 /// An integrating factor `exp(∫h dx)` as a product `Π u_i^c_i` of the pieces of `h` (`x`, the

@@ -21,7 +21,9 @@
 //!    forcing: `H`, `λ`, the magnification, `ξ*`, `α*`, `T_R` of §6.12.
 //! 5. the **first integral** ([`first_integral()`]) of one autonomous coordinate
 //!    `x'' = F(x) + G(x)*x'^2` (6.98a)–(6.98d) in closed form, the turning points and the
-//!    period (6.99g) for the initial state ([`quadrature`]).
+//!    period (6.99g) for the initial state ([`quadrature`]); where `x''` is not of that form
+//!    but a product `f(x)*g(x')`, the separable first integral `H(x') = Φ(x) + C`
+//!    ([`separable_first_integral`]) with its turning points and period.
 //!
 //! ## Symbolic first, numbers where a decision needs them
 //!
@@ -51,6 +53,7 @@ mod poly;
 pub mod quadrature;
 mod report;
 mod response;
+mod separable;
 mod sign;
 pub mod spectrum;
 mod stability;
@@ -63,7 +66,9 @@ pub use equilibria::{Value, format_number};
 pub use error::AnalysisError;
 pub use first_integral::{FirstIntegral, Oscillation, first_integral, period_by_quadrature};
 pub use integrate::antiderivative;
+pub use report::format_complex;
 pub use response::ForcedResponse;
+pub use separable::{SeparableIntegral, separable_first_integral};
 pub use sign::{Condition, Constraint, Relation, Sign};
 pub use stability::{Class, classify};
 pub use system::{System, number};
@@ -140,6 +145,9 @@ pub struct Analysis {
     /// The turning points and the period (6.99g) by quadrature of the energy relation, when
     /// `2*q*F` has no elementary antiderivative ([`period_by_quadrature`]); `Err`: why not.
     pub period_by_quadrature: Option<Result<Oscillation, String>>,
+    /// The separable first integral `H(x') = Φ(x) + C` of `x'' = f(x)*g(x')`, when (6.98a)
+    /// does not apply and it does ([`separable_first_integral`]).
+    pub separable_integral: Option<SeparableIntegral>,
     /// What could not be done and why, what was done numerically.
     pub notes: Vec<String>,
     /// The names the text gives the chapter's `α`, `β` of (6.102): `alpha`, `beta`, or with a
@@ -175,6 +183,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
             response: None,
             first_integral: None,
             period_by_quadrature: None,
+            separable_integral: None,
             notes: vec![
                 "no free coordinate: the motion is prescribed (only the reactions are solved for), so there is nothing to analyse"
                     .to_owned(),
@@ -222,7 +231,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
     }
     // closed forms, the forced response and first integrals read explicit equations
     // `q'' = f`; the mass-matrix form is kept for coupled chains, which are nonlinear
-    let (closed, response, first_integral, by_quadrature) = if sys.mass_matrix.is_some() {
+    let (closed, response, first_integral, by_quadrature, separable) = if sys.mass_matrix.is_some() {
         notes.push(
             "no closed form: the equations are in the mass-matrix form M*q'' = f (coupled accelerations), which the closed forms do not solve"
                 .to_owned(),
@@ -234,6 +243,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
                 Err("the equations are in the mass-matrix form (several coupled coordinates)".to_owned())
             }),
             None,
+            None,
         )
     } else {
         let closed = match closed_form(&sys) {
@@ -244,13 +254,20 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
             }
         };
         let response = response::forced_response(&mut ctx);
-        let first_integral = match first_integral(&sys) {
-            Ok(fi) => Some(Ok(fi)),
-            Err(why) => options.period.then_some(Err(why)),
+        let (first_integral, separable) = match first_integral(&sys) {
+            Ok(fi) => (Some(Ok(fi)), None),
+            // (6.98a) first, so its models keep their report; the separable form after
+            Err(why) => match separable_first_integral(&sys) {
+                Ok(s) => (None, Some(s)),
+                Err(separable_why) => (options.period.then(|| Err(neither(&why, &separable_why))), None),
+            },
         };
-        let by_quadrature =
-            if matches!(first_integral, Some(Ok(_))) { None } else { period_by_quadrature(&sys) };
-        (closed, response, first_integral, by_quadrature)
+        let by_quadrature = if matches!(first_integral, Some(Ok(_))) || separable.is_some() {
+            None
+        } else {
+            period_by_quadrature(&sys)
+        };
+        (closed, response, first_integral, by_quadrature, separable)
     };
     let mut names = closed_form::Names::new(&ctx);
     let alpha_beta_names = (names.fresh("alpha"), names.fresh("beta"));
@@ -261,6 +278,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
         response,
         first_integral,
         period_by_quadrature: by_quadrature,
+        separable_integral: separable,
         notes,
         alpha_beta_names,
     })
@@ -301,6 +319,18 @@ pub fn linearized(system: &System, point: &[(Symbol, Expr)]) -> Result<System, A
 /// A switched force (issue 15 item 4) is refused: a closed form or a linearisation holds on one
 /// side of the switch only. (`sign` and `abs` are split into their cases by the equilibrium
 /// search instead.)
+/// Why neither first integral applies, in one line: (6.98a)'s reason alone where the separable
+/// form fails for the same one (time, several coordinates).
+fn neither(why: &str, separable_why: &str) -> String {
+    if separable_why.contains("depends on `")
+        || separable_why.starts_with("a separable first integral is formed")
+    {
+        why.to_owned()
+    } else {
+        format!("{why}; {separable_why}: no first integral of these forms found")
+    }
+}
+
 fn refuse_switched(system: &System) -> Result<(), AnalysisError> {
     use motus_expr::{Func, Kind};
     let rows = system.mass_matrix.iter().flatten().flatten();

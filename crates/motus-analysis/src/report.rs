@@ -16,7 +16,9 @@
 //! frequencies separated by `, `. `first_integral` (one autonomous coordinate, (6.98c)):
 //! `{"coordinate", "factor": q, "p", "v_squared", "turning_points": [a, b]|null,
 //! "period": tau|null, "no_period": "<why>"|null}|null`; `no_first_integral`: why there is
-//! none, present only when asked for (`--period`). `notes` (last): the report's notes, as the
+//! none, present only when asked for (`--period`). `separable_integral` (only when (6.98a)
+//! does not apply and `x'' = f(x)*g(x')` does): `{"coordinate", "f", "g", "h": H, "phi": Phi,
+//! "constant": C, "turning_points", "period", "no_period"}` of `H(x') = Phi(x) + C`. `notes` (last): the report's notes, as the
 //! text prints them (a "not analysed: …" reason among them). An equilibrium also has
 //! `exists_if` (when it has a condition of existence) and `alpha_beta_names` (with `alpha`):
 //! everything the text prints is in the JSON (tests/analyze_json.rs walks the text).
@@ -80,22 +82,8 @@ struct JsonClosedFormDetails {
     with: Vec<JsonSubstitution>,
 }
 
-/// The names the text gives the response's quantities (`p`, `zeta`, `X_s`, …).
 #[derive(serde::Serialize)]
-struct JsonLabels {
-    natural_frequency: String,
-    damping_ratio: String,
-    forcing_frequency: String,
-    force_amplitude: String,
-    static_deflection: String,
-    frequency_ratio: String,
-    amplitude: String,
-    phase: String,
-    transmissibility: String,
-}
-
-#[derive(serde::Serialize)]
-struct JsonResponse {
+struct JsonResponse<'a> {
     coordinate: String,
     natural_frequency: String,
     damping_ratio: String,
@@ -117,8 +105,8 @@ struct JsonResponse {
     not_steady: Option<&'static str>,
     /// Whether the natural frequency is real (the text prints none otherwise).
     real_natural_frequency: bool,
-    /// The names the text gives the quantities above.
-    names: JsonLabels,
+    /// The names the text gives the quantities above (`p`, `zeta`, `X_s`, …).
+    names: &'a crate::response::Labels,
 }
 
 #[derive(serde::Serialize)]
@@ -146,6 +134,20 @@ struct JsonFirstIntegral {
     no_period: Option<String>,
 }
 
+/// The separable first integral `H(x') = Phi(x) + C` of `x'' = f(x)*g(x')`.
+#[derive(serde::Serialize)]
+struct JsonSeparable {
+    coordinate: String,
+    f: String,
+    g: String,
+    h: String,
+    phi: String,
+    constant: String,
+    turning_points: Option<[f64; 2]>,
+    period: Option<f64>,
+    no_period: Option<String>,
+}
+
 /// The period by quadrature when `2*q*F` has no elementary antiderivative.
 #[derive(serde::Serialize)]
 struct JsonQuadrature {
@@ -155,18 +157,20 @@ struct JsonQuadrature {
 }
 
 #[derive(serde::Serialize)]
-struct JsonAnalysis {
+struct JsonAnalysis<'a> {
     equilibria: Vec<JsonEquilibrium>,
     closed_form: Option<BTreeMap<String, String>>,
     named: Option<JsonNamed>,
     #[serde(skip_serializing_if = "Option::is_none")]
     closed_form_details: Option<JsonClosedFormDetails>,
-    response: Option<JsonResponse>,
+    response: Option<JsonResponse<'a>>,
     first_integral: Option<JsonFirstIntegral>,
     #[serde(skip_serializing_if = "Option::is_none")]
     no_first_integral: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     period_by_quadrature: Option<JsonQuadrature>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    separable_integral: Option<JsonSeparable>,
     /// The report's notes (what could not be done and why).
     notes: Vec<String>,
 }
@@ -191,7 +195,7 @@ fn frequency(e: &Equilibrium) -> Option<String> {
 }
 
 impl Analysis {
-    fn json(&self) -> JsonAnalysis {
+    fn json(&self) -> JsonAnalysis<'_> {
         let equilibria = self
             .equilibria
             .iter()
@@ -275,17 +279,7 @@ impl Analysis {
             not_steady: (r.class == Some(Class::Unstable))
                 .then_some("not a steady state: the free motion is unstable"),
             real_natural_frequency: r.real_natural_frequency,
-            names: JsonLabels {
-                natural_frequency: r.labels.natural_frequency.clone(),
-                damping_ratio: r.labels.damping_ratio.clone(),
-                forcing_frequency: r.labels.forcing_frequency.clone(),
-                force_amplitude: r.labels.force_amplitude.clone(),
-                static_deflection: r.labels.static_deflection.clone(),
-                frequency_ratio: r.labels.frequency_ratio.clone(),
-                amplitude: r.labels.amplitude.clone(),
-                phase: r.labels.phase.clone(),
-                transmissibility: r.labels.transmissibility.clone(),
-            },
+            names: &r.labels,
         });
         let (first_integral, no_first_integral) = match &self.first_integral {
             None => (None, None),
@@ -308,6 +302,17 @@ impl Analysis {
             period: m.as_ref().ok().map(|m| m.period),
             no_period: m.as_ref().err().cloned(),
         });
+        let separable_integral = self.separable_integral.as_ref().map(|si| JsonSeparable {
+            coordinate: si.coordinate.to_string(),
+            f: si.f.to_string(),
+            g: si.g.to_string(),
+            h: si.h.to_string(),
+            phi: si.phi.to_string(),
+            constant: si.constant.to_string(),
+            turning_points: si.motion.as_ref().ok().map(|m| [m.turning_points.0, m.turning_points.1]),
+            period: si.motion.as_ref().ok().map(|m| m.period),
+            no_period: si.motion.as_ref().err().cloned(),
+        });
         let notes = self.notes.clone();
         JsonAnalysis {
             equilibria,
@@ -318,6 +323,7 @@ impl Analysis {
             first_integral,
             no_first_integral,
             period_by_quadrature,
+            separable_integral,
             notes,
         }
     }
@@ -377,7 +383,7 @@ impl Analysis {
                 (None, _) => {}
             }
             if !e.eigenvalues.is_empty() {
-                let ev: Vec<String> = e.eigenvalues.iter().map(|z| complex(z.re, z.im)).collect();
+                let ev: Vec<String> = e.eigenvalues.iter().map(|z| format_complex(z.re, z.im)).collect();
                 writeln!(s, "    eigenvalues: {}", ev.join(", "))?;
             }
             for n in &e.notes {
@@ -439,32 +445,23 @@ impl Analysis {
                 if !fi.factor.is_one() {
                     writeln!(s, "  q = {}, p = {}", fi.factor, fi.p)?;
                 }
-                match &fi.motion {
-                    Ok(m) => {
-                        let (a, b) = m.turning_points;
-                        writeln!(
-                            s,
-                            "  turning points: {x} = {}, {x} = {}",
-                            format_number(a),
-                            format_number(b)
-                        )?;
-                        writeln!(s, "  period (6.99g): tau = {}", format_number(m.period))?;
-                    }
-                    Err(why) => writeln!(s, "  period: none ({why})")?,
-                }
+                write_motion(s, &x.to_string(), &fi.motion)?;
             }
+        }
+        if let Some(si) = &self.separable_integral {
+            let x = si.coordinate;
+            writeln!(
+                s,
+                "first integral (separable, {x}'' = f({x})*g({x}')): integral({x}'/g({x}'), {x}') = integral(f({x}), {x}) + C, H({x}') = Phi({x}) + C:"
+            )?;
+            writeln!(s, "  {} = {} + C", si.h, si.phi)?;
+            writeln!(s, "  f = {}, g = {}, C = {}", si.f, si.g, si.constant)?;
+            write_motion(s, &x.to_string(), &si.motion)?;
         }
         if let Some(m) = &self.period_by_quadrature {
             let x = self.coordinates.first().map(ToString::to_string).unwrap_or_default();
             writeln!(s, "period by quadrature of (6.98c) (2*q*F has no elementary antiderivative):")?;
-            match m {
-                Ok(m) => {
-                    let (a, b) = m.turning_points;
-                    writeln!(s, "  turning points: {x} = {}, {x} = {}", format_number(a), format_number(b))?;
-                    writeln!(s, "  period (6.99g): tau = {}", format_number(m.period))?;
-                }
-                Err(why) => writeln!(s, "  period: none ({why})")?,
-            }
+            write_motion(s, &x, m)?;
         }
         if !self.notes.is_empty() {
             writeln!(s, "notes:")?;
@@ -538,7 +535,20 @@ impl Analysis {
     }
 }
 
-fn complex(re: f64, im: f64) -> String {
+/// The turning points and the period of a first integral, or why there are none.
+fn write_motion(s: &mut String, x: &str, motion: &Result<crate::Oscillation, String>) -> std::fmt::Result {
+    match motion {
+        Ok(m) => {
+            let (a, b) = m.turning_points;
+            writeln!(s, "  turning points: {x} = {}, {x} = {}", format_number(a), format_number(b))?;
+            writeln!(s, "  period (6.99g): tau = {}", format_number(m.period))
+        }
+        Err(why) => writeln!(s, "  period: none ({why})"),
+    }
+}
+
+/// A complex number as the report prints an eigenvalue: `re`, `re + im*i` or `re - |im|*i`.
+pub fn format_complex(re: f64, im: f64) -> String {
     if im == 0.0 {
         format_number(re)
     } else if im > 0.0 {

@@ -69,8 +69,8 @@ pub struct ForcedResponse {
     pub steady_state_named: Option<String>,
 }
 
-/// The printed names of a forced response's quantities.
-#[derive(Clone, Debug)]
+/// The printed names of a forced response's quantities (the JSON's `response.names`).
+#[derive(Clone, Debug, serde::Serialize)]
 pub struct Labels {
     pub natural_frequency: String,
     pub damping_ratio: String,
