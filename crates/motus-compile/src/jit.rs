@@ -14,19 +14,26 @@
 //! helper of this crate that applies [`Op::apply`], the interpreter's own definition, so
 //! native code and interpreter agree bit for bit (Cranelift never reassociates or contracts
 //! floating-point arithmetic). The slices' lengths are checked before every call.
+//!
+//! A `sin` and a `cos` of one value are one call of [`sin_cos`], which the Rust compiler makes
+//! one `sincos` where the platform has one, as in the interpreter: one call where there were
+//! two (the spherical pendulum's and Foucault's angles).
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::sync::Mutex;
 
 use cranelift_codegen::ir::condcodes::FloatCC;
-use cranelift_codegen::ir::{AbiParam, FuncRef, InstBuilder, MemFlagsData, Signature, UserFuncName, types};
+use cranelift_codegen::ir::{
+    AbiParam, FuncRef, InstBuilder, MemFlagsData, Signature, StackSlotData, StackSlotKind, UserFuncName,
+    types,
+};
 use cranelift_codegen::settings::{self, Configurable};
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_jit::{JITBuilder, JITModule};
 use cranelift_module::{FuncId, Linkage, Module, default_libcall_names};
 
 use crate::CompileError;
-use crate::tape::{Op, Tape};
+use crate::tape::{Instr, Op, Tape};
 
 type PreludeEntry = unsafe extern "C" fn(*const f64, *mut f64);
 type BodyEntry = unsafe extern "C" fn(f64, *const f64, *const f64, *const f64, *mut f64);
@@ -40,6 +47,8 @@ pub struct JitTape {
     n_states: usize,
     n_params: usize,
     n_outputs: usize,
+    /// Number of calls of [`sin_cos`] in the prelude and the body.
+    n_sin_cos: usize,
     /// Owns the code's memory, freed on drop; never used otherwise (the `Mutex` only makes the
     /// `Send` module `Sync`, it is never locked).
     module: Mutex<Option<JITModule>>,
@@ -127,6 +136,39 @@ fn helper(op: Op) -> Option<(&'static str, *const u8)> {
     }
 }
 
+/// The symbol of [`sin_cos`].
+const SIN_COS: &str = "motus_sin_cos";
+
+/// `sin(x)` into `out[0]` and `cos(x)` into `out[1]` by [`Op::apply`], side by side, so that
+/// the compiler makes them one `sincos` call where the platform has one; glibc's gives the
+/// bits of its `sin` and `cos` (the interpreter's test `sin_cos_pairs_are_bit_identical`, and
+/// tests/jit_sin_cos.rs against the plain run of the tape).
+extern "C" fn sin_cos(x: f64, out: *mut f64) {
+    let (sin, cos) = (Op::Sin.apply(x, 0.0), Op::Cos.apply(x, 0.0));
+    // SAFETY: the native code passes the address of a stack slot of two `f64`
+    unsafe {
+        out.write(sin);
+        out.add(1).write(cos);
+    }
+}
+
+/// The operands of a block that it takes both the `sin` and the `cos` of, each as a value:
+/// its slot and the number of writes to that slot before it (the slots are reused).
+fn sin_cos_operands(instrs: &[Instr]) -> HashSet<(u32, u32)> {
+    let mut writes: HashMap<u32, u32> = HashMap::new();
+    let (mut sin, mut cos) = (HashSet::new(), HashSet::new());
+    for i in instrs {
+        let value = (i.a, writes.get(&i.a).copied().unwrap_or(0));
+        match i.op {
+            Op::Sin => sin.insert(value),
+            Op::Cos => cos.insert(value),
+            _ => false,
+        };
+        *writes.entry(i.dst).or_default() += 1;
+    }
+    sin.intersection(&cos).copied().collect()
+}
+
 /// Which function of a tape to define.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Part {
@@ -136,8 +178,13 @@ enum Part {
     Body,
 }
 
-/// Define one function of `tape` in `module`.
-fn define(module: &mut JITModule, name: &str, tape: &Tape, part: Part) -> Result<FuncId, CompileError> {
+/// Define one function of `tape` in `module`; its id and its number of [`sin_cos`] calls.
+fn define(
+    module: &mut JITModule,
+    name: &str,
+    tape: &Tape,
+    part: Part,
+) -> Result<(FuncId, usize), CompileError> {
     let ptr = module.target_config().pointer_type();
     let mut sig = module.make_signature();
     let params: &[_] = match part {
@@ -194,10 +241,54 @@ fn define(module: &mut JITModule, name: &str, tape: &Tape, part: Part) -> Result
         Part::Body => tape.instrs.clone(),
     };
     let mut helpers: HashMap<&'static str, FuncRef> = HashMap::new();
+    // a sin and a cos of one value: one call, its two results kept for the other
+    let paired = sin_cos_operands(&instrs);
+    let mut writes: HashMap<u32, u32> = HashMap::new();
+    let mut sin_cos_of = HashMap::new();
+    let mut sin_cos_slot = None;
     for i in &instrs {
         let a = get(&mut bcx, &mut values, i.a);
         let b = if i.op.arity() == 2 { get(&mut bcx, &mut values, i.b) } else { a };
+        let operand = (i.a, writes.get(&i.a).copied().unwrap_or(0));
+        *writes.entry(i.dst).or_default() += 1;
         let v = match i.op {
+            Op::Sin | Op::Cos if paired.contains(&operand) => {
+                let (sin, cos) = match sin_cos_of.get(&operand) {
+                    Some(pair) => *pair,
+                    None => {
+                        let fref = match helpers.get(SIN_COS) {
+                            Some(f) => *f,
+                            None => {
+                                let mut s = Signature::new(module.isa().default_call_conv());
+                                s.params.extend([AbiParam::new(types::F64), AbiParam::new(ptr)]);
+                                let fid = module
+                                    .declare_function(SIN_COS, Linkage::Import, &s)
+                                    .map_err(|e| jit_error("declare")(e.to_string()))?;
+                                let f = module.declare_func_in_func(fid, bcx.func);
+                                helpers.insert(SIN_COS, f);
+                                f
+                            }
+                        };
+                        let slot = *sin_cos_slot.get_or_insert_with(|| {
+                            // two f64, aligned to 8 bytes (2^3)
+                            bcx.create_sized_stack_slot(StackSlotData::new(
+                                StackSlotKind::ExplicitSlot,
+                                16,
+                                3,
+                            ))
+                        });
+                        let address = bcx.ins().stack_addr(ptr, slot, 0);
+                        bcx.ins().call(fref, &[a, address]);
+                        let pair = (
+                            bcx.ins().load(types::F64, flags, address, 0),
+                            bcx.ins().load(types::F64, flags, address, 8),
+                        );
+                        sin_cos_of.insert(operand, pair);
+                        pair
+                    }
+                };
+                if i.op == Op::Sin { sin } else { cos }
+            }
             Op::Add => bcx.ins().fadd(a, b),
             Op::Sub => bcx.ins().fsub(a, b),
             Op::Mul => bcx.ins().fmul(a, b),
@@ -266,7 +357,7 @@ fn define(module: &mut JITModule, name: &str, tape: &Tape, part: Part) -> Result
     bcx.finalize(module.target_config());
     module.define_function(id, &mut ctx).map_err(|e| jit_error("compile")(format!("{e:?}")))?;
     module.clear_context(&mut ctx);
-    Ok(id)
+    Ok((id, sin_cos_of.len()))
 }
 
 impl JitTape {
@@ -289,9 +380,10 @@ impl JitTape {
                 builder.symbol(name, address);
             }
         }
+        builder.symbol(SIN_COS, sin_cos as *const u8);
         let mut module = JITModule::new(builder);
-        let prelude = define(&mut module, "motus_prelude", tape, Part::Prelude)?;
-        let body = define(&mut module, "motus_body", tape, Part::Body)?;
+        let (prelude, prelude_sin_cos) = define(&mut module, "motus_prelude", tape, Part::Prelude)?;
+        let (body, body_sin_cos) = define(&mut module, "motus_body", tape, Part::Body)?;
         module.finalize_definitions().map_err(|e| jit_error("link")(e.to_string()))?;
         // SAFETY: each address is a function just defined with the matching signature in the
         // platform's default (C) calling convention.
@@ -308,8 +400,15 @@ impl JitTape {
             n_states: tape.n_states(),
             n_params: tape.n_parameters(),
             n_outputs: tape.n_outputs(),
+            n_sin_cos: prelude_sin_cos + body_sin_cos,
             module: Mutex::new(Some(module)),
         })
+    }
+
+    /// Number of calls of the helper that computes a `sin` and a `cos` of one value together,
+    /// in the prelude and the body (each stands for two of the tape's instructions).
+    pub fn sin_cos_calls(&self) -> usize {
+        self.n_sin_cos
     }
 
     /// Number of states, parameters and outputs.
