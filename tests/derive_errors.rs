@@ -401,14 +401,12 @@ fn error_simulate_settings_and_stop_conditions() {
             ("x' > 3".to_owned(), "x' - 3".to_owned(), false)
         ]
     );
+    // the comparison is due where the text ends
     let e = error(&format!("{base}stop_when = \"y\"\n"));
-    assert!(matches!(&e, ModelError::BadCondition { .. }), "{e:?}");
-    assert_eq!(at(&e), (13, 14));
+    assert!(matches!(&e, ModelError::Parse { .. }), "{e:?}");
+    assert_eq!(at(&e), (13, 15));
     let e = error(&format!("{base}stop_when = \"0 < y < 1\"\n"));
-    assert!(
-        matches!(&e, ModelError::BadCondition { message, .. } if message == "more than one comparison"),
-        "{e:?}"
-    );
+    assert!(e.to_string().contains("expected `and` or `or` between comparisons"), "{e:?}");
     let e = error(&format!("{base}stop_when = \"yy < 0\"\n"));
     assert!(matches!(&e, ModelError::UnknownSymbol { name, .. } if name == "yy"), "{e:?}");
     assert_eq!(at(&e), (13, 14));

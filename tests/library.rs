@@ -149,7 +149,7 @@ fn errors_keep_the_file_line_and_column() {
     assert!(e.to_string().starts_with("atol = -1: an absolute tolerance must be positive"), "{e}");
     // a stop condition that does not read names the setting, not a flag
     let e = Model::from_toml(PROJECTILE).unwrap().simulate(&Settings::default().stop_when("y")).unwrap_err();
-    assert!(e.to_string().starts_with("stop_when \"y\": no comparison"), "{e}");
+    assert!(e.to_string().starts_with("stop_when \"y\": expected a comparison"), "{e}");
 }
 
 /// The method and the engine are the caller's: Dopri5 on the interpreter and natively give

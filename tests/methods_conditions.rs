@@ -3,7 +3,8 @@
 //! pendulum's half period by the complete elliptic integral), and the located mistakes.
 
 use motus::{Model, Settings};
-use motus_model::{ConditionTree, ModelError, condition_tree, parse_model};
+use motus_expr::parse::{Ast, AstKind, Callee, comparison_sides, condition_inclusive, parse_condition};
+use motus_model::{ModelError, parse_model};
 
 mod common;
 use common::motus;
@@ -26,18 +27,17 @@ fn period(l: f64, g: f64, theta0: f64) -> f64 {
     4.0 * (l / g).sqrt() * elliptic_k((theta0 / 2.0).sin())
 }
 
-/// The comparisons' texts of a tree, with its shape: `or(a, and(b, c))`.
-fn shape(text: &str, t: &ConditionTree) -> String {
-    match t {
-        ConditionTree::Compare { lhs, op, rhs } => {
-            format!("{}{op}{}", text[lhs.clone()].trim(), text[rhs.clone()].trim())
+/// The comparisons' texts of a parsed condition, with its shape: `or(a<1, and(b>2, c<=3))`.
+fn shape(text: &str, c: &Ast) -> String {
+    if let Some((lhs, rhs, below, inclusive)) = comparison_sides(c) {
+        let op = [[">", ">="], ["<", "<="]][usize::from(below)][usize::from(inclusive)];
+        return format!("{}{op}{}", &text[lhs.span.start..lhs.span.end], &text[rhs.span.start..rhs.span.end]);
+    }
+    match &c.kind {
+        AstKind::Call { func: Callee::Func(join), args } => {
+            format!("{}({}, {})", join.name(), shape(text, &args[0]), shape(text, &args[1]))
         }
-        ConditionTree::And(parts) => {
-            format!("and({})", parts.iter().map(|p| shape(text, p)).collect::<Vec<_>>().join(", "))
-        }
-        ConditionTree::Or(parts) => {
-            format!("or({})", parts.iter().map(|p| shape(text, p)).collect::<Vec<_>>().join(", "))
-        }
+        other => panic!("not a condition: {other:?}"),
     }
 }
 
@@ -53,11 +53,11 @@ fn precedence_and_parentheses() {
         ("x_or < 1 and band > 0", "and(x_or<1, band>0)"),
     ];
     for (text, want) in cases {
-        let t = condition_tree(text).unwrap_or_else(|e| panic!("{text}: {e:?}"));
+        let t = parse_condition(text).unwrap_or_else(|e| panic!("{text}: {e:?}"));
         assert_eq!(shape(text, &t), want, "{text}");
     }
-    assert!(condition_tree("a <= 1 and b >= 2").unwrap().inclusive());
-    assert!(!condition_tree("a <= 1 and b > 2").unwrap().inclusive());
+    assert!(condition_inclusive(&parse_condition("a <= 1 and b >= 2").unwrap()));
+    assert!(!condition_inclusive(&parse_condition("a <= 1 and b > 2").unwrap()));
 }
 
 /// Released from rest at phi = 0.5, `phi < 0 and phi' > 0` first holds at the far turning
@@ -109,12 +109,13 @@ fn file_error(condition: &str) -> (ModelError, String) {
 #[test]
 fn mistakes_are_located() {
     let cases = [
-        ("phi < 0 and", "and", "`and` needs a comparison on each side"),
-        ("or phi < 0", "or", "`or` needs a comparison on each side"),
-        ("(phi < 0 or phi' > 0", "(", "without its `)`"),
-        ("phi < 0 and t", "t", "no comparison"),
-        ("phi < 0 < 1", "<", "more than one comparison"),
-        ("sin(phi < 0)", "<", "parentheses"),
+        ("phi < 0 and", "and", "a comparison on each side of `and`, found none after it"),
+        ("or phi < 0", "or", "a comparison on each side of `or`, found none before it"),
+        ("(phi < 0 or phi' > 0", "(", "unclosed parenthesis"),
+        // the comparison is due at the end
+        ("phi < 0 and t", "", "expected a comparison (`<`, `<=`, `>`, `>=`), found end of input"),
+        ("phi < 0 < 1", "<", "`and` or `or` between comparisons"),
+        ("sin(phi < 0)", "phi < 0", "a comparison (`<`) is not a value"),
     ];
     for (condition, at_want, message) in cases {
         let (e, at) = file_error(condition);
@@ -128,5 +129,5 @@ fn mistakes_are_located() {
     // the flag names the piece
     let (code, _, err) = motus(&["simulate", STOPS, "--stop-when", "phi < 0 or"]);
     assert_eq!(code, 1);
-    assert!(err.contains("`or` needs a comparison on each side (at `or`)"), "{err}");
+    assert!(err.contains("a comparison on each side of `or`, found none after it (at `or`)"), "{err}");
 }

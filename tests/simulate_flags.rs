@@ -44,7 +44,7 @@ fn stop_when_on_the_command_line_replaces_the_models() {
     assert_eq!(err, "error: --stop-when \"xx > 20\": `xx` is not a name of this model; did you mean `x`?\n");
     let (code, _, err) = motus(&["simulate", &model, "--stop-when", "x = 20"]);
     assert_eq!(code, 1);
-    assert!(err.contains("no comparison: write it as `lhs < rhs`"), "{err}");
+    assert!(err.contains("expected a comparison (`<`, `<=`, `>`, `>=`), found `=` (at `=`)"), "{err}");
     let (code, _, err) = motus(&["simulate", &model, "--stop-when", "1/(x - x) > 0"]);
     assert_eq!(code, 1, "{err}");
 }

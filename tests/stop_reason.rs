@@ -120,7 +120,7 @@ fn a_condition_is_read_by_the_expression_parser() {
     assert!((stepped - at_20).abs() < 1e-12 * at_20, "{stepped} vs {at_20}");
     // mistakes located in the condition's text, with the flag's name
     for (condition, expected) in [
-        ("y <", "ends where an expression is due"),
+        ("y <", "expected an expression, found end of input"),
         ("if(x > 20, y) < 0", "if"),
         ("y < 0 and", "--stop-when \"y < 0 and\""),
         ("sin(y < 0) > 1", "--stop-when"),

@@ -49,6 +49,19 @@ pub struct Plan {
     /// The states `q1, q1', …` and the `[outputs]`, as the rows give them.
     states: Vec<String>,
     outputs: Vec<String>,
+    /// The recorded conditions of every run (`--record-when`, else `[simulate]
+    /// record_when`), as written.
+    recorded: Vec<String>,
+}
+
+/// The crossings of one recorded condition in one run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Crossings {
+    /// How many times the condition became true.
+    pub count: usize,
+    /// The time of the first and of the last crossing (none when it never became true).
+    pub first: Option<f64>,
+    pub last: Option<f64>,
 }
 
 /// How one run ended, when it did not fail.
@@ -65,6 +78,8 @@ pub struct Outcome {
     pub max: Vec<f64>,
     /// The solver's accepted steps.
     pub steps: usize,
+    /// Each recorded condition's crossings, in the order of [`Plan::recorded`].
+    pub crossings: Vec<Crossings>,
 }
 
 /// One run of a sweep: its index, the values of the axes ([`Plan::names`]' order), and how it
@@ -124,6 +139,9 @@ impl Plan {
             .try_fold(samples, |n, g| n.checked_mul(g.values.len()))
             .filter(|n| *n > 0)
             .ok_or_else(|| Error::settings("the sweep has no runs, or more than this machine can count"))?;
+        // the recorded conditions, read (and checked) before any run
+        let (values, _) = base.values(model)?;
+        let recorded = values.record_when(model).iter().map(|c| c.text.clone()).collect();
         let mut plan = Plan {
             compiled: compiled.clone(),
             base,
@@ -134,6 +152,7 @@ impl Plan {
             len,
             states: Vec::new(),
             outputs: model.outputs.iter().map(|o| o.symbol.to_string()).collect(),
+            recorded,
         };
         let columns = plan.compiled.columns(&plan.settings(0))?;
         let dimension = columns.len() - 1 - plan.outputs.len() - plan.reaction_count(&columns);
@@ -177,6 +196,11 @@ impl Plan {
         &self.outputs
     }
 
+    /// The recorded conditions of [`Outcome::crossings`], as written.
+    pub fn recorded(&self) -> &[String] {
+        &self.recorded
+    }
+
     /// The values of run `index` (< [`len`](Plan::len)), in the order of [`names`](Plan::names).
     pub fn values(&self, index: usize) -> Vec<f64> {
         let (mut point, sample) = (index / self.samples, index % self.samples);
@@ -218,10 +242,25 @@ impl Plan {
                     min: sink.min,
                     max: sink.max,
                     steps: ended.stats.accepted,
+                    crossings: self.crossings(&ended.crossings),
                 }),
             },
         };
         Row { index, values: self.values(index), outcome }
+    }
+
+    /// Each recorded condition's count and first and last time among a run's `crossings`
+    /// (in time order, each with its condition's index).
+    fn crossings(&self, crossings: &[crate::Crossing]) -> Vec<Crossings> {
+        let mut out = vec![Crossings { count: 0, first: None, last: None }; self.recorded.len()];
+        for c in crossings {
+            if let Some(o) = out.get_mut(c.index) {
+                o.count += 1;
+                o.first = o.first.or(Some(c.t));
+                o.last = Some(c.t);
+            }
+        }
+        out
     }
 
     /// The runs of `range` (within `0..len`) on a pool of `jobs` threads, in index order: the

@@ -38,7 +38,7 @@ pub mod parse;
 pub use parse::{
     Ast, AstKind, BinOp, Callee, NumberProblem, Operand, ParseError, ParseErrorKind, SourceLines, Span,
     Substitution, UndefinedPart, check_divisors, check_divisors_real, check_divisors_where, parse, parse_ast,
-    vanishes,
+    parse_condition, vanishes,
 };
 
 #[cfg(any(test, feature = "proptest"))]

@@ -30,6 +30,8 @@
 //! - [`parse_ast`] reads an [`Ast`], which keeps the source shape and the byte [`Span`] of
 //!   every node, for later layers that report errors about parts of an expression ("unknown
 //!   symbol `q`" at the bytes of `q`): see [`Ast::symbols_with_spans`] and [`Ast::to_expr`].
+//! - [`parse_condition`] reads a condition standing alone (the language of `if`'s first
+//!   argument), and [`condition_value`] makes it one value whose sign says whether it holds.
 //! - Errors come back as a list of [`ParseError`]s (every independent mistake, up to a
 //!   limit), each with a [`ParseErrorKind`], a [`Span`], a [`message`](ParseError::message),
 //!   an optional [`hint`](ParseError::hint) and a rendered [`report`](ParseError::report)
@@ -40,6 +42,7 @@
 //! decimal exponents to ±100000 ([`ParseErrorKind::InvalidNumber`]).
 
 mod check;
+mod condition;
 mod lexer;
 mod parser;
 #[cfg(test)]
@@ -52,6 +55,7 @@ use std::ops::Range;
 use crate::{Expr, Func, Symbol};
 
 pub use check::{Substitution, check_divisors, check_divisors_real, check_divisors_where, vanishes};
+pub use condition::{comparison_sides, condition_inclusive, condition_value, parse_condition};
 pub use parser::MAX_DEPTH;
 
 /// A range of bytes of the source: `start..end`, `end` exclusive.
@@ -567,6 +571,9 @@ impl ParseError {
             ParseErrorKind::UnexpectedToken { expected, found } => {
                 if found == "`**`" {
                     "powers are written with `^`, as in `x^2`".to_owned()
+                } else if found == "`=`" {
+                    // only a condition reads `=` as a token (parse/condition.rs)
+                    "a condition is crossed, not met exactly: write `x > 1` or `x < 1`, not `x = 1`".to_owned()
                 } else if let Some(name) = expected.strip_prefix("`(` after the function name ") {
                     let bare = name.trim_matches('`');
                     format!("{name} is a function: call it as `{bare}(…)`")

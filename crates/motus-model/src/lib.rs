@@ -29,13 +29,15 @@
 //! Expressions in the file keep their place: the spans of every [`motus_expr::Ast`] of the
 //! model (in [`Force::expr`](motus_mechanics::Force)) are byte offsets into the model file.
 
+mod condition;
 mod error;
 mod read;
 pub mod units;
 
+pub use condition::ConditionError;
 pub use error::{ModelError, SourceFile};
 pub use motus_mechanics;
-pub use read::{ConditionError, ConditionTree, Setting, SimulateSettings, condition_tree};
+pub use read::{Setting, SimulateSettings};
 
 use motus_expr::{Expr, Span, Symbol};
 use motus_mechanics::{

@@ -16,7 +16,7 @@ mod settings;
 mod simulate;
 
 pub(crate) use constraints::check_at_start;
-pub use settings::{ConditionError, ConditionTree, Setting, SimulateSettings, condition_tree};
+pub use settings::{Setting, SimulateSettings};
 
 use motus_expr::{Assumptions, Ast, AstKind, Span, Symbol, check_divisors, check_divisors_where, parse_ast};
 use motus_mechanics::forces::ALL_BASIS_NAMES;

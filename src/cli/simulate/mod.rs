@@ -152,9 +152,10 @@ fn settings_of(args: &SimulateArgs) -> anyhow::Result<crate::Settings> {
     } else {
         None
     };
-    let settings = settings_of_flags(&RunFlags {
+    settings_of_flags(&RunFlags {
         set: &args.set,
         stop_when: &args.stop_when,
+        record_when: &args.record_when,
         t0: args.t0,
         t_end: args.t_end,
         dt: args.dt,
@@ -163,14 +164,14 @@ fn settings_of(args: &SimulateArgs) -> anyhow::Result<crate::Settings> {
         method: args.method.as_deref(),
         max_steps: args.max_steps,
         native,
-    })?;
-    Ok(args.record_when.iter().fold(settings, |s, c| s.record_when(c.as_str())))
+    })
 }
 
 /// The run-settings flags `simulate` and `sweep` share, as given.
 pub(crate) struct RunFlags<'a> {
     pub(crate) set: &'a [String],
     pub(crate) stop_when: &'a [String],
+    pub(crate) record_when: &'a [String],
     pub(crate) t0: Option<f64>,
     pub(crate) t_end: Option<f64>,
     pub(crate) dt: Option<f64>,
@@ -198,6 +199,9 @@ pub(crate) fn settings_of_flags(flags: &RunFlags<'_>) -> anyhow::Result<crate::S
     }
     for c in flags.stop_when {
         s = s.stop_when(c.as_str());
+    }
+    for c in flags.record_when {
+        s = s.record_when(c.as_str());
     }
     let numbers = [
         (flags.t0, crate::Settings::t0 as fn(crate::Settings, f64) -> crate::Settings),

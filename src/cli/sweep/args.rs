@@ -76,6 +76,13 @@ pub struct SweepArgs {
     /// model's.
     #[arg(long, value_name = "CONDITION")]
     stop_when: Vec<String>,
+    /// A condition whose crossings each run records without stopping, as `motus simulate
+    /// --record-when` (`--record-when "phi' < 0"`); repeated for several; replaces the model's
+    /// `[simulate] record_when`. Each recorded condition K (from 1, in order) adds the columns
+    /// `crossings_K` (how many times it became true), `first_crossing_K` and
+    /// `last_crossing_K` (their times, empty when none); in JSON Lines, `"crossings"`.
+    #[arg(long, value_name = "CONDITION")]
+    record_when: Vec<String>,
     /// The form integrated, as `motus simulate --form`: auto, explicit or mass-matrix.
     #[arg(long, value_parser = form_arg, default_value = "auto")]
     pub(super) form: crate::Form,
@@ -100,6 +107,7 @@ pub(super) fn settings_of(args: &SweepArgs) -> anyhow::Result<crate::Settings> {
     crate::cli::simulate::settings_of_flags(&crate::cli::simulate::RunFlags {
         set: &args.set,
         stop_when: &args.stop_when,
+        record_when: &args.record_when,
         t0: args.t0,
         t_end: args.t_end,
         dt: args.dt,

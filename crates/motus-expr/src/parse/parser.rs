@@ -80,6 +80,19 @@ impl<'s> Parser<'s> {
     /// The whole input: an expression and nothing after it.
     pub(crate) fn parse_all(&mut self) -> Ast {
         let parsed = self.sum();
+        self.end_of_input();
+        parsed.ast
+    }
+
+    /// The whole input as a condition (what `if` takes first) and nothing after it.
+    pub(crate) fn parse_condition_all(&mut self) -> Ast {
+        let parsed = self.condition();
+        self.end_of_input();
+        parsed.ast
+    }
+
+    /// Whatever is left after a complete expression or condition, reported once.
+    fn end_of_input(&mut self) {
         if !self.fatal && self.peek().tok != Tok::Eof {
             // Whatever is left cannot continue the expression (operators and stray `)` are
             // taken care of inside `sum`): report it once, as a whole.
@@ -88,7 +101,6 @@ impl<'s> Parser<'s> {
             let found = self.describe(&first);
             self.error(ParseErrorKind::TrailingInput { found }, Span::new(first.span.start, last_end));
         }
-        parsed.ast
     }
 
     // ----- tokens ------------------------------------------------------------------------
@@ -251,7 +263,7 @@ impl<'s> Parser<'s> {
     /// `or` directly inside it (not inside a nested group or call).
     fn group_is_condition(&self) -> bool {
         let mut nested = 0usize;
-        for t in &self.toks[self.pos..] {
+        for t in &self.toks[self.innermost_wrapper()..] {
             match t.tok {
                 Tok::LParen => nested += 1,
                 Tok::RParen if nested <= 1 => return false,
@@ -269,6 +281,38 @@ impl<'s> Parser<'s> {
             }
         }
         false
+    }
+
+    /// The position of the innermost of the groups that wrap only one another from the
+    /// current `(` on: the `(` of `(x < 1)` in `((x < 1))`, so that the group is a condition
+    /// when what they wrap is. (One pass: the closes of the leading run of `(`.)
+    fn innermost_wrapper(&self) -> usize {
+        let start = self.pos;
+        let run = self.toks[start..].iter().take_while(|t| t.tok == Tok::LParen).count();
+        // closes[j]: where the `(` at start + j closes
+        let mut closes = vec![usize::MAX; run];
+        let mut depth = 0usize;
+        for (i, t) in self.toks.iter().enumerate().skip(start) {
+            match t.tok {
+                Tok::LParen => depth += 1,
+                Tok::RParen if depth > 0 => {
+                    depth -= 1;
+                    if depth < run {
+                        closes[depth] = i;
+                    }
+                    if depth == 0 {
+                        break;
+                    }
+                }
+                Tok::Eof => break,
+                _ => {}
+            }
+        }
+        let mut inner = 0;
+        while inner + 1 < run && closes[inner + 1] != usize::MAX && closes[inner + 1] + 1 == closes[inner] {
+            inner += 1;
+        }
+        start + inner
     }
 
     /// Left-associative operators of binding strength `min` or more (1: `+ -`, 2: `* /`),
