@@ -21,7 +21,7 @@ pub fn parse_condition(src: &str) -> Result<Ast, Vec<ParseError>> {
         return Err(vec![ParseError { kind, span: Span::new(0, src.len()) }]);
     }
     if errors.is_empty()
-        && let Some(e) = join_without_side(src, &toks)
+        && let Some(e) = structure_error(src, &toks)
     {
         return Err(vec![e]);
     }
@@ -46,7 +46,7 @@ pub fn parse_condition(src: &str) -> Result<Ast, Vec<ParseError>> {
 /// A mistake of the condition's structure, at its token: an unmatched parenthesis, or an
 /// `and`/`or` with nothing to join on one side (`y < 0 and`, `or y < 0`, `(and …`), which is
 /// what the parser's "found end of input" would be about.
-fn join_without_side(src: &str, toks: &[lexer::Token]) -> Option<ParseError> {
+fn structure_error(src: &str, toks: &[lexer::Token]) -> Option<ParseError> {
     use lexer::Tok;
     let word = |t: &lexer::Token| {
         let w = &src[t.span.start..t.span.end];
