@@ -15,7 +15,10 @@ use std::sync::Arc;
 /// mass-matrix runs do not hold switches, so such a form is refused rather than solved
 /// across its jumps (issue 15 item 4; `motus_compile::TapeBuilder::hold_switches` serves
 /// the explicit system).
-pub(crate) fn first_switch(form: &MassMatrixForm, parameters: &[motus_model::Parameter]) -> Option<motus_expr::Expr> {
+pub(crate) fn first_switch(
+    form: &MassMatrixForm,
+    parameters: &[motus_model::Parameter],
+) -> Option<motus_expr::Expr> {
     let rows = form.mass_matrix.iter().flatten().chain(&form.forcing);
     let mut found = None;
     for e in rows.chain(form.reactions.iter().map(|r| &r.expr)) {
