@@ -26,11 +26,28 @@ fn derive_counted(n: usize) -> (MassMatrixForm, u64, u64) {
     (form, simplifications() - calls, term_work() - work)
 }
 
-/// One simplification per distinct value: the upper triangle of the symmetric `M`
-/// (n (n + 1) / 2 entries), each entry of `f` and each tension (n each). Simplifying every
-/// entry of `M` (as before the memo of mass_matrix.rs) is n^2 + 2 n: 80 at n = 8, not 52.
+/// The pieces the simplifier sees for the n-link pendulum (crates/motus-mechanics/src/mass_matrix/kernels.rs):
+/// one per distinct entry of the symmetric `M` (its upper triangle, n (n + 1) / 2 entries), and
+/// for each entry of `f` and each tension, one if its normal form has at most 24 terms
+/// (`WHOLE_MAX_TERMS`), else one per link (the row's own terms and each other link's). Terms,
+/// with `S_i = m_i + … + m_n` (|S_i| = n - i + 1): `f_j` has |S_j| (`g l_j m_i sin(phi_j)`) and
+/// 2 |S_max(j,k)| per other link k (`sin(phi_k - phi_j)` expanded); `T_j` has 2 |S_j| and
+/// 4 |S_max(j,k)| per other link (`phi_k''` and `phi_k'^2` terms).
+fn expected_simplifications(n: usize) -> u64 {
+    let s = |i: usize| n - i + 1;
+    let pieces = |terms: usize| if terms <= 24 { 1 } else { n };
+    let mut count = n * (n + 1) / 2;
+    for j in 1..=n {
+        let others = |per: usize| (1..=n).filter(|k| *k != j).map(|k| per * s(j.max(k))).sum::<usize>();
+        count += pieces(s(j) + others(2)) + pieces(2 * s(j) + others(4));
+    }
+    count as u64
+}
+
+/// One simplification per distinct piece: simplifying every entry of `M` (as before the memo
+/// of mass_matrix.rs) would add the n (n - 1) / 2 entries below the diagonal (28 at n = 8).
 #[test]
-fn the_8_link_pendulum_simplifies_each_distinct_value_once() {
+fn the_8_link_pendulum_simplifies_each_distinct_piece_once() {
     let n = 8;
     let (form, calls, _) = derive_counted(n);
     assert_eq!(form.mass_matrix.len(), n);
@@ -40,7 +57,7 @@ fn the_8_link_pendulum_simplifies_each_distinct_value_once() {
             assert_eq!(form.mass_matrix[j][k], form.mass_matrix[k][j], "M_{j}{k}");
         }
     }
-    assert_eq!(calls, (n * (n + 1) / 2 + 2 * n) as u64, "n = {n}: simplifications");
+    assert_eq!(calls, expected_simplifications(n), "n = {n}: simplifications");
 }
 
 /// Measured at 8 links: 121,122 term operations (load-independent). The budget leaves 25 % for
@@ -61,6 +78,6 @@ fn the_work_grows_at_most_as_n_to_the_4_from_8_to_16_links() {
     let (_, c8, w8) = derive_counted(8);
     let (_, c16, w16) = derive_counted(16);
     assert!(w16 <= 16 * w8, "8 to 16 links: {w8} to {w16} term operations");
-    assert_eq!(c16, 16 * 17 / 2 + 2 * 16, "n = 16: simplifications");
+    assert_eq!(c16, expected_simplifications(16), "n = 16: simplifications");
     assert!(c8 < c16);
 }

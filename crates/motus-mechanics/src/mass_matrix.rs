@@ -27,6 +27,7 @@ use crate::MechanicsError;
 use crate::dynamics::{Component, DeriveError, Problem, Reaction, newton_euler_components};
 use crate::relative_angles::written_relative_to;
 
+mod kernels;
 mod projection;
 mod rank;
 
@@ -130,16 +131,31 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
         match projection::project(problem, &mut nz, &rows, &free, reactions)? {
             Some(p) => {
                 let (matrix_rows, values) = &p.matrix_and_reactions;
-                // each entry of f and each reaction against the link of its row
-                let written =
-                    |nz: &mut Normalizer<'_>, v: &NormalForm, reference: Option<Symbol>| match reference {
-                        Some(r) => written_relative_to(nz, &v.to_expr(), r, &p.angles, &simplified),
-                        None => simplified(&v.to_expr()),
+                // each entry of f and each reaction against the link of its row, kernel by
+                // kernel when it is large (kernels.rs)
+                let written = |nz: &mut Normalizer<'_>, v: &NormalForm, reference: Option<Symbol>| {
+                    let mut write = |x: &Expr| match reference {
+                        Some(r) => written_relative_to(nz, x, r, &p.angles, &simplified),
+                        None => simplified(x),
                     };
-                let mass_matrix = matrix_rows
-                    .iter()
-                    .map(|(m, _)| m.iter().map(|e| simplified(&e.to_expr())).collect())
-                    .collect();
+                    kernels::written_by_kernel(&v.to_expr(), &free, reference, &mut write)
+                };
+                // M's entries without the e-graph when factoring leaves one product; `M_uv` and
+                // `M_vu` are one normal form, written once
+                let factored_cfg = Config { presentation: false, ..cfg.clone() };
+                let factored = |x: &Expr| simplify(x, &factored_cfg);
+                let mut entries: HashMap<Expr, Expr> = HashMap::new();
+                let mut entry = |nz: &mut Normalizer<'_>, e: &NormalForm| {
+                    let x = e.to_expr();
+                    if let Some(w) = entries.get(&x) {
+                        return w.clone();
+                    }
+                    let w = kernels::matrix_entry(nz, &x, &p.angles, &factored, &simplified);
+                    entries.insert(x, w.clone());
+                    w
+                };
+                let mass_matrix =
+                    matrix_rows.iter().map(|(m, _)| m.iter().map(|e| entry(&mut nz, e)).collect()).collect();
                 let forcing = matrix_rows
                     .iter()
                     .zip(&p.row_references)
