@@ -43,9 +43,9 @@ fn kinetic(chain: &NLink, phi: &[f64], rate: &[f64]) -> f64 {
 /// The chain's potential energy (gravity along the downward `x`).
 fn potential(chain: &NLink, phi: &[f64]) -> f64 {
     let (mut x, mut v) = (0.0, 0.0);
-    for i in 0..chain.n() {
-        x += chain.lengths[i] * phi[i].cos();
-        v -= chain.masses[i] * chain.g * x;
+    for ((l, m), q) in chain.lengths.iter().zip(&chain.masses).zip(phi) {
+        x += l * q.cos();
+        v -= m * chain.g * x;
     }
     v
 }
@@ -152,9 +152,9 @@ fn m_is_symmetric_and_m_f_match_a_numeric_lagrangian_for_2_to_6_links() {
             let m = lagrange_mass_matrix(&chain, &phi);
             let f = lagrange_forcing(&chain, &phi, &rate);
             for j in 0..n {
-                for k in 0..n {
+                for (k, want) in m[j].iter().enumerate() {
                     let got = eval(&form.mass_matrix[j][k], &v);
-                    close(got, m[j][k], &format!("n = {n}: M_{j}{k}"));
+                    close(got, *want, &format!("n = {n}: M_{j}{k}"));
                     close(got, eval(&form.mass_matrix[k][j], &v), &format!("n = {n}: M_{j}{k} = M_{k}{j}"));
                 }
                 close(eval(&form.forcing[j], &v), f[j], &format!("n = {n}: f_{j} at {phi:?}, {rate:?}"));
