@@ -18,6 +18,13 @@ use motus_model::{Model, ModelError};
 /// analysed: above it the report says so instead of working for minutes.
 pub const MAX_ANALYSED_OPERATIONS: usize = 2000;
 
+/// The most accelerations `M` may couple in an analysed mass-matrix form. The equilibrium
+/// search splits each angle difference into two branches (2^n candidates for n coupled links)
+/// and linearises at each: a 4-link pendulum takes seconds, a 6-link minutes, whatever the
+/// printed size (the n-link forms are short since the kernel grouping, so the size alone no
+/// longer stops a 10-link pendulum).
+pub const MAX_ANALYSED_COUPLED: usize = 4;
+
 /// The `[initial]` values of a model: an expression where the file writes one (symbolic), an
 /// exact number otherwise.
 fn initial_values(model: &Model) -> Vec<(Symbol, Expr)> {
@@ -104,8 +111,14 @@ pub(crate) fn choose_form_in(forms: &mut Forms<'_>) -> Result<AnalysedForm, Mode
     // (a form that fails falls back to the explicit solve, whose error is the one reported)
     if mass_matrix_may_couple(model)
         && let Ok(form) = forms.mass_matrix()
-        && largest_coupled_block(form) >= 2
+        && let coupled = largest_coupled_block(form)
+        && coupled >= 2
     {
+        if coupled > MAX_ANALYSED_COUPLED {
+            return Ok(AnalysedForm::Refused(format!(
+                "the equations are too large to analyse (M couples {coupled} accelerations, more than {MAX_ANALYSED_COUPLED}: the equilibrium search grows as 2^n in the coupled angles)"
+            )));
+        }
         let size: usize =
             form.mass_matrix.iter().flatten().chain(&form.forcing).map(Expr::operation_count).sum();
         if size > MAX_ANALYSED_OPERATIONS {

@@ -210,21 +210,25 @@ fn constrained_models_are_refused_with_the_reason() {
     }
 }
 
-/// The work is bounded: a model whose M and f are longer than the limit (the 10-link
-/// pendulum: the 4-link's are short enough since the projection route) gets "not analysed"
-/// and the sizes, instead of a long search.
+/// The work is bounded: a pendulum of more than 4 links (M couples all its accelerations;
+/// the equilibrium search has 2^n candidates) gets "not analysed" and the count, at once,
+/// instead of a search of minutes (a 5-link took 34 s in a release build, a 6-link over a
+/// minute, before this limit).
 #[test]
 fn a_large_chain_is_refused_with_its_size() {
     let dir = common::temp_dir::TempDir::new("analyze-linked", "large-chain");
-    let path = dir.write("ten-link.toml", &n_link::NLink::new(10).model());
-    let (code, out, err) = motus(&["analyze", &path]);
-    assert_eq!((code, err.as_str()), (0, ""));
-    let Some(rest) = out.strip_prefix("equilibria: not analysed: the equations are too large to analyse (")
-    else {
-        panic!("{out}")
-    };
-    let size: usize = rest.split(' ').next().unwrap().parse().expect("a size");
-    assert!(size > 2000, "{out}");
+    for n in [5, 10] {
+        let path = dir.write(&format!("{n}-link.toml"), &n_link::NLink::new(n).model());
+        let (code, out, err) = motus(&["analyze", &path]);
+        assert_eq!((code, err.as_str()), (0, ""));
+        assert_eq!(
+            out.trim_end(),
+            format!(
+                "equilibria: not analysed: the equations are too large to analyse (M couples {n} accelerations, more than 4: the equilibrium search grows as 2^n in the coupled angles)"
+            ),
+            "{out}"
+        );
+    }
 }
 
 /// What the text shows is in the JSON (issue 15 item 3): for each equilibrium its
