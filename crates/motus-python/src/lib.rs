@@ -56,6 +56,7 @@ struct RunOptions {
     max_steps: Option<usize>,
     max_step: Option<f64>,
     stop_when: Option<Vec<String>>,
+    record_when: Option<Vec<String>>,
     set: Option<Vec<(String, f64)>>,
     form: Option<String>,
     native: Option<bool>,
@@ -99,6 +100,9 @@ impl RunOptions {
         }
         for c in self.stop_when.iter().flatten() {
             s = s.stop_when(c.clone());
+        }
+        for c in self.record_when.iter().flatten() {
+            s = s.record_when(c.clone());
         }
         for (name, value) in self.set.iter().flatten() {
             s = s.set(name.clone(), *value);
@@ -208,7 +212,7 @@ impl PyModel {
     }
 
     /// The mean time of `n` runs of the Rust library's `simulate` alone (no Python objects):
-    /// the baseline of scripts/python-overhead.py.
+    /// the baseline of the overhead bench (crates/motus-python/bench/overhead.py).
     fn _simulate_seconds(&self, py: Python<'_>, options: RunOptions, n: usize) -> PyResult<f64> {
         let settings = options.settings()?;
         let model = self.inner.clone();
@@ -236,9 +240,11 @@ impl PyModel {
     }
 }
 
-/// A run as Python data: `stop`, `stats`, `drift` and the columns as NumPy arrays.
+/// A run as Python data: `stop`, `stats`, `drift`, the columns as NumPy arrays and the
+/// `crossings`.
 fn trajectory(py: Python<'_>, run: motus::Trajectory) -> PyResult<Bound<'_, PyDict>> {
     let out = PyDict::new(py);
+    out.set_item("crossings", crossings(py, &run)?)?;
     let stop = run.stop.as_ref().map(|s| (s.condition.clone(), s.index, s.t));
     out.set_item("stop", stop)?;
     let stats = PyDict::new(py);
@@ -250,6 +256,24 @@ fn trajectory(py: Python<'_>, run: motus::Trajectory) -> PyResult<Bound<'_, PyDi
     out.set_item("drift", run.drift)?;
     let columns = PyList::empty(py);
     for (name, values) in run.into_columns() {
+        columns.append((name, PyArray1::from_vec(py, values)))?;
+    }
+    out.set_item("columns", columns)?;
+    Ok(out)
+}
+
+/// The crossings of the recorded conditions (`record_when`), in time order: `condition` (the
+/// texts), `index` (among the run's recorded conditions) and the rows at the crossings as
+/// columns named as the trajectory's (`t` first), as NumPy arrays.
+fn crossings<'py>(py: Python<'py>, run: &motus::Trajectory) -> PyResult<Bound<'py, PyDict>> {
+    let found = run.crossings();
+    let out = PyDict::new(py);
+    out.set_item("condition", found.iter().map(|c| c.condition.as_str()).collect::<Vec<_>>())?;
+    let index: Vec<i64> = found.iter().map(|c| c.index as i64).collect();
+    out.set_item("index", PyArray1::from_vec(py, index))?;
+    let columns = PyList::empty(py);
+    for (j, name) in run.names().iter().enumerate() {
+        let values: Vec<f64> = found.iter().map(|c| c.values[j]).collect();
         columns.append((name, PyArray1::from_vec(py, values)))?;
     }
     out.set_item("columns", columns)?;

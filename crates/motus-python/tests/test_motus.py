@@ -244,22 +244,16 @@ def test_stop_when():
 
 
 # `motus analyze` and `Model::analyze` choose the same form (motus::analysis::choose_form); a model
-# they do not analyse ([constraints]) is a normal answer in both, the same "not analysed" document.
-# The other models' analyses take minutes each in a debug build, so the comparison runs on these.
-ANALYZED = ["damped-oscillator", "forced-oscillator", "pendulum-cylindrical", "spherical-pendulum", "slider-spring",
-            "bead-on-wire", "bead-hoop-implicit"]
-
-
-@pytest.mark.parametrize(
-    "path",
-    [ROOT / "examples" / f"{n}.toml" for n in ANALYZED],
-    ids=lambda p: p.stem,
-)
+# they do not analyse ([constraints]) is a normal answer in both, the same "not analysed" document,
+# and one the CLI refuses (non-zero exit) is a ModelError with the same diagnostic. Every bundled
+# example is compared: a model added to examples/ on which they disagree fails here.
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
 def test_analyze_equals_cli_json(motus_bin, path):
     code, out, err = cli(motus_bin, "analyze", "--format", "json", path)
     if code != 0:
-        with pytest.raises(motus.ModelError):
+        with pytest.raises(motus.ModelError) as raised:
             motus.load(path).analyze()
+        assert str(raised.value).strip() in err
         return
     assert motus.load(path).analyze() == json.loads(out)
 

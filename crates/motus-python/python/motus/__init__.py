@@ -19,7 +19,10 @@ import json as _json
 from . import _motus
 from ._motus import ModelError
 
-__all__ = ["ModelError", "Model", "Compiled", "Expression", "Equation", "Equations", "Result", "Sweep", "load", "from_toml", "sweep"]
+__all__ = [
+    "ModelError", "Model", "Compiled", "Expression", "Equation", "Equations", "Result", "Crossings", "Sweep", "load",
+    "from_toml", "sweep",
+]
 
 _RUN_KEYS = (
     "t0",
@@ -31,6 +34,7 @@ _RUN_KEYS = (
     "max_steps",
     "max_step",
     "stop_when",
+    "record_when",
     "set",
     "form",
     "native",
@@ -42,8 +46,9 @@ def _options(kwargs):
     if unknown:
         raise TypeError(f"unknown setting(s): {', '.join(sorted(unknown))}; expected {', '.join(_RUN_KEYS)}")
     options = {k: kwargs.get(k) for k in _RUN_KEYS}
-    if isinstance(options["stop_when"], str):
-        options["stop_when"] = [options["stop_when"]]
+    for key in ("stop_when", "record_when"):
+        if isinstance(options[key], str):
+            options[key] = [options[key]]
     if options["set"] is not None:
         options["set"] = [(str(k), float(v)) for k, v in dict(options["set"]).items()]
     return options
@@ -159,13 +164,51 @@ class Equations:
         return "$$\\begin{aligned}" + " \\\\ ".join(rows) + "\\end{aligned}$$"
 
 
-class Result:
-    """A simulated run: NumPy arrays by column name (``r["phi"]``, ``r["phi'"]``, ``r.t``),
-    ``r.stop`` (``(condition, index, t)`` or ``None``), ``r.stats``, ``r.to_pandas()``."""
+class Crossings:
+    """The crossings of a run's recorded conditions (``record_when``), in time order: NumPy
+    arrays by column name as the run's (``c.t``, ``c["phi"]``), ``c.index`` (each crossing's
+    condition among the recorded ones), ``c.condition`` (its text), ``c.to_pandas()`` (the
+    columns of ``motus simulate --crossings``: ``condition``, then the run's)."""
 
     def __init__(self, d):
         self.names = [n for n, _ in d["columns"]]
         self._columns = dict(d["columns"])
+        self.index = d["index"]
+        self.condition = list(d["condition"])
+
+    @property
+    def t(self):
+        return self._columns["t"]
+
+    def __getitem__(self, name):
+        try:
+            return self._columns[name]
+        except KeyError:
+            raise KeyError(f"no column {name!r}; the columns are {', '.join(self.names)}") from None
+
+    def __len__(self):
+        return len(self.condition)
+
+    def to_pandas(self):
+        """The crossings as a pandas DataFrame (pandas must be installed): ``condition``, then
+        the run's columns."""
+        import pandas
+
+        return pandas.DataFrame({"condition": self.condition, **{n: self._columns[n] for n in self.names}})
+
+    def __repr__(self):
+        return f"Crossings({len(self)} of {sorted(set(self.condition))})"
+
+
+class Result:
+    """A simulated run: NumPy arrays by column name (``r["phi"]``, ``r["phi'"]``, ``r.t``),
+    ``r.stop`` (``(condition, index, t)`` or ``None``), ``r.stats``, ``r.crossings`` (the
+    recorded conditions' crossings, :class:`Crossings`), ``r.to_pandas()``."""
+
+    def __init__(self, d):
+        self.names = [n for n, _ in d["columns"]]
+        self._columns = dict(d["columns"])
+        self.crossings = Crossings(d["crossings"])
         self.stop = d["stop"]
         self.stats = d["stats"]
         self.drift = d["drift"]
@@ -227,7 +270,8 @@ class Model:
 
     def simulate(self, **settings):
         """Solve: ``t_end``, ``t0``, ``dt``, ``rtol``, ``atol``, ``method``, ``max_steps``,
-        ``max_step``, ``stop_when`` (a condition or a list), ``set`` (a dict of parameter or
+        ``max_step``, ``stop_when`` (a condition or a list), ``record_when`` (a condition or a list
+        whose every crossing is recorded in ``Result.crossings``), ``set`` (a dict of parameter or
         initial values, ``"x'"`` for a rate), ``form``, ``native``; unset ones come from the
         model's ``[simulate]``, then motus's defaults."""
         return Result(self._native.simulate(_options(settings)))
