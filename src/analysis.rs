@@ -18,13 +18,6 @@ use motus_model::{Model, ModelError};
 /// analysed: above it the report says so instead of working for minutes.
 pub const MAX_ANALYSED_OPERATIONS: usize = 2000;
 
-/// The most accelerations `M` may couple in an analysed mass-matrix form. The equilibrium
-/// search splits each angle difference into two branches (2^n candidates for n coupled links)
-/// and linearises at each: a 4-link pendulum takes seconds, a 6-link minutes, whatever the
-/// printed size (the n-link forms are short since the kernel grouping, so the size alone no
-/// longer stops a 10-link pendulum).
-pub const MAX_ANALYSED_COUPLED: usize = 4;
-
 /// The `[initial]` values of a model: an expression where the file writes one (symbolic), an
 /// exact number otherwise.
 fn initial_values(model: &Model) -> Vec<(Symbol, Expr)> {
@@ -93,7 +86,8 @@ pub enum AnalysedForm {
 /// The form analysed (`motus analyze`, `linearize`, `report`, [`crate::Model::analyze`]):
 /// refused with implicit constraints (equilibria and stability must be taken on the
 /// constraint, which the analysis does not yet do) and above [`MAX_ANALYSED_OPERATIONS`]; the
-/// mass-matrix form where `M` couples accelerations; else the explicit solve. The mass-matrix
+/// mass-matrix form where `M` couples accelerations (refused when its equilibrium search
+/// finds more than [`MAX_EQUILIBRIUM_CANDIDATES`] candidates); else the explicit solve. The mass-matrix
 /// form is derived only where `M` may couple ([`mass_matrix_may_couple`]).
 pub fn choose_form(model: &Model) -> Result<AnalysedForm, ModelError> {
     choose_form_in(&mut Forms::new(model))
@@ -114,16 +108,20 @@ pub(crate) fn choose_form_in(forms: &mut Forms<'_>) -> Result<AnalysedForm, Mode
         && let coupled = largest_coupled_block(form)
         && coupled >= 2
     {
-        if coupled > MAX_ANALYSED_COUPLED {
-            return Ok(AnalysedForm::Refused(format!(
-                "the equations are too large to analyse (M couples {coupled} accelerations, more than {MAX_ANALYSED_COUPLED}: the equilibrium search grows as 2^n in the coupled angles)"
-            )));
-        }
         let size: usize =
             form.mass_matrix.iter().flatten().chain(&form.forcing).map(Expr::operation_count).sum();
         if size > MAX_ANALYSED_OPERATIONS {
             return Ok(AnalysedForm::Refused(format!(
                 "the equations are too large to analyse ({size} operations in M and f, more than {MAX_ANALYSED_OPERATIONS})"
+            )));
+        }
+        // the cost is a linearisation per candidate (2^n for n links): counted first, cheaply
+        if let Ok(sys) = system_mass_matrix(model, form)
+            && let found = equilibrium_candidates(&sys)
+            && found > MAX_EQUILIBRIUM_CANDIDATES
+        {
+            return Ok(AnalysedForm::Refused(format!(
+                "the search for equilibria finds more than {MAX_EQUILIBRIUM_CANDIDATES} candidates (it stopped at {found}; each is linearised, and the limit MAX_EQUILIBRIUM_CANDIDATES bounds that work): analyse a smaller model (fewer coupled angles: a chain of n links has 2^n candidates, so at most 6 links)"
             )));
         }
         return Ok(AnalysedForm::MassMatrix(form.clone()));

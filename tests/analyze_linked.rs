@@ -1,7 +1,8 @@
 //! `motus analyze` of linked and constrained systems (issue 13 item 4): the double and triple
 //! pendulum and the pendulum on a cart in the mass-matrix form `M q'' = f`, whose
 //! equilibria solve `f(q, 0) = 0` and whose linearisation there is `M(q_E)^-1` times `f`'s
-//! derivatives; models with implicit constraints refused with the reason; the size bound.
+//! derivatives; the n-link pendulum's 2^n equilibria; models with implicit constraints
+//! refused with the reason; the bounds on the work (candidates, size).
 //!
 //! Oracles: the linearised textbook equations, written by hand below, evaluated at the
 //! parameter values (and at other values through `--set`), against the matrices and
@@ -210,25 +211,112 @@ fn constrained_models_are_refused_with_the_reason() {
     }
 }
 
-/// The work is bounded: a pendulum of more than 4 links (M couples all its accelerations;
-/// the equilibrium search has 2^n candidates) gets "not analysed" and the count, at once,
-/// instead of a search of minutes (a 5-link took 34 s in a release build, a 6-link over a
-/// minute, before this limit).
+/// The n-link pendulum (tests/common/n_link.rs), for every n whose search stays within the
+/// limit (2^6 = 64 = MAX_EQUILIBRIUM_CANDIDATES): 2^n equilibria, every angle 0 or pi (at
+/// rest `f_j = -S_j g l_j sin(phi_j) = 0`, so phi_i in {0, pi} is the closed form), each sign
+/// pattern once, only the hanging one infinitesimally stable; the stiffness `d(q'')/dq` of
+/// each equals the central differences of the hand accelerations `M^-1 f` there.
 #[test]
-fn a_large_chain_is_refused_with_its_size() {
+fn n_link_pendulums_have_two_to_the_n_equilibria_only_the_hanging_one_stable() {
+    let dir = common::temp_dir::TempDir::new("analyze-linked", "n-link");
+    for n in 1..=6 {
+        let chain = n_link::NLink::new(n);
+        let path = dir.write(&format!("{n}-link.toml"), &chain.model());
+        let a = analysis(&[&path]);
+        let eqs = a["equilibria"].as_array().expect("equilibria");
+        assert_eq!(eqs.len(), 1 << n, "{n}-link: {a:#}");
+        let mut params: Vec<(String, f64)> = vec![("g".to_owned(), chain.g)];
+        for i in 0..n {
+            params.push((format!("m{}", i + 1), chain.masses[i]));
+            params.push((format!("l{}", i + 1), chain.lengths[i]));
+        }
+        let params: Vec<(&str, f64)> = params.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+        let mut patterns = Vec::new();
+        for e in eqs {
+            let cosines: Vec<f64> = (1..=n).map(|i| cosine_of(&e["values"][format!("phi{i}")])).collect();
+            let hanging = cosines.iter().all(|c| *c > 0.0);
+            let want_class = if hanging { "infinitesimally stable" } else { "unstable" };
+            assert_eq!(e["class"], want_class, "{n}-link at {cosines:?}");
+            // the oracle: d(phi'')/d(phi_k) by central differences of M^-1 f at rest
+            let at: Vec<f64> =
+                cosines.iter().map(|c| if *c > 0.0 { 0.0 } else { std::f64::consts::PI }).collect();
+            let k = matrix(&e["stiffness"], &params);
+            let h = 1e-5;
+            for col in 0..n {
+                let (mut up, mut down) = (at.clone(), at.clone());
+                up[col] += h;
+                down[col] -= h;
+                let (au, ad) =
+                    (chain.accelerations(&up, &vec![0.0; n]), chain.accelerations(&down, &vec![0.0; n]));
+                for row in 0..n {
+                    let want = (au[row] - ad[row]) / (2.0 * h);
+                    assert!(
+                        (k[row][col] - want).abs() <= 1e-5 * (1.0 + want.abs()),
+                        "{n}-link at {cosines:?}: K[{row}][{col}] = {} vs {want}",
+                        k[row][col]
+                    );
+                }
+            }
+            patterns.push(cosines.iter().map(|c| *c > 0.0).collect::<Vec<bool>>());
+        }
+        patterns.sort();
+        patterns.dedup();
+        assert_eq!(patterns.len(), 1 << n, "{n}-link: every pattern of 0 and pi once");
+    }
+}
+
+/// The work is bounded where it arises: each equilibrium candidate costs a linearisation, and
+/// the search (cheap) stops at MAX_EQUILIBRIUM_CANDIDATES + 1 = 65. A 7-link pendulum (2^7 =
+/// 128 candidates) and a 10-link (1024) get "not analysed" with the count and the limit, at
+/// once (the 10-link's search never enumerates its 1024).
+#[test]
+fn a_chain_with_too_many_equilibria_is_refused_with_the_count() {
+    assert_eq!(motus::analysis::MAX_EQUILIBRIUM_CANDIDATES, 64);
     let dir = common::temp_dir::TempDir::new("analyze-linked", "large-chain");
-    for n in [5, 10] {
+    for n in [7, 10] {
         let path = dir.write(&format!("{n}-link.toml"), &n_link::NLink::new(n).model());
         let (code, out, err) = motus(&["analyze", &path]);
         assert_eq!((code, err.as_str()), (0, ""));
         assert_eq!(
             out.trim_end(),
-            format!(
-                "equilibria: not analysed: the equations are too large to analyse (M couples {n} accelerations, more than 4: the equilibrium search grows as 2^n in the coupled angles)"
-            ),
-            "{out}"
+            "equilibria: not analysed: the search for equilibria finds more than 64 candidates (it stopped at 65; each is linearised, and the limit MAX_EQUILIBRIUM_CANDIDATES bounds that work): analyse a smaller model (fewer coupled angles: a chain of n links has 2^n candidates, so at most 6 links)",
+            "{n}-link"
         );
     }
+}
+
+/// MAX_ANALYSED_OPERATIONS (2000 operations in `M` and `f`) still bounds what one candidate
+/// costs: the double pendulum with a twisting force on B of 150 terms,
+/// `-m2*g*(phi2 + phi2^2/2 + … + phi2^150/150)*e_phi`, derives at once but is refused with its
+/// size; with 3 terms it is analysed.
+#[test]
+fn a_mass_matrix_form_too_large_is_refused_with_its_size() {
+    let dir = common::temp_dir::TempDir::new("analyze-linked", "large-forcing");
+    let source = std::fs::read_to_string(example("double-pendulum.toml")).expect("the example");
+    let with_terms = |terms: usize| {
+        let poly: Vec<String> = (1..=terms).map(|k| format!("phi2^{k}/{k}")).collect();
+        let plain = "forces = { weight = \"m2*g*i\", rod2 = \"-T2*e_r\" }";
+        assert!(source.contains(plain));
+        source.replace(
+            plain,
+            &format!(
+                "forces = {{ weight = \"m2*g*i\", rod2 = \"-T2*e_r\", twist = \"-m2*g*({})*e_phi\" }}",
+                poly.join(" + ")
+            ),
+        )
+    };
+    let large = dir.write("large.toml", &with_terms(150));
+    let (code, out, err) = motus(&["analyze", &large]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let size: usize = out
+        .strip_prefix("equilibria: not analysed: the equations are too large to analyse (")
+        .and_then(|rest| rest.strip_suffix(" operations in M and f, more than 2000)\n"))
+        .unwrap_or_else(|| panic!("{out}"))
+        .parse()
+        .expect("a count");
+    assert!(size > motus::analysis::MAX_ANALYSED_OPERATIONS, "{size}");
+    let small = analysis(&[&dir.write("small.toml", &with_terms(3))]);
+    assert!(!small["equilibria"].as_array().expect("equilibria").is_empty(), "{small:#}");
 }
 
 /// What the text shows is in the JSON (issue 15 item 3): for each equilibrium its

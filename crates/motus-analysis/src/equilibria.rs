@@ -74,10 +74,13 @@ pub(crate) struct Found {
     pub exists_if: Condition,
 }
 
-/// Search ranges for the numeric fallback.
+/// Search ranges for the numeric fallback, and the most candidates the search keeps.
 pub(crate) struct Ranges {
     pub ranges: BTreeMap<Symbol, (f64, f64)>,
     pub samples: usize,
+    /// The search stops when it holds this many candidates ([`MAX_EQUILIBRIUM_CANDIDATES`]
+    /// for an analysis, one more to count whether there are more).
+    pub max_candidates: usize,
 }
 
 /// Whether `q` enters `e` only through `sin(q)` and `cos(q)` (so `e` is 2π-periodic in `q`).
@@ -155,8 +158,11 @@ pub(crate) fn equilibria(ctx: &mut Ctx<'_>, ranges: &Ranges, notes: &mut Vec<Str
     }
     let mut out = Vec::new();
     search(ctx, Vec::new(), gs, Condition::default(), ranges, &mut out, notes);
-    if out.len() >= MAX_BRANCHES {
-        notes.push(format!("the search for equilibria stopped at {MAX_BRANCHES}: there may be more"));
+    if out.len() >= ranges.max_candidates {
+        notes.push(format!(
+            "the search for equilibria stopped at {}: there may be more",
+            ranges.max_candidates
+        ));
     }
     out
 }
@@ -226,7 +232,12 @@ fn linear_equilibria(ctx: &mut Ctx<'_>, gs: &[Expr], coords: &[Symbol]) -> Optio
     Some(vec![Found { values, exists_if }])
 }
 
-const MAX_BRANCHES: usize = 64;
+/// The most equilibrium candidates (rest points, each linearised and classified) an analysis
+/// takes: the search splits each equation `sin(q) = 0` into two families, so an n-link
+/// pendulum has 2^n, and each costs a linearisation (a 6-link's 64 take about 5 s in a debug
+/// build, a 10-link's 1024 would take minutes). `motus analyze` refuses a model whose search
+/// finds more ([`equilibrium_candidates`](crate::equilibrium_candidates)).
+pub const MAX_EQUILIBRIUM_CANDIDATES: usize = 64;
 
 /// Solve the at-rest equations one coordinate at a time, branching on the roots.
 fn search(
@@ -238,7 +249,7 @@ fn search(
     out: &mut Vec<Found>,
     notes: &mut Vec<String>,
 ) {
-    if out.len() >= MAX_BRANCHES {
+    if out.len() >= ranges.max_candidates {
         return;
     }
     let coords = ctx.sys.coordinates.clone();

@@ -62,7 +62,7 @@ mod system;
 use std::collections::BTreeMap;
 
 pub use closed_form::{ClosedForm, Definition, Named, Root, Unavailable, closed_form};
-pub use equilibria::{Value, format_number};
+pub use equilibria::{MAX_EQUILIBRIUM_CANDIDATES, Value, format_number};
 pub use error::AnalysisError;
 pub use first_integral::{FirstIntegral, Oscillation, first_integral, period_by_quadrature};
 pub use integrate::antiderivative;
@@ -174,7 +174,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
         }
         ranges.insert(*q, (*lo, *hi));
     }
-    let ranges = Ranges { ranges, samples: options.samples };
+    let ranges = Ranges { ranges, samples: options.samples, max_candidates: MAX_EQUILIBRIUM_CANDIDATES };
     if sys.coordinates.is_empty() {
         return Ok(Analysis {
             coordinates: Vec::new(),
@@ -282,6 +282,33 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
         notes,
         alpha_beta_names,
     })
+}
+
+/// How many equilibrium candidates [`analyze_system`] would linearise, counted up to
+/// [`MAX_EQUILIBRIUM_CANDIDATES`]` + 1` (the search stops there, so a 10-link pendulum's
+/// 2^10 are never enumerated): the search alone (cheap), without the linearisations (the
+/// cost), so that a caller can refuse a model above the limit at once. Default options; 0
+/// where the analysis finds none or fails (it then says why).
+pub fn equilibrium_candidates(system: &System) -> usize {
+    if refuse_switched(system).is_err() || system.coordinates.is_empty() {
+        return 0;
+    }
+    let mut ctx = Ctx::new(system);
+    let t = system.time;
+    if system
+        .rhs
+        .iter()
+        .chain(system.mass_matrix.iter().flatten().flatten())
+        .any(|f| ctx.normal(f).contains(t))
+    {
+        return 0;
+    }
+    let ranges = Ranges {
+        ranges: BTreeMap::new(),
+        samples: Options::default().samples,
+        max_candidates: MAX_EQUILIBRIUM_CANDIDATES + 1,
+    };
+    equilibria(&mut ctx, &ranges, &mut Vec::new()).len()
 }
 
 /// The equations linearised about the rest point `point` (`q = point`, `q' = 0`), keeping the

@@ -157,8 +157,12 @@ impl Ctx<'_> {
             (Some(a), Some(b)) => Some(a * b),
             _ => None,
         };
-        let simplified = self.simplify(e);
-        if let Some(s) = by_parts.or_else(|| proved(e, self)).or_else(|| proved(&simplified, self)) {
+        // the simplified form only when the others prove nothing (the e-graph is the cost)
+        let proved_simplified = |ctx: &mut Ctx<'_>| {
+            let simplified = ctx.simplify(e);
+            proved(&simplified, ctx)
+        };
+        if let Some(s) = by_parts.or_else(|| proved(e, self)).or_else(|| proved_simplified(self)) {
             return Decided::Proved(if s > 0 { Sign::Positive } else { Sign::Negative });
         }
         match self.sign_at_values(&num, &den) {

@@ -1,7 +1,7 @@
 //! The equations an analysis works on, and the context shared by its parts: the normalizer,
 //! the simplifier's configuration, and the parameter values for numeric decisions.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 
 use motus_expr::{Assumptions, BigRational, Expr, Kind, NormalForm, Normalizer, Symbol};
 use motus_mechanics::{EquationsOfMotion, MassMatrixForm};
@@ -140,6 +140,11 @@ pub(crate) struct Ctx<'a> {
     pub norm: Normalizer<'a>,
     pub config: Config,
     pub values: BTreeMap<Symbol, f64>,
+    /// [`Ctx::simplify`]'s answers by normal form: the e-graph is the analysis's cost (a
+    /// double pendulum's roots and conditions simplify the same discriminants at each
+    /// equilibrium, an n-link's stiffness entries recur across its 2^n equilibria), and its
+    /// answer depends on the normal form and the fixed configuration only.
+    simplified: HashMap<Expr, Expr>,
 }
 
 impl<'a> Ctx<'a> {
@@ -149,6 +154,7 @@ impl<'a> Ctx<'a> {
             norm: Normalizer::new(&sys.assumptions),
             config: Config::with_assumptions(sys.assumptions.clone()),
             values: sys.parameters.iter().copied().collect(),
+            simplified: HashMap::new(),
         }
     }
 
@@ -171,7 +177,12 @@ impl<'a> Ctx<'a> {
     /// The most readable form (the simplifier), for output.
     pub fn simplify(&mut self, e: &Expr) -> Expr {
         let n = self.normal(e);
-        simplify(&n, &self.config)
+        if let Some(done) = self.simplified.get(&n) {
+            return done.clone();
+        }
+        let done = simplify(&n, &self.config);
+        self.simplified.insert(n, done.clone());
+        done
     }
 
     /// The value at the parameter values, if every symbol has one.
