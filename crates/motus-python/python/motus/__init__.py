@@ -164,54 +164,14 @@ class Equations:
         return "$$\\begin{aligned}" + " \\\\ ".join(rows) + "\\end{aligned}$$"
 
 
-class Crossings:
-    """The crossings of a run's recorded conditions (``record_when``), in time order: NumPy
-    arrays by column name as the run's (``c.t``, ``c["phi"]``), ``c.index`` (each crossing's
-    condition among the recorded ones), ``c.condition`` (its text), ``c.to_pandas()`` (the
-    columns of ``motus simulate --crossings``: ``condition``, then the run's)."""
+class _Columns:
+    """NumPy arrays by column name (``x.t``, ``x["phi"]``), in the order of ``x.names``: what a
+    run (:class:`Result`) and its crossings (:class:`Crossings`) share. A subclass puts its own
+    leading columns of ``to_pandas`` in ``_leading_columns``."""
 
     def __init__(self, d):
         self.names = [n for n, _ in d["columns"]]
         self._columns = dict(d["columns"])
-        self.index = d["index"]
-        self.condition = list(d["condition"])
-
-    @property
-    def t(self):
-        return self._columns["t"]
-
-    def __getitem__(self, name):
-        try:
-            return self._columns[name]
-        except KeyError:
-            raise KeyError(f"no column {name!r}; the columns are {', '.join(self.names)}") from None
-
-    def __len__(self):
-        return len(self.condition)
-
-    def to_pandas(self):
-        """The crossings as a pandas DataFrame (pandas must be installed): ``condition``, then
-        the run's columns."""
-        import pandas
-
-        return pandas.DataFrame({"condition": self.condition, **{n: self._columns[n] for n in self.names}})
-
-    def __repr__(self):
-        return f"Crossings({len(self)} of {sorted(set(self.condition))})"
-
-
-class Result:
-    """A simulated run: NumPy arrays by column name (``r["phi"]``, ``r["phi'"]``, ``r.t``),
-    ``r.stop`` (``(condition, index, t)`` or ``None``), ``r.stats``, ``r.crossings`` (the
-    recorded conditions' crossings, :class:`Crossings`), ``r.to_pandas()``."""
-
-    def __init__(self, d):
-        self.names = [n for n, _ in d["columns"]]
-        self._columns = dict(d["columns"])
-        self.crossings = Crossings(d["crossings"])
-        self.stop = d["stop"]
-        self.stats = d["stats"]
-        self.drift = d["drift"]
 
     @property
     def t(self):
@@ -229,11 +189,45 @@ class Result:
     def __len__(self):
         return len(self.t)
 
+    def _leading_columns(self):
+        return {}
+
     def to_pandas(self):
         """The columns as a pandas DataFrame (pandas must be installed)."""
         import pandas
 
-        return pandas.DataFrame({n: self._columns[n] for n in self.names})
+        return pandas.DataFrame({**self._leading_columns(), **{n: self._columns[n] for n in self.names}})
+
+
+class Crossings(_Columns):
+    """The crossings of a run's recorded conditions (``record_when``), in time order: NumPy
+    arrays by column name as the run's (``c.t``, ``c["phi"]``), ``c.index`` (each crossing's
+    condition among the recorded ones), ``c.condition`` (its text), ``c.to_pandas()`` (the
+    columns of ``motus simulate --crossings``: ``condition``, then the run's)."""
+
+    def __init__(self, d):
+        super().__init__(d)
+        self.index = d["index"]
+        self.condition = list(d["condition"])
+
+    def _leading_columns(self):
+        return {"condition": self.condition}
+
+    def __repr__(self):
+        return f"Crossings({len(self)} of {sorted(set(self.condition))})"
+
+
+class Result(_Columns):
+    """A simulated run: NumPy arrays by column name (``r["phi"]``, ``r["phi'"]``, ``r.t``),
+    ``r.stop`` (``(condition, index, t)`` or ``None``), ``r.stats``, ``r.crossings`` (the
+    recorded conditions' crossings, :class:`Crossings`), ``r.to_pandas()``."""
+
+    def __init__(self, d):
+        super().__init__(d)
+        self.crossings = Crossings(d["crossings"])
+        self.stop = d["stop"]
+        self.stats = d["stats"]
+        self.drift = d["drift"]
 
     def __repr__(self):
         stop = f", stopped by {self.stop[0]!r} at t = {self.stop[2]:.6g}" if self.stop else ""
