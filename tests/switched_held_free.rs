@@ -4,7 +4,7 @@
 //! already true when the segment after the switch starts and its becoming true is never seen
 //! (a silent run to t_end). `TapeBuilder::lowering_free` keeps the free lowering's memo apart.
 
-use motus::{Model, Settings};
+use motus::{Model, Settings, Trajectory};
 
 const PUSH: &str = include_str!("data/switched/push-until.toml");
 
@@ -12,17 +12,18 @@ const PUSH: &str = include_str!("data/switched/push-until.toml");
 /// `t^2 + t - 2 = 0`, `t = 1`.
 const CROSSING: f64 = 1.0;
 
+/// The push model run to t = 2 at tolerances 1e-12, natively or interpreted, with the
+/// condition `with_condition` adds (a stop or a recorded one).
+fn run_push(native: bool, with_condition: impl FnOnce(Settings) -> Settings) -> Trajectory {
+    let model = Model::from_toml(PUSH).unwrap();
+    let settings = Settings::default().t_end(2.0).rtol(1e-12).atol(1e-12).native(native);
+    model.simulate(&with_condition(settings)).unwrap()
+}
+
 #[test]
 fn a_condition_on_a_held_switch_stops_at_the_crossing() {
-    let model = Model::from_toml(PUSH).unwrap();
     for native in [true, false] {
-        let settings = Settings::default()
-            .t_end(2.0)
-            .rtol(1e-12)
-            .atol(1e-12)
-            .native(native)
-            .stop_when("step(x - a) > 1/2");
-        let run = model.simulate(&settings).unwrap();
+        let run = run_push(native, |settings| settings.stop_when("step(x - a) > 1/2"));
         let stop = run.stop.as_ref().unwrap_or_else(|| panic!("native {native}: no stop at the crossing"));
         assert_eq!((stop.condition.as_str(), stop.index), ("step(x - a) > 1/2", 0));
         assert!((stop.t - CROSSING).abs() < 1e-10, "native {native}: stopped at {}", stop.t);
@@ -36,15 +37,8 @@ fn a_condition_on_a_held_switch_stops_at_the_crossing() {
 /// `x = a + 3 (t - 1)`, `x' = 3`, with no stop condition and with a recorded crossing.
 #[test]
 fn the_equations_still_hold_the_switch() {
-    let model = Model::from_toml(PUSH).unwrap();
     for native in [true, false] {
-        let settings = Settings::default()
-            .t_end(2.0)
-            .rtol(1e-12)
-            .atol(1e-12)
-            .native(native)
-            .record_when("step(x - a) > 1/2");
-        let run = model.simulate(&settings).unwrap();
+        let run = run_push(native, |settings| settings.record_when("step(x - a) > 1/2"));
         assert!(run.stop.is_none());
         assert_eq!(run.crossings.len(), 1, "native {native}: {:?}", run.crossings);
         assert!((run.crossings[0].t - CROSSING).abs() < 1e-10, "native {native}: {:?}", run.crossings);

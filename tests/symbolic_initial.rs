@@ -11,7 +11,7 @@ use common::{example, motus, p};
 use motus::analysis::{Options, analyze};
 use motus::cli::simulate::{Settings, simulate};
 use motus::expr::{Assumptions, Expr, Symbol};
-use motus::model::{derive_model, load, parse_model};
+use motus::model::{Model, derive_model, load, parse_model};
 use motus_ode::Method;
 
 fn sym(name: &str) -> Symbol {
@@ -23,6 +23,11 @@ fn slider(initial: &str) -> String {
     let text = std::fs::read_to_string(example("slider-rotating.toml")).expect("example");
     let head = &text[..text.find("[initial]").expect("[initial]")];
     format!("{head}[initial]\n{initial}\n")
+}
+
+/// The initial values given as expressions, by coordinate (numbers left out).
+fn initial_expressions(model: &Model) -> Vec<(Symbol, Expr)> {
+    model.initial.iter().filter_map(|i| i.expression.clone().map(|e| (i.coordinate, e))).collect()
 }
 
 fn settings(t_end: f64) -> Settings {
@@ -47,14 +52,7 @@ fn slider_from_x_equal_a_is_a_cosh() {
     assert_eq!((code, err.as_str()), (0, ""));
     assert!(out.contains("  x(t) = a*cosh(omega*t)\n"), "{out}");
     let model = load(example("slider-rotating.toml")).unwrap_or_else(|e| panic!("{}", e.report()));
-    assert_eq!(
-        model
-            .initial
-            .iter()
-            .filter_map(|i| i.expression.clone().map(|e| (i.coordinate, e)))
-            .collect::<Vec<_>>(),
-        vec![(sym("x"), p("a"))]
-    );
+    assert_eq!(initial_expressions(&model), vec![(sym("x"), p("a"))]);
     let eom = derive_model(&model).unwrap_or_else(|e| panic!("{}", e.report()));
     let cf = analyze(&model, &eom, &Options::default()).expect("analysis").closed_form.expect("closed form");
     let got = &cf.solutions[0].1;
@@ -114,14 +112,7 @@ fn simulate_uses_the_parameter_values() {
 fn numbers_and_expressions_together() {
     let model = parse_model("m.toml", &slider("x = 0.25\n\"x'\" = \"a*omega/2\""))
         .unwrap_or_else(|e| panic!("{}", e.report()));
-    assert_eq!(
-        model
-            .initial
-            .iter()
-            .filter_map(|i| i.expression.clone().map(|e| (i.coordinate, e)))
-            .collect::<Vec<_>>(),
-        vec![(sym("x'"), p("a*omega/2"))]
-    );
+    assert_eq!(initial_expressions(&model), vec![(sym("x'"), p("a*omega/2"))]);
     let v = model.initial_value(sym("x'")).unwrap();
     assert!((v - 0.17678 * 20.944 / 2.0).abs() < 1e-12);
     let eom = derive_model(&model).unwrap_or_else(|e| panic!("{}", e.report()));
