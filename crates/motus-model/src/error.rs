@@ -185,10 +185,6 @@ pub enum ModelError {
         hint: String,
     },
 
-    /// A `stop_when` condition that is not one comparison.
-    #[error("the stop condition `{text}` is not a comparison: {message}")]
-    BadCondition { file: SourceFile, text: String, message: String, span: Span },
-
     /// A parameter's or an output's `unit` that is not a unit.
     #[error("the unit of {what} `{name}` is not a unit: {message}")]
     BadUnit { file: SourceFile, what: &'static str, name: String, message: String, span: Span },
@@ -274,7 +270,6 @@ impl ModelError {
             | Mechanics { file, .. }
             | Constraint { file, .. }
             | BadUnit { file, .. }
-            | BadCondition { file, .. }
             | Dimension { file, .. } => Some(file),
         }
     }
@@ -463,12 +458,6 @@ impl ModelError {
             }
             Mechanics { file, span, hint, .. } => parts(file, *span, "here", hint.clone()),
             Constraint { file, span, label, hint, .. } => parts(file, *span, label, Some(hint.clone())),
-            BadCondition { file, span, .. } => parts(
-                file,
-                *span,
-                "one comparison expected",
-                Some("write the condition as `lhs < rhs` or `lhs > rhs`, e.g. \"y < 0\" or \"N < 0\"".into()),
-            ),
             BadUnit { file, span, .. } => parts(
                 file,
                 *span,
