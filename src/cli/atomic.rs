@@ -1,8 +1,11 @@
 //! Output files that are never half-written: the text goes to a temporary file in the target's
 //! directory, renamed over the target only once complete. An interrupted or failed write leaves
 //! the previous file as it was (the rename is atomic on one file system); the temporary file is
-//! removed on every error the process survives, and one left by a killed process is named
-//! `.NAME.motus-XXXXXX.tmp` beside `NAME`.
+//! removed on every error the process survives. One left by a killed process (`kill -9`) is
+//! named `.NAME.motus-XXXXXX.tmp` beside `NAME` (six random letters or digits); the writer holds
+//! an exclusive lock on its temporary file while it lives, so the next write into that
+//! directory removes every such file that is unlocked (its writer is gone) and untouched for
+//! [`STALE_AFTER`] (so a file another writer has just created, and not yet locked, stays).
 //!
 //! Also the checks every command writing files needs before it does any work: an output that
 //! is an input, or two outputs that are one file, however the paths are spelled.
@@ -10,7 +13,17 @@
 use anyhow::{Context, bail};
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::time::{Duration, SystemTime};
 use tempfile::NamedTempFile;
+
+/// The prefix and suffix around the random part of a temporary file's name.
+const MARK: &str = ".motus-";
+const SUFFIX: &str = ".tmp";
+/// tempfile's default count of random characters.
+const RANDOM_LEN: usize = 6;
+/// How long an unlocked temporary file stays untouched before it counts as a leftover: far
+/// longer than the moment between a writer creating its file and locking it.
+const STALE_AFTER: Duration = Duration::from_secs(10);
 
 /// A file being written to `path`: nothing is there until [`AtomicFile::commit`].
 pub(crate) struct AtomicFile {
@@ -35,9 +48,13 @@ impl AtomicFile {
             use std::os::unix::fs::PermissionsExt;
             builder.permissions(std::fs::Permissions::from_mode(0o666));
         }
+        remove_leftovers(dir);
         let temp = builder.tempfile_in(dir).with_context(|| {
             format!("cannot write {}: cannot create a file in {}", path.display(), dir.display())
         })?;
+        // held until the file is closed: tells the next run this file is not a leftover (a
+        // file system without locks keeps its leftovers, as `remove_leftovers` cannot lock them)
+        let _ = temp.as_file().try_lock();
         Ok(Self { path: path.to_owned(), file: BufWriter::with_capacity(1 << 16, temp) })
     }
 
@@ -68,6 +85,43 @@ impl Write for AtomicFile {
 
     fn flush(&mut self) -> std::io::Result<()> {
         self.file.flush()
+    }
+}
+
+/// Whether `file_name` is one of [`AtomicFile`]'s temporary files: `.NAME.motus-XXXXXX.tmp`,
+/// `NAME` not empty and `XXXXXX` six ASCII letters or digits.
+fn is_motus_temporary(file_name: &str) -> bool {
+    let Some(stem) = file_name.strip_prefix('.').and_then(|n| n.strip_suffix(SUFFIX)) else {
+        return false;
+    };
+    let Some(split) = stem.len().checked_sub(RANDOM_LEN) else { return false };
+    let (head, random) = stem.split_at_checked(split).unwrap_or(("", ""));
+    random.len() == RANDOM_LEN
+        && random.bytes().all(|b| b.is_ascii_alphanumeric())
+        && head.strip_suffix(MARK).is_some_and(|name| !name.is_empty())
+}
+
+/// Remove the temporary files of writers that were killed (unlocked and untouched for
+/// [`STALE_AFTER`]) from `dir`. Best effort: what cannot be read, locked or removed stays.
+fn remove_leftovers(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let now = SystemTime::now();
+    for entry in entries.flatten() {
+        if !entry.file_name().to_str().is_some_and(is_motus_temporary) {
+            continue;
+        }
+        let path = entry.path();
+        let stale = std::fs::symlink_metadata(&path).is_ok_and(|m| {
+            m.is_file()
+                && m.modified().is_ok_and(|t| now.duration_since(t).is_ok_and(|age| age >= STALE_AFTER))
+        });
+        // the lock is released when `file` closes, after the removal
+        if stale
+            && let Ok(file) = std::fs::File::open(&path)
+            && file.try_lock().is_ok()
+        {
+            let _ = std::fs::remove_file(&path);
+        }
     }
 }
 
