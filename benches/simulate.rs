@@ -35,8 +35,38 @@ use motus_compile::FirstOrderSystem;
 use motus_ode::{FnSystem, Method, Options, Output, Solution, solve};
 
 fn main() {
+    // `--rhs-calls ENGINE MODEL N`: only N calls of one right-hand side, for callgrind
+    // (benches/baselines/rhs_instructions.sh)
+    let args: Vec<String> = std::env::args().collect();
+    if let Some(k) = args.iter().position(|a| a == "--rhs-calls") {
+        let (engine, model, calls) = (&args[k + 1], &args[k + 2], args[k + 3].parse().expect("a count"));
+        return rhs_calls(engine, model, calls);
+    }
     summary();
     divan::main();
+}
+
+/// `calls` calls of `model`'s right-hand side by `engine` (interpreter, jit or hand) at the
+/// per-call benchmarks' state, in [`rhs_call_loop`], the one function callgrind counts.
+fn rhs_calls(engine: &str, model: &str, calls: usize) {
+    let c = case(model);
+    let f: Rhs = match engine {
+        "interpreter" => Box::new(interpreter_fn(&c)),
+        #[cfg(feature = "jit")]
+        "jit" => Box::new(checked_jit(&c)),
+        "hand" => checked_hand(&c),
+        other => panic!("no engine {other} (interpreter, jit, hand)"),
+    };
+    let (y, mut dy) = (bench_state(&c), vec![0.0; c.sys.dimension()]);
+    rhs_call_loop(&*f, &y, &mut dy, calls);
+    println!("{engine} {model}: {calls} calls, dy[1] = {:e}", dy[1]);
+}
+
+#[inline(never)]
+fn rhs_call_loop(f: &RhsFn, y: &[f64], dy: &mut [f64], calls: usize) {
+    for _ in 0..calls {
+        f(black_box(0.1), black_box(y), black_box(&mut *dy));
+    }
 }
 
 /// The example models (examples/*.toml), then the generated 16-particle chain.

@@ -4,8 +4,10 @@
 # machine's load makes wall time useless, instruction counts do not depend on it (they do not
 # weigh a division or a cache miss above an addition: read them beside the ns figures).
 #
-# Each count is the difference of two runs of the bench binary, of 1000 and 21000 calls in one
-# sample, over 20000: the set-up (derive, compile, the agreement checks) cancels.
+# The bench binary's `--rhs-calls ENGINE MODEL N` makes N calls at the per-call benchmark's
+# state inside one function, `rhs_call_loop`, and callgrind counts only inside it
+# (`--toggle-collect`): the set-up (derive, compile, the agreement checks) is not counted, and
+# the count divided by N is the cost of one call through `&dyn Fn` (the same for the three).
 #
 # usage: benches/baselines/rhs_instructions.sh target/release/deps/simulate-HASH [MODEL ...]
 #   (build it with `cargo bench --bench simulate --no-run`; the models of benches/simulate.rs
@@ -16,14 +18,14 @@ shift
 [ $# -gt 0 ] || set -- pendulum-cylindrical damped-oscillator projectile-stokes charged-particle \
     spherical-pendulum foucault two-charges slider-spring chain-16
 command -v valgrind >/dev/null || { echo "rhs_instructions.sh: valgrind is needed" >&2; exit 1; }
+calls=10000
 
-# instructions of one run: engine, model, calls
+# instructions per call: engine, model
 run() {
-    n=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" --bench --exact \
-        "rhs::$1::$2" --sample-count 1 --sample-size "$3" 2>&1 |
-        sed -n 's/.*Collected : \([0-9]*\).*/\1/p')
-    [ -n "$n" ] || { echo "rhs_instructions.sh: no count for $1 $2" >&2; exit 1; }
-    echo "$n"
+    n=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null --toggle-collect='simulate::rhs_call_loop' \
+        "$bin" --rhs-calls "$1" "$2" "$calls" 2>&1 | sed -n 's/.*Collected : \([0-9]*\).*/\1/p')
+    [ -n "$n" ] && [ "$n" -gt 0 ] || { echo "rhs_instructions.sh: no count for $1 $2" >&2; exit 1; }
+    echo $(((n + calls / 2) / calls))
 }
 
 echo "| model | interpreter | JIT | hand-written | JIT / hand | interpreter / hand |"
@@ -31,9 +33,7 @@ echo "|---|---:|---:|---:|---:|---:|"
 for m in "$@"; do
     line="| $m"
     for e in interpreter jit hand; do
-        a=$(run "$e" "$m" 1000)
-        b=$(run "$e" "$m" 21000)
-        per=$(( (b - a + 10000) / 20000 ))
+        per=$(run "$e" "$m")
         line="$line | $per"
         eval "ir_$e=$per"
     done
