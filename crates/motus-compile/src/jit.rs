@@ -7,9 +7,10 @@
 //! call. (A third function for the whole tape, as there was, compiled every instruction a
 //! second time for a call path no solve takes.)
 //!
-//! Each is one basic block that loads the inputs it uses, computes every instruction in SSA
-//! form (the slots' reuse is just renaming here) with constants as immediates, and stores
-//! its results. Arithmetic, `sqrt`,
+//! Each is one basic block that computes every instruction in SSA form, in the tape's order
+//! (the slots' reuse is just renaming here; no Cranelift mid-end, which reordered it), loading
+//! an input at each use and materialising constants where used, and stores its results.
+//! Arithmetic, `sqrt`,
 //! `abs`, negation and `sign` are instructions; every other function calls an `extern "C"`
 //! helper of this crate that applies [`Op::apply`], the interpreter's own definition, so
 //! native code and interpreter agree bit for bit (Cranelift never reassociates or contracts
@@ -223,18 +224,20 @@ fn define(
             return v;
         }
         if let Some(c) = tape.const_slot(slot) {
-            // constants are materialised where used (the mid-end shares them)
+            // constants are materialised where used (one instruction or two each)
             return bcx.ins().f64const(c);
         }
-        let v = if let (Some(k), Some(cache)) = (cached.get(&slot), cache) {
+        // An input (a state, a parameter, a cached prelude value) is loaded again at every
+        // use, not kept: kept across a helper call (which clobbers every float register) or a
+        // long stretch of arithmetic, it is spilled to the stack and reloaded, a store more
+        // than a load from where it lives.
+        if let (Some(k), Some(cache)) = (cached.get(&slot), cache) {
             bcx.ins().load(types::F64, flags, cache, offset(*k))
         } else if let (true, Some(y)) = (s <= tape.n_states(), y) {
             bcx.ins().load(types::F64, flags, y, offset(s - 1))
         } else {
             bcx.ins().load(types::F64, flags, p, offset(s - 1 - tape.n_states()))
-        };
-        values[s] = Some(v);
-        v
+        }
     };
     let instrs: Vec<_> = match part {
         Part::Prelude => tape.prelude.clone(),
@@ -367,7 +370,12 @@ impl JitTape {
         let set = |flags: &mut settings::Builder, k: &str, v: &str| {
             flags.set(k, v).map_err(|e| CompileError::Jit { stage: "settings", message: e.to_string() })
         };
-        set(&mut flags, "opt_level", "speed")?;
+        // No mid-end: the tape is already optimised (CSE, hoisting, constants), and the mid-end's
+        // scheduling moved each pure operation to its first use, keeping hundreds of values
+        // live across the helper calls (the 16-link pendulum's body: a 13 KB frame of spills,
+        // 4 KB without; the 96-state chain: 187 stack accesses, 78 without). The tape's order
+        // is the order of evaluation; the register allocator runs either way.
+        set(&mut flags, "opt_level", "none")?;
         set(&mut flags, "is_pic", "false")?;
         set(&mut flags, "use_colocated_libcalls", "false")?;
         let isa = cranelift_native::builder()
