@@ -124,6 +124,10 @@ fn case(name: &str) -> Rc<Case> {
 mod chain_file;
 use chain_file::chain_model;
 
+// The hand-written chain, shared with motus-ode's peers bench.
+#[path = "../crates/motus-ode/tests/common/peer_problems.rs"]
+mod peer_problems;
+
 // ---------------------------------------------------------------------------------------------
 // Hand-written right-hand sides: the text of `motus derive`, as one would write it in Rust
 // (functions of parameters only computed once, outside the closure).
@@ -232,29 +236,8 @@ fn hand_written(c: &Case) -> Rhs {
         name if name.starts_with("chain-") => {
             let n = c.sys.dimension() / 6;
             let (k_m, l, g) = (p("k_s") / p("m"), p("L"), p("g"));
-            Box::new(move |_t, y, dy| {
-                // state [x1, x1', y1, y1', z1, z1', x2, …]: coordinate c of particle i at 6i + 2c
-                for i in 0..n {
-                    for c in 0..3 {
-                        dy[6 * i + 2 * c] = y[6 * i + 2 * c + 1];
-                    }
-                    dy[6 * i + 5] = -g;
-                    dy[6 * i + 1] = 0.0;
-                    dy[6 * i + 3] = 0.0;
-                }
-                for i in 0..n {
-                    let prev = |c: usize| if i == 0 { 0.0 } else { y[6 * (i - 1) + 2 * c] };
-                    let d = [y[6 * i] - prev(0), y[6 * i + 2] - prev(1), y[6 * i + 4] - prev(2)];
-                    let r = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-                    let f = -k_m * (r - l) / r;
-                    for c in 0..3 {
-                        dy[6 * i + 2 * c + 1] += f * d[c];
-                        if i > 0 {
-                            dy[6 * (i - 1) + 2 * c + 1] -= f * d[c];
-                        }
-                    }
-                }
-            })
+            // crates/motus-ode/tests/common/peer_problems.rs, the peers bench's chain
+            Box::new(move |_t, y, dy| peer_problems::chain_rhs(n, (k_m, l, g), y, dy))
         }
         other => panic!("no hand-written right-hand side for {other}"),
     }

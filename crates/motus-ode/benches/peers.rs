@@ -29,6 +29,10 @@ use differential_equations::prelude::{ExplicitRungeKutta, IVP, ODE};
 use motus_ode::{FnSystem, Method, Options, Output, solve};
 use ode_solvers::{Dop853, OutputType, SVector, System};
 
+#[path = "../tests/common/peer_problems.rs"]
+mod peer_problems;
+use peer_problems::*;
+
 const RTOL: f64 = 1e-10;
 const ATOL: f64 = 1e-12;
 const INTERVALS: usize = 200;
@@ -372,90 +376,12 @@ fn main() {
         load_average()
     );
 
-    // y'' = -4 y (motus-ode's own bench)
-    problem(
-        "harmonic oscillator",
-        |_t: f64, y: &[f64], dy: &mut [f64]| {
-            dy[0] = y[1];
-            dy[1] = -4.0 * y[0];
-        },
-        [1.0, 0.0],
-        10.0,
-        rounds,
-    );
-
-    // examples/spherical-pendulum.toml, g/l = 9.81 / 2:
-    // theta'' = (phi'^2*cos(theta) - g/l)*sin(theta), phi'' = -2*phi'*theta'*cos(theta)/sin(theta)
-    let g_l = 9.81 / 2.0;
-    problem(
-        "spherical pendulum",
-        move |_t: f64, y: &[f64], dy: &mut [f64]| {
-            let (th, thd, phd) = (y[0], y[1], y[3]);
-            let (s, c) = th.sin_cos();
-            dy[0] = thd;
-            dy[1] = (phd * phd * c - g_l) * s;
-            dy[2] = phd;
-            dy[3] = -2.0 * phd * thd * c / s;
-        },
-        [0.5, 0.0, 0.0, 1.0],
-        10.0,
-        rounds,
-    );
-
-    // examples/foucault.toml: theta'' = (phi'*(phi' + 2*Omega*sin(lambda))*cos(theta)
-    //   - 2*Omega*phi'*sin(theta)*cos(lambda)*cos(phi) + g/l)*sin(theta),
-    // phi'' = 2*theta'*(Omega*cos(lambda)*cos(phi) - (phi' + Omega*sin(lambda))*cos(theta)/sin(theta))
-    let (om, g_l) = (7.292e-5, 9.81 / 67.0);
-    let (sl, cl) = f64::sin_cos(0.8527);
-    let (osl, ocl) = (om * sl, om * cl);
-    problem(
-        "Foucault's pendulum",
-        move |_t: f64, y: &[f64], dy: &mut [f64]| {
-            let (th, thd, ph, phd) = (y[0], y[1], y[2], y[3]);
-            let (s, c) = th.sin_cos();
-            let cp = ph.cos();
-            dy[0] = thd;
-            dy[1] = (phd * (phd + 2.0 * osl) * c - 2.0 * ocl * phd * s * cp + g_l) * s;
-            dy[2] = phd;
-            dy[3] = 2.0 * thd * (ocl * cp - (phd + osl) * c / s);
-        },
-        [3.1266, 0.0, 0.0, 0.0],
-        10.0,
-        rounds,
-    );
-
-    // tests/common/chain.rs with 16 particles: springs k_s = 50 N/m, L = 0.1 m from the origin to
-    // P1 and between neighbours, m = 0.1 kg, gravity; state [x1, x1', y1, y1', z1, z1', x2, …].
-    const PARTICLES: usize = 16;
-    let (k_m, l, g) = (50.0 / 0.1, 0.1, 9.81);
-    let chain = move |_t: f64, y: &[f64], dy: &mut [f64]| {
-        for i in 0..PARTICLES {
-            for c in 0..3 {
-                dy[6 * i + 2 * c] = y[6 * i + 2 * c + 1];
-            }
-            dy[6 * i + 1] = 0.0;
-            dy[6 * i + 3] = 0.0;
-            dy[6 * i + 5] = -g;
-        }
-        for i in 0..PARTICLES {
-            let prev = |c: usize| if i == 0 { 0.0 } else { y[6 * (i - 1) + 2 * c] };
-            let d = [y[6 * i] - prev(0), y[6 * i + 2] - prev(1), y[6 * i + 4] - prev(2)];
-            let r = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-            let f = -k_m * (r - l) / r;
-            for c in 0..3 {
-                dy[6 * i + 2 * c + 1] += f * d[c];
-                if i > 0 {
-                    dy[6 * (i - 1) + 2 * c + 1] -= f * d[c];
-                }
-            }
-        }
-    };
-    let mut y0 = [0.0; 6 * PARTICLES];
-    for i in 0..PARTICLES {
-        y0[6 * i] = 0.12 * (i + 1) as f64;
-        y0[6 * i + 2] = 0.01 * (i + 1) as f64;
-    }
-    problem("chain of 16 particles", chain, y0, 10.0, rounds);
+    // The problems are tests/common/peer_problems.rs's (their equations there).
+    problem("harmonic oscillator", oscillator(), OSCILLATOR_Y0, 10.0, rounds);
+    problem("spherical pendulum", spherical(), SPHERICAL_Y0, 10.0, rounds);
+    problem("Foucault's pendulum", foucault(), FOUCAULT_Y0, 10.0, rounds);
+    let chain_y0: [f64; 6 * CHAIN_PARTICLES] = chain_y0();
+    problem("chain of 16 particles", chain::<CHAIN_PARTICLES>(), chain_y0, 10.0, rounds);
 
     println!("\nload average at the end: {}", load_average());
 }

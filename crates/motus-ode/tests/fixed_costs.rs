@@ -9,19 +9,12 @@
 
 use motus_ode::{Event, FnSystem, Method, Options, Output, Solution, solve};
 
+#[path = "common/peer_problems.rs"]
+mod peer_problems;
+
 /// FNV-1a over the bits of every time and state, row by row.
 fn fingerprint(solution: &Solution) -> u64 {
-    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
-    for (k, t) in solution.t.iter().enumerate() {
-        let row = &solution.y[k * solution.dim..(k + 1) * solution.dim];
-        for v in std::iter::once(t).chain(row) {
-            for byte in v.to_bits().to_le_bytes() {
-                hash ^= u64::from(byte);
-                hash = hash.wrapping_mul(0x0100_0000_01b3);
-            }
-        }
-    }
-    hash
+    peer_problems::fingerprint(&solution.t, &solution.y, solution.dim)
 }
 
 /// What is recorded of a solve: rows, accepted and rejected steps, evaluations, fingerprint.

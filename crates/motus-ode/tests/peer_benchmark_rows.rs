@@ -12,129 +12,36 @@
 
 use motus_ode::{FnSystem, Method, Options, Output, Solution, solve};
 
+#[path = "common/peer_problems.rs"]
+mod peer_problems;
+use peer_problems::*;
+
 const RTOL: f64 = 1e-10;
 const ATOL: f64 = 1e-12;
 const T_END: f64 = 10.0;
 const INTERVALS: f64 = 200.0;
-const PARTICLES: usize = 16;
 
 fn fingerprint(solution: &Solution) -> u64 {
-    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
-    for (k, t) in solution.t.iter().enumerate() {
-        let row = &solution.y[k * solution.dim..(k + 1) * solution.dim];
-        for v in std::iter::once(t).chain(row) {
-            for byte in v.to_bits().to_le_bytes() {
-                hash ^= u64::from(byte);
-                hash = hash.wrapping_mul(0x0100_0000_01b3);
-            }
-        }
-    }
-    hash
+    peer_problems::fingerprint(&solution.t, &solution.y, solution.dim)
 }
 
-/// `y'' = -4 y`.
-fn oscillator(_t: f64, y: &[f64], dy: &mut [f64]) {
-    dy[0] = y[1];
-    dy[1] = -4.0 * y[0];
-}
-
-const G_L: f64 = 9.81 / 2.0;
-
-/// examples/spherical-pendulum.toml, g/l = 9.81 / 2: `theta'' = (phi'^2 cos(theta) - g/l)
-/// sin(theta)`, `phi'' = -2 phi' theta' cos(theta) / sin(theta)`.
-fn spherical(_t: f64, y: &[f64], dy: &mut [f64]) {
-    let (th, thd, phd) = (y[0], y[1], y[3]);
-    let (s, c) = th.sin_cos();
-    dy[0] = thd;
-    dy[1] = (phd * phd * c - G_L) * s;
-    dy[2] = phd;
-    dy[3] = -2.0 * phd * thd * c / s;
-}
-
-/// The spherical pendulum's energy per unit `m l^2`, doubled: `theta'^2 + sin^2(theta) phi'^2 -
-/// 2 (g/l) cos(theta)` (the Lagrangian `(theta'^2 + sin^2(theta) phi'^2) / 2 + (g/l) cos(theta)`
-/// gives `spherical`'s equations).
-fn spherical_energy(y: &[f64]) -> f64 {
-    y[1] * y[1] + y[0].sin().powi(2) * y[3] * y[3] - 2.0 * G_L * y[0].cos()
-}
-
-/// examples/foucault.toml (Omega = 7.292e-5, lambda = 0.8527, g/l = 9.81 / 67), as in the bench.
-fn foucault(_t: f64, y: &[f64], dy: &mut [f64]) {
-    let (om, g_l) = (7.292e-5, 9.81 / 67.0);
-    let (sl, cl) = f64::sin_cos(0.8527);
-    let (osl, ocl) = (om * sl, om * cl);
-    let (th, thd, ph, phd) = (y[0], y[1], y[2], y[3]);
-    let (s, c) = th.sin_cos();
-    let cp = ph.cos();
-    dy[0] = thd;
-    dy[1] = (phd * (phd + 2.0 * osl) * c - 2.0 * ocl * phd * s * cp + g_l) * s;
-    dy[2] = phd;
-    dy[3] = 2.0 * thd * (ocl * cp - (phd + osl) * c / s);
-}
-
-/// tests/common/chain.rs with 16 particles, as in the bench: springs k/m = 500, L = 0.1 from the
-/// origin to P1 and between neighbours, gravity; state `[x1, x1', y1, y1', z1, z1', x2, …]`.
-fn chain(_t: f64, y: &[f64], dy: &mut [f64]) {
-    let (k_m, l, g) = (50.0 / 0.1, 0.1, 9.81);
-    for i in 0..PARTICLES {
-        for c in 0..3 {
-            dy[6 * i + 2 * c] = y[6 * i + 2 * c + 1];
-        }
-        dy[6 * i + 1] = 0.0;
-        dy[6 * i + 3] = 0.0;
-        dy[6 * i + 5] = -g;
-    }
-    for i in 0..PARTICLES {
-        let prev = |c: usize| if i == 0 { 0.0 } else { y[6 * (i - 1) + 2 * c] };
-        let d = [y[6 * i] - prev(0), y[6 * i + 2] - prev(1), y[6 * i + 4] - prev(2)];
-        let r = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        let f = -k_m * (r - l) / r;
-        for c in 0..3 {
-            dy[6 * i + 2 * c + 1] += f * d[c];
-            if i > 0 {
-                dy[6 * (i - 1) + 2 * c + 1] -= f * d[c];
-            }
-        }
-    }
-}
-
-/// The chain's energy per unit mass: `sum v^2 / 2 + (k/m) (r - L)^2 / 2 + g z` over the particles
-/// and springs of `chain`, conserved.
-fn chain_energy(y: &[f64]) -> f64 {
-    let (k_m, l, g) = (50.0 / 0.1, 0.1, 9.81);
-    let mut energy = 0.0;
-    for i in 0..PARTICLES {
-        let prev = |c: usize| if i == 0 { 0.0 } else { y[6 * (i - 1) + 2 * c] };
-        let d = [y[6 * i] - prev(0), y[6 * i + 2] - prev(1), y[6 * i + 4] - prev(2)];
-        let r = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        let v2 = y[6 * i + 1].powi(2) + y[6 * i + 3].powi(2) + y[6 * i + 5].powi(2);
-        energy += v2 / 2.0 + k_m * (r - l).powi(2) / 2.0 + g * y[6 * i + 4];
-    }
-    energy
-}
-
-fn chain_y0() -> Vec<f64> {
-    let mut y0 = vec![0.0; 6 * PARTICLES];
-    for i in 0..PARTICLES {
-        y0[6 * i] = 0.12 * (i + 1) as f64;
-        y0[6 * i + 2] = 0.01 * (i + 1) as f64;
-    }
-    y0
-}
+/// The right-hand side of a problem.
+type Rhs = Box<dyn Fn(f64, &[f64], &mut [f64])>;
 
 /// A problem: its name, right-hand side and initial state.
-type Problem = (&'static str, fn(f64, &[f64], &mut [f64]), Vec<f64>);
+type Problem = (&'static str, Rhs, Vec<f64>);
 
 fn problems() -> [Problem; 4] {
+    let chain_y0: [f64; 6 * CHAIN_PARTICLES] = chain_y0();
     [
-        ("oscillator", oscillator, vec![1.0, 0.0]),
-        ("spherical", spherical, vec![0.5, 0.0, 0.0, 1.0]),
-        ("foucault", foucault, vec![3.1266, 0.0, 0.0, 0.0]),
-        ("chain", chain, chain_y0()),
+        ("oscillator", Box::new(oscillator()), OSCILLATOR_Y0.to_vec()),
+        ("spherical", Box::new(spherical()), SPHERICAL_Y0.to_vec()),
+        ("foucault", Box::new(foucault()), FOUCAULT_Y0.to_vec()),
+        ("chain", Box::new(chain::<CHAIN_PARTICLES>()), chain_y0.to_vec()),
     ]
 }
 
-fn run(rhs: fn(f64, &[f64], &mut [f64]), y0: &[f64], method: Method, grid: bool, rtol: f64) -> Solution {
+fn run(rhs: &Rhs, y0: &[f64], method: Method, grid: bool, rtol: f64) -> Solution {
     let output = if grid { Output::Grid(T_END / INTERVALS) } else { Output::Steps };
     let options =
         Options { method, rtol, atol: ATOL, output, max_steps: 1_000_000, ..Options::new(0.0, T_END) };
@@ -169,7 +76,7 @@ fn current() -> Vec<Recorded> {
     for (name, rhs, y0) in problems() {
         for method in [Method::Dop853, Method::Dopri5] {
             for grid in [true, false] {
-                let s = run(rhs, &y0, method, grid, RTOL);
+                let s = run(&rhs, &y0, method, grid, RTOL);
                 let rejected = s.stats.rejected.expect("explicit methods count rejections");
                 out.push((
                     name,
@@ -202,9 +109,9 @@ fn rows_and_counts_are_the_recorded_ones() {
 fn recorded_rows_agree_with_independent_solves() {
     let mut compared = 0;
     for (name, rhs, y0) in problems() {
-        let reference = run(rhs, &y0, Method::Dopri5, true, 1e-13);
+        let reference = run(&rhs, &y0, Method::Dopri5, true, 1e-13);
         for method in [Method::Dop853, Method::Dopri5] {
-            let s = run(rhs, &y0, method, true, RTOL);
+            let s = run(&rhs, &y0, method, true, RTOL);
             assert_eq!(s.t, reference.t, "{name} {method}: the grid");
             for (k, &t) in s.t.iter().enumerate() {
                 let row = &s.y[k * s.dim..(k + 1) * s.dim];
