@@ -74,6 +74,12 @@ impl Sink for Rows {
 /// slice.
 pub(crate) type StateAt<'s> = dyn FnMut(f64, &mut [f64]) -> Result<(), SolveError> + 's;
 
+/// A step's state inside it, as the row writer takes it: generic, so that a step's rows call
+/// its dense output directly (through `StateAt`, every row paid an indirect call and the
+/// closure's frame); the events, rarer, keep `StateAt`.
+pub(crate) trait StateFn: FnMut(f64, &mut [f64]) -> Result<(), SolveError> {}
+impl<F: FnMut(f64, &mut [f64]) -> Result<(), SolveError> + ?Sized> StateFn for F {}
+
 /// Number of sub-intervals of a step on which event functions are sampled.
 pub(crate) const EVENT_SAMPLES: usize = 8;
 
@@ -251,7 +257,7 @@ impl<'s> Recorder<'s> {
 
     /// The row at `t` whose state `state` writes: into the rows' own buffer when they are kept
     /// in memory, through the reused row buffer otherwise.
-    fn push_from(&mut self, t: f64, state: &mut StateAt) -> Result<(), SolveError> {
+    fn push_from<F: StateFn + ?Sized>(&mut self, t: f64, state: &mut F) -> Result<(), SolveError> {
         match &mut self.target {
             Target::Rows(rows) => {
                 let start = rows.y.len();
@@ -272,11 +278,11 @@ impl<'s> Recorder<'s> {
     }
 
     /// Records a step ending at `end` (`t_end` exactly for the last step) with state `y_end`.
-    pub(crate) fn record_step(
+    pub(crate) fn record_step<F: StateFn + ?Sized>(
         &mut self,
         end: f64,
         y_end: &[f64],
-        state: &mut StateAt,
+        state: &mut F,
     ) -> Result<(), SolveError> {
         if self.grid.is_none() {
             return self.push(end, y_end);
@@ -294,12 +300,12 @@ impl<'s> Recorder<'s> {
 
     /// Records the grid points accepted by `take`, the one at `end` with `y_end` and the others
     /// from the dense output.
-    fn record_grid(
+    fn record_grid<F: StateFn + ?Sized>(
         &mut self,
         take: impl Fn(f64) -> bool,
         end: f64,
         y_end: &[f64],
-        state: &mut StateAt,
+        state: &mut F,
     ) -> Result<(), SolveError> {
         let Some(grid) = self.grid else { return Ok(()) };
         let n = grid.intervals();

@@ -54,6 +54,9 @@ mod dense;
 mod kernels;
 mod stepper;
 
+#[cfg(test)]
+mod nan_tests;
+
 use dense::Dense;
 #[cfg(test)]
 pub(crate) use kernels::dense_increment;

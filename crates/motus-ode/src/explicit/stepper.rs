@@ -26,7 +26,8 @@ impl Tableau for Dopri5Tableau {
 }
 
 /// The right-hand side as the stepper calls it: counted, `dy` filled with NaN first (so that an
-/// unwritten component shows), the first non-finite component reported.
+/// unwritten component shows), the first non-finite component reported (at once, or for the
+/// stages the error estimate tests, by `first_non_finite_stage` once the estimate is not finite).
 pub(super) struct Rhs<'a, S: ?Sized> {
     pub(super) system: &'a S,
     pub(super) evaluations: usize,
@@ -41,15 +42,27 @@ impl<S: OdeSystem + ?Sized> Rhs<'_, S> {
     /// `eval`, always inlined (the stages of a small system's unrolled step).
     #[inline(always)]
     fn eval_inlined(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), NonFinite> {
+        self.call_inlined(t, y, dy);
+        finite(t, dy)
+    }
+
+    /// The evaluation without the finiteness test, which the caller makes later.
+    #[inline(always)]
+    fn call_inlined(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
         dy.fill(f64::NAN);
         self.system.rhs(t, y, dy);
         self.evaluations += 1;
-        // Without short-circuit, so that the test runs over several components at a time.
-        if dy.iter().fold(true, |finite, v| finite & v.is_finite()) {
-            return Ok(());
-        }
-        let component = dy.iter().position(|v| !v.is_finite()).unwrap_or(0);
-        Err(NonFinite { t, component, value: dy[component] })
+    }
+
+    /// `call_inlined` in a stepper for `N` components, inlined as `eval_n` is.
+    #[inline(always)]
+    pub(super) fn call_n<const N: usize>(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        if N == 0 { self.call_outlined(t, y, dy) } else { self.call_inlined(t, y, dy) }
+    }
+
+    #[inline(never)]
+    fn call_outlined(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.call_inlined(t, y, dy)
     }
 
     /// `eval` in a stepper for `N` components: inlined for a known size, called for any size
@@ -69,6 +82,60 @@ impl<S: OdeSystem + ?Sized> Rhs<'_, S> {
     fn eval_outlined(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), NonFinite> {
         self.eval(t, y, dy)
     }
+}
+
+/// `Ok` if every component of the derivative `dy` at `t` is finite, else the first that is not.
+#[inline(always)]
+fn finite(t: f64, dy: &[f64]) -> Result<(), NonFinite> {
+    // Without short-circuit, so that the test runs over several components at a time.
+    if dy.iter().fold(true, |finite, v| finite & v.is_finite()) {
+        return Ok(());
+    }
+    let component = dy.iter().position(|v| !v.is_finite()).unwrap_or(0);
+    Err(NonFinite { t, component, value: dy[component] })
+}
+
+/// The first stage of an attempt whose finiteness the error estimate tests: the first of the
+/// longest run of stages up to `stages` (the stage `stages` is `f(t + h, y_new)`, which only a
+/// `Single` estimate uses in the attempt) that all enter the estimate with a nonzero
+/// coefficient (DOP853: stages 5 to 11 of 0..12, in `e5`; DOPRI5: 2 to 6, in `e`). Why the
+/// estimate tests them, and why the report stays the same, see `Stepper::attempt`.
+const fn first_tested_by_estimate(p: &Pair) -> usize {
+    let (row, last) = match &p.error {
+        ErrorEstimate::Dop853 { e5, .. } => (*e5, p.stages - 1),
+        ErrorEstimate::Single { e } => (*e, p.stages),
+    };
+    let mut first = last + 1;
+    while first > 1 {
+        let (mut i, mut found) = (0, false);
+        while i < row.len() {
+            found |= row[i].0 == first - 1 && row[i].1 != 0.0;
+            i += 1;
+        }
+        if !found {
+            break;
+        }
+        first -= 1;
+    }
+    first
+}
+
+/// The first non-finite derivative among the stages `first_tested_by_estimate..` of the attempt
+/// `(t, h)` (stage `j` at `k[j * n..]`), in the order they were evaluated, with the time each
+/// was evaluated at; `Ok` if all are finite (the estimate overflowed).
+#[cold]
+#[inline(never)]
+fn first_non_finite_stage(p: &Pair, k: &[f64], n: usize, t: f64, h: f64) -> Result<(), NonFinite> {
+    let last = match p.error {
+        ErrorEstimate::Dop853 { .. } => p.stages - 1,
+        ErrorEstimate::Single { .. } => p.stages,
+    };
+    for j in first_tested_by_estimate(p)..=last {
+        // the times as the evaluations computed them
+        let tj = if j == p.stages { t + h } else { t + p.c[j] * h };
+        finite(tj, &k[j * n..(j + 1) * n])?;
+    }
+    Ok(())
 }
 
 /// The state and work buffers of an explicit solve with pair `T`.
@@ -91,6 +158,8 @@ pub(super) struct Stepper<T, const N: usize> {
 
 impl<T: Tableau, const N: usize> Stepper<T, N> {
     pub(super) const PAIR: Pair = T::PAIR;
+    /// See `first_tested_by_estimate`.
+    const FIRST_TESTED_BY_ESTIMATE: usize = first_tested_by_estimate(&T::PAIR);
 
     pub(super) fn new(y0: &[f64]) -> Self {
         let n = y0.len();
@@ -153,6 +222,26 @@ impl<T: Tableau, const N: usize> Stepper<T, N> {
 
     /// One attempt of the step `h` from `(t, y)` (stage 0 holds `f(t, y)`): the stages and
     /// `y_new`, and the error norm, or the first non-finite derivative.
+    ///
+    /// The stages from `FIRST_TESTED_BY_ESTIMATE` on are not tested one by one but by the error
+    /// norm, once an attempt (issue 16, item 3: the test cost about a tenth of a small
+    /// system's step). Why a non-finite derivative `k_j[m]` of such a stage `j` makes the norm
+    /// non-finite: the estimate's component `m` is the sum `Σ_i e_i k_i[m]` over the row, in
+    /// which `e_j` is nonzero and finite, so the term `e_j k_j[m]` is NaN or infinite; in IEEE
+    /// arithmetic a NaN or infinite partial sum plus anything stays NaN or infinite (NaN + x =
+    /// NaN, inf + finite = inf, inf - inf = NaN). Divided by its scale `atol + rtol max(|y|,
+    /// |y_new|)` (positive; finite or infinite) it stays NaN or infinite (inf / inf = NaN), and
+    /// so does its square and the sum of the squares (non-negative terms: no inf - inf). So a
+    /// finite norm means finite stages (DOP853: `err5`, whose row `e5` holds every tested stage;
+    /// `err3` alone would not do: `err5 / sqrt(err5 + 0.01 err3)` is 0 for an infinite `err3`).
+    /// Why the report is the one the per-evaluation test gave: the stages before the first
+    /// non-finite one are computed as before, so it is the same stage with the same values and
+    /// time, and `first_non_finite_stage` finds it by testing the stages in evaluation order
+    /// (the earlier ones were tested at their evaluation, since the tested run is the last).
+    /// What changes: an attempt that meets a non-finite tested stage evaluates the stages after
+    /// it too (counted) before it is rejected. An overflowing norm over finite stages is not an
+    /// error here, as before. tests/non_finite_stages.rs and the unit tests in `nan_tests.rs`
+    /// check the reports.
     pub(super) fn attempt<S: OdeSystem + ?Sized>(
         &mut self,
         rhs: &mut Rhs<S>,
@@ -171,7 +260,12 @@ impl<T: Tableau, const N: usize> Stepper<T, N> {
         unrolled!(I in 1..Self::PAIR.stages => {
             let state: &mut [f64] = if I + 1 == p.stages { &mut *last_stage } else { &mut *stage };
             combine::<N>(y, k, h, p.a[I], state);
-            rhs.eval_n::<N>(t + p.c[I] * h, state, &mut k[I * n..I * n + n])?;
+            let (ti, dy) = (t + p.c[I] * h, &mut k[I * n..I * n + n]);
+            if I >= Self::FIRST_TESTED_BY_ESTIMATE {
+                rhs.call_n::<N>(ti, state, dy);
+            } else {
+                rhs.eval_n::<N>(ti, state, dy)?;
+            }
         });
         combine::<N>(y, k, h, p.b, y_new);
         let y_new = &*y_new;
@@ -188,6 +282,9 @@ impl<T: Tableau, const N: usize> Stepper<T, N> {
                     err5 += (e5 / sk).powi(2);
                     err3 += (e3 / sk).powi(2);
                 }
+                if !err5.is_finite() {
+                    first_non_finite_stage(&Self::PAIR, k, n, t, h)?;
+                }
                 if err5 == 0.0 && err3 == 0.0 {
                     0.0
                 } else {
@@ -197,9 +294,12 @@ impl<T: Tableau, const N: usize> Stepper<T, N> {
             ErrorEstimate::Single { e } => {
                 // The estimate uses f(t + h, y_new), the first stage of the next step.
                 let s = p.stages;
-                rhs.eval(t + h, y_new, &mut k[s * n..s * n + n])?;
+                rhs.call_n::<N>(t + h, y_new, &mut k[s * n..s * n + n]);
                 sum_into::<N>(k, e, ea);
                 let err: f64 = ea.iter().enumerate().map(|(m, e)| (h * e / scale(m)).powi(2)).sum();
+                if !err.is_finite() {
+                    first_non_finite_stage(&Self::PAIR, k, n, t, h)?;
+                }
                 (err / n as f64).sqrt()
             }
         })
