@@ -181,8 +181,11 @@ impl Grid {
     }
 
     /// The `k`-th grid time (`k <= n`): `t0 + k dt` for `k < n`, `t_end` for `k == n`.
+    #[inline]
     pub(crate) fn time(&self, k: u64) -> f64 {
-        if k < self.n { self.t0 + k as f64 * self.dt } else { self.t_end }
+        // `k` through `i64`: the same value (any k < 2^63), one instruction where `u64 → f64`
+        // takes a branch and several (once a grid row).
+        if k < self.n { self.t0 + (k as i64) as f64 * self.dt } else { self.t_end }
     }
 
     /// Number of intervals (the index of `t_end`).

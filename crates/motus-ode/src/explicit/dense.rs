@@ -25,7 +25,10 @@ pub(super) struct Dense<'a, T, const N: usize> {
 impl<T: Tableau, const N: usize> Dense<'_, T, N> {
     const PAIR: Pair = T::PAIR;
 
-    /// The state at `tc` in `[t, t + h)`.
+    /// The state at `tc` in `[t, t + h)`. Inlined into the row writer (called, it cost a frame
+    /// and the output's bounds checks a row: about 25 instructions beside an interpolation of
+    /// 30 on the oscillator).
+    #[inline(always)]
     pub(super) fn at<S: OdeSystem + ?Sized>(
         &mut self,
         rhs: &mut Rhs<S>,
