@@ -77,17 +77,8 @@ pub(crate) type StateAt<'s> = dyn FnMut(f64, &mut [f64]) -> Result<(), SolveErro
 /// A step's state inside it, as the row writer takes it: generic, so that a step's rows call
 /// its dense output directly (through `StateAt`, every row paid an indirect call and the
 /// closure's frame); the events, rarer, keep `StateAt`.
-pub(crate) trait StateFn {
-    /// The state at `t` (in the step) into `out`.
-    fn state_at(&mut self, t: f64, out: &mut [f64]) -> Result<(), SolveError>;
-}
-
-impl<F: FnMut(f64, &mut [f64]) -> Result<(), SolveError> + ?Sized> StateFn for F {
-    #[inline(always)]
-    fn state_at(&mut self, t: f64, out: &mut [f64]) -> Result<(), SolveError> {
-        self(t, out)
-    }
-}
+pub(crate) trait StateFn: FnMut(f64, &mut [f64]) -> Result<(), SolveError> {}
+impl<F: FnMut(f64, &mut [f64]) -> Result<(), SolveError> + ?Sized> StateFn for F {}
 
 /// Number of sub-intervals of a step on which event functions are sampled.
 pub(crate) const EVENT_SAMPLES: usize = 8;
@@ -273,13 +264,13 @@ impl<'s> Recorder<'s> {
                 // Room for the row (`state` writes every component): a copy of the row buffer
                 // costs less than `resize`'s fill loop.
                 rows.y.extend_from_slice(&self.row);
-                state.state_at(t, &mut rows.y[start..])?;
+                state(t, &mut rows.y[start..])?;
                 rows.t.push(t);
                 Ok(())
             }
             Target::Sink(_) => {
                 let mut row = std::mem::take(&mut self.row);
-                let pushed = state.state_at(t, &mut row).and_then(|()| self.push(t, &row));
+                let pushed = state(t, &mut row).and_then(|()| self.push(t, &row));
                 self.row = row;
                 pushed
             }

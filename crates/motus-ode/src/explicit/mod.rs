@@ -26,7 +26,7 @@
 //! and the dense-output coefficients.
 
 use crate::adapter::NonFinite;
-use crate::output::{Events, Recorder, StateFn, Target, step_to};
+use crate::output::{Events, Recorder, Target, step_to};
 use crate::solve::{Stats, StopInfo};
 use crate::tableau::ErrorEstimate;
 use crate::{Event, Method, OdeSystem, Options, SolveError};
@@ -303,7 +303,7 @@ fn solve_n<S: OdeSystem + ?Sized, T: Tableau, const N: usize>(
 
         {
             let Stepper { y, y_new, k, stage, dense, .. } = &mut st;
-            let dense = Dense::<T, N> {
+            let mut dense = Dense::<T, N> {
                 pair: std::marker::PhantomData,
                 t,
                 h,
@@ -315,14 +315,20 @@ fn solve_n<S: OdeSystem + ?Sized, T: Tableau, const N: usize>(
                 inv_h: 1.0 / h,
                 ready: false,
             };
-            let mut state = StepState { dense, rhs: &mut *rhs, b };
-            let yb: &[f64] = y_new;
-            if events.watching() {
-                let mut state_at = |tc: f64, out: &mut [f64]| state.state_at(tc, out);
-                if let Some(s) = events.stop((t, b), yb, &mut state_at, &mut out)? {
-                    stop = Some(s);
-                    break;
+            let mut state = |tc: f64, out: &mut [f64]| -> Result<(), SolveError> {
+                if tc >= b {
+                    out.copy_from_slice(dense.y_new);
+                    Ok(())
+                } else {
+                    dense.at(rhs, tc, out)
                 }
+            };
+            let yb: &[f64] = y_new;
+            if events.watching()
+                && let Some(s) = events.stop((t, b), yb, &mut state, &mut out)?
+            {
+                stop = Some(s);
+                break;
             }
             out.record_step(b, yb, &mut state)?;
         }
@@ -339,27 +345,6 @@ fn solve_n<S: OdeSystem + ?Sized, T: Tableau, const N: usize>(
     }
 
     Ok(stop)
-}
-
-/// The state inside the accepted step `[t, b]` (`b`: `y_new`), for the row writer: a type of its
-/// own rather than a closure so that its call is inlined into the writer's grid loop (a closure
-/// stayed a call of about 70 instructions a row on the oscillator).
-struct StepState<'d, 'r, 'a, T, S: ?Sized, const N: usize> {
-    dense: Dense<'d, T, N>,
-    rhs: &'r mut Rhs<'a, S>,
-    b: f64,
-}
-
-impl<T: Tableau, S: OdeSystem + ?Sized, const N: usize> StateFn for StepState<'_, '_, '_, T, S, N> {
-    #[inline(always)]
-    fn state_at(&mut self, tc: f64, out: &mut [f64]) -> Result<(), SolveError> {
-        if tc >= self.b {
-            out.copy_from_slice(self.dense.y_new);
-            Ok(())
-        } else {
-            self.dense.at(self.rhs, tc, out)
-        }
-    }
 }
 
 /// The component of `y` or of its derivative `f` that overflows the error control, with its
