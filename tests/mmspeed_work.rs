@@ -26,22 +26,15 @@ fn derive_counted(n: usize) -> (MassMatrixForm, u64, u64) {
     (form, simplifications() - calls, term_work() - work)
 }
 
-/// The pieces the simplifier sees for the n-link pendulum (crates/motus-mechanics/src/mass_matrix/kernels.rs):
-/// one per distinct entry of the symmetric `M` (its upper triangle, n (n + 1) / 2 entries), and
-/// for each entry of `f` and each tension, one if its normal form has at most 24 terms
-/// (`WHOLE_MAX_TERMS`), else one per link (the row's own terms and each other link's). Terms,
-/// with `S_i = m_i + … + m_n` (|S_i| = n - i + 1): `f_j` has |S_j| (`g l_j m_i sin(phi_j)`) and
-/// 2 |S_max(j,k)| per other link k (`sin(phi_k - phi_j)` expanded); `T_j` has 2 |S_j| and
-/// 4 |S_max(j,k)| per other link (`phi_k''` and `phi_k'^2` terms).
+/// The pieces the simplifier sees for the n-link pendulum (crates/motus-mechanics/src/mass_matrix/tree.rs:
+/// per-particle pieces, never a whole row): one per distinct entry of the symmetric `M` (its
+/// upper triangle, n (n + 1) / 2 entries: `l_j l_k cos(phi_j - phi_k)`, times `S_max(j,k)`);
+/// for each `f_j`, the gravity on the links below j and one piece `w_j . a~_k` per other link
+/// k (`e_phi_j . a~_j` at `q'' = 0` is zero): n pieces; for each `T_j`, the gravity along
+/// `e_r_j` and one piece per link, its own included (`-l_j phi_j'^2`): n + 1 pieces. The
+/// rows of the `z_j` (fixed, along `k`: nothing moves or pushes along it) have none.
 fn expected_simplifications(n: usize) -> u64 {
-    let s = |i: usize| n - i + 1;
-    let pieces = |terms: usize| if terms <= 24 { 1 } else { n };
-    let mut count = n * (n + 1) / 2;
-    for j in 1..=n {
-        let others = |per: usize| (1..=n).filter(|k| *k != j).map(|k| per * s(j.max(k))).sum::<usize>();
-        count += pieces(s(j) + others(2)) + pieces(2 * s(j) + others(4));
-    }
-    count as u64
+    (n * (n + 1) / 2 + n * n + n * (n + 1)) as u64
 }
 
 /// One simplification per distinct piece: simplifying every entry of `M` (as before the memo
@@ -60,9 +53,10 @@ fn the_8_link_pendulum_simplifies_each_distinct_piece_once() {
     assert_eq!(calls, expected_simplifications(n), "n = {n}: simplifications");
 }
 
-/// Measured at 8 links: 121,122 term operations (load-independent). The budget leaves 25 % for
-/// changes of the normal form that keep the complexity.
-const WORK_8: u64 = 121_122;
+/// Measured at 8 links: 26,586 term operations (load-independent; 121,122 when whole rows were
+/// projected and grouped by kernel). The budget leaves 25 % for changes of the normal form
+/// that keep the complexity.
+const WORK_8: u64 = 26_586;
 
 #[test]
 fn the_8_link_pendulum_derives_within_its_work_budget() {

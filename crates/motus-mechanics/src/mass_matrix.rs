@@ -30,6 +30,7 @@ use crate::relative_angles::written_relative_to;
 mod kernels;
 mod projection;
 mod rank;
+mod tree;
 
 /// `M` and `f` row by row, and the reactions' values.
 type MatrixAndReactions = (Vec<(Vec<NormalForm>, NormalForm)>, Vec<NormalForm>);
@@ -82,6 +83,25 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
     let diff =
         |e: &Expr, u: Symbol| e.diff(u).map_err(|err| MechanicsError::Differentiation(err.to_string()));
 
+    let cfg = Config { iter_limit: 0, ..Config::with_assumptions(problem.assumptions.clone()) };
+    // each distinct value simplified once: `M` is symmetric (`M_uv` and `M_vu` are one normal
+    // form, so one simplification; the simplifier is deterministic, so the same output), and
+    // the simplification is most of a large derivation
+    let memo: RefCell<HashMap<Expr, Expr>> = RefCell::new(HashMap::new());
+    let simplified = |e: &Expr| {
+        if let Some(x) = memo.borrow().get(e) {
+            return x.clone();
+        }
+        let x = simplify(e, &cfg);
+        memo.borrow_mut().insert(e.clone(), x.clone());
+        x
+    };
+    let factored_cfg = Config { presentation: false, ..cfg.clone() };
+    let factored = |x: &Expr| simplify(x, &factored_cfg);
+    // a tree of particles placed one relative to another: from per-particle pieces (tree.rs)
+    if let Some(t) = tree::tree_form(problem, &mut nz, &free, &factored, &simplified)? {
+        return finish(problem, free, components, &accelerations, (t.mass_matrix, t.forcing, t.reactions));
+    }
     // rows over the reaction columns; the right side keeps the accelerations as symbols
     let mut rows: Vec<Row<'static>> = Vec::with_capacity(components.len());
     for c in &components {
@@ -114,19 +134,6 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
         rows.push(Row { coeffs, rhs: Cow::Owned(nz.normalize(&-rest)) });
     }
     // linked particles: one row per coordinate, by the partial velocities (projection.rs)
-    let cfg = Config { iter_limit: 0, ..Config::with_assumptions(problem.assumptions.clone()) };
-    // each distinct value simplified once: `M` is symmetric (`M_uv` and `M_vu` are one normal
-    // form, so one simplification; the simplifier is deterministic, so the same output), and
-    // the simplification is most of a large derivation
-    let memo: RefCell<HashMap<Expr, Expr>> = RefCell::new(HashMap::new());
-    let simplified = |e: &Expr| {
-        if let Some(x) = memo.borrow().get(e) {
-            return x.clone();
-        }
-        let x = simplify(e, &cfg);
-        memo.borrow_mut().insert(e.clone(), x.clone());
-        x
-    };
     let (mass_matrix, forcing, reaction_exprs): (Vec<Vec<Expr>>, Vec<Expr>, Vec<Expr>) =
         match projection::project(problem, &mut nz, &rows, &free, reactions)? {
             Some(p) => {
@@ -142,8 +149,6 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
                 };
                 // M's entries without the e-graph when factoring leaves one product; `M_uv` and
                 // `M_vu` are one normal form, written once
-                let factored_cfg = Config { presentation: false, ..cfg.clone() };
-                let factored = |x: &Expr| simplify(x, &factored_cfg);
                 let mut entries: HashMap<Expr, Expr> = HashMap::new();
                 let mut entry = |nz: &mut Normalizer<'_>, e: &NormalForm| {
                     let x = e.to_expr();
@@ -175,6 +180,18 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
                 )
             }
         };
+    finish(problem, free, components, &accelerations, (mass_matrix, forcing, reaction_exprs))
+}
+
+/// The form from `M`, `f` and the reactions' values, once `M` is checked regular.
+fn finish(
+    problem: &Problem,
+    free: Vec<Symbol>,
+    components: Vec<Component>,
+    accelerations: &[Symbol],
+    (mass_matrix, forcing, reaction_exprs): (Vec<Vec<Expr>>, Vec<Expr>, Vec<Expr>),
+) -> Result<MassMatrixForm, DeriveError> {
+    let reactions = &problem.unknowns;
     // a redundant coordinate leaves `M` singular at every state, one row per acceleration
     // all the same: refused here, not left to the numeric solve (rank.rs)
     if let Some(col) = rank::dependent_column(&mass_matrix, &problem.assumptions) {

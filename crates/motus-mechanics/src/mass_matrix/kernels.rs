@@ -98,7 +98,7 @@ fn factors_of(e: &Expr) -> Vec<(Expr, i64)> {
 /// `sum pieces`, with the factors every piece has taken out (`l1*a + l1*b` is `l1*(a + b)`):
 /// only whole factors of each piece's product are taken, so nothing is divided that could
 /// vanish, and the result is the same function.
-fn common_factors_out(pieces: Vec<Expr>) -> Expr {
+pub(super) fn common_factors_out(pieces: Vec<Expr>) -> Expr {
     let mut common = factors_of(&pieces[0]);
     for p in &pieces[1..] {
         let fs = factors_of(p);
