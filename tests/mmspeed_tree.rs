@@ -111,9 +111,9 @@ fn the_y_pendulum_has_the_hand_m_f_and_tensions() {
             hand_m[k][0] = hand_m[0][k];
             hand_m[k][k] = m[k] * l[k] * l[k];
         }
-        for j in 0..3 {
-            for k in 0..3 {
-                close(eval(&form.mass_matrix[j][k]), hand_m[j][k], &format!("M_{}{}", j + 1, k + 1));
+        for (j, (row, hand_row)) in form.mass_matrix.iter().zip(&hand_m).enumerate() {
+            for (k, (entry, hand)) in row.iter().zip(hand_row).enumerate() {
+                close(eval(entry), *hand, &format!("M_{}{}", j + 1, k + 1));
             }
         }
         // hand f
@@ -124,8 +124,8 @@ fn the_y_pendulum_has_the_hand_m_f_and_tensions() {
             hand_f[k] = -m[k] * g * l[k] * phi[k].sin()
                 - m[k] * l[k] * l[0] * (phi[k] - phi[0]).sin() * rate[0] * rate[0];
         }
-        for j in 0..3 {
-            close(eval(&form.forcing[j]), hand_f[j], &format!("f_{}", j + 1));
+        for (j, (f, hand)) in form.forcing.iter().zip(&hand_f).enumerate() {
+            close(eval(f), *hand, &format!("f_{}", j + 1));
         }
         // hand tensions
         let along = |k: usize, j: usize| {
