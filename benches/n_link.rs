@@ -18,7 +18,7 @@ mod n_link;
 use std::time::Instant;
 
 use motus::model::{derive_model, derive_model_mass_matrix, parse_model};
-use motus_compile::MassMatrixSystem;
+use motus_compile::{MassMatrixSystem, Op};
 use motus_ode::{FnSystem, Method, Options, Output, solve};
 use n_link::NLink;
 
@@ -66,7 +66,57 @@ fn solve_time(system: &MassMatrixSystem, y0: &[f64]) -> (f64, usize) {
     (t, calls)
 }
 
+/// `calls` calls of the n-link pendulum's right-hand side by `engine` (interpreter or jit) at
+/// the initial state, in [`rhs_call_loop`], the one function callgrind counts
+/// (benches/baselines/n_link_instructions.sh).
+fn rhs_calls(engine: &str, n: usize, calls: usize) {
+    let chain = NLink::new(n);
+    let model = parse_model("n-link.toml", &chain.model()).expect("reads");
+    let form = derive_model_mass_matrix(&model).expect("derives");
+    let system =
+        MassMatrixSystem::from_form(&form, model.problem.time, &model.parameter_values()).expect("compiles");
+    let system = match engine {
+        "interpreter" => system,
+        #[cfg(feature = "jit")]
+        "jit" => system.into_native().expect("native code"),
+        other => panic!("no engine {other} (interpreter, jit)"),
+    };
+    let tape = system.tape();
+    let count = |op| tape.count(op);
+    let (body, prelude) =
+        (tape.instructions().len(), tape.all_instructions().count() - tape.instructions().len());
+    print!(
+        "tape: {body} instructions per call ({} sin, {} cos, {} neg), {prelude} in the prelude",
+        count(Op::Sin),
+        count(Op::Cos),
+        count(Op::Neg)
+    );
+    #[cfg(feature = "jit")]
+    if system.is_native() {
+        let (p, b) = tape.jit().expect("native code").code_bytes();
+        print!("; machine code: {b} bytes per call, {p} in the prelude");
+    }
+    println!();
+    let y0: Vec<f64> = chain.initial_angles().iter().flat_map(|a| [*a, 0.0]).collect();
+    let mut dy = vec![0.0; y0.len()];
+    rhs_call_loop(&system, &y0, &mut dy, calls);
+    println!("{engine} n = {n}: {calls} calls, dy[1] = {:e}", dy[1]);
+}
+
+#[inline(never)]
+fn rhs_call_loop(system: &MassMatrixSystem, y: &[f64], dy: &mut [f64], calls: usize) {
+    for _ in 0..calls {
+        system.rhs(0.0, std::hint::black_box(y), std::hint::black_box(&mut *dy));
+    }
+}
+
 fn main() {
+    // `--rhs-calls ENGINE N CALLS`: only CALLS calls of one right-hand side, for callgrind
+    let args: Vec<String> = std::env::args().collect();
+    if let Some(k) = args.iter().position(|a| a == "--rhs-calls") {
+        let (n, calls) = (args[k + 2].parse().expect("a link count"), args[k + 3].parse().expect("a count"));
+        return rhs_calls(&args[k + 1], n, calls);
+    }
     let ns: Vec<usize> = std::env::args().skip(1).filter_map(|a| a.parse().ok()).collect();
     let ns = if ns.is_empty() { vec![1, 2, 4, 8, 16] } else { ns };
     println!(

@@ -9,7 +9,8 @@
 //!
 //! Each is one basic block that computes every instruction in SSA form, in the tape's order
 //! (the slots' reuse is just renaming here; no Cranelift mid-end, which reordered it), loading
-//! an input at each use and materialising constants where used, and stores its results.
+//! an input at each use and, in the body, each non-zero constant from the cache after the
+//! prelude's values (the prelude materialises its own), and stores its results.
 //! Arithmetic, `sqrt`,
 //! `abs`, negation and `sign` are instructions; every other function calls an `extern "C"`
 //! helper of this crate that applies [`Op::apply`], the interpreter's own definition, so
@@ -43,13 +44,17 @@ type BodyEntry = unsafe extern "C" fn(f64, *const f64, *const f64, *const f64, *
 pub struct JitTape {
     prelude: PreludeEntry,
     body: BodyEntry,
-    /// Number of values the prelude computes (the cache's length).
+    /// Number of values the prelude computes.
     n_prelude: usize,
+    /// The non-zero constants of the body, after the prelude's values in the cache.
+    body_constants: Vec<f64>,
     n_states: usize,
     n_params: usize,
     n_outputs: usize,
     /// Number of calls of [`sin_cos`] in the prelude and the body.
     n_sin_cos: usize,
+    /// The machine code's size in bytes: the prelude's and the body's.
+    code_bytes: (usize, usize),
     /// Owns the code's memory, freed on drop; never used otherwise (the `Mutex` only makes the
     /// `Send` module `Sync`, it is never locked).
     module: Mutex<Option<JITModule>>,
@@ -179,13 +184,17 @@ enum Part {
     Body,
 }
 
-/// Define one function of `tape` in `module`; its id and its number of [`sin_cos`] calls.
-fn define(
-    module: &mut JITModule,
-    name: &str,
-    tape: &Tape,
-    part: Part,
-) -> Result<(FuncId, usize), CompileError> {
+/// A function defined: its id, its number of [`sin_cos`] calls, the constants it loads from
+/// the cache (after the prelude's values) and its size in bytes.
+struct Defined {
+    id: FuncId,
+    sin_cos: usize,
+    constants: Vec<f64>,
+    bytes: usize,
+}
+
+/// Define one function of `tape` in `module`.
+fn define(module: &mut JITModule, name: &str, tape: &Tape, part: Part) -> Result<Defined, CompileError> {
     let ptr = module.target_config().pointer_type();
     let mut sig = module.make_signature();
     let params: &[_] = match part {
@@ -218,13 +227,31 @@ fn define(
         Part::Body => tape.prelude.iter().enumerate().map(|(k, i)| (i.dst, k)).collect(),
         _ => HashMap::new(),
     };
-    let get = |bcx: &mut FunctionBuilder<'_>, values: &mut [Option<_>], slot: u32| {
+    // the body's non-zero constants: each a load from the cache (folded into the operation
+    // that uses it), where an `f64const` is two instructions and 15 bytes of code (`movabs`,
+    // `movq`) at every use: the 16-link pendulum's body did not fit the instruction cache
+    let mut constants: Vec<f64> = Vec::new();
+    let mut constant_index: HashMap<u32, usize> = HashMap::new();
+    // the body's negations: `xorpd` with the sign bit loaded from the cache (its first
+    // constant), where `fneg` materialises the mask at each (three instructions, 19 bytes)
+    let sign_mask = (part == Part::Body && tape.instrs.iter().any(|i| i.op == Op::Neg)).then(|| {
+        constants.push(-0.0);
+        offset(tape.prelude.len())
+    });
+    let mut get = |bcx: &mut FunctionBuilder<'_>, values: &mut [Option<_>], slot: u32| {
         let s = slot as usize;
         if let Some(v) = values[s] {
             return v;
         }
         if let Some(c) = tape.const_slot(slot) {
-            // constants are materialised where used (one instruction or two each)
+            if let (Part::Body, Some(cache), false) = (part, cache, c.to_bits() == 0) {
+                let k = *constant_index.entry(slot).or_insert_with(|| {
+                    constants.push(c);
+                    constants.len() - 1
+                });
+                return bcx.ins().load(types::F64, flags, cache, offset(tape.prelude.len() + k));
+            }
+            // zero (`xorpd`), and the prelude's constants (run once per parameter values)
             return bcx.ins().f64const(c);
         }
         // An input (a state, a parameter, a cached prelude value) is loaded again at every
@@ -296,7 +323,13 @@ fn define(
             Op::Sub => bcx.ins().fsub(a, b),
             Op::Mul => bcx.ins().fmul(a, b),
             Op::Div => bcx.ins().fdiv(a, b),
-            Op::Neg => bcx.ins().fneg(a),
+            Op::Neg => match (sign_mask, cache) {
+                (Some(at), Some(cache)) => {
+                    let mask = bcx.ins().load(types::F64, flags, cache, at);
+                    bcx.ins().bxor(a, mask)
+                }
+                _ => bcx.ins().fneg(a),
+            },
             Op::Sqrt => bcx.ins().sqrt(a),
             Op::Abs => bcx.ins().fabs(a),
             Op::Sign => {
@@ -359,8 +392,9 @@ fn define(
     bcx.ins().return_(&[]);
     bcx.finalize(module.target_config());
     module.define_function(id, &mut ctx).map_err(|e| jit_error("compile")(format!("{e:?}")))?;
+    let bytes = ctx.compiled_code().map_or(0, |c| c.code_info().total_size as usize);
     module.clear_context(&mut ctx);
-    Ok((id, sin_cos_of.len()))
+    Ok(Defined { id, sin_cos: sin_cos_of.len(), constants, bytes })
 }
 
 impl JitTape {
@@ -390,25 +424,27 @@ impl JitTape {
         }
         builder.symbol(SIN_COS, sin_cos as *const u8);
         let mut module = JITModule::new(builder);
-        let (prelude, prelude_sin_cos) = define(&mut module, "motus_prelude", tape, Part::Prelude)?;
-        let (body, body_sin_cos) = define(&mut module, "motus_body", tape, Part::Body)?;
+        let prelude = define(&mut module, "motus_prelude", tape, Part::Prelude)?;
+        let body = define(&mut module, "motus_body", tape, Part::Body)?;
         module.finalize_definitions().map_err(|e| jit_error("link")(e.to_string()))?;
         // SAFETY: each address is a function just defined with the matching signature in the
         // platform's default (C) calling convention.
-        let (prelude, body) = unsafe {
+        let (prelude_entry, body_entry) = unsafe {
             (
-                std::mem::transmute::<*const u8, PreludeEntry>(module.get_finalized_function(prelude)),
-                std::mem::transmute::<*const u8, BodyEntry>(module.get_finalized_function(body)),
+                std::mem::transmute::<*const u8, PreludeEntry>(module.get_finalized_function(prelude.id)),
+                std::mem::transmute::<*const u8, BodyEntry>(module.get_finalized_function(body.id)),
             )
         };
         Ok(JitTape {
-            prelude,
-            body,
+            prelude: prelude_entry,
+            body: body_entry,
             n_prelude: tape.prelude.len(),
+            body_constants: body.constants,
+            code_bytes: (prelude.bytes, body.bytes),
             n_states: tape.n_states(),
             n_params: tape.n_parameters(),
             n_outputs: tape.n_outputs(),
-            n_sin_cos: prelude_sin_cos + body_sin_cos,
+            n_sin_cos: prelude.sin_cos + body.sin_cos,
             module: Mutex::new(Some(module)),
         })
     }
@@ -417,6 +453,27 @@ impl JitTape {
     /// in the prelude and the body (each stands for two of the tape's instructions).
     pub fn sin_cos_calls(&self) -> usize {
         self.n_sin_cos
+    }
+
+    /// The size in bytes of the machine code of the prelude and of the body.
+    pub fn code_bytes(&self) -> (usize, usize) {
+        self.code_bytes
+    }
+
+    /// The cache's length: the prelude's values, then the body's constants.
+    fn cache_len(&self) -> usize {
+        self.n_prelude + self.body_constants.len()
+    }
+
+    /// A cache for the parameters `p`: the prelude run on them, the body's constants after.
+    ///
+    /// # Safety
+    /// `p` has `n_params` values and `cache` [`JitTape::cache_len`].
+    unsafe fn fill_cache(&self, p: &[f64], cache: &mut [f64]) {
+        debug_assert!(p.len() == self.n_params && cache.len() == self.cache_len());
+        cache[self.n_prelude..].copy_from_slice(&self.body_constants);
+        // SAFETY: the prelude reads `p[..n_params]` and writes `cache[..n_prelude]`.
+        unsafe { (self.prelude)(p.as_ptr(), cache.as_mut_ptr()) };
     }
 
     /// Number of states, parameters and outputs.
@@ -445,20 +502,20 @@ impl JitTape {
         check("states", self.n_states, y.len())?;
         check("parameters", self.n_params, p.len())?;
         check("outputs", self.n_outputs, out.len())?;
-        // the prelude's values on the stack for a short prelude (no allocation per call)
+        // the cache on the stack for a short one (no allocation per call)
         let mut small = [0.0; 32];
         let mut large = Vec::new();
-        let cache: &mut [f64] = if self.n_prelude <= small.len() {
-            &mut small[..self.n_prelude]
+        let cache: &mut [f64] = if self.cache_len() <= small.len() {
+            &mut small[..self.cache_len()]
         } else {
-            large.resize(self.n_prelude, 0.0);
+            large.resize(self.cache_len(), 0.0);
             &mut large
         };
-        // SAFETY: the prelude reads `p[..n_params]` and writes `cache[..n_prelude]`; the body
-        // reads `y[..n_states]`, `p`, the cache and writes `out[..n_outputs]`, whose lengths
-        // were just checked; neither touches other memory.
+        // SAFETY: `p` and the cache have the lengths `fill_cache` needs; the body reads
+        // `y[..n_states]`, `p`, the cache and writes `out[..n_outputs]`, whose lengths were
+        // just checked; neither touches other memory.
         unsafe {
-            (self.prelude)(p.as_ptr(), cache.as_mut_ptr());
+            self.fill_cache(p, cache);
             (self.body)(t, y.as_ptr(), p.as_ptr(), cache.as_ptr(), out.as_mut_ptr());
         }
         Ok(())
@@ -469,9 +526,9 @@ impl JitTape {
         if p.len() != self.n_params {
             return Err(CompileError::Shape { what: "parameters", expected: self.n_params, got: p.len() });
         }
-        let mut cache = vec![0.0; self.n_prelude];
-        // SAFETY: the prelude reads `p[..n_params]` and writes `cache[..n_prelude]`.
-        unsafe { (self.prelude)(p.as_ptr(), cache.as_mut_ptr()) };
+        let mut cache = vec![0.0; self.cache_len()];
+        // SAFETY: `p` has `n_params` values (checked above) and the cache `cache_len`.
+        unsafe { self.fill_cache(p, &mut cache) };
         Ok(JitCompiled { jit: self, params: p.to_vec(), cache })
     }
 }
@@ -507,7 +564,7 @@ impl JitCompiled {
                 out.len()
             );
         }
-        // SAFETY: the body reads `y[..n_states]`, `params[..n_params]`, `cache[..n_prelude]`
+        // SAFETY: the body reads `y[..n_states]`, `params[..n_params]`, `cache[..cache_len]`
         // and writes `out[..n_outputs]`; the lengths are checked above and at `bind`.
         unsafe { (j.body)(t, y.as_ptr(), self.params.as_ptr(), self.cache.as_ptr(), out.as_mut_ptr()) };
     }
@@ -528,7 +585,7 @@ impl JitCompiled {
         }
         self.params.copy_from_slice(p);
         // SAFETY: as in `JitTape::bind`.
-        unsafe { (self.jit.prelude)(self.params.as_ptr(), self.cache.as_mut_ptr()) };
+        unsafe { self.jit.fill_cache(&self.params, &mut self.cache) };
         Ok(())
     }
 

@@ -712,7 +712,49 @@ impl TapeBuilder {
             Func::Sign => Op::Sign,
         };
         let a = self.lower(&args[0])?;
+        if let Some(v) = self.odd_even_trig(op, a)? {
+            return Ok(v);
+        }
         self.op1(op, a)
+    }
+
+    /// `sin` and `cos` of a negated value as the ones of the value already computed:
+    /// `cos(y - x)` is `cos(x - y)` and `sin(y - x)` is `(y - x)*0 - sin(x - y)` where a `sin`
+    /// or `cos` of `x - y` is already on the tape (the n-link pendulum's `sin(phi_j - phi_k)`
+    /// beside `sin(phi_k - phi_j)`: two cheap operations where there was a call), and `sin(-u)`
+    /// is `-sin(u)`, `cos(-u)` is `cos(u)`. Exact: `f64::sin` is odd and `f64::cos` even to the
+    /// bit (glibc computes both on `|x|`; tests/trig_symmetry.rs checks it), and `y - x` rounds
+    /// to exactly `-(x - y)` (round to nearest is symmetric) except for `x == y`, where both are
+    /// `+0`: the signed zero `(y - x)*0` then gives `sin(+0) = +0` (`+0 - +0`), where `-sin(+0)`
+    /// would be `-0`, and it changes no other result (`±0 - s` is `-s` for `s != 0`). Only
+    /// where values are shared: the unoptimised reference computes every call as written.
+    fn odd_even_trig(&mut self, op: Op, a: Value) -> Result<Option<Value>, CompileError> {
+        if !self.share || !matches!(op, Op::Sin | Op::Cos) {
+            return Ok(None);
+        }
+        let has_trig = |this: &TapeBuilder, u: Value| {
+            this.keys.contains_key(&Key::Op(Op::Sin, u, u)) || this.keys.contains_key(&Key::Op(Op::Cos, u, u))
+        };
+        match self.node(a) {
+            Node::Op(Op::Neg, u, _) => {
+                let v = self.op1(op, u)?;
+                Ok(Some(if op == Op::Sin { self.op1(Op::Neg, v)? } else { v }))
+            }
+            Node::Op(Op::Sub, x, y) => {
+                let Some(r) = self.keys.get(&Key::Op(Op::Sub, y, x)).copied().filter(|r| has_trig(self, *r))
+                else {
+                    return Ok(None);
+                };
+                let v = self.op1(op, r)?;
+                if op == Op::Cos {
+                    return Ok(Some(v));
+                }
+                let zero = self.constant(0.0);
+                let signed_zero = self.op(Op::Mul, a, zero)?;
+                Ok(Some(self.op(Op::Sub, signed_zero, v)?))
+            }
+            _ => Ok(None),
+        }
     }
 }
 

@@ -69,22 +69,32 @@ pub fn lu_solve_in_place(
             f.swap(k, p);
             perm.swap(k, p);
         }
-        let pivot = m[k * n + k];
-        for i in k + 1..n {
-            let r = m[i * n + k] / pivot;
-            m[i * n + k] = r;
-            for j in k + 1..n {
-                m[i * n + j] -= r * m[k * n + j];
+        if k + 1 == n {
+            break; // no row below the last pivot
+        }
+        // rows by slices, not indices: no bounds check in the inner loop, which the compiler
+        // then vectorises (the same operations on each entry, in the same order)
+        let (top, below) = m.split_at_mut((k + 1) * n);
+        let pivot_row = &top[k * n..];
+        let pivot = pivot_row[k];
+        let (f_top, f_below) = f.split_at_mut(k + 1);
+        let fk = f_top[k];
+        for (row, fi) in below.chunks_exact_mut(n).zip(f_below.iter_mut()) {
+            let r = row[k] / pivot;
+            row[k] = r;
+            for (a, b) in row[k + 1..].iter_mut().zip(&pivot_row[k + 1..]) {
+                *a -= r * b;
             }
-            f[i] -= r * f[k];
+            *fi -= r * fk;
         }
     }
     for k in (0..n).rev() {
+        let row = &m[k * n..(k + 1) * n];
         let mut s = f[k];
-        for j in k + 1..n {
-            s -= m[k * n + j] * f[j];
+        for (a, x) in row[k + 1..].iter().zip(&f[k + 1..]) {
+            s -= a * x;
         }
-        f[k] = s / m[k * n + k];
+        f[k] = s / row[k];
     }
     Ok(())
 }
