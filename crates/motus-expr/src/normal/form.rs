@@ -13,6 +13,9 @@ pub struct NormalForm {
     /// that would only repeat those tests (adding zero, multiplying by a monomial of free
     /// kernels that leaves the shifted numerator as it is) returns the result directly.
     pub(super) settled: bool,
+    /// `num` and `den` are proved coprime in the free ring (coprime.rs); `false` when not
+    /// known (the heuristic gcd of `canonical` may have stopped at its limits).
+    pub(super) coprime: bool,
 }
 
 impl PartialEq for NormalForm {
@@ -28,11 +31,11 @@ impl NormalForm {
     }
 
     pub(super) fn q(c: Q) -> NormalForm {
-        NormalForm { num: Poly::constant_q(c), den: Poly::one(), settled: false }
+        NormalForm { num: Poly::constant_q(c), den: Poly::one(), settled: false, coprime: false }
     }
 
     pub(super) fn from_poly(p: Poly) -> NormalForm {
-        NormalForm { num: p, den: Poly::one(), settled: false }
+        NormalForm { num: p, den: Poly::one(), settled: false, coprime: false }
     }
 
     /// Whether the normal form is 0 (an undefined one is not).

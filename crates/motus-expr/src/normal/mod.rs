@@ -64,6 +64,7 @@ const MAX_POWER_BITS: u64 = 1 << 16;
 /// stay within this bound, so that a product that makes such an exponent is a normal form.
 const MAX_MONOMIAL_EXPONENT: i64 = 1 << 20;
 
+mod coprime;
 mod form;
 mod functions;
 mod gcd;

@@ -227,7 +227,7 @@ impl<'a> Normalizer<'a> {
                         }
                         _ => self.opaque_pow(&nb, x),
                     },
-                    Some(n) => self.rational_power(&nb, n, x),
+                    Some(n) => self.shared_root(&nb, n, x),
                     None => {
                         let nx = self.normalize(x);
                         self.symbolic_power(&nb, &nx)
@@ -270,6 +270,9 @@ impl<'a> Normalizer<'a> {
         let mut num = a.num.mul_raw(&b.den);
         num.add_assign(&b.num.mul_raw(&a.den));
         let den = a.den.mul_raw(&b.den);
+        if self.sum_cancels_nothing(a, b) {
+            return self.uncancelled_sum(num, den);
+        }
         self.canonical(num, den)
     }
 
@@ -293,8 +296,12 @@ impl<'a> Normalizer<'a> {
             return a;
         }
         // (`a` is not zero: its denominator is not one)
+        let cancels_nothing = self.sum_cancels_nothing(&a, b);
         let mut num = a.num;
         num.add_assign(&b.num.mul_raw(&a.den));
+        if cancels_nothing {
+            return self.uncancelled_sum(num, a.den);
+        }
         self.canonical(num, a.den)
     }
 
@@ -302,7 +309,7 @@ impl<'a> Normalizer<'a> {
         if a.is_undefined() {
             return NormalForm::undefined();
         }
-        NormalForm { num: a.num.scale(&Q::int(-1)), den: a.den.clone(), settled: false }
+        NormalForm { num: a.num.scale(&Q::int(-1)), den: a.den.clone(), settled: false, coprime: a.coprime }
     }
 
     pub fn sub(&mut self, a: &NormalForm, b: &NormalForm) -> NormalForm {
@@ -491,7 +498,7 @@ impl<'a> Normalizer<'a> {
         {
             return self.canonical_at(unshift(a), b, depth + 1);
         }
-        NormalForm { num, den, settled: depth < MAX_CANCEL_DEPTH }
+        NormalForm { num, den, settled: depth < MAX_CANCEL_DEPTH, coprime: false }
     }
 
     /// Apply the relations until no monomial is reducible.
@@ -600,7 +607,7 @@ pub(super) fn times_unit_monomial(q: &NormalForm, m: &NormalForm) -> Option<Norm
             return None;
         }
     }
-    Some(NormalForm { num: q.num.mul_mono(mono, c), den: q.den.clone(), settled: true })
+    Some(NormalForm { num: q.num.mul_mono(mono, c), den: q.den.clone(), settled: true, coprime: false })
 }
 
 /// Whether multiplying out any of the pairs would make more than [`MAX_PRODUCTS`] term

@@ -547,6 +547,13 @@ thread_local! {
     static WORK: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
 }
 
+/// Set the count of [`term_work`] back to `n` (a check in debug builds that repeats work
+/// leaves the measure of the work as it was).
+#[cfg(debug_assertions)]
+pub(super) fn restore_term_work(n: u64) {
+    WORK.with(|w| w.set(n));
+}
+
 /// Count `n` term operations (see [`term_work`]).
 pub(super) fn count_work(n: usize) {
     WORK.with(|w| w.set(w.get().saturating_add(n as u64)));
