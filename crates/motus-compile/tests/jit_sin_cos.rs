@@ -7,41 +7,14 @@
 
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 
-use motus_compile::{CompileError, Inputs, Tape, TapeBuilder};
+use motus_compile::{CompileError, TapeBuilder};
 use motus_expr::strategy::arb_expr;
-use motus_expr::{Expr, Symbol, parse};
+use motus_expr::{Expr, parse};
 use proptest::prelude::*;
 use proptest::test_runner::TestRunner;
 
-/// `x, x', y` states, `z` and `a` parameters (the symbols of `arb_expr`).
-fn inputs() -> Inputs {
-    let s = Symbol::new;
-    Inputs::new(s("t"), vec![s("x"), Symbol::with_order("x", 1), s("y")], vec![s("z"), s("a")])
-}
-
-/// The tape run the plain way: every instruction by `Op::apply` over a buffer of its exact
-/// size (time, states, parameters, constants, temporaries), in order.
-fn plain(tape: &Tape, t: f64, y: &[f64], p: &[f64]) -> Vec<f64> {
-    let mut s = vec![0.0; tape.slot_count()];
-    s[0] = t;
-    s[1..1 + y.len()].copy_from_slice(y);
-    s[1 + y.len()..1 + y.len() + p.len()].copy_from_slice(p);
-    let first = 1 + y.len() + p.len();
-    s[first..first + tape.constants().len()].copy_from_slice(tape.constants());
-    for i in tape.all_instructions() {
-        s[i.dst as usize] = i.op.apply(s[i.a as usize], s[i.b as usize]);
-    }
-    tape.output_slots().iter().map(|o| s[*o as usize]).collect()
-}
-
-fn same(u: f64, v: f64) -> bool {
-    u.to_bits() == v.to_bits() || (u.is_nan() && v.is_nan())
-}
-
-fn build(exprs: &[Expr], mut b: TapeBuilder) -> Result<Tape, CompileError> {
-    let values = exprs.iter().map(|e| b.expr(e, "output")).collect::<Result<Vec<_>, CompileError>>()?;
-    b.tape(&values)
-}
+mod common;
+use common::{build, inputs, plain, same};
 
 fn srcs(srcs: &[&str]) -> Vec<Expr> {
     srcs.iter().map(|e| parse(e).expect("parses")).collect()
