@@ -111,14 +111,7 @@ fn known_coprime(a: &Poly, b: &Poly) -> bool {
     if a.len() > GCD_MAX_TERMS || b.len() > GCD_MAX_TERMS || a.is_zero() || b.is_zero() {
         return false;
     }
-    let mut seen: crate::hash::FxHashSet<&Expr> = Default::default();
-    let mut vars: Vec<&Expr> = Vec::new();
-    for (k, _) in a.terms.keys().chain(b.terms.keys()).flatten() {
-        if seen.insert(k) {
-            vars.push(k);
-        }
-    }
-    vars.sort();
+    let vars = sorted_kernels(a, b);
     let (Some(ra), Some(rb)) = (Rows::new(a, &vars), Rows::new(b, &vars)) else {
         return false;
     };

@@ -443,6 +443,20 @@ pub(super) fn zgcd_cofactors(a: &ZPoly, b: &ZPoly, n: usize) -> Option<(ZPoly, Z
     None
 }
 
+/// The distinct kernels of `a` and `b`, sorted: the variables of their rows ([`Rows`]).
+/// (Few distinct ones: hashing finds them, the sort compares only those.)
+pub(super) fn sorted_kernels<'a>(a: &'a Poly, b: &'a Poly) -> Vec<&'a Expr> {
+    let mut seen: crate::hash::FxHashSet<&Expr> = Default::default();
+    let mut vars: Vec<&Expr> = Vec::new();
+    for (k, _) in a.terms.keys().chain(b.terms.keys()).flatten() {
+        if seen.insert(k) {
+            vars.push(k);
+        }
+    }
+    vars.sort();
+    vars
+}
+
 /// `Some((a/g, b/g))` for a non-constant common factor `g` of `a` and `b`, polynomials with
 /// nonnegative exponents, in the free ring (kernels as independent variables): the monomial
 /// gcd times the heuristic gcd of the rest, always verified by exact division. `None` when
@@ -462,15 +476,7 @@ pub(super) fn cancel_common_factor(a: &Poly, b: &Poly) -> Option<(Poly, Poly)> {
             }
         }
     }
-    // the kernels, sorted (few distinct ones: equality is cheap, comparison less so)
-    let mut seen: crate::hash::FxHashSet<&Expr> = Default::default();
-    let mut vars: Vec<&Expr> = Vec::new();
-    for (k, _) in a.terms.keys().chain(b.terms.keys()).flatten() {
-        if seen.insert(k) {
-            vars.push(k);
-        }
-    }
-    vars.sort();
+    let vars = sorted_kernels(a, b);
     let n = vars.len();
     let ra = Rows::new(a, &vars)?;
     let rb = Rows::new(b, &vars)?;

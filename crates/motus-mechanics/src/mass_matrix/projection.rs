@@ -20,7 +20,7 @@ use motus_expr::linsolve::Row;
 use motus_expr::{Expr, NormalForm, Normalizer, Symbol, TimeDerivative};
 
 use crate::MechanicsError;
-use crate::dynamics::{DeriveError, Problem, fixed_values};
+use crate::dynamics::{DeriveError, Particle, Problem, fixed_values};
 use crate::kinematics::{Coordinate, Placement, kinematics_of_particles};
 use crate::system::SystemKind;
 
@@ -55,16 +55,7 @@ pub(super) fn project(
         return Ok(None);
     }
     // every coordinate free: the partial velocities along the fixed ones too
-    let relaxed: Vec<Placement> = particles
-        .iter()
-        .map(|p| {
-            let mut r = p.placement.clone();
-            for (_, c) in &mut r.coordinates {
-                *c = Coordinate::Free;
-            }
-            r
-        })
-        .collect();
+    let relaxed = relaxed_placements(particles);
     let named: Vec<(&str, &Placement)> = particles.iter().map(|p| p.name.as_str()).zip(&relaxed).collect();
     let kinematics = kinematics_of_particles(&named, &problem.frame, problem.time, nz)?;
     // the fixed coordinates' values (their rates do not enter: a velocity is linear in the rates)
@@ -172,4 +163,19 @@ pub(super) fn project(
         Err(DeriveError::Underdetermined { .. }) => Ok(None),
         Err(e) => Err(e),
     }
+}
+
+/// Each particle's placement with every coordinate free: its partial velocities are then
+/// along the fixed coordinates too (the directions of the reactions).
+pub(super) fn relaxed_placements(particles: &[Particle]) -> Vec<Placement> {
+    particles
+        .iter()
+        .map(|p| {
+            let mut r = p.placement.clone();
+            for (_, c) in &mut r.coordinates {
+                *c = Coordinate::Free;
+            }
+            r
+        })
+        .collect()
 }

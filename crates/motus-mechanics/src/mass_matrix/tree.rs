@@ -97,16 +97,7 @@ pub(super) fn tree_form(
     // velocities along the fixed ones too
     let named: Vec<(&str, &Placement)> = particles.iter().map(|p| (p.name.as_str(), &p.placement)).collect();
     let real = kinematics_of_particles(&named, frame, problem.time, nz)?;
-    let relaxed: Vec<Placement> = particles
-        .iter()
-        .map(|p| {
-            let mut r = p.placement.clone();
-            for (_, c) in &mut r.coordinates {
-                *c = Coordinate::Free;
-            }
-            r
-        })
-        .collect();
+    let relaxed = super::projection::relaxed_placements(particles);
     let named_relaxed: Vec<(&str, &Placement)> =
         particles.iter().map(|p| p.name.as_str()).zip(&relaxed).collect();
     let relaxed_k = kinematics_of_particles(&named_relaxed, frame, problem.time, nz)?;
