@@ -94,7 +94,7 @@ pub struct EgraphOutcome {
 /// division counts as one operator, a leading minus sign as one more; `x^2` costs less than
 /// `x*x`, `a*(b + c)` less than `a*b + a*c`, `-sin(x)` less than `sin(-x)`.
 pub fn cost(e: &Expr) -> usize {
-    cost::Readable { with_text: false }.cost_rec(&language::to_rec(e)).total
+    cost::expr_cost(e).total
 }
 
 /// The ranking of equivalent forms where ties go to fewer printed operations: by [`cost`],
@@ -235,5 +235,38 @@ mod tests {
             let node_by_node = cost::Readable { with_text: true }.cost_rec(&language::to_rec(&e)).owned_key();
             assert_eq!(extraction_key(&e), node_by_node, "{e}");
         }
+    }
+
+    /// [`cost`], computed on the expression, is the cost of the e-graph term `to_rec` builds,
+    /// on random expressions and on the shapes whose cost depends on the order of a chain
+    /// (unit, reciprocal and negative factors, grouped terms, shared subexpressions).
+    #[test]
+    fn cost_is_the_cost_of_the_egraph_term() {
+        use proptest::strategy::{Strategy, ValueTree};
+        let mut runner = proptest::test_runner::TestRunner::deterministic();
+        let fixed = [
+            "x",
+            "-x",
+            "1/x",
+            "-1/(2*x)",
+            "x/y/z",
+            "-a*(b + c)^-2",
+            "a*(b + c) + d*(e - f) - g",
+            "-x - y - z",
+            "(x + 1)^2*(x + 1)^3*sin(x + 1)",
+            "sqrt(x)^2 + exp(x)^2 + 0*x + x^0",
+            "atan2(-y, x) + max(x, -y)*min(1/2, x)",
+            "2*x*y - sin(z)/3",
+        ];
+        let mut exprs: Vec<Expr> = fixed.iter().map(|s| motus_expr::parse(s).expect("parses")).collect();
+        for _ in 0..500 {
+            exprs.push(motus_expr::strategy::arb_expr().new_tree(&mut runner).expect("a tree").current());
+        }
+        for e in &exprs {
+            let via_term = cost::Readable { with_text: false }.cost_rec(&language::to_rec(e));
+            let direct = cost::expr_cost(e);
+            assert_eq!((direct.total, direct.size), (via_term.total, via_term.size), "{e}");
+        }
+        assert_eq!(exprs.len(), fixed.len() + 500);
     }
 }

@@ -16,13 +16,15 @@
 //! remaining ties, so the choice does not depend on the order of nodes inside a class.
 
 use std::cmp::Ordering;
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 use std::rc::Rc;
 
 use egg::{CostFunction, Id, Language};
-use motus_expr::BigRational;
-use num_traits::{One, Signed, Zero};
+use motus_expr::{BigRational, Expr, Kind};
+use num_traits::{One, Signed, ToPrimitive, Zero};
 
-use super::language::Math;
+use super::language::{Constant, Math};
 
 /// Added to the cost of terms that the motus constructors would rewrite on the way back
 /// (`(a*b)^2`, `sqrt(x)^2`, `0*x`, `x^0`, `1^x`): some of those rewrites are only
@@ -58,19 +60,20 @@ pub struct Cost {
     number: Option<Rc<BigRational>>,
     /// The numeric exponent, when the term is a power with one.
     exponent: Option<Rc<BigRational>>,
-    /// The term as an s-expression (empty when the cost function was asked not to keep it).
-    text: Rc<str>,
+    /// The term as an s-expression (`None` when the cost function was asked not to keep it:
+    /// an empty `Rc<str>` would still be an allocation per node).
+    text: Option<Rc<str>>,
 }
 
 impl Cost {
     fn key(&self) -> (usize, usize, &str) {
-        (self.total, self.size, &self.text)
+        (self.total, self.size, self.text.as_deref().unwrap_or(""))
     }
 
     /// The extractor's ordering key, owned (what `extraction_key` computes in one pass).
     #[cfg(test)]
     pub(crate) fn owned_key(&self) -> (usize, usize, String) {
-        (self.total, self.size, self.text.to_string())
+        (self.total, self.size, self.text.as_deref().unwrap_or("").to_string())
     }
 
     /// The cost without the leading minus sign.
@@ -101,7 +104,7 @@ fn number_cost(c: &BigRational) -> Cost {
     Cost {
         total: if c.is_integer() { 1 } else { 3 } + usize::from(c.is_negative()),
         negative: c.is_negative(),
-        reciprocal: !c.is_integer() && c.numer().abs().is_one(),
+        reciprocal: !c.is_integer() && c.numer().magnitude().is_one(),
         atomic: c.is_integer() && !c.is_negative(),
         number: Some(Rc::new(c.clone())),
         ..plain(0)
@@ -122,7 +125,7 @@ fn plain(total: usize) -> Cost {
         exponential: false,
         number: None,
         exponent: None,
-        text: Rc::from(""),
+        text: None,
     }
 }
 
@@ -136,7 +139,7 @@ fn parens(needed: bool) -> usize {
 }
 
 fn is_unit(c: &Cost) -> bool {
-    c.number.as_ref().is_some_and(|n| n.abs().is_one())
+    c.number.as_ref().is_some_and(|n| n.is_integer() && n.numer().magnitude().is_one())
 }
 
 fn is_number(c: &Cost, pred: impl Fn(&BigRational) -> bool) -> bool {
@@ -185,14 +188,15 @@ fn add_cost(x: &Cost, y: &Cost) -> Cost {
 }
 
 fn pow_cost(b: &Cost, e: &Cost) -> Cost {
-    let half = || BigRational::new(1.into(), 2.into());
+    // compared without building `1/2`, an allocation per power
+    let half = |n: &BigRational| n.numer().is_one() && n.denom().to_u8() == Some(2);
     let mut cost = match e.number.as_deref() {
-        Some(n) if *n == half() => atom(1 + b.total),
+        Some(n) if half(n) => atom(1 + b.total),
         Some(n) if n.is_negative() => {
             let k = -n;
             let denominator = if k.is_one() {
                 b.total + parens(!b.atomic && !b.power)
-            } else if k == half() {
+            } else if half(&k) {
                 1 + b.total
             } else {
                 let k = number_cost(&k);
@@ -258,12 +262,85 @@ impl CostFunction<Math> for Readable {
                 text.push_str(&enode.to_string());
                 enode.for_each(|id| {
                     text.push(' ');
-                    text.push_str(&costs(id).text);
+                    text.push_str(costs(id).text.as_deref().unwrap_or(""));
                 });
                 text.push(')');
             }
-            cost.text = Rc::from(text);
+            cost.text = Some(Rc::from(text));
         }
         cost
+    }
+}
+
+/// The cost of a motus expression, computed on the expression itself: the value
+/// `cost_rec(&to_rec(e))` gives (each sum and product read as the chain `(op a (op b c))` that
+/// `to_rec` builds), without building the e-graph term, which took most of the time of a
+/// `cost` call (a hash map of nodes and a copy of every number).
+pub(super) fn expr_cost(e: &Expr) -> Cost {
+    expr_cost_memo(e, &mut HashMap::default())
+}
+
+/// Costs of the compound nodes already seen: a node shared by several parents is costed once,
+/// so a DAG with much sharing costs its size, not its size as a tree.
+type CostMemo = HashMap<Expr, Cost, BuildHasherDefault<NodeHash>>;
+
+fn expr_cost_memo(e: &Expr, memo: &mut CostMemo) -> Cost {
+    let leaf = |node: &Math| node_cost(node, &[]);
+    match e.kind() {
+        Kind::Num(n) => return leaf(&Math::Num(Constant(n.clone()))),
+        Kind::Pi => return leaf(&Math::Pi),
+        Kind::Undefined | Kind::Sym(_) => return atom(2),
+        _ => {}
+    }
+    if let Some(c) = memo.get(e) {
+        return c.clone();
+    }
+    let ids = [Id::from(0), Id::from(1), Id::from(2)];
+    let cost = match e.kind() {
+        Kind::Add(operands) | Kind::Mul(operands) => {
+            let op = if matches!(e.kind(), Kind::Add(_)) { Math::Add } else { Math::Mul };
+            let (last, rest) = operands.split_last().expect("sums and products have operands");
+            let last = expr_cost_memo(last, memo);
+            rest.iter().rev().fold(last, |acc, x| {
+                let x = expr_cost_memo(x, memo);
+                node_cost(&op([ids[0], ids[1]]), &[x, acc])
+            })
+        }
+        Kind::Pow(b, x) => {
+            let children = [expr_cost_memo(b, memo), expr_cost_memo(x, memo)];
+            node_cost(&Math::Pow([ids[0], ids[1]]), &children)
+        }
+        Kind::Call(func, args) => {
+            let children: Vec<Cost> = args.iter().map(|a| expr_cost_memo(a, memo)).collect();
+            node_cost(&Math::call(*func, &ids[..args.len()]), &children)
+        }
+        Kind::Num(_) | Kind::Pi | Kind::Undefined | Kind::Sym(_) => unreachable!("leaves return above"),
+    };
+    memo.insert(e.clone(), cost.clone());
+    cost
+}
+
+/// [`Readable`]'s cost of one node whose children (`Id` k) cost `children[k]`.
+fn node_cost(node: &Math, children: &[Cost]) -> Cost {
+    Readable { with_text: false }.cost(node, |id| children[usize::from(id)].clone())
+}
+
+/// The hash an [`Expr`] carries (it writes one precomputed `u64`), used as it is.
+#[derive(Default)]
+struct NodeHash(u64);
+
+impl Hasher for NodeHash {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 = self.0.rotate_left(8) ^ u64::from(*b);
+        }
+    }
+
+    fn write_u64(&mut self, n: u64) {
+        self.0 = n;
     }
 }
