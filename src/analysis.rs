@@ -86,9 +86,10 @@ pub enum AnalysedForm {
 /// The form analysed (`motus analyze`, `linearize`, `report`, [`crate::Model::analyze`]):
 /// refused with implicit constraints (equilibria and stability must be taken on the
 /// constraint, which the analysis does not yet do) and above [`MAX_ANALYSED_OPERATIONS`]; the
-/// mass-matrix form where `M` couples accelerations (refused when its equilibrium search
-/// finds more than [`MAX_EQUILIBRIUM_CANDIDATES`] candidates); else the explicit solve. The mass-matrix
-/// form is derived only where `M` may couple ([`mass_matrix_may_couple`]).
+/// mass-matrix form where `M` couples accelerations; else the explicit solve. The mass-matrix
+/// form is derived only where `M` may couple ([`mass_matrix_may_couple`]). (A search that
+/// finds more than [`MAX_EQUILIBRIUM_CANDIDATES`] equilibria is refused by the analysis
+/// itself: [`analyze_chosen`].)
 pub fn choose_form(model: &Model) -> Result<AnalysedForm, ModelError> {
     choose_form_in(&mut Forms::new(model))
 }
@@ -115,18 +116,30 @@ pub(crate) fn choose_form_in(forms: &mut Forms<'_>) -> Result<AnalysedForm, Mode
                 "the equations are too large to analyse ({size} operations in M and f, more than {MAX_ANALYSED_OPERATIONS})"
             )));
         }
-        // the cost is a linearisation per candidate (2^n for n links): counted first, cheaply
-        if let Ok(sys) = system_mass_matrix(model, form)
-            && let found = equilibrium_candidates(&sys)
-            && found > MAX_EQUILIBRIUM_CANDIDATES
-        {
-            return Ok(AnalysedForm::Refused(format!(
-                "the search for equilibria finds more than {MAX_EQUILIBRIUM_CANDIDATES} candidates (it stopped at {found}; each is linearised, and the limit MAX_EQUILIBRIUM_CANDIDATES bounds that work): analyse a smaller model (fewer coupled angles: a chain of n links has 2^n candidates, so at most 6 links)"
-            )));
-        }
         return Ok(AnalysedForm::MassMatrix(form.clone()));
     }
     forms.explicit().cloned().map(AnalysedForm::Explicit)
+}
+
+/// The analysis of the form [`choose_form`] chose, or why there is none: the form's refusal,
+/// or the analysis's own when its search finds more than [`MAX_EQUILIBRIUM_CANDIDATES`]
+/// equilibria ([`AnalysisError::TooManyEquilibria`], found by the one search the analysis
+/// makes, before any linearisation). Every other analysis error is an error.
+pub fn analyze_chosen(
+    model: &Model,
+    form: &AnalysedForm,
+    options: &Options,
+) -> Result<crate::Analyzed, AnalysisError> {
+    let analysis = match form {
+        AnalysedForm::Refused(why) => return Ok(crate::Analyzed::Refused(why.clone())),
+        AnalysedForm::Explicit(eom) => analyze(model, eom, options),
+        AnalysedForm::MassMatrix(form) => analyze_mass_matrix(model, form, options),
+    };
+    match analysis {
+        Ok(a) => Ok(crate::Analyzed::Done(Box::new(a))),
+        Err(e @ AnalysisError::TooManyEquilibria { .. }) => Ok(crate::Analyzed::Refused(e.to_string())),
+        Err(e) => Err(e),
+    }
 }
 
 /// `motus analyze --format json`'s document for a model not analysed: no equilibria, no closed

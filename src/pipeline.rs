@@ -130,16 +130,10 @@ impl Model {
     /// # Ok::<(), motus::Error>(())
     /// ```
     pub fn analyze(&self) -> Result<Analyzed, Error> {
-        use crate::analysis::{AnalysedForm, Options, analyze, analyze_mass_matrix, choose_form};
+        use crate::analysis::{Options, analyze_chosen, choose_form};
         let file = self.inner.file.name();
-        let options = Options::default();
-        match choose_form(&self.inner)? {
-            AnalysedForm::Explicit(eom) => analyze(&self.inner, &eom, &options),
-            AnalysedForm::MassMatrix(form) => analyze_mass_matrix(&self.inner, &form, &options),
-            AnalysedForm::Refused(why) => return Ok(Analyzed::Refused(why)),
-        }
-        .map(|a| Analyzed::Done(Box::new(a)))
-        .map_err(|e| Error::Analysis(format!("{file}: {e}")))
+        analyze_chosen(&self.inner, &choose_form(&self.inner)?, &Options::default())
+            .map_err(|e| Error::Analysis(format!("{file}: {e}")))
     }
 }
 

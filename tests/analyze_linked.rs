@@ -225,6 +225,9 @@ fn n_link_pendulums_have_two_to_the_n_equilibria_only_the_hanging_one_stable() {
         let a = analysis(&[&path]);
         let eqs = a["equilibria"].as_array().expect("equilibria");
         assert_eq!(eqs.len(), 1 << n, "{n}-link: {a:#}");
+        // all of them, the 6-link's 64 too: no note that the search stopped short
+        let notes = a["notes"].as_array().expect("notes");
+        assert!(notes.iter().all(|x| !x.as_str().expect("a note").contains("stopped")), "{n}-link: {a:#}");
         let mut params: Vec<(String, f64)> = vec![("g".to_owned(), chain.g)];
         for i in 0..n {
             params.push((format!("m{}", i + 1), chain.masses[i]));
@@ -283,6 +286,30 @@ fn a_chain_with_too_many_equilibria_is_refused_with_the_count() {
             "{n}-link"
         );
     }
+}
+
+/// The refusal is the analysis's own, found by its one search before any linearisation: a
+/// library caller of `analyze_system` on the 7-link's mass-matrix form gets
+/// `TooManyEquilibria` (not 64 of its 128 candidates linearised), and `Model::analyze` the
+/// refusal `motus analyze` prints.
+#[test]
+fn the_analysis_itself_refuses_too_many_equilibria() {
+    use motus::analysis::{AnalysisError, Options, analyze_system, system_mass_matrix};
+    let dir = common::temp_dir::TempDir::new("analyze-linked", "library-refusal");
+    let path = dir.write("7-link.toml", &n_link::NLink::new(7).model());
+    let model = motus_model::load(std::path::Path::new(&path)).expect("loads");
+    let form = motus_model::derive_model_mass_matrix(&model).expect("derives");
+    let system = system_mass_matrix(&model, &form).expect("a system");
+    assert_eq!(
+        analyze_system(&system, &Options::default()).map(|a| a.equilibria.len()),
+        Err(AnalysisError::TooManyEquilibria { limit: 64, stopped_at: 65 })
+    );
+    let analyzed = motus::Model::load(&path).expect("loads").analyze().expect("a refusal, not an error");
+    let why = analyzed.refusal().expect("refused");
+    assert!(
+        why.starts_with("the search for equilibria finds more than 64 candidates (it stopped at 65;"),
+        "{why}"
+    );
 }
 
 /// MAX_ANALYSED_OPERATIONS (2000 operations in `M` and `f`) still bounds what one candidate

@@ -2,7 +2,8 @@
 //! relative equilibria, their stability, closed-form solutions, the forced response and the
 //! first integral with its period (motus-analysis).
 
-use crate::analysis::{Options, analyze, analyze_mass_matrix};
+use crate::Analyzed;
+use crate::analysis::{Options, analyze_chosen};
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use motus_model::motus_mechanics::EquationsOfMotion;
@@ -35,7 +36,7 @@ pub(crate) use crate::analysis::{AnalysedForm as Form, choose_form};
 
 /// A refusal is a normal answer (exit status 0), printed as `Model::analyze`'s `Analyzed`.
 fn not_analysed(args: &AnalyzeArgs, out: &mut dyn Write, why: &str) -> anyhow::Result<()> {
-    let refused = crate::Analyzed::Refused(why.to_owned());
+    let refused = Analyzed::Refused(why.to_owned());
     match args.format {
         Format::Text => write!(out, "{}", refused.to_text())?,
         Format::Json => writeln!(out, "{}", serde_json::to_string_pretty(&refused)?)?,
@@ -118,11 +119,15 @@ pub fn run(args: &AnalyzeArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyh
             .map_err(|_| anyhow::anyhow!("{what}: `{}` is not an expression", e.trim()))?;
         options.set.push((p, e));
     }
-    let analysis = match &derived {
-        Form::MassMatrix(form) => analyze_mass_matrix(&model, form, &options),
-        _ => analyze(&model, eom, &options),
-    }
-    .map_err(|e| anyhow::anyhow!("{}: {e}", model.file.name()))?;
+    let analysis = match analyze_chosen(&model, &derived, &options)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", model.file.name()))?
+    {
+        Analyzed::Done(a) => a,
+        Analyzed::Refused(note) => {
+            not_analysed(args, out, &note)?;
+            return Ok(0);
+        }
+    };
     match args.format {
         Format::Text => write!(out, "{}", analysis.to_text())?,
         Format::Json => writeln!(out, "{}", serde_json::to_string_pretty(&analysis)?)?,

@@ -12,7 +12,8 @@
 
 mod model_file;
 
-use crate::analysis::{Options, System, analyze, analyze_mass_matrix, linearized};
+use crate::Analyzed;
+use crate::analysis::{Options, System, analyze_chosen, linearized};
 use crate::cli::atomic::{AtomicFile, check_outputs};
 use anyhow::{Context, bail};
 use clap::Args;
@@ -138,12 +139,15 @@ fn equilibrium(
     let n: usize =
         n.trim().parse().ok().filter(|n| *n >= 1).with_context(|| format!("{what}: N is 1, 2, …"))?;
     let options = Options::default();
-    let analysis = match choose_form(model).map_err(|e| anyhow::anyhow!("{file}: {e}"))? {
-        Form::Refused(why) => bail!("{file}: {what}: not analysed: {why}"),
-        Form::Explicit(_) => analyze(model, eom, &options),
-        Form::MassMatrix(form) => analyze_mass_matrix(model, &form, &options),
-    }
-    .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+    let form = match choose_form(model).map_err(|e| anyhow::anyhow!("{file}: {e}"))? {
+        // the explicit equations the caller derived, not derived again
+        Form::Explicit(_) => Form::Explicit(eom.clone()),
+        other => other,
+    };
+    let analysis = match analyze_chosen(model, &form, &options).map_err(|e| anyhow::anyhow!("{file}: {e}"))? {
+        Analyzed::Done(a) => a,
+        Analyzed::Refused(why) => bail!("{file}: {what}: not analysed: {why}"),
+    };
     let count = analysis.equilibria.len();
     let Some(found) = analysis.equilibria.get(n - 1) else {
         bail!(

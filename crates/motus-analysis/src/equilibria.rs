@@ -79,7 +79,7 @@ pub(crate) struct Ranges {
     pub ranges: BTreeMap<Symbol, (f64, f64)>,
     pub samples: usize,
     /// The search stops when it holds this many candidates ([`MAX_EQUILIBRIUM_CANDIDATES`]
-    /// for an analysis, one more to count whether there are more).
+    /// + 1: one more than an analysis takes, to tell whether there are more).
     pub max_candidates: usize,
 }
 
@@ -158,12 +158,7 @@ pub(crate) fn equilibria(ctx: &mut Ctx<'_>, ranges: &Ranges, notes: &mut Vec<Str
     }
     let mut out = Vec::new();
     search(ctx, Vec::new(), gs, Condition::default(), ranges, &mut out, notes);
-    if out.len() >= ranges.max_candidates {
-        notes.push(format!(
-            "the search for equilibria stopped at {}: there may be more",
-            ranges.max_candidates
-        ));
-    }
+    // (a search that stopped at `max_candidates` is refused by the caller: no note here)
     out
 }
 
@@ -236,7 +231,7 @@ fn linear_equilibria(ctx: &mut Ctx<'_>, gs: &[Expr], coords: &[Symbol]) -> Optio
 /// takes: the search splits each equation `sin(q) = 0` into two families, so an n-link
 /// pendulum has 2^n, and each costs a linearisation (a 6-link's 64 take about 5 s in a debug
 /// build, a 10-link's 1024 would take minutes). `motus analyze` refuses a model whose search
-/// finds more ([`equilibrium_candidates`](crate::equilibrium_candidates)).
+/// finds more ([`AnalysisError::TooManyEquilibria`](crate::AnalysisError::TooManyEquilibria)).
 pub const MAX_EQUILIBRIUM_CANDIDATES: usize = 64;
 
 /// Solve the at-rest equations one coordinate at a time, branching on the roots.

@@ -174,7 +174,8 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
         }
         ranges.insert(*q, (*lo, *hi));
     }
-    let ranges = Ranges { ranges, samples: options.samples, max_candidates: MAX_EQUILIBRIUM_CANDIDATES };
+    // one more than the limit, to tell a search that found too many from one that found 64
+    let ranges = Ranges { ranges, samples: options.samples, max_candidates: MAX_EQUILIBRIUM_CANDIDATES + 1 };
     if sys.coordinates.is_empty() {
         return Ok(Analysis {
             coordinates: Vec::new(),
@@ -200,7 +201,14 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
     if time_dependent {
         notes.push(format!("the equations depend on `{t}`: there are no relative equilibria"));
     } else {
-        for found in equilibria(&mut ctx, &ranges, &mut notes) {
+        let candidates = equilibria(&mut ctx, &ranges, &mut notes);
+        if candidates.len() > MAX_EQUILIBRIUM_CANDIDATES {
+            return Err(AnalysisError::TooManyEquilibria {
+                limit: MAX_EQUILIBRIUM_CANDIDATES,
+                stopped_at: candidates.len(),
+            });
+        }
+        for found in candidates {
             let point: Vec<(Symbol, Expr)> =
                 found.values.iter().filter_map(|(q, v)| v.representative().map(|r| (*q, r))).collect();
             let lin = stability::linearize(&mut ctx, &point)?;
@@ -282,33 +290,6 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
         notes,
         alpha_beta_names,
     })
-}
-
-/// How many equilibrium candidates [`analyze_system`] would linearise, counted up to
-/// [`MAX_EQUILIBRIUM_CANDIDATES`]` + 1` (the search stops there, so a 10-link pendulum's
-/// 2^10 are never enumerated): the search alone (cheap), without the linearisations (the
-/// cost), so that a caller can refuse a model above the limit at once. Default options; 0
-/// where the analysis finds none or fails (it then says why).
-pub fn equilibrium_candidates(system: &System) -> usize {
-    if refuse_switched(system).is_err() || system.coordinates.is_empty() {
-        return 0;
-    }
-    let mut ctx = Ctx::new(system);
-    let t = system.time;
-    if system
-        .rhs
-        .iter()
-        .chain(system.mass_matrix.iter().flatten().flatten())
-        .any(|f| ctx.normal(f).contains(t))
-    {
-        return 0;
-    }
-    let ranges = Ranges {
-        ranges: BTreeMap::new(),
-        samples: Options::default().samples,
-        max_candidates: MAX_EQUILIBRIUM_CANDIDATES + 1,
-    };
-    equilibria(&mut ctx, &ranges, &mut Vec::new()).len()
 }
 
 /// The equations linearised about the rest point `point` (`q = point`, `q' = 0`), keeping the

@@ -2,7 +2,7 @@
 //! ([`xml_text`]), the equations as MathML, nothing fetched and no script.
 
 use super::Captured;
-use crate::analysis::{AnalysedForm, Analysis, Options, Value, analyze, analyze_mass_matrix, format_number};
+use crate::analysis::{AnalysedForm, Analysis, Options, Value, analyze_chosen, format_number};
 use crate::cli::derive::mass_matrix::Derived;
 use motus_expr::print::mathml::{math_block, math_inline, symbol_mathml, to_mathml, xml_text};
 use motus_expr::{Expr, Symbol};
@@ -184,13 +184,11 @@ fn analysis(s: &mut String, model: &Model, form: &Result<AnalysedForm, ModelErro
     // with the reason, for [constraints] and equations too large to analyse)
     let result = match form {
         Err(e) => Err(e.to_string()),
-        Ok(AnalysedForm::Refused(why)) => Err(why.clone()),
-        Ok(AnalysedForm::Explicit(eom)) => {
-            analyze(model, eom, &Options::default()).map_err(|e| e.to_string())
-        }
-        Ok(AnalysedForm::MassMatrix(form)) => {
-            analyze_mass_matrix(model, form, &Options::default()).map_err(|e| e.to_string())
-        }
+        Ok(form) => match analyze_chosen(model, form, &Options::default()) {
+            Ok(crate::Analyzed::Done(a)) => Ok(*a),
+            Ok(crate::Analyzed::Refused(why)) => Err(why),
+            Err(e) => Err(e.to_string()),
+        },
     };
     match result {
         Ok(a) => {
