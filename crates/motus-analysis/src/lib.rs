@@ -50,6 +50,7 @@ mod integrate;
 mod linalg;
 mod linear;
 mod poly;
+mod positivity;
 pub mod quadrature;
 mod report;
 mod response;

@@ -7,6 +7,7 @@ use std::fmt;
 use motus_expr::{BigInt, BigRational, Expr, Kind};
 use num_traits::{One, Signed, Zero};
 
+use crate::positivity::{Bound, proved_bound};
 use crate::system::Ctx;
 
 /// The sign of a real quantity.
@@ -143,16 +144,14 @@ impl Ctx<'_> {
         }
         let num = nf.numerator().to_expr();
         let den = nf.denominator().to_expr();
-        let proved = |x: &Expr, ctx: &Ctx<'_>| {
-            let a = &ctx.sys.assumptions;
-            if a.proves_positive(x) {
-                Some(1)
-            } else if a.proves_negative(x) {
-                Some(-1)
-            } else {
-                None
-            }
-        };
+        // structure and assumptions (positivity.rs), the normal form as the second try
+        let sys = self.sys;
+        let proved =
+            |x: &Expr, ctx: &mut Ctx<'_>| match proved_bound(&sys.assumptions, x, &mut |y| ctx.normal(y)) {
+                Bound::Positive => Some(1),
+                Bound::Negative => Some(-1),
+                _ => None,
+            };
         let by_parts = match (proved(&num, self), proved(&den, self)) {
             (Some(a), Some(b)) => Some(a * b),
             _ => None,
