@@ -327,6 +327,86 @@ fn the_analysis_itself_refuses_too_many_equilibria() {
     );
 }
 
+/// A force polynomial in an angle (the double pendulum with a twisting force on B,
+/// `-m2*g*(phi2 + phi2^2/2 + phi2^3/3 + phi2^4/4)*e_phi`): the mass-matrix form writes the
+/// relative angle `phi2 - phi1` only inside sines and cosines. Session 12 wrote `phi2` as
+/// `phi1 + (phi2 - phi1)` in the polynomial too, `3*phi1^4 + … + (phi2 - phi1)*(…)`: the same
+/// function, unreadable, and no longer periodic in `phi1`, so the analysis searched `phi1`
+/// numerically over [-98, 98] and linearised 64 copies of two equilibria (100 s). The forcing
+/// equals the hand one, `f1 = -l1*l2*m2*phi2'^2*sin(phi1 - phi2) - (m1 + m2)*g*l1*sin(phi1) -
+/// l1*m2*g*P*cos(phi2 - phi1)`, `f2 = l1*l2*m2*phi1'^2*sin(phi1 - phi2) - m2*g*l2*sin(phi2) -
+/// l2*m2*g*P` (`P` the polynomial; the twist projected on each link's direction), at random
+/// states; the analysis finds the hanging and inverted families and the two numeric roots
+/// of the tilted one, each once.
+#[test]
+fn a_force_polynomial_in_an_angle_keeps_the_equations_periodic_in_the_others() {
+    let dir = common::temp_dir::TempDir::new("analyze-linked", "twist");
+    let source = std::fs::read_to_string(example("double-pendulum.toml")).expect("the example");
+    let plain = "forces = { weight = \"m2*g*i\", rod2 = \"-T2*e_r\" }";
+    assert!(source.contains(plain));
+    let twisted = source.replace(
+        plain,
+        "forces = { weight = \"m2*g*i\", rod2 = \"-T2*e_r\", twist = \"-m2*g*(phi2 + phi2^2/2 + phi2^3/3 + phi2^4/4)*e_phi\" }",
+    );
+    let path = dir.write("twist.toml", &twisted);
+    let (code, out, err) = motus(&["derive", "--form", "mass-matrix", "--format", "json", &path]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let derived: Value = serde_json::from_str(&out).expect("json");
+    let forcing: Vec<&str> =
+        derived["forcing"].as_array().expect("f").iter().map(|f| f.as_str().expect("text")).collect();
+    assert!(forcing.iter().all(|f| !f.contains("phi1^")), "{forcing:?}");
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut uniform = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..20 {
+        let (p1, p2, w1, w2) =
+            (6.0 * uniform() - 3.0, 6.0 * uniform() - 3.0, 4.0 * uniform() - 2.0, 4.0 * uniform() - 2.0);
+        let (m1, m2, l1, l2, g) = (1.0, 0.5, 1.0, 0.7, 9.81);
+        let poly = p2 + p2.powi(2) / 2.0 + p2.powi(3) / 3.0 + p2.powi(4) / 4.0;
+        let want = [
+            -l1 * l2 * m2 * w2 * w2 * (p1 - p2).sin()
+                - (m1 + m2) * g * l1 * p1.sin()
+                - l1 * m2 * g * poly * (p2 - p1).cos(),
+            l1 * l2 * m2 * w1 * w1 * (p1 - p2).sin() - m2 * g * l2 * p2.sin() - l2 * m2 * g * poly,
+        ];
+        let at = [
+            ("m1", m1),
+            ("m2", m2),
+            ("l1", l1),
+            ("l2", l2),
+            ("g", g),
+            ("phi1", p1),
+            ("phi2", p2),
+            ("phi1'", w1),
+            ("phi2'", w2),
+        ];
+        // (rates by their printed names: `phi2'` is `phi2` of order 1)
+        let at_state = |f: &str| {
+            parse(f)
+                .expect("parses")
+                .eval(&|s: Symbol| at.iter().find(|(n, _)| s.to_string() == *n).map(|(_, v)| *v))
+                .expect("a value")
+        };
+        for (f, w) in forcing.iter().zip(want) {
+            assert!(close(at_state(f), w), "{f} = {} at {at:?}, by hand {w}", at_state(f));
+        }
+    }
+    let a = analysis(&[&path]);
+    let eqs = a["equilibria"].as_array().expect("equilibria");
+    assert_eq!(eqs.len(), 4, "{a:#}");
+    let notes = a["notes"].as_array().expect("notes");
+    assert!(
+        notes.iter().any(|n| n.as_str().is_some_and(
+            |n| n.contains("`phi1` found numerically") && n.contains("[-3.141592654, 3.141592654]")
+        )),
+        "{notes:?}"
+    );
+}
+
 /// MAX_ANALYSED_OPERATIONS (2000 operations in `M` and `f`) still bounds what one candidate
 /// costs: the double pendulum with a twisting force on B of 150 terms,
 /// `-m2*g*(phi2 + phi2^2/2 + … + phi2^150/150)*e_phi`, derives at once but is refused with its

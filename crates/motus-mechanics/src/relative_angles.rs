@@ -48,6 +48,23 @@ fn only_as_an_angle(e: &Expr, a: Symbol) -> bool {
     all > 0 && all == in_trig
 }
 
+/// Whether `e` is linear in `a`: a sum of terms each free of `a` or a product of one factor
+/// linear in `a` with factors free of it.
+fn linear_in(e: &Expr, a: Symbol) -> bool {
+    if !e.contains(a) {
+        return true;
+    }
+    match e.kind() {
+        Kind::Sym(_) => true,
+        Kind::Add(ts) => ts.iter().all(|t| linear_in(t, a)),
+        Kind::Mul(fs) => {
+            let with: Vec<&Expr> = fs.iter().filter(|f| f.contains(a)).collect();
+            with.len() == 1 && linear_in(with[0], a)
+        }
+        _ => false,
+    }
+}
+
 /// The symbol that stands for `angle - reference` while a value is simplified: a name no model
 /// can declare (model names are identifiers), printed as the difference it stands for.
 fn difference_symbol(angle: Symbol, reference: Symbol) -> Symbol {
@@ -79,7 +96,20 @@ pub(crate) fn written_relative_to(
         return simplify(e);
     }
     let phi = Expr::sym(reference);
-    let shifted = relative.iter().fold(e.clone(), |e, (a, d)| e.subs(*a, &(Expr::sym(*d) + phi.clone())));
+    // inside the sines and cosines only (of arguments linear in the angle): elsewhere (a
+    // twisting force `phi2 + phi2^2/2`) `D + reference` would be expanded and written back as
+    // `reference^2 + 2*reference*(phi2 - reference) + …`, the same function, unreadable, and
+    // no longer visibly periodic in `reference`. `D` is a symbol of its own meanwhile: every
+    // identity used holds for all `D`, so writing `D = phi - reference` back keeps the function.
+    let shifted = e.map_bottom_up(&mut |x| match x.kind() {
+        Kind::Call(f @ (Func::Sin | Func::Cos), args) if args.len() == 1 => {
+            let arg = relative.iter().fold(args[0].clone(), |arg, (a, d)| {
+                if linear_in(&arg, *a) { arg.subs(*a, &(Expr::sym(*d) + phi.clone())) } else { arg }
+            });
+            Expr::call1(*f, arg)
+        }
+        _ => x,
+    });
     let simplified = simplify(&nz.normal_expr(&shifted));
     relative.iter().fold(simplified, |e, (a, d)| e.subs(*d, &(Expr::sym(*a) - phi.clone())))
 }
