@@ -69,6 +69,7 @@ mod form;
 mod functions;
 mod gcd;
 mod inverse;
+mod mono;
 mod normalizer;
 mod poly;
 mod powers;

@@ -546,13 +546,13 @@ impl<'a> Normalizer<'a> {
                     // cos(u)^2 = 1 - sin(u)^2
                     let s = Expr::sin(a[0].clone());
                     let mut p = Poly::one();
-                    p.add_term(vec![(s, 2)], Q::int(-1));
+                    p.add_term(Mono::single((s, 2)), Q::int(-1));
                     Some((2, p))
                 }
                 Kind::Call(Func::Cosh, a) => {
                     let s = Expr::call1(Func::Sinh, a[0].clone());
                     let mut p = Poly::one();
-                    p.add_term(vec![(s, 2)], Q::one());
+                    p.add_term(Mono::single((s, 2)), Q::one());
                     Some((2, p))
                 }
                 Kind::Call(Func::Abs, a) => {

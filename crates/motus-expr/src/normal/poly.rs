@@ -2,8 +2,7 @@
 
 use super::*;
 
-/// A monomial: kernels with nonzero exponents, sorted by kernel.
-pub(super) type Mono = Vec<(Expr, i32)>;
+pub(super) use super::mono::Mono;
 
 /// A (Laurent) polynomial in kernels with exact rational coefficients.
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
@@ -97,7 +96,7 @@ impl FromIterator<(Mono, Q)> for Terms {
 }
 
 pub(super) fn mono_mul(a: &Mono, b: &Mono) -> Mono {
-    let mut out = Vec::with_capacity(a.len() + b.len());
+    let mut out = Mono::new();
     let (mut i, mut j) = (0, 0);
     while i < a.len() && j < b.len() {
         match a[i].0.cmp(&b[j].0) {
@@ -179,7 +178,7 @@ impl Poly {
     pub(super) fn constant_q(c: Q) -> Poly {
         let mut p = Poly::zero();
         if !c.is_zero() {
-            p.terms.0.push((Vec::new(), c));
+            p.terms.0.push((Mono::new(), c));
         }
         p
     }
@@ -197,7 +196,7 @@ impl Poly {
     }
 
     pub(super) fn kernel(k: Expr) -> Poly {
-        Poly::monomial(vec![(k, 1)], Q::one())
+        Poly::monomial(Mono::single((k, 1)), Q::one())
     }
 
     pub fn is_zero(&self) -> bool {
@@ -220,13 +219,13 @@ impl Poly {
     pub(super) fn as_constant_q(&self) -> Option<Q> {
         match self.terms.len() {
             0 => Some(Q::zero()),
-            1 => self.terms.get(&Vec::new()).cloned(),
+            1 => self.terms.get(&Mono::new()).cloned(),
             _ => None,
         }
     }
 
     pub fn is_one(&self) -> bool {
-        self.terms.len() == 1 && self.terms.get(&Vec::new()).is_some_and(Q::is_one)
+        self.terms.len() == 1 && self.terms.get(&Mono::new()).is_some_and(Q::is_one)
     }
 
     pub(super) fn add_term(&mut self, m: Mono, c: Q) {

@@ -66,7 +66,7 @@ impl<'a> Normalizer<'a> {
         let content = poly.free_content();
         let mut rest = poly.scale(&Q::from_big(c.recip())).mul_mono(&mono_inv(&content), &Q::one());
         let mut result = self.constant_root(&c, p, q);
-        let mut kept: Mono = Vec::new();
+        let mut kept = Mono::new();
         for (k, e) in content {
             let ke = Expr::sym_or(k.clone());
             let positive = self.assumptions.proves_positive(&ke);
