@@ -8,6 +8,10 @@
 //! an absolute value or a sign could change the product (`reduce`, `sign_products`), or a
 //! denominator is not already in canonical shape, nothing is known and `canonical` runs.
 //!
+//! The x, y and z components of a sum of forces share their denominators (the springs'
+//! squared lengths): the product of the two denominators and their coprimality are
+//! remembered for the last few pairs (`denominator_product`).
+//!
 //! The root of a base written two ways is shared the same way (`shared_root`).
 //!
 //! On the spring chain (each component a sum of two springs `k (|d| - L) d/|d|` over their
@@ -42,7 +46,7 @@ impl Normalizer<'_> {
     /// Whether `canonical` of the sum `a + b` (multiplied out over the product of the
     /// denominators, not both one) would cancel nothing and only return it, settled: see the
     /// module documentation. `false` means "not known".
-    pub(super) fn sum_cancels_nothing(&self, a: &NormalForm, b: &NormalForm) -> bool {
+    pub(super) fn sum_cancels_nothing(&mut self, a: &NormalForm, b: &NormalForm) -> bool {
         let (ap, bp) = (a.den.is_one(), b.den.is_one());
         if ap && bp || a.is_undefined() || b.is_undefined() {
             return false;
@@ -51,7 +55,52 @@ impl Normalizer<'_> {
             plain_numerator(&x.num)
                 && (polynomial || plain_denominator(&x.den) && (x.coprime || known_coprime(&x.num, &x.den)))
         };
-        operand(a, ap) && operand(b, bp) && (ap || bp || known_coprime(&a.den, &b.den))
+        operand(a, ap) && operand(b, bp) && (ap || bp || self.denominators_coprime(&a.den, &b.den))
+    }
+
+    /// `a*b` for the denominators of a sum (`mul_raw`), remembered with the pair.
+    pub(super) fn denominator_product(&mut self, a: &Poly, b: &Poly) -> Poly {
+        let i = self.denominator_pair(a, b);
+        if let Some(product) = &self.denominator_pairs[i].product {
+            return product.clone();
+        }
+        let product = a.mul_raw(b);
+        self.denominator_pairs[i].product = Some(product.clone());
+        product
+    }
+
+    /// `known_coprime(a, b)` for the denominators of a sum, remembered with the pair.
+    fn denominators_coprime(&mut self, a: &Poly, b: &Poly) -> bool {
+        let i = self.denominator_pair(a, b);
+        if let Some(coprime) = self.denominator_pairs[i].coprime {
+            return coprime;
+        }
+        let coprime = known_coprime(a, b);
+        self.denominator_pairs[i].coprime = Some(coprime);
+        coprime
+    }
+
+    /// The entry of the pair `{a, b}` (in either order: the product and the test are
+    /// symmetric) in [`Normalizer::denominator_pairs`], made when new; the oldest of
+    /// [`DENOMINATOR_PAIRS`] is forgotten.
+    fn denominator_pair(&mut self, a: &Poly, b: &Poly) -> usize {
+        let known = self.denominator_pairs.iter().position(|p| {
+            (p.first.len(), p.second.len()) == (a.len(), b.len()) && p.first == *a && p.second == *b
+                || (p.first.len(), p.second.len()) == (b.len(), a.len()) && p.first == *b && p.second == *a
+        });
+        if let Some(i) = known {
+            return i;
+        }
+        if self.denominator_pairs.len() == DENOMINATOR_PAIRS {
+            self.denominator_pairs.remove(0);
+        }
+        self.denominator_pairs.push(DenominatorPair {
+            first: a.clone(),
+            second: b.clone(),
+            product: None,
+            coprime: None,
+        });
+        self.denominator_pairs.len() - 1
     }
 
     /// The settled quotient `num/den` of a sum that [`Self::sum_cancels_nothing`] proved
@@ -83,6 +132,18 @@ impl Normalizer<'_> {
         }
         sum
     }
+}
+
+/// Pairs of denominators remembered: the components of a vector sum (a force's x, y and z
+/// over the same squared lengths) come one after the other.
+const DENOMINATOR_PAIRS: usize = 4;
+
+/// Two denominators of a sum, with their product and coprimality once computed.
+pub(super) struct DenominatorPair {
+    first: Poly,
+    second: Poly,
+    product: Option<Poly>,
+    coprime: Option<bool>,
 }
 
 /// A numerator that `reduce` and `sign_products` leave as it is, also once multiplied by a

@@ -462,8 +462,27 @@ pub(super) fn sorted_kernels<'a>(a: &'a Poly, b: &'a Poly) -> Vec<&'a Expr> {
 /// gcd times the heuristic gcd of the rest, always verified by exact division. `None` when
 /// they are coprime or no factor is found within the limits.
 pub(super) fn cancel_common_factor(a: &Poly, b: &Poly) -> Option<(Poly, Poly)> {
+    match common_factor(a, b) {
+        CommonFactor::Found(a, b) => Some((a, b)),
+        CommonFactor::Coprime | CommonFactor::Unknown => None,
+    }
+}
+
+/// What [`common_factor`] finds.
+pub(super) enum CommonFactor {
+    /// `a/g` and `b/g` for a non-constant common factor `g`.
+    Found(Poly, Poly),
+    /// Proved coprime in the free ring (what `known_coprime` of coprime.rs would prove).
+    Coprime,
+    /// No factor found within the limits, none proved absent.
+    Unknown,
+}
+
+/// [`cancel_common_factor`], telling a proof of coprimality from a search that gave up (so
+/// that `canonical` can record it, and a later sum need not prove it again).
+pub(super) fn common_factor(a: &Poly, b: &Poly) -> CommonFactor {
     if a.len() > GCD_MAX_TERMS || b.len() > GCD_MAX_TERMS || a.is_zero() || b.is_zero() {
-        return None;
+        return CommonFactor::Unknown;
     }
     // with a single term, the common factor is a monomial: a kernel of that term in every
     // term of the other polynomial
@@ -472,33 +491,36 @@ pub(super) fn cancel_common_factor(a: &Poly, b: &Poly) -> Option<(Poly, Poly)> {
             let (m, _) = one.terms.iter().next().expect("one term");
             let everywhere = |k: &Expr| other.terms.keys().all(|t| t.iter().any(|(kt, _)| kt == k));
             if !m.iter().any(|(k, _)| everywhere(k)) {
-                return None;
+                return CommonFactor::Coprime;
             }
         }
     }
     let vars = sorted_kernels(a, b);
     let n = vars.len();
-    let ra = Rows::new(a, &vars)?;
-    let rb = Rows::new(b, &vars)?;
+    let (Some(ra), Some(rb)) = (Rows::new(a, &vars), Rows::new(b, &vars)) else {
+        return CommonFactor::Unknown;
+    };
     let lg: Vec<u32> = ra.low.iter().zip(&rb.low).map(|(x, y)| *x.min(y)).collect();
     let monomial = lg.iter().any(|x| *x != 0);
     // the variables of positive degree in both without their monomial contents (a single
     // term is a monomial: then only the monomial gcd is left to find)
     let shared: Vec<usize> = (0..n).filter(|&i| ra.degree[i] > 0 && rb.degree[i] > 0).collect();
-    let maybe = !shared.is_empty() && images_fit(&ra, &rb, &shared) && !certainly_coprime(&ra, &rb, &shared);
+    let fits = !shared.is_empty() && images_fit(&ra, &rb, &shared);
+    let coprime_rest = shared.is_empty() || fits && certainly_coprime(&ra, &rb, &shared);
+    let maybe = fits && !coprime_rest;
     if !monomial && !maybe {
-        return None;
+        return if coprime_rest { CommonFactor::Coprime } else { CommonFactor::Unknown };
     }
     let (ca, za) = ra.to_zpoly();
     let (cb, zb) = rb.to_zpoly();
     let found = if maybe { zgcd_cofactors(&za, &zb, n) } else { None };
     if !monomial && found.is_none() {
-        return None;
+        return CommonFactor::Unknown;
     }
     let (qa, qb) = found.unwrap_or((za, zb));
     let ma: Vec<u32> = ra.low.iter().zip(&lg).map(|(x, y)| x - y).collect();
     let mb: Vec<u32> = rb.low.iter().zip(&lg).map(|(x, y)| x - y).collect();
-    Some((from_zpoly(&ca, &ma, &qa, &vars), from_zpoly(&cb, &mb, &qb, &vars)))
+    CommonFactor::Found(from_zpoly(&ca, &ma, &qa, &vars), from_zpoly(&cb, &mb, &qb, &vars))
 }
 
 // ----- factors that a relation reveals ------------------------------------------------------

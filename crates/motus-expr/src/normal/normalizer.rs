@@ -11,6 +11,8 @@ pub struct Normalizer<'a> {
     pub(super) relations: HashMap<Expr, Option<(i32, Poly)>>,
     /// Kernels whose own normal form is the kernel (see [`Self::is_fixed_point`]).
     pub(super) stable: HashMap<Expr, bool>,
+    /// The last denominators of sums, with their product and coprimality (coprime.rs).
+    pub(super) denominator_pairs: Vec<super::coprime::DenominatorPair>,
 }
 
 impl<'a> Normalizer<'a> {
@@ -20,6 +22,7 @@ impl<'a> Normalizer<'a> {
             memo: HashMap::default(),
             relations: HashMap::default(),
             stable: HashMap::default(),
+            denominator_pairs: Vec::new(),
         }
     }
 
@@ -269,7 +272,7 @@ impl<'a> Normalizer<'a> {
         }
         let mut num = a.num.mul_raw(&b.den);
         num.add_assign(&b.num.mul_raw(&a.den));
-        let den = a.den.mul_raw(&b.den);
+        let den = self.denominator_product(&a.den, &b.den);
         if self.sum_cancels_nothing(a, b) {
             return self.uncancelled_sum(num, den);
         }
@@ -487,10 +490,15 @@ impl<'a> Normalizer<'a> {
         // a common factor that is not the whole denominator; the cofactors are reduced (their
         // degree in a kernel with a relation is at most that of `num` or `den`), and the
         // round repeats until no factor is found, so that the result is a fixed point
-        if depth < MAX_CANCEL_DEPTH
-            && let Some((a, b)) = cancel_common_factor(shifted, &den)
-        {
-            return self.canonical_at(unshift(a), b, depth + 1);
+        let mut proved_coprime = false;
+        if depth < MAX_CANCEL_DEPTH {
+            match common_factor(shifted, &den) {
+                CommonFactor::Found(a, b) => return self.canonical_at(unshift(a), b, depth + 1),
+                // (recorded below for a numerator without negative exponents, as
+                // `known_coprime` of coprime.rs would prove it: a sum need not prove it again)
+                CommonFactor::Coprime => proved_coprime = shift.is_empty(),
+                CommonFactor::Unknown => {}
+            }
         }
         // a common factor that only a relation reveals (`(1 - sin(x)^2)/cos(x)`)
         if depth < MAX_CANCEL_DEPTH
@@ -498,7 +506,7 @@ impl<'a> Normalizer<'a> {
         {
             return self.canonical_at(unshift(a), b, depth + 1);
         }
-        NormalForm { num, den, settled: depth < MAX_CANCEL_DEPTH, coprime: false }
+        NormalForm { num, den, settled: depth < MAX_CANCEL_DEPTH, coprime: proved_coprime }
     }
 
     /// Apply the relations until no monomial is reducible.
