@@ -76,11 +76,21 @@ pub(super) fn square_factor(f: &Poly) -> Option<(Poly, Poly)> {
             continue;
         }
         // a = gcd(f, df/dx) holds every repeated factor in x, and the factors of f free of x:
-        // for f = w^2*v (v square-free) a = w*v1, v1 | v, so w is a or gcd(a, f/a)
-        let Some(a) = common_factor(f, &derivative(f, x)) else { continue };
+        // for f = w^2*v (v square-free) a = w*v1, v1 | v, so w is a or gcd(a, f/a). Any
+        // square factor w^2 (w in x or not) leaves w in df/dx = w*(2*v*dw/dx + w*dv/dx): when
+        // f and df/dx are proved coprime, f is square-free and no other kernel can find one
+        // (a spring's squared length, six kernels of degree 2: one gcd, not six)
+        let a = match super::gcd::common_factor(f, &derivative(f, x)) {
+            CommonFactor::Coprime => return None,
+            CommonFactor::Unknown => continue,
+            CommonFactor::Found(f_over_a, _) => match factor_of_cofactor(f, &f_over_a) {
+                Some(a) => a,
+                None => continue,
+            },
+        };
         let mut candidates = vec![a.clone()];
         if let Some(rest) = f.exact_div(&a)
-            && let Some(b) = common_factor(&a, &rest)
+            && let Some(b) = shared_factor(&a, &rest)
         {
             candidates.push(b);
         }
@@ -100,12 +110,17 @@ pub(super) fn square_factor(f: &Poly) -> Option<(Poly, Poly)> {
 
 /// A non-constant common factor of `a` and `b` (verified: it divides `a` exactly), if the gcd
 /// finds one.
-fn common_factor(a: &Poly, b: &Poly) -> Option<Poly> {
+fn shared_factor(a: &Poly, b: &Poly) -> Option<Poly> {
     if b.is_zero() {
         return None;
     }
     let (a_over_g, _) = cancel_common_factor(a, b)?;
-    let g = a.exact_div(&a_over_g)?;
+    factor_of_cofactor(a, &a_over_g)
+}
+
+/// `g = a/a_over_g` when it divides exactly and is not constant.
+fn factor_of_cofactor(a: &Poly, a_over_g: &Poly) -> Option<Poly> {
+    let g = a.exact_div(a_over_g)?;
     (g.as_constant().is_none()).then_some(g)
 }
 
