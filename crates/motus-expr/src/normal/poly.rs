@@ -348,7 +348,10 @@ impl Poly {
             let start = if t == 0 { 0 } else { ends[t - 1] };
             (start, ends[t])
         };
-        let mut buf: Vec<(u32, i32)> = Vec::new();
+        // (sized once: the buffer holds every product's run, the terms at most one per product)
+        let longest = |ends: &[usize]| (0..ends.len()).map(|t| ends[t] - run(ends, t).0).max().unwrap_or(0);
+        let mut buf: Vec<(u32, i32)> =
+            Vec::with_capacity(self.len() * other.len() * (longest(&aends) + longest(&bends)));
         let mut products: Vec<(usize, usize, Q)> = Vec::with_capacity(self.len() * other.len());
         for (ta, (_, c)) in self.terms.iter().enumerate() {
             let (sa, ea) = run(&aends, ta);
@@ -399,29 +402,39 @@ impl Poly {
             }
             Some(k)
         };
-        let keys: Option<Vec<u128>> = products.iter().map(|p| key(&buf[p.0..p.1])).collect();
-        match keys {
-            Some(keys) => {
-                let mut order: Vec<usize> = (0..products.len()).collect();
-                order.sort_unstable_by_key(|&i| keys[i]);
-                let mut sorted = Vec::with_capacity(products.len());
-                sorted.extend(order.iter().map(|&i| products[i].clone()));
-                products = sorted;
+        // the products in the order of their monomials, as indices (like terms adjacent; the
+        // order among like terms does not matter: their sum is exact)
+        let mut keyed: Vec<(u128, usize)> = Vec::with_capacity(products.len());
+        for (i, p) in products.iter().enumerate() {
+            match key(&buf[p.0..p.1]) {
+                Some(k) => keyed.push((k, i)),
+                None => break,
             }
-            None => products.sort_by(|x, y| buf[x.0..x.1].cmp(&buf[y.0..y.1])),
         }
-        let mut terms: Vec<(Mono, Q)> = Vec::new();
+        let order: Vec<usize> = if keyed.len() == products.len() {
+            keyed.sort_unstable();
+            keyed.into_iter().map(|(_, i)| i).collect()
+        } else {
+            let mut order: Vec<usize> = (0..products.len()).collect();
+            order.sort_by(|&x, &y| buf[products[x].0..products[x].1].cmp(&buf[products[y].0..products[y].1]));
+            order
+        };
+        let monomial = |p: &(usize, usize, Q)| &buf[p.0..p.1];
+        let mut terms: Vec<(Mono, Q)> = Vec::with_capacity(products.len());
         let mut i = 0;
-        while i < products.len() {
-            let key = &buf[products[i].0..products[i].1];
-            let mut sum = products[i].2.clone();
+        while i < order.len() {
+            let first = &products[order[i]];
+            let mut sum = first.2.clone();
             let mut j = i + 1;
-            while j < products.len() && buf[products[j].0..products[j].1] == *key {
-                sum = sum.add(&products[j].2);
+            while j < order.len() && monomial(&products[order[j]]) == monomial(first) {
+                sum = sum.add(&products[order[j]].2);
                 j += 1;
             }
             if !sum.is_zero() {
-                terms.push((key.iter().map(|(k, e)| (kernels[*k as usize].clone(), *e)).collect(), sum));
+                terms.push((
+                    monomial(first).iter().map(|(k, e)| (kernels[*k as usize].clone(), *e)).collect(),
+                    sum,
+                ));
             }
             i = j;
         }
