@@ -63,6 +63,7 @@ impl Mono {
         m
     }
 
+    #[inline]
     pub(crate) fn as_slice(&self) -> &[Factor] {
         match &self.0 {
             // SAFETY: `buf[..len]` is initialised
@@ -73,6 +74,7 @@ impl Mono {
         }
     }
 
+    #[inline]
     pub(crate) fn as_mut_slice(&mut self) -> &mut [Factor] {
         match &mut self.0 {
             // SAFETY: `buf[..len]` is initialised
@@ -84,6 +86,7 @@ impl Mono {
     }
 
     /// Move the inline factors to a vector of capacity `capacity` (at least the length).
+    #[cold]
     fn spill(&mut self, capacity: usize) -> &mut Vec<Factor> {
         if let Repr::Inline { len, buf } = &mut self.0 {
             let n = usize::from(*len);
@@ -101,6 +104,7 @@ impl Mono {
         }
     }
 
+    #[inline]
     pub(crate) fn push(&mut self, f: Factor) {
         match &mut self.0 {
             Repr::Inline { len, buf } if usize::from(*len) < INLINE => {
@@ -160,7 +164,16 @@ impl Clone for Mono {
     fn clone(&self) -> Mono {
         match &self.0 {
             Repr::Heap(v) if v.len() > INLINE => Mono(Repr::Heap(v.clone())),
-            _ => self.iter().cloned().collect(),
+            _ => {
+                // (slot by slot into a fresh buffer: no test of the length per factor)
+                let mut out = Mono::new();
+                let Repr::Inline { len, buf } = &mut out.0 else { unreachable!("a new monomial is inline") };
+                for (slot, f) in buf.iter_mut().zip(self.as_slice()) {
+                    slot.write(f.clone());
+                    *len += 1;
+                }
+                out
+            }
         }
     }
 }
