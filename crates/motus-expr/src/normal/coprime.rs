@@ -62,6 +62,13 @@ impl Normalizer<'_> {
     pub(super) fn denominator_product(&mut self, a: &Poly, b: &Poly) -> Poly {
         let i = self.denominator_pair(a, b);
         if let Some(product) = &self.denominator_pairs[i].product {
+            // debug builds check the remembered product against the product
+            #[cfg(debug_assertions)]
+            {
+                let work = term_work();
+                assert!(*product == a.mul_raw(b), "the remembered product of two denominators");
+                restore_term_work(work);
+            }
             return product.clone();
         }
         let product = a.mul_raw(b);

@@ -53,6 +53,12 @@ pub(super) fn perfect_square_root(f: &Poly) -> Option<Poly> {
 /// its partial derivatives (a square factor of `f` divides `gcd(f, df/dx)`): `None` when none
 /// is found within the limits (then `f` may still have one).
 pub(super) fn square_factor(f: &Poly) -> Option<(Poly, Poly)> {
+    square_factor_with(f, true)
+}
+
+/// [`square_factor`]; with `stop_when_square_free`, the search ends at the first derivative
+/// proved coprime with `f` (debug builds check that the whole search finds nothing then).
+fn square_factor_with(f: &Poly, stop_when_square_free: bool) -> Option<(Poly, Poly)> {
     if f.len() < 2 || f.len() > MAX_SQUARE_TERMS {
         return None;
     }
@@ -81,8 +87,19 @@ pub(super) fn square_factor(f: &Poly) -> Option<(Poly, Poly)> {
         // f and df/dx are proved coprime, f is square-free and no other kernel can find one
         // (a spring's squared length, six kernels of degree 2: one gcd, not six)
         let a = match super::gcd::common_factor(f, &derivative(f, x)) {
-            CommonFactor::Coprime => return None,
-            CommonFactor::Unknown => continue,
+            CommonFactor::Coprime if stop_when_square_free => {
+                #[cfg(debug_assertions)]
+                {
+                    let work = term_work();
+                    assert!(
+                        square_factor_with(f, false).is_none(),
+                        "a square factor of a square-free polynomial"
+                    );
+                    restore_term_work(work);
+                }
+                return None;
+            }
+            CommonFactor::Coprime | CommonFactor::Unknown => continue,
             CommonFactor::Found(f_over_a, _) => match factor_of_cofactor(f, &f_over_a) {
                 Some(a) => a,
                 None => continue,
