@@ -53,6 +53,12 @@ pub(super) fn perfect_square_root(f: &Poly) -> Option<Poly> {
 /// its partial derivatives (a square factor of `f` divides `gcd(f, df/dx)`): `None` when none
 /// is found within the limits (then `f` may still have one).
 pub(super) fn square_factor(f: &Poly) -> Option<(Poly, Poly)> {
+    square_factor_with(f, true)
+}
+
+/// [`square_factor`]; with `stop_when_square_free`, the search ends at the first derivative
+/// proved coprime with `f` (debug builds check that the whole search finds nothing then).
+fn square_factor_with(f: &Poly, stop_when_square_free: bool) -> Option<(Poly, Poly)> {
     if f.len() < 2 || f.len() > MAX_SQUARE_TERMS {
         return None;
     }
@@ -76,11 +82,32 @@ pub(super) fn square_factor(f: &Poly) -> Option<(Poly, Poly)> {
             continue;
         }
         // a = gcd(f, df/dx) holds every repeated factor in x, and the factors of f free of x:
-        // for f = w^2*v (v square-free) a = w*v1, v1 | v, so w is a or gcd(a, f/a)
-        let Some(a) = common_factor(f, &derivative(f, x)) else { continue };
+        // for f = w^2*v (v square-free) a = w*v1, v1 | v, so w is a or gcd(a, f/a). Any
+        // square factor w^2 (w in x or not) leaves w in df/dx = w*(2*v*dw/dx + w*dv/dx): when
+        // f and df/dx are proved coprime, f is square-free and no other kernel can find one
+        // (a spring's squared length, six kernels of degree 2: one gcd, not six)
+        let a = match super::gcd::common_factor(f, &derivative(f, x)) {
+            CommonFactor::Coprime if stop_when_square_free => {
+                #[cfg(debug_assertions)]
+                {
+                    let work = term_work();
+                    assert!(
+                        square_factor_with(f, false).is_none(),
+                        "a square factor of a square-free polynomial"
+                    );
+                    restore_term_work(work);
+                }
+                return None;
+            }
+            CommonFactor::Coprime | CommonFactor::Unknown => continue,
+            CommonFactor::Found(f_over_a, _) => match factor_of_cofactor(f, &f_over_a) {
+                Some(a) => a,
+                None => continue,
+            },
+        };
         let mut candidates = vec![a.clone()];
         if let Some(rest) = f.exact_div(&a)
-            && let Some(b) = common_factor(&a, &rest)
+            && let Some(b) = shared_factor(&a, &rest)
         {
             candidates.push(b);
         }
@@ -100,12 +127,17 @@ pub(super) fn square_factor(f: &Poly) -> Option<(Poly, Poly)> {
 
 /// A non-constant common factor of `a` and `b` (verified: it divides `a` exactly), if the gcd
 /// finds one.
-fn common_factor(a: &Poly, b: &Poly) -> Option<Poly> {
+fn shared_factor(a: &Poly, b: &Poly) -> Option<Poly> {
     if b.is_zero() {
         return None;
     }
     let (a_over_g, _) = cancel_common_factor(a, b)?;
-    let g = a.exact_div(&a_over_g)?;
+    factor_of_cofactor(a, &a_over_g)
+}
+
+/// `g = a/a_over_g` when it divides exactly and is not constant.
+fn factor_of_cofactor(a: &Poly, a_over_g: &Poly) -> Option<Poly> {
+    let g = a.exact_div(a_over_g)?;
     (g.as_constant().is_none()).then_some(g)
 }
 
