@@ -18,7 +18,7 @@ mod dense;
 use motus::expr::{Expr, Symbol};
 use motus::mechanics::{MassMatrixForm, derive_mass_matrix};
 use motus::model::{Model, derive_model, parse_model};
-use motus_compile::MassMatrixSystem;
+use motus_compile::{Inputs, MassMatrixSystem, Op, Tape, TapeBuilder};
 use motus_ode::{FnSystem, Method, Options, Output, solve};
 use n_link::NLink;
 
@@ -212,6 +212,57 @@ fn the_printed_form_grows_as_the_hand_derivation_for_up_to_16_links() {
                 r.name,
                 r.expr
             );
+        }
+    }
+}
+
+/// The tape of `M` and `f` (as `MassMatrixSystem` builds it) from builder `builder`.
+fn m_and_f_tape(
+    form: &MassMatrixForm,
+    model: &Model,
+    builder: fn(Inputs) -> Result<TapeBuilder, motus_compile::CompileError>,
+) -> Tape {
+    let states: Vec<Symbol> = form.free_coordinates.iter().flat_map(|q| [*q, q.derivative()]).collect();
+    let symbols: Vec<Symbol> = model.parameter_values().iter().map(|(s, _)| *s).collect();
+    let mut b = builder(Inputs::new(model.problem.time, states, symbols)).expect("inputs");
+    let entries = form.mass_matrix.iter().flatten().chain(&form.forcing);
+    let outputs: Vec<_> = entries.map(|e| b.expr(e, "an entry").expect("lowers")).collect();
+    b.tape(&outputs).expect("a tape")
+}
+
+/// The angle differences (crates/motus-compile/src/lower/angle_differences.rs) on the n-link
+/// tape: `sin` and `cos` of each `phi_j` instead of both of each `phi_j - phi_k` beside
+/// gravity's `sin(phi_j)` (`n^2` nodes and `n(n-1)/2` `sincos` calls before, `2n` and `n`
+/// after: the same nodes at n = 2, one `sincos` call fewer), and the compiled right-hand side
+/// still the hand derivation's accelerations.
+#[test]
+fn the_tape_takes_sin_and_cos_of_each_angle_not_of_each_pair_for_2_to_16_links() {
+    let mut random = Random(0x7219_0001);
+    for n in 2..=16 {
+        let (chain, model, form) = derive(n);
+        let with = m_and_f_tape(&form, &model, TapeBuilder::new);
+        let without = m_and_f_tape(&form, &model, TapeBuilder::without_angle_differences);
+        let counts = |t: &Tape| (t.count(Op::Sin), t.count(Op::Cos));
+        let pairs = n * (n - 1) / 2;
+        assert_eq!(counts(&without), (pairs + n, pairs), "n = {n}");
+        assert_eq!(counts(&with), (n, n), "n = {n}");
+        let system = MassMatrixSystem::from_form(&form, model.problem.time, &model.parameter_values())
+            .expect("compiles");
+        assert_eq!(counts(system.tape()), (n, n), "n = {n}");
+        #[cfg(feature = "jit")]
+        {
+            let sincos = |t: &Tape| t.jit().expect("native code").sin_cos_calls();
+            assert_eq!((sincos(&without), sincos(&with)), (pairs, n), "n = {n}");
+        }
+        for _ in 0..3 {
+            let phi: Vec<f64> = (0..n).map(|_| 6.0 * random.next() - 3.0).collect();
+            let rate: Vec<f64> = (0..n).map(|_| 4.0 * random.next() - 2.0).collect();
+            let y: Vec<f64> = phi.iter().zip(&rate).flat_map(|(q, r)| [*q, *r]).collect();
+            let mut dy = vec![0.0; 2 * n];
+            system.rhs(0.0, &y, &mut dy);
+            for (k, want) in chain.accelerations(&phi, &rate).iter().enumerate() {
+                close(dy[2 * k + 1], *want, &format!("n = {n}: phi{}''", k + 1));
+            }
         }
     }
 }

@@ -11,9 +11,11 @@ use std::collections::HashMap;
 use motus_expr::{BigRational, Expr, Func, Kind, Symbol};
 use num_traits::{Signed, ToPrimitive, Zero};
 
+mod angle_differences;
 mod held;
 mod reciprocals;
 
+use angle_differences::angle_differences;
 use held::Held;
 pub use held::Switch;
 use reciprocals::{NumberKey, number_key, shared_reciprocals};
@@ -88,6 +90,9 @@ pub struct TapeBuilder {
     /// in [`TapeBuilder::unoptimised`], the reference the optimised tapes are tested against.
     share: bool,
     hoist: bool,
+    /// Whether `sin`/`cos` of differences of angles come from those of the angles (false in
+    /// [`TapeBuilder::unoptimised`] and [`TapeBuilder::without_angle_differences`]).
+    angle_differences: bool,
     /// With [`TapeBuilder::hold_switches`]: the switching sites held so far.
     held: Option<Held>,
 }
@@ -121,6 +126,7 @@ impl TapeBuilder {
             context: String::new(),
             share: optimise,
             hoist: optimise,
+            angle_differences: optimise,
             held: None,
         };
         for (k, s) in inputs.symbols().enumerate() {
@@ -180,15 +186,20 @@ impl TapeBuilder {
         self.lower(e)
     }
 
-    /// A tape computing `outputs`, in order: only what they need, slots reused, and a
-    /// reciprocal computed once for a divisor that varies and divides several values
-    /// ([`shared_reciprocals`]).
+    /// A tape computing `outputs`, in order: only what they need, slots reused, a reciprocal
+    /// computed once for a divisor that varies and divides several values
+    /// ([`shared_reciprocals`]), and `sin`/`cos` of many differences of angles from those of
+    /// the angles ([`angle_differences`]).
     pub fn tape(&self, outputs: &[Value]) -> Result<Tape, CompileError> {
         // held switches: their arguments count as used, as the free tape's switching functions
         // use them, so that a divisor shared with an argument is rewritten the same way
         let mut roots = outputs.to_vec();
         roots.extend(self.switches().iter().map(|s| s.argument));
-        let (nodes, varying, mut roots) = shared_reciprocals(&self.nodes, &self.varying, &roots, self.share)?;
+        let (nodes, varying, roots) = match self.angle_differences {
+            true => angle_differences(&self.nodes, &self.varying, &roots)?,
+            false => (self.nodes.clone(), self.varying.clone(), roots),
+        };
+        let (nodes, varying, mut roots) = shared_reciprocals(&nodes, &varying, &roots, self.share)?;
         roots.truncate(outputs.len());
         self.layout(&nodes, &varying, &roots)
     }

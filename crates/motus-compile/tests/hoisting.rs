@@ -5,6 +5,8 @@
 //! on random expressions, in the interpreter, bound to parameters, in native code (feature
 //! `jit`) and in the exported C and Rust, whose `_prelude` and `_cached` functions give the
 //! bits of the whole function.
+//! (The optimised builder is `TapeBuilder::without_angle_differences`: that rewrite changes
+//! bits, within the bound tests/angle_differences.rs checks.)
 
 use std::collections::HashSet;
 use std::io::Write;
@@ -44,7 +46,10 @@ fn tapes(exprs: &[Expr]) -> Option<(Tape, Tape)> {
         let values = exprs.iter().map(|e| b.expr(e, "output")).collect::<Result<Vec<_>, CompileError>>()?;
         b.tape(&values)
     };
-    match (build(TapeBuilder::new(inputs()).unwrap()), build(TapeBuilder::unoptimised(inputs()).unwrap())) {
+    match (
+        build(TapeBuilder::without_angle_differences(inputs()).unwrap()),
+        build(TapeBuilder::unoptimised(inputs()).unwrap()),
+    ) {
         (Ok(optimised), Ok(reference)) => Some((optimised, reference)),
         (Err(CompileError::OutOfRange(_)), Err(CompileError::OutOfRange(_))) => None,
         (a, b) => panic!("the builders disagree: {:?} against {:?}", a.err(), b.err()),

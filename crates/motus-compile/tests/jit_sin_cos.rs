@@ -3,6 +3,8 @@
 //! closures call `sin_cos` once). It must not change a bit: on random tapes, native code
 //! against the interpreter and against a plain run of the unoptimised tape (every instruction
 //! by `Op::apply`, in order, no pairing, no hoisting, no sharing).
+//! (The optimised builder is `TapeBuilder::without_angle_differences`: that rewrite changes
+//! bits, within the bound tests/angle_differences.rs checks.)
 #![cfg(feature = "jit")]
 
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
@@ -29,7 +31,7 @@ fn one_call_per_value_with_both() {
         "cos(x + y) - sin(x + y)*cos(x') + cos(x)^2",
         "sin(a)*x' + cos(a)*y",
     ]);
-    let tape = build(&exprs, TapeBuilder::new(inputs()).unwrap()).expect("compiles");
+    let tape = build(&exprs, TapeBuilder::without_angle_differences(inputs()).unwrap()).expect("compiles");
     let jit = tape.jit().expect("native code");
     assert_eq!(jit.sin_cos_calls(), 3, "{tape}");
     let reference = build(&exprs, TapeBuilder::unoptimised(inputs()).unwrap()).expect("compiles");
@@ -63,7 +65,7 @@ fn paired_sin_cos_keep_the_bits() {
             exprs.push(Expr::sub(Expr::cos(other.clone()), Expr::sin(e.clone())));
         }
         let (tape, reference) = match (
-            build(&exprs, TapeBuilder::new(inputs()).unwrap()),
+            build(&exprs, TapeBuilder::without_angle_differences(inputs()).unwrap()),
             build(&exprs, TapeBuilder::unoptimised(inputs()).unwrap()),
         ) {
             (Ok(t), Ok(r)) => (t, r),

@@ -5,6 +5,8 @@
 //! tapes of many outputs, each a random expression times a helper call of another (more values
 //! live across calls than there are float registers, inputs used before and after calls),
 //! native code against the interpreter and against a plain run of the unoptimised tape.
+//! (The optimised builder is `TapeBuilder::without_angle_differences`: that rewrite changes
+//! bits, within the bound tests/angle_differences.rs checks.)
 #![cfg(feature = "jit")]
 
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
@@ -37,7 +39,7 @@ fn many_live_values_across_calls_keep_the_bits() {
             })
             .collect();
         let (tape, reference) = match (
-            build(&exprs, TapeBuilder::new(inputs()).unwrap()),
+            build(&exprs, TapeBuilder::without_angle_differences(inputs()).unwrap()),
             build(&exprs, TapeBuilder::unoptimised(inputs()).unwrap()),
         ) {
             (Ok(t), Ok(r)) => (t, r),

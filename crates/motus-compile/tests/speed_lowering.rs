@@ -5,6 +5,8 @@
 //! (`TapeBuilder::unoptimised`, which rewrites the same quotients by value numbering and
 //! shares nothing: the same bits), `motus_expr`'s own evaluation of the tree within its error
 //! bound, native code bit for bit, and the operation counts of the 16-particle chain.
+//! (The optimised builder is `TapeBuilder::without_angle_differences`: that rewrite changes
+//! bits, within the bound tests/angle_differences.rs checks.)
 
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 
@@ -56,7 +58,10 @@ fn tapes(exprs: &[Expr]) -> Option<(Tape, Tape)> {
         let values = exprs.iter().map(|e| b.expr(e, "output")).collect::<Result<Vec<_>, CompileError>>()?;
         b.tape(&values)
     };
-    match (build(TapeBuilder::new(inputs()).unwrap()), build(TapeBuilder::unoptimised(inputs()).unwrap())) {
+    match (
+        build(TapeBuilder::without_angle_differences(inputs()).unwrap()),
+        build(TapeBuilder::unoptimised(inputs()).unwrap()),
+    ) {
         (Ok(optimised), Ok(reference)) => Some((optimised, reference)),
         (Err(CompileError::OutOfRange(_)), Err(CompileError::OutOfRange(_))) => None,
         (a, b) => panic!("the builders disagree: {:?} against {:?}", a.err(), b.err()),

@@ -4,6 +4,8 @@
 //! platform's `sin` is odd and its `cos` even to the bit, and on random tapes the optimised
 //! tape (interpreted, and native with feature `jit`) gives the bits of a plain run of the
 //! unoptimised tape, which calls every `sin` and `cos` as written.
+//! (The optimised builder is `TapeBuilder::without_angle_differences`: that rewrite changes
+//! bits, within the bound tests/angle_differences.rs checks.)
 
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 
@@ -52,7 +54,7 @@ fn both_orientations_share_one_call() {
     .iter()
     .map(|e| parse(e).expect("parses"))
     .collect();
-    let tape = build(&exprs, TapeBuilder::new(inputs()).unwrap()).expect("compiles");
+    let tape = build(&exprs, TapeBuilder::without_angle_differences(inputs()).unwrap()).expect("compiles");
     let reference = build(&exprs, TapeBuilder::unoptimised(inputs()).unwrap()).expect("compiles");
     assert_eq!((tape.count(Op::Sin), tape.count(Op::Cos)), (2, 2), "{tape}");
     assert_eq!((reference.count(Op::Sin), reference.count(Op::Cos)), (5, 3), "{reference}");
@@ -100,9 +102,9 @@ fn random_differences_keep_the_bits() {
             exprs.swap(0, 3);
         }
         let (tape, reference, one_way) = match (
-            build(&exprs, TapeBuilder::new(inputs()).unwrap()),
+            build(&exprs, TapeBuilder::without_angle_differences(inputs()).unwrap()),
             build(&exprs, TapeBuilder::unoptimised(inputs()).unwrap()),
-            build(&one_way, TapeBuilder::new(inputs()).unwrap()),
+            build(&one_way, TapeBuilder::without_angle_differences(inputs()).unwrap()),
         ) {
             (Ok(t), Ok(r), Ok(o)) => (t, r, o),
             // a constant beyond f64 (a random rational of 300 digits) has no tape
