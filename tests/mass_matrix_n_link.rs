@@ -233,8 +233,8 @@ fn m_and_f_tape(
 /// The angle differences (crates/motus-compile/src/lower/angle_differences.rs) on the n-link
 /// tape: `sin` and `cos` of each `phi_j` instead of both of each `phi_j - phi_k` beside
 /// gravity's `sin(phi_j)` (`n^2` nodes and `n(n-1)/2` `sincos` calls before, `2n` and `n`
-/// after: the same nodes at n = 2, one `sincos` call fewer), and the compiled right-hand side
-/// still the hand derivation's accelerations.
+/// after; not at n = 2, the same 4 nodes either way), and the compiled right-hand side still
+/// the hand derivation's accelerations.
 #[test]
 fn the_tape_takes_sin_and_cos_of_each_angle_not_of_each_pair_for_2_to_16_links() {
     let mut random = Random(0x7219_0001);
@@ -245,14 +245,15 @@ fn the_tape_takes_sin_and_cos_of_each_angle_not_of_each_pair_for_2_to_16_links()
         let counts = |t: &Tape| (t.count(Op::Sin), t.count(Op::Cos));
         let pairs = n * (n - 1) / 2;
         assert_eq!(counts(&without), (pairs + n, pairs), "n = {n}");
-        assert_eq!(counts(&with), (n, n), "n = {n}");
+        let rewritten = if n == 2 { (pairs + n, pairs) } else { (n, n) };
+        assert_eq!(counts(&with), rewritten, "n = {n}");
         let system = MassMatrixSystem::from_form(&form, model.problem.time, &model.parameter_values())
             .expect("compiles");
-        assert_eq!(counts(system.tape()), (n, n), "n = {n}");
+        assert_eq!(counts(system.tape()), rewritten, "n = {n}");
         #[cfg(feature = "jit")]
         {
             let sincos = |t: &Tape| t.jit().expect("native code").sin_cos_calls();
-            assert_eq!((sincos(&without), sincos(&with)), (pairs, n), "n = {n}");
+            assert_eq!((sincos(&without), sincos(&with)), (pairs, if n == 2 { pairs } else { n }), "n = {n}");
         }
         for _ in 0..3 {
             let phi: Vec<f64> = (0..n).map(|_| 6.0 * random.next() - 3.0).collect();

@@ -3,7 +3,7 @@
 //! with the tape of `TapeBuilder::without_angle_differences` within the bound of the pass's
 //! doc, `|new - old| <= 8u + u |x - y|` (`u = 2^-53`: under 5u for the identity, u for the
 //! platform's `sin` of the rounded difference, `u |x - y|` for that rounding), and NaN exactly
-//! where the old value is, at random angles: moderate, large, equal, a few ulps apart, NaN,
+//! where the old value is (and where an angle is beyond `2^1022`), at random angles: moderate, large, equal, a few ulps apart, NaN,
 //! infinite, and finite with an overflowing difference.
 
 use motus_compile::{Inputs, Op, Tape, TapeBuilder};
@@ -12,6 +12,9 @@ use proptest::prelude::*;
 use proptest::test_runner::TestRunner;
 
 const U: f64 = f64::EPSILON / 2.0;
+
+/// From this magnitude on an angle makes its differences NaN: `4x` overflows.
+const HUGE: f64 = f64::from_bits(2045 << 52); // 2^1022
 
 /// States `q1..q4` and their rates, the parameter `p` (an angle too: `sin(q1 - p)`).
 fn inputs() -> Inputs {
@@ -24,7 +27,8 @@ fn inputs() -> Inputs {
 }
 
 /// The `sin` and `cos` of every difference of two of `q1..q4` and of `q1 - p`, some the other
-/// way round (`sin(q2 - q1)`), and gravity's `sin(q1)`, `sin(q3)`: each output with the two
+/// way round (`sin(q2 - q1)`), gravity's `sin(q1)`, `sin(q3)` and `sin(p)*cos(p)` (without
+/// which `p` would not be worth its calls for its one pair): each output with the two
 /// angles it is a function of (as indices into `[q1, q2, q3, q4, p]`).
 fn outputs() -> Vec<(Expr, usize, usize)> {
     let mut out = Vec::new();
@@ -39,6 +43,7 @@ fn outputs() -> Vec<(Expr, usize, usize)> {
     out.push((parse("cos(q1 - p)").unwrap(), 0, 4));
     out.push((parse("sin(q1)").unwrap(), 0, 0));
     out.push((parse("sin(q3)").unwrap(), 2, 2));
+    out.push((parse("sin(p)*cos(p)").unwrap(), 4, 4));
     out
 }
 
@@ -70,7 +75,9 @@ fn check(new: &Tape, old: &Tape, cases: &[(Expr, usize, usize)], angles: [f64; 5
     for (k, (e, i, j)) in cases.iter().enumerate() {
         let bound = 8.0 * U + U * (angles[*i] - angles[*j]).abs();
         for (engine, v) in [("interpreter", got[k]), ("jit", native[k])] {
-            let fine = if want[k].is_nan() { v.is_nan() } else { (v - want[k]).abs() <= bound };
+            // NaN where the old value is, and where an angle is beyond 2^1022 (the pass's guard)
+            let huge = i != j && (angles[*i].abs() >= HUGE || angles[*j].abs() >= HUGE);
+            let fine = if want[k].is_nan() || huge { v.is_nan() } else { (v - want[k]).abs() <= bound };
             if !fine {
                 return Err(format!("{e} at {angles:?}: {engine} {v:e}, without the rewrite {:e}", want[k]));
             }
@@ -97,10 +104,10 @@ fn the_rewritten_tape_is_within_the_bound_of_the_plain_one() {
     let exprs: Vec<Expr> = cases.iter().map(|c| c.0.clone()).collect();
     let new = build(TapeBuilder::new(inputs()).unwrap(), &exprs);
     let old = build(TapeBuilder::without_angle_differences(inputs()).unwrap(), &exprs);
-    // old: sin and cos of 7 differences, sin(q1), sin(q3); new: sin and cos of 5 angles
-    assert_eq!((calls(&old), calls(&new)), (16, 10), "{new}");
+    // old: sin and cos of 7 differences, sin(q1), sin(q3), sin(p), cos(p); new: of 5 angles
+    assert_eq!((calls(&old), calls(&new)), (18, 10), "{new}");
     #[cfg(feature = "jit")]
-    assert_eq!((old.jit().unwrap().sin_cos_calls(), new.jit().unwrap().sin_cos_calls()), (7, 5), "{new}");
+    assert_eq!((old.jit().unwrap().sin_cos_calls(), new.jit().unwrap().sin_cos_calls()), (8, 5), "{new}");
     let fixed = [
         [0.3, -1.2, 0.7, 2.9, 0.1],
         [0.5, 0.5, 0.5, 0.5, 0.5],

@@ -22,9 +22,13 @@
 //!
 //! Non-finite values: a NaN or infinite `x` or `y` makes `sx`, … NaN, and the result NaN, as
 //! today's `sin(NaN)`, `sin(±inf)`. Finite `x` and `y` whose difference overflows would give a
-//! finite result where today's is `sin(±inf) = NaN`: the result is `(…) + (x - y)*0`, NaN
-//! exactly where `x - y` is not finite, and adding `±0` changes no other value (`+0` stays
-//! `+0`). So the result is NaN exactly where today's is, and never infinite.
+//! finite result where today's is `sin(±inf) = NaN`: so each angle's `sin` and `cos` enter the
+//! products as `sx + (4x)*0` (`4x` is exact below `2^1022` in magnitude and infinite from there,
+//! and adding `±0` changes no value: `-0 + -0` is `-0`), NaN for `|x| >= 2^1022`. Below that
+//! for both angles, `|x - y| < 2^1023` does not overflow. So the result is NaN wherever today's
+//! is, never infinite, and also NaN where an angle is beyond `2^1022 ≈ 4.5e307` rad but the
+//! difference fits (a finite but meaningless value today: the spacing of such angles is
+//! `2^970` rad); a guard per angle, not per pair (`(x - y)*0`: 3 operations more per pair).
 //!
 //! # When
 //!
@@ -32,8 +36,8 @@
 //! nodes (one `sincos` call in either engine when both are there), an angle the ones of its
 //! `sin` and `cos` not yet live (gravity's `sin(phi_j)` is free). From all the angles of such
 //! differences, the ones that save least are dropped one by one (each dropped angle's pairs keep
-//! their calls), and the rest is rewritten only if it needs no more `sin`/`cos` nodes and no more
-//! `sincos` arguments than today, and fewer of one of them.
+//! their calls), and the rest is rewritten only if it needs fewer `sin`/`cos` nodes and no more
+//! `sincos` arguments than today.
 
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 
@@ -105,14 +109,17 @@ fn chosen_angles(pairs: &BTreeMap<Pair, Calls>, single: &HashMap<(bool, Value), 
         .map(|(_, c)| *c)
         .chain(angles.iter().map(|&a| added(a)))
         .fold(Calls::default(), |acc, c| acc.add(c));
-    let fewer = after.nodes <= before.nodes && after.arguments <= before.arguments && after != before;
+    // fewer calls of the plain tape, and no more `sincos` calls: at n = 2 links (4 nodes either
+    // way, 3 arguments against 2) the guards and products cost the interpreter more than the
+    // `sin` call they save (1,253 against 1,375 instructions per call, callgrind)
+    let fewer = after.nodes < before.nodes && after.arguments <= before.arguments;
     if fewer { angles } else { BTreeSet::new() }
 }
 
-/// The node graph with `sin(x - y)` as `sin x cos y - cos x sin y + (x - y)*0` and `cos(x - y)`
-/// as `cos x cos y + sin x sin y + (x - y)*0` for the inputs `x`, `y` of the chosen angles
-/// (see the module's doc), or the graph unchanged. For a builder that shares: each new node is
-/// made once.
+/// The node graph with `sin(x - y)` as `sx cy - cx sy`, `cos(x - y)` as `cx cy + sx sy` and
+/// odd_even_trig's `sin(y - x)` as `cx sy - sx cy`, where `sx`, `cx` are `sin x`, `cos x`
+/// guarded (see the module's doc), for the inputs `x`, `y` of the chosen angles; or the graph
+/// unchanged. For a builder that shares: each new node is made once.
 pub(super) fn angle_differences(
     nodes: &[Node],
     varying: &[bool],
@@ -153,15 +160,19 @@ pub(super) fn angle_differences(
         nodes: Vec::with_capacity(nodes.len() + 8 * angles.len() * angles.len()),
         varying: Vec::with_capacity(nodes.len() + 8 * angles.len() * angles.len()),
         made: HashMap::new(),
-        zero: None,
+        constants: HashMap::new(),
     };
     let mut map: Vec<Value> = Vec::with_capacity(nodes.len());
     for (i, node) in nodes.iter().enumerate() {
         let chosen = |x: &Value, y: &Value| angles.contains(x) && angles.contains(y);
-        let value = match trig_of_difference(nodes, varying, *node) {
-            Some((sin, d, x, y)) if live[i] && chosen(&x, &y) => {
-                let (x, y, d) = (map[x.0 as usize], map[y.0 as usize], map[d.0 as usize]);
-                rewrite.difference(sin, x, y, d)?
+        let value = match (trig_of_difference(nodes, varying, *node), negated_sin(nodes, varying, *node)) {
+            (Some((sin, _, x, y)), _) if live[i] && chosen(&x, &y) => rewrite.difference(
+                if sin { Trig::Sin } else { Trig::Cos },
+                map[x.0 as usize],
+                map[y.0 as usize],
+            )?,
+            (_, Some((x, y))) if live[i] && chosen(&x, &y) => {
+                rewrite.difference(Trig::NegatedSin, map[x.0 as usize], map[y.0 as usize])?
             }
             // a chosen angle's sin and cos are made together, adjacent: one `sincos` call
             _ if matches!(*node, Node::Op(Op::Sin | Op::Cos, a, _) if angles.contains(&a)) => {
@@ -188,7 +199,8 @@ struct Rewrite {
     varying: Vec<bool>,
     /// The operations this pass made, by operation and operands (commutative ones sorted).
     made: HashMap<(Op, Value, Value), Value>,
-    zero: Option<Value>,
+    /// The constants by their bits (NaNs apart: each pushed as it comes).
+    constants: HashMap<u64, Value>,
 }
 
 impl Rewrite {
@@ -208,7 +220,7 @@ impl Rewrite {
     fn made_or_push(&mut self, node: Node, varying: bool) -> Result<Value, CompileError> {
         match node {
             Node::Op(op, a, b) => self.op(op, a, b),
-            Node::Const(c) if c.to_bits() == 0 => self.zero(),
+            Node::Const(c) if !c.is_nan() => self.constant(c),
             other => self.push(other, varying),
         }
     }
@@ -225,14 +237,14 @@ impl Rewrite {
         Ok(v)
     }
 
-    /// The constant `+0`, made once.
-    fn zero(&mut self) -> Result<Value, CompileError> {
-        if let Some(z) = self.zero {
-            return Ok(z);
+    /// The constant `c`, made once.
+    fn constant(&mut self, c: f64) -> Result<Value, CompileError> {
+        if let Some(v) = self.constants.get(&c.to_bits()) {
+            return Ok(*v);
         }
-        let z = self.push(Node::Const(0.0), false)?;
-        self.zero = Some(z);
-        Ok(z)
+        let v = self.push(Node::Const(c), false)?;
+        self.constants.insert(c.to_bits(), v);
+        Ok(v)
     }
 
     /// `sin x` and `cos x`, made once.
@@ -240,21 +252,55 @@ impl Rewrite {
         Ok((self.op(Op::Sin, x, x)?, self.op(Op::Cos, x, x)?))
     }
 
-    /// `sin(x - y)` (else `cos`) of the inputs `x`, `y` with `d = x - y`.
-    fn difference(&mut self, sin: bool, x: Value, y: Value, d: Value) -> Result<Value, CompileError> {
-        let ((sx, cx), (sy, cy)) = (self.angle(x)?, self.angle(y)?);
-        let value = if sin {
-            let (p, q) = (self.op(Op::Mul, sx, cy)?, self.op(Op::Mul, cx, sy)?);
-            self.op(Op::Sub, p, q)?
-        } else {
-            let (p, q) = (self.op(Op::Mul, cx, cy)?, self.op(Op::Mul, sx, sy)?);
-            self.op(Op::Add, p, q)?
-        };
-        let zero = self.zero()?;
-        // NaN exactly where `x - y` is not finite (see the module's doc)
-        let guard = self.op(Op::Mul, d, zero)?;
-        self.op(Op::Add, value, guard)
+    /// `sin x` and `cos x` for the products: `+ (4x)*0`, NaN for `|x| >= 2^1022` (see the
+    /// module's doc), `±0` else, which changes no value.
+    fn guarded(&mut self, x: Value) -> Result<(Value, Value), CompileError> {
+        let (sin, cos) = self.angle(x)?;
+        let (four, zero) = (self.constant(4.0)?, self.constant(0.0)?);
+        let scaled = self.op(Op::Mul, x, four)?;
+        let guard = self.op(Op::Mul, scaled, zero)?;
+        Ok((self.op(Op::Add, sin, guard)?, self.op(Op::Add, cos, guard)?))
     }
+
+    /// `trig` of `x - y` for the inputs `x`, `y`.
+    fn difference(&mut self, trig: Trig, x: Value, y: Value) -> Result<Value, CompileError> {
+        let ((sx, cx), (sy, cy)) = (self.guarded(x)?, self.guarded(y)?);
+        let (p, q) = match trig {
+            Trig::Sin | Trig::NegatedSin => (self.op(Op::Mul, sx, cy)?, self.op(Op::Mul, cx, sy)?),
+            Trig::Cos => (self.op(Op::Mul, cx, cy)?, self.op(Op::Mul, sx, sy)?),
+        };
+        match trig {
+            Trig::Sin => self.op(Op::Sub, p, q),
+            Trig::Cos => self.op(Op::Add, p, q),
+            Trig::NegatedSin => self.op(Op::Sub, q, p),
+        }
+    }
+}
+
+/// What [`Rewrite::difference`] computes: `sin(x - y)`, `cos(x - y)`, or `sin(y - x)` (as
+/// `cos x sin y - sin x cos y`: exactly the negation of `sin(x - y)`'s difference, and `+0`
+/// where that is `+0`, as odd_even_trig's `(y - x)*0 - sin(x - y)` at `x == y`).
+#[derive(Clone, Copy)]
+enum Trig {
+    Sin,
+    Cos,
+    NegatedSin,
+}
+
+/// `x`, `y` of odd_even_trig's `sin(y - x)`, `(y - x)*0 - sin(x - y)`, of the inputs `x`, `y`.
+fn negated_sin(nodes: &[Node], varying: &[bool], node: Node) -> Option<(Value, Value)> {
+    let Node::Op(Op::Sub, z, s) = node else { return None };
+    let Node::Op(Op::Mul, a, b) = nodes[z.0 as usize] else { return None };
+    let is_zero = |v: Value| matches!(nodes[v.0 as usize], Node::Const(c) if c.to_bits() == 0);
+    let r = if is_zero(b) {
+        a
+    } else if is_zero(a) {
+        b
+    } else {
+        return None;
+    };
+    let (true, _, x, y) = trig_of_difference(nodes, varying, nodes[s.0 as usize])? else { return None };
+    matches!(nodes[r.0 as usize], Node::Op(Op::Sub, u, v) if u == y && v == x).then_some((x, y))
 }
 
 impl super::TapeBuilder {
