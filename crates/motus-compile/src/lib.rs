@@ -66,7 +66,9 @@
 //!   [`Tape::to_c_with_prelude`] also write the prelude and the body as two functions, so
 //!   that the parameters' values are computed once per parameter set (`motus codegen`).
 //! - **Reference tapes.** [`TapeBuilder::unoptimised`] shares and hoists nothing, with the
-//!   same operations otherwise: the tests check that sharing and hoisting change no bit.
+//!   same operations otherwise: the tests check that sharing and hoisting change no bit
+//!   (against [`TapeBuilder::without_angle_differences`]: the one rewrite that changes bits,
+//!   `sin`/`cos` of differences of angles from the angles', is checked within its bound).
 
 mod error;
 mod export;

@@ -189,7 +189,7 @@ impl TapeBuilder {
     /// A tape computing `outputs`, in order: only what they need, slots reused, a reciprocal
     /// computed once for a divisor that varies and divides several values
     /// ([`shared_reciprocals`]), and `sin`/`cos` of many differences of angles from those of
-    /// the angles ([`angle_differences`]).
+    /// the angles (lower/angle_differences.rs).
     pub fn tape(&self, outputs: &[Value]) -> Result<Tape, CompileError> {
         // held switches: their arguments count as used, as the free tape's switching functions
         // use them, so that a divisor shared with an argument is rewritten the same way
