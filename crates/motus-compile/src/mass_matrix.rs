@@ -43,8 +43,52 @@ pub fn lu_solve_in_place(
     perm: &mut [usize],
     t: f64,
 ) -> Result<(), SingularMassMatrix> {
+    // the same code with `n` a constant up to 16 links: the loop bounds known, the compiler
+    // unrolls the short rows and drops their bounds checks (at n = 8 the loop overhead was most
+    // of the solve); the same operations in the same order, so the same bits
+    macro_rules! fixed {
+        ($($k:literal)*) => {
+            match n {
+                $($k => lu_solve_sized::<$k>(m, f, perm, t),)*
+                _ => lu_solve_any(n, m, f, perm, t),
+            }
+        };
+    }
+    fixed!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
+}
+
+fn lu_solve_sized<const N: usize>(
+    m: &mut [f64],
+    f: &mut [f64],
+    perm: &mut [usize],
+    t: f64,
+) -> Result<(), SingularMassMatrix> {
+    lu_solve_any(N, m, f, perm, t)
+}
+
+#[inline(always)]
+fn lu_solve_any(
+    n: usize,
+    m: &mut [f64],
+    f: &mut [f64],
+    perm: &mut [usize],
+    t: f64,
+) -> Result<(), SingularMassMatrix> {
     debug_assert!(m.len() == n * n && f.len() == n && perm.len() == n);
-    let scale = m.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let (m, f, perm) = (&mut m[..n * n], &mut f[..n], &mut perm[..n]);
+    // the largest |entry| in four running maxima, which vectorise: `max` is exact, associative
+    // and commutative (a NaN entry is passed over in any order), so this is the one-pass fold's
+    // value
+    let mut maxima = [0.0f64; 4];
+    let quads = m.chunks_exact(4);
+    let rest = quads.remainder();
+    for quad in quads {
+        for (acc, x) in maxima.iter_mut().zip(quad) {
+            *acc = acc.max(x.abs());
+        }
+    }
+    let scale =
+        rest.iter().fold(maxima[0].max(maxima[1]).max(maxima[2].max(maxima[3])), |a, x| a.max(x.abs()));
     for (i, p) in perm.iter_mut().enumerate() {
         *p = i;
     }
