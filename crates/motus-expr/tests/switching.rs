@@ -216,6 +216,25 @@ fn normal_form_agrees_with_evaluation() {
     assert!(with_switch >= 200, "only {with_switch} points with a switching function");
 }
 
+/// A condition group that starts with a value group and holds another group later at the same
+/// depth (`sqrt(x)`) reads back: the random round trip below found
+/// `if(x < x and ((x + x)/pi < x and x < sqrt(x)), x, y)` refused with "a condition, not a
+/// value" (the parser took `(x + x)` for the group that wraps the condition).
+#[test]
+fn a_condition_group_with_value_groups_reads_back() {
+    for text in [
+        "if(x < x and ((x + x)/pi < x and x < sqrt(x)), x, y)",
+        "if(x < 1 and ((x + 1)*(y + 1) < 2 or (x - 1)/y < abs(y)), x, y)",
+        "if(((x < 1)), x, y)",
+        "if(y < 0 and ((x + 1) < 2), x, y)",
+    ] {
+        let e = parse(text).unwrap_or_else(|err| panic!("{text}: {err:?}"));
+        assert_eq!(parse(&e.to_string()), Ok(e.clone()), "{text} printed as {e}");
+    }
+    // and a value group that starts the same way is still a value
+    assert_eq!(parse("((x + 1)/2 + sqrt(x))").map(|e| e.to_string()), Ok("sqrt(x) + (x + 1)/2".to_owned()));
+}
+
 /// The text printer and the parser agree on random expressions with switching functions.
 #[test]
 fn random_round_trip() {

@@ -297,7 +297,10 @@ impl<'s> Parser<'s> {
                 Tok::LParen => depth += 1,
                 Tok::RParen if depth > 0 => {
                     depth -= 1;
-                    if depth < run {
+                    // the first close back to this depth is the leading `(`'s own: a later
+                    // group at the same depth (`sqrt(x)` in `((x + 1)/2 < x and x < sqrt(x))`)
+                    // is another pair
+                    if depth < run && closes[depth] == usize::MAX {
                         closes[depth] = i;
                     }
                     if depth == 0 {
