@@ -355,16 +355,15 @@ fn a_force_polynomial_in_an_angle_keeps_the_equations_periodic_in_the_others() {
     let forcing: Vec<&str> =
         derived["forcing"].as_array().expect("f").iter().map(|f| f.as_str().expect("text")).collect();
     assert!(forcing.iter().all(|f| !f.contains("phi1^")), "{forcing:?}");
-    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
-    let mut uniform = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
-    for _ in 0..20 {
-        let (p1, p2, w1, w2) =
-            (6.0 * uniform() - 3.0, 6.0 * uniform() - 3.0, 4.0 * uniform() - 2.0, 4.0 * uniform() - 2.0);
+    // 20 states spread by the golden ratio's fractional parts (deterministic, no generator)
+    let spread = |k: usize, j: usize| ((4 * k + j + 1) as f64 * 0.618_033_988_749_895).fract();
+    for k in 0..20 {
+        let (p1, p2, w1, w2) = (
+            6.0 * spread(k, 0) - 3.0,
+            6.0 * spread(k, 1) - 3.0,
+            4.0 * spread(k, 2) - 2.0,
+            4.0 * spread(k, 3) - 2.0,
+        );
         let (m1, m2, l1, l2, g) = (1.0, 0.5, 1.0, 0.7, 9.81);
         let poly = p2 + p2.powi(2) / 2.0 + p2.powi(3) / 3.0 + p2.powi(4) / 4.0;
         let want = [
