@@ -407,9 +407,10 @@ fn a_force_polynomial_in_an_angle_keeps_the_equations_periodic_in_the_others() {
 }
 
 /// MAX_ANALYSED_OPERATIONS (2000 operations in `M` and `f`) still bounds what one candidate
-/// costs: the double pendulum with a twisting force on B of 150 terms,
-/// `-m2*g*(phi2 + phi2^2/2 + … + phi2^150/150)*e_phi`, derives at once but is refused with its
-/// size; with 3 terms it is analysed.
+/// costs: the double pendulum with a twisting force on B of 400 terms,
+/// `-m2*g*(phi2 + phi2^2/2 + … + phi2^400/400)*e_phi`, derives at once but is refused with its
+/// size (2,444 operations; 150 terms were enough while the polynomial was also written in
+/// `phi1 + (phi2 - phi1)`, which made it several times longer); with 3 terms it is analysed.
 #[test]
 fn a_mass_matrix_form_too_large_is_refused_with_its_size() {
     let dir = common::temp_dir::TempDir::new("analyze-linked", "large-forcing");
@@ -426,7 +427,7 @@ fn a_mass_matrix_form_too_large_is_refused_with_its_size() {
             ),
         )
     };
-    let large = dir.write("large.toml", &with_terms(150));
+    let large = dir.write("large.toml", &with_terms(400));
     let (code, out, err) = motus(&["analyze", &large]);
     assert_eq!((code, err.as_str()), (0, ""));
     let size: usize = out
