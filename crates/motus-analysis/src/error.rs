@@ -27,9 +27,11 @@ pub enum AnalysisError {
     Switched { coordinate: Symbol, call: String, func: String },
     #[error("cannot differentiate the equations: {0}")]
     Differentiation(String),
-    /// The search for equilibria found more candidates than an analysis linearises: each costs
-    /// a linearisation, and an n-link chain has 2^n. The search stops at one more than the
-    /// limit, so that a 10-link chain's 1024 are never enumerated.
+    /// The search for equilibria of coupled coordinates (the mass-matrix form) found more
+    /// candidates than an analysis linearises: each costs a linearisation of the whole system,
+    /// and an n-link chain has 2^n. The search stops at one more than the limit, so that a
+    /// 10-link chain's 1024 are never enumerated. (Explicit equations list the first ones,
+    /// with a note.)
     #[error(
         "the search for equilibria finds more than {limit} candidates (it stopped at {stopped_at}; each is linearised, and the limit MAX_EQUILIBRIUM_CANDIDATES bounds that work): analyse a smaller model (fewer coupled angles: a chain of n links has 2^n candidates, so at most 6 links)"
     )]

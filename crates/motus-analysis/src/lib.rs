@@ -202,12 +202,22 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
     if time_dependent {
         notes.push(format!("the equations depend on `{t}`: there are no relative equilibria"));
     } else {
-        let candidates = equilibria(&mut ctx, &ranges, &mut notes);
+        let mut candidates = equilibria(&mut ctx, &ranges, &mut notes);
         if candidates.len() > MAX_EQUILIBRIUM_CANDIDATES {
-            return Err(AnalysisError::TooManyEquilibria {
-                limit: MAX_EQUILIBRIUM_CANDIDATES,
-                stopped_at: candidates.len(),
-            });
+            // coupled coordinates: each candidate is a linearisation of the whole system, and a
+            // chain's 2^n are all alike: refused. One coordinate (a spring `sin(x^2)/x` with a
+            // root at every `sqrt(k*pi)`): the first ones are listed, each cheap, and said to be
+            // the first
+            if sys.mass_matrix.is_some() {
+                return Err(AnalysisError::TooManyEquilibria {
+                    limit: MAX_EQUILIBRIUM_CANDIDATES,
+                    stopped_at: candidates.len(),
+                });
+            }
+            candidates.truncate(MAX_EQUILIBRIUM_CANDIDATES);
+            notes.push(format!(
+                "the search for equilibria stopped at {MAX_EQUILIBRIUM_CANDIDATES}: there may be more"
+            ));
         }
         for found in candidates {
             let point: Vec<(Symbol, Expr)> =
