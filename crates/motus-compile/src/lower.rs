@@ -97,6 +97,21 @@ pub struct TapeBuilder {
     held: Option<Held>,
 }
 
+/// The nodes `outputs` depend on: operands precede their users, so one backward sweep.
+fn live_nodes(nodes: &[Node], outputs: &[Value]) -> Vec<bool> {
+    let mut live = vec![false; nodes.len()];
+    for o in outputs {
+        live[o.0 as usize] = true;
+    }
+    for i in (0..nodes.len()).rev() {
+        if let (true, Node::Op(_, a, b)) = (live[i], nodes[i]) {
+            live[a.0 as usize] = true;
+            live[b.0 as usize] = true;
+        }
+    }
+    live
+}
+
 impl TapeBuilder {
     /// A builder over `inputs`; an error if a symbol is declared twice.
     pub fn new(inputs: Inputs) -> Result<TapeBuilder, CompileError> {
@@ -210,17 +225,7 @@ impl TapeBuilder {
         if n >= u32::MAX as usize {
             return Err(CompileError::TooLarge);
         }
-        // live nodes: operands precede their users, so one backward sweep marks them all
-        let mut live = vec![false; n];
-        for o in outputs {
-            live[o.0 as usize] = true;
-        }
-        for i in (0..n).rev() {
-            if let (true, Node::Op(_, a, b)) = (live[i], nodes[i]) {
-                live[a.0 as usize] = true;
-                live[b.0 as usize] = true;
-            }
-        }
+        let live = live_nodes(nodes, outputs);
         // the instruction index of each value's last use; outputs live to the end
         const FOREVER: usize = usize::MAX;
         let mut last_use = vec![0usize; n];

@@ -125,16 +125,7 @@ pub(super) fn angle_differences(
     varying: &[bool],
     outputs: &[Value],
 ) -> Result<Graph, CompileError> {
-    let mut live = vec![false; nodes.len()];
-    for o in outputs {
-        live[o.0 as usize] = true;
-    }
-    for i in (0..nodes.len()).rev() {
-        if let (true, Node::Op(_, a, b)) = (live[i], nodes[i]) {
-            live[a.0 as usize] = true;
-            live[b.0 as usize] = true;
-        }
-    }
+    let live = super::live_nodes(nodes, outputs);
     // the live sin/cos nodes of each pair and their arguments; the sin/cos of single inputs
     let mut pairs: BTreeMap<Pair, (usize, BTreeSet<Value>)> = BTreeMap::new();
     let mut single: HashMap<(bool, Value), bool> = HashMap::new();
