@@ -164,3 +164,23 @@ fn a_held_step_reads_its_mode() {
     assert_eq!(held(1.0, -1.0), 3.0 + 1.0 + 0.5);
     assert_eq!(held(1.0, 1.0), 3.0 + 1.0 + 2.0);
 }
+
+/// Found by fresh seeds (sessions 13, 14): `z/x <= z/x` at `x = 0`, `z < 0` is `-inf <= -inf`,
+/// true; its argument `z/x - z/x` is NaN, so a mode read from its sign held it false.
+#[test]
+fn a_comparison_of_equal_infinities_is_held_as_it_is_free() {
+    for (src, free_value) in
+        [("if(z/x <= z/x, 2, 3)", 2.0), ("if(z/x < z/x, 2, 3)", 3.0), ("min(z/x, 2*z/x)", f64::NEG_INFINITY)]
+    {
+        let e = motus_expr::parse(src).unwrap();
+        let (free, held, arguments) = tapes(std::slice::from_ref(&e)).unwrap();
+        let y = [0.0, 0.0, 0.0, -2.5];
+        let (mut f, mut h) = ([0.0], [0.0]);
+        free.eval(0.0, &y, &[0.0], &mut f);
+        assert_eq!(f[0], free_value, "{src} free");
+        let p = held_parameters(&arguments, &y, 0.0);
+        assert_eq!(p[1], 0.0, "{src}: the mode of equal infinities");
+        held.eval(0.0, &y, &p, &mut h);
+        assert!(same(f[0], h[0]), "{src}: free {}, held {}", f[0], h[0]);
+    }
+}

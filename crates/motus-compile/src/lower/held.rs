@@ -29,7 +29,7 @@ pub(super) struct Held {
 }
 
 /// A held switching site: its argument (`u` of `step(u)` and `sign(u)`; `a - b` of
-/// `min(a, b)`, `max(a, b)`, `a < b` and `a <= b`), watched for a change of sign, and the
+/// `min(a, b)`, `max(a, b)`, `a < b` and `a <= b`, 0 where `a == b`), watched for a change of sign, and the
 /// expression written, for messages.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Switch {
@@ -92,6 +92,17 @@ impl TapeBuilder {
         Ok(m)
     }
 
+    /// The argument of a comparison site: `a - b`, but exactly 0 where `a == b`. They differ only
+    /// for equal infinities, where `a - b` is NaN: its mode NaN would hold `a <= b` false where
+    /// the free comparison is true (`inf <= inf`). It stays `a - b` elsewhere, continuous for
+    /// the root finder, and is computed only in the arguments' tape, never in the held one.
+    fn difference(&mut self, a: Value, b: Value) -> Result<Value, CompileError> {
+        let w = self.op(Op::Sub, a, b)?;
+        let (below, above) = (self.op(Op::LessEq, a, b)?, self.op(Op::LessEq, b, a)?);
+        let equal = self.op(Op::Mul, below, above)?;
+        self.op(Op::PickElse, equal, w)
+    }
+
     /// A switching function lowered held, or `None` (not held, or not varying).
     pub(super) fn held_call(
         &mut self,
@@ -117,7 +128,7 @@ impl TapeBuilder {
                 if !self.is_varying(a) && !self.is_varying(b) {
                     return Ok(None);
                 }
-                let w = self.op(Op::Sub, a, b)?;
+                let w = self.difference(a, b)?;
                 let m = self.mode(w, e)?;
                 let zero = self.constant(0.0);
                 let v = match func {
