@@ -131,6 +131,9 @@ pub struct Equilibrium {
     /// Where they are real, when decided at the parameter values; `None`: proved.
     pub frequency_condition: Option<Condition>,
     pub notes: Vec<String>,
+    /// Linearised in floating point, the equilibrium having been found numerically: the
+    /// matrices, `α`, `β` and the frequencies are numbers rounded to 10 significant digits.
+    pub numeric: bool,
 }
 
 /// Everything [`analyze_system`] finds.
@@ -222,7 +225,13 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
         for found in candidates {
             let point: Vec<(Symbol, Expr)> =
                 found.values.iter().filter_map(|(q, v)| v.representative().map(|r| (*q, r))).collect();
-            let lin = stability::linearize(&mut ctx, &point)?;
+            let lin = match numeric_point(&ctx, &found.values) {
+                Some(at) => match stability::linearize_numeric(&mut ctx, &at)? {
+                    Some(lin) => lin,
+                    None => stability::linearize(&mut ctx, &point)?,
+                },
+                None => stability::linearize(&mut ctx, &point)?,
+            };
             out.push(Equilibrium {
                 values: found.values,
                 exists_if: found.exists_if.into_option(),
@@ -237,6 +246,7 @@ pub fn analyze_system(system: &System, options: &Options) -> Result<Analysis, An
                 frequencies: lin.frequencies,
                 frequency_condition: lin.frequency_condition.into_option(),
                 notes: lin.notes,
+                numeric: lin.numeric,
             });
         }
         if out.is_empty() && sys.coordinates.len() > equilibria::MAX_NUMERIC_COORDINATES {
@@ -333,6 +343,18 @@ pub fn linearized(system: &System, point: &[(Symbol, Expr)]) -> Result<System, A
         rhs.push(ctx.simplify(&Expr::add(terms)));
     }
     Ok(System { rhs, ..system.clone() })
+}
+
+/// The point as numbers when one of its coordinates was found numerically (a root at the
+/// parameter values: the linearisation is then numeric too), `None` otherwise. A root found at
+/// an integer (the `phi2 = 0` of a force polynomial in `phi2`) is substituted exactly: cheap,
+/// and the linearisation keeps its parameters.
+fn numeric_point(ctx: &Ctx<'_>, values: &[(Symbol, Value)]) -> Option<Vec<(Symbol, f64)>> {
+    let inexact = |v: &Value| matches!(v, Value::Number(x) if x.fract() != 0.0 || x.abs() > 1e15);
+    if !values.iter().any(|(_, v)| inexact(v)) {
+        return None;
+    }
+    values.iter().filter_map(|(q, v)| v.representative().map(|r| ctx.value(&r).map(|x| (*q, x)))).collect()
 }
 
 /// A switched force (issue 15 item 4) is refused: a closed form or a linearisation holds on one

@@ -190,8 +190,23 @@ fn frequency(e: &Equilibrium) -> Option<String> {
     if e.frequencies.is_empty() {
         None
     } else {
-        Some(e.frequencies.iter().map(ToString::to_string).collect::<Vec<_>>().join(", "))
+        Some(e.frequencies.iter().map(|w| entry(e, w)).collect::<Vec<_>>().join(", "))
     }
+}
+
+/// An entry of an equilibrium's linearisation as text: a decimal when it was linearised
+/// numerically (its numbers are rounded decimals, which print as fractions otherwise).
+fn entry(e: &Equilibrium, x: &motus_expr::Expr) -> String {
+    use num_traits::ToPrimitive;
+    match x.as_num().and_then(ToPrimitive::to_f64) {
+        Some(v) if e.numeric => crate::format_number(v),
+        _ => x.to_string(),
+    }
+}
+
+/// A matrix of entries as text, row by row.
+fn entries(e: &Equilibrium, m: &[Vec<motus_expr::Expr>]) -> Vec<Vec<String>> {
+    m.iter().map(|r| r.iter().map(|x| entry(e, x)).collect()).collect()
 }
 
 impl Analysis {
@@ -203,14 +218,14 @@ impl Analysis {
                 values: e.values.iter().map(|(q, v)| (q.to_string(), v.text())).collect(),
                 class: e.class.map(|c| c.as_str()),
                 condition: joined(e),
-                alpha: e.alpha.as_ref().map(ToString::to_string),
-                beta: e.beta.as_ref().map(ToString::to_string),
+                alpha: e.alpha.as_ref().map(|a| entry(e, a)),
+                beta: e.beta.as_ref().map(|b| entry(e, b)),
                 eigenvalues: e.eigenvalues.iter().map(|z| [z.re, z.im]).collect(),
                 frequency: frequency(e),
                 frequency_condition: e.frequency_condition.as_ref().map(ToString::to_string),
                 otherwise: e.otherwise.as_ref().map(|(c, when)| [c.to_string(), when.to_string()]),
-                stiffness: e.stiffness.iter().map(|r| r.iter().map(ToString::to_string).collect()).collect(),
-                damping: e.damping.iter().map(|r| r.iter().map(ToString::to_string).collect()).collect(),
+                stiffness: entries(e, &e.stiffness),
+                damping: entries(e, &e.damping),
                 class_notes: e.notes.clone(),
                 exists_if: e.exists_if.as_ref().map(ToString::to_string),
                 alpha_beta_names: e
@@ -356,15 +371,10 @@ impl Analysis {
             }
             if let (Some(a), Some(b)) = (&e.alpha, &e.beta) {
                 let (alpha, beta) = &self.alpha_beta_names;
-                writeln!(s, "    {alpha} = {a}, {beta} = {b}")?;
+                writeln!(s, "    {alpha} = {}, {beta} = {}", entry(e, a), entry(e, b))?;
             } else if !e.stiffness.is_empty() {
                 let rows = |m: &Vec<Vec<motus_expr::Expr>>| {
-                    m.iter()
-                        .map(|r| {
-                            format!("[{}]", r.iter().map(ToString::to_string).collect::<Vec<_>>().join(", "))
-                        })
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                    entries(e, m).iter().map(|r| format!("[{}]", r.join(", "))).collect::<Vec<_>>().join(", ")
                 };
                 writeln!(s, "    d(q'')/dq = [{}]", rows(&e.stiffness))?;
                 writeln!(s, "    d(q'')/dq' = [{}]", rows(&e.damping))?;

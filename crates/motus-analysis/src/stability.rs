@@ -18,6 +18,9 @@ use crate::sign::{Condition, Decided, Sign};
 use crate::spectrum::classify_rational;
 use crate::system::Ctx;
 
+mod numeric;
+pub(crate) use numeric::linearize_numeric;
+
 /// The classes of (6.105), in the chapter's words.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Class {
@@ -77,6 +80,9 @@ pub struct Linearization {
     /// Where the frequencies are real, when that was decided at the parameter values.
     pub frequency_condition: Condition,
     pub notes: Vec<String>,
+    /// Linearised in floating point (an equilibrium found numerically): the entries, `α`, `β`
+    /// and the frequencies are numbers rounded to 10 significant digits.
+    pub numeric: bool,
 }
 
 /// The signs' constraints that decide the class of the table, minimal for "unstable".

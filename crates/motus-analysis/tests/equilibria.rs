@@ -58,6 +58,73 @@ fn transcendental_equilibrium_numerically() {
     assert!((numbers(&an.equilibria[0].values) - 0.739_085_133_215_160_6).abs() < 1e-12);
     assert_eq!(an.equilibria[0].class, Some(Class::InfinitesimallyStable));
     assert!(an.notes.iter().any(|n| n.contains("numerically")));
+    // linearised in floating point: β = -d(cos x - x)/dx = sin x + 1 at the root, α = 0
+    let (x, eq) = (0.739_085_133_215_160_6f64, &an.equilibria[0]);
+    assert!(eq.numeric);
+    let number = |e: &Expr| e.eval(&|_| None).expect("a number");
+    assert_eq!(number(eq.alpha.as_ref().unwrap()), 0.0);
+    assert!((number(eq.beta.as_ref().unwrap()) - (x.sin() + 1.0)).abs() < 1e-9);
+    assert!((number(&eq.frequencies[0]) - (x.sin() + 1.0).sqrt()).abs() < 1e-9);
+}
+
+/// Two numeric roots, uncoupled: `x'' = cos(x) - x`, `y'' = cos(y) - 2*y - x`. The stiffness
+/// at the root is lower triangular, `[[-sin x - 1, 0], [-1, -sin y - 2]]`: its eigenvalues are
+/// the diagonal, both negative and distinct, so small oscillations at `sqrt(sin x + 1)` and
+/// `sqrt(sin y + 2)`. With `y'' = cos(y) - y` the two are equal: not decided (a repeated root
+/// on the axis needs its eigenvectors).
+#[test]
+fn numeric_equilibria_of_two_coordinates_are_linearised_numerically() {
+    let sys = hand_built(&[("x", "cos(x) - x"), ("y", "cos(y) - 2*y - x")], &[], &[], &[]);
+    let options =
+        Options { ranges: vec![(sym("x"), -2.0, 2.0), (sym("y"), -2.0, 2.0)], ..Options::default() };
+    let an = analyze_system(&sys, &options).unwrap();
+    assert_eq!(an.equilibria.len(), 1, "{}", an.to_text());
+    let eq = &an.equilibria[0];
+    let value = |i: usize| match &eq.values[i].1 {
+        Value::Number(v) => *v,
+        other => panic!("expected a number, got {other:?}"),
+    };
+    let (x, y) = (value(0), value(1));
+    assert!((x.cos() - x).abs() < 1e-12 && (y.cos() - 2.0 * y - x).abs() < 1e-12, "({x}, {y})");
+    assert!(eq.numeric, "{}", an.to_text());
+    let number = |e: &Expr| e.eval(&|_| None).expect("a number");
+    let want = [[-x.sin() - 1.0, 0.0], [-1.0, -y.sin() - 2.0]];
+    for (i, row) in want.iter().enumerate() {
+        for (j, w) in row.iter().enumerate() {
+            assert!((number(&eq.stiffness[i][j]) - w).abs() < 1e-9, "K[{i}][{j}]: {}", an.to_text());
+            assert_eq!(number(&eq.damping[i][j]), 0.0, "no damping, exactly");
+        }
+    }
+    assert_eq!(eq.class, Some(Class::InfinitesimallyStable), "{}", an.to_text());
+    let mut w: Vec<f64> = eq.frequencies.iter().map(number).collect();
+    w.sort_by(f64::total_cmp);
+    let mut want_w = [(x.sin() + 1.0).sqrt(), (y.sin() + 2.0).sqrt()];
+    want_w.sort_by(f64::total_cmp);
+    assert!(w.len() == 2 && w.iter().zip(want_w).all(|(a, b)| (a - b).abs() < 1e-9), "{w:?}");
+    let text = an.to_text();
+    assert!(text.contains("linearised numerically"), "{text}");
+    assert!(!text.contains("/1000"), "numbers print as decimals: {text}");
+
+    let repeated = hand_built(&[("x", "cos(x) - x"), ("y", "cos(y) - y")], &[], &[], &[]);
+    let an = analyze_system(&repeated, &options).unwrap();
+    assert_eq!(an.equilibria.len(), 1, "{}", an.to_text());
+    assert_eq!(an.equilibria[0].class, None, "{}", an.to_text());
+}
+
+/// Damped, one numeric root: `x'' = cos(x) - x - c*x'`: asymptotically stable (`α = c > 0`,
+/// `β = sin x + 1 > 0`); with `c < 0` unstable. The class comes from the eigenvalues.
+#[test]
+fn a_damped_numeric_equilibrium_is_classified_by_its_eigenvalues() {
+    for (c, class) in [(0.5, Class::AsymptoticallyStable), (-0.5, Class::Unstable)] {
+        let sys = hand_built(&[("x", "cos(x) - x - c*x'")], &[("c", c)], &[], &[]);
+        let an = analyze_system(&sys, &Options::default()).unwrap();
+        assert_eq!(an.equilibria.len(), 1, "{}", an.to_text());
+        let eq = &an.equilibria[0];
+        assert!(eq.numeric);
+        assert_eq!(eq.class, Some(class), "c = {c}: {}", an.to_text());
+        let alpha = eq.alpha.as_ref().unwrap().eval(&|_| None).unwrap();
+        assert!((alpha - c).abs() < 1e-12, "α = {alpha}");
+    }
 }
 
 /// A cubic (no formula here): all three roots, numerically, in a given range.
