@@ -135,16 +135,24 @@ fn check_double_pendulum(sets: &[(&str, f64)]) {
 /// The same, symbolic: the classes of the double pendulum hold for every positive mass,
 /// length and `g`, and are printed with no condition (session 12 printed three always-true
 /// conditions, `g^2*((1/l1 - 1/l2)^2 + …)/4 > 0` among them, at the hanging equilibrium).
+/// With `--set m2=3 --set l2=1.6` too (session 13 still printed the discriminant
+/// `tr(K)^2/4 - det(K) > 0` of two of them, true since `det(K) < 0` or since it is a square
+/// plus a positive coupling, not proved then).
 #[test]
 fn double_pendulum_classes_hold_unconditionally() {
-    let a = analysis(&[&example("double-pendulum.toml")]);
-    let eqs = a["equilibria"].as_array().expect("equilibria");
-    assert_eq!(eqs.len(), 4, "{a:#}");
-    for e in eqs {
-        assert!(e["condition"].is_null() && e["frequency_condition"].is_null(), "{e:#}");
+    let path = example("double-pendulum.toml");
+    for extra in [&[][..], &["--set", "m2=3", "--set", "l2=1.6"][..]] {
+        let mut args = vec![path.as_str()];
+        args.extend(extra);
+        let a = analysis(&args);
+        let eqs = a["equilibria"].as_array().expect("equilibria");
+        assert_eq!(eqs.len(), 4, "{a:#}");
+        for e in eqs {
+            assert!(e["condition"].is_null() && e["frequency_condition"].is_null(), "{extra:?}: {e:#}");
+        }
+        let classes: Vec<&str> = eqs.iter().map(|e| e["class"].as_str().expect("a class")).collect();
+        assert_eq!(classes.iter().filter(|c| **c == "infinitesimally stable").count(), 1, "{classes:?}");
     }
-    let classes: Vec<&str> = eqs.iter().map(|e| e["class"].as_str().expect("a class")).collect();
-    assert_eq!(classes.iter().filter(|c| **c == "infinitesimally stable").count(), 1, "{classes:?}");
 }
 
 /// Four equilibria phi1, phi2 in {0, pi}, only (0, 0) infinitesimally stable; the

@@ -43,8 +43,8 @@ use forcing::{decompose, merge};
 pub(crate) use named::Names;
 pub use named::{Definition, Named};
 pub use roots::MAX_SYMBOLIC_GROUP;
-use roots::root_clusters;
 pub(crate) use roots::{characteristic, group_clusters, roots_of};
+use roots::{root_clusters, undamped_pair_discriminant};
 
 /// A characteristic root `re + i im`; complex roots come in conjugate pairs, both listed.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -291,7 +291,8 @@ fn solve_group(
     let Some(c) = characteristic(ctx, &lin.p, &lin.k, comp) else {
         return Err(Unavailable::NotLinear.into());
     };
-    let mut clusters = root_clusters(ctx, &c, cond)?;
+    let pair = undamped_pair_discriminant(&lin.p, &lin.k, comp);
+    let mut clusters = root_clusters(ctx, &c, pair.as_ref(), cond)?;
     for &i in comp {
         let fc = forcing_clusters(ctx, &lin.h[i], t).ok_or_else(|| Unavailable::Forcing {
             coordinate: sys.coordinates[i],
@@ -450,7 +451,8 @@ fn solve_once(sys: &System) -> Result<ClosedForm, Failure> {
         // report the characteristic roots only (not the forcing's exponents)
         let c = characteristic(&mut ctx, &lin.p, &lin.k, &comp).ok_or(Unavailable::NotLinear)?;
         let mut scratch = Condition::default();
-        if let Ok(cl) = root_clusters(&mut ctx, &c, &mut scratch) {
+        let pair = undamped_pair_discriminant(&lin.p, &lin.k, &comp);
+        if let Ok(cl) = root_clusters(&mut ctx, &c, pair.as_ref(), &mut scratch) {
             char_clusters = cl;
         }
         for r in roots_of(&char_clusters) {

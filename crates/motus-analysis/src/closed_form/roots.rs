@@ -74,10 +74,53 @@ pub(super) fn case_sign(ctx: &mut Ctx<'_>, e: &Expr, cond: &mut Condition) -> Re
     }
 }
 
-/// Clusters of the roots of `sum c_k λ^k`.
+/// For an undamped group of two coordinates, the discriminant of its quadratic in `μ = λ²`,
+/// `tr(K)^2/4 - det(K)`, in two forms whose sign the structure often proves where the
+/// expanded normal form leaves it to the parameter values: `(K11 - K22)^2/4 + K12*K21` (a
+/// square plus a product of two couplings of one sign: the hanging double pendulum's modes
+/// are real for every positive mass and length), and `det(K) = K11*K22 - K12*K21`, whose proved
+/// negative sign makes the discriminant positive (a square minus a negative number: one link
+/// up).
+pub(super) struct PairDiscriminant {
+    square_plus_coupling: Expr,
+    determinant: Expr,
+}
+
+pub(super) fn undamped_pair_discriminant(
+    p: &[Vec<Expr>],
+    k: &[Vec<Expr>],
+    comp: &[usize],
+) -> Option<PairDiscriminant> {
+    let &[i, j] = comp else { return None };
+    if !comp.iter().all(|&a| comp.iter().all(|&b| p[a][b].is_zero())) {
+        return None;
+    }
+    let difference = &k[i][i] - &k[j][j];
+    Some(PairDiscriminant {
+        square_plus_coupling: Expr::rational(1, 4) * Expr::powi(difference, 2) + &k[i][j] * &k[j][i],
+        determinant: &k[i][i] * &k[j][j] - &k[i][j] * &k[j][i],
+    })
+}
+
+impl PairDiscriminant {
+    /// The discriminant's sign when one of the forms proves it.
+    fn proved_sign(&self, ctx: &mut Ctx<'_>) -> Option<Sign> {
+        if let Decided::Proved(s) = ctx.decide(&self.square_plus_coupling) {
+            return Some(s);
+        }
+        match ctx.decide(&self.determinant) {
+            Decided::Proved(Sign::Negative) => Some(Sign::Positive),
+            _ => None,
+        }
+    }
+}
+
+/// Clusters of the roots of `sum c_k λ^k`; `pair_discriminant` is
+/// [`undamped_pair_discriminant`] of the group when it applies.
 pub(super) fn root_clusters(
     ctx: &mut Ctx<'_>,
     c: &[Expr],
+    pair_discriminant: Option<&PairDiscriminant>,
     cond: &mut Condition,
 ) -> Result<Vec<Cluster>, Failure> {
     let zeros = c.iter().take_while(|x| x.is_zero()).count();
@@ -117,7 +160,11 @@ pub(super) fn root_clusters(
             // a quadratic in μ = λ²
             let m = norm(ctx, -(&r[2] / (Expr::int(2) * &r[4])));
             let e = norm(ctx, Expr::powi(m.clone(), 2) - &r[0] / &r[4]);
-            match case_sign(ctx, &e, cond)? {
+            let e_sign = match pair_discriminant.and_then(|d| d.proved_sign(ctx)) {
+                Some(s) => s,
+                None => case_sign(ctx, &e, cond)?,
+            };
+            match e_sign {
                 Sign::Positive => {
                     for s in [-1, 1] {
                         let mu = norm(ctx, &m + Expr::int(s) * Expr::sqrt(e.clone()));
@@ -192,7 +239,8 @@ pub(crate) fn group_clusters(
     cond: &mut Condition,
 ) -> Result<Vec<Cluster>, Option<Expr>> {
     let Some(c) = characteristic(ctx, p, k, comp) else { return Err(None) };
-    match root_clusters(ctx, &c, cond) {
+    let pair = undamped_pair_discriminant(p, k, comp);
+    match root_clusters(ctx, &c, pair.as_ref(), cond) {
         Ok(cl) => Ok(cl),
         Err(Failure::Degenerate(e)) => Err(Some(e)),
         Err(Failure::Unavailable(_)) => Err(None),
