@@ -206,10 +206,16 @@ impl TapeBuilder {
     /// ([`shared_reciprocals`]), and `sin`/`cos` of many differences of angles from those of
     /// the angles (lower/angle_differences.rs).
     pub fn tape(&self, outputs: &[Value]) -> Result<Tape, CompileError> {
-        // held switches: their arguments count as used, as the free tape's switching functions
-        // use them, so that a divisor shared with an argument is rewritten the same way
+        // held switches: the rewrites below are decided over every value the builder holds, so
+        // that every tape of it (the equations, the switching arguments, the reactions) computes
+        // a value it shares with the others to the same bits, as the free tape of the same
+        // expressions does (its switching functions use the arguments): a mode read from an
+        // argument's sign is then the branch the free tape takes, also where the argument is
+        // zero (`y/y - 1` is `y*(1/y) - 1` in both, or in neither)
         let mut roots = outputs.to_vec();
-        roots.extend(self.switches().iter().map(|s| s.argument));
+        if self.held.is_some() {
+            roots.extend((0..self.nodes.len()).map(|i| Value(i as u32)));
+        }
         let (nodes, varying, roots) = match self.angle_differences {
             true => angle_differences(&self.nodes, &self.varying, &roots)?,
             false => (self.nodes.clone(), self.varying.clone(), roots),

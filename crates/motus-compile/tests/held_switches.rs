@@ -184,3 +184,22 @@ fn a_comparison_of_equal_infinities_is_held_as_it_is_free() {
         assert!(same(f[0], h[0]), "{src}: free {}, held {}", f[0], h[0]);
     }
 }
+
+/// Found by a fresh seed (session 14): `step(y/y - 1)` beside `x/y`. The free tape computes
+/// `y/y` as `y*(1/y)` (one reciprocal for the two quotients), which at this `y` is
+/// `1 - 2^-53`: the step is 0. The switching arguments' tape, built for its own outputs, kept
+/// the plain `y/y = 1`: mode 0, held step 1/2. Every tape of a held builder now takes its
+/// rewrites from all the builder's values.
+#[test]
+fn the_switching_arguments_are_computed_as_the_free_tape_computes_them() {
+    let exprs = [motus_expr::parse("step(y/y - 1)").unwrap(), motus_expr::parse("x/y").unwrap()];
+    let (free, held, arguments) = tapes(&exprs).unwrap();
+    let y = [0.0, 0.0, -1.824_342_197_366_560_1, 0.0];
+    let (mut f, mut h) = ([0.0; 2], [0.0; 2]);
+    free.eval(0.0, &y, &[0.0], &mut f);
+    assert_ne!(y[2] * (1.0 / y[2]), 1.0, "the case: a reciprocal that rounds");
+    assert_eq!(f[0], 0.0, "the free tape's step, of y*(1/y) - 1 < 0");
+    let p = held_parameters(&arguments, &y, 0.0);
+    held.eval(0.0, &y, &p, &mut h);
+    assert!(same(f[0], h[0]) && same(f[1], h[1]), "free {f:?}, held {h:?}, modes {:?}", &p[1..]);
+}
