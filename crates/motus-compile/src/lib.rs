@@ -58,9 +58,10 @@
 //!   outputs (stop conditions) compiled in the same graph, where `q''` and reaction names
 //!   stand for their computed values.
 //! - **Mass-matrix systems.** [`MassMatrixSystem`] compiles `M(q, t) q'' = f(q, q', t)`: one
-//!   tape (interpreted, or native with `into_native`) fills `M` and `f`, then an LU
-//!   factorisation with partial pivoting ([`lu_solve_in_place`]) gives `q''` in buffers
-//!   allocated at construction; a singular `M` is a [`SingularMassMatrix`] error.
+//!   tape (interpreted, or native with `into_native`) fills `M` and `f`, then a dense solve
+//!   gives `q''` in buffers allocated at construction: LDLᵀ ([`ldlt_solve_in_place`]) for a
+//!   symmetric `M`, LU with partial pivoting ([`lu_solve_in_place`]) for any other and where
+//!   LDLᵀ meets a pivot that is not positive; a singular `M` is a [`SingularMassMatrix`] error.
 //! - **Source export.** [`Tape::to_rust`], [`Tape::to_c`]: one `let` / `const double` per
 //!   instruction, the same operations in the same order; [`Tape::to_rust_with_prelude`] and
 //!   [`Tape::to_c_with_prelude`] also write the prelude and the body as two functions, so
@@ -84,7 +85,9 @@ mod jit;
 pub use error::CompileError;
 pub use interp::{Compiled, Scratch};
 pub use lower::{Switch, TapeBuilder, Value};
-pub use mass_matrix::{MassMatrixSystem, SingularMassMatrix, lu_solve_in_place};
+pub use mass_matrix::{
+    MassMatrixSystem, NotPositiveDefinite, SingularMassMatrix, ldlt_solve_in_place, lu_solve_in_place,
+};
 pub use system::FirstOrderSystem;
 pub use tape::{Inputs, Instr, Op, Tape};
 

@@ -1,20 +1,34 @@
 //! The right-hand side of a mass-matrix system `M(q, t) q'' = f(q, q', t)`: one tape computes
-//! `M` (row-major) and `f` together (sharing their subexpressions), then an LU factorisation
-//! with partial pivoting solves for `q''` in buffers allocated once, at construction.
+//! `M` (row-major) and `f` together (sharing their subexpressions), then a dense solve gives
+//! `q''` in buffers allocated once, at construction.
+//!
+//! The solve (solve.rs): when `M` is symmetric (each entry `(i, j)` the same expression as
+//! `(j, i)`, or the same normal form; so is every `M` of a kinetic energy, the n-link
+//! pendulum's included), LDLᵀ without pivoting, the work of LU halved and no pivot search; at a
+//! state where a pivot is not positive (`M` indefinite, singular or NaN there) the tape runs
+//! again and LU with partial pivoting decides, so a singular `M` is the same
+//! [`SingularMassMatrix`] as before. Any other `M`: LU. This is a decision about bits: LDLᵀ's
+//! `q''` differs from LU's by rounding (both are backward stable; tests/mass_matrix_solve.rs
+//! checks the residuals and the agreement); the interpreter and the native tape still share
+//! the solve, so they agree bit for bit.
 //!
 //! The state is `y = [q1, q1', q2, q2', …]` and `dy = [q1', q1'', …]`, as in
 //! [`crate::FirstOrderSystem`]. The tape runs in the interpreter or as native code (feature
-//! `jit`); the solve is the same Rust code for both, so they agree to the tape's bits.
+//! `jit`).
 
 use std::cell::{Cell, RefCell};
 
-use motus_expr::{Expr, Symbol};
+use motus_expr::{Assumptions, Expr, Normalizer, Symbol};
 use motus_mechanics::{MassMatrixForm, Reaction};
 
 use crate::CompileError;
 use crate::interp::Frame;
 use crate::lower::{TapeBuilder, Value};
 use crate::tape::{Inputs, Tape};
+
+mod solve;
+
+pub use solve::{NotPositiveDefinite, ldlt_solve_in_place, lu_solve_in_place};
 
 /// `M` has no usable pivot at a state: no unique `q''` there.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
@@ -28,119 +42,6 @@ pub struct SingularMassMatrix {
     pub pivot: f64,
     /// The largest magnitude of an entry of `M` (the pivot is compared with it).
     pub scale: f64,
-}
-
-/// A pivot at most this times the largest entry of `M` counts as zero: `M` is then singular
-/// to the precision of its own entries (a few ulps per elimination step of a small matrix).
-const SINGULAR_RELATIVE: f64 = 1e-13;
-
-/// The dense `n × n` solve of `M x = f` in place: `m` (row-major) becomes its LU factors,
-/// `f` becomes `x`. No allocation; `perm` is scratch of length `n`.
-pub fn lu_solve_in_place(
-    n: usize,
-    m: &mut [f64],
-    f: &mut [f64],
-    perm: &mut [usize],
-    t: f64,
-) -> Result<(), SingularMassMatrix> {
-    // the same code with `n` a constant up to 16 links: the loop bounds known, the compiler
-    // unrolls the short rows and drops their bounds checks (at n = 8 the loop overhead was most
-    // of the solve); the same operations in the same order, so the same bits
-    macro_rules! fixed {
-        ($($k:literal)*) => {
-            match n {
-                $($k => lu_solve_sized::<$k>(m, f, perm, t),)*
-                _ => lu_solve_any(n, m, f, perm, t),
-            }
-        };
-    }
-    fixed!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
-}
-
-fn lu_solve_sized<const N: usize>(
-    m: &mut [f64],
-    f: &mut [f64],
-    perm: &mut [usize],
-    t: f64,
-) -> Result<(), SingularMassMatrix> {
-    lu_solve_any(N, m, f, perm, t)
-}
-
-#[inline(always)]
-fn lu_solve_any(
-    n: usize,
-    m: &mut [f64],
-    f: &mut [f64],
-    perm: &mut [usize],
-    t: f64,
-) -> Result<(), SingularMassMatrix> {
-    debug_assert!(m.len() == n * n && f.len() == n && perm.len() == n);
-    let (m, f, perm) = (&mut m[..n * n], &mut f[..n], &mut perm[..n]);
-    // the largest |entry| in four running maxima, which vectorise: `max` is exact, associative
-    // and commutative (a NaN entry is passed over in any order), so this is the one-pass fold's
-    // value
-    let mut maxima = [0.0f64; 4];
-    let quads = m.chunks_exact(4);
-    let rest = quads.remainder();
-    for quad in quads {
-        for (acc, x) in maxima.iter_mut().zip(quad) {
-            *acc = acc.max(x.abs());
-        }
-    }
-    let scale =
-        rest.iter().fold(maxima[0].max(maxima[1]).max(maxima[2].max(maxima[3])), |a, x| a.max(x.abs()));
-    for (i, p) in perm.iter_mut().enumerate() {
-        *p = i;
-    }
-    for k in 0..n {
-        let mut p = k;
-        let mut best = m[k * n + k].abs();
-        for i in k + 1..n {
-            let v = m[i * n + k].abs();
-            if v > best {
-                best = v;
-                p = i;
-            }
-        }
-        // (a NaN entry is no pivot either: `best <= ...` is false for NaN, so it is tested apart)
-        if best <= SINGULAR_RELATIVE * scale || best.is_nan() || !scale.is_finite() {
-            return Err(SingularMassMatrix { t, column: k, pivot: best, scale });
-        }
-        if p != k {
-            for j in 0..n {
-                m.swap(k * n + j, p * n + j);
-            }
-            f.swap(k, p);
-            perm.swap(k, p);
-        }
-        if k + 1 == n {
-            break; // no row below the last pivot
-        }
-        // rows by slices, not indices: no bounds check in the inner loop, which the compiler
-        // then vectorises (the same operations on each entry, in the same order)
-        let (top, below) = m.split_at_mut((k + 1) * n);
-        let pivot_row = &top[k * n..];
-        let pivot = pivot_row[k];
-        let (f_top, f_below) = f.split_at_mut(k + 1);
-        let fk = f_top[k];
-        for (row, fi) in below.chunks_exact_mut(n).zip(f_below.iter_mut()) {
-            let r = row[k] / pivot;
-            row[k] = r;
-            for (a, b) in row[k + 1..].iter_mut().zip(&pivot_row[k + 1..]) {
-                *a -= r * b;
-            }
-            *fi -= r * fk;
-        }
-    }
-    for k in (0..n).rev() {
-        let row = &m[k * n..(k + 1) * n];
-        let mut s = f[k];
-        for (a, x) in row[k + 1..].iter().zip(&f[k + 1..]) {
-            s -= a * x;
-        }
-        f[k] = s / row[k];
-    }
-    Ok(())
 }
 
 /// How the tape of `M` and `f` runs.
@@ -177,6 +78,8 @@ pub struct MassMatrixSystem {
     reactions: Vec<Symbol>,
     buffers: RefCell<Buffers>,
     singular: Cell<Option<SingularMassMatrix>>,
+    /// `M` is symmetric: solved by LDLᵀ (LU where that finds a pivot that is not positive).
+    symmetric: bool,
 }
 
 impl MassMatrixSystem {
@@ -257,6 +160,7 @@ impl MassMatrixSystem {
                 extended: vec![0.0; extended.len()],
             }),
             singular: Cell::new(None),
+            symmetric: is_symmetric(mass_matrix),
         })
     }
 
@@ -286,6 +190,12 @@ impl MassMatrixSystem {
         }
         self.reaction_frame.get_mut().set_parameters(&self.reaction_tape, p);
         Ok(())
+    }
+
+    /// Whether `M` is symmetric (then solved by LDLᵀ, with LU at states where it is not
+    /// positive definite).
+    pub fn is_symmetric(&self) -> bool {
+        self.symmetric
     }
 
     /// Whether `M` and `f` run as native code.
@@ -343,6 +253,14 @@ impl MassMatrixSystem {
         let n = self.coordinates.len();
         let Buffers { outputs, perm, .. } = bufs;
         self.mass_matrix_and_forcing(t, y, outputs);
+        if self.symmetric {
+            let (m, f) = outputs.split_at_mut(n * n);
+            if ldlt_solve_in_place(n, m, f).is_ok() {
+                return Ok(());
+            }
+            // not positive definite here: `M` and `f` again (LDLᵀ spent them), and LU decides
+            self.mass_matrix_and_forcing(t, y, outputs);
+        }
         let (m, f) = outputs.split_at_mut(n * n);
         lu_solve_in_place(n, m, f, perm, t)
     }
@@ -403,4 +321,22 @@ impl MassMatrixSystem {
         }
         Ok(())
     }
+}
+
+/// Entries above this operation count are compared as expressions only (their normal forms
+/// would cost more than the solve they might save).
+const SYMMETRY_NORMAL_FORM_LIMIT: usize = 200;
+
+/// Whether `M` is symmetric: each entry below the diagonal the same expression as its mirror,
+/// or (both short) the same normal form.
+fn is_symmetric(mass_matrix: &[Vec<Expr>]) -> bool {
+    let assumptions = Assumptions::default();
+    let mut nz = Normalizer::new(&assumptions);
+    let mut same = |a: &Expr, b: &Expr| {
+        a == b
+            || (a.operation_count() <= SYMMETRY_NORMAL_FORM_LIMIT
+                && b.operation_count() <= SYMMETRY_NORMAL_FORM_LIMIT
+                && nz.normalize(a) == nz.normalize(b))
+    };
+    mass_matrix.iter().enumerate().all(|(i, row)| (0..i).all(|j| same(&row[j], &mass_matrix[j][i])))
 }
