@@ -50,7 +50,8 @@ fn norm(v: &[f64]) -> f64 {
 fn backward_error(n: usize, m: &[f64], x: &[f64], f: &[f64]) -> f64 {
     let residual: Vec<f64> =
         (0..n).map(|i| f[i] - m[i * n..(i + 1) * n].iter().zip(x).map(|(a, b)| a * b).sum::<f64>()).collect();
-    let size_m = (0..n).map(|i| m[i * n..(i + 1) * n].iter().map(|a| a.abs()).sum::<f64>()).fold(0.0, f64::max);
+    let size_m =
+        (0..n).map(|i| m[i * n..(i + 1) * n].iter().map(|a| a.abs()).sum::<f64>()).fold(0.0, f64::max);
     norm(&residual) / (size_m * norm(x) + norm(f)) / (n as f64 * EPS)
 }
 
@@ -273,7 +274,5 @@ fn symmetry_is_read_from_the_expressions_or_their_normal_forms() {
     assert!(!two_by_two([["2", "sin(2*x)"], ["sin(x)*cos(x)", "2"]], ["1", "1"]).is_symmetric());
     assert!(!two_by_two([["2", "x"], ["z", "2"]], ["1", "1"]).is_symmetric());
     // the textbook double pendulum's rows are not scaled to symmetry
-    assert!(
-        !two_by_two([["2*x", "0.7*cos(x - z)"], ["1.1*cos(x - z)", "0.6"]], ["1", "1"]).is_symmetric()
-    );
+    assert!(!two_by_two([["2*x", "0.7*cos(x - z)"], ["1.1*cos(x - z)", "0.6"]], ["1", "1"]).is_symmetric());
 }

@@ -125,7 +125,9 @@ fn lu_solve_any(
 /// positive definite to its precision (indefinite, singular, or with a NaN), and `m` and `f`
 /// are spent. LU with partial pivoting on the same `M` decides whether it is singular.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
-#[error("the symmetric matrix is not positive definite (pivot {pivot:e} of column {column}, largest diagonal entry {scale:e})")]
+#[error(
+    "the symmetric matrix is not positive definite (pivot {pivot:e} of column {column}, largest diagonal entry {scale:e})"
+)]
 pub struct NotPositiveDefinite {
     pub column: usize,
     pub pivot: f64,
@@ -170,15 +172,36 @@ fn ldlt_solve_any(n: usize, m: &mut [f64], f: &mut [f64]) -> Result<(), NotPosit
         let pivot_row = &*pivot_row;
         let (f_top, f_below) = f.split_at_mut(k + 1);
         let fk = f_top[k];
-        // row i's multiplier is M_ki / pivot (symmetry: the entry below the pivot is the one
-        // to its right); only the upper part j >= i of the row is updated
-        for (i, (row, fi)) in (k + 1..).zip(below.chunks_exact_mut(n).zip(f_below.iter_mut())) {
+        // `f_i -= l_i f_k` for every row below at once, as `M_ki (f_k / pivot)`: one pass
+        // over the pivot row
+        subtract_multiple(f_below, &pivot_row[k + 1..], fk * r);
+        // row i's multiplier `l_i` is M_ki / pivot (symmetry: the entry below the pivot is the
+        // one to its right), stored in column k; the upper part j >= i of the row is what is
+        // updated, from the even column at or before i so that the entries go in pairs (the
+        // one entry before i holds nothing yet: column k is written after, any other at its
+        // own step), and rows i, i + 1 (i even: the same first column) together, one load of
+        // the pivot row's pair for both
+        let mut rows = below.chunks_exact_mut(n);
+        let mut i = k + 1;
+        if i % 2 == 1
+            && let Some(row) = rows.next()
+        {
             let l = pivot_row[i] * r;
+            subtract_multiple(&mut row[i - 1..], &pivot_row[i - 1..], l);
             row[k] = l;
-            for (a, u) in row[i..].iter_mut().zip(&pivot_row[i..]) {
-                *a -= l * u;
+            i += 1;
+        }
+        while let Some(first) = rows.next() {
+            let l = pivot_row[i] * r;
+            if let Some(second) = rows.next() {
+                let l2 = pivot_row[i + 1] * r;
+                subtract_multiples(&mut first[i..], &mut second[i..], &pivot_row[i..], l, l2);
+                second[k] = l2;
+            } else {
+                subtract_multiple(&mut first[i..], &pivot_row[i..], l);
             }
-            *fi -= l * fk;
+            first[k] = l;
+            i += 2;
         }
     }
     // `f` is `y` of `L y = f` (updated with the elimination); `Lᵀ x = D⁻¹ y` by the rows of `L`
@@ -187,10 +210,76 @@ fn ldlt_solve_any(n: usize, m: &mut [f64], f: &mut [f64]) -> Result<(), NotPosit
     }
     for i in (1..n).rev() {
         let (head, tail) = f.split_at_mut(i);
-        let xi = tail[0];
-        for (z, l) in head.iter_mut().zip(&m[i * n..i * n + i]) {
-            *z -= xi * l;
-        }
+        subtract_multiple(head, &m[i * n..i * n + i], tail[0]);
     }
     Ok(())
+}
+
+/// `a -= s * b` entry by entry (`a` and `b` of one length, or the shorter one's), in pairs:
+/// one SSE2 product and difference per pair on x86-64 (left to itself, the compiler keeps
+/// these short rows of varying length scalar, or vectorises them behind run-time alias and
+/// length checks that cost more than they save). The same two roundings on each entry as the
+/// scalar `*x -= s * y` (no fused multiply-add), so the same bits everywhere.
+#[inline(always)]
+fn subtract_multiple(a: &mut [f64], b: &[f64], s: f64) {
+    let len = a.len().min(b.len());
+    let (a, b) = (&mut a[..len], &b[..len]);
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_loadu_pd, _mm_mul_pd, _mm_set1_pd, _mm_storeu_pd, _mm_sub_pd};
+        let mut p = 0;
+        // SAFETY: SSE2 is part of every x86-64 processor (the target's baseline); p + 1 < len,
+        // the length of both slices, so the two entries at p are in bounds of each (unaligned
+        // loads and stores need no alignment)
+        unsafe {
+            let multiple = _mm_set1_pd(s);
+            while p + 1 < len {
+                let x = _mm_loadu_pd(a.as_ptr().add(p));
+                let y = _mm_loadu_pd(b.as_ptr().add(p));
+                _mm_storeu_pd(a.as_mut_ptr().add(p), _mm_sub_pd(x, _mm_mul_pd(multiple, y)));
+                p += 2;
+            }
+        }
+        if p < len {
+            a[p] -= s * b[p];
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    for (x, y) in a.iter_mut().zip(b) {
+        *x -= s * y;
+    }
+}
+
+/// [`subtract_multiple`] of one `b` from two rows, `a1 -= s1 * b` and `a2 -= s2 * b` (each
+/// pair of `b` loaded once).
+#[inline(always)]
+fn subtract_multiples(a1: &mut [f64], a2: &mut [f64], b: &[f64], s1: f64, s2: f64) {
+    let len = a1.len().min(a2.len()).min(b.len());
+    let (a1, a2, b) = (&mut a1[..len], &mut a2[..len], &b[..len]);
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_loadu_pd, _mm_mul_pd, _mm_set1_pd, _mm_storeu_pd, _mm_sub_pd};
+        let mut p = 0;
+        // SAFETY: as in `subtract_multiple`, for the three slices of length len
+        unsafe {
+            let (m1, m2) = (_mm_set1_pd(s1), _mm_set1_pd(s2));
+            while p + 1 < len {
+                let y = _mm_loadu_pd(b.as_ptr().add(p));
+                let x1 = _mm_loadu_pd(a1.as_ptr().add(p));
+                let x2 = _mm_loadu_pd(a2.as_ptr().add(p));
+                _mm_storeu_pd(a1.as_mut_ptr().add(p), _mm_sub_pd(x1, _mm_mul_pd(m1, y)));
+                _mm_storeu_pd(a2.as_mut_ptr().add(p), _mm_sub_pd(x2, _mm_mul_pd(m2, y)));
+                p += 2;
+            }
+        }
+        if p < len {
+            a1[p] -= s1 * b[p];
+            a2[p] -= s2 * b[p];
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    for ((x1, x2), y) in a1.iter_mut().zip(a2.iter_mut()).zip(b) {
+        *x1 -= s1 * y;
+        *x2 -= s2 * y;
+    }
 }
