@@ -220,7 +220,7 @@ fn native_and_interpreted_agree_on_the_n_link() {
     }
 }
 
-/// A system over `x`, `z` with `M` and `f` given as text (and whether `M` counts as symmetric).
+/// A system over `x`, `z` with `M` and `f` given as text.
 fn two_by_two(m: [[&str; 2]; 2], f: [&str; 2]) -> MassMatrixSystem {
     let m: Vec<Vec<Expr>> = m.iter().map(|row| row.iter().map(|e| p(e)).collect()).collect();
     let f: Vec<Expr> = f.iter().map(|e| p(e)).collect();
