@@ -4,7 +4,7 @@
 
 use super::stop::ConditionValues;
 use anyhow::bail;
-use motus_compile::{Inputs, MassMatrixSystem, Tape, TapeBuilder, lu_solve_in_place};
+use motus_compile::{Inputs, MassMatrixSystem, Tape, TapeBuilder, ldlt_solve_in_place, lu_solve_in_place};
 use motus_expr::Symbol;
 use motus_mechanics::MassMatrixForm;
 use motus_model::Model;
@@ -122,15 +122,25 @@ impl MassMatrixRun {
         let values = self.values.clone();
         let n = self.system.coordinates().len();
         let reactions = self.system.reaction_symbols().len();
+        let symmetric = self.system.is_symmetric();
         Arc::new(move |t: f64, y: &[f64], out: &mut [f64]| {
             let mut mf = vec![0.0; n * n + n];
             tape.eval(t, y, &values, &mut mf);
-            let (m, f) = mf.split_at_mut(n * n);
-            let mut perm = vec![0; n];
-            if lu_solve_in_place(n, m, f, &mut perm, t).is_err() {
-                out.fill(f64::NAN);
-                return;
-            }
+            // the solve of the run (`MassMatrixSystem::try_rhs`): LDLᵀ for a symmetric `M`, LU
+            // where it is not positive definite, so a condition sees the run's `q''` bits
+            let mut ldlt = mf.clone();
+            let (lm, lf) = ldlt.split_at_mut(n * n);
+            let f = if symmetric && ldlt_solve_in_place(n, lm, lf).is_ok() {
+                lf
+            } else {
+                let (m, f) = mf.split_at_mut(n * n);
+                let mut perm = vec![0; n];
+                if lu_solve_in_place(n, m, f, &mut perm, t).is_err() {
+                    out.fill(f64::NAN);
+                    return;
+                }
+                f
+            };
             let mut extended: Vec<f64> = y.iter().chain(f.iter()).copied().collect();
             let mut r = vec![0.0; reactions];
             reaction_tape.eval(t, &extended, &values, &mut r);
