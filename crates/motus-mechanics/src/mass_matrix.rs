@@ -21,7 +21,7 @@ use std::collections::HashMap;
 
 use motus_expr::linsolve::{self, Row};
 use motus_expr::{Expr, NormalForm, Normalizer, Symbol};
-use motus_simplify::{Config, simplify};
+use motus_simplify::{Config, simplify_with};
 
 use crate::MechanicsError;
 use crate::dynamics::{Component, DeriveError, Problem, Reaction, newton_euler_components};
@@ -88,16 +88,17 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
     // form, so one simplification; the simplifier is deterministic, so the same output), and
     // the simplification is most of a large derivation
     let memo: RefCell<HashMap<Expr, Expr>> = RefCell::new(HashMap::new());
-    let simplified = |e: &Expr| {
+    // (with the derivation's normaliser: the values come from it, normalised)
+    let simplified = |nz: &mut Normalizer<'_>, e: &Expr| {
         if let Some(x) = memo.borrow().get(e) {
             return x.clone();
         }
-        let x = simplify(e, &cfg);
+        let x = simplify_with(nz, e, &cfg);
         memo.borrow_mut().insert(e.clone(), x.clone());
         x
     };
     let factored_cfg = Config { presentation: false, ..cfg.clone() };
-    let factored = |x: &Expr| simplify(x, &factored_cfg);
+    let factored = |nz: &mut Normalizer<'_>, x: &Expr| simplify_with(nz, x, &factored_cfg);
     // a tree of particles placed one relative to another: from per-particle pieces (tree.rs)
     if let Some(t) = tree::tree_form(problem, &mut nz, &free, &factored, &simplified)? {
         return finish(problem, free, components, &accelerations, (t.mass_matrix, t.forcing, t.reactions));
@@ -143,7 +144,7 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
                 let written = |nz: &mut Normalizer<'_>, v: &NormalForm, reference: Option<Symbol>| {
                     let mut write = |x: &Expr| match reference {
                         Some(r) => written_relative_to(nz, x, r, &p.angles, &simplified),
-                        None => simplified(x),
+                        None => simplified(nz, x),
                     };
                     kernels::written_by_kernel(&v.to_expr(), &free, reference, &mut write)
                 };
@@ -172,11 +173,11 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
             }
             None => {
                 let (matrix_rows, values) = eliminate(&mut nz, rows, reactions, &accelerations, &components)?;
-                let simplified = |n: &NormalForm| simplified(&n.to_expr());
+                let mut simplified = |n: &NormalForm| simplified(&mut nz, &n.to_expr());
                 (
-                    matrix_rows.iter().map(|(m, _)| m.iter().map(simplified).collect()).collect(),
+                    matrix_rows.iter().map(|(m, _)| m.iter().map(&mut simplified).collect()).collect(),
                     matrix_rows.iter().map(|(_, f)| simplified(f)).collect(),
-                    values.iter().map(simplified).collect::<Vec<Expr>>(),
+                    values.iter().map(&mut simplified).collect::<Vec<Expr>>(),
                 )
             }
         };

@@ -11,7 +11,7 @@
 //! ([`written_relative_to`], the one function for both).
 
 use motus_expr::{Expr, Func, Kind, Normalizer, Symbol};
-use motus_simplify::{Config, simplify};
+use motus_simplify::{Config, simplify_with};
 
 use crate::dynamics::Problem;
 
@@ -73,7 +73,7 @@ fn difference_symbol(angle: Symbol, reference: Symbol) -> Symbol {
 
 /// `e` written with each angle of `angles` that occurs in it (but `reference`) relative to
 /// `reference`: `phi_k = D_k + reference` is substituted, the result normalised and simplified
-/// (`simplify`), then `D_k` written back as `phi_k - reference`. A projection on a link's basis
+/// (`simplify`, with `nz`: its memo holds the normal form it is given), then `D_k` written back as `phi_k - reference`. A projection on a link's basis
 /// depends on the other links through `phi_k - reference` alone (the n-link pendulum's `f_j` and
 /// `T_j` are sums of `sin(phi_k - phi_j)`, `cos(phi_k - phi_j)` terms, each two products once
 /// expanded), and a double pendulum's explicit solution is the textbook's in `phi1 - phi2`.
@@ -84,7 +84,7 @@ pub(crate) fn written_relative_to(
     e: &Expr,
     reference: Symbol,
     angles: &[Symbol],
-    simplify: &dyn Fn(&Expr) -> Expr,
+    simplify: &dyn Fn(&mut Normalizer<'_>, &Expr) -> Expr,
 ) -> Expr {
     let symbols = e.symbols();
     let relative: Vec<(Symbol, Symbol)> = angles
@@ -93,7 +93,7 @@ pub(crate) fn written_relative_to(
         .map(|a| (*a, difference_symbol(*a, reference)))
         .collect();
     if relative.is_empty() {
-        return simplify(e);
+        return simplify(nz, e);
     }
     let phi = Expr::sym(reference);
     // inside the sines and cosines only (of arguments linear in the angle): elsewhere (a
@@ -110,7 +110,8 @@ pub(crate) fn written_relative_to(
         }
         _ => x,
     });
-    let simplified = simplify(&nz.normal_expr(&shifted));
+    let shifted = nz.normal_expr(&shifted);
+    let simplified = simplify(nz, &shifted);
     relative.iter().fold(simplified, |e, (a, d)| e.subs(*d, &(Expr::sym(*a) - phi.clone())))
 }
 
@@ -126,5 +127,5 @@ pub(crate) fn with_difference(
     if !only_as_an_angle(e, a) || !only_as_an_angle(e, b) {
         return None;
     }
-    Some(written_relative_to(nz, e, b, &[a], &|x| simplify(x, cfg)))
+    Some(written_relative_to(nz, e, b, &[a], &|nz, x| simplify_with(nz, x, cfg)))
 }

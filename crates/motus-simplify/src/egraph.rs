@@ -26,7 +26,7 @@ pub use presentation::{PRESENTATION_MAX_INPUT_COST, present, present_forms, pres
 use std::sync::OnceLock;
 use std::time::Duration;
 
-use egg::{BackoffScheduler, CostFunction, Extractor, Rewrite, Runner};
+use egg::{BackoffScheduler, Extractor, Rewrite, Runner};
 use motus_expr::{Assumptions, Expr};
 
 use analysis::Facts;
@@ -104,9 +104,40 @@ pub fn readability_key(e: &Expr) -> (usize, usize) {
     (cost(e), e.operation_count())
 }
 
-/// The order in which the e-graph's extraction ranks equivalent terms: `(cost, nodes, text)`,
-/// so that other stages break ties the same way.
+/// An expression with the e-graph's extraction order (`(cost, nodes, text)`, the order of
+/// [`extraction_key`]), so that other stages break ties the same way. The cost and node count
+/// are read off the expression ([`cost::expr_cost`]); the text only for a tie of both (the
+/// factoring compares thousands of candidates, and building the e-graph term and its text for
+/// each was a third of a double pendulum's derivation).
+pub(crate) struct Ranked {
+    pub(crate) expr: Expr,
+    rank: (usize, usize),
+    text: std::cell::OnceCell<String>,
+}
+
+impl Ranked {
+    pub(crate) fn new(expr: Expr) -> Ranked {
+        let c = cost::expr_cost(&expr);
+        Ranked { expr, rank: (c.total, c.size), text: std::cell::OnceCell::new() }
+    }
+
+    fn text(&self) -> &str {
+        self.text.get_or_init(|| extraction_text(&language::to_rec(&self.expr)))
+    }
+
+    /// Whether `self` comes strictly before `other` in the extraction order.
+    pub(crate) fn before(&self, other: &Ranked) -> bool {
+        match self.rank.cmp(&other.rank) {
+            std::cmp::Ordering::Equal => self.text() < other.text(),
+            o => o.is_lt(),
+        }
+    }
+}
+
+/// The order in which the e-graph's extraction ranks equivalent terms: `(cost, nodes, text)`.
+#[cfg(test)]
 pub(crate) fn extraction_key(e: &Expr) -> (usize, usize, String) {
+    use egg::CostFunction;
     let rec = language::to_rec(e);
     let c = cost::Readable { with_text: false }.cost_rec(&rec);
     (c.total, c.size, extraction_text(&rec))
@@ -217,6 +248,7 @@ pub fn egraph_simplify(e: &Expr, cfg: &EgraphConfig) -> EgraphOutcome {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use egg::CostFunction;
 
     /// The key computed in one pass is the one the extractor's cost builds node by node.
     #[test]
@@ -235,6 +267,34 @@ mod tests {
             let node_by_node = cost::Readable { with_text: true }.cost_rec(&language::to_rec(&e)).owned_key();
             assert_eq!(extraction_key(&e), node_by_node, "{e}");
         }
+    }
+
+    /// [`Ranked::before`] is the order of [`extraction_key`], on pairs of random expressions
+    /// and on pairs that tie on cost and size (an expression against its operands reordered).
+    #[test]
+    fn ranked_is_the_extraction_order() {
+        use proptest::strategy::{Strategy, ValueTree};
+        let mut runner = proptest::test_runner::TestRunner::deterministic();
+        let mut exprs: Vec<Expr> = ["x + y", "y + x", "x*y", "a*b", "-x", "x - y", "y - x", "2*x", "x"]
+            .iter()
+            .map(|s| motus_expr::parse(s).expect("parses"))
+            .collect();
+        for _ in 0..100 {
+            exprs.push(motus_expr::strategy::arb_expr().new_tree(&mut runner).expect("a tree").current());
+        }
+        let mut ties = 0;
+        for a in &exprs {
+            for b in &exprs {
+                let (ka, kb) = (extraction_key(a), extraction_key(b));
+                ties += usize::from(ka.0 == kb.0 && ka.1 == kb.1 && a != b);
+                assert_eq!(
+                    Ranked::new(a.clone()).before(&Ranked::new(b.clone())),
+                    ka < kb,
+                    "{a} against {b}"
+                );
+            }
+        }
+        assert!(ties > 0, "some pairs tie on cost and size");
     }
 
     /// [`cost`], computed on the expression, is the cost of the e-graph term `to_rec` builds,

@@ -26,7 +26,7 @@ use num_traits::{One, Signed, Zero};
 use std::cell::RefCell;
 use std::collections::HashMap;
 
-use crate::egraph::{cost, extraction_key};
+use crate::egraph::{Ranked, cost};
 
 /// Sums with more terms than this are grouped by the most frequent base only.
 const EXHAUSTIVE_TERMS: usize = 12;
@@ -184,10 +184,12 @@ fn group(cx: &Cx, terms: &[Term], depth: usize) -> Expr {
     if terms.len() < 3 || depth == 0 {
         return flat;
     }
-    if let Some(square) = perfect_square(cx, terms, &flat)
-        && extraction_key(&square) < extraction_key(&flat)
-    {
-        return square;
+    let flat = Ranked::new(flat);
+    if let Some(square) = perfect_square(cx, terms, &flat.expr) {
+        let square = Ranked::new(square);
+        if square.before(&flat) {
+            return square.expr;
+        }
     }
     // candidate bases: shared (with one sign) by at least two terms but not all, in the
     // order they first occur, counted in one pass (a term names each base once)
@@ -213,7 +215,7 @@ fn group(cx: &Cx, terms: &[Term], depth: usize) -> Expr {
     // groupings whatever the number of distinct bases
     candidates.sort_by_key(|c| std::cmp::Reverse(c.0));
     candidates.truncate(if terms.len() > EXHAUSTIVE_TERMS { 1 } else { CANDIDATES });
-    let mut best = (extraction_key(&flat), flat);
+    let mut best = flat;
     for (_, base, positive) in candidates {
         let (inside, outside): (Vec<Term>, Vec<Term>) = terms.iter().cloned().partition(|u| {
             let y = u.exponent(&base);
@@ -222,13 +224,12 @@ fn group(cx: &Cx, terms: &[Term], depth: usize) -> Expr {
         let (c, rest) = factor_terms(cx, &inside, depth - 1);
         let grouped = joined(cx, c, rest);
         let others = group(cx, &outside, depth - 1);
-        let candidate = Expr::add(vec![grouped, others]);
-        let k = extraction_key(&candidate);
-        if k < best.0 {
-            best = (k, candidate);
+        let candidate = Ranked::new(Expr::add(vec![grouped, others]));
+        if candidate.before(&best) {
+            best = candidate;
         }
     }
-    best.1
+    best.expr
 }
 
 /// Terms of a sum tried as a perfect square, and terms of its root.
@@ -355,13 +356,14 @@ fn factor_rec(cx: &Cx, e: &Expr) -> Expr {
             joined(cx, c, rest)
         }
         Kind::Mul(fs) => {
-            let mut best = factor_product(cx, fs);
+            let mut best = Ranked::new(factor_product(cx, fs));
             for candidate in [distribute_denominator(cx, fs), split_numerator(cx, fs)].into_iter().flatten() {
-                if extraction_key(&candidate) < extraction_key(&best) {
+                let candidate = Ranked::new(candidate);
+                if candidate.before(&best) {
                     best = candidate;
                 }
             }
-            best
+            best.expr
         }
         _ => factor_inside(cx, e),
     }

@@ -133,6 +133,16 @@ pub fn simplify_traced(e: &Expr, cfg: &Config) -> Simplification {
     simplify_from_normal(e, normal, cfg)
 }
 
+/// [`simplify`] with the caller's normaliser (whose assumptions must be `cfg`'s): its memo
+/// answers for a normal form it computed itself (a derivation's pieces, each normalised just
+/// before), where a fresh normaliser would compute it again. The memo is only a cache: the
+/// same result as [`simplify`].
+pub fn simplify_with(nz: &mut Normalizer<'_>, e: &Expr, cfg: &Config) -> Expr {
+    debug_assert!(*nz.assumptions() == cfg.assumptions, "the normaliser assumes what cfg does");
+    let normal = nz.normal_expr(e);
+    simplify_from_normal(e, normal, cfg).expr
+}
+
 /// Simplify several expressions with one normalizer, sharing the work on common parts.
 pub fn simplify_all(exprs: &[Expr], cfg: &Config) -> Vec<Expr> {
     let mut normalizer = Normalizer::new(&cfg.assumptions);

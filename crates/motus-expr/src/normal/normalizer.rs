@@ -26,6 +26,11 @@ impl<'a> Normalizer<'a> {
         }
     }
 
+    /// What the normaliser assumes of the symbols.
+    pub fn assumptions(&self) -> &'a Assumptions {
+        self.assumptions
+    }
+
     /// The normal form of `e`.
     pub fn normalize(&mut self, e: &Expr) -> NormalForm {
         NormalForm::clone(&self.normalize_shared(e))

@@ -133,17 +133,17 @@ pub(super) fn matrix_entry(
     nz: &mut Normalizer<'_>,
     e: &Expr,
     angles: &[Symbol],
-    factored: &dyn Fn(&Expr) -> Expr,
-    simplified: &dyn Fn(&Expr) -> Expr,
+    factored: &dyn Fn(&mut Normalizer<'_>, &Expr) -> Expr,
+    simplified: &dyn Fn(&mut Normalizer<'_>, &Expr) -> Expr,
 ) -> Expr {
-    let write = |x: &Expr| {
-        let f = factored(x);
-        if matches!(f.kind(), Kind::Add(_)) { simplified(x) } else { f }
+    let write = |nz: &mut Normalizer<'_>, x: &Expr| {
+        let f = factored(nz, x);
+        if matches!(f.kind(), Kind::Add(_)) { simplified(nz, x) } else { f }
     };
     let symbols = e.symbols();
     let named: Vec<Symbol> = angles.iter().copied().filter(|a| symbols.binary_search(a).is_ok()).collect();
     match named.iter().max_by(|a, b| a.name().cmp(b.name())) {
         Some(reference) if named.len() >= 2 => written_relative_to(nz, e, *reference, angles, &write),
-        _ => write(e),
+        _ => write(nz, e),
     }
 }

@@ -61,8 +61,8 @@ pub(super) fn tree_form(
     problem: &Problem,
     nz: &mut Normalizer<'_>,
     free: &[Symbol],
-    factored: &dyn Fn(&Expr) -> Expr,
-    simplified: &dyn Fn(&Expr) -> Expr,
+    factored: &dyn Fn(&mut Normalizer<'_>, &Expr) -> Expr,
+    simplified: &dyn Fn(&mut Normalizer<'_>, &Expr) -> Expr,
 ) -> Result<Option<TreeForm>, DeriveError> {
     let particles = &problem.particles;
     let frame = &problem.frame;
@@ -173,13 +173,13 @@ pub(super) fn tree_form(
         .collect();
     // a small piece against its row's link: factored, the whole simplifier only for a sum
     let write = |nz: &mut Normalizer<'_>, e: &Expr, reference: Option<Symbol>| {
-        let small = |x: &Expr| {
-            let f = factored(x);
-            if matches!(f.kind(), Kind::Add(_)) { simplified(x) } else { f }
+        let small = |nz: &mut Normalizer<'_>, x: &Expr| {
+            let f = factored(nz, x);
+            if matches!(f.kind(), Kind::Add(_)) { simplified(nz, x) } else { f }
         };
         match reference {
             Some(r) => written_relative_to(nz, e, r, &angles, &small),
-            None => small(e),
+            None => small(nz, e),
         }
     };
     let owner_of =
