@@ -242,6 +242,15 @@ pub(crate) fn newton_euler_components(
     problem: &Problem,
     normalizer: &mut Normalizer<'_>,
 ) -> Result<(Vec<Symbol>, Vec<Component>), DeriveError> {
+    components_and_kinematics(problem, normalizer).map(|(free, components, _)| (free, components))
+}
+
+/// [`newton_euler_components`] with each particle's kinematics (by name, in particle order).
+#[allow(clippy::type_complexity)]
+pub(crate) fn components_and_kinematics(
+    problem: &Problem,
+    normalizer: &mut Normalizer<'_>,
+) -> Result<(Vec<Symbol>, Vec<Component>, Vec<(String, Kinematics)>), DeriveError> {
     // (a particle placed relative to another after it: its origin's kinematics first)
     let placements: Vec<(&str, &Placement)> =
         problem.particles.iter().map(|p| (p.name.as_str(), &p.placement)).collect();
@@ -324,7 +333,7 @@ pub(crate) fn newton_euler_components(
         let phi_ddot = crate::constraints::second_derivative(c, &problem.particles, &td)?;
         components.push(Component::constraint_row(index, c, normalizer.normal_expr(&phi_ddot), normalizer));
     }
-    Ok((free, components))
+    Ok((free, components, all))
 }
 
 /// The explicit solve of the components for the accelerations and the reactions.

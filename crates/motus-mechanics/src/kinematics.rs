@@ -275,6 +275,30 @@ pub fn kinematics_of_particles(
     Ok(done.into_iter().map(|k| k.expect("placed")).collect())
 }
 
+/// A particle's own velocity and acceleration on `i, j, k` in an inertial frame: what
+/// [`kinematics_of_particles`] adds to its origin's velocity and relative acceleration (all of
+/// them for a particle without an origin), without the projections on its basis and their
+/// normal forms. `None` without a position on `i, j, k` (intrinsic coordinates with only the
+/// curvature).
+pub(crate) fn own_motion(
+    placement: &Placement,
+    time: Symbol,
+) -> Result<Option<(Vector, Vector)>, MechanicsError> {
+    let free = placement.free_coordinates();
+    let td = TimeDerivative { time, coordinates: &free };
+    let dt = |e: &Expr| e.time_derivative(&td).map_err(diff_err);
+    let q = placement.values();
+    let s = placement.coordinates[0].0;
+    match geometry(placement.system, &q, placement.path.as_ref(), placement.curvature.as_ref(), s) {
+        Geometry::Curvature { .. } => Ok(None),
+        Geometry::Frame { position, .. } => {
+            let velocity = position.try_map(dt)?;
+            let acceleration = velocity.try_map(dt)?;
+            Ok(Some((velocity, acceleration)))
+        }
+    }
+}
+
 /// The kinematics of one particle, relative to `origin`'s position when given.
 fn kinematics_from(
     placement: &Placement,

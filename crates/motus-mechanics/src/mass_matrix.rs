@@ -24,7 +24,7 @@ use motus_expr::{Expr, NormalForm, Normalizer, Symbol};
 use motus_simplify::{Config, simplify_with};
 
 use crate::MechanicsError;
-use crate::dynamics::{Component, DeriveError, Problem, Reaction, newton_euler_components};
+use crate::dynamics::{Component, DeriveError, Problem, Reaction, components_and_kinematics};
 use crate::relative_angles::written_relative_to;
 
 mod kernels;
@@ -77,7 +77,7 @@ impl MassMatrixForm {
 /// Derive the mass-matrix form of `problem`.
 pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveError> {
     let mut nz = Normalizer::new(&problem.assumptions);
-    let (free, components) = newton_euler_components(problem, &mut nz)?;
+    let (free, components, kinematics) = components_and_kinematics(problem, &mut nz)?;
     let accelerations: Vec<Symbol> = free.iter().map(|q| q.derivative().derivative()).collect();
     let reactions = &problem.unknowns;
     let diff =
@@ -100,7 +100,7 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
     let factored_cfg = Config { presentation: false, ..cfg.clone() };
     let factored = |nz: &mut Normalizer<'_>, x: &Expr| simplify_with(nz, x, &factored_cfg);
     // a tree of particles placed one relative to another: from per-particle pieces (tree.rs)
-    if let Some(t) = tree::tree_form(problem, &mut nz, &free, &factored, &simplified)? {
+    if let Some(t) = tree::tree_form(problem, &kinematics, &mut nz, &free, &factored, &simplified)? {
         return finish(problem, free, components, &accelerations, (t.mass_matrix, t.forcing, t.reactions));
     }
     // rows over the reaction columns; the right side keeps the accelerations as symbols

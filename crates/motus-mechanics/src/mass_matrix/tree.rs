@@ -30,7 +30,7 @@ use motus_expr::{BigRational, Expr, Kind, Normalizer, Symbol, TimeDerivative};
 use super::kernels::{common_factors_out, matrix_entry};
 use crate::MechanicsError;
 use crate::dynamics::{DeriveError, Problem, fixed_values, particle_loads};
-use crate::kinematics::{Coordinate, Kinematics, Placement, kinematics_of_particles};
+use crate::kinematics::{Coordinate, Kinematics, own_motion};
 use crate::relative_angles::written_relative_to;
 use crate::system::SystemKind;
 use crate::vector::Vector;
@@ -55,10 +55,12 @@ fn diff_err(e: impl ToString) -> DeriveError {
 }
 
 /// The mass-matrix form of `problem` from per-particle pieces (see the module's comment), or
-/// `None` when it does not apply. `free` are the free coordinates in particle order; `factored`
-/// and `simplified` write a normal form (the factoring pass; the whole simplifier).
+/// `None` when it does not apply. `all` are the particles' kinematics (by name, in particle
+/// order), `free` the free coordinates in particle order; `factored` and `simplified` write a
+/// normal form (the factoring pass; the whole simplifier).
 pub(super) fn tree_form(
     problem: &Problem,
+    all: &[(String, Kinematics)],
     nz: &mut Normalizer<'_>,
     free: &[Symbol],
     factored: &dyn Fn(&mut Normalizer<'_>, &Expr) -> Expr,
@@ -93,30 +95,17 @@ pub(super) fn tree_form(
     if particles.iter().zip(&origins).any(|(p, o)| p.placement.origin.is_some() && o.is_none()) {
         return Ok(None);
     }
-    // the real kinematics (accelerations, loads) and, every coordinate free, the partial
-    // velocities along the fixed ones too
-    let named: Vec<(&str, &Placement)> = particles.iter().map(|p| (p.name.as_str(), &p.placement)).collect();
-    let real = kinematics_of_particles(&named, frame, problem.time, nz)?;
+    // each particle's own velocity with every coordinate free (the partial velocities along
+    // the fixed ones too) and its own acceleration, the parts the kinematics sum down the tree
+    // (each used through a normal form: the same as the difference of the sums')
     let relaxed = super::projection::relaxed_placements(particles);
-    let named_relaxed: Vec<(&str, &Placement)> =
-        particles.iter().map(|p| p.name.as_str()).zip(&relaxed).collect();
-    let relaxed_k = kinematics_of_particles(&named_relaxed, frame, problem.time, nz)?;
-    // a particle's own part of a vector the kinematics sum down the tree
-    let own = |all: &[Kinematics], i: usize, pick: fn(&Kinematics) -> Option<&Vector>| -> Option<Vector> {
-        let v = pick(&all[i])?;
-        match origins[i] {
-            None => Some(v.clone()),
-            Some(o) => Some(v.sub(pick(&all[o])?)),
-        }
-    };
     let n = particles.len();
     let mut own_velocity = Vec::with_capacity(n);
     let mut own_acceleration = Vec::with_capacity(n);
-    for i in 0..n {
-        let (Some(v), Some(a)) = (
-            own(&relaxed_k, i, |k| k.velocity.as_ref()),
-            own(&real, i, |k| k.relative_acceleration_vector.as_ref()),
-        ) else {
+    for (p, r) in particles.iter().zip(&relaxed) {
+        let (Some((v, _)), Some((_, a))) =
+            (own_motion(r, problem.time)?, own_motion(&p.placement, problem.time)?)
+        else {
             return Ok(None);
         };
         own_velocity.push(v);
@@ -127,12 +116,10 @@ pub(super) fn tree_form(
     for p in particles {
         fixed.extend(fixed_values(&p.placement, &td)?);
     }
-    let all: Vec<(String, Kinematics)> =
-        particles.iter().map(|p| p.name.clone()).zip(real.iter().cloned()).collect();
     let mut masses = Vec::with_capacity(n);
     let mut forces: Vec<Vec<Vector>> = Vec::with_capacity(n);
     for (index, p) in particles.iter().enumerate() {
-        let (mass, loads) = particle_loads((index, p), &real[index], &all, &td, &problem.assumptions)?;
+        let (mass, loads) = particle_loads((index, p), &all[index].1, all, &td, &problem.assumptions)?;
         if names_a_coordinate(&mass) || mass.symbols().contains(&problem.time) {
             return Ok(None);
         }
