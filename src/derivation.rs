@@ -5,7 +5,7 @@
 //! `auto` keeps the explicit solve unless some block of the mass matrix couples at least
 //! [`AUTO_COUPLED`] accelerations (each depends on every other through `M`) and its determinant
 //! may have [`AUTO_DETERMINANT_TERMS`] terms or more (the product over the rows of `M` of their
-//! entries' terms, [`determinant_terms_bound`]): there the exact inverse grows steeply (SymPy's
+//! entries' terms, [`determinant_terms_reach`]): there the exact inverse grows steeply (SymPy's
 //! `M^-1 f` for the n-link pendulum: 202 operations at n = 2, 1.7 million at n = 6, issue 13),
 //! while `M` and `f` stay a few terms per entry. A coupled `M` of one-term entries (the
 //! Cartesian Foucault pendulum's, from its constraint: a bound of 18) is solved explicitly, into
@@ -22,20 +22,30 @@ use std::collections::BTreeMap;
 /// The smallest coupled block of `M` for which `--form auto` prints the mass-matrix form.
 pub(crate) const AUTO_COUPLED: usize = 3;
 
-/// The smallest [`determinant_terms_bound`] for which `--form auto` prints the mass-matrix form.
+/// The smallest bound of [`determinant_terms_reach`] for which `--form auto` prints the mass-matrix form.
 pub(crate) const AUTO_DETERMINANT_TERMS: usize = 200;
 
-/// An upper bound of the terms of `det(M)` expanded: the product over the rows of the sum of
-/// their entries' terms (numerator terms of the normal form).
-pub(crate) fn determinant_terms_bound(form: &MassMatrixForm) -> usize {
+/// Whether an upper bound of the terms of `det(M)` expanded reaches `limit`: the product over
+/// the rows of the sum of their entries' terms (numerator terms of the normal form). The rows
+/// are read until the product reaches `limit` (no row is zero then: each row's sum is at least
+/// 1, so the product only grows; at 16 links the first rows decide, where normalising every
+/// entry was 4 % of the derivation).
+pub(crate) fn determinant_terms_reach(form: &MassMatrixForm, limit: usize) -> bool {
+    if form.mass_matrix.iter().any(|row| row.iter().all(Expr::is_zero)) {
+        return limit == 0;
+    }
     let real = Assumptions::real();
     let mut nz = Normalizer::new(&real);
-    form.mass_matrix
-        .iter()
-        .map(|row| {
-            row.iter().filter(|m| !m.is_zero()).map(|m| nz.normalize(m).numerator().len()).sum::<usize>()
-        })
-        .fold(1usize, usize::saturating_mul)
+    let mut product = 1usize;
+    for row in &form.mass_matrix {
+        if product >= limit {
+            return true;
+        }
+        let terms =
+            row.iter().filter(|m| !m.is_zero()).map(|m| nz.normalize(m).numerator().len()).sum::<usize>();
+        product = product.saturating_mul(terms);
+    }
+    product >= limit
 }
 
 /// A derivation in the form asked for (derive's output, and what a run integrates).
@@ -149,7 +159,7 @@ impl<'a> Forms<'a> {
         if free_coordinate_count(self.model) >= AUTO_COUPLED && mass_matrix_may_couple(self.model) {
             let form = self.mass_matrix()?;
             if largest_coupled_block(form) >= AUTO_COUPLED
-                && determinant_terms_bound(form) >= AUTO_DETERMINANT_TERMS
+                && determinant_terms_reach(form, AUTO_DETERMINANT_TERMS)
             {
                 return Ok(Derived::MassMatrix(form.clone()));
             }

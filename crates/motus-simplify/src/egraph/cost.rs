@@ -277,12 +277,32 @@ impl CostFunction<Math> for Readable {
 /// `to_rec` builds), without building the e-graph term, which took most of the time of a
 /// `cost` call (a hash map of nodes and a copy of every number).
 pub(super) fn expr_cost(e: &Expr) -> Cost {
-    expr_cost_memo(e, &mut HashMap::default())
+    COSTS.with(|memo| {
+        // (taken out while in use: nothing here calls back into it)
+        let mut m = memo.take();
+        if m.len() > COST_MEMO_MAX {
+            m.clear();
+        }
+        let cost = expr_cost_memo(e, &mut m);
+        memo.replace(m);
+        cost
+    })
 }
 
 /// Costs of the compound nodes already seen: a node shared by several parents is costed once,
 /// so a DAG with much sharing costs its size, not its size as a tree.
 type CostMemo = HashMap<Expr, Cost, BuildHasherDefault<NodeHash>>;
+
+/// Entries of [`COSTS`] beyond which it starts again (it keeps its nodes alive).
+const COST_MEMO_MAX: usize = 1 << 16;
+
+thread_local! {
+    /// The costs of the compound nodes costed on this thread, kept from call to call: a
+    /// node's cost depends on the node alone, and the factoring costs thousands of
+    /// candidates built of the same parts (most of a double pendulum's derivation was costing
+    /// them again).
+    static COSTS: std::cell::RefCell<CostMemo> = std::cell::RefCell::new(CostMemo::default());
+}
 
 fn expr_cost_memo(e: &Expr, memo: &mut CostMemo) -> Cost {
     let leaf = |node: &Math| node_cost(node, &[]);
