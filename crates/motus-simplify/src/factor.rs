@@ -41,6 +41,22 @@ struct Term {
     factors: Vec<(Expr, BigRational)>,
 }
 
+impl std::hash::Hash for Term {
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        // numerators and denominators (a rational's own hash expands a continued fraction;
+        // two equal rationals written apart only miss the memo)
+        let rational = |r: &BigRational, h: &mut H| {
+            r.numer().hash(h);
+            r.denom().hash(h);
+        };
+        rational(&self.coeff, h);
+        for (b, x) in &self.factors {
+            b.hash(h);
+            rational(x, h);
+        }
+    }
+}
+
 impl Term {
     fn of(cx: &Cx, e: &Expr) -> Term {
         let (coeff, rest) = e.split_coefficient();
@@ -180,11 +196,23 @@ fn factor_terms(cx: &Cx, terms: &[Term], depth: usize) -> (Term, Expr) {
 
 /// A sum of terms without common content, its terms grouped by shared bases where cheaper.
 fn group(cx: &Cx, terms: &[Term], depth: usize) -> Expr {
-    let flat = Expr::add(terms.iter().map(Term::to_expr).collect());
     if terms.len() < 3 || depth == 0 {
-        return flat;
+        return Expr::add(terms.iter().map(Term::to_expr).collect());
     }
-    let flat = Ranked::new(flat);
+    // the search reaches one group of terms by several paths (base b1 then b2, b2 then b1):
+    // searched once (the search is a function of the terms and the depth)
+    let key = (terms.to_vec(), depth);
+    if let Some(e) = cx.groups.borrow().get(&key) {
+        return e.clone();
+    }
+    let e = group_searched(cx, terms, depth);
+    cx.groups.borrow_mut().insert(key, e.clone());
+    e
+}
+
+/// [`group`]'s search, for at least 3 terms and a depth of at least 1.
+fn group_searched(cx: &Cx, terms: &[Term], depth: usize) -> Expr {
+    let flat = Ranked::new(Expr::add(terms.iter().map(Term::to_expr).collect()));
     if let Some(square) = perfect_square(cx, terms, &flat.expr) {
         let square = Ranked::new(square);
         if square.before(&flat) {
@@ -308,7 +336,8 @@ pub fn factor(e: &Expr) -> Expr {
 /// [`factor`], with what is known of the symbols: a power of a base proved positive may cancel
 /// (`sqrt(l)/sqrt(l) = 1` for `l > 0`).
 pub fn factor_assuming(e: &Expr, assumptions: &Assumptions) -> Expr {
-    factor_with(&Cx { assumptions, nz: RefCell::new(Normalizer::new(assumptions)) }, e)
+    let cx = Cx { assumptions, nz: RefCell::new(Normalizer::new(assumptions)), groups: RefCell::default() };
+    factor_with(&cx, e)
 }
 
 /// What the factoring knows of the symbols, and the normal form that decides the identities
@@ -316,6 +345,8 @@ pub fn factor_assuming(e: &Expr, assumptions: &Assumptions) -> Expr {
 struct Cx<'a> {
     assumptions: &'a Assumptions,
     nz: RefCell<Normalizer<'a>>,
+    /// [`group`]'s results by terms and depth.
+    groups: RefCell<HashMap<(Vec<Term>, usize), Expr>>,
 }
 
 /// The largest cost of an expression whose normal form the factoring takes (the normal form
