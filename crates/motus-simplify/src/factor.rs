@@ -26,7 +26,7 @@ use num_traits::{One, Signed, Zero};
 use std::cell::RefCell;
 use std::collections::HashMap;
 
-use crate::egraph::{cost, extraction_key};
+use crate::egraph::{Ranked, cost};
 
 /// Sums with more terms than this are grouped by the most frequent base only.
 const EXHAUSTIVE_TERMS: usize = 12;
@@ -39,6 +39,22 @@ const CANDIDATES: usize = 3;
 struct Term {
     coeff: BigRational,
     factors: Vec<(Expr, BigRational)>,
+}
+
+impl std::hash::Hash for Term {
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        // numerators and denominators (a rational's own hash expands a continued fraction;
+        // two equal rationals written apart only miss the memo)
+        let rational = |r: &BigRational, h: &mut H| {
+            r.numer().hash(h);
+            r.denom().hash(h);
+        };
+        rational(&self.coeff, h);
+        for (b, x) in &self.factors {
+            b.hash(h);
+            rational(x, h);
+        }
+    }
 }
 
 impl Term {
@@ -180,14 +196,28 @@ fn factor_terms(cx: &Cx, terms: &[Term], depth: usize) -> (Term, Expr) {
 
 /// A sum of terms without common content, its terms grouped by shared bases where cheaper.
 fn group(cx: &Cx, terms: &[Term], depth: usize) -> Expr {
-    let flat = Expr::add(terms.iter().map(Term::to_expr).collect());
     if terms.len() < 3 || depth == 0 {
-        return flat;
+        return Expr::add(terms.iter().map(Term::to_expr).collect());
     }
-    if let Some(square) = perfect_square(cx, terms, &flat)
-        && extraction_key(&square) < extraction_key(&flat)
-    {
-        return square;
+    // the search reaches one group of terms by several paths (base b1 then b2, b2 then b1):
+    // searched once (the search is a function of the terms and the depth)
+    let key = (terms.to_vec(), depth);
+    if let Some(e) = cx.groups.borrow().get(&key) {
+        return e.clone();
+    }
+    let e = group_searched(cx, terms, depth);
+    cx.groups.borrow_mut().insert(key, e.clone());
+    e
+}
+
+/// [`group`]'s search, for at least 3 terms and a depth of at least 1.
+fn group_searched(cx: &Cx, terms: &[Term], depth: usize) -> Expr {
+    let flat = Ranked::new(Expr::add(terms.iter().map(Term::to_expr).collect()));
+    if let Some(square) = perfect_square(cx, terms, &flat.expr) {
+        let square = Ranked::new(square);
+        if square.before(&flat) {
+            return square.expr;
+        }
     }
     // candidate bases: shared (with one sign) by at least two terms but not all, in the
     // order they first occur, counted in one pass (a term names each base once)
@@ -213,7 +243,7 @@ fn group(cx: &Cx, terms: &[Term], depth: usize) -> Expr {
     // groupings whatever the number of distinct bases
     candidates.sort_by_key(|c| std::cmp::Reverse(c.0));
     candidates.truncate(if terms.len() > EXHAUSTIVE_TERMS { 1 } else { CANDIDATES });
-    let mut best = (extraction_key(&flat), flat);
+    let mut best = flat;
     for (_, base, positive) in candidates {
         let (inside, outside): (Vec<Term>, Vec<Term>) = terms.iter().cloned().partition(|u| {
             let y = u.exponent(&base);
@@ -222,13 +252,12 @@ fn group(cx: &Cx, terms: &[Term], depth: usize) -> Expr {
         let (c, rest) = factor_terms(cx, &inside, depth - 1);
         let grouped = joined(cx, c, rest);
         let others = group(cx, &outside, depth - 1);
-        let candidate = Expr::add(vec![grouped, others]);
-        let k = extraction_key(&candidate);
-        if k < best.0 {
-            best = (k, candidate);
+        let candidate = Ranked::new(Expr::add(vec![grouped, others]));
+        if candidate.before(&best) {
+            best = candidate;
         }
     }
-    best.1
+    best.expr
 }
 
 /// Terms of a sum tried as a perfect square, and terms of its root.
@@ -307,7 +336,8 @@ pub fn factor(e: &Expr) -> Expr {
 /// [`factor`], with what is known of the symbols: a power of a base proved positive may cancel
 /// (`sqrt(l)/sqrt(l) = 1` for `l > 0`).
 pub fn factor_assuming(e: &Expr, assumptions: &Assumptions) -> Expr {
-    factor_with(&Cx { assumptions, nz: RefCell::new(Normalizer::new(assumptions)) }, e)
+    let cx = Cx { assumptions, nz: RefCell::new(Normalizer::new(assumptions)), groups: RefCell::default() };
+    factor_with(&cx, e)
 }
 
 /// What the factoring knows of the symbols, and the normal form that decides the identities
@@ -315,6 +345,8 @@ pub fn factor_assuming(e: &Expr, assumptions: &Assumptions) -> Expr {
 struct Cx<'a> {
     assumptions: &'a Assumptions,
     nz: RefCell<Normalizer<'a>>,
+    /// [`group`]'s results by terms and depth.
+    groups: RefCell<HashMap<(Vec<Term>, usize), Expr>>,
 }
 
 /// The largest cost of an expression whose normal form the factoring takes (the normal form
@@ -355,13 +387,14 @@ fn factor_rec(cx: &Cx, e: &Expr) -> Expr {
             joined(cx, c, rest)
         }
         Kind::Mul(fs) => {
-            let mut best = factor_product(cx, fs);
+            let mut best = Ranked::new(factor_product(cx, fs));
             for candidate in [distribute_denominator(cx, fs), split_numerator(cx, fs)].into_iter().flatten() {
-                if extraction_key(&candidate) < extraction_key(&best) {
+                let candidate = Ranked::new(candidate);
+                if candidate.before(&best) {
                     best = candidate;
                 }
             }
-            best
+            best.expr
         }
         _ => factor_inside(cx, e),
     }
@@ -680,99 +713,4 @@ fn factor_inside(cx: &Cx, e: &Expr) -> Expr {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use motus_expr::parse;
-
-    fn f(s: &str) -> String {
-        factor(&parse(s).unwrap()).to_string()
-    }
-
-    #[test]
-    fn content_of_every_term() {
-        assert_eq!(f("l*m*phi'^2 + g*m*cos(phi)"), "m*(l*phi'^2 + g*cos(phi))");
-        assert_eq!(f("F0*cos(t*w)/m - c*x'/m - k_s*x/m"), "(F0*cos(t*w) - c*x' - k_s*x)/m");
-        assert_eq!(f("a*m*omega^2 - 2*m*omega*x'"), "m*omega*(a*omega - 2*x')");
-    }
-
-    #[test]
-    fn groups_of_some_terms() {
-        assert_eq!(
-            f("R/m - 2*Omega*x'*sin(lambda) - 2*Omega*z'*cos(lambda)"),
-            "R/m - 2*Omega*(x'*sin(lambda) + z'*cos(lambda))"
-        );
-        assert_eq!(f("omega^2*x + a*k_s/m - k_s*x/m"), "omega^2*x + k_s*(a - x)/m");
-    }
-
-    #[test]
-    fn roots_merge_with_the_denominator() {
-        assert_eq!(
-            f(
-                "(c*m*r'^2*sqrt(c^2*r^2 + 1) + c*m*omega^2*r^2*sqrt(c^2*r^2 + 1) + g*m*sqrt(c^2*r^2 + 1))/(c^2*r^2 + 1)"
-            ),
-            "m*(c*(r'^2 + omega^2*r^2) + g)/sqrt(c^2*r^2 + 1)"
-        );
-    }
-
-    /// Ties in cost go the way the e-graph's extraction breaks them (nodes, then text).
-    #[test]
-    fn ties_as_the_egraph_breaks_them() {
-        assert_eq!(f("c*r'^2 + c*omega^2*r^2 + g + c*r*x"), "c*(r'^2 + omega^2*r^2 + r*x) + g");
-    }
-
-    /// Nothing undefined becomes defined: `x` is not cancelled from `x*a/x` (not a normal
-    /// form, but `factor` is public), and `x^2*(...)/x` keeps the `1/x`.
-    #[test]
-    fn the_domain_is_kept() {
-        let e = Expr::mul(vec![Expr::var("x"), Expr::var("a"), Expr::powi(Expr::var("x"), -1)]);
-        assert!(factor(&e).to_string().contains('x'), "{}", factor(&e));
-        let s = f("(a*x^2 + b*x^2)/(x*(y + 1))");
-        assert!(s.contains('x'), "{s}");
-    }
-
-    /// `sqrt(P)/(-P) = -1/sqrt(P)` (Example 6.4's normal reaction).
-    #[test]
-    fn a_root_over_the_negated_sum() {
-        assert_eq!(f("-c*kappa*m0*s'^2*sqrt(c^2 - s'^2)/(s'^2 - c^2)"), "c*kappa*m0*s'^2/sqrt(c^2 - s'^2)");
-    }
-
-    /// A monomial denominator distributed where that is cheaper (Example 6.3's friction).
-    #[test]
-    fn a_denominator_distributed() {
-        let s = f("(g*sin(theta)*abs(v) - g*nu*v*cos(theta) - a_T*abs(v))/abs(v)");
-        assert_eq!(s, "g*(sin(theta) - nu*v*cos(theta)/abs(v)) - a_T");
-        // not when it would cancel from every term: the domain v != 0 stays
-        let s = f("(a*abs(v) + b*abs(v)^2)/abs(v)");
-        assert!(s.contains("/abs(v)") || s.contains("abs(v)^-1"), "{s}");
-    }
-
-    /// With `l` positive, `sqrt(l)/sqrt(l)` cancels inside a term, and the terms it makes
-    /// alike are collected (Foucault's closed form had `(5*g - 6*g)`).
-    #[test]
-    fn positive_bases_cancel_and_like_terms_collect() {
-        let l = Expr::var("l");
-        let (x, g) = (Expr::var("x"), Expr::var("g"));
-        let root = Expr::sqrt(l.clone());
-        let e = Expr::add(vec![
-            Expr::mul(vec![
-                Expr::int(5),
-                g.clone(),
-                x.clone(),
-                root.clone(),
-                Expr::pow(root.clone(), Expr::int(-1)),
-            ]),
-            Expr::mul(vec![Expr::int(-6), g.clone(), x.clone()]),
-            Expr::var("y"),
-        ]);
-        let positive = Assumptions::positive(vec![l.as_sym().unwrap()]);
-        assert_eq!(factor_assuming(&e, &positive).to_string(), "y - g*x");
-        // without the assumption the root stays (l = 0 is outside the input's domain)
-        assert!(factor(&e).to_string().contains("sqrt(l)"), "{}", factor(&e));
-    }
-
-    #[test]
-    fn nothing_to_take_out() {
-        assert_eq!(f("x + y"), "x + y");
-        assert_eq!(f("sin(x)"), "sin(x)");
-    }
-}
+mod tests;
