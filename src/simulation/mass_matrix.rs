@@ -150,3 +150,44 @@ impl MassMatrixRun {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The triple pendulum (its `M` symmetric: solved by LDLᵀ) watched by `T3 < 0` (a stop) and `T1 > 40`
+    /// (recorded):
+    /// the conditions' values at a state are the run's own reactions there, bit for bit (they
+    /// solve `M q'' = f` as the run does, not by LU).
+    #[test]
+    fn conditions_see_the_runs_reactions_bits() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/triple-pendulum.toml");
+        let source = std::fs::read_to_string(path).expect("the example");
+        let source = source.replace("[simulate]\n", "[simulate]\nstop_when = \"T3 < 0\"\nrecord_when = \"T1 > 40\"\n");
+        let model = motus_model::parse_model("triple.toml", &source).expect("reads");
+        let form = motus_model::derive_model_mass_matrix(&model).expect("derives");
+        let run = MassMatrixRun::new(&model, &form, false).expect("compiles");
+        assert!(run.system.is_symmetric(), "the n-link's M is symmetric");
+        let values = run.condition_values();
+        let names: Vec<String> = run.system.reaction_symbols().iter().map(ToString::to_string).collect();
+        let (t1, t3) =
+            (names.iter().position(|n| n == "T1").unwrap(), names.iter().position(|n| n == "T3").unwrap());
+        let mut compared = 0;
+        for k in 0..50 {
+            // states spread by the golden ratio's fractional parts
+            let y: Vec<f64> = (0..6)
+                .map(|j| 4.0 * (((6 * k + j + 1) as f64) * 0.618_033_988_749_895).fract() - 2.0)
+                .collect();
+            let mut reactions = vec![0.0; names.len()];
+            run.system.reactions(0.0, &y, &mut reactions).expect("regular");
+            let mut out = vec![0.0; 2];
+            values(0.0, &y, &mut out);
+            // `T3 < 0` is watched as `T3 - 0` or its negation, `T1 > 40` as `T1 - 40` or its negation
+            assert_eq!(out[0].abs().to_bits(), reactions[t3].abs().to_bits(), "T3 at {y:?}");
+            let w = (reactions[t1] - 40.0).abs();
+            assert_eq!(out[1].abs().to_bits(), w.to_bits(), "T1 at {y:?}");
+            compared += 1;
+        }
+        assert_eq!(compared, 50);
+    }
+}
