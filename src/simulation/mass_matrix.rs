@@ -163,7 +163,8 @@ mod tests {
     fn conditions_see_the_runs_reactions_bits() {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/triple-pendulum.toml");
         let source = std::fs::read_to_string(path).expect("the example");
-        let source = source.replace("[simulate]\n", "[simulate]\nstop_when = \"T3 < 0\"\nrecord_when = \"T1 > 40\"\n");
+        let source =
+            source.replace("[simulate]\n", "[simulate]\nstop_when = \"T3 < 0\"\nrecord_when = \"T1 > 40\"\n");
         let model = motus_model::parse_model("triple.toml", &source).expect("reads");
         let form = motus_model::derive_model_mass_matrix(&model).expect("derives");
         let run = MassMatrixRun::new(&model, &form, false).expect("compiles");

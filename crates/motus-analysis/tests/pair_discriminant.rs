@@ -23,6 +23,18 @@ fn values(k: usize) -> [f64; 4] {
     [u(0), u(1), u(2), u(3)]
 }
 
+/// The one equilibrium of `x'' = fx`, `y'' = fy` at the values `a = 1, b = 0.5, c = 0.1,
+/// d = 0.07` (all four positive): its class, asserted printed with no condition at all.
+fn unconditional_class(fx: &str, fy: &str) -> Class {
+    let params = [("a", 1.0), ("b", 0.5), ("c", 0.1), ("d", 0.07)];
+    let sys = hand_built(&[("x", fx), ("y", fy)], &params, &["a", "b", "c", "d"], &[]);
+    let an = analyze_system(&sys, &Options::default()).unwrap();
+    assert_eq!(an.equilibria.len(), 1, "{}", an.to_text());
+    let eq = &an.equilibria[0];
+    assert!(eq.condition.is_none() && eq.frequency_condition.is_none(), "{}", an.to_text());
+    eq.class.unwrap_or_else(|| panic!("a class: {}", an.to_text()))
+}
+
 /// `K = [[-a, b], [c, -d]]`, all positive: the couplings `b`, `c` have one sign, so the modes
 /// are real whatever the values; the class rests on `det(K) = a*d - b*c > 0` alone (stable
 /// at a = 3, b = 1, c = 1, d = 2). The simplifier alone proves this one (its expanded
@@ -76,18 +88,8 @@ fn a_negative_determinant_makes_the_pair_unstable_unconditionally() {
 /// Session 13 printed `… > 0`, the discriminant, as the condition.
 #[test]
 fn the_twisted_hanging_pendulum_is_stable_unconditionally() {
-    let params = [("a", 1.0), ("b", 0.5), ("c", 0.1), ("d", 0.07)];
-    let sys = hand_built(
-        &[("x", "(-(b/a + 1)*x + b/a*y)/c"), ("y", "((b/a + 1)*x - (b/a + 2)*y)/d")],
-        &params,
-        &["a", "b", "c", "d"],
-        &[],
-    );
-    let an = analyze_system(&sys, &Options::default()).unwrap();
-    assert_eq!(an.equilibria.len(), 1, "{}", an.to_text());
-    let eq = &an.equilibria[0];
-    assert_eq!(eq.class, Some(Class::InfinitesimallyStable), "{}", an.to_text());
-    assert!(eq.condition.is_none() && eq.frequency_condition.is_none(), "{}", an.to_text());
+    let class = unconditional_class("(-(b/a + 1)*x + b/a*y)/c", "((b/a + 1)*x - (b/a + 2)*y)/d");
+    assert_eq!(class, Class::InfinitesimallyStable);
     for k in 0..200 {
         let [a, b, c, d] = values(k);
         let mu = b / a;
@@ -103,18 +105,8 @@ fn the_twisted_hanging_pendulum_is_stable_unconditionally() {
 /// positive (the modes real: no "real when" condition on the frequency) and one `μ` positive.
 #[test]
 fn one_link_up_has_real_modes_by_its_negative_determinant() {
-    let params = [("a", 1.0), ("b", 0.5), ("c", 0.1), ("d", 0.07)];
-    let sys = hand_built(
-        &[("x", "((b/a + 1)*x - b/a*y)/c"), ("y", "((b/a + 1)*x - (b/a + 2)*y)/d")],
-        &params,
-        &["a", "b", "c", "d"],
-        &[],
-    );
-    let an = analyze_system(&sys, &Options::default()).unwrap();
-    assert_eq!(an.equilibria.len(), 1, "{}", an.to_text());
-    let eq = &an.equilibria[0];
-    assert_eq!(eq.class, Some(Class::Unstable), "{}", an.to_text());
-    assert!(eq.condition.is_none() && eq.frequency_condition.is_none(), "{}", an.to_text());
+    let class = unconditional_class("((b/a + 1)*x - b/a*y)/c", "((b/a + 1)*x - (b/a + 2)*y)/d");
+    assert_eq!(class, Class::Unstable);
     for k in 0..200 {
         let [a, b, c, d] = values(k);
         let mu = b / a;
