@@ -4,7 +4,7 @@
 
 use super::stop::ConditionValues;
 use anyhow::bail;
-use motus_compile::{Inputs, MassMatrixSystem, Tape, TapeBuilder, ldlt_solve_in_place, lu_solve_in_place};
+use motus_compile::{Inputs, MassMatrixSystem, Tape, TapeBuilder, solve_mass_matrix};
 use motus_expr::Symbol;
 use motus_mechanics::MassMatrixForm;
 use motus_model::Model;
@@ -126,21 +126,15 @@ impl MassMatrixRun {
         Arc::new(move |t: f64, y: &[f64], out: &mut [f64]| {
             let mut mf = vec![0.0; n * n + n];
             tape.eval(t, y, &values, &mut mf);
-            // the solve of the run (`MassMatrixSystem::try_rhs`): LDLᵀ for a symmetric `M`, LU
-            // where it is not positive definite, so a condition sees the run's `q''` bits
-            let mut ldlt = mf.clone();
-            let (lm, lf) = ldlt.split_at_mut(n * n);
-            let f = if symmetric && ldlt_solve_in_place(n, lm, lf).is_ok() {
-                lf
-            } else {
-                let (m, f) = mf.split_at_mut(n * n);
-                let mut perm = vec![0; n];
-                if lu_solve_in_place(n, m, f, &mut perm, t).is_err() {
-                    out.fill(f64::NAN);
-                    return;
-                }
-                f
-            };
+            // the run's own solve, so that a condition sees the run's `q''` bits
+            let mut perm = vec![0; n];
+            if solve_mass_matrix(symmetric, n, &mut mf, &mut perm, t, |o| tape.eval(t, y, &values, o))
+                .is_err()
+            {
+                out.fill(f64::NAN);
+                return;
+            }
+            let f = &mf[n * n..];
             let mut extended: Vec<f64> = y.iter().chain(f.iter()).copied().collect();
             let mut r = vec![0.0; reactions];
             reaction_tape.eval(t, &extended, &values, &mut r);
@@ -155,10 +149,9 @@ impl MassMatrixRun {
 mod tests {
     use super::*;
 
-    /// The triple pendulum (its `M` symmetric: solved by LDLᵀ) watched by `T3 < 0` (a stop) and `T1 > 40`
-    /// (recorded):
-    /// the conditions' values at a state are the run's own reactions there, bit for bit (they
-    /// solve `M q'' = f` as the run does, not by LU).
+    /// The triple pendulum (its `M` symmetric: solved by LDLᵀ) watched by `T3 < 0` (a stop) and
+    /// `T1 > 40` (recorded): the conditions' values at a state are the run's own reactions
+    /// there, bit for bit (they solve `M q'' = f` as the run does, not by LU).
     #[test]
     fn conditions_see_the_runs_reactions_bits() {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/triple-pendulum.toml");
@@ -173,7 +166,6 @@ mod tests {
         let names: Vec<String> = run.system.reaction_symbols().iter().map(ToString::to_string).collect();
         let (t1, t3) =
             (names.iter().position(|n| n == "T1").unwrap(), names.iter().position(|n| n == "T3").unwrap());
-        let mut compared = 0;
         for k in 0..50 {
             // states spread by the golden ratio's fractional parts
             let y: Vec<f64> = (0..6)
@@ -187,8 +179,6 @@ mod tests {
             assert_eq!(out[0].abs().to_bits(), reactions[t3].abs().to_bits(), "T3 at {y:?}");
             let w = (reactions[t1] - 40.0).abs();
             assert_eq!(out[1].abs().to_bits(), w.to_bits(), "T1 at {y:?}");
-            compared += 1;
         }
-        assert_eq!(compared, 50);
     }
 }

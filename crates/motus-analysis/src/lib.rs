@@ -354,7 +354,11 @@ fn numeric_point(ctx: &Ctx<'_>, values: &[(Symbol, Value)]) -> Option<Vec<(Symbo
     if !values.iter().any(|(_, v)| inexact(v)) {
         return None;
     }
-    values.iter().filter_map(|(q, v)| v.representative().map(|r| ctx.value(&r).map(|x| (*q, x)))).collect()
+    let number = |v: &Value| match v {
+        Value::Number(x) => Some(Some(*x)),
+        other => other.representative().map(|r| ctx.value(&r)),
+    };
+    values.iter().filter_map(|(q, v)| number(v).map(|x| x.map(|x| (*q, x)))).collect()
 }
 
 /// A switched force (issue 15 item 4) is refused: a closed form or a linearisation holds on one

@@ -400,15 +400,7 @@ fn decide_at_values(
         reason = Some(exact.reason);
     }
     jac?;
-    let scale = eigenvalues.iter().map(|z| z.norm()).fold(1.0f64, f64::max);
-    let margin = 1e-6 * scale;
-    let class = if eigenvalues.iter().any(|z| z.re > margin) {
-        Some(Class::Unstable)
-    } else if eigenvalues.iter().all(|z| z.re < -margin) {
-        Some(Class::AsymptoticallyStable)
-    } else {
-        None
-    };
+    let class = off_the_axis(eigenvalues, eigenvalue_margin(eigenvalues));
     match class {
         Some(_) => notes.push("classified by the eigenvalues at the parameter values (floating point, clear of the imaginary axis)".to_owned()),
         None => notes.push(format!(
@@ -417,6 +409,26 @@ fn decide_at_values(
         )),
     }
     class
+}
+
+/// How far from the imaginary axis a floating-point eigenvalue must be to decide a class: this
+/// times the largest modulus (at least 1).
+const EIGENVALUE_MARGIN: f64 = 1e-6;
+
+fn eigenvalue_margin(eigenvalues: &[Complex64]) -> f64 {
+    EIGENVALUE_MARGIN * eigenvalues.iter().map(|z| z.norm()).fold(1.0f64, f64::max)
+}
+
+/// The class the eigenvalues decide when they are clear of the imaginary axis by `margin`:
+/// one to its right, unstable; all to its left, asymptotically stable; otherwise `None`.
+fn off_the_axis(eigenvalues: &[Complex64], margin: f64) -> Option<Class> {
+    if eigenvalues.iter().any(|z| z.re > margin) {
+        Some(Class::Unstable)
+    } else if eigenvalues.iter().all(|z| z.re < -margin) {
+        Some(Class::AsymptoticallyStable)
+    } else {
+        None
+    }
 }
 
 /// The largest total operation count of `K` and `P` for which the characteristic roots are

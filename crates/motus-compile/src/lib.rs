@@ -87,6 +87,7 @@ pub use interp::{Compiled, Scratch};
 pub use lower::{Switch, TapeBuilder, Value};
 pub use mass_matrix::{
     MassMatrixSystem, NotPositiveDefinite, SingularMassMatrix, ldlt_solve_in_place, lu_solve_in_place,
+    solve_mass_matrix,
 };
 pub use system::FirstOrderSystem;
 pub use tape::{Inputs, Instr, Op, Tape};

@@ -253,16 +253,7 @@ impl MassMatrixSystem {
         let n = self.coordinates.len();
         let Buffers { outputs, perm, .. } = bufs;
         self.mass_matrix_and_forcing(t, y, outputs);
-        if self.symmetric {
-            let (m, f) = outputs.split_at_mut(n * n);
-            if ldlt_solve_in_place(n, m, f).is_ok() {
-                return Ok(());
-            }
-            // not positive definite here: `M` and `f` again (LDLᵀ spent them), and LU decides
-            self.mass_matrix_and_forcing(t, y, outputs);
-        }
-        let (m, f) = outputs.split_at_mut(n * n);
-        lu_solve_in_place(n, m, f, perm, t)
+        solve_mass_matrix(self.symmetric, n, outputs, perm, t, |o| self.mass_matrix_and_forcing(t, y, o))
     }
 
     /// `dy = [q1', q1'', …]` at `(t, y)`, or why `M` has no unique solution there.
@@ -321,6 +312,30 @@ impl MassMatrixSystem {
         }
         Ok(())
     }
+}
+
+/// `M q'' = f` solved in place as a [`MassMatrixSystem`] solves it: `m_f` holds `M` (row-major)
+/// then `f`, and its last `n` entries become `q''`. A `symmetric` `M` by LDLᵀ; where LDLᵀ
+/// meets a pivot that is not positive, `refill` writes `M` and `f` again (LDLᵀ spent them) and
+/// LU with partial pivoting decides, as it does for any other `M`. `perm` is LU's scratch.
+/// Whoever needs a system's `q''` bits (its stop conditions) solves with this.
+pub fn solve_mass_matrix(
+    symmetric: bool,
+    n: usize,
+    m_f: &mut [f64],
+    perm: &mut [usize],
+    t: f64,
+    refill: impl FnOnce(&mut [f64]),
+) -> Result<(), SingularMassMatrix> {
+    if symmetric {
+        let (m, f) = m_f.split_at_mut(n * n);
+        if ldlt_solve_in_place(n, m, f).is_ok() {
+            return Ok(());
+        }
+        refill(m_f);
+    }
+    let (m, f) = m_f.split_at_mut(n * n);
+    lu_solve_in_place(n, m, f, perm, t)
 }
 
 /// Entries above this operation count are compared as expressions only (their normal forms

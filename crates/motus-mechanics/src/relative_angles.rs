@@ -73,7 +73,8 @@ fn difference_symbol(angle: Symbol, reference: Symbol) -> Symbol {
 
 /// `e` written with each angle of `angles` that occurs in it (but `reference`) relative to
 /// `reference`: `phi_k = D_k + reference` is substituted, the result normalised and simplified
-/// (`simplify`, with `nz`: its memo holds the normal form it is given), then `D_k` written back as `phi_k - reference`. A projection on a link's basis
+/// (`simplify`, with `nz`: its memo holds the normal form it is given), then `D_k` written back
+/// as `phi_k - reference`. A projection on a link's basis
 /// depends on the other links through `phi_k - reference` alone (the n-link pendulum's `f_j` and
 /// `T_j` are sums of `sin(phi_k - phi_j)`, `cos(phi_k - phi_j)` terms, each two products once
 /// expanded), and a double pendulum's explicit solution is the textbook's in `phi1 - phi2`.

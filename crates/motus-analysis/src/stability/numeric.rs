@@ -6,7 +6,7 @@
 //! The derivatives are taken symbolically, at rest (`q' = 0`), then evaluated in floating
 //! point at the point: an entry that is zero at rest for every state stays an exact 0 (the
 //! damping of a conservative system), the others are numbers. The class is read from the
-//! eigenvalues with the margin of the floating-point path of [`super::decide_at_values`]: an
+//! eigenvalues with the margin of the floating-point path (`off_the_axis`): an
 //! eigenvalue on or near the imaginary axis is not decided, except where the damping is
 //! exactly zero, when the roots are `±sqrt(μ)` for the eigenvalues `μ` of the stiffness, and
 //! distinct real `μ < 0` clear of 0 are small oscillations (case (a) of the table after
@@ -18,14 +18,10 @@ use motus_expr::{Expr, Symbol};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
-use super::{Class, Linearization, rounded, tidy};
+use super::{Class, Linearization, eigenvalue_margin, off_the_axis, rounded, tidy};
 use crate::AnalysisError;
 use crate::linear::jacobian;
 use crate::system::Ctx;
-
-/// Entries of the linearisation within this factor of the largest eigenvalue are not told
-/// from 0 (the root itself is known to about 1e-12; the decide path's margin).
-const MARGIN: f64 = 1e-6;
 
 /// The linearisation about `point` (every coordinate a number), or `None` when an entry
 /// cannot be evaluated there (a coordinate the point leaves free): the exact path decides.
@@ -91,17 +87,12 @@ pub(crate) fn linearize_numeric(
         }
     }
     let eigenvalues: Vec<Complex64> = jac.complex_eigenvalues().iter().copied().collect();
-    let scale = eigenvalues.iter().map(|z| z.norm()).fold(1.0f64, f64::max);
-    let margin = MARGIN * scale;
+    let margin = eigenvalue_margin(&eigenvalues);
     let undamped = pf.iter().all(|x| *x == 0.0);
-    let (class, frequencies) = if eigenvalues.iter().any(|z| z.re > margin) {
-        (Some(Class::Unstable), Vec::new())
-    } else if eigenvalues.iter().all(|z| z.re < -margin) {
-        (Some(Class::AsymptoticallyStable), Vec::new())
-    } else if undamped {
-        small_oscillations(&kf, margin * margin)
-    } else {
-        (None, Vec::new())
+    let (class, frequencies) = match off_the_axis(&eigenvalues, margin) {
+        Some(class) => (Some(class), Vec::new()),
+        None if undamped => small_oscillations(&kf, margin * margin),
+        None => (None, Vec::new()),
     };
     lin.notes.push(match class {
         Some(_) => "linearised numerically at the numeric equilibrium (floating point, the class clear of the imaginary axis)".to_owned(),

@@ -29,8 +29,8 @@ pub(super) struct Held {
 }
 
 /// A held switching site: its argument (`u` of `step(u)` and `sign(u)`; `a - b` of
-/// `min(a, b)`, `max(a, b)`, `a < b` and `a <= b`, 0 where `a == b`), watched for a change of sign, and the
-/// expression written, for messages.
+/// `min(a, b)`, `max(a, b)`, `a < b` and `a <= b`, 0 where `a == b`), watched for a change of
+/// sign, and the expression written, for messages.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Switch {
     pub argument: Value,

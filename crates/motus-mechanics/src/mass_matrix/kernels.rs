@@ -125,6 +125,18 @@ pub(super) fn common_factors_out(pieces: Vec<Expr>) -> Expr {
     Expr::mul(product)
 }
 
+/// `e` factored, or by the whole simplifier when the factored form is still a sum (a small
+/// piece of `M` or `f`: most are one or two terms, and the factoring alone writes those).
+pub(super) fn factored_or_simplified(
+    nz: &mut Normalizer<'_>,
+    e: &Expr,
+    factored: &dyn Fn(&mut Normalizer<'_>, &Expr) -> Expr,
+    simplified: &dyn Fn(&mut Normalizer<'_>, &Expr) -> Expr,
+) -> Expr {
+    let f = factored(nz, e);
+    if matches!(f.kind(), Kind::Add(_)) { simplified(nz, e) } else { f }
+}
+
 /// An entry of `M` (a normal form): written against the angle of `angles` with the last name
 /// when it names two or more (`cos(phi1 - phi3)`, `cos(phi10 - phi3)`: the difference that
 /// prints first, as the e-graph chose it), then `factored`; the full `simplified` only when
@@ -136,10 +148,7 @@ pub(super) fn matrix_entry(
     factored: &dyn Fn(&mut Normalizer<'_>, &Expr) -> Expr,
     simplified: &dyn Fn(&mut Normalizer<'_>, &Expr) -> Expr,
 ) -> Expr {
-    let write = |nz: &mut Normalizer<'_>, x: &Expr| {
-        let f = factored(nz, x);
-        if matches!(f.kind(), Kind::Add(_)) { simplified(nz, x) } else { f }
-    };
+    let write = |nz: &mut Normalizer<'_>, x: &Expr| factored_or_simplified(nz, x, factored, simplified);
     let symbols = e.symbols();
     let named: Vec<Symbol> = angles.iter().copied().filter(|a| symbols.binary_search(a).is_ok()).collect();
     match named.iter().max_by(|a, b| a.name().cmp(b.name())) {

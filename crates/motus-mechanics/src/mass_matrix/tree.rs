@@ -27,7 +27,7 @@ use std::collections::HashMap;
 
 use motus_expr::{BigRational, Expr, Kind, Normalizer, Symbol, TimeDerivative};
 
-use super::kernels::{common_factors_out, matrix_entry};
+use super::kernels::{common_factors_out, factored_or_simplified, matrix_entry};
 use crate::MechanicsError;
 use crate::dynamics::{DeriveError, Problem, fixed_values, particle_loads};
 use crate::kinematics::{Coordinate, Kinematics, own_motion};
@@ -160,10 +160,7 @@ pub(super) fn tree_form(
         .collect();
     // a small piece against its row's link: factored, the whole simplifier only for a sum
     let write = |nz: &mut Normalizer<'_>, e: &Expr, reference: Option<Symbol>| {
-        let small = |nz: &mut Normalizer<'_>, x: &Expr| {
-            let f = factored(nz, x);
-            if matches!(f.kind(), Kind::Add(_)) { simplified(nz, x) } else { f }
-        };
+        let small = |nz: &mut Normalizer<'_>, x: &Expr| factored_or_simplified(nz, x, factored, simplified);
         match reference {
             Some(r) => written_relative_to(nz, e, r, &angles, &small),
             None => small(nz, e),
