@@ -2,9 +2,13 @@
 //!
 //! - `mass_matrix_and_forcing(t, y, p, out)`: `out = [M row-major (n*n)…, f (n)…]` (with its
 //!   `_prelude` / `_cached` parts, as every exported tape);
-//! - `solve_mass_matrix(m, f)`: `M x = f` in place by LU with partial pivoting (`m` becomes
-//!   its factors, `f` becomes `x`); 0, or 1 + the column without a pivot (a pivot at most
-//!   1e-13 times the largest entry of `M`): singular;
+//! - `solve_mass_matrix(m, f)`: `M x = f` in place (`f` becomes `x`); 0, or 1 + the column
+//!   without a pivot (a pivot at most 1e-13 times the largest entry of `M`): singular. By LU
+//!   with partial pivoting (`m` becomes its factors); for a symmetric `M` (the mass matrix of a
+//!   kinetic energy: `MassMatrixSystem::is_symmetric`) by `M = L D Lᵀ` without pivoting into a
+//!   stack buffer, about half the work, `m` left as it is so that LU can decide where a pivot
+//!   is not above 1e-13 times the largest diagonal entry (not positive definite, or singular),
+//!   as `motus simulate` does;
 //! - `rhs(t, y, p, dy)`: `dy = [q1', q1'', …]`, the two above on a stack buffer; the same
 //!   status (on a singular `M`, `dy` is not written);
 //! - `reactions(t, yq, p, out)` when there are reactions, over `yq = [y…, q''…]`.
@@ -18,16 +22,18 @@ use motus_compile::MassMatrixSystem;
 use motus_expr::print::escape::visible;
 use motus_model::motus_mechanics::MassMatrixForm;
 
-/// The C helpers for `n` coordinates, named by `target`.
-fn c_helpers(n: usize, target: &Target) -> String {
+/// The C helpers for `n` coordinates, named by `target`: the LU solve, for a `symmetric` `M`
+/// the LDLᵀ solve in front of it, and the right-hand side.
+fn c_helpers(n: usize, target: &Target, symmetric: bool) -> String {
     let (solve, mmf, rhs) =
         (target.name("solve_mass_matrix"), target.name("mass_matrix_and_forcing"), target.name("rhs"));
-    format!(
+    let lu = if symmetric { target.name("solve_mass_matrix_lu") } else { solve.clone() };
+    let mut text = format!(
         r#"
 /* M x = f in place (M row-major {n}x{n}, overwritten by its LU factors; f becomes x), by LU
    with partial pivoting. Returns 0, or 1 + the column without a pivot (|pivot| <= 1e-13 *
    max |M_ij|): M is singular there. */
-static int {solve}(double *m, double *f) {{
+static int {lu}(double *m, double *f) {{
   const int n = {n};
   double scale = 0.0;
   for (int i = 0; i < n * n; i++) scale = fmax(scale, fabs(m[i]));
@@ -57,6 +63,52 @@ static int {solve}(double *m, double *f) {{
   return 0;
 }}
 
+"#
+    );
+    if symmetric {
+        text.push_str(&format!(
+            r#"
+/* M x = f in place for a symmetric M (row-major {n}x{n}; its diagonal and upper triangle
+   read), by M = L D L^T without pivoting into buffers on the stack, M left as it is: where a
+   pivot is not above 1e-13 * max |M_ii| (M not positive definite at this state, or singular,
+   or not finite), {lu} decides on the same M. The status of {lu}. */
+static int {solve}(double *m, double *f) {{
+  const int n = {n};
+  double l[{nn}], d[{n1}], w[{n1}]; /* L below its unit diagonal, D, and L_jk D_k of row j (at
+     least 1: C has no empty arrays) */
+  double scale = 0.0;
+  for (int i = 0; i < n; i++) scale = fmax(scale, fabs(m[i * n + i]));
+  const double tolerance = 1e-13 * scale;
+  for (int j = 0; j < n; j++) {{
+    double pivot = m[j * n + j];
+    for (int k = 0; k < j; k++) {{ w[k] = l[j * n + k] * d[k]; pivot -= l[j * n + k] * w[k]; }}
+    if (!(pivot > tolerance) || !isfinite(tolerance)) return {lu}(m, f);
+    d[j] = pivot;
+    for (int i = j + 1; i < n; i++) {{
+      double s = m[j * n + i];
+      for (int k = 0; k < j; k++) s -= l[i * n + k] * w[k];
+      l[i * n + j] = s / pivot;
+    }}
+  }}
+  for (int i = 0; i < n; i++) {{
+    double s = f[i];
+    for (int k = 0; k < i; k++) s -= l[i * n + k] * f[k];
+    f[i] = s;
+  }}
+  for (int i = n - 1; i >= 0; i--) {{
+    double s = f[i] / d[i];
+    for (int k = i + 1; k < n; k++) s -= l[k * n + i] * f[k];
+    f[i] = s;
+  }}
+  return 0;
+}}
+"#,
+            nn = (n * n).max(1),
+            n1 = n.max(1)
+        ));
+    }
+    text.push_str(&format!(
+        r#"
 /* dy = [q1', q1'', ...] with q'' solving M q'' = f; the status of {solve} (dy is
    not written when M is singular). */
 int {rhs}(double t, const double *y, const double *p, double *dy) {{
@@ -70,19 +122,22 @@ int {rhs}(double t, const double *y, const double *p, double *dy) {{
 "#,
         nn = n * n,
         buf_len = (n * n + n).max(1)
-    )
+    ));
+    text
 }
 
-/// The Rust helpers for `n` coordinates, named by `target`.
-fn rust_helpers(n: usize, target: &Target) -> String {
+/// The Rust helpers for `n` coordinates, named by `target`, as the C ones.
+fn rust_helpers(n: usize, target: &Target, symmetric: bool) -> String {
     let (solve, mmf, rhs) =
         (target.name("solve_mass_matrix"), target.name("mass_matrix_and_forcing"), target.name("rhs"));
-    format!(
+    let (lu, visibility) =
+        if symmetric { (target.name("solve_mass_matrix_lu"), "") } else { (solve.clone(), "pub ") };
+    let mut text = format!(
         r#"
 /// `M x = f` in place (`m` row-major {n}x{n}, overwritten by its LU factors; `f` becomes `x`),
 /// by LU with partial pivoting: `Err(column)` where no pivot exceeds 1e-13 times the largest
 /// entry of `M` (singular).
-pub fn {solve}(m: &mut [f64], f: &mut [f64]) -> Result<(), usize> {{
+{visibility}fn {lu}(m: &mut [f64], f: &mut [f64]) -> Result<(), usize> {{
     let n = {n};
     let scale = m.iter().fold(0.0f64, |a, x| a.max(x.abs()));
     for k in 0..n {{
@@ -122,6 +177,61 @@ pub fn {solve}(m: &mut [f64], f: &mut [f64]) -> Result<(), usize> {{
     Ok(())
 }}
 
+"#
+    );
+    if symmetric {
+        text.push_str(&format!(
+            r#"
+/// `M x = f` in place for a symmetric `M` (`m` row-major {n}x{n}; its diagonal and upper
+/// triangle read), by `M = L D Lᵀ` without pivoting into buffers on the stack, `m` left as it
+/// is: where a pivot is not above 1e-13 times the largest diagonal entry (`M` not positive
+/// definite at this state, or singular, or not finite), `{lu}` decides on the same `M`.
+pub fn {solve}(m: &mut [f64], f: &mut [f64]) -> Result<(), usize> {{
+    let n = {n};
+    // L below its unit diagonal, D, and L_jk D_k of row j
+    let (mut l, mut d, mut w) = ([0.0f64; {nn}], [0.0f64; {n}], [0.0f64; {n}]);
+    let scale = (0..n).fold(0.0f64, |a, i| a.max(m[i * n + i].abs()));
+    let tolerance = 1e-13 * scale;
+    for j in 0..n {{
+        let mut pivot = m[j * n + j];
+        for k in 0..j {{
+            w[k] = l[j * n + k] * d[k];
+            pivot -= l[j * n + k] * w[k];
+        }}
+        if !(pivot > tolerance) || !tolerance.is_finite() {{
+            return {lu}(m, f);
+        }}
+        d[j] = pivot;
+        for i in j + 1..n {{
+            let mut s = m[j * n + i];
+            for k in 0..j {{
+                s -= l[i * n + k] * w[k];
+            }}
+            l[i * n + j] = s / pivot;
+        }}
+    }}
+    for i in 0..n {{
+        let mut s = f[i];
+        for k in 0..i {{
+            s -= l[i * n + k] * f[k];
+        }}
+        f[i] = s;
+    }}
+    for i in (0..n).rev() {{
+        let mut s = f[i] / d[i];
+        for k in i + 1..n {{
+            s -= l[k * n + i] * f[k];
+        }}
+        f[i] = s;
+    }}
+    Ok(())
+}}
+"#,
+            nn = n * n
+        ));
+    }
+    text.push_str(&format!(
+        r#"
 /// `dy = [q1', q1'', …]` with `q''` solving `M q'' = f`; `Err(column)` where `M` is singular
 /// (`dy` not written).
 pub fn {rhs}(t: f64, y: &[f64], p: &[f64], dy: &mut [f64]) -> Result<(), usize> {{
@@ -138,7 +248,8 @@ pub fn {rhs}(t: f64, y: &[f64], p: &[f64], dy: &mut [f64]) -> Result<(), usize> 
 "#,
         nn = n * n,
         len = n * n + n
-    )
+    ));
+    text
 }
 
 /// The functions a `jacobian` calls and its own name, as `target` prefixes them: the solve, the
@@ -266,13 +377,13 @@ pub fn source(
         cache_len: system.tape().prelude().len().max(1),
     });
     if target.c {
-        g.body.push_str(&c_helpers(n, target));
+        g.body.push_str(&c_helpers(n, target, system.is_symmetric()));
         g.prototypes.push(format!(
             "int {}(double t, const double *y, const double *p, double *dy)",
             target.name("rhs")
         ));
     } else {
-        g.body.push_str(&rust_helpers(n, target));
+        g.body.push_str(&rust_helpers(n, target, system.is_symmetric()));
     }
     if !reactions.is_empty() {
         g.body.push('\n');
