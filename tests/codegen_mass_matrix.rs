@@ -180,6 +180,7 @@ fn the_exported_symmetric_solve_hands_what_ldlt_cannot_solve_to_lu() {
     let dir = TempDir::new("codegen-mm", "fallback");
     let (code, c_src, err) = motus(&["codegen", MODEL, "--form", "mass-matrix", "--lang", "c"]);
     assert_eq!((code, err.as_str()), (0, ""));
+    assert!(c_src.contains("static int solve_mass_matrix_lu(double *m, double *f)"), "LDLᵀ in front of LU");
     let c_main = format!(
         "{c_src}\n#include <stdio.h>\n#include <stdlib.h>\nint main(int argc, char **argv) {{\n  \
          double m[4], f[2];\n  (void)argc;\n  for (int i = 0; i < 4; i++) m[i] = strtod(argv[i + 1], 0);\n  \
@@ -189,6 +190,10 @@ fn the_exported_symmetric_solve_hands_what_ldlt_cannot_solve_to_lu() {
     let c_exe = compile_c(&dir, "fallback", &c_main);
     let (code, rust_src, err) = motus(&["codegen", MODEL, "--form", "mass-matrix", "--lang", "rust"]);
     assert_eq!((code, err.as_str()), (0, ""));
+    assert!(
+        rust_src.contains("fn solve_mass_matrix_lu(m: &mut [f64], f: &mut [f64])"),
+        "LDLᵀ in front of LU"
+    );
     let rust_main = format!(
         "{rust_src}\nfn main() {{\n    let a: Vec<f64> = std::env::args().skip(1).map(|a| a.parse().unwrap()).collect();\n    \
          let (mut m, mut f) = ([a[0], a[1], a[2], a[3]], [a[4], a[5]]);\n    \

@@ -18,7 +18,7 @@
 
 use std::cell::{Cell, RefCell};
 
-use motus_expr::{Assumptions, Expr, Normalizer, Symbol};
+use motus_expr::{Expr, Symbol};
 use motus_mechanics::{MassMatrixForm, Reaction};
 
 use crate::CompileError;
@@ -27,6 +27,7 @@ use crate::lower::{TapeBuilder, Value};
 use crate::tape::{Inputs, Tape};
 
 mod solve;
+mod symmetry;
 
 pub use solve::{NotPositiveDefinite, ldlt_solve_in_place, lu_solve_in_place};
 
@@ -160,7 +161,7 @@ impl MassMatrixSystem {
                 extended: vec![0.0; extended.len()],
             }),
             singular: Cell::new(None),
-            symmetric: is_symmetric(mass_matrix),
+            symmetric: symmetry::is_symmetric(mass_matrix),
         })
     }
 
@@ -336,22 +337,4 @@ pub fn solve_mass_matrix(
     }
     let (m, f) = m_f.split_at_mut(n * n);
     lu_solve_in_place(n, m, f, perm, t)
-}
-
-/// Entries above this operation count are compared as expressions only (their normal forms
-/// would cost more than the solve they might save).
-const SYMMETRY_NORMAL_FORM_LIMIT: usize = 200;
-
-/// Whether `M` is symmetric: each entry below the diagonal the same expression as its mirror,
-/// or (both short) the same normal form.
-fn is_symmetric(mass_matrix: &[Vec<Expr>]) -> bool {
-    let assumptions = Assumptions::default();
-    let mut nz = Normalizer::new(&assumptions);
-    let mut same = |a: &Expr, b: &Expr| {
-        a == b
-            || (a.operation_count() <= SYMMETRY_NORMAL_FORM_LIMIT
-                && b.operation_count() <= SYMMETRY_NORMAL_FORM_LIMIT
-                && nz.normalize(a) == nz.normalize(b))
-    };
-    mass_matrix.iter().enumerate().all(|(i, row)| (0..i).all(|j| same(&row[j], &mass_matrix[j][i])))
 }
