@@ -11,6 +11,7 @@ use motus_compile::MassMatrixSystem;
 mod common;
 use common::motus;
 use common::temp_dir::TempDir;
+use common::xorshift::XorShift;
 #[path = "common/n_link.rs"]
 mod n_link;
 
@@ -130,13 +131,8 @@ fn exported_c_of_the_n_link_pendulum_solves_by_ldlt_as_its_hand_mechanics() {
             ny = 2 * n
         );
         let exe = compile_c(&dir, &format!("n{n}"), &main);
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64 ^ n as u64;
-        let mut uniform = |lo: f64, hi: f64| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            lo + (hi - lo) * (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = XorShift::new(0x9e37_79b9_7f4a_7c15u64 ^ n as u64);
+        let mut uniform = |lo: f64, hi: f64| rng.uniform(lo, hi);
         for _ in 0..6 {
             let (phi, rate): (Vec<f64>, Vec<f64>) =
                 (0..n).map(|_| (uniform(-3.0, 3.0), uniform(-2.0, 2.0))).unzip();

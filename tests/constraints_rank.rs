@@ -107,13 +107,8 @@ fn the_slider_with_a_mass_for_both_particles_derives_the_hand_equations() {
     let form = derive_model_mass_matrix(&model).expect("regular: derives");
     assert_eq!(form.free_coordinates, vec![Symbol::new("x1"), Symbol::new("x2")]);
     let mut compared = 0;
-    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-    let mut next = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        0.5 + 1.5 * ((seed >> 11) as f64 / (1u64 << 53) as f64)
-    };
+    let mut rng = common::xorshift::XorShift::new(0x2545_f491_4f6c_dd1d_u64);
+    let mut next = move || 0.5 + 1.5 * rng.unit();
     for _ in 0..10 {
         let (m1, m2, g, x1, x2, v1, v2) = (next(), next(), next(), next(), next(), next(), next());
         let values =

@@ -268,13 +268,8 @@ fn pendulum_in_three_coordinate_systems() {
     let car = derive("pendulum-cartesian.toml", &["m", "g", "l"]);
     let close =
         |a: f64, b: f64, what: &str| assert!((a - b).abs() <= 1e-9 * a.abs().max(1.0), "{what}: {a} vs {b}");
-    let mut seed = 0x2545_f491_4f6c_dd1du64;
-    let mut uniform = |lo: f64, hi: f64| {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        lo + (hi - lo) * (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = common::xorshift::XorShift::new(0x2545_f491_4f6c_dd1du64);
+    let mut uniform = |lo: f64, hi: f64| rng.uniform(lo, hi);
     for _ in 0..50 {
         let (phi, rate, g, l, m) = (
             uniform(-1.5, 1.5),

@@ -7,6 +7,8 @@
 use motus::expr::{Expr, Symbol};
 use motus::model::{derive_model, load, parse_model};
 
+mod common;
+
 /// The double pendulum of examples/double-pendulum.toml, with B in Cartesian
 /// coordinates about A and the second rod a constraint of multiplier `lambda2`.
 const IMPLICIT: &str = r#"
@@ -53,13 +55,8 @@ fn a_rod_written_as_a_constraint_about_another_bob_pulls_both() {
         eom.reactions.iter().find(|x| x.name.to_string() == r).expect(r).expr.clone()
     };
     let parameters = [("m1", 1.0), ("m2", 0.5), ("l1", 1.0), ("l2", 0.7), ("g", 9.81)];
-    let mut seed = 0x2545f4914f6cdd1du64;
-    let mut unit = || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = common::xorshift::XorShift::new(0x2545f4914f6cdd1du64);
+    let mut unit = || rng.unit();
     let mut compared = 0;
     for _ in 0..40 {
         let (phi1, phi2) = (6.0 * unit() - 3.0, 6.0 * unit() - 3.0);

@@ -5,6 +5,7 @@
 
 pub mod solver_counts;
 pub mod temp_dir;
+pub mod xorshift;
 
 use motus::expr::{Assumptions, Expr, Symbol, parse};
 
