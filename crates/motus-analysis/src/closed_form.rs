@@ -273,6 +273,9 @@ fn basis_expr(cl: &Cluster, f: &BasisFn, t: &Expr) -> Expr {
 
 struct Group {
     coords: Vec<usize>,
+    /// The roots of the characteristic polynomial (what is reported), before the forcing's
+    /// exponents are merged in.
+    characteristic: Vec<Cluster>,
     clusters: Vec<Cluster>,
     coefficients: Vec<Vec<NormalForm>>,
 }
@@ -293,6 +296,7 @@ fn solve_group(
     };
     let pair = undamped_pair_discriminant(&lin.p, &lin.k, comp);
     let mut clusters = root_clusters(ctx, &c, pair.as_ref(), cond)?;
+    let characteristic = clusters.clone();
     for &i in comp {
         let fc = forcing_clusters(ctx, &lin.h[i], t).ok_or_else(|| Unavailable::Forcing {
             coordinate: sys.coordinates[i],
@@ -371,7 +375,7 @@ fn solve_group(
     let sol = solve_unique(&mut ctx.norm, &ctx.sys.assumptions, rows, rhs, unknowns)
         .ok_or(Unavailable::Unverified)?;
     let coefficients = (0..n).map(|ii| sol[ii * nb..(ii + 1) * nb].to_vec()).collect();
-    Ok(Group { coords: comp.to_vec(), clusters, coefficients })
+    Ok(Group { coords: comp.to_vec(), characteristic, clusters, coefficients })
 }
 
 /// The readable solution of one coordinate: `sum over clusters e^(a t) (sum_j t^j (A cos + B sin))`.
@@ -447,15 +451,8 @@ fn solve_once(sys: &System) -> Result<ClosedForm, Failure> {
     let mut roots = Vec::new();
     for comp in components(&lin.p, &lin.k) {
         let group = solve_group(&mut ctx, &lin, &comp, &mut cond)?;
-        let mut char_clusters = group.clusters.clone();
         // report the characteristic roots only (not the forcing's exponents)
-        let c = characteristic(&mut ctx, &lin.p, &lin.k, &comp).ok_or(Unavailable::NotLinear)?;
-        let mut scratch = Condition::default();
-        let pair = undamped_pair_discriminant(&lin.p, &lin.k, &comp);
-        if let Ok(cl) = root_clusters(&mut ctx, &c, pair.as_ref(), &mut scratch) {
-            char_clusters = cl;
-        }
-        for r in roots_of(&char_clusters) {
+        for r in roots_of(&group.characteristic) {
             match roots
                 .iter_mut()
                 .find(|x: &&mut Root| ctx.equivalent(&x.re, &r.re) && ctx.equivalent(&x.im, &r.im))
