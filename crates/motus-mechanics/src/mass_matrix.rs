@@ -31,6 +31,7 @@ mod kernels;
 mod projection;
 mod rank;
 mod tree;
+mod turning;
 
 /// `M` and `f` row by row, and the reactions' values.
 type MatrixAndReactions = (Vec<(Vec<NormalForm>, NormalForm)>, Vec<NormalForm>);

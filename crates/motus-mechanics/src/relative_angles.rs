@@ -67,7 +67,7 @@ fn linear_in(e: &Expr, a: Symbol) -> bool {
 
 /// The symbol that stands for `angle - reference` while a value is simplified: a name no model
 /// can declare (model names are identifiers), printed as the difference it stands for.
-fn difference_symbol(angle: Symbol, reference: Symbol) -> Symbol {
+pub(crate) fn difference_symbol(angle: Symbol, reference: Symbol) -> Symbol {
     Symbol::new(&format!("({} - {})", angle.name(), reference.name()))
 }
 

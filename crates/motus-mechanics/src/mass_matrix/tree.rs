@@ -28,6 +28,7 @@ use std::collections::HashMap;
 use motus_expr::{BigRational, Expr, Kind, Normalizer, Symbol, TimeDerivative};
 
 use super::kernels::{common_factors_out, factored_or_simplified, matrix_entry};
+use super::turning::{OnTurnedBasis, Turned, basis_angle, on_turned_basis, turned_dot};
 use crate::MechanicsError;
 use crate::dynamics::{DeriveError, Problem, fixed_values, particle_loads};
 use crate::kinematics::{Coordinate, Kinematics, own_motion};
@@ -111,6 +112,23 @@ pub(super) fn tree_form(
         own_velocity.push(v);
         own_acceleration.push(a.map(|c| nz.normal_expr(c)));
     }
+    // every basis turned about `k` by one angle (planar chains, a cart): the pieces from the
+    // vectors on their own bases, in the angle differences (turning.rs); otherwise on `i, j, k`
+    let angles: Vec<Symbol> = particles
+        .iter()
+        .filter_map(|p| match (p.placement.system, p.placement.coordinates.get(1)) {
+            (SystemKind::Cylindrical, Some((phi, Coordinate::Free))) => Some(*phi),
+            _ => None,
+        })
+        .collect();
+    let turned_accelerations: Option<Vec<OnTurnedBasis>> = particles
+        .iter()
+        .zip(&own_acceleration)
+        .map(|(p, a)| {
+            let t = on_turned_basis(nz, a, basis_angle(&p.placement)?);
+            (!t.names_an_angle(&angles)).then_some(t)
+        })
+        .collect();
     let td = TimeDerivative { time: problem.time, coordinates: free };
     let mut fixed: Vec<(Symbol, Expr)> = Vec::new();
     for p in particles {
@@ -151,13 +169,6 @@ pub(super) fn tree_form(
     let at_rest_in_accelerations = |nz: &mut Normalizer<'_>, e: &Expr| {
         nz.normal_expr(&accelerations.iter().fold(e.clone(), |e, a| e.subs(*a, &Expr::zero())))
     };
-    let angles: Vec<Symbol> = particles
-        .iter()
-        .filter_map(|p| match (p.placement.system, p.placement.coordinates.get(1)) {
-            (SystemKind::Cylindrical, Some((phi, Coordinate::Free))) => Some(*phi),
-            _ => None,
-        })
-        .collect();
     // a small piece against its row's link: factored, the whole simplifier only for a sum
     let write = |nz: &mut Normalizer<'_>, e: &Expr, reference: Option<Symbol>| {
         let small = |nz: &mut Normalizer<'_>, x: &Expr| factored_or_simplified(nz, x, factored, simplified);
@@ -165,6 +176,12 @@ pub(super) fn tree_form(
             Some(r) => written_relative_to(nz, e, r, &angles, &small),
             None => small(nz, e),
         }
+    };
+    // a piece: written against its row's link already (turned), or by shifting its angles
+    let small = |nz: &mut Normalizer<'_>, x: &Expr| factored_or_simplified(nz, x, factored, simplified);
+    let write_piece = |nz: &mut Normalizer<'_>, piece: &Piece, reference: Option<Symbol>| match piece {
+        Piece::Turned(t) => t.written(nz, &small),
+        Piece::OnAxes(e) => write(nz, e, reference),
     };
     let owner_of =
         |q: Symbol| particles.iter().position(|p| p.placement.coordinates.iter().any(|(c, _)| *c == q));
@@ -218,12 +235,27 @@ pub(super) fn tree_form(
                 return Ok(None);
             }
             // w_u . a~_b for the particles b above and below a, with their mass
-            let mut inertia: Vec<(usize, usize, Expr)> = Vec::new();
+            let turned_w = turned_accelerations.as_ref().and_then(|_| {
+                let t = on_turned_basis(nz, &w, basis_angle(&p.placement)?);
+                (!t.names_an_angle(&angles)).then_some(t)
+            });
+            let mut inertia: Vec<(usize, usize, Piece)> = Vec::new();
             let below = at_or_below[a].iter().filter(|b| **b != a);
             for &b in at_or_above[a].iter().chain(below) {
                 let lower = if at_or_above[a].contains(&b) { a } else { b };
-                let d = nz.normal_expr(&w.dot(&own_acceleration[b]));
-                if !d.is_zero() {
+                let d = match (&turned_w, &turned_accelerations) {
+                    (Some(tw), Some(ta)) => {
+                        let t = turned_dot(nz, tw, &ta[b], azimuth);
+                        debug_assert_eq!(
+                            nz.normal_expr(&t.in_angles()),
+                            nz.normal_expr(&w.dot(&own_acceleration[b])),
+                            "the turned piece w . a~_{b} is the dot product on i, j, k"
+                        );
+                        Piece::Turned(t)
+                    }
+                    _ => Piece::OnAxes(nz.normal_expr(&w.dot(&own_acceleration[b]))),
+                };
+                if !d.form().is_zero() {
                     inertia.push((lower, b, d));
                 }
             }
@@ -237,13 +269,30 @@ pub(super) fn tree_form(
                     let entry = match inertia.iter().find(|(_, c, _)| *c == b) {
                         None => Expr::zero(),
                         Some((lower, _, d)) => {
-                            let inner = nz.normal_expr(&d.diff(*acc).map_err(diff_err)?);
+                            // a turned entry against the angle with the last name (matrix_entry's)
+                            let d = match (d, &turned_w, &turned_accelerations) {
+                                (Piece::Turned(t), Some(tw), Some(ta)) => {
+                                    let reference = entry_reference(tw.angle, ta[b].angle);
+                                    if reference == azimuth {
+                                        Piece::Turned(t.clone())
+                                    } else {
+                                        Piece::Turned(turned_dot(nz, tw, &ta[b], reference))
+                                    }
+                                }
+                                (d, _, _) => d.clone(),
+                            };
+                            let inner = nz.normal_expr(&d.form().diff(*acc).map_err(diff_err)?);
                             if inner.is_zero() {
                                 Expr::zero()
                             } else if let Some(e) = entries.get(&(*lower, inner.clone())) {
                                 e.clone()
                             } else {
-                                let written = matrix_entry(nz, &inner, &angles, factored, simplified);
+                                let written = match &d {
+                                    Piece::Turned(t) => t.with_form(inner.clone()).written(nz, &small),
+                                    Piece::OnAxes(_) => {
+                                        matrix_entry(nz, &inner, &angles, factored, simplified)
+                                    }
+                                };
                                 let e = times(&mass_below[*lower], written);
                                 entries.insert((*lower, inner), e.clone());
                                 e
@@ -262,9 +311,9 @@ pub(super) fn tree_form(
                     pieces.loose.push(write(nz, &rest, azimuth));
                 }
                 for (lower, _, d) in &inertia {
-                    let d0 = at_rest_in_accelerations(nz, &-d.clone());
-                    if !d0.is_zero() {
-                        let x = write(nz, &d0, azimuth);
+                    let d0 = d.with_form(at_rest_in_accelerations(nz, &-d.form().clone()));
+                    if !d0.form().is_zero() {
+                        let x = write_piece(nz, &d0, azimuth);
                         pieces.push(*lower, x);
                     }
                 }
@@ -291,8 +340,8 @@ pub(super) fn tree_form(
                         pieces.loose.push(write(nz, &x, azimuth));
                     }
                     for (lower, _, d) in &inertia {
-                        let x = nz.normal_expr(&(scale.clone() * d.clone()));
-                        let x = write(nz, &x, azimuth);
+                        let x = d.with_form(nz.normal_expr(&(scale.clone() * d.form().clone())));
+                        let x = write_piece(nz, &x, azimuth);
                         pieces.push(*lower, x);
                     }
                     reaction_values[*k] = Some(pieces.joined(nz, &mass_below, &mass_below_normal));
@@ -306,6 +355,41 @@ pub(super) fn tree_form(
         return Ok(None);
     }
     Ok(Some(TreeForm { mass_matrix, forcing, reactions }))
+}
+
+/// A piece `w_u . a~_b`: a normal form in its row's angle difference (turning.rs), or on
+/// `i, j, k` (written by shifting its angles).
+#[derive(Clone)]
+enum Piece {
+    Turned(Turned),
+    OnAxes(Expr),
+}
+
+impl Piece {
+    fn form(&self) -> &Expr {
+        match self {
+            Piece::Turned(t) => &t.form,
+            Piece::OnAxes(e) => e,
+        }
+    }
+
+    /// Another normal form in the same angles (the same difference when turned).
+    fn with_form(&self, form: Expr) -> Piece {
+        match self {
+            Piece::Turned(t) => Piece::Turned(t.with_form(form)),
+            Piece::OnAxes(_) => Piece::OnAxes(form),
+        }
+    }
+}
+
+/// The angle an entry of `M` between bases turned by `a` and `b` is written against: the one
+/// with the last name when both are turned by different angles (`cos(phi1 - phi3)`,
+/// `cos(phi10 - phi3)`, as [`matrix_entry`] chooses), else none.
+fn entry_reference(a: Option<Symbol>, b: Option<Symbol>) -> Option<Symbol> {
+    match (a, b) {
+        (Some(a), Some(b)) if a != b => Some(if b.name() > a.name() { b } else { a }),
+        _ => None,
+    }
 }
 
 /// Whether `e` names one of `reactions` or `others`.

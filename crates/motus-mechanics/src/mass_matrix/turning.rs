@@ -1,0 +1,133 @@
+//! Vectors on bases turned about one common axis, and their dot products written directly
+//! against a link's angle (tree.rs's pieces, never expanded).
+//!
+//! A Cartesian particle's basis is `i, j, k`; a cylindrical particle's with a free `phi` is
+//! `i, j, k` turned about `k` by `phi`. With both vectors on their own bases, the dot product
+//! of a vector on the basis turned by `alpha` with one on the basis turned by `beta` is
+//! `u^T R(beta - alpha) v`, `R(t)` the rotation by `t` about the third axis: it names the two
+//! angles only as `cos(beta - alpha)` and `sin(beta - alpha)`. Written with the difference a
+//! symbol `D` of its own (relative_angles.rs's), that is already the normal form that
+//! `written_relative_to` reaches by substituting `beta = alpha + D` into the expanded product
+//! and reducing `cos^2 = 1 - sin^2` back (the normal form is canonical): the same piece,
+//! without the expansion (the n-link pendulum's `l_a l_b (phi_b'' cos D - phi_b'^2 sin D)`).
+
+use motus_expr::{Expr, Normalizer, Symbol};
+
+use crate::kinematics::{Coordinate, Placement};
+use crate::relative_angles::difference_symbol;
+use crate::system::SystemKind;
+use crate::vector::Vector;
+
+/// A vector by its components (normal forms) on its particle's own basis, that basis `i, j, k`
+/// turned about `k` by `angle` (not turned: `None`).
+#[derive(Clone, Debug)]
+pub(super) struct OnTurnedBasis {
+    pub angle: Option<Symbol>,
+    pub components: [Expr; 3],
+}
+
+/// A dot product as a normal form in one angle difference `D` (a symbol), and what `D` stands
+/// for (`(D, beta - alpha)`), or in the angles themselves (`None`).
+#[derive(Clone, Debug)]
+pub(super) struct Turned {
+    pub form: Expr,
+    pub difference: Option<(Symbol, Expr)>,
+}
+
+/// The angle `placement`'s basis is turned by about `k`: `Some(None)` for Cartesian (`i, j, k`),
+/// `Some(Some(phi))` for cylindrical with a free `phi`, `None` for any other basis.
+pub(super) fn basis_angle(placement: &Placement) -> Option<Option<Symbol>> {
+    match (placement.system, placement.coordinates.get(1)) {
+        (SystemKind::Cartesian, _) => Some(None),
+        (SystemKind::Cylindrical, Some((phi, Coordinate::Free))) => Some(Some(*phi)),
+        _ => None,
+    }
+}
+
+/// `v` (on `i, j, k`) on the basis turned by `angle`, each component a normal form.
+pub(super) fn on_turned_basis(nz: &mut Normalizer<'_>, v: &Vector, angle: Option<Symbol>) -> OnTurnedBasis {
+    let components = match angle {
+        None => v.0.clone().map(|c| nz.normal_expr(&c)),
+        Some(phi) => {
+            let (c, s) = (Expr::cos(Expr::sym(phi)), Expr::sin(Expr::sym(phi)));
+            let e_r = Vector::new(c.clone(), s.clone(), Expr::zero());
+            let e_phi = Vector::new(-s, c, Expr::zero());
+            [nz.normal_expr(&v.dot(&e_r)), nz.normal_expr(&v.dot(&e_phi)), nz.normal_expr(&v.0[2])]
+        }
+    };
+    OnTurnedBasis { angle, components }
+}
+
+impl OnTurnedBasis {
+    /// Whether a component names one of `angles` (then the dot product is not in the angle
+    /// difference alone).
+    pub fn names_an_angle(&self, angles: &[Symbol]) -> bool {
+        self.components.iter().any(|c| angles.iter().any(|a| c.contains(*a)))
+    }
+}
+
+/// `u . v` as a normal form written against `reference` (see the module's comment): in
+/// `D = beta - reference` when `u`'s angle is the reference, in `D = alpha - reference` when
+/// `v`'s is; in the angles themselves when only one basis is turned, or neither angle is the
+/// reference (then it is the expanded normal form).
+pub(super) fn turned_dot(
+    nz: &mut Normalizer<'_>,
+    u: &OnTurnedBasis,
+    v: &OnTurnedBasis,
+    reference: Option<Symbol>,
+) -> Turned {
+    // R(beta - alpha) as (cos, sin) of the angle between the bases
+    let (cos, sin, difference) = match (u.angle, v.angle) {
+        (a, b) if a == b => (Expr::one(), Expr::zero(), None),
+        (Some(a), Some(b)) if reference == Some(a) || reference == Some(b) => {
+            let (other, r) = if reference == Some(a) { (b, a) } else { (a, b) };
+            let d = difference_symbol(other, r);
+            let back = Expr::sym(other) - Expr::sym(r);
+            let (c, s) = (Expr::cos(Expr::sym(d)), Expr::sin(Expr::sym(d)));
+            // beta - alpha is D when the reference is alpha, -D when it is beta
+            (c, if r == a { s } else { -s }, Some((d, back)))
+        }
+        (a, b) => {
+            let angle = |x: Option<Symbol>| x.map_or_else(Expr::zero, Expr::sym);
+            let t = angle(b) - angle(a);
+            (Expr::cos(t.clone()), Expr::sin(t), None)
+        }
+    };
+    let [u1, u2, u3] = &u.components;
+    let [v1, v2, v3] = &v.components;
+    // u^T R v, R = [[cos, -sin, 0], [sin, cos, 0], [0, 0, 1]]
+    let product = Expr::add(vec![
+        cos * (u1.clone() * v1.clone() + u2.clone() * v2.clone()),
+        sin * (u2.clone() * v1.clone() - u1.clone() * v2.clone()),
+        u3.clone() * v3.clone(),
+    ]);
+    Turned { form: nz.normal_expr(&product), difference }
+}
+
+impl Turned {
+    /// The normal form with `D` written back (the same function as the dot product).
+    pub fn in_angles(&self) -> Expr {
+        match &self.difference {
+            Some((d, back)) => self.form.subs(*d, back),
+            None => self.form.clone(),
+        }
+    }
+
+    /// `f(form)` with `D` written back: `written_relative_to`'s last step.
+    pub fn written(
+        &self,
+        nz: &mut Normalizer<'_>,
+        write: &dyn Fn(&mut Normalizer<'_>, &Expr) -> Expr,
+    ) -> Expr {
+        let x = write(nz, &self.form);
+        match &self.difference {
+            Some((d, back)) => x.subs(*d, back),
+            None => x,
+        }
+    }
+
+    /// The same difference, another form (`f(form)`, a normal form in the same `D`).
+    pub fn with_form(&self, form: Expr) -> Turned {
+        Turned { form, difference: self.difference.clone() }
+    }
+}
