@@ -11,7 +11,7 @@
 //! and reducing `cos^2 = 1 - sin^2` back (the normal form is canonical): the same piece,
 //! without the expansion (the n-link pendulum's `l_a l_b (phi_b'' cos D - phi_b'^2 sin D)`).
 
-use motus_expr::{Expr, Normalizer, Symbol};
+use motus_expr::{Expr, NormalForm, Normalizer, Symbol};
 
 use crate::kinematics::{Coordinate, Placement};
 use crate::relative_angles::difference_symbol;
@@ -23,7 +23,7 @@ use crate::vector::Vector;
 #[derive(Clone, Debug)]
 pub(super) struct OnTurnedBasis {
     pub angle: Option<Symbol>,
-    pub components: [Expr; 3],
+    pub components: [NormalForm; 3],
 }
 
 /// A dot product as a normal form in one angle difference `D` (a symbol), and what `D` stands
@@ -47,12 +47,12 @@ pub(super) fn basis_angle(placement: &Placement) -> Option<Option<Symbol>> {
 /// `v` (on `i, j, k`) on the basis turned by `angle`, each component a normal form.
 pub(super) fn on_turned_basis(nz: &mut Normalizer<'_>, v: &Vector, angle: Option<Symbol>) -> OnTurnedBasis {
     let components = match angle {
-        None => v.0.clone().map(|c| nz.normal_expr(&c)),
+        None => v.0.clone().map(|c| nz.normalize(&c)),
         Some(phi) => {
             let (c, s) = (Expr::cos(Expr::sym(phi)), Expr::sin(Expr::sym(phi)));
             let e_r = Vector::new(c.clone(), s.clone(), Expr::zero());
             let e_phi = Vector::new(-s, c, Expr::zero());
-            [nz.normal_expr(&v.dot(&e_r)), nz.normal_expr(&v.dot(&e_phi)), nz.normal_expr(&v.0[2])]
+            [nz.normalize(&v.dot(&e_r)), nz.normalize(&v.dot(&e_phi)), nz.normalize(&v.0[2])]
         }
     };
     OnTurnedBasis { angle, components }
@@ -62,7 +62,10 @@ impl OnTurnedBasis {
     /// Whether a component names one of `angles` (then the dot product is not in the angle
     /// difference alone).
     pub fn names_an_angle(&self, angles: &[Symbol]) -> bool {
-        self.components.iter().any(|c| angles.iter().any(|a| c.contains(*a)))
+        self.components.iter().any(|c| {
+            let symbols = c.symbols();
+            angles.iter().any(|a| symbols.contains(a))
+        })
     }
 }
 
@@ -95,13 +98,42 @@ pub(super) fn turned_dot(
     };
     let [u1, u2, u3] = &u.components;
     let [v1, v2, v3] = &v.components;
-    // u^T R v, R = [[cos, -sin, 0], [sin, cos, 0], [0, 0, 1]]
-    let product = Expr::add(vec![
-        cos * (u1.clone() * v1.clone() + u2.clone() * v2.clone()),
-        sin * (u2.clone() * v1.clone() - u1.clone() * v2.clone()),
-        u3.clone() * v3.clone(),
-    ]);
-    Turned { form: nz.normal_expr(&product), difference }
+    // u^T R v, R = [[cos, -sin, 0], [sin, cos, 0], [0, 0, 1]], in normal forms (most
+    // components are zero: no expression built for them)
+    let times = |nz: &mut Normalizer<'_>, a: &NormalForm, b: &NormalForm| {
+        if a.is_zero() || b.is_zero() { None } else { Some(nz.mul(a, b)) }
+    };
+    let along = [times(nz, u1, v1), times(nz, u2, v2)];
+    let across = [times(nz, u2, v1), times(nz, u1, v2).map(|x| nz.neg(&x))];
+    let axial = times(nz, u3, v3);
+    let mut sum: Option<NormalForm> = None;
+    let mut plus = |nz: &mut Normalizer<'_>, x: NormalForm| {
+        sum = Some(match sum.take() {
+            None => x,
+            Some(s) => nz.add(&s, &x),
+        })
+    };
+    for (parts, factor) in [(along, &cos), (across, &sin)] {
+        let Some(part) = parts.into_iter().flatten().reduce(|a, b| nz.add(&a, &b)) else { continue };
+        if factor.is_zero() || part.is_zero() {
+            continue;
+        }
+        let f = nz.normalize(factor);
+        let x = nz.mul(&f, &part);
+        plus(nz, x);
+    }
+    if let Some(x) = axial {
+        plus(nz, x);
+    }
+    let form = match sum {
+        None => Expr::zero(),
+        Some(n) => {
+            let e = n.to_expr();
+            nz.adopt(&e, &n);
+            e
+        }
+    };
+    Turned { form, difference }
 }
 
 impl Turned {
