@@ -17,7 +17,7 @@
 
 use std::collections::HashMap;
 
-use motus_expr::{Expr, Kind, Normalizer, Symbol};
+use motus_expr::{Expr, Func, Kind, Normalizer, Symbol};
 
 use crate::relative_angles::written_relative_to;
 
@@ -125,14 +125,40 @@ pub(super) fn common_factors_out(pieces: Vec<Expr>) -> Expr {
     Expr::mul(product)
 }
 
-/// `e` factored, or by the whole simplifier when the factored form is still a sum (a small
-/// piece of `M` or `f`: most are one or two terms, and the factoring alone writes those).
+/// Whether `e` is a product of a number, symbols, their positive integer powers and the sines
+/// and cosines of symbols (`-l1*l2*phi2'^2*sin(phi2 - phi1)` with the difference a symbol):
+/// no sum, no quotient, nothing the factoring could take out or join.
+fn is_flat_monomial(e: &Expr) -> bool {
+    let atom = |f: &Expr| match f.kind() {
+        Kind::Num(_) | Kind::Sym(_) => true,
+        Kind::Pow(b, k) => {
+            matches!(b.kind(), Kind::Sym(_))
+                && k.as_num().is_some_and(|k| k.is_integer() && k.numer() > &0.into())
+        }
+        Kind::Call(Func::Sin | Func::Cos, args) => args.len() == 1 && matches!(args[0].kind(), Kind::Sym(_)),
+        _ => false,
+    };
+    match e.kind() {
+        Kind::Mul(fs) => fs.iter().all(atom),
+        _ => atom(e),
+    }
+}
+
+/// `e` (a normal form) factored, or by the whole simplifier when the factored form is still a
+/// sum (a small piece of `M` or `f`: most are one or two terms, and the factoring alone writes
+/// those). A flat monomial is its own factored form (checked against the factoring in debug
+/// builds): most pieces of the n-link pendulum, for which the factoring pass cost as much as
+/// the rest of the piece.
 pub(super) fn factored_or_simplified(
     nz: &mut Normalizer<'_>,
     e: &Expr,
     factored: &dyn Fn(&mut Normalizer<'_>, &Expr) -> Expr,
     simplified: &dyn Fn(&mut Normalizer<'_>, &Expr) -> Expr,
 ) -> Expr {
+    if is_flat_monomial(e) {
+        debug_assert_eq!(factored(nz, e), *e, "a flat monomial is its own factored form");
+        return e.clone();
+    }
     let f = factored(nz, e);
     if matches!(f.kind(), Kind::Add(_)) { simplified(nz, e) } else { f }
 }

@@ -28,7 +28,7 @@ use std::collections::HashMap;
 use motus_expr::{BigRational, Expr, Kind, Normalizer, Symbol, TimeDerivative};
 
 use super::kernels::{common_factors_out, factored_or_simplified, matrix_entry};
-use super::turning::{OnTurnedBasis, Turned, basis_angle, on_turned_basis, turned_dot};
+use super::turning::{Differences, OnTurnedBasis, Turned, basis_angle, on_turned_basis, turned_dot};
 use crate::MechanicsError;
 use crate::dynamics::{DeriveError, Problem, fixed_values, particle_loads};
 use crate::kinematics::{Coordinate, Kinematics, own_motion};
@@ -129,6 +129,7 @@ pub(super) fn tree_form(
             (!t.names_an_angle(&angles)).then_some(t)
         })
         .collect();
+    let mut differences = Differences::default();
     let td = TimeDerivative { time: problem.time, coordinates: free };
     let mut fixed: Vec<(Symbol, Expr)> = Vec::new();
     for p in particles {
@@ -245,7 +246,7 @@ pub(super) fn tree_form(
                 let lower = if at_or_above[a].contains(&b) { a } else { b };
                 let d = match (&turned_w, &turned_accelerations) {
                     (Some(tw), Some(ta)) => {
-                        let t = turned_dot(nz, tw, &ta[b], azimuth);
+                        let t = turned_dot(nz, &mut differences, tw, &ta[b], azimuth);
                         debug_assert_eq!(
                             nz.normal_expr(&t.in_angles()),
                             nz.normal_expr(&w.dot(&own_acceleration[b])),
@@ -276,7 +277,7 @@ pub(super) fn tree_form(
                                     if reference == azimuth {
                                         Piece::Turned(t.clone())
                                     } else {
-                                        Piece::Turned(turned_dot(nz, tw, &ta[b], reference))
+                                        Piece::Turned(turned_dot(nz, &mut differences, tw, &ta[b], reference))
                                     }
                                 }
                                 (d, _, _) => d.clone(),

@@ -11,7 +11,9 @@
 //! and reducing `cos^2 = 1 - sin^2` back (the normal form is canonical): the same piece,
 //! without the expansion (the n-link pendulum's `l_a l_b (phi_b'' cos D - phi_b'^2 sin D)`).
 
-use motus_expr::{Expr, NormalForm, Normalizer, Symbol};
+use std::collections::HashMap;
+
+use motus_expr::{BigRational, Expr, NormalForm, Normalizer, Symbol};
 
 use crate::kinematics::{Coordinate, Placement};
 use crate::relative_angles::difference_symbol;
@@ -69,31 +71,52 @@ impl OnTurnedBasis {
     }
 }
 
+/// The angle differences met so far: `(angle, reference)` to `D = angle - reference`, what it
+/// stands for, and the normal forms of `cos(D)`, `sin(D)` (each made once).
+#[derive(Default)]
+pub(super) struct Differences(HashMap<(Symbol, Symbol), (Symbol, Expr, NormalForm, NormalForm)>);
+
+impl Differences {
+    fn of(
+        &mut self,
+        nz: &mut Normalizer<'_>,
+        angle: Symbol,
+        reference: Symbol,
+    ) -> &(Symbol, Expr, NormalForm, NormalForm) {
+        self.0.entry((angle, reference)).or_insert_with(|| {
+            let d = difference_symbol(angle, reference);
+            let back = Expr::sym(angle) - Expr::sym(reference);
+            (d, back, nz.normalize(&Expr::cos(Expr::sym(d))), nz.normalize(&Expr::sin(Expr::sym(d))))
+        })
+    }
+}
+
 /// `u . v` as a normal form written against `reference` (see the module's comment): in
 /// `D = beta - reference` when `u`'s angle is the reference, in `D = alpha - reference` when
 /// `v`'s is; in the angles themselves when only one basis is turned, or neither angle is the
 /// reference (then it is the expanded normal form).
 pub(super) fn turned_dot(
     nz: &mut Normalizer<'_>,
+    differences: &mut Differences,
     u: &OnTurnedBasis,
     v: &OnTurnedBasis,
     reference: Option<Symbol>,
 ) -> Turned {
     // R(beta - alpha) as (cos, sin) of the angle between the bases
+    let one = || NormalForm::constant(BigRational::from_integer(1.into()));
+    let zero = || NormalForm::constant(BigRational::from_integer(0.into()));
     let (cos, sin, difference) = match (u.angle, v.angle) {
-        (a, b) if a == b => (Expr::one(), Expr::zero(), None),
+        (a, b) if a == b => (one(), zero(), None),
         (Some(a), Some(b)) if reference == Some(a) || reference == Some(b) => {
             let (other, r) = if reference == Some(a) { (b, a) } else { (a, b) };
-            let d = difference_symbol(other, r);
-            let back = Expr::sym(other) - Expr::sym(r);
-            let (c, s) = (Expr::cos(Expr::sym(d)), Expr::sin(Expr::sym(d)));
+            let (d, back, c, s) = differences.of(nz, other, r).clone();
             // beta - alpha is D when the reference is alpha, -D when it is beta
-            (c, if r == a { s } else { -s }, Some((d, back)))
+            (c, if r == a { s } else { nz.neg(&s) }, Some((d, back)))
         }
         (a, b) => {
             let angle = |x: Option<Symbol>| x.map_or_else(Expr::zero, Expr::sym);
             let t = angle(b) - angle(a);
-            (Expr::cos(t.clone()), Expr::sin(t), None)
+            (nz.normalize(&Expr::cos(t.clone())), nz.normalize(&Expr::sin(t)), None)
         }
     };
     let [u1, u2, u3] = &u.components;
@@ -118,8 +141,7 @@ pub(super) fn turned_dot(
         if factor.is_zero() || part.is_zero() {
             continue;
         }
-        let f = nz.normalize(factor);
-        let x = nz.mul(&f, &part);
+        let x = nz.mul(factor, &part);
         plus(nz, x);
     }
     if let Some(x) = axial {
