@@ -66,7 +66,7 @@ impl Derived {
     pub(crate) fn components(&self) -> &[Component] {
         match self {
             Derived::Explicit(e) => &e.components,
-            Derived::MassMatrix(m) => &m.components,
+            Derived::MassMatrix(m) => m.components(),
         }
     }
 }

@@ -251,6 +251,18 @@ pub(crate) fn components_and_kinematics(
     problem: &Problem,
     normalizer: &mut Normalizer<'_>,
 ) -> Result<(Vec<Symbol>, Vec<Component>, Vec<(String, Kinematics)>), DeriveError> {
+    let (free, all) = problem_kinematics(problem, normalizer)?;
+    let components = components_of(problem, &free, &all, normalizer)?;
+    Ok((free, components, all))
+}
+
+/// The free coordinates of `problem` and each particle's kinematics (by name, in particle
+/// order).
+#[allow(clippy::type_complexity)]
+pub(crate) fn problem_kinematics(
+    problem: &Problem,
+    normalizer: &mut Normalizer<'_>,
+) -> Result<(Vec<Symbol>, Vec<(String, Kinematics)>), DeriveError> {
     // (a particle placed relative to another after it: its origin's kinematics first)
     let placements: Vec<(&str, &Placement)> =
         problem.particles.iter().map(|p| (p.name.as_str(), &p.placement)).collect();
@@ -261,12 +273,23 @@ pub(crate) fn components_and_kinematics(
             .map(|(k, p)| (p.name.clone(), k))
             .collect();
     let free: Vec<Symbol> = all.iter().flat_map(|(_, k)| k.free.iter().copied()).collect();
-    let td = TimeDerivative { time: problem.time, coordinates: &free };
+    Ok((free, all))
+}
+
+/// The Newton–Euler components of `problem`, in particle and basis order, from its kinematics
+/// ([`problem_kinematics`]).
+pub(crate) fn components_of(
+    problem: &Problem,
+    free: &[Symbol],
+    all: &[(String, Kinematics)],
+    normalizer: &mut Normalizer<'_>,
+) -> Result<Vec<Component>, DeriveError> {
+    let td = TimeDerivative { time: problem.time, coordinates: free };
 
     let mut components = Vec::new();
     let mut merged = MapCache::default();
-    for (index, (p, (_, k))) in problem.particles.iter().zip(&all).enumerate() {
-        let (mass, loads) = particle_loads((index, p), k, &all, &td, &problem.assumptions)?;
+    for (index, (p, (_, k))) in problem.particles.iter().zip(all).enumerate() {
+        let (mass, loads) = particle_loads((index, p), k, all, &td, &problem.assumptions)?;
         // each force on the system's basis
         let mut raw_on_basis: Vec<(String, [Expr; 3])> = loads
             .iter()
@@ -282,7 +305,7 @@ pub(crate) fn components_and_kinematics(
         raw_on_basis.extend(crate::constraints::reactions_on_basis(
             &problem.constraints,
             (p, k),
-            (&problem.particles, &all),
+            (&problem.particles, all),
             &td,
         )?);
         let forces_on_basis: Vec<(String, [Expr; 3])> = raw_on_basis
@@ -290,7 +313,7 @@ pub(crate) fn components_and_kinematics(
             .map(|(name, f)| (name.clone(), f.clone().map(|e| normalizer.normal_expr(&e))))
             .collect();
         // the left-hand side: m a_i, or d(m v)/dt . e_i when the mass varies (6.10)
-        let varies = mass_varies(&mass, problem.time, &free);
+        let varies = mass_varies(&mass, problem.time, free);
         let lhs: [Expr; 3] = if varies {
             let dm = mass.time_derivative(&td).map_err(|e| MechanicsError::Differentiation(e.to_string()))?;
             // d(m v)/dt = m' v + m a: on the basis, m' v_i + m a_i (a_i already includes the
@@ -333,7 +356,7 @@ pub(crate) fn components_and_kinematics(
         let phi_ddot = crate::constraints::second_derivative(c, &problem.particles, &td)?;
         components.push(Component::constraint_row(index, c, normalizer.normal_expr(&phi_ddot), normalizer));
     }
-    Ok((free, components, all))
+    Ok(components)
 }
 
 /// The explicit solve of the components for the accelerations and the reactions.

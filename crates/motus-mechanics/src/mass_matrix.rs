@@ -18,13 +18,14 @@
 use std::borrow::Cow;
 use std::cell::RefCell;
 use std::collections::HashMap;
+use std::sync::OnceLock;
 
 use motus_expr::linsolve::{self, Row};
 use motus_expr::{Expr, NormalForm, Normalizer, Symbol};
 use motus_simplify::{Config, simplify_with};
 
 use crate::MechanicsError;
-use crate::dynamics::{Component, DeriveError, Problem, Reaction, components_and_kinematics};
+use crate::dynamics::{Component, DeriveError, Problem, Reaction, components_of, problem_kinematics};
 use crate::relative_angles::written_relative_to;
 
 mod kernels;
@@ -48,11 +49,34 @@ pub struct MassMatrixForm {
     pub forcing: Vec<Expr>,
     /// Each reaction, as an expression that may name the accelerations `q''`.
     pub reactions: Vec<Reaction>,
-    /// The scalar equations before the elimination, in particle and basis order.
-    pub components: Vec<Component>,
+    /// The scalar equations before the elimination ([`MassMatrixForm::components`]).
+    components: Components,
+}
+
+/// The Newton–Euler components, made when first asked for (`--trace`) when the form did not
+/// need them (the tree of per-particle pieces, tree.rs: at 16 links they were a sixth of the
+/// derivation).
+#[derive(Clone, Debug)]
+struct Components {
+    made: OnceLock<Vec<Component>>,
+    /// The problem to make them from, when not made yet.
+    problem: Option<Box<Problem>>,
 }
 
 impl MassMatrixForm {
+    /// The scalar equations before the elimination, in particle and basis order.
+    pub fn components(&self) -> &[Component] {
+        self.components.made.get_or_init(|| {
+            let problem = self.components.problem.as_ref().expect("a problem for components not made");
+            let mut nz = Normalizer::new(&problem.assumptions);
+            // (the same steps as the derivation, which succeeded: the kinematics and every
+            // particle's loads were made by it, and the tree form has no constraint rows)
+            problem_kinematics(problem, &mut nz)
+                .and_then(|(free, all)| components_of(problem, &free, &all, &mut nz))
+                .expect("the components of a derived problem")
+        })
+    }
+
     /// The accelerations `q''`, in the order of the columns of `M`.
     pub fn accelerations(&self) -> Vec<Symbol> {
         self.free_coordinates.iter().map(|q| q.derivative().derivative()).collect()
@@ -78,7 +102,7 @@ impl MassMatrixForm {
 /// Derive the mass-matrix form of `problem`.
 pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveError> {
     let mut nz = Normalizer::new(&problem.assumptions);
-    let (free, components, kinematics) = components_and_kinematics(problem, &mut nz)?;
+    let (free, kinematics) = problem_kinematics(problem, &mut nz)?;
     let accelerations: Vec<Symbol> = free.iter().map(|q| q.derivative().derivative()).collect();
     let reactions = &problem.unknowns;
     let diff =
@@ -102,8 +126,10 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
     let factored = |nz: &mut Normalizer<'_>, x: &Expr| simplify_with(nz, x, &factored_cfg);
     // a tree of particles placed one relative to another: from per-particle pieces (tree.rs)
     if let Some(t) = tree::tree_form(problem, &kinematics, &mut nz, &free, &factored, &simplified)? {
-        return finish(problem, free, components, &accelerations, (t.mass_matrix, t.forcing, t.reactions));
+        let later = Components { made: OnceLock::new(), problem: Some(Box::new(problem.clone())) };
+        return finish(problem, free, later, &accelerations, (t.mass_matrix, t.forcing, t.reactions));
     }
+    let components = components_of(problem, &free, &kinematics, &mut nz)?;
     // rows over the reaction columns; the right side keeps the accelerations as symbols
     let mut rows: Vec<Row<'static>> = Vec::with_capacity(components.len());
     for c in &components {
@@ -182,14 +208,15 @@ pub fn derive_mass_matrix(problem: &Problem) -> Result<MassMatrixForm, DeriveErr
                 )
             }
         };
-    finish(problem, free, components, &accelerations, (mass_matrix, forcing, reaction_exprs))
+    let made = Components { made: OnceLock::from(components), problem: None };
+    finish(problem, free, made, &accelerations, (mass_matrix, forcing, reaction_exprs))
 }
 
 /// The form from `M`, `f` and the reactions' values, once `M` is checked regular.
 fn finish(
     problem: &Problem,
     free: Vec<Symbol>,
-    components: Vec<Component>,
+    components: Components,
     accelerations: &[Symbol],
     (mass_matrix, forcing, reaction_exprs): (Vec<Vec<Expr>>, Vec<Expr>, Vec<Expr>),
 ) -> Result<MassMatrixForm, DeriveError> {
