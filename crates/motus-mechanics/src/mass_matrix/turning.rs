@@ -185,3 +185,82 @@ impl Turned {
         Turned { form, difference: self.difference.clone() }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use motus_expr::Assumptions;
+    use proptest::prelude::*;
+
+    /// A random polynomial in `x`, `y` and `x'` (small integer coefficients): a component.
+    fn arb_component() -> impl Strategy<Value = Expr> {
+        let x = [Symbol::new("x"), Symbol::new("y"), Symbol::with_order("x", 1)];
+        prop::collection::vec((-3i64..=3, 0i64..=2, 0i64..=2, 0i64..=1), 0..=3).prop_map(move |terms| {
+            Expr::add(
+                terms
+                    .into_iter()
+                    .map(|(c, i, j, k)| {
+                        Expr::mul(vec![
+                            Expr::int(c),
+                            Expr::powi(Expr::sym(x[0]), i),
+                            Expr::powi(Expr::sym(x[1]), j),
+                            Expr::powi(Expr::sym(x[2]), k),
+                        ])
+                    })
+                    .collect(),
+            )
+        })
+    }
+
+    /// A basis: not turned, turned by `p`, or by `q`.
+    fn angle(k: u8) -> Option<Symbol> {
+        match k % 3 {
+            0 => None,
+            1 => Some(Symbol::new("p")),
+            _ => Some(Symbol::new("q")),
+        }
+    }
+
+    /// `v` (on its turned basis) on `i, j, k`.
+    fn on_axes(v: &[Expr; 3], angle: Option<Symbol>) -> Vector {
+        match angle {
+            None => Vector(v.clone()),
+            Some(phi) => {
+                let (c, s) = (Expr::cos(Expr::sym(phi)), Expr::sin(Expr::sym(phi)));
+                Vector::new(
+                    c.clone() * v[0].clone() - s.clone() * v[1].clone(),
+                    s * v[0].clone() + c * v[1].clone(),
+                    v[2].clone(),
+                )
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+        /// The turned dot product, its difference written back, is the dot product on
+        /// `i, j, k` (the long way), for every pair of bases and every reference.
+        #[test]
+        fn turned_dot_is_the_dot_product_on_the_axes(
+            u in [arb_component(), arb_component(), arb_component()],
+            v in [arb_component(), arb_component(), arb_component()],
+            (a, b, r) in (0u8..3, 0u8..3, 0u8..3),
+        ) {
+            let real = Assumptions::real();
+            let mut nz = Normalizer::new(&real);
+            let (a, b, reference) = (angle(a), angle(b), angle(r));
+            let tu = on_turned_basis(&mut nz, &on_axes(&u, a), a);
+            let tv = on_turned_basis(&mut nz, &on_axes(&v, b), b);
+            let mut differences = Differences::default();
+            let t = turned_dot(&mut nz, &mut differences, &tu, &tv, reference);
+            let long = nz.normal_expr(&on_axes(&u, a).dot(&on_axes(&v, b)));
+            prop_assert_eq!(nz.normal_expr(&t.in_angles()), long);
+            // written against the reference, the form names the other angle only through `D`
+            if let (Some(_), Some(r)) = (&t.difference, reference) {
+                let other = if a == Some(r) { b } else { a };
+                prop_assert!(!t.form.contains(r) && !other.is_some_and(|o| t.form.contains(o)));
+            }
+        }
+    }
+}
