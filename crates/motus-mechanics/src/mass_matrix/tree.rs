@@ -10,10 +10,11 @@
 //! the particles at or below the lower of `a` and `b` (zero when neither is below the other):
 //! the n-link pendulum's `S_max(a,b) = m_max(a,b) + … + m_n`. Each `w_u . a~_b` is a dot
 //! product of two per-particle vectors (`l_a l_b (phi_b'' cos(phi_b - phi_a) - phi_b'^2
-//! sin(phi_b - phi_a))`), normalised and simplified alone, multiplied by `mu` written as the sum
-//! of the masses; the pieces with the same `mu` are summed, their whole common factors taken
-//! out, never normalised as one: `O(n^2)` small pieces where a whole row of the n-link
-//! pendulum is `O(n^2)` terms (`O(n^3)` for the form). `M_uk = mu(a, b) (w_u . w_k)`, symmetric
+//! sin(phi_b - phi_a))`), normalised and simplified alone (where every basis is turned about
+//! `k` by one angle, built directly in the angle difference: turning.rs), multiplied by `mu`
+//! written as the sum of the masses; the pieces with the same `mu` are summed, their whole
+//! common factors taken out, never normalised as one: `O(n^2)` small pieces where a whole row
+//! of the n-link pendulum is `O(n^2)` terms (`O(n^3)` for the form). `M_uk = mu(a, b) (w_u . w_k)`, symmetric
 //! by construction. A reaction is read off its fixed coordinate's row when that row names it
 //! alone with a constant coefficient (a rod's tension along its own `e_r`).
 //!
