@@ -39,7 +39,10 @@ fn expected_simplifications(n: usize) -> u64 {
 
 /// One simplification per distinct piece: simplifying every entry of `M` (as before the memo
 /// of mass_matrix.rs) would add the n (n - 1) / 2 entries below the diagonal (28 at n = 8).
+/// (A piece that is a flat monomial is its own factored form, checked against the factoring
+/// in debug builds only, mass_matrix/kernels.rs: the count is a debug build's.)
 #[test]
+#[cfg_attr(not(debug_assertions), ignore = "counts the debug builds' checks of the flat monomials")]
 fn the_8_link_pendulum_simplifies_each_distinct_piece_once() {
     let n = 8;
     let (form, calls, _) = derive_counted(n);
@@ -53,12 +56,16 @@ fn the_8_link_pendulum_simplifies_each_distinct_piece_once() {
     assert_eq!(calls, expected_simplifications(n), "n = {n}: simplifications");
 }
 
-/// Measured at 8 links: 26,586 term operations (load-independent; 121,122 when whole rows were
-/// projected and grouped by kernel). The budget leaves 25 % for changes of the normal form
-/// that keep the complexity.
-const WORK_8: u64 = 26_586;
+/// Measured at 8 links: 10,380 term operations in a debug build (load-independent; 26,586
+/// before the pieces were built on turned bases, mass_matrix/turning.rs; 121,122 when whole
+/// rows were projected and grouped by kernel). The count includes the debug builds' checks
+/// of every turned piece against the dot product on `i, j, k` (mass_matrix/tree.rs), which
+/// release builds skip. The budget leaves 25 % for changes of the normal form that keep the
+/// complexity.
+const WORK_8: u64 = 10_380;
 
 #[test]
+#[cfg_attr(not(debug_assertions), ignore = "the budget is a debug build's, its checks included")]
 fn the_8_link_pendulum_derives_within_its_work_budget() {
     let (_, _, work) = derive_counted(8);
     assert!(work > WORK_8 / 2, "the count runs: {work}");
@@ -68,6 +75,7 @@ fn the_8_link_pendulum_derives_within_its_work_budget() {
 /// From 8 to 16 links the form grows as n^3 (tests/mass_matrix_n_link.rs: 8x in size); the
 /// work at most as n^4 (16x): a step quadratic in the size of an entry would be more.
 #[test]
+#[cfg_attr(not(debug_assertions), ignore = "counts the debug builds' checks of the flat monomials")]
 fn the_work_grows_at_most_as_n_to_the_4_from_8_to_16_links() {
     let (_, c8, w8) = derive_counted(8);
     let (_, c16, w16) = derive_counted(16);
