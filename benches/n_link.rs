@@ -93,10 +93,17 @@ fn rhs_calls(engine: &str, n: usize, calls: usize) {
     );
     #[cfg(feature = "jit")]
     if system.is_native() {
-        let (p, b) = tape.jit().expect("native code").code_bytes();
+        let jit = tape.jit().expect("native code");
+        let (p, b) = jit.code_bytes();
         print!("; machine code: {b} bytes per call, {p} in the prelude");
+        if let Some(path) = std::env::var_os("N_LINK_BODY_CODE") {
+            std::fs::write(path, jit.body_code()).expect("writes the body's code");
+        }
     }
     println!();
+    if std::env::var_os("N_LINK_PRINT_TAPE").is_some() {
+        println!("{tape}");
+    }
     let y0: Vec<f64> = chain.initial_angles().iter().flat_map(|a| [*a, 0.0]).collect();
     let mut dy = vec![0.0; y0.len()];
     rhs_call_loop(&system, &y0, &mut dy, calls);

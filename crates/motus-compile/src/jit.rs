@@ -460,6 +460,13 @@ impl JitTape {
         self.code_bytes
     }
 
+    /// The body's machine code, for inspection (a disassembler's input).
+    pub fn body_code(&self) -> &[u8] {
+        // SAFETY: the body's `code_bytes.1` bytes of code live in the module's memory, which is
+        // freed only when `self` is dropped, and are never written after finalisation
+        unsafe { std::slice::from_raw_parts(self.body as *const u8, self.code_bytes.1) }
+    }
+
     /// The cache's length: the prelude's values, then the body's constants.
     fn cache_len(&self) -> usize {
         self.n_prelude + self.body_constants.len()

@@ -164,3 +164,56 @@ fn no_rewrite_without_a_saving() {
     let old = build(TapeBuilder::without_angle_differences(inputs()).unwrap(), &exprs);
     assert_eq!((calls(&old), calls(&new)), (7, 6), "{new}");
 }
+
+/// `sin(y - x)` is the negation of `sin(x - y)`'s difference, and a product of it added to a
+/// sum takes the sign into the sum: `a*sin(q2 - q1)` costs what `a*sin(q1 - q2)` does, no
+/// negation of its own (the n-link's forces: one operation per pair).
+#[test]
+fn a_negated_difference_costs_no_operation_in_a_sum() {
+    // every pair's sin and cos one way round, and two angles' own sines
+    let mut exprs: Vec<Expr> = Vec::new();
+    for j in 1..=4 {
+        for k in j + 1..=4 {
+            exprs.extend(
+                [format!("sin(q{j} - q{k})"), format!("cos(q{j} - q{k})")].map(|e| parse(&e).unwrap()),
+            );
+        }
+    }
+    exprs.extend(["sin(q1)", "sin(q3)"].map(|e| parse(e).unwrap()));
+    let base = build(TapeBuilder::new(inputs()).unwrap(), &exprs).instructions().len();
+    let with = |extra: &str| {
+        let mut exprs = exprs.clone();
+        exprs.push(parse(extra).unwrap());
+        build(TapeBuilder::new(inputs()).unwrap(), &exprs).instructions().len() - base
+    };
+    // two squares, two products, one sum, whichever way round the differences are; where both
+    // terms are negated one negation of the first (`-u + -v` is not `-(u + v)` at zeros: `-0 +
+    // 0` is `+0`) and a subtraction of the second
+    let forward = with("q1'^2*sin(q1 - q3) + q3'^2*sin(q1 - q4)");
+    let mixed = with("q1'^2*sin(q3 - q1) + q3'^2*sin(q1 - q4)");
+    let later = with("q1'^2*sin(q1 - q3) + q3'^2*sin(q4 - q1)");
+    let backward = with("q1'^2*sin(q3 - q1) + q3'^2*sin(q4 - q1)");
+    assert_eq!((forward, mixed, later, backward), (5, 5, 5, 6));
+    // and the values within the bound of the plain tape's
+    exprs.push(parse("q1'^2*sin(q3 - q1) + q3'^2*sin(q1 - q4) - q2'*sin(q4 - q2)").unwrap());
+    let new = build(TapeBuilder::new(inputs()).unwrap(), &exprs);
+    let old = build(TapeBuilder::without_angle_differences(inputs()).unwrap(), &exprs);
+    assert!(calls(&new) < calls(&old), "rewritten: {new}");
+    let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        (rng >> 11) as f64 / (1u64 << 53) as f64 * 8.0 - 4.0
+    };
+    for _ in 0..200 {
+        let y: Vec<f64> = (0..8).map(|_| next()).collect();
+        let p = [next()];
+        let (mut a, mut b) = (vec![0.0; exprs.len()], vec![0.0; exprs.len()]);
+        new.eval(0.0, &y, &p, &mut a);
+        old.eval(0.0, &y, &p, &mut b);
+        let (a, b) = (a[exprs.len() - 1], b[exprs.len() - 1]);
+        // three terms of at most 16 each, each factor within 8u + 8u of its own
+        assert!((a - b).abs() <= 64.0 * 16.0 * U * 3.0, "{a} vs {b} at {y:?}");
+    }
+}

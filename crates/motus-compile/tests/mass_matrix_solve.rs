@@ -116,6 +116,56 @@ fn ldlt_is_backward_stable_on_ill_conditioned_matrices() {
     }
 }
 
+/// LDLᵀ as the plain right-looking loop, scalar: at pivot k every entry `(i, j)`, `j >= i > k`,
+/// less `l_ik u_kj` with `l_ik = u_ki (1 / d_k)`, and `y_i` less `(y_k (1 / d_k)) u_ki`; then
+/// `x = D⁻¹ y` less `x_i l_ij` for i from the last. [`ldlt_solve_in_place`]'s recurrence
+/// (its documented products, in this order), so its bits, however its loops are arranged.
+fn plain_ldlt(n: usize, m: &[f64], f: &[f64]) -> Vec<f64> {
+    let (mut a, mut y) = (m.to_vec(), f.to_vec());
+    let (mut r, mut l) = (vec![0.0; n], vec![0.0; n * n]);
+    for k in 0..n {
+        r[k] = 1.0 / a[k * n + k];
+        let g = y[k] * r[k];
+        for i in k + 1..n {
+            let u = a[k * n + i];
+            y[i] -= g * u;
+            l[i * n + k] = u * r[k];
+            for j in i..n {
+                a[i * n + j] -= l[i * n + k] * a[k * n + j];
+            }
+        }
+    }
+    let mut x: Vec<f64> = (0..n).map(|k| y[k] * r[k]).collect();
+    for i in (1..n).rev() {
+        for j in 0..i {
+            x[j] -= x[i] * l[i * n + j];
+        }
+    }
+    x
+}
+
+#[test]
+fn ldlt_has_the_bits_of_the_plain_loop_at_every_size() {
+    // the sizes up to 16 have their own code (row by row, constant bounds), the rest the
+    // general loop: both the plain loop's bits, odd and even sizes, any conditioning
+    let mut rng = Random(0x3c6e_f372_fe94_f82b);
+    for n in 1..=20 {
+        for condition in [1e1, 1e4, 1e8, 1e11] {
+            let a: Vec<f64> = (0..n * n).map(|_| rng.next() * 2.0 - 1.0).collect();
+            let mut m = gram(n, n, &a);
+            let delta = norm(&m) / condition;
+            for k in 0..n {
+                m[k * n + k] += delta;
+            }
+            let f: Vec<f64> = (0..n).map(|_| rng.next() * 2.0 - 1.0).collect();
+            let x = ldlt(n, &m, &f).unwrap_or_else(|e| panic!("n = {n}, condition {condition:e}: {e}"));
+            let want = plain_ldlt(n, &m, &f);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+            assert_eq!(bits(&x), bits(&want), "n = {n}, condition {condition:e}: {x:?} vs {want:?}");
+        }
+    }
+}
+
 #[test]
 fn ldlt_refuses_what_is_not_positive_definite() {
     let refused = |n: usize, m: &[f64]| ldlt(n, m, &vec![1.0; n]).expect_err("not positive definite");
@@ -134,12 +184,19 @@ fn ldlt_refuses_what_is_not_positive_definite() {
     assert_eq!(refused(2, &[f64::INFINITY, 0.0, 0.0, 1.0]).column, 0);
     assert_eq!(refused(2, &[1.0, f64::INFINITY, f64::INFINITY, 1.0]).column, 1);
     // and every n takes the same path (the sizes without a compiled copy too)
-    for n in [1, 5, 16, 17] {
-        let mut m = vec![0.0; n * n];
-        for k in 0..n {
-            m[k * n + k] = if k == n - 1 { -1.0 } else { 2.0 };
+    for n in 1..=20 {
+        for bad in 0..n {
+            let mut m = vec![0.0; n * n];
+            for k in 0..n {
+                m[k * n + k] = if k == bad { -1.0 } else { 2.0 };
+                if k + 1 < n {
+                    (m[k * n + k + 1], m[(k + 1) * n + k]) = (0.5, 0.5);
+                }
+            }
+            let e = refused(n, &m);
+            assert_eq!(e.column, bad, "n = {n}: {e:?}");
+            assert!(e.pivot < 0.0, "n = {n}: {e:?}");
         }
-        assert_eq!(refused(n, &m).column, n - 1, "n = {n}");
     }
 }
 

@@ -117,7 +117,7 @@ fn chosen_angles(pairs: &BTreeMap<Pair, Calls>, single: &HashMap<(bool, Value), 
 }
 
 /// The node graph with `sin(x - y)` as `sx cy - cx sy`, `cos(x - y)` as `cx cy + sx sy` and
-/// odd_even_trig's `sin(y - x)` as `cx sy - sx cy`, where `sx`, `cx` are `sin x`, `cos x`
+/// odd_even_trig's `sin(y - x)` as `-(sx cy - cx sy)`, where `sx`, `cx` are `sin x`, `cos x`
 /// guarded (see the module's doc), for the inputs `x`, `y` of the chosen angles; or the graph
 /// unchanged. For a builder that shares: each new node is made once.
 pub(super) fn angle_differences(
@@ -216,8 +216,38 @@ impl Rewrite {
         }
     }
 
-    /// `op(a, b)`, made once.
+    /// The operand of a negation.
+    fn negated(&self, v: Value) -> Option<Value> {
+        match self.nodes[v.0 as usize] {
+            Node::Op(Op::Neg, u, _) => Some(u),
+            _ => None,
+        }
+    }
+
+    /// `op(a, b)`, made once, with a negated operand's sign moved out of products and into
+    /// sums by exact identities (the sign of a product is the product of the signs, `a + (-v)`
+    /// is `a - v` by definition, as is `a - (-v) = a + v`): `c (w (-s))` added to a sum is
+    /// one subtraction, where `-s` (`sin(y - x)` from `sin(x - y)`) was an operation of its
+    /// own (the n-link's forces: one per pair).
     fn op(&mut self, op: Op, a: Value, b: Value) -> Result<Value, CompileError> {
+        match (op, self.negated(a), self.negated(b)) {
+            (Op::Neg, Some(u), _) => return Ok(u),
+            (Op::Mul, Some(u), Some(v)) => return self.op(Op::Mul, u, v),
+            (Op::Mul, Some(u), None) => {
+                let product = self.op(Op::Mul, u, b)?;
+                return self.op(Op::Neg, product, product);
+            }
+            (Op::Mul, None, Some(v)) => {
+                let product = self.op(Op::Mul, a, v)?;
+                return self.op(Op::Neg, product, product);
+            }
+            (Op::Add, _, Some(v)) => return self.op(Op::Sub, a, v),
+            (Op::Add, Some(u), None) => return self.op(Op::Sub, b, u),
+            (Op::Sub, _, Some(v)) => return self.op(Op::Add, a, v),
+            // (not `-u - b = -(u + b)`, nor `-u + -v = -(u + v)`: they differ in the sign
+            // of a zero, `-0 + 0` against `-(0 + -0)`; `-u + -v` is `-u - v`)
+            _ => {}
+        }
         let (a, b) = if op.is_commutative() && b < a { (b, a) } else { (a, b) };
         if let Some(v) = self.made.get(&(op, a, b)) {
             return Ok(*v);
@@ -263,14 +293,18 @@ impl Rewrite {
         match trig {
             Trig::Sin => self.op(Op::Sub, p, q),
             Trig::Cos => self.op(Op::Add, p, q),
-            Trig::NegatedSin => self.op(Op::Sub, q, p),
+            Trig::NegatedSin => {
+                let sin = self.op(Op::Sub, p, q)?;
+                self.op(Op::Neg, sin, sin)
+            }
         }
     }
 }
 
 /// What [`Rewrite::difference`] computes: `sin(x - y)`, `cos(x - y)`, or `sin(y - x)` (as
-/// `cos x sin y - sin x cos y`: exactly the negation of `sin(x - y)`'s difference, and `+0`
-/// where that is `+0`, as odd_even_trig's `(y - x)*0 - sin(x - y)` at `x == y`).
+/// `-(sin x cos y - cos x sin y)`, the negation of `sin(x - y)`'s difference, which products and
+/// sums absorb; `-0` where that is `+0`, at `x == y`, where odd_even_trig's `(y - x)*0 -
+/// sin(x - y)` is `+0`: a zero's sign, the one change of bits beyond the module's bound).
 #[derive(Clone, Copy)]
 enum Trig {
     Sin,

@@ -2,9 +2,14 @@
 //! `M`, and LDLᵀ without pivoting for a symmetric `M` that is positive definite at the state
 //! (the mass matrix of a kinetic energy), about half the work with no pivot search and no row
 //! swap. Both are compiled once per `n` up to 16 (loop bounds known: the compiler unrolls the
-//! short rows and drops their bounds checks; at n = 8 the loop overhead was most of the solve).
+//! short rows and drops their bounds checks; at n = 8 the loop overhead was most of the solve);
+//! LDLᵀ there row by row with each row in registers (solve/ldlt_sized.rs, the same bits as the
+//! general loop here, which takes the larger `n`).
 
 use super::SingularMassMatrix;
+use ldlt_sized::ldlt_solve_sized;
+
+mod ldlt_sized;
 
 /// A pivot at most this times the largest entry of `M` counts as zero: `M` is then singular
 /// to the precision of its own entries (a few ulps per elimination step of a small matrix).
@@ -146,10 +151,6 @@ pub struct NotPositiveDefinite {
 /// vectorises), not by dot products (a serial chain of subtractions per row).
 pub fn ldlt_solve_in_place(n: usize, m: &mut [f64], f: &mut [f64]) -> Result<(), NotPositiveDefinite> {
     sized!(n, ldlt_solve_sized(m, f), ldlt_solve_any(n, m, f))
-}
-
-fn ldlt_solve_sized<const N: usize>(m: &mut [f64], f: &mut [f64]) -> Result<(), NotPositiveDefinite> {
-    ldlt_solve_any(N, m, f)
 }
 
 #[inline(always)]
