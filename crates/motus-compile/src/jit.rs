@@ -15,11 +15,12 @@
 //! `abs`, negation and `sign` are instructions; every other function calls an `extern "C"`
 //! helper of this crate that applies [`Op::apply`], the interpreter's own definition, so
 //! native code and interpreter agree bit for bit (Cranelift never reassociates or contracts
-//! floating-point arithmetic). The slices' lengths are checked before every call.
+//! floating-point arithmetic); `sin` and `cos` call glibc's own, the functions `Op::apply`
+//! calls, where that is the C library. The slices' lengths are checked before every call.
 //!
-//! A `sin` and a `cos` of one value are one call of [`sin_cos`], which the Rust compiler makes
+//! A `sin` and a `cos` of one value are one call of `sin_cos`, which the Rust compiler makes
 //! one `sincos` where the platform has one, as in the interpreter: one call where there were
-//! two (the spherical pendulum's and Foucault's angles).
+//! two (the spherical pendulum's and Foucault's angles); with glibc, of its `sincos` directly.
 
 use std::collections::{HashMap, HashSet};
 use std::sync::Mutex;
@@ -119,7 +120,13 @@ fn helper(op: Op) -> Option<(&'static str, *const u8)> {
         Op::PowOdd => binary!("motus_pow_odd", Op::PowOdd),
         Op::PowEven => binary!("motus_pow_even", Op::PowEven),
         Op::Cbrt => unary!("motus_cbrt", Op::Cbrt),
+        #[cfg(all(target_os = "linux", target_env = "gnu"))]
+        Op::Sin => Some(("sin", sin as *const u8)),
+        #[cfg(all(target_os = "linux", target_env = "gnu"))]
+        Op::Cos => Some(("cos", cos as *const u8)),
+        #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
         Op::Sin => unary!("motus_sin", Op::Sin),
+        #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
         Op::Cos => unary!("motus_cos", Op::Cos),
         Op::Tan => unary!("motus_tan", Op::Tan),
         Op::Asin => unary!("motus_asin", Op::Asin),
@@ -142,13 +149,42 @@ fn helper(op: Op) -> Option<(&'static str, *const u8)> {
     }
 }
 
-/// The symbol of [`sin_cos`].
+/// The symbol of `sin_cos` (or of glibc's `sincos`).
 const SIN_COS: &str = "motus_sin_cos";
+
+// glibc's `sincos`, `sin` and `cos`: the functions `f64::sin` and `f64::cos` call, and the one
+// the compiler makes of [`sin_cos`]'s two calls, so the same bits called from native code
+// directly, without a helper's frame and jump in between (issue 16 item 2: the examples' closures
+// call them directly too)
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+unsafe extern "C" {
+    fn sincos(x: f64, sin: *mut f64, cos: *mut f64);
+    fn sin(x: f64) -> f64;
+    fn cos(x: f64) -> f64;
+}
+
+/// Whether [`SIN_COS`] is glibc's `sincos` (the addresses of the `sin` and of the `cos` as two
+/// arguments) or `sin_cos` (one address, of both).
+const SIN_COS_IS_LIBM: bool = cfg!(all(target_os = "linux", target_env = "gnu"));
+
+/// The address of the function [`SIN_COS`] names.
+fn sin_cos_entry() -> *const u8 {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        sincos as *const u8
+    }
+    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+    {
+        sin_cos as *const u8
+    }
+}
 
 /// `sin(x)` into `out[0]` and `cos(x)` into `out[1]` by [`Op::apply`], side by side, so that
 /// the compiler makes them one `sincos` call where the platform has one; glibc's gives the
 /// bits of its `sin` and `cos` (the interpreter's test `sin_cos_pairs_are_bit_identical`, and
-/// tests/jit_sin_cos.rs against the plain run of the tape).
+/// tests/jit_sin_cos.rs against the plain run of the tape). Where that is glibc's, native code
+/// calls `sincos` itself.
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
 extern "C" fn sin_cos(x: f64, out: *mut f64) {
     let (sin, cos) = (Op::Sin.apply(x, 0.0), Op::Cos.apply(x, 0.0));
     // SAFETY: the native code passes the address of a stack slot of two `f64`
@@ -291,6 +327,9 @@ fn define(module: &mut JITModule, name: &str, tape: &Tape, part: Part) -> Result
                             None => {
                                 let mut s = Signature::new(module.isa().default_call_conv());
                                 s.params.extend([AbiParam::new(types::F64), AbiParam::new(ptr)]);
+                                if SIN_COS_IS_LIBM {
+                                    s.params.push(AbiParam::new(ptr));
+                                }
                                 let fid = module
                                     .declare_function(SIN_COS, Linkage::Import, &s)
                                     .map_err(|e| jit_error("declare")(e.to_string()))?;
@@ -308,7 +347,12 @@ fn define(module: &mut JITModule, name: &str, tape: &Tape, part: Part) -> Result
                             ))
                         });
                         let address = bcx.ins().stack_addr(ptr, slot, 0);
-                        bcx.ins().call(fref, &[a, address]);
+                        if SIN_COS_IS_LIBM {
+                            let cos_address = bcx.ins().stack_addr(ptr, slot, 8);
+                            bcx.ins().call(fref, &[a, address, cos_address]);
+                        } else {
+                            bcx.ins().call(fref, &[a, address]);
+                        }
                         let pair = (
                             bcx.ins().load(types::F64, flags, address, 0),
                             bcx.ins().load(types::F64, flags, address, 8),
@@ -422,7 +466,7 @@ impl JitTape {
                 builder.symbol(name, address);
             }
         }
-        builder.symbol(SIN_COS, sin_cos as *const u8);
+        builder.symbol(SIN_COS, sin_cos_entry());
         let mut module = JITModule::new(builder);
         let prelude = define(&mut module, "motus_prelude", tape, Part::Prelude)?;
         let body = define(&mut module, "motus_body", tape, Part::Body)?;

@@ -6,7 +6,7 @@
 //! so the same bits: only the loop order differs (tests/mass_matrix_solve.rs compares the bits
 //! with the plain loop's at every n up to 20). Every loop has constant bounds, the row index a
 //! constant too, so the compiler unrolls all of it (the n = 16 solve is straight-line code,
-//! about 15 KB) and pairs the entries in SSE2 registers. n = 16, callgrind: 6,750 → about 3,400
+//! about 15 KB) and pairs the entries in SSE2 registers. n = 16, callgrind: about 6,750 → 3,620
 //! instructions per solve.
 
 use super::{NotPositiveDefinite, SINGULAR_RELATIVE};
