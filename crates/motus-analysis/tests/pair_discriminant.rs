@@ -8,7 +8,7 @@
 mod common;
 
 use common::{e, hand_built};
-use motus_analysis::{Class, Options, analyze_system};
+use motus_analysis::{Analysis, Class, Options, analyze_system};
 use motus_expr::Symbol;
 
 /// The value of `text` at the parameters `(a, b, c, d)`.
@@ -23,13 +23,20 @@ fn values(k: usize) -> [f64; 4] {
     [u(0), u(1), u(2), u(3)]
 }
 
-/// The one equilibrium of `x'' = fx`, `y'' = fy` at the values `a = 1, b = 0.5, c = 0.1,
-/// d = 0.07` (all four positive): its class, asserted printed with no condition at all.
-fn unconditional_class(fx: &str, fy: &str) -> Class {
-    let params = [("a", 1.0), ("b", 0.5), ("c", 0.1), ("d", 0.07)];
+/// The analysis of `x'' = fx`, `y'' = fy` with the positive parameters `a, b, c, d` at
+/// `values`, asserted to have one equilibrium.
+fn analysed_pair(fx: &str, fy: &str, values: [f64; 4]) -> Analysis {
+    let params: Vec<(&str, f64)> = ["a", "b", "c", "d"].into_iter().zip(values).collect();
     let sys = hand_built(&[("x", fx), ("y", fy)], &params, &["a", "b", "c", "d"], &[]);
     let an = analyze_system(&sys, &Options::default()).unwrap();
     assert_eq!(an.equilibria.len(), 1, "{}", an.to_text());
+    an
+}
+
+/// The one equilibrium of `x'' = fx`, `y'' = fy` at the values `a = 1, b = 0.5, c = 0.1,
+/// d = 0.07` (all four positive): its class, asserted printed with no condition at all.
+fn unconditional_class(fx: &str, fy: &str) -> Class {
+    let an = analysed_pair(fx, fy, [1.0, 0.5, 0.1, 0.07]);
     let eq = &an.equilibria[0];
     assert!(eq.condition.is_none() && eq.frequency_condition.is_none(), "{}", an.to_text());
     eq.class.unwrap_or_else(|| panic!("a class: {}", an.to_text()))
@@ -41,10 +48,7 @@ fn unconditional_class(fx: &str, fy: &str) -> Class {
 /// discriminant is short); the next test's is the twisted double pendulum's, which it did not.
 #[test]
 fn couplings_of_one_sign_make_the_modes_real() {
-    let params = [("a", 3.0), ("b", 1.0), ("c", 1.0), ("d", 2.0)];
-    let sys = hand_built(&[("x", "-a*x + b*y"), ("y", "c*x - d*y")], &params, &["a", "b", "c", "d"], &[]);
-    let an = analyze_system(&sys, &Options::default()).unwrap();
-    assert_eq!(an.equilibria.len(), 1, "{}", an.to_text());
+    let an = analysed_pair("-a*x + b*y", "c*x - d*y", [3.0, 1.0, 1.0, 2.0]);
     let eq = &an.equilibria[0];
     assert_eq!(eq.class, Some(Class::InfinitesimallyStable), "{}", an.to_text());
     let condition = eq.condition.as_ref().expect("the class rests on det > 0 at the values");
@@ -67,10 +71,7 @@ fn couplings_of_one_sign_make_the_modes_real() {
 /// positive and one `μ` is positive: unstable for every positive value, with no condition.
 #[test]
 fn a_negative_determinant_makes_the_pair_unstable_unconditionally() {
-    let params = [("a", 3.0), ("b", 1.0), ("c", 1.0), ("d", 2.0)];
-    let sys = hand_built(&[("x", "a*x + b*y"), ("y", "c*x - d*y")], &params, &["a", "b", "c", "d"], &[]);
-    let an = analyze_system(&sys, &Options::default()).unwrap();
-    assert_eq!(an.equilibria.len(), 1, "{}", an.to_text());
+    let an = analysed_pair("a*x + b*y", "c*x - d*y", [3.0, 1.0, 1.0, 2.0]);
     let eq = &an.equilibria[0];
     assert_eq!(eq.class, Some(Class::Unstable), "{}", an.to_text());
     assert!(eq.condition.is_none(), "proved for every positive value: {}", an.to_text());
