@@ -115,13 +115,7 @@ pub(super) fn tree_form(
     }
     // every basis turned about `k` by one angle (planar chains, a cart): the pieces from the
     // vectors on their own bases, in the angle differences (turning.rs); otherwise on `i, j, k`
-    let angles: Vec<Symbol> = particles
-        .iter()
-        .filter_map(|p| match (p.placement.system, p.placement.coordinates.get(1)) {
-            (SystemKind::Cylindrical, Some((phi, Coordinate::Free))) => Some(*phi),
-            _ => None,
-        })
-        .collect();
+    let angles: Vec<Symbol> = particles.iter().filter_map(|p| basis_angle(&p.placement).flatten()).collect();
     let turned_accelerations: Option<Vec<OnTurnedBasis>> = particles
         .iter()
         .zip(&own_acceleration)
@@ -172,15 +166,12 @@ pub(super) fn tree_form(
         nz.normal_expr(&accelerations.iter().fold(e.clone(), |e, a| e.subs(*a, &Expr::zero())))
     };
     // a small piece against its row's link: factored, the whole simplifier only for a sum
-    let write = |nz: &mut Normalizer<'_>, e: &Expr, reference: Option<Symbol>| {
-        let small = |nz: &mut Normalizer<'_>, x: &Expr| factored_or_simplified(nz, x, factored, simplified);
-        match reference {
-            Some(r) => written_relative_to(nz, e, r, &angles, &small),
-            None => small(nz, e),
-        }
+    let small = |nz: &mut Normalizer<'_>, x: &Expr| factored_or_simplified(nz, x, factored, simplified);
+    let write = |nz: &mut Normalizer<'_>, e: &Expr, reference: Option<Symbol>| match reference {
+        Some(r) => written_relative_to(nz, e, r, &angles, &small),
+        None => small(nz, e),
     };
     // a piece: written against its row's link already (turned), or by shifting its angles
-    let small = |nz: &mut Normalizer<'_>, x: &Expr| factored_or_simplified(nz, x, factored, simplified);
     let write_piece = |nz: &mut Normalizer<'_>, piece: &Piece, reference: Option<Symbol>| match piece {
         Piece::Turned(t) => t.written(nz, &small),
         Piece::OnAxes(e) => write(nz, e, reference),
